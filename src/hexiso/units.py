@@ -1,0 +1,34 @@
+"""Unit constants and conversions. SI inside the code; degrees and arcseconds at the edges."""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["ARCSEC", "G0", "MILLI_G", "arcsec", "deg", "to_arcsec", "to_deg"]
+
+#: Standard gravity, m/s^2.
+G0 = 9.80665
+#: One milli-g, m/s^2.
+MILLI_G = 1e-3 * G0
+#: One arcsecond, rad.
+ARCSEC = math.pi / (180.0 * 3600.0)
+
+
+def deg(value_deg: float) -> float:
+    """Convert degrees to radians."""
+    return math.radians(value_deg)
+
+
+def to_deg(value_rad: float) -> float:
+    """Convert radians to degrees."""
+    return math.degrees(value_rad)
+
+
+def arcsec(value_arcsec: float) -> float:
+    """Convert arcseconds to radians."""
+    return value_arcsec * ARCSEC
+
+
+def to_arcsec(value_rad: float) -> float:
+    """Convert radians to arcseconds."""
+    return value_rad / ARCSEC
