@@ -1,0 +1,417 @@
+"""The note's closed forms (Eqs. 3, 5-13), corrected, vectorised over designs.
+
+Every function broadcasts over its array arguments, so one call evaluates many designs.
+Assumptions (equations.md section 4): the symmetric geometry of equations.md section 1
+with mirror pairing, the nominal pose, the centre of mass on the z axis at height ``h``
+above the payload joint plane (positive away from the base), and a diagonal inertia
+about the centre of mass (I_xx, I_yy, I_zz). Angles are in rad.
+
+Shorthands: beta = (theta - phi)/2, D^2 = R_P^2 + R_B^2 - 2 R_P R_B cos(beta),
+L^2 = D^2 + H^2, e = R_P - R_B cos(beta), s = sin(beta). The note prints
+cos(theta - phi/2) and sin(theta - phi/2) in several places: typos for cos(beta) and
+sin(beta).
+
+References
+----------
+.. [1] The seed note, "Design of a Vibration Isolation System for the Space Telescope",
+   Eqs. 3, 5-13 and the Appendix.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "FullIsotropy",
+    "GeometryTerms",
+    "compliance_center_height",
+    "decoupled_frequencies",
+    "full_isotropy_requirements",
+    "geometry_terms",
+    "kappa",
+    "kappa_bound",
+    "natural_frequencies",
+    "rotational_isotropy_frequencies",
+    "rotational_isotropy_height",
+    "rotational_isotropy_kappa",
+    "sorted_frequencies",
+    "stiffness_matrix",
+]
+
+Array = NDArray[np.float64]
+TWO_PI = 2.0 * np.pi
+
+
+@dataclass(frozen=True)
+class GeometryTerms:
+    """The shorthands of equations.md section 1, each broadcast over designs.
+
+    Attributes
+    ----------
+    D2 : ndarray
+        D^2 = R_P^2 + R_B^2 - 2 R_P R_B cos(beta), m^2 (horizontal strut span squared).
+    L2 : ndarray
+        L^2 = D^2 + H^2, strut length squared, m^2.
+    e : ndarray
+        R_P - R_B cos(beta), m.
+    s : ndarray
+        sin(beta), with beta = (theta - phi)/2.
+    """
+
+    D2: Array
+    L2: Array
+    e: Array
+    s: Array
+
+
+def geometry_terms(
+    payload_radius: ArrayLike,
+    base_radius: ArrayLike,
+    phi: ArrayLike,
+    theta: ArrayLike,
+    height: ArrayLike,
+) -> GeometryTerms:
+    """The shorthands D^2, L^2, e, s of the symmetric hexapod (angles in rad)."""
+    rp = np.asarray(payload_radius, float)
+    rb = np.asarray(base_radius, float)
+    H = np.asarray(height, float)
+    beta = 0.5 * (np.asarray(theta, float) - np.asarray(phi, float))
+    c = np.cos(beta)
+    D2 = rp**2 + rb**2 - 2.0 * rp * rb * c
+    return GeometryTerms(D2=D2, L2=D2 + H**2, e=rp - rb * c, s=np.sin(beta))
+
+
+def compliance_center_height(
+    payload_radius: ArrayLike,
+    base_radius: ArrayLike,
+    phi: ArrayLike,
+    theta: ArrayLike,
+    height: ArrayLike,
+) -> Array:
+    """h*, the height of the compliance centre above the payload joint plane (Eq. 3).
+
+    ``h* = -R_P H e / D^2``, m. With the centre of mass at h = h* the x/ry and y/rx
+    pairs decouple (K about the centre of mass is diagonal).
+
+    Notes
+    -----
+    Correction: the note's Eq. 3 omits the factor H (its version is not a length) and
+    prints cos(theta - phi/2) for cos(beta). Checked against the numerical stiffness
+    matrix: about the point (0, 0, h*) of {P} the coupling term K_x,ry vanishes.
+    """
+    g = geometry_terms(payload_radius, base_radius, phi, theta, height)
+    return np.asarray(-np.asarray(payload_radius, float) * np.asarray(height, float) * g.e / g.D2)
+
+
+def stiffness_matrix(
+    payload_radius: ArrayLike,
+    base_radius: ArrayLike,
+    phi: ArrayLike,
+    theta: ArrayLike,
+    height: ArrayLike,
+    k: ArrayLike,
+) -> Array:
+    """The stiffness matrix about O_P in closed form (equations.md section 4).
+
+    Returns
+    -------
+    (..., 6, 6) ndarray
+        K_xx = K_yy = 3k D^2/L^2, K_zz = 6k H^2/L^2, K_rxrx = K_ryry = 3k H^2 R_P^2/L^2,
+        K_rzrz = 6k R_P^2 R_B^2 s^2/L^2, K_x,ry = -K_y,rx = -3k H R_P e/L^2 (SI).
+    """
+    rp = np.asarray(payload_radius, float)
+    rb = np.asarray(base_radius, float)
+    H = np.asarray(height, float)
+    kk = np.asarray(k, float)
+    g = geometry_terms(rp, rb, phi, theta, H)
+    shape = np.broadcast(rp, rb, H, kk, g.D2).shape
+    K = np.zeros((*shape, 6, 6))
+    a = kk / g.L2
+    K[..., 0, 0] = K[..., 1, 1] = 3 * a * g.D2
+    K[..., 2, 2] = 6 * a * H**2
+    K[..., 3, 3] = K[..., 4, 4] = 3 * a * H**2 * rp**2
+    K[..., 5, 5] = 6 * a * rp**2 * rb**2 * g.s**2
+    cxy = -3 * a * H * rp * g.e
+    K[..., 0, 4] = K[..., 4, 0] = cxy
+    K[..., 1, 3] = K[..., 3, 1] = -cxy
+    return K
+
+
+def natural_frequencies(
+    payload_radius: ArrayLike,
+    base_radius: ArrayLike,
+    phi: ArrayLike,
+    theta: ArrayLike,
+    height: ArrayLike,
+    k: ArrayLike,
+    mass: ArrayLike,
+    Ixx: ArrayLike,
+    Iyy: ArrayLike,
+    Izz: ArrayLike,
+    com_height: ArrayLike,
+) -> dict[str, Array]:
+    """The six natural frequencies of note Eqs. 5-8, corrected, in Hz.
+
+    Parameters
+    ----------
+    payload_radius, base_radius : array_like
+        R_P, R_B, m.
+    phi, theta : array_like
+        Pair angles, rad.
+    height : array_like
+        H, m.
+    k : array_like
+        Strut stiffness, N/m.
+    mass : array_like
+        m, kg.
+    Ixx, Iyy, Izz : array_like
+        Principal inertia about the centre of mass, kg m^2.
+    com_height : array_like
+        h, centre-of-mass height above the payload joint plane, m.
+
+    Returns
+    -------
+    dict of ndarray
+        ``z`` (Eq. 5), ``rz`` (Eq. 6), ``x_ry_low``, ``x_ry_high`` (Eq. 7, I = I_yy) and
+        ``y_rx_low``, ``y_rx_high`` (Eq. 8, I = I_xx), Hz.
+
+    Notes
+    -----
+    - Eq. 5: omega_z^2 = 6k H^2/(m L^2). The note's Eq. 5 is garbled.
+    - Eq. 6: omega_rz^2 = 6k R_P^2 R_B^2 s^2/(I_zz L^2); the note's brackets misplace
+      L^2 and print sin(theta - phi/2).
+    - Eqs. 7-8: omega^2 = 3k [Lambda +/- sqrt(Lambda^2 - 4 (m/I) H^2 R_P^2 R_B^2 s^2)]
+      / (2 m L^2), Lambda = (m/I)(D^2 h^2 + 2 R_P H e h + R_P^2 H^2) + D^2 (the
+      Appendix form of Lambda is right).
+    Each checked against the numerical eigenvalues of (K, M) (tests/test_closed_form.py).
+    """
+    rp = np.asarray(payload_radius, float)
+    rb = np.asarray(base_radius, float)
+    H = np.asarray(height, float)
+    kk = np.asarray(k, float)
+    m = np.asarray(mass, float)
+    h = np.asarray(com_height, float)
+    g = geometry_terms(rp, rb, phi, theta, H)
+    w2_z = 6 * kk * H**2 / (m * g.L2)
+    w2_rz = 6 * kk * rp**2 * rb**2 * g.s**2 / (np.asarray(Izz, float) * g.L2)
+    out = {"z": np.sqrt(w2_z) / TWO_PI, "rz": np.sqrt(w2_rz) / TWO_PI}
+    prod = H**2 * rp**2 * rb**2 * g.s**2
+    for name, inertia in (("x_ry", Iyy), ("y_rx", Ixx)):
+        mi = m / np.asarray(inertia, float)
+        lam = mi * (g.D2 * h**2 + 2 * rp * H * g.e * h + rp**2 * H**2) + g.D2
+        root = np.sqrt(np.maximum(lam**2 - 4 * mi * prod, 0.0))
+        scale = 3 * kk / (2 * m * g.L2)
+        out[f"{name}_low"] = np.sqrt(np.maximum(scale * (lam - root), 0.0)) / TWO_PI
+        out[f"{name}_high"] = np.sqrt(scale * (lam + root)) / TWO_PI
+    return out
+
+
+def sorted_frequencies(freqs: dict[str, Array]) -> Array:
+    """The six frequencies of :func:`natural_frequencies` stacked and sorted, (..., 6), Hz."""
+    return np.sort(np.stack(np.broadcast_arrays(*freqs.values()), axis=-1), axis=-1)
+
+
+def kappa(
+    payload_radius: ArrayLike,
+    base_radius: ArrayLike,
+    phi: ArrayLike,
+    theta: ArrayLike,
+    height: ArrayLike,
+    mass: ArrayLike,
+    Ixx: ArrayLike,
+    Iyy: ArrayLike,
+    Izz: ArrayLike,
+    com_height: ArrayLike,
+) -> Array:
+    """kappa = f_max / f_min of the six closed-form frequencies (note Eqs. 4, 14).
+
+    Independent of the (equal) strut stiffness, which is set to 1 N/m.
+    """
+    f = sorted_frequencies(
+        natural_frequencies(
+            payload_radius, base_radius, phi, theta, height, 1.0, mass, Ixx, Iyy, Izz, com_height
+        )
+    )
+    return np.asarray(f[..., -1] / f[..., 0])
+
+
+def decoupled_frequencies(
+    payload_radius: ArrayLike,
+    base_radius: ArrayLike,
+    phi: ArrayLike,
+    theta: ArrayLike,
+    height: ArrayLike,
+    k: ArrayLike,
+    mass: ArrayLike,
+    Ixx: ArrayLike,
+    Iyy: ArrayLike,
+    Izz: ArrayLike,
+) -> dict[str, Array]:
+    """The six frequencies at h = h* (decoupled pairs), Hz (equations.md section 4).
+
+    Returns ``z``, ``rz``, ``x`` = ``y`` (omega_x^2 = 3k D^2/(m L^2)), ``rx`` (I = I_xx)
+    and ``ry`` (I = I_yy) with omega_tilt^2 = 3k H^2 R_P^2 R_B^2 s^2/(I D^2 L^2).
+    """
+    rp = np.asarray(payload_radius, float)
+    rb = np.asarray(base_radius, float)
+    H = np.asarray(height, float)
+    kk = np.asarray(k, float)
+    m = np.asarray(mass, float)
+    g = geometry_terms(rp, rb, phi, theta, H)
+    fx = np.sqrt(3 * kk * g.D2 / (m * g.L2)) / TWO_PI
+    tilt = 3 * kk * H**2 * rp**2 * rb**2 * g.s**2 / (g.D2 * g.L2)
+    return {
+        "x": fx,
+        "y": fx,
+        "z": np.sqrt(6 * kk * H**2 / (m * g.L2)) / TWO_PI,
+        "rx": np.sqrt(tilt / np.asarray(Ixx, float)) / TWO_PI,
+        "ry": np.sqrt(tilt / np.asarray(Iyy, float)) / TWO_PI,
+        "rz": np.sqrt(6 * kk * rp**2 * rb**2 * g.s**2 / (np.asarray(Izz, float) * g.L2)) / TWO_PI,
+    }
+
+
+@dataclass(frozen=True)
+class FullIsotropy:
+    """What full dynamic isotropy (all six frequencies equal, note Eq. 9) requires.
+
+    Attributes
+    ----------
+    height : ndarray
+        H with D^2 = 2 H^2, m.
+    com_height : ndarray
+        h = h* at that height, m.
+    Ixx : ndarray
+        Required I_xx = I_yy about the centre of mass, kg m^2.
+    Izz : ndarray
+        Required I_zz = 4 I_xx = 2 m R_P^2 R_B^2 s^2 / D^2, kg m^2.
+    physically_possible : ndarray of bool
+        False where I_zz > 2 I_xx, which no axisymmetric rigid body can have
+        (its I_zz <= 2 I_xx); always False since I_zz = 4 I_xx.
+    """
+
+    height: Array
+    com_height: Array
+    Ixx: Array
+    Izz: Array
+    physically_possible: NDArray[np.bool_]
+
+
+def full_isotropy_requirements(
+    payload_radius: ArrayLike,
+    base_radius: ArrayLike,
+    phi: ArrayLike,
+    theta: ArrayLike,
+    mass: ArrayLike,
+) -> FullIsotropy:
+    """The conditions of note Eq. 9, corrected (equations.md section 4).
+
+    Full isotropy needs D^2 = 2 H^2, h = h* and I_zz = 4 I_xx = 2 m R_P^2 R_B^2 s^2/D^2.
+    At beta = 60 deg (s^2 = 3/4, cos beta = 1/2) this is the note's Eq. 9,
+    I_zz = 4 I_yy = 3 m R_P^2 R_B^2 / (2 (R_P^2 - R_P R_B + R_B^2)).
+
+    Notes
+    -----
+    Derived from :func:`decoupled_frequencies`: omega_z = omega_x needs 6H^2 = 3D^2;
+    omega_rz = omega_x needs I_zz = 2 m R_P^2 R_B^2 s^2/D^2; omega_tilt = omega_x
+    then needs I_xx = I_zz/4. An axisymmetric body has I_zz <= 2 I_xx, so these
+    requirements cannot be met by such a payload.
+    """
+    g = geometry_terms(payload_radius, base_radius, phi, theta, 0.0)
+    H = np.sqrt(g.D2 / 2.0)
+    rp = np.asarray(payload_radius, float)
+    rb = np.asarray(base_radius, float)
+    Izz = 2 * np.asarray(mass, float) * rp**2 * rb**2 * g.s**2 / g.D2
+    hstar = compliance_center_height(payload_radius, base_radius, phi, theta, H)
+    return FullIsotropy(
+        height=np.asarray(H),
+        com_height=hstar,
+        Ixx=np.asarray(Izz / 4.0),
+        Izz=np.asarray(Izz),
+        physically_possible=np.asarray(Izz <= 2 * (Izz / 4.0)),
+    )
+
+
+def rotational_isotropy_height(
+    payload_radius: ArrayLike,
+    base_radius: ArrayLike,
+    phi: ArrayLike,
+    theta: ArrayLike,
+    Iyy: ArrayLike,
+    Izz: ArrayLike,
+) -> Array:
+    """H*, the height giving f_rx = f_ry = f_rz at h = h* (note Eq. 10, corrected).
+
+    ``H* = sqrt(2 I_yy / I_zz) D``, m.
+
+    Notes
+    -----
+    The note prints the D^2 bracket without its square root (and cos(theta - phi/2) for
+    cos(beta)). From omega_tilt = omega_rz in :func:`decoupled_frequencies`:
+    H^2 / (I_yy D^2) = 2 / I_zz.
+    """
+    g = geometry_terms(payload_radius, base_radius, phi, theta, 0.0)
+    return np.asarray(np.sqrt(2.0 * np.asarray(Iyy, float) / np.asarray(Izz, float) * g.D2))
+
+
+def rotational_isotropy_frequencies(
+    payload_radius: ArrayLike,
+    base_radius: ArrayLike,
+    phi: ArrayLike,
+    theta: ArrayLike,
+    k: ArrayLike,
+    mass: ArrayLike,
+    Iyy: ArrayLike,
+    Izz: ArrayLike,
+) -> dict[str, Array]:
+    """The frequencies at h = h* and H = H* (note Eqs. 11-13), Hz.
+
+    Returns
+    -------
+    dict of ndarray
+        ``z``: f1* = sqrt(12 k I_yy / (m (I_zz + 2 I_yy))) / 2 pi (Eq. 11);
+        ``rotation``: f2* = f3* = f5* = sqrt(6 k R_P^2 R_B^2 s^2 / (D^2 (I_zz + 2 I_yy)))
+        / 2 pi (Eq. 12); ``lateral``: f4* = f6* = sqrt(3 k I_zz / (m (I_zz + 2 I_yy)))
+        / 2 pi (Eq. 13).
+
+    Notes
+    -----
+    Eqs. 11-13 hold as printed once cos(beta) and sin(beta) replace the note's
+    cos(theta - phi/2) and sin(theta - phi/2). The rotational frequencies assume
+    I_xx = I_yy.
+    """
+    kk = np.asarray(k, float)
+    m = np.asarray(mass, float)
+    iy = np.asarray(Iyy, float)
+    iz = np.asarray(Izz, float)
+    rp = np.asarray(payload_radius, float)
+    rb = np.asarray(base_radius, float)
+    g = geometry_terms(rp, rb, phi, theta, 0.0)
+    return {
+        "z": np.sqrt(12 * kk * iy / (m * (iz + 2 * iy))) / TWO_PI,
+        "rotation": np.sqrt(6 * kk * rp**2 * rb**2 * g.s**2 / (g.D2 * (iz + 2 * iy))) / TWO_PI,
+        "lateral": np.sqrt(3 * kk * iz / (m * (iz + 2 * iy))) / TWO_PI,
+    }
+
+
+def kappa_bound(Ixx: ArrayLike, Izz: ArrayLike) -> Array:
+    """The lower bound of kappa for decoupled (h = h*) symmetric designs.
+
+    At h = h*, (omega_z/omega_x)(omega_rz/omega_tilt) = sqrt(4 I/I_zz) whatever the
+    geometry, hence ``kappa >= (4 I / I_zz)^(1/4)`` (or its inverse when 4 I < I_zz),
+    with I the tilt inertia about the centre of mass (equations.md section 4).
+    """
+    c = 4.0 * np.asarray(Ixx, float) / np.asarray(Izz, float)
+    return np.asarray(np.maximum(c, 1.0 / c) ** 0.25)
+
+
+def rotational_isotropy_kappa(Iyy: ArrayLike, Izz: ArrayLike) -> Array:
+    """kappa of a rotationally isotropic decoupled design: sqrt(4 I_yy / I_zz).
+
+    Valid when the rotational frequency (Eq. 12) lies between the vertical (Eq. 11) and
+    the lateral (Eq. 13) ones, as for any payload with I_zz < 4 I_yy.
+    """
+    c = 4.0 * np.asarray(Iyy, float) / np.asarray(Izz, float)
+    return np.asarray(np.sqrt(np.maximum(c, 1.0 / c)))

@@ -1,0 +1,1 @@
+"""The subcommands of the ``hexiso`` command line, one module each."""
