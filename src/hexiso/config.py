@@ -305,12 +305,15 @@ def parse_design(doc: Mapping[str, Any], path: Path | None = None) -> DesignFile
     for key, value in doc.items():
         if key not in KNOWN_SECTIONS:
             raise ConfigError(key, value, "a known section: " + ", ".join(KNOWN_SECTIONS))
-    for required in ("hexapod", "struts", "payload"):
-        if required not in doc:
-            raise ConfigError(required, "missing", f"a [{required}] section")
-    hexapod = parse_hexapod(SectionReader("hexapod", doc["hexapod"]))
-    stiffness, damping = parse_struts(SectionReader("struts", doc["struts"]))
-    payload = parse_payload(SectionReader("payload", doc["payload"]))
+
+    def section(name: str) -> SectionReader:
+        if name not in doc:
+            raise ConfigError(name, "missing", f"a [{name}] section")
+        return SectionReader(name, doc[name])
+
+    hexapod = parse_hexapod(section("hexapod"))
+    stiffness, damping = parse_struts(section("struts"))
+    payload = parse_payload(section("payload"))
     return DesignFile(hexapod, payload, stiffness, damping, dict(doc), path)
 
 

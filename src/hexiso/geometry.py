@@ -157,6 +157,8 @@ def _finite_array(name: str, value: Any, shape: tuple[int, ...]) -> Array:
 
 
 def _positive(name: str, value: Any, *, allow_zero: bool = False) -> float:
+    if isinstance(value, str | bytes | bool):
+        raise InputError(name, value, "a number")
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -169,6 +171,8 @@ def _positive(name: str, value: Any, *, allow_zero: bool = False) -> float:
 
 
 def _finite(name: str, value: Any) -> float:
+    if isinstance(value, str | bytes | bool):
+        raise InputError(name, value, "a number")
     try:
         x = float(value)
     except (TypeError, ValueError):

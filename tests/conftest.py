@@ -1,0 +1,42 @@
+"""Shared fixtures: the note's reference payload and designs."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+from hexiso import Hexapod, IsolationSystem, RigidPayload
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples"
+
+# The note's reference payload (equations.md section 6, derived from note Tables 4-5).
+REFERENCE_MASS = 14.233  # kg
+REFERENCE_INERTIA = (0.19728, 0.19728, 0.20323)  # kg m^2 about the CoM
+REFERENCE_COM = (0.0, 0.0, 0.03592)  # m in {P}
+
+
+@pytest.fixture
+def reference_payload() -> RigidPayload:
+    return RigidPayload(REFERENCE_MASS, REFERENCE_COM, REFERENCE_INERTIA)
+
+
+@pytest.fixture
+def cubic_hexapod() -> Hexapod:
+    # Note Table 4: R_P = R_B = 0.178 m, phi = 0, theta = 120 deg, H = 0.1259 m.
+    return Hexapod.symmetric(0.178, 0.178, 0.0, 120.0, 0.1259)
+
+
+@pytest.fixture
+def cubic_system(cubic_hexapod: Hexapod, reference_payload: RigidPayload) -> IsolationSystem:
+    # Note Table 4: k = 710 N/m.
+    return IsolationSystem(cubic_hexapod, reference_payload, 710.0)
+
+
+@pytest.fixture
+def examples_dir() -> Path:
+    return EXAMPLES

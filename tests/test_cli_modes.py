@@ -1,0 +1,81 @@
+"""The ``hexiso modes`` command."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from hexiso.cli import main
+
+TABLE5_HZ = [1.00, 1.00, 1.59, 2.34, 2.34, 2.90]  # note Table 5
+
+
+def test_modes_json_cubic(examples_dir, capsys):
+    assert main(["modes", str(examples_dir / "cubic_hexapod.toml"), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    np.testing.assert_allclose(out["frequencies_hz"], TABLE5_HZ, atol=0.005)
+    assert len(out["mode_shapes"]) == 6 and all(len(s) == 6 for s in out["mode_shapes"])
+    assert out["dominant_dof"] == ["rx", "ry", "z", "rx", "ry", "rz"]
+    assert out["damping_ratios"] == [0.0] * 6
+    K = np.array(out["stiffness_matrix"])
+    assert K[0, 0] == pytest.approx(1419.74, rel=1e-4)  # equations.md section 6
+    assert K[5, 5] == pytest.approx(67.474, rel=1e-4)
+    assert np.array(out["mass_matrix"])[0, 0] == pytest.approx(14.233)
+    np.testing.assert_allclose(out["strut_lengths"], 0.178 * np.sqrt(1.5), rtol=2e-4)
+    # h* = -R_P H e / D^2 with e = R_P - R_B cos 60 deg = 0.089, D^2 = R^2 (Eq. 3 corrected)
+    assert out["compliance_center_height"] == pytest.approx(-0.178 * 0.1259 * 0.089 / 0.178**2)
+    # Eq. 15 scaling: each mode's largest component is +1.
+    for shape in out["mode_shapes"]:
+        assert max(shape) == pytest.approx(1.0)
+
+
+def test_modes_table_cubic(examples_dir, capsys):
+    assert main(["modes", str(examples_dir / "cubic_hexapod.toml")]) == 0
+    out = capsys.readouterr().out
+    for f in ("1.0000", "1.5900", "2.3400", "2.9000"):
+        assert f in out
+    assert "Mode matrix U" in out and "dominant" in out and "zeta" in out
+
+
+def test_modes_general_geometry_has_null_hstar(tmp_path, cubic_hexapod, capsys):
+    p = cubic_hexapod.payload_joints.tolist()
+    b = cubic_hexapod.base_joints.tolist()
+    (tmp_path / "g.toml").write_text(
+        f"[hexapod]\npayload_joints = {p}\nbase_joints = {b}\nheight = 0.1259\n"
+        "[struts]\nstiffness = 710.0\n"
+        "[payload]\nmass = 14.233\ncenter_of_mass = [0, 0, 0.03592]\n"
+        "inertia = [0.19728, 0.19728, 0.20323]\n"
+    )
+    assert main(["modes", str(tmp_path / "g.toml"), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["compliance_center_height"] is None
+
+
+def test_bad_file_exits_2_without_traceback(tmp_path, capsys):
+    (tmp_path / "bad.toml").write_text("[hexapod]\npayload_radius = -1\n")
+    assert main(["modes", str(tmp_path / "bad.toml")]) == 2
+    err = capsys.readouterr().err
+    assert "hexapod.payload_radius" in err and "Traceback" not in err
+    assert main(["modes", str(tmp_path / "missing.toml")]) == 2
+    assert main(["modes"]) == 2  # usage error
+
+
+def test_console_script_runs(examples_dir):
+    r = subprocess.run(
+        [sys.executable, "-m", "hexiso", "modes", str(examples_dir / "note_di.toml"), "--json"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert r.returncode == 0, r.stderr
+    assert len(json.loads(r.stdout)["frequencies_hz"]) == 6
+    r = subprocess.run(
+        [sys.executable, "-m", "hexiso", "modes", "/nonexistent.toml"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert r.returncode == 2 and "Traceback" not in r.stderr and "not found" in r.stderr
