@@ -23,7 +23,8 @@ from numpy.typing import NDArray
 from .errors import ConfigError, HexisoError, InputError
 from .geometry import Hexapod
 from .payload import RigidPayload
-from .system import IsolationSystem, strut_values
+from .struts import SpringDamper, StrutModel, parse_strut_model
+from .system import IsolationSystem
 
 __all__ = [
     "KNOWN_SECTIONS",
@@ -234,6 +235,9 @@ class DesignFile:
         The whole parsed TOML document, for the sections other modules read.
     path : Path or None
         Where it was read from.
+    struts : StrutModel
+        The strut model of [struts] (spring-damper, d-strut or hysteretic);
+        ``SpringDamper(stiffness, damping)`` when not given.
     """
 
     hexapod: Hexapod
@@ -242,6 +246,11 @@ class DesignFile:
     damping: Array
     sections: Mapping[str, Any] = field(default_factory=dict)
     path: Path | None = None
+    struts: StrutModel | None = None
+
+    def __post_init__(self) -> None:
+        if self.struts is None:
+            object.__setattr__(self, "struts", SpringDamper(self.stiffness, self.damping))
 
     def system(self) -> IsolationSystem:
         """The rigid-payload isolation system of this design."""
@@ -312,9 +321,17 @@ def parse_design(doc: Mapping[str, Any], path: Path | None = None) -> DesignFile
         return SectionReader(name, doc[name])
 
     hexapod = parse_hexapod(section("hexapod"))
-    stiffness, damping = parse_struts(section("struts"))
+    struts = parse_struts(section("struts"))
     payload = parse_payload(section("payload"))
-    return DesignFile(hexapod, payload, stiffness, damping, dict(doc), path)
+    return DesignFile(
+        hexapod,
+        payload,
+        struts.static_stiffness,
+        struts.viscous_damping,
+        dict(doc),
+        path,
+        struts,
+    )
 
 
 def parse_hexapod(r: SectionReader) -> Hexapod:
@@ -353,19 +370,15 @@ def parse_hexapod(r: SectionReader) -> Hexapod:
         raise _reraise_as_config("hexapod", exc) from None
 
 
-def parse_struts(r: SectionReader) -> tuple[Array, Array]:
-    """The ``[struts]`` section: stiffness (N/m) and damping (N s/m), each 1 or 6 values."""
-    try:
-        k = strut_values("stiffness", r.raw("stiffness"), allow_zero=False, unit="N/m")
-        c = strut_values("damping", r.raw("damping", 0.0), allow_zero=True, unit="N s/m")
-    except InputError as exc:
-        raise _reraise_as_config("struts", exc) from None
-    # Keys of the strut models (read by hexiso.struts) are tolerated here.
-    for key in ("model",):
-        if r.has(key):
-            r.raw(key)
-    r.finish()
-    return k, c
+def parse_struts(r: SectionReader) -> StrutModel:
+    """The ``[struts]`` section, validated by :func:`hexiso.struts.parse_strut_model`.
+
+    The keys depend on ``model``: spring-damper (``stiffness``, ``damping``), d-strut
+    (``k_a``, ``k_b``, ``c_a``), hysteretic (``stiffness``, ``loss_factor``). The model's
+    static stiffness z(0) and viscous damping fill :attr:`DesignFile.stiffness` and
+    :attr:`DesignFile.damping` (for the modes).
+    """
+    return parse_strut_model(r)
 
 
 def parse_payload(r: SectionReader) -> RigidPayload:
