@@ -19,7 +19,7 @@ from .errors import HexisoError
 __all__ = ["COMMANDS", "build_parser", "main"]
 
 #: The subcommand modules, in the order ``hexiso --help`` lists them.
-COMMANDS = ("modes", "optimize", "map", "frf")
+COMMANDS = ("modes", "optimize", "map", "frf", "telescope")
 
 
 def build_parser() -> argparse.ArgumentParser:

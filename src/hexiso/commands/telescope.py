@@ -1,0 +1,191 @@
+"""``hexiso telescope``: build the telescope FE model, print mass properties and modes."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from typing import Any
+
+import numpy as np
+
+from hexiso.errors import InputError
+
+__all__ = ["register", "run"]
+
+TARGET_MASS_TOL = 0.03
+TARGET_INERTIA_TOL = 0.10
+TARGET_COM_TOL = 0.005
+FIRST_MODE_RANGE_HZ = (150.0, 450.0)
+RIGID_MODE_MAX_HZ = 1.0
+
+
+def register(subparsers: Any) -> argparse.ArgumentParser:
+    """Add the ``telescope`` subcommand to an argparse subparsers object."""
+    p = subparsers.add_parser(
+        "telescope",
+        help="build the telescope finite-element model; mass properties and modes",
+        description="Mesh and assemble the Cassegrain telescope (a [telescope] section of "
+        "FILE overrides the defaults), compare its mass properties with the reference "
+        "payload and print its clamped-interface and free-free modes.",
+    )
+    p.add_argument("file", nargs="?", default=None, metavar="FILE", help="TOML design file")
+    p.add_argument(
+        "--mesh-size",
+        type=float,
+        default=None,
+        metavar="MM",
+        help="global element size in mm (default: the design's, 45 mm)",
+    )
+    p.add_argument(
+        "--modes",
+        type=int,
+        default=12,
+        metavar="N",
+        help="number of elastic modes to print (default 12)",
+    )
+    p.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    p.add_argument(
+        "--vtu",
+        default=None,
+        metavar="OUT.vtu",
+        help="write the mesh, part ids and mode shapes to a VTU file",
+    )
+    p.set_defaults(handler=run)
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the command; returns the exit status (0: all checks pass, 1: a check fails)."""
+    from hexiso.telescope import REFERENCE_PAYLOAD, build_telescope, load_design
+
+    if args.modes is None or args.modes < 1 or args.modes > 200:
+        raise InputError("--modes", args.modes, "an integer from 1 to 200")
+    if args.mesh_size is not None and not args.mesh_size > 0:
+        raise InputError("--mesh-size", args.mesh_size, "a positive element size in mm")
+    quiet = bool(args.json)
+    t_start = time.perf_counter()
+
+    def progress(msg: str) -> None:
+        if not quiet:
+            print(f"  [{time.perf_counter() - t_start:6.1f} s] {msg}", file=sys.stderr)
+
+    design = load_design(args.file)
+    mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
+    model = build_telescope(design, mesh_size, progress=progress)
+    seconds = dict(model.seconds)
+    t0 = time.perf_counter()
+    mp = model.mass_properties()
+    seconds["mass_properties"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    progress("clamped-interface modes")
+    cm = model.clamped_modes(args.modes, progress=progress)
+    seconds["clamped_modes"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    progress("free-free modes")
+    fm = model.free_modes(args.modes + 6, progress=progress)
+    seconds["free_modes"] = time.perf_counter() - t0
+    if args.vtu:
+        t0 = time.perf_counter()
+        model.write_vtu(args.vtu, cm)
+        seconds["vtu"] = time.perf_counter() - t0
+    seconds["total"] = time.perf_counter() - t_start
+
+    ref_I = np.array(REFERENCE_PAYLOAD["inertia"])
+    I_diag = np.diag(mp.inertia)
+    com_h = float(mp.center_of_mass[2])
+    checks = {
+        "mass": abs(mp.mass / REFERENCE_PAYLOAD["mass"] - 1) <= TARGET_MASS_TOL,
+        "inertia": bool(np.all(np.abs(I_diag / ref_I - 1) <= TARGET_INERTIA_TOL)),
+        "com_height": abs(com_h - REFERENCE_PAYLOAD["com_height"]) <= TARGET_COM_TOL,
+        "first_mode": FIRST_MODE_RANGE_HZ[0] <= cm.frequencies_hz[0] <= FIRST_MODE_RANGE_HZ[1],
+        "first_mode_support_frame": cm.dominant_parts[0] == "support_frame",
+        "six_rigid_modes": bool(
+            np.all(fm.frequencies_hz[:6] < RIGID_MODE_MAX_HZ)
+            and fm.frequencies_hz[6] > 10 * RIGID_MODE_MAX_HZ
+        ),
+    }
+    checks = {k: bool(v) for k, v in checks.items()}
+    ok = all(checks.values())
+    out = {
+        "dofs": model.ndof,
+        "elements": int(model.mesh.tets.shape[0]),
+        "mesh_size_mm": (design.mesh_size if mesh_size is None else mesh_size) * 1e3,
+        "mass": mp.mass,
+        "center_of_mass": mp.center_of_mass.tolist(),
+        "inertia": mp.inertia.tolist(),
+        "interface_height": com_h,
+        "reference": {
+            "mass": REFERENCE_PAYLOAD["mass"],
+            "inertia": list(ref_I),
+            "com_height": REFERENCE_PAYLOAD["com_height"],
+        },
+        "part_masses": model.part_masses(),
+        "clamped_modes_hz": cm.frequencies_hz.tolist(),
+        "clamped_effective_mass": np.asarray(cm.effective_mass).tolist(),
+        "mode_parts": cm.dominant_parts,
+        "free_modes_hz": fm.frequencies_hz.tolist(),
+        "free_mode_parts": fm.dominant_parts,
+        "prescription": design.prescription.summary(),
+        "checks": checks,
+        "seconds": seconds,
+    }
+    if args.json:
+        print(json.dumps(out, indent=2))
+        return 0 if ok else 1
+    _print_report(out, cm, fm)
+    return 0 if ok else 1
+
+
+def _mark(ok: bool) -> str:
+    return "ok  " if ok else "FAIL"
+
+
+def _print_report(out: dict[str, Any], cm: Any, fm: Any) -> None:
+    ref = out["reference"]
+    I = np.array(out["inertia"])
+    c = out["checks"]
+    print(
+        f"telescope FE model: {out['elements']} quadratic tetrahedra, {out['dofs']} DOF "
+        f"(mesh size {out['mesh_size_mm']:g} mm)"
+    )
+    print("\nmass properties (about the CoM, frame {P}; reference: the note's payload)")
+    print(f"  {'':22s}{'hexiso':>12s}{'reference':>12s}{'diff':>9s}")
+    print(
+        f"  {'mass, kg':22s}{out['mass']:12.3f}{ref['mass']:12.3f}"
+        f"{100 * (out['mass'] / ref['mass'] - 1):8.2f}%  {_mark(c['mass'])}"
+    )
+    for k, name in enumerate(("Ixx", "Iyy", "Izz")):
+        print(
+            f"  {name + ', kg m^2':22s}{I[k, k]:12.5f}{ref['inertia'][k]:12.5f}"
+            f"{100 * (I[k, k] / ref['inertia'][k] - 1):8.2f}%  {_mark(c['inertia'])}"
+        )
+    com = out["center_of_mass"]
+    print(
+        f"  {'CoM height, m':22s}{com[2]:12.4f}{ref['com_height']:12.4f}"
+        f"{1e3 * (com[2] - ref['com_height']):7.1f}mm  {_mark(c['com_height'])}"
+    )
+    print(f"  CoM in {{P}}: ({com[0]:.2e}, {com[1]:.2e}, {com[2]:.4f}) m")
+    print("\nclamped-interface modes (no isolator)")
+    print(
+        f"  {'#':>3s}{'f, Hz':>10s}  {'part (max strain energy)':26s}"
+        f"{'m_x':>7s}{'m_y':>7s}{'m_z':>7s} kg {'I_rx':>7s}{'I_ry':>7s}{'I_rz':>7s} kg m^2"
+    )
+    for j, (f, p) in enumerate(zip(cm.frequencies_hz, cm.dominant_parts, strict=True)):
+        me = cm.effective_mass[j]
+        print(
+            f"  {j + 1:3d}{f:10.1f}  {p:26s}{me[0]:7.3f}{me[1]:7.3f}{me[2]:7.3f}    "
+            f"{me[3]:7.4f}{me[4]:7.4f}{me[5]:7.4f}"
+        )
+    print(
+        f"  first mode in {FIRST_MODE_RANGE_HZ[0]:g}-{FIRST_MODE_RANGE_HZ[1]:g} Hz: "
+        f"{_mark(c['first_mode'])}; a support-frame mode: "
+        f"{_mark(c['first_mode_support_frame'])}"
+    )
+    print("\nfree-free modes (interface tied rigidly to O_P)")
+    for j, (f, p) in enumerate(zip(fm.frequencies_hz, fm.dominant_parts, strict=True)):
+        tag = "rigid" if j < 6 else p
+        print(f"  {j + 1:3d}{f:10.2f}  {tag}")
+    print(f"  six rigid-body modes below {RIGID_MODE_MAX_HZ:g} Hz: {_mark(c['six_rigid_modes'])}")
+    print("\nseconds: " + ", ".join(f"{k} {v:.1f}" for k, v in out["seconds"].items()))

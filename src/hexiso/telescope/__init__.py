@@ -1,0 +1,34 @@
+"""The built-in Cassegrain telescope: geometry and mesh, FE model, optics prescription.
+
+Heavy dependencies (gmsh, scikit-fem) are imported only by the functions that use them.
+"""
+
+from hexiso.telescope.config import design_from_mapping, load_design
+from hexiso.telescope.design import NonStructuralMass, TelescopeDesign, default_design
+from hexiso.telescope.materials import MATERIALS, Material, get_material
+from hexiso.telescope.model import (
+    REFERENCE_PAYLOAD,
+    MassProperties,
+    Modes,
+    TelescopeModel,
+    build_telescope,
+)
+from hexiso.telescope.prescription import CassegrainPrescription, conic_sag
+
+__all__ = [
+    "MATERIALS",
+    "REFERENCE_PAYLOAD",
+    "CassegrainPrescription",
+    "MassProperties",
+    "Material",
+    "Modes",
+    "NonStructuralMass",
+    "TelescopeDesign",
+    "TelescopeModel",
+    "build_telescope",
+    "conic_sag",
+    "default_design",
+    "design_from_mapping",
+    "get_material",
+    "load_design",
+]

@@ -1,0 +1,439 @@
+"""The parametric telescope design: prescription, dimensions, materials, lumped masses.
+
+Every length is in metres, every mass in kg, in the payload frame {P}: origin O_P at the
+centre of the interface plane (the bottom face of the support ring, bolted to the
+hexapod's payload platform), z up along the optical axis towards the sky, x towards the
+first joint pair of the hexapod (angle 0). Parts that come in threes (flexures, struts,
+spider vanes, detector legs) sit at 0, 120 and 240 deg about z, aligned with the joint
+pairs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields, replace
+from typing import Any
+
+import numpy as np
+
+from hexiso.errors import GeometryError, InputError
+from hexiso.telescope.materials import MATERIALS, Material, get_material
+from hexiso.telescope.prescription import CassegrainPrescription, conic_sag
+
+__all__ = [
+    "MOUNTING_FACES",
+    "PARTS",
+    "NonStructuralMass",
+    "TelescopeDesign",
+    "default_design",
+]
+
+#: Part names, in the priority order used where two solids overlap.
+PARTS: tuple[str, ...] = (
+    "primary_mirror",
+    "secondary_mirror",
+    "support_ring",
+    "main_plate",
+    "minor_ring",
+    "main_flexure",
+    "minor_flexure",
+    "support_frame",
+    "detector_assembly",
+)
+
+#: Faces a non-structural mass can be spread over (an averaging, RBE3-like connection).
+MOUNTING_FACES: tuple[str, ...] = (
+    "detector_back",
+    "main_plate_back",
+    "top_ring_front",
+    "support_ring_outer",
+)
+
+DEFAULT_MATERIALS: dict[str, str] = {
+    "primary_mirror": "zerodur",
+    "secondary_mirror": "zerodur",
+    "main_flexure": "invar36",
+    "minor_flexure": "invar36",
+    "main_plate": "al6061",
+    "support_ring": "al6061",
+    "support_frame": "cfrp_qi",
+    "minor_ring": "al6061",
+    "detector_assembly": "al6061",
+}
+
+
+@dataclass(frozen=True)
+class NonStructuralMass:
+    """A lumped mass spread over a mounting face by an averaging (RBE3-like) connection.
+
+    Parameters
+    ----------
+    name : str
+        Label for reports, e.g. ``"detector_electronics"``.
+    mass : float
+        Mass, kg (>= 0).
+    face : str
+        One of :data:`MOUNTING_FACES`.
+    center : (3,) tuple of float
+        Its centre of mass in {P}, m.
+    inertia : (3,) tuple of float
+        Principal moments of inertia about its own centre of mass along x, y, z, kg m^2.
+    """
+
+    name: str
+    mass: float
+    face: str
+    center: tuple[float, float, float]
+    inertia: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        if not self.mass >= 0:
+            raise InputError(f"masses.{self.name}.mass_kg", self.mass, "a mass >= 0 kg")
+        if self.face not in MOUNTING_FACES:
+            raise InputError(f"masses.{self.name}.face", self.face, f"one of {MOUNTING_FACES}")
+        if any(not i >= 0 for i in self.inertia):
+            raise InputError(
+                f"masses.{self.name}.inertia_kgm2", self.inertia, "moments of inertia >= 0"
+            )
+
+
+#: Default lumped masses, kg (the mass budget of docs/telescope.md).
+DETECTOR_MASS = 0.20
+BOX_MASS = 1.90
+THERMAL_MASS = 0.45
+
+
+@dataclass(frozen=True)
+class TelescopeDesign:
+    """All parameters of the telescope model (SI: m, kg).
+
+    The vertical stack, from the interface plane z = 0 up: support ring (bottom face =
+    interface) carrying the main plate, three main flexures, the primary mirror (M1), and
+    from the ring's top face the support frame (three bipods of struts, a top ring and a
+    three-vane spider) carrying the minor ring, three minor flexures and the secondary
+    mirror (M2) facing down. Below the main plate, three legs carry the detector plate
+    whose top face is the focal plane.
+    """
+
+    prescription: CassegrainPrescription = field(default_factory=CassegrainPrescription)
+    # primary mirror (M1)
+    m1_vertex_z: float = 0.044
+    m1_thickness: float = 0.022
+    m1_outer_margin: float = 0.005
+    # main flexures: three tangential blades between M1's back and the main plate
+    main_flexure_radius: float = 0.105
+    main_flexure_width: float = 0.030
+    main_flexure_thickness: float = 0.008
+    main_flexure_height: float = 0.010
+    # main plate
+    main_plate_thickness: float = 0.010
+    main_plate_hole_diameter: float = 0.060
+    # support ring (its bottom face is the interface)
+    ring_inner_radius: float = 0.165
+    ring_outer_radius: float = 0.190
+    ring_height: float = 0.025
+    # support frame: struts, top ring, spider vanes
+    strut_width: float = 0.014
+    strut_base_radius: float = 0.178
+    strut_base_half_angle: float = math.radians(50.0)
+    strut_top_radius: float = 0.162
+    strut_top_half_angle: float = math.radians(10.0)
+    top_ring_inner_radius: float = 0.155
+    top_ring_outer_radius: float = 0.170
+    top_ring_height: float = 0.018
+    vane_thickness: float = 0.004
+    # secondary mirror (M2) assembly
+    m2_thickness: float = 0.012
+    m2_outer_margin: float = 0.003
+    minor_flexure_radius: float = 0.032
+    minor_flexure_width: float = 0.016
+    minor_flexure_thickness: float = 0.005
+    minor_flexure_height: float = 0.010
+    minor_ring_inner_radius: float = 0.015
+    minor_ring_outer_radius: float = 0.042
+    minor_ring_thickness: float = 0.008
+    # detector (focal-plane) assembly
+    detector_leg_radius: float = 0.048
+    detector_leg_width: float = 0.026
+    detector_leg_thickness: float = 0.010
+    detector_plate_radius: float = 0.060
+    detector_plate_thickness: float = 0.008
+    # materials per part (part -> material name) and extra user materials
+    materials: dict[str, str] = field(default_factory=lambda: dict(DEFAULT_MATERIALS))
+    custom_materials: dict[str, Material] = field(default_factory=dict)
+    # lumped, non-structural masses (None: the default budget)
+    masses: tuple[NonStructuralMass, ...] | None = None
+    # mesh
+    mesh_size: float = 0.045
+
+    # derived positions -----------------------------------------------------------
+    @property
+    def m1_back_z(self) -> float:
+        """z of M1's flat back face, m."""
+        return self.m1_vertex_z - self.m1_thickness
+
+    @property
+    def main_plate_top_z(self) -> float:
+        """z of the main plate's top face, m."""
+        return self.m1_back_z - self.main_flexure_height
+
+    @property
+    def main_plate_bottom_z(self) -> float:
+        """z of the main plate's bottom face, m."""
+        return self.main_plate_top_z - self.main_plate_thickness
+
+    @property
+    def m1_outer_radius(self) -> float:
+        """Outer radius of M1, m."""
+        return 0.5 * self.prescription.primary_diameter + self.m1_outer_margin
+
+    @property
+    def m2_vertex_z(self) -> float:
+        """z of the secondary's vertex, m."""
+        return self.m1_vertex_z + self.prescription.separation
+
+    @property
+    def m2_outer_radius(self) -> float:
+        """Outer radius of M2, m."""
+        return 0.5 * self.prescription.secondary_diameter + self.m2_outer_margin
+
+    @property
+    def m2_back_z(self) -> float:
+        """z of M2's flat back face, m."""
+        return self.m2_vertex_z + self.m2_thickness
+
+    @property
+    def minor_ring_bottom_z(self) -> float:
+        """z of the minor ring's (and top ring's, vanes') bottom face, m."""
+        return self.m2_back_z + self.minor_flexure_height
+
+    @property
+    def top_ring_top_z(self) -> float:
+        """z of the top ring's front face, m."""
+        return self.minor_ring_bottom_z + self.top_ring_height
+
+    @property
+    def focal_plane_z(self) -> float:
+        """z of the final focus (the detector plate's top face), m."""
+        return self.m1_vertex_z - self.prescription.back_focal_distance
+
+    def material_of(self, part: str) -> Material:
+        """The material of a part (custom materials first, then the built-in table)."""
+        name = self.materials[part]
+        if name in self.custom_materials:
+            return self.custom_materials[name]
+        return get_material(name, field=f"materials.{part}")
+
+    def nonstructural_masses(self) -> tuple[NonStructuralMass, ...]:
+        """The lumped masses: the given ones, or the default budget."""
+        if self.masses is not None:
+            return self.masses
+        return default_masses(self)
+
+    def with_(self, **changes: Any) -> TelescopeDesign:
+        """A copy with some fields changed (validated)."""
+        d = replace(self, **changes)
+        d.validate()
+        return d
+
+    def __post_init__(self) -> None:
+        self.validate()
+
+    def validate(self) -> None:
+        """Check that the geometry can be built.
+
+        Raises
+        ------
+        GeometryError
+            Naming the offending field (as in the design file, in mm).
+        InputError
+            For an unknown part or material.
+        """
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if isinstance(v, float) and f.name not in ("m1_vertex_z",) and not v > 0:
+                raise GeometryError(_key(f.name), _mm_or_deg(f.name, v), "a positive value")
+        for part in self.materials:
+            if part not in PARTS:
+                raise InputError(f"materials.{part}", part, f"a part name, one of {PARTS}")
+        for part in PARTS:
+            if part not in self.materials:
+                raise InputError(f"materials.{part}", None, "a material for every part")
+            name = self.materials[part]
+            if name not in self.custom_materials and name not in MATERIALS:
+                get_material(name, field=f"materials.{part}")
+        p = self.prescription
+        if (
+            self.m1_vertex_z
+            - self.m1_thickness
+            - self.main_flexure_height
+            - (self.main_plate_thickness)
+            < 0.0
+        ):
+            raise GeometryError(
+                "m1_vertex_z_mm",
+                _mm(self.m1_vertex_z),
+                "high enough that the main plate stays above the interface plane (z = 0)",
+            )
+        if self.main_plate_top_z > self.ring_height or self.main_plate_bottom_z < 0:
+            raise GeometryError(
+                "ring_height_mm",
+                _mm(self.ring_height),
+                f"at least {_mm(self.main_plate_top_z)} mm: the main plate must lie within the "
+                "support ring's height",
+            )
+        if self.ring_inner_radius >= self.ring_outer_radius:
+            raise GeometryError(
+                "ring_inner_radius_mm", _mm(self.ring_inner_radius), "less than the outer radius"
+            )
+        if self.m1_outer_radius >= self.ring_inner_radius:
+            raise GeometryError(
+                "ring_inner_radius_mm",
+                _mm(self.ring_inner_radius),
+                f"more than the primary's outer radius {_mm(self.m1_outer_radius)} mm",
+            )
+        if self.ring_outer_radius < 0.178:
+            raise GeometryError(
+                "ring_outer_radius_mm",
+                _mm(self.ring_outer_radius),
+                "at least 178 mm to reach the hexapod's payload joints (R_P = 178 mm)",
+            )
+        r_hole = 0.5 * p.primary_hole_diameter
+        edge_t = self.m1_thickness + float(conic_sag(r_hole, p.primary_radius, p.primary_conic))
+        if edge_t <= 0:
+            raise GeometryError("m1_thickness_mm", _mm(self.m1_thickness), "a positive thickness")
+        if not (r_hole < self.main_flexure_radius - 0.5 * self.main_flexure_thickness) or (
+            self.main_flexure_radius + 0.5 * self.main_flexure_thickness >= self.m1_outer_radius
+        ):
+            raise GeometryError(
+                "main_flexure_radius_mm",
+                _mm(self.main_flexure_radius),
+                "between the primary's hole and its outer edge",
+            )
+        need = 2 * p.beam_radius_at(self.main_plate_bottom_z - self.m1_vertex_z)
+        if self.main_plate_hole_diameter < need:
+            raise GeometryError(
+                "main_plate_hole_diameter_mm",
+                _mm(self.main_plate_hole_diameter),
+                f"at least {_mm(need)} mm to pass the beam",
+            )
+        if p.back_focal_distance <= self.m1_vertex_z - self.main_plate_bottom_z + (
+            self.detector_plate_thickness
+        ):
+            raise GeometryError(
+                "separation_mm",
+                _mm(p.separation),
+                "small enough that the focus lies behind the main plate (back focal distance "
+                f"{_mm(p.back_focal_distance)} mm; the primary and its plate take "
+                f"{_mm(self.m1_vertex_z - self.main_plate_bottom_z)} mm)",
+            )
+        sag2 = float(conic_sag(self.m2_outer_radius, p.secondary_radius, p.secondary_conic))
+        if self.m2_thickness <= sag2:
+            raise GeometryError(
+                "m2_thickness_mm",
+                _mm(self.m2_thickness),
+                f"more than the secondary's edge sag {_mm(sag2)} mm",
+            )
+        if not (
+            self.minor_ring_inner_radius
+            < self.minor_flexure_radius - 0.5 * self.minor_flexure_thickness
+            and self.minor_flexure_radius + 0.5 * self.minor_flexure_thickness
+            < min(self.minor_ring_outer_radius, self.m2_outer_radius)
+        ):
+            raise GeometryError(
+                "minor_flexure_radius_mm",
+                _mm(self.minor_flexure_radius),
+                "within the minor ring and the secondary",
+            )
+        if self.minor_ring_outer_radius >= self.top_ring_inner_radius:
+            raise GeometryError(
+                "minor_ring_outer_radius_mm",
+                _mm(self.minor_ring_outer_radius),
+                f"less than the top ring's inner radius {_mm(self.top_ring_inner_radius)} mm",
+            )
+        if self.top_ring_inner_radius >= self.top_ring_outer_radius:
+            raise GeometryError(
+                "top_ring_inner_radius_mm",
+                _mm(self.top_ring_inner_radius),
+                "less than the top ring's outer radius",
+            )
+        if not (self.top_ring_inner_radius < self.strut_top_radius < self.top_ring_outer_radius):
+            raise GeometryError(
+                "strut_top_radius_mm", _mm(self.strut_top_radius), "within the top ring"
+            )
+        if not (self.ring_inner_radius < self.strut_base_radius < self.ring_outer_radius):
+            raise GeometryError(
+                "strut_base_radius_mm", _mm(self.strut_base_radius), "within the support ring"
+            )
+        if self.strut_base_half_angle >= math.radians(60) or (
+            abs(self.strut_base_half_angle - self.strut_top_half_angle) < math.radians(1)
+        ):
+            raise GeometryError(
+                "strut_base_half_angle_deg",
+                math.degrees(self.strut_base_half_angle),
+                "below 60 deg and different from strut_top_half_angle_deg by at least 1 deg",
+            )
+        if (
+            self.detector_plate_radius
+            <= self.detector_leg_radius + 0.5 * self.detector_leg_thickness
+        ):
+            raise GeometryError(
+                "detector_plate_radius_mm",
+                _mm(self.detector_plate_radius),
+                "larger than the detector legs' radius",
+            )
+        for nsm in self.nonstructural_masses():
+            if nsm.face not in MOUNTING_FACES:
+                raise InputError(f"masses.{nsm.name}.face", nsm.face, f"one of {MOUNTING_FACES}")
+
+
+def default_masses(design: TelescopeDesign) -> tuple[NonStructuralMass, ...]:
+    """The default non-structural mass budget.
+
+    The detector with its front-end electronics (a box 25 mm below the detector plate),
+    the main electronics box under the main plate, and the thermal hardware and harness
+    (heaters, multi-layer insulation, cables) along the support ring, modelled by its mass
+    and the inertia of a thin ring at the ring's outer radius.
+    """
+    z_det = design.focal_plane_z - design.detector_plate_thickness - 0.025
+    z_box = design.main_plate_bottom_z - 0.015
+    m_th = THERMAL_MASS
+    r_th = design.ring_outer_radius
+    return (
+        NonStructuralMass(
+            "detector_electronics", DETECTOR_MASS, "detector_back", (0.0, 0.0, z_det)
+        ),
+        NonStructuralMass("electronics_box", BOX_MASS, "main_plate_back", (0.0, 0.0, z_box)),
+        NonStructuralMass(
+            "thermal_hardware",
+            m_th,
+            "support_ring_outer",
+            (0.0, 0.0, 0.5 * design.ring_height),
+            (0.5 * m_th * r_th**2, 0.5 * m_th * r_th**2, m_th * r_th**2),
+        ),
+    )
+
+
+def default_design() -> TelescopeDesign:
+    """The default telescope: the seed note's payload (about 14.2 kg)."""
+    return TelescopeDesign()
+
+
+def _key(name: str) -> str:
+    if name.endswith("_angle"):
+        return name + "_deg"
+    return name + "_mm"
+
+
+def _mm(v: float) -> float:
+    return round(float(v) * 1e3, 6)
+
+
+def _mm_or_deg(name: str, v: float) -> float:
+    return round(math.degrees(v), 6) if name.endswith("_angle") else _mm(v)
+
+
+def rotation_z(angle: float) -> np.ndarray:
+    """Rotation matrix about z by ``angle`` rad, (3, 3)."""
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])

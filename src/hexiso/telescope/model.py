@@ -1,0 +1,442 @@
+"""The telescope finite-element model: build, mass properties, modes, export.
+
+>>> from hexiso.telescope import build_telescope        # doctest: +SKIP
+>>> model = build_telescope(mesh_size=0.05)             # doctest: +SKIP
+>>> model.mass_properties().mass                         # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from hexiso.errors import InputError
+from hexiso.telescope import fem
+from hexiso.telescope.design import TelescopeDesign, default_design
+from hexiso.telescope.eigen import Factor, eigenmodes, factorize
+from hexiso.telescope.geometry import TelescopeMesh, mesh_telescope
+
+__all__ = [
+    "REFERENCE_PAYLOAD",
+    "MassProperties",
+    "Modes",
+    "TelescopeModel",
+    "build_telescope",
+]
+
+Progress = Callable[[str], None]
+
+#: The seed note's payload (equations.md section 6): mass kg, inertia about the CoM
+#: kg m^2 (Ixx, Iyy, Izz), CoM height above the payload joint plane m.
+REFERENCE_PAYLOAD: dict[str, Any] = {
+    "mass": 14.233,
+    "inertia": (0.19728, 0.19728, 0.20323),
+    "com_height": 0.03592,
+}
+
+#: Node sets recovered by the superelement.
+NODE_SETS: tuple[str, ...] = ("m1_surface", "m2_surface", "detector")
+
+
+@dataclass(frozen=True)
+class MassProperties:
+    """Rigid-body mass properties.
+
+    Attributes
+    ----------
+    mass : float, kg
+    center_of_mass : (3,) ndarray, m, in {P}
+    inertia : (3, 3) ndarray, kg m^2, about the CoM, axes of {P}
+    """
+
+    mass: float
+    center_of_mass: NDArray[np.float64]
+    inertia: NDArray[np.float64]
+
+    def as_payload(self) -> Any:
+        """The same properties as a :class:`hexiso.payload.RigidPayload`."""
+        from hexiso.payload import RigidPayload
+
+        return RigidPayload(
+            mass=self.mass, center_of_mass=self.center_of_mass, inertia=self.inertia
+        )
+
+    def mass_matrix(self) -> NDArray[np.float64]:
+        """(6, 6) rigid-body mass matrix about O_P (equations.md section 3)."""
+        S = fem.skew(self.center_of_mass)
+        M = np.zeros((6, 6))
+        M[:3, :3] = self.mass * np.eye(3)
+        M[:3, 3:] = -self.mass * S
+        M[3:, :3] = self.mass * S
+        M[3:, 3:] = self.inertia + self.mass * S.T @ S
+        return M
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Normal modes of the telescope.
+
+    Attributes
+    ----------
+    frequencies_hz : (n,) ndarray, Hz
+    shapes : (ndof, n) ndarray
+        Mass-normalised mode shapes (m per sqrt(kg)).
+    energy_fraction : (n, nparts) ndarray
+        Share of each part in each mode's strain energy (rows sum to 1).
+    part_names : tuple of str
+    effective_mass : (n, 6) ndarray or None
+        Effective mass per direction x, y, z (kg) and rx, ry, rz (kg m^2) about O_P,
+        for modes with the interface clamped.
+    boundary : str
+        ``"clamped"`` or ``"free"``.
+    """
+
+    frequencies_hz: NDArray[np.float64]
+    shapes: NDArray[np.float64]
+    energy_fraction: NDArray[np.float64]
+    part_names: tuple[str, ...]
+    effective_mass: NDArray[np.float64] | None
+    boundary: str
+
+    @property
+    def dominant_parts(self) -> list[str]:
+        """For each mode the part with the largest strain energy."""
+        return [self.part_names[int(i)] for i in np.argmax(self.energy_fraction, axis=1)]
+
+
+@dataclass(frozen=True)
+class TelescopeModel:
+    """The assembled finite-element model of a telescope, in {P}.
+
+    Attributes
+    ----------
+    design : TelescopeDesign
+    mesh : TelescopeMesh
+    assembly : fem.Assembly
+        K (N/m), M (kg) of the structure.
+    M : (ndof, ndof) csr_matrix, kg
+        Mass including the lumped non-structural masses.
+    interface_dofs : (ns,) ndarray of int
+        DOFs of the interface face (all of them, vertex and mid-edge).
+    interface_map : (ns, 6) ndarray
+        Rigid (RBE2-like) connection: u[interface_dofs] = interface_map @ q_b, q_b the
+        6-DOF motion of O_P.
+    node_sets : dict of str -> (n,) ndarray of int
+        Mesh vertices of the M1 and M2 reflecting faces and the detector face.
+    node_weights : dict of str -> (n,) ndarray, m^2
+        Tributary areas of those vertices.
+    seconds : dict of str -> float
+        Wall time per stage.
+    """
+
+    design: TelescopeDesign
+    mesh: TelescopeMesh
+    assembly: fem.Assembly
+    M: sp.csr_matrix
+    interface_dofs: NDArray[np.int64]
+    interface_map: NDArray[np.float64]
+    node_sets: dict[str, NDArray[np.int64]]
+    node_weights: dict[str, NDArray[np.float64]]
+    seconds: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def K(self) -> sp.csr_matrix:
+        """Stiffness, (ndof, ndof) N/m."""
+        return self.assembly.K
+
+    @property
+    def ndof(self) -> int:
+        """Number of DOFs of the unconstrained structure."""
+        return self.assembly.ndof
+
+    @property
+    def interior_dofs(self) -> NDArray[np.int64]:
+        """DOFs not on the interface face."""
+        mask = np.ones(self.ndof, dtype=bool)
+        mask[self.interface_dofs] = False
+        return np.nonzero(mask)[0]
+
+    def rigid_body_mass_matrix(self) -> NDArray[np.float64]:
+        """(6, 6) rigid-body mass matrix about O_P from the FE mass matrix, SI."""
+        Phi = fem.rigid_body_modes(self.assembly)
+        M6 = Phi.T @ (self.M @ Phi)
+        return np.asarray(0.5 * (M6 + M6.T))
+
+    def mass_properties(self) -> MassProperties:
+        """Mass, CoM (in {P}) and inertia about the CoM from the FE model."""
+        m, c, I = fem.mass_properties_from_matrix(self.rigid_body_mass_matrix())
+        return MassProperties(m, c, I)
+
+    def part_masses(self) -> dict[str, float]:
+        """Structural mass of each part and each lumped mass, kg."""
+        out: dict[str, float] = {}
+        p, t = self.mesh.nodes, self.mesh.tets
+        X = p[t]
+        vol = (
+            np.abs(
+                np.einsum(
+                    "ij,ij->i", X[:, 1] - X[:, 0], np.cross(X[:, 2] - X[:, 0], X[:, 3] - X[:, 0])
+                )
+            )
+            / 6.0
+        )
+        for i, name in enumerate(self.mesh.part_names):
+            rho = self.design.material_of(name).rho
+            out[name] = float(vol[self.mesh.tet_part == i].sum() * rho)
+        for nsm in self.design.nonstructural_masses():
+            out[nsm.name] = nsm.mass
+        return out
+
+    # modes -------------------------------------------------------------------------
+    def clamped_matrices(self) -> tuple[sp.csr_matrix, sp.csr_matrix, NDArray[np.int64]]:
+        """K and M with the interface face fixed (interior DOFs only) and those DOFs."""
+        i = self.interior_dofs
+        K = self.K[i][:, i].tocsr()
+        M = self.M[i][:, i].tocsr()
+        return K, M, i
+
+    def rigid_interface_matrices(self) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix]:
+        """K, M with the interface face tied rigidly to O_P (RBE2-like).
+
+        Returns
+        -------
+        K, M : (ni + 6, ni + 6) csr_matrix
+            DOFs: the interior DOFs, then x, y, z, rx, ry, rz of O_P.
+        P : (ndof, ni + 6) csr_matrix
+            u = P @ [u_i, q_b].
+        """
+        i, s = self.interior_dofs, self.interface_dofs
+        ni = i.size
+        P = sp.lil_matrix((self.ndof, ni + 6))
+        P = sp.csr_matrix(
+            (np.ones(ni), (i, np.arange(ni))), shape=(self.ndof, ni + 6)
+        ) + sp.csr_matrix(
+            (self.interface_map.ravel(), (np.repeat(s, 6), np.tile(np.arange(ni, ni + 6), s.size))),
+            shape=(self.ndof, ni + 6),
+        )
+        P = sp.csr_matrix(P)
+        K = (P.T @ self.K @ P).tocsr()
+        M = (P.T @ self.M @ P).tocsr()
+        return sp.csr_matrix(0.5 * (K + K.T)), sp.csr_matrix(0.5 * (M + M.T)), P
+
+    def clamped_modes(
+        self,
+        n_modes: int | None = None,
+        *,
+        f_max: float | None = None,
+        solver: str = "auto",
+        progress: Progress | None = None,
+        return_factor: bool = False,
+    ) -> Any:
+        """Modes with the interface face clamped (the "no isolator" case).
+
+        Parameters
+        ----------
+        n_modes : int, optional
+            Number of modes (default 12 when ``f_max`` is not given).
+        f_max : float, optional
+            Or all modes up to this frequency, Hz.
+        solver : str
+            See :func:`hexiso.telescope.eigen.factorize`.
+        return_factor : bool
+            Also return the factorisation of the clamped K (for static solves).
+
+        Returns
+        -------
+        Modes (and the Factor if asked)
+        """
+        if n_modes is None and f_max is None:
+            n_modes = 12
+        Kc, Mc, i = self.clamped_matrices()
+        f, v, factor = eigenmodes(
+            Kc, Mc, n_modes=n_modes, f_max=f_max, sigma=0.0, solver=solver, progress=progress
+        )
+        shapes = np.zeros((self.ndof, f.size))
+        shapes[i] = v
+        Phi_rb = fem.rigid_body_modes(self.assembly)
+        gamma = shapes.T @ (self.M @ Phi_rb)  # participation, (n, 6)
+        modes = Modes(
+            f, shapes, self.energy_fractions(shapes), self.mesh.part_names, gamma**2, "clamped"
+        )
+        return (modes, factor) if return_factor else modes
+
+    def free_modes(
+        self,
+        n_modes: int | None = None,
+        *,
+        f_max: float | None = None,
+        rigid_interface: bool = True,
+        solver: str = "auto",
+        progress: Progress | None = None,
+    ) -> Modes:
+        """Free-free modes (six rigid-body modes near 0 Hz first).
+
+        Parameters
+        ----------
+        n_modes : int, optional
+            Number of modes including the six rigid ones (default 18).
+        f_max : float, optional
+            Or all modes up to this frequency, Hz.
+        rigid_interface : bool
+            Tie the interface face rigidly (RBE2) as the payload platform does.
+        """
+        if n_modes is None and f_max is None:
+            n_modes = 18
+        if rigid_interface:
+            K, M, P = self.rigid_interface_matrices()
+        else:
+            K, M, P = self.K, self.M, sp.identity(self.ndof, format="csr")
+        # shift below zero: K - sigma M is positive definite
+        f_ref = 1.0
+        sigma = -((2 * math.pi * f_ref) ** 2) * 100.0
+        f, v, _ = eigenmodes(
+            K,
+            M,
+            n_modes=n_modes,
+            f_max=f_max,
+            sigma=sigma,
+            solver=solver,
+            progress=progress,
+            tol=1e-12,
+        )
+        shapes = np.asarray(P @ v)
+        return Modes(f, shapes, self.energy_fractions(shapes), self.mesh.part_names, None, "free")
+
+    def energy_fractions(self, shapes: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Share of each part in each mode's strain energy, (n, nparts)."""
+        E = np.stack(
+            [np.einsum("ij,ij->j", shapes, Kp @ shapes) for Kp in self.assembly.K_parts],
+            axis=1,
+        )
+        E = np.clip(E, 0.0, None)
+        tot = E.sum(axis=1, keepdims=True)
+        tot[tot == 0] = 1.0
+        return np.asarray(E / tot)
+
+    def clamped_factor(self, solver: str = "auto") -> Factor:
+        """Factorisation of the clamped stiffness (interior DOFs)."""
+        Kc, _, _ = self.clamped_matrices()
+        return factorize(Kc, solver)
+
+    # export ------------------------------------------------------------------------
+    def write_vtu(
+        self, path: str | os.PathLike[str], modes: Modes | None = None, n_max: int = 30
+    ) -> Path:
+        """Write the mesh, part ids and mode shapes to a VTU file (ParaView).
+
+        The file is written to a temporary name in the same folder and moved into place.
+
+        Parameters
+        ----------
+        path : path
+            Output ``.vtu`` file.
+        modes : Modes, optional
+            Mode shapes to include (vertex displacements), at most ``n_max``.
+        """
+        import meshio
+
+        out = Path(path)
+        if not out.parent.exists():
+            raise InputError("vtu", str(out), "a path in an existing folder")
+        point_data: dict[str, NDArray[np.float64]] = {}
+        if modes is not None:
+            vd = self.assembly.vertex_dofs
+            for j in range(min(n_max, modes.frequencies_hz.size)):
+                key = f"{modes.boundary}_mode_{j + 1:02d}_{modes.frequencies_hz[j]:.1f}Hz"
+                point_data[key] = modes.shapes[vd, j]
+        m = meshio.Mesh(
+            self.mesh.nodes,
+            [("tetra", self.mesh.tets)],
+            point_data=point_data,
+            cell_data={"part": [self.mesh.tet_part.astype(np.int32)]},
+        )
+        fd, tmp = tempfile.mkstemp(suffix=".vtu", dir=out.parent)
+        os.close(fd)
+        try:
+            meshio.write(tmp, m)
+            shutil.move(tmp, out)
+        finally:
+            if os.path.exists(tmp):
+                os.remove(tmp)
+        return out
+
+
+def _facet_dofs(basis: Any, triangles: NDArray[np.int64]) -> NDArray[np.int64]:
+    """All DOFs (vertex and mid-edge) on the given boundary triangles."""
+    facets = np.sort(np.asarray(basis.mesh.facets), axis=0)  # (3, nf)
+    tri = np.sort(triangles, axis=1)
+    n = int(basis.mesh.p.shape[1])
+    key_f = (facets[0].astype(np.int64) * n + facets[1]) * n + facets[2]
+    key_t = (tri[:, 0].astype(np.int64) * n + tri[:, 1]) * n + tri[:, 2]
+    order = np.argsort(key_f)
+    pos = np.searchsorted(key_f[order], key_t)
+    pos = np.clip(pos, 0, key_f.size - 1)
+    idx = order[pos]
+    if np.any(key_f[idx] != key_t):
+        raise InputError("surface", "interface", "triangles that are faces of the mesh")
+    return np.unique(np.asarray(basis.get_dofs(facets=idx).flatten(), dtype=np.int64))
+
+
+def build_telescope(
+    design: TelescopeDesign | None = None,
+    mesh_size: float | None = None,
+    *,
+    progress: Progress | None = None,
+    mesh: TelescopeMesh | None = None,
+) -> TelescopeModel:
+    """Mesh and assemble a telescope.
+
+    Parameters
+    ----------
+    design : TelescopeDesign, optional
+        Default: :func:`~hexiso.telescope.design.default_design`.
+    mesh_size : float, optional
+        Global element size, m (default ``design.mesh_size``).
+    progress : callable, optional
+        Receives status strings (nothing is printed otherwise).
+    mesh : TelescopeMesh, optional
+        A mesh to reuse instead of meshing.
+
+    Returns
+    -------
+    TelescopeModel
+    """
+    d = design if design is not None else default_design()
+    say = progress or (lambda s: None)
+    seconds: dict[str, float] = {}
+    t0 = time.perf_counter()
+    if mesh is None:
+        mesh = mesh_telescope(d, mesh_size, progress=progress)
+    seconds["mesh"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    say(f"assembling {mesh.tets.shape[0]} quadratic tetrahedra")
+    asm = fem.assemble(
+        mesh.nodes, mesh.tets, mesh.tet_part, [d.material_of(p) for p in mesh.part_names]
+    )
+    M = asm.M
+    for nsm in d.nonstructural_masses():
+        if nsm.mass == 0:
+            continue
+        v, w = fem.surface_weights(mesh.nodes, mesh.surfaces[nsm.face])
+        M = M + fem.lumped_mass_matrix(asm, v, w, nsm.mass, nsm.center, nsm.inertia)
+    M = sp.csr_matrix(0.5 * (M + M.T))
+    s = _facet_dofs(asm.basis, mesh.surfaces["interface"])
+    T = fem.rigid_body_matrix(asm.dof_coords[s], (0.0, 0.0, 0.0)).reshape(-1, 3, 6)
+    T = T[np.arange(s.size), asm.dof_component[s], :]
+    node_sets, weights = {}, {}
+    for name in NODE_SETS:
+        v, w = fem.surface_weights(mesh.nodes, mesh.surfaces[name])
+        node_sets[name], weights[name] = v, w
+    seconds["assembly"] = time.perf_counter() - t0
+    return TelescopeModel(d, mesh, asm, M, s, T, node_sets, weights, seconds)

@@ -1,0 +1,163 @@
+"""The default telescope: prescription, mass properties, modes, command, bad input."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+import numpy as np
+import pytest
+
+from hexiso.errors import ConfigError, GeometryError, HexisoError, InputError
+from hexiso.telescope import CassegrainPrescription, default_design, load_design
+from hexiso.telescope.geometry import mesh_telescope
+
+# the note's payload (equations.md section 6) and the issue's tolerances
+REF_MASS, REF_I, REF_H = 14.233, np.array([0.19728, 0.19728, 0.20323]), 0.036
+
+
+def test_prescription_derived_values():
+    # f1 = 360, m = 4, d = 250 mm: p = f1 - d = 110, q = m p = 440, R2 = 2 p q/(q - p)
+    # = 293.33 mm, K2 = -((m+1)/(m-1))^2 = -25/9, BFD = q - d = 190 mm, EFL = 1440 mm
+    p = CassegrainPrescription()
+    assert p.efl == pytest.approx(1.440)
+    assert p.secondary_radius == pytest.approx(2 * 0.110 * 0.440 / 0.330)
+    assert p.secondary_conic == pytest.approx(-25 / 9)
+    assert p.back_focal_distance == pytest.approx(0.190)
+    assert p.primary_radius == pytest.approx(0.720)
+    # the secondary images the primary focus at the final focus: 1/p' + 1/q = 2/R2
+    assert pytest.approx(2 / p.secondary_radius) == 1 / 0.110 - 1 / 0.440
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"separation": 0.37}, "separation_mm"),  # beyond the primary focus
+        ({"separation": 0.30}, "separation_mm"),  # focus in front of the primary
+        ({"primary_hole_diameter": 0.02}, "primary_hole_diameter_mm"),  # beam cannot pass
+        ({"magnification": 0.8}, "magnification"),
+    ],
+)
+def test_prescription_bad_input(kwargs, field):
+    with pytest.raises(GeometryError) as e:
+        CassegrainPrescription(**kwargs)
+    assert e.value.field == field
+
+
+def test_design_bad_input():
+    d = default_design()
+    with pytest.raises(GeometryError, match="m1_thickness_mm"):
+        d.with_(m1_thickness=-0.01)
+    with pytest.raises(InputError, match=r"materials.main_plate"):
+        d.with_(materials={**d.materials, "main_plate": "unobtainium"})
+    # the focus would sit inside the main plate
+    with pytest.raises(GeometryError, match="separation_mm"):
+        d.with_(prescription=CassegrainPrescription(separation=0.285))
+
+
+def test_mesh_size_memory_limit():
+    with pytest.raises(InputError, match="mesh_size_mm"):
+        mesh_telescope(default_design(), 0.001)
+
+
+def test_toml_section(tmp_path):
+    f = tmp_path / "t.toml"
+    f.write_text(
+        "[telescope]\nstrut_width_mm = 12\nmesh_size_mm = 50\n"
+        '[telescope.materials]\nsupport_frame = "ti6al4v"\n'
+    )
+    d = load_design(f)
+    assert d.strut_width == pytest.approx(0.012) and d.mesh_size == pytest.approx(0.05)
+    assert d.materials["support_frame"] == "ti6al4v"
+    f.write_text("[telescope]\nstrut_diameter_mm = 12\n")
+    with pytest.raises(ConfigError, match=r"telescope.strut_diameter_mm"):
+        load_design(f)
+    f.write_text('[telescope.materials]\nsupport_frame = "wood"\n')
+    with pytest.raises(InputError, match=r"materials.support_frame"):
+        load_design(f)
+
+
+def test_default_telescope_mass_properties(coarse_model):
+    mp = coarse_model.mass_properties()
+    assert mp.mass == pytest.approx(REF_MASS, rel=0.03)
+    np.testing.assert_allclose(np.diag(mp.inertia), REF_I, rtol=0.10)
+    assert abs(mp.center_of_mass[2] - REF_H) <= 0.005
+    assert np.abs(mp.center_of_mass[:2]).max() < 1e-3
+    # 3-fold symmetry: Ixx = Iyy, no products of inertia to speak of
+    assert mp.inertia[0, 0] == pytest.approx(mp.inertia[1, 1], rel=1e-3)
+    assert np.abs(mp.inertia - np.diag(np.diag(mp.inertia))).max() < 1e-3 * mp.inertia[2, 2]
+    budget = coarse_model.part_masses()
+    assert sum(budget.values()) == pytest.approx(mp.mass, rel=1e-6)
+
+
+def test_default_telescope_clamped_and_free_modes(coarse_model):
+    cm = coarse_model.clamped_modes(6)
+    assert 150.0 <= cm.frequencies_hz[0] <= 450.0
+    assert cm.dominant_parts[0] == "support_frame"
+    assert np.allclose(cm.energy_fraction.sum(axis=1), 1.0)
+    fm = coarse_model.free_modes(8)
+    assert np.all(fm.frequencies_hz[:6] < 1.0)
+    assert fm.frequencies_hz[6] > 100.0
+
+
+def test_vtu_export(coarse_model, tmp_path):
+    import meshio
+
+    cm = coarse_model.clamped_modes(3)
+    out = coarse_model.write_vtu(tmp_path / "modes.vtu", cm)
+    m = meshio.read(out)
+    assert m.points.shape[0] == coarse_model.mesh.nodes.shape[0]
+    assert len(m.point_data) == 3
+    assert list(tmp_path.iterdir()) == [out]
+
+
+def _args(**kw):
+    base = {"file": None, "mesh_size": 60.0, "modes": 4, "json": True, "vtu": None}
+    base.update(kw)
+    return argparse.Namespace(**base)
+
+
+def test_command_json(capsys, tmp_path):
+    from hexiso.commands import telescope as cmd
+
+    parser = argparse.ArgumentParser()
+    sub = parser.add_subparsers()
+    cmd.register(sub)
+    args = parser.parse_args(["telescope", "--mesh-size", "60", "--modes", "4", "--json"])
+    assert args.handler is cmd.run
+    code = cmd.run(args)
+    out = json.loads(capsys.readouterr().out)
+    for key in (
+        "dofs",
+        "mass",
+        "center_of_mass",
+        "inertia",
+        "interface_height",
+        "clamped_modes_hz",
+        "free_modes_hz",
+        "mode_parts",
+        "seconds",
+    ):
+        assert key in out
+    assert code == 0, out["checks"]
+    assert len(out["clamped_modes_hz"]) == 4 and len(out["free_modes_hz"]) == 10
+    assert np.asarray(out["inertia"]).shape == (3, 3)
+    assert math.isclose(out["interface_height"], out["center_of_mass"][2])
+
+
+def test_command_bad_input(tmp_path):
+    from hexiso.commands import telescope as cmd
+
+    with pytest.raises(HexisoError, match="--mesh-size"):
+        cmd.run(_args(mesh_size=-1.0))
+    with pytest.raises(HexisoError, match="mesh_size_mm"):
+        cmd.run(_args(mesh_size=1.0))
+    f = tmp_path / "bad.toml"
+    f.write_text("[telescope]\nm2_thickness_mm = -3\n")
+    with pytest.raises(GeometryError, match="m2_thickness_mm"):
+        cmd.run(_args(file=str(f)))
+    vtu = tmp_path / "out.vtu"
+    with pytest.raises(HexisoError):
+        cmd.run(_args(file=str(f), vtu=str(vtu)))
+    assert not vtu.exists()
