@@ -479,10 +479,14 @@ class IsolatorModel:
         """
         J = self.strut_jacobian
         k0 = self.struts.static_stiffness
+        A = self.static_stiffness_matrix()
+        # Jacobi scaling: structural and strut stiffness may differ by many decades.
+        d = np.sqrt(np.abs(np.diag(A)))
+        d[d == 0] = 1.0
         T0 = np.linalg.solve(
-            self.static_stiffness_matrix(), J.T @ (k0[:, None] * self.base_jacobian)
+            A / np.outer(d, d), (J.T @ (k0[:, None] * self.base_jacobian)) / d[:, None]
         )
-        return np.asarray(T0)
+        return np.asarray(T0 / d[:, None])
 
     def state_space(self, output: StateOutput = "acceleration") -> StateSpaceModel:
         """State-space model from base acceleration (6 inputs) to the outputs.
