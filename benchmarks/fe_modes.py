@@ -2,9 +2,10 @@
 
 Prints, for each mesh: the DOF count, mesh and assembly seconds, and the clamped-interface
 modes solved (a) with the baseline ``scipy.sparse.linalg.eigsh(K, k, M, sigma=0)`` (its
-default SuperLU factorisation) and (b) with hexiso's solver on the same matrices, for the
-same number of modes (all modes below 3 kHz), with the speed ratio and the largest
-frequency difference.
+default SuperLU factorisation) and (b) with hexiso's solver on the same matrices (block
+Lanczos; CHOLMOD through the optional ``cholespy`` when installed, else SuperLU in
+symmetric mode), for the same number of modes (all modes below 3 kHz), with the speed
+ratio, the largest frequency difference and the peak memory so far.
 
     python benchmarks/fe_modes.py [--sizes 60 20] [--fmax 3000]
 """
@@ -20,7 +21,7 @@ import numpy as np
 import scipy.sparse.linalg as sla
 
 from hexiso.telescope import build_telescope
-from hexiso.telescope.eigen import eigenmodes
+from hexiso.telescope.eigen import cholmod_available, eigenmodes
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -28,12 +29,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sizes", type=float, nargs="+", default=[60.0, 20.0], help="mesh sizes in mm")
     ap.add_argument("--fmax", type=float, default=3000.0, help="modes up to this, Hz")
     args = ap.parse_args(argv)
+    print(f"hexiso factorisation: {'cholmod' if cholmod_available() else 'superlu-sym'}")
     print(
         f"{'size mm':>8s}{'DOF':>9s}{'mesh s':>8s}{'asm s':>7s}{'modes':>7s}"
-        f"{'baseline s':>12s}{'hexiso s':>10s}{'ratio':>7s}{'max df/f':>10s}"
+        f"{'baseline s':>12s}{'hexiso s':>10s}{'ratio':>7s}{'max df/f':>10s}{'peak GB':>9s}"
     )
     for h in args.sizes:
-        t = time.perf_counter()
         model = build_telescope(mesh_size=h * 1e-3)
         Kc, Mc, _ = model.clamped_matrices()
         t0 = time.perf_counter()
@@ -48,11 +49,11 @@ def main(argv: list[str] | None = None) -> int:
         print(
             f"{h:8.1f}{model.ndof:9d}{model.seconds['mesh']:8.1f}"
             f"{model.seconds['assembly']:7.1f}{k:7d}{t_base:12.1f}{t_new:10.1f}"
-            f"{t_base / t_new:7.2f}{err:10.1e}",
+            f"{t_base / t_new:7.2f}{err:10.1e}"
+            f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6:9.2f}",
             flush=True,
         )
         del model, Kc, Mc
-        _ = t
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6
     print(f"peak memory {peak:.2f} GB", file=sys.stderr)
     return 0

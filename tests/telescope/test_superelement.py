@@ -25,11 +25,10 @@ def test_boundary_mass_block_is_rigid_body_mass_matrix(coarse_model, coarse_supe
 
 
 def test_boundary_mass_block_equals_rigid_payload(coarse_model, coarse_superelement):
-    payload_mod = pytest.importorskip("hexiso.payload")
+    from hexiso.payload import RigidPayload
+
     mp = coarse_model.mass_properties()
-    payload = payload_mod.RigidPayload(
-        mass=mp.mass, center_of_mass=mp.center_of_mass, inertia=mp.inertia
-    )
+    payload = RigidPayload(mass=mp.mass, center_of_mass=mp.center_of_mass, inertia=mp.inertia)
     np.testing.assert_allclose(
         coarse_superelement.rigid_body_mass_matrix(), payload.mass_matrix(), rtol=1e-8, atol=1e-10
     )

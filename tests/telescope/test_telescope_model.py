@@ -14,7 +14,7 @@ from hexiso.telescope import CassegrainPrescription, default_design, load_design
 from hexiso.telescope.geometry import mesh_telescope
 
 # the note's payload (equations.md section 6) and the issue's tolerances
-REF_MASS, REF_I, REF_H = 14.233, np.array([0.19728, 0.19728, 0.20323]), 0.036
+REF_MASS, REF_I, REF_H = 14.233, np.array([0.19728, 0.19728, 0.20323]), 0.03592
 
 
 def test_prescription_derived_values():
@@ -79,22 +79,50 @@ def test_toml_section(tmp_path):
 
 
 def test_default_telescope_mass_properties(coarse_model):
+    # the issue asks for 3% / 10% / 5 mm; the default design holds 1% / 2% / 1 mm so that
+    # the flexible isolator modes stay close to the note's Table 5
     mp = coarse_model.mass_properties()
-    assert mp.mass == pytest.approx(REF_MASS, rel=0.03)
-    np.testing.assert_allclose(np.diag(mp.inertia), REF_I, rtol=0.10)
-    assert abs(mp.center_of_mass[2] - REF_H) <= 0.005
-    assert np.abs(mp.center_of_mass[:2]).max() < 1e-3
-    # 3-fold symmetry: Ixx = Iyy, no products of inertia to speak of
-    assert mp.inertia[0, 0] == pytest.approx(mp.inertia[1, 1], rel=1e-3)
-    assert np.abs(mp.inertia - np.diag(np.diag(mp.inertia))).max() < 1e-3 * mp.inertia[2, 2]
+    assert mp.mass == pytest.approx(REF_MASS, rel=0.01)
+    np.testing.assert_allclose(np.diag(mp.inertia), REF_I, rtol=0.02)
+    assert abs(mp.center_of_mass[2] - REF_H) <= 0.001
+    # exact 3-fold symmetry of the mesh: CoM on the axis, Ixx = Iyy, no products of
+    # inertia, to round-off
+    assert np.abs(mp.center_of_mass[:2]).max() < 1e-12
+    assert mp.inertia[0, 0] == pytest.approx(mp.inertia[1, 1], rel=1e-10)
+    assert np.abs(mp.inertia - np.diag(np.diag(mp.inertia))).max() < 1e-10 * mp.inertia[2, 2]
     budget = coarse_model.part_masses()
     assert sum(budget.values()) == pytest.approx(mp.mass, rel=1e-6)
+
+
+def test_mesh_maps_to_itself_under_120_degree_rotation(coarse_model):
+    from scipy.spatial import cKDTree
+
+    from hexiso.telescope.design import rotation_z
+
+    mesh = coarse_model.mesh
+    for name, tri in mesh.surfaces.items():
+        assert tri.shape[0] > 0, name
+    R = rotation_z(2 * math.pi / 3)
+    dist, image = cKDTree(mesh.nodes).query(mesh.nodes @ R.T)
+    assert dist.max() < 1e-12
+    assert np.unique(image).size == image.size  # a permutation of the nodes
+    # every tetrahedron goes to a tetrahedron of the same part
+    key = {tuple(t): p for t, p in zip(np.sort(mesh.tets, axis=1), mesh.tet_part, strict=True)}
+    rotated = np.sort(image[mesh.tets], axis=1)
+    assert all(key.get(tuple(t)) == p for t, p in zip(rotated, mesh.tet_part, strict=True))
+    # and every named face to itself
+    for name, tri in mesh.surfaces.items():
+        faces = {tuple(t) for t in np.sort(tri, axis=1)}
+        assert {tuple(t) for t in np.sort(image[tri], axis=1)} == faces, name
 
 
 def test_default_telescope_clamped_and_free_modes(coarse_model):
     cm = coarse_model.clamped_modes(6)
     assert 150.0 <= cm.frequencies_hz[0] <= 450.0
     assert cm.dominant_parts[0] == "support_frame"
+    # the first mode is a lateral pair, degenerate by the exact 3-fold symmetry
+    f = cm.frequencies_hz
+    assert f[1] == pytest.approx(f[0], rel=1e-9)
     assert np.allclose(cm.energy_fraction.sum(axis=1), 1.0)
     fm = coarse_model.free_modes(8)
     assert np.all(fm.frequencies_hz[:6] < 1.0)

@@ -99,7 +99,7 @@ class NonStructuralMass:
 
 #: Default lumped masses, kg (the mass budget of docs/telescope.md).
 DETECTOR_MASS = 0.20
-BOX_MASS = 1.90
+BOX_MASS = 2.15
 THERMAL_MASS = 0.45
 
 
@@ -117,7 +117,7 @@ class TelescopeDesign:
 
     prescription: CassegrainPrescription = field(default_factory=CassegrainPrescription)
     # primary mirror (M1)
-    m1_vertex_z: float = 0.044
+    m1_vertex_z: float = 0.050
     m1_thickness: float = 0.022
     m1_outer_margin: float = 0.005
     # main flexures: three tangential blades between M1's back and the main plate
@@ -131,16 +131,16 @@ class TelescopeDesign:
     # support ring (its bottom face is the interface)
     ring_inner_radius: float = 0.165
     ring_outer_radius: float = 0.190
-    ring_height: float = 0.025
+    ring_height: float = 0.022
     # support frame: struts, top ring, spider vanes
-    strut_width: float = 0.014
+    strut_width: float = 0.015
     strut_base_radius: float = 0.178
     strut_base_half_angle: float = math.radians(50.0)
     strut_top_radius: float = 0.162
     strut_top_half_angle: float = math.radians(10.0)
     top_ring_inner_radius: float = 0.155
     top_ring_outer_radius: float = 0.170
-    top_ring_height: float = 0.018
+    top_ring_height: float = 0.012
     vane_thickness: float = 0.004
     # secondary mirror (M2) assembly
     m2_thickness: float = 0.012

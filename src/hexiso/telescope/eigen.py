@@ -26,8 +26,17 @@ from hexiso.errors import InputError
 
 __all__ = ["Factor", "Solver", "count_below", "eigenmodes", "factorize"]
 
-Solver = Literal["auto", "superlu-sym", "superlu"]
-SOLVERS: tuple[str, ...] = ("auto", "superlu-sym", "superlu")
+Solver = Literal["auto", "cholmod", "superlu-sym", "superlu"]
+SOLVERS: tuple[str, ...] = ("auto", "cholmod", "superlu-sym", "superlu")
+
+
+def cholmod_available() -> bool:
+    """Whether the optional sparse Cholesky (CHOLMOD, via the ``cholespy`` wheel) imports."""
+    try:
+        import cholespy  # noqa: F401
+    except ImportError:
+        return False
+    return True
 
 
 @dataclass(frozen=True)
@@ -70,6 +79,8 @@ def factorize(A: sp.spmatrix, solver: str = "auto") -> Factor:
     """
     if solver not in SOLVERS:
         raise InputError("solver", solver, f"one of {', '.join(SOLVERS)}")
+    if solver == "cholmod" or (solver == "auto" and cholmod_available()):
+        return _cholmod(A)
     Ac = sp.csc_matrix(A)
     if solver == "superlu":
         lu = sla.splu(Ac)
@@ -89,6 +100,37 @@ def factorize(A: sp.spmatrix, solver: str = "auto") -> Factor:
         fill=int(lu.L.nnz + lu.U.nnz),
         negative_pivots=int(np.count_nonzero(lu.U.diagonal() < 0)),
     )
+
+
+def _cholmod(A: sp.spmatrix) -> Factor:
+    """Supernodal sparse Cholesky factorisation (CHOLMOD, bundled by ``cholespy``)."""
+    try:
+        import cholespy
+    except ImportError as exc:
+        raise InputError(
+            "solver", "cholmod", "an installed cholespy (pip install 'hexiso[fast]')"
+        ) from exc
+    C = sp.csr_matrix(A, dtype=float)
+    C.sum_duplicates()
+    C.sort_indices()
+    n = C.shape[0]
+    ch = cholespy.CholeskySolverD(
+        n,
+        np.ascontiguousarray(C.indptr, dtype=np.int32),
+        np.ascontiguousarray(C.indices, dtype=np.int32),
+        np.ascontiguousarray(C.data, dtype=float),
+        cholespy.MatrixType.CSR,
+    )
+
+    def solve(b: NDArray[np.float64]) -> NDArray[np.float64]:
+        bb = np.ascontiguousarray(b, dtype=float)
+        x = np.zeros_like(bb)
+        ch.solve(bb, x)
+        if not np.all(np.isfinite(x)):
+            raise InputError("K - sigma M", "not positive definite", "a positive definite matrix")
+        return x
+
+    return Factor(solve=solve, n=n, method="cholmod", fill=-1)
 
 
 def count_below(K: sp.spmatrix, M: sp.spmatrix, f_hz: float) -> int:
@@ -112,6 +154,7 @@ def eigenmodes(
     factor: Factor | None = None,
     max_modes: int = 400,
     tol: float = 1e-10,
+    method: str = "block",
     progress: Callable[[str], None] | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], Factor]:
     """Lowest modes of K x = omega^2 M x by shift-invert Lanczos.
@@ -133,7 +176,12 @@ def eigenmodes(
     max_modes : int
         Cap on the number of modes.
     tol : float
-        Relative accuracy of the eigenvalues.
+        Relative accuracy of the eigenvalues (``"arpack"``; the block method converges
+        every returned mode to a relative residual of 1e-8, eigenvalues to about 1e-14).
+    method : {"block", "arpack"}
+        ``"block"``: block shift-invert Krylov with Rayleigh-Ritz (:func:`_block_shift_invert`,
+        many right-hand sides per solve, exact multiplicities); ``"arpack"``:
+        :func:`scipy.sparse.linalg.eigsh` with the factorisation as ``OPinv``.
     progress : callable, optional
         Receives status strings.
 
@@ -153,8 +201,16 @@ def eigenmodes(
     if factor is None:
         say(f"factorising {n} DOF ({solver})")
         factor = factorize(K - sigma * M if sigma != 0.0 else K, solver)
-    op = factor.operator()
     cap = min(max_modes, n - 2)
+    if method == "block":
+        f, v = _block_shift_invert(
+            K, M, factor, sigma, n_modes=n_modes, f_max=f_max, cap=cap, say=say
+        )
+        mm = np.einsum("ij,ij->j", v, M @ v)
+        return f, v / np.sqrt(mm), factor
+    if method != "arpack":
+        raise InputError("method", method, "'block' or 'arpack'")
+    op = factor.operator()
     if n_modes is None:
         assert f_max is not None
         say(f"counting modes below {f_max:g} Hz")
@@ -185,3 +241,120 @@ def eigenmodes(
     mm = np.einsum("ij,ij->j", v, M @ v)
     v = v / np.sqrt(mm)
     return f, v, factor
+
+
+def _m_orthonormalize(
+    X: NDArray[np.float64], M: sp.spmatrix, drop: float = 1e-10
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """An M-orthonormal basis of the columns of X (rank-deficient directions dropped)."""
+    MX = np.asarray(M @ X)
+    G = X.T @ MX
+    G = 0.5 * (G + G.T)
+    w, U = np.linalg.eigh(G)
+    keep = w > drop * max(float(w.max()), 1e-300)
+    T = U[:, keep] / np.sqrt(w[keep])
+    return X @ T, MX @ T
+
+
+def _block_shift_invert(
+    K: sp.spmatrix,
+    M: sp.spmatrix,
+    factor: Factor,
+    sigma: float,
+    *,
+    n_modes: int | None,
+    f_max: float | None,
+    cap: int,
+    say: Callable[[str], None],
+    res_tol: float = 1e-8,
+    seed: int = 0,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Lowest modes by a block Lanczos method on S = (K - sigma M)^-1 M.
+
+    The basis V = [V_0, V_1, ...] (M-orthonormal, fully reorthogonalised) grows by blocks
+    V_{j+1} = orth(S V_j - V V^T M S V_j); after each block the Rayleigh-Ritz problem of S
+    in V, H = V^T M S V, gives Ritz pairs (theta, y), lambda = sigma + 1/theta. Since
+    S V_j lies in span(V_0 .. V_{j+1}), the residual of a Ritz vector x = V y is
+    S x - theta x = Z y_last, Z the next block before its orthonormalisation and y_last
+    the last block of y: a pair has converged when ||Z y_last||_M <= res_tol theta (its
+    eigenvalue then errs by about res_tol^2 relative). Done when the wanted modes have
+    converged and, for ``f_max``, one converged Ritz value lies beyond it (the Krylov
+    space of a random block finds the eigenvalues from the shift outwards). A block of b
+    vectors resolves multiplicities up to b; each block costs one solve with b
+    right-hand sides, which a supernodal factor does several times faster per vector than
+    single solves.
+    """
+    n = K.shape[0]
+    rng = np.random.default_rng(seed)
+    want = n_modes
+    lam_max = None if f_max is None else (2.0 * math.pi * f_max) ** 2
+    b = int(min(max(16, (want or 48) // 3), 48, max(1, n // 4)))
+    m_cap = min(n - 1, max(4 * cap, 200))
+    X, MX = _m_orthonormalize(rng.standard_normal((n, b)), M)
+    Vs: list[NDArray[np.float64]] = []
+    MVs: list[NDArray[np.float64]] = []
+    H = np.zeros((0, 0))
+    while True:
+        W = factor.solve(MX)
+        # H = V^T M S V, extended by the new block's row and column (S is M-symmetric)
+        hb = [MVj.T @ W for MVj in MVs]  # coupling of earlier blocks to S X
+        Vs.append(X)
+        MVs.append(MX)
+        m = sum(v.shape[1] for v in Vs)
+        Hn = np.zeros((m, m))
+        k0 = H.shape[0]
+        Hn[:k0, :k0] = H
+        Hn[k0:, k0:] = MX.T @ W
+        if hb:
+            C = np.vstack(hb)
+            Hn[:k0, k0:] = C
+            Hn[k0:, :k0] = C.T
+        H = 0.5 * (Hn + Hn.T)
+        # the next block: S X orthogonalised (twice) against the basis
+        Z = W
+        for _ in range(2):
+            for Vj, MVj in zip(Vs, MVs, strict=True):
+                Z = Z - Vj @ (MVj.T @ Z)
+        MZ = np.asarray(M @ Z)
+        G = Z.T @ MZ
+        theta, Y = np.linalg.eigh(H)
+        theta, Y = theta[::-1], Y[:, ::-1]  # largest theta = lowest lambda first
+        lam = np.full(theta.shape, np.inf)
+        pos = theta > 0
+        lam[pos] = sigma + 1.0 / theta[pos]
+        Yl = Y[k0:, :]
+        res = np.sqrt(np.abs(np.einsum("ij,ij->j", Yl, (0.5 * (G + G.T)) @ Yl)))
+        ok = res <= res_tol * np.abs(theta)
+        n_conv = int(np.argmin(ok)) if not ok.all() else m  # leading converged run
+        if want is not None:
+            done = n_conv >= want
+            k_out = min(want, m)
+        else:
+            assert lam_max is not None
+            below = int(np.count_nonzero(lam[:n_conv] <= lam_max))
+            done = n_conv > below or below >= cap
+            k_out = min(below, cap)
+        say(f"block Lanczos: {m} vectors, {n_conv} modes converged")
+        if done:
+            break
+        if m + b > m_cap:
+            raise InputError(
+                "n_modes/f_max", (n_modes, f_max), f"fewer modes (no convergence in {m} vectors)"
+            )
+        X, MX = _m_orthonormalize(Z, M)
+        if X.shape[1] == 0:  # an invariant subspace: go on with a random block
+            Z = rng.standard_normal((n, b))
+            for _ in range(2):
+                for Vj, MVj in zip(Vs, MVs, strict=True):
+                    Z = Z - Vj @ (MVj.T @ Z)
+            X, MX = _m_orthonormalize(Z, M)
+    Yk = Y[:, :k_out]
+    x = np.zeros((n, k_out))
+    r0 = 0
+    for Vj in Vs:
+        x += Vj @ Yk[r0 : r0 + Vj.shape[1]]
+        r0 += Vj.shape[1]
+    lam_out = lam[:k_out]
+    order = np.argsort(lam_out)
+    f = np.sqrt(np.clip(lam_out[order], 0.0, None)) / (2.0 * math.pi)
+    return f, x[:, order]

@@ -30,6 +30,7 @@ __all__ = [
     "TelescopeMesh",
     "estimate_dofs",
     "mesh_telescope",
+    "replicate_sector",
 ]
 
 #: Named faces of the mesh: optical surfaces, interface, mounting faces.
@@ -227,7 +228,7 @@ def mesh_telescope(
                 f"gmsh could not mesh the telescope at mesh_size_mm = {h * 1e3:g}: "
                 + "; ".join(errors)
             )
-        mesh = _extract(gmsh, faces)
+        mesh = replicate_sector(_extract(gmsh, faces))
         ndof = 3 * (mesh.nodes.shape[0] + _count_edges(mesh.tets))
         if ndof > max_dofs:
             raise InputError(
@@ -247,6 +248,68 @@ def mesh_telescope(
             gmsh.finalize()
         else:
             gmsh.model.remove()
+
+
+def replicate_sector(sector: TelescopeMesh, copies: int = 3, tol: float = 1e-9) -> TelescopeMesh:
+    """The full mesh from the mesh of one sector, by rotation about z.
+
+    Copies of the sector's nodes, tetrahedra, part ids and named faces are rotated by
+    ``k 2 pi / copies`` (k = 0 .. copies - 1) and the coincident nodes on the cut planes
+    and the axis are merged, so that the result maps onto itself under the rotation.
+
+    Parameters
+    ----------
+    sector : TelescopeMesh
+        The mesh of one sector, whose two cut planes are meshed periodically (the mesh
+        of one is the rotated image of the other).
+    copies : int
+        Number of sectors in the full turn.
+    tol : float
+        Distance below which two nodes are one, m.
+
+    Returns
+    -------
+    TelescopeMesh
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    n = sector.nodes.shape[0]
+    blocks = []
+    for k in range(copies):
+        a = 2.0 * math.pi * k / copies
+        c, s = math.cos(a), math.sin(a)
+        R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        blocks.append(sector.nodes @ R.T)
+    allp = np.concatenate(blocks)
+    pairs = cKDTree(allp).query_pairs(tol, output_type="ndarray")
+    N = allp.shape[0]
+    g = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(N, N))
+    ncomp, label = connected_components(g, directed=False)
+    # number the merged nodes in order of first appearance
+    first = np.full(ncomp, N, dtype=np.int64)
+    np.minimum.at(first, label, np.arange(N))
+    order = np.argsort(first)
+    new_of_comp = np.empty(ncomp, dtype=np.int64)
+    new_of_comp[order] = np.arange(ncomp)
+    renum = new_of_comp[label]
+    nodes = allp[first[order]]
+    tets = np.concatenate([renum[sector.tets + k * n] for k in range(copies)])
+    merged = N - ncomp
+    if copies > 1 and merged == 0:
+        raise MeshError("the sector copies share no nodes: the cut planes do not match")
+    surfaces = {
+        name: np.concatenate([renum[tri + k * n] for k in range(copies)])
+        for name, tri in sector.surfaces.items()
+    }
+    return TelescopeMesh(
+        nodes=nodes,
+        tets=tets,
+        tet_part=np.tile(sector.tet_part, copies),
+        part_names=sector.part_names,
+        surfaces=surfaces,
+    )
 
 
 def _count_edges(tets: NDArray[np.int64]) -> int:
@@ -482,6 +545,17 @@ def _build(gmsh: Any, d: TelescopeDesign, h: float) -> dict[str, list[int]]:
         ),
     )
     # the detector plate is listed first so that it keeps its overlap with the legs
+    # keep one 120-degree sector, -60 to +60 deg: its cut planes pass between the
+    # bipods and the vanes, through the rings, plates and mirrors only
+    wedge = occ.addCylinder(0, 0, -1.0, 0, 0, 2.0, 1.0, angle=2 * math.pi / 3)
+    occ.rotate([(3, wedge)], 0, 0, 0, 0, 0, 1, -math.pi / 3)
+    for name in PARTS:
+        kept: list[int] = []
+        for t in solids[name]:
+            res, _ = occ.intersect([(3, t)], [(3, wedge)], removeObject=True, removeTool=False)
+            kept.extend(tag for dim, tag in res if dim == 3)
+        solids[name] = kept
+    occ.remove([(3, wedge)], recursive=True)
     occ.synchronize()
 
     inputs: list[tuple[str, int]] = [(name, t) for name in PARTS for t in solids[name]]
@@ -521,7 +595,52 @@ def _build(gmsh: Any, d: TelescopeDesign, h: float) -> dict[str, list[int]]:
                 point_size[t] = min(point_size.get(t, h), sizes[name])
     for t, s in point_size.items():
         gmsh.model.mesh.setSize([(0, t)], s)
+    _set_periodic(gmsh)
     return faces
+
+
+def _cut_plane_faces(gmsh: Any, angle: float, tol: float = 1e-6) -> dict[int, tuple[float, ...]]:
+    """Faces lying in the half-plane through the z axis at ``angle``, with their key.
+
+    The key (r_min, r_max, z_min, z_max, r_c, z_c) of each face (radial and axial extent
+    and centroid in the half-plane) identifies it with its image on the other cut plane.
+    """
+    c, s = math.cos(angle), math.sin(angle)
+    out: dict[int, tuple[float, ...]] = {}
+    for _, t in gmsh.model.getEntities(2):
+        x0, y0, z0, x1, y1, z1 = gmsh.model.getBoundingBox(2, t)
+        # a face in the half-plane has its bounding-box corners on the plane's trace
+        on = [abs(x * s - y * c) < tol for x, y in ((x0, y0), (x1, y1), (x0, y1), (x1, y0))]
+        if not ((on[0] and on[1]) or (on[2] and on[3])):
+            continue
+        xc, yc, zc = gmsh.model.occ.getCenterOfMass(2, t)
+        if abs(xc * s - yc * c) > tol or xc * c + yc * s < -tol:
+            continue
+        out[t] = (x0 / c, x1 / c, z0, z1, xc * c + yc * s, zc)
+    return out
+
+
+def _set_periodic(gmsh: Any) -> None:
+    """Make the mesh of the +60 deg cut plane the 120-degree rotated image of the -60 one."""
+    src = _cut_plane_faces(gmsh, -math.pi / 3)
+    dst = _cut_plane_faces(gmsh, math.pi / 3)
+    if len(src) != len(dst) or not src:
+        raise MeshError(
+            f"geometry: the sector's cut planes have {len(src)} and {len(dst)} faces; "
+            "they must match one to one"
+        )
+    keys = {t: np.array(k) for t, k in dst.items()}
+    pairs_src, pairs_dst = [], []
+    for ts, ks in src.items():
+        best = min(keys, key=lambda td: float(np.abs(keys[td] - np.array(ks)).max()))
+        if np.abs(keys[best] - np.array(ks)).max() > 1e-6:
+            raise MeshError(f"geometry: cut-plane face {ts} has no rotated image")
+        pairs_src.append(ts)
+        pairs_dst.append(best)
+        del keys[best]
+    c, s = math.cos(2 * math.pi / 3), math.sin(2 * math.pi / 3)
+    affine = [c, -s, 0.0, 0.0, s, c, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]
+    gmsh.model.mesh.setPeriodic(2, pairs_dst, pairs_src, affine)
 
 
 def _classify_faces(
@@ -566,7 +685,8 @@ def _classify_faces(
     for t in faces_of("detector_assembly"):
         if flat_at(t, d.focal_plane_z):
             b = bbox(t)
-            if b[3] < d.detector_plate_radius + 1e-4 and b[0] < 0 < b[3]:
+            # the exposed face (it reaches the axis), not the legs' footprints
+            if b[3] < d.detector_plate_radius + 1e-4 and b[0] < 1e-6:
                 res["detector"].append(t)
         if flat_at(t, d.focal_plane_z - d.detector_plate_thickness):
             res["detector_back"].append(t)
@@ -574,11 +694,7 @@ def _classify_faces(
         if flat_at(t, 0.0):
             res["interface"].append(t)
         b = bbox(t)
-        if (
-            b[5] - b[2] > 0.5 * d.ring_height
-            and b[3] > d.ring_outer_radius - 1e-4
-            and abs(b[0] + d.ring_outer_radius) < 1e-4
-        ):
+        if b[5] - b[2] > 0.5 * d.ring_height and b[3] > d.ring_outer_radius - 1e-4:
             res["support_ring_outer"].append(t)
     for t in faces_of("main_plate"):
         if flat_at(t, d.main_plate_bottom_z):

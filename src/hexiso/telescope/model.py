@@ -198,6 +198,37 @@ class TelescopeModel:
             out[nsm.name] = nsm.mass
         return out
 
+    def mass_budget_markdown(self) -> str:
+        """The mass budget and the mass properties against the reference, as Markdown.
+
+        Returns
+        -------
+        str
+            Two tables: the mass of each part and lumped mass (kg), and mass, inertia
+            about the CoM and CoM height against :data:`REFERENCE_PAYLOAD`.
+        """
+        budget = self.part_masses()
+        lines = ["| item | kg |", "| --- | --- |"]
+        lines += [f"| {name.replace('_', ' ')} | {m:.3f} |" for name, m in budget.items()]
+        mp = self.mass_properties()
+        lines.append(f"| **total (FE)** | **{mp.mass:.3f}** |")
+        ref = REFERENCE_PAYLOAD
+        I = np.diag(mp.inertia)
+        rows = [
+            ("mass, kg", mp.mass, ref["mass"]),
+            ("I_xx about CoM, kg m^2", I[0], ref["inertia"][0]),
+            ("I_yy about CoM, kg m^2", I[1], ref["inertia"][1]),
+            ("I_zz about CoM, kg m^2", I[2], ref["inertia"][2]),
+        ]
+        lines += ["", "| property | hexiso | reference | difference |", "| --- | --- | --- | --- |"]
+        lines += [f"| {k} | {v:.5g} | {r:.5g} | {100 * (v / r - 1):+.2f}% |" for k, v, r in rows]
+        h = float(mp.center_of_mass[2])
+        lines.append(
+            f"| CoM height above the interface, mm | {1e3 * h:.2f} | "
+            f"{1e3 * ref['com_height']:.2f} | {1e3 * (h - ref['com_height']):+.2f} mm |"
+        )
+        return "\n".join(lines)
+
     # modes -------------------------------------------------------------------------
     def clamped_matrices(self) -> tuple[sp.csr_matrix, sp.csr_matrix, NDArray[np.int64]]:
         """K and M with the interface face fixed (interior DOFs only) and those DOFs."""
