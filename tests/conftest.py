@@ -40,3 +40,23 @@ def cubic_system(cubic_hexapod: Hexapod, reference_payload: RigidPayload) -> Iso
 @pytest.fixture
 def examples_dir() -> Path:
     return EXAMPLES
+
+
+#: The CI mesh size of the telescope, m (about 32k DOF).
+CI_TELESCOPE_MESH = 0.06
+
+
+@pytest.fixture(scope="session")
+def telescope_model():
+    """The built-in telescope at the CI mesh, built once per session."""
+    from hexiso.telescope import build_telescope
+
+    return build_telescope(mesh_size=CI_TELESCOPE_MESH)
+
+
+@pytest.fixture(scope="session")
+def telescope_superelement(telescope_model):
+    """Its Craig-Bampton superelement (modes to 3 kHz)."""
+    from hexiso.superelement import Superelement
+
+    return Superelement.from_telescope(telescope_model, cutoff_hz=3000.0)

@@ -19,7 +19,7 @@ from .errors import HexisoError
 __all__ = ["COMMANDS", "build_parser", "main"]
 
 #: The subcommand modules, in the order ``hexiso --help`` lists them.
-COMMANDS = ("modes", "optimize", "map", "frf", "telescope")
+COMMANDS = ("modes", "optimize", "map", "frf", "telescope", "jitter", "study")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -41,11 +41,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status (0 ok, 2 bad input)."""
-    parser = build_parser()
     try:
+        parser = build_parser()
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
         return int(exc.code) if isinstance(exc.code, int) else 2
+    except KeyboardInterrupt:
+        print("hexiso: interrupted", file=sys.stderr)
+        return 130
     try:
         return int(args.handler(args))
     except HexisoError as exc:

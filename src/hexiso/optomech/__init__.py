@@ -1,0 +1,1 @@
+"""Integrated optomechanics: surface fits, line-of-sight sensitivity, load cases, jitter."""

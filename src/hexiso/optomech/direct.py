@@ -1,0 +1,103 @@
+"""A direct frequency-response solve of the full (unreduced) telescope on the isolator.
+
+The reference against which the reduced (Craig-Bampton) line of sight is checked: the
+full FE model with its interface tied rigidly to O_P, the struts acting on those six
+DOF, stiffness-proportional structural damping ``C = beta K``, and a sparse complex
+solve per frequency. It is slow by design (one sparse factorisation per frequency) and
+meant for verification and benchmarks.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.typing import ArrayLike, NDArray
+
+from ..geometry import Hexapod
+from ..response import base_jacobian
+from ..struts import StrutModel
+from .optics import OPTICS
+from .surface_fit import fit_matrix
+
+__all__ = ["full_isolated_transmissibility", "full_los_output_matrix"]
+
+Array = NDArray[np.float64]
+CArray = NDArray[np.complex128]
+
+
+def full_los_output_matrix(
+    model: Any, P: sp.csr_matrix, vertices: dict[str, ArrayLike], sensitivity: ArrayLike
+) -> Array:
+    """Image motion per DOF of the rigid-interface model, (2, ni + 6).
+
+    Parameters
+    ----------
+    model : hexiso.telescope.TelescopeModel
+    P : (ndof, ni + 6) sparse matrix
+        ``u = P @ [u_i, q_b]`` (from ``model.rigid_interface_matrices()``).
+    vertices : dict
+        Vertex of each optic (m1, m2, detector) in {P}, m.
+    sensitivity : (2, 18) array_like
+        L_img.
+    """
+    sets = {"m1": "m1_surface", "m2": "m2_surface", "detector": "detector"}
+    vd = model.assembly.vertex_dofs
+    blocks = []
+    for optic in OPTICS:
+        verts = model.node_sets[sets[optic]]
+        F = fit_matrix(model.mesh.nodes[verts], model.node_weights[sets[optic]], vertices[optic])
+        rows = vd[verts].ravel()
+        blocks.append(np.asarray((sp.csr_matrix(F) @ P[rows]).todense()))
+    return np.asarray(np.asarray(sensitivity, float) @ np.vstack(blocks))
+
+
+def full_isolated_transmissibility(
+    K: sp.spmatrix,
+    M: sp.spmatrix,
+    hexapod: Hexapod,
+    struts: StrutModel,
+    output: ArrayLike,
+    frequencies_hz: Sequence[float],
+    beta: float,
+) -> CArray:
+    """Outputs per base motion of the full model on the isolator, (N, p, 6) complex.
+
+    Parameters
+    ----------
+    K, M : (ni + 6, ni + 6) sparse
+        The rigid-interface matrices, the six DOF of O_P last.
+    hexapod : Hexapod
+    struts : StrutModel
+    output : (p, ni + 6) array_like
+    frequencies_hz : sequence of float
+    beta : float
+        Stiffness-proportional damping coefficient, s (modal damping beta omega_j / 2).
+    """
+    n = K.shape[0]
+    J = hexapod.jacobian()
+    JB = base_jacobian(hexapod)
+    R = np.asarray(output, float)
+    out = []
+    for fq in frequencies_hz:
+        w = 2 * np.pi * float(fq)
+        z = struts.impedance(np.array([1j * w]))[0]
+        S = (J.T * z) @ J
+        rhs = np.zeros((n, 6), complex)
+        rhs[n - 6 :] = (J.T * z) @ JB
+        strut = sp.coo_matrix(S)
+        strut = sp.csr_matrix((strut.data, (strut.row + n - 6, strut.col + n - 6)), shape=(n, n))
+        D = ((1 + 1j * w * beta) * K - w**2 * M + strut).tocsc()
+        # Complex symmetric: SuperLU in symmetric mode with a minimum-degree ordering of
+        # A + A^T (tens of times faster than the default column ordering here), then one
+        # step of iterative refinement.
+        lu = spla.splu(
+            D, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
+        )
+        x = lu.solve(rhs)
+        x += lu.solve(rhs - D @ x)
+        out.append(R @ x)
+    return np.asarray(out)
