@@ -40,6 +40,7 @@ from .errors import InputError, OptimizationError
 from .geometry import Hexapod
 from .modal import DOF_NAMES
 from .payload import RigidPayload
+from .reference import NOTE_TABLE1, NOTE_TABLE2_HZ
 
 __all__ = [
     "BAND_RULES",
@@ -110,32 +111,6 @@ OBJECTIVE_GROUPS: dict[str, tuple[str, ...]] = {
 #: Stiffness rules: ``lowest`` puts the lowest frequency at f_lo; ``centre`` puts the
 #: band's geometric centre sqrt(f_lo f_hi) at the spectrum's sqrt(f_min f_max).
 BAND_RULES: tuple[str, ...] = ("lowest", "centre")
-
-#: The note's Table 1 designs, as published (seed note, Table 1).
-NOTE_TABLE1: dict[str, dict[str, float]] = {
-    "note-ldi": {
-        "payload_radius": 0.178,
-        "base_radius": 0.200,
-        "payload_pair_angle_deg": 0.0,
-        "base_pair_angle_deg": 120.0,
-        "height": 0.0951,
-        "stiffness": 546.4,
-    },
-    "note-di": {
-        "payload_radius": 0.178,
-        "base_radius": 0.200,
-        "payload_pair_angle_deg": 40.0,
-        "base_pair_angle_deg": 140.0,
-        "height": 0.0956,
-        "stiffness": 596.9,
-    },
-}
-#: The note's Table 2 frequencies of those designs, Hz (seed note, Table 2). They do not
-#: follow from Table 1 with any rigid payload (equations.md section 6).
-NOTE_TABLE2_HZ: dict[str, tuple[float, ...]] = {
-    "note-ldi": (1.00, 1.00, 1.92, 1.92, 1.93, 1.95),
-    "note-di": (1.05, 1.05, 2.04, 2.18, 2.18, 2.18),
-}
 
 _PHI, _THETA = "payload_pair_angle_deg", "base_pair_angle_deg"
 _FLAT_ANGLES = f"{_PHI} + {_THETA}"

@@ -124,6 +124,4 @@ def note_design(
     t = dict(table[name])
     k = t.pop("stiffness")
     hexapod = Hexapod.symmetric(**t)
-    return parse_design(
-        design_to_dict(hexapod, payload or reference_payload(), k, damping)
-    )
+    return parse_design(design_to_dict(hexapod, payload or reference_payload(), k, damping))
