@@ -44,17 +44,19 @@ def plot_mesh(
     -------
     ax
     """
-    import matplotlib.pyplot as plt
+    from matplotlib import colormaps
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Rectangle
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     if ax is None:
-        fig = plt.figure(figsize=(7, 7))
+        fig = Figure(figsize=(7, 7))
         ax = fig.add_subplot(projection="3d")
     p = np.array(model.mesh.nodes, dtype=float)
     if mode is not None:
         p = p + scale * mode[model.assembly.vertex_dofs]
     faces, part = boundary_faces(model.mesh.tets, model.mesh.tet_part)
-    cmap = plt.get_cmap("tab10")
+    cmap = colormaps["tab10"]
     col = Poly3DCollection(
         p[faces], facecolors=cmap(part % 10), edgecolors="k", linewidths=0.1, alpha=1.0
     )
@@ -68,7 +70,7 @@ def plot_mesh(
     ax.set_ylabel("y, m")
     ax.set_zlabel("z, m")
     handles = [
-        plt.Rectangle((0, 0), 1, 1, color=cmap(i % 10)) for i in range(len(model.mesh.part_names))
+        Rectangle((0, 0), 1, 1, color=cmap(i % 10)) for i in range(len(model.mesh.part_names))
     ]
     ax.legend(handles, model.mesh.part_names, loc="upper left", fontsize=7)
     return ax
