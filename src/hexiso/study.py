@@ -1860,18 +1860,27 @@ def _plot_transmissibility_pair(
 
 
 # ----------------------------------------------------------------------------- jitter
+#: Lower edge of the illustrative microvibration spectrum, Hz.
+MICROVIBRATION_FMIN_HZ = 5.0
+
+
 def default_base_psd(fmin_hz: float = 0.1, fmax_hz: float = 1000.0) -> Any:
-    """An illustrative base-acceleration PSD: white, 1 mg RMS per translation and
-    1e-6 rad/s^2 RMS per rotation over the analysis band (the note gives no spectrum;
-    bring your own with a ``[psd]`` section)."""
+    """An illustrative microvibration base-acceleration PSD.
+
+    White from :data:`MICROVIBRATION_FMIN_HZ` (5 Hz) to ``fmax_hz`` at 1 mg RMS per
+    translation and 1e-6 rad/s^2 RMS per rotation (the amplitudes of note Table 3), and
+    nothing below 5 Hz: that band belongs to the attitude control and the fast steering
+    mirror, not to the microvibration sources (reaction wheels, cryocoolers) an isolator
+    is for. The note gives no spectrum; bring your own with a ``[psd]`` section.
+    """
     from .response import BasePSD
     from .units import MILLI_G
 
-    band = fmax_hz - fmin_hz
-    f = np.array([fmin_hz, fmax_hz])
-    values = np.column_stack(
-        [np.full(2, MILLI_G**2 / band)] * 3 + [np.full(2, (1e-6) ** 2 / band)] * 3
-    )
+    lo = max(MICROVIBRATION_FMIN_HZ, fmin_hz)
+    band = fmax_hz - lo
+    f = np.array([fmin_hz, lo * (1 - 1e-9), lo, fmax_hz])
+    on = np.array([0.0, 0.0, 1.0, 1.0])
+    values = np.column_stack([on * MILLI_G**2 / band] * 3 + [on * (1e-6) ** 2 / band] * 3)
     return BasePSD(f, values)
 
 
@@ -2023,8 +2032,9 @@ def jitter_step(ctx: StudyContext) -> StepResult:
         "the `[psd]` table of the design file"
         if ctx.inputs.psd is not None
         else (
-            "an illustrative white base acceleration, 1 mg RMS per translation and 1e-6 rad/s^2 "
-            "RMS per rotation over the band (the note gives no spectrum)"
+            "an illustrative microvibration spectrum: white from 5 Hz to the top of the band, "
+            "1 mg RMS per translation and 1e-6 rad/s^2 RMS per rotation, nothing below 5 Hz "
+            "(the note gives no spectrum)"
         )
     )
     text: tuple[str, ...] = (
@@ -2048,10 +2058,12 @@ def jitter_step(ctx: StudyContext) -> StepResult:
             + " (its lateral modes rock the telescope).",
         )
     highlights = (
-        f"Line of sight (note Fig. 5): without isolator the peak is {tx_peak:.3g} arcsec "
-        f"class at the first telescope mode {first:.0f} Hz ({first_part}); at 100 Hz the "
-        f"optimal isolator cuts the tx LOS from {at('tx', 'none', 100):.2e} to "
-        f"{at('tx', 'optimal', 100):.2e} arcsec.",
+        f"Line of sight (note Fig. 5): without isolator the tx case peaks at "
+        f"{float(np.max(los.los_arcsec('tx', 'none'))):.3g} arcsec at {none_peak_f:.0f} Hz "
+        f"(first telescope mode {first:.0f} Hz, {first_part}); at 100 Hz the optimal "
+        f"isolator cuts the tx LOS from {at('tx', 'none', 100):.2e} to "
+        f"{at('tx', 'optimal', 100):.2e} arcsec, the cubic one to "
+        f"{at('tx', 'cubic', 100):.2e}.",
         f"RMS jitter ({'[psd]' if ctx.inputs.psd is not None else 'illustrative PSD'}): "
         + ", ".join(f"{k} {v:.3g}" for k, v in rnd.rms_arcsec.items())
         + f" arcsec against {js.requirement_arcsec:g} arcsec.",
