@@ -11,14 +11,12 @@ frequency and the LOS difference.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import time
 
 import numpy as np
 
 from hexiso.commands.jitter import default_optimal_design
-from hexiso.optomech.coupled import isolated_transmissibility
-from hexiso.optomech.direct import full_isolated_transmissibility, full_los_output_matrix
+from hexiso.optomech.direct import reduced_and_full
 from hexiso.optomech.jitter import Isolator, JitterSettings, analysis_from_telescope
 from hexiso.reference import note_design
 from hexiso.superelement import Superelement
@@ -60,27 +58,9 @@ def main() -> None:
     )
 
     # Direct solve of the full model, same damping (C = beta K) in both models.
-    beta = 2 * 0.005 / (2 * np.pi * se.modal_frequencies_hz[0])
-    iso = isolators["optimal"]
-    reduced = analysis.models["optimal"]
-    C = np.zeros_like(reduced.damping)
-    C[6:, 6:] = np.diag(beta * (2 * np.pi * se.modal_frequencies_hz) ** 2)
-    reduced = dataclasses.replace(reduced, damping=C)
-    K, M, P = model.rigid_interface_matrices()
-    d = model.design
-    verts = {
-        "m1": (0, 0, d.m1_vertex_z),
-        "m2": (0, 0, d.m2_vertex_z),
-        "detector": (0, 0, d.focal_plane_z),
-    }
-    R = full_los_output_matrix(model, P, verts, analysis.sensitivity)
     fd = np.array([2.0, 30.0, float(se.modal_frequencies_hz[0]), 450.0])
-    t = time.perf_counter()
-    full = full_isolated_transmissibility(K, M, iso.hexapod, iso.struts, R, fd, beta)
-    t_full = (time.perf_counter() - t) / fd.size
-    t = time.perf_counter()
-    red = isolated_transmissibility(reduced, fd)
-    t_red = (time.perf_counter() - t) / fd.size
+    red, full, sec = reduced_and_full(model, se, isolators["optimal"], fd)
+    t_full, t_red = sec["full"], sec["reduced"]
     print(
         f"direct full-model solve: {t_full:.2f} s per frequency; reduced: "
         f"{t_red * 1e6:.0f} us per frequency; ratio {t_full / t_red:.3g}"

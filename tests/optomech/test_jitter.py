@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 
 from hexiso import InputError
 from hexiso.optomech.coupled import OpticalSurface, isolated_transmissibility
-from hexiso.optomech.direct import full_isolated_transmissibility, full_los_output_matrix
+from hexiso.optomech.direct import reduced_and_full
 from hexiso.optomech.fsm import FastSteeringMirror
 from hexiso.optomech.jitter import (
     Isolator,
@@ -104,29 +102,10 @@ def test_schur_fast_path_equals_generic_solve(analysis):
 
 def test_reduced_los_matches_direct_full_model(telescope_model, telescope_superelement, isolators):
     # Issue check: direct solve of the full model vs the reduced model, LOS within 1 %
-    # below 500 Hz. Same damping in both: C = beta K (Rayleigh), which the Craig-Bampton
-    # reduction carries exactly as beta omega_j^2 on the modal diagonal.
-    model, se = telescope_model, telescope_superelement
-    beta = 2 * 0.005 / (2 * np.pi * se.modal_frequencies_hz[0])  # 0.5 % at the first mode
-    iso = isolators["optimal"]
-    analysis = analysis_from_telescope(
-        model.design, se, {"optimal": iso}, JitterSettings(modal_damping=0.0)
-    )
-    reduced = analysis.models["optimal"]
-    C = np.zeros_like(reduced.damping)
-    C[6:, 6:] = np.diag(beta * (2 * np.pi * se.modal_frequencies_hz) ** 2)
-    reduced = dataclasses.replace(reduced, damping=C)
-    K, M, P = model.rigid_interface_matrices()
-    d = model.design
-    vertices = {
-        "m1": (0, 0, d.m1_vertex_z),
-        "m2": (0, 0, d.m2_vertex_z),
-        "detector": (0, 0, d.focal_plane_z),
-    }
-    R = full_los_output_matrix(model, P, vertices, analysis.sensitivity)
-    f = np.array([1.5, 30.0, float(se.modal_frequencies_hz[0]) * 0.97, 420.0])
-    full = full_isolated_transmissibility(K, M, iso.hexapod, iso.struts, R, f, beta)
-    red = isolated_transmissibility(reduced, f)
+    # below 500 Hz (same Rayleigh damping in both, see reduced_and_full).
+    se = telescope_superelement
+    f = [1.5, 30.0, float(se.modal_frequencies_hz[0]) * 0.97, 420.0]
+    red, full, _ = reduced_and_full(telescope_model, se, isolators["optimal"], f)
     for case in (0, 3):  # tx and rx: the load cases with line of sight
         a = np.linalg.norm(full[:, :, case], axis=1)
         b = np.linalg.norm(red[:, :, case], axis=1)

@@ -9,7 +9,7 @@ meant for verification and benchmarks.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -18,19 +18,19 @@ import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
 from ..geometry import Hexapod
-from ..response import base_jacobian
+from ..response import IsolatorModel, base_jacobian
 from ..struts import StrutModel
 from .optics import OPTICS
 from .surface_fit import fit_matrix
 
-__all__ = ["full_isolated_transmissibility", "full_los_output_matrix"]
+__all__ = ["full_isolated_transmissibility", "full_los_output_matrix", "reduced_and_full"]
 
 Array = NDArray[np.float64]
 CArray = NDArray[np.complex128]
 
 
 def full_los_output_matrix(
-    model: Any, P: sp.csr_matrix, vertices: dict[str, ArrayLike], sensitivity: ArrayLike
+    model: Any, P: sp.csr_matrix, vertices: Mapping[str, ArrayLike], sensitivity: ArrayLike
 ) -> Array:
     """Image motion per DOF of the rigid-interface model, (2, ni + 6).
 
@@ -61,7 +61,7 @@ def full_isolated_transmissibility(
     hexapod: Hexapod,
     struts: StrutModel,
     output: ArrayLike,
-    frequencies_hz: Sequence[float],
+    frequencies_hz: ArrayLike,
     beta: float,
 ) -> CArray:
     """Outputs per base motion of the full model on the isolator, (N, p, 6) complex.
@@ -73,7 +73,7 @@ def full_isolated_transmissibility(
     hexapod : Hexapod
     struts : StrutModel
     output : (p, ni + 6) array_like
-    frequencies_hz : sequence of float
+    frequencies_hz : (N,) array_like
     beta : float
         Stiffness-proportional damping coefficient, s (modal damping beta omega_j / 2).
     """
@@ -82,7 +82,7 @@ def full_isolated_transmissibility(
     JB = base_jacobian(hexapod)
     R = np.asarray(output, float)
     out = []
-    for fq in frequencies_hz:
+    for fq in np.atleast_1d(np.asarray(frequencies_hz, float)):
         w = 2 * np.pi * float(fq)
         z = struts.impedance(np.array([1j * w]))[0]
         S = (J.T * z) @ J
@@ -101,3 +101,67 @@ def full_isolated_transmissibility(
         x += lu.solve(rhs - D @ x)
         out.append(R @ x)
     return np.asarray(out)
+
+
+def reduced_and_full(
+    model: Any,
+    superelement: Any,
+    isolator: Any,
+    frequencies_hz: Sequence[float],
+    damping_ratio: float = 0.005,
+) -> tuple[CArray, CArray, dict[str, float]]:
+    """The same isolated line of sight from the reduced and from the full model.
+
+    Both models get the same damping, ``C = beta K`` with beta chosen for
+    ``damping_ratio`` at the first fixed-interface mode: the Craig-Bampton reduction
+    carries it exactly as ``beta omega_j^2`` on its modal diagonal, so the two differ
+    only by the truncation of the modes.
+
+    Parameters
+    ----------
+    model : hexiso.telescope.TelescopeModel
+    superelement : hexiso.superelement.Superelement
+        Its reduction.
+    isolator : hexiso.optomech.jitter.Isolator
+    frequencies_hz : sequence of float
+    damping_ratio : float
+
+    Returns
+    -------
+    reduced, full : (N, 2, 6) complex ndarray
+        Image motion dx, dy (m) per unit base motion at O_B.
+    seconds : dict
+        Wall time per frequency of each (``reduced``, ``full``).
+    """
+    import dataclasses
+    import time
+
+    from .coupled import isolated_transmissibility
+    from .jitter import JitterSettings, analysis_from_telescope
+
+    se = superelement
+    beta = 2 * damping_ratio / (2 * np.pi * se.modal_frequencies_hz[0])
+    analysis = analysis_from_telescope(
+        model.design, se, {"optimal": isolator}, JitterSettings(modal_damping=0.0)
+    )
+    reduced = analysis.models["optimal"]
+    assert isinstance(reduced, IsolatorModel)
+    C = np.zeros_like(reduced.damping)
+    C[6:, 6:] = np.diag(beta * (2 * np.pi * se.modal_frequencies_hz) ** 2)
+    reduced = dataclasses.replace(reduced, damping=C)
+    K, M, P = model.rigid_interface_matrices()
+    d = model.design
+    vertices = {
+        "m1": (0.0, 0.0, d.m1_vertex_z),
+        "m2": (0.0, 0.0, d.m2_vertex_z),
+        "detector": (0.0, 0.0, d.focal_plane_z),
+    }
+    R = full_los_output_matrix(model, P, vertices, analysis.sensitivity)
+    f = np.asarray(frequencies_hz, float)
+    t = time.perf_counter()
+    full = full_isolated_transmissibility(K, M, isolator.hexapod, isolator.struts, R, f, beta)
+    t_full = (time.perf_counter() - t) / f.size
+    t = time.perf_counter()
+    red = isolated_transmissibility(reduced, f)
+    t_red = (time.perf_counter() - t) / f.size
+    return red, full, {"reduced": t_red, "full": t_full}
