@@ -423,7 +423,12 @@ def _fill(study: StudyResult, root: Path) -> None:
             keys.add(fig.key)
             pngs[fig.key] = _figure_bytes(fig, "png")
             _write(root / "figures" / f"{fig.key}.png", pngs[fig.key])
+            # The layout is settled by the first save: keep it for the SVG (the layout
+            # engine would lay out every tick label again).
+            engine = fig.figure.get_layout_engine()
+            fig.figure.set_layout_engine("none")
             _write(root / "figures" / f"{fig.key}.svg", _figure_bytes(fig, "svg"))
+            fig.figure.set_layout_engine(engine)
     tables = [t for rec in study.records for t in rec.result.tables]
     tables.append(study.timing_table())
     tkeys = [t.key for t in tables]

@@ -71,6 +71,8 @@ def plot_los_panels(
     -------
     matplotlib.figure.Figure
     """
+    from matplotlib.ticker import LogLocator, NullLocator
+
     confs = list(configurations or los.configurations)
     fig = _figure(figsize=(11.0, 11.5), layout="constrained")
     axes = fig.subplots(3, 2, sharex=True)
@@ -114,8 +116,14 @@ def plot_los_panels(
             title += f" ({amp.amplitude:g} {amp.unit})"
         ax.set_title(title, fontsize=10)
         ax.set_ylabel(ylabel)
-        ax.set_ylim(bottom=lo)
-        ax.grid(True, which="both", lw=0.3, alpha=0.5)
+        ax.set_ylim(bottom=lo, top=None if not small else lo * 100)
+        # A few decades per tick: laying out hundreds of minor log ticks would cost
+        # seconds per figure and add nothing to a curve spanning ten decades.
+        ax.yaxis.set_major_locator(LogLocator(base=10.0, numticks=7))
+        ax.yaxis.set_minor_locator(NullLocator())
+        ax.xaxis.set_major_locator(LogLocator(base=10.0, numticks=6))
+        ax.xaxis.set_minor_locator(NullLocator())
+        ax.grid(True, which="major", lw=0.3, alpha=0.5)
     for ax in axes[-1]:
         ax.set_xlabel("frequency (Hz)")
     axes[0, 0].legend(fontsize=8, loc="lower left")
