@@ -482,9 +482,10 @@ def check_interface_fit(isolators: Mapping[str, Isolator], telescope_design: Any
         p = iso.hexapod.payload_joints
         r = np.hypot(p[:, 0], p[:, 1])
         if np.any(r < lo - 1e-9) or np.any(r > hi + 1e-9) or np.any(np.abs(p[:, 2]) > 1e-9):
+            outside = np.maximum(lo - r, r - hi)  # > 0 outside the ring
             raise InputError(
                 f"{name}.hexapod.payload_radius",
-                round(float(np.max(np.abs(r - 0.5 * (lo + hi)) + 0.5 * (lo + hi))), 6),
+                round(float(r[int(np.argmax(outside))]), 6),
                 f"payload joints on the telescope interface ring: radius {lo * 1e3:g} to "
                 f"{hi * 1e3:g} mm in the plane z = 0 of {{P}}",
             )

@@ -22,6 +22,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from hexiso.errors import InputError
+from hexiso.reference import REFERENCE_PAYLOAD as _REFERENCE
 from hexiso.telescope import fem
 from hexiso.telescope.design import TelescopeDesign, default_design
 from hexiso.telescope.eigen import Factor, eigenmodes, factorize
@@ -37,12 +38,13 @@ __all__ = [
 
 Progress = Callable[[str], None]
 
-#: The seed note's payload (equations.md section 6): mass kg, inertia about the CoM
-#: kg m^2 (Ixx, Iyy, Izz), CoM height above the payload joint plane m.
+#: The note's reference payload (:data:`hexiso.reference.REFERENCE_PAYLOAD`) in the form
+#: the telescope checks use: mass kg, inertia about the CoM kg m^2 (Ixx, Iyy, Izz), CoM
+#: height above the payload joint plane m.
 REFERENCE_PAYLOAD: dict[str, Any] = {
-    "mass": 14.233,
-    "inertia": (0.19728, 0.19728, 0.20323),
-    "com_height": 0.03592,
+    "mass": _REFERENCE["mass"],
+    "inertia": tuple(_REFERENCE["inertia"]),
+    "com_height": _REFERENCE["center_of_mass"][2],
 }
 
 #: Node sets recovered by the superelement.
