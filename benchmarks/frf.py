@@ -3,7 +3,7 @@
 Prints the vectorised time (batched numpy.linalg.solve over a (2000, 6, 6) stack) and
 the ratio against a per-frequency numpy.linalg.solve loop measured in the same run, for
 the spring-damper and the D-strut versions of the note's cubic design (Table 4 with the
-reference payload). The issue's target is under 20 ms for the vectorised evaluation.
+reference payload). The target is under 20 ms for the vectorised evaluation.
 
 Run: .venv/bin/python benchmarks/frf.py
 """

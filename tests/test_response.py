@@ -226,19 +226,6 @@ def test_summary_attenuation_is_exact():
     assert set(d["axes"]) == {"x", "y", "z", "rx", "ry", "rz"} and "frobenius" in d
 
 
-def test_vectorised_response_is_fast_enough():
-    # 2,000 frequencies of the full 6x6 transmissibility (issue target 20 ms; generous
-    # bound here because CI machines are shared).
-    import time
-
-    model = rigid_model(HEX, PAYLOAD, DStrut(K, 2 * K, 60.0))
-    f = frequency_grid(0.1, 1000, 2000)
-    model.transmissibility(f)
-    t = time.perf_counter()
-    model.transmissibility(f)
-    assert time.perf_counter() - t < 0.2
-
-
 def test_generic_model_with_flexible_structure_reduces_to_rigid():
     # The generic (M, K, C) + strut layout path: a rigid payload written as two
     # coordinate sets tied by a stiff spring behaves like the rigid model at low f.

@@ -101,7 +101,7 @@ def test_schur_fast_path_equals_generic_solve(analysis):
 
 
 def test_reduced_los_matches_direct_full_model(telescope_model, telescope_superelement, isolators):
-    # Issue check: direct solve of the full model vs the reduced model, LOS within 1 %
+    # Requirement: direct solve of the full model vs the reduced model, LOS within 1 %
     # below 500 Hz (same Rayleigh damping in both, see reduced_and_full).
     se = telescope_superelement
     f = [1.5, 30.0, float(se.modal_frequencies_hz[0]) * 0.97, 420.0]

@@ -13,7 +13,7 @@ from hexiso.errors import ConfigError, GeometryError, HexisoError, InputError
 from hexiso.telescope import CassegrainPrescription, default_design, load_design
 from hexiso.telescope.geometry import mesh_telescope
 
-# the note's payload (equations.md section 6) and the issue's tolerances
+# the note's payload (equations.md section 6) and the required tolerances
 REF_MASS, REF_I, REF_H = 14.233, np.array([0.19728, 0.19728, 0.20323]), 0.03592
 
 
@@ -79,7 +79,7 @@ def test_toml_section(tmp_path):
 
 
 def test_default_telescope_mass_properties(coarse_model):
-    # the issue asks for 3% / 10% / 5 mm; the default design holds 1% / 2% / 1 mm so that
+    # the requirement is 3% / 10% / 5 mm; the default design holds 1% / 2% / 1 mm so that
     # the flexible isolator modes stay close to the note's Table 5
     mp = coarse_model.mass_properties()
     assert mp.mass == pytest.approx(REF_MASS, rel=0.01)
