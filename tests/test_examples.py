@@ -36,3 +36,16 @@ def test_readme_python_example_runs(capsys):
         exec(compile(block, "README.md", "exec"), {})
     out = capsys.readouterr().out
     assert "2.9" in out and "peak_frequency_hz" in out
+
+
+def test_user_guide_python_examples_run(tmp_path, monkeypatch, capsys):
+    # The user guide's API examples (the study example is run by tests/test_report.py).
+    monkeypatch.chdir(tmp_path)
+    text = (ROOT / "docs" / "user-guide.md").read_text()
+    blocks = [
+        b for b in re.findall(r"```python\n(.*?)```", text, flags=re.S) if "run_study" not in b
+    ]
+    assert len(blocks) >= 2
+    for block in blocks:
+        exec(compile(block, "docs/user-guide.md", "exec"), {})
+    assert "1.59" in capsys.readouterr().out
