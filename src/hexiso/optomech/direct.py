@@ -44,12 +44,14 @@ def full_los_output_matrix(
     sensitivity : (2, 18) array_like
         L_img.
     """
-    sets = {"m1": "m1_surface", "m2": "m2_surface", "detector": "detector"}
+    from .jitter import SURFACE_SETS
+
     vd = model.assembly.vertex_dofs
     blocks = []
     for optic in OPTICS:
-        verts = model.node_sets[sets[optic]]
-        F = fit_matrix(model.mesh.nodes[verts], model.node_weights[sets[optic]], vertices[optic])
+        name = SURFACE_SETS[optic]
+        verts = model.node_sets[name]
+        F = fit_matrix(model.mesh.nodes[verts], model.node_weights[name], vertices[optic])
         rows = vd[verts].ravel()
         blocks.append(np.asarray((sp.csr_matrix(F) @ P[rows]).todense()))
     return np.asarray(np.asarray(sensitivity, float) @ np.vstack(blocks))
@@ -137,7 +139,7 @@ def reduced_and_full(
     import time
 
     from .coupled import isolated_transmissibility
-    from .jitter import JitterSettings, analysis_from_telescope
+    from .jitter import JitterSettings, analysis_from_telescope, optic_vertices
 
     se = superelement
     beta = 2 * damping_ratio / (2 * np.pi * se.modal_frequencies_hz[0])
@@ -150,13 +152,7 @@ def reduced_and_full(
     C[6:, 6:] = np.diag(beta * (2 * np.pi * se.modal_frequencies_hz) ** 2)
     reduced = dataclasses.replace(reduced, damping=C)
     K, M, P = model.rigid_interface_matrices()
-    d = model.design
-    vertices = {
-        "m1": (0.0, 0.0, d.m1_vertex_z),
-        "m2": (0.0, 0.0, d.m2_vertex_z),
-        "detector": (0.0, 0.0, d.focal_plane_z),
-    }
-    R = full_los_output_matrix(model, P, vertices, analysis.sensitivity)
+    R = full_los_output_matrix(model, P, optic_vertices(model.design), analysis.sensitivity)
     f = np.asarray(frequencies_hz, float)
     t = time.perf_counter()
     full = full_isolated_transmissibility(K, M, isolator.hexapod, isolator.struts, R, f, beta)

@@ -56,6 +56,7 @@ __all__ = [
     "analysis_from_telescope",
     "build_jitter_analysis",
     "check_interface_fit",
+    "optic_vertices",
     "surfaces_from_superelement",
 ]
 
@@ -470,6 +471,16 @@ def surfaces_from_superelement(se: Any, vertices: Mapping[str, ArrayLike]) -> li
     return out
 
 
+def optic_vertices(telescope_design: Any) -> dict[str, tuple[float, float, float]]:
+    """The vertices of M1, M2 and the focal plane on the axis, in {P}, m."""
+    d = telescope_design
+    return {
+        "m1": (0.0, 0.0, float(d.m1_vertex_z)),
+        "m2": (0.0, 0.0, float(d.m2_vertex_z)),
+        "detector": (0.0, 0.0, float(d.focal_plane_z)),
+    }
+
+
 def check_interface_fit(isolators: Mapping[str, Isolator], telescope_design: Any) -> None:
     """Refuse an isolator whose payload joints do not land on the telescope's interface.
 
@@ -513,12 +524,7 @@ def analysis_from_telescope(
     """
     check_interface_fit(isolators, telescope_design)
     d = telescope_design
-    vertices = {
-        "m1": (0.0, 0.0, d.m1_vertex_z),
-        "m2": (0.0, 0.0, d.m2_vertex_z),
-        "detector": (0.0, 0.0, d.focal_plane_z),
-    }
-    surfaces = surfaces_from_superelement(superelement, vertices)
+    surfaces = surfaces_from_superelement(superelement, optic_vertices(d))
     optics = CassegrainOptics.from_prescription(d.prescription)
     return build_jitter_analysis(
         superelement.mass,
