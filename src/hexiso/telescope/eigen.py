@@ -244,10 +244,17 @@ def eigenmodes(
 
 
 def _m_orthonormalize(
-    X: NDArray[np.float64], M: sp.spmatrix, drop: float = 1e-10
+    X: NDArray[np.float64],
+    M: sp.spmatrix,
+    drop: float = 1e-10,
+    MX: NDArray[np.float64] | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """An M-orthonormal basis of the columns of X (rank-deficient directions dropped)."""
-    MX = np.asarray(M @ X)
+    """An M-orthonormal basis of the columns of X (rank-deficient directions dropped).
+
+    ``MX``, if given, is M @ X (saves the product).
+    """
+    if MX is None:
+        MX = np.asarray(M @ X)
     G = X.T @ MX
     G = 0.5 * (G + G.T)
     w, U = np.linalg.eigh(G)
@@ -288,33 +295,41 @@ def _block_shift_invert(
     rng = np.random.default_rng(seed)
     want = n_modes
     lam_max = None if f_max is None else (2.0 * math.pi * f_max) ** 2
-    b = int(min(max(16, (want or 48) // 3), 48, max(1, n // 4)))
+    b = int(min(max(12, (want or 36) // 3), 48, max(1, n // 4)))
     m_cap = min(n - 1, max(4 * cap, 200))
     X, MX = _m_orthonormalize(rng.standard_normal((n, b)), M)
-    Vs: list[NDArray[np.float64]] = []
-    MVs: list[NDArray[np.float64]] = []
+    # the basis V and M V as the leading m columns of Fortran-ordered buffers (grown
+    # geometrically), so that each projection is one GEMM over the whole basis
+    Vbuf = np.empty((n, 0), order="F")
+    MVbuf = np.empty((n, 0), order="F")
+    m = 0
     H = np.zeros((0, 0))
     while True:
         W = factor.solve(MX)
+        k0, bj = m, X.shape[1]
+        if k0 + bj > Vbuf.shape[1]:
+            cap_v = min(max(k0 + bj, 3 * Vbuf.shape[1] // 2, 8 * b), m_cap + b)
+            Vnew = np.empty((n, max(cap_v, k0 + bj)), order="F")
+            MVnew = np.empty_like(Vnew, order="F")
+            Vnew[:, :k0] = Vbuf[:, :k0]
+            MVnew[:, :k0] = MVbuf[:, :k0]
+            Vbuf, MVbuf = Vnew, MVnew
+            del Vnew, MVnew
+        m = k0 + bj
+        Vbuf[:, k0:m] = X
+        MVbuf[:, k0:m] = MX
+        V, MV = Vbuf[:, :m], MVbuf[:, :m]
         # H = V^T M S V, extended by the new block's row and column (S is M-symmetric)
-        hb = [MVj.T @ W for MVj in MVs]  # coupling of earlier blocks to S X
-        Vs.append(X)
-        MVs.append(MX)
-        m = sum(v.shape[1] for v in Vs)
+        Hc = MV.T @ W  # (m, bj): coupling of the whole basis to S X
         Hn = np.zeros((m, m))
-        k0 = H.shape[0]
         Hn[:k0, :k0] = H
-        Hn[k0:, k0:] = MX.T @ W
-        if hb:
-            C = np.vstack(hb)
-            Hn[:k0, k0:] = C
-            Hn[k0:, :k0] = C.T
+        Hn[:, k0:] = Hc
+        Hn[k0:, :k0] = Hc[:k0].T
         H = 0.5 * (Hn + Hn.T)
-        # the next block: S X orthogonalised (twice) against the basis
-        Z = W
-        for _ in range(2):
-            for Vj, MVj in zip(Vs, MVs, strict=True):
-                Z = Z - Vj @ (MVj.T @ Z)
+        # the next block: S X orthogonalised (twice, classical Gram-Schmidt) against the
+        # basis; the first pass reuses the coefficients Hc = V^T M (S X)
+        Z = W - V @ Hc
+        Z -= V @ (MV.T @ Z)
         MZ = np.asarray(M @ Z)
         G = Z.T @ MZ
         theta, Y = np.linalg.eigh(H)
@@ -341,19 +356,13 @@ def _block_shift_invert(
             raise InputError(
                 "n_modes/f_max", (n_modes, f_max), f"fewer modes (no convergence in {m} vectors)"
             )
-        X, MX = _m_orthonormalize(Z, M)
+        X, MX = _m_orthonormalize(Z, M, MX=MZ)
         if X.shape[1] == 0:  # an invariant subspace: go on with a random block
             Z = rng.standard_normal((n, b))
             for _ in range(2):
-                for Vj, MVj in zip(Vs, MVs, strict=True):
-                    Z = Z - Vj @ (MVj.T @ Z)
+                Z -= V @ (MV.T @ Z)
             X, MX = _m_orthonormalize(Z, M)
-    Yk = Y[:, :k_out]
-    x = np.zeros((n, k_out))
-    r0 = 0
-    for Vj in Vs:
-        x += Vj @ Yk[r0 : r0 + Vj.shape[1]]
-        r0 += Vj.shape[1]
+    x = np.ascontiguousarray(V @ Y[:, :k_out])
     lam_out = lam[:k_out]
     order = np.argsort(lam_out)
     f = np.sqrt(np.clip(lam_out[order], 0.0, None)) / (2.0 * math.pi)
