@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from hexiso import Hexapod, IsolationSystem, RigidPayload
 from hexiso import closed_form as cf
+from hexiso.analysis import closed_form_frequencies
 
 RTOL = 1e-9
 
@@ -41,22 +42,7 @@ def designs(draw, decoupled: bool | None = None):
 
 
 def _closed(system: IsolationSystem) -> dict[str, np.ndarray]:
-    p = system.hexapod.parameters
-    pl = system.payload
-    ixx, iyy, izz = np.diag(pl.inertia)
-    return cf.natural_frequencies(
-        p.payload_radius,
-        p.base_radius,
-        p.phi,
-        p.theta,
-        p.height,
-        system.stiffness[0],
-        pl.mass,
-        ixx,
-        iyy,
-        izz,
-        pl.com_height,
-    )
+    return closed_form_frequencies(system)
 
 
 def _numeric_hz(system: IsolationSystem) -> np.ndarray:

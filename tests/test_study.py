@@ -23,23 +23,8 @@ from hexiso.study import (
     run_study,
 )
 
-CUBIC = """
-[hexapod]
-payload_radius = 0.178
-base_radius = 0.178
-payload_pair_angle_deg = 0.0
-base_pair_angle_deg = 120.0
-height = 0.1259
-
-[struts]
-stiffness = 710.0
-damping = 0.0
-
-[payload]
-mass = 14.233
-center_of_mass = [0.0, 0.0, 0.03592]
-inertia = [0.19728, 0.19728, 0.20323]
-"""
+# Note Table 4 with the reference payload, as a design file.
+CUBIC = (Path(__file__).resolve().parents[1] / "examples" / "cubic_hexapod.toml").read_text()
 
 
 def _no_telescope() -> tuple[Step, ...]:

@@ -9,10 +9,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import closed_form as cf
+from .errors import InputError
 from .modal import Modes
 from .system import IsolationSystem
 
-__all__ = ["ModesReport", "closed_form_applicable", "modes_report"]
+__all__ = ["ModesReport", "closed_form_applicable", "closed_form_frequencies", "modes_report"]
 
 Array = NDArray[np.float64]
 
@@ -26,6 +27,32 @@ def closed_form_applicable(system: IsolationSystem) -> bool:
         and np.all(system.stiffness == system.stiffness[0])
         and np.allclose(p.center_of_mass[:2], 0.0, atol=1e-15)
         and np.allclose(p.inertia, np.diag(np.diag(p.inertia)), rtol=0, atol=1e-15)
+    )
+
+
+def closed_form_frequencies(system: IsolationSystem) -> dict[str, Array]:
+    """The six frequencies of note Eqs. 5-8 (corrected) for a system, Hz.
+
+    See :func:`hexiso.closed_form.natural_frequencies`; valid when
+    :func:`closed_form_applicable` holds (the first strut's stiffness is used).
+    """
+    p = system.hexapod.parameters
+    if p is None:
+        raise InputError("hexapod", "general geometry", "a symmetric hexapod for closed forms")
+    pl = system.payload
+    ixx, iyy, izz = np.diag(pl.inertia)
+    return cf.natural_frequencies(
+        p.payload_radius,
+        p.base_radius,
+        p.phi,
+        p.theta,
+        p.height,
+        system.stiffness[0],
+        pl.mass,
+        ixx,
+        iyy,
+        izz,
+        pl.com_height,
     )
 
 
@@ -97,25 +124,8 @@ def modes_report(system: IsolationSystem) -> ModesReport:
     closed: Array | None = None
     bound: float | None = None
     if closed_form_applicable(system):
-        p = system.hexapod.parameters
-        assert p is not None
-        pl = system.payload
-        ixx, iyy, izz = np.diag(pl.inertia)
-        closed = cf.sorted_frequencies(
-            cf.natural_frequencies(
-                p.payload_radius,
-                p.base_radius,
-                p.phi,
-                p.theta,
-                p.height,
-                system.stiffness[0],
-                pl.mass,
-                ixx,
-                iyy,
-                izz,
-                pl.com_height,
-            )
-        )
+        closed = cf.sorted_frequencies(closed_form_frequencies(system))
+        ixx, iyy, izz = np.diag(system.payload.inertia)
         bound = float(cf.kappa_bound(min(ixx, iyy), izz))
     return ModesReport(
         system=system,
