@@ -22,8 +22,8 @@ import time
 import numpy as np
 import scipy.linalg
 
+from hexiso.core.payload import rigid_mass_matrix
 from hexiso.design import closed_form_kappa, numerical_kappa, symmetric_joints_batch
-from hexiso.payload import rigid_mass_matrix
 
 M, IXX, IZZ, H0 = 14.233, 0.19728, 0.20323, 0.03592  # equations.md section 6
 

@@ -20,8 +20,8 @@ import time
 import numpy as np
 import scipy.sparse.linalg as sla
 
+from hexiso.core.eigen import cholmod_available, eigenmodes
 from hexiso.telescope import build_telescope
-from hexiso.telescope.eigen import cholmod_available, eigenmodes
 
 
 def main(argv: list[str] | None = None) -> int:

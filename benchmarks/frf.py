@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from hexiso.config import load_design
+from hexiso.core.struts import DStrut, SpringDamper
+from hexiso.io.config import load_design
 from hexiso.response import frequency_grid, model_from_design
-from hexiso.struts import DStrut, SpringDamper
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 

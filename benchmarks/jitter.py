@@ -15,11 +15,11 @@ import time
 
 import numpy as np
 
-from hexiso.commands.jitter import default_optimal_design
-from hexiso.optomech.direct import reduced_and_full
-from hexiso.optomech.jitter import Isolator, JitterSettings, analysis_from_telescope
+from hexiso.cli.jitter import default_optimal_design
+from hexiso.optics.direct import reduced_and_full
+from hexiso.optics.jitter import Isolator, JitterSettings, analysis_from_telescope
 from hexiso.reference import note_design
-from hexiso.superelement import Superelement
+from hexiso.structure.superelement import Superelement
 from hexiso.telescope import build_telescope
 
 

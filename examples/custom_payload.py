@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from hexiso import Hexapod, IsolationSystem, RigidPayload
-from hexiso import closed_form as cf
+from hexiso.core import closed_form as cf
 
 # A 40 kg instrument, CoM 0.12 m above the payload joint plane, slightly asymmetric.
 payload = RigidPayload(

@@ -57,6 +57,6 @@ def telescope_model():
 @pytest.fixture(scope="session")
 def telescope_superelement(telescope_model):
     """Its Craig-Bampton superelement (modes to 3 kHz)."""
-    from hexiso.superelement import Superelement
+    from hexiso.structure.superelement import Superelement
 
     return Superelement.from_telescope(telescope_model, cutoff_hz=3000.0)

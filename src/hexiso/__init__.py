@@ -3,12 +3,12 @@
 The public API is re-exported here; see the user guide for examples.
 """
 
-from ._version import __version__
-from .errors import ConfigError, GeometryError, HexisoError, InputError
-from .geometry import Hexapod, SymmetricParameters, rotation_matrix
-from .modal import DOF_NAMES, Modes, modes
-from .payload import RigidPayload
-from .system import IsolationSystem
+from hexiso._version import __version__
+from hexiso.core.geometry import Hexapod, SymmetricParameters, rotation_matrix
+from hexiso.core.modal import DOF_NAMES, Modes, modes
+from hexiso.core.payload import RigidPayload
+from hexiso.errors import ConfigError, GeometryError, HexisoError, InputError
+from hexiso.isolator.system import IsolationSystem
 
 __all__ = [
     "DOF_NAMES",

@@ -12,8 +12,8 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from .config import DesignFile
-    from .payload import RigidPayload
+    from hexiso.core.payload import RigidPayload
+    from hexiso.io.config import DesignFile
 
 __all__ = [
     "NOTE_EQ15",
@@ -89,8 +89,8 @@ NOTE_EQ15: tuple[tuple[float, ...], ...] = (
 
 
 def reference_payload() -> RigidPayload:
-    """The reference payload as a :class:`~hexiso.payload.RigidPayload`."""
-    from .payload import RigidPayload
+    """The reference payload as a :class:`~hexiso.core.payload.RigidPayload`."""
+    from hexiso.core.payload import RigidPayload
 
     p = REFERENCE_PAYLOAD
     return RigidPayload(p["mass"], p["center_of_mass"], p["inertia"])
@@ -114,9 +114,9 @@ def note_design(
     -------
     DesignFile
     """
-    from .config import design_to_dict, parse_design
-    from .errors import InputError
-    from .geometry import Hexapod
+    from hexiso.core.geometry import Hexapod
+    from hexiso.errors import InputError
+    from hexiso.io.config import design_to_dict, parse_design
 
     table = {"cubic": NOTE_TABLE4, **NOTE_TABLE1}
     if name not in table:

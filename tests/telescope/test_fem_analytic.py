@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
+from hexiso.core.eigen import eigenmodes
 from hexiso.telescope import fem
-from hexiso.telescope.eigen import eigenmodes
 from hexiso.telescope.materials import Material
 
 AL = Material("al", E=70e9, nu=0.0, rho=2700.0)

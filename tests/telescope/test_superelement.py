@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hexiso.superelement import Superelement
+from hexiso.structure.superelement import Superelement
 
 
 def test_boundary_mass_block_is_rigid_body_mass_matrix(coarse_model, coarse_superelement):
@@ -25,7 +25,7 @@ def test_boundary_mass_block_is_rigid_body_mass_matrix(coarse_model, coarse_supe
 
 
 def test_boundary_mass_block_equals_rigid_payload(coarse_model, coarse_superelement):
-    from hexiso.payload import RigidPayload
+    from hexiso.core.payload import RigidPayload
 
     mp = coarse_model.mass_properties()
     payload = RigidPayload(mass=mp.mass, center_of_mass=mp.center_of_mass, inertia=mp.inertia)
@@ -71,7 +71,7 @@ def test_recovery_of_rigid_motion(coarse_model, coarse_superelement):
 
 
 def test_rigid_payload_superelement():
-    class Payload:  # duck type of hexiso.payload.RigidPayload
+    class Payload:  # duck type of hexiso.core.payload.RigidPayload
         def mass_matrix(self):
             M = np.diag([10.0, 10.0, 10.0, 0.2, 0.2, 0.3])
             return M

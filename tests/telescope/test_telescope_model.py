@@ -147,7 +147,7 @@ def _args(**kw):
 
 
 def test_command_json(capsys, tmp_path):
-    from hexiso.commands import telescope as cmd
+    from hexiso.cli import telescope as cmd
 
     parser = argparse.ArgumentParser()
     sub = parser.add_subparsers()
@@ -175,7 +175,7 @@ def test_command_json(capsys, tmp_path):
 
 
 def test_command_bad_input(tmp_path):
-    from hexiso.commands import telescope as cmd
+    from hexiso.cli import telescope as cmd
 
     with pytest.raises(HexisoError, match="--mesh-size"):
         cmd.run(_args(mesh_size=-1.0))

@@ -21,11 +21,11 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+from hexiso.core.eigen import Factor, eigenmodes, factorize
 from hexiso.errors import InputError
 from hexiso.reference import REFERENCE_PAYLOAD as _REFERENCE
 from hexiso.telescope import fem
 from hexiso.telescope.design import TelescopeDesign, default_design
-from hexiso.telescope.eigen import Factor, eigenmodes, factorize
 from hexiso.telescope.geometry import TelescopeMesh, mesh_telescope
 
 __all__ = [
@@ -67,8 +67,8 @@ class MassProperties:
     inertia: NDArray[np.float64]
 
     def as_payload(self) -> Any:
-        """The same properties as a :class:`hexiso.payload.RigidPayload`."""
-        from hexiso.payload import RigidPayload
+        """The same properties as a :class:`hexiso.core.payload.RigidPayload`."""
+        from hexiso.core.payload import RigidPayload
 
         return RigidPayload(
             mass=self.mass, center_of_mass=self.center_of_mass, inertia=self.inertia
@@ -281,7 +281,7 @@ class TelescopeModel:
         f_max : float, optional
             Or all modes up to this frequency, Hz.
         solver : str
-            See :func:`hexiso.telescope.eigen.factorize`.
+            See :func:`hexiso.core.eigen.factorize`.
         return_factor : bool
             Also return the factorisation of the clamped K (for static solves).
 

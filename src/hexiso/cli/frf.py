@@ -1,0 +1,220 @@
+"""``hexiso frf FILE``: transmissibility of a design, its summary and random response."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from hexiso.cli.textout import format_table, to_json
+from hexiso.core.modal import DOF_NAMES
+from hexiso.errors import InputError
+from hexiso.io.config import load_design
+from hexiso.response import (
+    BasePSD,
+    FrequencyResponse,
+    RandomResponse,
+    ResponseSettings,
+    ResponseSummary,
+    frequency_grid,
+    model_from_design,
+    random_response,
+)
+
+
+def register(sub: Any) -> None:
+    """Add the ``frf`` subcommand."""
+    p = sub.add_parser(
+        "frf",
+        help="transmissibility (frequency response) of a design file",
+        description=(
+            "The 6x6 transmissibility of the rigid payload on the hexapod: base motion at "
+            "a base point (O_B by default) to payload motion at a payload point (O_P by "
+            "default), or a force/torque on the payload to the base reaction. Per axis: "
+            "resonance peak, isolation frequency, attenuation. With a [psd] section or "
+            "--psd: RMS of the payload acceleration. Options override the [response] "
+            "section of the design file. DOF order x y z rx ry rz; SI units."
+        ),
+    )
+    p.add_argument("file", metavar="FILE", help="TOML design file")
+    p.add_argument("--fmin", type=float, default=None, help="lowest frequency, Hz (0.1)")
+    p.add_argument("--fmax", type=float, default=None, help="highest frequency, Hz (1000)")
+    p.add_argument("--points", type=int, default=None, help="log-spaced frequencies (1000)")
+    p.add_argument(
+        "--input",
+        choices=("base-motion", "payload-force"),
+        default="base-motion",
+        help="base motion to payload motion, or payload force to base reaction",
+    )
+    p.add_argument(
+        "--output-point",
+        default=None,
+        metavar="op|com|X,Y,Z",
+        help="payload point (in {P}, m) whose motion is the output / where the force acts",
+    )
+    p.add_argument(
+        "--base-point",
+        default=None,
+        metavar="ob|X,Y,Z",
+        help="base point (in {B}, m) of the base motion / of the base reaction",
+    )
+    p.add_argument(
+        "--attenuation",
+        default=None,
+        metavar="F1,F2,...",
+        help="frequencies of the attenuation summary, Hz (10,100)",
+    )
+    p.add_argument("--psd", default=None, metavar="CSV", help="base-acceleration PSD (CSV)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", default=None, metavar="PNG", help="write the diagonal plot")
+    p.add_argument("--grid", action="store_true", help="with --plot: the full 6x6 grid")
+    p.add_argument("--rms-plot", default=None, metavar="PNG", help="write the cumulative RMS")
+    p.set_defaults(handler=run)
+
+
+def _attenuation(text: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        raise InputError("--attenuation", text, "comma-separated frequencies, Hz") from None
+    if not values or any(not v > 0 for v in values):
+        raise InputError("--attenuation", text, "comma-separated frequencies > 0, Hz")
+    return values
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``hexiso frf``."""
+    design = load_design(args.file)
+    settings = ResponseSettings.from_section(design.section("response"))
+    fmin = settings.fmin_hz if args.fmin is None else args.fmin
+    fmax = settings.fmax_hz if args.fmax is None else args.fmax
+    points = settings.points if args.points is None else args.points
+    try:
+        f = frequency_grid(fmin, fmax, points)
+    except InputError as exc:
+        raise InputError(f"--{exc.field}", exc.value, exc.accepted) from None
+    att = settings.attenuation_hz if args.attenuation is None else _attenuation(args.attenuation)
+    model = model_from_design(
+        design,
+        output_point=settings.output_point if args.output_point is None else args.output_point,
+        base_point=settings.base_point if args.base_point is None else args.base_point,
+    )
+    if args.input == "payload-force":
+        response = model.force_transmissibility(f)
+    else:
+        response = model.transmissibility(f)
+    summary = response.summary(att)
+
+    psd: BasePSD | None = None
+    if args.psd is not None:
+        psd = BasePSD.from_csv(args.psd)
+    elif design.section("psd") is not None:
+        base = design.path.parent if design.path is not None else Path.cwd()
+        reader = design.section("psd")
+        assert reader is not None
+        psd = BasePSD.from_section(reader, base)
+    random = None
+    if psd is not None and args.input == "base-motion":
+        random = random_response(response, psd)
+
+    if args.plot:
+        from hexiso.response.plots import (
+            plot_transmissibility,
+            plot_transmissibility_grid,
+            save_png,
+        )
+
+        if args.grid:
+            fig, _ = plot_transmissibility_grid(response)
+        else:
+            fig, _ = plot_transmissibility(response, summary=summary)
+        save_png(fig, args.plot)
+    if args.rms_plot:
+        if random is None:
+            raise InputError(
+                "--rms-plot", args.rms_plot, "a design with a [psd] section or --psd CSV"
+            )
+        from hexiso.response.plots import plot_cumulative_rms, save_png
+
+        fig, _ = plot_cumulative_rms(random)
+        save_png(fig, args.rms_plot)
+
+    if args.json:
+        out = response.as_dict(summary=summary)
+        if random is not None:
+            out["random"] = random.as_dict()
+            out["random"]["psd_covers_grid"] = psd.covers(f[0], f[-1]) if psd else None
+        print(to_json(out))
+    else:
+        print(format_frf(response, summary, random))
+    return 0
+
+
+def _fmt(x: float | None, spec: str = "{:.4g}") -> str:
+    return "-" if x is None else spec.format(x)
+
+
+def format_frf(
+    response: FrequencyResponse, summary: ResponseSummary, random: RandomResponse | None
+) -> str:
+    """The readable terminal form of ``hexiso frf``."""
+    f = response.frequencies_hz
+    d = response.description
+    if response.kind == "payload-force":
+        what = "Force transmissibility: payload force/torque to base reaction"
+    else:
+        what = "Transmissibility: base motion to payload motion"
+    att_heads = [f"|T| {a:g} Hz (dB)" for a in summary.axes[0].attenuation_hz]
+    rows = []
+    for a in (*summary.axes, summary.frobenius):
+        rows.append(
+            [
+                a.name,
+                f"{a.peak_frequency_hz:.4f}",
+                f"{a.peak_magnitude:.4g}",
+                f"{a.peak_db:.2f}",
+                _fmt(a.isolation_frequency_hz),
+                *(
+                    f"{v:.3g} ({db:.1f})"
+                    for v, db in zip(a.attenuation, a.attenuation_db(), strict=True)
+                ),
+            ]
+        )
+    parts = [
+        f"{what}, {len(f)} frequencies {f[0]:g}-{f[-1]:g} Hz",
+        f"struts: {d.get('strut_model', '?')}",
+        f"payload point (in {{P}}, m): {d.get('output_point_in_P_m')}; "
+        f"base point (in {{B}}, m): {d.get('base_point_in_B_m')}",
+        "natural frequencies (static strut stiffness, Hz): "
+        + " ".join(f"{x:.4f}" for x in response.natural_frequencies_hz),
+        "",
+        format_table(
+            ["axis", "peak f (Hz)", "peak |T|", "peak dB", "isolation f (Hz)", *att_heads],
+            rows,
+            title="Per axis (diagonal terms; frobenius = ||T||_F / sqrt(6))",
+        ),
+        "isolation f: |T| < 1 from there up to the end of the grid ('-': not reached).",
+    ]
+    if summary.undamped:
+        parts.append(
+            "undamped system: the response is infinite at the natural frequencies; the "
+            "peaks shown are the largest values on the grid."
+        )
+    if random is not None:
+        parts += [
+            "",
+            format_table(
+                ["axis", "input RMS", "output RMS acc", "output RMS disp"],
+                [
+                    [
+                        n,
+                        f"{random.input_rms[i]:.4g}",
+                        f"{random.rms[i]:.4g}",
+                        f"{random.displacement_rms[i]:.4g}",
+                    ]
+                    for i, n in enumerate(DOF_NAMES)
+                ],
+                title="Random response (m/s^2, rad/s^2; displacement m, rad)",
+            ),
+        ]
+    return "\n".join(parts)

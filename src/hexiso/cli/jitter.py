@@ -1,0 +1,260 @@
+"""``hexiso jitter``: line of sight of the telescope with and without the isolator."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hexiso.errors import InputError
+
+__all__ = ["register", "run"]
+
+
+def register(sub: Any) -> None:
+    """Add the ``jitter`` subcommand."""
+    p = sub.add_parser(
+        "jitter",
+        help="line-of-sight jitter of the telescope on the isolators (note Fig. 5)",
+        description=(
+            "Couple the built-in telescope (Craig-Bampton superelement; [telescope] of FILE "
+            "overrides it) with the optimal and the cubic isolator and compute the line of "
+            "sight for the note's six base-acceleration load cases (Table 3), without "
+            "isolator, with each isolator and with a fast steering mirror. Image motion in "
+            "um on the detector, line of sight in arcsec in object space."
+        ),
+    )
+    p.add_argument(
+        "file",
+        nargs="?",
+        default=None,
+        metavar="FILE",
+        help="TOML file with [telescope], [jitter] and [psd] sections (optional)",
+    )
+    p.add_argument(
+        "--optimal",
+        metavar="D.toml",
+        default=None,
+        help="the optimal isolator's design file (default: the note-di optimum "
+        "with the reference payload)",
+    )
+    p.add_argument(
+        "--cubic",
+        metavar="D.toml",
+        default=None,
+        help="the cubic isolator's design file (default: note Table 4)",
+    )
+    p.add_argument(
+        "--fsm-bandwidth",
+        type=float,
+        default=None,
+        metavar="HZ",
+        help="fast-steering-mirror loop bandwidth, Hz (default 5; 0: no FSM curve)",
+    )
+    p.add_argument(
+        "--mesh-size",
+        type=float,
+        default=None,
+        metavar="MM",
+        help="telescope element size, mm (default: the design's)",
+    )
+    p.add_argument(
+        "--points",
+        type=int,
+        default=None,
+        metavar="N",
+        help="log-spaced frequencies before refinement (default 2000)",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        default=None,
+        help="write the six-panel figure (PNG) and the results (JSON) to DIR",
+    )
+    p.set_defaults(handler=run)
+
+
+def default_optimal_design() -> Any:
+    """The note-di optimum with the reference payload, as a design file."""
+    from hexiso.core.geometry import Hexapod
+    from hexiso.design import optimize, problem_from_file
+    from hexiso.io.config import design_to_dict, parse_design
+    from hexiso.reference import note_design
+
+    base = note_design("cubic")
+    result = optimize(problem_from_file(base, "note-di"))
+    ds = result.design_section()
+    k = ds.pop("stiffness")
+    ds.pop("payload_offset", None)
+    return parse_design(design_to_dict(Hexapod.symmetric(**ds), base.payload, k))
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``hexiso jitter``."""
+    from hexiso.cli.textout import format_matrix, format_table, to_json
+    from hexiso.io.config import SectionReader, load_design, load_toml, write_text_atomic
+    from hexiso.optics.jitter import Isolator, JitterSettings, analysis_from_telescope
+    from hexiso.reference import note_design
+    from hexiso.response import BasePSD
+    from hexiso.structure.superelement import Superelement
+    from hexiso.telescope import build_telescope
+    from hexiso.telescope import load_design as load_telescope
+
+    t_start = time.perf_counter()
+    quiet = bool(args.json)
+
+    def progress(msg: str) -> None:
+        if not quiet:
+            print(f"  [{time.perf_counter() - t_start:6.1f} s] {msg}", file=sys.stderr)
+
+    # Everything that can be wrong with the input is checked before the work starts.
+    doc = load_toml(args.file) if args.file else {}
+    for key in doc:
+        if key not in (
+            "telescope",
+            "jitter",
+            "psd",
+            "hexapod",
+            "struts",
+            "payload",
+            "design",
+            "response",
+            "study",
+        ):
+            raise InputError(key, doc[key], "a known section (telescope, jitter, psd, ...)")
+    jr = SectionReader("jitter", doc["jitter"]) if "jitter" in doc else None
+    settings = JitterSettings.from_section(jr)
+    if args.fsm_bandwidth is not None:
+        if not args.fsm_bandwidth >= 0:
+            raise InputError("--fsm-bandwidth", args.fsm_bandwidth, "a frequency >= 0 Hz")
+        settings = _replace(settings, fsm_bandwidth_hz=args.fsm_bandwidth or None)
+    if args.points is not None:
+        if args.points < 2:
+            raise InputError("--points", args.points, "an integer >= 2")
+        settings = _replace(settings, points=args.points)
+    if args.mesh_size is not None and not args.mesh_size > 0:
+        raise InputError("--mesh-size", args.mesh_size, "a positive element size in mm")
+    psd = None
+    if "psd" in doc:
+        base_dir = Path(args.file).resolve().parent if args.file else None
+        psd = BasePSD.from_section(SectionReader("psd", doc["psd"]), base_dir)
+        if not psd.covers(settings.fmin_hz, settings.fmax_hz):
+            raise InputError(
+                "psd.frequencies_hz",
+                [float(psd.frequencies_hz[0]), float(psd.frequencies_hz[-1])],
+                f"a table covering {settings.fmin_hz:g} to {settings.fmax_hz:g} Hz",
+            )
+    out_dir = Path(args.out) if args.out else None
+    telescope = load_telescope(args.file)
+    cubic = load_design(args.cubic) if args.cubic else note_design("cubic")
+    if args.optimal:
+        optimal = load_design(args.optimal)
+    else:
+        progress("optimising the note-di design for the reference payload")
+        optimal = default_optimal_design()
+    isolators = {
+        "optimal": Isolator.from_design(optimal, settings.strut_damping_ratio, "optimal"),
+        "cubic": Isolator.from_design(cubic, settings.strut_damping_ratio, "cubic"),
+    }
+    from hexiso.optics.jitter import check_interface_fit
+
+    check_interface_fit(isolators, telescope)
+
+    mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
+    model = build_telescope(telescope, mesh_size, progress=progress)
+    progress("Craig-Bampton reduction")
+    se = Superelement.from_telescope(model, progress=progress)
+    t0 = time.perf_counter()
+    analysis = analysis_from_telescope(telescope, se, isolators, settings)
+    los = analysis.run()
+    seconds_los = time.perf_counter() - t0
+    random = analysis.random(psd) if psd is not None else None
+    result: dict[str, Any] = los.as_dict()
+    result["sensitivity"] = analysis.sensitivity_dict()
+    result["isolator_modes_hz"] = {k: analysis.isolator_modes_hz(k).tolist() for k in isolators}
+    result["telescope_modes_hz"] = se.modal_frequencies_hz.tolist()
+    result["settings"] = {k: getattr(settings, k) for k in settings.__dataclass_fields__}
+    if random is not None:
+        result["random"] = random.as_dict()
+    result["seconds"] = {"los": seconds_los, "total": time.perf_counter() - t_start}
+    if out_dir is not None:
+        from hexiso.optics.plots import plot_los_panels
+
+        fig = plot_los_panels(los, annotate=_annotations(analysis, se))
+        out_dir.mkdir(parents=True, exist_ok=True)
+        tmp = out_dir / ".los_panels.png.tmp"
+        fig.savefig(tmp, format="png", dpi=110)
+        tmp.replace(out_dir / "los_panels.png")
+        write_text_atomic(out_dir / "jitter.json", to_json(result))
+    if args.json:
+        print(to_json(result))
+        return 0
+    print(
+        format_matrix(
+            analysis.sensitivity,
+            ["dx", "dy"],
+            result["sensitivity"]["columns"],
+            fmt="{:7.3f}",
+            title="Optical sensitivity L_img (note Eq. 19): m/m and m/rad",
+        )
+    )
+    print()
+    rows = []
+    for case in los.image_motion_m:
+        for conf in los.configurations:
+            y = los.los_arcsec(case, conf)
+            k = int(np.argmax(y))
+            at = [float(np.interp(fq, los.frequencies_hz, y)) for fq in (10.0, 30.0, 100.0)]
+            rows.append(
+                [
+                    case,
+                    conf,
+                    f"{y[k]:.3e}",
+                    f"{los.frequencies_hz[k]:.3g}",
+                    *(f"{v:.3e}" for v in at),
+                ]
+            )
+    print(
+        format_table(
+            ["case", "configuration", "max (arcsec)", "at (Hz)", "10 Hz", "30 Hz", "100 Hz"],
+            rows,
+            title="Line of sight (object space, arcsec) per load case (note Table 3)",
+        )
+    )
+    if random is not None:
+        print()
+        print(
+            format_table(
+                ["configuration", "RMS LOS (arcsec)", f"meets {settings.requirement_arcsec:g}"],
+                [
+                    [k, f"{v:.4g}", "yes" if random.meets(k) else "no"]
+                    for k, v in random.rms_arcsec.items()
+                ],
+                title="RMS jitter for the base-acceleration PSD",
+            )
+        )
+    print(
+        f"\n{los.frequencies_hz.size} frequencies; LOS of all cases and configurations in "
+        f"{seconds_los:.2f} s; total {result['seconds']['total']:.1f} s"
+    )
+    return 0
+
+
+def _annotations(analysis: Any, se: Any) -> dict[str, float]:
+    out = {}
+    if se.n_modes:
+        out[f"{se.modal_frequencies_hz[0]:.0f} Hz ({se.part_of_mode[0]})"] = float(
+            se.modal_frequencies_hz[0]
+        )
+    return out
+
+
+def _replace(settings: Any, **changes: Any) -> Any:
+    from dataclasses import replace
+
+    return replace(settings, **changes)

@@ -1,0 +1,62 @@
+"""``hexiso map FILE --x VAR --y VAR --out map.png``: a kappa contour map of a design plane."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from hexiso.cli.textout import to_json
+from hexiso.design import NOTE_TABLE1, PRESETS, optimize, problem_from_file
+from hexiso.design.maps import check_map_variables, design_map
+from hexiso.errors import InputError
+from hexiso.io.config import load_design
+
+
+def register(sub: Any) -> None:
+    """Add the ``map`` subcommand."""
+    p = sub.add_parser(
+        "map",
+        help="contour map of kappa over two design variables",
+        description=(
+            "Optimise the problem, then map kappa (and the band-fitted frequencies) over two "
+            "of its search variables, the others held at the optimum and the eliminated ones "
+            "following their equations. The note's Table 1 designs and the optimum are marked."
+        ),
+    )
+    p.add_argument("file", metavar="FILE", help="TOML design file")
+    p.add_argument("--x", required=True, metavar="VAR", help="variable on the x axis")
+    p.add_argument("--y", required=True, metavar="VAR", help="variable on the y axis")
+    p.add_argument("--out", required=True, metavar="PNG", help="image file to write")
+    p.add_argument("--problem", choices=[*PRESETS, "file"], default=None)
+    p.add_argument("--decouple", action="store_true", help="add h = h* (Eq. 3)")
+    p.add_argument("--resolution", type=int, default=121, help="grid points per axis")
+    p.add_argument("--json", action="store_true", help="also print the map as JSON")
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``hexiso map``."""
+    out = Path(args.out)
+    if out.suffix.lower() not in (".png", ".pdf", ".svg"):
+        raise InputError("--out", args.out, "an image file name ending in .png, .pdf or .svg")
+    df = load_design(args.file)
+    problem = problem_from_file(df, args.problem, decouple=args.decouple)
+    check_map_variables(problem, args.x, args.y)
+    result = optimize(problem)
+    dmap = design_map(problem, args.x, args.y, result.design, args.resolution)
+    from hexiso.design.plots import plot_design_map
+
+    marks = {f"{k} (Table 1)": v for k, v in NOTE_TABLE1.items()}
+    fig, _ = plot_design_map(
+        dmap, optimum=result.design, marks=marks, title=f"{problem.name}: kappa"
+    )
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.tmp{out.suffix}")
+    fig.savefig(tmp, dpi=120)
+    tmp.replace(out)
+    if args.json:
+        print(to_json(dmap.as_dict()))
+    else:
+        print(f"wrote {out}: kappa over {args.x} x {args.y}, optimum kappa = {result.kappa:.6f}")
+    return 0

@@ -1,0 +1,146 @@
+"""``hexiso optimize FILE``: the dynamic-isotropy design optimisation of a design file."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from hexiso.cli.textout import format_matrix, format_table, to_json
+from hexiso.core.modal import DOF_NAMES
+from hexiso.design import (
+    NOTE_TABLE1,
+    PARAMETERS,
+    PRESETS,
+    UNITS,
+    DesignResult,
+    optimize,
+    problem_from_file,
+)
+from hexiso.io.config import design_to_dict, dump_toml, load_design, write_design, write_text_atomic
+
+
+def register(sub: Any) -> None:
+    """Add the ``optimize`` subcommand."""
+    p = sub.add_parser(
+        "optimize",
+        help="optimise the hexapod for dynamic isotropy (global search with a certificate)",
+        description=(
+            "Minimise kappa = f_max/f_min over the problem's variables (a global Sobol "
+            "sample, then Nelder-Mead refinement; equalities eliminated exactly), then choose "
+            "the strut stiffness by the band rule. The payload is the design file's. "
+            "--problem note-ldi or note-di are the note's problems; 'file' (the default when "
+            "the file has a [design] section) reads the [design] section."
+        ),
+    )
+    p.add_argument("file", metavar="FILE", help="TOML design file (payload, fixed values)")
+    p.add_argument(
+        "--problem",
+        choices=[*PRESETS, "file"],
+        default=None,
+        help="note-ldi, note-di, or file (the [design] section); default: file if present",
+    )
+    p.add_argument("--decouple", action="store_true", help="add h = h* (Eq. 3)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--out", metavar="DIR", help="write optimum.toml and optimum.json there")
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``hexiso optimize``."""
+    df = load_design(args.file)
+    problem = problem_from_file(df, args.problem, decouple=args.decouple)
+    result = optimize(problem)
+    doc = result_design_doc(result)
+    header = (
+        f"hexiso optimize, problem {problem.name}: kappa = {result.kappa:.6f}\n"
+        f"frequencies (Hz): {' '.join(f'{f:.4f}' for f in result.frequencies_hz)}"
+    )
+    if args.out:
+        out = Path(args.out)
+        write_design(out / "optimum.toml", doc, header)
+        write_text_atomic(out / "optimum.json", to_json(result.as_dict()) + "\n")
+    if args.json:
+        print(to_json(result.as_dict()))
+    else:
+        print(format_result(result))
+        print()
+        print("# design file of the optimum (loadable by hexiso modes):")
+        print(dump_toml(doc, header))
+    return 0
+
+
+def result_design_doc(result: DesignResult) -> dict[str, Any]:
+    """The optimum as a design-file document (the adapter is folded into the payload)."""
+    return design_to_dict(result.hexapod, result.payload, result.stiffness, 0.0)
+
+
+def format_result(r: DesignResult) -> str:
+    """The readable result: the note's Tables 1 and 2 plus what they omit."""
+    p = r.problem
+    plan = p.plan()
+    name = p.name.split()[0]
+    note = NOTE_TABLE1.get(name)
+    rows = []
+    for key in PARAMETERS:
+        if key == "payload_offset" and "payload_offset" not in p.free:
+            continue
+        how = "free" if key in plan.reduced else plan.derived.get(key, "")
+        if key == "stiffness":
+            how = f"band rule ({p.band.rule})" if p.band is not None and key in p.free else "fixed"
+        elif key not in p.free:
+            how = "fixed"
+        row = [key, f"{r.design[key]:.6g}", UNITS[key], how]
+        if note is not None:
+            row.insert(2, f"{note[key]:.6g}" if key in note else "")
+        rows.append(row)
+    headers = ["parameter", "optimum", "unit", "how"]
+    if note is not None:
+        headers.insert(2, "note Table 1")
+    parts = [
+        f"Problem {p.name}: {p.description or 'custom'}; objective modes: "
+        + ", ".join(p.objective),
+        "",
+        format_table(headers, rows, title="Design (cf. note Table 1)"),
+        "",
+        format_table(
+            ["mode", "f (Hz)", "dominant"],
+            [
+                [i + 1, f"{f:.4f}", d]
+                for i, (f, d) in enumerate(zip(r.frequencies_hz, r.dominant_dof, strict=True))
+            ],
+            title="Natural frequencies, general model (cf. note Table 2)",
+        ),
+        "",
+        f"kappa = {r.kappa:.6f} (all modes: {r.kappa_all:.6f}); lower bound for symmetric "
+        f"designs with this payload (4 I/I_zz)^(1/4) = {r.kappa_bound:.4f}",
+        f"h* = {r.compliance_center_height:.6f} m, h = {r.center_of_mass_height:.6f} m, "
+        f"h - h* = {r.center_of_mass_height - r.compliance_center_height:+.3e} m",
+        f"search: {r.evaluations} evaluations, {r.seconds:.2f} s; certificate: best of "
+        f"{r.certificate_evaluations} independent samples kappa = {r.certificate_kappa:.6f}, "
+        f"gap = {r.certificate_gap:+.3e} (>= 0: no sample beats the optimum)",
+    ]
+    if r.flat_directions:
+        parts.append("flat directions: " + "; ".join(r.flat_directions))
+    parts += [
+        "",
+        format_table(
+            ["constraint", "residual", "holds"],
+            [
+                [c["name"], f"{c['residual']:.3e}", "yes" if c["satisfied"] else "NO"]
+                for c in r.constraints
+            ],
+            title="Constraints",
+        ),
+        "",
+        format_matrix(
+            r.shapes_eq15,
+            DOF_NAMES,
+            [f"mode {i + 1}" for i in range(6)],
+            fmt="{:8.3f}",
+            title="Mode matrix U (note Eq. 15 scaling; m and rad)",
+        ),
+    ]
+    if r.notes:
+        parts += ["", *("note: " + n for n in r.notes)]
+    return "\n".join(parts)

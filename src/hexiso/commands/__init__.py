@@ -1,1 +1,0 @@
-"""The subcommands of the ``hexiso`` command line, one module each."""

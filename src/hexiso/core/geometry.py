@@ -1,0 +1,460 @@
+"""Hexapod geometry: joints, the symmetric and cubic constructors, pose, struts, Jacobian.
+
+Frames (equations.md section 0): {B} is the base frame with origin O_B at the centre of
+the base joint plane; {P} is the payload frame with origin O_P at the centre of the
+payload joint plane; z points from the base to the payload. At the nominal pose O_P is at
+(0, 0, H) in {B} and {P} is not rotated.
+
+A pose is ``q = [tx, ty, tz, gamma, beta, alpha]``: the position of O_P in {B} (m), and
+the angles of the note's Appendix rotation ``R = Rz(alpha) Ry(beta) Rx(gamma)`` (rad).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hexiso.errors import GeometryError, InputError
+
+__all__ = [
+    "MAX_JACOBIAN_CONDITION",
+    "Hexapod",
+    "SymmetricParameters",
+    "rotation_matrix",
+    "skew",
+    "symmetric_joints",
+]
+
+#: Largest accepted condition number of the nominal Jacobian (2-norm). Past it the
+#: hexapod is treated as singular: its stiffness matrix would be numerically rank
+#: deficient for any practical strut stiffness.
+MAX_JACOBIAN_CONDITION = 1.0e8
+
+#: Smallest accepted distance between two joints of one platform, m.
+MIN_JOINT_SEPARATION = 1.0e-9
+
+Array = NDArray[np.float64]
+
+
+def skew(v: ArrayLike) -> Array:
+    """Skew-symmetric matrix of a vector: ``skew(a) @ b == cross(a, b)``.
+
+    Parameters
+    ----------
+    v : (..., 3) array_like
+        Vector(s).
+
+    Returns
+    -------
+    (..., 3, 3) ndarray
+    """
+    a = np.asarray(v, dtype=float)
+    out = np.zeros((*a.shape[:-1], 3, 3))
+    out[..., 0, 1] = -a[..., 2]
+    out[..., 0, 2] = a[..., 1]
+    out[..., 1, 0] = a[..., 2]
+    out[..., 1, 2] = -a[..., 0]
+    out[..., 2, 0] = -a[..., 1]
+    out[..., 2, 1] = a[..., 0]
+    return out
+
+
+def rotation_matrix(gamma: float, beta: float, alpha: float) -> Array:
+    """The note's Appendix rotation ``R = Rz(alpha) Ry(beta) Rx(gamma)``.
+
+    Parameters
+    ----------
+    gamma, beta, alpha : float
+        Rotations about x, y and z, rad.
+
+    Returns
+    -------
+    (3, 3) ndarray
+        Rotation from {P} to {B}.
+
+    Notes
+    -----
+    The note's printed element (2, 3) is ``cos(alpha) sin(beta) cos(gamma) -
+    cos(alpha) sin(gamma)``; the product of the three elementary rotations gives
+    ``sin(alpha) sin(beta) cos(gamma) - cos(alpha) sin(gamma)`` (equations.md section 0).
+    """
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    cb, sb = math.cos(beta), math.sin(beta)
+    cg, sg = math.cos(gamma), math.sin(gamma)
+    return np.array(
+        [
+            [ca * cb, ca * sb * sg - sa * cg, ca * sb * cg + sa * sg],
+            [sa * cb, sa * sb * sg + ca * cg, sa * sb * cg - ca * sg],
+            [-sb, cb * sg, cb * cg],
+        ]
+    )
+
+
+@dataclass(frozen=True)
+class SymmetricParameters:
+    """The five parameters of the note's symmetric 6-6 hexapod (equations.md section 1).
+
+    Attributes
+    ----------
+    payload_radius : float
+        R_P, radius of the payload joint circle, m.
+    base_radius : float
+        R_B, radius of the base joint circle, m.
+    payload_pair_angle_deg : float
+        phi, angle between the two payload joints of a pair, deg.
+    base_pair_angle_deg : float
+        theta, angle between the two base joints of a pair, deg.
+    height : float
+        H, height of O_P above O_B at the nominal pose, m.
+    """
+
+    payload_radius: float
+    base_radius: float
+    payload_pair_angle_deg: float
+    base_pair_angle_deg: float
+    height: float
+
+    @property
+    def phi(self) -> float:
+        """phi in rad."""
+        return math.radians(self.payload_pair_angle_deg)
+
+    @property
+    def theta(self) -> float:
+        """theta in rad."""
+        return math.radians(self.base_pair_angle_deg)
+
+    @property
+    def half_difference(self) -> float:
+        """beta = (theta - phi) / 2, rad: the only way the angles enter K and M."""
+        return 0.5 * (self.theta - self.phi)
+
+    def as_dict(self) -> dict[str, float]:
+        """The design-file keys of the ``[hexapod]`` section."""
+        return {
+            "payload_radius": self.payload_radius,
+            "base_radius": self.base_radius,
+            "payload_pair_angle_deg": self.payload_pair_angle_deg,
+            "base_pair_angle_deg": self.base_pair_angle_deg,
+            "height": self.height,
+        }
+
+
+def _finite_array(name: str, value: Any, shape: tuple[int, ...]) -> Array:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(name, value, f"an array of numbers of shape {shape}") from None
+    if arr.shape != shape:
+        raise InputError(name, value, f"an array of shape {shape}, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(name, value, "finite numbers only (no nan or inf)")
+    return arr
+
+
+def _positive(name: str, value: Any, *, allow_zero: bool = False) -> float:
+    if isinstance(value, str | bytes | bool):
+        raise InputError(name, value, "a number")
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InputError(name, value, "a number") from None
+    if not math.isfinite(x):
+        raise InputError(name, value, "a finite number")
+    if x < 0 or (x == 0 and not allow_zero):
+        raise InputError(name, value, "a number > 0" if not allow_zero else "a number >= 0")
+    return x
+
+
+def _finite(name: str, value: Any) -> float:
+    if isinstance(value, str | bytes | bool):
+        raise InputError(name, value, "a number")
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InputError(name, value, "a number") from None
+    if not math.isfinite(x):
+        raise InputError(name, value, "a finite number")
+    return x
+
+
+@dataclass(frozen=True, eq=False)
+class Hexapod:
+    """A 6-6 Gough-Stewart platform: six struts between payload and base joints.
+
+    Strut ``i`` connects payload joint ``i`` to base joint ``i``.
+
+    Attributes
+    ----------
+    payload_joints : (6, 3) ndarray
+        Payload joint positions in {P}, m.
+    base_joints : (6, 3) ndarray
+        Base joint positions in {B}, m.
+    height : float
+        Nominal height of O_P above O_B, m.
+    parameters : SymmetricParameters or None
+        The symmetric parameters when built by :meth:`symmetric` (or :meth:`cubic`),
+        None for a general geometry.
+
+    Notes
+    -----
+    Construction checks the geometry: finite joints of shape (6, 3), distinct joints on
+    each platform, no zero-length strut and a nominal Jacobian of full rank with a
+    condition number below :data:`MAX_JACOBIAN_CONDITION`; otherwise a
+    :class:`~hexiso.errors.GeometryError` names the problem.
+    """
+
+    payload_joints: Array
+    base_joints: Array
+    height: float
+    parameters: SymmetricParameters | None = field(default=None)
+
+    def __post_init__(self) -> None:
+        p = _finite_array("payload_joints", self.payload_joints, (6, 3))
+        b = _finite_array("base_joints", self.base_joints, (6, 3))
+        h = _finite("height", self.height)
+        p.setflags(write=False)
+        b.setflags(write=False)
+        object.__setattr__(self, "payload_joints", p)
+        object.__setattr__(self, "base_joints", b)
+        object.__setattr__(self, "height", h)
+        # Joints may be shared by two struts (3-3 and 6-3 platforms such as the cubic
+        # hexapod), but two struts may not share both ends.
+        ends = np.hstack([p, b])
+        d = np.linalg.norm(ends[:, None, :] - ends[None, :, :], axis=-1)
+        d[np.diag_indices(6)] = np.inf
+        i, j = np.unravel_index(np.argmin(d), d.shape)
+        if d[i, j] < MIN_JOINT_SEPARATION:
+            raise GeometryError(
+                "payload_joints/base_joints",
+                {"payload_joints": p.tolist(), "base_joints": b.tolist()},
+                f"six distinct struts (struts {i + 1} and {j + 1} join the same joints)",
+            )
+        lengths = self.strut_lengths()
+        if np.min(lengths) < MIN_JOINT_SEPARATION:
+            n = int(np.argmin(lengths))
+            raise GeometryError(
+                "height",
+                h,
+                f"struts of non-zero length (payload joint {n + 1} coincides with its base "
+                "joint at the nominal pose)",
+            )
+        J = self.jacobian()
+        sv = np.linalg.svd(J, compute_uv=False)
+        cond = sv[0] / sv[-1] if sv[-1] > 0 else np.inf
+        if not cond < MAX_JACOBIAN_CONDITION:
+            what = "a geometry whose nominal Jacobian has full rank 6"
+            rank = int(np.sum(sv > sv[0] * 1e-12))
+            field_name = "hexapod"
+            value: Any = {"height": h}
+            if self.parameters is not None:
+                value = self.parameters.as_dict()
+            raise GeometryError(
+                field_name,
+                value,
+                f"{what} and condition number < {MAX_JACOBIAN_CONDITION:.0e} "
+                f"(got rank {rank}, condition number {cond:.3g}): the platform is singular",
+            )
+
+    # ------------------------------------------------------------------ constructors
+    @classmethod
+    def symmetric(
+        cls,
+        payload_radius: float,
+        base_radius: float,
+        payload_pair_angle_deg: float,
+        base_pair_angle_deg: float,
+        height: float,
+    ) -> Hexapod:
+        """The note's symmetric 6-6 hexapod with mirror pairing (equations.md section 1).
+
+        Parameters
+        ----------
+        payload_radius : float
+            R_P, m (> 0).
+        base_radius : float
+            R_B, m (> 0).
+        payload_pair_angle_deg : float
+            phi, deg, in [0, 180].
+        base_pair_angle_deg : float
+            theta, deg, in [0, 180].
+        height : float
+            H, m (> 0).
+
+        Returns
+        -------
+        Hexapod
+
+        Notes
+        -----
+        Pair centres at c_j = 0, 120, 240 deg. Payload joints at radius R_P and angles
+        c_j -/+ phi/2 in {P}; base joints at radius R_B and angles c_j -/+ theta/2 in
+        {B}; the +phi/2 joint connects to the +theta/2 joint and the -phi/2 joint to the
+        -theta/2 joint. Joint order: for each pair j, first the -half-angle joint, then
+        the +half-angle joint.
+        """
+        rp = _positive("payload_radius", payload_radius)
+        rb = _positive("base_radius", base_radius)
+        h = _positive("height", height)
+        phi_deg = _finite("payload_pair_angle_deg", payload_pair_angle_deg)
+        theta_deg = _finite("base_pair_angle_deg", base_pair_angle_deg)
+        for name, val in (
+            ("payload_pair_angle_deg", phi_deg),
+            ("base_pair_angle_deg", theta_deg),
+        ):
+            if not 0.0 <= val <= 180.0:
+                raise GeometryError(name, val, "an angle in [0, 180] deg")
+        params = SymmetricParameters(rp, rb, phi_deg, theta_deg, h)
+        if rp == rb and phi_deg == theta_deg:
+            raise GeometryError(
+                "base_pair_angle_deg",
+                theta_deg,
+                "an angle different from payload_pair_angle_deg when payload_radius == "
+                "base_radius (theta = phi gives vertical struts: a singular platform)",
+            )
+        p, b = symmetric_joints(rp, rb, math.radians(phi_deg), math.radians(theta_deg))
+        return cls(p, b, h, params)
+
+    @classmethod
+    def cubic(cls, radius: float | None = None, *, edge: float | None = None) -> Hexapod:
+        """The cubic hexapod: six struts along the edges of a cube, mutually orthogonal.
+
+        Give either the joint radius or the cube edge.
+
+        Parameters
+        ----------
+        radius : float, optional
+            R_P = R_B, the joint circle radius, m.
+        edge : float, optional
+            The cube edge (= strut length), m.
+
+        Returns
+        -------
+        Hexapod
+            The symmetric hexapod with phi = 0, theta = 120 deg, R_P = R_B = R and
+            H = R / sqrt(2); the strut length is L = R sqrt(3/2).
+
+        Notes
+        -----
+        With phi = 0 and theta = 120 deg, D^2 = 2 R^2 (1 - cos 60 deg) = R^2 and
+        L^2 = D^2 + H^2; orthogonality of the struts needs H = R/sqrt(2), so
+        L = R sqrt(3/2) and R = edge sqrt(2/3). Table 4 of the note lists this design
+        with R = 0.178 m and H = 0.1259 m.
+        """
+        if (radius is None) == (edge is None):
+            raise InputError("radius/edge", (radius, edge), "exactly one of radius or edge")
+        if radius is None:
+            r = _positive("edge", edge) * math.sqrt(2.0 / 3.0)
+        else:
+            r = _positive("radius", radius)
+        return cls.symmetric(r, r, 0.0, 120.0, r / math.sqrt(2.0))
+
+    @classmethod
+    def from_joints(
+        cls, payload_joints: ArrayLike, base_joints: ArrayLike, height: float
+    ) -> Hexapod:
+        """A general hexapod from explicit joint coordinates.
+
+        Parameters
+        ----------
+        payload_joints : (6, 3) array_like
+            Payload joints in {P}, m.
+        base_joints : (6, 3) array_like
+            Base joints in {B}, m.
+        height : float
+            Nominal z of O_P in {B}, m.
+        """
+        return cls(np.asarray(payload_joints, float), np.asarray(base_joints, float), height)
+
+    # ------------------------------------------------------------------ kinematics
+    @property
+    def nominal_pose(self) -> Array:
+        """The nominal pose [0, 0, H, 0, 0, 0]: (6,) ndarray, m and rad."""
+        return np.array([0.0, 0.0, self.height, 0.0, 0.0, 0.0])
+
+    def _pose(self, pose: ArrayLike | None) -> tuple[Array, Array]:
+        q = self.nominal_pose if pose is None else _finite_array("pose", pose, (6,))
+        return q[:3], rotation_matrix(q[3], q[4], q[5])
+
+    def strut_vectors(self, pose: ArrayLike | None = None) -> Array:
+        """Strut vectors from base joint to payload joint, in {B}.
+
+        Parameters
+        ----------
+        pose : (6,) array_like, optional
+            [tx, ty, tz, gamma, beta, alpha] (m, rad); the nominal pose by default.
+
+        Returns
+        -------
+        (6, 3) ndarray, m
+        """
+        t, R = self._pose(pose)
+        return t + self.payload_joints @ R.T - self.base_joints
+
+    def strut_lengths(self, pose: ArrayLike | None = None) -> Array:
+        """Strut lengths, (6,) ndarray, m."""
+        return np.linalg.norm(self.strut_vectors(pose), axis=1)
+
+    def unit_vectors(self, pose: ArrayLike | None = None) -> Array:
+        """Strut unit vectors u_i (base to payload) in {B}, (6, 3) ndarray."""
+        s = self.strut_vectors(pose)
+        return s / np.linalg.norm(s, axis=1, keepdims=True)
+
+    def jacobian(
+        self, pose: ArrayLike | None = None, reference_point: ArrayLike | None = None
+    ) -> Array:
+        """The Jacobian mapping the payload twist to strut elongation rates.
+
+        Row i is ``[u_i^T, (r_i x u_i)^T]`` with ``r_i`` the vector from the reference
+        point to payload joint i, in {B} (equations.md section 2).
+
+        Parameters
+        ----------
+        pose : (6,) array_like, optional
+            The pose (m, rad); nominal by default.
+        reference_point : (3,) array_like, optional
+            The point whose velocity the twist carries, given in {P} (body-fixed), m;
+            O_P by default.
+
+        Returns
+        -------
+        (6, 6) ndarray
+            Columns in DOF order [x, y, z, rx, ry, rz]; translational columns
+            dimensionless, rotational ones in m/rad.
+        """
+        _, R = self._pose(pose)
+        u = self.unit_vectors(pose)
+        arm = self.payload_joints @ R.T
+        if reference_point is not None:
+            arm = arm - R @ _finite_array("reference_point", reference_point, (3,))
+        return np.hstack([u, np.cross(arm, u)])
+
+
+def symmetric_joints(
+    payload_radius: float, base_radius: float, phi: float, theta: float
+) -> tuple[Array, Array]:
+    """Joint coordinates of the symmetric 6-6 hexapod with mirror pairing.
+
+    Parameters
+    ----------
+    payload_radius, base_radius : float
+        R_P and R_B, m.
+    phi, theta : float
+        Payload and base pair angles, rad.
+
+    Returns
+    -------
+    payload_joints, base_joints : (6, 3) ndarray
+        In {P} and {B} respectively, both at z = 0, m.
+    """
+    centres = np.repeat(np.radians([0.0, 120.0, 240.0]), 2)
+    sign = np.tile([-1.0, 1.0], 3)
+    ap = centres + sign * phi / 2
+    ab = centres + sign * theta / 2
+    p = np.column_stack([payload_radius * np.cos(ap), payload_radius * np.sin(ap), np.zeros(6)])
+    b = np.column_stack([base_radius * np.cos(ab), base_radius * np.sin(ab), np.zeros(6)])
+    return p, b

@@ -1,0 +1,170 @@
+"""The rigid payload: mass, centre of mass and inertia; its mass matrix about any point."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hexiso.core.geometry import skew
+from hexiso.errors import InputError
+
+__all__ = ["RigidPayload", "rigid_mass_matrix"]
+
+Array = NDArray[np.float64]
+
+
+def _inertia_matrix(value: Any) -> Array:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("inertia", value, "3 principal values or a 3x3 matrix, kg m^2") from None
+    if arr.shape == (3,):
+        arr = np.diag(arr)
+    if arr.shape != (3, 3):
+        raise InputError(
+            "inertia", value, f"3 principal values or a 3x3 matrix, kg m^2 (got shape {arr.shape})"
+        )
+    if not np.all(np.isfinite(arr)):
+        raise InputError("inertia", value, "finite numbers only")
+    scale = max(float(np.max(np.abs(arr))), 1e-300)
+    if not np.allclose(arr, arr.T, rtol=0, atol=1e-12 * scale):
+        raise InputError("inertia", arr.tolist(), "a symmetric 3x3 matrix")
+    arr = 0.5 * (arr + arr.T)
+    ev = np.linalg.eigvalsh(arr)
+    if ev[0] <= 0:
+        raise InputError(
+            "inertia",
+            arr.tolist(),
+            f"a positive definite matrix (principal moments {ev.tolist()} kg m^2)",
+        )
+    # Triangle inequality of principal moments: each <= sum of the other two.
+    tol = 1e-9 * float(np.sum(ev))
+    if ev[2] > ev[0] + ev[1] + tol:
+        raise InputError(
+            "inertia",
+            arr.tolist(),
+            "principal moments that satisfy the triangle inequality I3 <= I1 + I2 "
+            f"(got {ev[0]:.6g}, {ev[1]:.6g}, {ev[2]:.6g} kg m^2): no real body has them",
+        )
+    return arr
+
+
+def rigid_mass_matrix(mass: float, offset: ArrayLike, inertia: ArrayLike) -> Array:
+    """The 6x6 mass matrix of a rigid body about a point (equations.md section 3).
+
+    Parameters
+    ----------
+    mass : float
+        m, kg.
+    offset : (3,) array_like
+        c, the vector from the reference point to the centre of mass, m.
+    inertia : (3, 3) array_like
+        I_c, the inertia about the centre of mass, in the same axes as ``offset``,
+        kg m^2.
+
+    Returns
+    -------
+    (6, 6) ndarray
+        ``[[m E3, -m skew(c)], [m skew(c), I_c + m skew(c)^T skew(c)]]``, DOF order
+        [x, y, z, rx, ry, rz] (kg, kg m, kg m^2).
+    """
+    c = skew(offset)
+    out = np.zeros((6, 6))
+    out[:3, :3] = mass * np.eye(3)
+    out[:3, 3:] = -mass * c
+    out[3:, :3] = mass * c
+    out[3:, 3:] = np.asarray(inertia, float) + mass * c.T @ c
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class RigidPayload:
+    """A rigid payload carried by the hexapod.
+
+    Attributes
+    ----------
+    mass : float
+        m, kg (> 0).
+    center_of_mass : (3,) ndarray
+        The centre of mass in {P}, m.
+    inertia : (3, 3) ndarray
+        The inertia about the centre of mass, in {P} axes, kg m^2; symmetric positive
+        definite, principal moments obeying the triangle inequality. Three principal
+        values are accepted and made diagonal.
+    """
+
+    mass: float
+    center_of_mass: Array
+    inertia: Array
+
+    def __post_init__(self) -> None:
+        try:
+            m = float(self.mass)
+        except (TypeError, ValueError):
+            raise InputError("mass", self.mass, "a number > 0, kg") from None
+        if not np.isfinite(m) or m <= 0:
+            raise InputError("mass", self.mass, "a finite number > 0, kg")
+        try:
+            c = np.asarray(self.center_of_mass, dtype=float)
+        except (TypeError, ValueError):
+            raise InputError("center_of_mass", self.center_of_mass, "3 numbers, m") from None
+        if c.shape != (3,) or not np.all(np.isfinite(c)):
+            raise InputError("center_of_mass", self.center_of_mass, "3 finite numbers, m")
+        inertia = _inertia_matrix(self.inertia)
+        c.setflags(write=False)
+        inertia.setflags(write=False)
+        object.__setattr__(self, "mass", m)
+        object.__setattr__(self, "center_of_mass", c)
+        object.__setattr__(self, "inertia", inertia)
+
+    @property
+    def com_height(self) -> float:
+        """h, the height of the centre of mass above the payload joint plane, m."""
+        return float(self.center_of_mass[2])
+
+    def inertia_about(self, point: ArrayLike | None = None) -> Array:
+        """The inertia about a point of {P} (parallel-axis theorem), (3, 3), kg m^2."""
+        r = np.zeros(3) if point is None else np.asarray(point, float)
+        d = self.center_of_mass - r
+        return self.inertia + self.mass * (float(d @ d) * np.eye(3) - np.outer(d, d))
+
+    def mass_matrix(
+        self, reference_point: ArrayLike | None = None, rotation: ArrayLike | None = None
+    ) -> Array:
+        """The 6x6 mass matrix about a point, in {B} axes (equations.md section 3).
+
+        Parameters
+        ----------
+        reference_point : (3,) array_like, optional
+            The reference point, given in {P}, m; O_P by default.
+        rotation : (3, 3) array_like, optional
+            The rotation from {P} to {B} (pose); identity by default.
+
+        Returns
+        -------
+        (6, 6) ndarray
+            DOF order [x, y, z, rx, ry, rz] (kg, kg m, kg m^2).
+        """
+        R = np.eye(3) if rotation is None else np.asarray(rotation, float)
+        r = np.zeros(3) if reference_point is None else np.asarray(reference_point, float)
+        return rigid_mass_matrix(self.mass, R @ (self.center_of_mass - r), R @ self.inertia @ R.T)
+
+    def shifted(self, dz: float) -> RigidPayload:
+        """The same body moved by ``dz`` along z of {P} (an adapter of height dz), m."""
+        return RigidPayload(self.mass, self.center_of_mass + np.array([0.0, 0.0, dz]), self.inertia)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``[payload]`` design-file section."""
+        inertia: Any
+        if np.allclose(self.inertia, np.diag(np.diag(self.inertia)), rtol=0, atol=0):
+            inertia = np.diag(self.inertia).tolist()
+        else:
+            inertia = self.inertia.tolist()
+        return {
+            "mass": self.mass,
+            "center_of_mass": self.center_of_mass.tolist(),
+            "inertia": inertia,
+        }

@@ -1,0 +1,125 @@
+"""The isolation system: a hexapod carrying a rigid payload, and its M, K, C matrices."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hexiso.core.geometry import Hexapod, rotation_matrix
+from hexiso.core.payload import RigidPayload
+from hexiso.core.struts import strut_values
+
+if TYPE_CHECKING:
+    from hexiso.core.modal import Modes
+
+__all__ = ["IsolationSystem", "strut_values"]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True, eq=False)
+class IsolationSystem:
+    """A rigid payload on a hexapod of spring-damper struts (note Fig. 3b, Eq. 2).
+
+    Attributes
+    ----------
+    hexapod : Hexapod
+        The geometry.
+    payload : RigidPayload
+        The payload.
+    stiffness : (6,) ndarray
+        k_i, axial strut stiffness, N/m (> 0). A number is broadcast to the six struts.
+    damping : (6,) ndarray
+        c_i, axial strut damping, N s/m (>= 0). A number is broadcast.
+    """
+
+    hexapod: Hexapod
+    payload: RigidPayload
+    stiffness: Array
+    damping: Array = 0.0  # type: ignore[assignment]  # broadcast to (6,) on construction
+
+    def __post_init__(self) -> None:
+        object.__setattr__(
+            self,
+            "stiffness",
+            strut_values("stiffness", self.stiffness, allow_zero=False, unit="N/m"),
+        )
+        object.__setattr__(
+            self, "damping", strut_values("damping", self.damping, allow_zero=True, unit="N s/m")
+        )
+
+    def _rotation(self, pose: ArrayLike | None) -> Array:
+        if pose is None:
+            return np.eye(3)
+        q = np.asarray(pose, float)
+        return rotation_matrix(q[3], q[4], q[5])
+
+    def stiffness_matrix(
+        self, reference_point: ArrayLike | None = None, pose: ArrayLike | None = None
+    ) -> Array:
+        """K = J^T diag(k_i) J about a point (note Appendix, equations.md section 3).
+
+        Parameters
+        ----------
+        reference_point : (3,) array_like, optional
+            In {P}, m; O_P by default.
+        pose : (6,) array_like, optional
+            The pose; nominal by default.
+
+        Returns
+        -------
+        (6, 6) ndarray
+            N/m, N/rad, N m/rad blocks, DOF order [x, y, z, rx, ry, rz].
+        """
+        J = self.hexapod.jacobian(pose, reference_point)
+        return J.T @ (self.stiffness[:, None] * J)
+
+    def damping_matrix(
+        self, reference_point: ArrayLike | None = None, pose: ArrayLike | None = None
+    ) -> Array:
+        """C = J^T diag(c_i) J about a point, (6, 6) ndarray, N s/m (and N m s/rad)."""
+        J = self.hexapod.jacobian(pose, reference_point)
+        return J.T @ (self.damping[:, None] * J)
+
+    def mass_matrix(
+        self, reference_point: ArrayLike | None = None, pose: ArrayLike | None = None
+    ) -> Array:
+        """The payload mass matrix about a point, in {B} axes, (6, 6) ndarray (kg...)."""
+        return self.payload.mass_matrix(reference_point, self._rotation(pose))
+
+    def matrices(
+        self, reference_point: ArrayLike | None = None, pose: ArrayLike | None = None
+    ) -> tuple[Array, Array, Array]:
+        """(M, K, C) about a point, each (6, 6)."""
+        return (
+            self.mass_matrix(reference_point, pose),
+            self.stiffness_matrix(reference_point, pose),
+            self.damping_matrix(reference_point, pose),
+        )
+
+    def modes(
+        self, reference_point: ArrayLike | None = None, pose: ArrayLike | None = None
+    ) -> Modes:
+        """The modes of the system about a point (O_P by default)."""
+        from hexiso.core.modal import modes
+
+        M, K, C = self.matrices(reference_point, pose)
+        return modes(K, M, C if np.any(self.damping) else None)
+
+    @property
+    def compliance_center_height(self) -> float | None:
+        """h*, the compliance centre height above the payload joint plane, m (Eq. 3).
+
+        None for a general geometry (no closed form).
+        """
+        p = self.hexapod.parameters
+        if p is None:
+            return None
+        from hexiso.core.closed_form import compliance_center_height
+
+        return float(
+            compliance_center_height(p.payload_radius, p.base_radius, p.phi, p.theta, p.height)
+        )

@@ -1,0 +1,544 @@
+"""The integrated line-of-sight analysis of the note (sections V-VI, Fig. 5), and beyond.
+
+:func:`build_jitter_analysis` couples a payload superelement (the Craig-Bampton telescope
+or a rigid body) with isolator designs and the optics; :meth:`JitterAnalysis.run`
+evaluates the note's load cases for every configuration (no isolator, each isolator,
+and the optimal isolator with a fast steering mirror) as a modal sum, and
+:meth:`JitterAnalysis.random` the RMS jitter for a base-acceleration PSD.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hexiso.core.geometry import Hexapod
+from hexiso.core.modal import DOF_NAMES
+from hexiso.core.struts import SpringDamper, StrutModel
+from hexiso.errors import InputError
+from hexiso.optics.coupled import (
+    FixedBaseModel,
+    LineOfSight,
+    OpticalSurface,
+    isolated_model,
+    isolated_transmissibility,
+    line_of_sight,
+    los_output_matrix,
+    modal_damping_matrix,
+)
+from hexiso.optics.fsm import FastSteeringMirror
+from hexiso.optics.loadcases import (
+    DEFAULT_ANGULAR_ACCELERATION,
+    LOAD_CASE_NAMES,
+    frequency_grid,
+    note_load_cases,
+)
+from hexiso.optics.optics import (
+    OPTICS,
+    SENSITIVITY_COLUMNS,
+    SENSITIVITY_ROWS,
+    CassegrainOptics,
+    first_order_sensitivity,
+)
+from hexiso.response import (
+    BasePSD,
+    FrequencyResponse,
+    IsolatorModel,
+    StateSpaceModel,
+    random_response,
+)
+from hexiso.units import ARCSEC, MILLI_G
+
+__all__ = [
+    "DEFAULT_REQUIREMENT_ARCSEC",
+    "Isolator",
+    "JitterAnalysis",
+    "JitterSettings",
+    "RandomJitter",
+    "analysis_from_telescope",
+    "build_jitter_analysis",
+    "check_interface_fit",
+    "optic_vertices",
+    "surfaces_from_superelement",
+]
+
+Array = NDArray[np.float64]
+CArray = NDArray[np.complex128]
+
+#: The pointing-stability requirement quoted by the note (Hubble: 0.007 arcsec), arcsec.
+DEFAULT_REQUIREMENT_ARCSEC = 0.007
+
+#: Node-set names of the telescope superelement for each optic.
+SURFACE_SETS = {"m1": "m1_surface", "m2": "m2_surface", "detector": "detector"}
+
+
+@dataclass(frozen=True)
+class Isolator:
+    """An isolator design for the coupled analysis.
+
+    Attributes
+    ----------
+    hexapod : Hexapod
+    struts : StrutModel
+    label : str
+        For reports.
+    """
+
+    hexapod: Hexapod
+    struts: StrutModel
+    label: str = ""
+
+    @classmethod
+    def from_design(cls, design: Any, damping_ratio: float, label: str = "") -> Isolator:
+        """The isolator of a design file, with damping added when it has none.
+
+        Parameters
+        ----------
+        design : hexiso.io.config.DesignFile
+        damping_ratio : float
+            For a spring-damper design with zero damping (as the note's designs are
+            given), the strut damping c = 2 zeta k / omega_1 that gives the lowest
+            isolator mode of the design's rigid payload the damping ratio zeta (C is then
+            proportional to K, and mode j gets zeta omega_j / omega_1). Other designs are
+            taken as they are.
+        label : str
+        """
+        struts = design.struts
+        if (
+            isinstance(struts, SpringDamper)
+            and not np.any(struts.viscous_damping)
+            and damping_ratio > 0
+        ):
+            w1 = 2 * np.pi * float(design.system().modes().frequencies_hz[0])
+            k = struts.static_stiffness
+            struts = SpringDamper(k, 2 * damping_ratio * k / w1)
+        return cls(design.hexapod, struts, label)
+
+
+@dataclass(frozen=True)
+class JitterSettings:
+    """Settings of the line-of-sight analysis (the ``[jitter]`` design-file section).
+
+    Attributes
+    ----------
+    fmin_hz, fmax_hz : float
+        Frequency range, Hz (note Table 3: 0.1 to 1000 Hz).
+    points : int
+        Log-spaced frequencies before the refinement around resonances.
+    modal_damping : float
+        Damping ratio of the telescope's fixed-interface modes (0.5 % by default).
+    translational_acceleration : float
+        m/s^2 (1 mg).
+    angular_acceleration : float
+        rad/s^2 (1e-6, equations.md section 9).
+    strut_damping_ratio : float
+        Damping ratio given to the lowest mode of an isolator design whose struts have
+        no damping (the note gives none for its designs), see :meth:`Isolator.from_design`.
+    fsm_bandwidth_hz : float or None
+        Fast-steering-mirror loop bandwidth, Hz; None for no FSM curve.
+    requirement_arcsec : float
+        RMS jitter requirement, arcsec.
+    cases : tuple of str
+        Load cases, from tx ty tz rx ry rz.
+    """
+
+    fmin_hz: float = 0.1
+    fmax_hz: float = 1000.0
+    points: int = 2000
+    modal_damping: float = 0.005
+    translational_acceleration: float = MILLI_G
+    angular_acceleration: float = DEFAULT_ANGULAR_ACCELERATION
+    strut_damping_ratio: float = 0.05
+    fsm_bandwidth_hz: float | None = 5.0
+    requirement_arcsec: float = DEFAULT_REQUIREMENT_ARCSEC
+    cases: tuple[str, ...] = LOAD_CASE_NAMES
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.requirement_arcsec) and self.requirement_arcsec > 0):
+            raise InputError("jitter.requirement_arcsec", self.requirement_arcsec, "a number > 0")
+        for c in self.cases:
+            if c not in LOAD_CASE_NAMES:
+                raise InputError("jitter.cases", c, "load cases from " + ", ".join(LOAD_CASE_NAMES))
+        if self.fsm_bandwidth_hz is not None:
+            FastSteeringMirror(self.fsm_bandwidth_hz)
+        note_load_cases(self.translational_acceleration, self.angular_acceleration)
+        modal_damping_matrix(0, [], self.modal_damping)
+        if not (np.isfinite(self.strut_damping_ratio) and 0 <= self.strut_damping_ratio < 1):
+            raise InputError(
+                "jitter.strut_damping_ratio", self.strut_damping_ratio, "a damping ratio in [0, 1)"
+            )
+
+    @classmethod
+    def from_section(cls, r: Any) -> JitterSettings:
+        """From a :class:`~hexiso.io.config.SectionReader` of ``[jitter]`` (None: defaults)."""
+        if r is None:
+            return cls()
+        d = cls()
+        # fsm_bandwidth_hz: a frequency > 0, or false for no FSM curve.
+        fsm: Any = d.fsm_bandwidth_hz
+        if r.has("fsm_bandwidth_hz"):
+            fsm = r.raw("fsm_bandwidth_hz")
+            if fsm is not False:
+                fsm = r.number("fsm_bandwidth_hz", minimum=0.0, strict=True, unit="Hz")
+        out = cls(
+            fmin_hz=r.number("fmin_hz", d.fmin_hz, minimum=0.0, strict=True, unit="Hz"),
+            fmax_hz=r.number("fmax_hz", d.fmax_hz, minimum=0.0, strict=True, unit="Hz"),
+            points=r.integer("points", d.points, minimum=2),
+            modal_damping=r.number("modal_damping", d.modal_damping, minimum=0.0, maximum=0.99),
+            translational_acceleration=r.number(
+                "translational_acceleration",
+                d.translational_acceleration,
+                minimum=0.0,
+                strict=True,
+                unit="m/s^2",
+            ),
+            angular_acceleration=r.number(
+                "angular_acceleration",
+                d.angular_acceleration,
+                minimum=0.0,
+                strict=True,
+                unit="rad/s^2",
+            ),
+            strut_damping_ratio=r.number(
+                "strut_damping_ratio", d.strut_damping_ratio, minimum=0.0, maximum=0.99
+            ),
+            fsm_bandwidth_hz=None if fsm is False else fsm,
+            requirement_arcsec=r.number(
+                "requirement_arcsec", d.requirement_arcsec, minimum=0.0, strict=True, unit="arcsec"
+            ),
+            cases=tuple(r.raw("cases", list(d.cases))),
+        )
+        r.finish()
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class RandomJitter:
+    """RMS line of sight for a base-acceleration PSD, per configuration.
+
+    Attributes
+    ----------
+    frequencies_hz : (N,) ndarray
+    los_psd : mapping
+        ``{configuration: (N,) LOS PSD, arcsec^2/Hz}`` (dx and dy combined).
+    cumulative_rms_arcsec : mapping
+        ``{configuration: (N,)}`` RMS accumulated from the lowest frequency, arcsec.
+    rms_arcsec : mapping
+        ``{configuration: float}``.
+    requirement_arcsec : float
+    """
+
+    frequencies_hz: Array
+    los_psd: Mapping[str, Array]
+    cumulative_rms_arcsec: Mapping[str, Array]
+    rms_arcsec: Mapping[str, float]
+    requirement_arcsec: float
+
+    def meets(self, configuration: str) -> bool:
+        """Whether the configuration's RMS meets the requirement."""
+        return self.rms_arcsec[configuration] <= self.requirement_arcsec
+
+    def as_dict(self, *, curves: bool = False) -> dict[str, Any]:
+        """JSON-ready results (arcsec)."""
+        out: dict[str, Any] = {
+            "rms_arcsec": dict(self.rms_arcsec),
+            "requirement_arcsec": self.requirement_arcsec,
+            "meets_requirement": {k: self.meets(k) for k in self.rms_arcsec},
+        }
+        if curves:
+            out["frequencies_hz"] = self.frequencies_hz.tolist()
+            out["cumulative_rms_arcsec"] = {
+                k: v.tolist() for k, v in self.cumulative_rms_arcsec.items()
+            }
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class JitterAnalysis:
+    """The coupled models of every configuration, ready to evaluate.
+
+    Attributes
+    ----------
+    models : mapping
+        ``{"none": FixedBaseModel, name: IsolatorModel, ...}``, outputs dx, dy (m).
+    isolators : mapping
+        The isolator designs by configuration name.
+    sensitivity : (2, 18) ndarray
+        L_img (note Eq. 19), rows dx dy, columns m1/m2/detector x (Tx..Rz).
+    efl : float
+        m.
+    settings : JitterSettings
+    telescope_modes_hz : (n,) ndarray
+        The payload's fixed-interface modes (empty for a rigid payload).
+    fsm : FastSteeringMirror or None
+    """
+
+    models: Mapping[str, IsolatorModel | FixedBaseModel]
+    isolators: Mapping[str, Isolator]
+    sensitivity: Array
+    efl: float
+    settings: JitterSettings
+    telescope_modes_hz: Array = field(default_factory=lambda: np.zeros(0))
+    fsm: FastSteeringMirror | None = None
+
+    def isolator_modes_hz(self, configuration: str) -> Array:
+        """Undamped modes of an isolated configuration (static strut stiffness), Hz."""
+        model = self.models[configuration]
+        if not isinstance(model, IsolatorModel):
+            raise InputError("configuration", configuration, "an isolated configuration")
+        return model.natural_frequencies_hz()
+
+    def resonances_hz(self) -> Array:
+        """Every resonance of every configuration inside the frequency range, Hz."""
+        f = [self.telescope_modes_hz]
+        for name, model in self.models.items():
+            if isinstance(model, IsolatorModel):
+                f.append(self.isolator_modes_hz(name))
+        allf = np.concatenate(f) if f else np.zeros(0)
+        s = self.settings
+        return np.unique(allf[(allf >= s.fmin_hz) & (allf <= s.fmax_hz)])
+
+    def frequencies(self) -> Array:
+        """The log grid refined around :meth:`resonances_hz`, Hz."""
+        s = self.settings
+        return frequency_grid(s.fmin_hz, s.fmax_hz, s.points, self.resonances_hz(), s.modal_damping)
+
+    def transmissibilities(self, frequencies_hz: ArrayLike) -> dict[str, CArray]:
+        """Image motion (m) per unit base displacement or rotation at O_B, (N, 2, 6) each."""
+        f = np.asarray(frequencies_hz, float)
+        out: dict[str, CArray] = {}
+        for name, model in self.models.items():
+            if isinstance(model, IsolatorModel):
+                out[name] = isolated_transmissibility(model, f)
+            else:
+                out[name] = model.transmissibility(f)
+        if self.fsm is not None and "optimal" in out:
+            out["fsm"] = np.asarray(out["optimal"] * self.fsm.sensitivity(f)[:, None, None])
+        return out
+
+    def run(self, frequencies_hz: ArrayLike | None = None) -> LineOfSight:
+        """The line of sight of the load cases for every configuration."""
+        f = self.frequencies() if frequencies_hz is None else np.asarray(frequencies_hz, float)
+        s = self.settings
+        cases = note_load_cases(s.translational_acceleration, s.angular_acceleration, s.cases)
+        return line_of_sight(f, self.transmissibilities(f), cases, self.efl)
+
+    def random(self, psd: BasePSD, frequencies_hz: ArrayLike | None = None) -> RandomJitter:
+        """RMS line of sight for uncorrelated base accelerations of PSD ``psd``.
+
+        Raises
+        ------
+        InputError
+            When the PSD table does not cover the analysis range.
+        """
+        s = self.settings
+        if not psd.covers(s.fmin_hz, s.fmax_hz):
+            raise InputError(
+                "psd.frequencies_hz",
+                [float(psd.frequencies_hz[0]), float(psd.frequencies_hz[-1])],
+                f"a table that covers the analysis range {s.fmin_hz:g} to {s.fmax_hz:g} Hz",
+            )
+        f = self.frequencies() if frequencies_hz is None else np.asarray(frequencies_hz, float)
+        w2 = (2 * np.pi * f) ** 2
+        psd_out: dict[str, Array] = {}
+        cum: dict[str, Array] = {}
+        rms: dict[str, float] = {}
+        for name, T in self.transmissibilities(f).items():
+            # Image motion per unit base acceleration: displacement = -a / omega^2.
+            H = FrequencyResponse(f, -T / w2[:, None, None], "base-motion", DOF_NAMES, ("dx", "dy"))
+            rr = random_response(H, psd)
+            scale = 1.0 / (self.efl * ARCSEC)
+            psd_out[name] = rr.output_psd.sum(axis=1) * scale**2
+            cum[name] = np.sqrt(np.sum(rr.cumulative_rms**2, axis=1)) * scale
+            rms[name] = float(cum[name][-1])
+        return RandomJitter(f, psd_out, cum, rms, s.requirement_arcsec)
+
+    def state_space(self, configuration: str = "optimal") -> StateSpaceModel:
+        """The coupled model as a state-space system: 6 base accelerations (m/s^2, rad/s^2)
+        in; image motion dx, dy (m) and the platform twist at O_P (m, rad) out."""
+        model = self.models[configuration]
+        if not isinstance(model, IsolatorModel):
+            raise InputError("configuration", configuration, "an isolated configuration")
+        n = model.n_dof
+        platform = np.zeros((6, n))
+        platform[:, :6] = np.eye(6)
+        full = IsolatorModel(
+            model.mass,
+            model.stiffness,
+            model.damping,
+            model.strut_jacobian,
+            model.base_jacobian,
+            model.struts,
+            np.vstack([model.output_matrix, platform]),
+            None,
+            ("dx", "dy", *(f"platform_{d}" for d in DOF_NAMES)),
+            model.description,
+        )
+        return full.state_space("displacement")
+
+    def sensitivity_dict(self) -> dict[str, Any]:
+        """L_img with its row and column labels and units, JSON-ready."""
+        return {
+            "matrix": self.sensitivity.tolist(),
+            "rows": list(SENSITIVITY_ROWS),
+            "columns": list(SENSITIVITY_COLUMNS),
+            "units": "m of image motion per m (T) or per rad (R) of optic motion",
+        }
+
+
+def build_jitter_analysis(
+    mass: ArrayLike,
+    stiffness: ArrayLike,
+    modal_frequencies_hz: ArrayLike,
+    surfaces: Sequence[OpticalSurface],
+    optics: CassegrainOptics,
+    isolators: Mapping[str, Isolator],
+    settings: JitterSettings | None = None,
+    *,
+    cutoff_hz: float | None = None,
+) -> JitterAnalysis:
+    """Couple a payload superelement with isolators and the optics.
+
+    Parameters
+    ----------
+    mass, stiffness : (6 + n, 6 + n) array_like
+        The superelement (boundary = the platform twist at O_P first).
+    modal_frequencies_hz : (n,) array_like
+        Its fixed-interface modes, Hz (for the modal damping and the grid).
+    surfaces : sequence of OpticalSurface
+        m1, m2, detector.
+    optics : CassegrainOptics
+        For L_img and the EFL.
+    isolators : mapping
+        ``{configuration: Isolator}`` (the note: "optimal" and "cubic").
+    settings : JitterSettings, optional
+    cutoff_hz : float, optional
+        The superelement's modal cut-off; the analysis refuses frequencies above half of
+        it, where the truncated modes make the reduced model inaccurate.
+
+    Returns
+    -------
+    JitterAnalysis
+    """
+    s = settings or JitterSettings()
+    if cutoff_hz is not None and cutoff_hz > 0 and s.fmax_hz > 0.5 * cutoff_hz:
+        raise InputError(
+            "jitter.fmax_hz",
+            s.fmax_hz,
+            f"at most half the superelement's modal cut-off ({0.5 * cutoff_hz:g} Hz); raise the "
+            "cut-off or lower fmax",
+        )
+    fm = np.asarray(modal_frequencies_hz, float)
+    M = np.asarray(mass, float)
+    K = np.asarray(stiffness, float)
+    C = modal_damping_matrix(6, fm, s.modal_damping)
+    L = first_order_sensitivity(optics)
+    R = los_output_matrix(surfaces, L)
+    height = next(iter(isolators.values())).hexapod.height if isolators else 0.0
+    models: dict[str, IsolatorModel | FixedBaseModel] = {
+        "none": FixedBaseModel(M, K, C, R, offset=height)
+    }
+    for name, iso in isolators.items():
+        if name in ("none", "fsm"):
+            raise InputError("configuration", name, "a name other than 'none' and 'fsm'")
+        models[name] = isolated_model(M, K, C, iso.hexapod, iso.struts, R)
+    fsm = FastSteeringMirror(s.fsm_bandwidth_hz) if s.fsm_bandwidth_hz else None
+    return JitterAnalysis(models, dict(isolators), L, optics.efl, s, fm, fsm)
+
+
+def surfaces_from_superelement(se: Any, vertices: Mapping[str, ArrayLike]) -> list[OpticalSurface]:
+    """The optical surfaces of a telescope superelement.
+
+    Parameters
+    ----------
+    se : hexiso.structure.superelement.Superelement
+        With node sets ``m1_surface``, ``m2_surface`` and ``detector``.
+    vertices : mapping
+        ``{"m1": (3,), "m2": (3,), "detector": (3,)}`` vertex positions in {P}, m.
+    """
+    out = []
+    for optic in OPTICS:
+        key = SURFACE_SETS[optic]
+        if key not in se.recovery:
+            raise InputError("superelement.recovery", sorted(se.recovery), f"a node set {key!r}")
+        out.append(
+            OpticalSurface(
+                optic,
+                np.asarray(se.coordinates[key], float),
+                np.asarray(se.weights[key], float),
+                np.asarray(vertices[optic], float),
+                np.asarray(se.recovery[key], float),
+            )
+        )
+    return out
+
+
+def optic_vertices(telescope_design: Any) -> dict[str, tuple[float, float, float]]:
+    """The vertices of M1, M2 and the focal plane on the axis, in {P}, m."""
+    d = telescope_design
+    return {
+        "m1": (0.0, 0.0, float(d.m1_vertex_z)),
+        "m2": (0.0, 0.0, float(d.m2_vertex_z)),
+        "detector": (0.0, 0.0, float(d.focal_plane_z)),
+    }
+
+
+def check_interface_fit(isolators: Mapping[str, Isolator], telescope_design: Any) -> None:
+    """Refuse an isolator whose payload joints do not land on the telescope's interface.
+
+    The payload joints must lie on the support ring's bottom face, between its inner and
+    outer radius (``ring_inner_radius``, ``ring_outer_radius`` of the telescope design).
+    """
+    lo = float(telescope_design.ring_inner_radius)
+    hi = float(telescope_design.ring_outer_radius)
+    for name, iso in isolators.items():
+        p = iso.hexapod.payload_joints
+        r = np.hypot(p[:, 0], p[:, 1])
+        if np.any(r < lo - 1e-9) or np.any(r > hi + 1e-9) or np.any(np.abs(p[:, 2]) > 1e-9):
+            outside = np.maximum(lo - r, r - hi)  # > 0 outside the ring
+            raise InputError(
+                f"{name}.hexapod.payload_radius",
+                round(float(r[int(np.argmax(outside))]), 6),
+                f"payload joints on the telescope interface ring: radius {lo * 1e3:g} to "
+                f"{hi * 1e3:g} mm in the plane z = 0 of {{P}}",
+            )
+
+
+def analysis_from_telescope(
+    telescope_design: Any,
+    superelement: Any,
+    isolators: Mapping[str, Isolator],
+    settings: JitterSettings | None = None,
+) -> JitterAnalysis:
+    """The jitter analysis of the built-in telescope (or a rigid payload with its optics).
+
+    Parameters
+    ----------
+    telescope_design : hexiso.telescope.TelescopeDesign
+        For the vertices of M1, M2 and the focal plane (in {P}), the prescription and the
+        interface ring.
+    superelement : hexiso.structure.superelement.Superelement
+        Its Craig-Bampton reduction, with node sets ``m1_surface``, ``m2_surface`` and
+        ``detector``.
+    isolators : mapping
+        ``{configuration: Isolator}``.
+    settings : JitterSettings, optional
+    """
+    check_interface_fit(isolators, telescope_design)
+    d = telescope_design
+    surfaces = surfaces_from_superelement(superelement, optic_vertices(d))
+    optics = CassegrainOptics.from_prescription(d.prescription)
+    return build_jitter_analysis(
+        superelement.mass,
+        superelement.stiffness,
+        superelement.modal_frequencies_hz,
+        surfaces,
+        optics,
+        isolators,
+        settings,
+        cutoff_hz=superelement.cutoff_hz or None,
+    )

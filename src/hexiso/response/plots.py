@@ -1,0 +1,158 @@
+"""Plots of frequency responses: transmissibility (diagonal or 6x6 grid), cumulative RMS.
+
+Every function takes ``ax=None`` (a new figure is made) and returns the figure and the
+axes; none calls ``plt.show()``. Save with :func:`save_png`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from hexiso.response import FrequencyResponse, RandomResponse, ResponseSummary
+
+__all__ = ["plot_cumulative_rms", "plot_transmissibility", "plot_transmissibility_grid", "save_png"]
+
+
+def _figure(**kwargs: Any) -> Any:
+    # A pyplot-free figure: no global state, any backend (PNG through Agg).
+    from matplotlib.figure import Figure
+
+    return Figure(**kwargs)
+
+
+def plot_transmissibility(
+    response: FrequencyResponse,
+    ax: Any = None,
+    *,
+    summary: ResponseSummary | None = None,
+    frobenius: bool = True,
+    title: str | None = None,
+) -> tuple[Any, Any]:
+    """The diagonal transmissibility |T_ii(f)| on log-log axes, resonances marked.
+
+    Parameters
+    ----------
+    response : FrequencyResponse
+    ax : matplotlib Axes, optional
+    summary : ResponseSummary, optional
+        Its peaks are marked (computed when not given).
+    frobenius : bool
+        Also draw ||T||_F / sqrt(6) (dashed).
+    title : str, optional
+
+    Returns
+    -------
+    (Figure, Axes)
+    """
+    if ax is None:
+        fig = _figure(figsize=(7.5, 5.0), layout="constrained")
+        ax = fig.add_subplot()
+    else:
+        fig = ax.figure
+    f = response.frequencies_hz
+    diag = np.abs(response.diagonal())
+    s = summary if summary is not None else response.summary()
+    for j, name in enumerate(response.input_labels[: diag.shape[1]]):
+        (line,) = ax.loglog(f, diag[:, j], label=name, lw=1.3)
+        a = s.axes[j]
+        ax.plot(a.peak_frequency_hz, a.peak_magnitude, "o", color=line.get_color(), ms=4)
+    if frobenius:
+        ax.loglog(f, response.frobenius(), "k--", lw=1.0, label="||T||_F/sqrt(6)")
+    for fn in response.natural_frequencies_hz:
+        if f[0] <= fn <= f[-1]:
+            ax.axvline(fn, color="0.8", lw=0.7, zorder=0)
+    ax.axhline(1.0, color="0.5", lw=0.7, ls=":")
+    ax.set_xlabel("frequency (Hz)")
+    what = "force transmissibility" if response.kind == "payload-force" else "transmissibility"
+    ax.set_ylabel(f"|{what}|")
+    ax.set_title(title or f"{what} (diagonal; dots: peaks, grey: natural frequencies)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, ncol=2)
+    return fig, ax
+
+
+def plot_transmissibility_grid(
+    response: FrequencyResponse, *, title: str | None = None
+) -> tuple[Any, Any]:
+    """The full p x m grid of |T_ij(f)|, one log-log panel per term.
+
+    Returns
+    -------
+    (Figure, (p, m) ndarray of Axes)
+    """
+    from matplotlib.ticker import LogLocator, NullLocator
+
+    p, m = response.values.shape[1:]
+    fig = _figure(figsize=(2.0 * m, 1.6 * p))
+    axes = fig.subplots(p, m, sharex=True, squeeze=False)
+    fig.subplots_adjust(left=0.07, right=0.99, bottom=0.05, top=0.92, wspace=0.35, hspace=0.3)
+    f = response.frequencies_hz
+    mag = response.magnitude
+    floor = 1e-12 * float(np.max(mag)) if mag.size else 0.0
+    fn = [x for x in response.natural_frequencies_hz if f[0] <= x <= f[-1]]
+    for i in range(p):
+        for j in range(m):
+            ax = axes[i, j]
+            y = mag[:, i, j]
+            ax.set_xscale("log")
+            if np.max(y) > floor:
+                # Terms at round-off level are left blank (they are zero by symmetry).
+                ax.set_yscale("log")
+                ax.plot(f, np.where(y > floor, y, np.nan), lw=1.0)
+                ax.set_ylim(
+                    max(float(np.min(y[y > floor])), float(np.max(y)) * 1e-8) / 2,
+                    float(np.max(y)) * 2,
+                )
+                ax.yaxis.set_major_locator(LogLocator(numticks=4))
+                ax.yaxis.set_minor_locator(NullLocator())
+            else:
+                ax.text(0.5, 0.5, "0", transform=ax.transAxes, ha="center", va="center")
+                ax.set_yticks([])
+            for x in fn:
+                ax.axvline(x, color="0.85", lw=0.6, zorder=0)
+            ax.xaxis.set_minor_locator(NullLocator())
+            ax.tick_params(labelsize=6)
+            if i == 0:
+                ax.set_title(f"in {response.input_labels[j]}", fontsize=8)
+            if j == 0:
+                ax.set_ylabel(f"out {response.output_labels[i]}", fontsize=8)
+    fig.suptitle(title or "transmissibility |T_ij| (rows: outputs, columns: inputs)")
+    return fig, axes
+
+
+def plot_cumulative_rms(
+    random: RandomResponse, ax: Any = None, *, title: str | None = None
+) -> tuple[Any, Any]:
+    """The cumulative RMS of each output against frequency (log x).
+
+    Returns
+    -------
+    (Figure, Axes)
+    """
+    if ax is None:
+        fig = _figure(figsize=(7.5, 4.5), layout="constrained")
+        ax = fig.add_subplot()
+    else:
+        fig = ax.figure
+    f = random.frequencies_hz
+    for j, name in enumerate(random.output_labels):
+        if np.any(random.cumulative_rms[:, j] > 0):
+            ax.semilogx(f, random.cumulative_rms[:, j], label=f"{name} ({random.rms[j]:.3g})")
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("cumulative RMS acceleration (m/s^2, rad/s^2)")
+    ax.set_title(title or "cumulative RMS of the payload acceleration")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig, ax
+
+
+def save_png(fig: Any, path: str | Path, *, dpi: int = 120) -> Path:
+    """Save a figure as PNG (the folder is created)."""
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(p, dpi=dpi, format="png")
+    return p

@@ -1,0 +1,256 @@
+"""Craig-Bampton superelements: the flexible telescope or a rigid payload, one type.
+
+The boundary is the 6-DOF motion q_b = [x, y, z, rx, ry, rz] of the reference point O_P
+(the centre of the payload platform), to which the telescope's interface face is tied
+rigidly (like Nastran's RBE2). The reduced coordinates are [q_b, eta]: the boundary
+motion first, then the amplitudes eta of the fixed-interface (clamped) modes below a
+cut-off frequency. Physical displacements follow from the recovery matrices,
+u_set = recovery[set] @ [q_b, eta]. A rigid payload is the same thing with no modes.
+
+References
+----------
+R. R. Craig and M. C. C. Bampton, "Coupling of substructures for dynamic analyses",
+AIAA Journal 6(7), 1968, 1313-1319.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+import scipy.linalg as sla
+from numpy.typing import NDArray
+
+from hexiso.errors import InputError
+
+__all__ = ["Superelement", "craig_bampton"]
+
+Boundary = Literal["free", "clamped"]
+
+
+@dataclass(frozen=True)
+class Superelement:
+    """A reduced structural model with a 6-DOF boundary at O_P.
+
+    Attributes
+    ----------
+    mass : (6 + n, 6 + n) ndarray
+        Reduced mass matrix, SI (kg, kg m, kg m^2 in the boundary block; the modal block
+        is the identity: modes are mass-normalised).
+    stiffness : (6 + n, 6 + n) ndarray
+        Reduced stiffness, SI. The boundary block is zero for an unconstrained body; the
+        modal block is diag(omega_j^2), rad^2/s^2.
+    modal_frequencies_hz : (n,) ndarray, Hz
+        Fixed-interface (boundary clamped) natural frequencies.
+    recovery : dict of str -> (3 k, 6 + n) ndarray
+        Physical displacement (m) of the k nodes of a named set, rows x, y, z per node,
+        from the reduced coordinates [q_b (m, rad), eta].
+    coordinates : dict of str -> (k, 3) ndarray, m
+        Node coordinates of each set in {P}.
+    weights : dict of str -> (k,) ndarray, m^2
+        Tributary area of each node of a surface set (for area-weighted fits).
+    cutoff_hz : float
+        Modal cut-off used, Hz (0 for a rigid payload).
+    part_of_mode : tuple of str
+        For each mode the part with the largest strain energy ("" if unknown).
+    """
+
+    mass: NDArray[np.float64]
+    stiffness: NDArray[np.float64]
+    modal_frequencies_hz: NDArray[np.float64]
+    recovery: dict[str, NDArray[np.float64]] = field(default_factory=dict)
+    coordinates: dict[str, NDArray[np.float64]] = field(default_factory=dict)
+    weights: dict[str, NDArray[np.float64]] = field(default_factory=dict)
+    cutoff_hz: float = 0.0
+    part_of_mode: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        n = 6 + self.modal_frequencies_hz.size
+        if self.mass.shape != (n, n) or self.stiffness.shape != (n, n):
+            raise InputError(
+                "mass/stiffness",
+                (self.mass.shape, self.stiffness.shape),
+                f"square matrices of size 6 + n_modes = {n}",
+            )
+        for name, R in self.recovery.items():
+            if R.ndim != 2 or R.shape[1] != n:
+                raise InputError(f"recovery.{name}", R.shape, f"a (3k, {n}) matrix")
+
+    @property
+    def n_modes(self) -> int:
+        """Number of fixed-interface modes kept."""
+        return int(self.modal_frequencies_hz.size)
+
+    @property
+    def size(self) -> int:
+        """Number of reduced coordinates, 6 + n_modes."""
+        return 6 + self.n_modes
+
+    @classmethod
+    def from_rigid(cls, payload: Any) -> Superelement:
+        """The superelement of a rigid payload (no modes).
+
+        Parameters
+        ----------
+        payload : hexiso.core.payload.RigidPayload
+            Anything with ``mass_matrix()`` returning its (6, 6) mass matrix about O_P.
+        """
+        M = np.asarray(payload.mass_matrix(), dtype=float)
+        if M.shape != (6, 6):
+            raise InputError("payload.mass_matrix()", M.shape, "a (6, 6) matrix")
+        return cls(mass=M, stiffness=np.zeros((6, 6)), modal_frequencies_hz=np.zeros(0))
+
+    @classmethod
+    def from_telescope(
+        cls,
+        model: Any,
+        cutoff_hz: float = 3000.0,
+        *,
+        solver: str = "auto",
+        progress: Callable[[str], None] | None = None,
+    ) -> Superelement:
+        """Craig-Bampton reduction of a :class:`hexiso.telescope.TelescopeModel`.
+
+        See :func:`craig_bampton`.
+        """
+        return craig_bampton(model, cutoff_hz, solver=solver, progress=progress)
+
+    def rigid_body_mass_matrix(self) -> NDArray[np.float64]:
+        """(6, 6) rigid-body mass matrix about O_P: the boundary block of ``mass``, SI."""
+        return np.array(self.mass[:6, :6])
+
+    def modes(self, boundary: Boundary = "free") -> tuple[NDArray[np.float64], NDArray]:
+        """Natural frequencies and shapes of the reduced model.
+
+        Parameters
+        ----------
+        boundary : {"free", "clamped"}
+            ``"free"``: the boundary is free (six rigid-body modes at 0 Hz first);
+            ``"clamped"``: q_b = 0 (the fixed-interface modes).
+
+        Returns
+        -------
+        freqs_hz : (k,) ndarray, Hz
+        shapes : (6 + n, k) ndarray
+            Reduced coordinates of each mode, mass-normalised.
+        """
+        if boundary == "clamped":
+            K, M, sel = self.stiffness[6:, 6:], self.mass[6:, 6:], slice(6, None)
+        elif boundary == "free":
+            K, M, sel = self.stiffness, self.mass, slice(None)
+        else:
+            raise InputError("boundary", boundary, "'free' or 'clamped'")
+        if K.shape[0] == 0:
+            return np.zeros(0), np.zeros((self.size, 0))
+        w, v = sla.eigh(0.5 * (K + K.T), 0.5 * (M + M.T))
+        f = np.sqrt(np.clip(w, 0.0, None)) / (2 * math.pi)
+        shapes = np.zeros((self.size, f.size))
+        shapes[sel] = v
+        return f, shapes
+
+    def effective_masses(self) -> NDArray[np.float64]:
+        """Effective mass of each fixed-interface mode per boundary direction, (n, 6).
+
+        kg for x, y, z, kg m^2 for rx, ry, rz (about O_P); summed over all modes of the
+        full model they give the diagonal of the rigid-body mass matrix.
+        """
+        return np.asarray(self.mass[6:, :6] ** 2)
+
+    def to_payload(self) -> Any:
+        """The rigid-body properties as a :class:`hexiso.core.payload.RigidPayload`."""
+        from hexiso.core.payload import RigidPayload
+        from hexiso.telescope.fem import mass_properties_from_matrix
+
+        m, c, I = mass_properties_from_matrix(self.rigid_body_mass_matrix())
+        return RigidPayload(mass=m, center_of_mass=c, inertia=I)
+
+
+def craig_bampton(
+    model: Any,
+    cutoff_hz: float = 3000.0,
+    *,
+    solver: str = "auto",
+    max_modes: int = 400,
+    progress: Callable[[str], None] | None = None,
+) -> Superelement:
+    """Craig-Bampton reduction of the telescope at its rigid interface.
+
+    Constraint modes: the static response Psi of the structure to unit motions of the
+    boundary (interface face moving rigidly with O_P); fixed-interface modes Phi: the
+    clamped modes below ``cutoff_hz``. With u = Psi q_b + Phi eta:
+    M_red = [Psi Phi]^T M [Psi Phi], K_red = [Psi Phi]^T K [Psi Phi].
+
+    Parameters
+    ----------
+    model : hexiso.telescope.TelescopeModel
+    cutoff_hz : float
+        Keep the fixed-interface modes up to this frequency, Hz (> 0).
+    solver : str
+        Sparse factorisation (see :func:`hexiso.core.eigen.factorize`).
+    max_modes : int
+        Cap on the number of modes kept.
+    progress : callable, optional
+        Receives status strings.
+
+    Returns
+    -------
+    Superelement
+    """
+    if not (cutoff_hz > 0 and math.isfinite(cutoff_hz)):
+        raise InputError("cutoff_hz", cutoff_hz, "a positive frequency in Hz")
+    from hexiso.core.eigen import eigenmodes
+
+    Kc, Mc, i = model.clamped_matrices()
+    f, Phi_i, factor = eigenmodes(
+        Kc, Mc, f_max=cutoff_hz, sigma=0.0, solver=solver, max_modes=max_modes, progress=progress
+    )
+    s, T = model.interface_dofs, model.interface_map
+    K, M = model.K, model.M
+    # constraint modes: K_ii Psi_i = -K_is T, one solve with six right-hand sides on the
+    # factorisation of the clamped stiffness that the eigen-solution made
+    Kis_T = np.ascontiguousarray(K[i][:, s] @ T)
+    Psi_i = -np.asarray(factor.solve(Kis_T)).reshape(-1, 6)
+    ndof = model.ndof
+    Psi = np.zeros((ndof, 6))
+    Psi[i] = Psi_i
+    Psi[s] = T
+    Phi = np.zeros((ndof, f.size))
+    Phi[i] = Phi_i
+    B = np.hstack([Psi, Phi])
+    Mr = B.T @ (M @ B)
+    Kr = B.T @ (K @ B)
+    n = f.size
+    # exact structure: modal block diagonal, no stiffness coupling
+    omega2 = (2 * math.pi * f) ** 2
+    Kr[6:, 6:] = np.diag(omega2)
+    Kr[6:, :6] = 0.0
+    Kr[:6, 6:] = 0.0
+    # The interface is statically determinate (six DOF of one point), so the constraint
+    # modes are rigid-body modes and carry no strain energy: the boundary block is zero
+    # (the assembled value is round-off, about 1e-12 of the structure's stiffness).
+    Kr[:6, :6] = 0.0
+    Mr[6:, 6:] = np.eye(n)
+    Mr = 0.5 * (Mr + Mr.T)
+    Kr = 0.5 * (Kr + Kr.T)
+    recovery, coords, weights = {}, {}, {}
+    vd = model.assembly.vertex_dofs
+    for name, verts in model.node_sets.items():
+        rows = vd[verts].ravel()
+        recovery[name] = B[rows]
+        coords[name] = model.mesh.nodes[verts]
+        weights[name] = model.node_weights[name]
+    parts = tuple(model.energy_fractions(Phi).argmax(axis=1)) if n else ()
+    names = tuple(model.mesh.part_names[int(p)] for p in parts)
+    return Superelement(
+        mass=Mr,
+        stiffness=Kr,
+        modal_frequencies_hz=f,
+        recovery=recovery,
+        coordinates=coords,
+        weights=weights,
+        cutoff_hz=float(cutoff_hz),
+        part_of_mode=names,
+    )

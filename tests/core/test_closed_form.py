@@ -1,0 +1,210 @@
+"""The corrected closed forms (equations.md section 4) against the general numerical model."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from hexiso import Hexapod, IsolationSystem, RigidPayload
+from hexiso.core import closed_form as cf
+from hexiso.isolator.analysis import closed_form_frequencies
+
+RTOL = 1e-9
+
+
+@st.composite
+def designs(draw, decoupled: bool | None = None):
+    """A random symmetric design with a random rigid payload on the z axis."""
+    rp = draw(st.floats(0.05, 0.5))
+    rb = draw(st.floats(0.05, 0.5))
+    phi = draw(st.floats(0.0, 60.0))
+    theta = draw(st.floats(0.0, 180.0))
+    if abs(theta - phi) < 5.0:
+        theta = phi + 20.0
+    H = draw(st.floats(0.05, 0.6))
+    k = draw(st.floats(100.0, 1e4))
+    m = draw(st.floats(1.0, 100.0))
+    ixx = draw(st.floats(0.05, 5.0))
+    iyy = draw(st.floats(0.05, 5.0))
+    # Triangle inequality of principal moments.
+    izz = draw(st.floats(abs(ixx - iyy) + 0.01, ixx + iyy - 0.01)) if ixx + iyy > 0.03 else ixx
+    hexapod = Hexapod.symmetric(rp, rb, phi, theta, H)
+    p = hexapod.parameters
+    hstar = float(cf.compliance_center_height(rp, rb, p.phi, p.theta, H))
+    use_hstar = draw(st.booleans()) if decoupled is None else decoupled
+    h = hstar if use_hstar else draw(st.floats(-0.3, 0.3))
+    payload = RigidPayload(m, [0.0, 0.0, h], [ixx, iyy, izz])
+    return IsolationSystem(hexapod, payload, k)
+
+
+def _closed(system: IsolationSystem) -> dict[str, np.ndarray]:
+    return closed_form_frequencies(system)
+
+
+def _numeric_hz(system: IsolationSystem) -> np.ndarray:
+    return system.modes().frequencies_hz
+
+
+@settings(max_examples=250, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(designs())
+def test_frequencies_eqs_5_to_8_equal_numerical_model(system):
+    closed = cf.sorted_frequencies(_closed(system))
+    np.testing.assert_allclose(closed, _numeric_hz(system), rtol=RTOL)
+
+
+@settings(max_examples=200, deadline=None)
+@given(designs())
+def test_stiffness_matrix_closed_form(system):
+    p = system.hexapod.parameters
+    Kc = cf.stiffness_matrix(
+        p.payload_radius, p.base_radius, p.phi, p.theta, p.height, system.stiffness[0]
+    )
+    K = system.stiffness_matrix()
+    np.testing.assert_allclose(Kc, K, rtol=0, atol=RTOL * np.max(np.abs(K)))
+
+
+@settings(max_examples=200, deadline=None)
+@given(designs(decoupled=True))
+def test_decoupled_frequencies_at_compliance_centre(system):
+    p = system.hexapod.parameters
+    pl = system.payload
+    ixx, iyy, izz = np.diag(pl.inertia)
+    d = cf.decoupled_frequencies(
+        p.payload_radius,
+        p.base_radius,
+        p.phi,
+        p.theta,
+        p.height,
+        system.stiffness[0],
+        pl.mass,
+        ixx,
+        iyy,
+        izz,
+    )
+    np.testing.assert_allclose(np.sort(np.array(list(d.values()))), _numeric_hz(system), rtol=RTOL)
+    # Eq. 3: about the CoM at h = h*, K has no x/ry or y/rx coupling.
+    K = system.stiffness_matrix(reference_point=pl.center_of_mass)
+    scale = np.sqrt(np.abs(np.diag(K)))
+    Kn = K / np.outer(scale, scale)
+    assert abs(Kn[0, 4]) < 1e-9 and abs(Kn[1, 3]) < 1e-9
+
+
+def test_eq3_compliance_centre_is_a_length_with_factor_H():
+    # Scaling every length by s scales h* by s (the note's printed Eq. 3, without H,
+    # would be scale-free: not a length).
+    args = (0.178, 0.2, 0.0, math.radians(120.0), 0.0951)
+    h1 = cf.compliance_center_height(*args)
+    h2 = cf.compliance_center_height(0.356, 0.4, 0.0, math.radians(120.0), 0.1902)
+    assert h2 == pytest.approx(2 * h1, rel=1e-12)
+
+
+@settings(max_examples=100, deadline=None)
+@given(designs(decoupled=True))
+def test_rotational_isotropy_eqs_10_to_13(system):
+    p = system.hexapod.parameters
+    pl = system.payload
+    _, iyy, izz = np.diag(pl.inertia)
+    # Use I_xx = I_yy (the Eqs. 11-13 assumption).
+    payload = RigidPayload(pl.mass, [0, 0, 0], [iyy, iyy, min(izz, 2 * iyy - 1e-3)])
+    izz = payload.inertia[2, 2]
+    Hs = float(
+        cf.rotational_isotropy_height(p.payload_radius, p.base_radius, p.phi, p.theta, iyy, izz)
+    )
+    hx = Hexapod.symmetric(
+        p.payload_radius, p.base_radius, p.payload_pair_angle_deg, p.base_pair_angle_deg, Hs
+    )
+    hstar = float(cf.compliance_center_height(p.payload_radius, p.base_radius, p.phi, p.theta, Hs))
+    sysb = IsolationSystem(hx, payload.shifted(hstar), system.stiffness[0])
+    numeric = sysb.modes().frequencies_hz
+    rot = cf.rotational_isotropy_frequencies(
+        p.payload_radius, p.base_radius, p.phi, p.theta, system.stiffness[0], pl.mass, iyy, izz
+    )
+    # Eq. 11 (z), Eq. 12 (rx = ry = rz), Eq. 13 (x = y).
+    expected = np.sort([rot["z"], *[rot["rotation"]] * 3, *[rot["lateral"]] * 2])
+    np.testing.assert_allclose(numeric, expected, rtol=RTOL)
+
+
+def test_rotational_isotropy_kappa_for_reference_payload():
+    # equations.md section 4: with H = H*, kappa = sqrt(4 I_yy/I_zz) (reference payload,
+    # equations.md section 6: I_yy = 0.19728, I_zz = 0.20323 kg m^2).
+    assert float(cf.rotational_isotropy_kappa(0.19728, 0.20323)) == pytest.approx(
+        math.sqrt(4 * 0.19728 / 0.20323)
+    )
+    assert float(cf.kappa_bound(0.19728, 0.20323)) == pytest.approx((4 * 0.19728 / 0.20323) ** 0.25)
+
+
+@settings(max_examples=200, deadline=None)
+@given(designs(decoupled=True))
+def test_kappa_bound_holds_for_decoupled_designs(system):
+    pl = system.payload
+    ixx, iyy, izz = np.diag(pl.inertia)
+    kappa = system.modes().kappa
+    # Bound with the tilt inertia of the same axis; for I_xx != I_yy both pairs apply.
+    assert kappa >= float(cf.kappa_bound(ixx, izz)) * (1 - 1e-12)
+    assert kappa >= float(cf.kappa_bound(iyy, izz)) * (1 - 1e-12)
+
+
+def test_full_isotropy_eq9_matches_note_at_beta_60():
+    # Note Eq. 9 (beta = 60 deg): I_zz = 4 I_yy = 3 m R_P^2 R_B^2 / (2 (R_P^2 - R_P R_B + R_B^2)).
+    m, rp, rb = 14.233, 0.178, 0.2
+    req = cf.full_isotropy_requirements(rp, rb, 0.0, math.radians(120.0), m)
+    note = 3 * m * rp**2 * rb**2 / (2 * (rp**2 - rp * rb + rb**2))
+    assert float(req.Izz) == pytest.approx(note, rel=1e-12)
+    assert float(req.Ixx) == pytest.approx(note / 4, rel=1e-12)
+    assert not bool(req.physically_possible)  # I_zz = 4 I_xx > 2 I_xx
+
+
+def test_full_isotropy_conditions_give_six_equal_frequencies():
+    # A (non-physical) body meeting Eq. 9: all six numerical frequencies equal.
+    m, rp, rb, phi, theta = 10.0, 0.15, 0.25, 10.0, 110.0
+    req = cf.full_isotropy_requirements(rp, rb, math.radians(phi), math.radians(theta), m)
+    hx = Hexapod.symmetric(rp, rb, phi, theta, float(req.height))
+    # I_zz = 4 I_xx violates the triangle inequality, so build M directly.
+    from hexiso.core.modal import modes
+    from hexiso.core.payload import rigid_mass_matrix
+
+    M = rigid_mass_matrix(
+        m, [0, 0, float(req.com_height)], np.diag([float(req.Ixx), float(req.Ixx), float(req.Izz)])
+    )
+    J = hx.jacobian()
+    f = modes(1000.0 * J.T @ J, M).frequencies_hz
+    np.testing.assert_allclose(f, f[0], rtol=1e-9)
+
+
+def test_cubic_table5_reference():
+    # Note Table 5 with the reference payload (equations.md section 6).
+    f = cf.sorted_frequencies(
+        cf.natural_frequencies(
+            0.178,
+            0.178,
+            0.0,
+            math.radians(120.0),
+            0.1259,
+            710.0,
+            14.233,
+            0.19728,
+            0.19728,
+            0.20323,
+            0.03592,
+        )
+    )
+    np.testing.assert_allclose(f, [1.00, 1.00, 1.59, 2.34, 2.34, 2.90], atol=0.005)
+
+
+def test_closed_forms_vectorise():
+    H = np.linspace(0.08, 0.3, 7)
+    k = cf.kappa(
+        0.178, 0.2, 0.0, math.radians(120.0), H, 14.233, 0.19728, 0.19728, 0.20323, 0.03592
+    )
+    assert k.shape == (7,)
+    for Hi, ki in zip(H, k, strict=True):
+        s = IsolationSystem(
+            Hexapod.symmetric(0.178, 0.2, 0.0, 120.0, Hi),
+            RigidPayload(14.233, [0, 0, 0.03592], [0.19728, 0.19728, 0.20323]),
+            500.0,
+        )
+        assert ki == pytest.approx(s.modes().kappa, rel=1e-9)

@@ -1,0 +1,67 @@
+"""Rigid payload: validation and the mass matrix about a point."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hexiso import InputError, RigidPayload
+from hexiso.core.geometry import rotation_matrix
+
+
+def test_mass_matrix_about_op_reference_payload(reference_payload):
+    # equations.md section 3: M = [[m E3, -m skew(c)], [m skew(c), I_c + m skew(c)^T skew(c)]].
+    M = reference_payload.mass_matrix()
+    m, h = 14.233, 0.03592
+    assert M[0, 4] == pytest.approx(m * h)  # -m skew(c)[0, 1] = m c_z
+    assert M[3, 3] == pytest.approx(0.19728 + m * h**2)  # parallel axis theorem
+    assert M[5, 5] == pytest.approx(0.20323)
+    np.testing.assert_allclose(M, M.T)
+
+
+def test_mass_matrix_about_com_is_block_diagonal(reference_payload):
+    M = reference_payload.mass_matrix(reference_point=reference_payload.center_of_mass)
+    np.testing.assert_allclose(M[:3, 3:], 0.0, atol=1e-15)
+    np.testing.assert_allclose(M[3:, 3:], reference_payload.inertia)
+
+
+def test_mass_matrix_is_kinetic_energy():
+    # 1/2 q^T M q equals the kinetic energy of the rigid body for any twist q at O_P.
+    rng = np.random.default_rng(1)
+    R = rotation_matrix(0.2, -0.4, 0.9)
+    pl = RigidPayload(3.0, [0.1, -0.05, 0.2], R @ np.diag([0.2, 0.3, 0.4]) @ R.T)
+    q = rng.normal(size=6)
+    v, w = q[:3], q[3:]
+    vc = v + np.cross(w, pl.center_of_mass)
+    T = 0.5 * pl.mass * vc @ vc + 0.5 * w @ pl.inertia @ w
+    assert 0.5 * q @ pl.mass_matrix() @ q == pytest.approx(T, rel=1e-12)
+
+
+def test_inertia_about_point():
+    pl = RigidPayload(2.0, [0, 0, 0.5], [1.0, 1.0, 1.5])
+    np.testing.assert_allclose(np.diag(pl.inertia_about()), [1.5, 1.5, 1.5])
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field", "text"),
+    [
+        ({"mass": 0.0}, "mass", "> 0"),
+        ({"mass": -1.0}, "mass", "> 0"),
+        ({"mass": float("inf")}, "mass", "finite"),
+        ({"mass": "heavy"}, "mass", "number"),
+        ({"center_of_mass": [0, 0]}, "center_of_mass", "3 finite"),
+        ({"center_of_mass": [0, 0, np.nan]}, "center_of_mass", "3 finite"),
+        ({"inertia": [1.0, 1.0]}, "inertia", "3 principal values"),
+        ({"inertia": [1.0, 1.0, -1.0]}, "inertia", "positive definite"),
+        ({"inertia": [1.0, 1.0, 3.0]}, "inertia", "triangle inequality"),
+        ({"inertia": [[1, 0.5, 0], [0, 1, 0], [0, 0, 1]]}, "inertia", "symmetric"),
+        ({"inertia": [1.0, np.inf, 1.0]}, "inertia", "finite"),
+    ],
+)
+def test_bad_payload(kwargs, field, text):
+    args = {"mass": 1.0, "center_of_mass": [0.0, 0.0, 0.0], "inertia": [1.0, 1.0, 1.0]}
+    args.update(kwargs)
+    with pytest.raises(InputError) as exc:
+        RigidPayload(**args)
+    assert exc.value.field == field
+    assert text in str(exc.value)

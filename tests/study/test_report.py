@@ -1,0 +1,263 @@
+"""The written report: files, atomic output, --force, unwritable folders, HTML in a browser."""
+
+from __future__ import annotations
+
+import csv
+import json
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from hexiso.cli import main
+from hexiso.errors import InputError
+from hexiso.report import REPORT_FILES, check_output_dir, write_report
+from hexiso.study import (
+    ExtraFile,
+    FigureItem,
+    Step,
+    StepResult,
+    default_steps,
+    load_inputs,
+    run_study,
+)
+
+CHROMIUM = Path("/usr/bin/chromium")
+
+
+@pytest.fixture(scope="module")
+def fast_study():
+    """The note's study without the telescope (quick settings): a few seconds."""
+    steps = tuple(s for s in default_steps() if s.name != "telescope")
+    return run_study(load_inputs(None, quick=True), steps)
+
+
+@pytest.fixture(scope="module")
+def tiny_study():
+    """Only the cubic and summary steps: tables, no figures (writes in milliseconds)."""
+    steps = tuple(s for s in default_steps() if s.name in ("cubic", "summary"))
+    return run_study(load_inputs(None, quick=True), steps)
+
+
+@pytest.fixture(scope="module")
+def fast_report(fast_study, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The report of ``fast_study``, written once (read-only for the tests)."""
+    return write_report(fast_study, tmp_path_factory.mktemp("fast") / "rep")
+
+
+@pytest.fixture(scope="module")
+def cli_report(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """``hexiso study --quick`` end to end, telescope included."""
+    out = tmp_path_factory.mktemp("cli") / "hexiso-study"
+    assert main(["study", "--quick", "--out", str(out)]) == 0
+    return out
+
+
+def _failing_step(exc: BaseException) -> Step:
+    class Broken:
+        def savefig(self, *args: object, **kwargs: object) -> None:
+            raise exc
+
+    def run(ctx: object) -> StepResult:
+        return StepResult(figures=(FigureItem("broken", Broken(), "a figure that fails"),))
+
+    return Step("broken", "Broken", run)
+
+
+def _with_failure(study, exc: BaseException):
+    from dataclasses import replace
+
+    from hexiso.study import StepRecord
+
+    rec = StepRecord(_failing_step(exc), _failing_step(exc).run(None), 0.0)
+    return replace(study, records=(rec, *study.records))
+
+
+def test_report_files(fast_study, fast_report: Path) -> None:
+    out = fast_report
+    for name in REPORT_FILES:
+        assert (out / name).is_file()
+    results = json.loads((out / "results.json").read_text())
+    assert set(results["steps"]) == {r.step.name for r in fast_study.records}
+    assert results["timings"] and results["total_seconds"] > 0
+    for rec in fast_study.records:
+        for t in rec.result.tables:
+            rows = list(csv.reader((out / "tables" / f"{t.key}.csv").open()))
+            assert rows[0] == list(t.headers) and len(rows) == len(t.rows) + 1
+        for f in rec.result.figures:
+            assert (out / "figures" / f"{f.key}.png").stat().st_size > 1000
+            assert (out / "figures" / f"{f.key}.svg").read_text().lstrip().startswith("<?xml")
+    assert (out / "tables" / "timings.csv").is_file()
+    # Nothing left next to the report.
+    assert sorted(p.name for p in out.parent.iterdir()) == ["rep"]
+
+
+def test_designs_load_back(fast_report: Path) -> None:
+    from hexiso.io.config import load_design
+
+    out = fast_report
+    files = sorted((out / "designs").glob("*.toml"))
+    assert {p.name for p in files} >= {"cubic.toml", "note-di-optimum.toml"}
+    for p in files:
+        load_design(p).system().modes()
+    f = load_design(out / "designs" / "cubic.toml").system().modes().frequencies_hz
+    assert f[0] == pytest.approx(1.0, abs=0.005)
+
+
+def test_report_reproduces_table5_and_names_note_tables(fast_report: Path) -> None:
+    md = (fast_report / "report.md").read_text()
+    # note Table 5: 1.00, 1.00, 1.59, 2.34, 2.34, 2.90 Hz.
+    rows = [ln for ln in md.splitlines() if re.match(r"\| [1-6] \| [0-9.]+ \| [0-9.]+ \|", ln)]
+    got = [float(r.split("|")[2]) for r in rows[:6]]
+    assert got == pytest.approx([1.00, 1.00, 1.59, 2.34, 2.34, 2.90], abs=0.005)
+    for name in ("note Table 1", "note Table 2", "note Table 4", "note Table 5", "note Eq. 15"):
+        assert name in md
+    assert "Table 2 does not follow from its" in md
+    assert "Units:" in md
+
+
+def test_html_is_self_contained(fast_study, fast_report: Path) -> None:
+    page = (fast_report / "report.html").read_text()
+    srcs = re.findall(r'<img[^>]*src="([^"]+)"', page)
+    n_fig = sum(len(r.result.figures) for r in fast_study.records)
+    assert len(srcs) == n_fig and all(s.startswith("data:image/png;base64,") for s in srcs)
+    assert "http://" not in page and "https://" not in page
+    assert "<script" not in page.lower()
+
+
+def test_existing_dir_kept_without_force(tiny_study, tmp_path: Path) -> None:
+    out = tmp_path / "rep"
+    out.mkdir()
+    (out / "mine.txt").write_text("keep me")
+    with pytest.raises(InputError, match="--force"):
+        write_report(tiny_study, out)
+    assert (out / "mine.txt").read_text() == "keep me"
+    write_report(tiny_study, out, force=True)
+    assert not (out / "mine.txt").exists() and (out / "report.html").is_file()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
+
+
+def test_out_is_a_file_or_unwritable(tmp_path: Path) -> None:
+    f = tmp_path / "file"
+    f.write_text("x")
+    with pytest.raises(InputError, match="a file"):
+        check_output_dir(f, force=True)
+    with pytest.raises(InputError, match="is a file"):
+        check_output_dir(f / "sub" / "rep")
+
+
+def test_cli_unwritable_dir_before_any_work(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import hexiso.study
+
+    def no_work(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the study started")
+
+    monkeypatch.setattr(hexiso.study, "run_study", no_work)
+    f = tmp_path / "file"
+    f.write_text("x")
+    assert main(["study", "--out", str(f / "rep")]) == 2
+    err = capsys.readouterr().err
+    assert "--out" in err and "Traceback" not in err
+    (tmp_path / "old").mkdir()
+    assert main(["study", "--out", str(tmp_path / "old")]) == 2
+    assert "--force" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("exc", [RuntimeError("disk on fire"), KeyboardInterrupt()])
+def test_failure_mid_way_leaves_nothing(
+    fast_study, fast_report: Path, tmp_path: Path, exc: BaseException
+) -> None:
+    broken = _with_failure(fast_study, exc)
+    out = tmp_path / "rep"
+    with pytest.raises(type(exc)):
+        write_report(broken, out)
+    assert list(tmp_path.iterdir()) == []  # no DIR, no temporary folder
+    # An earlier report survives a failed --force run untouched.
+    shutil.copytree(fast_report, out)
+    before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    with pytest.raises(type(exc)):
+        write_report(broken, out, force=True)
+    after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    assert after == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
+
+
+def test_interrupt_in_an_extra_file_writer(fast_study, tmp_path: Path) -> None:
+    from dataclasses import replace
+
+    from hexiso.study import StepRecord
+
+    def boom(path: Path) -> None:
+        path.write_text("half")
+        raise KeyboardInterrupt
+
+    step = Step(
+        "vtu", "VTU", lambda ctx: StepResult(files=(ExtraFile("modes/x.vtu", "x", writer=boom),))
+    )
+    study = replace(fast_study, records=(StepRecord(step, step.run(None), 0.0),))
+    with pytest.raises(KeyboardInterrupt):
+        write_report(study, tmp_path / "rep")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_quick_end_to_end(cli_report: Path) -> None:
+    out = cli_report
+    for name in REPORT_FILES:
+        assert (out / name).is_file()
+    results = json.loads((out / "results.json").read_text())
+    assert results["settings"]["quick"] is True
+    tel = results["steps"]["telescope"]
+    assert tel["status"] == "ok" and tel["numbers"]["dofs"] > 1000
+    assert (out / "modes" / "telescope_clamped_modes.vtu").stat().st_size > 1000
+    assert (out / "designs" / "note-di-optimum.toml").is_file()
+    stages = {(t["step"], t["stage"]) for t in results["timings"]}
+    assert ("telescope", "clamped modes") in stages
+    md = (out / "report.md").read_text()
+    assert "note Table 5" in md and "Where the time goes" in md
+
+
+@pytest.mark.skipif(
+    not CHROMIUM.exists(),
+    reason="no /usr/bin/chromium (Debian: apt-get install -y chromium) to render report.html",
+)
+def test_html_renders_in_headless_chromium(cli_report: Path, tmp_path: Path) -> None:
+    page = (cli_report / "report.html").read_text()
+    probe = (
+        '<script>window.addEventListener("load", function () {'
+        'var o = document.createElement("pre"); o.id = "imgcheck"; var a = [];'
+        "for (const i of document.images) {"
+        'a.push(i.alt + ":" + i.naturalWidth + ":" + i.naturalHeight + ":" + i.offsetWidth);}'
+        'o.textContent = a.join("\\n"); document.body.appendChild(o);});</script>'
+    )
+    html = tmp_path / "check.html"
+    html.write_text(page.replace("</body>", probe + "</body>"))
+    shutil.copytree(cli_report, tmp_path / "copy")  # relative links resolve like the original
+    cmd = [
+        str(CHROMIUM),
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        f"--user-data-dir={tmp_path / 'profile'}",
+        "--window-size=1200,900",
+        "--virtual-time-budget=10000",
+        "--dump-dom",
+        html.as_uri(),
+    ]
+    dom = subprocess.run(cmd, capture_output=True, text=True, timeout=120, check=True).stdout
+    m = re.search(r'<pre id="imgcheck">(.*?)</pre>', dom, re.S)
+    assert m, "the page did not finish loading"
+    images = [ln.split(":") for ln in m.group(1).strip().splitlines()]
+    n_fig = len(re.findall(r"<figure", page))
+    assert len(images) == n_fig >= 4
+    for alt, w, h, shown in images:
+        assert int(w) > 100 and int(h) > 100, f"figure {alt} did not load"
+        assert int(shown) > 100, f"figure {alt} is not displayed"
