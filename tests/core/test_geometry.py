@@ -10,7 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hexiso import GeometryError, Hexapod, InputError
-from hexiso.core.geometry import rotation_matrix, skew
+from hexiso.core.frames import skew
+from hexiso.core.geometry import rotation_matrix
 
 
 def test_cubic_struts_are_mutually_orthogonal_in_parallel_pairs():

@@ -10,7 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hexiso import Hexapod, InputError, IsolationSystem, RigidPayload, modes
-from hexiso.core.geometry import rotation_matrix, skew
+from hexiso.core.frames import skew
+from hexiso.core.geometry import rotation_matrix
 from hexiso.core.modal import subspace_angle
 
 # Note Table 5 (cubic design, Table 4): natural frequencies, Hz.

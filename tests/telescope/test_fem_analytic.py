@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from hexiso.core import frames
 from hexiso.core.eigen import eigenmodes
 from hexiso.telescope import fem
 from hexiso.telescope.materials import Material
@@ -31,7 +32,7 @@ def test_box_mass_and_inertia_exact():
     p = p + np.array([0.05, -0.1, 0.2])
     asm = fem.assemble(p, t, np.zeros(len(t), dtype=int), [AL])
     Phi = fem.rigid_body_modes(asm)
-    m, com, I = fem.mass_properties_from_matrix(Phi.T @ (asm.M @ Phi))
+    m, com, I = frames.mass_properties_from_matrix(Phi.T @ (asm.M @ Phi))
     m_ref = AL.rho * a * b * c
     assert m == pytest.approx(m_ref, rel=1e-12)
     np.testing.assert_allclose(
@@ -93,7 +94,7 @@ def test_lumped_mass_rbe3_exact_rigid_properties():
     w = np.ones(top.size)
     Ml = fem.lumped_mass_matrix(asm, top, w, 2.0, (0.1, 0.1, -0.05), (0.01, 0.02, 0.03))
     Phi = fem.rigid_body_modes(asm)
-    m, c, I = fem.mass_properties_from_matrix(Phi.T @ (Ml @ Phi))
+    m, c, I = frames.mass_properties_from_matrix(Phi.T @ (Ml @ Phi))
     assert m == pytest.approx(2.0, rel=1e-12)
     np.testing.assert_allclose(c, [0.1, 0.1, -0.05], atol=1e-12)
     np.testing.assert_allclose(I, np.diag([0.01, 0.02, 0.03]), atol=1e-12)

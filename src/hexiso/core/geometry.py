@@ -25,7 +25,6 @@ __all__ = [
     "Hexapod",
     "SymmetricParameters",
     "rotation_matrix",
-    "skew",
     "symmetric_joints",
 ]
 
@@ -38,29 +37,6 @@ MAX_JACOBIAN_CONDITION = 1.0e8
 MIN_JOINT_SEPARATION = 1.0e-9
 
 Array = NDArray[np.float64]
-
-
-def skew(v: ArrayLike) -> Array:
-    """Skew-symmetric matrix of a vector: ``skew(a) @ b == cross(a, b)``.
-
-    Parameters
-    ----------
-    v : (..., 3) array_like
-        Vector(s).
-
-    Returns
-    -------
-    (..., 3, 3) ndarray
-    """
-    a = np.asarray(v, dtype=float)
-    out = np.zeros((*a.shape[:-1], 3, 3))
-    out[..., 0, 1] = -a[..., 2]
-    out[..., 0, 2] = a[..., 1]
-    out[..., 1, 0] = a[..., 2]
-    out[..., 1, 2] = -a[..., 0]
-    out[..., 2, 0] = -a[..., 1]
-    out[..., 2, 1] = a[..., 0]
-    return out
 
 
 def rotation_matrix(gamma: float, beta: float, alpha: float) -> Array:

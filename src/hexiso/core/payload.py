@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexiso.core.geometry import skew
+from hexiso.core.frames import rigid_mass_matrix
 from hexiso.errors import InputError
 
 __all__ = ["RigidPayload", "rigid_mass_matrix"]
@@ -50,34 +50,6 @@ def _inertia_matrix(value: Any) -> Array:
             f"(got {ev[0]:.6g}, {ev[1]:.6g}, {ev[2]:.6g} kg m^2): no real body has them",
         )
     return arr
-
-
-def rigid_mass_matrix(mass: float, offset: ArrayLike, inertia: ArrayLike) -> Array:
-    """The 6x6 mass matrix of a rigid body about a point (equations.md section 3).
-
-    Parameters
-    ----------
-    mass : float
-        m, kg.
-    offset : (3,) array_like
-        c, the vector from the reference point to the centre of mass, m.
-    inertia : (3, 3) array_like
-        I_c, the inertia about the centre of mass, in the same axes as ``offset``,
-        kg m^2.
-
-    Returns
-    -------
-    (6, 6) ndarray
-        ``[[m E3, -m skew(c)], [m skew(c), I_c + m skew(c)^T skew(c)]]``, DOF order
-        [x, y, z, rx, ry, rz] (kg, kg m, kg m^2).
-    """
-    c = skew(offset)
-    out = np.zeros((6, 6))
-    out[:3, :3] = mass * np.eye(3)
-    out[:3, 3:] = -mass * c
-    out[3:, :3] = mass * c
-    out[3:, 3:] = np.asarray(inertia, float) + mass * c.T @ c
-    return out
 
 
 @dataclass(frozen=True, eq=False)

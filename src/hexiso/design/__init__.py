@@ -36,6 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexiso.core import closed_form as cf
+from hexiso.core.frames import rigid_mass_matrix
 from hexiso.core.geometry import Hexapod
 from hexiso.core.modal import DOF_NAMES
 from hexiso.core.payload import RigidPayload
@@ -305,20 +306,6 @@ def symmetric_joints_batch(
     return p, b
 
 
-def _batched_mass_matrices(mass: float, com: Array, inertia: Array) -> Array:
-    """(N, 6, 6) or (6, 6) mass matrices about O_P (equations.md section 3)."""
-    c = np.asarray(com, float)
-    S = np.zeros((*c.shape[:-1], 3, 3))
-    S[..., 0, 1], S[..., 0, 2], S[..., 1, 2] = -c[..., 2], c[..., 1], -c[..., 0]
-    S[..., 1, 0], S[..., 2, 0], S[..., 2, 1] = c[..., 2], -c[..., 1], c[..., 0]
-    M = np.zeros((*c.shape[:-1], 6, 6))
-    M[..., :3, :3] = mass * np.eye(3)
-    M[..., :3, 3:] = -mass * S
-    M[..., 3:, :3] = mass * S
-    M[..., 3:, 3:] = inertia + mass * np.swapaxes(S, -1, -2) @ S
-    return M
-
-
 def numerical_omega2(
     payload_joints: ArrayLike,
     base_joints: ArrayLike,
@@ -370,7 +357,7 @@ def numerical_omega2(
     J = np.concatenate([u, np.cross(p, u)], axis=-1)  # (N, 6, 6)
     com = np.asarray(center_of_mass, float)
     I_c = np.asarray(inertia, float)
-    M = _batched_mass_matrices(mass, com, I_c)
+    M = rigid_mass_matrix(mass, com, I_c)
     Lc = np.linalg.cholesky(M)
     eye = np.broadcast_to(np.eye(6), Lc.shape)
     Linv = np.linalg.solve(Lc, eye) if Lc.ndim == 3 else np.linalg.inv(Lc)

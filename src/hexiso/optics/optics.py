@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexiso.core.geometry import skew
+from hexiso.core.frames import skew
 from hexiso.errors import InputError
 
 if TYPE_CHECKING:

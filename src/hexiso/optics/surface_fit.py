@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexiso.core import frames
 from hexiso.errors import InputError
 
 __all__ = ["fit_matrix", "rigid_body_basis", "tributary_areas"]
@@ -44,14 +45,7 @@ def rigid_body_basis(coordinates: ArrayLike, reference: ArrayLike | None = None)
     if X.ndim != 2 or X.shape[1] != 3 or X.shape[0] == 0:
         raise InputError("coordinates", X.shape, "an (n, 3) array with n >= 1")
     r = X - (np.zeros(3) if reference is None else np.asarray(reference, float))
-    n = X.shape[0]
-    A = np.zeros((n, 3, 6))
-    A[:, 0, 0] = A[:, 1, 1] = A[:, 2, 2] = 1.0
-    x, y, z = r[:, 0], r[:, 1], r[:, 2]
-    A[:, 0, 4], A[:, 0, 5] = z, -y
-    A[:, 1, 3], A[:, 1, 5] = -z, x
-    A[:, 2, 3], A[:, 2, 4] = y, -x
-    return A.reshape(3 * n, 6)
+    return frames.rigid_body_basis(r)
 
 
 def fit_matrix(

@@ -38,7 +38,8 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from hexiso.core.geometry import Hexapod, skew
+from hexiso.core.frames import point_transport
+from hexiso.core.geometry import Hexapod
 from hexiso.core.modal import DOF_NAMES
 from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import SpringDamper, StrutModel
@@ -140,13 +141,12 @@ def point_transform(point: ArrayLike | None) -> Array:
     (6, 6) ndarray
         ``[[E3, -skew(r)], [0, E3]]``: ``v_r = v_P + omega x r``.
     """
-    T = np.eye(6)
-    if point is not None:
-        r = np.asarray(point, dtype=float)
-        if r.shape != (3,) or not np.all(np.isfinite(r)):
-            raise InputError("output_point", point, "3 finite coordinates, m")
-        T[:3, 3:] = -skew(r)
-    return T
+    if point is None:
+        return np.eye(6)
+    r = np.asarray(point, dtype=float)
+    if r.shape != (3,) or not np.all(np.isfinite(r)):
+        raise InputError("output_point", point, "3 finite coordinates, m")
+    return point_transport(r)
 
 
 def base_jacobian(

@@ -161,8 +161,8 @@ class Superelement:
 
     def to_payload(self) -> Any:
         """The rigid-body properties as a :class:`hexiso.core.payload.RigidPayload`."""
+        from hexiso.core.frames import mass_properties_from_matrix
         from hexiso.core.payload import RigidPayload
-        from hexiso.telescope.fem import mass_properties_from_matrix
 
         m, c, I = mass_properties_from_matrix(self.rigid_body_mass_matrix())
         return RigidPayload(mass=m, center_of_mass=c, inertia=I)

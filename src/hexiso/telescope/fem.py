@@ -17,6 +17,7 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
+from hexiso.core.frames import rigid_body_basis
 from hexiso.errors import InputError
 from hexiso.telescope.materials import Material, lame_parameters
 
@@ -24,18 +25,10 @@ __all__ = [
     "Assembly",
     "assemble",
     "lumped_mass_matrix",
-    "mass_properties_from_matrix",
     "rigid_body_matrix",
     "rigid_body_modes",
-    "skew",
     "surface_weights",
 ]
-
-
-def skew(v: ArrayLike) -> NDArray[np.float64]:
-    """Cross-product matrix of a 3-vector: skew(a) @ b = a x b, (3, 3)."""
-    x, y, z = np.asarray(v, dtype=float)
-    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
 def rigid_body_matrix(points: ArrayLike, reference: ArrayLike = (0.0, 0.0, 0.0)) -> NDArray:
@@ -53,14 +46,7 @@ def rigid_body_matrix(points: ArrayLike, reference: ArrayLike = (0.0, 0.0, 0.0))
         columns x, y, z (m), rx, ry, rz (rad).
     """
     r = np.asarray(points, dtype=float) - np.asarray(reference, dtype=float)
-    n = r.shape[0]
-    A = np.zeros((n, 3, 6))
-    A[:, 0, 0] = A[:, 1, 1] = A[:, 2, 2] = 1.0
-    x, y, z = r[:, 0], r[:, 1], r[:, 2]
-    A[:, 0, 4], A[:, 0, 5] = z, -y
-    A[:, 1, 3], A[:, 1, 5] = -z, x
-    A[:, 2, 3], A[:, 2, 4] = y, -x
-    return A.reshape(3 * n, 6)
+    return rigid_body_basis(r)
 
 
 @dataclass(frozen=True)
@@ -272,29 +258,3 @@ def lumped_mass_matrix(
     cols = np.tile(dofs, dofs.size)
     n = assembly.ndof
     return sp.csr_matrix((Mf.ravel(), (rows, cols)), shape=(n, n))
-
-
-def mass_properties_from_matrix(
-    M6: ArrayLike,
-) -> tuple[float, NDArray[np.float64], NDArray[np.float64]]:
-    """Mass, centre of mass and inertia about the CoM from a 6x6 rigid-body mass matrix.
-
-    Parameters
-    ----------
-    M6 : (6, 6) array_like
-        M = [[m E3, -m skew(c)], [m skew(c), I_c + m skew(c)^T skew(c)]] about a point O
-        (equations.md section 3).
-
-    Returns
-    -------
-    mass : float, kg
-    center : (3,) ndarray, m, relative to O
-    inertia : (3, 3) ndarray, kg m^2, about the CoM
-    """
-    M6 = np.asarray(M6, dtype=float)
-    m = float(np.trace(M6[:3, :3]) / 3.0)
-    S = 0.5 * (M6[3:, :3] - M6[:3, 3:]) / m
-    c = np.array([S[2, 1], S[0, 2], S[1, 0]])
-    Sc = skew(c)
-    Ic = M6[3:, 3:] - m * Sc.T @ Sc
-    return m, c, 0.5 * (Ic + Ic.T)

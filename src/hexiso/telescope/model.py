@@ -21,7 +21,9 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+from hexiso.core import frames
 from hexiso.core.eigen import Factor, eigenmodes, factorize
+from hexiso.core.frames import rigid_mass_matrix
 from hexiso.errors import InputError
 from hexiso.reference import REFERENCE_PAYLOAD as _REFERENCE
 from hexiso.telescope import fem
@@ -76,13 +78,7 @@ class MassProperties:
 
     def mass_matrix(self) -> NDArray[np.float64]:
         """(6, 6) rigid-body mass matrix about O_P (equations.md section 3)."""
-        S = fem.skew(self.center_of_mass)
-        M = np.zeros((6, 6))
-        M[:3, :3] = self.mass * np.eye(3)
-        M[:3, 3:] = -self.mass * S
-        M[3:, :3] = self.mass * S
-        M[3:, 3:] = self.inertia + self.mass * S.T @ S
-        return M
+        return rigid_mass_matrix(self.mass, self.center_of_mass, self.inertia)
 
 
 @dataclass(frozen=True)
@@ -177,7 +173,7 @@ class TelescopeModel:
 
     def mass_properties(self) -> MassProperties:
         """Mass, CoM (in {P}) and inertia about the CoM from the FE model."""
-        m, c, I = fem.mass_properties_from_matrix(self.rigid_body_mass_matrix())
+        m, c, I = frames.mass_properties_from_matrix(self.rigid_body_mass_matrix())
         return MassProperties(m, c, I)
 
     def part_masses(self) -> dict[str, float]:
