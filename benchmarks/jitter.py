@@ -17,7 +17,7 @@ import numpy as np
 
 from hexiso.cli.jitter import default_optimal_design
 from hexiso.optics.direct import reduced_and_full
-from hexiso.optics.jitter import Isolator, JitterSettings, analysis_from_telescope
+from hexiso.optics.jitter import JitterSettings, analysis_from_telescope
 from hexiso.reference import note_design
 from hexiso.structure.superelement import Superelement
 from hexiso.telescope import build_telescope
@@ -37,8 +37,8 @@ def main() -> None:
         f"in {time.perf_counter() - t:.1f} s"
     )
     isolators = {
-        "optimal": Isolator.from_design(default_optimal_design(), 0.05),
-        "cubic": Isolator.from_design(note_design("cubic"), 0.05),
+        "optimal": default_optimal_design().isolator(0.05),
+        "cubic": note_design("cubic").isolator(0.05),
     }
     analysis = analysis_from_telescope(
         model.design, se, isolators, JitterSettings(points=args.points, fsm_bandwidth_hz=None)

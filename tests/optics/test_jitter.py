@@ -33,8 +33,8 @@ def isolators():
 
     optimal = default_optimal_design()
     return {
-        "optimal": Isolator.from_design(optimal, DAMPING, "optimal"),
-        "cubic": Isolator.from_design(cubic, DAMPING, "cubic"),
+        "optimal": optimal.isolator(DAMPING, "optimal"),
+        "cubic": cubic.isolator(DAMPING, "cubic"),
     }
 
 

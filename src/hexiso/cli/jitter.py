@@ -98,7 +98,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hexiso jitter``."""
     from hexiso.cli.textout import format_matrix, format_table, to_json
     from hexiso.io.config import SectionReader, load_design, load_toml, write_text_atomic
-    from hexiso.optics.jitter import Isolator, JitterSettings, analysis_from_telescope
+    from hexiso.optics.jitter import JitterSettings, analysis_from_telescope
     from hexiso.reference import note_design
     from hexiso.response import BasePSD
     from hexiso.structure.superelement import Superelement
@@ -158,8 +158,8 @@ def run(args: argparse.Namespace) -> int:
         progress("optimising the note-di design for the reference payload")
         optimal = default_optimal_design()
     isolators = {
-        "optimal": Isolator.from_design(optimal, settings.strut_damping_ratio, "optimal"),
-        "cubic": Isolator.from_design(cubic, settings.strut_damping_ratio, "cubic"),
+        "optimal": optimal.isolator(settings.strut_damping_ratio, "optimal"),
+        "cubic": cubic.isolator(settings.strut_damping_ratio, "cubic"),
     }
     from hexiso.optics.jitter import check_interface_fit
 

@@ -24,6 +24,7 @@ from hexiso.core.geometry import Hexapod
 from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import SpringDamper, StrutModel, parse_strut_model
 from hexiso.errors import ConfigError, HexisoError, InputError
+from hexiso.isolator.model import Isolator
 from hexiso.isolator.system import IsolationSystem
 
 __all__ = [
@@ -255,6 +256,25 @@ class DesignFile:
     def system(self) -> IsolationSystem:
         """The rigid-payload isolation system of this design."""
         return IsolationSystem(self.hexapod, self.payload, self.stiffness, self.damping)
+
+    def isolator(self, damping_ratio: float = 0.0, label: str = "") -> Isolator:
+        """The isolator of this design, with :func:`hexiso.isolator.model.modal_damping`.
+
+        Parameters
+        ----------
+        damping_ratio : float
+            zeta of the lowest mode of this design's rigid payload, given to undamped
+            spring-damper struts (the note's designs are given so); other struts are
+            taken as they are.
+        label : str
+            For reports.
+        """
+        assert self.struts is not None  # set in __post_init__
+        iso = Isolator(self.hexapod, self.struts, label)
+        if damping_ratio == 0:
+            return iso
+        w1 = 2.0 * np.pi * float(self.system().modes().frequencies_hz[0])
+        return iso.with_modal_damping(w1, damping_ratio)
 
     def section(self, name: str) -> SectionReader | None:
         """A reader for an optional section, or None when absent."""

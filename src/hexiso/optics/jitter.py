@@ -16,10 +16,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexiso.core.geometry import Hexapod
 from hexiso.core.modal import DOF_NAMES
-from hexiso.core.struts import SpringDamper, StrutModel
 from hexiso.errors import InputError
+from hexiso.isolator.model import Isolator
 from hexiso.optics.coupled import (
     FixedBaseModel,
     LineOfSight,
@@ -77,49 +76,6 @@ SURFACE_SETS = {"m1": "m1_surface", "m2": "m2_surface", "detector": "detector"}
 
 
 @dataclass(frozen=True)
-class Isolator:
-    """An isolator design for the coupled analysis.
-
-    Attributes
-    ----------
-    hexapod : Hexapod
-    struts : StrutModel
-    label : str
-        For reports.
-    """
-
-    hexapod: Hexapod
-    struts: StrutModel
-    label: str = ""
-
-    @classmethod
-    def from_design(cls, design: Any, damping_ratio: float, label: str = "") -> Isolator:
-        """The isolator of a design file, with damping added when it has none.
-
-        Parameters
-        ----------
-        design : hexiso.io.config.DesignFile
-        damping_ratio : float
-            For a spring-damper design with zero damping (as the note's designs are
-            given), the strut damping c = 2 zeta k / omega_1 that gives the lowest
-            isolator mode of the design's rigid payload the damping ratio zeta (C is then
-            proportional to K, and mode j gets zeta omega_j / omega_1). Other designs are
-            taken as they are.
-        label : str
-        """
-        struts = design.struts
-        if (
-            isinstance(struts, SpringDamper)
-            and not np.any(struts.viscous_damping)
-            and damping_ratio > 0
-        ):
-            w1 = 2 * np.pi * float(design.system().modes().frequencies_hz[0])
-            k = struts.static_stiffness
-            struts = SpringDamper(k, 2 * damping_ratio * k / w1)
-        return cls(design.hexapod, struts, label)
-
-
-@dataclass(frozen=True)
 class JitterSettings:
     """Settings of the line-of-sight analysis (the ``[jitter]`` design-file section).
 
@@ -137,7 +93,8 @@ class JitterSettings:
         rad/s^2 (1e-6, equations.md section 9).
     strut_damping_ratio : float
         Damping ratio given to the lowest mode of an isolator design whose struts have
-        no damping (the note gives none for its designs), see :meth:`Isolator.from_design`.
+        no damping (the note gives none for its designs), see
+        :meth:`hexiso.io.config.DesignFile.isolator`.
     fsm_bandwidth_hz : float or None
         Fast-steering-mirror loop bandwidth, Hz; None for no FSM curve.
     requirement_arcsec : float

@@ -44,11 +44,13 @@ from hexiso.core.modal import DOF_NAMES
 from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import SpringDamper, StrutModel
 from hexiso.errors import ConfigError, HexisoError, InputError
+from hexiso.units import MILLI_G
 
 if TYPE_CHECKING:
     from hexiso.io.config import DesignFile, SectionReader
 
 __all__ = [
+    "MICROVIBRATION_FMIN_HZ",
     "AxisSummary",
     "BasePSD",
     "FrequencyResponse",
@@ -58,6 +60,7 @@ __all__ = [
     "ResponseSummary",
     "StateSpaceModel",
     "base_jacobian",
+    "default_base_psd",
     "frequency_grid",
     "model_from_design",
     "parse_point",
@@ -1392,3 +1395,24 @@ def _positive_list(name: str, value: Any) -> list[float]:
     ):
         raise ConfigError(name, value, "a list of frequencies > 0, Hz")
     return [float(x) for x in value]
+
+
+#: Lower edge of the illustrative microvibration spectrum, Hz.
+MICROVIBRATION_FMIN_HZ = 5.0
+
+
+def default_base_psd(fmin_hz: float = 0.1, fmax_hz: float = 1000.0) -> Any:
+    """An illustrative microvibration base-acceleration PSD.
+
+    White from :data:`MICROVIBRATION_FMIN_HZ` (5 Hz) to ``fmax_hz`` at 1 mg RMS per
+    translation and 1e-6 rad/s^2 RMS per rotation (the amplitudes of note Table 3), and
+    nothing below 5 Hz: that band belongs to the attitude control and the fast steering
+    mirror, not to the microvibration sources (reaction wheels, cryocoolers) an isolator
+    is for. The note gives no spectrum; bring your own with a ``[psd]`` section.
+    """
+    lo = max(MICROVIBRATION_FMIN_HZ, fmin_hz)
+    band = fmax_hz - lo
+    f = np.array([fmin_hz, lo * (1 - 1e-9), lo, fmax_hz])
+    on = np.array([0.0, 0.0, 1.0, 1.0])
+    values = np.column_stack([on * MILLI_G**2 / band] * 3 + [on * (1e-6) ** 2 / band] * 3)
+    return BasePSD(f, values)

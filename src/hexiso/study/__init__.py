@@ -1696,22 +1696,15 @@ def _describe_struts(struts: Any) -> str:
     return str(struts.describe())
 
 
-def _strut_model(k: Any, frequencies_hz: Array, zeta: float) -> Any:
-    """Spring-damper struts with c = 2 zeta k / omega_1 (stiffness-proportional)."""
-    from hexiso.core.struts import SpringDamper
-
-    w1 = 2 * math.pi * float(np.min(frequencies_hz))
-    kk = np.broadcast_to(np.asarray(k, float), (6,))
-    return SpringDamper(kk, 2.0 * zeta * kk / w1)
-
-
 def transmissibility_step(ctx: StudyContext) -> StepResult:
     """Transmissibility of the adopted (note-di optimum) and the baseline design.
 
     Base motion at O_B to payload motion at O_P, diagonal terms. Sets
     ``ctx.shared["transmissibility"]`` (dict label -> FrequencyResponse).
     """
+    from hexiso.core.struts import SpringDamper
     from hexiso.isolator.analysis import modes_report
+    from hexiso.isolator.model import modal_damping
     from hexiso.isolator.system import IsolationSystem
     from hexiso.response import frequency_grid, rigid_model
 
@@ -1731,7 +1724,9 @@ def transmissibility_step(ctx: StudyContext) -> StepResult:
         ctx.say(f"transmissibility of the {label} design ({f.size} frequencies)")
         fn = modes_report(IsolationSystem(hexapod, payload, k)).modes.frequencies_hz
         own = b.struts if label == "cubic" else None
-        struts = own if own is not None and own.is_dissipative else _strut_model(k, fn, zeta)
+        struts = modal_damping(
+            own if own is not None else SpringDamper(k), 2 * math.pi * float(np.min(fn)), zeta
+        )
         struts_desc[label] = _describe_struts(struts)
         with ctx.timer(f"{label} response"):
             T = rigid_model(hexapod, payload, struts).transmissibility(f)
@@ -1860,30 +1855,6 @@ def _plot_transmissibility_pair(
 
 
 # ----------------------------------------------------------------------------- jitter
-#: Lower edge of the illustrative microvibration spectrum, Hz.
-MICROVIBRATION_FMIN_HZ = 5.0
-
-
-def default_base_psd(fmin_hz: float = 0.1, fmax_hz: float = 1000.0) -> Any:
-    """An illustrative microvibration base-acceleration PSD.
-
-    White from :data:`MICROVIBRATION_FMIN_HZ` (5 Hz) to ``fmax_hz`` at 1 mg RMS per
-    translation and 1e-6 rad/s^2 RMS per rotation (the amplitudes of note Table 3), and
-    nothing below 5 Hz: that band belongs to the attitude control and the fast steering
-    mirror, not to the microvibration sources (reaction wheels, cryocoolers) an isolator
-    is for. The note gives no spectrum; bring your own with a ``[psd]`` section.
-    """
-    from hexiso.response import BasePSD
-    from hexiso.units import MILLI_G
-
-    lo = max(MICROVIBRATION_FMIN_HZ, fmin_hz)
-    band = fmax_hz - lo
-    f = np.array([fmin_hz, lo * (1 - 1e-9), lo, fmax_hz])
-    on = np.array([0.0, 0.0, 1.0, 1.0])
-    values = np.column_stack([on * MILLI_G**2 / band] * 3 + [on * (1e-6) ** 2 / band] * 3)
-    return BasePSD(f, values)
-
-
 #: The frequencies at which the isolation of the line of sight is checked, Hz.
 JITTER_CHECK_HZ = (10.0, 30.0, 100.0)
 
@@ -1902,8 +1873,9 @@ def jitter_step(ctx: StudyContext) -> StepResult:
             "skipped",
             ("The line-of-sight step needs the telescope step (`study.telescope = true`).",),
         )
-    from hexiso.optics.jitter import Isolator, analysis_from_telescope
+    from hexiso.optics.jitter import analysis_from_telescope
     from hexiso.optics.plots import plot_cumulative_jitter, plot_los_panels
+    from hexiso.response import default_base_psd
     from hexiso.structure.superelement import Superelement
 
     js = ctx.inputs.jitter_settings
@@ -1912,8 +1884,8 @@ def jitter_step(ctx: StudyContext) -> StepResult:
         ctx.say("Craig-Bampton reduction of the telescope")
         se = Superelement.from_telescope(model, progress=ctx.say)
     iso = {
-        "optimal": Isolator.from_design(ctx.shared["adopted_design"], js.strut_damping_ratio),
-        "cubic": Isolator.from_design(ctx.inputs.baseline, js.strut_damping_ratio),
+        "optimal": ctx.shared["adopted_design"].isolator(js.strut_damping_ratio),
+        "cubic": ctx.inputs.baseline.isolator(js.strut_damping_ratio),
     }
     with ctx.timer("line of sight"):
         ctx.say("line of sight: 6 load cases, 4 configurations")

@@ -1,0 +1,89 @@
+"""The isolator: one object for a hexapod and its strut models, with the damping rule.
+
+Every analysis that mounts something on a hexapod (rigid-payload modes, the
+transmissibility, the coupled line of sight) takes an :class:`Isolator`; the strut
+model it carries is the one read from the design file, passed on unchanged.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from hexiso.core.geometry import Hexapod
+from hexiso.core.struts import SpringDamper, StrutModel
+from hexiso.errors import InputError
+
+__all__ = ["Isolator", "modal_damping"]
+
+
+def modal_damping(struts: StrutModel, omega_1: float, zeta: float) -> StrutModel:
+    """The one damping rule: undamped spring-damper struts get ``c = 2 zeta k / omega_1``.
+
+    The note gives its designs without damping. Struts that are spring-dampers with no
+    viscous damping get ``c_i = 2 zeta k_i / omega_1``: C is then proportional to K and
+    the lowest isolator mode (at ``omega_1``) has the damping ratio ``zeta``, mode j
+    ``zeta omega_j / omega_1`` (docs/theory.md, section 4). Any other strut model, or a
+    spring-damper that already has damping, is returned unchanged.
+
+    Parameters
+    ----------
+    struts : StrutModel
+        The six strut models.
+    omega_1 : float
+        The lowest natural frequency of the isolator with its payload, rad/s (> 0).
+    zeta : float
+        The damping ratio of that mode (>= 0).
+
+    Returns
+    -------
+    StrutModel
+    """
+    if not (math.isfinite(zeta) and zeta >= 0):
+        raise InputError("strut_damping_ratio", zeta, "a finite number >= 0")
+    if zeta == 0 or not isinstance(struts, SpringDamper) or np.any(struts.viscous_damping):
+        return struts
+    if not (math.isfinite(omega_1) and omega_1 > 0):
+        raise InputError("omega_1", omega_1, "a finite angular frequency > 0, rad/s")
+    k = np.asarray(struts.static_stiffness, float)
+    return SpringDamper(k, 2.0 * zeta * k / omega_1)
+
+
+@dataclass(frozen=True)
+class Isolator:
+    """A hexapod isolator: geometry and the six strut models.
+
+    Attributes
+    ----------
+    hexapod : Hexapod
+        The geometry.
+    struts : StrutModel
+        The strut models (spring-damper, D-strut, hysteretic).
+    label : str
+        For reports.
+    """
+
+    hexapod: Hexapod
+    struts: StrutModel
+    label: str = ""
+
+    @property
+    def stiffness(self) -> np.ndarray:
+        """(6,) ndarray, N/m: the static axial stiffness of each strut."""
+        return np.asarray(self.struts.static_stiffness, float)
+
+    def with_modal_damping(self, omega_1: float, zeta: float) -> Isolator:
+        """This isolator with :func:`modal_damping` applied to its struts."""
+        return Isolator(self.hexapod, modal_damping(self.struts, omega_1, zeta), self.label)
+
+    @classmethod
+    def spring_damper(
+        cls, hexapod: Hexapod, stiffness: ArrayLike, damping: ArrayLike = 0.0, label: str = ""
+    ) -> Isolator:
+        """An isolator of spring-damper struts, k in N/m and c in N s/m (one or six)."""
+        k = np.broadcast_to(np.asarray(stiffness, float), (6,))
+        c = np.broadcast_to(np.asarray(damping, float), (6,))
+        return cls(hexapod, SpringDamper(k, c), label)
