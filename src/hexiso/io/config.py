@@ -22,10 +22,9 @@ from numpy.typing import NDArray
 
 from hexiso.core.geometry import Hexapod
 from hexiso.core.payload import RigidPayload
-from hexiso.core.struts import SpringDamper, StrutModel, parse_strut_model
+from hexiso.core.struts import StrutModel, parse_strut_model
 from hexiso.errors import ConfigError, HexisoError, InputError
-from hexiso.isolator.model import Isolator
-from hexiso.isolator.system import IsolationSystem
+from hexiso.isolator.model import Design
 
 __all__ = [
     "KNOWN_SECTIONS",
@@ -219,62 +218,22 @@ def check_array(name: str, value: Any, shape: tuple[int, ...], *, unit: str = ""
 
 
 @dataclass(frozen=True, eq=False)
-class DesignFile:
-    """A parsed and validated design file.
+class DesignFile(Design):
+    """A parsed and validated design file: a :class:`~hexiso.isolator.model.Design`
+    with the document it came from.
 
     Attributes
     ----------
-    hexapod : Hexapod
-        The geometry ([hexapod]).
-    payload : RigidPayload
-        The payload ([payload]).
-    stiffness : (6,) ndarray
-        Strut stiffness, N/m ([struts] stiffness).
-    damping : (6,) ndarray
-        Strut damping, N s/m ([struts] damping).
+    hexapod, payload, struts
+        See :class:`~hexiso.isolator.model.Design`.
     sections : mapping
         The whole parsed TOML document, for the sections other modules read.
     path : Path or None
         Where it was read from.
-    struts : StrutModel
-        The strut model of [struts] (spring-damper, d-strut or hysteretic);
-        ``SpringDamper(stiffness, damping)`` when not given.
     """
 
-    hexapod: Hexapod
-    payload: RigidPayload
-    stiffness: Array
-    damping: Array
     sections: Mapping[str, Any] = field(default_factory=dict)
     path: Path | None = None
-    struts: StrutModel | None = None
-
-    def __post_init__(self) -> None:
-        if self.struts is None:
-            object.__setattr__(self, "struts", SpringDamper(self.stiffness, self.damping))
-
-    def system(self) -> IsolationSystem:
-        """The rigid-payload isolation system of this design."""
-        return IsolationSystem(self.hexapod, self.payload, self.stiffness, self.damping)
-
-    def isolator(self, damping_ratio: float = 0.0, label: str = "") -> Isolator:
-        """The isolator of this design, with :func:`hexiso.isolator.model.modal_damping`.
-
-        Parameters
-        ----------
-        damping_ratio : float
-            zeta of the lowest mode of this design's rigid payload, given to undamped
-            spring-damper struts (the note's designs are given so); other struts are
-            taken as they are.
-        label : str
-            For reports.
-        """
-        assert self.struts is not None  # set in __post_init__
-        iso = Isolator(self.hexapod, self.struts, label)
-        if damping_ratio == 0:
-            return iso
-        w1 = 2.0 * np.pi * float(self.system().modes().frequencies_hz[0])
-        return iso.with_modal_damping(w1, damping_ratio)
 
     def section(self, name: str) -> SectionReader | None:
         """A reader for an optional section, or None when absent."""
@@ -343,15 +302,7 @@ def parse_design(doc: Mapping[str, Any], path: Path | None = None) -> DesignFile
     hexapod = parse_hexapod(section("hexapod"))
     struts = parse_struts(section("struts"))
     payload = parse_payload(section("payload"))
-    return DesignFile(
-        hexapod,
-        payload,
-        struts.static_stiffness,
-        struts.viscous_damping,
-        dict(doc),
-        path,
-        struts,
-    )
+    return DesignFile(hexapod, payload, struts, dict(doc), path)
 
 
 def parse_hexapod(r: SectionReader) -> Hexapod:

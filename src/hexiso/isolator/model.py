@@ -14,10 +14,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from hexiso.core.geometry import Hexapod
+from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import SpringDamper, StrutModel
 from hexiso.errors import InputError
+from hexiso.isolator.system import IsolationSystem
 
-__all__ = ["Isolator", "modal_damping"]
+__all__ = ["Design", "Isolator", "modal_damping"]
 
 
 def modal_damping(struts: StrutModel, omega_1: float, zeta: float) -> StrutModel:
@@ -87,3 +89,54 @@ class Isolator:
         k = np.broadcast_to(np.asarray(stiffness, float), (6,))
         c = np.broadcast_to(np.asarray(damping, float), (6,))
         return cls(hexapod, SpringDamper(k, c), label)
+
+
+@dataclass(frozen=True, eq=False)
+class Design:
+    """What a design file defines: a hexapod, its struts and the rigid payload on it.
+
+    Attributes
+    ----------
+    hexapod : Hexapod
+        The geometry ([hexapod]).
+    payload : RigidPayload
+        The payload ([payload]).
+    struts : StrutModel
+        The strut models ([struts]), passed unchanged to every analysis.
+    """
+
+    hexapod: Hexapod
+    payload: RigidPayload
+    struts: StrutModel
+
+    @property
+    def stiffness(self) -> np.ndarray:
+        """(6,) ndarray, N/m: the static axial stiffness z(0) of each strut."""
+        return np.asarray(self.struts.static_stiffness, float)
+
+    @property
+    def damping(self) -> np.ndarray:
+        """(6,) ndarray, N s/m: the viscous damping of each strut."""
+        return np.asarray(self.struts.viscous_damping, float)
+
+    def system(self) -> IsolationSystem:
+        """The rigid-payload isolation system (static stiffness, viscous damping)."""
+        return IsolationSystem(self.hexapod, self.payload, self.stiffness, self.damping)
+
+    def isolator(self, damping_ratio: float = 0.0, label: str = "") -> Isolator:
+        """The isolator of this design, with :func:`modal_damping` applied.
+
+        Parameters
+        ----------
+        damping_ratio : float
+            zeta of the lowest mode of this design's rigid payload, given to undamped
+            spring-damper struts (the note's designs are given so); other struts are
+            taken as they are.
+        label : str
+            For reports.
+        """
+        iso = Isolator(self.hexapod, self.struts, label)
+        if damping_ratio == 0:
+            return iso
+        w1 = 2.0 * np.pi * float(self.system().modes().frequencies_hz[0])
+        return iso.with_modal_damping(w1, damping_ratio)
