@@ -28,7 +28,7 @@ def modal_damping(struts: StrutModel, omega_1: float, zeta: float) -> StrutModel
     The note gives its designs without damping. Struts that are spring-dampers with no
     viscous damping get ``c_i = 2 zeta k_i / omega_1``: C is then proportional to K and
     the lowest isolator mode (at ``omega_1``) has the damping ratio ``zeta``, mode j
-    ``zeta omega_j / omega_1`` (docs/theory.md, section 4). Any other strut model, or a
+    ``zeta omega_j / omega_1`` (docs/theory.md, section 3). Any other strut model, or a
     spring-damper that already has damping, is returned unchanged.
 
     Parameters
