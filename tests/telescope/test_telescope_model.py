@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from hexiso.errors import ConfigError, GeometryError, HexisoError, InputError
-from hexiso.telescope import CassegrainPrescription, default_design, load_design
+from hexiso.errors import GeometryError, HexisoError, InputError
+from hexiso.telescope import CassegrainPrescription, default_design
 from hexiso.telescope.geometry import mesh_telescope
 
 # the note's payload (equations.md section 6) and the required tolerances
@@ -59,23 +59,6 @@ def test_design_bad_input():
 def test_mesh_size_memory_limit():
     with pytest.raises(InputError, match="mesh_size_mm"):
         mesh_telescope(default_design(), 0.001)
-
-
-def test_toml_section(tmp_path):
-    f = tmp_path / "t.toml"
-    f.write_text(
-        "[telescope]\nstrut_width_mm = 12\nmesh_size_mm = 50\n"
-        '[telescope.materials]\nsupport_frame = "ti6al4v"\n'
-    )
-    d = load_design(f)
-    assert d.strut_width == pytest.approx(0.012) and d.mesh_size == pytest.approx(0.05)
-    assert d.materials["support_frame"] == "ti6al4v"
-    f.write_text("[telescope]\nstrut_diameter_mm = 12\n")
-    with pytest.raises(ConfigError, match=r"telescope.strut_diameter_mm"):
-        load_design(f)
-    f.write_text('[telescope.materials]\nsupport_frame = "wood"\n')
-    with pytest.raises(InputError, match=r"materials.support_frame"):
-        load_design(f)
 
 
 def test_default_telescope_mass_properties(coarse_model):

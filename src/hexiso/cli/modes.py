@@ -7,25 +7,28 @@ from typing import Any
 
 import numpy as np
 
+from hexiso.cli.args import add_command, add_design_file, add_json
 from hexiso.cli.textout import format_matrix, format_table, to_json
 from hexiso.core.modal import DOF_NAMES
 from hexiso.io.config import load_design
 from hexiso.isolator.analysis import ModesReport, modes_report
 
 
-def register(sub: Any) -> None:
+def register(sub: Any) -> argparse.ArgumentParser:
     """Add the ``modes`` subcommand."""
-    p = sub.add_parser(
+    p = add_command(
+        sub,
         "modes",
+        run,
         help="natural frequencies, damping and mode shapes of a design file",
         description=(
             "Natural frequencies (Hz), damping ratios, dominant DOF and the note's Eq. 15 "
             "mode matrix of the rigid payload on the hexapod, about O_P, at the nominal pose."
         ),
     )
-    p.add_argument("file", metavar="FILE", help="TOML design file")
-    p.add_argument("--json", action="store_true", help="print one JSON object instead of tables")
-    p.set_defaults(handler=run)
+    add_design_file(p)
+    add_json(p)
+    return p
 
 
 def run(args: argparse.Namespace) -> int:

@@ -4,33 +4,35 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from typing import Any
 
 import numpy as np
 
-from hexiso.errors import InputError
+from hexiso.cli.args import (
+    add_command,
+    add_design_file,
+    add_json,
+    check_int_range,
+    check_positive,
+    progress_printer,
+)
 
 __all__ = ["register", "run"]
-
-TARGET_MASS_TOL = 0.03
-TARGET_INERTIA_TOL = 0.10
-TARGET_COM_TOL = 0.005
-FIRST_MODE_RANGE_HZ = (150.0, 450.0)
-RIGID_MODE_MAX_HZ = 1.0
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
     """Add the ``telescope`` subcommand to an argparse subparsers object."""
-    p = subparsers.add_parser(
+    p = add_command(
+        subparsers,
         "telescope",
+        run,
         help="build the telescope finite-element model; mass properties and modes",
         description="Mesh and assemble the Cassegrain telescope (a [telescope] section of "
         "FILE overrides the defaults), compare its mass properties with the reference "
         "payload and print its clamped-interface and free-free modes.",
     )
-    p.add_argument("file", nargs="?", default=None, metavar="FILE", help="TOML design file")
+    add_design_file(p, optional=True)
     p.add_argument(
         "--mesh-size",
         type=float,
@@ -45,31 +47,27 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         metavar="N",
         help="number of elastic modes to print (default 12)",
     )
-    p.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    add_json(p, help="print JSON instead of tables")
     p.add_argument(
         "--vtu",
         default=None,
         metavar="OUT.vtu",
         help="write the mesh, part ids and mode shapes to a VTU file",
     )
-    p.set_defaults(handler=run)
     return p
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the command; returns the exit status (0: all checks pass, 1: a check fails)."""
-    from hexiso.telescope import REFERENCE_PAYLOAD, build_telescope, load_design
+    from hexiso.io.telescope import load_design
+    from hexiso.reference import reference_payload
+    from hexiso.telescope import build_telescope
+    from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks
 
-    if args.modes is None or args.modes < 1 or args.modes > 200:
-        raise InputError("--modes", args.modes, "an integer from 1 to 200")
-    if args.mesh_size is not None and not args.mesh_size > 0:
-        raise InputError("--mesh-size", args.mesh_size, "a positive element size in mm")
-    quiet = bool(args.json)
+    check_int_range("--modes", args.modes, 1, 200)
+    check_positive("--mesh-size", args.mesh_size, "a positive element size in mm")
     t_start = time.perf_counter()
-
-    def progress(msg: str) -> None:
-        if not quiet:
-            print(f"  [{time.perf_counter() - t_start:6.1f} s] {msg}", file=sys.stderr)
+    progress = progress_printer(quiet=bool(args.json))
 
     design = load_design(args.file)
     mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
@@ -92,21 +90,8 @@ def run(args: argparse.Namespace) -> int:
         seconds["vtu"] = time.perf_counter() - t0
     seconds["total"] = time.perf_counter() - t_start
 
-    ref_I = np.array(REFERENCE_PAYLOAD["inertia"])
-    I_diag = np.diag(mp.inertia)
-    com_h = float(mp.center_of_mass[2])
-    checks = {
-        "mass": abs(mp.mass / REFERENCE_PAYLOAD["mass"] - 1) <= TARGET_MASS_TOL,
-        "inertia": bool(np.all(np.abs(I_diag / ref_I - 1) <= TARGET_INERTIA_TOL)),
-        "com_height": abs(com_h - REFERENCE_PAYLOAD["com_height"]) <= TARGET_COM_TOL,
-        "first_mode": FIRST_MODE_RANGE_HZ[0] <= cm.frequencies_hz[0] <= FIRST_MODE_RANGE_HZ[1],
-        "first_mode_support_frame": cm.dominant_parts[0] == "support_frame",
-        "six_rigid_modes": bool(
-            np.all(fm.frequencies_hz[:6] < RIGID_MODE_MAX_HZ)
-            and fm.frequencies_hz[6] > 10 * RIGID_MODE_MAX_HZ
-        ),
-    }
-    checks = {k: bool(v) for k, v in checks.items()}
+    ref = reference_payload()
+    checks = {c.key: c.passed for c in acceptance_checks(mp, cm, fm, ref, TELESCOPE_LIMITS)}
     ok = all(checks.values())
     out = {
         "dofs": model.ndof,
@@ -115,11 +100,11 @@ def run(args: argparse.Namespace) -> int:
         "mass": mp.mass,
         "center_of_mass": mp.center_of_mass.tolist(),
         "inertia": mp.inertia.tolist(),
-        "interface_height": com_h,
+        "interface_height": float(mp.center_of_mass[2]),
         "reference": {
-            "mass": REFERENCE_PAYLOAD["mass"],
-            "inertia": list(ref_I),
-            "com_height": REFERENCE_PAYLOAD["com_height"],
+            "mass": ref.mass,
+            "inertia": [float(x) for x in np.diag(ref.inertia)],
+            "com_height": ref.com_height,
         },
         "part_masses": model.part_masses(),
         "clamped_modes_hz": cm.frequencies_hz.tolist(),
@@ -143,6 +128,8 @@ def _mark(ok: bool) -> str:
 
 
 def _print_report(out: dict[str, Any], cm: Any, fm: Any) -> None:
+    from hexiso.telescope.acceptance import TELESCOPE_LIMITS
+
     ref = out["reference"]
     I = np.array(out["inertia"])
     c = out["checks"]
@@ -178,8 +165,9 @@ def _print_report(out: dict[str, Any], cm: Any, fm: Any) -> None:
             f"  {j + 1:3d}{f:10.1f}  {p:26s}{me[0]:7.3f}{me[1]:7.3f}{me[2]:7.3f}    "
             f"{me[3]:7.4f}{me[4]:7.4f}{me[5]:7.4f}"
         )
+    lo, hi = TELESCOPE_LIMITS.first_mode_hz
     print(
-        f"  first mode in {FIRST_MODE_RANGE_HZ[0]:g}-{FIRST_MODE_RANGE_HZ[1]:g} Hz: "
+        f"  first mode in {lo:g}-{hi:g} Hz: "
         f"{_mark(c['first_mode'])}; a support-frame mode: "
         f"{_mark(c['first_mode_support_frame'])}"
     )
@@ -187,5 +175,6 @@ def _print_report(out: dict[str, Any], cm: Any, fm: Any) -> None:
     for j, (f, p) in enumerate(zip(fm.frequencies_hz, fm.dominant_parts, strict=True)):
         tag = "rigid" if j < 6 else p
         print(f"  {j + 1:3d}{f:10.2f}  {tag}")
-    print(f"  six rigid-body modes below {RIGID_MODE_MAX_HZ:g} Hz: {_mark(c['six_rigid_modes'])}")
+    rigid = TELESCOPE_LIMITS.rigid_mode_hz
+    print(f"  six rigid-body modes below {rigid:g} Hz: {_mark(c['six_rigid_modes'])}")
     print("\nseconds: " + ", ".join(f"{k} {v:.1f}" for k, v in out["seconds"].items()))

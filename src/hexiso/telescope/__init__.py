@@ -1,9 +1,10 @@
 """The built-in Cassegrain telescope: geometry and mesh, FE model, optics prescription.
 
 Heavy dependencies (gmsh, scikit-fem) are imported only by the functions that use them.
+The ``[telescope]`` section of a design file is read by :mod:`hexiso.io.telescope`
+(``load_design``, ``design_from_mapping``); this package reads no files.
 """
 
-from hexiso.telescope.config import design_from_mapping, load_design
 from hexiso.telescope.design import NonStructuralMass, TelescopeDesign, default_design
 from hexiso.telescope.materials import MATERIALS, Material, get_material
 from hexiso.telescope.model import (
@@ -28,7 +29,5 @@ __all__ = [
     "build_telescope",
     "conic_sag",
     "default_design",
-    "design_from_mapping",
     "get_material",
-    "load_design",
 ]

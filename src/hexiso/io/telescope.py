@@ -20,12 +20,12 @@ key is optional; unknown keys are errors. Example::
 from __future__ import annotations
 
 import math
-import tomllib
+import os
 from dataclasses import fields
-from pathlib import Path
 from typing import Any
 
-from hexiso.errors import ConfigError, HexisoError
+from hexiso.errors import ConfigError
+from hexiso.io.reader import check_number, load_toml
 from hexiso.telescope.design import NonStructuralMass, TelescopeDesign
 from hexiso.telescope.materials import Material
 from hexiso.telescope.prescription import CassegrainPrescription
@@ -53,11 +53,7 @@ def _design_keys() -> dict[str, str]:
 
 
 def _number(key: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ConfigError(f"telescope.{key}", value, "a number")
-    if not math.isfinite(value):
-        raise ConfigError(f"telescope.{key}", value, "a finite number")
-    return float(value)
+    return check_number(f"telescope.{key}", value)
 
 
 def _convert(key: str, value: Any) -> float:
@@ -181,8 +177,18 @@ def _masses(value: Any) -> tuple[NonStructuralMass, ...]:
     return tuple(out)
 
 
-def load_design(path: str | Path | None) -> TelescopeDesign:
+def load_design(path: str | os.PathLike[str] | None) -> TelescopeDesign:
     """Read the ``[telescope]`` section of a TOML design file (default design if None).
+
+    Parameters
+    ----------
+    path : path-like or None
+        The design file; None gives :class:`~hexiso.telescope.design.TelescopeDesign`'s
+        defaults.
+
+    Returns
+    -------
+    TelescopeDesign
 
     Raises
     ------
@@ -191,16 +197,4 @@ def load_design(path: str | Path | None) -> TelescopeDesign:
     """
     if path is None:
         return TelescopeDesign()
-    p = Path(path)
-    try:
-        with p.open("rb") as fh:
-            data = tomllib.load(fh)
-    except FileNotFoundError as exc:
-        raise ConfigError("FILE", str(p), "an existing TOML design file") from exc
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError("FILE", str(p), f"valid TOML ({exc})") from exc
-    section = data.get("telescope", {})
-    try:
-        return design_from_mapping(section)
-    except HexisoError:
-        raise
+    return design_from_mapping(load_toml(path).get("telescope", {}))

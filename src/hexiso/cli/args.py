@@ -1,0 +1,123 @@
+"""The shared shape of a ``hexiso`` subcommand: parser, common arguments, input checks.
+
+Every command module of :mod:`hexiso.cli` provides ``register(sub)`` (called by
+:func:`hexiso.cli.build_parser` with the subparsers object) and ``run(args) -> int``.
+With this module a command module is written as::
+
+    from hexiso.cli.args import add_command, add_design_file, add_json
+
+    def register(sub: Any) -> argparse.ArgumentParser:
+        p = add_command(sub, "modes", run, help="...", description="...")
+        add_design_file(p)                  # FILE (required; optional=True for [FILE])
+        add_json(p)                         # --json
+        p.add_argument(...)                 # the command's own options
+        return p
+
+    def run(args: argparse.Namespace) -> int:
+        check_int_range("--modes", args.modes, 1, 200)   # before any work
+        progress = progress_printer(quiet=args.json)     # timed lines on stderr
+        ...
+
+Adopting it in another command (frf, jitter, map, optimize, study) changes no option
+and no message: :func:`add_command` sets ``handler`` as before, :func:`add_design_file`
+adds the same ``FILE`` positional, :func:`add_json` the same ``--json`` flag, and the
+checks raise the :class:`~hexiso.errors.InputError` the commands raised by hand
+(printed by :func:`hexiso.cli.main` with exit status 2).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections.abc import Callable
+from typing import Any
+
+from hexiso.errors import InputError
+
+__all__ = [
+    "Handler",
+    "add_command",
+    "add_design_file",
+    "add_json",
+    "check_int_range",
+    "check_positive",
+    "progress_printer",
+]
+
+#: A command's ``run(args) -> exit status``.
+Handler = Callable[[argparse.Namespace], int]
+
+
+def add_command(
+    sub: Any, name: str, handler: Handler, *, help: str, description: str
+) -> argparse.ArgumentParser:
+    """Add a subcommand whose parser dispatches to ``handler``.
+
+    Parameters
+    ----------
+    sub : argparse subparsers object
+        What ``ArgumentParser.add_subparsers`` returned.
+    name : str
+        The subcommand (``"modes"``).
+    handler : callable
+        ``run(args) -> int``, stored as ``args.handler``.
+    help, description : str
+        The one-line help of ``hexiso --help`` and the paragraph of ``hexiso NAME --help``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The subcommand's parser, for its own arguments.
+    """
+    p: argparse.ArgumentParser = sub.add_parser(name, help=help, description=description)
+    p.set_defaults(handler=handler)
+    return p
+
+
+def add_design_file(
+    p: argparse.ArgumentParser, *, optional: bool = False, help: str = "TOML design file"
+) -> None:
+    """Add the ``FILE`` positional (``args.file``; None when optional and absent)."""
+    if optional:
+        p.add_argument("file", nargs="?", default=None, metavar="FILE", help=help)
+    else:
+        p.add_argument("file", metavar="FILE", help=help)
+
+
+def add_json(
+    p: argparse.ArgumentParser, *, help: str = "print one JSON object instead of tables"
+) -> None:
+    """Add the ``--json`` flag (``args.json``)."""
+    p.add_argument("--json", action="store_true", help=help)
+
+
+def check_int_range(option: str, value: int | None, low: int, high: int) -> int:
+    """An integer option within ``[low, high]``, or :class:`InputError` naming the option."""
+    if value is None or value < low or value > high:
+        raise InputError(option, value, f"an integer from {low} to {high}")
+    return value
+
+
+def check_positive(option: str, value: float | None, accepted: str) -> float | None:
+    """An optional number option that must be > 0 when given (``accepted`` describes it)."""
+    if value is not None and not value > 0:
+        raise InputError(option, value, accepted)
+    return value
+
+
+def progress_printer(*, quiet: bool) -> Callable[[str], None]:
+    """A ``progress(message)`` that prints the elapsed seconds and the message on stderr.
+
+    Parameters
+    ----------
+    quiet : bool
+        Print nothing (``--json``: stdout carries only the JSON, stderr stays empty).
+    """
+    t_start = time.perf_counter()
+
+    def progress(message: str) -> None:
+        if not quiet:
+            print(f"  [{time.perf_counter() - t_start:6.1f} s] {message}", file=sys.stderr)
+
+    return progress

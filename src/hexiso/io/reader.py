@@ -1,0 +1,196 @@
+"""Typed, checked access to TOML tables: the one reader of every design-file section.
+
+Every section reader of :mod:`hexiso.io` uses :class:`SectionReader`, so that every error
+names the key (as ``section.key``), the value and what is accepted
+(:class:`~hexiso.errors.ConfigError`).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexiso.errors import ConfigError
+
+__all__ = ["SectionReader", "check_array", "check_number", "load_toml"]
+
+Array = NDArray[np.float64]
+
+
+class SectionReader:
+    """Typed, checked access to one TOML table; reports unknown keys at the end.
+
+    Parameters
+    ----------
+    name : str
+        The section's name (``"hexapod"``), used as the prefix of field names.
+    table : mapping
+        The parsed table.
+
+    Examples
+    --------
+    >>> r = SectionReader("struts", {"stiffness": 710.0})
+    >>> r.number("stiffness", minimum=0.0, strict=True)
+    710.0
+    >>> r.finish()
+    """
+
+    def __init__(self, name: str, table: Any) -> None:
+        if not isinstance(table, Mapping):
+            raise ConfigError(name, table, "a TOML table ([" + name + "])")
+        self.name = name
+        self.table = dict(table)
+        self._used: set[str] = set()
+
+    def field(self, key: str) -> str:
+        """The full field name ``section.key``."""
+        return f"{self.name}.{key}"
+
+    def has(self, key: str) -> bool:
+        """Whether the key is present."""
+        return key in self.table
+
+    def raw(self, key: str, default: Any = ..., *, required: bool = True) -> Any:
+        """The raw value; a missing required key is an error."""
+        if key not in self.table:
+            if default is not ...:
+                return default
+            if required:
+                raise ConfigError(self.field(key), "missing", "a value (this key is required)")
+            return None
+        self._used.add(key)
+        return self.table[key]
+
+    def number(
+        self,
+        key: str,
+        default: Any = ...,
+        *,
+        minimum: float | None = None,
+        maximum: float | None = None,
+        strict: bool = False,
+        unit: str = "",
+    ) -> float:
+        """A finite real number, optionally bounded (``strict``: minimum excluded)."""
+        value = self.raw(key, default)
+        return check_number(
+            self.field(key), value, minimum=minimum, maximum=maximum, strict=strict, unit=unit
+        )
+
+    def integer(self, key: str, default: Any = ..., *, minimum: int | None = None) -> int:
+        """An integer, optionally bounded below."""
+        value = self.raw(key, default)
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(self.field(key), value, "an integer")
+        if minimum is not None and value < minimum:
+            raise ConfigError(self.field(key), value, f"an integer >= {minimum}")
+        return value
+
+    def string(self, key: str, default: Any = ..., *, choices: tuple[str, ...] = ()) -> str:
+        """A string, optionally one of ``choices``."""
+        value = self.raw(key, default)
+        if not isinstance(value, str):
+            raise ConfigError(self.field(key), value, "a string")
+        if choices and value not in choices:
+            raise ConfigError(self.field(key), value, "one of " + ", ".join(choices))
+        return value
+
+    def boolean(self, key: str, default: Any = ...) -> bool:
+        """A boolean (true or false)."""
+        value = self.raw(key, default)
+        if not isinstance(value, bool):
+            raise ConfigError(self.field(key), value, "true or false")
+        return value
+
+    def array(
+        self, key: str, shape: tuple[int, ...], default: Any = ..., *, unit: str = ""
+    ) -> Array:
+        """A finite numeric array of the given shape."""
+        value = self.raw(key, default)
+        return check_array(self.field(key), value, shape, unit=unit)
+
+    def table_of(self, key: str, default: Any = ...) -> SectionReader:
+        """A sub-table, as a reader of its own."""
+        return SectionReader(self.field(key), self.raw(key, default))
+
+    def finish(self) -> None:
+        """Raise for keys that were present but never read (unknown keys)."""
+        unknown = sorted(set(self.table) - self._used)
+        if unknown:
+            known = ", ".join(sorted(self._used)) or "(none read)"
+            raise ConfigError(
+                self.field(unknown[0]),
+                self.table[unknown[0]],
+                f"a known key (unknown key; known: {known})",
+            )
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def check_number(
+    name: str,
+    value: Any,
+    *,
+    minimum: float | None = None,
+    maximum: float | None = None,
+    strict: bool = False,
+    unit: str = "",
+) -> float:
+    """Check that ``value`` is a finite number within bounds; return it as float."""
+    u = f" {unit}" if unit else ""
+    if not _is_number(value):
+        raise ConfigError(name, value, f"a number{u}")
+    x = float(value)
+    if not math.isfinite(x):
+        raise ConfigError(name, value, f"a finite number{u}")
+    if minimum is not None and (x < minimum or (strict and x == minimum)):
+        op = ">" if strict else ">="
+        bound = f"a number {op} {minimum:g}{u}"
+        if maximum is not None:
+            bound += f" and <= {maximum:g}{u}"
+        raise ConfigError(name, value, bound)
+    if maximum is not None and x > maximum:
+        raise ConfigError(name, value, f"a number <= {maximum:g}{u}")
+    return x
+
+
+def check_array(name: str, value: Any, shape: tuple[int, ...], *, unit: str = "") -> Array:
+    """Check that ``value`` is a finite numeric array of ``shape``."""
+    u = f", {unit}" if unit else ""
+    what = "x".join(str(s) for s in shape)
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigError(name, value, f"a {what} array of numbers{u}") from None
+    if isinstance(value, str) or arr.shape != shape:
+        raise ConfigError(name, value, f"a {what} array of numbers{u} (got shape {arr.shape})")
+    if not np.all(np.isfinite(arr)):
+        raise ConfigError(name, value, f"finite numbers only{u}")
+    return arr
+
+
+def load_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Read a TOML file; a missing or malformed file is a :class:`ConfigError`."""
+    p = Path(path)
+    try:
+        with p.open("rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError:
+        raise ConfigError("FILE", str(p), "an existing design file (not found)") from None
+    except IsADirectoryError:
+        raise ConfigError("FILE", str(p), "a file, not a directory") from None
+    except PermissionError:
+        raise ConfigError("FILE", str(p), "a readable file (permission denied)") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError("FILE", str(p), f"valid TOML ({exc})") from None
+    except UnicodeDecodeError:
+        raise ConfigError("FILE", str(p), "a UTF-8 text file") from None

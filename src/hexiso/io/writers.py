@@ -1,0 +1,104 @@
+"""Writing design files: a design as a TOML document, the TOML text, atomic writes.
+
+:func:`hexiso.io.config.write_design` checks a document with the parser before it
+writes it with these.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hexiso.core.geometry import Hexapod
+from hexiso.core.payload import RigidPayload
+from hexiso.errors import HexisoError
+
+__all__ = ["design_to_dict", "dump_toml", "write_text_atomic"]
+
+
+def design_to_dict(
+    hexapod: Hexapod,
+    payload: RigidPayload,
+    stiffness: Any,
+    damping: Any = 0.0,
+    extra: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
+    """A design as a TOML-ready dictionary that :func:`parse_design` accepts back."""
+    if hexapod.parameters is not None:
+        hex_section: dict[str, Any] = dict(hexapod.parameters.as_dict())
+    else:
+        hex_section = {
+            "payload_joints": hexapod.payload_joints.tolist(),
+            "base_joints": hexapod.base_joints.tolist(),
+            "height": hexapod.height,
+        }
+    k = np.broadcast_to(np.asarray(stiffness, float), (6,))
+    c = np.broadcast_to(np.asarray(damping, float), (6,))
+    struts: dict[str, Any] = {
+        "stiffness": float(k[0]) if np.all(k == k[0]) else k.tolist(),
+        "damping": float(c[0]) if np.all(c == c[0]) else c.tolist(),
+    }
+    doc = {"hexapod": hex_section, "struts": struts, "payload": payload.to_dict()}
+    if extra:
+        doc.update(extra)
+    return doc
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise HexisoError(f"cannot write the non-finite number {value} to TOML")
+        return repr(value)
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, np.generic):
+        return _toml_value(value.item())
+    if isinstance(value, list | tuple | np.ndarray):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise HexisoError(f"cannot write {type(value).__name__} to TOML")
+
+
+def dump_toml(doc: Mapping[str, Any], header: str = "") -> str:
+    """Serialise a two-level document (tables of scalars, arrays and sub-tables) to TOML."""
+    lines = [f"# {line}" for line in header.splitlines()] if header else []
+
+    def table(prefix: str, tbl: Mapping[str, Any]) -> None:
+        scalars = {k: v for k, v in tbl.items() if not isinstance(v, Mapping)}
+        subs = {k: v for k, v in tbl.items() if isinstance(v, Mapping)}
+        if lines:
+            lines.append("")
+        lines.append(f"[{prefix}]")
+        lines.extend(f"{k} = {_toml_value(v)}" for k, v in scalars.items())
+        for k, v in subs.items():
+            table(f"{prefix}.{k}", v)
+
+    for name, tbl in doc.items():
+        if not isinstance(tbl, Mapping):
+            raise HexisoError(f"top-level TOML entry {name!r} must be a table")
+        table(name, tbl)
+    return "\n".join(lines) + "\n"
+
+
+def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
+    """Write a text file atomically: a temporary file in the same folder, then a rename."""
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, p)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return p
