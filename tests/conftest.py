@@ -14,7 +14,8 @@ from hexiso import Hexapod, IsolationSystem, RigidPayload
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 
-# The note's reference payload (equations.md section 6, derived from note Tables 4-5).
+# The note's reference payload (docs/theory.md, section "The reference payload", derived
+# from note Tables 4-5).
 REFERENCE_MASS = 14.233  # kg
 REFERENCE_INERTIA = (0.19728, 0.19728, 0.20323)  # kg m^2 about the CoM
 REFERENCE_COM = (0.0, 0.0, 0.03592)  # m in {P}

@@ -23,7 +23,8 @@ def test_custom_problem_reaches_rotational_isotropy(capsys):
     runpy.run_path(str(EXAMPLES / "custom_problem.py"), run_name="__main__")
     out = capsys.readouterr().out
     # h = h* with the rotational subset as objective: the three rotational modes can be
-    # made equal (kappa of the subset = 1, equations.md section 4).
+    # made equal (kappa of the subset = 1, docs/theory.md, section "Closed forms and the
+    # corrections to the note").
     kappa = float(re.search(r"kappa \(rotational modes\): ([0-9.]+)", out).group(1))
     assert kappa == pytest.approx(1.0, abs=1e-6)
 

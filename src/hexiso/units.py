@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["ARCSEC", "G0", "MILLI_G", "arcsec", "deg", "to_arcsec", "to_deg"]
+__all__ = ["ARCSEC", "G0", "MILLI_G", "arcsec", "deg"]
 
 #: Standard gravity, m/s^2.
 G0 = 9.80665
@@ -19,16 +19,6 @@ def deg(value_deg: float) -> float:
     return math.radians(value_deg)
 
 
-def to_deg(value_rad: float) -> float:
-    """Convert radians to degrees."""
-    return math.degrees(value_rad)
-
-
 def arcsec(value_arcsec: float) -> float:
     """Convert arcseconds to radians."""
     return value_arcsec * ARCSEC
-
-
-def to_arcsec(value_rad: float) -> float:
-    """Convert radians to arcseconds."""
-    return value_rad / ARCSEC

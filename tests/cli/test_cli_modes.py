@@ -22,7 +22,9 @@ def test_modes_json_cubic(examples_dir, capsys):
     assert out["dominant_dof"] == ["rx", "ry", "z", "rx", "ry", "rz"]
     assert out["damping_ratios"] == [0.0] * 6
     K = np.array(out["stiffness_matrix"])
-    assert K[0, 0] == pytest.approx(1419.74, rel=1e-4)  # equations.md section 6
+    assert K[0, 0] == pytest.approx(
+        1419.74, rel=1e-4
+    )  # docs/theory.md, section "The reference payload"
     assert K[5, 5] == pytest.approx(67.474, rel=1e-4)
     assert np.array(out["mass_matrix"])[0, 0] == pytest.approx(14.233)
     np.testing.assert_allclose(out["strut_lengths"], 0.178 * np.sqrt(1.5), rtol=2e-4)

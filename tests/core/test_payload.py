@@ -10,7 +10,8 @@ from hexiso.core.geometry import rotation_matrix
 
 
 def test_mass_matrix_about_op_reference_payload(reference_payload):
-    # equations.md section 3: M = [[m E3, -m skew(c)], [m skew(c), I_c + m skew(c)^T skew(c)]].
+    # docs/theory.md, section "Kinematics and dynamics":
+    # M = [[m E3, -m skew(c)], [m skew(c), I_c + m skew(c)^T skew(c)]].
     M = reference_payload.mass_matrix()
     m, h = 14.233, 0.03592
     assert M[0, 4] == pytest.approx(m * h)  # -m skew(c)[0, 1] = m c_z

@@ -1,6 +1,7 @@
 """Modes of any (K, M[, C]) system: frequencies, shapes, damping, classification.
 
-Symmetric hexapods always have degenerate pairs of modes (equations.md section 3): an
+Symmetric hexapods always have degenerate pairs of modes (docs/theory.md,
+subsection "Modes and their presentation"): an
 eigenvector inside such a pair is only defined up to a rotation within the pair. This
 module makes the basis of each degenerate cluster canonical by aligning it with the DOF
 axes that dominate the cluster, so that repeated runs and different platforms print the

@@ -106,7 +106,9 @@ class RigidPayload:
     def mass_matrix(
         self, reference_point: ArrayLike | None = None, rotation: ArrayLike | None = None
     ) -> Array:
-        """The 6x6 mass matrix about a point, in {B} axes (equations.md section 3).
+        """The 6x6 mass matrix about a point, in {B} axes.
+
+        See docs/theory.md, section "Kinematics and dynamics".
 
         Parameters
         ----------

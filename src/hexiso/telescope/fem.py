@@ -42,7 +42,8 @@ def rigid_body_matrix(points: ArrayLike, reference: ArrayLike = (0.0, 0.0, 0.0))
     Returns
     -------
     (3n, 6) ndarray
-        Rows ``3i..3i+2`` are A_i = [E3, -skew(p_i - reference)] (equations.md section 7),
+        Rows ``3i..3i+2`` are A_i = [E3, -skew(p_i - reference)] (docs/theory.md,
+        section "Kinematics and dynamics"),
         columns x, y, z (m), rx, ry, rz (rad).
     """
     r = np.asarray(points, dtype=float) - np.asarray(reference, dtype=float)

@@ -77,7 +77,10 @@ class MassProperties:
         )
 
     def mass_matrix(self) -> NDArray[np.float64]:
-        """(6, 6) rigid-body mass matrix about O_P (equations.md section 3)."""
+        """(6, 6) rigid-body mass matrix about O_P, kg, kg m, kg m^2.
+
+        See docs/theory.md, section "Kinematics and dynamics".
+        """
         return rigid_mass_matrix(self.mass, self.center_of_mass, self.inertia)
 
 

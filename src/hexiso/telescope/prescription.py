@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexiso.errors import GeometryError, InputError
+from hexiso.errors import GeometryError
 
 __all__ = ["CassegrainPrescription", "conic_sag"]
 
@@ -230,8 +230,3 @@ class CassegrainPrescription:
 
 def _mm(value: float) -> float:
     return round(float(value) * 1e3, 6)
-
-
-def _check_positive(field: str, value: float) -> None:
-    if not value > 0:
-        raise InputError(field, value, "a positive value")
