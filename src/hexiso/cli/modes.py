@@ -8,8 +8,7 @@ from typing import Any
 import numpy as np
 
 from hexiso.cli.args import add_command, add_design_file, add_json
-from hexiso.cli.textout import format_matrix, format_table, to_json
-from hexiso.core.modal import DOF_NAMES
+from hexiso.cli.textout import format_dof_matrix, format_mode_matrix, format_table, to_json
 from hexiso.io.config import load_design
 from hexiso.isolator.analysis import ModesReport, modes_report
 
@@ -79,29 +78,16 @@ def format_modes_report(r: ModesReport) -> str:
         parts.append(f"kappa bound for decoupled designs (4 I/I_zz)^(1/4) = {r.kappa_bound:.4f}")
     parts += [
         "",
-        format_matrix(
+        format_mode_matrix(
             m.shapes_eq15,
-            DOF_NAMES,
-            [f"mode {i + 1}" for i in range(6)],
-            fmt="{:8.3f}",
             title="Mode matrix U (note Eq. 15 scaling: largest component +1; m and rad)",
         ),
         "",
-        format_matrix(
-            r.stiffness_matrix,
-            DOF_NAMES,
-            DOF_NAMES,
-            fmt="{:11.5g}",
-            title="Stiffness matrix about O_P (N/m, N/rad, N m/rad)",
+        format_dof_matrix(
+            r.stiffness_matrix, title="Stiffness matrix about O_P (N/m, N/rad, N m/rad)"
         ),
         "",
-        format_matrix(
-            r.mass_matrix,
-            DOF_NAMES,
-            DOF_NAMES,
-            fmt="{:11.5g}",
-            title="Mass matrix about O_P (kg, kg m, kg m^2)",
-        ),
+        format_dof_matrix(r.mass_matrix, title="Mass matrix about O_P (kg, kg m, kg m^2)"),
         "",
         "strut lengths (m): " + " ".join(f"{v:.5f}" for v in r.strut_lengths),
     ]

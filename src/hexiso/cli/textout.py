@@ -9,7 +9,9 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["format_matrix", "format_table", "to_json"]
+from hexiso.core.modal import DOF_NAMES
+
+__all__ = ["format_dof_matrix", "format_matrix", "format_mode_matrix", "format_table", "to_json"]
 
 
 def format_table(headers: Sequence[str], rows: Sequence[Sequence[Any]], *, title: str = "") -> str:
@@ -50,6 +52,31 @@ def format_matrix(
     arr = np.where(np.abs(arr) <= 1e-10 * scale, 0.0, arr)  # round-off noise prints as 0
     rows = [[row_labels[i], *(fmt.format(v) for v in arr[i])] for i in range(arr.shape[0])]
     return format_table(["", *col_labels], rows, title=title)
+
+
+def format_dof_matrix(A: Any, *, fmt: str = "{:11.5g}", title: str = "") -> str:
+    """A 6x6 matrix with the DOF names (x y z rx ry rz) on both sides.
+
+    Parameters
+    ----------
+    A : (6, 6) array_like
+        A stiffness, mass or damping matrix about a point (units in ``title``).
+    """
+    return format_matrix(A, DOF_NAMES, DOF_NAMES, fmt=fmt, title=title)
+
+
+def format_mode_matrix(shapes: Any, *, title: str) -> str:
+    """The mode matrix: DOF rows, one column per mode (``mode 1`` ...).
+
+    Parameters
+    ----------
+    shapes : (6, n) array_like
+        Mode shapes, m and rad (the note's Eq. 15 scaling in the commands).
+    """
+    n = len(shapes[0])
+    return format_matrix(
+        shapes, DOF_NAMES, [f"mode {i + 1}" for i in range(n)], fmt="{:8.3f}", title=title
+    )
 
 
 def _default(obj: Any) -> Any:

@@ -163,6 +163,16 @@ class StrutModel(ABC):
     #: The ``[struts] model`` name.
     name: ClassVar[StrutModelName]
 
+    #: The per-strut parameters: (attribute, ``[struts]`` key, zero allowed, unit). Each
+    #: is broadcast to a read-only (6,) array on construction and written back by
+    #: :meth:`as_dict` under its key.
+    parameters: ClassVar[tuple[tuple[str, str, bool, str], ...]] = ()
+
+    def __post_init__(self) -> None:
+        for attr, key, allow_zero, unit in self.parameters:
+            value = strut_values(key, getattr(self, attr), allow_zero=allow_zero, unit=unit)
+            object.__setattr__(self, attr, value)
+
     @abstractmethod
     def impedance(self, s: ArrayLike) -> CArray:
         """Axial impedance z(s) of each strut.
@@ -219,9 +229,12 @@ class StrutModel(ABC):
         z = self.impedance_hz(frequencies_hz)
         return np.asarray(z.imag / z.real)
 
-    @abstractmethod
     def as_dict(self) -> dict[str, Any]:
         """The ``[struts]`` design-file section of this model."""
+        out: dict[str, Any] = {"model": self.name}
+        for attr, key, _, _ in self.parameters:
+            out[key] = _compact(getattr(self, attr))
+        return out
 
     def describe(self) -> str:
         """One line naming the model and its parameters."""
@@ -253,14 +266,10 @@ class SpringDamper(StrutModel):
     c: Array = 0.0  # type: ignore[assignment]  # broadcast to (6,) on construction
 
     name: ClassVar[StrutModelName] = "spring-damper"
-
-    def __post_init__(self) -> None:
-        object.__setattr__(
-            self, "k", strut_values("stiffness", self.k, allow_zero=False, unit="N/m")
-        )
-        object.__setattr__(
-            self, "c", strut_values("damping", self.c, allow_zero=True, unit="N s/m")
-        )
+    parameters: ClassVar[tuple[tuple[str, str, bool, str], ...]] = (
+        ("k", "stiffness", False, "N/m"),
+        ("c", "damping", True, "N s/m"),
+    )
 
     def impedance(self, s: ArrayLike) -> CArray:
         sv = _laplace(s)
@@ -281,9 +290,6 @@ class SpringDamper(StrutModel):
     def force_law(self) -> StrutForceLaw:
         z6 = np.zeros((0, 6))
         return StrutForceLaw(self.k, self.c, np.zeros((0, 0)), z6, z6.T.copy())
-
-    def as_dict(self) -> dict[str, Any]:
-        return {"model": self.name, "stiffness": _compact(self.k), "damping": _compact(self.c)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -320,13 +326,11 @@ class DStrut(StrutModel):
     c_a: Array
 
     name: ClassVar[StrutModelName] = "d-strut"
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "k_a", strut_values("k_a", self.k_a, allow_zero=False, unit="N/m"))
-        object.__setattr__(self, "k_b", strut_values("k_b", self.k_b, allow_zero=False, unit="N/m"))
-        object.__setattr__(
-            self, "c_a", strut_values("c_a", self.c_a, allow_zero=False, unit="N s/m")
-        )
+    parameters: ClassVar[tuple[tuple[str, str, bool, str], ...]] = (
+        ("k_a", "k_a", False, "N/m"),
+        ("k_b", "k_b", False, "N/m"),
+        ("c_a", "c_a", False, "N s/m"),
+    )
 
     @classmethod
     def tuned(cls, k_a: ArrayLike, stiffness_ratio: float, frequency_hz: float) -> DStrut:
@@ -434,14 +438,6 @@ class DStrut(StrutModel):
             state_labels=tuple(f"damper stroke {i + 1}" for i in range(6)),
         )
 
-    def as_dict(self) -> dict[str, Any]:
-        return {
-            "model": self.name,
-            "k_a": _compact(self.k_a),
-            "k_b": _compact(self.k_b),
-            "c_a": _compact(self.c_a),
-        }
-
 
 @dataclass(frozen=True, eq=False)
 class Hysteretic(StrutModel):
@@ -465,14 +461,10 @@ class Hysteretic(StrutModel):
     eta: Array
 
     name: ClassVar[StrutModelName] = "hysteretic"
-
-    def __post_init__(self) -> None:
-        object.__setattr__(
-            self, "k", strut_values("stiffness", self.k, allow_zero=False, unit="N/m")
-        )
-        object.__setattr__(
-            self, "eta", strut_values("loss_factor", self.eta, allow_zero=True, unit="-")
-        )
+    parameters: ClassVar[tuple[tuple[str, str, bool, str], ...]] = (
+        ("k", "stiffness", False, "N/m"),
+        ("eta", "loss_factor", True, "-"),
+    )
 
     def impedance(self, s: ArrayLike) -> CArray:
         sv = _laplace(s)
@@ -496,10 +488,3 @@ class Hysteretic(StrutModel):
     @property
     def has_state_space(self) -> bool:
         return False
-
-    def as_dict(self) -> dict[str, Any]:
-        return {
-            "model": self.name,
-            "stiffness": _compact(self.k),
-            "loss_factor": _compact(self.eta),
-        }

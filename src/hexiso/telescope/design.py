@@ -18,7 +18,7 @@ import numpy as np
 
 from hexiso.errors import GeometryError, InputError
 from hexiso.telescope.materials import MATERIALS, Material, get_material
-from hexiso.telescope.prescription import CassegrainPrescription, conic_sag
+from hexiso.telescope.prescription import CassegrainPrescription, Validated, conic_sag, to_mm
 
 __all__ = [
     "MOUNTING_FACES",
@@ -104,7 +104,7 @@ THERMAL_MASS = 0.45
 
 
 @dataclass(frozen=True)
-class TelescopeDesign:
+class TelescopeDesign(Validated):
     """All parameters of the telescope model (SI: m, kg).
 
     The vertical stack, from the interface plane z = 0 up: support ring (bottom face =
@@ -236,9 +236,6 @@ class TelescopeDesign:
         d.validate()
         return d
 
-    def __post_init__(self) -> None:
-        self.validate()
-
     def validate(self) -> None:
         """Check that the geometry can be built.
 
@@ -272,67 +269,67 @@ class TelescopeDesign:
         ):
             raise GeometryError(
                 "m1_vertex_z_mm",
-                _mm(self.m1_vertex_z),
+                to_mm(self.m1_vertex_z),
                 "high enough that the main plate stays above the interface plane (z = 0)",
             )
         if self.main_plate_top_z > self.ring_height or self.main_plate_bottom_z < 0:
             raise GeometryError(
                 "ring_height_mm",
-                _mm(self.ring_height),
-                f"at least {_mm(self.main_plate_top_z)} mm: the main plate must lie within the "
+                to_mm(self.ring_height),
+                f"at least {to_mm(self.main_plate_top_z)} mm: the main plate must lie within the "
                 "support ring's height",
             )
         if self.ring_inner_radius >= self.ring_outer_radius:
             raise GeometryError(
-                "ring_inner_radius_mm", _mm(self.ring_inner_radius), "less than the outer radius"
+                "ring_inner_radius_mm", to_mm(self.ring_inner_radius), "less than the outer radius"
             )
         if self.m1_outer_radius >= self.ring_inner_radius:
             raise GeometryError(
                 "ring_inner_radius_mm",
-                _mm(self.ring_inner_radius),
-                f"more than the primary's outer radius {_mm(self.m1_outer_radius)} mm",
+                to_mm(self.ring_inner_radius),
+                f"more than the primary's outer radius {to_mm(self.m1_outer_radius)} mm",
             )
         if self.ring_outer_radius < 0.178:
             raise GeometryError(
                 "ring_outer_radius_mm",
-                _mm(self.ring_outer_radius),
+                to_mm(self.ring_outer_radius),
                 "at least 178 mm to reach the hexapod's payload joints (R_P = 178 mm)",
             )
         r_hole = 0.5 * p.primary_hole_diameter
         edge_t = self.m1_thickness + float(conic_sag(r_hole, p.primary_radius, p.primary_conic))
         if edge_t <= 0:
-            raise GeometryError("m1_thickness_mm", _mm(self.m1_thickness), "a positive thickness")
+            raise GeometryError("m1_thickness_mm", to_mm(self.m1_thickness), "a positive thickness")
         if not (r_hole < self.main_flexure_radius - 0.5 * self.main_flexure_thickness) or (
             self.main_flexure_radius + 0.5 * self.main_flexure_thickness >= self.m1_outer_radius
         ):
             raise GeometryError(
                 "main_flexure_radius_mm",
-                _mm(self.main_flexure_radius),
+                to_mm(self.main_flexure_radius),
                 "between the primary's hole and its outer edge",
             )
         need = 2 * p.beam_radius_at(self.main_plate_bottom_z - self.m1_vertex_z)
         if self.main_plate_hole_diameter < need:
             raise GeometryError(
                 "main_plate_hole_diameter_mm",
-                _mm(self.main_plate_hole_diameter),
-                f"at least {_mm(need)} mm to pass the beam",
+                to_mm(self.main_plate_hole_diameter),
+                f"at least {to_mm(need)} mm to pass the beam",
             )
         if p.back_focal_distance <= self.m1_vertex_z - self.main_plate_bottom_z + (
             self.detector_plate_thickness
         ):
             raise GeometryError(
                 "separation_mm",
-                _mm(p.separation),
+                to_mm(p.separation),
                 "small enough that the focus lies behind the main plate (back focal distance "
-                f"{_mm(p.back_focal_distance)} mm; the primary and its plate take "
-                f"{_mm(self.m1_vertex_z - self.main_plate_bottom_z)} mm)",
+                f"{to_mm(p.back_focal_distance)} mm; the primary and its plate take "
+                f"{to_mm(self.m1_vertex_z - self.main_plate_bottom_z)} mm)",
             )
         sag2 = float(conic_sag(self.m2_outer_radius, p.secondary_radius, p.secondary_conic))
         if self.m2_thickness <= sag2:
             raise GeometryError(
                 "m2_thickness_mm",
-                _mm(self.m2_thickness),
-                f"more than the secondary's edge sag {_mm(sag2)} mm",
+                to_mm(self.m2_thickness),
+                f"more than the secondary's edge sag {to_mm(sag2)} mm",
             )
         if not (
             self.minor_ring_inner_radius
@@ -342,28 +339,28 @@ class TelescopeDesign:
         ):
             raise GeometryError(
                 "minor_flexure_radius_mm",
-                _mm(self.minor_flexure_radius),
+                to_mm(self.minor_flexure_radius),
                 "within the minor ring and the secondary",
             )
         if self.minor_ring_outer_radius >= self.top_ring_inner_radius:
             raise GeometryError(
                 "minor_ring_outer_radius_mm",
-                _mm(self.minor_ring_outer_radius),
-                f"less than the top ring's inner radius {_mm(self.top_ring_inner_radius)} mm",
+                to_mm(self.minor_ring_outer_radius),
+                f"less than the top ring's inner radius {to_mm(self.top_ring_inner_radius)} mm",
             )
         if self.top_ring_inner_radius >= self.top_ring_outer_radius:
             raise GeometryError(
                 "top_ring_inner_radius_mm",
-                _mm(self.top_ring_inner_radius),
+                to_mm(self.top_ring_inner_radius),
                 "less than the top ring's outer radius",
             )
         if not (self.top_ring_inner_radius < self.strut_top_radius < self.top_ring_outer_radius):
             raise GeometryError(
-                "strut_top_radius_mm", _mm(self.strut_top_radius), "within the top ring"
+                "strut_top_radius_mm", to_mm(self.strut_top_radius), "within the top ring"
             )
         if not (self.ring_inner_radius < self.strut_base_radius < self.ring_outer_radius):
             raise GeometryError(
-                "strut_base_radius_mm", _mm(self.strut_base_radius), "within the support ring"
+                "strut_base_radius_mm", to_mm(self.strut_base_radius), "within the support ring"
             )
         if self.strut_base_half_angle >= math.radians(60) or (
             abs(self.strut_base_half_angle - self.strut_top_half_angle) < math.radians(1)
@@ -379,7 +376,7 @@ class TelescopeDesign:
         ):
             raise GeometryError(
                 "detector_plate_radius_mm",
-                _mm(self.detector_plate_radius),
+                to_mm(self.detector_plate_radius),
                 "larger than the detector legs' radius",
             )
         for nsm in self.nonstructural_masses():
@@ -425,12 +422,8 @@ def _key(name: str) -> str:
     return name + "_mm"
 
 
-def _mm(v: float) -> float:
-    return round(float(v) * 1e3, 6)
-
-
 def _mm_or_deg(name: str, v: float) -> float:
-    return round(math.degrees(v), 6) if name.endswith("_angle") else _mm(v)
+    return round(math.degrees(v), 6) if name.endswith("_angle") else to_mm(v)
 
 
 def rotation_z(angle: float) -> np.ndarray:

@@ -96,12 +96,10 @@ def assemble(
 
     Parameters
     ----------
-    nodes : (N, 3) array_like, m
-        Vertex coordinates.
-    tets : (M, 4) array_like of int
-        Vertex indices of the tetrahedra.
-    tet_part : (M,) array_like of int
-        Part index of each tetrahedron, into ``materials``.
+    nodes, tets, tet_part : array_like
+        The linear-geometry tetrahedral mesh, as the attributes of the same names of
+        :class:`~hexiso.telescope.geometry.TelescopeMesh` (vertices (N, 3) in m, vertex
+        indices (M, 4), part index of each tetrahedron (M,) into ``materials``).
     materials : sequence of Material
         The material of each part.
 

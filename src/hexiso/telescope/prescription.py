@@ -27,7 +27,23 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexiso.errors import GeometryError
 
-__all__ = ["CassegrainPrescription", "conic_sag"]
+__all__ = ["CassegrainPrescription", "Validated", "conic_sag", "to_mm"]
+
+
+def to_mm(value: float) -> float:
+    """A length in m as the design file writes it: mm, rounded to 1e-6 mm."""
+    return round(float(value) * 1e3, 6)
+
+
+class Validated:
+    """A frozen design record checked on construction by its :meth:`validate`."""
+
+    def __post_init__(self) -> None:
+        self.validate()
+
+    def validate(self) -> None:
+        """Raise :class:`~hexiso.errors.GeometryError` naming the field that is wrong."""
+        raise NotImplementedError
 
 
 def conic_sag(r: ArrayLike, radius: float, conic: float) -> NDArray[np.float64]:
@@ -56,7 +72,7 @@ def conic_sag(r: ArrayLike, radius: float, conic: float) -> NDArray[np.float64]:
 
 
 @dataclass(frozen=True)
-class CassegrainPrescription:
+class CassegrainPrescription(Validated):
     """A classical Cassegrain: parabolic primary, hyperbolic secondary.
 
     Parameters
@@ -87,9 +103,6 @@ class CassegrainPrescription:
     separation: float = 0.250
     field_half_angle: float = math.radians(0.1)
 
-    def __post_init__(self) -> None:
-        self.validate()
-
     def validate(self) -> None:
         """Check that the prescription makes a Cassegrain that can be built.
 
@@ -105,7 +118,7 @@ class CassegrainPrescription:
         ]
         for name, value, _ in checks:
             if not value > 0:
-                raise GeometryError(name, _mm(value), "a positive length in mm")
+                raise GeometryError(name, to_mm(value), "a positive length in mm")
         if not self.magnification > 1.0:
             raise GeometryError(
                 "magnification", self.magnification, "a secondary magnification > 1"
@@ -117,29 +130,29 @@ class CassegrainPrescription:
         if self.separation >= self.primary_focal_length:
             raise GeometryError(
                 "separation_mm",
-                _mm(self.separation),
-                f"less than the primary focal length {_mm(self.primary_focal_length)} mm "
+                to_mm(self.separation),
+                f"less than the primary focal length {to_mm(self.primary_focal_length)} mm "
                 "(the secondary must sit inside the primary focus)",
             )
         if not 0 < self.primary_hole_diameter < self.primary_diameter:
             raise GeometryError(
                 "primary_hole_diameter_mm",
-                _mm(self.primary_hole_diameter),
-                f"between 0 and the primary diameter {_mm(self.primary_diameter)} mm",
+                to_mm(self.primary_hole_diameter),
+                f"between 0 and the primary diameter {to_mm(self.primary_diameter)} mm",
             )
         need = 2.0 * self.beam_radius_at(0.0)
         if self.primary_hole_diameter < need:
             raise GeometryError(
                 "primary_hole_diameter_mm",
-                _mm(self.primary_hole_diameter),
-                f"at least {_mm(need)} mm: the beam from the secondary (clear diameter "
-                f"{_mm(self.secondary_diameter)} mm) must pass the primary's hole",
+                to_mm(self.primary_hole_diameter),
+                f"at least {to_mm(need)} mm: the beam from the secondary (clear diameter "
+                f"{to_mm(self.secondary_diameter)} mm) must pass the primary's hole",
             )
         if self.back_focal_distance <= 0:
             raise GeometryError(
                 "separation_mm",
-                _mm(self.separation),
-                f"at most {_mm(self.max_separation)} mm so that the focus lies behind the "
+                to_mm(self.separation),
+                f"at most {to_mm(self.max_separation)} mm so that the focus lies behind the "
                 "primary's vertex",
             )
 
@@ -211,22 +224,18 @@ class CassegrainPrescription:
     def summary(self) -> dict[str, float]:
         """The prescription as a flat dict in mm (lengths) for reports."""
         return {
-            "primary_diameter_mm": _mm(self.primary_diameter),
-            "primary_hole_diameter_mm": _mm(self.primary_hole_diameter),
-            "primary_focal_length_mm": _mm(self.primary_focal_length),
-            "primary_radius_mm": _mm(self.primary_radius),
+            "primary_diameter_mm": to_mm(self.primary_diameter),
+            "primary_hole_diameter_mm": to_mm(self.primary_hole_diameter),
+            "primary_focal_length_mm": to_mm(self.primary_focal_length),
+            "primary_radius_mm": to_mm(self.primary_radius),
             "primary_conic": self.primary_conic,
             "magnification": self.magnification,
-            "efl_mm": _mm(self.efl),
-            "separation_mm": _mm(self.separation),
-            "secondary_radius_mm": _mm(self.secondary_radius),
+            "efl_mm": to_mm(self.efl),
+            "separation_mm": to_mm(self.separation),
+            "secondary_radius_mm": to_mm(self.secondary_radius),
             "secondary_conic": self.secondary_conic,
-            "secondary_diameter_mm": _mm(self.secondary_diameter),
-            "secondary_to_focus_mm": _mm(self.secondary_image_distance),
-            "back_focal_distance_mm": _mm(self.back_focal_distance),
+            "secondary_diameter_mm": to_mm(self.secondary_diameter),
+            "secondary_to_focus_mm": to_mm(self.secondary_image_distance),
+            "back_focal_distance_mm": to_mm(self.back_focal_distance),
             "focal_ratio": self.efl / self.primary_diameter,
         }
-
-
-def _mm(value: float) -> float:
-    return round(float(value) * 1e3, 6)
