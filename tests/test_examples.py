@@ -1,22 +1,58 @@
-"""The examples and the README's API example run as they are."""
+"""The examples and the documentation's API examples run and print the right numbers."""
 
 from __future__ import annotations
 
+import ast
+import json
+import math
 import re
 import runpy
 from pathlib import Path
 
+import numpy as np
 import pytest
+
+from hexiso.cli import main
+from hexiso.core import closed_form as cf
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 
+#: Note Table 5: the cubic hexapod of Table 4 with the reference payload, Hz (two decimals).
+NOTE_TABLE5_HZ = (1.00, 1.00, 1.59, 2.34, 2.34, 2.90)
+TABLE5_ABS = 0.005  # half the last printed digit of Table 5
 
-@pytest.mark.parametrize("script", ["custom_payload.py", "custom_problem.py"])
-def test_example_scripts_run(script, capsys):
-    runpy.run_path(str(EXAMPLES / script), run_name="__main__")
-    out = capsys.readouterr().out
-    assert "kappa" in out
+
+def _floats(text: str) -> list[float]:
+    return [float(x) for x in re.findall(r"-?\d+(?:\.\d*)?(?:e[-+]?\d+)?", text)]
+
+
+def _python_blocks(path: Path) -> list[str]:
+    return re.findall(r"```python\n(.*?)```", path.read_text(), flags=re.S)
+
+
+def test_cubic_example_file_gives_note_table5(capsys):
+    assert main(["modes", str(EXAMPLES / "cubic_hexapod.toml"), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    np.testing.assert_allclose(out["frequencies_hz"], NOTE_TABLE5_HZ, atol=TABLE5_ABS)
+
+
+def test_custom_payload_example(capsys):
+    runpy.run_path(str(EXAMPLES / "custom_payload.py"), run_name="__main__")
+    lines = capsys.readouterr().out.splitlines()
+    cubic = [float(line.split()[0]) for line in lines[1:7]]
+    kappa = float(lines[7].split("=")[1])
+    # kappa = f_max / f_min of the printed modes (3 decimals printed)
+    assert kappa == pytest.approx(max(cubic) / min(cubic), abs=6e-3)
+    assert cubic == pytest.approx([0.812, 0.827, 1.592, 2.699, 2.833, 3.249], abs=5e-4)
+    H, hstar, h = _floats(lines[8])
+    assert hstar == pytest.approx(h, abs=5e-5)  # the design's aim: h* at the CoM height
+    # At h = h* the lateral pair decouples: omega_x^2 = 3 k D^2 / (m L^2)
+    # (docs/theory.md, section "Closed forms and the corrections to the note").
+    g = cf.geometry_terms(0.25, 0.45, 0.0, math.radians(60.0), 0.0)
+    f_x = math.sqrt(3 * 2000.0 * g.D2 / (40.0 * (g.D2 + H**2))) / (2 * math.pi)
+    modes = _floats(lines[9].split("coupling")[0])
+    assert modes[0] == pytest.approx(f_x, abs=2e-3)  # H printed to 4 decimals
 
 
 def test_custom_problem_reaches_rotational_isotropy(capsys):
@@ -27,26 +63,39 @@ def test_custom_problem_reaches_rotational_isotropy(capsys):
     # corrections to the note").
     kappa = float(re.search(r"kappa \(rotational modes\): ([0-9.]+)", out).group(1))
     assert kappa == pytest.approx(1.0, abs=1e-6)
+    f = ast.literal_eval(re.search(r"frequencies \(Hz\): (\[.*\])", out).group(1))
+    assert f[0] == pytest.approx(1.5, abs=1e-4)  # the band's lower edge (Band(1.5, 4.0))
+    assert all(1.5 - 1e-4 <= x <= 4.0 for x in f)
+    assert f[3:] == pytest.approx([f[3]] * 3, abs=1e-4)  # three equal rotational modes
 
 
-def test_readme_python_example_runs(capsys):
-    text = (ROOT / "README.md").read_text()
-    blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
-    assert blocks, "README.md has a Python example"
-    for block in blocks:
-        exec(compile(block, "README.md", "exec"), {})
-    out = capsys.readouterr().out
-    assert "2.9" in out and "peak_frequency_hz" in out
+def test_readme_python_example(capsys):
+    blocks = _python_blocks(ROOT / "README.md")
+    assert len(blocks) == 1, "README.md has one Python example"
+    exec(compile(blocks[0], "README.md", "exec"), {})
+    first, second = capsys.readouterr().out.split("\n", 1)
+    np.testing.assert_allclose(_floats(first), NOTE_TABLE5_HZ, atol=TABLE5_ABS)
+    z = ast.literal_eval(second.strip())
+    # D-strut with N = K_B / K_A = 2 at its fixed point: peak 1 + 2/N = 2 at
+    # f_z sqrt(2 (1 + N) / (2 + N)) (docs/response.md; DStrut.fixed_point).
+    assert z["peak_magnitude"] == pytest.approx(2.0, rel=1e-6)
+    assert z["peak_frequency_hz"] == pytest.approx(1.59 * math.sqrt(1.5), rel=5e-3)
 
 
-def test_user_guide_python_examples_run(tmp_path, monkeypatch, capsys):
-    # The user guide's API examples (the study example is run by tests/test_report.py).
+def test_user_guide_python_examples(tmp_path, monkeypatch, capsys):
+    # The user guide's API examples (the study example is run by tests/study/test_report.py).
     monkeypatch.chdir(tmp_path)
-    text = (ROOT / "docs" / "user-guide.md").read_text()
-    blocks = [
-        b for b in re.findall(r"```python\n(.*?)```", text, flags=re.S) if "run_study" not in b
-    ]
-    assert len(blocks) >= 2
-    for block in blocks:
-        exec(compile(block, "docs/user-guide.md", "exec"), {})
-    assert "1.59" in capsys.readouterr().out
+    blocks = [b for b in _python_blocks(ROOT / "docs" / "user-guide.md") if "run_study" not in b]
+    assert len(blocks) == 2
+    exec(compile(blocks[0], "docs/user-guide.md", "exec"), {})
+    first = capsys.readouterr().out.splitlines()[0]
+    np.testing.assert_allclose(_floats(first), NOTE_TABLE5_HZ, atol=TABLE5_ABS)
+    exec(compile(blocks[1], "docs/user-guide.md", "exec"), {})
+    lines = capsys.readouterr().out.splitlines()
+    kappa = float(lines[0].split()[0])
+    # note-di preset: H = H* and h = h* give kappa = sqrt(4 I_yy / I_zz) for the payload
+    # (0.6, 0.6, 0.5) kg m^2 (docs/theory.md, "Closed forms and the corrections to the note").
+    assert kappa == pytest.approx(math.sqrt(4 * 0.6 / 0.5), rel=1e-6)
+    rebuilt = _floats(lines[-1])
+    assert rebuilt[0] == pytest.approx(1.0, abs=1e-6)  # the preset's 1 Hz lowest mode
+    assert max(rebuilt) / min(rebuilt) == pytest.approx(kappa, rel=1e-6)
