@@ -210,6 +210,24 @@ def eigenmodes(
         return f, v / np.sqrt(mm), factor
     if method != "arpack":
         raise InputError("method", method, "'block' or 'arpack'")
+    f, v = _arpack(K, M, factor, sigma, n_modes=n_modes, f_max=f_max, cap=cap, tol=tol, say=say)
+    return f, v, factor
+
+
+def _arpack(
+    K: sp.spmatrix,
+    M: sp.spmatrix,
+    factor: Factor,
+    sigma: float,
+    *,
+    n_modes: int | None,
+    f_max: float | None,
+    cap: int,
+    tol: float,
+    say: Callable[[str], None],
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The ``"arpack"`` method of :func:`eigenmodes`: frequencies (Hz), mass-normalised shapes."""
+    n = K.shape[0]
     op = factor.operator()
     if n_modes is None:
         assert f_max is not None
@@ -240,7 +258,7 @@ def eigenmodes(
     # normalise to unit modal mass (eigsh returns M-orthonormal vectors; enforce it)
     mm = np.einsum("ij,ij->j", v, M @ v)
     v = v / np.sqrt(mm)
-    return f, v, factor
+    return f, v
 
 
 def _m_orthonormalize(
@@ -309,46 +327,22 @@ def _block_shift_invert(
         k0, bj = m, X.shape[1]
         if k0 + bj > Vbuf.shape[1]:
             cap_v = min(max(k0 + bj, 3 * Vbuf.shape[1] // 2, 8 * b), m_cap + b)
-            Vnew = np.empty((n, max(cap_v, k0 + bj)), order="F")
-            MVnew = np.empty_like(Vnew, order="F")
-            Vnew[:, :k0] = Vbuf[:, :k0]
-            MVnew[:, :k0] = MVbuf[:, :k0]
-            Vbuf, MVbuf = Vnew, MVnew
-            del Vnew, MVnew
+            Vbuf, MVbuf = _grown(Vbuf, k0, cap_v), _grown(MVbuf, k0, cap_v)
         m = k0 + bj
         Vbuf[:, k0:m] = X
         MVbuf[:, k0:m] = MX
         V, MV = Vbuf[:, :m], MVbuf[:, :m]
         # H = V^T M S V, extended by the new block's row and column (S is M-symmetric)
         Hc = MV.T @ W  # (m, bj): coupling of the whole basis to S X
-        Hn = np.zeros((m, m))
-        Hn[:k0, :k0] = H
-        Hn[:, k0:] = Hc
-        Hn[k0:, :k0] = Hc[:k0].T
-        H = 0.5 * (Hn + Hn.T)
+        H = _extended(H, Hc, k0)
         # the next block: S X orthogonalised (twice, classical Gram-Schmidt) against the
         # basis; the first pass reuses the coefficients Hc = V^T M (S X)
         Z = W - V @ Hc
         Z -= V @ (MV.T @ Z)
         MZ = np.asarray(M @ Z)
         G = Z.T @ MZ
-        theta, Y = np.linalg.eigh(H)
-        theta, Y = theta[::-1], Y[:, ::-1]  # largest theta = lowest lambda first
-        lam = np.full(theta.shape, np.inf)
-        pos = theta > 0
-        lam[pos] = sigma + 1.0 / theta[pos]
-        Yl = Y[k0:, :]
-        res = np.sqrt(np.abs(np.einsum("ij,ij->j", Yl, (0.5 * (G + G.T)) @ Yl)))
-        ok = res <= res_tol * np.abs(theta)
-        n_conv = int(np.argmin(ok)) if not ok.all() else m  # leading converged run
-        if want is not None:
-            done = n_conv >= want
-            k_out = min(want, m)
-        else:
-            assert lam_max is not None
-            below = int(np.count_nonzero(lam[:n_conv] <= lam_max))
-            done = n_conv > below or below >= cap
-            k_out = min(below, cap)
+        Y, lam, n_conv = _ritz(H, G, k0, sigma, res_tol)
+        done, k_out = _converged(lam, n_conv, want, lam_max, cap)
         say(f"block Lanczos: {m} vectors, {n_conv} modes converged")
         if done:
             break
@@ -358,12 +352,75 @@ def _block_shift_invert(
             )
         X, MX = _m_orthonormalize(Z, M, MX=MZ)
         if X.shape[1] == 0:  # an invariant subspace: go on with a random block
-            Z = rng.standard_normal((n, b))
-            for _ in range(2):
-                Z -= V @ (MV.T @ Z)
-            X, MX = _m_orthonormalize(Z, M)
+            X, MX = _random_block(rng, V, MV, M, b)
     x = np.ascontiguousarray(V @ Y[:, :k_out])
     lam_out = lam[:k_out]
     order = np.argsort(lam_out)
     f = np.sqrt(np.clip(lam_out[order], 0.0, None)) / (2.0 * math.pi)
     return f, x[:, order]
+
+
+def _grown(buf: NDArray[np.float64], used: int, size: int) -> NDArray[np.float64]:
+    """A Fortran-ordered buffer of ``size`` columns holding the first ``used`` of ``buf``."""
+    new = np.empty((buf.shape[0], max(size, used)), order="F")
+    new[:, :used] = buf[:, :used]
+    return new
+
+
+def _ritz(
+    H: NDArray[np.float64], G: NDArray[np.float64], k0: int, sigma: float, res_tol: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
+    """Ritz vectors Y (lowest lambda first), eigenvalues lambda and the converged count.
+
+    ``G`` is the M-Gram matrix of the next block Z and ``k0`` the first row of the last
+    block of the basis: the residual of the Ritz pair j is ``sqrt(y_l^T G y_l)``.
+    """
+    theta, Y = np.linalg.eigh(H)
+    theta, Y = theta[::-1], Y[:, ::-1]  # largest theta = lowest lambda first
+    lam = np.full(theta.shape, np.inf)
+    pos = theta > 0
+    lam[pos] = sigma + 1.0 / theta[pos]
+    Yl = Y[k0:, :]
+    res = np.sqrt(np.abs(np.einsum("ij,ij->j", Yl, (0.5 * (G + G.T)) @ Yl)))
+    ok = res <= res_tol * np.abs(theta)
+    n_conv = int(np.argmin(ok)) if not ok.all() else H.shape[0]  # leading converged run
+    return Y, lam, n_conv
+
+
+def _random_block(
+    rng: np.random.Generator,
+    V: NDArray[np.float64],
+    MV: NDArray[np.float64],
+    M: sp.spmatrix,
+    b: int,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """A random block of b vectors M-orthogonal to the basis V, and M times it."""
+    Z = rng.standard_normal((V.shape[0], b))
+    for _ in range(2):
+        Z -= V @ (MV.T @ Z)
+    return _m_orthonormalize(Z, M)
+
+
+def _extended(H: NDArray[np.float64], Hc: NDArray[np.float64], k0: int) -> NDArray[np.float64]:
+    """H = V^T M S V extended by the new block's column Hc (and its row: S is M-symmetric)."""
+    m = Hc.shape[0]
+    Hn = np.zeros((m, m))
+    Hn[:k0, :k0] = H
+    Hn[:, k0:] = Hc
+    Hn[k0:, :k0] = Hc[:k0].T
+    return 0.5 * (Hn + Hn.T)
+
+
+def _converged(
+    lam: NDArray[np.float64], n_conv: int, want: int | None, lam_max: float | None, cap: int
+) -> tuple[bool, int]:
+    """Whether the block method is done, and how many modes it returns.
+
+    ``want`` modes, or (``want`` None) every mode up to ``lam_max``, rad^2/s^2, once a
+    converged Ritz value lies beyond it (at most ``cap``).
+    """
+    if want is not None:
+        return n_conv >= want, min(want, lam.shape[0])
+    assert lam_max is not None
+    below = int(np.count_nonzero(lam[:n_conv] <= lam_max))
+    return n_conv > below or below >= cap, min(below, cap)
