@@ -246,6 +246,16 @@ class TelescopeDesign(Validated):
         InputError
             For an unknown part or material.
         """
+        self._check_values()
+        self._check_support()
+        self._check_optics_fit()
+        self._check_frame()
+        for nsm in self.nonstructural_masses():
+            if nsm.face not in MOUNTING_FACES:
+                raise InputError(f"masses.{nsm.name}.face", nsm.face, f"one of {MOUNTING_FACES}")
+
+    def _check_values(self) -> None:
+        """Positive dimensions; a known material for every part."""
         for f in fields(self):
             v = getattr(self, f.name)
             if isinstance(v, float) and f.name not in ("m1_vertex_z",) and not v > 0:
@@ -259,7 +269,9 @@ class TelescopeDesign(Validated):
             name = self.materials[part]
             if name not in self.custom_materials and name not in MATERIALS:
                 get_material(name, field=f"materials.{part}")
-        p = self.prescription
+
+    def _check_support(self) -> None:
+        """The primary, its plate and the support ring fit together."""
         if (
             self.m1_vertex_z
             - self.m1_thickness
@@ -295,6 +307,10 @@ class TelescopeDesign(Validated):
                 to_mm(self.ring_outer_radius),
                 "at least 178 mm to reach the hexapod's payload joints (R_P = 178 mm)",
             )
+
+    def _check_optics_fit(self) -> None:
+        """The primary, its flexures, the main plate and the focus leave the beam free."""
+        p = self.prescription
         r_hole = 0.5 * p.primary_hole_diameter
         edge_t = self.m1_thickness + float(conic_sag(r_hole, p.primary_radius, p.primary_conic))
         if edge_t <= 0:
@@ -324,6 +340,10 @@ class TelescopeDesign(Validated):
                 f"{to_mm(p.back_focal_distance)} mm; the primary and its plate take "
                 f"{to_mm(self.m1_vertex_z - self.main_plate_bottom_z)} mm)",
             )
+
+    def _check_frame(self) -> None:
+        """The secondary, the minor and top rings, the struts and the detector fit."""
+        p = self.prescription
         sag2 = float(conic_sag(self.m2_outer_radius, p.secondary_radius, p.secondary_conic))
         if self.m2_thickness <= sag2:
             raise GeometryError(
@@ -379,9 +399,6 @@ class TelescopeDesign(Validated):
                 to_mm(self.detector_plate_radius),
                 "larger than the detector legs' radius",
             )
-        for nsm in self.nonstructural_masses():
-            if nsm.face not in MOUNTING_FACES:
-                raise InputError(f"masses.{nsm.name}.face", nsm.face, f"one of {MOUNTING_FACES}")
 
 
 def default_masses(design: TelescopeDesign) -> tuple[NonStructuralMass, ...]:
