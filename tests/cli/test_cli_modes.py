@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 
@@ -22,9 +23,8 @@ def test_modes_json_cubic(examples_dir, capsys):
     assert out["dominant_dof"] == ["rx", "ry", "z", "rx", "ry", "rz"]
     assert out["damping_ratios"] == [0.0] * 6
     K = np.array(out["stiffness_matrix"])
-    assert K[0, 0] == pytest.approx(
-        1419.74, rel=1e-4
-    )  # docs/theory.md, section "The reference payload"
+    # docs/theory.md, section "The reference payload"
+    assert K[0, 0] == pytest.approx(1419.74, rel=1e-4)
     assert K[5, 5] == pytest.approx(67.474, rel=1e-4)
     assert np.array(out["mass_matrix"])[0, 0] == pytest.approx(14.233)
     np.testing.assert_allclose(out["strut_lengths"], 0.178 * np.sqrt(1.5), rtol=2e-4)
@@ -81,3 +81,51 @@ def test_console_script_runs(examples_dir):
         check=False,
     )
     assert r.returncode == 2 and "Traceback" not in r.stderr and "not found" in r.stderr
+
+
+def test_args_helpers_build_the_command_shape(capsys):
+    import argparse
+
+    from hexiso.cli.args import add_command, add_design_file, add_json
+
+    sub = argparse.ArgumentParser().add_subparsers()
+
+    def run(args):
+        return 7
+
+    p = add_command(sub, "demo", run, help="h", description="d")
+    add_design_file(p, optional=True)
+    add_json(p)
+    args = p.parse_args([])
+    assert args.handler is run and args.file is None and args.json is False
+    args = p.parse_args(["f.toml", "--json"])
+    assert args.file == "f.toml" and args.json is True
+    q = add_command(sub, "demo2", run, help="h", description="d")
+    add_design_file(q)
+    with pytest.raises(SystemExit):
+        q.parse_args([])  # FILE is required unless optional=True
+
+
+@pytest.mark.parametrize("value", [0, 201, None])
+def test_args_check_int_range(value):
+    from hexiso.cli.args import check_int_range
+    from hexiso.errors import InputError
+
+    with pytest.raises(InputError, match=r"--modes.*an integer from 1 to 200"):
+        check_int_range("--modes", value, 1, 200)
+
+
+def test_args_check_positive_and_progress(capsys):
+    from hexiso.cli.args import check_int_range, check_positive, progress_printer
+    from hexiso.errors import InputError
+
+    assert check_int_range("--modes", 1, 1, 200) == 1
+    assert check_positive("--mesh-size", None, "x") is None
+    assert check_positive("--mesh-size", 5.0, "x") == 5.0
+    with pytest.raises(InputError, match="--mesh-size"):
+        check_positive("--mesh-size", 0.0, "a positive element size in mm")
+    progress_printer(quiet=True)("hidden")
+    progress_printer(quiet=False)("meshing")
+    err = capsys.readouterr().err
+    assert "hidden" not in err
+    assert re.fullmatch(r"  \[ +\d+\.\d s\] meshing\n", err)

@@ -2,8 +2,10 @@
 
 Each subcommand lives in a module of :mod:`hexiso.cli` that provides
 ``register(subparsers)``; the parser it adds sets ``handler`` to a function
-``run(args) -> int``. Errors of the :class:`~hexiso.errors.HexisoError` family are
-printed without a traceback and give exit status 2.
+``run(args) -> int`` (the shared shape, the ``FILE`` and ``--json`` arguments and the
+option checks are in :mod:`hexiso.cli.args`). Errors of the
+:class:`~hexiso.errors.HexisoError` family are printed without a traceback and give exit
+status 2.
 """
 
 from __future__ import annotations

@@ -206,12 +206,13 @@ def eigenmodes(
         f, v = _block_shift_invert(
             K, M, factor, sigma, n_modes=n_modes, f_max=f_max, cap=cap, say=say
         )
-        mm = np.einsum("ij,ij->j", v, M @ v)
-        return f, v / np.sqrt(mm), factor
-    if method != "arpack":
+    elif method == "arpack":
+        f, v = _arpack(K, M, factor, sigma, n_modes=n_modes, f_max=f_max, cap=cap, tol=tol, say=say)
+    else:
         raise InputError("method", method, "'block' or 'arpack'")
-    f, v = _arpack(K, M, factor, sigma, n_modes=n_modes, f_max=f_max, cap=cap, tol=tol, say=say)
-    return f, v, factor
+    # unit modal mass (eigsh returns M-orthonormal vectors, the block method nearly so)
+    mm = np.einsum("ij,ij->j", v, M @ v)
+    return f, v / np.sqrt(mm), factor
 
 
 def _arpack(
@@ -226,7 +227,7 @@ def _arpack(
     tol: float,
     say: Callable[[str], None],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The ``"arpack"`` method of :func:`eigenmodes`: frequencies (Hz), mass-normalised shapes."""
+    """The ``"arpack"`` method of :func:`eigenmodes`: frequencies (Hz) and shapes."""
     n = K.shape[0]
     op = factor.operator()
     if n_modes is None:
@@ -255,9 +256,6 @@ def _arpack(
     if f_max is not None:
         keep = f <= f_max
         f, v = f[keep], v[:, keep]
-    # normalise to unit modal mass (eigsh returns M-orthonormal vectors; enforce it)
-    mm = np.einsum("ij,ij->j", v, M @ v)
-    v = v / np.sqrt(mm)
     return f, v
 
 
