@@ -5,6 +5,12 @@ The ``[telescope]`` section of a design file is read by :mod:`hexiso.io.telescop
 (``load_design``, ``design_from_mapping``); this package reads no files.
 """
 
+from hexiso.telescope.acceptance import (
+    TELESCOPE_LIMITS,
+    AcceptanceCheck,
+    AcceptanceLimits,
+    acceptance_checks,
+)
 from hexiso.telescope.design import NonStructuralMass, TelescopeDesign, default_design
 from hexiso.telescope.materials import MATERIALS, Material, get_material
 from hexiso.telescope.model import (
@@ -19,6 +25,9 @@ from hexiso.telescope.prescription import CassegrainPrescription, conic_sag
 __all__ = [
     "MATERIALS",
     "REFERENCE_PAYLOAD",
+    "TELESCOPE_LIMITS",
+    "AcceptanceCheck",
+    "AcceptanceLimits",
     "CassegrainPrescription",
     "MassProperties",
     "Material",
@@ -26,6 +35,7 @@ __all__ = [
     "NonStructuralMass",
     "TelescopeDesign",
     "TelescopeModel",
+    "acceptance_checks",
     "build_telescope",
     "conic_sag",
     "default_design",
