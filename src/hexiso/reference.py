@@ -3,13 +3,8 @@
 The note ("Design of a Vibration Isolation System for the Space Telescope") gives its
 designs in Tables 1 and 4 and their frequencies in Tables 2 and 5. The reference payload
 is not printed in the note: docs/theory.md, section "The reference payload", derives it
-from Tables 4 and 5 (it is the one physical solution, with the CoM beyond the payload
-joint plane).
-
-This module holds data only. The objects built from it are
-:func:`hexiso.core.payload.reference_payload` and :func:`hexiso.io.config.note_design`;
-:func:`reference_payload` and :func:`note_design` here forward to them until their
-callers import them from there.
+from Tables 4 and 5 (it
+is the one physical solution, with the CoM beyond the payload joint plane).
 """
 
 from __future__ import annotations
@@ -95,16 +90,39 @@ NOTE_EQ15: tuple[tuple[float, ...], ...] = (
 
 
 def reference_payload() -> RigidPayload:
-    """Transitional: use :func:`hexiso.core.payload.reference_payload`."""
-    from hexiso.core.payload import reference_payload
+    """The reference payload as a :class:`~hexiso.core.payload.RigidPayload`."""
+    from hexiso.core.payload import RigidPayload
 
-    return reference_payload()
+    p = REFERENCE_PAYLOAD
+    return RigidPayload(p["mass"], p["center_of_mass"], p["inertia"])
 
 
 def note_design(
     name: str = "cubic", payload: RigidPayload | None = None, damping: float = 0.0
 ) -> DesignFile:
-    """Transitional: use :func:`hexiso.io.config.note_design`."""
-    from hexiso.io.config import note_design
+    """A design of the note with the reference payload (or another).
 
-    return note_design(name, payload, damping)
+    Parameters
+    ----------
+    name : {"cubic", "note-ldi", "note-di"}
+        Table 4 (cubic) or a Table 1 design, as published.
+    payload : RigidPayload, optional
+        The reference payload by default.
+    damping : float
+        Strut damping, N s/m (the note gives none).
+
+    Returns
+    -------
+    DesignFile
+    """
+    from hexiso.core.geometry import Hexapod
+    from hexiso.errors import InputError
+    from hexiso.io.config import design_to_dict, parse_design
+
+    table = {"cubic": NOTE_TABLE4, **NOTE_TABLE1}
+    if name not in table:
+        raise InputError("design", name, "one of " + ", ".join(table))
+    t = dict(table[name])
+    k = t.pop("stiffness")
+    hexapod = Hexapod.symmetric(**t)
+    return parse_design(design_to_dict(hexapod, payload or reference_payload(), k, damping))

@@ -52,10 +52,9 @@ def test_strut_section_reader():
 
 
 def test_note_design_is_table4_with_the_reference_payload():
-    from hexiso.core.payload import reference_payload
-    from hexiso.reference import note_design as forwarded
+    from hexiso.reference import note_design, reference_payload
 
-    d = config.note_design("cubic")
+    d = note_design("cubic")
     assert d.hexapod.parameters.as_dict() == {
         k: v for k, v in NOTE_TABLE4.items() if k != "stiffness"
     }
@@ -64,6 +63,6 @@ def test_note_design_is_table4_with_the_reference_payload():
     assert p.mass == REFERENCE_PAYLOAD["mass"]  # 14.233 kg
     np.testing.assert_array_equal(np.diag(p.inertia), REFERENCE_PAYLOAD["inertia"])
     np.testing.assert_array_equal(d.payload.inertia, p.inertia)
-    np.testing.assert_array_equal(forwarded("cubic").stiffness, d.stiffness)
+    assert isinstance(d, config.DesignFile)
     with pytest.raises(Exception, match="one of cubic"):
-        config.note_design("square")
+        note_design("square")

@@ -10,9 +10,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexiso.core.frames import rigid_mass_matrix
 from hexiso.errors import InputError
-from hexiso.reference import REFERENCE_PAYLOAD
 
-__all__ = ["RigidPayload", "reference_payload", "rigid_mass_matrix"]
+__all__ = ["RigidPayload", "rigid_mass_matrix"]
 
 Array = NDArray[np.float64]
 
@@ -143,13 +142,3 @@ class RigidPayload:
             "center_of_mass": self.center_of_mass.tolist(),
             "inertia": inertia,
         }
-
-
-def reference_payload() -> RigidPayload:
-    """The note's reference payload (:data:`hexiso.reference.REFERENCE_PAYLOAD`).
-
-    14.233 kg, CoM (0, 0, 0.03592) m in {P}, principal inertia (0.19728, 0.19728,
-    0.20323) kg m^2 about the CoM (docs/theory.md, section "The reference payload").
-    """
-    p = REFERENCE_PAYLOAD
-    return RigidPayload(p["mass"], p["center_of_mass"], p["inertia"])

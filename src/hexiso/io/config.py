@@ -21,14 +21,13 @@ from typing import Any
 import numpy as np
 
 from hexiso.core.geometry import Hexapod
-from hexiso.core.payload import RigidPayload, reference_payload
+from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import StrutModel
 from hexiso.errors import ConfigError, InputError
 from hexiso.io.reader import SectionReader, check_array, check_number, load_toml
 from hexiso.io.struts import parse_strut_model
 from hexiso.io.writers import design_to_dict, dump_toml, write_text_atomic
 from hexiso.isolator.model import Design
-from hexiso.reference import NOTE_TABLE1, NOTE_TABLE4
 
 __all__ = [
     "KNOWN_SECTIONS",
@@ -40,7 +39,6 @@ __all__ = [
     "dump_toml",
     "load_design",
     "load_toml",
-    "note_design",
     "parse_design",
     "parse_hexapod",
     "parse_payload",
@@ -214,31 +212,3 @@ def write_design(path: str | os.PathLike[str], doc: Mapping[str, Any], header: s
     """Write a design document as TOML (atomically) after checking that it loads back."""
     parse_design(doc)
     return write_text_atomic(path, dump_toml(doc, header))
-
-
-def note_design(
-    name: str = "cubic", payload: RigidPayload | None = None, damping: float = 0.0
-) -> DesignFile:
-    """A design of the note with the reference payload (or another).
-
-    Parameters
-    ----------
-    name : {"cubic", "note-ldi", "note-di"}
-        Table 4 (cubic) or a Table 1 design, as published.
-    payload : RigidPayload, optional
-        The reference payload by default.
-    damping : float
-        Strut damping, N s/m (the note gives none).
-
-    Returns
-    -------
-    DesignFile
-        As :func:`parse_design` reads it from the design's TOML document.
-    """
-    table = {"cubic": NOTE_TABLE4, **NOTE_TABLE1}
-    if name not in table:
-        raise InputError("design", name, "one of " + ", ".join(table))
-    t = dict(table[name])
-    k = t.pop("stiffness")
-    hexapod = Hexapod.symmetric(**t)
-    return parse_design(design_to_dict(hexapod, payload or reference_payload(), k, damping))
