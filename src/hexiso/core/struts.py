@@ -34,15 +34,12 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, ClassVar, Literal
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexiso.errors import ConfigError, HexisoError, InputError
-
-if TYPE_CHECKING:
-    from hexiso.io.config import SectionReader
+from hexiso.errors import HexisoError, InputError
 
 __all__ = [
     "STRUT_MODELS",
@@ -52,7 +49,6 @@ __all__ = [
     "StrutForceLaw",
     "StrutModel",
     "StrutModelName",
-    "parse_strut_model",
 ]
 
 Array = NDArray[np.float64]
@@ -167,6 +163,16 @@ class StrutModel(ABC):
     #: The ``[struts] model`` name.
     name: ClassVar[StrutModelName]
 
+    #: The per-strut parameters: (attribute, ``[struts]`` key, zero allowed, unit). Each
+    #: is broadcast to a read-only (6,) array on construction and written back by
+    #: :meth:`as_dict` under its key.
+    parameters: ClassVar[tuple[tuple[str, str, bool, str], ...]] = ()
+
+    def __post_init__(self) -> None:
+        for attr, key, allow_zero, unit in self.parameters:
+            value = strut_values(key, getattr(self, attr), allow_zero=allow_zero, unit=unit)
+            object.__setattr__(self, attr, value)
+
     @abstractmethod
     def impedance(self, s: ArrayLike) -> CArray:
         """Axial impedance z(s) of each strut.
@@ -223,9 +229,12 @@ class StrutModel(ABC):
         z = self.impedance_hz(frequencies_hz)
         return np.asarray(z.imag / z.real)
 
-    @abstractmethod
     def as_dict(self) -> dict[str, Any]:
         """The ``[struts]`` design-file section of this model."""
+        out: dict[str, Any] = {"model": self.name}
+        for attr, key, _, _ in self.parameters:
+            out[key] = _compact(getattr(self, attr))
+        return out
 
     def describe(self) -> str:
         """One line naming the model and its parameters."""
@@ -257,14 +266,10 @@ class SpringDamper(StrutModel):
     c: Array = 0.0  # type: ignore[assignment]  # broadcast to (6,) on construction
 
     name: ClassVar[StrutModelName] = "spring-damper"
-
-    def __post_init__(self) -> None:
-        object.__setattr__(
-            self, "k", strut_values("stiffness", self.k, allow_zero=False, unit="N/m")
-        )
-        object.__setattr__(
-            self, "c", strut_values("damping", self.c, allow_zero=True, unit="N s/m")
-        )
+    parameters: ClassVar[tuple[tuple[str, str, bool, str], ...]] = (
+        ("k", "stiffness", False, "N/m"),
+        ("c", "damping", True, "N s/m"),
+    )
 
     def impedance(self, s: ArrayLike) -> CArray:
         sv = _laplace(s)
@@ -285,9 +290,6 @@ class SpringDamper(StrutModel):
     def force_law(self) -> StrutForceLaw:
         z6 = np.zeros((0, 6))
         return StrutForceLaw(self.k, self.c, np.zeros((0, 0)), z6, z6.T.copy())
-
-    def as_dict(self) -> dict[str, Any]:
-        return {"model": self.name, "stiffness": _compact(self.k), "damping": _compact(self.c)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -324,13 +326,11 @@ class DStrut(StrutModel):
     c_a: Array
 
     name: ClassVar[StrutModelName] = "d-strut"
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "k_a", strut_values("k_a", self.k_a, allow_zero=False, unit="N/m"))
-        object.__setattr__(self, "k_b", strut_values("k_b", self.k_b, allow_zero=False, unit="N/m"))
-        object.__setattr__(
-            self, "c_a", strut_values("c_a", self.c_a, allow_zero=False, unit="N s/m")
-        )
+    parameters: ClassVar[tuple[tuple[str, str, bool, str], ...]] = (
+        ("k_a", "k_a", False, "N/m"),
+        ("k_b", "k_b", False, "N/m"),
+        ("c_a", "c_a", False, "N s/m"),
+    )
 
     @classmethod
     def tuned(cls, k_a: ArrayLike, stiffness_ratio: float, frequency_hz: float) -> DStrut:
@@ -438,14 +438,6 @@ class DStrut(StrutModel):
             state_labels=tuple(f"damper stroke {i + 1}" for i in range(6)),
         )
 
-    def as_dict(self) -> dict[str, Any]:
-        return {
-            "model": self.name,
-            "k_a": _compact(self.k_a),
-            "k_b": _compact(self.k_b),
-            "c_a": _compact(self.c_a),
-        }
-
 
 @dataclass(frozen=True, eq=False)
 class Hysteretic(StrutModel):
@@ -469,14 +461,10 @@ class Hysteretic(StrutModel):
     eta: Array
 
     name: ClassVar[StrutModelName] = "hysteretic"
-
-    def __post_init__(self) -> None:
-        object.__setattr__(
-            self, "k", strut_values("stiffness", self.k, allow_zero=False, unit="N/m")
-        )
-        object.__setattr__(
-            self, "eta", strut_values("loss_factor", self.eta, allow_zero=True, unit="-")
-        )
+    parameters: ClassVar[tuple[tuple[str, str, bool, str], ...]] = (
+        ("k", "stiffness", False, "N/m"),
+        ("eta", "loss_factor", True, "-"),
+    )
 
     def impedance(self, s: ArrayLike) -> CArray:
         sv = _laplace(s)
@@ -500,51 +488,3 @@ class Hysteretic(StrutModel):
     @property
     def has_state_space(self) -> bool:
         return False
-
-    def as_dict(self) -> dict[str, Any]:
-        return {
-            "model": self.name,
-            "stiffness": _compact(self.k),
-            "loss_factor": _compact(self.eta),
-        }
-
-
-def parse_strut_model(r: SectionReader) -> StrutModel:
-    """The ``[struts]`` section of a design file as a strut model.
-
-    Keys by ``model`` (default ``"spring-damper"``); each parameter is one number or a
-    list of six (one per strut):
-
-    - ``spring-damper``: ``stiffness`` (N/m, > 0), ``damping`` (N s/m, >= 0, default 0);
-    - ``d-strut``: ``k_a`` (N/m, > 0), ``k_b`` (N/m, > 0), ``c_a`` (N s/m, > 0);
-    - ``hysteretic``: ``stiffness`` (N/m, > 0), ``loss_factor`` (>= 0, default 0).
-
-    Parameters
-    ----------
-    r : SectionReader
-        The reader of the ``[struts]`` table; unknown keys raise.
-
-    Returns
-    -------
-    StrutModel
-
-    Raises
-    ------
-    ConfigError
-        Naming the key (``struts.k_b``), the value and what is accepted.
-    """
-    model = r.string("model", "spring-damper", choices=STRUT_MODELS)
-    try:
-        result: StrutModel
-        if model == "spring-damper":
-            result = SpringDamper(r.raw("stiffness"), r.raw("damping", 0.0))
-        elif model == "d-strut":
-            result = DStrut(r.raw("k_a"), r.raw("k_b"), r.raw("c_a"))
-        else:
-            result = Hysteretic(r.raw("stiffness"), r.raw("loss_factor", 0.0))
-    except ConfigError:
-        raise
-    except InputError as exc:
-        raise ConfigError(f"{r.name}.{exc.field}", exc.value, exc.accepted) from None
-    r.finish()
-    return result
