@@ -22,10 +22,11 @@ import time
 import numpy as np
 import scipy.linalg
 
+from hexiso.core.geometry import symmetric_joints
 from hexiso.core.payload import rigid_mass_matrix
-from hexiso.design import closed_form_kappa, numerical_kappa, symmetric_joints_batch
+from hexiso.design import closed_form_kappa, numerical_kappa
 
-M, IXX, IZZ, H0 = 14.233, 0.19728, 0.20323, 0.03592  # equations.md section 6
+M, IXX, IZZ, H0 = 14.233, 0.19728, 0.20323, 0.03592  # docs/theory.md, "The reference payload"
 
 
 def best_rate(fn, n, repeat=3):
@@ -48,7 +49,7 @@ def main(n: int = 1_000_000) -> None:
     inertia = np.diag([IXX, IXX, IZZ])
 
     n_loop = 2000
-    p, b = symmetric_joints_batch(rp[:n_loop], rb[:n_loop], phi[:n_loop], theta[:n_loop])
+    p, b = symmetric_joints(rp[:n_loop], rb[:n_loop], phi[:n_loop], theta[:n_loop])
     Mref = rigid_mass_matrix(M, [0.0, 0.0, H0], inertia)
 
     def loop():
@@ -70,7 +71,7 @@ def main(n: int = 1_000_000) -> None:
     cf_rate = best_rate(closed, n)
 
     n_num = min(n, 200_000)
-    pn, bn = symmetric_joints_batch(rp[:n_num], rb[:n_num], phi[:n_num], theta[:n_num])
+    pn, bn = symmetric_joints(rp[:n_num], rb[:n_num], phi[:n_num], theta[:n_num])
     com = np.zeros((n_num, 3))
     com[:, 2] = H0 + rng.uniform(-0.05, 0.05, n_num)
 
@@ -81,7 +82,7 @@ def main(n: int = 1_000_000) -> None:
         return numerical_kappa(pn, bn, H[:n_num], M, com, inertia)
 
     def numerical_with_joints():
-        q, c = symmetric_joints_batch(rp[:n_num], rb[:n_num], phi[:n_num], theta[:n_num])
+        q, c = symmetric_joints(rp[:n_num], rb[:n_num], phi[:n_num], theta[:n_num])
         return numerical_kappa(q, c, H[:n_num], M, np.array([0.0, 0.0, H0]), inertia)
 
     num_rate = best_rate(numerical, n_num)

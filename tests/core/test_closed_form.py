@@ -1,4 +1,4 @@
-"""The corrected closed forms (equations.md section 4) against the general numerical model."""
+"""The corrected closed forms (docs/theory.md, "Closed forms") against the general model."""
 
 from __future__ import annotations
 
@@ -129,8 +129,8 @@ def test_rotational_isotropy_eqs_10_to_13(system):
 
 
 def test_rotational_isotropy_kappa_for_reference_payload():
-    # equations.md section 4: with H = H*, kappa = sqrt(4 I_yy/I_zz) (reference payload,
-    # equations.md section 6: I_yy = 0.19728, I_zz = 0.20323 kg m^2).
+    # docs/theory.md, "Closed forms": with H = H*, kappa = sqrt(4 I_yy/I_zz) (reference payload,
+    # docs/theory.md, "The reference payload": I_yy = 0.19728, I_zz = 0.20323 kg m^2).
     assert float(cf.rotational_isotropy_kappa(0.19728, 0.20323)) == pytest.approx(
         math.sqrt(4 * 0.19728 / 0.20323)
     )
@@ -176,7 +176,7 @@ def test_full_isotropy_conditions_give_six_equal_frequencies():
 
 
 def test_cubic_table5_reference():
-    # Note Table 5 with the reference payload (equations.md section 6).
+    # Note Table 5 with the reference payload (docs/theory.md, "The reference payload").
     f = cf.sorted_frequencies(
         cf.natural_frequencies(
             0.178,

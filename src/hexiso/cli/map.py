@@ -7,10 +7,11 @@ from pathlib import Path
 from typing import Any
 
 from hexiso.cli.textout import to_json
-from hexiso.design import NOTE_TABLE1, PRESETS, optimize, problem_from_file
+from hexiso.design import NOTE_TABLE1, PRESETS, optimize
 from hexiso.design.maps import check_map_variables, design_map
 from hexiso.errors import InputError
 from hexiso.io.config import load_design
+from hexiso.io.design import problem_from_file
 
 
 def register(sub: Any) -> None:

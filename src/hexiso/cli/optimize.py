@@ -15,9 +15,9 @@ from hexiso.design import (
     UNITS,
     DesignResult,
     optimize,
-    problem_from_file,
 )
 from hexiso.io.config import design_to_dict, dump_toml, load_design, write_design, write_text_atomic
+from hexiso.io.design import problem_from_file
 
 
 def register(sub: Any) -> None:
@@ -72,7 +72,8 @@ def run(args: argparse.Namespace) -> int:
 
 def result_design_doc(result: DesignResult) -> dict[str, Any]:
     """The optimum as a design-file document (the adapter is folded into the payload)."""
-    return design_to_dict(result.hexapod, result.payload, result.stiffness, 0.0)
+    d = result.to_design_file()
+    return design_to_dict(d.hexapod, d.payload, d.stiffness, d.damping)
 
 
 def format_result(r: DesignResult) -> str:

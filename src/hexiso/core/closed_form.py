@@ -1,10 +1,11 @@
 """The note's closed forms (Eqs. 3, 5-13), corrected, vectorised over designs.
 
 Every function broadcasts over its array arguments, so one call evaluates many designs.
-Assumptions (equations.md section 4): the symmetric geometry of equations.md section 1
-with mirror pairing, the nominal pose, the centre of mass on the z axis at height ``h``
-above the payload joint plane (positive away from the base), and a diagonal inertia
-about the centre of mass (I_xx, I_yy, I_zz). Angles are in rad.
+Assumptions (docs/theory.md, section "Closed forms and the corrections to the note"): the
+symmetric geometry of docs/theory.md, section "Geometry", with mirror pairing, the
+nominal pose, the centre of mass on the z axis at height ``h`` above the payload joint
+plane (positive away from the base), and a diagonal inertia about the centre of mass
+(I_xx, I_yy, I_zz). Angles are in rad.
 
 Shorthands: beta = (theta - phi)/2, D^2 = R_P^2 + R_B^2 - 2 R_P R_B cos(beta),
 L^2 = D^2 + H^2, e = R_P - R_B cos(beta), s = sin(beta). The note prints
@@ -34,6 +35,7 @@ __all__ = [
     "kappa",
     "kappa_bound",
     "natural_frequencies",
+    "omega2_per_stiffness",
     "rotational_isotropy_frequencies",
     "rotational_isotropy_height",
     "rotational_isotropy_kappa",
@@ -47,7 +49,7 @@ TWO_PI = 2.0 * np.pi
 
 @dataclass(frozen=True)
 class GeometryTerms:
-    """The shorthands of equations.md section 1, each broadcast over designs.
+    """The shorthands of docs/theory.md, section "Geometry", each broadcast over designs.
 
     Attributes
     ----------
@@ -114,7 +116,9 @@ def stiffness_matrix(
     height: ArrayLike,
     k: ArrayLike,
 ) -> Array:
-    """The stiffness matrix about O_P in closed form (equations.md section 4).
+    """The stiffness matrix about O_P in closed form.
+
+    docs/theory.md, section "Closed forms and the corrections to the note".
 
     Returns
     -------
@@ -186,26 +190,114 @@ def natural_frequencies(
     - Eqs. 7-8: omega^2 = 3k [Lambda +/- sqrt(Lambda^2 - 4 (m/I) H^2 R_P^2 R_B^2 s^2)]
       / (2 m L^2), Lambda = (m/I)(D^2 h^2 + 2 R_P H e h + R_P^2 H^2) + D^2 (the
       Appendix form of Lambda is right).
-    Each checked against the numerical eigenvalues of (K, M) (tests/test_closed_form.py).
+    Each checked against the numerical eigenvalues of (K, M) (tests/core/test_closed_form.py).
     """
+    w2 = omega2_per_stiffness(
+        payload_radius, base_radius, phi, theta, height, mass, Ixx, Iyy, Izz, com_height
+    )
+    kk = np.asarray(k, float)
+    f = np.sqrt(np.maximum(kk[..., None] * w2, 0.0)) / TWO_PI
+    out = {"z": f[..., 2], "rz": f[..., 5]}
+    for name, col_t, col_r in (("x_ry", 0, 4), ("y_rx", 1, 3)):
+        out[f"{name}_low"] = np.minimum(f[..., col_t], f[..., col_r])
+        out[f"{name}_high"] = np.maximum(f[..., col_t], f[..., col_r])
+    return out
+
+
+def _tilt_pair(
+    mass_over_inertia: Array, tilt: Array, D2: Array, H2: Array, P: Array
+) -> tuple[Array, Array]:
+    """The two roots Lambda -/+ sqrt(Lambda^2 - 4 (m/I) H^2 P) of a coupled pair.
+
+    ``Lambda = (m/I) tilt + D^2`` with ``tilt = D^2 h^2 + 2 R_P H e h + R_P^2 H^2`` (the
+    tilt stiffness about the centre of mass, per 3k/L^2) and ``P = R_P^2 R_B^2 s^2``;
+    omega^2 = 3k root / (2 m L^2) (docs/theory.md, section "Closed forms and the
+    corrections to the note", Eqs. 7-8).
+    """
+    lam = mass_over_inertia * tilt + D2
+    root = np.sqrt(np.maximum(lam * lam - 4.0 * mass_over_inertia * H2 * P, 0.0))
+    return lam - root, lam + root
+
+
+def _pair_inputs(
+    payload_radius: ArrayLike,
+    base_radius: ArrayLike,
+    phi: ArrayLike,
+    theta: ArrayLike,
+    height: ArrayLike,
+    com_height: ArrayLike,
+) -> tuple[Array, Array, Array, Array, Array]:
+    """D^2, L^2, H^2, P = R_P^2 R_B^2 s^2 and the tilt term of :func:`_tilt_pair`."""
     rp = np.asarray(payload_radius, float)
     rb = np.asarray(base_radius, float)
     H = np.asarray(height, float)
-    kk = np.asarray(k, float)
-    m = np.asarray(mass, float)
     h = np.asarray(com_height, float)
-    g = geometry_terms(rp, rb, phi, theta, H)
-    w2_z = 6 * kk * H**2 / (m * g.L2)
-    w2_rz = 6 * kk * rp**2 * rb**2 * g.s**2 / (np.asarray(Izz, float) * g.L2)
-    out = {"z": np.sqrt(w2_z) / TWO_PI, "rz": np.sqrt(w2_rz) / TWO_PI}
-    prod = H**2 * rp**2 * rb**2 * g.s**2
-    for name, inertia in (("x_ry", Iyy), ("y_rx", Ixx)):
+    c = np.cos(0.5 * (np.asarray(theta, float) - np.asarray(phi, float)))
+    D2 = rp * rp + rb * rb - 2.0 * rp * rb * c
+    H2 = H * H
+    P = rp * rp * rb * rb * (1.0 - c * c)
+    tilt = D2 * h * h + 2.0 * rp * H * (rp - rb * c) * h + rp * rp * H2
+    return D2, D2 + H2, H2, P, tilt
+
+
+def omega2_per_stiffness(
+    payload_radius: ArrayLike,
+    base_radius: ArrayLike,
+    phi: ArrayLike,
+    theta: ArrayLike,
+    height: ArrayLike,
+    mass: ArrayLike,
+    Ixx: ArrayLike,
+    Iyy: ArrayLike,
+    Izz: ArrayLike,
+    com_height: ArrayLike,
+) -> Array:
+    """The six squared circular frequencies per unit strut stiffness, batched.
+
+    Parameters
+    ----------
+    payload_radius, base_radius : array_like
+        R_P, R_B, m.
+    phi, theta : array_like
+        Pair angles, rad.
+    height : array_like
+        H, m.
+    mass : array_like
+        m, kg.
+    Ixx, Iyy, Izz : array_like
+        Principal inertia about the centre of mass, kg m^2.
+    com_height : array_like
+        h, m. All arguments broadcast together to the batch shape ``...``.
+
+    Returns
+    -------
+    (..., 6) ndarray
+        omega^2 / k, (rad/s)^2 per N/m, unsorted: columns are the modes dominated (in
+        kinetic energy about the centre of mass) by x, y, z, rx, ry, rz.
+
+    Notes
+    -----
+    docs/theory.md, section "Closed forms and the corrections to the note" (note Eqs.
+    5-8 corrected). In each coupled pair the low mode is the translational one when
+    K_xx/m < K_tilt,c/I, K_tilt,c being the tilt stiffness about the centre of mass (for
+    a 2x2 symmetric eigenproblem the lower eigenvector leans on the smaller diagonal
+    entry).
+    """
+    D2, L2, H2, P, tilt = _pair_inputs(payload_radius, base_radius, phi, theta, height, com_height)
+    m = np.asarray(mass, float)
+    inv_l2 = 1.0 / L2
+    scale = 1.5 * inv_l2 / m
+    izz = np.asarray(Izz, float)
+    shape = np.broadcast(D2, L2, tilt, izz, m, np.asarray(Ixx), np.asarray(Iyy)).shape
+    out = np.empty((*shape, 6))
+    out[..., 2] = 6.0 * H2 * inv_l2 / m
+    out[..., 5] = 6.0 * P * inv_l2 / izz
+    for col_t, col_r, inertia in ((0, 4, Iyy), (1, 3, Ixx)):
         mi = m / np.asarray(inertia, float)
-        lam = mi * (g.D2 * h**2 + 2 * rp * H * g.e * h + rp**2 * H**2) + g.D2
-        root = np.sqrt(np.maximum(lam**2 - 4 * mi * prod, 0.0))
-        scale = 3 * kk / (2 * m * g.L2)
-        out[f"{name}_low"] = np.sqrt(np.maximum(scale * (lam - root), 0.0)) / TWO_PI
-        out[f"{name}_high"] = np.sqrt(scale * (lam + root)) / TWO_PI
+        lo, hi = _tilt_pair(mi, tilt, D2, H2, P)
+        trans_low = mi * tilt > D2
+        out[..., col_t] = np.where(trans_low, scale * lo, scale * hi)
+        out[..., col_r] = np.where(trans_low, scale * hi, scale * lo)
     return out
 
 
@@ -226,16 +318,38 @@ def kappa(
     Izz: ArrayLike,
     com_height: ArrayLike,
 ) -> Array:
-    """kappa = f_max / f_min of the six closed-form frequencies (note Eqs. 4, 14).
+    """kappa = f_max / f_min of the six closed-form frequencies (note Eqs. 4, 14), batched.
 
-    Independent of the (equal) strut stiffness, which is set to 1 N/m.
+    Parameters
+    ----------
+    payload_radius, base_radius, phi, theta, height, mass, Ixx, Iyy, Izz, com_height
+        As :func:`omega2_per_stiffness` (m, rad, kg, kg m^2); broadcast together.
+
+    Returns
+    -------
+    ndarray
+        kappa, dimensionless, of the batch shape; inf where the lowest frequency is 0.
+
+    Notes
+    -----
+    Independent of the (equal) strut stiffness. Written without sorting or a (..., 6)
+    array (the fast path of the design solver): omega^2 L^2 m / k of each mode, the
+    common factor cancelling in the ratio.
     """
-    f = sorted_frequencies(
-        natural_frequencies(
-            payload_radius, base_radius, phi, theta, height, 1.0, mass, Ixx, Iyy, Izz, com_height
-        )
-    )
-    return np.asarray(f[..., -1] / f[..., 0])
+    D2, _, H2, P, tilt = _pair_inputs(payload_radius, base_radius, phi, theta, height, com_height)
+    m = np.asarray(mass, float)
+    wz = 6.0 * H2
+    wrz = (6.0 * m / np.asarray(Izz, float)) * P
+    hi = np.maximum(wz, wrz)
+    lo = np.minimum(wz, wrz)
+    same = np.ndim(Ixx) == 0 and np.ndim(Iyy) == 0 and float(Ixx) == float(Iyy)  # type: ignore[arg-type]
+    for inertia in (Iyy,) if same else (Iyy, Ixx):
+        low, high = _tilt_pair(m / np.asarray(inertia, float), tilt, D2, H2, P)
+        hi = np.maximum(hi, 1.5 * high)
+        lo = np.minimum(lo, 1.5 * low)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        k = np.sqrt(hi / lo)
+    return np.asarray(np.where(lo > 0, k, np.inf))
 
 
 def decoupled_frequencies(
@@ -250,7 +364,9 @@ def decoupled_frequencies(
     Iyy: ArrayLike,
     Izz: ArrayLike,
 ) -> dict[str, Array]:
-    """The six frequencies at h = h* (decoupled pairs), Hz (equations.md section 4).
+    """The six frequencies at h = h* (decoupled pairs), Hz.
+
+    docs/theory.md, section "Closed forms and the corrections to the note".
 
     Returns ``z``, ``rz``, ``x`` = ``y`` (omega_x^2 = 3k D^2/(m L^2)), ``rx`` (I = I_xx)
     and ``ry`` (I = I_yy) with omega_tilt^2 = 3k H^2 R_P^2 R_B^2 s^2/(I D^2 L^2).
@@ -306,7 +422,9 @@ def full_isotropy_requirements(
     theta: ArrayLike,
     mass: ArrayLike,
 ) -> FullIsotropy:
-    """The conditions of note Eq. 9, corrected (equations.md section 4).
+    """The conditions of note Eq. 9, corrected.
+
+    docs/theory.md, section "Closed forms and the corrections to the note".
 
     Full isotropy needs D^2 = 2 H^2, h = h* and I_zz = 4 I_xx = 2 m R_P^2 R_B^2 s^2/D^2.
     At beta = 60 deg (s^2 = 3/4, cos beta = 1/2) this is the note's Eq. 9,
@@ -401,7 +519,8 @@ def kappa_bound(Ixx: ArrayLike, Izz: ArrayLike) -> Array:
 
     At h = h*, (omega_z/omega_x)(omega_rz/omega_tilt) = sqrt(4 I/I_zz) whatever the
     geometry, hence ``kappa >= (4 I / I_zz)^(1/4)`` (or its inverse when 4 I < I_zz),
-    with I the tilt inertia about the centre of mass (equations.md section 4).
+    with I the tilt inertia about the centre of mass (docs/theory.md, section "Closed
+    forms and the corrections to the note").
     """
     c = 4.0 * np.asarray(Ixx, float) / np.asarray(Izz, float)
     return np.asarray(np.maximum(c, 1.0 / c) ** 0.25)

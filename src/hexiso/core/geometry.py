@@ -1,9 +1,9 @@
 """Hexapod geometry: joints, the symmetric and cubic constructors, pose, struts, Jacobian.
 
-Frames (equations.md section 0): {B} is the base frame with origin O_B at the centre of
-the base joint plane; {P} is the payload frame with origin O_P at the centre of the
-payload joint plane; z points from the base to the payload. At the nominal pose O_P is at
-(0, 0, H) in {B} and {P} is not rotated.
+Frames (docs/theory.md, section "Conventions"): {B} is the base frame with origin O_B at
+the centre of the base joint plane; {P} is the payload frame with origin O_P at the
+centre of the payload joint plane; z points from the base to the payload. At the nominal
+pose O_P is at (0, 0, H) in {B} and {P} is not rotated.
 
 A pose is ``q = [tx, ty, tz, gamma, beta, alpha]``: the position of O_P in {B} (m), and
 the angles of the note's Appendix rotation ``R = Rz(alpha) Ry(beta) Rx(gamma)`` (rad).
@@ -24,7 +24,9 @@ __all__ = [
     "MAX_JACOBIAN_CONDITION",
     "Hexapod",
     "SymmetricParameters",
+    "nominal_jacobian",
     "rotation_matrix",
+    "strut_jacobian",
     "symmetric_joints",
 ]
 
@@ -56,7 +58,8 @@ def rotation_matrix(gamma: float, beta: float, alpha: float) -> Array:
     -----
     The note's printed element (2, 3) is ``cos(alpha) sin(beta) cos(gamma) -
     cos(alpha) sin(gamma)``; the product of the three elementary rotations gives
-    ``sin(alpha) sin(beta) cos(gamma) - cos(alpha) sin(gamma)`` (equations.md section 0).
+    ``sin(alpha) sin(beta) cos(gamma) - cos(alpha) sin(gamma)`` (docs/theory.md,
+    section "Conventions").
     """
     ca, sa = math.cos(alpha), math.sin(alpha)
     cb, sb = math.cos(beta), math.sin(beta)
@@ -72,7 +75,9 @@ def rotation_matrix(gamma: float, beta: float, alpha: float) -> Array:
 
 @dataclass(frozen=True)
 class SymmetricParameters:
-    """The five parameters of the note's symmetric 6-6 hexapod (equations.md section 1).
+    """The five parameters of the note's symmetric 6-6 hexapod.
+
+    docs/theory.md, section "Geometry".
 
     Attributes
     ----------
@@ -246,7 +251,7 @@ class Hexapod:
         base_pair_angle_deg: float,
         height: float,
     ) -> Hexapod:
-        """The note's symmetric 6-6 hexapod with mirror pairing (equations.md section 1).
+        """The note's symmetric 6-6 hexapod with mirror pairing (docs/theory.md, "Geometry").
 
         Parameters
         ----------
@@ -386,7 +391,7 @@ class Hexapod:
         """The Jacobian mapping the payload twist to strut elongation rates.
 
         Row i is ``[u_i^T, (r_i x u_i)^T]`` with ``r_i`` the vector from the reference
-        point to payload joint i, in {B} (equations.md section 2).
+        point to payload joint i, in {B} (docs/theory.md, section "Kinematics and dynamics").
 
         Parameters
         ----------
@@ -407,30 +412,79 @@ class Hexapod:
         arm = self.payload_joints @ R.T
         if reference_point is not None:
             arm = arm - R @ _finite_array("reference_point", reference_point, (3,))
-        return np.hstack([u, np.cross(arm, u)])
+        return strut_jacobian(u, arm)
 
 
 def symmetric_joints(
-    payload_radius: float, base_radius: float, phi: float, theta: float
+    payload_radius: ArrayLike, base_radius: ArrayLike, phi: ArrayLike, theta: ArrayLike
 ) -> tuple[Array, Array]:
-    """Joint coordinates of the symmetric 6-6 hexapod with mirror pairing.
+    """Joint coordinates of symmetric 6-6 hexapods with mirror pairing, batched.
 
     Parameters
     ----------
-    payload_radius, base_radius : float
+    payload_radius, base_radius : float or (...) array_like
         R_P and R_B, m.
-    phi, theta : float
-        Payload and base pair angles, rad.
+    phi, theta : float or (...) array_like
+        Payload and base pair angles, rad. All four broadcast to the batch shape ``...``.
 
     Returns
     -------
-    payload_joints, base_joints : (6, 3) ndarray
-        In {P} and {B} respectively, both at z = 0, m.
+    payload_joints, base_joints : (..., 6, 3) ndarray
+        In {P} and {B} respectively, both at z = 0, m ((6, 3) for scalar arguments).
+        Joint order of :meth:`Hexapod.symmetric` (docs/theory.md, section "Geometry").
     """
+    rp, rb, ph, th = (
+        np.asarray(a, float)[..., None] for a in (payload_radius, base_radius, phi, theta)
+    )
     centres = np.repeat(np.radians([0.0, 120.0, 240.0]), 2)
     sign = np.tile([-1.0, 1.0], 3)
-    ap = centres + sign * phi / 2
-    ab = centres + sign * theta / 2
-    p = np.column_stack([payload_radius * np.cos(ap), payload_radius * np.sin(ap), np.zeros(6)])
-    b = np.column_stack([base_radius * np.cos(ab), base_radius * np.sin(ab), np.zeros(6)])
-    return p, b
+    return _circle_joints(rp, centres + sign * ph / 2), _circle_joints(rb, centres + sign * th / 2)
+
+
+def _circle_joints(radius: Array, angles: Array) -> Array:
+    """Points at z = 0 on a circle: (..., 6, 3) from radius (..., 1) and angles (..., 6)."""
+    r, a = np.broadcast_arrays(radius, angles)
+    return np.stack([r * np.cos(a), r * np.sin(a), np.zeros_like(a)], axis=-1)
+
+
+def strut_jacobian(unit_vectors: ArrayLike, arms: ArrayLike) -> Array:
+    """Jacobian rows ``[u_i^T, (r_i x u_i)^T]`` of the struts, batched.
+
+    Parameters
+    ----------
+    unit_vectors : (..., 6, 3) array_like
+        Strut unit vectors u_i in {B}.
+    arms : (..., 6, 3) array_like
+        r_i, the payload joints relative to the reference point, in {B}, m.
+
+    Returns
+    -------
+    (..., 6, 6) ndarray
+        Translational columns dimensionless, rotational ones in m/rad (docs/theory.md,
+        section "Kinematics and dynamics").
+    """
+    u = np.asarray(unit_vectors, float)
+    return np.concatenate([u, np.cross(np.asarray(arms, float), u)], axis=-1)
+
+
+def nominal_jacobian(payload_joints: ArrayLike, base_joints: ArrayLike, height: ArrayLike) -> Array:
+    """The Jacobian at the nominal pose, about O_P, of many hexapods at once.
+
+    Parameters
+    ----------
+    payload_joints : (..., 6, 3) array_like
+        In {P}, m.
+    base_joints : (..., 6, 3) array_like
+        In {B}, m.
+    height : float or (...) array_like
+        H, m (O_P at (0, 0, H) in {B}, no rotation).
+
+    Returns
+    -------
+    (..., 6, 6) ndarray
+        As :meth:`Hexapod.jacobian` with the default arguments, for each hexapod.
+    """
+    p = np.asarray(payload_joints, float)
+    s = p - np.asarray(base_joints, float)
+    s[..., 2] += np.asarray(height, float)[..., None]
+    return strut_jacobian(s / np.linalg.norm(s, axis=-1, keepdims=True), p)

@@ -15,7 +15,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexiso.design import PARAMETERS, UNITS, DesignProblem, evaluate, expand
+from hexiso.core.geometry import symmetric_joints
+from hexiso.design.objective import evaluate, expand, numerical_omega2
+from hexiso.design.problem import _PHI, _THETA, PARAMETERS, UNITS, DesignProblem
 from hexiso.errors import InputError
 
 __all__ = ["DesignMap", "check_map_variables", "design_map"]
@@ -30,7 +32,7 @@ class DesignMap:
     Attributes
     ----------
     x_name, y_name : str
-        The two variables (units of :data:`hexiso.design.UNITS`).
+        The two variables (units of :data:`hexiso.design.problem.UNITS`).
     x, y : (nx,) and (ny,) ndarray
         Grid values.
     kappa : (ny, nx) ndarray
@@ -172,13 +174,11 @@ def _band_grid(
     problem: DesignProblem, vals: Mapping[str, Array], feas: NDArray[np.bool_], shape: Any
 ) -> tuple[Array, Array, Array]:
     """Band-fitted f_min, f_max and k on the grid (general model, batched)."""
-    from hexiso.design import _PHI, _THETA, numerical_omega2, symmetric_joints_batch
-
     band = problem.band
     assert band is not None
     idx = np.flatnonzero(feas)
     pl = problem.payload
-    p, b = symmetric_joints_batch(
+    p, b = symmetric_joints(
         vals["payload_radius"][idx],
         vals["base_radius"][idx],
         np.radians(vals[_PHI][idx]),

@@ -7,8 +7,8 @@ from typing import Any
 
 import numpy as np
 
-from hexiso.design import UNITS
 from hexiso.design.maps import DesignMap
+from hexiso.design.problem import UNITS
 
 __all__ = ["plot_design_map"]
 

@@ -1,0 +1,179 @@
+"""The note's design problems (seed note, section IV.C) and the band rule for the stiffness.
+
+:func:`preset` builds ``note-ldi`` and ``note-di`` for a payload and the fixed values of
+a design; :func:`band_stiffness` places a spectrum in a band by choosing the equal strut
+stiffness (frequencies scale with sqrt(k)).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from hexiso.core.payload import RigidPayload
+from hexiso.design.problem import _PHI, _THETA, PARAMETERS, Band, Bound, DesignProblem
+from hexiso.errors import InputError
+from hexiso.isolator.model import Design
+
+__all__ = ["PRESETS", "band_stiffness", "design_preset", "fixed_values", "preset"]
+
+
+def _note_base(payload: RigidPayload, fixed: Mapping[str, float]) -> dict[str, float]:
+    out = {k: float(v) for k, v in fixed.items() if k in PARAMETERS}
+    out["payload_radius"] = 0.178  # R_P = 0.178 m (note, LDI constraint list and Table 1)
+    out.setdefault("payload_offset", 0.0)
+    return out
+
+
+def preset(
+    name: str,
+    payload: RigidPayload,
+    fixed: Mapping[str, float],
+    *,
+    decouple: bool = False,
+) -> DesignProblem:
+    """The note's problems (seed note, section IV.C).
+
+    Parameters
+    ----------
+    name : {"note-ldi", "note-di"}
+        ``note-ldi``: local dynamic isotropy with the note's constraints 0 <= phi <= 60 deg,
+        theta + phi = 120 deg, theta != phi, 500 <= k <= 5000 N/m, 0.2 <= R_B <= 0.5 m,
+        0.095 <= H <= 0.6 m, R_P = 0.178 m; ``decouple`` adds h = h* (Eq. 3), met through
+        the height (the note's variables include no adapter).
+        ``note-di``: dynamic isotropy, h = h* and H = H* (Eqs. 3 and 10, corrected) with
+        0 <= phi <= 60 deg, theta != phi, 500 <= k <= 5000 N/m; the note bounds neither
+        R_B nor H for it, so the LDI ranges 0.2 <= R_B <= 0.5 m and 0.095 <= H <= 0.6 m
+        are used; h = h* is met through the pair angles (beta from Eq. 3 with H = H*).
+        Both use the band 1 to 3 Hz with the lowest frequency at 1 Hz.
+    payload : RigidPayload
+        From the design file (for the note: the reference payload).
+    fixed : mapping
+        Values of the parameters the problem does not vary (the design file's).
+    decouple : bool
+        ``note-ldi`` only: add h = h*.
+
+    Returns
+    -------
+    DesignProblem
+    """
+    base = _note_base(payload, fixed)
+    band = Band(1.0, 3.0, "lowest")
+    common = [
+        Bound(_PHI, 0.0, 60.0),
+        Bound(_THETA, 0.0, 180.0),
+        Bound("base_radius", 0.2, 0.5),
+        Bound("height", 0.095, 0.6),
+        Bound("stiffness", 500.0, 5000.0),
+    ]
+    if name == "note-ldi":
+        return DesignProblem(
+            name="note-ldi" + (" --decouple" if decouple else ""),
+            payload=payload,
+            bounds=tuple(common),
+            fixed=base,
+            decouple=decouple,
+            angle_sum_deg=120.0,
+            band=band,
+            description="local dynamic isotropy (note section IV.A, constraints of IV.C)",
+        )
+    if name == "note-di":
+        if decouple:
+            raise InputError(
+                "--decouple", True, "only with --problem note-ldi (note-di has h = h*)"
+            )
+        return DesignProblem(
+            name="note-di",
+            payload=payload,
+            bounds=tuple(common),
+            fixed=base,
+            decouple=True,
+            rotational_isotropy=True,
+            band=band,
+            description="dynamic isotropy: h = h*, f_rx = f_ry = f_rz (note section IV.B)",
+        )
+    raise InputError("--problem", name, "one of " + ", ".join(PRESETS) + " or a design file")
+
+
+PRESETS: tuple[str, ...] = ("note-ldi", "note-di")
+
+
+def band_stiffness(
+    frequencies_hz: ArrayLike, k_ref: float, band: Band, k_bounds: tuple[float, float] | None
+) -> float:
+    """The strut stiffness that places a spectrum in the band.
+
+    Parameters
+    ----------
+    frequencies_hz : (6,) array_like
+        The spectrum at stiffness ``k_ref``, Hz (frequencies scale with sqrt(k)).
+    k_ref : float
+        N/m.
+    band : Band
+    k_bounds : (float, float) or None
+        The stiffness range, N/m; the result is clipped to it.
+
+    Returns
+    -------
+    float
+        k, N/m.
+    """
+    f = np.asarray(frequencies_hz, float)
+    fmin, fmax = float(np.min(f)), float(np.max(f))
+    if band.rule == "lowest":
+        k = k_ref * (band.f_lo / fmin) ** 2
+    else:
+        k = k_ref * (band.f_lo * band.f_hi) / (fmin * fmax)
+    if k_bounds is not None:
+        k = min(max(k, k_bounds[0]), k_bounds[1])
+    return float(k)
+
+
+def fixed_values(design: Design) -> dict[str, float]:
+    """The parameter values of a design file (symmetric geometry, equal struts).
+
+    Parameters
+    ----------
+    design : Design
+        A design (a design file's), symmetric with equal struts.
+
+    Returns
+    -------
+    dict of str to float
+        The five ``[hexapod]`` keys, ``stiffness`` (N/m) and ``payload_offset`` = 0.
+    """
+    params = design.hexapod.parameters
+    if params is None:
+        raise InputError(
+            "hexapod",
+            "payload_joints/base_joints",
+            "a symmetric [hexapod] (payload_radius, base_radius, payload_pair_angle_deg, "
+            "base_pair_angle_deg, height) to optimise",
+        )
+    k = np.asarray(design.stiffness, float)
+    if not np.all(k == k[0]):
+        raise InputError("struts.stiffness", k.tolist(), "one stiffness for all six struts")
+    out = {key: float(v) for key, v in params.as_dict().items()}
+    out["stiffness"] = float(k[0])
+    out["payload_offset"] = 0.0
+    return out
+
+
+def design_preset(design: Design, name: str, *, decouple: bool = False) -> DesignProblem:
+    """A note problem (:func:`preset`) with a design's payload and parameter values.
+
+    Parameters
+    ----------
+    design : Design
+        Symmetric, equal struts (see :func:`fixed_values`).
+    name : {"note-ldi", "note-di"}
+    decouple : bool
+        ``note-ldi`` only: add h = h* (Eq. 3).
+
+    Returns
+    -------
+    DesignProblem
+    """
+    return preset(name, design.payload, fixed_values(design), decouple=decouple)

@@ -1,0 +1,168 @@
+"""Design problems read from design files: the ``[design]`` section and the presets.
+
+:func:`problem_from_file` gives the problem of a design file (its ``[design]`` section or
+one of the note's presets), :func:`parse_problem` reads a ``[design]`` section (see
+``examples/custom_problem.toml`` and docs/optimization.md).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+
+from hexiso.core.modal import DOF_NAMES
+from hexiso.core.payload import RigidPayload
+from hexiso.design.presets import design_preset, fixed_values
+from hexiso.design.problem import (
+    BAND_RULES,
+    OBJECTIVE_GROUPS,
+    PARAMETERS,
+    UNITS,
+    Band,
+    Bound,
+    DesignProblem,
+)
+from hexiso.errors import ConfigError, InputError
+from hexiso.io.config import DesignFile, SectionReader
+
+__all__ = ["parse_problem", "problem_from_file"]
+
+
+def problem_from_file(
+    design_file: DesignFile, problem: str | None = None, *, decouple: bool = False
+) -> DesignProblem:
+    """The design problem of a design file: a preset or its ``[design]`` section.
+
+    Parameters
+    ----------
+    design_file : DesignFile
+    problem : {"note-ldi", "note-di", "file"} or None
+        None: the ``[design]`` section when the file has one, else ``note-ldi``.
+    decouple : bool
+        Add h = h* (``note-ldi`` and file problems).
+
+    Returns
+    -------
+    DesignProblem
+    """
+    section = design_file.section("design")
+    if problem is None:
+        problem = "file" if section is not None else "note-ldi"
+    if problem != "file":
+        return design_preset(design_file, problem, decouple=decouple)
+    fixed = fixed_values(design_file)
+    if section is None:
+        raise InputError("--problem", "file", "a design file with a [design] section")
+    name = design_file.path.name if design_file.path is not None else "design"
+    p = parse_problem(section, design_file.payload, fixed, name=name)
+    if decouple and not p.decouple:
+        p = replace(p, decouple=True)
+    return p
+
+
+def parse_problem(
+    section: SectionReader,
+    payload: RigidPayload,
+    fixed: Mapping[str, float],
+    name: str = "design",
+) -> DesignProblem:
+    """A problem from a ``[design]`` section (see ``examples/custom_problem.toml``).
+
+    Parameters
+    ----------
+    section : SectionReader
+        The ``[design]`` section reader.
+    payload : RigidPayload
+    fixed : mapping
+        The design file's parameter values (for the parameters not varied; units of
+        :data:`~hexiso.design.problem.UNITS`).
+    name : str
+        A label.
+
+    Returns
+    -------
+    DesignProblem
+    """
+    r = section
+    bounds = _variables(r.table_of("variables"))
+    decouple, rot, angle_sum, sep = False, False, None, 0.1
+    if r.has("constraints"):
+        c = r.table_of("constraints")
+        decouple = c.boolean("decouple", False)
+        rot = c.boolean("rotational_isotropy", False)
+        if c.has("angle_sum_deg"):
+            angle_sum = c.number("angle_sum_deg", minimum=0.0, maximum=360.0, unit="deg")
+        sep = c.number("min_angle_difference_deg", 0.1, minimum=0.0, maximum=180.0, unit="deg")
+        c.finish()
+    objective = _objective(r.raw("objective", "all"))
+    band = _band(r.table_of("band")) if r.has("band") else None
+    samples = r.integer("samples", 8192, minimum=16)
+    seed = r.integer("seed", 0, minimum=0)
+    r.finish()
+    fx = {k: float(v) for k, v in fixed.items() if k in PARAMETERS}
+    fx.setdefault("payload_offset", 0.0)
+    return DesignProblem(
+        name=name,
+        payload=payload,
+        bounds=bounds,
+        fixed=fx,
+        decouple=decouple or rot,
+        rotational_isotropy=rot,
+        angle_sum_deg=angle_sum,
+        min_angle_difference_deg=sep,
+        objective=tuple(dict.fromkeys(objective)),
+        band=band,
+        samples=samples,
+        seed=seed,
+    )
+
+
+def _variables(var_r: SectionReader) -> tuple[Bound, ...]:
+    """``[design.variables]``: each key a parameter, each value [lower, upper]."""
+    bounds = []
+    for key in list(var_r.table):
+        raw = var_r.raw(key)
+        if key not in PARAMETERS:
+            raise ConfigError(var_r.field(key), raw, "a design parameter: " + ", ".join(PARAMETERS))
+        if not isinstance(raw, list) or len(raw) != 2:
+            raise ConfigError(
+                var_r.field(key),
+                raw,
+                f"bounds [lower, upper], two numbers in {UNITS[key]}"
+                + (" (empty)" if raw == [] else ""),
+            )
+        for x in raw:
+            if isinstance(x, bool) or not isinstance(x, int | float):
+                raise ConfigError(var_r.field(key), raw, f"two numbers in {UNITS[key]}")
+        bounds.append(Bound(key, float(raw[0]), float(raw[1])))
+    var_r.finish()
+    if not bounds:
+        raise ConfigError("design.variables", {}, "at least one variable with its bounds")
+    return tuple(bounds)
+
+
+def _objective(obj_raw: object) -> tuple[str, ...]:
+    """``design.objective``: a group name of OBJECTIVE_GROUPS or a list of DOF names."""
+    if isinstance(obj_raw, str):
+        if obj_raw not in OBJECTIVE_GROUPS:
+            raise ConfigError(
+                "design.objective",
+                obj_raw,
+                "one of "
+                + ", ".join(OBJECTIVE_GROUPS)
+                + " or a list of DOF names among "
+                + ", ".join(DOF_NAMES),
+            )
+        return OBJECTIVE_GROUPS[obj_raw]
+    if isinstance(obj_raw, list) and all(isinstance(x, str) for x in obj_raw):
+        return tuple(obj_raw)
+    raise ConfigError("design.objective", obj_raw, "a string or a list of DOF names")
+
+
+def _band(br: SectionReader) -> Band:
+    """``[design.band]``: f_lo, f_hi (Hz) and the stiffness rule."""
+    f_lo = br.number("f_lo", 1.0, minimum=0.0, strict=True, unit="Hz")
+    f_hi = br.number("f_hi", 3.0, minimum=0.0, strict=True, unit="Hz")
+    rule = br.string("rule", "lowest", choices=BAND_RULES)
+    br.finish()
+    return Band(f_lo, f_hi, rule)  # type: ignore[arg-type]
