@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from hexiso import Hexapod, IsolationSystem, RigidPayload
@@ -14,6 +14,13 @@ from hexiso.core import closed_form as cf
 from hexiso.isolator.analysis import closed_form_frequencies
 
 RTOL = 1e-9
+#: Largest f_max/f_min of the random designs. The numerical eigen-solution of (K, M)
+#: gives the lowest eigenvalue to about eps * (omega_max/omega_min)^2 relative, so for
+#: designs spreading their frequencies over more decades (e.g. theta - phi = 5 deg with
+#: R_B << R_P: kappa ~ 2700, omega^2 ratio ~ 7e6, reference error ~ 1e-9) a 1e-9
+#: comparison would test the round-off of the reference, not the closed forms. Such
+#: ill-conditioned designs are excluded from the domain; 300 keeps eps kappa^2 < 2e-11.
+MAX_KAPPA = 300.0
 
 
 @st.composite
@@ -37,6 +44,7 @@ def designs(draw, decoupled: bool | None = None):
     hstar = float(cf.compliance_center_height(rp, rb, p.phi, p.theta, H))
     use_hstar = draw(st.booleans()) if decoupled is None else decoupled
     h = hstar if use_hstar else draw(st.floats(-0.3, 0.3))
+    assume(float(cf.kappa(rp, rb, p.phi, p.theta, H, m, ixx, iyy, izz, h)) <= MAX_KAPPA)
     payload = RigidPayload(m, [0.0, 0.0, h], [ixx, iyy, izz])
     return IsolationSystem(hexapod, payload, k)
 
@@ -49,14 +57,16 @@ def _numeric_hz(system: IsolationSystem) -> np.ndarray:
     return system.modes().frequencies_hz
 
 
-@settings(max_examples=250, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=250, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 @given(designs())
 def test_frequencies_eqs_5_to_8_equal_numerical_model(system):
     closed = cf.sorted_frequencies(_closed(system))
     np.testing.assert_allclose(closed, _numeric_hz(system), rtol=RTOL)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(designs())
 def test_stiffness_matrix_closed_form(system):
     p = system.hexapod.parameters
@@ -67,7 +77,7 @@ def test_stiffness_matrix_closed_form(system):
     np.testing.assert_allclose(Kc, K, rtol=0, atol=RTOL * np.max(np.abs(K)))
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(designs(decoupled=True))
 def test_decoupled_frequencies_at_compliance_centre(system):
     p = system.hexapod.parameters
@@ -102,7 +112,7 @@ def test_eq3_compliance_centre_is_a_length_with_factor_H():
     assert h2 == pytest.approx(2 * h1, rel=1e-12)
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=100, deadline=None, derandomize=True)
 @given(designs(decoupled=True))
 def test_rotational_isotropy_eqs_10_to_13(system):
     p = system.hexapod.parameters
@@ -137,7 +147,7 @@ def test_rotational_isotropy_kappa_for_reference_payload():
     assert float(cf.kappa_bound(0.19728, 0.20323)) == pytest.approx((4 * 0.19728 / 0.20323) ** 0.25)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(designs(decoupled=True))
 def test_kappa_bound_holds_for_decoupled_designs(system):
     pl = system.payload
@@ -175,8 +185,10 @@ def test_full_isotropy_conditions_give_six_equal_frequencies():
     np.testing.assert_allclose(f, f[0], rtol=1e-9)
 
 
-def test_cubic_table5_reference():
-    # Note Table 5 with the reference payload (docs/theory.md, "The reference payload").
+def test_cubic_closed_forms_consistent_with_reference_payload():
+    """Consistency check, not a reproduction of the note: the reference payload is derived
+    from note Table 5 (docs/theory.md, "The reference payload"), so the closed forms with
+    it on the cubic design must give back the Table 5 frequencies it was fitted to."""
     f = cf.sorted_frequencies(
         cf.natural_frequencies(
             0.178,
@@ -192,6 +204,7 @@ def test_cubic_table5_reference():
             0.03592,
         )
     )
+    # note Table 5 (cubic design), Hz, printed to two decimals
     np.testing.assert_allclose(f, [1.00, 1.00, 1.59, 2.34, 2.34, 2.90], atol=0.005)
 
 
@@ -208,3 +221,29 @@ def test_closed_forms_vectorise():
             500.0,
         )
         assert ki == pytest.approx(s.modes().kappa, rel=1e-9)
+
+
+def _random_batch(n, seed):
+    rng = np.random.default_rng(seed)
+    rp, rb = rng.uniform(0.05, 0.5, (2, n))
+    phi = np.radians(rng.uniform(0.0, 60.0, n))
+    theta = np.radians(rng.uniform(70.0, 180.0, n))
+    H, h = rng.uniform(0.05, 0.6, n), rng.uniform(-0.3, 0.3, n)
+    ixx, iyy = rng.uniform(0.5, 1.0, (2, n))
+    izz = rng.uniform(0.1, 0.9, n) * (ixx + iyy)
+    return rp, rb, phi, theta, H, rng.uniform(1.0, 50.0, n), ixx, iyy, izz, h
+
+
+def test_batched_closed_forms_equal_scalar_calls():
+    # One call over a (4, 5) batch of designs and payloads equals 20 scalar calls, exactly.
+    args = [a.reshape(4, 5) for a in _random_batch(20, seed=7)]
+    w2 = cf.omega2_per_stiffness(*args)
+    kap = cf.kappa(*args)
+    f = cf.natural_frequencies(*args[:5], 700.0, *args[5:])
+    assert w2.shape == (4, 5, 6) and kap.shape == (4, 5)
+    for i, j in np.ndindex(4, 5):
+        one = [float(a[i, j]) for a in args]
+        np.testing.assert_array_equal(w2[i, j], cf.omega2_per_stiffness(*one))
+        assert kap[i, j] == float(cf.kappa(*one))
+        for key, value in cf.natural_frequencies(*one[:5], 700.0, *one[5:]).items():
+            assert f[key][i, j] == float(value)

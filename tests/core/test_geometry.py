@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from hexiso import GeometryError, Hexapod, InputError
 from hexiso.core.frames import skew
-from hexiso.core.geometry import rotation_matrix
+from hexiso.core.geometry import nominal_jacobian, rotation_matrix, symmetric_joints
 
 
 def test_cubic_struts_are_mutually_orthogonal_in_parallel_pairs():
@@ -119,7 +119,7 @@ def test_reference_point_changes_only_rotational_arms(cubic_hexapod):
     np.testing.assert_allclose(J1, J0 @ T, atol=1e-14)
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=50, deadline=None, derandomize=True)
 @given(
     rp=st.floats(0.05, 0.5),
     rb=st.floats(0.05, 0.5),
@@ -209,3 +209,18 @@ def test_condition_limit_is_stated():
     # A nearly vertical hexapod: theta - phi = 1e-9 deg makes the rz stiffness vanish.
     with pytest.raises(GeometryError, match="condition number"):
         Hexapod.symmetric(0.178, 0.178, 20.0, 20.0 + 1e-9, 0.1)
+
+
+def test_batched_symmetric_joints_and_jacobian_equal_one_hexapod_each():
+    # One batched call over (2, 3) designs equals Hexapod.symmetric / .jacobian per design.
+    rng = np.random.default_rng(2)
+    rp, rb, H = rng.uniform(0.1, 0.5, (3, 2, 3))
+    phi, theta = rng.uniform(0.0, 60.0, (2, 3)), rng.uniform(70.0, 180.0, (2, 3))
+    p, b = symmetric_joints(rp, rb, np.radians(phi), np.radians(theta))
+    J = nominal_jacobian(p, b, H)
+    assert p.shape == b.shape == (2, 3, 6, 3) and J.shape == (2, 3, 6, 6)
+    for i, j in np.ndindex(2, 3):
+        hx = Hexapod.symmetric(rp[i, j], rb[i, j], phi[i, j], theta[i, j], H[i, j])
+        np.testing.assert_array_equal(p[i, j], hx.payload_joints)
+        np.testing.assert_array_equal(b[i, j], hx.base_joints)
+        np.testing.assert_allclose(J[i, j], hx.jacobian(), rtol=0, atol=1e-15)

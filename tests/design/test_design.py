@@ -23,13 +23,15 @@ from hexiso.design import (
     optimize,
     preset,
 )
+from hexiso.design import problem_from_file as preset_of_design
 from hexiso.design.maps import design_map
 from hexiso.errors import InputError, OptimizationError
-from hexiso.io.config import load_design
+from hexiso.io.config import design_to_dict, load_design, parse_design
 from hexiso.io.design import problem_from_file
+from hexiso.isolator.model import Design
 from hexiso.isolator.system import IsolationSystem
 
-# The note's reference payload (docs/theory.md, section "The reference payload").
+# The note's reference payload (docs/theory.md, "The reference payload").
 M, IXX, IZZ, H0 = 14.233, 0.19728, 0.20323, 0.03592
 PAYLOAD = RigidPayload(M, [0.0, 0.0, H0], [IXX, IXX, IZZ])
 FIXED = {
@@ -72,14 +74,6 @@ def _random_designs(n, seed=3):
 
 
 # ------------------------------------------------------------------ objectives
-def test_batched_joints_match_geometry():
-    p, b = symmetric_joints([0.178, 0.2], [0.2, 0.3], [0.0, 0.5], [2.0, 1.5])
-    for i, args in enumerate([(0.178, 0.2, 0.0, 2.0), (0.2, 0.3, 0.5, 1.5)]):
-        pe, be = symmetric_joints(*args)
-        np.testing.assert_allclose(p[i], pe, atol=1e-15)
-        np.testing.assert_allclose(b[i], be, atol=1e-15)
-
-
 def test_closed_form_kappa_matches_general_model():
     # docs/theory.md, "Kinematics and dynamics": kappa from the eigenvalues of (J^T J, M)
     rp, rb, phi, th, H, h = _random_designs(500)
@@ -318,3 +312,31 @@ def test_fixed_values_of_note_file():
     fx = fixed_values(df)
     assert fx["stiffness"] == 596.9  # note Table 1, dynamic isotropy column
     assert fx["payload_pair_angle_deg"] == 40.0
+
+
+def test_to_design_file_is_the_optimum(di):
+    d = di.to_design_file()
+    assert isinstance(d, Design)
+    assert d.hexapod is di.hexapod and d.payload is di.payload
+    np.testing.assert_array_equal(d.stiffness, np.full(6, di.stiffness))
+    np.testing.assert_array_equal(d.damping, np.zeros(6))  # undamped, as the note gives them
+    np.testing.assert_allclose(d.system().modes().frequencies_hz, di.frequencies_hz, rtol=1e-12)
+    # the design file it writes reads back as the same design
+    back = parse_design(design_to_dict(d.hexapod, d.payload, d.stiffness, d.damping))
+    assert fixed_values(back) == {**di.design_section(), "payload_offset": 0.0}
+
+
+def test_problem_from_file_presets_and_design_section():
+    df = load_design("examples/note_di.toml")
+    p = problem_from_file(df, "note-di")
+    assert p.name == "note-di" and p.rotational_isotropy
+    assert p.fixed["stiffness"] == 596.9  # note Table 1, dynamic isotropy column
+    assert problem_from_file(df).name == "note-ldi"  # no [design] section
+    with pytest.raises(InputError, match=r"\[design\] section"):
+        problem_from_file(df, "file")
+    custom = problem_from_file(load_design("examples/custom_problem.toml"))
+    assert custom.name == "custom_problem.toml" and "payload_offset" in custom.free
+    # the presets-only form kept in hexiso.design (hexiso.design may not import hexiso.io)
+    assert preset_of_design(df, "note-di").fixed == p.fixed
+    with pytest.raises(InputError, match=r"io\.design\.problem_from_file"):
+        preset_of_design(df, "file")
