@@ -256,18 +256,9 @@ def omega2_per_stiffness(
 
     Parameters
     ----------
-    payload_radius, base_radius : array_like
-        R_P, R_B, m.
-    phi, theta : array_like
-        Pair angles, rad.
-    height : array_like
-        H, m.
-    mass : array_like
-        m, kg.
-    Ixx, Iyy, Izz : array_like
-        Principal inertia about the centre of mass, kg m^2.
-    com_height : array_like
-        h, m. All arguments broadcast together to the batch shape ``...``.
+    payload_radius, base_radius, phi, theta, height, mass, Ixx, Iyy, Izz, com_height
+        As :func:`natural_frequencies` (m, rad, kg, kg m^2), broadcast together to the
+        batch shape ``...``.
 
     Returns
     -------

@@ -138,20 +138,15 @@ def _finite_array(name: str, value: Any, shape: tuple[int, ...]) -> Array:
 
 
 def _positive(name: str, value: Any, *, allow_zero: bool = False) -> float:
-    if isinstance(value, str | bytes | bool):
-        raise InputError(name, value, "a number")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise InputError(name, value, "a number") from None
-    if not math.isfinite(x):
-        raise InputError(name, value, "a finite number")
+    """A finite number > 0 (>= 0 with ``allow_zero``), else an InputError naming it."""
+    x = _finite(name, value)
     if x < 0 or (x == 0 and not allow_zero):
         raise InputError(name, value, "a number > 0" if not allow_zero else "a number >= 0")
     return x
 
 
 def _finite(name: str, value: Any) -> float:
+    """A finite number (not a string or a bool), else an InputError naming it."""
     if isinstance(value, str | bytes | bool):
         raise InputError(name, value, "a number")
     try:

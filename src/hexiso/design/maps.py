@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 
 from hexiso.core.geometry import symmetric_joints
 from hexiso.design.objective import evaluate, expand, numerical_omega2
+from hexiso.design.presets import band_stiffnesses
 from hexiso.design.problem import _PHI, _THETA, PARAMETERS, UNITS, DesignProblem
 from hexiso.errors import InputError
 
@@ -189,13 +190,11 @@ def _band_grid(
     w2, _ = numerical_omega2(p, b, vals["height"][idx], pl.mass, com, pl.inertia)
     f1 = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)  # at k = 1 N/m
     lo, hi = f1[:, 0], f1[:, -1]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        k = (band.f_lo / lo) ** 2 if band.rule == "lowest" else band.f_lo * band.f_hi / (lo * hi)
     kb = problem.bound("stiffness")
-    if kb is not None:
-        k = np.clip(k, kb.lower, kb.upper)
-    elif "stiffness" in problem.fixed:
-        k = np.full_like(k, problem.fixed["stiffness"])
+    if kb is None and "stiffness" in problem.fixed:
+        k = np.full_like(lo, problem.fixed["stiffness"])
+    else:
+        k = band_stiffnesses(lo, hi, 1.0, band, None if kb is None else (kb.lower, kb.upper))
     out = [np.full(int(np.prod(shape)), np.nan) for _ in range(3)]
     out[0][idx] = lo * np.sqrt(k)
     out[1][idx] = hi * np.sqrt(k)

@@ -51,30 +51,7 @@ def plot_design_map(
         ax = fig.add_subplot()
     else:
         fig = ax.figure
-    K = np.ma.masked_invalid(dmap.kappa)
-    if K.count() == 0:
-        ax.text(0.5, 0.5, "no feasible design in this plane", ha="center", transform=ax.transAxes)
-    else:
-        kmin = float(K.min())
-        kmax = float(min(K.max(), 3.0 * kmin))
-        flat = kmax - kmin <= 1e-9 * kmin
-        if flat:  # kappa constant over the plane (e.g. note-di): one colour band
-            kmin, kmax = kmin * (1 - 1e-3), kmin * (1 + 1e-3)
-        levels = np.linspace(kmin, kmax, 25)
-        cs = ax.contourf(dmap.x, dmap.y, np.ma.clip(K, kmin, kmax), levels=levels, cmap="viridis_r")
-        fig.colorbar(cs, ax=ax, label="kappa = f_max / f_min")
-        if not flat:
-            ax.contour(dmap.x, dmap.y, K, levels=10, colors="k", linewidths=0.4, alpha=0.5)
-        if dmap.band_ratio is not None and kmin < dmap.band_ratio < float(K.max()):
-            ax.contour(
-                dmap.x,
-                dmap.y,
-                K,
-                levels=[dmap.band_ratio],
-                colors="w",
-                linestyles="--",
-                linewidths=1.2,
-            )
+    _contours(fig, ax, dmap)
     for label, d in (marks or {}).items():
         if dmap.x_name in d and dmap.y_name in d:
             ax.plot(d[dmap.x_name], d[dmap.y_name], "s", mfc="none", mec="tab:red", ms=8)
@@ -101,3 +78,31 @@ def plot_design_map(
     ax.set_ylabel(f"{dmap.y_name} ({UNITS[dmap.y_name]})")
     ax.set_title(title or "kappa; others at the optimum; dashed: kappa = f_hi/f_lo")
     return fig, ax
+
+
+def _contours(fig: Any, ax: Any, dmap: DesignMap) -> None:
+    """Filled kappa contours (clipped at 3 kappa_min) and the dashed band-ratio contour."""
+    K = np.ma.masked_invalid(dmap.kappa)
+    if K.count() == 0:
+        ax.text(0.5, 0.5, "no feasible design in this plane", ha="center", transform=ax.transAxes)
+    else:
+        kmin = float(K.min())
+        kmax = float(min(K.max(), 3.0 * kmin))
+        flat = kmax - kmin <= 1e-9 * kmin
+        if flat:  # kappa constant over the plane (e.g. note-di): one colour band
+            kmin, kmax = kmin * (1 - 1e-3), kmin * (1 + 1e-3)
+        levels = np.linspace(kmin, kmax, 25)
+        cs = ax.contourf(dmap.x, dmap.y, np.ma.clip(K, kmin, kmax), levels=levels, cmap="viridis_r")
+        fig.colorbar(cs, ax=ax, label="kappa = f_max / f_min")
+        if not flat:
+            ax.contour(dmap.x, dmap.y, K, levels=10, colors="k", linewidths=0.4, alpha=0.5)
+        if dmap.band_ratio is not None and kmin < dmap.band_ratio < float(K.max()):
+            ax.contour(
+                dmap.x,
+                dmap.y,
+                K,
+                levels=[dmap.band_ratio],
+                colors="w",
+                linestyles="--",
+                linewidths=1.2,
+            )

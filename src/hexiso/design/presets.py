@@ -10,14 +10,21 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from hexiso.core.payload import RigidPayload
 from hexiso.design.problem import _PHI, _THETA, PARAMETERS, Band, Bound, DesignProblem
 from hexiso.errors import InputError
 from hexiso.isolator.model import Design
 
-__all__ = ["PRESETS", "band_stiffness", "design_preset", "fixed_values", "preset"]
+__all__ = [
+    "PRESETS",
+    "band_stiffness",
+    "band_stiffnesses",
+    "design_preset",
+    "fixed_values",
+    "preset",
+]
 
 
 def _note_base(payload: RigidPayload, fixed: Mapping[str, float]) -> dict[str, float]:
@@ -121,14 +128,44 @@ def band_stiffness(
         k, N/m.
     """
     f = np.asarray(frequencies_hz, float)
-    fmin, fmax = float(np.min(f)), float(np.max(f))
-    if band.rule == "lowest":
-        k = k_ref * (band.f_lo / fmin) ** 2
-    else:
-        k = k_ref * (band.f_lo * band.f_hi) / (fmin * fmax)
+    return float(band_stiffnesses(np.min(f), np.max(f), k_ref, band, k_bounds))
+
+
+def band_stiffnesses(
+    f_min: ArrayLike,
+    f_max: ArrayLike,
+    k_ref: float,
+    band: Band,
+    k_bounds: tuple[float, float] | None,
+) -> NDArray[np.float64]:
+    """:func:`band_stiffness` of many spectra, given by their extreme frequencies.
+
+    Parameters
+    ----------
+    f_min, f_max : (...) array_like
+        Lowest and highest frequency of each spectrum at stiffness ``k_ref``, Hz.
+    k_ref : float
+        N/m.
+    band : Band
+        Rule ``lowest``: f_min goes to f_lo; ``centre``: sqrt(f_min f_max) goes to
+        sqrt(f_lo f_hi).
+    k_bounds : (float, float) or None
+        The stiffness range, N/m; the result is clipped to it.
+
+    Returns
+    -------
+    (...) ndarray
+        k, N/m (inf or nan where f_min is 0).
+    """
+    lo = np.asarray(f_min, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if band.rule == "lowest":
+            k = k_ref * (band.f_lo / lo) ** 2
+        else:
+            k = k_ref * (band.f_lo * band.f_hi) / (lo * np.asarray(f_max, float))
     if k_bounds is not None:
-        k = min(max(k, k_bounds[0]), k_bounds[1])
-    return float(k)
+        k = np.minimum(np.maximum(k, k_bounds[0]), k_bounds[1])
+    return np.asarray(k, float)
 
 
 def fixed_values(design: Design) -> dict[str, float]:
