@@ -31,3 +31,5 @@ print(result.design_section())
 print("kappa (rotational modes):", round(result.kappa, 6))
 print("frequencies (Hz):", [round(float(f), 4) for f in result.frequencies_hz])
 print("certificate gap:", result.certificate_gap)
+design = result.to_design_file()  # hexapod, payload, undamped struts: a design file's content
+print("strut stiffness (N/m):", round(float(design.stiffness[0]), 3))

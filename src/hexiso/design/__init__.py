@@ -35,7 +35,14 @@ from hexiso.design.objective import (
     numerical_kappa,
     numerical_omega2,
 )
-from hexiso.design.presets import PRESETS, band_stiffness, design_preset, fixed_values, preset
+from hexiso.design.presets import (
+    PRESETS,
+    band_stiffness,
+    band_stiffnesses,
+    design_preset,
+    fixed_values,
+    preset,
+)
 from hexiso.design.problem import (
     BAND_RULES,
     OBJECTIVE_GROUPS,
@@ -66,6 +73,7 @@ __all__ = [
     "DesignResult",
     "Plan",
     "band_stiffness",
+    "band_stiffnesses",
     "closed_form_kappa",
     "design_preset",
     "evaluate",

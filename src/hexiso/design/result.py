@@ -205,18 +205,7 @@ def constraint_report(
         r = h - hstar
         add("h = h* (Eq. 3)", "equality", r, abs(r) <= 1e-9)
     if p.rotational_isotropy:
-        _, iyy, izz = p.inertia_diag
-        Hs = float(
-            cf.rotational_isotropy_height(
-                design["payload_radius"],
-                design["base_radius"],
-                math.radians(design[_PHI]),
-                math.radians(design[_THETA]),
-                iyy,
-                izz,
-            )
-        )
-        r = design["height"] - Hs
+        r = design["height"] - _rotational_isotropy_height(p, design)
         add("H = H* (Eq. 10, corrected)", "equality", r, abs(r) <= 1e-9)
     if p.band is not None:
         r = max(p.band.f_lo - f[0], f[-1] - p.band.f_hi, 0.0)
@@ -227,3 +216,18 @@ def constraint_report(
             bool(r <= 1e-9),
         )
     return out
+
+
+def _rotational_isotropy_height(p: DesignProblem, design: dict[str, float]) -> float:
+    """H* of a design (note Eq. 10, corrected), m."""
+    _, iyy, izz = p.inertia_diag
+    return float(
+        cf.rotational_isotropy_height(
+            design["payload_radius"],
+            design["base_radius"],
+            math.radians(design[_PHI]),
+            math.radians(design[_THETA]),
+            iyy,
+            izz,
+        )
+    )

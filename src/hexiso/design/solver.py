@@ -214,16 +214,7 @@ def _finish(
     hstar = system.compliance_center_height
     assert hstar is not None
     h = payload.com_height
-    band_fits = None
-    if problem.band is not None:
-        band_fits = bool(
-            f[0] >= problem.band.f_lo * (1 - 1e-9) and f[-1] <= problem.band.f_hi * (1 + 1e-9)
-        )
-        if float(f[-1] / f[0]) > problem.band.ratio:
-            notes.append(
-                f"the band [{problem.band.f_lo:g}, {problem.band.f_hi:g}] Hz cannot hold the "
-                f"spectrum: kappa = {f[-1] / f[0]:.4f} > f_hi/f_lo = {problem.band.ratio:.4f}"
-            )
+    band_fits = _band_fits(problem, f, notes)
     flat = [*problem.plan().flat, *_numeric_flat(problem, x, kappa_search)]
     if flat:
         notes.append(
@@ -257,6 +248,19 @@ def _finish(
         certificate_gap=cert - kappa_search,
         notes=tuple(notes),
     )
+
+
+def _band_fits(problem: DesignProblem, f: Array, notes: list[str]) -> bool | None:
+    """Whether the band holds the spectrum f (Hz); notes when it cannot (None: no band)."""
+    band = problem.band
+    if band is None:
+        return None
+    if float(f[-1] / f[0]) > band.ratio:
+        notes.append(
+            f"the band [{band.f_lo:g}, {band.f_hi:g}] Hz cannot hold the "
+            f"spectrum: kappa = {f[-1] / f[0]:.4f} > f_hi/f_lo = {band.ratio:.4f}"
+        )
+    return bool(f[0] >= band.f_lo * (1 - 1e-9) and f[-1] <= band.f_hi * (1 + 1e-9))
 
 
 def _fit_stiffness(problem: DesignProblem, f_ref: Array, k_ref: float) -> tuple[float, list[str]]:
