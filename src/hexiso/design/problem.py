@@ -38,6 +38,7 @@ __all__ = [
     "Bound",
     "DesignProblem",
     "Plan",
+    "symmetric_kappa_bound",
 ]
 
 Array = NDArray[np.float64]
@@ -409,13 +410,21 @@ def _check_band(p: DesignProblem) -> None:
 
 
 def _kappa_lower_bound(p: DesignProblem) -> float:
-    """Lower bound of kappa for symmetric designs carrying the payload.
+    """Lower bound of kappa for the problem's designs: :func:`symmetric_kappa_bound`, or
+    sqrt(4 I_yy/I_zz) with rotational isotropy."""
+    if p.rotational_isotropy:
+        _, iyy, izz = p.inertia_diag
+        return float(cf.rotational_isotropy_kappa(iyy, izz))
+    return symmetric_kappa_bound(p.payload)
+
+
+def symmetric_kappa_bound(payload: RigidPayload) -> float:
+    """Lower bound of kappa for every symmetric design carrying the payload.
 
     (omega_z omega_rz) / (omega_lo omega_hi) = sqrt(4 I/I_zz) holds for every CoM height
     (the product of a coupled pair does not depend on h), so kappa >= (4 I/I_zz)^(1/4)
-    for all symmetric designs; with rotational isotropy kappa >= sqrt(4 I_yy/I_zz).
+    for all symmetric designs, I being I_xx or I_yy (docs/theory.md, section "Closed
+    forms and the corrections to the note"). Dimensionless.
     """
-    ixx, iyy, izz = p.inertia_diag
-    if p.rotational_isotropy:
-        return float(cf.rotational_isotropy_kappa(iyy, izz))
+    ixx, iyy, izz = (float(x) for x in np.diag(payload.inertia))
     return float(max(cf.kappa_bound(ixx, izz), cf.kappa_bound(iyy, izz)))

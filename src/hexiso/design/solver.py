@@ -22,13 +22,20 @@ import time
 import numpy as np
 from numpy.typing import NDArray
 
-from hexiso.core import closed_form as cf
 from hexiso.core.geometry import Hexapod, symmetric_joints
 from hexiso.core.modal import DOF_NAMES
 from hexiso.core.payload import RigidPayload
 from hexiso.design.objective import evaluate, expand, numerical_kappa
 from hexiso.design.presets import band_stiffness
-from hexiso.design.problem import _FLAT_ANGLES, _PHI, _THETA, PARAMETERS, UNITS, DesignProblem
+from hexiso.design.problem import (
+    _FLAT_ANGLES,
+    _PHI,
+    _THETA,
+    PARAMETERS,
+    UNITS,
+    DesignProblem,
+    symmetric_kappa_bound,
+)
 from hexiso.design.result import DesignResult, constraint_report
 from hexiso.errors import OptimizationError
 from hexiso.isolator.system import IsolationSystem
@@ -222,7 +229,6 @@ def _finish(
         )
     if not viol[0] <= 0:
         notes.append("the returned point violates a constraint")
-    ixx, iyy, izz = problem.inertia_diag
     return DesignResult(
         problem=problem,
         design=design,
@@ -237,7 +243,7 @@ def _finish(
         shapes_eq15=m.shapes_eq15,
         compliance_center_height=float(hstar),
         center_of_mass_height=h,
-        kappa_bound=float(max(cf.kappa_bound(ixx, izz), cf.kappa_bound(iyy, izz))),
+        kappa_bound=symmetric_kappa_bound(problem.payload),
         constraints=constraint_report(problem, design, f, hstar, h),
         band_fits=band_fits,
         flat_directions=tuple(flat),
