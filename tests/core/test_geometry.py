@@ -11,11 +11,11 @@ from hypothesis import strategies as st
 
 from hexiso import GeometryError, Hexapod, InputError
 from hexiso.core.frames import skew
-from hexiso.core.geometry import rotation_matrix
+from hexiso.core.geometry import nominal_jacobian, rotation_matrix, symmetric_joints
 
 
 def test_cubic_struts_are_mutually_orthogonal_in_parallel_pairs():
-    # equations.md section 1: phi = 0, theta = 120 deg, R_P = R_B = R, H = R/sqrt(2)
+    # docs/theory.md, "Geometry": phi = 0, theta = 120 deg, R_P = R_B = R, H = R/sqrt(2)
     # gives a cube: struts mutually orthogonal, in three parallel pairs.
     hx = Hexapod.cubic(0.178)
     u = hx.unit_vectors()
@@ -52,7 +52,7 @@ def test_symmetric_joint_layout():
     np.testing.assert_allclose(angles_b, [290, 70, 50, 190, 170, 310], atol=1e-9)
     np.testing.assert_allclose(np.linalg.norm(hx.payload_joints, axis=1), 0.178)
     np.testing.assert_allclose(np.linalg.norm(hx.base_joints, axis=1), 0.2)
-    # Mirror pairing: the strut length squared is D^2 + H^2 (equations.md section 1).
+    # Mirror pairing: the strut length squared is D^2 + H^2 (docs/theory.md, "Geometry").
     beta = math.radians(50.0)
     D2 = 0.178**2 + 0.2**2 - 2 * 0.178 * 0.2 * math.cos(beta)
     np.testing.assert_allclose(hx.strut_lengths() ** 2, D2 + 0.01, rtol=1e-12)
@@ -64,7 +64,7 @@ def test_rotation_matrix_is_rz_ry_rx():
     Ry = np.array([[math.cos(b), 0, math.sin(b)], [0, 1, 0], [-math.sin(b), 0, math.cos(b)]])
     Rz = np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1]])
     np.testing.assert_allclose(rotation_matrix(g, b, a), Rz @ Ry @ Rx, atol=1e-15)
-    # The corrected element (2, 3) of the Appendix (equations.md section 0).
+    # The corrected element (2, 3) of the Appendix (docs/theory.md, "Conventions").
     R = rotation_matrix(g, b, a)
     assert R[1, 2] == pytest.approx(
         math.sin(a) * math.sin(b) * math.cos(g) - math.cos(a) * math.sin(g)
@@ -119,7 +119,7 @@ def test_reference_point_changes_only_rotational_arms(cubic_hexapod):
     np.testing.assert_allclose(J1, J0 @ T, atol=1e-14)
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=50, deadline=None, derandomize=True)
 @given(
     rp=st.floats(0.05, 0.5),
     rb=st.floats(0.05, 0.5),
@@ -209,3 +209,18 @@ def test_condition_limit_is_stated():
     # A nearly vertical hexapod: theta - phi = 1e-9 deg makes the rz stiffness vanish.
     with pytest.raises(GeometryError, match="condition number"):
         Hexapod.symmetric(0.178, 0.178, 20.0, 20.0 + 1e-9, 0.1)
+
+
+def test_batched_symmetric_joints_and_jacobian_equal_one_hexapod_each():
+    # One batched call over (2, 3) designs equals Hexapod.symmetric / .jacobian per design.
+    rng = np.random.default_rng(2)
+    rp, rb, H = rng.uniform(0.1, 0.5, (3, 2, 3))
+    phi, theta = rng.uniform(0.0, 60.0, (2, 3)), rng.uniform(70.0, 180.0, (2, 3))
+    p, b = symmetric_joints(rp, rb, np.radians(phi), np.radians(theta))
+    J = nominal_jacobian(p, b, H)
+    assert p.shape == b.shape == (2, 3, 6, 3) and J.shape == (2, 3, 6, 6)
+    for i, j in np.ndindex(2, 3):
+        hx = Hexapod.symmetric(rp[i, j], rb[i, j], phi[i, j], theta[i, j], H[i, j])
+        np.testing.assert_array_equal(p[i, j], hx.payload_joints)
+        np.testing.assert_array_equal(b[i, j], hx.base_joints)
+        np.testing.assert_allclose(J[i, j], hx.jacobian(), rtol=0, atol=1e-15)
