@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from hexiso import InputError
-from hexiso.optics.coupled import OpticalSurface, isolated_transmissibility
+from hexiso.errors import ConfigError
+from hexiso.optics.coupled import OpticalSurface, los_table_rows
 from hexiso.optics.direct import reduced_and_full
 from hexiso.optics.fsm import FastSteeringMirror
 from hexiso.optics.jitter import (
@@ -18,7 +19,8 @@ from hexiso.optics.jitter import (
 from hexiso.optics.optics import CassegrainOptics
 from hexiso.optics.surface_fit import rigid_body_basis
 from hexiso.reference import NOTE_TABLE5_HZ, note_design
-from hexiso.response import BasePSD
+from hexiso.response import BasePSD, FrequencyResponse, rigid_model, transmissibility
+from hexiso.structure.coupled import CoupledModel
 from hexiso.structure.superelement import Superelement
 from hexiso.telescope.prescription import CassegrainPrescription
 
@@ -59,20 +61,32 @@ def _rigid_surfaces(vertices):
     return out
 
 
-def test_rigid_telescope_reduces_to_rigid_model(isolators):
-    # With the telescope rigid (a superelement with no modes) the coupled isolator modes
-    # are those of the rigid model of hexiso.isolator.system, to 1e-6.
+def _rigid_analysis(isolators):
     payload = note_design("cubic").payload
     se = Superelement.from_rigid(payload)
     vertices = {"m1": (0, 0, 0.04), "m2": (0, 0, 0.29), "detector": (0, 0, -0.15)}
     optics = CassegrainOptics.from_prescription(CassegrainPrescription())
-    a = build_jitter_analysis(
-        se.mass, se.stiffness, se.modal_frequencies_hz, _rigid_surfaces(vertices), optics, isolators
-    )
+    return build_jitter_analysis(se, _rigid_surfaces(vertices), optics, isolators)
+
+
+def test_rigid_telescope_reduces_to_rigid_model(isolators):
+    # With the telescope rigid (a superelement with no modes) the coupled isolator modes
+    # are those of the rigid model of hexiso.isolator.system, to 1e-6.
+    a = _rigid_analysis(isolators)
     rigid = note_design("cubic").system().modes().frequencies_hz
     np.testing.assert_allclose(a.isolator_modes_hz("cubic"), rigid, rtol=1e-6)
-    # A rigid telescope rotated by theta has LOS = theta exactly (equations.md section 8):
-    # at 0.1 Hz the isolated payload follows the base rotation quasi-statically.
+    # The line of sight of the rigid telescope is the rigid isolator's response (the same
+    # model and solve as hexiso frf) seen through the LOS outputs, to 1e-9.
+    cubic = isolators["cubic"]
+    f = np.geomspace(0.2, 300.0, 25)
+    model = a.models["cubic"]
+    rigid_frf = rigid_model(cubic.hexapod, note_design("cubic").payload, cubic.struts)
+    expected = model.output_matrix @ transmissibility(rigid_frf, f).values
+    got = a.transmissibilities(f)["cubic"].values
+    np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-9 * np.max(np.abs(expected)))
+    # A rigid telescope rotated by theta has LOS = theta exactly (docs/theory.md,
+    # section "Kinematics and dynamics"): at 0.01 Hz the isolated payload follows the
+    # base rotation quasi-statically.
     los = a.run(np.array([0.01]))
     theta = 1e-6 / (2 * np.pi * 0.01) ** 2  # rad, base rotation amplitude
     from hexiso.units import ARCSEC
@@ -95,9 +109,33 @@ def test_schur_fast_path_equals_generic_solve(analysis):
     f = np.geomspace(0.3, 900, 40)
     for name in ("optimal", "cubic"):
         model = analysis.models[name]
-        fast = isolated_transmissibility(model, f)
-        slow = model.transmissibility(f).values
+        fast = transmissibility(model, f).values
+        slow = transmissibility(model, f, method="direct").values
         np.testing.assert_allclose(fast, slow, rtol=1e-9, atol=1e-12 * np.max(np.abs(slow)))
+
+
+def test_hard_mounted_and_isolated_are_one_model_class(analysis):
+    # "No isolator" and the isolators are the same CoupledModel, solved by the same
+    # function into the same labelled FrequencyResponse.
+    assert {type(m) for m in analysis.models.values()} == {CoupledModel}
+    assert analysis.models["none"].mount == "hard-mounted"
+    assert analysis.models["optimal"].mount == analysis.models["cubic"].mount == "isolated"
+    f = np.array([1.0, 50.0])
+    for name, T in analysis.transmissibilities(f).items():
+        assert isinstance(T, FrequencyResponse), name
+        assert T.values.shape == (2, 2, 6) and T.output_labels == ("dx", "dy"), name
+        assert T.input_labels == ("x", "y", "z", "rx", "ry", "rz"), name
+
+
+def test_hard_mounted_rigid_payload_moves_with_the_base(isolators):
+    # No modes, no isolator: the outputs follow the base exactly, R G at every
+    # frequency (G: the transport of the base twist at O_B to O_P).
+    a = _rigid_analysis(isolators)
+    none = a.models["none"]
+    T = transmissibility(none, [0.5, 80.0]).values
+    expected = none.output_matrix @ none.base_jacobian
+    assert np.any(expected)
+    np.testing.assert_allclose(T, np.broadcast_to(expected, T.shape), rtol=0, atol=0)
 
 
 def test_reduced_los_matches_direct_full_model(telescope_model, telescope_superelement, isolators):
@@ -118,6 +156,7 @@ def test_symmetry_of_load_cases(los):
         for conf in los.configurations:
             ya, yb = los.los_arcsec(a, conf), los.los_arcsec(b, conf)
             big = ya > 1e-3 * ya.max()
+            assert ya.max() > 0 and np.count_nonzero(big) > 10, (a, conf)
             np.testing.assert_allclose(ya[big], yb[big], rtol=0.01)
 
 
@@ -126,6 +165,7 @@ def test_axial_cases_have_no_line_of_sight(los):
     # the axis; the mesh is exactly cyclic-symmetric, so only round-off remains).
     for conf in los.configurations:
         tx_peak = los.los_arcsec("tx", conf).max()
+        assert tx_peak > 1e-6, conf  # arcsec: the lateral case does move the image
         for case in ("tz", "rz"):
             assert los.los_arcsec(case, conf).max() < 1e-3 * tx_peak
 
@@ -164,24 +204,39 @@ def test_fsm_reduces_low_frequency_los(los):
     assert abs(s[1]) == pytest.approx(1.0, abs=1e-3)
 
 
-def test_random_jitter_and_requirement(analysis):
+def test_random_jitter_and_requirement(analysis, los):
     f = np.array([0.1, 1000.0])
-    psd = BasePSD(f, np.column_stack([np.full(2, 1e-8)] * 3 + [np.full(2, 1e-14)] * 3))
+    S = np.array([1e-8] * 3 + [1e-14] * 3)  # (m/s^2)^2/Hz and (rad/s^2)^2/Hz, white
+    psd = BasePSD(f, np.tile(S, (2, 1)))
     r = analysis.random(psd)
     assert set(r.rms_arcsec) == {"none", "optimal", "cubic", "fsm"}
+    # Independent of random_response: the harmonic LOS of the six unit-direction load
+    # cases (analysis.run), per unit acceleration, squared and integrated with the PSD.
+    fl = los.frequencies_hz
+    np.testing.assert_array_equal(r.frequencies_hz, fl)
+    amplitude = {c.name: c.amplitude for c in los.cases}
     for k, c in r.cumulative_rms_arcsec.items():
         assert np.all(np.diff(c) >= -1e-15) and c[-1] == pytest.approx(r.rms_arcsec[k])
-    assert r.requirement_arcsec == 0.007
+        density = sum(
+            (los.los_arcsec(case, k) / amplitude[case]) ** 2 * S[j]
+            for j, case in enumerate(("tx", "ty", "tz", "rx", "ry", "rz"))
+        )
+        expected = float(np.sqrt(np.sum(0.5 * (density[1:] + density[:-1]) * np.diff(fl))))
+        assert expected > 0
+        assert r.rms_arcsec[k] == pytest.approx(expected, rel=1e-9), k
+        assert r.meets(k) == (r.rms_arcsec[k] <= 0.007)
+    assert r.requirement_arcsec == 0.007  # JitterSettings default (Hubble, note)
     short = BasePSD(np.array([1.0, 100.0]), np.ones((2, 6)))
-    with pytest.raises(InputError, match="covers"):
+    with pytest.raises(ConfigError, match="covers") as exc:
         analysis.random(short)
+    assert exc.value.field == "psd.frequencies_hz"
 
 
 def test_state_space_matches_frequency_response(analysis):
     ss = analysis.state_space("optimal")
     f = np.array([0.5, 2.0, 20.0, 300.0])
     H = ss.frequency_response(f)  # displacement outputs per base acceleration
-    T = isolated_transmissibility(analysis.models["optimal"], f)  # per base displacement
+    T = transmissibility(analysis.models["optimal"], f).values  # per base displacement
     w2 = (2 * np.pi * f) ** 2
     np.testing.assert_allclose(
         H[:, :2, :] * (-w2[:, None, None]), T, rtol=1e-6, atol=1e-9 * np.max(np.abs(T))
@@ -207,3 +262,20 @@ def test_bad_inputs(telescope_model, telescope_superelement, isolators):
         analysis_from_telescope(d, telescope_superelement, {"none": isolators["cubic"]})
     with pytest.raises(InputError, match="fsm_bandwidth"):
         JitterSettings(fsm_bandwidth_hz=-1.0)
+
+
+def test_los_table_rows(los):
+    rows = los_table_rows(los, (10.0, 100.0))
+    assert len(rows) == len(los.image_motion_m) * len(los.configurations)
+    f = los.frequencies_hz
+    for case, conf, peak, f_peak, at in rows:
+        y = los.los_arcsec(case, conf)
+        assert peak == y.max() and f_peak == f[np.argmax(y)]
+        i = int(np.searchsorted(f, 10.0))  # 10 Hz between grid points i - 1 and i
+        t = (10.0 - f[i - 1]) / (f[i] - f[i - 1])
+        assert at[0] == pytest.approx(y[i - 1] + t * (y[i] - y[i - 1]), rel=1e-12)
+    # The peaks of the JSON output are local maxima of the same curves.
+    for p in los.peaks("tx", "none"):
+        k = int(np.searchsorted(f, p["frequency_hz"]))
+        y = los.los_arcsec("tx", "none")
+        assert y[k] == p["los_arcsec"] and y[k - 1] < y[k] >= y[k + 1]

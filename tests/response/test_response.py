@@ -11,16 +11,21 @@ import pytest
 from hexiso.core.geometry import Hexapod
 from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import DStrut, Hysteretic, SpringDamper
-from hexiso.errors import HexisoError, InputError
+from hexiso.errors import ConfigError, HexisoError, InputError
+from hexiso.isolator.model import Isolator
 from hexiso.isolator.system import IsolationSystem
 from hexiso.response import (
     BasePSD,
+    CoupledModel,
     IsolatorModel,
     frequency_grid,
+    local_peaks,
     point_transform,
     random_response,
     rigid_model,
+    transmissibility,
 )
+from hexiso.structure.superelement import Superelement
 
 K = 546.4  # N/m, note Table 1 (LDI design)
 HEX = Hexapod.symmetric(0.178, 0.200, 0.0, 120.0, 0.0951)  # note Table 1, first column
@@ -321,3 +326,33 @@ def test_psd_from_csv(tmp_path):
     bad.write_text("frequency_hz,x\n10,1e-6\n1,1e-6\n")
     with pytest.raises(InputError, match=r"psd\.frequencies_hz"):
         BasePSD.from_csv(bad)
+
+
+def test_psd_require_covers_names_the_key():
+    psd = BasePSD.from_columns([1.0, 100.0], {"x": [1e-6, 1e-6]})
+    assert psd.require_covers(1.0, 100.0) is psd
+    with pytest.raises(ConfigError, match=r"covers the analysis range 0\.5 to 100 Hz") as exc:
+        psd.require_covers(0.5, 100.0, key="jitter.psd")
+    assert exc.value.field == "jitter.psd" and exc.value.value == [1.0, 100.0]
+
+
+def test_local_peaks_finds_the_highest_interior_maxima():
+    f = np.arange(9.0)
+    y = np.array([5.0, 1.0, 3.0, 2.0, 4.0, 4.0, 0.0, 6.0, 7.0])  # ends are not peaks
+    assert local_peaks(f, y, count=3) == [2, 4]
+    assert local_peaks(f, y, count=1) == [4]
+    assert local_peaks(f[:2], y[:2]) == []
+
+
+def test_rigid_model_is_the_coupled_model_of_a_rigid_superelement():
+    # One code path: the rigid payload is a Superelement with no modes on the isolator.
+    struts = SpringDamper(K, 10.0)
+    model = rigid_model(HEX, PAYLOAD, struts)
+    direct = CoupledModel.isolated(
+        Superelement.from_rigid(PAYLOAD), Isolator(HEX, struts), np.eye(6)
+    )
+    assert isinstance(model, CoupledModel) and model.struts is struts
+    f = np.geomspace(0.1, 100.0, 30)
+    np.testing.assert_array_equal(
+        transmissibility(direct, f).values, model.transmissibility(f).values
+    )

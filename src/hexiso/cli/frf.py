@@ -6,19 +6,23 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from hexiso.cli.textout import format_table, to_json
 from hexiso.core.modal import DOF_NAMES
 from hexiso.errors import InputError
 from hexiso.io.config import load_design
+from hexiso.io.response import parse_point, read_response_settings
 from hexiso.response import (
     BasePSD,
     FrequencyResponse,
     RandomResponse,
-    ResponseSettings,
     ResponseSummary,
+    force_transmissibility,
     frequency_grid,
     model_from_design,
     random_response,
+    transmissibility,
 )
 
 
@@ -85,7 +89,7 @@ def _attenuation(text: str) -> tuple[float, ...]:
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso frf``."""
     design = load_design(args.file)
-    settings = ResponseSettings.from_section(design.section("response"))
+    settings = read_response_settings(design.section("response"))
     fmin = settings.fmin_hz if args.fmin is None else args.fmin
     fmax = settings.fmax_hz if args.fmax is None else args.fmax
     points = settings.points if args.points is None else args.points
@@ -94,15 +98,20 @@ def run(args: argparse.Namespace) -> int:
     except InputError as exc:
         raise InputError(f"--{exc.field}", exc.value, exc.accepted) from None
     att = settings.attenuation_hz if args.attenuation is None else _attenuation(args.attenuation)
-    model = model_from_design(
-        design,
-        output_point=settings.output_point if args.output_point is None else args.output_point,
-        base_point=settings.base_point if args.base_point is None else args.base_point,
+    com = np.array(design.payload.center_of_mass, dtype=float)
+    output_point = parse_point(
+        settings.output_point if args.output_point is None else args.output_point,
+        name="output_point",
+        keywords={"op": None, "com": com},
     )
-    if args.input == "payload-force":
-        response = model.force_transmissibility(f)
-    else:
-        response = model.transmissibility(f)
+    base_point = parse_point(
+        settings.base_point if args.base_point is None else args.base_point,
+        name="base_point",
+        keywords={"ob": None},
+    )
+    model = model_from_design(design, output_point=output_point, base_point=base_point)
+    solve = force_transmissibility if args.input == "payload-force" else transmissibility
+    response = solve(model, f)
     summary = response.summary(att)
 
     psd: BasePSD | None = None

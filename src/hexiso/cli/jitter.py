@@ -5,10 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 from hexiso.errors import InputError
 
@@ -94,13 +93,58 @@ def default_optimal_design() -> Any:
     return parse_design(design_to_dict(Hexapod.symmetric(**ds), base.payload, k))
 
 
+def _settings(args: argparse.Namespace, doc: dict[str, Any]) -> Any:
+    """The [jitter] settings of the file with the command-line overrides."""
+    from hexiso.io.config import SectionReader
+    from hexiso.optics.jitter import JitterSettings
+
+    jr = SectionReader("jitter", doc["jitter"]) if "jitter" in doc else None
+    settings = JitterSettings.from_section(jr)
+    if args.fsm_bandwidth is not None:
+        if not args.fsm_bandwidth >= 0:
+            raise InputError("--fsm-bandwidth", args.fsm_bandwidth, "a frequency >= 0 Hz")
+        settings = replace(settings, fsm_bandwidth_hz=args.fsm_bandwidth or None)
+    if args.points is not None:
+        if args.points < 2:
+            raise InputError("--points", args.points, "an integer >= 2")
+        settings = replace(settings, points=args.points)
+    return settings
+
+
+def _psd(args: argparse.Namespace, doc: dict[str, Any], settings: Any) -> Any:
+    """The [psd] of the file (None without one), checked to cover the analysis band."""
+    from hexiso.io.config import SectionReader
+    from hexiso.response import BasePSD
+
+    if "psd" not in doc:
+        return None
+    base_dir = Path(args.file).resolve().parent if args.file else None
+    psd = BasePSD.from_section(SectionReader("psd", doc["psd"]), base_dir)
+    return psd.require_covers(settings.fmin_hz, settings.fmax_hz)
+
+
+def _isolators(args: argparse.Namespace, settings: Any, progress: Any) -> dict[str, Any]:
+    """The optimal and the cubic isolator, their strut models as the design files give."""
+    from hexiso.io.config import load_design
+    from hexiso.reference import note_design
+
+    cubic = load_design(args.cubic) if args.cubic else note_design("cubic")
+    if args.optimal:
+        optimal = load_design(args.optimal)
+    else:
+        progress("optimising the note-di design for the reference payload")
+        optimal = default_optimal_design()
+    return {
+        "optimal": optimal.isolator(settings.strut_damping_ratio, "optimal"),
+        "cubic": cubic.isolator(settings.strut_damping_ratio, "cubic"),
+    }
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso jitter``."""
-    from hexiso.cli.textout import format_matrix, format_table, to_json
-    from hexiso.io.config import SectionReader, load_design, load_toml, write_text_atomic
-    from hexiso.optics.jitter import JitterSettings, analysis_from_telescope
-    from hexiso.reference import note_design
-    from hexiso.response import BasePSD
+    from hexiso.cli.textout import to_json
+    from hexiso.io.config import KNOWN_SECTIONS, load_toml
+    from hexiso.optics.jitter import analysis_from_telescope, check_interface_fit
     from hexiso.structure.superelement import Superelement
     from hexiso.telescope import build_telescope
     from hexiso.telescope import load_design as load_telescope
@@ -115,54 +159,14 @@ def run(args: argparse.Namespace) -> int:
     # Everything that can be wrong with the input is checked before the work starts.
     doc = load_toml(args.file) if args.file else {}
     for key in doc:
-        if key not in (
-            "telescope",
-            "jitter",
-            "psd",
-            "hexapod",
-            "struts",
-            "payload",
-            "design",
-            "response",
-            "study",
-        ):
+        if key not in KNOWN_SECTIONS:
             raise InputError(key, doc[key], "a known section (telescope, jitter, psd, ...)")
-    jr = SectionReader("jitter", doc["jitter"]) if "jitter" in doc else None
-    settings = JitterSettings.from_section(jr)
-    if args.fsm_bandwidth is not None:
-        if not args.fsm_bandwidth >= 0:
-            raise InputError("--fsm-bandwidth", args.fsm_bandwidth, "a frequency >= 0 Hz")
-        settings = _replace(settings, fsm_bandwidth_hz=args.fsm_bandwidth or None)
-    if args.points is not None:
-        if args.points < 2:
-            raise InputError("--points", args.points, "an integer >= 2")
-        settings = _replace(settings, points=args.points)
+    settings = _settings(args, doc)
     if args.mesh_size is not None and not args.mesh_size > 0:
         raise InputError("--mesh-size", args.mesh_size, "a positive element size in mm")
-    psd = None
-    if "psd" in doc:
-        base_dir = Path(args.file).resolve().parent if args.file else None
-        psd = BasePSD.from_section(SectionReader("psd", doc["psd"]), base_dir)
-        if not psd.covers(settings.fmin_hz, settings.fmax_hz):
-            raise InputError(
-                "psd.frequencies_hz",
-                [float(psd.frequencies_hz[0]), float(psd.frequencies_hz[-1])],
-                f"a table covering {settings.fmin_hz:g} to {settings.fmax_hz:g} Hz",
-            )
-    out_dir = Path(args.out) if args.out else None
+    psd = _psd(args, doc, settings)
     telescope = load_telescope(args.file)
-    cubic = load_design(args.cubic) if args.cubic else note_design("cubic")
-    if args.optimal:
-        optimal = load_design(args.optimal)
-    else:
-        progress("optimising the note-di design for the reference payload")
-        optimal = default_optimal_design()
-    isolators = {
-        "optimal": optimal.isolator(settings.strut_damping_ratio, "optimal"),
-        "cubic": cubic.isolator(settings.strut_damping_ratio, "cubic"),
-    }
-    from hexiso.optics.jitter import check_interface_fit
-
+    isolators = _isolators(args, settings, progress)
     check_interface_fit(isolators, telescope)
 
     mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
@@ -182,53 +186,55 @@ def run(args: argparse.Namespace) -> int:
     if random is not None:
         result["random"] = random.as_dict()
     result["seconds"] = {"los": seconds_los, "total": time.perf_counter() - t_start}
-    if out_dir is not None:
-        from hexiso.optics.plots import plot_los_panels
-
-        fig = plot_los_panels(los, annotate=_annotations(analysis, se))
-        out_dir.mkdir(parents=True, exist_ok=True)
-        tmp = out_dir / ".los_panels.png.tmp"
-        fig.savefig(tmp, format="png", dpi=110)
-        tmp.replace(out_dir / "los_panels.png")
-        write_text_atomic(out_dir / "jitter.json", to_json(result))
+    if args.out:
+        _write(Path(args.out), los, analysis, se, result)
     if args.json:
         print(to_json(result))
         return 0
-    print(
+    print(_text(analysis, los, random, settings, result))
+    return 0
+
+
+def _write(out_dir: Path, los: Any, analysis: Any, se: Any, result: dict[str, Any]) -> None:
+    """The six-panel figure (PNG) and the results (JSON) in ``out_dir``."""
+    from hexiso.cli.textout import to_json
+    from hexiso.io.config import write_text_atomic
+    from hexiso.optics.plots import plot_los_panels
+
+    fig = plot_los_panels(los, annotate=_annotations(analysis, se))
+    out_dir.mkdir(parents=True, exist_ok=True)
+    tmp = out_dir / ".los_panels.png.tmp"
+    fig.savefig(tmp, format="png", dpi=110)
+    tmp.replace(out_dir / "los_panels.png")
+    write_text_atomic(out_dir / "jitter.json", to_json(result))
+
+
+def _text(analysis: Any, los: Any, random: Any, settings: Any, result: dict[str, Any]) -> str:
+    """The readable terminal form of ``hexiso jitter``."""
+    from hexiso.cli.textout import format_matrix, format_table
+    from hexiso.optics.coupled import los_table_rows
+
+    parts = [
         format_matrix(
             analysis.sensitivity,
             ["dx", "dy"],
             result["sensitivity"]["columns"],
             fmt="{:7.3f}",
             title="Optical sensitivity L_img (note Eq. 19): m/m and m/rad",
-        )
-    )
-    print()
-    rows = []
-    for case in los.image_motion_m:
-        for conf in los.configurations:
-            y = los.los_arcsec(case, conf)
-            k = int(np.argmax(y))
-            at = [float(np.interp(fq, los.frequencies_hz, y)) for fq in (10.0, 30.0, 100.0)]
-            rows.append(
-                [
-                    case,
-                    conf,
-                    f"{y[k]:.3e}",
-                    f"{los.frequencies_hz[k]:.3g}",
-                    *(f"{v:.3e}" for v in at),
-                ]
-            )
-    print(
+        ),
+        "",
         format_table(
             ["case", "configuration", "max (arcsec)", "at (Hz)", "10 Hz", "30 Hz", "100 Hz"],
-            rows,
+            [
+                [case, conf, f"{peak:.3e}", f"{fp:.3g}", *(f"{v:.3e}" for v in at)]
+                for case, conf, peak, fp, at in los_table_rows(los, (10.0, 30.0, 100.0))
+            ],
             title="Line of sight (object space, arcsec) per load case (note Table 3)",
-        )
-    )
+        ),
+    ]
     if random is not None:
-        print()
-        print(
+        parts += [
+            "",
             format_table(
                 ["configuration", "RMS LOS (arcsec)", f"meets {settings.requirement_arcsec:g}"],
                 [
@@ -236,13 +242,13 @@ def run(args: argparse.Namespace) -> int:
                     for k, v in random.rms_arcsec.items()
                 ],
                 title="RMS jitter for the base-acceleration PSD",
-            )
-        )
-    print(
+            ),
+        ]
+    parts.append(
         f"\n{los.frequencies_hz.size} frequencies; LOS of all cases and configurations in "
-        f"{seconds_los:.2f} s; total {result['seconds']['total']:.1f} s"
+        f"{result['seconds']['los']:.2f} s; total {result['seconds']['total']:.1f} s"
     )
-    return 0
+    return "\n".join(parts)
 
 
 def _annotations(analysis: Any, se: Any) -> dict[str, float]:
@@ -252,9 +258,3 @@ def _annotations(analysis: Any, se: Any) -> dict[str, float]:
             se.modal_frequencies_hz[0]
         )
     return out
-
-
-def _replace(settings: Any, **changes: Any) -> Any:
-    from dataclasses import replace
-
-    return replace(settings, **changes)

@@ -1,21 +1,15 @@
-"""The telescope on the isolator: coupled model, load cases and line of sight.
+"""The line of sight of the telescope on the isolator: outputs, load cases, results.
 
 The payload is a superelement (a Craig-Bampton reduction of the telescope, or a rigid
-body with no modes) whose six boundary DOF are the rigid payload platform at O_P. Two
-configurations are analysed:
-
-- **isolated**: six struts from the base joints to the payload-platform joints; the
-  base is a rigid body with a prescribed twist at O_B. This is a
-  :class:`hexiso.response.IsolatorModel` with the superelement's matrices, the hexapod
-  Jacobian acting on the boundary DOF, and the telescope modes' damping.
-- **no isolator**: the platform rigidly fixed to the base, which moves as one rigid body
-  with it; the fixed-interface modes are driven by the boundary acceleration through
-  the Craig-Bampton coupling mass.
+body with no modes) whose six boundary DOF are the rigid payload platform at O_P. It is
+mounted as a :class:`~hexiso.structure.coupled.CoupledModel`, isolated on six struts or
+hard-mounted ("no isolator"), and solved by :func:`hexiso.response.transmissibility`.
 
 The outputs are the image motion on the detector, ``L_img`` (note Eq. 19) applied to
 the rigid-body fits (note Eqs. 16-18) of the M1 and M2 reflecting faces and of the
-detector, each a linear function of the superelement's coordinates. So the whole
-line-of-sight computation is a modal sum: no solve on the full FE model per frequency.
+detector, each a linear function of the superelement's coordinates (docs/theory.md,
+section "Kinematics and dynamics"). So the whole line-of-sight computation is a modal
+sum: no solve on the full FE model per frequency.
 """
 
 from __future__ import annotations
@@ -27,24 +21,20 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexiso.core.geometry import Hexapod
-from hexiso.core.struts import StrutModel
-from hexiso.errors import HexisoError, InputError
+from hexiso.errors import InputError
 from hexiso.optics.loadcases import LoadCase
 from hexiso.optics.optics import OPTICS
 from hexiso.optics.surface_fit import fit_matrix
-from hexiso.response import IsolatorModel, base_jacobian
+from hexiso.response import FrequencyResponse, local_peaks
 from hexiso.units import ARCSEC
 
 __all__ = [
     "CONFIGURATIONS",
-    "FixedBaseModel",
     "LineOfSight",
     "OpticalSurface",
-    "isolated_model",
-    "isolated_transmissibility",
     "line_of_sight",
     "los_output_matrix",
+    "los_table_rows",
     "modal_damping_matrix",
 ]
 
@@ -125,186 +115,6 @@ def modal_damping_matrix(
     return C
 
 
-def isolated_model(
-    mass: ArrayLike,
-    stiffness: ArrayLike,
-    damping: ArrayLike,
-    hexapod: Hexapod,
-    struts: StrutModel,
-    output_matrix: ArrayLike,
-    output_labels: Sequence[str] = ("dx", "dy"),
-) -> IsolatorModel:
-    """The superelement on the hexapod, as an :class:`~hexiso.response.IsolatorModel`.
-
-    Parameters
-    ----------
-    mass, stiffness, damping : (n, n) array_like
-        The superelement's matrices, boundary DOF (the platform twist at O_P) first.
-    hexapod : Hexapod
-        The isolator; its payload joints are on the platform.
-    struts : StrutModel
-        The strut force law.
-    output_matrix : (p, n) array_like
-        Outputs per coordinate.
-    output_labels : sequence of str
-        p names.
-    """
-    M = np.asarray(mass, float)
-    n = M.shape[0]
-    J = np.zeros((6, n))
-    J[:, :6] = hexapod.jacobian()
-    return IsolatorModel(
-        M,
-        np.asarray(stiffness, float),
-        np.asarray(damping, float),
-        J,
-        base_jacobian(hexapod),
-        struts,
-        np.asarray(output_matrix, float),
-        None,
-        tuple(output_labels),
-        {"configuration": "isolated", "strut_model": struts.describe()},
-    )
-
-
-def _is_craig_bampton(M: Array, K: Array, C: Array) -> bool:
-    """Whether the matrices have the Craig-Bampton structure used by the fast path:
-    identity modal mass, diagonal modal stiffness and damping, no boundary-modal
-    stiffness or damping coupling."""
-    if M.shape[0] <= 6:
-        return True
-    scale = max(float(np.max(np.abs(K[6:, 6:]))), 1.0)
-    off = ~np.eye(M.shape[0] - 6, dtype=bool)
-    return bool(
-        np.allclose(M[6:, 6:], np.eye(M.shape[0] - 6), rtol=0, atol=1e-9)
-        and np.allclose(K[6:, 6:][off], 0.0, atol=1e-9 * scale)
-        and np.allclose(C[6:, 6:][off], 0.0, atol=1e-9 * scale)
-        and np.allclose(K[:6, 6:], 0.0, atol=1e-9 * scale)
-        and np.allclose(C[:6, 6:], 0.0, atol=1e-9 * scale)
-    )
-
-
-def isolated_transmissibility(model: IsolatorModel, frequencies_hz: ArrayLike) -> CArray:
-    """Outputs per base motion of an isolated superelement, (N, p, 6) complex.
-
-    For a Craig-Bampton superelement (unit modal mass, diagonal modal stiffness and
-    damping, coupled to the boundary through the mass only) the modal coordinates are
-    eliminated exactly at each frequency (a Schur complement onto the six boundary
-    DOF), so the cost is a 6x6 solve per frequency whatever the number of modes. Other
-    models fall back to :meth:`IsolatorModel.transmissibility`.
-    """
-    f = np.asarray(frequencies_hz, float)
-    M, K, C = model.mass, model.stiffness, model.damping
-    J = model.strut_jacobian
-    if not _is_craig_bampton(M, K, C) or np.any(J[:, 6:]):
-        return np.asarray(model.transmissibility(f).values)
-    w = 2 * np.pi * f
-    Z = model.struts.impedance(1j * w)  # (N, 6)
-    Jb = J[:, :6]
-    JtZ = Jb.T[None, :, :] * Z[:, None, :]  # (N, 6, 6)
-    Dbb = JtZ @ Jb - (w**2)[:, None, None] * M[:6, :6] + K[:6, :6]
-    if np.any(C[:6, :6]):
-        Dbb = Dbb + (1j * w)[:, None, None] * C[:6, :6]
-    rhs = JtZ @ model.base_jacobian
-    R = model.output_matrix
-    if M.shape[0] > 6:
-        Mqb = M[6:, :6]
-        dq = -(w**2)[:, None] + 1j * w[:, None] * np.diag(C)[None, 6:] + np.diag(K)[None, 6:]
-        if np.any(dq == 0):
-            raise HexisoError(
-                "an undamped telescope mode falls on one of the frequencies; give the "
-                "telescope modal damping"
-            )
-        inv = 1.0 / dq  # (N, n)
-        # S = Dbb - w^4 Mbq diag(inv) Mqb
-        S = Dbb - (w**4)[:, None, None] * np.einsum("ib,ki,ic->kbc", Mqb, inv, Mqb)
-        xb = _solve(S, rhs, f)
-        q = (w**2)[:, None, None] * inv[:, :, None] * (Mqb[None] @ xb)
-        return np.asarray(R[:, :6] @ xb + R[:, 6:] @ q)
-    return np.asarray(R @ _solve(Dbb, rhs, f))
-
-
-def _solve(A: CArray, B: CArray, f: Array) -> CArray:
-    try:
-        X = np.linalg.solve(A, B)
-    except np.linalg.LinAlgError:
-        raise HexisoError(
-            "the coupled dynamic stiffness is singular at one of the frequencies (an "
-            "undamped isolator at a natural frequency); give the struts damping"
-        ) from None
-    if not np.all(np.isfinite(X)):
-        bad = float(f[np.argmax(~np.all(np.isfinite(X), axis=(1, 2)))])
-        raise HexisoError(f"the coupled response is not finite at {bad:.6g} Hz; add damping")
-    return np.asarray(X)
-
-
-@dataclass(frozen=True, eq=False)
-class FixedBaseModel:
-    """The superelement with its boundary moving with the base ("no isolator").
-
-    The base twist x_B at O_B moves the platform rigidly: ``x_b = G x_B`` with G the
-    transport from O_B to O_P (a height ``offset`` above it). The fixed-interface modes
-    obey ``M_qq q'' + C_qq q' + K_qq q = -M_qb x_b''``.
-
-    Attributes
-    ----------
-    mass, stiffness, damping : (n, n) ndarray
-        Superelement matrices, the 6 boundary DOF first.
-    output_matrix : (p, n) ndarray
-    offset : float
-        Height of O_P above O_B, m (the isolator's H, so that both configurations see
-        the same base motion).
-    """
-
-    mass: Array
-    stiffness: Array
-    damping: Array
-    output_matrix: Array
-    offset: float = 0.0
-    output_labels: tuple[str, ...] = ("dx", "dy")
-
-    def transport(self) -> Array:
-        """G (6, 6): base twist at O_B to the platform twist at O_P."""
-        G = np.eye(6)
-        # v_P = v_B + w x (O_P - O_B), O_P - O_B = (0, 0, offset).
-        r = np.array([0.0, 0.0, self.offset])
-        G[:3, 3:] = -np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
-        return G
-
-    def transmissibility(self, frequencies_hz: ArrayLike) -> CArray:
-        """Outputs per base displacement/rotation at O_B, (N, p, 6) complex."""
-        f = np.asarray(frequencies_hz, float)
-        w = 2 * np.pi * f
-        G = self.transport()
-        M, K, C = self.mass, self.stiffness, self.damping
-        R = self.output_matrix
-        out = np.broadcast_to(R[:, :6] @ G, (f.size, R.shape[0], 6)).astype(complex)
-        if M.shape[0] > 6:
-            Mqb = M[6:, :6]
-            rhs = (w**2)[:, None, None] * (Mqb @ G)[None, :, :]
-            q: CArray
-            if _is_craig_bampton(M, K, C):
-                dq = (
-                    -(w**2)[:, None] + 1j * w[:, None] * np.diag(C)[None, 6:] + np.diag(K)[None, 6:]
-                )
-                if np.any(dq == 0):
-                    raise HexisoError(
-                        "an undamped telescope mode falls on one of the frequencies; give "
-                        "the telescope modal damping"
-                    )
-                q = np.asarray(rhs / dq[:, :, None], dtype=complex)
-            else:
-                D = np.asarray(
-                    -(w**2)[:, None, None] * M[6:, 6:]
-                    + (1j * w)[:, None, None] * C[6:, 6:]
-                    + K[6:, 6:][None, :, :],
-                    dtype=complex,
-                )
-                q = _solve(D, rhs.astype(complex), f)
-            out = out + R[:, 6:] @ q
-        return np.asarray(out)
-
-
 @dataclass(frozen=True, eq=False)
 class LineOfSight:
     """Line-of-sight response of the load cases for several configurations.
@@ -338,11 +148,10 @@ class LineOfSight:
         """The highest local maxima of the LOS curve: frequency (Hz) and value (arcsec)."""
         y = self.los_arcsec(case, configuration)
         f = self.frequencies_hz
-        if y.size < 3:
-            return []
-        idx = np.flatnonzero((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:])) + 1
-        idx = idx[np.argsort(-y[idx])][:count]
-        return [{"frequency_hz": float(f[i]), "los_arcsec": float(y[i])} for i in sorted(idx)]
+        return [
+            {"frequency_hz": float(f[i]), "los_arcsec": float(y[i])}
+            for i in local_peaks(f, y, count)
+        ]
 
     @property
     def configurations(self) -> tuple[str, ...]:
@@ -372,7 +181,7 @@ class LineOfSight:
 
 def line_of_sight(
     frequencies_hz: ArrayLike,
-    transmissibilities: Mapping[str, CArray],
+    transmissibilities: Mapping[str, FrequencyResponse | CArray],
     cases: Sequence[LoadCase],
     efl: float,
 ) -> LineOfSight:
@@ -383,8 +192,8 @@ def line_of_sight(
     frequencies_hz : (N,) array_like
         Hz (> 0).
     transmissibilities : mapping
-        ``{configuration: (N, 2, 6)}``: image motion (m) per unit base displacement or
-        rotation (m, rad) at O_B.
+        ``{configuration: FrequencyResponse or (N, 2, 6) array}``: image motion (m) per
+        unit base displacement or rotation (m, rad) at O_B.
     cases : sequence of LoadCase
         Harmonic base accelerations; the base displacement is ``-a / omega^2``.
     efl : float
@@ -397,7 +206,36 @@ def line_of_sight(
     out: dict[str, dict[str, CArray]] = {}
     for case in cases:
         out[case.name] = {}
-        for conf, T in transmissibilities.items():
+        for conf, H in transmissibilities.items():
+            T = H.values if isinstance(H, FrequencyResponse) else np.asarray(H)
             disp = -case.amplitude / w2  # base displacement amplitude per frequency
             out[case.name][conf] = np.asarray((T[:, :, case.dof] * disp[:, None]).T)
     return LineOfSight(f, out, efl, tuple(cases))
+
+
+def los_table_rows(
+    los: LineOfSight, check_hz: Sequence[float] = (10.0, 30.0, 100.0)
+) -> list[tuple[str, str, float, float, tuple[float, ...]]]:
+    """The rows of the line-of-sight summary table, one per load case and configuration.
+
+    Parameters
+    ----------
+    los : LineOfSight
+    check_hz : sequence of float
+        Frequencies at which the curve is read (linear interpolation on the grid), Hz.
+
+    Returns
+    -------
+    list of (case, configuration, max LOS (arcsec), its frequency (Hz), LOS at each of
+    ``check_hz`` (arcsec))
+        The maximum is the largest value on the grid.
+    """
+    f = los.frequencies_hz
+    rows = []
+    for case in los.image_motion_m:
+        for conf in los.configurations:
+            y = los.los_arcsec(case, conf)
+            k = int(np.argmax(y))
+            at = tuple(float(np.interp(fq, f, y)) for fq in check_hz)
+            rows.append((case, conf, float(y[k]), float(f[k]), at))
+    return rows

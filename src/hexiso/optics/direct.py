@@ -21,7 +21,8 @@ from hexiso.core.geometry import Hexapod
 from hexiso.core.struts import StrutModel
 from hexiso.optics.optics import OPTICS
 from hexiso.optics.surface_fit import fit_matrix
-from hexiso.response import IsolatorModel, base_jacobian
+from hexiso.response import transmissibility
+from hexiso.structure.coupled import base_jacobian
 
 __all__ = ["full_isolated_transmissibility", "full_los_output_matrix", "reduced_and_full"]
 
@@ -138,7 +139,6 @@ def reduced_and_full(
     import dataclasses
     import time
 
-    from hexiso.optics.coupled import isolated_transmissibility
     from hexiso.optics.jitter import JitterSettings, analysis_from_telescope, optic_vertices
 
     se = superelement
@@ -147,7 +147,6 @@ def reduced_and_full(
         model.design, se, {"optimal": isolator}, JitterSettings(modal_damping=0.0)
     )
     reduced = analysis.models["optimal"]
-    assert isinstance(reduced, IsolatorModel)
     C = np.zeros_like(reduced.damping)
     C[6:, 6:] = np.diag(beta * (2 * np.pi * se.modal_frequencies_hz) ** 2)
     reduced = dataclasses.replace(reduced, damping=C)
@@ -158,6 +157,6 @@ def reduced_and_full(
     full = full_isolated_transmissibility(K, M, isolator.hexapod, isolator.struts, R, f, beta)
     t_full = (time.perf_counter() - t) / f.size
     t = time.perf_counter()
-    red = isolated_transmissibility(reduced, f)
+    red = transmissibility(reduced, f).values
     t_red = (time.perf_counter() - t) / f.size
     return red, full, {"reduced": t_red, "full": t_full}

@@ -10,7 +10,7 @@ and the optimal isolator with a fast steering mirror) as a modal sum, and
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -20,11 +20,8 @@ from hexiso.core.modal import DOF_NAMES
 from hexiso.errors import InputError
 from hexiso.isolator.model import Isolator
 from hexiso.optics.coupled import (
-    FixedBaseModel,
     LineOfSight,
     OpticalSurface,
-    isolated_model,
-    isolated_transmissibility,
     line_of_sight,
     los_output_matrix,
     modal_damping_matrix,
@@ -46,10 +43,13 @@ from hexiso.optics.optics import (
 from hexiso.response import (
     BasePSD,
     FrequencyResponse,
-    IsolatorModel,
     StateSpaceModel,
     random_response,
+    state_space,
+    transmissibility,
 )
+from hexiso.structure.coupled import CoupledModel
+from hexiso.structure.superelement import Superelement
 from hexiso.units import ARCSEC, MILLI_G
 
 __all__ = [
@@ -221,7 +221,8 @@ class JitterAnalysis:
     Attributes
     ----------
     models : mapping
-        ``{"none": FixedBaseModel, name: IsolatorModel, ...}``, outputs dx, dy (m).
+        ``{"none": hard-mounted, name: isolated, ...}`` coupled models, outputs dx, dy
+        (m).
     isolators : mapping
         The isolator designs by configuration name.
     sensitivity : (2, 18) ndarray
@@ -234,7 +235,7 @@ class JitterAnalysis:
     fsm : FastSteeringMirror or None
     """
 
-    models: Mapping[str, IsolatorModel | FixedBaseModel]
+    models: Mapping[str, CoupledModel]
     isolators: Mapping[str, Isolator]
     sensitivity: Array
     efl: float
@@ -245,7 +246,7 @@ class JitterAnalysis:
     def isolator_modes_hz(self, configuration: str) -> Array:
         """Undamped modes of an isolated configuration (static strut stiffness), Hz."""
         model = self.models[configuration]
-        if not isinstance(model, IsolatorModel):
+        if model.mount != "isolated":
             raise InputError("configuration", configuration, "an isolated configuration")
         return model.natural_frequencies_hz()
 
@@ -253,7 +254,7 @@ class JitterAnalysis:
         """Every resonance of every configuration inside the frequency range, Hz."""
         f = [self.telescope_modes_hz]
         for name, model in self.models.items():
-            if isinstance(model, IsolatorModel):
+            if model.mount == "isolated":
                 f.append(self.isolator_modes_hz(name))
         allf = np.concatenate(f) if f else np.zeros(0)
         s = self.settings
@@ -264,17 +265,21 @@ class JitterAnalysis:
         s = self.settings
         return frequency_grid(s.fmin_hz, s.fmax_hz, s.points, self.resonances_hz(), s.modal_damping)
 
-    def transmissibilities(self, frequencies_hz: ArrayLike) -> dict[str, CArray]:
-        """Image motion (m) per unit base displacement or rotation at O_B, (N, 2, 6) each."""
+    def transmissibilities(self, frequencies_hz: ArrayLike) -> dict[str, FrequencyResponse]:
+        """Image motion (m) per unit base displacement or rotation at O_B, (N, 2, 6) each.
+
+        The ``fsm`` configuration is the optimal one times the mirror's sensitivity.
+        """
         f = np.asarray(frequencies_hz, float)
-        out: dict[str, CArray] = {}
-        for name, model in self.models.items():
-            if isinstance(model, IsolatorModel):
-                out[name] = isolated_transmissibility(model, f)
-            else:
-                out[name] = model.transmissibility(f)
+        out = {name: transmissibility(model, f) for name, model in self.models.items()}
         if self.fsm is not None and "optimal" in out:
-            out["fsm"] = np.asarray(out["optimal"] * self.fsm.sensitivity(f)[:, None, None])
+            opt = out["optimal"]
+            out["fsm"] = replace(
+                opt,
+                values=np.asarray(opt.values * self.fsm.sensitivity(f)[:, None, None]),
+                description={**opt.description, "configuration": "fsm"},
+                evaluator=None,
+            )
         return out
 
     def run(self, frequencies_hz: ArrayLike | None = None) -> LineOfSight:
@@ -293,12 +298,7 @@ class JitterAnalysis:
             When the PSD table does not cover the analysis range.
         """
         s = self.settings
-        if not psd.covers(s.fmin_hz, s.fmax_hz):
-            raise InputError(
-                "psd.frequencies_hz",
-                [float(psd.frequencies_hz[0]), float(psd.frequencies_hz[-1])],
-                f"a table that covers the analysis range {s.fmin_hz:g} to {s.fmax_hz:g} Hz",
-            )
+        psd.require_covers(s.fmin_hz, s.fmax_hz)
         f = self.frequencies() if frequencies_hz is None else np.asarray(frequencies_hz, float)
         w2 = (2 * np.pi * f) ** 2
         psd_out: dict[str, Array] = {}
@@ -306,7 +306,7 @@ class JitterAnalysis:
         rms: dict[str, float] = {}
         for name, T in self.transmissibilities(f).items():
             # Image motion per unit base acceleration: displacement = -a / omega^2.
-            H = FrequencyResponse(f, -T / w2[:, None, None], "base-motion", DOF_NAMES, ("dx", "dy"))
+            H = replace(T, values=-T.values / w2[:, None, None], evaluator=None)
             rr = random_response(H, psd)
             scale = 1.0 / (self.efl * ARCSEC)
             psd_out[name] = rr.output_psd.sum(axis=1) * scale**2
@@ -318,24 +318,15 @@ class JitterAnalysis:
         """The coupled model as a state-space system: 6 base accelerations (m/s^2, rad/s^2)
         in; image motion dx, dy (m) and the platform twist at O_P (m, rad) out."""
         model = self.models[configuration]
-        if not isinstance(model, IsolatorModel):
+        if model.mount != "isolated":
             raise InputError("configuration", configuration, "an isolated configuration")
-        n = model.n_dof
-        platform = np.zeros((6, n))
+        platform = np.zeros((6, model.n_dof))
         platform[:, :6] = np.eye(6)
-        full = IsolatorModel(
-            model.mass,
-            model.stiffness,
-            model.damping,
-            model.strut_jacobian,
-            model.base_jacobian,
-            model.struts,
+        full = model.with_outputs(
             np.vstack([model.output_matrix, platform]),
-            None,
-            ("dx", "dy", *(f"platform_{d}" for d in DOF_NAMES)),
-            model.description,
+            (*model.output_labels, *(f"platform_{d}" for d in DOF_NAMES)),
         )
-        return full.state_space("displacement")
+        return state_space(full, "displacement")
 
     def sensitivity_dict(self) -> dict[str, Any]:
         """L_img with its row and column labels and units, JSON-ready."""
@@ -348,61 +339,59 @@ class JitterAnalysis:
 
 
 def build_jitter_analysis(
-    mass: ArrayLike,
-    stiffness: ArrayLike,
-    modal_frequencies_hz: ArrayLike,
+    payload: Superelement,
     surfaces: Sequence[OpticalSurface],
     optics: CassegrainOptics,
     isolators: Mapping[str, Isolator],
     settings: JitterSettings | None = None,
-    *,
-    cutoff_hz: float | None = None,
 ) -> JitterAnalysis:
     """Couple a payload superelement with isolators and the optics.
 
     Parameters
     ----------
-    mass, stiffness : (6 + n, 6 + n) array_like
-        The superelement (boundary = the platform twist at O_P first).
-    modal_frequencies_hz : (n,) array_like
-        Its fixed-interface modes, Hz (for the modal damping and the grid).
+    payload : Superelement
+        The telescope's Craig-Bampton reduction, or a rigid payload
+        (:meth:`Superelement.from_rigid`); the boundary is the platform twist at O_P.
+        Its fixed-interface modes get the modal damping of the settings, and the
+        analysis refuses frequencies above half its modal cut-off (when it has one),
+        where the truncated modes make the reduced model inaccurate.
     surfaces : sequence of OpticalSurface
         m1, m2, detector.
     optics : CassegrainOptics
         For L_img and the EFL.
     isolators : mapping
-        ``{configuration: Isolator}`` (the note: "optimal" and "cubic").
+        ``{configuration: Isolator}`` (the note: "optimal" and "cubic"); their strut
+        models are used unchanged.
     settings : JitterSettings, optional
-    cutoff_hz : float, optional
-        The superelement's modal cut-off; the analysis refuses frequencies above half of
-        it, where the truncated modes make the reduced model inaccurate.
 
     Returns
     -------
     JitterAnalysis
     """
     s = settings or JitterSettings()
-    if cutoff_hz is not None and cutoff_hz > 0 and s.fmax_hz > 0.5 * cutoff_hz:
+    cutoff_hz = payload.cutoff_hz
+    if cutoff_hz > 0 and s.fmax_hz > 0.5 * cutoff_hz:
         raise InputError(
             "jitter.fmax_hz",
             s.fmax_hz,
             f"at most half the superelement's modal cut-off ({0.5 * cutoff_hz:g} Hz); raise the "
             "cut-off or lower fmax",
         )
-    fm = np.asarray(modal_frequencies_hz, float)
-    M = np.asarray(mass, float)
-    K = np.asarray(stiffness, float)
+    fm = np.asarray(payload.modal_frequencies_hz, float)
     C = modal_damping_matrix(6, fm, s.modal_damping)
     L = first_order_sensitivity(optics)
     R = los_output_matrix(surfaces, L)
+    labels = ("dx", "dy")
     height = next(iter(isolators.values())).hexapod.height if isolators else 0.0
-    models: dict[str, IsolatorModel | FixedBaseModel] = {
-        "none": FixedBaseModel(M, K, C, R, offset=height)
+    models = {
+        "none": CoupledModel.hard_mounted(
+            payload, R, offset=height, damping=C, output_labels=labels
+        )
     }
     for name, iso in isolators.items():
         if name in ("none", "fsm"):
             raise InputError("configuration", name, "a name other than 'none' and 'fsm'")
-        models[name] = isolated_model(M, K, C, iso.hexapod, iso.struts, R)
+        models[name] = CoupledModel.isolated(payload, iso, R, damping=C, output_labels=labels)
     fsm = FastSteeringMirror(s.fsm_bandwidth_hz) if s.fsm_bandwidth_hz else None
     return JitterAnalysis(models, dict(isolators), L, optics.efl, s, fm, fsm)
 
@@ -489,13 +478,4 @@ def analysis_from_telescope(
     d = telescope_design
     surfaces = surfaces_from_superelement(superelement, optic_vertices(d))
     optics = CassegrainOptics.from_prescription(d.prescription)
-    return build_jitter_analysis(
-        superelement.mass,
-        superelement.stiffness,
-        superelement.modal_frequencies_hz,
-        surfaces,
-        optics,
-        isolators,
-        settings,
-        cutoff_hz=superelement.cutoff_hz or None,
-    )
+    return build_jitter_analysis(superelement, surfaces, optics, isolators, settings)

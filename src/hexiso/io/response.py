@@ -1,0 +1,106 @@
+"""Reading the ``[response]`` section and payload/base points given as text."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexiso.errors import ConfigError, InputError
+from hexiso.io.config import SectionReader
+from hexiso.response.model import ResponseSettings
+
+__all__ = ["parse_point", "read_response_settings"]
+
+Array = NDArray[np.float64]
+
+
+def parse_point(text: Any, *, name: str, keywords: Mapping[str, Array | None]) -> Array | None:
+    """A point from a keyword (``"op"``, ``"com"``, ...) or three coordinates.
+
+    Parameters
+    ----------
+    text : str or (3,) sequence
+        A keyword of ``keywords`` or ``"x,y,z"`` (m) or a list of three numbers.
+    name : str
+        The field name for errors.
+    keywords : mapping
+        Keyword to point (None for the frame origin).
+
+    Returns
+    -------
+    (3,) ndarray or None
+    """
+    accepted = "one of " + ", ".join(keywords) + " or three coordinates x,y,z in m"
+    if isinstance(text, str):
+        key = text.strip().lower()
+        if key in keywords:
+            return keywords[key]
+        parts = key.split(",")
+    elif isinstance(text, Sequence):
+        parts = list(text)
+    else:
+        raise InputError(name, text, accepted)
+    if len(parts) != 3:
+        raise InputError(name, text, accepted)
+    try:
+        xyz = np.array([float(p) for p in parts])
+    except (TypeError, ValueError):
+        raise InputError(name, text, accepted) from None
+    if not np.all(np.isfinite(xyz)):
+        raise InputError(name, text, accepted)
+    return xyz
+
+
+def read_response_settings(r: SectionReader | None) -> ResponseSettings:
+    """Read ``[response]`` (None: the defaults); unknown keys raise.
+
+    Parameters
+    ----------
+    r : SectionReader or None
+        The ``[response]`` reader.
+
+    Returns
+    -------
+    ResponseSettings
+    """
+    d = ResponseSettings()
+    if r is None:
+        return d
+
+    def point(key: str, default: Any) -> str | tuple[float, ...]:
+        v = r.raw(key, default)
+        if isinstance(v, str):
+            return v
+        return tuple(float(x) for x in r.array(key, (3,), unit="m"))
+
+    out = ResponseSettings(
+        fmin_hz=r.number("fmin_hz", d.fmin_hz, minimum=0.0, strict=True, unit="Hz"),
+        fmax_hz=r.number("fmax_hz", d.fmax_hz, minimum=0.0, strict=True, unit="Hz"),
+        points=r.integer("points", d.points, minimum=2),
+        output_point=point("output_point", d.output_point),
+        base_point=point("base_point", d.base_point),
+        attenuation_hz=tuple(
+            _positive_list(
+                r.field("attenuation_hz"), r.raw("attenuation_hz", list(d.attenuation_hz))
+            )
+        ),
+    )
+    r.finish()
+    if not out.fmax_hz > out.fmin_hz:
+        raise ConfigError(
+            r.field("fmax_hz"), out.fmax_hz, f"a frequency > fmin_hz = {out.fmin_hz:g} Hz"
+        )
+    return out
+
+
+def _positive_list(name: str, value: Any) -> list[float]:
+    if not isinstance(value, list) or not all(
+        isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) and x > 0
+        for x in value
+    ):
+        raise ConfigError(name, value, "a list of frequencies > 0, Hz")
+    return [float(x) for x in value]

@@ -1,0 +1,184 @@
+"""The rigid-payload isolator as a coupled model, and the ``[response]`` settings.
+
+A rigid payload is a :class:`~hexiso.structure.superelement.Superelement` with no modes
+(:meth:`~hexiso.structure.superelement.Superelement.from_rigid`), mounted on the
+isolator by :meth:`~hexiso.structure.coupled.CoupledModel.isolated` like the flexible
+telescope: one model, one solve (:mod:`hexiso.response.solve`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from hexiso.core.geometry import Hexapod
+from hexiso.core.modal import DOF_NAMES
+from hexiso.core.payload import RigidPayload
+from hexiso.core.struts import StrutModel
+from hexiso.errors import InputError
+from hexiso.isolator.model import Design, Isolator
+from hexiso.response.frf import DEFAULT_ATTENUATION_HZ, FrequencyResponse
+from hexiso.response.solve import force_transmissibility, transmissibility
+from hexiso.response.statespace import StateOutput, StateSpaceModel, state_space
+from hexiso.structure.coupled import CoupledModel, point_transform
+from hexiso.structure.superelement import Superelement
+
+__all__ = ["IsolatorModel", "ResponseSettings", "model_from_design", "rigid_model"]
+
+
+class IsolatorModel(CoupledModel):
+    """A :class:`CoupledModel` with the solves as methods (``model.transmissibility(f)``).
+
+    The same fields, construction and numbers as :class:`CoupledModel`; the methods call
+    :func:`~hexiso.response.solve.transmissibility`,
+    :func:`~hexiso.response.solve.force_transmissibility` and
+    :func:`~hexiso.response.statespace.state_space`.
+    """
+
+    @classmethod
+    def of(cls, model: CoupledModel) -> IsolatorModel:
+        """The same model with the solve methods."""
+        if isinstance(model, IsolatorModel):
+            return model
+        return cls(
+            model.mass,
+            model.stiffness,
+            model.damping,
+            model.strut_jacobian,
+            model.base_jacobian,
+            model.struts,
+            model.output_matrix,
+            model.load_matrix,
+            model.output_labels,
+            model.description,
+            model.input_labels,
+        )
+
+    def transmissibility(self, frequencies_hz: ArrayLike) -> FrequencyResponse:
+        """See :func:`hexiso.response.solve.transmissibility`."""
+        return transmissibility(self, frequencies_hz)
+
+    def force_transmissibility(self, frequencies_hz: ArrayLike) -> FrequencyResponse:
+        """See :func:`hexiso.response.solve.force_transmissibility`."""
+        return force_transmissibility(self, frequencies_hz)
+
+    def state_space(self, output: StateOutput = "acceleration") -> StateSpaceModel:
+        """See :func:`hexiso.response.statespace.state_space`."""
+        return state_space(self, output)
+
+
+def _coordinates(point: ArrayLike | None) -> list[float]:
+    return [0.0, 0.0, 0.0] if point is None else list(map(float, np.asarray(point)))
+
+
+def rigid_model(
+    hexapod: Hexapod,
+    payload: RigidPayload,
+    struts: StrutModel,
+    *,
+    output_point: ArrayLike | None = None,
+    base_point: ArrayLike | None = None,
+) -> IsolatorModel:
+    """The rigid-payload isolator (coordinates: the twist of O_P).
+
+    Parameters
+    ----------
+    hexapod : Hexapod
+    payload : RigidPayload
+    struts : StrutModel
+        Used unchanged.
+    output_point : (3,) array_like, optional
+        The payload point whose motion is the output (and where loads act), in {P}, m;
+        O_P by default.
+    base_point : (3,) array_like, optional
+        The base point whose twist is the input (and where the base reaction is
+        reduced), in {B}, m; O_B by default.
+
+    Returns
+    -------
+    IsolatorModel
+        A :class:`CoupledModel` of the rigid payload's superelement (no modes).
+    """
+    desc = {
+        "output_point_in_P_m": _coordinates(output_point),
+        "base_point_in_B_m": _coordinates(base_point),
+        "strut_model": struts.describe(),
+    }
+    model = CoupledModel.isolated(
+        Superelement.from_rigid(payload),
+        Isolator(hexapod, struts),
+        point_transform(output_point),
+        base_point=base_point,
+        output_labels=DOF_NAMES,
+    )
+    return IsolatorModel.of(replace(model, description=desc))
+
+
+def _keyword(
+    name: str, value: ArrayLike | str | None, keywords: dict[str, ArrayLike | None]
+) -> ArrayLike | None:
+    if isinstance(value, str):
+        key = value.strip().lower()
+        if key not in keywords:
+            raise InputError(
+                name, value, "one of " + ", ".join(keywords) + " or three coordinates, m"
+            )
+        return keywords[key]
+    return value
+
+
+def model_from_design(
+    design: Design,
+    *,
+    output_point: ArrayLike | str | None = "op",
+    base_point: ArrayLike | str | None = "ob",
+    struts: StrutModel | None = None,
+) -> IsolatorModel:
+    """The rigid-payload model of a design (a design file is one).
+
+    Parameters
+    ----------
+    design : hexiso.isolator.model.Design
+    output_point : {"op", "com"} or (3,) array_like or None
+        O_P, the centre of mass or coordinates in {P}, m (text such as ``"x,y,z"`` is
+        read by :func:`hexiso.io.response.parse_point`).
+    base_point : "ob" or (3,) array_like or None
+        O_B or coordinates in {B}, m.
+    struts : StrutModel, optional
+        Overrides the design's strut model (else that one is used unchanged).
+    """
+    com = np.array(design.payload.center_of_mass, dtype=float)
+    op = _keyword("output_point", output_point, {"op": None, "com": com})
+    bp = _keyword("base_point", base_point, {"ob": None})
+    model = struts if struts is not None else design.struts
+    return rigid_model(design.hexapod, design.payload, model, output_point=op, base_point=bp)
+
+
+@dataclass(frozen=True)
+class ResponseSettings:
+    """The ``[response]`` section of a design file (all optional).
+
+    Read by :func:`hexiso.io.response.read_response_settings`.
+
+    Attributes
+    ----------
+    fmin_hz, fmax_hz : float
+        Grid limits, Hz (0.1 and 1000 by default).
+    points : int
+        Grid size (1000 by default).
+    output_point : str or tuple of float
+        ``"op"``, ``"com"`` or coordinates in {P}, m.
+    base_point : str or tuple of float
+        ``"ob"`` or coordinates in {B}, m.
+    attenuation_hz : tuple of float
+        Frequencies of the attenuation summary, Hz.
+    """
+
+    fmin_hz: float = 0.1
+    fmax_hz: float = 1000.0
+    points: int = 1000
+    output_point: str | tuple[float, ...] = "op"
+    base_point: str | tuple[float, ...] = "ob"
+    attenuation_hz: tuple[float, ...] = DEFAULT_ATTENUATION_HZ

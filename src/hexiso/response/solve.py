@@ -1,0 +1,314 @@
+"""The one frequency solve of a :class:`~hexiso.structure.coupled.CoupledModel`.
+
+Isolated model, base motion: ``(-omega^2 M + i omega C + K + J^T Z J) x = J^T Z J_B x_B``
+and ``y = R x``, so ``T = R D^-1 J^T Z J_B`` (docs/theory.md, section "Kinematics and
+dynamics"). It is the same ratio for displacement, velocity and acceleration. Two ways
+to solve it, chosen by the model's structure:
+
+- **Schur complement** for a Craig-Bampton payload with modes (unit modal mass,
+  diagonal modal stiffness and damping, coupled to the boundary through the mass only,
+  struts on the boundary DOF): the modal coordinates are eliminated exactly at each
+  frequency, a 6x6 solve per frequency whatever the number of modes;
+- **direct** otherwise (a rigid payload, any other structure): an (n, n) solve per
+  frequency, refused at a natural frequency of an undamped system.
+
+Hard-mounted model: the boundary follows the base, ``x_b = G x_B``, and the modes obey
+``(-omega^2 M_qq + i omega C_qq + K_qq) q = omega^2 M_qb x_b``.
+
+Force transmissibility (isolated): from loads ``F = L w`` to the reaction wrench on the
+base at the base point, ``T_F = J_B^T Z J D^-1 L``; with ``L = R^T`` it is the transpose
+of ``T`` (reciprocity).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hexiso.core.modal import DOF_NAMES
+from hexiso.errors import HexisoError, InputError
+from hexiso.response.frf import FrequencyResponse, ResponseKind
+from hexiso.response.grid import as_frequencies
+from hexiso.structure.coupled import CoupledModel, axis_labels
+
+__all__ = [
+    "RESONANCE_TOLERANCE",
+    "force_transmissibility",
+    "frequency_response",
+    "is_craig_bampton",
+    "transmissibility",
+]
+
+Array = NDArray[np.float64]
+CArray = NDArray[np.complex128]
+
+Method = Literal["auto", "direct"]
+
+#: Relative distance to an undamped natural frequency under which the response is
+#: refused (it is infinite there).
+RESONANCE_TOLERANCE = 1e-8
+
+
+def transmissibility(
+    model: CoupledModel, frequencies_hz: ArrayLike, *, method: Method = "auto"
+) -> FrequencyResponse:
+    """Motion transmissibility from base motion (at the base point) to the outputs.
+
+    Parameters
+    ----------
+    model : CoupledModel
+        Isolated or hard-mounted.
+    frequencies_hz : (N,) array_like
+        Frequencies, Hz (>= 0).
+    method : {"auto", "direct"}
+        ``auto``: the Schur complement for a Craig-Bampton payload on struts, the direct
+        solve otherwise (module docstring); ``direct``: always the (n, n) solve (for
+        verification).
+
+    Returns
+    -------
+    FrequencyResponse
+        ``values[k, i, j]``: output i per unit base motion j at frequency k, (N, p, 6)
+        (dimensionless for translation/translation and rotation/rotation, m/rad or
+        rad/m across). The same ratio for displacement and acceleration.
+
+    Raises
+    ------
+    InputError
+        For an undamped system evaluated at one of its natural frequencies.
+    """
+    return frequency_response(model, frequencies_hz, "base-motion", method=method)
+
+
+def force_transmissibility(model: CoupledModel, frequencies_hz: ArrayLike) -> FrequencyResponse:
+    """Force transmissibility from loads on the structure to the base reaction.
+
+    Parameters
+    ----------
+    model : CoupledModel
+        Isolated.
+    frequencies_hz : (N,) array_like
+        Frequencies, Hz (>= 0).
+
+    Returns
+    -------
+    FrequencyResponse
+        ``values[k, i, j]``: component i of the reaction wrench on the base at the base
+        point (N, N m) per unit load j (for a rigid payload: force/torque at the output
+        point, N, N m), with the base held fixed; (N, 6, q).
+    """
+    return frequency_response(model, frequencies_hz, "payload-force")
+
+
+def frequency_response(
+    model: CoupledModel,
+    frequencies_hz: ArrayLike,
+    kind: ResponseKind = "base-motion",
+    *,
+    method: Method = "auto",
+) -> FrequencyResponse:
+    """The frequency response of a coupled model, with its labels and evaluator.
+
+    Parameters
+    ----------
+    model : CoupledModel
+    frequencies_hz : (N,) array_like
+        Hz (>= 0).
+    kind : {"base-motion", "payload-force"}
+        See :func:`transmissibility` and :func:`force_transmissibility`.
+    method : {"auto", "direct"}
+        See :func:`transmissibility`.
+
+    Returns
+    -------
+    FrequencyResponse
+    """
+    f = as_frequencies(frequencies_hz)
+    if method not in ("auto", "direct"):
+        raise InputError("method", method, "auto or direct")
+    if kind == "base-motion":
+
+        def evaluate(fr: Array) -> CArray:
+            return _base_motion(model, fr, schur=method == "auto")
+
+        inputs, outputs = model.input_labels, model.output_labels
+    elif kind == "payload-force":
+
+        def evaluate(fr: Array) -> CArray:
+            return _force(model, fr)
+
+        inputs, outputs = axis_labels(model.loads.shape[1], "F"), DOF_NAMES
+    else:
+        raise InputError("kind", kind, "base-motion or payload-force")
+    return FrequencyResponse(
+        f,
+        evaluate(f),
+        kind,
+        input_labels=inputs,
+        output_labels=outputs,
+        undamped=model.is_undamped,
+        natural_frequencies_hz=model.natural_frequencies_hz(),
+        description=dict(model.description),
+        evaluator=evaluate,
+    )
+
+
+# ----------------------------------------------------------------------------- kernels
+def is_craig_bampton(M: Array, K: Array, C: Array) -> bool:
+    """Whether the matrices have the Craig-Bampton structure of the fast paths.
+
+    Identity modal mass, diagonal modal stiffness and damping, no boundary-modal
+    stiffness or damping coupling (the six boundary DOF first).
+    """
+    if M.shape[0] <= 6:
+        return True
+    scale = max(float(np.max(np.abs(K[6:, 6:]))), 1.0)
+    off = ~np.eye(M.shape[0] - 6, dtype=bool)
+    return bool(
+        np.allclose(M[6:, 6:], np.eye(M.shape[0] - 6), rtol=0, atol=1e-9)
+        and np.allclose(K[6:, 6:][off], 0.0, atol=1e-9 * scale)
+        and np.allclose(C[6:, 6:][off], 0.0, atol=1e-9 * scale)
+        and np.allclose(K[:6, 6:], 0.0, atol=1e-9 * scale)
+        and np.allclose(C[:6, 6:], 0.0, atol=1e-9 * scale)
+    )
+
+
+def _solve(D: CArray, rhs: CArray, f: Array) -> CArray:
+    """``D^-1 rhs`` per frequency, (N, n, m); refuses a singular or non-finite result."""
+    try:
+        X = np.linalg.solve(D, rhs)
+    except np.linalg.LinAlgError:
+        raise HexisoError(
+            "the dynamic stiffness is singular at one of the frequencies (an undamped "
+            "system at a natural frequency, or a structure that is not held by the "
+            "struts); add damping or change the frequencies"
+        ) from None
+    if not np.all(np.isfinite(X)):
+        bad = float(f[np.argmax(~np.all(np.isfinite(X), axis=(1, 2)))])
+        raise HexisoError(
+            f"the frequency response is not finite at {bad:.6g} Hz (an undamped system "
+            "at a natural frequency?); add damping or change the frequencies"
+        )
+    return np.asarray(X)
+
+
+def _modal_dynamic(model: CoupledModel, w: Array) -> CArray:
+    """Diagonal modal dynamic stiffness of a Craig-Bampton payload, (N, n_modes)."""
+    C, K = model.damping, model.stiffness
+    dq = -(w**2)[:, None] + 1j * w[:, None] * np.diag(C)[None, 6:] + np.diag(K)[None, 6:]
+    if np.any(dq == 0):
+        raise HexisoError(
+            "an undamped telescope mode falls on one of the frequencies; give the "
+            "telescope modal damping"
+        )
+    return np.asarray(dq)
+
+
+def _check_resonance(model: CoupledModel, f: Array) -> None:
+    if not model.is_undamped:
+        return
+    fn = model.natural_frequencies_hz()
+    fn = fn[fn > 0]
+    if fn.size == 0:
+        return
+    rel = np.abs(f[:, None] / fn[None, :] - 1.0)
+    hit = np.argwhere(rel < RESONANCE_TOLERANCE)
+    if hit.size:
+        i, j = hit[0]
+        raise InputError(
+            "frequencies_hz",
+            float(f[i]),
+            f"frequencies away from the natural frequencies of the undamped system "
+            f"(its response is infinite at {fn[j]:.6g} Hz); add strut damping or move "
+            "the frequency",
+        )
+
+
+def _dynamic(model: CoupledModel, J: Array, f: Array) -> tuple[CArray, CArray]:
+    """D = -w^2 M + i w C + K + J^T Z J (N, n, n) and J^T Z (N, n, 6) of an isolated model."""
+    assert model.struts is not None
+    w = 2 * np.pi * f
+    Z = model.struts.impedance(1j * w)  # (N, 6)
+    JtZ = J.T[None, :, :] * Z[:, None, :]  # (N, n, 6)
+    D = JtZ @ J
+    D += -(w**2)[:, None, None] * model.mass
+    if np.any(model.damping):
+        D += (1j * w)[:, None, None] * model.damping
+    if np.any(model.stiffness):
+        D += model.stiffness
+    return D, JtZ
+
+
+def _base_motion(model: CoupledModel, f: Array, *, schur: bool = True) -> CArray:
+    """Outputs per base motion, (N, p, 6): the Schur, direct or hard-mounted solve."""
+    J = model.strut_jacobian
+    if J is None:
+        return _hard_mounted(model, f)
+    M, K, C = model.mass, model.stiffness, model.damping
+    if schur and model.n_dof > 6 and is_craig_bampton(M, K, C) and not np.any(J[:, 6:]):
+        return _schur(model, J, f)
+    _check_resonance(model, f)
+    D, JtZ = _dynamic(model, J, f)
+    X = _solve(D, JtZ @ model.base_jacobian, f)
+    return np.asarray(model.output_matrix @ X)
+
+
+def _schur(model: CoupledModel, J: Array, f: Array) -> CArray:
+    """Base motion to outputs, modal coordinates eliminated exactly (Schur complement)."""
+    assert model.struts is not None
+    M, K, C = model.mass, model.stiffness, model.damping
+    w = 2 * np.pi * f
+    Z = model.struts.impedance(1j * w)  # (N, 6)
+    Jb = J[:, :6]
+    JtZ = Jb.T[None, :, :] * Z[:, None, :]  # (N, 6, 6)
+    Dbb = JtZ @ Jb - (w**2)[:, None, None] * M[:6, :6] + K[:6, :6]
+    if np.any(C[:6, :6]):
+        Dbb = Dbb + (1j * w)[:, None, None] * C[:6, :6]
+    rhs = JtZ @ model.base_jacobian
+    R = model.output_matrix
+    Mqb = M[6:, :6]
+    inv = 1.0 / _modal_dynamic(model, w)  # (N, n_modes)
+    # S = Dbb - w^4 Mbq diag(inv) Mqb
+    S = Dbb - (w**4)[:, None, None] * np.einsum("ib,ki,ic->kbc", Mqb, inv, Mqb)
+    xb = _solve(S, rhs, f)
+    q = (w**2)[:, None, None] * inv[:, :, None] * (Mqb[None] @ xb)
+    return np.asarray(R[:, :6] @ xb + R[:, 6:] @ q)
+
+
+def _hard_mounted(model: CoupledModel, f: Array) -> CArray:
+    """Base motion to outputs with the boundary moving with the base, (N, p, 6)."""
+    w = 2 * np.pi * f
+    G = model.base_jacobian
+    M, K, C = model.mass, model.stiffness, model.damping
+    R = model.output_matrix
+    out = np.broadcast_to(R[:, :6] @ G, (f.size, R.shape[0], 6)).astype(complex)
+    if M.shape[0] == 6:
+        return np.asarray(out)
+    rhs = (w**2)[:, None, None] * (M[6:, :6] @ G)[None, :, :]
+    q: CArray
+    if is_craig_bampton(M, K, C):
+        q = np.asarray(rhs / _modal_dynamic(model, w)[:, :, None], dtype=complex)
+    else:
+        D = np.asarray(
+            -(w**2)[:, None, None] * M[6:, 6:]
+            + (1j * w)[:, None, None] * C[6:, 6:]
+            + K[6:, 6:][None, :, :],
+            dtype=complex,
+        )
+        q = _solve(D, rhs.astype(complex), f)
+    return np.asarray(out + R[:, 6:] @ q)
+
+
+def _force(model: CoupledModel, f: Array) -> CArray:
+    """Base reaction per load, (N, 6, q), of an isolated model (direct solve)."""
+    J = model.strut_jacobian
+    if J is None:
+        raise InputError("model", model.mount, "an isolated model (on struts)")
+    _check_resonance(model, f)
+    D, JtZ = _dynamic(model, J, f)
+    L = model.loads
+    X = _solve(D, np.broadcast_to(L.astype(complex), (len(f), *L.shape)), f)
+    # Reaction on the base: J_B^T Z J X = (J^T Z J_B)^T X.
+    return np.asarray(np.swapaxes(JtZ @ model.base_jacobian, 1, 2) @ X)
