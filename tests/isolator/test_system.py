@@ -18,13 +18,17 @@ from hexiso.core.modal import subspace_angle
 TABLE5_HZ = [1.00, 1.00, 1.59, 2.34, 2.34, 2.90]
 
 
-def test_cubic_design_reproduces_table5_frequencies(cubic_system):
+def test_reference_payload_consistent_with_table5_frequencies(cubic_system):
+    """Consistency check, not a validation: the reference payload's mass properties are
+    derived from note Tables 4 and 5 (docs/theory.md, section "The reference payload"),
+    so the cubic design with it must give back the Table 5 frequencies."""
     f = cubic_system.modes().frequencies_hz
     np.testing.assert_allclose(f, TABLE5_HZ, atol=0.005)
 
 
 def test_cubic_design_stiffness_matrix_reference_values(cubic_system):
-    # equations.md section 6: the stiffness of the cubic design about O_P.
+    # docs/theory.md, section "The reference payload": the stiffness of the cubic
+    # design about O_P.
     K = cubic_system.stiffness_matrix()
     ref = {
         (0, 0): 1419.74,
@@ -40,10 +44,13 @@ def test_cubic_design_stiffness_matrix_reference_values(cubic_system):
     assert abs(K[1, 3]) == pytest.approx(89.372, rel=1e-4)
 
 
-def test_cubic_design_table5_mode_shape_couplings(cubic_system):
+def test_reference_payload_consistent_with_table5_mode_shape_couplings(cubic_system):
+    """Consistency check, not a validation: the reference payload is derived from note
+    Table 5 (docs/theory.md, section "The reference payload"), so the cubic design with
+    it must give back the Table 5 mode-shape couplings."""
     # Note Table 5: mode 1 [0, -0.13, 0, 1, 0.01, 0], mode 4 [0, 0.12, 0, 1, 0, 0]
-    # (equations.md section 6: about 0.13 m/rad in the first pair, 0.12 in the second).
-    # The pairs are degenerate, so compare the invariant translation/rotation ratio.
+    # (about 0.13 m/rad in the first pair, 0.12 in the second). The pairs are
+    # degenerate, so compare the invariant translation/rotation ratio.
     m = cubic_system.modes()
     U = m.shapes_eq15
     for pair, coupling in (((0, 1), 0.13), ((3, 4), 0.12)):
@@ -97,8 +104,9 @@ def test_stiffness_is_symmetric_positive_semidefinite(system):
 @settings(max_examples=60, deadline=None)
 @given(systems(), st.lists(st.floats(-0.3, 0.3), min_size=3, max_size=3))
 def test_reference_point_move_is_a_congruence(system, r):
-    # equations.md section 2: moving the reference point is a congruence transform of
-    # K, C and M: X_r = T^T X_P T, and the natural frequencies do not change.
+    # docs/theory.md, section "Kinematics and dynamics": moving the reference point is
+    # a congruence transform of K, C and M: X_r = T^T X_P T, and the natural frequencies
+    # do not change.
     r = np.array(r)
     T = np.eye(6)
     T[:3, 3:] = skew(r)  # v_P = v_r + w x (P - r) = v_r + skew(r) w  (P - r = -r)

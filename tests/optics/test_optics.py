@@ -1,5 +1,5 @@
-"""Line-of-sight sensitivity (note Eq. 19, equations.md section 8), rigid-body fit
-(section 7) and load cases (section 9)."""
+"""Line-of-sight sensitivity (note Eq. 19), rigid-body fit and load cases (docs/jitter.md,
+sections "From structure to line of sight" and "Load cases")."""
 
 from __future__ import annotations
 
@@ -34,7 +34,8 @@ def _rigid_motions(optics, rotation, translation=(0.0, 0.0, 0.0)):
 
 
 def test_first_order_coefficients(optics):
-    # equations.md section 8: M1 decenter m, M1 tilt 2f, M2 decenter 1 - m, M2 tilt 2q,
+    # docs/jitter.md, "From structure to line of sight": M1 decenter m, M1 tilt 2f,
+    # M2 decenter 1 - m, M2 tilt 2q,
     # detector decenter -1 (m = 4, f = 1.44 m, q = 0.44 m).
     L = first_order_sensitivity(optics)
     assert L[0, 0] == pytest.approx(4.0)
@@ -70,7 +71,7 @@ def test_nominal_image_on_axis(optics):
 
 @pytest.mark.parametrize("translation", [(1e-3, 0, 0), (0, -2e-3, 0), (1e-3, 1e-3, 5e-4)])
 def test_common_translation_does_not_move_image(optics, translation):
-    # equations.md section 8, first check.
+    # docs/jitter.md, "From structure to line of sight", first rigid-body check.
     T = _rigid_motions(optics, (0, 0, 0), translation)
     assert np.allclose(first_order_sensitivity(optics) @ T.ravel(), 0.0, atol=1e-15)
     np.testing.assert_allclose(trace_image(optics, T), 0.0, atol=1e-12)
@@ -78,7 +79,8 @@ def test_common_translation_does_not_move_image(optics, translation):
 
 @pytest.mark.parametrize("axis", [0, 1])
 def test_common_rotation_moves_image_by_efl_times_angle(optics, axis):
-    # equations.md section 8, second check: rotate everything by e about an axis normal to
+    # docs/jitter.md, "From structure to line of sight", second check: rotate
+    # everything by e about an axis normal to
     # the optical axis; the line of sight turns by e, the image moves by EFL * e.
     e = 1e-6
     rot = np.zeros(3)
@@ -140,7 +142,7 @@ def test_tributary_areas_sum_to_area():
 
 
 def test_note_load_cases():
-    # Note Table 3: 1 mg translations, angular cases at 1e-6 rad/s^2 (equations.md s. 9).
+    # Note Table 3: 1 mg translations, angular cases at 1e-6 rad/s^2 (docs/jitter.md, "Load cases").
     cases = note_load_cases()
     assert [c.name for c in cases] == ["tx", "ty", "tz", "rx", "ry", "rz"]
     assert cases[0].amplitude == pytest.approx(MILLI_G) == pytest.approx(9.80665e-3)

@@ -29,12 +29,13 @@ from hexiso.structure.superelement import Superelement
 
 K = 546.4  # N/m, note Table 1 (LDI design)
 HEX = Hexapod.symmetric(0.178, 0.200, 0.0, 120.0, 0.0951)  # note Table 1, first column
-INERTIA = [0.19728, 0.19728, 0.20323]  # equations.md section 6
+INERTIA = [0.19728, 0.19728, 0.20323]  # docs/theory.md, section "The reference payload"
 MASS = 14.233
 
 
 def h_star() -> float:
-    """Compliance-centre height of HEX (note Eq. 3, corrected in equations.md sec. 4)."""
+    """Compliance-centre height of HEX (note Eq. 3, corrected in docs/theory.md, section
+    "Closed forms and the corrections to the note")."""
     sys = IsolationSystem(HEX, RigidPayload(MASS, [0, 0, 0], INERTIA), K)
     h = sys.compliance_center_height
     assert h is not None

@@ -60,7 +60,9 @@ class IsolationSystem:
     def stiffness_matrix(
         self, reference_point: ArrayLike | None = None, pose: ArrayLike | None = None
     ) -> Array:
-        """K = J^T diag(k_i) J about a point (note Appendix, equations.md section 3).
+        """K = J^T diag(k_i) J about a point (note Appendix).
+
+        See docs/theory.md, section "Kinematics and dynamics".
 
         Parameters
         ----------

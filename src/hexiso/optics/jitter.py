@@ -90,7 +90,7 @@ class JitterSettings:
     translational_acceleration : float
         m/s^2 (1 mg).
     angular_acceleration : float
-        rad/s^2 (1e-6, equations.md section 9).
+        rad/s^2 (1e-6; docs/jitter.md, section "Load cases").
     strut_damping_ratio : float
         Damping ratio given to the lowest mode of an isolator design whose struts have
         no damping (the note gives none for its designs), see

@@ -1,4 +1,7 @@
-"""The note's base-motion load cases (Table 3, equations.md section 9) and frequency grids."""
+"""The note's base-motion load cases (Table 3) and frequency grids.
+
+See docs/jitter.md, section "Load cases".
+"""
 
 from __future__ import annotations
 
@@ -26,7 +29,7 @@ Array = NDArray[np.float64]
 LOAD_CASE_NAMES = ("tx", "ty", "tz", "rx", "ry", "rz")
 
 #: The default angular base acceleration, rad/s^2. The note prints "10^-6
-#: arcseconds^2" (garbled); equations.md section 9 takes 1e-6 rad/s^2.
+#: arcseconds^2" (garbled); docs/jitter.md, section "Load cases", takes 1e-6 rad/s^2.
 DEFAULT_ANGULAR_ACCELERATION = 1.0e-6
 
 

@@ -3,7 +3,8 @@
 The image motion on the detector is linear in the rigid-body motions of the optics:
 ``[dx, dy] = L_img T_optics`` with ``T_optics`` stacking the motions
 ``[Tx, Ty, Tz, Rx, Ry, Rz]`` of M1, M2 and the detector, each about its own vertex
-(equations.md section 8). This module gives L_img in two independent ways:
+(docs/jitter.md, section "From structure to line of sight"). This module gives L_img
+in two independent ways:
 
 - :func:`first_order_sensitivity`: the first-order (paraxial) coefficients from the
   prescription;
@@ -122,7 +123,9 @@ class CassegrainOptics:
 
 
 def first_order_sensitivity(optics: CassegrainOptics) -> Array:
-    """L_img from the first-order coefficients (equations.md section 8).
+    """L_img from the first-order coefficients.
+
+    See docs/jitter.md, section "From structure to line of sight".
 
     Parameters
     ----------

@@ -10,6 +10,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from hexiso.response.plots import axes_or_new, new_figure
+
 if TYPE_CHECKING:
     from hexiso.optics.coupled import LineOfSight
 
@@ -32,12 +34,6 @@ _PANEL_TITLES = {
     "tz": "e) translation along z",
     "rz": "f) rotation about z",
 }
-
-
-def _figure(**kwargs: Any) -> Any:
-    from matplotlib.figure import Figure
-
-    return Figure(**kwargs)
 
 
 def plot_los_panels(
@@ -71,59 +67,16 @@ def plot_los_panels(
     -------
     matplotlib.figure.Figure
     """
-    from matplotlib.ticker import LogLocator, NullLocator
-
     confs = list(configurations or los.configurations)
-    fig = _figure(figsize=(11.0, 11.5), layout="constrained")
+    fig = new_figure(figsize=(11.0, 11.5), layout="constrained")
     axes = fig.subplots(3, 2, sharex=True)
-    f = los.frequencies_hz
     get = los.los_arcsec if unit == "arcsec" else los.image_motion_um
     ylabel = "LOS (arcsec)" if unit == "arcsec" else "image motion (um)"
     top = max(float(np.max(get(c, k))) for c in cases for k in confs)
     lo = floor if floor is not None else top * 1e-9
     for ax, case in zip(axes.ravel(), cases, strict=False):
-        small = True
-        for k in confs:
-            y = get(case, k)
-            if np.max(y) > 10 * lo:
-                small = False
-            ax.loglog(f, np.maximum(y, lo), **CONFIGURATION_STYLES.get(k, {"label": k}))
-        if small:
-            ax.text(
-                0.5,
-                0.5,
-                "no line of sight (below the floor:\nsymmetry about the axis)",
-                transform=ax.transAxes,
-                ha="center",
-                va="center",
-                fontsize=9,
-            )
-        for label, fr in (annotate or {}).items():
-            ax.axvline(fr, color="0.6", lw=0.7, ls=(0, (2, 3)))
-            ax.text(
-                fr,
-                0.02,
-                f" {label}",
-                rotation=90,
-                transform=ax.get_xaxis_transform(),
-                fontsize=7,
-                color="0.35",
-                va="bottom",
-            )
-        amp = next((c for c in los.cases if c.name == case), None)
-        title = _PANEL_TITLES.get(case, case)
-        if amp is not None:
-            title += f" ({amp.amplitude:g} {amp.unit})"
-        ax.set_title(title, fontsize=10)
+        _los_panel(ax, los, case, [(k, get(case, k)) for k in confs], lo, annotate or {})
         ax.set_ylabel(ylabel)
-        ax.set_ylim(bottom=lo, top=None if not small else lo * 100)
-        # A few decades per tick: laying out hundreds of minor log ticks would cost
-        # seconds per figure and add nothing to a curve spanning ten decades.
-        ax.yaxis.set_major_locator(LogLocator(base=10.0, numticks=7))
-        ax.yaxis.set_minor_locator(NullLocator())
-        ax.xaxis.set_major_locator(LogLocator(base=10.0, numticks=6))
-        ax.xaxis.set_minor_locator(NullLocator())
-        ax.grid(True, which="major", lw=0.3, alpha=0.5)
     for ax in axes[-1]:
         ax.set_xlabel("frequency (Hz)")
     axes[0, 0].legend(fontsize=8, loc="lower left")
@@ -153,11 +106,7 @@ def plot_cumulative_jitter(
     -------
     (Figure, Axes)
     """
-    if ax is None:
-        fig = _figure(figsize=(7.5, 4.8), layout="constrained")
-        ax = fig.add_subplot()
-    else:
-        fig = ax.figure
+    fig, ax = axes_or_new(ax, (7.5, 4.8))
     for k, y in cumulative.items():
         ax.semilogx(frequencies_hz, y, **CONFIGURATION_STYLES.get(k, {"label": k}))
     if requirement is not None:
@@ -174,3 +123,57 @@ def plot_cumulative_jitter(
     ax.grid(True, which="both", lw=0.3, alpha=0.5)
     ax.legend(fontsize=8)
     return fig, ax
+
+
+def _los_panel(
+    ax: Any,
+    los: LineOfSight,
+    case: str,
+    curves: Sequence[tuple[str, np.ndarray]],
+    lo: float,
+    annotate: Mapping[str, float],
+) -> None:
+    """One panel of :func:`plot_los_panels`: the curves of one load case above ``lo``."""
+    from matplotlib.ticker import LogLocator, NullLocator
+
+    f = los.frequencies_hz
+    small = True
+    for k, y in curves:
+        if np.max(y) > 10 * lo:
+            small = False
+        ax.loglog(f, np.maximum(y, lo), **CONFIGURATION_STYLES.get(k, {"label": k}))
+    if small:
+        ax.text(
+            0.5,
+            0.5,
+            "no line of sight (below the floor:\nsymmetry about the axis)",
+            transform=ax.transAxes,
+            ha="center",
+            va="center",
+            fontsize=9,
+        )
+    for label, fr in annotate.items():
+        ax.axvline(fr, color="0.6", lw=0.7, ls=(0, (2, 3)))
+        ax.text(
+            fr,
+            0.02,
+            f" {label}",
+            rotation=90,
+            transform=ax.get_xaxis_transform(),
+            fontsize=7,
+            color="0.35",
+            va="bottom",
+        )
+    amp = next((c for c in los.cases if c.name == case), None)
+    title = _PANEL_TITLES.get(case, case)
+    if amp is not None:
+        title += f" ({amp.amplitude:g} {amp.unit})"
+    ax.set_title(title, fontsize=10)
+    ax.set_ylim(bottom=lo, top=None if not small else lo * 100)
+    # A few decades per tick: laying out hundreds of minor log ticks would cost
+    # seconds per figure and add nothing to a curve spanning ten decades.
+    ax.yaxis.set_major_locator(LogLocator(base=10.0, numticks=7))
+    ax.yaxis.set_minor_locator(NullLocator())
+    ax.xaxis.set_major_locator(LogLocator(base=10.0, numticks=6))
+    ax.xaxis.set_minor_locator(NullLocator())
+    ax.grid(True, which="major", lw=0.3, alpha=0.5)

@@ -1,4 +1,6 @@
-"""Rigid-body fit of an optical surface (note Eqs. 16-18, equations.md section 7).
+"""Rigid-body fit of an optical surface (note Eqs. 16-18).
+
+See docs/jitter.md, section "From structure to line of sight".
 
 With ``T = [Tx, Ty, Tz, Rx, Ry, Rz]`` about a reference point (the surface vertex) and
 node coordinates ``(x_i, y_i, z_i)`` relative to it, the fitted displacement of node i
@@ -27,7 +29,9 @@ Array = NDArray[np.float64]
 
 
 def rigid_body_basis(coordinates: ArrayLike, reference: ArrayLike | None = None) -> Array:
-    """The stacked A_i of equations.md section 7.
+    """The stacked A_i of the rigid-body fit.
+
+    See docs/jitter.md, section "From structure to line of sight".
 
     Parameters
     ----------

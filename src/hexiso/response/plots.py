@@ -12,16 +12,39 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
-    from hexiso.response import FrequencyResponse, RandomResponse, ResponseSummary
+    from hexiso.response.frf import FrequencyResponse, ResponseSummary
+    from hexiso.response.random import RandomResponse
 
-__all__ = ["plot_cumulative_rms", "plot_transmissibility", "plot_transmissibility_grid", "save_png"]
+__all__ = [
+    "axes_or_new",
+    "new_figure",
+    "plot_cumulative_rms",
+    "plot_transmissibility",
+    "plot_transmissibility_grid",
+    "save_png",
+]
 
 
-def _figure(**kwargs: Any) -> Any:
-    # A pyplot-free figure: no global state, any backend (PNG through Agg).
+def new_figure(**kwargs: Any) -> Any:
+    """A pyplot-free matplotlib Figure: no global state, any backend (PNG through Agg).
+
+    Parameters
+    ----------
+    **kwargs
+        Passed to ``matplotlib.figure.Figure`` (``figsize`` in inches, ``layout``, ...).
+    """
     from matplotlib.figure import Figure
 
     return Figure(**kwargs)
+
+
+def axes_or_new(ax: Any, figsize: tuple[float, float]) -> tuple[Any, Any]:
+    """``(ax.figure, ax)``, or a new constrained-layout figure of ``figsize`` (inches)
+    with one axes when ``ax`` is None."""
+    if ax is not None:
+        return ax.figure, ax
+    fig = new_figure(figsize=figsize, layout="constrained")
+    return fig, fig.add_subplot()
 
 
 def plot_transmissibility(
@@ -48,11 +71,7 @@ def plot_transmissibility(
     -------
     (Figure, Axes)
     """
-    if ax is None:
-        fig = _figure(figsize=(7.5, 5.0), layout="constrained")
-        ax = fig.add_subplot()
-    else:
-        fig = ax.figure
+    fig, ax = axes_or_new(ax, (7.5, 5.0))
     f = response.frequencies_hz
     diag = np.abs(response.diagonal())
     s = summary if summary is not None else response.summary()
@@ -87,7 +106,7 @@ def plot_transmissibility_grid(
     from matplotlib.ticker import LogLocator, NullLocator
 
     p, m = response.values.shape[1:]
-    fig = _figure(figsize=(2.0 * m, 1.6 * p))
+    fig = new_figure(figsize=(2.0 * m, 1.6 * p))
     axes = fig.subplots(p, m, sharex=True, squeeze=False)
     fig.subplots_adjust(left=0.07, right=0.99, bottom=0.05, top=0.92, wspace=0.35, hspace=0.3)
     f = response.frequencies_hz
@@ -133,11 +152,7 @@ def plot_cumulative_rms(
     -------
     (Figure, Axes)
     """
-    if ax is None:
-        fig = _figure(figsize=(7.5, 4.5), layout="constrained")
-        ax = fig.add_subplot()
-    else:
-        fig = ax.figure
+    fig, ax = axes_or_new(ax, (7.5, 4.5))
     f = random.frequencies_hz
     for j, name in enumerate(random.output_labels):
         if np.any(random.cumulative_rms[:, j] > 0):

@@ -235,13 +235,7 @@ def craig_bampton(
     Mr[6:, 6:] = np.eye(n)
     Mr = 0.5 * (Mr + Mr.T)
     Kr = 0.5 * (Kr + Kr.T)
-    recovery, coords, weights = {}, {}, {}
-    vd = model.assembly.vertex_dofs
-    for name, verts in model.node_sets.items():
-        rows = vd[verts].ravel()
-        recovery[name] = B[rows]
-        coords[name] = model.mesh.nodes[verts]
-        weights[name] = model.node_weights[name]
+    recovery, coords, weights = _node_sets(model, B)
     parts = tuple(model.energy_fractions(Phi).argmax(axis=1)) if n else ()
     names = tuple(model.mesh.part_names[int(p)] for p in parts)
     return Superelement(
@@ -254,3 +248,17 @@ def craig_bampton(
         cutoff_hz=float(cutoff_hz),
         part_of_mode=names,
     )
+
+
+def _node_sets(
+    model: Any, B: NDArray[np.float64]
+) -> tuple[dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]], dict[str, Any]]:
+    """Recovery matrices (3k, 6 + n), coordinates (k, 3) and weights (k,) per node set."""
+    recovery, coords, weights = {}, {}, {}
+    vd = model.assembly.vertex_dofs
+    for name, verts in model.node_sets.items():
+        rows = vd[verts].ravel()
+        recovery[name] = B[rows]
+        coords[name] = model.mesh.nodes[verts]
+        weights[name] = model.node_weights[name]
+    return recovery, coords, weights
