@@ -17,7 +17,7 @@ import numpy as np
 
 from hexiso.core.struts import DStrut, SpringDamper
 from hexiso.io.config import load_design
-from hexiso.response import frequency_grid, model_from_design
+from hexiso.response import frequency_grid, model_from_design, transmissibility
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
@@ -52,15 +52,15 @@ def main() -> None:
         ("d-strut", DStrut.fixed_point(710.0, 2.0, 1.59)),
     ):
         model = model_from_design(design, struts=struts)
-        fast = best_of(lambda m=model: m.transmissibility(f))
+        fast = best_of(lambda m=model: transmissibility(m, f))
         slow = best_of(lambda m=model: loop_reference(m, f), repeat=3)
-        diff = np.max(np.abs(model.transmissibility(f).values - loop_reference(model, f)))
+        diff = np.max(np.abs(transmissibility(model, f).values - loop_reference(model, f)))
         print(
             f"{name:14s} 2000 x 6x6: vectorised {fast * 1e3:7.2f} ms, per-frequency loop "
             f"{slow * 1e3:7.1f} ms, ratio {slow / fast:5.1f}x, max difference {diff:.1e}"
         )
     model = model_from_design(design, struts=DStrut.fixed_point(710.0, 2.0, 1.59))
-    resp = model.transmissibility(f)
+    resp = transmissibility(model, f)
     t = best_of(lambda: resp.summary(), repeat=3)
     print(f"summary (refined peaks, bisected isolation frequencies): {t * 1e3:.1f} ms")
 

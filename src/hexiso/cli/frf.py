@@ -12,7 +12,7 @@ from hexiso.cli.textout import format_table, to_json
 from hexiso.core.modal import DOF_NAMES
 from hexiso.errors import InputError
 from hexiso.io.config import load_design
-from hexiso.io.response import parse_point, read_response_settings
+from hexiso.io.response import parse_point, read_psd, read_response_settings
 from hexiso.response import (
     BasePSD,
     FrequencyResponse,
@@ -86,6 +86,33 @@ def _attenuation(text: str) -> tuple[float, ...]:
     return values
 
 
+def _psd(args: argparse.Namespace, design: Any) -> BasePSD | None:
+    """The base PSD of ``--psd`` or of the design's [psd] section (None without one)."""
+    if args.psd is not None:
+        return BasePSD.from_csv(args.psd)
+    reader = design.section("psd")
+    if reader is None:
+        return None
+    base = design.path.parent if design.path is not None else Path.cwd()
+    return read_psd(reader, base)
+
+
+def _points(args: argparse.Namespace, design: Any, settings: Any) -> tuple[Any, Any]:
+    """The payload and base points of the options or of [response], in m (None: O_P, O_B)."""
+    com = np.array(design.payload.center_of_mass, dtype=float)
+    output_point = parse_point(
+        settings.output_point if args.output_point is None else args.output_point,
+        name="output_point",
+        keywords={"op": None, "com": com},
+    )
+    base_point = parse_point(
+        settings.base_point if args.base_point is None else args.base_point,
+        name="base_point",
+        keywords={"ob": None},
+    )
+    return output_point, base_point
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso frf``."""
     design = load_design(args.file)
@@ -98,30 +125,13 @@ def run(args: argparse.Namespace) -> int:
     except InputError as exc:
         raise InputError(f"--{exc.field}", exc.value, exc.accepted) from None
     att = settings.attenuation_hz if args.attenuation is None else _attenuation(args.attenuation)
-    com = np.array(design.payload.center_of_mass, dtype=float)
-    output_point = parse_point(
-        settings.output_point if args.output_point is None else args.output_point,
-        name="output_point",
-        keywords={"op": None, "com": com},
-    )
-    base_point = parse_point(
-        settings.base_point if args.base_point is None else args.base_point,
-        name="base_point",
-        keywords={"ob": None},
-    )
+    output_point, base_point = _points(args, design, settings)
     model = model_from_design(design, output_point=output_point, base_point=base_point)
     solve = force_transmissibility if args.input == "payload-force" else transmissibility
     response = solve(model, f)
     summary = response.summary(att)
 
-    psd: BasePSD | None = None
-    if args.psd is not None:
-        psd = BasePSD.from_csv(args.psd)
-    elif design.section("psd") is not None:
-        base = design.path.parent if design.path is not None else Path.cwd()
-        reader = design.section("psd")
-        assert reader is not None
-        psd = BasePSD.from_section(reader, base)
+    psd = _psd(args, design)
     random = None
     if psd is not None and args.input == "base-motion":
         random = random_response(response, psd)

@@ -96,10 +96,10 @@ def default_optimal_design() -> Any:
 def _settings(args: argparse.Namespace, doc: dict[str, Any]) -> Any:
     """The [jitter] settings of the file with the command-line overrides."""
     from hexiso.io.config import SectionReader
-    from hexiso.optics.jitter import JitterSettings
+    from hexiso.io.jitter import read_jitter_settings
 
     jr = SectionReader("jitter", doc["jitter"]) if "jitter" in doc else None
-    settings = JitterSettings.from_section(jr)
+    settings = read_jitter_settings(jr)
     if args.fsm_bandwidth is not None:
         if not args.fsm_bandwidth >= 0:
             raise InputError("--fsm-bandwidth", args.fsm_bandwidth, "a frequency >= 0 Hz")
@@ -114,12 +114,12 @@ def _settings(args: argparse.Namespace, doc: dict[str, Any]) -> Any:
 def _psd(args: argparse.Namespace, doc: dict[str, Any], settings: Any) -> Any:
     """The [psd] of the file (None without one), checked to cover the analysis band."""
     from hexiso.io.config import SectionReader
-    from hexiso.response import BasePSD
+    from hexiso.io.response import read_psd
 
     if "psd" not in doc:
         return None
     base_dir = Path(args.file).resolve().parent if args.file else None
-    psd = BasePSD.from_section(SectionReader("psd", doc["psd"]), base_dir)
+    psd = read_psd(SectionReader("psd", doc["psd"]), base_dir)
     return psd.require_covers(settings.fmin_hz, settings.fmax_hz)
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -12,8 +13,9 @@ from numpy.typing import NDArray
 from hexiso.errors import ConfigError, InputError
 from hexiso.io.config import SectionReader
 from hexiso.response.model import ResponseSettings
+from hexiso.response.random import BasePSD
 
-__all__ = ["parse_point", "read_response_settings"]
+__all__ = ["parse_point", "read_psd", "read_response_settings"]
 
 Array = NDArray[np.float64]
 
@@ -104,3 +106,25 @@ def _positive_list(name: str, value: Any) -> list[float]:
     ):
         raise ConfigError(name, value, "a list of frequencies > 0, Hz")
     return [float(x) for x in value]
+
+
+def read_psd(r: SectionReader, base_dir: Path | None = None) -> BasePSD:
+    """Read a ``[psd]`` table: ``frequencies_hz`` and per-axis lists, or ``file`` (a CSV).
+
+    Parameters
+    ----------
+    r : SectionReader
+        The ``[psd]`` reader.
+    base_dir : Path, optional
+        Folder against which a relative ``file`` is resolved.
+
+    Returns
+    -------
+    BasePSD
+
+    Notes
+    -----
+    The key-by-key reading is still :meth:`BasePSD.from_section`, which
+    ``hexiso.study`` calls; it moves here once every caller uses this function.
+    """
+    return BasePSD.from_section(r, base_dir)
