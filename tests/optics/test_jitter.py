@@ -114,10 +114,12 @@ def test_schur_fast_path_equals_generic_solve(analysis):
         np.testing.assert_allclose(fast, slow, rtol=1e-9, atol=1e-12 * np.max(np.abs(slow)))
 
 
-def test_hard_mounted_and_isolated_are_one_model_class(analysis):
+def test_hard_mounted_and_isolated_are_one_model_class(analysis, isolators):
     # "No isolator" and the isolators are the same CoupledModel, solved by the same
     # function into the same labelled FrequencyResponse.
     assert {type(m) for m in analysis.models.values()} == {CoupledModel}
+    for name in ("optimal", "cubic"):  # the strut model of the design, not a rebuilt one
+        assert analysis.models[name].struts is isolators[name].struts
     assert analysis.models["none"].mount == "hard-mounted"
     assert analysis.models["optimal"].mount == analysis.models["cubic"].mount == "isolated"
     f = np.array([1.0, 50.0])
