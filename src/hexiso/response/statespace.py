@@ -144,6 +144,24 @@ def _relative_system(
     return A, B
 
 
+def _with_base_states(A: Array, B: Array, R: Array, T0: Array) -> tuple[Array, Array, Array]:
+    """A, B, C with the base displacement and velocity appended as 12 states.
+
+    The outputs are then the absolute ``R x = R (y + T0 x_B)``.
+    """
+    ns, n = A.shape[0], T0.shape[0]
+    A2 = np.zeros((ns + 12, ns + 12))
+    A2[:ns, :ns] = A
+    A2[ns : ns + 6, ns + 6 :] = np.eye(6)
+    B2 = np.zeros((ns + 12, 6))
+    B2[:ns] = B
+    B2[ns + 6 :] = np.eye(6)
+    C = np.zeros((R.shape[0], ns + 12))
+    C[:, :n] = R
+    C[:, ns : ns + 6] = R @ T0
+    return A2, B2, C
+
+
 def state_space(model: CoupledModel, output: StateOutput = "acceleration") -> StateSpaceModel:
     """State-space model of an isolated model from base acceleration (6 inputs) to outputs.
 
@@ -199,17 +217,7 @@ def state_space(model: CoupledModel, output: StateOutput = "acceleration") -> St
         C = np.zeros((p, A.shape[0]))
         C[:, :n] = R
     else:
-        ns = A.shape[0]
-        A2 = np.zeros((ns + 12, ns + 12))
-        A2[:ns, :ns] = A
-        A2[ns : ns + 6, ns + 6 :] = np.eye(6)
-        B2 = np.zeros((ns + 12, 6))
-        B2[:ns] = B
-        B2[ns + 6 :] = np.eye(6)
-        C = np.zeros((p, ns + 12))
-        C[:, :n] = R
-        C[:, ns : ns + 6] = R @ T0
-        A, B = A2, B2
+        A, B, C = _with_base_states(A, B, R, T0)
         labels = (
             labels + tuple(f"base_{c}" for c in DOF_NAMES) + tuple(f"dbase_{c}" for c in DOF_NAMES)
         )
