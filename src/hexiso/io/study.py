@@ -1,0 +1,372 @@
+"""The inputs of a study: the ``[study]`` settings and everything ``load_inputs`` validates.
+
+A study reads a design file once, before any work: its ``[hexapod]``, ``[struts]`` and
+``[payload]`` are the baseline design and the payload of the study, ``[study]`` the
+settings (:class:`StudySettings`), ``[telescope]`` the telescope, ``[jitter]`` the
+line of sight and ``[psd]`` the base-acceleration spectrum. :func:`load_inputs` turns
+them into one typed :class:`StudyInputs`; nothing after it reads a raw TOML dict.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hexiso.errors import ConfigError, InputError
+from hexiso.reference import NOTE_TABLE4, REFERENCE_PAYLOAD
+
+__all__ = [
+    "QUICK_JITTER_POINTS",
+    "QUICK_MESH_SIZE_MM",
+    "StudyInputs",
+    "StudySettings",
+    "builtin_baseline",
+    "is_reference_payload",
+    "is_table4",
+    "load_inputs",
+    "parse_settings",
+]
+
+#: Telescope mesh size of ``--quick``, mm.
+QUICK_MESH_SIZE_MM = 100.0
+#: Line-of-sight frequencies (before refinement) of ``--quick``.
+QUICK_JITTER_POINTS = 400
+
+
+@dataclass(frozen=True)
+class StudySettings:
+    """Settings of a study (the ``[study]`` section of a design file).
+
+    Attributes
+    ----------
+    quick : bool
+        Coarse telescope mesh, fewer frequencies and map points (for CI).
+    mesh_size_mm : float or None
+        Telescope element size, mm; None: the telescope's default (100 mm with quick).
+    frequency_points : int
+        Log-spaced frequencies of the transmissibility (1000; 300 with quick).
+    fmin_hz, fmax_hz : float
+        Frequency range, Hz (0.1 to 1000).
+    map_resolution : int
+        Design-map grid points per axis (101; 41 with quick).
+    strut_damping_ratio : float
+        Viscous strut damping for the transmissibility, as the damping ratio of the
+        lowest isolator mode (c = 2 zeta k / omega_1, stiffness-proportional, so mode i
+        gets zeta f_i / f_1). Default 0.05. A baseline design whose struts are already
+        dissipative keeps its own strut model.
+    attenuation_hz : tuple of float
+        Frequencies of the attenuation figures, Hz (3, 10, 30, 100).
+    telescope : bool
+        Run the telescope step.
+    telescope_modes : int
+        Elastic modes computed and tabulated (12).
+    jitter : bool
+        Run the line-of-sight step.
+    """
+
+    quick: bool = False
+    mesh_size_mm: float | None = None
+    frequency_points: int = 1000
+    fmin_hz: float = 0.1
+    fmax_hz: float = 1000.0
+    map_resolution: int = 101
+    strut_damping_ratio: float = 0.05
+    attenuation_hz: tuple[float, ...] = (3.0, 10.0, 30.0, 100.0)
+    telescope: bool = True
+    telescope_modes: int = 12
+    jitter: bool = True
+
+    @classmethod
+    def defaults(cls, quick: bool = False) -> StudySettings:
+        """The built-in settings (``quick``: the coarse CI settings)."""
+        if quick:
+            return cls(quick=True, frequency_points=300, map_resolution=41, telescope_modes=6)
+        return cls()
+
+    @property
+    def telescope_mesh_size_mm(self) -> float | None:
+        """The mesh size actually used, mm (None: the telescope design's own)."""
+        if self.mesh_size_mm is not None:
+            return self.mesh_size_mm
+        return QUICK_MESH_SIZE_MM if self.quick else None
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return {
+            "quick": self.quick,
+            "mesh_size_mm": self.telescope_mesh_size_mm,
+            "frequency_points": self.frequency_points,
+            "fmin_hz": self.fmin_hz,
+            "fmax_hz": self.fmax_hz,
+            "map_resolution": self.map_resolution,
+            "strut_damping_ratio": self.strut_damping_ratio,
+            "attenuation_hz": list(self.attenuation_hz),
+            "telescope": self.telescope,
+            "telescope_modes": self.telescope_modes,
+            "jitter": self.jitter,
+        }
+
+
+_SETTING_KEYS = (
+    "quick",
+    "mesh_size_mm",
+    "frequency_points",
+    "fmin_hz",
+    "fmax_hz",
+    "map_resolution",
+    "strut_damping_ratio",
+    "attenuation_hz",
+    "telescope",
+    "telescope_modes",
+    "jitter",
+)
+
+
+def parse_settings(
+    section: Any, *, quick: bool = False, mesh_size_mm: float | None = None
+) -> StudySettings:
+    """The ``[study]`` section, with the command-line overrides.
+
+    Parameters
+    ----------
+    section : SectionReader or None
+        The section (None: all defaults).
+    quick : bool
+        ``--quick``: start from the quick defaults (the section may still override).
+    mesh_size_mm : float, optional
+        ``--mesh-size``, mm; overrides ``study.mesh_size_mm``.
+
+    Raises
+    ------
+    ConfigError
+        Naming the key, its value and what is accepted.
+    """
+    if mesh_size_mm is not None and (
+        isinstance(mesh_size_mm, bool) or not math.isfinite(mesh_size_mm) or mesh_size_mm <= 0
+    ):
+        raise InputError("--mesh-size", mesh_size_mm, "an element size > 0, mm")
+    if section is not None and section.has("quick"):
+        quick = quick or section.boolean("quick")
+    base = StudySettings.defaults(quick)
+    if section is None:
+        return replace(base, mesh_size_mm=mesh_size_mm or base.mesh_size_mm)
+    r = section
+    values: dict[str, Any] = {}
+    if r.has("mesh_size_mm"):
+        values["mesh_size_mm"] = r.number("mesh_size_mm", minimum=0.0, strict=True, unit="mm")
+    if r.has("frequency_points"):
+        values["frequency_points"] = r.integer("frequency_points", minimum=10)
+    if r.has("fmin_hz"):
+        values["fmin_hz"] = r.number("fmin_hz", minimum=0.0, strict=True, unit="Hz")
+    if r.has("fmax_hz"):
+        values["fmax_hz"] = r.number("fmax_hz", minimum=0.0, strict=True, unit="Hz")
+    if r.has("map_resolution"):
+        values["map_resolution"] = r.integer("map_resolution", minimum=3)
+    if r.has("strut_damping_ratio"):
+        values["strut_damping_ratio"] = r.number(
+            "strut_damping_ratio", minimum=0.0, maximum=2.0, strict=True
+        )
+    if r.has("attenuation_hz"):
+        raw = r.raw("attenuation_hz")
+        ok = (
+            isinstance(raw, list)
+            and raw
+            and all(isinstance(v, int | float) and not isinstance(v, bool) and v > 0 for v in raw)
+        )
+        if not ok:
+            raise ConfigError(r.field("attenuation_hz"), raw, "a list of frequencies > 0, Hz")
+        values["attenuation_hz"] = tuple(float(v) for v in raw)
+    for key in ("telescope", "jitter"):
+        if r.has(key):
+            values[key] = r.boolean(key)
+    if r.has("telescope_modes"):
+        values["telescope_modes"] = r.integer("telescope_modes", minimum=1)
+        if values["telescope_modes"] > 100:
+            raise ConfigError(
+                r.field("telescope_modes"), values["telescope_modes"], "an integer <= 100"
+            )
+    r.finish()
+    if mesh_size_mm is not None:
+        values["mesh_size_mm"] = float(mesh_size_mm)
+    settings = replace(base, **values)
+    if not settings.fmin_hz < settings.fmax_hz:
+        raise ConfigError("study.fmax_hz", settings.fmax_hz, f"> fmin_hz = {settings.fmin_hz:g}")
+    return settings
+
+
+@dataclass(frozen=True, eq=False)
+class StudyInputs:
+    """The validated inputs of a study.
+
+    Attributes
+    ----------
+    settings : StudySettings
+    baseline : DesignFile
+        The comparison design (note Table 4, the cubic hexapod, by default) with the
+        payload of the study.
+    telescope_design : TelescopeDesign or None
+        The ``[telescope]`` section (the built-in telescope when absent); None when the
+        telescope step is off.
+    path : Path or None
+        The design file, or None for the built-in note settings.
+    jitter_settings : JitterSettings or None
+        The ``[jitter]`` section, validated (defaults when absent; fewer frequencies
+        with quick); None when the line-of-sight step is off.
+    psd : BasePSD or None
+        The ``[psd]`` base-acceleration PSD for the RMS jitter (None: the illustrative
+        default of :func:`default_base_psd`).
+    """
+
+    settings: StudySettings
+    baseline: Any
+    telescope_design: Any = None
+    path: Path | None = None
+    jitter_settings: Any = None
+    psd: Any = None
+
+    @property
+    def payload(self) -> Any:
+        """The payload of the study (RigidPayload)."""
+        return self.baseline.payload
+
+    @property
+    def is_note_setup(self) -> bool:
+        """Whether the baseline is note Table 4 with the reference payload."""
+        return is_table4(self.baseline) and is_reference_payload(self.payload)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        from hexiso.io.config import design_to_dict
+
+        b = self.baseline
+        return {
+            "file": None if self.path is None else str(self.path),
+            "baseline_design": design_to_dict(b.hexapod, b.payload, b.stiffness, b.damping),
+            "baseline_struts": b.struts.as_dict() if b.struts is not None else None,
+            "note_setup": self.is_note_setup,
+        }
+
+
+def is_table4(design: Any) -> bool:
+    """Whether a design is note Table 4 (the cubic hexapod, k = 710 N/m)."""
+    p = design.hexapod.parameters
+    if p is None:
+        return False
+    d = p.as_dict()
+    k = np.asarray(design.stiffness, float)
+    same = all(math.isclose(d[key], NOTE_TABLE4[key], abs_tol=1e-9) for key in d)
+    return bool(same and np.allclose(k, NOTE_TABLE4["stiffness"], rtol=1e-9))
+
+
+def is_reference_payload(payload: Any) -> bool:
+    """Whether a payload is the reference payload of the study (from note Table 5)."""
+    ref = REFERENCE_PAYLOAD
+    return bool(
+        math.isclose(payload.mass, ref["mass"], rel_tol=1e-9)
+        and np.allclose(payload.center_of_mass, ref["center_of_mass"], atol=1e-9)
+        and np.allclose(payload.inertia, np.diag(ref["inertia"]), atol=1e-9)
+    )
+
+
+def builtin_baseline() -> Any:
+    """Note Table 4 (cubic hexapod, k = 710 N/m, undamped) with the reference payload."""
+    from hexiso.reference import note_design
+
+    return note_design("cubic")
+
+
+def load_inputs(
+    path: str | os.PathLike[str] | None,
+    *,
+    quick: bool = False,
+    mesh_size_mm: float | None = None,
+) -> StudyInputs:
+    """Read and validate everything a study needs, before any work.
+
+    Parameters
+    ----------
+    path : path-like or None
+        A design file: its ``[hexapod]``, ``[struts]``, ``[payload]`` are the baseline
+        design and the payload of the study (the optimisations use that payload);
+        ``[study]`` the settings; ``[telescope]`` the telescope. None: the note's
+        settings (note Table 4 with the reference payload, the built-in telescope).
+    quick : bool
+        ``--quick``.
+    mesh_size_mm : float, optional
+        ``--mesh-size``, mm.
+
+    Returns
+    -------
+    StudyInputs
+
+    Raises
+    ------
+    ConfigError, InputError
+        With the same messages as the other commands.
+    """
+    from hexiso.io.config import load_design
+
+    if path is None:
+        baseline = builtin_baseline()
+        settings = parse_settings(None, quick=quick, mesh_size_mm=mesh_size_mm)
+        p = None
+        sections: dict[str, Any] = {}
+    else:
+        baseline = load_design(path)
+        settings = parse_settings(baseline.section("study"), quick=quick, mesh_size_mm=mesh_size_mm)
+        p = Path(path)
+        sections = dict(baseline.sections)
+    telescope_design = _telescope_design(settings, sections.get("telescope"))
+    jitter_settings = _jitter_settings(settings, sections.get("jitter"))
+    psd = None
+    if p is not None and "psd" in sections:
+        psd = _psd(sections["psd"], p.parent, jitter_settings)
+    return StudyInputs(settings, baseline, telescope_design, p, jitter_settings, psd)
+
+
+def _telescope_design(settings: StudySettings, section: Any) -> Any:
+    """The ``[telescope]`` section (the built-in telescope when absent); None when off."""
+    if not settings.telescope:
+        return None
+    from hexiso.telescope import design_from_mapping
+    from hexiso.telescope.design import TelescopeDesign
+
+    return TelescopeDesign() if section is None else design_from_mapping(dict(section))
+
+
+def _jitter_settings(settings: StudySettings, section: Any) -> Any:
+    """The ``[jitter]`` section, validated (fewer frequencies with quick); None when off."""
+    if not settings.jitter:
+        return None
+    from hexiso.io.config import SectionReader
+    from hexiso.optics.jitter import JitterSettings
+
+    js = JitterSettings.from_section(None if section is None else SectionReader("jitter", section))
+    if settings.quick and (section is None or "points" not in section):
+        js = replace(js, points=QUICK_JITTER_POINTS)
+    return js
+
+
+def _psd(section: Any, folder: Path, jitter_settings: Any) -> Any:
+    """The ``[psd]`` section; it must cover the line-of-sight band.
+
+    The coverage check is the study's copy of the one in :mod:`hexiso.optics.jitter` and
+    ``hexiso jitter`` (to be folded into one).
+    """
+    from hexiso.io.config import SectionReader
+    from hexiso.response import BasePSD
+
+    psd = BasePSD.from_section(SectionReader("psd", section), folder)
+    js = jitter_settings
+    if js is not None and not psd.covers(js.fmin_hz, js.fmax_hz):
+        raise InputError(
+            "psd.frequencies_hz",
+            [float(psd.frequencies_hz[0]), float(psd.frequencies_hz[-1])],
+            f"a table that covers the analysis range {js.fmin_hz:g} to {js.fmax_hz:g} Hz",
+        )
+    return psd

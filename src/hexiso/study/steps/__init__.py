@@ -1,0 +1,64 @@
+"""The steps of the note's study, one module each; :func:`default_steps` lists them."""
+
+from __future__ import annotations
+
+from hexiso.study.runner import Step
+from hexiso.study.steps.cubic import CubicResult, cubic_step
+from hexiso.study.steps.jitter import JitterResult, jitter_step
+from hexiso.study.steps.optimisation import OptimisationResult, optimisation_step
+from hexiso.study.steps.summary import SummaryResult, summary_step
+from hexiso.study.steps.telescope import TelescopeResult, telescope_step
+from hexiso.study.steps.transmissibility import TransmissibilityResult, transmissibility_step
+
+__all__ = [
+    "CubicResult",
+    "JitterResult",
+    "OptimisationResult",
+    "SummaryResult",
+    "TelescopeResult",
+    "TransmissibilityResult",
+    "cubic_step",
+    "default_steps",
+    "jitter_step",
+    "optimisation_step",
+    "summary_step",
+    "telescope_step",
+    "transmissibility_step",
+]
+
+
+def default_steps() -> tuple[Step, ...]:
+    """The steps of the note's study, in order (see :mod:`hexiso.study`)."""
+    return (
+        Step("telescope", "The telescope finite-element model", telescope_step),
+        Step(
+            "cubic",
+            "The cubic hexapod of note Table 4 against note Table 5",
+            cubic_step,
+        ),
+        Step(
+            "optimisation",
+            "The two optimisations against note Tables 1 and 2",
+            optimisation_step,
+            uses=("cubic",),
+        ),
+        Step(
+            "transmissibility",
+            "Isolator transmissibility: the adopted and the cubic design",
+            transmissibility_step,
+            uses=("optimisation",),
+        ),
+        Step(
+            "jitter",
+            "Line of sight with and without the isolator (note Fig. 5)",
+            jitter_step,
+            needs=("telescope",),
+            uses=("optimisation",),
+        ),
+        Step(
+            "summary",
+            "Summary: what improved, by how much, over which band",
+            summary_step,
+            uses=("cubic", "optimisation", "transmissibility"),
+        ),
+    )

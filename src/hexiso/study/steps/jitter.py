@@ -1,0 +1,142 @@
+"""Step ``jitter``: the line of sight of note Fig. 5, the FSM curve and the RMS jitter."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexiso.study.runner import Skipped, StepContext
+from hexiso.study.steps.optimisation import (
+    ADOPTED_PROBLEM,
+    OptimisationResult,
+    adopted_design,
+    note_problem,
+)
+from hexiso.study.steps.telescope import TelescopeResult
+
+__all__ = ["JitterResult", "jitter_step"]
+
+
+@dataclass(frozen=True, eq=False)
+class JitterResult:
+    """The line of sight of the telescope on the adopted and the baseline isolator.
+
+    Attributes
+    ----------
+    settings : JitterSettings
+        The ``[jitter]`` settings used.
+    superelement : Superelement
+        The telescope's Craig-Bampton reduction.
+    isolators : dict of str to Isolator
+        ``optimal`` (the adopted design) and ``cubic`` (the baseline), damped.
+    los : LineOfSight
+        The six load cases of note Table 3 in every configuration.
+    random : RandomJitter
+        The RMS jitter for ``psd``.
+    psd_from_file : bool
+        Whether the PSD is the design file's ``[psd]`` (else the illustrative default).
+    isolator_modes_hz : dict of str to ndarray, Hz
+        The coupled isolator modes with the flexible telescope, per isolator.
+    sensitivity : dict
+        The optical sensitivity (note Eq. 19), JSON-ready.
+    state_space_states : int
+        States of the ``optimal`` state-space model.
+    adopted_source : str
+        ``"optimisation"`` (the optimisation step's result) or ``"own"`` (the note-di
+        optimum computed by this step).
+    """
+
+    settings: Any
+    superelement: Any
+    isolators: dict[str, Any]
+    los: Any
+    random: Any
+    psd_from_file: bool
+    isolator_modes_hz: dict[str, NDArray[np.float64]]
+    sensitivity: dict[str, Any]
+    state_space_states: int
+    adopted_source: str
+
+    @property
+    def first_mode(self) -> tuple[float, str]:
+        """The first fixed-interface telescope mode: (Hz, part); (nan, "") without modes."""
+        se = self.superelement
+        if not se.n_modes:
+            return float("nan"), ""
+        return float(se.modal_frequencies_hz[0]), str(se.part_of_mode[0])
+
+
+def _adopted(ctx: StepContext, optimisation: OptimisationResult | None) -> tuple[Any, str]:
+    """The adopted design: the optimisation step's, else the note-di optimum computed here.
+
+    The fallback solves the same problem as the optimisation step (and as ``hexiso
+    jitter``'s default isolator) for the study's payload, so the line of sight does not
+    depend on whether the optimisation step ran.
+    """
+    if optimisation is not None:
+        return optimisation.adopted_design, "optimisation"
+    from hexiso.design import optimize
+
+    ctx.say(f"optimising {ADOPTED_PROBLEM} (no optimisation step in this study)")
+    with ctx.timer(f"{ADOPTED_PROBLEM} search"):
+        result = optimize(note_problem(ADOPTED_PROBLEM, ctx.inputs.payload))
+    return adopted_design(result), "own"
+
+
+def jitter_step(
+    ctx: StepContext,
+    telescope: TelescopeResult | Skipped,
+    optimisation: OptimisationResult | None = None,
+) -> JitterResult | Skipped:
+    """The telescope superelement on the adopted, the baseline and no isolator.
+
+    Parameters
+    ----------
+    ctx : StepContext
+    telescope : TelescopeResult or Skipped
+        The telescope step (required: the superelement is reduced from its model).
+    optimisation : OptimisationResult, optional
+        Gives the adopted (``optimal``) isolator. Fallback without it: the note-di
+        optimum for the study's payload, computed by this step.
+    """
+    if not ctx.settings.jitter:
+        return Skipped("The line-of-sight step is off (`study.jitter = false`).")
+    if isinstance(telescope, Skipped):
+        return Skipped(
+            "The line-of-sight step needs the telescope step (`study.telescope = true`)."
+        )
+    from hexiso.optics.jitter import analysis_from_telescope
+    from hexiso.response import default_base_psd
+    from hexiso.structure.superelement import Superelement
+
+    js = ctx.inputs.jitter_settings
+    with ctx.timer("Craig-Bampton reduction"):
+        ctx.say("Craig-Bampton reduction of the telescope")
+        se = Superelement.from_telescope(telescope.model, progress=ctx.say)
+    design, source = _adopted(ctx, optimisation)
+    iso = {
+        "optimal": design.isolator(js.strut_damping_ratio),
+        "cubic": ctx.inputs.baseline.isolator(js.strut_damping_ratio),
+    }
+    with ctx.timer("line of sight"):
+        ctx.say("line of sight: 6 load cases, 4 configurations")
+        analysis = analysis_from_telescope(ctx.inputs.telescope_design, se, iso, js)
+        los = analysis.run()
+    psd = ctx.inputs.psd if ctx.inputs.psd is not None else default_base_psd(js.fmin_hz, js.fmax_hz)
+    with ctx.timer("RMS jitter"):
+        rnd = analysis.random(psd, los.frequencies_hz)
+    return JitterResult(
+        js,
+        se,
+        iso,
+        los,
+        rnd,
+        ctx.inputs.psd is not None,
+        {k: np.asarray(analysis.isolator_modes_hz(k)) for k in iso},
+        analysis.sensitivity_dict(),
+        analysis.state_space("optimal").n_states,
+        source,
+    )

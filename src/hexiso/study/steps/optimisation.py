@@ -1,0 +1,144 @@
+"""Step ``optimisation``: the note's problems ``note-ldi`` and ``note-di``, their maps."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexiso.study.runner import StepContext
+from hexiso.study.steps.cubic import CubicResult
+
+__all__ = [
+    "ADOPTED_PROBLEM",
+    "DesignMapResult",
+    "OptimisationResult",
+    "adopted_design",
+    "note_problem",
+    "optimisation_step",
+]
+
+#: The problem whose optimum the note adopts.
+ADOPTED_PROBLEM = "note-di"
+
+
+@dataclass(frozen=True, eq=False)
+class DesignMapResult:
+    """A design map of a problem: kappa over two of its reduced variables.
+
+    Attributes
+    ----------
+    map : DesignMap
+    problem : DesignProblem
+        The problem it maps.
+    """
+
+    map: Any
+    problem: Any
+
+
+@dataclass(frozen=True, eq=False)
+class OptimisationResult:
+    """The optima of the note's problems and the note's own Table 1 designs.
+
+    Attributes
+    ----------
+    payload : RigidPayload
+        The payload of the study.
+    optima : dict of str to DesignResult
+        The global optimum of each problem (``note-ldi``, ``note-di``).
+    note_designs : dict of str to ModesReport
+        The modes of the note's Table 1 design of each problem, with this payload.
+    maps : dict of str to DesignMapResult
+        The design map of each problem with two or more geometric variables.
+    adopted_design : Design
+        The ``note-di`` optimum as a design (undamped spring-damper struts).
+    baseline_hz : (6,) ndarray or None, Hz
+        The baseline's frequencies when the ``cubic`` step ran (for the spectra figure).
+    """
+
+    payload: Any
+    optima: dict[str, Any]
+    note_designs: dict[str, Any]
+    maps: dict[str, DesignMapResult]
+    adopted_design: Any
+    baseline_hz: NDArray[np.float64] | None
+
+    @property
+    def adopted(self) -> Any:
+        """The DesignResult of the adopted design (the ``note-di`` optimum)."""
+        return self.optima[ADOPTED_PROBLEM]
+
+
+def note_problem(name: str, payload: Any) -> Any:
+    """The note's problem ``name`` (a preset) for ``payload``, started at note Table 1."""
+    from hexiso.design import NOTE_TABLE1, preset
+
+    return preset(name, payload, {**NOTE_TABLE1[name], "payload_offset": 0.0})
+
+
+def adopted_design(result: Any) -> Any:
+    """A DesignResult as a :class:`~hexiso.isolator.model.Design` (undamped struts)."""
+    from hexiso.core.struts import SpringDamper
+    from hexiso.isolator.model import Design
+
+    return Design(result.hexapod, result.payload, SpringDamper(result.stiffness))
+
+
+def _note_table1_report(name: str, payload: Any) -> Any:
+    """The modes of the note's Table 1 design of problem ``name`` with ``payload``."""
+    from hexiso.core.geometry import Hexapod
+    from hexiso.design import NOTE_TABLE1
+    from hexiso.isolator.analysis import modes_report
+    from hexiso.isolator.system import IsolationSystem
+
+    t1 = NOTE_TABLE1[name]
+    hexapod = Hexapod.symmetric(
+        t1["payload_radius"],
+        t1["base_radius"],
+        t1["payload_pair_angle_deg"],
+        t1["base_pair_angle_deg"],
+        t1["height"],
+    )
+    return modes_report(IsolationSystem(hexapod, payload, np.full(6, t1["stiffness"])))
+
+
+def optimisation_step(ctx: StepContext, cubic: CubicResult | None = None) -> OptimisationResult:
+    """Solve ``note-ldi`` and ``note-di`` for the study's payload and map them.
+
+    Parameters
+    ----------
+    ctx : StepContext
+    cubic : CubicResult, optional
+        The baseline's modes, shown beside the optima (the ``cubic`` step, when it ran).
+    """
+    from hexiso.design import PRESETS, optimize
+    from hexiso.design.maps import design_map
+
+    payload = ctx.inputs.payload
+    optima: dict[str, Any] = {}
+    note_reps: dict[str, Any] = {}
+    maps: dict[str, DesignMapResult] = {}
+    for name in PRESETS:
+        ctx.say(f"optimising {name} (global search and certificate)")
+        problem = note_problem(name, payload)
+        with ctx.timer(f"{name} search"):
+            optima[name] = optimize(problem)
+        note_reps[name] = _note_table1_report(name, payload)
+        geo = [v for v in problem.plan().reduced if v != "stiffness"]
+        if len(geo) >= 2:
+            with ctx.timer(f"{name} map"):
+                m = design_map(
+                    problem, geo[0], geo[1], optima[name].design, ctx.settings.map_resolution
+                )
+            maps[name] = DesignMapResult(m, problem)
+    return OptimisationResult(
+        payload,
+        optima,
+        note_reps,
+        maps,
+        adopted_design(optima[ADOPTED_PROBLEM]),
+        None if cubic is None else cubic.frequencies_hz,
+    )

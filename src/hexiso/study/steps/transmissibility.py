@@ -1,0 +1,146 @@
+"""Step ``transmissibility``: base motion at O_B to payload motion at O_P, two designs."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexiso.study.runner import StepContext
+from hexiso.study.steps.optimisation import OptimisationResult
+
+__all__ = [
+    "BAND_MARGIN_DB",
+    "DOF",
+    "TransmissibilityResult",
+    "intervals",
+    "transmissibility_step",
+]
+
+#: Smallest difference of two transmissibilities counted as better or worse, dB.
+BAND_MARGIN_DB = 1.0
+#: The DOF order of the responses.
+DOF = ("x", "y", "z", "rx", "ry", "rz")
+
+
+@dataclass(frozen=True, eq=False)
+class TransmissibilityResult:
+    """The transmissibility of the adopted and the baseline (``cubic``) design.
+
+    Attributes
+    ----------
+    frequencies_hz : (n,) ndarray, Hz
+    damping_ratio : float
+        zeta of the lowest mode given to undamped struts.
+    struts : dict of str to StrutModel
+        The damped strut models, by label (``adopted``, ``cubic``).
+    responses : dict of str to FrequencyResponse
+        The transmissibility (6, 6) per frequency, by label.
+    summaries : dict of str to TransmissibilitySummary
+        Peaks, isolation frequency, attenuation at ``attenuation_hz``, by label.
+    lower_hz, higher_hz : dict of str to list of [float, float]
+        Per DOF: frequency bands (Hz) where the adopted design transmits at least
+        ``BAND_MARGIN_DB`` less (more) than the baseline; empty without the adopted one.
+    baseline_is_table4 : bool
+    """
+
+    frequencies_hz: NDArray[np.float64]
+    damping_ratio: float
+    struts: dict[str, Any]
+    responses: dict[str, Any]
+    summaries: dict[str, Any]
+    lower_hz: dict[str, list[list[float]]]
+    higher_hz: dict[str, list[list[float]]]
+    baseline_is_table4: bool
+
+
+def intervals(f: NDArray[np.float64], mask: NDArray[np.bool_]) -> list[list[float]]:
+    """Contiguous runs of ``mask`` as [f_start, f_end] pairs, Hz.
+
+    Parameters
+    ----------
+    f : (n,) ndarray, Hz
+    mask : (n,) bool ndarray
+    """
+    out: list[list[float]] = []
+    start = None
+    for i, v in enumerate(mask):
+        if v and start is None:
+            start = i
+        if not v and start is not None:
+            out.append([float(f[start]), float(f[i - 1])])
+            start = None
+    if start is not None:
+        out.append([float(f[start]), float(f[-1])])
+    return out
+
+
+def _bands(f: NDArray[np.float64], responses: dict[str, Any]) -> tuple[dict, dict]:
+    """Bands where the adopted design transmits at least 1 dB less (more) than the cubic."""
+    lower: dict[str, list[list[float]]] = {}
+    higher: dict[str, list[list[float]]] = {}
+    if "adopted" in responses:
+        da = np.abs(responses["adopted"].diagonal())
+        dc = np.abs(responses["cubic"].diagonal())
+        margin = 10 ** (BAND_MARGIN_DB / 20)
+        for j, dof in enumerate(DOF):
+            lower[dof] = intervals(f, da[:, j] * margin < dc[:, j])
+            higher[dof] = intervals(f, da[:, j] > dc[:, j] * margin)
+    return lower, higher
+
+
+def transmissibility_step(
+    ctx: StepContext, optimisation: OptimisationResult | None = None
+) -> TransmissibilityResult:
+    """Transmissibility of the adopted (note-di optimum) and the baseline design.
+
+    Parameters
+    ----------
+    ctx : StepContext
+    optimisation : OptimisationResult, optional
+        Gives the adopted design; without it only the baseline is computed.
+
+    Notes
+    -----
+    Undamped struts get :func:`hexiso.isolator.model.modal_damping` with
+    ``study.strut_damping_ratio`` at the lowest mode; the baseline keeps its own
+    dissipative struts.
+    """
+    from hexiso.core.struts import SpringDamper
+    from hexiso.isolator.analysis import modes_report
+    from hexiso.isolator.model import modal_damping
+    from hexiso.isolator.system import IsolationSystem
+    from hexiso.io.study import is_table4
+    from hexiso.response import frequency_grid, rigid_model
+
+    s = ctx.settings
+    f = frequency_grid(s.fmin_hz, s.fmax_hz, s.frequency_points)
+    designs: dict[str, tuple[Any, Any, Any]] = {}
+    if optimisation is not None:
+        a = optimisation.adopted
+        designs["adopted"] = (a.hexapod, a.payload, a.stiffness)
+    b = ctx.inputs.baseline
+    designs["cubic"] = (b.hexapod, b.payload, b.stiffness)
+    zeta = s.strut_damping_ratio
+    responses: dict[str, Any] = {}
+    summaries: dict[str, Any] = {}
+    struts_used: dict[str, Any] = {}
+    for label, (hexapod, payload, k) in designs.items():
+        ctx.say(f"transmissibility of the {label} design ({f.size} frequencies)")
+        fn = modes_report(IsolationSystem(hexapod, payload, k)).modes.frequencies_hz
+        own = b.struts if label == "cubic" else None
+        struts = modal_damping(
+            own if own is not None else SpringDamper(k), 2 * math.pi * float(np.min(fn)), zeta
+        )
+        struts_used[label] = struts
+        with ctx.timer(f"{label} response"):
+            T = rigid_model(hexapod, payload, struts).transmissibility(f)
+            summaries[label] = T.summary(s.attenuation_hz)
+        responses[label] = T
+    lower, higher = _bands(f, responses)
+    return TransmissibilityResult(
+        f, zeta, struts_used, responses, summaries, lower, higher, is_table4(b)
+    )
