@@ -46,8 +46,9 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso study``."""
     from hexiso.cli.textout import to_json
-    from hexiso.report import check_output_dir, write_report
-    from hexiso.study import load_inputs, run_study
+    from hexiso.io.study import load_inputs
+    from hexiso.report import check_output_dir, present_study, write_report
+    from hexiso.study import run_study
 
     t_start = time.perf_counter()
     # Everything that can be wrong with the input is found before any work starts.
@@ -61,16 +62,18 @@ def run(args: argparse.Namespace) -> int:
     if not args.json:
         progress("report", f"writing {out}")
     t_write = time.perf_counter()
-    write_report(study, out, force=args.force)
+    report = present_study(study)
+    write_report(report, out, force=args.force)
     t_write = time.perf_counter() - t_write
-    failed = study.failed_checks()
+    failed = report.failed_checks()
     if args.json:
-        print(to_json({**study.as_dict(), "report": str(out)}))
+        print(to_json({**report.as_dict(), "report": str(out)}))
         return 0
     print(f"hexiso study: report in {out}/ ({time.perf_counter() - t_start:.1f} s)")
     print(f"  open {out / 'report.html'} (self-contained) or read {out / 'report.md'}")
-    for rec in study.records:
-        status = "skipped" if rec.result.status == "skipped" else f"{rec.seconds:6.1f} s"
+    for step in report.steps:
+        rec = step.record
+        status = "skipped" if step.presentation.status == "skipped" else f"{rec.seconds:6.1f} s"
         print(f"  {rec.step.name:18s} {status}")
     print(f"  {'report':18s} {t_write:6.1f} s")
     if failed:
@@ -78,5 +81,5 @@ def run(args: argparse.Namespace) -> int:
         for step, c in failed:
             print(f"    {step}: {c.name} ({c.detail})")
     else:
-        print(f"  all {len(study.checks())} checks met")
+        print(f"  all {len(report.checks())} checks met")
     return 0

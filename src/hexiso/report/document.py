@@ -1,0 +1,250 @@
+"""The document model of the report: what a presenter makes of a step result.
+
+A :class:`Presentation` holds what the report shows of one step: paragraphs, tables
+(:class:`Table`), figures (:class:`FigureItem`), extra files (:class:`ExtraFile`),
+checks (:class:`Check`), highlights for the summary and the numbers of ``results.json``.
+The writers lay presentations out as blocks (:class:`Heading`, :class:`Paragraph`,
+:class:`Bullets`, :class:`TableBlock`, :class:`FigureBlock`) and render them.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+__all__ = [
+    "Block",
+    "Bullets",
+    "Check",
+    "ExtraFile",
+    "FigureBlock",
+    "FigureItem",
+    "Heading",
+    "Paragraph",
+    "Presentation",
+    "Table",
+    "TableBlock",
+    "paragraph_blocks",
+    "slug",
+    "table_caption",
+]
+
+@dataclass(frozen=True)
+class Table:
+    """A table of the report (also written as CSV).
+
+    Attributes
+    ----------
+    key : str
+        File stem of the CSV (``tables/<key>.csv``); unique within the study.
+    title : str
+        States the configuration (design, payload, model).
+    headers : tuple of str
+        Column headers.
+    rows : tuple of tuple
+        Cells, formatted for display (str) or plain numbers.
+    units : str
+        The units of the table's numbers.
+    source : str
+        The published table or figure it is compared with (``"note Table 5"``), or "".
+    note : str
+        A remark printed under the table.
+    """
+
+    key: str
+    title: str
+    headers: tuple[str, ...]
+    rows: tuple[tuple[Any, ...], ...]
+    units: str
+    source: str = ""
+    note: str = ""
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return {
+            "title": self.title,
+            "headers": list(self.headers),
+            "rows": [list(r) for r in self.rows],
+            "units": self.units,
+            "source": self.source,
+            "note": self.note,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class FigureItem:
+    """A figure of the report (PNG and SVG).
+
+    Attributes
+    ----------
+    key : str
+        File stem (``figures/<key>.png`` and ``.svg``).
+    figure : matplotlib.figure.Figure
+        A pyplot-free figure.
+    caption : str
+        States the configuration and the units; names the note's figure when compared.
+    source : str
+        The published figure it is compared with, or "".
+    """
+
+    key: str
+    figure: Any
+    caption: str
+    source: str = ""
+
+
+@dataclass(frozen=True, eq=False)
+class ExtraFile:
+    """A file the report carries besides tables and figures.
+
+    Attributes
+    ----------
+    path : str
+        Relative path in the report folder (``designs/cubic.toml``).
+    description : str
+    text : str or None
+        The file's text, or
+    writer : callable or None
+        ``writer(path)`` that writes the file (the folder exists).
+    """
+
+    path: str
+    description: str
+    text: str | None = None
+    writer: Callable[[Path], Any] | None = None
+
+    def __post_init__(self) -> None:
+        if (self.text is None) == (self.writer is None):
+            raise ValueError("an ExtraFile needs exactly one of text and writer")
+
+
+@dataclass(frozen=True)
+class Check:
+    """A check the study makes; one not met is stated in the report.
+
+    Attributes
+    ----------
+    name : str
+        What is checked, with the limit (``"mass within 3 % of the payload"``).
+    passed : bool
+    detail : str
+        The values compared.
+    """
+
+    name: str
+    passed: bool
+    detail: str = ""
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return {"name": self.name, "passed": self.passed, "detail": self.detail}
+
+
+StepStatus = Literal["ok", "skipped"]
+
+
+@dataclass(frozen=True, eq=False)
+class Presentation:
+    """What the report shows of one step.
+
+    Attributes
+    ----------
+    status : {"ok", "skipped"}
+        ``skipped`` when the step did not apply (``text`` says why).
+    text : tuple of str
+        Paragraphs of the report (inline ``code`` and ``**bold**`` allowed); consecutive
+        paragraphs that start with ``"- "`` form a bullet list.
+    numbers : mapping
+        JSON-ready results (SI units, Hz), the step's entry in ``results.json``.
+    tables, figures, files : tuples
+    checks : tuple of Check
+    highlights : tuple of str
+        One-line findings collected by the summary.
+    """
+
+    status: StepStatus = "ok"
+    text: tuple[str, ...] = ()
+    numbers: Mapping[str, Any] = field(default_factory=dict)
+    tables: tuple[Table, ...] = ()
+    figures: tuple[FigureItem, ...] = ()
+    files: tuple[ExtraFile, ...] = ()
+    checks: tuple[Check, ...] = ()
+    highlights: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Heading:
+    """A section heading."""
+
+    level: int
+    text: str
+    anchor: str = ""
+
+
+@dataclass(frozen=True)
+class Paragraph:
+    """A paragraph (inline ``code``, ``**bold**`` and ``[text](link)``)."""
+
+    text: str
+
+
+@dataclass(frozen=True)
+class Bullets:
+    """A bullet list."""
+
+    items: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class TableBlock:
+    """A table with its caption and CSV file."""
+
+    table: Table
+    csv_path: str
+
+
+@dataclass(frozen=True)
+class FigureBlock:
+    """A figure: PNG (embedded in HTML), SVG link, caption."""
+
+    key: str
+    caption: str
+    png_path: str
+    svg_path: str
+    png: bytes
+
+
+Block = Heading | Paragraph | Bullets | TableBlock | FigureBlock
+
+
+def slug(text: str) -> str:
+    """The anchor of a heading."""
+    return re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-")
+
+
+def table_caption(t: Table) -> str:
+    """The caption above a table: title, units, the published table compared."""
+    parts = [f"**Table: {t.title}.** Units: {t.units}."]
+    if t.source:
+        parts.append(f"Compared with {t.source}.")
+    return " ".join(parts)
+
+
+def paragraph_blocks(texts: Sequence[str]) -> list[Block]:
+    """Paragraphs, with runs of ``"- "`` paragraphs as bullet lists."""
+    out: list[Block] = []
+    items: list[str] = []
+    for t in texts:
+        if t.startswith("- "):
+            items.append(t[2:])
+            continue
+        if items:
+            out.append(Bullets(tuple(items)))
+            items = []
+        out.append(Paragraph(t))
+    if items:
+        out.append(Bullets(tuple(items)))
+    return out

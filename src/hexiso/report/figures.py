@@ -1,0 +1,146 @@
+"""The figures of the report (pyplot-free matplotlib), from the typed step results."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexiso.study.steps.transmissibility import DOF
+
+__all__ = [
+    "design_map_figure",
+    "los_figures",
+    "plot_spectra",
+    "plot_transmissibility_pair",
+]
+
+Array = NDArray[np.float64]
+
+
+def plot_spectra(spectra: Mapping[str, Array]) -> Any:
+    """Natural frequencies of several designs as a strip chart (one row per design).
+
+    Parameters
+    ----------
+    spectra : mapping of str to (n,) ndarray, Hz
+        Frequencies per design label.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(7.5, 0.5 * len(spectra) + 1.4), layout="constrained")
+    ax = fig.add_subplot()
+    ax.axvspan(1.0, 3.0, color="0.93", zorder=0, label="band 1-3 Hz")
+    names = list(spectra)
+    for i, name in enumerate(names):
+        f = np.asarray(spectra[name], float)
+        y = len(names) - 1 - i
+        ax.plot([f.min(), f.max()], [y, y], color="0.6", lw=1.0, zorder=1)
+        ax.plot(f, np.full_like(f, y), "|", ms=14, mew=2.0, color=f"C{i}", zorder=2)
+        ax.text(f.max() + 0.04, y, f"kappa {f.max() / f.min():.3f}", va="center", fontsize=8)
+    ax.set_yticks(range(len(names)), list(reversed(names)))
+    ax.set_xlabel("natural frequency (Hz)")
+    ax.set_xlim(0.5, 3.6)
+    ax.set_ylim(-0.7, len(names) - 0.3)
+    ax.grid(True, axis="x", alpha=0.3)
+    ax.set_title("Natural frequencies of the designs (rigid payload)")
+    return fig
+
+
+def plot_transmissibility_pair(
+    responses: Mapping[str, Any], names: Mapping[str, str], f: Array
+) -> Any:
+    """The diagonal transmissibility of two designs, one panel per DOF.
+
+    Parameters
+    ----------
+    responses : mapping of str to FrequencyResponse
+        By label (``adopted`` solid, ``cubic`` dotted).
+    names : mapping of str to str
+        The legend name of each label.
+    f : (n,) ndarray, Hz
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+    from matplotlib.ticker import LogLocator, NullLocator
+
+    fig = Figure(figsize=(10.0, 6.0))
+    axes = fig.subplots(2, 3, sharex=True)
+    fig.subplots_adjust(left=0.07, right=0.985, bottom=0.09, top=0.9, wspace=0.25, hspace=0.25)
+    styles: dict[str, dict[str, Any]] = {
+        "adopted": {"ls": "-", "color": "C0"},
+        "cubic": {"ls": ":", "color": "C3", "lw": 1.8},
+    }
+    for j, dof in enumerate(DOF):
+        ax = axes.flat[j]
+        for lab, T in responses.items():
+            ax.loglog(f, np.abs(T.diagonal()[:, j]), label=names[lab], **styles.get(lab, {}))
+        ax.axhline(1.0, color="0.6", lw=0.7)
+        ax.yaxis.set_major_locator(LogLocator(numticks=6))
+        ax.yaxis.set_minor_locator(NullLocator())
+        ax.xaxis.set_major_locator(LogLocator(numticks=6))
+        ax.xaxis.set_minor_locator(NullLocator())
+        unit = "m/m" if j < 3 else "rad/rad"
+        ax.set_title(f"{dof} ({unit})", fontsize=10)
+        ax.grid(True, which="both", alpha=0.25)
+        if j >= 3:
+            ax.set_xlabel("frequency (Hz)")
+        if j % 3 == 0:
+            ax.set_ylabel("|T_ii|")
+    axes.flat[0].legend(fontsize=8)
+    fig.suptitle("Transmissibility, base motion at O_B to payload motion at O_P")
+    return fig
+
+
+def design_map_figure(
+    name: str, dmap: Any, optimum: Mapping[str, float], mark: Mapping[str, Any]
+) -> Any:
+    """A design map with its optimum (star) and one marked design (square).
+
+    Parameters
+    ----------
+    name : str
+        The problem's name (in the title).
+    dmap : DesignMap
+    optimum : mapping of str to float
+        The optimum's design variables (SI units, deg).
+    mark : mapping of str to mapping
+        ``{label: design variables}`` of the marked design.
+    """
+    from hexiso.design.plots import plot_design_map
+
+    title = f"{name}: kappa over {dmap.x_name} x {dmap.y_name}"
+    fig, _ = plot_design_map(dmap, optimum=optimum, marks=mark, title=title)
+    return fig
+
+
+def los_figures(
+    los: Any, random: Any, annotate: Mapping[str, float], requirement_arcsec: float
+) -> tuple[Any, Any]:
+    """The line-of-sight panels (note Fig. 5) and the cumulative RMS jitter.
+
+    Parameters
+    ----------
+    los : LineOfSight
+    random : RandomJitter
+    annotate : mapping of str to float
+        Labelled frequencies marked on the panels, Hz.
+    requirement_arcsec : float
+        The RMS requirement drawn on the cumulative curve, arcsec.
+    """
+    from hexiso.optics.plots import plot_cumulative_jitter, plot_los_panels
+
+    fig = plot_los_panels(los, annotate=annotate)
+    fig_rms, _ = plot_cumulative_jitter(
+        random.frequencies_hz, random.cumulative_rms_arcsec, requirement=requirement_arcsec
+    )
+    return fig, fig_rms

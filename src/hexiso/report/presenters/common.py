@@ -1,0 +1,119 @@
+"""What the presenters share: the presenting context, number formats, common tables."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from hexiso.io.study import StudyInputs, is_reference_payload
+from hexiso.report.document import ExtraFile, Presentation, Table
+from hexiso.study.steps.transmissibility import DOF
+
+__all__ = [
+    "DOF",
+    "PARAM_LABELS",
+    "PresentContext",
+    "design_doc",
+    "fmt",
+    "matrix_table",
+    "payload_name",
+    "payload_text",
+    "pct",
+    "toml_file",
+]
+
+#: Symbol and unit of each symmetric design parameter (note Table 1).
+PARAM_LABELS = {
+    "payload_radius": ("R_P", "m"),
+    "base_radius": ("R_B", "m"),
+    "payload_pair_angle_deg": ("phi", "deg"),
+    "base_pair_angle_deg": ("theta", "deg"),
+    "height": ("H", "m"),
+    "stiffness": ("k", "N/m"),
+}
+
+
+@dataclass(frozen=True, eq=False)
+class PresentContext:
+    """What a presenter sees besides the step result.
+
+    Attributes
+    ----------
+    inputs : StudyInputs
+    earlier : tuple of (str, Presentation)
+        The presentations of the steps that ran before, by step name, in order.
+    """
+
+    inputs: StudyInputs
+    earlier: tuple[tuple[str, Presentation], ...] = ()
+
+    @property
+    def payload_name(self) -> str:
+        """How the report names the payload of the study."""
+        return payload_name(self.inputs)
+
+
+def fmt(x: float | None, spec: str = ".4f") -> str:
+    """``x`` formatted, or "" for None and non-finite values."""
+    return "" if x is None or not math.isfinite(x) else format(x, spec)
+
+
+def pct(a: float, b: float) -> str:
+    """The relative difference of ``a`` from ``b`` in percent, signed."""
+    return f"{100.0 * (a / b - 1.0):+.2f} %"
+
+
+def matrix_table(key: str, title: str, U: Any, source: str = "", note: str = "") -> Table:
+    """A (6, n) mode matrix (m and rad per unit modal coordinate) as a table."""
+    A = np.asarray(U, float)
+    scale = float(np.max(np.abs(A))) if A.size else 0.0
+    A = np.where(np.abs(A) <= 1e-10 * scale, 0.0, A)
+    rows = tuple((DOF[i], *(f"{v:.3f}" for v in A[i])) for i in range(A.shape[0]))
+    return Table(
+        key,
+        title,
+        ("DOF", *(f"mode {j + 1}" for j in range(A.shape[1]))),
+        rows,
+        "m and rad per unit modal coordinate; each column scaled so that its "
+        "largest-magnitude component is +1 (note Eq. 15 scaling)",
+        source,
+        note,
+    )
+
+
+def design_doc(hexapod: Any, payload: Any, stiffness: Any, damping: Any = 0.0) -> dict[str, Any]:
+    """A design as a TOML document (``[hexapod]``, ``[struts]``, ``[payload]``)."""
+    from hexiso.io.config import design_to_dict
+
+    return design_to_dict(hexapod, payload, stiffness, damping)
+
+
+def toml_file(path: str, description: str, doc: Mapping[str, Any], header: str) -> ExtraFile:
+    """A design TOML of the report; checked to load back before it is written."""
+    from hexiso.io.config import dump_toml, parse_design
+
+    parse_design(doc)
+    return ExtraFile(path, description, text=dump_toml(doc, header))
+
+
+def payload_text(payload: Any) -> str:
+    """Mass (kg), CoM (m, in {P}) and principal inertia (kg m^2) in one line."""
+    I = np.diag(payload.inertia)
+    c = payload.center_of_mass
+    return (
+        f"m = {payload.mass:.4g} kg, CoM ({c[0]:.4g}, {c[1]:.4g}, {c[2]:.5g}) m in {{P}}, "
+        f"I_xx, I_yy, I_zz = {I[0]:.5g}, {I[1]:.5g}, {I[2]:.5g} kg m^2 about the CoM"
+    )
+
+
+def payload_name(inputs: StudyInputs) -> str:
+    """How the report names the payload of the study."""
+    return (
+        "the reference payload"
+        if is_reference_payload(inputs.payload)
+        else "the payload of the design file"
+    )

@@ -1,0 +1,191 @@
+"""Presenter of the ``cubic`` step: the baseline's modes against note Table 5."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from hexiso.reference import NOTE_TABLE4, NOTE_TABLE5_COUPLING, NOTE_TABLE5_HZ
+from hexiso.report.document import Check, Presentation, Table
+from hexiso.report.presenters.common import (
+    PARAM_LABELS,
+    PresentContext,
+    design_doc,
+    matrix_table,
+    payload_text,
+    toml_file,
+)
+from hexiso.study.steps.cubic import CubicResult
+
+__all__ = ["present_cubic"]
+
+
+def _name(r: CubicResult) -> str:
+    return "cubic hexapod of note Table 4" if r.is_table4 else "baseline design"
+
+
+def _frequency_table(r: CubicResult, config: str) -> Table:
+    m, rep, note, coup = r.report.modes, r.report, r.note_setup, r.coupling
+    rows = []
+    for j in range(6):
+        rows.append(
+            (
+                j + 1,
+                f"{m.frequencies_hz[j]:.4f}",
+                f"{NOTE_TABLE5_HZ[j]:.2f}" if note else "",
+                f"{m.frequencies_hz[j] - NOTE_TABLE5_HZ[j]:+.4f}" if note else "",
+                "" if rep.closed_form_hz is None else f"{rep.closed_form_hz[j]:.4f}",
+                m.dominant_dof[j],
+                f"{coup[j]:.3f}",
+                f"{NOTE_TABLE5_COUPLING[j]:.2f}" if note else "",
+            )
+        )
+    return Table(
+        "cubic-modes",
+        f"Natural frequencies and mode shapes: {config}",
+        (
+            "mode",
+            "f hexiso (Hz)",
+            "f note Table 5 (Hz)",
+            "difference (Hz)",
+            "closed form (Hz)",
+            "dominant DOF",
+            "translation/rotation hexiso (m/rad)",
+            "note Table 5 (m/rad)",
+        ),
+        tuple(rows),
+        "Hz; mode-shape ratio m/rad",
+        "note Table 5" if note else "",
+        note=(
+            "Mode shapes are compared through the translation/rotation ratio of each mode: "
+            "inside a degenerate pair an eigenvector is defined only up to a rotation."
+        ),
+    )
+
+
+def _tables(r: CubicResult, config: str) -> tuple[Table, ...]:
+    design = r.design
+    tables = []
+    params = design.hexapod.parameters
+    if params is not None:
+        d = params.as_dict()
+        d["stiffness"] = float(np.asarray(design.stiffness)[0])
+        rows = tuple(
+            (sym, f"{d[key]:.6g}", f"{NOTE_TABLE4[key]:.6g}", unit)
+            for key, (sym, unit) in PARAM_LABELS.items()
+        )
+        tables.append(
+            Table(
+                "cubic-design",
+                f"Design of the {_name(r)}",
+                ("parameter", "this study", "note Table 4", "unit"),
+                rows,
+                "m, deg, N/m",
+                "note Table 4",
+            )
+        )
+    tables.append(_frequency_table(r, config))
+    tables.append(
+        matrix_table(
+            "cubic-mode-matrix",
+            f"Mode matrix (note Eq. 15 scaling): {config}, about O_P",
+            r.report.modes.shapes_eq15,
+            "note Table 5 (mode shapes)" if r.note_setup else "",
+        )
+    )
+    return tuple(tables)
+
+
+def _checks_and_text(r: CubicResult, ctx: PresentContext) -> tuple[list[Check], list[str]]:
+    m, rep = r.report.modes, r.report
+    checks: list[Check] = []
+    text = [f"Payload: {payload_text(ctx.inputs.payload)}."]
+    if r.note_setup:
+        diff = float(np.max(np.abs(m.frequencies_hz - np.array(NOTE_TABLE5_HZ))))
+        cdiff = float(np.max(np.abs(r.coupling - np.array(NOTE_TABLE5_COUPLING))))
+        checks.append(
+            Check(
+                "note Table 5 frequencies reproduced to their printed rounding (0.005 Hz)",
+                diff <= 0.005,
+                f"largest difference {diff:.4f} Hz",
+            )
+        )
+        checks.append(
+            Check(
+                "note Table 5 mode-shape couplings reproduced to their rounding (0.005 m/rad)",
+                cdiff <= 0.005 + 1e-12,
+                f"largest difference {cdiff:.4f} m/rad",
+            )
+        )
+        text.append(
+            f"hexiso reproduces note Table 5 from the Table 4 design: largest frequency "
+            f"difference {diff:.4f} Hz, largest mode-shape coupling difference {cdiff:.4f} m/rad."
+        )
+    else:
+        text.append(
+            "The baseline is not note Table 4 with the reference payload, so note Table 5 "
+            "does not apply; its frequencies are listed only for the note's setup."
+        )
+    if rep.closed_form_hz is not None:
+        cf_err = float(np.max(np.abs(rep.closed_form_hz - m.frequencies_hz)))
+        checks.append(
+            Check(
+                "closed forms (note Eqs. 5-8, corrected) equal the general model (1e-9 Hz)",
+                cf_err <= 1e-9,
+                f"largest difference {cf_err:.2e} Hz",
+            )
+        )
+    return checks, text
+
+
+def _numbers(r: CubicResult, doc: dict[str, Any]) -> dict[str, Any]:
+    m, rep, note = r.report.modes, r.report, r.note_setup
+    return {
+        "design": doc,
+        "note_setup": note,
+        "frequencies_hz": m.frequencies_hz.tolist(),
+        "note_table5_hz": list(NOTE_TABLE5_HZ) if note else None,
+        "closed_form_hz": None if rep.closed_form_hz is None else rep.closed_form_hz.tolist(),
+        "dominant_dof": list(m.dominant_dof),
+        "mode_matrix_eq15": m.shapes_eq15.tolist(),
+        "coupling_m_per_rad": r.coupling.tolist(),
+        "note_table5_coupling_m_per_rad": list(NOTE_TABLE5_COUPLING) if note else None,
+        "kappa": m.kappa,
+        "kappa_bound": rep.kappa_bound,
+        "compliance_center_height": rep.compliance_center_height,
+        "center_of_mass_height": rep.com_height,
+    }
+
+
+def present_cubic(r: CubicResult, ctx: PresentContext) -> Presentation:
+    """The baseline section: design, modes against note Table 5, the design TOML."""
+    design, m = r.design, r.report.modes
+    name = _name(r)
+    config = f"{name}, {ctx.payload_name}, rigid payload, general 6-DOF model"
+    checks, text = _checks_and_text(r, ctx)
+    k = np.asarray(design.stiffness, float)
+    c = np.asarray(design.damping, float)
+    doc = design_doc(design.hexapod, design.payload, k, c)
+    files = (
+        toml_file(
+            "designs/cubic.toml" if r.is_table4 else "designs/baseline.toml",
+            f"the {name} with {ctx.payload_name} (loadable by hexiso modes)",
+            doc,
+            f"{name}, written by hexiso study\nmodes (Hz): "
+            + " ".join(f"{x:.4f}" for x in m.frequencies_hz),
+        ),
+    )
+    hl = (
+        f"Baseline ({name}): modes {m.frequencies_hz[0]:.2f} to {m.frequencies_hz[-1]:.2f} Hz, "
+        f"kappa = {m.kappa:.3f}"
+        + (" (note Table 5 reproduced)." if r.note_setup and checks[0].passed else "."),
+    )
+    return Presentation(
+        text=tuple(text),
+        numbers=_numbers(r, design_doc(design.hexapod, design.payload, k, c)),
+        tables=_tables(r, config),
+        files=files,
+        checks=tuple(checks),
+        highlights=hl,
+    )

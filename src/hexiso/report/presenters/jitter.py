@@ -1,0 +1,255 @@
+"""Presenter of the ``jitter`` step: the line-of-sight table, checks, note Fig. 5."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from hexiso.reference import NOTE_TABLE5_HZ
+from hexiso.report.document import Check, FigureItem, Presentation, Table
+from hexiso.report.figures import los_figures
+from hexiso.report.presenters.common import PresentContext
+from hexiso.study.steps.jitter import JitterResult
+
+__all__ = ["JITTER_CHECK_HZ", "present_jitter"]
+
+#: The frequencies at which the isolation of the line of sight is checked, Hz.
+JITTER_CHECK_HZ = (10.0, 30.0, 100.0)
+#: The lateral load cases whose isolation is checked.
+_LATERAL = ("tx", "ty", "rx", "ry")
+
+
+def _at(r: JitterResult, case: str, conf: str, fq: float) -> float:
+    """The LOS of a load case and configuration at ``fq`` Hz, arcsec (interpolated)."""
+    los = r.los
+    return float(np.interp(fq, los.frequencies_hz, los.los_arcsec(case, conf)))
+
+
+def _los_table(r: JitterResult) -> Table:
+    """Peak and LOS at the check frequencies per load case and configuration.
+
+    The study's copy of the line-of-sight table of ``hexiso jitter`` (to be folded).
+    """
+    los, js, f = r.los, r.settings, r.los.frequencies_hz
+    rows = []
+    for case in los.image_motion_m:
+        for conf in los.configurations:
+            y = los.los_arcsec(case, conf)
+            i = int(np.argmax(y))
+            rows.append(
+                (
+                    case,
+                    conf,
+                    f"{y[i]:.3e}",
+                    f"{f[i]:.3g}",
+                    *(f"{_at(r, case, conf, fq):.3e}" for fq in JITTER_CHECK_HZ),
+                )
+            )
+    return Table(
+        "los-summary",
+        "Line of sight per load case and configuration (telescope FE model, "
+        f"{r.superelement.n_modes} fixed-interface modes; struts damped to zeta = "
+        f"{js.strut_damping_ratio:g} at the first isolator mode; telescope modal damping "
+        f"{js.modal_damping:g})",
+        (
+            "load case",
+            "configuration",
+            "max LOS (arcsec)",
+            "at (Hz)",
+            *(f"LOS at {fq:g} Hz (arcsec)" for fq in JITTER_CHECK_HZ),
+        ),
+        tuple(rows),
+        "arcsec (object space), Hz",
+        "note Fig. 5",
+    )
+
+
+def _symmetry(r: JitterResult) -> float:
+    """Largest relative difference of the ty from the tx (ry from rx) curves."""
+    los, sym = r.los, 0.0
+    for a, b in (("tx", "ty"), ("rx", "ry")):
+        for k in los.configurations:
+            ya, yb = los.los_arcsec(a, k), los.los_arcsec(b, k)
+            big = ya > 1e-3 * ya.max()
+            sym = max(sym, float(np.max(np.abs(yb[big] / ya[big] - 1))))
+    return sym
+
+
+def _none_peak_hz(r: JitterResult) -> float:
+    return float(r.los.frequencies_hz[np.argmax(r.los.los_arcsec("tx", "none"))])
+
+
+def _checks(r: JitterResult) -> tuple[Check, ...]:
+    """The checks of note section VI."""
+    los, js, rnd = r.los, r.settings, r.random
+    confs = los.configurations
+    tx_peak = max(float(los.los_arcsec("tx", c).max()) for c in confs)
+    axial = max(float(los.los_arcsec(c, k).max()) for c in ("tz", "rz") for k in confs)
+    sym = _symmetry(r)
+    reduces = all(
+        _at(r, c, "optimal", fq) < _at(r, c, "none", fq) for c in _LATERAL for fq in JITTER_CHECK_HZ
+    )
+    first, first_part = r.first_mode
+    none_peak_f = _none_peak_hz(r)
+    cubic_modes = r.isolator_modes_hz["cubic"][:6]
+    dev = float(np.max(np.abs(cubic_modes / np.array(NOTE_TABLE5_HZ) - 1)))
+    return (
+        Check(
+            "z and rz load cases: LOS below 1e-3 of the tx peak (symmetry)",
+            axial < 1e-3 * tx_peak,
+            f"max {axial:.3e} arcsec against tx peak {tx_peak:.3e}",
+        ),
+        Check(
+            "tx and ty curves agree within 1 %, as do rx and ry",
+            sym < 0.01,
+            f"largest relative difference {sym:.2e}",
+        ),
+        Check(
+            "the optimal isolator reduces the LOS at 10, 30 and 100 Hz (tx, ty, rx, ry)",
+            reduces,
+            "",
+        ),
+        Check(
+            "without isolator the LOS peaks at the first telescope mode (note: 285 Hz)",
+            bool(abs(none_peak_f / first - 1) < 0.01) if r.superelement.n_modes else False,
+            f"peak at {none_peak_f:.1f} Hz; first mode {first:.1f} Hz ({first_part})",
+        ),
+        Check(
+            "cubic isolator modes with the flexible telescope within 3 % of note Table 5",
+            dev < 0.03,
+            "modes "
+            + ", ".join(f"{x:.3f}" for x in cubic_modes)
+            + f" Hz; largest deviation {dev * 100:.2f} %",
+        ),
+        Check(
+            f"RMS jitter with the optimal isolator <= {js.requirement_arcsec:g} arcsec",
+            rnd.meets("optimal"),
+            f"{rnd.rms_arcsec['optimal']:.3e} arcsec",
+        ),
+    )
+
+
+def _psd_text(r: JitterResult) -> str:
+    if r.psd_from_file:
+        return "the `[psd]` table of the design file"
+    return (
+        "an illustrative microvibration spectrum: white from 5 Hz to the top of the band, "
+        "1 mg RMS per translation and 1e-6 rad/s^2 RMS per rotation, nothing below 5 Hz "
+        "(the note gives no spectrum)"
+    )
+
+
+def _text(r: JitterResult) -> tuple[str, ...]:
+    js = r.settings
+    text: tuple[str, ...] = (
+        "The telescope superelement sits on the adopted isolator (`optimal`), on the "
+        "baseline isolator (`cubic`), and directly on the base (`none`); `fsm` is the "
+        f"optimal isolator with a fast steering mirror of {js.fsm_bandwidth_hz:g} Hz "
+        "bandwidth acting on the line of sight. Load cases of note Table 3: "
+        f"{js.translational_acceleration:g} m/s^2 along x, y, z and "
+        f"{js.angular_acceleration:g} rad/s^2 about x, y, z, from {js.fmin_hz:g} to "
+        f"{js.fmax_hz:g} Hz ({r.los.frequencies_hz.size} frequencies, refined around every "
+        "resonance).",
+        "The optical sensitivity L_img (note Eq. 19) comes from the prescription and is "
+        "checked by ray tracing; the rigid-body motions of M1, M2 and the detector are "
+        "area-weighted fits of their FE nodes (note Eqs. 16-18).",
+        f"RMS jitter for {_psd_text(r)}.",
+    )
+    if r.adopted_source == "own":
+        text = (
+            *text,
+            "Without the optimisation step in this study, the `optimal` isolator is the "
+            "note-di optimum for this payload, computed by this step.",
+        )
+    not_reduced = [
+        f"{c} at {fq:g} Hz"
+        for c in _LATERAL
+        for fq in JITTER_CHECK_HZ
+        if not _at(r, c, "cubic", fq) < _at(r, c, "none", fq)
+    ]
+    if not_reduced:
+        text = (
+            *text,
+            "The cubic isolator does not reduce the LOS at: "
+            + ", ".join(not_reduced)
+            + " (its lateral modes rock the telescope).",
+        )
+    return text
+
+
+def _highlights(r: JitterResult) -> tuple[str, ...]:
+    first, first_part = r.first_mode
+    rnd, js = r.random, r.settings
+    return (
+        f"Line of sight (note Fig. 5): without isolator the tx case peaks at "
+        f"{float(np.max(r.los.los_arcsec('tx', 'none'))):.3g} arcsec at "
+        f"{_none_peak_hz(r):.0f} Hz (first telescope mode {first:.0f} Hz, {first_part}); at "
+        f"100 Hz the optimal isolator cuts the tx LOS from {_at(r, 'tx', 'none', 100):.2e} to "
+        f"{_at(r, 'tx', 'optimal', 100):.2e} arcsec, the cubic one to "
+        f"{_at(r, 'tx', 'cubic', 100):.2e}.",
+        f"RMS jitter ({'[psd]' if r.psd_from_file else 'illustrative PSD'}): "
+        + ", ".join(f"{k} {v:.3g}" for k, v in rnd.rms_arcsec.items())
+        + f" arcsec against {js.requirement_arcsec:g} arcsec.",
+    )
+
+
+def _figures(r: JitterResult) -> tuple[FigureItem, FigureItem]:
+    first, first_part = r.first_mode
+    js = r.settings
+    annotate: dict[str, float] = (
+        {f"{first:.0f} Hz: first telescope mode ({first_part})": first}
+        if r.superelement.n_modes
+        else {}
+    )
+    fig, fig_rms = los_figures(r.los, r.random, annotate, js.requirement_arcsec)
+    return (
+        FigureItem(
+            "los-panels",
+            fig,
+            "Line-of-sight magnitude (arcsec, object space) per load case: no "
+            "isolator (dashed), optimal isolator (solid), cubic isolator (dotted), "
+            "optimal + FSM (dash-dot)",
+            "note Fig. 5",
+        ),
+        FigureItem(
+            "rms-jitter",
+            fig_rms,
+            f"Cumulative RMS line of sight (arcsec), {_psd_text(r)}; requirement "
+            f"{js.requirement_arcsec:g} arcsec",
+            "",
+        ),
+    )
+
+
+def present_jitter(r: JitterResult, ctx: PresentContext) -> Presentation:
+    """The line-of-sight section: table, RMS jitter, checks, note Fig. 5."""
+    rnd = r.random
+    rms_rows = tuple(
+        (k, f"{v:.4e}", "yes" if rnd.meets(k) else "no") for k, v in rnd.rms_arcsec.items()
+    )
+    numbers: dict[str, Any] = {
+        "line_of_sight": r.los.as_dict(),
+        "random": rnd.as_dict(curves=True),
+        "sensitivity": r.sensitivity,
+        "isolator_modes_hz": {k: v.tolist() for k, v in r.isolator_modes_hz.items()},
+        "telescope_modes_hz": r.superelement.modal_frequencies_hz.tolist(),
+        "state_space_states": r.state_space_states,
+        "adopted_design_source": r.adopted_source,
+    }
+    rms = Table(
+        "rms-jitter",
+        f"RMS line of sight, {_psd_text(r)}",
+        ("configuration", "RMS LOS (arcsec)", "meets requirement"),
+        rms_rows,
+        "arcsec",
+        "",
+    )
+    return Presentation(
+        text=_text(r),
+        numbers=numbers,
+        tables=(_los_table(r), rms),
+        figures=_figures(r),
+        checks=_checks(r),
+        highlights=_highlights(r),
+    )

@@ -1,0 +1,215 @@
+"""Presenter of the ``telescope`` step: mass properties, modes, checks, the VTU file."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hexiso.report.document import Check, ExtraFile, Presentation, Table
+from hexiso.report.presenters.common import PresentContext, payload_text, pct
+from hexiso.study.steps.telescope import TelescopeResult
+
+__all__ = ["TELESCOPE_LIMITS", "present_telescope"]
+
+#: Acceptance limits of the telescope step: mass (relative), principal inertia
+#: (relative), CoM height (m), first clamped mode (Hz), rigid-body modes (Hz).
+#: The study's copy of the limits of ``hexiso telescope`` (to be folded into one).
+TELESCOPE_LIMITS: Mapping[str, Any] = {
+    "mass": 0.03,
+    "inertia": 0.10,
+    "com_height": 0.005,
+    "first_mode_hz": (150.0, 450.0),
+    "rigid_mode_hz": 1.0,
+}
+
+
+def _mass_table(r: TelescopeResult, ref_name: str) -> Table:
+    mp, payload = r.mass_properties, r.payload
+    I_fe, I_ref = np.diag(mp.inertia), np.diag(payload.inertia)
+    h_fe, h_ref = float(mp.center_of_mass[2]), payload.com_height
+    rows = [
+        ("mass", f"{mp.mass:.3f}", f"{payload.mass:.3f}", pct(mp.mass, payload.mass), "kg"),
+        *(
+            (
+                f"I_{a} about the CoM",
+                f"{I_fe[i]:.5f}",
+                f"{I_ref[i]:.5f}",
+                pct(I_fe[i], I_ref[i]),
+                "kg m^2",
+            )
+            for i, a in enumerate(("xx", "yy", "zz"))
+        ),
+        (
+            "CoM height above the interface",
+            f"{h_fe:.4f}",
+            f"{h_ref:.4f}",
+            f"{1e3 * (h_fe - h_ref):+.1f} mm",
+            "m",
+        ),
+    ]
+    return Table(
+        "telescope-mass",
+        f"Telescope mass properties (FE model, mesh {r.mesh_size_mm:g} mm, {r.model.ndof} DOF) "
+        f"against {ref_name}",
+        ("quantity", "FE model", "payload", "difference", "unit"),
+        tuple(rows),
+        "kg, kg m^2 (about the CoM, axes of {P}), m",
+    )
+
+
+def _checks(r: TelescopeResult) -> tuple[Check, ...]:
+    lim = TELESCOPE_LIMITS
+    mp, payload, cm = r.mass_properties, r.payload, r.clamped
+    I_fe, I_ref = np.diag(mp.inertia), np.diag(payload.inertia)
+    h_fe, h_ref = float(mp.center_of_mass[2]), payload.com_height
+    f1 = float(cm.frequencies_hz[0])
+    lo, hi = lim["first_mode_hz"]
+    free_f = r.free.frequencies_hz
+    return (
+        Check(
+            f"telescope mass within {100 * lim['mass']:g} % of the payload mass",
+            abs(mp.mass / payload.mass - 1) <= lim["mass"],
+            f"{mp.mass:.3f} kg against {payload.mass:.3f} kg ({pct(mp.mass, payload.mass)})",
+        ),
+        Check(
+            f"principal inertia within {100 * lim['inertia']:g} % of the payload's",
+            bool(np.all(np.abs(I_fe / I_ref - 1) <= lim["inertia"])),
+            ", ".join(pct(a, b) for a, b in zip(I_fe, I_ref, strict=True)),
+        ),
+        Check(
+            f"CoM height within {1e3 * lim['com_height']:g} mm of the payload's",
+            abs(h_fe - h_ref) <= lim["com_height"],
+            f"{h_fe:.4f} m against {h_ref:.4f} m",
+        ),
+        Check(f"first clamped mode between {lo:g} and {hi:g} Hz", lo <= f1 <= hi, f"{f1:.1f} Hz"),
+        Check(
+            "first clamped mode is a support-frame mode",
+            cm.dominant_parts[0] == "support_frame",
+            f"largest strain energy in {cm.dominant_parts[0]}",
+        ),
+        Check(
+            f"six free-free rigid-body modes below {lim['rigid_mode_hz']:g} Hz",
+            bool(
+                np.all(free_f[:6] < lim["rigid_mode_hz"]) and free_f[6] > 10 * lim["rigid_mode_hz"]
+            ),
+            "rigid: " + ", ".join(f"{x:.2g}" for x in free_f[:6]) + f" Hz; next {free_f[6]:.1f} Hz",
+        ),
+    )
+
+
+def _effective_mass(r: TelescopeResult) -> Any:
+    cm = r.clamped
+    n = cm.frequencies_hz.size
+    return np.asarray(cm.effective_mass) if cm.effective_mass is not None else np.zeros((n, 6))
+
+
+def _mode_tables(r: TelescopeResult) -> tuple[Table, Table, Table]:
+    cm, free_f, used_mm = r.clamped, r.free.frequencies_hz, r.mesh_size_mm
+    em = _effective_mass(r)
+    clamped = Table(
+        "telescope-clamped-modes",
+        f"Telescope modes with the interface clamped (no isolator), mesh {used_mm:g} mm",
+        ("mode", "f (Hz)", "part (max strain energy)", "m_x", "m_y", "m_z", "I_rx", "I_ry", "I_rz"),
+        tuple(
+            (
+                j + 1,
+                f"{f:.1f}",
+                p,
+                *(f"{v:.3f}" for v in em[j, :3]),
+                *(f"{v:.4f}" for v in em[j, 3:]),
+            )
+            for j, (f, p) in enumerate(zip(cm.frequencies_hz, cm.dominant_parts, strict=True))
+        ),
+        "Hz; effective mass kg (x, y, z) and kg m^2 (rx, ry, rz, about O_P)",
+        note="The note's telescope shows its support-frame resonance at 285 Hz (note Fig. 5c, d).",
+    )
+    free = Table(
+        "telescope-free-modes",
+        f"Telescope free-free modes (interface tied rigidly to O_P), mesh {used_mm:g} mm",
+        ("mode", "f (Hz)", "kind"),
+        tuple(
+            (j + 1, f"{f:.2f}", "rigid body" if j < 6 else p)
+            for j, (f, p) in enumerate(zip(free_f, r.free.dominant_parts, strict=True))
+        ),
+        "Hz",
+    )
+    parts = Table(
+        "telescope-part-masses",
+        "Telescope mass budget per part (structural parts and lumped masses)",
+        ("part", "mass (kg)"),
+        (
+            *((k, f"{v:.3f}") for k, v in r.part_masses.items()),
+            ("total (FE model)", f"{r.mass_properties.mass:.3f}"),
+        ),
+        "kg",
+    )
+    return clamped, free, parts
+
+
+def _numbers(r: TelescopeResult) -> dict[str, Any]:
+    mp, cm, fm = r.mass_properties, r.clamped, r.free
+    return {
+        "mesh_size_mm": r.mesh_size_mm,
+        "dofs": r.model.ndof,
+        "elements": int(r.model.mesh.tets.shape[0]),
+        "mass": mp.mass,
+        "center_of_mass": mp.center_of_mass.tolist(),
+        "inertia": mp.inertia.tolist(),
+        "interface_height": float(mp.center_of_mass[2]),
+        "reference": r.payload.to_dict(),
+        "part_masses": r.part_masses,
+        "clamped_modes_hz": cm.frequencies_hz.tolist(),
+        "clamped_mode_parts": list(cm.dominant_parts),
+        "clamped_effective_mass": _effective_mass(r).tolist(),
+        "free_modes_hz": fm.frequencies_hz.tolist(),
+        "free_mode_parts": list(fm.dominant_parts),
+        "model_seconds": dict(r.model.seconds),
+    }
+
+
+def present_telescope(r: TelescopeResult, ctx: PresentContext) -> Presentation:
+    """The telescope section: mass properties against the payload, modes, VTU."""
+    ref_name = ctx.payload_name
+    mp, cm, payload = r.mass_properties, r.clamped, r.payload
+    model, used_mm = r.model, r.mesh_size_mm
+    f1 = float(cm.frequencies_hz[0])
+    checks = _checks(r)
+    clamped, free, parts = _mode_tables(r)
+
+    def write_vtu(path: Path) -> None:
+        model.write_vtu(path, cm)
+
+    files = (
+        ExtraFile(
+            "modes/telescope_clamped_modes.vtu",
+            f"mesh, part ids and the {cm.frequencies_hz.size} clamped-interface mode shapes "
+            "(ParaView)",
+            writer=write_vtu,
+        ),
+    )
+    text = (
+        f"The built-in Cassegrain telescope meshed with quadratic tetrahedra at {used_mm:g} mm "
+        f"({model.mesh.tets.shape[0]} elements, {model.ndof} DOF), compared with {ref_name} "
+        f"({payload_text(payload)}).",
+        f"First clamped-interface mode {f1:.1f} Hz ({cm.dominant_parts[0]}); first free-free "
+        f"elastic mode {r.free.frequencies_hz[6]:.1f} Hz.",
+    )
+    failed = [c for c in checks if not c.passed]
+    hl = [
+        f"Telescope FE model ({used_mm:g} mm mesh): mass {mp.mass:.3f} kg "
+        f"({pct(mp.mass, payload.mass)} against the payload), first clamped mode {f1:.1f} Hz "
+        f"({cm.dominant_parts[0]})."
+    ]
+    if failed:
+        hl.append("Telescope checks not met: " + "; ".join(c.name for c in failed) + ".")
+    return Presentation(
+        text=text,
+        numbers=_numbers(r),
+        tables=(_mass_table(r, ref_name), parts, clamped, free),
+        files=files,
+        checks=checks,
+        highlights=tuple(hl),
+    )

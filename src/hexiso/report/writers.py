@@ -1,0 +1,393 @@
+"""The writers of the report: Markdown, self-contained HTML, CSV, figures, JSON, files.
+
+Layout of the report folder (``hexiso-study/`` by default)::
+
+    report.md            the report (figures linked from figures/)
+    report.html          the same, self-contained: figures embedded as base64 PNG
+    results.json         every number of the study, the settings and the timings
+    figures/<key>.png    each figure, PNG and SVG
+    figures/<key>.svg
+    tables/<key>.csv     each table
+    designs/*.toml       the designs, loadable by every command
+    modes/*.vtu          mode shapes (when the telescope step ran)
+
+Safety: the report is written into a temporary folder next to the target and moved into
+place at the end, so an interrupted or failed run leaves no half report and never damages
+an earlier one. An existing folder is replaced only with ``force``.
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import html
+import io
+import json
+import math
+import os
+import re
+import shutil
+import tempfile
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hexiso.errors import InputError
+from hexiso.report.document import (
+    Block,
+    Bullets,
+    FigureBlock,
+    FigureItem,
+    Heading,
+    Paragraph,
+    Table,
+    TableBlock,
+    table_caption,
+)
+from hexiso.report.layout import report_blocks
+from hexiso.report.presenters import Presenter
+from hexiso.report.results import StudyReport, present_study
+from hexiso.study.runner import StudyResult
+
+__all__ = [
+    "PNG_DPI",
+    "REPORT_FILES",
+    "check_output_dir",
+    "render_html",
+    "render_markdown",
+    "to_json",
+    "write_report",
+]
+
+#: Files every report holds (besides figures/, tables/, designs/, modes/).
+REPORT_FILES = ("report.md", "report.html", "results.json")
+
+#: Resolution of the PNG figures, dots per inch.
+PNG_DPI = 110
+
+
+def _default(obj: Any) -> Any:
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if hasattr(obj, "as_dict"):
+        return obj.as_dict()
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def _clean(obj: Any) -> Any:
+    """Replace non-finite floats by None so that the output is strict JSON."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_clean(v) for v in obj]
+    return obj
+
+
+def to_json(obj: Any, *, indent: int | None = 2) -> str:
+    """Strict JSON (numpy arrays as lists, nan/inf as null).
+
+    The report's copy of :func:`hexiso.cli.textout.to_json` (the report may not import
+    the command line; to be folded into one below both).
+    """
+    return json.dumps(_clean(json.loads(json.dumps(obj, default=_default))), indent=indent)
+
+
+# ----------------------------------------------------------------------------- output folder
+def check_output_dir(out: str | os.PathLike[str], *, force: bool = False) -> Path:
+    """Check that the report can be written to ``out``, before any work starts.
+
+    Parameters
+    ----------
+    out : path-like
+        The report folder.
+    force : bool
+        Allow replacing an existing report folder.
+
+    Returns
+    -------
+    Path
+        The absolute folder.
+
+    Raises
+    ------
+    InputError
+        When ``out`` exists (without ``force``), is a file, or its parent cannot be
+        created or written.
+    """
+    p = Path(out).expanduser().absolute()
+    if p.exists() or p.is_symlink():
+        if not p.is_dir():
+            raise InputError("--out", str(out), "a folder name (a file of that name exists)")
+        if not force:
+            raise InputError(
+                "--out",
+                str(out),
+                "a folder that does not exist yet (it exists: keep it, choose another "
+                "--out, or pass --force to replace it)",
+            )
+    # The nearest existing ancestor must be a writable folder.
+    anc = p.parent
+    while not anc.exists():
+        if anc.parent == anc:
+            break
+        anc = anc.parent
+    if not anc.is_dir():
+        raise InputError("--out", str(out), f"a path inside a folder ({anc} is a file)")
+    try:
+        probe = tempfile.mkdtemp(dir=anc, prefix=".hexiso-write-test-")
+    except OSError as exc:
+        raise InputError(
+            "--out", str(out), f"a writable location ({anc}: {exc.strerror or exc})"
+        ) from None
+    os.rmdir(probe)
+    return p
+
+
+# ----------------------------------------------------------------------------- rendering
+def _md_cell(v: Any) -> str:
+    return str(v).replace("|", "\\|").replace("\n", " ")
+
+
+def render_markdown(blocks: Sequence[Block]) -> str:
+    """The blocks as Markdown (figures linked as ``figures/<key>.png``)."""
+    out: list[str] = []
+    for b in blocks:
+        if isinstance(b, Heading):
+            out.append("#" * b.level + " " + b.text)
+        elif isinstance(b, Paragraph):
+            out.append(b.text)
+        elif isinstance(b, Bullets):
+            out.append("\n".join(f"- {i}" for i in b.items))
+        elif isinstance(b, TableBlock):
+            t = b.table
+            lines = [table_caption(t), ""]
+            lines.append("| " + " | ".join(_md_cell(h) for h in t.headers) + " |")
+            lines.append("| " + " | ".join("---" for _ in t.headers) + " |")
+            lines.extend("| " + " | ".join(_md_cell(c) for c in r) + " |" for r in t.rows)
+            tail = f"CSV: [`{b.csv_path}`]({b.csv_path})."
+            if t.note:
+                tail = f"{t.note} {tail}"
+            lines += ["", tail]
+            out.append("\n".join(lines))
+        elif isinstance(b, FigureBlock):
+            out.append(
+                f"![{b.key}]({b.png_path})\n\n**Figure: {b.caption}** "
+                f"(SVG: [`{b.svg_path}`]({b.svg_path}))"
+            )
+    return "\n\n".join(out) + "\n"
+
+
+_INLINE = re.compile(r"`([^`]+)`|\*\*(.+?)\*\*|\[([^\]]+)\]\(([^)\s]+)\)")
+
+
+def _inline_html(text: str) -> str:
+    """Escape text and convert ``code``, **bold** and [text](link)."""
+    out: list[str] = []
+    pos = 0
+    for m in _INLINE.finditer(text):
+        out.append(html.escape(text[pos : m.start()]))
+        if m.group(1) is not None:
+            out.append(f"<code>{html.escape(m.group(1))}</code>")
+        elif m.group(2) is not None:
+            out.append(f"<strong>{_inline_html(m.group(2))}</strong>")
+        else:
+            out.append(
+                f'<a href="{html.escape(m.group(4), quote=True)}">{_inline_html(m.group(3))}</a>'
+            )
+        pos = m.end()
+    out.append(html.escape(text[pos:]))
+    return "".join(out)
+
+
+_CSS = """
+body { font-family: system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; margin: 2em auto;
+       max-width: 1100px; padding: 0 1em; color: #222; line-height: 1.45; }
+h1 { border-bottom: 2px solid #444; } h2 { border-bottom: 1px solid #bbb; margin-top: 2em; }
+table { border-collapse: collapse; margin: 0.5em 0 0.3em; font-size: 0.88em; }
+th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: right; }
+th { background: #f0f0f0; } td:first-child, th:first-child { text-align: left; }
+.caption { margin-top: 1.2em; } .tail { font-size: 0.85em; color: #555; }
+figure { margin: 1em 0; } figure img { max-width: 100%; height: auto; border: 1px solid #eee; }
+figcaption { font-size: 0.9em; color: #333; }
+code { background: #f4f4f4; padding: 0 0.2em; }
+.notmet { color: #b00; font-weight: bold; }
+"""
+
+
+def render_html(blocks: Sequence[Block], title: str = "hexiso design study") -> str:
+    """The blocks as one self-contained HTML page (figures embedded as base64 PNG)."""
+    body: list[str] = []
+    for b in blocks:
+        if isinstance(b, Heading):
+            anchor = f' id="{b.anchor}"' if b.anchor else ""
+            body.append(f"<h{b.level}{anchor}>{_inline_html(b.text)}</h{b.level}>")
+        elif isinstance(b, Paragraph):
+            body.append(f"<p>{_inline_html(b.text)}</p>")
+        elif isinstance(b, Bullets):
+            items = "".join(f"<li>{_inline_html(i)}</li>" for i in b.items)
+            body.append(f"<ul>{items}</ul>")
+        elif isinstance(b, TableBlock):
+            t = b.table
+            head = "".join(f"<th>{html.escape(str(h))}</th>" for h in t.headers)
+            rows = "".join(
+                "<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in r) + "</tr>"
+                for r in t.rows
+            )
+            tail = f"CSV: [`{b.csv_path}`]({b.csv_path})."
+            if t.note:
+                tail = f"{t.note} {tail}"
+            body.append(
+                f'<p class="caption">{_inline_html(table_caption(t))}</p>'
+                f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>"
+                f'<p class="tail">{_inline_html(tail)}</p>'
+            )
+        elif isinstance(b, FigureBlock):
+            data = base64.b64encode(b.png).decode("ascii")
+            body.append(
+                f'<figure id="fig-{html.escape(b.key)}"><img alt="{html.escape(b.key)}" '
+                f'src="data:image/png;base64,{data}">'
+                f"<figcaption><strong>Figure:</strong> {_inline_html(b.caption)} "
+                f'(<a href="{html.escape(b.svg_path)}">SVG</a>, '
+                f'<a href="{html.escape(b.png_path)}">PNG</a>)</figcaption></figure>'
+            )
+    text = "\n".join(body).replace(
+        "<strong>NOT MET</strong>", '<span class="notmet">NOT MET</span>'
+    )
+    return (
+        '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
+        f"<title>{html.escape(title)}</title>\n<style>{_CSS}</style>\n</head>\n<body>\n"
+        f"{text}\n</body>\n</html>\n"
+    )
+
+
+def _csv_text(t: Table) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(t.headers)
+    w.writerows(t.rows)
+    return buf.getvalue()
+
+
+# ----------------------------------------------------------------------------- writing
+def _figure_bytes(fig: FigureItem, fmt: str) -> bytes:
+    buf = io.BytesIO()
+    kwargs: dict[str, Any] = {"dpi": PNG_DPI} if fmt == "png" else {}
+    if fmt == "svg":
+        kwargs["metadata"] = {"Date": None}
+    fig.figure.savefig(buf, format=fmt, **kwargs)
+    return buf.getvalue()
+
+
+def _write(path: Path, data: str | bytes) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if isinstance(data, bytes):
+        path.write_bytes(data)
+    else:
+        path.write_text(data, encoding="utf-8")
+
+
+def _fill(report: StudyReport, root: Path) -> None:
+    """Write every file of the report into ``root`` (an empty folder)."""
+    pngs: dict[str, bytes] = {}
+    keys: set[str] = set()
+    for step in report.steps:
+        for fig in step.presentation.figures:
+            if fig.key in keys:
+                raise InputError("figure", fig.key, "a figure key used once in a study")
+            keys.add(fig.key)
+            pngs[fig.key] = _figure_bytes(fig, "png")
+            _write(root / "figures" / f"{fig.key}.png", pngs[fig.key])
+            # The layout is settled by the first save: keep it for the SVG (the layout
+            # engine would lay out every tick label again).
+            engine = fig.figure.get_layout_engine()
+            fig.figure.set_layout_engine("none")
+            _write(root / "figures" / f"{fig.key}.svg", _figure_bytes(fig, "svg"))
+            fig.figure.set_layout_engine(engine)
+    tables = [t for s in report.steps for t in s.presentation.tables]
+    tables.append(report.timing_table())
+    tkeys = [t.key for t in tables]
+    if len(set(tkeys)) != len(tkeys):
+        raise InputError("table", tkeys, "table keys used once in a study")
+    for t in tables:
+        _write(root / "tables" / f"{t.key}.csv", _csv_text(t))
+    for step in report.steps:
+        for f in step.presentation.files:
+            p = root / f.path
+            if root.resolve() not in p.resolve().parents:
+                raise InputError("file", f.path, "a relative path inside the report folder")
+            if f.text is not None:
+                _write(p, f.text)
+            else:
+                assert f.writer is not None
+                p.parent.mkdir(parents=True, exist_ok=True)
+                f.writer(p)
+    _write(root / "results.json", to_json(report.as_dict()) + "\n")
+    blocks = report_blocks(report, pngs)
+    _write(root / "report.md", render_markdown(blocks))
+    _write(root / "report.html", render_html(blocks))
+
+
+def write_report(
+    study: StudyResult | StudyReport,
+    out: str | os.PathLike[str],
+    *,
+    force: bool = False,
+    presenters: Mapping[type, Presenter] | None = None,
+) -> Path:
+    """Write the report of a study into the folder ``out``, atomically.
+
+    Parameters
+    ----------
+    study : StudyResult or StudyReport
+        A study (presented here) or a presented study.
+    out : path-like
+        The report folder; created with its parents.
+    force : bool
+        Replace an existing folder (it is kept until the new report is complete).
+    presenters : mapping of type to presenter, optional
+        Presenters of user step results (see :func:`present_study`).
+
+    Returns
+    -------
+    Path
+        The report folder.
+
+    Raises
+    ------
+    InputError
+        For an existing folder without ``force`` or an unwritable location.
+
+    Notes
+    -----
+    Everything is written into a temporary folder next to ``out`` and renamed into place
+    at the end. On any failure or interruption the temporary folder is removed and an
+    earlier report at ``out`` is left as it was.
+    """
+    report = study if isinstance(study, StudyReport) else present_study(study, presenters)
+    target = check_output_dir(out, force=force)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}.tmp-"))
+    old: Path | None = None
+    try:
+        _fill(report, tmp)
+        if target.exists():
+            old = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}.old-"))
+            os.rmdir(old)
+            os.rename(target, old)
+        os.rename(tmp, target)
+    except BaseException:
+        if old is not None and old.exists() and not target.exists():
+            os.rename(old, target)  # put the earlier report back
+            old = None
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+    return target
