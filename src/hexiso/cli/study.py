@@ -78,8 +78,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"  {'report':18s} {t_write:6.1f} s")
     if failed:
         print(f"  {len(failed)} check(s) not met (stated in the report):")
-        for step, c in failed:
-            print(f"    {step}: {c.name} ({c.detail})")
+        for name, c in failed:
+            print(f"    {name}: {c.name} ({c.detail})")
     else:
         print(f"  all {len(report.checks())} checks met")
     return 0

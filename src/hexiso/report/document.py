@@ -32,6 +32,7 @@ __all__ = [
     "table_caption",
 ]
 
+
 @dataclass(frozen=True)
 class Table:
     """A table of the report (also written as CSV).

@@ -44,9 +44,7 @@ def _step_blocks(res: Presentation, pngs: dict[str, bytes]) -> list[Block]:
             )
         )
     if res.files:
-        blocks.append(
-            Bullets(tuple(f"[`{f.path}`]({f.path}): {f.description}" for f in res.files))
-        )
+        blocks.append(Bullets(tuple(f"[`{f.path}`]({f.path}): {f.description}" for f in res.files)))
     return blocks
 
 

@@ -101,9 +101,7 @@ class StudyReport:
             "inputs": study.inputs.as_dict(),
             "steps": steps,
             "checks_failed": [{"step": s, **c.as_dict()} for s, c in self.failed_checks()],
-            "timings": [
-                {"step": s, "stage": st, "seconds": t} for s, st, t in study.timing_rows()
-            ],
+            "timings": [{"step": s, "stage": st, "seconds": t} for s, st, t in study.timing_rows()],
             "total_seconds": study.seconds,
         }
 

@@ -31,7 +31,7 @@ from hexiso.study.steps import (
     TransmissibilityResult,
 )
 
-__all__ = ["Presenter", "PresentContext", "default_presenters", "present_result"]
+__all__ = ["PresentContext", "Presenter", "default_presenters", "present_result"]
 
 #: ``present(result, ctx) -> Presentation``.
 Presenter = Callable[[Any, PresentContext], Presentation]

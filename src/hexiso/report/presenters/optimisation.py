@@ -34,17 +34,11 @@ def _h_minus_h_star(rep: Any) -> float | None:
 
 def _disagreement(r: OptimisationResult) -> list[tuple[str, float]]:
     """Per problem: largest |Table 1 design frequency - Table 2 value|, Hz."""
-    return [
-        (
-            name,
-            float(
-                np.max(
-                    np.abs(r.note_designs[name].modes.frequencies_hz - np.array(NOTE_TABLE2_HZ[name]))
-                )
-            ),
-        )
-        for name in PRESETS
-    ]
+    out = []
+    for name in PRESETS:
+        f = r.note_designs[name].modes.frequencies_hz
+        out.append((name, float(np.max(np.abs(f - np.array(NOTE_TABLE2_HZ[name]))))))
+    return out
 
 
 def _design_table(r: OptimisationResult, ctx: PresentContext) -> Table:

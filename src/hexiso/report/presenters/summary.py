@@ -71,7 +71,9 @@ def _attenuation_rows(tr: TransmissibilityResult, att_hz: tuple[float, ...]) -> 
             c = sc[dof]["attenuation"][k]["db"]
             if a is None or c is None:
                 continue
-            rows.append((f"|T_{dof}{dof}| at {fz:g} Hz", f"{c:.1f}", f"{a:.1f}", f"{a - c:+.1f} dB", "dB"))
+            rows.append(
+                (f"|T_{dof}{dof}| at {fz:g} Hz", f"{c:.1f}", f"{a:.1f}", f"{a - c:+.1f} dB", "dB")
+            )
     return rows
 
 
@@ -138,8 +140,7 @@ def present_summary(r: SummaryResult, ctx: PresentContext) -> Presentation:
         text.append(_band_text(tr))
     table = Table(
         "summary",
-        f"Adopted (hexiso note-di optimum) against cubic design (note Table 4), "
-        f"{ctx.payload_name}",
+        f"Adopted (hexiso note-di optimum) against cubic design (note Table 4), {ctx.payload_name}",
         ("quantity", "cubic", "adopted", "change", "unit"),
         tuple(rows),
         "as stated per row; dB = 20 log10 |T| (negative: less transmitted)",

@@ -84,9 +84,7 @@ def summary_step(
     summary then says less. The highlights and failed checks of every step are
     collected by the summary's presenter.
     """
-    designs = (
-        None if cubic is None or optimisation is None else _compare(cubic, optimisation)
-    )
+    designs = None if cubic is None or optimisation is None else _compare(cubic, optimisation)
     tr = transmissibility
     if tr is not None and "adopted" not in tr.summaries:
         tr = None

@@ -110,10 +110,10 @@ def transmissibility_step(
     dissipative struts.
     """
     from hexiso.core.struts import SpringDamper
+    from hexiso.io.study import is_table4
     from hexiso.isolator.analysis import modes_report
     from hexiso.isolator.model import modal_damping
     from hexiso.isolator.system import IsolationSystem
-    from hexiso.io.study import is_table4
     from hexiso.response import frequency_grid, rigid_model
 
     s = ctx.settings
