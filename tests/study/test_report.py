@@ -13,24 +13,24 @@ import pytest
 
 from hexiso.cli import main
 from hexiso.errors import InputError
-from hexiso.report import REPORT_FILES, check_output_dir, write_report
-from hexiso.study import (
+from hexiso.report import (
+    REPORT_FILES,
     ExtraFile,
     FigureItem,
-    Step,
-    StepResult,
-    default_steps,
-    load_inputs,
-    run_study,
+    Presentation,
+    check_output_dir,
+    present_study,
+    write_report,
 )
+from hexiso.study import Step, StepRecord, default_steps, load_inputs, run_study
 
 CHROMIUM = Path("/usr/bin/chromium")
 
 
 @pytest.fixture(scope="module")
 def fast_study():
-    """The note's study without the telescope (quick settings): a few seconds."""
-    steps = tuple(s for s in default_steps() if s.name != "telescope")
+    """The note's study without the telescope and the line of sight (quick): a few seconds."""
+    steps = tuple(s for s in default_steps() if s.name not in ("telescope", "jitter"))
     return run_study(load_inputs(None, quick=True), steps)
 
 
@@ -60,8 +60,8 @@ def _failing_step(exc: BaseException) -> Step:
         def savefig(self, *args: object, **kwargs: object) -> None:
             raise exc
 
-    def run(ctx: object) -> StepResult:
-        return StepResult(figures=(FigureItem("broken", Broken(), "a figure that fails"),))
+    def run(ctx: object) -> Presentation:
+        return Presentation(figures=(FigureItem("broken", Broken(), "a figure that fails"),))
 
     return Step("broken", "Broken", run)
 
@@ -69,24 +69,23 @@ def _failing_step(exc: BaseException) -> Step:
 def _with_failure(study, exc: BaseException):
     from dataclasses import replace
 
-    from hexiso.study import StepRecord
-
     rec = StepRecord(_failing_step(exc), _failing_step(exc).run(None), 0.0)
     return replace(study, records=(rec, *study.records))
 
 
 def test_report_files(fast_study, fast_report: Path) -> None:
     out = fast_report
+    presented = present_study(fast_study)
     for name in REPORT_FILES:
         assert (out / name).is_file()
     results = json.loads((out / "results.json").read_text())
     assert set(results["steps"]) == {r.step.name for r in fast_study.records}
     assert results["timings"] and results["total_seconds"] > 0
-    for rec in fast_study.records:
-        for t in rec.result.tables:
+    for step in presented.steps:
+        for t in step.presentation.tables:
             rows = list(csv.reader((out / "tables" / f"{t.key}.csv").open()))
             assert rows[0] == list(t.headers) and len(rows) == len(t.rows) + 1
-        for f in rec.result.figures:
+        for f in step.presentation.figures:
             assert (out / "figures" / f"{f.key}.png").stat().st_size > 1000
             assert (out / "figures" / f"{f.key}.svg").read_text().lstrip().startswith("<?xml")
     assert (out / "tables" / "timings.csv").is_file()
@@ -106,7 +105,12 @@ def test_designs_load_back(fast_report: Path) -> None:
     assert f[0] == pytest.approx(1.0, abs=0.005)
 
 
-def test_report_reproduces_table5_and_names_note_tables(fast_report: Path) -> None:
+def test_report_is_consistent_with_table5_and_names_note_tables(fast_report: Path) -> None:
+    """The report's cubic table agrees with note Table 5 and names the note's tables.
+
+    The reference payload is derived from note Table 5, so the agreement is a
+    consistency check of the report, not an independent reproduction of the note.
+    """
     md = (fast_report / "report.md").read_text()
     # note Table 5: 1.00, 1.00, 1.59, 2.34, 2.34, 2.90 Hz.
     rows = [ln for ln in md.splitlines() if re.match(r"\| [1-6] \| [0-9.]+ \| [0-9.]+ \|", ln)]
@@ -121,7 +125,7 @@ def test_report_reproduces_table5_and_names_note_tables(fast_report: Path) -> No
 def test_html_is_self_contained(fast_study, fast_report: Path) -> None:
     page = (fast_report / "report.html").read_text()
     srcs = re.findall(r'<img[^>]*src="([^"]+)"', page)
-    n_fig = sum(len(r.result.figures) for r in fast_study.records)
+    n_fig = sum(len(s.presentation.figures) for s in present_study(fast_study).steps)
     assert len(srcs) == n_fig and all(s.startswith("data:image/png;base64,") for s in srcs)
     assert "http://" not in page and "https://" not in page
     assert "<script" not in page.lower()
@@ -189,14 +193,12 @@ def test_failure_mid_way_leaves_nothing(
 def test_interrupt_in_an_extra_file_writer(fast_study, tmp_path: Path) -> None:
     from dataclasses import replace
 
-    from hexiso.study import StepRecord
-
     def boom(path: Path) -> None:
         path.write_text("half")
         raise KeyboardInterrupt
 
     step = Step(
-        "vtu", "VTU", lambda ctx: StepResult(files=(ExtraFile("modes/x.vtu", "x", writer=boom),))
+        "vtu", "VTU", lambda ctx: Presentation(files=(ExtraFile("modes/x.vtu", "x", writer=boom),))
     )
     study = replace(fast_study, records=(StepRecord(step, step.run(None), 0.0),))
     with pytest.raises(KeyboardInterrupt):
@@ -218,6 +220,23 @@ def test_cli_quick_end_to_end(cli_report: Path) -> None:
     assert ("telescope", "clamped modes") in stages
     md = (out / "report.md").read_text()
     assert "note Table 5" in md and "Where the time goes" in md
+    jitter = results["steps"]["jitter"]
+    assert jitter["status"] == "ok" and jitter["numbers"]["adopted_design_source"] == "optimisation"
+
+
+def test_user_guide_study_example(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys) -> None:
+    """The study example of docs/user-guide.md runs (tests/test_examples.py skips it)."""
+    root = Path(__file__).resolve().parents[2]
+    text = (root / "docs" / "user-guide.md").read_text()
+    blocks = [b for b in re.findall(r"```python\n(.*?)```", text, flags=re.S) if "run_study" in b]
+    assert len(blocks) == 1
+    monkeypatch.chdir(tmp_path)
+    exec(compile(blocks[0], "docs/user-guide.md", "exec"), {})
+    assert "1.59" in capsys.readouterr().out  # note Table 5: 1.59 Hz
+    results = json.loads((tmp_path / "mine" / "results.json").read_text())
+    assert list(results["steps"]) == ["cubic", "mine", "summary"]
+    assert results["steps"]["mine"]["numbers"]["f1"] == pytest.approx(1.0, abs=0.005)
+    assert (tmp_path / "report" / "report.html").is_file()
 
 
 @pytest.mark.skipif(

@@ -3,21 +3,17 @@
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from hexiso.cli import main
-from hexiso.errors import ConfigError, InputError
+from hexiso.errors import ConfigError, HexisoError, InputError
+from hexiso.report import present_study
 from hexiso.study import (
     NOTE_TABLE5_HZ,
-    Check,
     Step,
-    StepResult,
-    StudyContext,
-    Table,
     default_steps,
     load_inputs,
     run_study,
@@ -28,13 +24,24 @@ CUBIC = (Path(__file__).resolve().parents[2] / "examples" / "cubic_hexapod.toml"
 
 
 def _no_telescope() -> tuple[Step, ...]:
-    return tuple(s for s in default_steps() if s.name != "telescope")
+    """The default steps without the telescope and the line of sight (which needs it)."""
+    return tuple(s for s in default_steps() if s.name not in ("telescope", "jitter"))
 
 
 @pytest.fixture(scope="module")
 def note_study():
     """The note's study without the telescope step (fast), quick settings."""
     return run_study(load_inputs(None, quick=True), _no_telescope())
+
+
+@pytest.fixture(scope="module")
+def note_report(note_study):
+    """The presentations of ``note_study``."""
+    return present_study(note_study)
+
+
+def _numbers(report, name: str):
+    return report.step(name).presentation.numbers
 
 
 def test_builtin_inputs_are_the_note_setup() -> None:
@@ -99,89 +106,101 @@ def test_cli_missing_file_and_bad_mesh(tmp_path: Path, capsys: pytest.CaptureFix
     assert not out.exists()
 
 
-def test_cubic_step_reproduces_note_table5(note_study) -> None:
-    rec = note_study.record("cubic")
-    n = rec.result.numbers
-    assert np.allclose(n["frequencies_hz"], NOTE_TABLE5_HZ, atol=0.005)  # note Table 5
+def test_cubic_step_is_consistent_with_note_table5(note_study, note_report) -> None:
+    """The reference payload is derived from note Table 5 (its inertia from the Table 5
+    frequencies), so matching Table 5 is a consistency check of the step and its
+    presenter, not an independent reproduction of the note."""
+    res = note_study.result("cubic")
+    assert np.allclose(res.frequencies_hz, NOTE_TABLE5_HZ, atol=0.005)  # note Table 5
+    p = note_report.step("cubic").presentation
+    n = p.numbers
+    assert n["frequencies_hz"] == res.frequencies_hz.tolist()
     # Note Table 5 mode shapes: about 0.13 m/rad in the first pair, 0.12 in the second.
     c = n["coupling_m_per_rad"]
     assert c[0] == pytest.approx(0.13, abs=0.005) and c[3] == pytest.approx(0.12, abs=0.005)
-    assert all(ch.passed for ch in rec.result.checks)
-    table = next(t for t in rec.result.tables if t.key == "cubic-modes")
+    assert all(ch.passed for ch in p.checks)
+    table = next(t for t in p.tables if t.key == "cubic-modes")
     assert table.source == "note Table 5"
 
 
-def test_optimisation_step_numbers(note_study) -> None:
-    n = note_study.record("optimisation").result.numbers
+def test_optimisation_step_numbers(note_study, note_report) -> None:
+    n = _numbers(note_report, "optimisation")
     # docs/optimization.md: note-di kappa 2.0844 for the reference payload; bound 1.4037.
     assert n["optima"]["note-di"]["kappa"] == pytest.approx(2.0844, abs=1e-4)
     assert n["optima"]["note-ldi"]["kappa"] == pytest.approx(2.0149, abs=1e-4)
     assert n["kappa_bound"] == pytest.approx(1.4037, abs=1e-4)
-    # The note's Table 2 does not follow from its Table 1 designs (equations.md section 6).
+    # The note's Table 2 does not follow from its Table 1 designs (docs/theory.md).
     assert min(n["table2_vs_table1_max_difference_hz"].values()) > 0.5
     assert set(n["maps"]) == {"note-ldi", "note-di"}
-    keys = {f.key for f in note_study.record("optimisation").result.figures}
+    keys = {f.key for f in note_report.step("optimisation").presentation.figures}
     assert {"spectra", "map-note-ldi", "map-note-di"} <= keys
+    res = note_study.result("optimisation")
+    assert res.adopted.kappa == n["optima"]["note-di"]["kappa"]
+    assert np.array_equal(res.adopted_design.stiffness, np.full(6, res.adopted.stiffness))
 
 
-def test_transmissibility_and_summary(note_study) -> None:
-    n = note_study.record("transmissibility").result.numbers
+def test_transmissibility_and_summary(note_study, note_report) -> None:
+    n = _numbers(note_report, "transmissibility")
     assert set(n["summaries"]) == {"adopted", "cubic"}
     f = np.asarray(n["frequencies_hz"])
     assert f.size == note_study.inputs.settings.frequency_points
     # The adopted design isolates x better than the cubic one above its modes.
     bands = n["adopted_lower_than_cubic_hz"]["x"]
     assert any(lo < 10.0 and hi >= 999.0 for lo, hi in bands)
-    s = note_study.record("summary").result
+    s = note_report.step("summary").presentation
     assert any("narrower" in t for t in s.text)
     assert s.tables and s.tables[0].key == "summary"
 
 
-def test_jitter_is_an_extension_point(note_study) -> None:
-    rec = note_study.record("jitter")
-    assert rec.result.status == "skipped" and rec.result.text
+def test_jitter_without_telescope_is_skipped(tmp_path: Path) -> None:
+    """With the telescope off, the telescope step (added for jitter) and jitter skip."""
+    f = tmp_path / "d.toml"
+    f.write_text(CUBIC + "\n[study]\ntelescope = false\n")
+    jitter = [s for s in default_steps() if s.name == "jitter"]
+    study = run_study(load_inputs(f, quick=True), jitter)
+    assert [r.step.name for r in study.records] == ["telescope", "jitter"]
+    assert all(r.skipped for r in study.records)
+    assert "needs the telescope step" in study.result("jitter").reason
+    p = present_study(study).step("jitter").presentation
+    assert p.status == "skipped" and p.text
 
 
 def test_timings_cover_every_step(note_study) -> None:
     rows = note_study.timing_rows()
     assert {r[0] for r in rows} == {rec.step.name for rec in note_study.records}
-    assert all(t >= 0 for _, _, t in rows)
-    d = note_study.as_dict()
+    for rec in note_study.records:
+        # Sub-stages are inside their step: their sum never exceeds the step's time.
+        assert 0.0 <= sum(rec.timings.values()) <= rec.seconds
+    # Steps that build a model or solve something take real time, as do their stages.
+    for name in ("cubic", "optimisation", "transmissibility"):
+        rec = note_study.record(name)
+        assert rec.seconds > 0 and rec.timings and all(t > 0 for t in rec.timings.values())
+    assert note_study.seconds >= sum(rec.seconds for rec in note_study.records)
+    d = present_study(note_study).as_dict()
     json.dumps(d)  # JSON-ready
     assert d["total_seconds"] == pytest.approx(note_study.seconds)
-    assert any(t["stage"] == "note-di search" for t in d["timings"])
+    assert any(t["stage"] == "note-di search" and t["seconds"] > 0 for t in d["timings"])
 
 
-def test_custom_step_api_and_progress(capsys: pytest.CaptureFixture[str]) -> None:
-    seen: list[tuple[str, str]] = []
+def test_missing_dependency_names_the_step() -> None:
+    def mine(ctx, nothing):
+        raise AssertionError("not run")
 
-    def mine(ctx: StudyContext) -> StepResult:
-        rep = ctx.shared["cubic_report"]  # left by the cubic step
-        ctx.say("working")
-        with ctx.timer("inner"):
-            f1 = float(rep.modes.frequencies_hz[0])
-        return StepResult(
-            numbers={"f1": f1},
-            tables=(Table("mine", "My table", ("a",), ((1,),), "Hz"),),
-            checks=(Check("f1 near 1 Hz", math.isclose(f1, 1.0, abs_tol=0.01)),),
-            highlights=("mine done",),
-        )
+    with pytest.raises(HexisoError, match=r"'nothing' \(step 'mine' needs it\)"):
+        run_study(load_inputs(None, quick=True), [Step("mine", "Mine", mine, needs=("nothing",))])
 
-    steps = [s for s in default_steps() if s.name in ("cubic", "summary")]
-    steps.insert(1, Step("mine", "My step", mine))
-    inputs = load_inputs(None, quick=True)
-    study = run_study(inputs, steps, progress=lambda s, m: seen.append((s, m)))
-    assert ("mine", "working") in seen
-    rec = study.record("mine")
-    assert rec.result.numbers["f1"] == pytest.approx(1.0, abs=0.01)
-    assert rec.result.timings["inner"] >= 0
-    assert "mine done" in study.record("summary").result.numbers["highlights"]
-    # Used as a library without a callback: nothing is printed.
-    capsys.readouterr()
-    run_study(inputs, [s for s in default_steps() if s.name == "cubic"])
-    assert capsys.readouterr() == ("", "")
-    with pytest.raises(InputError, match="unique"):
-        run_study(inputs, [steps[0], steps[0]])
+
+def test_subset_of_steps_adds_the_required_ones(note_study) -> None:
+    """A step's required dependencies are added and run first; optional ones are not."""
+    steps = [s for s in default_steps() if s.name in ("summary", "cubic")]
+    study = run_study(note_study.inputs, steps)
+    assert [r.step.name for r in study.records] == ["cubic", "summary"]
+    res = study.result("summary")
+    assert res.designs is None and res.transmissibility is None
+    # transmissibility without the optimisation step: only the baseline (its fallback).
+    tr = [s for s in default_steps() if s.name == "transmissibility"]
+    res = run_study(note_study.inputs, tr).result("transmissibility")
+    assert set(res.responses) == {"cubic"} and res.lower_hz == {}
 
 
 def test_custom_payload_is_not_compared_with_table5(tmp_path: Path) -> None:
@@ -190,6 +209,7 @@ def test_custom_payload_is_not_compared_with_table5(tmp_path: Path) -> None:
     inputs = load_inputs(f, quick=True)
     assert not inputs.is_note_setup
     study = run_study(inputs, [s for s in default_steps() if s.name == "cubic"])
-    res = study.record("cubic").result
-    assert res.numbers["note_table5_hz"] is None
-    assert not any("Table 5" in c.name for c in res.checks)
+    assert not study.result("cubic").note_setup
+    p = present_study(study).step("cubic").presentation
+    assert p.numbers["note_table5_hz"] is None
+    assert not any("Table 5" in c.name for c in p.checks)
