@@ -172,24 +172,12 @@ def parse_settings(
             "strut_damping_ratio", minimum=0.0, maximum=2.0, strict=True
         )
     if r.has("attenuation_hz"):
-        raw = r.raw("attenuation_hz")
-        ok = (
-            isinstance(raw, list)
-            and raw
-            and all(isinstance(v, int | float) and not isinstance(v, bool) and v > 0 for v in raw)
-        )
-        if not ok:
-            raise ConfigError(r.field("attenuation_hz"), raw, "a list of frequencies > 0, Hz")
-        values["attenuation_hz"] = tuple(float(v) for v in raw)
+        values["attenuation_hz"] = _attenuation_hz(r)
     for key in ("telescope", "jitter"):
         if r.has(key):
             values[key] = r.boolean(key)
     if r.has("telescope_modes"):
-        values["telescope_modes"] = r.integer("telescope_modes", minimum=1)
-        if values["telescope_modes"] > 100:
-            raise ConfigError(
-                r.field("telescope_modes"), values["telescope_modes"], "an integer <= 100"
-            )
+        values["telescope_modes"] = _telescope_modes(r)
     r.finish()
     if mesh_size_mm is not None:
         values["mesh_size_mm"] = float(mesh_size_mm)
@@ -197,6 +185,27 @@ def parse_settings(
     if not settings.fmin_hz < settings.fmax_hz:
         raise ConfigError("study.fmax_hz", settings.fmax_hz, f"> fmin_hz = {settings.fmin_hz:g}")
     return settings
+
+
+def _attenuation_hz(r: Any) -> tuple[float, ...]:
+    """``study.attenuation_hz``: a non-empty list of frequencies > 0, Hz."""
+    raw = r.raw("attenuation_hz")
+    ok = (
+        isinstance(raw, list)
+        and raw
+        and all(isinstance(v, int | float) and not isinstance(v, bool) and v > 0 for v in raw)
+    )
+    if not ok:
+        raise ConfigError(r.field("attenuation_hz"), raw, "a list of frequencies > 0, Hz")
+    return tuple(float(v) for v in raw)
+
+
+def _telescope_modes(r: Any) -> int:
+    """``study.telescope_modes``: an integer from 1 to 100."""
+    n = r.integer("telescope_modes", minimum=1)
+    if n > 100:
+        raise ConfigError(r.field("telescope_modes"), n, "an integer <= 100")
+    return int(n)
 
 
 @dataclass(frozen=True, eq=False)

@@ -48,6 +48,26 @@ def _step_blocks(res: Presentation, pngs: dict[str, bytes]) -> list[Block]:
     return blocks
 
 
+def _preamble(report: StudyReport) -> Paragraph:
+    """Version, time, inputs, units and frames of the study."""
+    from hexiso._version import __version__
+
+    study = report.study
+    inputs = study.inputs
+    s = inputs.settings
+    src = "the built-in note settings" if inputs.path is None else f"`{inputs.path}`"
+    mesh = s.telescope_mesh_size_mm
+    return Paragraph(
+        f"hexiso {__version__}, run {study.started}, inputs: {src}"
+        f"{' (quick settings)' if s.quick else ''}; telescope mesh "
+        f"{'default' if mesh is None else f'{mesh:g} mm'}; {study.seconds:.1f} s. "
+        "SI units; DOF order x, y, z, rx, ry, rz; {B} base frame (origin O_B), "
+        "{P} payload frame (origin O_P, centre of the payload joint plane). "
+        "Every number is in `results.json`, every table in `tables/`, every figure in "
+        "`figures/` (PNG and SVG), the designs in `designs/`."
+    )
+
+
 def report_blocks(report: StudyReport, pngs: dict[str, bytes]) -> list[Block]:
     """The report as a list of blocks (rendered to Markdown and to HTML).
 
@@ -57,25 +77,7 @@ def report_blocks(report: StudyReport, pngs: dict[str, bytes]) -> list[Block]:
     pngs : dict of str to bytes
         The PNG of each figure, by key.
     """
-    from hexiso._version import __version__
-
-    study = report.study
-    inputs = study.inputs
-    s = inputs.settings
-    blocks: list[Block] = [Heading(1, "hexiso design study")]
-    src = "the built-in note settings" if inputs.path is None else f"`{inputs.path}`"
-    mesh = s.telescope_mesh_size_mm
-    blocks.append(
-        Paragraph(
-            f"hexiso {__version__}, run {study.started}, inputs: {src}"
-            f"{' (quick settings)' if s.quick else ''}; telescope mesh "
-            f"{'default' if mesh is None else f'{mesh:g} mm'}; {study.seconds:.1f} s. "
-            "SI units; DOF order x, y, z, rx, ry, rz; {B} base frame (origin O_B), "
-            "{P} payload frame (origin O_P, centre of the payload joint plane). "
-            "Every number is in `results.json`, every table in `tables/`, every figure in "
-            "`figures/` (PNG and SVG), the designs in `designs/`."
-        )
-    )
+    blocks: list[Block] = [Heading(1, "hexiso design study"), _preamble(report)]
     failed = report.failed_checks()
     if failed:
         blocks.append(
