@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -105,39 +104,28 @@ def transmissibility_step(
 
     Notes
     -----
-    Undamped struts get :func:`hexiso.isolator.model.modal_damping` with
-    ``study.strut_damping_ratio`` at the lowest mode; the baseline keeps its own
-    dissipative struts.
+    Each design's isolator is :meth:`hexiso.isolator.model.Design.isolator` with
+    ``study.strut_damping_ratio``: undamped spring-damper struts get the modal damping
+    rule at the lowest mode; a baseline with dissipative struts keeps its own.
     """
-    from hexiso.core.struts import SpringDamper
     from hexiso.io.study import is_table4
-    from hexiso.isolator.analysis import modes_report
-    from hexiso.isolator.model import modal_damping
-    from hexiso.isolator.system import IsolationSystem
     from hexiso.response import frequency_grid, rigid_model
 
     s = ctx.settings
     f = frequency_grid(s.fmin_hz, s.fmax_hz, s.frequency_points)
-    designs: dict[str, tuple[Any, Any, Any]] = {}
-    if optimisation is not None:
-        a = optimisation.adopted
-        designs["adopted"] = (a.hexapod, a.payload, a.stiffness)
     b = ctx.inputs.baseline
-    designs["cubic"] = (b.hexapod, b.payload, b.stiffness)
+    designs = {} if optimisation is None else {"adopted": optimisation.adopted_design}
+    designs["cubic"] = b
     zeta = s.strut_damping_ratio
     responses: dict[str, Any] = {}
     summaries: dict[str, Any] = {}
     struts_used: dict[str, Any] = {}
-    for label, (hexapod, payload, k) in designs.items():
+    for label, design in designs.items():
         ctx.say(f"transmissibility of the {label} design ({f.size} frequencies)")
-        fn = modes_report(IsolationSystem(hexapod, payload, k)).modes.frequencies_hz
-        own = b.struts if label == "cubic" else None
-        struts = modal_damping(
-            own if own is not None else SpringDamper(k), 2 * math.pi * float(np.min(fn)), zeta
-        )
+        struts = design.isolator(zeta).struts
         struts_used[label] = struts
         with ctx.timer(f"{label} response"):
-            T = rigid_model(hexapod, payload, struts).transmissibility(f)
+            T = rigid_model(design.hexapod, design.payload, struts).transmissibility(f)
             summaries[label] = T.summary(s.attenuation_hz)
         responses[label] = T
     lower, higher = _bands(f, responses)
