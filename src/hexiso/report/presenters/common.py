@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -27,14 +28,16 @@ __all__ = [
 ]
 
 #: Symbol and unit of each symmetric design parameter (note Table 1).
-PARAM_LABELS = {
-    "payload_radius": ("R_P", "m"),
-    "base_radius": ("R_B", "m"),
-    "payload_pair_angle_deg": ("phi", "deg"),
-    "base_pair_angle_deg": ("theta", "deg"),
-    "height": ("H", "m"),
-    "stiffness": ("k", "N/m"),
-}
+PARAM_LABELS: Mapping[str, tuple[str, str]] = MappingProxyType(
+    {
+        "payload_radius": ("R_P", "m"),
+        "base_radius": ("R_B", "m"),
+        "payload_pair_angle_deg": ("phi", "deg"),
+        "base_pair_angle_deg": ("theta", "deg"),
+        "height": ("H", "m"),
+        "stiffness": ("k", "N/m"),
+    }
+)
 
 
 @dataclass(frozen=True, eq=False)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -17,13 +18,15 @@ __all__ = ["TELESCOPE_LIMITS", "present_telescope"]
 #: Acceptance limits of the telescope step: mass (relative), principal inertia
 #: (relative), CoM height (m), first clamped mode (Hz), rigid-body modes (Hz).
 #: The study's copy of the limits of ``hexiso telescope`` (to be folded into one).
-TELESCOPE_LIMITS: Mapping[str, Any] = {
-    "mass": 0.03,
-    "inertia": 0.10,
-    "com_height": 0.005,
-    "first_mode_hz": (150.0, 450.0),
-    "rigid_mode_hz": 1.0,
-}
+TELESCOPE_LIMITS: Mapping[str, Any] = MappingProxyType(
+    {
+        "mass": 0.03,
+        "inertia": 0.10,
+        "com_height": 0.005,
+        "first_mode_hz": (150.0, 450.0),
+        "rigid_mode_hz": 1.0,
+    }
+)
 
 
 def _mass_table(r: TelescopeResult, ref_name: str) -> Table:
