@@ -16,9 +16,9 @@ import time
 import numpy as np
 
 from hexiso.cli.jitter import default_optimal_design
+from hexiso.isolator.note import note_design
 from hexiso.optics.direct import reduced_and_full
 from hexiso.optics.jitter import JitterSettings, analysis_from_telescope
-from hexiso.reference import note_design
 from hexiso.structure.superelement import Superelement
 from hexiso.telescope import build_telescope
 

@@ -7,7 +7,7 @@ the CoM at the compliance centre and the modes in a 1.5-4 Hz band.
 from __future__ import annotations
 
 from hexiso.design import Band, Bound, DesignProblem, optimize
-from hexiso.reference import reference_payload
+from hexiso.isolator.note import reference_payload
 
 problem = DesignProblem(
     name="rotational-isotropy-band",

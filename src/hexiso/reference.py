@@ -10,11 +10,7 @@ is the one physical solution, with the CoM beyond the payload joint plane).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any
-
-if TYPE_CHECKING:
-    from hexiso.core.payload import RigidPayload
-    from hexiso.io.config import DesignFile
+from typing import Any
 
 __all__ = [
     "NOTE_EQ15",
@@ -24,8 +20,6 @@ __all__ = [
     "NOTE_TABLE5_COUPLING",
     "NOTE_TABLE5_HZ",
     "REFERENCE_PAYLOAD",
-    "note_design",
-    "reference_payload",
 ]
 
 #: The reference payload: mass kg, CoM in {P} m, principal inertia about the CoM kg m^2.
@@ -87,42 +81,3 @@ NOTE_EQ15: tuple[tuple[float, ...], ...] = (
     (0, 0, 0, 0, 1, -0.03),
     (0, 0.02, 0, 0, -0.03, 1),
 )
-
-
-def reference_payload() -> RigidPayload:
-    """The reference payload as a :class:`~hexiso.core.payload.RigidPayload`."""
-    from hexiso.core.payload import RigidPayload
-
-    p = REFERENCE_PAYLOAD
-    return RigidPayload(p["mass"], p["center_of_mass"], p["inertia"])
-
-
-def note_design(
-    name: str = "cubic", payload: RigidPayload | None = None, damping: float = 0.0
-) -> DesignFile:
-    """A design of the note with the reference payload (or another).
-
-    Parameters
-    ----------
-    name : {"cubic", "note-ldi", "note-di"}
-        Table 4 (cubic) or a Table 1 design, as published.
-    payload : RigidPayload, optional
-        The reference payload by default.
-    damping : float
-        Strut damping, N s/m (the note gives none).
-
-    Returns
-    -------
-    DesignFile
-    """
-    from hexiso.core.geometry import Hexapod
-    from hexiso.errors import InputError
-    from hexiso.io.config import design_to_dict, parse_design
-
-    table = {"cubic": NOTE_TABLE4, **NOTE_TABLE1}
-    if name not in table:
-        raise InputError("design", name, "one of " + ", ".join(table))
-    t = dict(table[name])
-    k = t.pop("stiffness")
-    hexapod = Hexapod.symmetric(**t)
-    return parse_design(design_to_dict(hexapod, payload or reference_payload(), k, damping))

@@ -16,6 +16,7 @@ from hexiso.design import (
     Bound,
     DesignProblem,
     closed_form_kappa,
+    design_preset,
     evaluate,
     expand,
     fixed_values,
@@ -23,7 +24,6 @@ from hexiso.design import (
     optimize,
     preset,
 )
-from hexiso.design import problem_from_file as preset_of_design
 from hexiso.design.maps import design_map
 from hexiso.errors import InputError, OptimizationError
 from hexiso.io.config import design_to_dict, load_design, parse_design
@@ -336,7 +336,5 @@ def test_problem_from_file_presets_and_design_section():
         problem_from_file(df, "file")
     custom = problem_from_file(load_design("examples/custom_problem.toml"))
     assert custom.name == "custom_problem.toml" and "payload_offset" in custom.free
-    # the presets-only form kept in hexiso.design (hexiso.design may not import hexiso.io)
-    assert preset_of_design(df, "note-di").fixed == p.fixed
-    with pytest.raises(InputError, match=r"io\.design\.problem_from_file"):
-        preset_of_design(df, "file")
+    # the presets of hexiso.design, which reads no file (docs/architecture.md)
+    assert design_preset(df, "note-di").fixed == p.fixed

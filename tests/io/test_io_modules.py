@@ -9,7 +9,6 @@ from hexiso.core.struts import DStrut, SpringDamper
 from hexiso.errors import ConfigError
 from hexiso.io import config, reader, struts, writers
 from hexiso.io.reader import SectionReader
-from hexiso.reference import NOTE_TABLE4, REFERENCE_PAYLOAD
 
 
 @pytest.mark.parametrize(
@@ -49,20 +48,3 @@ def test_strut_section_reader():
         )
     with pytest.raises(ConfigError, match=r"struts\.stiffnes"):
         struts.parse_strut_model(SectionReader("struts", {"stiffness": 1.0, "stiffnes": 2.0}))
-
-
-def test_note_design_is_table4_with_the_reference_payload():
-    from hexiso.reference import note_design, reference_payload
-
-    d = note_design("cubic")
-    assert d.hexapod.parameters.as_dict() == {
-        k: v for k, v in NOTE_TABLE4.items() if k != "stiffness"
-    }
-    np.testing.assert_array_equal(d.stiffness, np.full(6, NOTE_TABLE4["stiffness"]))
-    p = reference_payload()
-    assert p.mass == REFERENCE_PAYLOAD["mass"]  # 14.233 kg
-    np.testing.assert_array_equal(np.diag(p.inertia), REFERENCE_PAYLOAD["inertia"])
-    np.testing.assert_array_equal(d.payload.inertia, p.inertia)
-    assert isinstance(d, config.DesignFile)
-    with pytest.raises(Exception, match="one of cubic"):
-        note_design("square")

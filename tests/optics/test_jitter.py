@@ -7,6 +7,7 @@ import pytest
 
 from hexiso import InputError
 from hexiso.errors import ConfigError
+from hexiso.isolator.note import note_design
 from hexiso.optics.coupled import OpticalSurface, los_table_rows
 from hexiso.optics.direct import reduced_and_full
 from hexiso.optics.fsm import FastSteeringMirror
@@ -18,7 +19,7 @@ from hexiso.optics.jitter import (
 )
 from hexiso.optics.optics import CassegrainOptics
 from hexiso.optics.surface_fit import rigid_body_basis
-from hexiso.reference import NOTE_TABLE5_HZ, note_design
+from hexiso.reference import NOTE_TABLE5_HZ
 from hexiso.response import BasePSD, FrequencyResponse, rigid_model, transmissibility
 from hexiso.structure.coupled import CoupledModel
 from hexiso.structure.superelement import Superelement

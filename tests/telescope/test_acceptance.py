@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from hexiso.reference import reference_payload
+from hexiso.isolator.note import reference_payload
 from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks
 from hexiso.telescope.model import MassProperties, Modes
 

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from hexiso.errors import InputError
+from hexiso.isolator.model import Design
 
 __all__ = ["register", "run"]
 
@@ -78,19 +79,12 @@ def register(sub: Any) -> None:
     p.set_defaults(handler=run)
 
 
-def default_optimal_design() -> Any:
-    """The note-di optimum with the reference payload, as a design file."""
-    from hexiso.core.geometry import Hexapod
-    from hexiso.design import optimize, problem_from_file
-    from hexiso.io.config import design_to_dict, parse_design
-    from hexiso.reference import note_design
+def default_optimal_design() -> Design:
+    """The note-di optimum with the reference payload (undamped struts, as the note)."""
+    from hexiso.design import design_preset, optimize
+    from hexiso.isolator.note import note_design
 
-    base = note_design("cubic")
-    result = optimize(problem_from_file(base, "note-di"))
-    ds = result.design_section()
-    k = ds.pop("stiffness")
-    ds.pop("payload_offset", None)
-    return parse_design(design_to_dict(Hexapod.symmetric(**ds), base.payload, k))
+    return optimize(design_preset(note_design("cubic"), "note-di")).to_design_file()
 
 
 def _settings(args: argparse.Namespace, doc: dict[str, Any]) -> Any:
@@ -126,9 +120,10 @@ def _psd(args: argparse.Namespace, doc: dict[str, Any], settings: Any) -> Any:
 def _isolators(args: argparse.Namespace, settings: Any, progress: Any) -> dict[str, Any]:
     """The optimal and the cubic isolator, their strut models as the design files give."""
     from hexiso.io.config import load_design
-    from hexiso.reference import note_design
+    from hexiso.isolator.note import note_design
 
-    cubic = load_design(args.cubic) if args.cubic else note_design("cubic")
+    cubic: Design = load_design(args.cubic) if args.cubic else note_design("cubic")
+    optimal: Design
     if args.optimal:
         optimal = load_design(args.optimal)
     else:
@@ -144,10 +139,10 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hexiso jitter``."""
     from hexiso.cli.textout import to_json
     from hexiso.io.config import KNOWN_SECTIONS, load_toml
+    from hexiso.io.telescope import load_design as load_telescope
     from hexiso.optics.jitter import analysis_from_telescope, check_interface_fit
     from hexiso.structure.superelement import Superelement
     from hexiso.telescope import build_telescope
-    from hexiso.telescope import load_design as load_telescope
 
     t_start = time.perf_counter()
     quiet = bool(args.json)

@@ -60,7 +60,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """Run the command; returns the exit status (0: all checks pass, 1: a check fails)."""
     from hexiso.io.telescope import load_design
-    from hexiso.reference import reference_payload
+    from hexiso.isolator.note import reference_payload
     from hexiso.telescope import build_telescope
     from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks
 

@@ -55,8 +55,6 @@ from hexiso.design.problem import (
 )
 from hexiso.design.result import DesignResult
 from hexiso.design.solver import optimize
-from hexiso.errors import InputError
-from hexiso.isolator.model import Design
 from hexiso.reference import NOTE_TABLE1, NOTE_TABLE2_HZ
 
 __all__ = [
@@ -83,35 +81,4 @@ __all__ = [
     "numerical_omega2",
     "optimize",
     "preset",
-    "problem_from_file",
 ]
-
-
-def problem_from_file(
-    design_file: Design, problem: str | None = None, *, decouple: bool = False
-) -> DesignProblem:
-    """A note problem of a design; kept for callers of the old layout (presets only).
-
-    :func:`hexiso.io.design.problem_from_file` is the full form: it also reads a design
-    file's ``[design]`` section (TOML reading belongs to :mod:`hexiso.io`, which this
-    package may not import). Here ``problem`` must be one of :data:`PRESETS`.
-
-    Parameters
-    ----------
-    design_file : Design
-    problem : {"note-ldi", "note-di"}
-    decouple : bool
-        ``note-ldi`` only: add h = h* (Eq. 3).
-
-    Returns
-    -------
-    DesignProblem
-    """
-    if problem not in PRESETS:
-        raise InputError(
-            "problem",
-            problem,
-            "one of " + ", ".join(PRESETS) + " (hexiso.io.design.problem_from_file reads a "
-            "[design] section)",
-        )
-    return design_preset(design_file, problem, decouple=decouple)

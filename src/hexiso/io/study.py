@@ -284,7 +284,7 @@ def is_reference_payload(payload: Any) -> bool:
 
 def builtin_baseline() -> Any:
     """Note Table 4 (cubic hexapod, k = 710 N/m, undamped) with the reference payload."""
-    from hexiso.reference import note_design
+    from hexiso.isolator.note import note_design
 
     return note_design("cubic")
 
@@ -342,7 +342,7 @@ def _telescope_design(settings: StudySettings, section: Any) -> Any:
     """The ``[telescope]`` section (the built-in telescope when absent); None when off."""
     if not settings.telescope:
         return None
-    from hexiso.telescope import design_from_mapping
+    from hexiso.io.telescope import design_from_mapping
     from hexiso.telescope.design import TelescopeDesign
 
     return TelescopeDesign() if section is None else design_from_mapping(dict(section))

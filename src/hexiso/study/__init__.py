@@ -65,6 +65,7 @@ from hexiso.reference import (
     NOTE_TABLE5_HZ,
     REFERENCE_PAYLOAD,
 )
+from hexiso.study.run import run_study
 from hexiso.study.runner import (
     Progress,
     Skipped,
@@ -73,7 +74,6 @@ from hexiso.study.runner import (
     StepRecord,
     StudyResult,
     resolve_steps,
-    run_study,
 )
 from hexiso.study.steps import (
     CubicResult,
