@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import json
-import math
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from hexiso.core.modal import DOF_NAMES
+from hexiso.io.writers import to_json
 
 __all__ = ["format_dof_matrix", "format_matrix", "format_mode_matrix", "format_table", "to_json"]
 
@@ -77,29 +76,3 @@ def format_mode_matrix(shapes: Any, *, title: str) -> str:
     return format_matrix(
         shapes, DOF_NAMES, [f"mode {i + 1}" for i in range(n)], fmt="{:8.3f}", title=title
     )
-
-
-def _default(obj: Any) -> Any:
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if hasattr(obj, "as_dict"):
-        return obj.as_dict()
-    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
-
-
-def _clean(obj: Any) -> Any:
-    """Replace non-finite floats by None so that the output is strict JSON."""
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    return obj
-
-
-def to_json(obj: Any, *, indent: int | None = 2) -> str:
-    """Strict JSON (numpy arrays as lists, nan/inf as null)."""
-    return json.dumps(_clean(json.loads(json.dumps(obj, default=_default))), indent=indent)

@@ -6,6 +6,7 @@ writes it with these.
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import tempfile
@@ -19,7 +20,7 @@ from hexiso.core.geometry import Hexapod
 from hexiso.core.payload import RigidPayload
 from hexiso.errors import HexisoError
 
-__all__ = ["design_to_dict", "dump_toml", "write_text_atomic"]
+__all__ = ["design_to_dict", "dump_toml", "to_json", "write_text_atomic"]
 
 
 def design_to_dict(
@@ -102,3 +103,38 @@ def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return p
+
+
+def _default(obj: Any) -> Any:
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if hasattr(obj, "as_dict"):
+        return obj.as_dict()
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def _clean(obj: Any) -> Any:
+    """Replace non-finite floats by None so that the output is strict JSON."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_clean(v) for v in obj]
+    return obj
+
+
+def to_json(obj: Any, *, indent: int | None = 2) -> str:
+    """Strict JSON (numpy arrays as lists, nan/inf as null).
+
+    Parameters
+    ----------
+    obj : object
+        Mappings, sequences, numbers, numpy arrays and scalars, and objects with an
+        ``as_dict()`` method.
+    indent : int or None
+        As for :func:`json.dumps`.
+    """
+    return json.dumps(_clean(json.loads(json.dumps(obj, default=_default))), indent=indent)

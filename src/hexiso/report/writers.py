@@ -22,8 +22,6 @@ import base64
 import csv
 import html
 import io
-import json
-import math
 import os
 import re
 import shutil
@@ -32,9 +30,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from hexiso.errors import InputError
+from hexiso.io.writers import to_json
 from hexiso.report.document import (
     Block,
     Bullets,
@@ -66,36 +63,6 @@ REPORT_FILES = ("report.md", "report.html", "results.json")
 
 #: Resolution of the PNG figures, dots per inch.
 PNG_DPI = 110
-
-
-def _default(obj: Any) -> Any:
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if hasattr(obj, "as_dict"):
-        return obj.as_dict()
-    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
-
-
-def _clean(obj: Any) -> Any:
-    """Replace non-finite floats by None so that the output is strict JSON."""
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    return obj
-
-
-def to_json(obj: Any, *, indent: int | None = 2) -> str:
-    """Strict JSON (numpy arrays as lists, nan/inf as null).
-
-    The report's copy of :func:`hexiso.cli.textout.to_json` (the report may not import
-    the command line; to be folded into one below both).
-    """
-    return json.dumps(_clean(json.loads(json.dumps(obj, default=_default))), indent=indent)
 
 
 # ----------------------------------------------------------------------------- output folder
