@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hexiso.core.modal import DOF_NAMES
 from hexiso.errors import ConfigError, InputError
 from hexiso.io.config import SectionReader
 from hexiso.response.model import ResponseSettings
@@ -121,10 +122,26 @@ def read_psd(r: SectionReader, base_dir: Path | None = None) -> BasePSD:
     Returns
     -------
     BasePSD
+        Frequencies (N,) Hz and one-sided PSDs (N, 6), (m/s^2)^2/Hz and (rad/s^2)^2/Hz.
 
-    Notes
-    -----
-    The key-by-key reading is still :meth:`BasePSD.from_section`, which
-    ``hexiso.study`` calls; it moves here once every caller uses this function.
+    Raises
+    ------
+    ConfigError
+        Naming the key (``psd.x`` ...) or the file.
     """
-    return BasePSD.from_section(r, base_dir)
+    try:
+        if r.has("file"):
+            name = r.string("file")
+            r.finish()
+            path = Path(name)
+            if not path.is_absolute() and base_dir is not None:
+                path = base_dir / path
+            return BasePSD.from_csv(path)
+        f = r.raw("frequencies_hz")
+        cols = {a: r.raw(a) for a in DOF_NAMES if r.has(a)}
+        r.finish()
+        return BasePSD.from_columns(f, cols, source=r.name)
+    except ConfigError:
+        raise
+    except InputError as exc:
+        raise ConfigError(exc.field, exc.value, exc.accepted) from None

@@ -353,29 +353,21 @@ def _jitter_settings(settings: StudySettings, section: Any) -> Any:
     if not settings.jitter:
         return None
     from hexiso.io.config import SectionReader
-    from hexiso.optics.jitter import JitterSettings
+    from hexiso.io.jitter import read_jitter_settings
 
-    js = JitterSettings.from_section(None if section is None else SectionReader("jitter", section))
+    js = read_jitter_settings(None if section is None else SectionReader("jitter", section))
     if settings.quick and (section is None or "points" not in section):
         js = replace(js, points=QUICK_JITTER_POINTS)
     return js
 
 
 def _psd(section: Any, folder: Path, jitter_settings: Any) -> Any:
-    """The ``[psd]`` section; it must cover the line-of-sight band.
-
-    The coverage check is the study's copy of the one in :mod:`hexiso.optics.jitter` and
-    ``hexiso jitter`` (to be folded into one).
-    """
+    """The ``[psd]`` section; it must cover the line-of-sight band (when there is one)."""
     from hexiso.io.config import SectionReader
-    from hexiso.response import BasePSD
+    from hexiso.io.response import read_psd
 
-    psd = BasePSD.from_section(SectionReader("psd", section), folder)
+    psd = read_psd(SectionReader("psd", section), folder)
     js = jitter_settings
-    if js is not None and not psd.covers(js.fmin_hz, js.fmax_hz):
-        raise InputError(
-            "psd.frequencies_hz",
-            [float(psd.frequencies_hz[0]), float(psd.frequencies_hz[-1])],
-            f"a table that covers the analysis range {js.fmin_hz:g} to {js.fmax_hz:g} Hz",
-        )
+    if js is not None:
+        psd.require_covers(js.fmin_hz, js.fmax_hz)
     return psd

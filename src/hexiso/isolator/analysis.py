@@ -13,7 +13,13 @@ from hexiso.core.modal import Modes
 from hexiso.errors import InputError
 from hexiso.isolator.system import IsolationSystem
 
-__all__ = ["ModesReport", "closed_form_applicable", "closed_form_frequencies", "modes_report"]
+__all__ = [
+    "ModesReport",
+    "closed_form_applicable",
+    "closed_form_frequencies",
+    "coupling_ratios",
+    "modes_report",
+]
 
 Array = NDArray[np.float64]
 
@@ -138,3 +144,23 @@ def modes_report(system: IsolationSystem) -> ModesReport:
         closed_form_hz=closed,
         kappa_bound=bound,
     )
+
+
+def coupling_ratios(shapes_eq15: Any) -> NDArray[np.float64]:
+    """Per mode: |largest translation| / |largest rotation|, m/rad (0 if no rotation).
+
+    Parameters
+    ----------
+    shapes_eq15 : (6, 6) array_like
+        Mode matrix about O_P, columns scaled as note Eq. 15 (m and rad).
+
+    Returns
+    -------
+    (6,) ndarray, m/rad
+    """
+    S = np.asarray(shapes_eq15, float)
+    t = np.max(np.abs(S[:3]), axis=0)
+    r = np.max(np.abs(S[3:]), axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = np.where(r > 1e-9, t / np.where(r > 1e-9, r, 1.0), 0.0)
+    return np.asarray(np.where(t < 1e-9, 0.0, out))

@@ -5,7 +5,7 @@ The model is a :class:`~hexiso.structure.coupled.CoupledModel`: a payload supere
 rigid base, or hard-mounted on it (docs/theory.md, section "Kinematics and dynamics").
 This package solves it:
 
-- :mod:`hexiso.response.grid`: frequency grids;
+- :mod:`hexiso.response.grid`: frequency grids and the intervals of a mask on them;
 - :mod:`hexiso.response.solve`: the one frequency solve (:func:`transmissibility`,
   :func:`force_transmissibility`);
 - :mod:`hexiso.response.frf`: :class:`FrequencyResponse` with labelled inputs and
@@ -24,7 +24,7 @@ from hexiso.response.frf import (
     ResponseSummary,
     local_peaks,
 )
-from hexiso.response.grid import frequency_grid
+from hexiso.response.grid import frequency_grid, intervals
 from hexiso.response.model import IsolatorModel, ResponseSettings, model_from_design, rigid_model
 from hexiso.response.random import (
     MICROVIBRATION_FMIN_HZ,
@@ -60,6 +60,7 @@ __all__ = [
     "force_transmissibility",
     "frequency_grid",
     "frequency_response",
+    "intervals",
     "local_peaks",
     "model_from_design",
     "point_transform",

@@ -10,7 +10,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexiso.errors import InputError
 
-__all__ = ["as_frequencies", "frequency_grid"]
+__all__ = ["as_frequencies", "frequency_grid", "intervals"]
 
 Array = NDArray[np.float64]
 
@@ -61,3 +61,33 @@ def as_frequencies(frequencies_hz: ArrayLike) -> Array:
     if not np.all(np.isfinite(f)) or np.any(f < 0):
         raise InputError("frequencies_hz", "negative or non-finite", "finite frequencies >= 0, Hz")
     return f
+
+
+def intervals(f: ArrayLike, mask: ArrayLike) -> list[list[float]]:
+    """The contiguous runs of ``mask`` on a frequency grid, as [f_start, f_end] pairs.
+
+    Parameters
+    ----------
+    f : (n,) array_like, Hz
+        The frequency grid.
+    mask : (n,) array_like of bool
+        Where a condition holds on the grid.
+
+    Returns
+    -------
+    list of [float, float], Hz
+        First and last grid frequency of each run, in increasing order; a run of one
+        point gives ``[f_i, f_i]``.
+    """
+    freq = np.asarray(f, dtype=float)
+    out: list[list[float]] = []
+    start = None
+    for i, v in enumerate(np.asarray(mask, dtype=bool)):
+        if v and start is None:
+            start = i
+        if not v and start is not None:
+            out.append([float(freq[start]), float(freq[i - 1])])
+            start = None
+    if start is not None:
+        out.append([float(freq[start]), float(freq[-1])])
+    return out

@@ -150,34 +150,6 @@ class BasePSD:
         except InputError as exc:
             raise ConfigError(exc.field, exc.value, f"{exc.accepted} (in {p})") from None
 
-    @classmethod
-    def from_section(cls, r: Any, base_dir: Path | None = None) -> BasePSD:
-        """From the ``[psd]`` section: ``frequencies_hz`` and per-axis lists, or ``file``.
-
-        Parameters
-        ----------
-        r : hexiso.io.config.SectionReader
-            The ``[psd]`` reader.
-        base_dir : Path, optional
-            Folder against which a relative ``file`` is resolved.
-        """
-        try:
-            if r.has("file"):
-                name = r.string("file")
-                r.finish()
-                path = Path(name)
-                if not path.is_absolute() and base_dir is not None:
-                    path = base_dir / path
-                return cls.from_csv(path)
-            f = r.raw("frequencies_hz")
-            cols = {a: r.raw(a) for a in DOF_NAMES if r.has(a)}
-            r.finish()
-            return cls.from_columns(f, cols, source=r.name)
-        except ConfigError:
-            raise
-        except InputError as exc:
-            raise ConfigError(exc.field, exc.value, exc.accepted) from None
-
     def at(self, frequencies_hz: ArrayLike) -> Array:
         """The PSD at other frequencies (log-log interpolation, 0 outside): (N, 6)."""
         f = as_frequencies(frequencies_hz)

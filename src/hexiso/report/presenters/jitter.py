@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from hexiso.optics.coupled import los_table_rows
 from hexiso.reference import NOTE_TABLE5_HZ
 from hexiso.report.document import Check, FigureItem, Presentation, Table
 from hexiso.report.figures import los_figures
@@ -29,23 +30,13 @@ def _at(r: JitterResult, case: str, conf: str, fq: float) -> float:
 def _los_table(r: JitterResult) -> Table:
     """Peak and LOS at the check frequencies per load case and configuration.
 
-    The study's copy of the line-of-sight table of ``hexiso jitter`` (to be folded).
+    The rows of :func:`hexiso.optics.coupled.los_table_rows`, as ``hexiso jitter`` prints.
     """
-    los, js, f = r.los, r.settings, r.los.frequencies_hz
-    rows = []
-    for case in los.image_motion_m:
-        for conf in los.configurations:
-            y = los.los_arcsec(case, conf)
-            i = int(np.argmax(y))
-            rows.append(
-                (
-                    case,
-                    conf,
-                    f"{y[i]:.3e}",
-                    f"{f[i]:.3g}",
-                    *(f"{_at(r, case, conf, fq):.3e}" for fq in JITTER_CHECK_HZ),
-                )
-            )
+    js = r.settings
+    rows = [
+        (case, conf, f"{peak:.3e}", f"{fp:.3g}", *(f"{v:.3e}" for v in at))
+        for case, conf, peak, fp, at in los_table_rows(r.los, JITTER_CHECK_HZ)
+    ]
     return Table(
         "los-summary",
         "Line of sight per load case and configuration (telescope FE model, "

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from hexiso.design import NOTE_TABLE1, NOTE_TABLE2_HZ, PRESETS
+from hexiso.isolator.analysis import coupling_ratios
 from hexiso.reference import NOTE_EQ15, NOTE_TABLE5_HZ
 from hexiso.report.document import Check, ExtraFile, FigureItem, Presentation, Table
 from hexiso.report.figures import design_map_figure, plot_spectra
@@ -19,7 +20,6 @@ from hexiso.report.presenters.common import (
     payload_text,
     toml_file,
 )
-from hexiso.study.steps.cubic import coupling_ratios
 from hexiso.study.steps.optimisation import OptimisationResult
 
 __all__ = ["present_optimisation"]

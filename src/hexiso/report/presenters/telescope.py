@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from pathlib import Path
-from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -12,21 +10,9 @@ import numpy as np
 from hexiso.report.document import Check, ExtraFile, Presentation, Table
 from hexiso.report.presenters.common import PresentContext, payload_text, pct
 from hexiso.study.steps.telescope import TelescopeResult
+from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks
 
-__all__ = ["TELESCOPE_LIMITS", "present_telescope"]
-
-#: Acceptance limits of the telescope step: mass (relative), principal inertia
-#: (relative), CoM height (m), first clamped mode (Hz), rigid-body modes (Hz).
-#: The study's copy of the limits of ``hexiso telescope`` (to be folded into one).
-TELESCOPE_LIMITS: Mapping[str, Any] = MappingProxyType(
-    {
-        "mass": 0.03,
-        "inertia": 0.10,
-        "com_height": 0.005,
-        "first_mode_hz": (150.0, 450.0),
-        "rigid_mode_hz": 1.0,
-    }
-)
+__all__ = ["present_telescope"]
 
 
 def _mass_table(r: TelescopeResult, ref_name: str) -> Table:
@@ -64,43 +50,9 @@ def _mass_table(r: TelescopeResult, ref_name: str) -> Table:
 
 
 def _checks(r: TelescopeResult) -> tuple[Check, ...]:
-    lim = TELESCOPE_LIMITS
-    mp, payload, cm = r.mass_properties, r.payload, r.clamped
-    I_fe, I_ref = np.diag(mp.inertia), np.diag(payload.inertia)
-    h_fe, h_ref = float(mp.center_of_mass[2]), payload.com_height
-    f1 = float(cm.frequencies_hz[0])
-    lo, hi = lim["first_mode_hz"]
-    free_f = r.free.frequencies_hz
-    return (
-        Check(
-            f"telescope mass within {100 * lim['mass']:g} % of the payload mass",
-            abs(mp.mass / payload.mass - 1) <= lim["mass"],
-            f"{mp.mass:.3f} kg against {payload.mass:.3f} kg ({pct(mp.mass, payload.mass)})",
-        ),
-        Check(
-            f"principal inertia within {100 * lim['inertia']:g} % of the payload's",
-            bool(np.all(np.abs(I_fe / I_ref - 1) <= lim["inertia"])),
-            ", ".join(pct(a, b) for a, b in zip(I_fe, I_ref, strict=True)),
-        ),
-        Check(
-            f"CoM height within {1e3 * lim['com_height']:g} mm of the payload's",
-            abs(h_fe - h_ref) <= lim["com_height"],
-            f"{h_fe:.4f} m against {h_ref:.4f} m",
-        ),
-        Check(f"first clamped mode between {lo:g} and {hi:g} Hz", lo <= f1 <= hi, f"{f1:.1f} Hz"),
-        Check(
-            "first clamped mode is a support-frame mode",
-            cm.dominant_parts[0] == "support_frame",
-            f"largest strain energy in {cm.dominant_parts[0]}",
-        ),
-        Check(
-            f"six free-free rigid-body modes below {lim['rigid_mode_hz']:g} Hz",
-            bool(
-                np.all(free_f[:6] < lim["rigid_mode_hz"]) and free_f[6] > 10 * lim["rigid_mode_hz"]
-            ),
-            "rigid: " + ", ".join(f"{x:.2g}" for x in free_f[:6]) + f" Hz; next {free_f[6]:.1f} Hz",
-        ),
-    )
+    """The acceptance checks of :func:`hexiso.telescope.acceptance.acceptance_checks`."""
+    found = acceptance_checks(r.mass_properties, r.clamped, r.free, r.payload, TELESCOPE_LIMITS)
+    return tuple(Check(c.name, c.passed, c.detail) for c in found)
 
 
 def _effective_mass(r: TelescopeResult) -> Any:

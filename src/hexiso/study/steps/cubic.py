@@ -9,29 +9,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.io.study import is_table4
+from hexiso.isolator.analysis import coupling_ratios
 from hexiso.study.runner import StepContext
 
-__all__ = ["CubicResult", "coupling_ratios", "cubic_step"]
-
-
-def coupling_ratios(shapes_eq15: Any) -> NDArray[np.float64]:
-    """Per mode: |largest translation| / |largest rotation|, m/rad (0 if no rotation).
-
-    Parameters
-    ----------
-    shapes_eq15 : (6, 6) array_like
-        Mode matrix about O_P, columns scaled as note Eq. 15 (m and rad).
-
-    Returns
-    -------
-    (6,) ndarray, m/rad
-    """
-    S = np.asarray(shapes_eq15, float)
-    t = np.max(np.abs(S[:3]), axis=0)
-    r = np.max(np.abs(S[3:]), axis=0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        out = np.where(r > 1e-9, t / np.where(r > 1e-9, r, 1.0), 0.0)
-    return np.asarray(np.where(t < 1e-9, 0.0, out))
+__all__ = ["CubicResult", "cubic_step"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,7 +31,7 @@ class CubicResult:
     is_table4 : bool
         Whether the design is note Table 4.
     coupling : (6,) ndarray, m/rad
-        Translation/rotation ratio of each mode (:func:`coupling_ratios`).
+        Translation/rotation ratio of each mode (:func:`hexiso.isolator.analysis.coupling_ratios`).
     """
 
     design: Any

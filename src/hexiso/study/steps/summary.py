@@ -8,8 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from hexiso.isolator.analysis import coupling_ratios
 from hexiso.study.runner import StepContext
-from hexiso.study.steps.cubic import CubicResult, coupling_ratios
+from hexiso.study.steps.cubic import CubicResult
 from hexiso.study.steps.optimisation import OptimisationResult
 from hexiso.study.steps.transmissibility import TransmissibilityResult
 

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hexiso.response.grid import intervals
 from hexiso.study.runner import StepContext
 from hexiso.study.steps.optimisation import OptimisationResult
 
@@ -15,7 +16,6 @@ __all__ = [
     "BAND_MARGIN_DB",
     "DOF",
     "TransmissibilityResult",
-    "intervals",
     "transmissibility_step",
 ]
 
@@ -56,27 +56,6 @@ class TransmissibilityResult:
     baseline_is_table4: bool
 
 
-def intervals(f: NDArray[np.float64], mask: NDArray[np.bool_]) -> list[list[float]]:
-    """Contiguous runs of ``mask`` as [f_start, f_end] pairs, Hz.
-
-    Parameters
-    ----------
-    f : (n,) ndarray, Hz
-    mask : (n,) bool ndarray
-    """
-    out: list[list[float]] = []
-    start = None
-    for i, v in enumerate(mask):
-        if v and start is None:
-            start = i
-        if not v and start is not None:
-            out.append([float(f[start]), float(f[i - 1])])
-            start = None
-    if start is not None:
-        out.append([float(f[start]), float(f[-1])])
-    return out
-
-
 def _bands(f: NDArray[np.float64], responses: dict[str, Any]) -> tuple[dict, dict]:
     """Bands where the adopted design transmits at least 1 dB less (more) than the cubic."""
     lower: dict[str, list[list[float]]] = {}
@@ -109,7 +88,7 @@ def transmissibility_step(
     rule at the lowest mode; a baseline with dissipative struts keeps its own.
     """
     from hexiso.io.study import is_table4
-    from hexiso.response import frequency_grid, rigid_model
+    from hexiso.response import frequency_grid, rigid_model, transmissibility
 
     s = ctx.settings
     f = frequency_grid(s.fmin_hz, s.fmax_hz, s.frequency_points)
@@ -125,7 +104,7 @@ def transmissibility_step(
         struts = design.isolator(zeta).struts
         struts_used[label] = struts
         with ctx.timer(f"{label} response"):
-            T = rigid_model(design.hexapod, design.payload, struts).transmissibility(f)
+            T = transmissibility(rigid_model(design.hexapod, design.payload, struts), f)
             summaries[label] = T.summary(s.attenuation_hz)
         responses[label] = T
     lower, higher = _bands(f, responses)
