@@ -17,12 +17,13 @@ from hexiso.isolator.system import IsolationSystem
 from hexiso.response import (
     BasePSD,
     CoupledModel,
-    IsolatorModel,
+    force_transmissibility,
     frequency_grid,
     local_peaks,
     point_transform,
     random_response,
     rigid_model,
+    state_space,
     transmissibility,
 )
 from hexiso.structure.superelement import Superelement
@@ -64,10 +65,10 @@ def test_vertical_equals_single_dof(c):
     fz, zeta = vertical(c)
     model = rigid_model(HEX, PAYLOAD, SpringDamper(K, c))
     f = np.geomspace(0.05, 500, 400)
-    T = model.transmissibility(f)
+    T = transmissibility(model, f)
     np.testing.assert_allclose(np.abs(T.values[:, 2, 2]), sdof(f / fz, zeta), rtol=1e-9, atol=0)
     # |T| = 1 at r = sqrt(2) for every damping (single-DOF property).
-    assert abs(model.transmissibility([math.sqrt(2) * fz]).values[0, 2, 2]) == pytest.approx(
+    assert abs(transmissibility(model, [math.sqrt(2) * fz]).values[0, 2, 2]) == pytest.approx(
         1.0, abs=1e-9
     )
     s = T.summary()
@@ -89,7 +90,7 @@ def test_decoupled_design_all_axes_single_dof_at_com():
         HEX, PAYLOAD, SpringDamper(K, c), output_point=com, base_point=[0, 0, HEX.height + com[2]]
     )
     f = np.geomspace(0.05, 200, 300)
-    T = model.transmissibility(f).values
+    T = transmissibility(model, f).values
     for i in range(6):
         np.testing.assert_allclose(
             np.abs(T[:, i, i]), sdof(2 * np.pi * f / wn[i], zeta[i]), rtol=1e-9
@@ -101,14 +102,14 @@ def test_decoupled_design_all_axes_single_dof_at_com():
 def test_low_frequency_limit_is_rigid_transport():
     # Quasi-static: the payload follows the base rigidly, v_P = v_B + w_B x (O_P - O_B).
     model = rigid_model(HEX, PAYLOAD, SpringDamper(K, 10.0))
-    T0 = model.transmissibility([1e-6]).values[0]
+    T0 = transmissibility(model, [1e-6]).values[0]
     expected = point_transform([0.0, 0.0, HEX.height])  # O_P relative to O_B
     np.testing.assert_allclose(T0.real, expected, atol=1e-9)
     np.testing.assert_allclose(model.rigid_transport(), expected, atol=1e-12)
 
 
 def slope_db_per_decade(model, f1, f2, i=2):
-    T = model.transmissibility([f1, f2]).values
+    T = transmissibility(model, [f1, f2]).values
     return 20 * math.log10(abs(T[1, i, i]) / abs(T[0, i, i])) / math.log10(f2 / f1)
 
 
@@ -126,8 +127,8 @@ def test_high_frequency_slopes_and_dstrut_peak():
     assert slope_db_per_decade(undamped, 100, 1000) == pytest.approx(-40, abs=0.1)
     assert slope_db_per_decade(dm, 100, 1000) == pytest.approx(-40, abs=0.1)
     f = frequency_grid(0.1, 1000, 2000)
-    pk_d = dm.transmissibility(f).summary().axes[2].peak_magnitude
-    pk_sd = sd.transmissibility(f).summary().axes[2].peak_magnitude
+    pk_d = transmissibility(dm, f).summary().axes[2].peak_magnitude
+    pk_sd = transmissibility(sd, f).summary().axes[2].peak_magnitude
     # Fixed-point theory of the three-parameter isolator: peak 1 + 2/N.
     assert pk_d == pytest.approx(1 + 2 / N, rel=1e-6)
     assert pk_d < pk_sd
@@ -140,8 +141,8 @@ def test_state_space_matches_direct_response(struts):
     com = PAYLOAD.center_of_mass
     model = rigid_model(HEX, PAYLOAD, struts, output_point=com, base_point=[0.01, -0.02, 0.0])
     f = np.geomspace(0.1, 1000, 300)
-    T = model.transmissibility(f).values
-    ss = model.state_space()
+    T = transmissibility(model, f).values
+    ss = state_space(model)
     H = ss.frequency_response(f)
     scale = np.max(np.abs(T))
     assert np.max(np.abs(H - T)) < 1e-9 * scale
@@ -151,15 +152,15 @@ def test_state_space_matches_direct_response(struts):
     assert np.all(ss.poles().real < 0)
     # Displacement outputs: T / (i w)^2 and (T - R T0) / (i w)^2.
     s2 = (2j * np.pi * f)[:, None, None] ** 2
-    Hd = model.state_space("displacement").frequency_response(f)
+    Hd = state_space(model, "displacement").frequency_response(f)
     assert np.max(np.abs(Hd * s2 - T)) < 1e-9 * scale
     RT0 = model.output_matrix @ model.rigid_transport()
-    Hr = model.state_space("relative-displacement").frequency_response(f)
+    Hr = state_space(model, "relative-displacement").frequency_response(f)
     assert np.max(np.abs(Hr * s2 - (T - RT0))) < 1e-9 * scale
 
 
 def test_state_space_labels_and_hysteretic_refused():
-    ss = rigid_model(HEX, PAYLOAD, DStrut(K, 2 * K, 60.0)).state_space()
+    ss = state_space(rigid_model(HEX, PAYLOAD, DStrut(K, 2 * K, 60.0)))
     assert ss.A.shape == (18, 18) and ss.B.shape == (18, 6) and ss.C.shape == (6, 18)
     assert ss.input_labels[0] == "a_base_x" and ss.output_labels == (
         "x",
@@ -170,7 +171,7 @@ def test_state_space_labels_and_hysteretic_refused():
         "rz",
     )
     with pytest.raises(HexisoError, match="state-space"):
-        rigid_model(HEX, PAYLOAD, Hysteretic(K, 0.05)).state_space()
+        state_space(rigid_model(HEX, PAYLOAD, Hysteretic(K, 0.05)))
 
 
 @pytest.mark.parametrize(
@@ -183,8 +184,8 @@ def test_reciprocity_force_and_motion(struts):
         HEX, PAYLOAD, struts, output_point=[0.02, 0.01, 0.3], base_point=[0.0, 0.05, -0.1]
     )
     f = np.geomspace(0.1, 300, 200)
-    T = model.transmissibility(f).values
-    TF = model.force_transmissibility(f).values
+    T = transmissibility(model, f).values
+    TF = force_transmissibility(model, f).values
     assert np.max(np.abs(TF - np.swapaxes(T, 1, 2))) < 1e-10 * np.max(np.abs(T))
 
 
@@ -193,7 +194,7 @@ def test_force_transmissibility_static_and_vertical():
     c = 20.0
     fz, zeta = vertical(c)
     model = rigid_model(HEX, PAYLOAD, SpringDamper(K, c))
-    TF = model.force_transmissibility([1e-6, 3 * fz]).values
+    TF = force_transmissibility(model, [1e-6, 3 * fz]).values
     assert TF[0, 2, 2].real == pytest.approx(1.0, abs=1e-9)
     assert abs(TF[1, 2, 2]) == pytest.approx(sdof(3.0, zeta), rel=1e-9)
 
@@ -204,7 +205,7 @@ def test_hysteretic_vertical():
     fz, _ = vertical(1.0)
     model = rigid_model(HEX, PAYLOAD, Hysteretic(K, eta))
     r = np.array([0.3, 1.0, 2.0, 10.0])
-    T = model.transmissibility(r * fz).values[:, 2, 2]
+    T = transmissibility(model, r * fz).values[:, 2, 2]
     np.testing.assert_allclose(T, (1 + 1j * eta) / (1 - r**2 + 1j * eta), rtol=1e-9)
 
 
@@ -212,19 +213,19 @@ def test_undamped_at_natural_frequency_is_refused():
     model = rigid_model(HEX, PAYLOAD, SpringDamper(K, 0.0))
     fn = model.natural_frequencies_hz()
     with pytest.raises(InputError, match="natural frequenc"):
-        model.transmissibility([0.5, fn[2], 5.0])
+        transmissibility(model, [0.5, fn[2], 5.0])
     with pytest.raises(InputError, match="natural frequenc"):
-        model.force_transmissibility([fn[0]])
-    s = model.transmissibility(frequency_grid(0.1, 100, 200)).summary()
+        force_transmissibility(model, [fn[0]])
+    s = transmissibility(model, frequency_grid(0.1, 100, 200)).summary()
     assert s.undamped and s.axes[0].peak_limited_by_grid
     assert "undamped" in s.as_dict()["note"]
 
 
 def test_summary_attenuation_is_exact():
     model = rigid_model(HEX, PAYLOAD, SpringDamper(K, 10.0))
-    resp = model.transmissibility(frequency_grid(0.1, 1000, 50))
+    resp = transmissibility(model, frequency_grid(0.1, 1000, 50))
     s = resp.summary((10.0, 100.0, 37.0))
-    direct = np.abs(np.diagonal(model.transmissibility([10.0, 100.0, 37.0]).values, 0, 1, 2))
+    direct = np.abs(np.diagonal(transmissibility(model, [10.0, 100.0, 37.0]).values, 0, 1, 2))
     for j, a in enumerate(s.axes):
         np.testing.assert_allclose(a.attenuation, direct[:, j], rtol=1e-12)
     # ||T||_F / sqrt(6) is 1 for an identity transmissibility.
@@ -245,14 +246,14 @@ def test_generic_model_with_flexible_structure_reduces_to_rigid():
     Ks = kt * np.block([[np.eye(6), -np.eye(6)], [-np.eye(6), np.eye(6)]])
     J = np.hstack([rigid.strut_jacobian, np.zeros((6, 6))])
     R = np.hstack([np.zeros((6, 6)), np.eye(6)])
-    model = IsolatorModel(M, Ks, np.zeros((n, n)), J, rigid.base_jacobian, rigid.struts, R)
+    model = CoupledModel(M, Ks, np.zeros((n, n)), J, rigid.base_jacobian, rigid.struts, R)
     f = np.geomspace(0.1, 10, 50)  # well below the internal mode (about 190 Hz)
     np.testing.assert_allclose(
-        model.transmissibility(f).values, rigid.transmissibility(f).values, rtol=1e-3, atol=1e-4
+        transmissibility(model, f).values, transmissibility(rigid, f).values, rtol=1e-3, atol=1e-4
     )
-    ss = model.state_space()
+    ss = state_space(model)
     np.testing.assert_allclose(
-        ss.frequency_response(f), model.transmissibility(f).values, rtol=1e-8, atol=1e-9
+        ss.frequency_response(f), transmissibility(model, f).values, rtol=1e-8, atol=1e-9
     )
 
 
@@ -306,7 +307,7 @@ def test_white_noise_rms_single_dof():
     fz, zeta = vertical(c)
     model = rigid_model(HEX, PAYLOAD, SpringDamper(K, c))
     f = np.geomspace(1e-3, 1e4, 20000)
-    resp = model.transmissibility(f)
+    resp = transmissibility(model, f)
     S0 = 1e-6
     psd = np.zeros((len(f), 6))
     psd[:, 2] = S0
@@ -355,5 +356,5 @@ def test_rigid_model_is_the_coupled_model_of_a_rigid_superelement():
     assert isinstance(model, CoupledModel) and model.struts is struts
     f = np.geomspace(0.1, 100.0, 30)
     np.testing.assert_array_equal(
-        transmissibility(direct, f).values, model.transmissibility(f).values
+        transmissibility(direct, f).values, transmissibility(model, f).values
     )

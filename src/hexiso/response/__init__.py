@@ -25,7 +25,7 @@ from hexiso.response.frf import (
     local_peaks,
 )
 from hexiso.response.grid import frequency_grid, intervals
-from hexiso.response.model import IsolatorModel, ResponseSettings, model_from_design, rigid_model
+from hexiso.response.model import ResponseSettings, model_from_design, rigid_model
 from hexiso.response.random import (
     MICROVIBRATION_FMIN_HZ,
     BasePSD,
@@ -50,7 +50,6 @@ __all__ = [
     "BasePSD",
     "CoupledModel",
     "FrequencyResponse",
-    "IsolatorModel",
     "RandomResponse",
     "ResponseSettings",
     "ResponseSummary",

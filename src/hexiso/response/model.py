@@ -19,54 +19,11 @@ from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import StrutModel
 from hexiso.errors import InputError
 from hexiso.isolator.model import Design, Isolator
-from hexiso.response.frf import DEFAULT_ATTENUATION_HZ, FrequencyResponse
-from hexiso.response.solve import force_transmissibility, transmissibility
-from hexiso.response.statespace import StateOutput, StateSpaceModel, state_space
+from hexiso.response.frf import DEFAULT_ATTENUATION_HZ
 from hexiso.structure.coupled import CoupledModel, point_transform
 from hexiso.structure.superelement import Superelement
 
-__all__ = ["IsolatorModel", "ResponseSettings", "model_from_design", "rigid_model"]
-
-
-class IsolatorModel(CoupledModel):
-    """A :class:`CoupledModel` with the solves as methods (``model.transmissibility(f)``).
-
-    The same fields, construction and numbers as :class:`CoupledModel`; the methods call
-    :func:`~hexiso.response.solve.transmissibility`,
-    :func:`~hexiso.response.solve.force_transmissibility` and
-    :func:`~hexiso.response.statespace.state_space`.
-    """
-
-    @classmethod
-    def of(cls, model: CoupledModel) -> IsolatorModel:
-        """The same model with the solve methods."""
-        if isinstance(model, IsolatorModel):
-            return model
-        return cls(
-            model.mass,
-            model.stiffness,
-            model.damping,
-            model.strut_jacobian,
-            model.base_jacobian,
-            model.struts,
-            model.output_matrix,
-            model.load_matrix,
-            model.output_labels,
-            model.description,
-            model.input_labels,
-        )
-
-    def transmissibility(self, frequencies_hz: ArrayLike) -> FrequencyResponse:
-        """See :func:`hexiso.response.solve.transmissibility`."""
-        return transmissibility(self, frequencies_hz)
-
-    def force_transmissibility(self, frequencies_hz: ArrayLike) -> FrequencyResponse:
-        """See :func:`hexiso.response.solve.force_transmissibility`."""
-        return force_transmissibility(self, frequencies_hz)
-
-    def state_space(self, output: StateOutput = "acceleration") -> StateSpaceModel:
-        """See :func:`hexiso.response.statespace.state_space`."""
-        return state_space(self, output)
+__all__ = ["ResponseSettings", "model_from_design", "rigid_model"]
 
 
 def _coordinates(point: ArrayLike | None) -> list[float]:
@@ -80,7 +37,7 @@ def rigid_model(
     *,
     output_point: ArrayLike | None = None,
     base_point: ArrayLike | None = None,
-) -> IsolatorModel:
+) -> CoupledModel:
     """The rigid-payload isolator (coordinates: the twist of O_P).
 
     Parameters
@@ -98,7 +55,7 @@ def rigid_model(
 
     Returns
     -------
-    IsolatorModel
+    CoupledModel
         A :class:`CoupledModel` of the rigid payload's superelement (no modes).
     """
     desc = {
@@ -113,7 +70,7 @@ def rigid_model(
         base_point=base_point,
         output_labels=DOF_NAMES,
     )
-    return IsolatorModel.of(replace(model, description=desc))
+    return replace(model, description=desc)
 
 
 def _keyword(
@@ -135,7 +92,7 @@ def model_from_design(
     output_point: ArrayLike | str | None = "op",
     base_point: ArrayLike | str | None = "ob",
     struts: StrutModel | None = None,
-) -> IsolatorModel:
+) -> CoupledModel:
     """The rigid-payload model of a design (a design file is one).
 
     Parameters
