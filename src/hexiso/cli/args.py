@@ -33,13 +33,19 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+from hexiso.design import PRESETS
 from hexiso.errors import InputError
 
 __all__ = [
     "Handler",
+    "Progress",
     "add_command",
     "add_design_file",
     "add_json",
+    "add_mesh_size",
+    "add_output",
+    "add_points",
+    "add_problem",
     "check_int_range",
     "check_positive",
     "progress_printer",
@@ -92,6 +98,37 @@ def add_json(
     p.add_argument("--json", action="store_true", help=help)
 
 
+def add_output(
+    p: argparse.ArgumentParser,
+    *,
+    metavar: str,
+    help: str,
+    default: str | None = None,
+    required: bool = False,
+) -> None:
+    """Add the ``--out`` option (``args.out``): the file or folder a command writes."""
+    if required:
+        p.add_argument("--out", required=True, metavar=metavar, help=help)
+    else:
+        p.add_argument("--out", default=default, metavar=metavar, help=help)
+
+
+def add_mesh_size(p: argparse.ArgumentParser, *, help: str, metavar: str = "MM") -> None:
+    """Add ``--mesh-size`` (``args.mesh_size``): the telescope element size in mm, or None."""
+    p.add_argument("--mesh-size", type=float, default=None, metavar=metavar, help=help)
+
+
+def add_points(p: argparse.ArgumentParser, *, help: str, metavar: str | None = None) -> None:
+    """Add ``--points`` (``args.points``): the number of log-spaced frequencies, or None."""
+    p.add_argument("--points", type=int, default=None, metavar=metavar, help=help)
+
+
+def add_problem(p: argparse.ArgumentParser, *, help: str | None = None) -> None:
+    """Add ``--problem`` (a preset of :mod:`hexiso.design` or ``file``) and ``--decouple``."""
+    p.add_argument("--problem", choices=[*PRESETS, "file"], default=None, help=help)
+    p.add_argument("--decouple", action="store_true", help="add h = h* (Eq. 3)")
+
+
 def check_int_range(option: str, value: int | None, low: int, high: int) -> int:
     """An integer option within ``[low, high]``, or :class:`InputError` naming the option."""
     if value is None or value < low or value > high:
@@ -106,7 +143,7 @@ def check_positive(option: str, value: float | None, accepted: str) -> float | N
     return value
 
 
-def progress_printer(*, quiet: bool) -> Callable[[str], None]:
+class Progress:
     """A ``progress(message)`` that prints the elapsed seconds and the message on stderr.
 
     Parameters
@@ -114,10 +151,20 @@ def progress_printer(*, quiet: bool) -> Callable[[str], None]:
     quiet : bool
         Print nothing (``--json``: stdout carries only the JSON, stderr stays empty).
     """
-    t_start = time.perf_counter()
 
-    def progress(message: str) -> None:
-        if not quiet:
-            print(f"  [{time.perf_counter() - t_start:6.1f} s] {message}", file=sys.stderr)
+    def __init__(self, *, quiet: bool) -> None:
+        self._quiet = quiet
+        self._t_start = time.perf_counter()
 
-    return progress
+    def elapsed(self) -> float:
+        """Seconds since this printer was made, s."""
+        return time.perf_counter() - self._t_start
+
+    def __call__(self, message: str) -> None:
+        if not self._quiet:
+            print(f"  [{self.elapsed():6.1f} s] {message}", file=sys.stderr)
+
+
+def progress_printer(*, quiet: bool) -> Progress:
+    """A :class:`Progress` started now (``quiet``: it prints nothing)."""
+    return Progress(quiet=quiet)

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from hexiso.cli import args as cmd
 from hexiso.cli.textout import format_table, to_json
 from hexiso.core.modal import DOF_NAMES
 from hexiso.errors import InputError
@@ -25,25 +26,23 @@ from hexiso.response import (
     transmissibility,
 )
 
+_HELP = "transmissibility (frequency response) of a design file"
+_DESCRIPTION = """
+The 6x6 transmissibility of the rigid payload on the hexapod: base motion at a base point
+(O_B by default) to payload motion at a payload point (O_P by default), or a force/torque on
+the payload to the base reaction. Per axis: resonance peak, isolation frequency,
+attenuation. With a [psd] section or --psd: RMS of the payload acceleration. Options
+override the [response] section of the design file. DOF order x y z rx ry rz; SI units.
+"""
 
-def register(sub: Any) -> None:
+
+def register(sub: Any) -> argparse.ArgumentParser:
     """Add the ``frf`` subcommand."""
-    p = sub.add_parser(
-        "frf",
-        help="transmissibility (frequency response) of a design file",
-        description=(
-            "The 6x6 transmissibility of the rigid payload on the hexapod: base motion at "
-            "a base point (O_B by default) to payload motion at a payload point (O_P by "
-            "default), or a force/torque on the payload to the base reaction. Per axis: "
-            "resonance peak, isolation frequency, attenuation. With a [psd] section or "
-            "--psd: RMS of the payload acceleration. Options override the [response] "
-            "section of the design file. DOF order x y z rx ry rz; SI units."
-        ),
-    )
-    p.add_argument("file", metavar="FILE", help="TOML design file")
+    p = cmd.add_command(sub, "frf", run, help=_HELP, description=_DESCRIPTION)
+    cmd.add_design_file(p)
     p.add_argument("--fmin", type=float, default=None, help="lowest frequency, Hz (0.1)")
     p.add_argument("--fmax", type=float, default=None, help="highest frequency, Hz (1000)")
-    p.add_argument("--points", type=int, default=None, help="log-spaced frequencies (1000)")
+    cmd.add_points(p, help="log-spaced frequencies (1000)")
     p.add_argument(
         "--input",
         choices=("base-motion", "payload-force"),
@@ -69,11 +68,11 @@ def register(sub: Any) -> None:
         help="frequencies of the attenuation summary, Hz (10,100)",
     )
     p.add_argument("--psd", default=None, metavar="CSV", help="base-acceleration PSD (CSV)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    cmd.add_json(p, help="print one JSON object")
     p.add_argument("--plot", default=None, metavar="PNG", help="write the diagonal plot")
     p.add_argument("--grid", action="store_true", help="with --plot: the full 6x6 grid")
     p.add_argument("--rms-plot", default=None, metavar="PNG", help="write the cumulative RMS")
-    p.set_defaults(handler=run)
+    return p
 
 
 def _attenuation(text: str) -> tuple[float, ...]:
@@ -113,29 +112,24 @@ def _points(args: argparse.Namespace, design: Any, settings: Any) -> tuple[Any, 
     return output_point, base_point
 
 
-def run(args: argparse.Namespace) -> int:
-    """Run ``hexiso frf``."""
-    design = load_design(args.file)
-    settings = read_response_settings(design.section("response"))
+def _grid(args: argparse.Namespace, settings: Any) -> Any:
+    """The frequency grid of the options or of [response], Hz (errors name the option)."""
     fmin = settings.fmin_hz if args.fmin is None else args.fmin
     fmax = settings.fmax_hz if args.fmax is None else args.fmax
     points = settings.points if args.points is None else args.points
     try:
-        f = frequency_grid(fmin, fmax, points)
+        return frequency_grid(fmin, fmax, points)
     except InputError as exc:
         raise InputError(f"--{exc.field}", exc.value, exc.accepted) from None
-    att = settings.attenuation_hz if args.attenuation is None else _attenuation(args.attenuation)
-    output_point, base_point = _points(args, design, settings)
-    model = model_from_design(design, output_point=output_point, base_point=base_point)
-    solve = force_transmissibility if args.input == "payload-force" else transmissibility
-    response = solve(model, f)
-    summary = response.summary(att)
 
-    psd = _psd(args, design)
-    random = None
-    if psd is not None and args.input == "base-motion":
-        random = random_response(response, psd)
 
+def _plots(
+    args: argparse.Namespace,
+    response: FrequencyResponse,
+    summary: ResponseSummary,
+    random: RandomResponse | None,
+) -> None:
+    """Write the ``--plot`` and ``--rms-plot`` images that were asked for."""
     if args.plot:
         from hexiso.response.plots import (
             plot_transmissibility,
@@ -158,6 +152,25 @@ def run(args: argparse.Namespace) -> int:
         fig, _ = plot_cumulative_rms(random)
         save_png(fig, args.rms_plot)
 
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``hexiso frf``."""
+    design = load_design(args.file)
+    settings = read_response_settings(design.section("response"))
+    f = _grid(args, settings)
+    att = settings.attenuation_hz if args.attenuation is None else _attenuation(args.attenuation)
+    output_point, base_point = _points(args, design, settings)
+    model = model_from_design(design, output_point=output_point, base_point=base_point)
+    solve = force_transmissibility if args.input == "payload-force" else transmissibility
+    response = solve(model, f)
+    summary = response.summary(att)
+
+    psd = _psd(args, design)
+    random = None
+    if psd is not None and args.input == "base-motion":
+        random = random_response(response, psd)
+    _plots(args, response, summary, random)
+
     if args.json:
         out = response.as_dict(summary=summary)
         if random is not None:
@@ -173,17 +186,8 @@ def _fmt(x: float | None, spec: str = "{:.4g}") -> str:
     return "-" if x is None else spec.format(x)
 
 
-def format_frf(
-    response: FrequencyResponse, summary: ResponseSummary, random: RandomResponse | None
-) -> str:
-    """The readable terminal form of ``hexiso frf``."""
-    f = response.frequencies_hz
-    d = response.description
-    if response.kind == "payload-force":
-        what = "Force transmissibility: payload force/torque to base reaction"
-    else:
-        what = "Transmissibility: base motion to payload motion"
-    att_heads = [f"|T| {a:g} Hz (dB)" for a in summary.axes[0].attenuation_hz]
+def _axis_rows(summary: ResponseSummary) -> list[list[str]]:
+    """One row per axis and the Frobenius row of the per-axis table."""
     rows = []
     for a in (*summary.axes, summary.frobenius):
         rows.append(
@@ -199,6 +203,37 @@ def format_frf(
                 ),
             ]
         )
+    return rows
+
+
+def _random_table(random: RandomResponse) -> str:
+    """The RMS table of the random response."""
+    return format_table(
+        ["axis", "input RMS", "output RMS acc", "output RMS disp"],
+        [
+            [
+                n,
+                f"{random.input_rms[i]:.4g}",
+                f"{random.rms[i]:.4g}",
+                f"{random.displacement_rms[i]:.4g}",
+            ]
+            for i, n in enumerate(DOF_NAMES)
+        ],
+        title="Random response (m/s^2, rad/s^2; displacement m, rad)",
+    )
+
+
+def format_frf(
+    response: FrequencyResponse, summary: ResponseSummary, random: RandomResponse | None
+) -> str:
+    """The readable terminal form of ``hexiso frf``."""
+    f = response.frequencies_hz
+    d = response.description
+    if response.kind == "payload-force":
+        what = "Force transmissibility: payload force/torque to base reaction"
+    else:
+        what = "Transmissibility: base motion to payload motion"
+    att_heads = [f"|T| {a:g} Hz (dB)" for a in summary.axes[0].attenuation_hz]
     parts = [
         f"{what}, {len(f)} frequencies {f[0]:g}-{f[-1]:g} Hz",
         f"struts: {d.get('strut_model', '?')}",
@@ -209,7 +244,7 @@ def format_frf(
         "",
         format_table(
             ["axis", "peak f (Hz)", "peak |T|", "peak dB", "isolation f (Hz)", *att_heads],
-            rows,
+            _axis_rows(summary),
             title="Per axis (diagonal terms; frobenius = ||T||_F / sqrt(6))",
         ),
         "isolation f: |T| < 1 from there up to the end of the grid ('-': not reached).",
@@ -220,20 +255,5 @@ def format_frf(
             "peaks shown are the largest values on the grid."
         )
     if random is not None:
-        parts += [
-            "",
-            format_table(
-                ["axis", "input RMS", "output RMS acc", "output RMS disp"],
-                [
-                    [
-                        n,
-                        f"{random.input_rms[i]:.4g}",
-                        f"{random.rms[i]:.4g}",
-                        f"{random.displacement_rms[i]:.4g}",
-                    ]
-                    for i, n in enumerate(DOF_NAMES)
-                ],
-                title="Random response (m/s^2, rad/s^2; displacement m, rad)",
-            ),
-        ]
+        parts += ["", _random_table(random)]
     return "\n".join(parts)

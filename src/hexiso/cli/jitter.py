@@ -3,37 +3,32 @@
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from hexiso.cli import args as cmd
 from hexiso.errors import InputError
 from hexiso.isolator.model import Design
 
 __all__ = ["register", "run"]
 
+_HELP = "line-of-sight jitter of the telescope on the isolators (note Fig. 5)"
+_DESCRIPTION = """
+Couple the built-in telescope (Craig-Bampton superelement; [telescope] of FILE overrides it)
+with the optimal and the cubic isolator and compute the line of sight for the note's six
+base-acceleration load cases (Table 3), without isolator, with each isolator and with a fast
+steering mirror. Image motion in um on the detector, line of sight in arcsec in object
+space.
+"""
 
-def register(sub: Any) -> None:
+
+def register(sub: Any) -> argparse.ArgumentParser:
     """Add the ``jitter`` subcommand."""
-    p = sub.add_parser(
-        "jitter",
-        help="line-of-sight jitter of the telescope on the isolators (note Fig. 5)",
-        description=(
-            "Couple the built-in telescope (Craig-Bampton superelement; [telescope] of FILE "
-            "overrides it) with the optimal and the cubic isolator and compute the line of "
-            "sight for the note's six base-acceleration load cases (Table 3), without "
-            "isolator, with each isolator and with a fast steering mirror. Image motion in "
-            "um on the detector, line of sight in arcsec in object space."
-        ),
-    )
-    p.add_argument(
-        "file",
-        nargs="?",
-        default=None,
-        metavar="FILE",
-        help="TOML file with [telescope], [jitter] and [psd] sections (optional)",
+    p = cmd.add_command(sub, "jitter", run, help=_HELP, description=_DESCRIPTION)
+    cmd.add_design_file(
+        p, optional=True, help="TOML file with [telescope], [jitter] and [psd] sections (optional)"
     )
     p.add_argument(
         "--optimal",
@@ -55,28 +50,13 @@ def register(sub: Any) -> None:
         metavar="HZ",
         help="fast-steering-mirror loop bandwidth, Hz (default 5; 0: no FSM curve)",
     )
-    p.add_argument(
-        "--mesh-size",
-        type=float,
-        default=None,
-        metavar="MM",
-        help="telescope element size, mm (default: the design's)",
+    cmd.add_mesh_size(p, help="telescope element size, mm (default: the design's)")
+    cmd.add_points(p, metavar="N", help="log-spaced frequencies before refinement (default 2000)")
+    cmd.add_json(p, help="print one JSON object")
+    cmd.add_output(
+        p, metavar="DIR", help="write the six-panel figure (PNG) and the results (JSON) to DIR"
     )
-    p.add_argument(
-        "--points",
-        type=int,
-        default=None,
-        metavar="N",
-        help="log-spaced frequencies before refinement (default 2000)",
-    )
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument(
-        "--out",
-        metavar="DIR",
-        default=None,
-        help="write the six-panel figure (PNG) and the results (JSON) to DIR",
-    )
-    p.set_defaults(handler=run)
+    return p
 
 
 def default_optimal_design() -> Design:
@@ -135,34 +115,35 @@ def _isolators(args: argparse.Namespace, settings: Any, progress: Any) -> dict[s
     }
 
 
-def run(args: argparse.Namespace) -> int:
-    """Run ``hexiso jitter``."""
-    from hexiso.cli.textout import to_json
+def _inputs(args: argparse.Namespace, progress: cmd.Progress) -> tuple[Any, Any, Any, Any]:
+    """Settings, PSD (or None), telescope design and isolators, all checked before the work."""
     from hexiso.io.config import KNOWN_SECTIONS, load_toml
     from hexiso.io.telescope import load_design as load_telescope
-    from hexiso.optics.jitter import analysis_from_telescope, check_interface_fit
-    from hexiso.structure.superelement import Superelement
-    from hexiso.telescope import build_telescope
+    from hexiso.optics.jitter import check_interface_fit
 
-    t_start = time.perf_counter()
-    quiet = bool(args.json)
-
-    def progress(msg: str) -> None:
-        if not quiet:
-            print(f"  [{time.perf_counter() - t_start:6.1f} s] {msg}", file=sys.stderr)
-
-    # Everything that can be wrong with the input is checked before the work starts.
     doc = load_toml(args.file) if args.file else {}
     for key in doc:
         if key not in KNOWN_SECTIONS:
             raise InputError(key, doc[key], "a known section (telescope, jitter, psd, ...)")
     settings = _settings(args, doc)
-    if args.mesh_size is not None and not args.mesh_size > 0:
-        raise InputError("--mesh-size", args.mesh_size, "a positive element size in mm")
+    cmd.check_positive("--mesh-size", args.mesh_size, "a positive element size in mm")
     psd = _psd(args, doc, settings)
     telescope = load_telescope(args.file)
     isolators = _isolators(args, settings, progress)
     check_interface_fit(isolators, telescope)
+    return settings, psd, telescope, isolators
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``hexiso jitter``."""
+    from hexiso.cli.textout import to_json
+    from hexiso.optics.jitter import analysis_from_telescope
+    from hexiso.structure.superelement import Superelement
+    from hexiso.telescope import build_telescope
+
+    progress = cmd.progress_printer(quiet=bool(args.json))
+    # Everything that can be wrong with the input is checked before the work starts.
+    settings, psd, telescope, isolators = _inputs(args, progress)
 
     mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
     model = build_telescope(telescope, mesh_size, progress=progress)
@@ -180,7 +161,7 @@ def run(args: argparse.Namespace) -> int:
     result["settings"] = {k: getattr(settings, k) for k in settings.__dataclass_fields__}
     if random is not None:
         result["random"] = random.as_dict()
-    result["seconds"] = {"los": seconds_los, "total": time.perf_counter() - t_start}
+    result["seconds"] = {"los": seconds_los, "total": progress.elapsed()}
     if args.out:
         _write(Path(args.out), los, analysis, se, result)
     if args.json:

@@ -6,34 +6,33 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from hexiso.cli import args as cmd
 from hexiso.cli.textout import to_json
-from hexiso.design import NOTE_TABLE1, PRESETS, optimize
+from hexiso.design import NOTE_TABLE1, optimize
 from hexiso.design.maps import check_map_variables, design_map
 from hexiso.errors import InputError
 from hexiso.io.config import load_design
 from hexiso.io.design import problem_from_file
 
+_HELP = "contour map of kappa over two design variables"
+_DESCRIPTION = """
+Optimise the problem, then map kappa (and the band-fitted frequencies) over two of its
+search variables, the others held at the optimum and the eliminated ones following their
+equations. The note's Table 1 designs and the optimum are marked.
+"""
 
-def register(sub: Any) -> None:
+
+def register(sub: Any) -> argparse.ArgumentParser:
     """Add the ``map`` subcommand."""
-    p = sub.add_parser(
-        "map",
-        help="contour map of kappa over two design variables",
-        description=(
-            "Optimise the problem, then map kappa (and the band-fitted frequencies) over two "
-            "of its search variables, the others held at the optimum and the eliminated ones "
-            "following their equations. The note's Table 1 designs and the optimum are marked."
-        ),
-    )
-    p.add_argument("file", metavar="FILE", help="TOML design file")
+    p = cmd.add_command(sub, "map", run, help=_HELP, description=_DESCRIPTION)
+    cmd.add_design_file(p)
     p.add_argument("--x", required=True, metavar="VAR", help="variable on the x axis")
     p.add_argument("--y", required=True, metavar="VAR", help="variable on the y axis")
-    p.add_argument("--out", required=True, metavar="PNG", help="image file to write")
-    p.add_argument("--problem", choices=[*PRESETS, "file"], default=None)
-    p.add_argument("--decouple", action="store_true", help="add h = h* (Eq. 3)")
+    cmd.add_output(p, required=True, metavar="PNG", help="image file to write")
+    cmd.add_problem(p)
     p.add_argument("--resolution", type=int, default=121, help="grid points per axis")
-    p.add_argument("--json", action="store_true", help="also print the map as JSON")
-    p.set_defaults(handler=run)
+    cmd.add_json(p, help="also print the map as JSON")
+    return p
 
 
 def run(args: argparse.Namespace) -> int:

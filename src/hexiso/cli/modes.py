@@ -7,26 +7,23 @@ from typing import Any
 
 import numpy as np
 
-from hexiso.cli.args import add_command, add_design_file, add_json
+from hexiso.cli import args as cmd
 from hexiso.cli.textout import format_dof_matrix, format_mode_matrix, format_table, to_json
 from hexiso.io.config import load_design
 from hexiso.isolator.analysis import ModesReport, modes_report
 
+_HELP = "natural frequencies, damping and mode shapes of a design file"
+_DESCRIPTION = """
+Natural frequencies (Hz), damping ratios, dominant DOF and the note's Eq. 15 mode matrix of
+the rigid payload on the hexapod, about O_P, at the nominal pose.
+"""
+
 
 def register(sub: Any) -> argparse.ArgumentParser:
     """Add the ``modes`` subcommand."""
-    p = add_command(
-        sub,
-        "modes",
-        run,
-        help="natural frequencies, damping and mode shapes of a design file",
-        description=(
-            "Natural frequencies (Hz), damping ratios, dominant DOF and the note's Eq. 15 "
-            "mode matrix of the rigid payload on the hexapod, about O_P, at the nominal pose."
-        ),
-    )
-    add_design_file(p)
-    add_json(p)
+    p = cmd.add_command(sub, "modes", run, help=_HELP, description=_DESCRIPTION)
+    cmd.add_design_file(p)
+    cmd.add_json(p)
     return p
 
 

@@ -6,12 +6,12 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from hexiso.cli import args as cmd
 from hexiso.cli.textout import format_matrix, format_table, to_json
 from hexiso.core.modal import DOF_NAMES
 from hexiso.design import (
     NOTE_TABLE1,
     PARAMETERS,
-    PRESETS,
     UNITS,
     DesignResult,
     optimize,
@@ -19,31 +19,26 @@ from hexiso.design import (
 from hexiso.io.config import design_to_dict, dump_toml, load_design, write_design, write_text_atomic
 from hexiso.io.design import problem_from_file
 
+_HELP = "optimise the hexapod for dynamic isotropy (global search with a certificate)"
+_DESCRIPTION = """
+Minimise kappa = f_max/f_min over the problem's variables (a global Sobol sample, then
+Nelder-Mead refinement; equalities eliminated exactly), then choose the strut stiffness by
+the band rule. The payload is the design file's. --problem note-ldi or note-di are the
+note's problems; 'file' (the default when the file has a [design] section) reads the
+[design] section.
+"""
 
-def register(sub: Any) -> None:
+
+def register(sub: Any) -> argparse.ArgumentParser:
     """Add the ``optimize`` subcommand."""
-    p = sub.add_parser(
-        "optimize",
-        help="optimise the hexapod for dynamic isotropy (global search with a certificate)",
-        description=(
-            "Minimise kappa = f_max/f_min over the problem's variables (a global Sobol "
-            "sample, then Nelder-Mead refinement; equalities eliminated exactly), then choose "
-            "the strut stiffness by the band rule. The payload is the design file's. "
-            "--problem note-ldi or note-di are the note's problems; 'file' (the default when "
-            "the file has a [design] section) reads the [design] section."
-        ),
+    p = cmd.add_command(sub, "optimize", run, help=_HELP, description=_DESCRIPTION)
+    cmd.add_design_file(p, help="TOML design file (payload, fixed values)")
+    cmd.add_problem(
+        p, help="note-ldi, note-di, or file (the [design] section); default: file if present"
     )
-    p.add_argument("file", metavar="FILE", help="TOML design file (payload, fixed values)")
-    p.add_argument(
-        "--problem",
-        choices=[*PRESETS, "file"],
-        default=None,
-        help="note-ldi, note-di, or file (the [design] section); default: file if present",
-    )
-    p.add_argument("--decouple", action="store_true", help="add h = h* (Eq. 3)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--out", metavar="DIR", help="write optimum.toml and optimum.json there")
-    p.set_defaults(handler=run)
+    cmd.add_json(p, help="print one JSON object")
+    cmd.add_output(p, metavar="DIR", help="write optimum.toml and optimum.json there")
+    return p
 
 
 def run(args: argparse.Namespace) -> int:

@@ -9,37 +9,23 @@ from typing import Any
 
 import numpy as np
 
-from hexiso.cli.args import (
-    add_command,
-    add_design_file,
-    add_json,
-    check_int_range,
-    check_positive,
-    progress_printer,
-)
+from hexiso.cli import args as cmd
 
 __all__ = ["register", "run"]
+
+_HELP = "build the telescope finite-element model; mass properties and modes"
+_DESCRIPTION = """
+Mesh and assemble the Cassegrain telescope (a [telescope] section of FILE overrides the
+defaults), compare its mass properties with the reference payload and print its
+clamped-interface and free-free modes.
+"""
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
     """Add the ``telescope`` subcommand to an argparse subparsers object."""
-    p = add_command(
-        subparsers,
-        "telescope",
-        run,
-        help="build the telescope finite-element model; mass properties and modes",
-        description="Mesh and assemble the Cassegrain telescope (a [telescope] section of "
-        "FILE overrides the defaults), compare its mass properties with the reference "
-        "payload and print its clamped-interface and free-free modes.",
-    )
-    add_design_file(p, optional=True)
-    p.add_argument(
-        "--mesh-size",
-        type=float,
-        default=None,
-        metavar="MM",
-        help="global element size in mm (default: the design's, 45 mm)",
-    )
+    p = cmd.add_command(subparsers, "telescope", run, help=_HELP, description=_DESCRIPTION)
+    cmd.add_design_file(p, optional=True)
+    cmd.add_mesh_size(p, help="global element size in mm (default: the design's, 45 mm)")
     p.add_argument(
         "--modes",
         type=int,
@@ -47,7 +33,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         metavar="N",
         help="number of elastic modes to print (default 12)",
     )
-    add_json(p, help="print JSON instead of tables")
+    cmd.add_json(p, help="print JSON instead of tables")
     p.add_argument(
         "--vtu",
         default=None,
@@ -57,46 +43,32 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     return p
 
 
-def run(args: argparse.Namespace) -> int:
-    """Run the command; returns the exit status (0: all checks pass, 1: a check fails)."""
-    from hexiso.io.telescope import load_design
-    from hexiso.isolator.note import reference_payload
-    from hexiso.telescope import build_telescope
-    from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks
-
-    check_int_range("--modes", args.modes, 1, 200)
-    check_positive("--mesh-size", args.mesh_size, "a positive element size in mm")
-    t_start = time.perf_counter()
-    progress = progress_printer(quiet=bool(args.json))
-
-    design = load_design(args.file)
-    mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
-    model = build_telescope(design, mesh_size, progress=progress)
+def _modes(model: Any, n_modes: int, progress: Any) -> tuple[Any, Any, Any, dict[str, float]]:
+    """Mass properties, clamped-interface and free-free modes, and the seconds of each, s."""
     seconds = dict(model.seconds)
     t0 = time.perf_counter()
     mp = model.mass_properties()
     seconds["mass_properties"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     progress("clamped-interface modes")
-    cm = model.clamped_modes(args.modes, progress=progress)
+    cm = model.clamped_modes(n_modes, progress=progress)
     seconds["clamped_modes"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     progress("free-free modes")
-    fm = model.free_modes(args.modes + 6, progress=progress)
+    fm = model.free_modes(n_modes + 6, progress=progress)
     seconds["free_modes"] = time.perf_counter() - t0
-    if args.vtu:
-        t0 = time.perf_counter()
-        model.write_vtu(args.vtu, cm)
-        seconds["vtu"] = time.perf_counter() - t0
-    seconds["total"] = time.perf_counter() - t_start
+    return mp, cm, fm, seconds
 
-    ref = reference_payload()
-    checks = {c.key: c.passed for c in acceptance_checks(mp, cm, fm, ref, TELESCOPE_LIMITS)}
-    ok = all(checks.values())
-    out = {
+
+def _summary(
+    model: Any, design: Any, mesh_size: float, ref: Any, modes: tuple[Any, Any, Any]
+) -> dict[str, Any]:
+    """The printed and JSON summary of the model (``checks``, ``seconds``: the caller's)."""
+    mp, cm, fm = modes
+    return {
         "dofs": model.ndof,
         "elements": int(model.mesh.tets.shape[0]),
-        "mesh_size_mm": (design.mesh_size if mesh_size is None else mesh_size) * 1e3,
+        "mesh_size_mm": mesh_size * 1e3,
         "mass": mp.mass,
         "center_of_mass": mp.center_of_mass.tolist(),
         "inertia": mp.inertia.tolist(),
@@ -113,9 +85,37 @@ def run(args: argparse.Namespace) -> int:
         "free_modes_hz": fm.frequencies_hz.tolist(),
         "free_mode_parts": fm.dominant_parts,
         "prescription": design.prescription.summary(),
-        "checks": checks,
-        "seconds": seconds,
     }
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the command; returns the exit status (0: all checks pass, 1: a check fails)."""
+    from hexiso.io.telescope import load_design
+    from hexiso.isolator.note import reference_payload
+    from hexiso.telescope import build_telescope
+    from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks
+
+    cmd.check_int_range("--modes", args.modes, 1, 200)
+    cmd.check_positive("--mesh-size", args.mesh_size, "a positive element size in mm")
+    progress = cmd.progress_printer(quiet=bool(args.json))
+
+    design = load_design(args.file)
+    mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
+    model = build_telescope(design, mesh_size, progress=progress)
+    mp, cm, fm, seconds = _modes(model, args.modes, progress)
+    if args.vtu:
+        t0 = time.perf_counter()
+        model.write_vtu(args.vtu, cm)
+        seconds["vtu"] = time.perf_counter() - t0
+    seconds["total"] = progress.elapsed()
+
+    ref = reference_payload()
+    checks = {c.key: c.passed for c in acceptance_checks(mp, cm, fm, ref, TELESCOPE_LIMITS)}
+    ok = all(checks.values())
+    size = design.mesh_size if mesh_size is None else mesh_size
+    out = _summary(model, design, size, ref, (mp, cm, fm))
+    out["checks"] = checks
+    out["seconds"] = seconds
     if args.json:
         print(json.dumps(out, indent=2))
         return 0 if ok else 1
