@@ -2,27 +2,34 @@
 
 Every command module of :mod:`hexiso.cli` provides ``register(sub)`` (called by
 :func:`hexiso.cli.build_parser` with the subparsers object) and ``run(args) -> int``.
-With this module a command module is written as::
+All seven commands are written on this module, imported as ``cmd``::
 
-    from hexiso.cli.args import add_command, add_design_file, add_json
+    from hexiso.cli import args as cmd
+
+    _HELP = "one line for hexiso --help"
+    _DESCRIPTION = '''
+    The paragraph of hexiso NAME --help (argparse folds its white space).
+    '''
 
     def register(sub: Any) -> argparse.ArgumentParser:
-        p = add_command(sub, "modes", run, help="...", description="...")
-        add_design_file(p)                  # FILE (required; optional=True for [FILE])
-        add_json(p)                         # --json
+        p = cmd.add_command(sub, "modes", run, help=_HELP, description=_DESCRIPTION)
+        cmd.add_design_file(p)              # FILE (required; optional=True for [FILE])
+        cmd.add_json(p)                     # --json
         p.add_argument(...)                 # the command's own options
         return p
 
     def run(args: argparse.Namespace) -> int:
-        check_int_range("--modes", args.modes, 1, 200)   # before any work
-        progress = progress_printer(quiet=args.json)     # timed lines on stderr
+        cmd.check_int_range("--modes", args.modes, 1, 200)  # before any work
+        progress = cmd.progress_printer(quiet=args.json)    # timed lines on stderr
         ...
+        seconds = progress.elapsed()
 
-Adopting it in another command (frf, jitter, map, optimize, study) changes no option
-and no message: :func:`add_command` sets ``handler`` as before, :func:`add_design_file`
-adds the same ``FILE`` positional, :func:`add_json` the same ``--json`` flag, and the
-checks raise the :class:`~hexiso.errors.InputError` the commands raised by hand
-(printed by :func:`hexiso.cli.main` with exit status 2).
+The options several commands share have one helper each: :func:`add_output` (``--out``),
+:func:`add_mesh_size` (``--mesh-size``, mm), :func:`add_points` (``--points``) and
+:func:`add_problem` (``--problem`` and ``--decouple``). Each takes the command's own
+help text and metavar, so ``hexiso NAME --help`` reads as before; the checks raise the
+:class:`~hexiso.errors.InputError` that :func:`hexiso.cli.main` prints without a
+traceback (exit status 2).
 """
 
 from __future__ import annotations

@@ -71,12 +71,11 @@ def result_design_doc(result: DesignResult) -> dict[str, Any]:
     return design_to_dict(d.hexapod, d.payload, d.stiffness, d.damping)
 
 
-def format_result(r: DesignResult) -> str:
-    """The readable result: the note's Tables 1 and 2 plus what they omit."""
+def _design_table(r: DesignResult) -> str:
+    """The optimum's parameters, how each was found, and note Table 1 beside them."""
     p = r.problem
     plan = p.plan()
-    name = p.name.split()[0]
-    note = NOTE_TABLE1.get(name)
+    note = NOTE_TABLE1.get(p.name.split()[0])
     rows = []
     for key in PARAMETERS:
         if key == "payload_offset" and "payload_offset" not in p.free:
@@ -93,11 +92,17 @@ def format_result(r: DesignResult) -> str:
     headers = ["parameter", "optimum", "unit", "how"]
     if note is not None:
         headers.insert(2, "note Table 1")
+    return format_table(headers, rows, title="Design (cf. note Table 1)")
+
+
+def format_result(r: DesignResult) -> str:
+    """The readable result: the note's Tables 1 and 2 plus what they omit."""
+    p = r.problem
     parts = [
         f"Problem {p.name}: {p.description or 'custom'}; objective modes: "
         + ", ".join(p.objective),
         "",
-        format_table(headers, rows, title="Design (cf. note Table 1)"),
+        _design_table(r),
         "",
         format_table(
             ["mode", "f (Hz)", "dominant"],
