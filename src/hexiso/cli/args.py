@@ -2,27 +2,34 @@
 
 Every command module of :mod:`hexiso.cli` provides ``register(sub)`` (called by
 :func:`hexiso.cli.build_parser` with the subparsers object) and ``run(args) -> int``.
-With this module a command module is written as::
+All seven commands are written on this module, imported as ``cmd``::
 
-    from hexiso.cli.args import add_command, add_design_file, add_json
+    from hexiso.cli import args as cmd
+
+    _HELP = "one line for hexiso --help"
+    _DESCRIPTION = '''
+    The paragraph of hexiso NAME --help (argparse folds its white space).
+    '''
 
     def register(sub: Any) -> argparse.ArgumentParser:
-        p = add_command(sub, "modes", run, help="...", description="...")
-        add_design_file(p)                  # FILE (required; optional=True for [FILE])
-        add_json(p)                         # --json
+        p = cmd.add_command(sub, "modes", run, help=_HELP, description=_DESCRIPTION)
+        cmd.add_design_file(p)              # FILE (required; optional=True for [FILE])
+        cmd.add_json(p)                     # --json
         p.add_argument(...)                 # the command's own options
         return p
 
     def run(args: argparse.Namespace) -> int:
-        check_int_range("--modes", args.modes, 1, 200)   # before any work
-        progress = progress_printer(quiet=args.json)     # timed lines on stderr
+        cmd.check_int_range("--modes", args.modes, 1, 200)  # before any work
+        progress = cmd.progress_printer(quiet=args.json)    # timed lines on stderr
         ...
+        seconds = progress.elapsed()
 
-Adopting it in another command (frf, jitter, map, optimize, study) changes no option
-and no message: :func:`add_command` sets ``handler`` as before, :func:`add_design_file`
-adds the same ``FILE`` positional, :func:`add_json` the same ``--json`` flag, and the
-checks raise the :class:`~hexiso.errors.InputError` the commands raised by hand
-(printed by :func:`hexiso.cli.main` with exit status 2).
+The options several commands share have one helper each: :func:`add_output` (``--out``),
+:func:`add_mesh_size` (``--mesh-size``, mm), :func:`add_points` (``--points``) and
+:func:`add_problem` (``--problem`` and ``--decouple``). Each takes the command's own
+help text and metavar, so ``hexiso NAME --help`` reads as before; the checks raise the
+:class:`~hexiso.errors.InputError` that :func:`hexiso.cli.main` prints without a
+traceback (exit status 2).
 """
 
 from __future__ import annotations
@@ -33,13 +40,19 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+from hexiso.design import PRESETS
 from hexiso.errors import InputError
 
 __all__ = [
     "Handler",
+    "Progress",
     "add_command",
     "add_design_file",
     "add_json",
+    "add_mesh_size",
+    "add_output",
+    "add_points",
+    "add_problem",
     "check_int_range",
     "check_positive",
     "progress_printer",
@@ -92,6 +105,37 @@ def add_json(
     p.add_argument("--json", action="store_true", help=help)
 
 
+def add_output(
+    p: argparse.ArgumentParser,
+    *,
+    metavar: str,
+    help: str,
+    default: str | None = None,
+    required: bool = False,
+) -> None:
+    """Add the ``--out`` option (``args.out``): the file or folder a command writes."""
+    if required:
+        p.add_argument("--out", required=True, metavar=metavar, help=help)
+    else:
+        p.add_argument("--out", default=default, metavar=metavar, help=help)
+
+
+def add_mesh_size(p: argparse.ArgumentParser, *, help: str, metavar: str = "MM") -> None:
+    """Add ``--mesh-size`` (``args.mesh_size``): the telescope element size in mm, or None."""
+    p.add_argument("--mesh-size", type=float, default=None, metavar=metavar, help=help)
+
+
+def add_points(p: argparse.ArgumentParser, *, help: str, metavar: str | None = None) -> None:
+    """Add ``--points`` (``args.points``): the number of log-spaced frequencies, or None."""
+    p.add_argument("--points", type=int, default=None, metavar=metavar, help=help)
+
+
+def add_problem(p: argparse.ArgumentParser, *, help: str | None = None) -> None:
+    """Add ``--problem`` (a preset of :mod:`hexiso.design` or ``file``) and ``--decouple``."""
+    p.add_argument("--problem", choices=[*PRESETS, "file"], default=None, help=help)
+    p.add_argument("--decouple", action="store_true", help="add h = h* (Eq. 3)")
+
+
 def check_int_range(option: str, value: int | None, low: int, high: int) -> int:
     """An integer option within ``[low, high]``, or :class:`InputError` naming the option."""
     if value is None or value < low or value > high:
@@ -106,7 +150,7 @@ def check_positive(option: str, value: float | None, accepted: str) -> float | N
     return value
 
 
-def progress_printer(*, quiet: bool) -> Callable[[str], None]:
+class Progress:
     """A ``progress(message)`` that prints the elapsed seconds and the message on stderr.
 
     Parameters
@@ -114,10 +158,20 @@ def progress_printer(*, quiet: bool) -> Callable[[str], None]:
     quiet : bool
         Print nothing (``--json``: stdout carries only the JSON, stderr stays empty).
     """
-    t_start = time.perf_counter()
 
-    def progress(message: str) -> None:
-        if not quiet:
-            print(f"  [{time.perf_counter() - t_start:6.1f} s] {message}", file=sys.stderr)
+    def __init__(self, *, quiet: bool) -> None:
+        self._quiet = quiet
+        self._t_start = time.perf_counter()
 
-    return progress
+    def elapsed(self) -> float:
+        """Seconds since this printer was made, s."""
+        return time.perf_counter() - self._t_start
+
+    def __call__(self, message: str) -> None:
+        if not self._quiet:
+            print(f"  [{self.elapsed():6.1f} s] {message}", file=sys.stderr)
+
+
+def progress_printer(*, quiet: bool) -> Progress:
+    """A :class:`Progress` started now (``quiet``: it prints nothing)."""
+    return Progress(quiet=quiet)

@@ -6,12 +6,12 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from hexiso.cli import args as cmd
 from hexiso.cli.textout import format_matrix, format_table, to_json
 from hexiso.core.modal import DOF_NAMES
 from hexiso.design import (
     NOTE_TABLE1,
     PARAMETERS,
-    PRESETS,
     UNITS,
     DesignResult,
     optimize,
@@ -19,31 +19,26 @@ from hexiso.design import (
 from hexiso.io.config import design_to_dict, dump_toml, load_design, write_design, write_text_atomic
 from hexiso.io.design import problem_from_file
 
+_HELP = "optimise the hexapod for dynamic isotropy (global search with a certificate)"
+_DESCRIPTION = """
+Minimise kappa = f_max/f_min over the problem's variables (a global Sobol sample, then
+Nelder-Mead refinement; equalities eliminated exactly), then choose the strut stiffness by
+the band rule. The payload is the design file's. --problem note-ldi or note-di are the
+note's problems; 'file' (the default when the file has a [design] section) reads the
+[design] section.
+"""
 
-def register(sub: Any) -> None:
+
+def register(sub: Any) -> argparse.ArgumentParser:
     """Add the ``optimize`` subcommand."""
-    p = sub.add_parser(
-        "optimize",
-        help="optimise the hexapod for dynamic isotropy (global search with a certificate)",
-        description=(
-            "Minimise kappa = f_max/f_min over the problem's variables (a global Sobol "
-            "sample, then Nelder-Mead refinement; equalities eliminated exactly), then choose "
-            "the strut stiffness by the band rule. The payload is the design file's. "
-            "--problem note-ldi or note-di are the note's problems; 'file' (the default when "
-            "the file has a [design] section) reads the [design] section."
-        ),
+    p = cmd.add_command(sub, "optimize", run, help=_HELP, description=_DESCRIPTION)
+    cmd.add_design_file(p, help="TOML design file (payload, fixed values)")
+    cmd.add_problem(
+        p, help="note-ldi, note-di, or file (the [design] section); default: file if present"
     )
-    p.add_argument("file", metavar="FILE", help="TOML design file (payload, fixed values)")
-    p.add_argument(
-        "--problem",
-        choices=[*PRESETS, "file"],
-        default=None,
-        help="note-ldi, note-di, or file (the [design] section); default: file if present",
-    )
-    p.add_argument("--decouple", action="store_true", help="add h = h* (Eq. 3)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--out", metavar="DIR", help="write optimum.toml and optimum.json there")
-    p.set_defaults(handler=run)
+    cmd.add_json(p, help="print one JSON object")
+    cmd.add_output(p, metavar="DIR", help="write optimum.toml and optimum.json there")
+    return p
 
 
 def run(args: argparse.Namespace) -> int:
@@ -76,12 +71,11 @@ def result_design_doc(result: DesignResult) -> dict[str, Any]:
     return design_to_dict(d.hexapod, d.payload, d.stiffness, d.damping)
 
 
-def format_result(r: DesignResult) -> str:
-    """The readable result: the note's Tables 1 and 2 plus what they omit."""
+def _design_table(r: DesignResult) -> str:
+    """The optimum's parameters, how each was found, and note Table 1 beside them."""
     p = r.problem
     plan = p.plan()
-    name = p.name.split()[0]
-    note = NOTE_TABLE1.get(name)
+    note = NOTE_TABLE1.get(p.name.split()[0])
     rows = []
     for key in PARAMETERS:
         if key == "payload_offset" and "payload_offset" not in p.free:
@@ -98,11 +92,17 @@ def format_result(r: DesignResult) -> str:
     headers = ["parameter", "optimum", "unit", "how"]
     if note is not None:
         headers.insert(2, "note Table 1")
+    return format_table(headers, rows, title="Design (cf. note Table 1)")
+
+
+def format_result(r: DesignResult) -> str:
+    """The readable result: the note's Tables 1 and 2 plus what they omit."""
+    p = r.problem
     parts = [
         f"Problem {p.name}: {p.description or 'custom'}; objective modes: "
         + ", ".join(p.objective),
         "",
-        format_table(headers, rows, title="Design (cf. note Table 1)"),
+        _design_table(r),
         "",
         format_table(
             ["mode", "f (Hz)", "dominant"],
