@@ -75,6 +75,21 @@ def test_dstrut_tuned():
     assert fp.peak_loss_frequency_hz[0] == pytest.approx(1.59 * math.sqrt(1.5))
 
 
+@pytest.mark.parametrize(
+    ("call", "field"),
+    [
+        (lambda: DStrut.tuned(710.0, 0.0, 1.5), "stiffness_ratio"),
+        (lambda: DStrut.tuned(710.0, 2.0, math.inf), "frequency_hz"),
+        (lambda: DStrut.fixed_point(710.0, -1.0, 1.5), "stiffness_ratio"),
+        (lambda: DStrut.fixed_point(710.0, 2.0, 0.0), "natural_frequency_hz"),
+    ],
+)
+def test_dstrut_tuning_rejects_non_positive(call, field):
+    with pytest.raises(InputError) as exc:
+        call()
+    assert exc.value.field == field
+
+
 @pytest.mark.parametrize("model", [SpringDamper(710.0, 20.0), DStrut(710.0, [1e3] * 6, 50.0)])
 def test_force_law_realises_impedance(model):
     law = model.force_law()

@@ -72,6 +72,14 @@ def _frozen(a: Array) -> Array:
     return a
 
 
+def _positive(name: str, value: float, unit: str = "") -> float:
+    """``value`` as a finite float > 0, else an :class:`InputError` naming ``name``."""
+    x = float(value)
+    if not (math.isfinite(x) and x > 0):
+        raise InputError(name, value, "a number > 0" + unit)
+    return x
+
+
 def strut_values(name: str, value: Any, *, allow_zero: bool, unit: str) -> Array:
     """Six per-strut values from a number or a list of six.
 
@@ -350,12 +358,8 @@ class DStrut(StrutModel):
         DStrut
             With ``K_B = N K_A`` and ``C_A = K_B / (2 pi f sqrt(1 + N))``.
         """
-        n = float(stiffness_ratio)
-        if not (math.isfinite(n) and n > 0):
-            raise InputError("stiffness_ratio", stiffness_ratio, "a number > 0")
-        f = float(frequency_hz)
-        if not (math.isfinite(f) and f > 0):
-            raise InputError("frequency_hz", frequency_hz, "a number > 0, Hz")
+        n = _positive("stiffness_ratio", stiffness_ratio)
+        f = _positive("frequency_hz", frequency_hz, ", Hz")
         ka = strut_values("k_a", k_a, allow_zero=False, unit="N/m")
         kb = n * ka
         return cls(ka, kb, kb / (2 * math.pi * f * math.sqrt(1 + n)))
@@ -385,12 +389,8 @@ class DStrut(StrutModel):
         DStrut
             :meth:`tuned` at ``f_n sqrt(2 (1 + N) / (2 + N))``.
         """
-        n = float(stiffness_ratio)
-        if not (math.isfinite(n) and n > 0):
-            raise InputError("stiffness_ratio", stiffness_ratio, "a number > 0")
-        fn = float(natural_frequency_hz)
-        if not (math.isfinite(fn) and fn > 0):
-            raise InputError("natural_frequency_hz", natural_frequency_hz, "a number > 0, Hz")
+        n = _positive("stiffness_ratio", stiffness_ratio)
+        fn = _positive("natural_frequency_hz", natural_frequency_hz, ", Hz")
         return cls.tuned(k_a, n, fn * math.sqrt(2 * (1 + n) / (2 + n)))
 
     def impedance(self, s: ArrayLike) -> CArray:
