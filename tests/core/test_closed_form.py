@@ -247,3 +247,11 @@ def test_batched_closed_forms_equal_scalar_calls():
         assert kap[i, j] == float(cf.kappa(*one))
         for key, value in cf.natural_frequencies(*one[:5], 700.0, *one[5:]).items():
             assert f[key][i, j] == float(value)
+
+
+def test_kappa_from_omega2_ratio_and_degenerate_spectra():
+    # kappa = sqrt(omega2_max / omega2_min) (note Eq. 14): sqrt(9 / 1) = 3 by hand
+    k = cf.kappa_from_omega2([9.0, 0.0, 4.0, 1.0], [1.0, 0.0, -1.0, 0.0])
+    assert k[0] == 3.0
+    # a zero or negative lowest omega^2 (a mechanism or an unstable design) gives inf
+    assert np.all(np.isinf(k[1:]))

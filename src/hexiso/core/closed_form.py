@@ -34,6 +34,7 @@ __all__ = [
     "geometry_terms",
     "kappa",
     "kappa_bound",
+    "kappa_from_omega2",
     "natural_frequencies",
     "omega2_per_stiffness",
     "rotational_isotropy_frequencies",
@@ -240,6 +241,27 @@ def _pair_inputs(
     return D2, D2 + H2, H2, P, tilt
 
 
+def kappa_from_omega2(omega2_max: ArrayLike, omega2_min: ArrayLike) -> Array:
+    """kappa = f_max / f_min = sqrt(omega2_max / omega2_min) (note Eq. 14), batched.
+
+    Parameters
+    ----------
+    omega2_max, omega2_min : array_like
+        The largest and smallest squared frequency of each design, broadcast together, in
+        any one unit ((rad/s)^2, or (rad/s)^2 per N/m: the unit cancels).
+
+    Returns
+    -------
+    ndarray
+        kappa, dimensionless, of the broadcast shape; inf where ``omega2_min <= 0``.
+    """
+    hi = np.asarray(omega2_max, float)
+    lo = np.asarray(omega2_min, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        k = np.sqrt(hi / lo)
+    return np.asarray(np.where(lo > 0, k, np.inf))
+
+
 def omega2_per_stiffness(
     payload_radius: ArrayLike,
     base_radius: ArrayLike,
@@ -338,9 +360,7 @@ def kappa(
         low, high = _tilt_pair(m / np.asarray(inertia, float), tilt, D2, H2, P)
         hi = np.maximum(hi, 1.5 * high)
         lo = np.minimum(lo, 1.5 * low)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        k = np.sqrt(hi / lo)
-    return np.asarray(np.where(lo > 0, k, np.inf))
+    return kappa_from_omega2(hi, lo)
 
 
 def decoupled_frequencies(

@@ -46,9 +46,7 @@ def _subset_kappa(w2: Array, mask: NDArray[np.bool_]) -> Array:
     hi = np.max(np.where(mask, w2, -np.inf), axis=-1)
     lo = np.min(np.where(mask, w2, np.inf), axis=-1)
     n = np.sum(mask, axis=-1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        k = np.sqrt(hi / lo)
-    return np.asarray(np.where((n >= 2) & (lo > 0), k, np.inf))
+    return np.asarray(np.where(n >= 2, cf.kappa_from_omega2(hi, lo), np.inf))
 
 
 def closed_form_kappa(
@@ -180,9 +178,7 @@ def numerical_kappa(
         payload_joints, base_joints, height, mass, center_of_mass, inertia, vectors=mask is not None
     )
     if mask is None:
-        with np.errstate(divide="ignore", invalid="ignore"):
-            k = np.sqrt(w2[:, -1] / w2[:, 0])
-        return np.asarray(np.where(w2[:, 0] > 0, k, np.inf))
+        return cf.kappa_from_omega2(w2[:, -1], w2[:, 0])
     assert shares is not None
     dom = np.argmax(shares, axis=1)  # (N, 6) dominant DOF of each mode
     return _subset_kappa(w2, mask[dom])

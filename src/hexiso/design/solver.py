@@ -237,7 +237,7 @@ def _finish(
         stiffness=k,
         kappa=_objective_kappa(problem, design, payload, f),
         kappa_search=kappa_search,
-        kappa_all=float(f[-1] / f[0]),
+        kappa_all=m.kappa,
         frequencies_hz=f,
         dominant_dof=m.dominant_dof,
         shapes_eq15=m.shapes_eq15,
@@ -261,10 +261,11 @@ def _band_fits(problem: DesignProblem, f: Array, notes: list[str]) -> bool | Non
     band = problem.band
     if band is None:
         return None
-    if float(f[-1] / f[0]) > band.ratio:
+    kappa_all = float(f[-1] / f[0])
+    if kappa_all > band.ratio:
         notes.append(
             f"the band [{band.f_lo:g}, {band.f_hi:g}] Hz cannot hold the "
-            f"spectrum: kappa = {f[-1] / f[0]:.4f} > f_hi/f_lo = {band.ratio:.4f}"
+            f"spectrum: kappa = {kappa_all:.4f} > f_hi/f_lo = {band.ratio:.4f}"
         )
     return bool(f[0] >= band.f_lo * (1 - 1e-9) and f[-1] <= band.f_hi * (1 + 1e-9))
 
