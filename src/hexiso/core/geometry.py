@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexiso.core.checks import finite, finite_array, positive
 from hexiso.errors import GeometryError, InputError
 
 __all__ = [
@@ -125,39 +126,6 @@ class SymmetricParameters:
         }
 
 
-def _finite_array(name: str, value: Any, shape: tuple[int, ...]) -> Array:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(name, value, f"an array of numbers of shape {shape}") from None
-    if arr.shape != shape:
-        raise InputError(name, value, f"an array of shape {shape}, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise InputError(name, value, "finite numbers only (no nan or inf)")
-    return arr
-
-
-def _positive(name: str, value: Any, *, allow_zero: bool = False) -> float:
-    """A finite number > 0 (>= 0 with ``allow_zero``), else an InputError naming it."""
-    x = _finite(name, value)
-    if x < 0 or (x == 0 and not allow_zero):
-        raise InputError(name, value, "a number > 0" if not allow_zero else "a number >= 0")
-    return x
-
-
-def _finite(name: str, value: Any) -> float:
-    """A finite number (not a string or a bool), else an InputError naming it."""
-    if isinstance(value, str | bytes | bool):
-        raise InputError(name, value, "a number")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise InputError(name, value, "a number") from None
-    if not math.isfinite(x):
-        raise InputError(name, value, "a finite number")
-    return x
-
-
 @dataclass(frozen=True, eq=False)
 class Hexapod:
     """A 6-6 Gough-Stewart platform: six struts between payload and base joints.
@@ -190,9 +158,9 @@ class Hexapod:
     parameters: SymmetricParameters | None = field(default=None)
 
     def __post_init__(self) -> None:
-        p = _finite_array("payload_joints", self.payload_joints, (6, 3))
-        b = _finite_array("base_joints", self.base_joints, (6, 3))
-        h = _finite("height", self.height)
+        p = finite_array("payload_joints", self.payload_joints, (6, 3))
+        b = finite_array("base_joints", self.base_joints, (6, 3))
+        h = finite("height", self.height)
         p.setflags(write=False)
         b.setflags(write=False)
         object.__setattr__(self, "payload_joints", p)
@@ -273,11 +241,11 @@ class Hexapod:
         -theta/2 joint. Joint order: for each pair j, first the -half-angle joint, then
         the +half-angle joint.
         """
-        rp = _positive("payload_radius", payload_radius)
-        rb = _positive("base_radius", base_radius)
-        h = _positive("height", height)
-        phi_deg = _finite("payload_pair_angle_deg", payload_pair_angle_deg)
-        theta_deg = _finite("base_pair_angle_deg", base_pair_angle_deg)
+        rp = positive("payload_radius", payload_radius)
+        rb = positive("base_radius", base_radius)
+        h = positive("height", height)
+        phi_deg = finite("payload_pair_angle_deg", payload_pair_angle_deg)
+        theta_deg = finite("base_pair_angle_deg", base_pair_angle_deg)
         for name, val in (
             ("payload_pair_angle_deg", phi_deg),
             ("base_pair_angle_deg", theta_deg),
@@ -324,9 +292,9 @@ class Hexapod:
         if (radius is None) == (edge is None):
             raise InputError("radius/edge", (radius, edge), "exactly one of radius or edge")
         if radius is None:
-            r = _positive("edge", edge) * math.sqrt(2.0 / 3.0)
+            r = positive("edge", edge) * math.sqrt(2.0 / 3.0)
         else:
-            r = _positive("radius", radius)
+            r = positive("radius", radius)
         return cls.symmetric(r, r, 0.0, 120.0, r / math.sqrt(2.0))
 
     @classmethod
@@ -353,7 +321,7 @@ class Hexapod:
         return np.array([0.0, 0.0, self.height, 0.0, 0.0, 0.0])
 
     def _pose(self, pose: ArrayLike | None) -> tuple[Array, Array]:
-        q = self.nominal_pose if pose is None else _finite_array("pose", pose, (6,))
+        q = self.nominal_pose if pose is None else finite_array("pose", pose, (6,))
         return q[:3], rotation_matrix(q[3], q[4], q[5])
 
     def strut_vectors(self, pose: ArrayLike | None = None) -> Array:
@@ -406,7 +374,7 @@ class Hexapod:
         u = self.unit_vectors(pose)
         arm = self.payload_joints @ R.T
         if reference_point is not None:
-            arm = arm - R @ _finite_array("reference_point", reference_point, (3,))
+            arm = arm - R @ finite_array("reference_point", reference_point, (3,))
         return strut_jacobian(u, arm)
 
 

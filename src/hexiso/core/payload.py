@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexiso.core.checks import finite_array, positive
 from hexiso.core.frames import rigid_mass_matrix
 from hexiso.errors import InputError
 
@@ -73,18 +74,10 @@ class RigidPayload:
     inertia: Array
 
     def __post_init__(self) -> None:
-        try:
-            m = float(self.mass)
-        except (TypeError, ValueError):
-            raise InputError("mass", self.mass, "a number > 0, kg") from None
-        if not np.isfinite(m) or m <= 0:
-            raise InputError("mass", self.mass, "a finite number > 0, kg")
-        try:
-            c = np.asarray(self.center_of_mass, dtype=float)
-        except (TypeError, ValueError):
-            raise InputError("center_of_mass", self.center_of_mass, "3 numbers, m") from None
-        if c.shape != (3,) or not np.all(np.isfinite(c)):
-            raise InputError("center_of_mass", self.center_of_mass, "3 finite numbers, m")
+        m = positive("mass", self.mass, unit="kg")
+        c = finite_array(
+            "center_of_mass", self.center_of_mass, (3,), accepted="3 finite numbers, m"
+        )
         inertia = _inertia_matrix(self.inertia)
         c.setflags(write=False)
         inertia.setflags(write=False)

@@ -39,6 +39,7 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexiso.core.checks import positive
 from hexiso.errors import HexisoError, InputError
 
 __all__ = [
@@ -70,14 +71,6 @@ def _laplace(s: ArrayLike) -> CArray:
 def _frozen(a: Array) -> Array:
     a.setflags(write=False)
     return a
-
-
-def _positive(name: str, value: float, unit: str = "") -> float:
-    """``value`` as a finite float > 0, else an :class:`InputError` naming ``name``."""
-    x = float(value)
-    if not (math.isfinite(x) and x > 0):
-        raise InputError(name, value, "a number > 0" + unit)
-    return x
 
 
 def strut_values(name: str, value: Any, *, allow_zero: bool, unit: str) -> Array:
@@ -358,8 +351,8 @@ class DStrut(StrutModel):
         DStrut
             With ``K_B = N K_A`` and ``C_A = K_B / (2 pi f sqrt(1 + N))``.
         """
-        n = _positive("stiffness_ratio", stiffness_ratio)
-        f = _positive("frequency_hz", frequency_hz, ", Hz")
+        n = positive("stiffness_ratio", stiffness_ratio)
+        f = positive("frequency_hz", frequency_hz, unit="Hz")
         ka = strut_values("k_a", k_a, allow_zero=False, unit="N/m")
         kb = n * ka
         return cls(ka, kb, kb / (2 * math.pi * f * math.sqrt(1 + n)))
@@ -389,8 +382,8 @@ class DStrut(StrutModel):
         DStrut
             :meth:`tuned` at ``f_n sqrt(2 (1 + N) / (2 + N))``.
         """
-        n = _positive("stiffness_ratio", stiffness_ratio)
-        fn = _positive("natural_frequency_hz", natural_frequency_hz, ", Hz")
+        n = positive("stiffness_ratio", stiffness_ratio)
+        fn = positive("natural_frequency_hz", natural_frequency_hz, unit="Hz")
         return cls.tuned(k_a, n, fn * math.sqrt(2 * (1 + n) / (2 + n)))
 
     def impedance(self, s: ArrayLike) -> CArray:

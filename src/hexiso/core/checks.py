@@ -1,0 +1,106 @@
+"""Input checks shared by the core objects: finite numbers, positive numbers, arrays.
+
+Each check returns the value as a float or a float array and raises an
+:class:`hexiso.errors.InputError` that names the field, the value and what is accepted.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexiso.errors import InputError
+
+__all__ = ["finite", "finite_array", "positive"]
+
+
+def finite(name: str, value: Any, *, qualifier: str = "", unit: str = "") -> float:
+    """A finite number (not a string or a bool), else an InputError naming it.
+
+    Parameters
+    ----------
+    name : str
+        The field name, for the message.
+    value : Any
+        The value to check.
+    qualifier : str, optional
+        What else is accepted, for the message (e.g. ``" > 0"``).
+    unit : str, optional
+        The unit, for the message.
+
+    Returns
+    -------
+    float
+    """
+    tail = qualifier + (f", {unit}" if unit else "")
+    if isinstance(value, str | bytes | bool):
+        raise InputError(name, value, "a number" + tail)
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InputError(name, value, "a number" + tail) from None
+    if not math.isfinite(x):
+        raise InputError(name, value, "a finite number" + tail)
+    return x
+
+
+def positive(name: str, value: Any, *, allow_zero: bool = False, unit: str = "") -> float:
+    """A finite number > 0 (>= 0 with ``allow_zero``), else an InputError naming it.
+
+    Parameters
+    ----------
+    name : str
+        The field name, for the message.
+    value : Any
+        The value to check.
+    allow_zero : bool, optional
+        Whether 0 is accepted.
+    unit : str, optional
+        The unit, for the message.
+
+    Returns
+    -------
+    float
+    """
+    qualifier = " >= 0" if allow_zero else " > 0"
+    x = finite(name, value, qualifier=qualifier, unit=unit)
+    if x < 0 or (x == 0 and not allow_zero):
+        raise InputError(name, value, "a number" + qualifier + (f", {unit}" if unit else ""))
+    return x
+
+
+def finite_array(
+    name: str, value: Any, shape: tuple[int, ...], *, accepted: str | None = None
+) -> NDArray[np.float64]:
+    """A float array of the given shape with finite entries, else an InputError naming it.
+
+    Parameters
+    ----------
+    name : str
+        The field name, for the message.
+    value : array_like
+        The value to check.
+    shape : tuple of int
+        The required shape.
+    accepted : str, optional
+        One message for every failure (default: a message per failure).
+
+    Returns
+    -------
+    ndarray of the given shape
+        A new array where ``value`` is not already a float array.
+    """
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(name, value, accepted or f"an array of numbers of shape {shape}") from None
+    if arr.shape != shape:
+        raise InputError(
+            name, value, accepted or f"an array of shape {shape}, got shape {arr.shape}"
+        )
+    if not np.all(np.isfinite(arr)):
+        raise InputError(name, value, accepted or "finite numbers only (no nan or inf)")
+    return arr
