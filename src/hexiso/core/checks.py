@@ -52,14 +52,10 @@ def positive(name: str, value: Any, *, allow_zero: bool = False, unit: str = "")
 
     Parameters
     ----------
-    name : str
-        The field name, for the message.
-    value : Any
-        The value to check.
+    name, value, unit
+        As :func:`finite`.
     allow_zero : bool, optional
         Whether 0 is accepted.
-    unit : str, optional
-        The unit, for the message.
 
     Returns
     -------
@@ -79,10 +75,8 @@ def finite_array(
 
     Parameters
     ----------
-    name : str
-        The field name, for the message.
-    value : array_like
-        The value to check.
+    name, value
+        As :func:`finite` (``value`` array_like).
     shape : tuple of int
         The required shape.
     accepted : str, optional

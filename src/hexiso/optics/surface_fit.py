@@ -20,8 +20,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexiso.core import frames
 from hexiso.errors import InputError
+from hexiso.telescope.fem import rigid_body_matrix, surface_weights
 
 __all__ = ["fit_matrix", "rigid_body_basis", "tributary_areas"]
 
@@ -48,8 +48,7 @@ def rigid_body_basis(coordinates: ArrayLike, reference: ArrayLike | None = None)
     X = np.asarray(coordinates, float)
     if X.ndim != 2 or X.shape[1] != 3 or X.shape[0] == 0:
         raise InputError("coordinates", X.shape, "an (n, 3) array with n >= 1")
-    r = X - (np.zeros(3) if reference is None else np.asarray(reference, float))
-    return frames.rigid_body_basis(r)
+    return rigid_body_matrix(X, (0.0, 0.0, 0.0) if reference is None else reference)
 
 
 def fit_matrix(
@@ -108,9 +107,7 @@ def tributary_areas(points: ArrayLike, triangles: ArrayLike) -> Array:
         Area per node, m^2; the sum is the surface area.
     """
     P = np.asarray(points, float)
-    T = np.asarray(triangles, int)
-    a = np.linalg.norm(np.cross(P[T[:, 1]] - P[T[:, 0]], P[T[:, 2]] - P[T[:, 0]]), axis=1) / 2
+    vertices, weights = surface_weights(P, triangles)
     out = np.zeros(P.shape[0])
-    for k in range(3):
-        np.add.at(out, T[:, k], a / 3)
+    out[vertices] = weights
     return out
