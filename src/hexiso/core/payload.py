@@ -94,7 +94,7 @@ class RigidPayload:
         """The inertia about a point of {P} (parallel-axis theorem), (3, 3), kg m^2."""
         r = np.zeros(3) if point is None else np.asarray(point, float)
         d = self.center_of_mass - r
-        return self.inertia + self.mass * (float(d @ d) * np.eye(3) - np.outer(d, d))
+        return rigid_mass_matrix(self.mass, d, self.inertia)[3:, 3:]
 
     def mass_matrix(
         self, reference_point: ArrayLike | None = None, rotation: ArrayLike | None = None
