@@ -39,6 +39,7 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexiso.core.checks import positive
 from hexiso.errors import HexisoError, InputError
 
 __all__ = [
@@ -350,12 +351,8 @@ class DStrut(StrutModel):
         DStrut
             With ``K_B = N K_A`` and ``C_A = K_B / (2 pi f sqrt(1 + N))``.
         """
-        n = float(stiffness_ratio)
-        if not (math.isfinite(n) and n > 0):
-            raise InputError("stiffness_ratio", stiffness_ratio, "a number > 0")
-        f = float(frequency_hz)
-        if not (math.isfinite(f) and f > 0):
-            raise InputError("frequency_hz", frequency_hz, "a number > 0, Hz")
+        n = positive("stiffness_ratio", stiffness_ratio)
+        f = positive("frequency_hz", frequency_hz, unit="Hz")
         ka = strut_values("k_a", k_a, allow_zero=False, unit="N/m")
         kb = n * ka
         return cls(ka, kb, kb / (2 * math.pi * f * math.sqrt(1 + n)))
@@ -385,12 +382,8 @@ class DStrut(StrutModel):
         DStrut
             :meth:`tuned` at ``f_n sqrt(2 (1 + N) / (2 + N))``.
         """
-        n = float(stiffness_ratio)
-        if not (math.isfinite(n) and n > 0):
-            raise InputError("stiffness_ratio", stiffness_ratio, "a number > 0")
-        fn = float(natural_frequency_hz)
-        if not (math.isfinite(fn) and fn > 0):
-            raise InputError("natural_frequency_hz", natural_frequency_hz, "a number > 0, Hz")
+        n = positive("stiffness_ratio", stiffness_ratio)
+        fn = positive("natural_frequency_hz", natural_frequency_hz, unit="Hz")
         return cls.tuned(k_a, n, fn * math.sqrt(2 * (1 + n) / (2 + n)))
 
     def impedance(self, s: ArrayLike) -> CArray:
