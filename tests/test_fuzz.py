@@ -1,0 +1,758 @@
+"""Fuzz test of the ``hexiso`` command line on mutated example design files.
+
+Every example design file (``examples/*.toml``) is parsed, mutated once (a value of
+another type, an extreme or slightly changed number, a list of the wrong length, a
+deleted, unknown or misspelt key or section) and written back as TOML; the fast
+commands (``modes --json``, ``frf --json --points 50``, ``optimize --json``) then run
+in-process through :func:`hexiso.cli.main`. Each case must end in one of two ways:
+
+* exit status 0, stdout one strictly parseable JSON object with no NaN or infinity;
+* exit status 2, stderr exactly one line ``hexiso COMMAND: error: ...`` that names the
+  mutated key (``FILE`` for a file that is not a TOML document at all);
+
+never an exception escaping ``main``, another status, a run past :data:`CASE_TIME_LIMIT`
+or a Python warning. ``HEXISO_FUZZ_EXAMPLES`` sets the number of hypothesis cases
+(default :data:`DEFAULT_EXAMPLES`, about 6 s on the CI machine); the cases are
+derandomised and no example database is used, so every run sees the same cases.
+
+The failure classes found today are kept as explicit ``xfail(strict=True)`` cases
+(:data:`KNOWN_BAD`, :func:`test_boolean_in_number_array_is_refused`): each turns into a
+strict XPASS failure when its bug is fixed. The hypothesis test draws only mutations
+outside those classes (:func:`known_bad`): numbers replaced by an extreme magnitude
+(1e-300, 5e-324, 1e300, 2**63-1), any replacement inside ``psd.frequencies_hz``,
+``struts.model`` deleted or misspelt, a pair angle set to 0, and ``optimize`` with a
+changed ``[payload]``. When a class is fixed, remove its filter. The classes:
+
+1. LinAlgError escapes ``main`` (denormal or huge mass matrix).
+2. ValueError "math domain error" in ``frf`` (a zero peak magnitude).
+3. ValueError/TypeError escapes for a non-number in ``psd.frequencies_hz``.
+4. RuntimeWarnings (overflow, divide by zero, invalid value) for accepted inputs.
+5. Mass-matrix errors name ``M`` or ``mass``, not the ``[payload]`` key.
+6. Geometry errors name ``payload_joints/base_joints`` or ``hexapod.hexapod``.
+7. ``struts.model`` deleted or misspelt: the error names ``struts.stiffness``.
+8. A huge ``response.attenuation_hz``: an error naming no key, with warnings.
+9. ``psd.frequencies_hz`` of another length: the error names ``psd.x``.
+10. ``optimize`` with a changed payload: the error names a constraint or ``design.band``.
+11. A boolean inside a number array is read as 0 or 1 (accepted).
+
+Run ``python tests/test_fuzz.py N [SEED] [--filtered]`` to draw N cases (all mutations,
+or only those the hypothesis test draws) and print every distinct failure signature
+(exploration by hand; not part of the suite).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+import io
+import json
+import math
+import os
+import signal
+import sys
+import tomllib
+import warnings
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from hexiso.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE_FILES = sorted((ROOT / "examples").glob("*.toml"))
+DOCS = {p.stem: tomllib.loads(p.read_text(encoding="utf-8")) for p in EXAMPLE_FILES}
+
+#: Hypothesis cases per run in CI (measured: 500 cases in about 6 s, 2000 in 22 s).
+DEFAULT_EXAMPLES = 500
+N_EXAMPLES = int(os.environ.get("HEXISO_FUZZ_EXAMPLES", DEFAULT_EXAMPLES))
+#: A case that runs longer than this (seconds) fails: "never a hang past 60 s".
+CASE_TIME_LIMIT = 60.0
+
+#: Files that are design-optimisation problems, and the problem option to use.
+OPTIMIZE_ARGS = {
+    "custom_problem": [],
+    "note_di": ["--problem", "note-di"],
+    "note_ldi": ["--problem", "note-ldi"],
+}
+
+Path_ = tuple[str | int, ...]
+
+
+# --------------------------------------------------------------------------- TOML writer
+
+
+def toml_value(value: Any) -> str:
+    """One TOML value (inline tables for mappings; strings JSON-escaped, valid in TOML)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        assert math.isfinite(value), value
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, list):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{json.dumps(k)} = {toml_value(v)}" for k, v in value.items()) + "}"
+    raise TypeError(type(value))
+
+
+def dump(doc: dict[str, Any]) -> str:
+    """A document of tables as TOML text; a non-table top-level value is written first."""
+    lines = [
+        f"{json.dumps(k)} = {toml_value(v)}" for k, v in doc.items() if not isinstance(v, dict)
+    ]
+
+    def table(prefix: str, tbl: dict[str, Any]) -> None:
+        lines.append(f"[{prefix}]")
+        for k, v in tbl.items():
+            if not isinstance(v, dict):
+                lines.append(f"{json.dumps(k)} = {toml_value(v)}")
+        for k, v in tbl.items():
+            if isinstance(v, dict):
+                table(f"{prefix}.{json.dumps(k)}", v)
+
+    for name, tbl in doc.items():
+        if isinstance(tbl, dict):
+            table(json.dumps(name), tbl)
+    return "\n".join(lines) + "\n"
+
+
+# --------------------------------------------------------------------------- mutations
+
+
+@dataclass(frozen=True)
+class Mutation:
+    """One change of a parsed design document.
+
+    ``path`` leads from the document to the changed entry (table keys, list indices);
+    ``kind`` is one of ``replace``, ``delete``, ``add``, ``rename``; ``value`` is the new
+    value (``replace``, ``add``) or the new key (``rename``). ``keys`` are the names of
+    which one must appear in the error message.
+    """
+
+    kind: str
+    path: Path_
+    value: Any = None
+
+    @property
+    def keys(self) -> tuple[str, ...]:
+        names = tuple(str(p) for p in self.path if isinstance(p, str))
+        last = names[-1] if names else "FILE"
+        if self.kind == "rename":
+            return (last, str(self.value))
+        return (last,)
+
+    def apply(self, doc: dict[str, Any]) -> dict[str, Any]:
+        new = copy.deepcopy(doc)
+        parent: Any = new
+        for p in self.path[:-1]:
+            parent = parent[p]
+        last = self.path[-1]
+        if self.kind == "replace" or self.kind == "add":
+            parent[last] = self.value
+        elif self.kind == "delete":
+            del parent[last]
+        elif self.kind == "rename":
+            parent[self.value] = parent.pop(last)
+        else:  # pragma: no cover
+            raise ValueError(self.kind)
+        return new
+
+    def __str__(self) -> str:
+        where = ".".join(str(p) for p in self.path)
+        return (
+            f"{self.kind} {where} {self.value!r}"
+            if self.value is not None
+            else f"{self.kind} {where}"
+        )
+
+
+OTHER_TYPES: tuple[Any, ...] = ("text", True, [1.0, 2.0], {"a": 1.0}, [])
+EXTREMES: tuple[Any, ...] = (0, -1, 1e-300, 1e300, 5e-324, 2**63 - 1, -1.0, 0.0)
+
+
+def entries(doc: Any, prefix: Path_ = ()) -> Iterator[tuple[Path_, Any]]:
+    """Every entry (tables, values, list elements) of a document, with its path."""
+    if isinstance(doc, dict):
+        for k, v in doc.items():
+            yield (*prefix, k), v
+            yield from entries(v, (*prefix, k))
+    elif isinstance(doc, list):
+        for i, v in enumerate(doc):
+            yield (*prefix, i), v
+            yield from entries(v, (*prefix, i))
+
+
+def typo(key: str) -> str:
+    """The key with its last two letters swapped (or a letter doubled)."""
+    return key[:-2] + key[-1] + key[-2] if len(key) > 2 and key[-1] != key[-2] else key + key[-1]
+
+
+def mutations(doc: dict[str, Any]) -> list[Mutation]:
+    """Every mutation of one document, in a fixed order."""
+    out: list[Mutation] = [Mutation("add", ("bogus_section",), {"x": 1.0})]
+    for path, value in entries(doc):
+        is_key = isinstance(path[-1], str)
+        if isinstance(value, dict):
+            out.append(Mutation("add", (*path, "bogus_key"), 1.0))
+        out += [Mutation("replace", path, v) for v in OTHER_TYPES if type(v) is not type(value)]
+        if isinstance(value, int | float) and not isinstance(value, bool):
+            out += [Mutation("replace", path, v) for v in EXTREMES if v != value]
+            out.append(Mutation("replace", path, float(value) * (1 + 1e-4) or 1e-4))
+        if isinstance(value, list) and value:
+            out.append(Mutation("replace", path, value[:-1]))
+            out.append(Mutation("replace", path, [*value, value[-1]]))
+        if is_key:
+            out.append(Mutation("delete", path))
+            out.append(Mutation("rename", path, typo(str(path[-1]))))
+    return out
+
+
+MUTATIONS = {name: mutations(doc) for name, doc in DOCS.items()}
+
+
+# --------------------------------------------------------------------------- one case
+
+
+class CaseTimeout(BaseException):
+    """A case ran longer than :data:`CASE_TIME_LIMIT` (BaseException: nothing swallows it)."""
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What one run of ``main`` did."""
+
+    status: int | None
+    stdout: str
+    stderr: str
+    warnings: tuple[str, ...]
+    error: str | None  # an exception that escaped main: "Type: message (file:line)"
+
+
+@contextlib.contextmanager
+def time_limit(seconds: float) -> Iterator[None]:
+    def fire(signum: int, frame: Any) -> None:
+        raise CaseTimeout(f"over {seconds} s")
+
+    old = signal.signal(signal.SIGALRM, fire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
+def last_hexiso_frame(exc: BaseException) -> str:
+    """``file:line`` of the innermost traceback frame inside hexiso (else the innermost)."""
+    tb = exc.__traceback__
+    where = "?"
+    while tb is not None:
+        name = tb.tb_frame.f_code.co_filename
+        if "hexiso" in name and "test_fuzz" not in name:
+            where = f"{name.split('src/')[-1]}:{tb.tb_lineno}"
+        tb = tb.tb_next
+    return where
+
+
+def run_cli(argv: list[str]) -> Outcome:
+    """Run ``hexiso ARGV`` in-process with captured output, warnings and a time limit."""
+    out, err = io.StringIO(), io.StringIO()
+    status: int | None = None
+    error = None
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            with (
+                contextlib.redirect_stdout(out),
+                contextlib.redirect_stderr(err),
+                time_limit(CASE_TIME_LIMIT),
+            ):
+                status = main(argv)
+        except BaseException as exc:
+            error = f"{type(exc).__name__}: {str(exc)[:200]} ({last_hexiso_frame(exc)})"
+    shown = tuple(f"{w.category.__name__}: {w.message} ({w.filename}:{w.lineno})" for w in caught)
+    return Outcome(status, out.getvalue(), err.getvalue(), shown, error)
+
+
+def _no_constant(name: str) -> float:
+    raise ValueError(f"non-finite JSON constant {name}")
+
+
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"non-finite JSON number {text}")
+    return value
+
+
+def message_field(line: str) -> str:
+    """The named field of an error line ``hexiso CMD: error: FIELD = VALUE: ...``.
+
+    Messages without `` = `` (problem-level refusals) count as a whole. The key must be in
+    the field, not only inside the printed value (``hexapod.hexapod = {'height': ...}``).
+    """
+    text = line.split(": error: ", 1)[-1]
+    return text.split(" = ", 1)[0] if " = " in text else text
+
+
+def problems(outcome: Outcome, keys: tuple[str, ...]) -> list[str]:
+    """What is wrong with an outcome (empty when it is acceptable)."""
+    found = []
+    if outcome.error is not None:
+        found.append(f"exception escaped main: {outcome.error}")
+    elif outcome.status == 0:
+        try:
+            obj = json.loads(outcome.stdout, parse_constant=_no_constant, parse_float=_finite_float)
+            if not isinstance(obj, dict):
+                found.append("stdout is JSON but not one object")
+        except ValueError as exc:
+            found.append(f"stdout is not strict finite JSON: {exc}")
+    elif outcome.status == 2:
+        lines = outcome.stderr.splitlines()
+        if len(lines) != 1 or not lines[0].startswith("hexiso "):
+            found.append(f"stderr is not one 'hexiso ' line: {outcome.stderr[:300]!r}")
+        elif not any(k in message_field(lines[0]) for k in keys):
+            found.append(f"message does not name {' or '.join(keys)}: {lines[0][:300]}")
+    else:
+        found.append(f"exit status {outcome.status}: {outcome.stderr[-300:]!r}")
+    found += [f"warning: {w}" for w in outcome.warnings]
+    return found
+
+
+def command_argv(command: str, name: str, path: Path) -> list[str]:
+    if command == "modes":
+        return ["modes", str(path), "--json"]
+    if command == "frf":
+        return ["frf", str(path), "--json", "--points", "50"]
+    return ["optimize", str(path), "--json", *OPTIMIZE_ARGS[name]]
+
+
+def run_mutation(command: str, name: str, mutation: Mutation, folder: Path) -> list[str]:
+    """Write the mutated example ``name`` into ``folder``, run ``command`` on it, judge."""
+    path = folder / f"{name}.toml"
+    path.write_text(dump(mutation.apply(DOCS[name])), encoding="utf-8")
+    return problems(run_cli(command_argv(command, name, path)), mutation.keys)
+
+
+# --------------------------------------------------------------------------- known bad
+
+#: Numbers of extreme magnitude: most failure classes below come from them.
+EXTREME_MAGNITUDES = (1e-300, 5e-324, 1e300, 2**63 - 1)
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def known_bad(command: str, name: str, mutation: Mutation) -> str | None:
+    """The known failure class a case may fall in (filtered out of the hypothesis test).
+
+    The filters are by mutation, wider than the classes (a filtered case may be handled
+    well); the classes themselves are the explicit cases of :data:`KNOWN_BAD`.
+    """
+    path, value = mutation.path, mutation.value
+    if mutation.kind == "replace" and _is_number(value) and value in EXTREME_MAGNITUDES:
+        return "extreme magnitude (classes 1-6)"
+    if path[:2] == ("psd", "frequencies_hz") and mutation.kind == "replace":
+        return "psd.frequencies_hz element or length (classes 3, 9)"
+    if path == ("struts", "model") and mutation.kind in ("delete", "rename"):
+        return "struts.model deleted or misspelt (class 7)"
+    if path[0] == "hexapod" and str(path[-1]).endswith("_pair_angle_deg") and value == 0:
+        return "two struts on the same joints (class 6)"
+    if command == "optimize" and path[0] == "payload":
+        return "payload outside the optimisation problem's assumptions (class 10)"
+    return None
+
+
+R = "replace"
+
+#: One representative case per failure class found today: (class, command, file, mutation).
+#: Each fails the checks of :func:`problems` now; fixing the class makes it a strict XPASS.
+KNOWN_BAD: list[tuple[str, str, str, Mutation]] = [
+    (
+        "1 LinAlgError escapes (modal.py:174)",
+        "modes",
+        "dstrut_hexapod",
+        Mutation(R, ("payload", "mass"), 5e-324),
+    ),
+    (
+        "1 LinAlgError escapes (coupled.py:347)",
+        "frf",
+        "note_di",
+        Mutation(R, ("payload", "mass"), 5e-324),
+    ),
+    (
+        "1 LinAlgError escapes (objective.py:144)",
+        "optimize",
+        "note_ldi",
+        Mutation(R, ("payload", "center_of_mass", 1), 2**63 - 1),
+    ),
+    (
+        "2 ValueError math domain error (frf.py:101)",
+        "frf",
+        "cubic_hexapod",
+        Mutation(R, ("struts", "stiffness"), 5e-324),
+    ),
+    (
+        "3 ValueError escapes (random.py:94)",
+        "frf",
+        "dstrut_hexapod",
+        Mutation(R, ("psd", "frequencies_hz", 2), "text"),
+    ),
+    (
+        "3 TypeError escapes (random.py:94)",
+        "frf",
+        "dstrut_hexapod",
+        Mutation(R, ("psd", "frequencies_hz", 2), {"a": 1.0}),
+    ),
+    (
+        "3 ValueError inhomogeneous shape (random.py:94)",
+        "frf",
+        "dstrut_hexapod",
+        Mutation(R, ("psd", "frequencies_hz", 3), [1.0, 2.0]),
+    ),
+    (
+        "4 RuntimeWarning, accepted (modal.py:227)",
+        "modes",
+        "cubic_hexapod",
+        Mutation(R, ("struts", "damping"), 1e300),
+    ),
+    (
+        "4 RuntimeWarning, accepted (modal.py:79)",
+        "modes",
+        "dstrut_hexapod",
+        Mutation(R, ("payload", "mass"), 1e-300),
+    ),
+    (
+        "4 RuntimeWarning, accepted (modal.py:140)",
+        "modes",
+        "note_di",
+        Mutation(R, ("payload", "mass"), 2**63 - 1),
+    ),
+    (
+        "4 RuntimeWarning, accepted (modal.py:186, closed_form.py:285)",
+        "modes",
+        "note_ldi",
+        Mutation(R, ("payload", "inertia", 2), 5e-324),
+    ),
+    (
+        "4 RuntimeWarning, accepted (random.py:164)",
+        "frf",
+        "dstrut_hexapod",
+        Mutation(R, ("psd", "frequencies_hz", 0), 5e-324),
+    ),
+    (
+        "4 RuntimeWarning x1500, accepted (closed_form.py:218)",
+        "optimize",
+        "custom_problem",
+        Mutation(R, ("payload", "mass"), 1e300),
+    ),
+    (
+        "5 M/mass named, not payload.center_of_mass (modal.py:99, frames.py:115)",
+        "modes",
+        "note_di",
+        Mutation(R, ("payload", "center_of_mass", 1), 1e300),
+    ),
+    (
+        "5 M named, not payload.center_of_mass (modal.py:173)",
+        "modes",
+        "note_ldi",
+        Mutation(R, ("payload", "center_of_mass", 1), 2**63 - 1),
+    ),
+    (
+        "5 mass named, not payload.center_of_mass (coupled.py:135)",
+        "frf",
+        "note_ldi",
+        Mutation(R, ("payload", "center_of_mass", 1), 2**63 - 1),
+    ),
+    (
+        "6 payload_joints/base_joints named (geometry.py:207)",
+        "modes",
+        "note_ldi",
+        Mutation(R, ("hexapod", "base_pair_angle_deg"), 0),
+    ),
+    (
+        "6 payload_joints/base_joints named (geometry.py:207)",
+        "modes",
+        "cubic_hexapod",
+        Mutation(R, ("hexapod", "base_radius"), 1e-300),
+    ),
+    (
+        "6 hexapod.hexapod named, with warnings (geometry.py:204, 228)",
+        "modes",
+        "custom_problem",
+        Mutation(R, ("hexapod", "payload_radius"), 1e300),
+    ),
+    (
+        "6 hexapod.hexapod named, with warnings (geometry.py:204, 228)",
+        "frf",
+        "note_ldi",
+        Mutation(R, ("hexapod", "height"), 1e300),
+    ),
+    (
+        "7 struts.stiffness named, not the misspelt struts.modle (io/struts.py:36-49)",
+        "modes",
+        "dstrut_hexapod",
+        Mutation("rename", ("struts", "model"), "modle"),
+    ),
+    (
+        "7 struts.stiffness named, not struts.model/k_a (io/struts.py:36-49)",
+        "frf",
+        "dstrut_hexapod",
+        Mutation("delete", ("struts", "model")),
+    ),
+    (
+        "8 no key named, with warnings (solve.py:191, 236)",
+        "frf",
+        "dstrut_hexapod",
+        Mutation(R, ("response", "attenuation_hz", 1), 1e300),
+    ),
+    (
+        "9 psd.x named, not psd.frequencies_hz (random.py:106)",
+        "frf",
+        "dstrut_hexapod",
+        Mutation(R, ("psd", "frequencies_hz"), [0.1, 10.0, 100.0]),
+    ),
+    (
+        "10 constraint named, not payload.center_of_mass (problem.py:329)",
+        "optimize",
+        "note_di",
+        Mutation(R, ("payload", "center_of_mass", 0), -1),
+    ),
+    (
+        "10 infeasible problem, not payload.center_of_mass (design)",
+        "optimize",
+        "note_di",
+        Mutation(R, ("payload", "center_of_mass", 2), -1),
+    ),
+    (
+        "10 design.band named, not payload.inertia (problem.py:401)",
+        "optimize",
+        "note_ldi",
+        Mutation(R, ("payload", "inertia", 2), 1e-300),
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    ("label", "command", "name", "mutation"),
+    [pytest.param(*case, id=f"{case[1]}-{case[2]}-{case[3]}") for case in KNOWN_BAD],
+)
+@pytest.mark.xfail(strict=True, reason="a failure class found by the fuzzer (see label)")
+def test_known_bad_case(
+    label: str, command: str, name: str, mutation: Mutation, tmp_path: Path
+) -> None:
+    assert known_bad(command, name, mutation) is not None, "filtered out of the fuzz test"
+    assert run_mutation(command, name, mutation, tmp_path) == [], label
+
+
+@pytest.mark.xfail(
+    strict=True, reason="class 11: a boolean in a number array is read as 0/1 (io/reader.py:171)"
+)
+@pytest.mark.parametrize("command", ["modes", "frf"])
+def test_boolean_in_number_array_is_refused(command: str, tmp_path: Path) -> None:
+    mutation = Mutation(R, ("payload", "center_of_mass", 2), True)
+    path = tmp_path / "note_di.toml"
+    path.write_text(dump(mutation.apply(DOCS["note_di"])), encoding="utf-8")
+    outcome = run_cli(command_argv(command, "note_di", path))
+    assert outcome.status == 2, outcome
+    assert "payload.center_of_mass" in message_field(outcome.stderr), outcome.stderr
+
+
+# --------------------------------------------------------------------------- the tests
+
+
+def test_writer_round_trips_every_example() -> None:
+    for name, doc in DOCS.items():
+        assert tomllib.loads(dump(doc)) == doc, name
+
+
+def test_unmutated_examples_are_accepted(tmp_path: Path) -> None:
+    for p in EXAMPLE_FILES:
+        for command in ("modes", "frf", "optimize")[: 3 if p.stem in OPTIMIZE_ARGS else 2]:
+            outcome = run_cli(command_argv(command, p.stem, p))
+            assert outcome.status == 0, (p.name, command, outcome)
+            assert problems(outcome, ("FILE",)) == [], (p.name, command)
+
+
+def test_checker_flags_bad_outcomes() -> None:
+    ok = Outcome(0, '{"a": 1.0}', "", (), None)
+    assert problems(ok, ("k",)) == []
+    assert problems(Outcome(0, '{"a": NaN}', "", (), None), ("k",))
+    assert problems(Outcome(0, '{"a": 1e999}', "", (), None), ("k",))
+    assert problems(Outcome(0, "[1]", "", (), None), ("k",))
+    assert problems(Outcome(2, "", "hexiso modes: error: k = 1: x\n", (), None), ("k",)) == []
+    assert problems(Outcome(2, "", "hexiso modes: error: j = 1: x\n", (), None), ("k",))
+    assert problems(Outcome(2, "", "hexiso modes: error: k\nmore\n", (), None), ("k",))
+    assert problems(Outcome(1, "", "", (), None), ("k",))
+    assert problems(Outcome(None, "", "", (), "ValueError: x"), ("k",))
+    assert problems(Outcome(0, '{"a": 1.0}', "", ("RuntimeWarning: x",), None), ("k",))
+
+
+def test_time_limit_fails_a_hanging_case() -> None:
+    with pytest.raises(CaseTimeout), time_limit(0.05):
+        while True:
+            pass
+
+
+#: The mutations the hypothesis test draws from: those of no known failure class.
+FUZZ_MUTATIONS = {
+    (command, name): [m for m in MUTATIONS[name] if known_bad(command, name, m) is None]
+    for command in ("modes", "frf", "optimize")
+    for name in (OPTIMIZE_ARGS if command == "optimize" else DOCS)
+}
+
+
+@st.composite
+def cases(draw: Callable[..., Any]) -> tuple[str, str, Mutation]:
+    # optimize is about 0.3 s a case in-process (modes, frf: 10 ms): one case in ten.
+    command = draw(st.sampled_from(["modes"] * 5 + ["frf"] * 4 + ["optimize"]))
+    names = sorted(OPTIMIZE_ARGS) if command == "optimize" else sorted(DOCS)
+    name = draw(st.sampled_from(names))
+    mutation = draw(st.sampled_from(FUZZ_MUTATIONS[command, name]))
+    return command, name, mutation
+
+
+SEEN: list[tuple[str, str, Mutation]] = []
+
+
+@settings(
+    derandomize=True,
+    max_examples=N_EXAMPLES,
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
+@given(case=cases())
+def test_fuzz_mutated_examples(case: tuple[str, str, Mutation], tmp_path: Path) -> None:
+    command, name, mutation = case
+    SEEN.append(case)
+    assert run_mutation(command, name, mutation, tmp_path) == [], (command, name, str(mutation))
+
+
+def test_fuzz_ran_every_command() -> None:
+    # Runs after test_fuzz_mutated_examples (file order): the cases were not all alike.
+    if not SEEN:
+        pytest.skip("the fuzz test did not run in this session")
+    assert {c for c, _, _ in SEEN} == {"modes", "frf", "optimize"}
+    assert len({(c, n, str(m)) for c, n, m in SEEN}) > min(N_EXAMPLES, 100) // 2
+
+
+FILE_ABUSE: dict[str, Callable[[Path], Path]] = {}
+
+
+def _abuse(name: str) -> Callable[[Callable[[Path], Path]], Callable[[Path], Path]]:
+    def register(make: Callable[[Path], Path]) -> Callable[[Path], Path]:
+        FILE_ABUSE[name] = make
+        return make
+
+    return register
+
+
+@_abuse("empty file")
+def _empty(folder: Path) -> Path:
+    (folder / "empty.toml").write_text("")
+    return folder / "empty.toml"
+
+
+@_abuse("directory")
+def _directory(folder: Path) -> Path:
+    (folder / "dir.toml").mkdir()
+    return folder / "dir.toml"
+
+
+@_abuse("missing file")
+def _missing(folder: Path) -> Path:
+    return folder / "missing.toml"
+
+
+@_abuse("binary file")
+def _binary(folder: Path) -> Path:
+    (folder / "binary.toml").write_bytes(bytes(range(256)) * 4)
+    return folder / "binary.toml"
+
+
+@_abuse("non-UTF-8 file")
+def _latin1(folder: Path) -> Path:
+    text = (ROOT / "examples" / "note_di.toml").read_text() + '\nnote = "\xe9t\xe9"\n'
+    (folder / "latin1.toml").write_bytes(text.encode("latin-1"))
+    return folder / "latin1.toml"
+
+
+@_abuse("invalid TOML")
+def _invalid(folder: Path) -> Path:
+    (folder / "invalid.toml").write_text("[hexapod\nheight = = 1\n")
+    return folder / "invalid.toml"
+
+
+@_abuse("top-level value")
+def _top_value(folder: Path) -> Path:
+    (folder / "top.toml").write_text(
+        "height = 1.0\n" + (ROOT / "examples/note_di.toml").read_text()
+    )
+    return folder / "top.toml"
+
+
+FILE_ABUSE_BAD: dict[tuple[str, str], str] = {}
+
+
+@pytest.mark.parametrize("command", ["modes", "frf", "optimize"])
+@pytest.mark.parametrize("abuse", sorted(FILE_ABUSE))
+def test_file_level_abuse(abuse: str, command: str, tmp_path: Path) -> None:
+    if (abuse, command) in FILE_ABUSE_BAD:
+        pytest.xfail(FILE_ABUSE_BAD[abuse, command])
+    path = FILE_ABUSE[abuse](tmp_path)
+    outcome = run_cli(command_argv(command, "note_di", path))
+    assert outcome.status == 2, outcome
+    # An empty file is a TOML document without sections: naming the first one is right.
+    keys = {"top-level value": ("height",), "empty file": ("hexapod",)}.get(abuse, ("FILE",))
+    assert problems(outcome, keys) == []
+
+
+# --------------------------------------------------------------------------- exploration
+
+
+def explore(
+    n: int, seed: int = 0, filtered: bool = False
+) -> None:  # pragma: no cover - run by hand
+    """Draw ``n`` cases (plus every file-level abuse) and print the distinct failures."""
+    import random
+    import re
+    import tempfile
+    import time
+
+    rng = random.Random(seed)
+    classes: dict[str, list[str]] = {}
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory() as tmp:
+        for i in range(n):
+            command = rng.choice(["modes"] * 5 + ["frf"] * 4 + ["optimize"])
+            name = rng.choice(sorted(OPTIMIZE_ARGS) if command == "optimize" else sorted(DOCS))
+            mutation = rng.choice(MUTATIONS[name])
+            if filtered and known_bad(command, name, mutation) is not None:
+                continue
+            folder = Path(tmp) / str(i)
+            folder.mkdir()
+            for p in run_mutation(command, name, mutation, folder):
+                sig = re.sub(r"(?<![:\w])[-+]?\d[\d.e+-]*", "#", f"{command}: {p}")[:200]
+                classes.setdefault(sig, []).append(f"{name}: {mutation}")
+    for sig, where in sorted(classes.items()):
+        print(f"{len(where):4d} {sig}\n       e.g. {where[0]}")
+    print(f"{n} cases in {time.perf_counter() - t0:.0f} s, {len(classes)} signatures")
+
+
+if __name__ == "__main__":  # pragma: no cover
+    explore(
+        int(sys.argv[1]) if len(sys.argv) > 1 else 200,
+        seed=int(sys.argv[2]) if len(sys.argv) > 2 else 0,
+        filtered="--filtered" in sys.argv,
+    )
