@@ -297,11 +297,13 @@ def _finite_float(text: str) -> float:
 def message_field(line: str) -> str:
     """The named field of an error line ``hexiso CMD: error: FIELD = VALUE: ...``.
 
-    Messages without `` = `` (problem-level refusals) count as a whole. The key must be in
+    Messages not of that form (problem-level refusals such as ``constraint ... (H = H*)
+    needs height ...``) count as a whole. The key must be in
     the field, not only inside the printed value (``hexapod.hexapod = {'height': ...}``).
     """
     text = line.split(": error: ", 1)[-1]
-    return text.split(" = ", 1)[0] if " = " in text else text
+    field = text.split(" = ", 1)[0]
+    return text if " " in field else field
 
 
 def problems(outcome: Outcome, keys: tuple[str, ...]) -> list[str]:
@@ -593,6 +595,11 @@ def test_checker_flags_bad_outcomes() -> None:
     assert problems(Outcome(2, "", "hexiso modes: error: k = 1: x\n", (), None), ("k",)) == []
     assert problems(Outcome(2, "", "hexiso modes: error: j = 1: x\n", (), None), ("k",))
     assert problems(Outcome(2, "", "hexiso modes: error: k\nmore\n", (), None), ("k",))
+    assert problems(Outcome(2, "", "hexiso modes: error: s.j = {'k': 1}: x\n", (), None), ("k",))
+    assert (
+        problems(Outcome(2, "", "hexiso modes: error: c (H = H*) needs k\n", (), None), ("k",))
+        == []
+    )
     assert problems(Outcome(1, "", "", (), None), ("k",))
     assert problems(Outcome(None, "", "", (), "ValueError: x"), ("k",))
     assert problems(Outcome(0, '{"a": 1.0}', "", ("RuntimeWarning: x",), None), ("k",))
