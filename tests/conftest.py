@@ -6,10 +6,16 @@ import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 from hexiso import Hexapod, IsolationSystem, RigidPayload
+
+# Property tests draw the same cases on every machine and every run (CI starts with no
+# hypothesis database): a failure is reproducible, and a pass means the same thing.
+settings.register_profile("hexiso", derandomize=True, database=None, deadline=None)
+settings.load_profile("hexiso")
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"

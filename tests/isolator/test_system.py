@@ -114,9 +114,14 @@ def test_reference_point_move_is_a_congruence(system, r):
     M1, K1, _ = system.matrices(reference_point=r)
     np.testing.assert_allclose(K1, T.T @ K0 @ T, atol=1e-9 * np.max(np.abs(K0)))
     np.testing.assert_allclose(M1, T.T @ M0 @ T, atol=1e-12 * np.max(np.abs(M0)))
-    np.testing.assert_allclose(
-        system.modes(reference_point=r).frequencies_hz, system.modes().frequencies_hz, rtol=1e-9
-    )
+    # The round-off of a generalised eigenvalue is about eps * lambda_max, so frequency j
+    # is resolved to a relative ~ eps (f_max / f_j)^2 / 2: strict at 1e-9 for a
+    # well-spread design, looser only for the low modes of a badly spread one (kappa 2450
+    # gives 1.3e-9 on the lowest mode).
+    f0 = system.modes().frequencies_hz
+    bound = 1e-9 + 4 * np.finfo(float).eps * (f0[-1] / f0) ** 2
+    f1 = system.modes(reference_point=r).frequencies_hz
+    assert np.all(np.abs(f1 - f0) <= bound * f0), (f1 - f0) / f0
 
 
 @settings(max_examples=40, deadline=None)
