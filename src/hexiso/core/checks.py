@@ -14,7 +14,25 @@ from numpy.typing import NDArray
 
 from hexiso.errors import InputError
 
-__all__ = ["finite", "finite_array", "positive"]
+__all__ = ["finite", "finite_array", "has_non_number", "positive"]
+
+_NON_NUMBERS = (str, bytes, bool, np.bool_, np.str_, np.bytes_)
+
+
+def has_non_number(value: Any) -> bool:
+    """Whether a value (a number or nested sequences of numbers) holds a bool or a string.
+
+    NumPy converts ``True`` to 1.0 and ``"14"`` to 14.0; neither is a number here.
+    """
+    if isinstance(value, _NON_NUMBERS):
+        return True
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind in "bUSV":
+            return True
+        return value.dtype.kind == "O" and any(has_non_number(v) for v in value.flat)
+    if isinstance(value, list | tuple):
+        return any(has_non_number(v) for v in value)
+    return False
 
 
 def finite(name: str, value: Any, *, qualifier: str = "", unit: str = "") -> float:
@@ -36,11 +54,11 @@ def finite(name: str, value: Any, *, qualifier: str = "", unit: str = "") -> flo
     float
     """
     tail = qualifier + (f", {unit}" if unit else "")
-    if isinstance(value, str | bytes | bool):
+    if isinstance(value, _NON_NUMBERS):
         raise InputError(name, value, "a number" + tail)
     try:
         x = float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InputError(name, value, "a number" + tail) from None
     if not math.isfinite(x):
         raise InputError(name, value, "a finite number" + tail)
@@ -87,9 +105,11 @@ def finite_array(
     ndarray of the given shape
         A new array where ``value`` is not already a float array.
     """
+    if has_non_number(value):
+        raise InputError(name, value, accepted or f"an array of numbers of shape {shape}")
     try:
         arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InputError(name, value, accepted or f"an array of numbers of shape {shape}") from None
     if arr.shape != shape:
         raise InputError(

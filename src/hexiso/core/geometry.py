@@ -41,6 +41,9 @@ MIN_JOINT_SEPARATION = 1.0e-9
 
 Array = NDArray[np.float64]
 
+#: What a pose argument accepts, for messages.
+POSE_ACCEPTED = "a pose of 6 finite numbers [tx, ty, tz, gamma, beta, alpha], m and rad"
+
 
 def rotation_matrix(gamma: float, beta: float, alpha: float) -> Array:
     """The note's Appendix rotation ``R = Rz(alpha) Ry(beta) Rx(gamma)``.
@@ -62,6 +65,9 @@ def rotation_matrix(gamma: float, beta: float, alpha: float) -> Array:
     ``sin(alpha) sin(beta) cos(gamma) - cos(alpha) sin(gamma)`` (docs/theory.md,
     section "Conventions").
     """
+    gamma = finite("gamma", gamma, unit="rad")
+    beta = finite("beta", beta, unit="rad")
+    alpha = finite("alpha", alpha, unit="rad")
     ca, sa = math.cos(alpha), math.sin(alpha)
     cb, sb = math.cos(beta), math.sin(beta)
     cg, sg = math.cos(gamma), math.sin(gamma)
@@ -312,7 +318,11 @@ class Hexapod:
         height : float
             Nominal z of O_P in {B}, m.
         """
-        return cls(np.asarray(payload_joints, float), np.asarray(base_joints, float), height)
+        return cls(
+            finite_array("payload_joints", payload_joints, (6, 3)),
+            finite_array("base_joints", base_joints, (6, 3)),
+            finite("height", height, unit="m"),
+        )
 
     # ------------------------------------------------------------------ kinematics
     @property
@@ -321,7 +331,11 @@ class Hexapod:
         return np.array([0.0, 0.0, self.height, 0.0, 0.0, 0.0])
 
     def _pose(self, pose: ArrayLike | None) -> tuple[Array, Array]:
-        q = self.nominal_pose if pose is None else finite_array("pose", pose, (6,))
+        q = (
+            self.nominal_pose
+            if pose is None
+            else finite_array("pose", pose, (6,), accepted=POSE_ACCEPTED)
+        )
         return q[:3], rotation_matrix(q[3], q[4], q[5])
 
     def strut_vectors(self, pose: ArrayLike | None = None) -> Array:

@@ -18,6 +18,8 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
+from hexiso.core.checks import has_non_number
+from hexiso.core.numerical_range import range_defect
 from hexiso.errors import InputError
 
 __all__ = ["DOF_NAMES", "Modes", "modes", "subspace_angle"]
@@ -74,6 +76,11 @@ class Modes:
         return 2.0 * np.pi * self.frequencies_hz
 
     @property
+    def overdamped(self) -> NDArray[np.bool_]:
+        """Per mode, whether it is overdamped (zeta > 1: two real poles, no oscillation)."""
+        return np.asarray(self.damping_ratios > 1.0)
+
+    @property
     def kappa(self) -> float:
         """The dynamic isotropy index f_max / f_min (note Eq. 4)."""
         return float(self.frequencies_hz[-1] / self.frequencies_hz[0])
@@ -91,10 +98,20 @@ class Modes:
 
 
 def _check_matrix(name: str, A: ArrayLike, n: int | None = None) -> Array:
-    arr = np.asarray(A, dtype=float)
-    if arr.ndim != 2 or arr.shape[0] != arr.shape[1] or (n is not None and arr.shape[0] != n):
-        shape = f"({n}, {n})" if n else "square"
-        raise InputError(name, arr.shape, f"a {shape} matrix")
+    shape = f"({n}, {n})" if n else "square"
+    if has_non_number(A):
+        raise InputError(name, A, f"a {shape} matrix of numbers")
+    try:
+        arr = np.asarray(A, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise InputError(name, A, f"a {shape} matrix of numbers") from None
+    if (
+        arr.ndim != 2
+        or arr.shape[0] != arr.shape[1]
+        or arr.shape[0] == 0
+        or (n is not None and arr.shape[0] != n)
+    ):
+        raise InputError(name, arr.shape, f"a non-empty {shape} matrix")
     if not np.all(np.isfinite(arr)):
         raise InputError(name, "non-finite entries", "finite numbers only")
     scale = max(float(np.max(np.abs(arr))), 1e-300)
@@ -171,10 +188,16 @@ def modes(K: ArrayLike, M: ArrayLike, C: ArrayLike | None = None) -> Modes:
         scipy.linalg.cholesky(Mc)
     except np.linalg.LinAlgError:
         raise InputError("M", "not positive definite", "a positive definite mass matrix") from None
+    defect = range_defect(Kc, Mc)
+    if defect is not None:
+        raise InputError(
+            "K, M",
+            defect,
+            "a system whose modes double precision resolves (docs/theory.md, section 10)",
+        )
     lam, V = scipy.linalg.eigh(Kc, Mc)
-    lam = np.where(np.abs(lam) < 1e-12 * max(float(np.max(np.abs(lam))), 1e-300), 0.0, lam)
-    if np.any(lam < 0):
-        raise InputError("K", f"eigenvalue {lam.min():.3g}", "a positive semi-definite stiffness")
+    if np.any(lam <= 0):
+        raise InputError("K", f"eigenvalue {lam.min():.3g}", "a positive definite stiffness")
     for group in _clusters(lam, DEGENERACY_TOLERANCE):
         if len(group) > 1:
             V[:, group] = _canonical_basis(V[:, group], Mc)
@@ -192,10 +215,49 @@ def modes(K: ArrayLike, M: ArrayLike, C: ArrayLike | None = None) -> Modes:
     zeta = np.zeros(n)
     fd = freq.copy()
     if C is not None:
-        Cc = _check_matrix("C", C, n)
+        Cc = _check_damping(C, n)
         if np.any(Cc):
-            zeta, fd = _damped(Kc, Mc, Cc, V)
+            zeta, fd = _damping(Kc, Mc, Cc, V, 2.0 * np.pi * freq)
     return Modes(freq, V, eq15, zeta, fd, dominant, coupling)
+
+
+def _check_damping(C: ArrayLike, n: int) -> Array:
+    """C as a symmetric positive semi-definite (n, n) array, else an InputError."""
+    Cc = _check_matrix("C", C, n)
+    with np.errstate(all="ignore"):
+        ev = np.linalg.eigvalsh(Cc)
+    scale = float(np.max(np.abs(ev)))
+    if not np.isfinite(scale):
+        raise InputError("C", "eigenvalues beyond double precision", "a smaller damping matrix")
+    if ev[0] < -1e-10 * scale:
+        raise InputError(
+            "C", f"eigenvalue {ev[0]:.3g}", "a symmetric positive semi-definite damping matrix"
+        )
+    return Cc
+
+
+def _damping(K: Array, M: Array, C: Array, V: Array, omega: Array) -> tuple[Array, Array]:
+    """Damping ratios and damped frequencies (Hz) matched to the undamped modes V.
+
+    A classically damped system (``V^T C V`` diagonal, as for C proportional to K) has
+    the exact modal ratios ``zeta_j = c_j / (2 sqrt(k_j m_j)) = c_j / (2 omega_j)`` in
+    mass-normalised coordinates (docs/theory.md, section 3), for any size of C: an
+    overdamped mode (zeta > 1) has two real poles and a damped frequency of 0. Otherwise
+    the complex eigenvalues of the first-order form decide (:func:`_damped`).
+    """
+    with np.errstate(all="ignore"):
+        Cm = V.T @ C @ V
+    if not np.all(np.isfinite(Cm)):
+        raise InputError("C", "modal damping beyond double precision", "a smaller damping matrix")
+    d = np.diag(Cm)
+    off = Cm - np.diag(d)
+    root = np.sqrt(np.abs(d))
+    if np.all(np.abs(off) <= 1e-9 * np.outer(root, root) + 1e-300):
+        zeta = d / (2.0 * omega)
+        under = np.minimum(zeta, 1.0)
+        fd = omega * np.sqrt(1.0 - under**2) / (2.0 * np.pi)
+        return zeta, fd
+    return _damped(K, M, C, V)
 
 
 def _damped(K: Array, M: Array, C: Array, V: Array) -> tuple[Array, Array]:

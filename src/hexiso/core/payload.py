@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexiso.core.checks import finite_array, positive
+from hexiso.core.checks import finite_array, has_non_number, positive
 from hexiso.core.frames import rigid_mass_matrix
 from hexiso.errors import InputError
 
@@ -18,9 +18,11 @@ Array = NDArray[np.float64]
 
 
 def _inertia_matrix(value: Any) -> Array:
+    if has_non_number(value):
+        raise InputError("inertia", value, "3 principal values or a 3x3 matrix of numbers, kg m^2")
     try:
         arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InputError("inertia", value, "3 principal values or a 3x3 matrix, kg m^2") from None
     if arr.shape == (3,):
         arr = np.diag(arr)

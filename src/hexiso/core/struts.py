@@ -39,7 +39,7 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexiso.core.checks import positive
+from hexiso.core.checks import has_non_number, positive
 from hexiso.errors import HexisoError, InputError
 
 __all__ = [
@@ -92,11 +92,11 @@ def strut_values(name: str, value: Any, *, allow_zero: bool, unit: str) -> Array
     (6,) ndarray
     """
     accepted = f"a number {'>=' if allow_zero else '>'} 0 or a list of 6 such numbers, {unit}"
-    if isinstance(value, bool):
+    if has_non_number(value):
         raise InputError(name, value, accepted)
     try:
         arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InputError(name, value, accepted) from None
     if arr.ndim == 0:
         arr = np.full(6, float(arr))

@@ -13,11 +13,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from hexiso.core.checks import positive
 from hexiso.core.geometry import Hexapod
+from hexiso.core.numerical_range import check_design_range
 from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import SpringDamper, StrutModel
 from hexiso.errors import InputError
-from hexiso.isolator.system import IsolationSystem
+from hexiso.isolator.system import IsolationSystem, require_types
 
 __all__ = ["Design", "Isolator", "modal_damping"]
 
@@ -44,8 +46,7 @@ def modal_damping(struts: StrutModel, omega_1: float, zeta: float) -> StrutModel
     -------
     StrutModel
     """
-    if not (math.isfinite(zeta) and zeta >= 0):
-        raise InputError("strut_damping_ratio", zeta, "a finite number >= 0")
+    zeta = positive("strut_damping_ratio", zeta, allow_zero=True)
     if zeta == 0 or not isinstance(struts, SpringDamper) or np.any(struts.viscous_damping):
         return struts
     if not (math.isfinite(omega_1) and omega_1 > 0):
@@ -86,9 +87,7 @@ class Isolator:
         cls, hexapod: Hexapod, stiffness: ArrayLike, damping: ArrayLike = 0.0, label: str = ""
     ) -> Isolator:
         """An isolator of spring-damper struts, k in N/m and c in N s/m (one or six)."""
-        k = np.broadcast_to(np.asarray(stiffness, float), (6,))
-        c = np.broadcast_to(np.asarray(damping, float), (6,))
-        return cls(hexapod, SpringDamper(k, c), label)
+        return cls(hexapod, SpringDamper(stiffness, damping), label)
 
 
 @dataclass(frozen=True, eq=False)
@@ -108,6 +107,12 @@ class Design:
     hexapod: Hexapod
     payload: RigidPayload
     struts: StrutModel
+
+    def __post_init__(self) -> None:
+        require_types(self.hexapod, self.payload)
+        if not isinstance(self.struts, StrutModel):
+            raise InputError("struts", self.struts, "a hexiso strut model (e.g. SpringDamper)")
+        check_design_range(self.hexapod, self.payload, self.stiffness)
 
     @property
     def stiffness(self) -> np.ndarray:

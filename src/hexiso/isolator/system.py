@@ -8,16 +8,27 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexiso.core.geometry import Hexapod, rotation_matrix
+from hexiso.core.checks import finite_array
+from hexiso.core.geometry import POSE_ACCEPTED, Hexapod, rotation_matrix
+from hexiso.core.numerical_range import check_design_range
 from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import strut_values
+from hexiso.errors import InputError
 
 if TYPE_CHECKING:
     from hexiso.core.modal import Modes
 
-__all__ = ["IsolationSystem", "strut_values"]
+__all__ = ["IsolationSystem", "require_types", "strut_values"]
 
 Array = NDArray[np.float64]
+
+
+def require_types(hexapod: object, payload: object) -> None:
+    """An InputError unless ``hexapod`` is a Hexapod and ``payload`` a RigidPayload."""
+    if not isinstance(hexapod, Hexapod):
+        raise InputError("hexapod", hexapod, "a hexiso.Hexapod")
+    if not isinstance(payload, RigidPayload):
+        raise InputError("payload", payload, "a hexiso.RigidPayload")
 
 
 @dataclass(frozen=True, eq=False)
@@ -42,6 +53,7 @@ class IsolationSystem:
     damping: Array = 0.0  # type: ignore[assignment]  # broadcast to (6,) on construction
 
     def __post_init__(self) -> None:
+        require_types(self.hexapod, self.payload)
         object.__setattr__(
             self,
             "stiffness",
@@ -54,7 +66,7 @@ class IsolationSystem:
     def _rotation(self, pose: ArrayLike | None) -> Array:
         if pose is None:
             return np.eye(3)
-        q = np.asarray(pose, float)
+        q = finite_array("pose", pose, (6,), accepted=POSE_ACCEPTED)
         return rotation_matrix(q[3], q[4], q[5])
 
     def stiffness_matrix(
@@ -108,7 +120,15 @@ class IsolationSystem:
         """The modes of the system about a point (O_P by default)."""
         from hexiso.core.modal import modes
 
-        M, K, C = self.matrices(reference_point, pose)
+        check_design_range(self.hexapod, self.payload, self.stiffness)
+        with np.errstate(all="ignore"):
+            M, K, C = self.matrices(reference_point, pose)
+        if not (np.all(np.isfinite(C)) and np.all(np.isfinite(K))):
+            raise InputError(
+                "damping" if np.all(np.isfinite(K)) else "stiffness",
+                (self.damping if np.all(np.isfinite(K)) else self.stiffness).tolist(),
+                "strut values whose matrices are finite in double precision (they overflow)",
+            )
         return modes(K, M, C if np.any(self.damping) else None)
 
     @property
