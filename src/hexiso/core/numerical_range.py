@@ -30,6 +30,8 @@ from numpy.typing import NDArray
 from hexiso.errors import InputError
 
 __all__ = [
+    "EIGENVALUE_CEILING",
+    "EIGENVALUE_FLOOR",
     "MAX_MASS_CONDITION",
     "MIN_EIGENVALUE_RATIO",
     "RangeDefect",
@@ -41,6 +43,13 @@ Array = NDArray[np.float64]
 
 #: Smallest accepted ratio of the lowest to the highest generalised eigenvalue of (K, M).
 MIN_EIGENVALUE_RATIO = 1.0e-10
+
+#: Accepted range of the generalised eigenvalues of a design, rad^2/s^2 (natural
+#: frequencies of 1.6e-51 to 1.6e49 Hz): the transmissibility of a mode at lambda on a
+#: grid up to 1e6 Hz is about lambda / omega^2 and the random response squares it; both
+#: stay far above the double-precision underflow (1e-308) and below its overflow inside.
+EIGENVALUE_FLOOR = 1.0e-100
+EIGENVALUE_CEILING = 1.0e100
 
 #: Largest accepted 2-norm condition number of the mass matrix M.
 MAX_MASS_CONDITION = 1.0e10
@@ -92,6 +101,32 @@ def range_defect(K: Array, M: Array) -> RangeDefect | None:
     return None
 
 
+def _check_scale(K: Array, M: Array, k_mean: float, mass: float, k: Array) -> None:
+    """Refuse eigenvalues of (K, M) outside [EIGENVALUE_FLOOR, EIGENVALUE_CEILING].
+
+    The key is the strut stiffness or the mass, whichever is further from 1 in SI units.
+    """
+    with np.errstate(all="ignore"):
+        lam = scipy.linalg.eigh(K, M, eigvals_only=True)
+    low, high = float(np.min(lam)), float(np.max(lam))
+    if EIGENVALUE_FLOOR <= low and high <= EIGENVALUE_CEILING:
+        return
+    key = "struts.stiffness" if _log_factor(k_mean) >= _log_factor(mass) else "payload.mass"
+    raise InputError(
+        key,
+        k.tolist() if key == "struts.stiffness" else mass,
+        f"a value that puts the natural frequencies between {_hz(EIGENVALUE_FLOOR):.1e} "
+        f"and {_hz(EIGENVALUE_CEILING):.1e} Hz (got {_hz(max(low, 0.0)):.3g} to "
+        f"{_hz(high):.3g} Hz): the responses would underflow or overflow double precision "
+        "(docs/theory.md, section 10)",
+    )
+
+
+def _hz(lam: float) -> float:
+    """The frequency of an eigenvalue, Hz (rad^2/s^2 in)."""
+    return math.sqrt(lam) / (2.0 * math.pi) if lam >= 0 else math.nan
+
+
 def _log_factor(x: float) -> float:
     """|log10 x| for a positive factor (inf for 0, inf or nan)."""
     return abs(math.log10(x)) if math.isfinite(x) and x > 0 else math.inf
@@ -133,6 +168,7 @@ def check_design_range(hexapod: Any, payload: Any, stiffness: Array) -> None:
         )
     defect = range_defect(K, M)
     if defect is None:
+        _check_scale(K, M, float(np.mean(k)), float(payload.mass), k)
         return
     key, factor, value, what = max(
         _contributors(hexapod, payload, k, J), key=lambda row: _log_factor(row[1])
