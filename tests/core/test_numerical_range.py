@@ -15,7 +15,6 @@ import scipy.linalg
 
 from hexiso.core.geometry import Hexapod
 from hexiso.core.modal import modes
-from hexiso.core.numerical_range import MIN_EIGENVALUE_RATIO, range_defect
 from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import SpringDamper
 from hexiso.errors import InputError
@@ -93,6 +92,8 @@ def test_design_refused_at_construction_so_every_command_agrees():
 
 
 def test_generic_modes_refuse_a_null_mode():
+    from hexiso.core.numerical_range import MIN_EIGENVALUE_RATIO, range_defect
+
     K = np.diag([1.0, 1.0, 1e-13])
     with pytest.raises(InputError, match="cannot be told from zero"):
         modes(K, np.eye(3))

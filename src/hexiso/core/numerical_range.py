@@ -109,7 +109,7 @@ def _check_scale(K: Array, M: Array, k_mean: float, mass: float, k: Array) -> No
     with np.errstate(all="ignore"):
         lam = scipy.linalg.eigh(K, M, eigvals_only=True)
     low, high = float(np.min(lam)), float(np.max(lam))
-    if EIGENVALUE_FLOOR <= low and high <= EIGENVALUE_CEILING:
+    if low >= EIGENVALUE_FLOOR and high <= EIGENVALUE_CEILING:
         return
     key = "struts.stiffness" if _log_factor(k_mean) >= _log_factor(mass) else "payload.mass"
     raise InputError(

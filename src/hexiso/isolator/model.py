@@ -17,7 +17,7 @@ from hexiso.core.checks import positive
 from hexiso.core.geometry import Hexapod
 from hexiso.core.numerical_range import check_design_range
 from hexiso.core.payload import RigidPayload
-from hexiso.core.struts import SpringDamper, StrutModel
+from hexiso.core.struts import SpringDamper, StrutModel, strut_values
 from hexiso.errors import InputError
 from hexiso.isolator.system import IsolationSystem, require_types
 
@@ -87,7 +87,9 @@ class Isolator:
         cls, hexapod: Hexapod, stiffness: ArrayLike, damping: ArrayLike = 0.0, label: str = ""
     ) -> Isolator:
         """An isolator of spring-damper struts, k in N/m and c in N s/m (one or six)."""
-        return cls(hexapod, SpringDamper(stiffness, damping), label)
+        k = strut_values("stiffness", stiffness, allow_zero=False, unit="N/m")
+        c = strut_values("damping", damping, allow_zero=True, unit="N s/m")
+        return cls(hexapod, SpringDamper(k, c), label)
 
 
 @dataclass(frozen=True, eq=False)
