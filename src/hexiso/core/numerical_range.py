@@ -150,7 +150,8 @@ def check_design_range(hexapod: Any, payload: Any, stiffness: Array) -> None:
         When :func:`range_defect` finds a defect in K = J^T diag(k) J and M (both about
         O_P): the error names the design key whose value contributes most to it (the
         largest of the dimensionless factors of :func:`_contributors`) and what is
-        accepted.
+        accepted; also when M or K overflows, or an eigenvalue lies outside
+        [EIGENVALUE_FLOOR, EIGENVALUE_CEILING] rad^2/s^2 (:func:`_check_scale`).
     """
     k = np.asarray(stiffness, dtype=float)
     J = hexapod.jacobian()
