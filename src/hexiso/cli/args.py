@@ -25,6 +25,7 @@ All seven commands are written on this module, imported as ``cmd``::
         seconds = progress.elapsed()
 
 The options several commands share have one helper each: :func:`add_output` (``--out``),
+:func:`add_force` (``--force``),
 :func:`add_mesh_size` (``--mesh-size``, mm), :func:`add_points` (``--points``) and
 :func:`add_problem` (``--problem`` and ``--decouple``). Each takes the command's own
 help text and metavar, so ``hexiso NAME --help`` reads as before; the checks raise the
@@ -48,6 +49,7 @@ __all__ = [
     "Progress",
     "add_command",
     "add_design_file",
+    "add_force",
     "add_json",
     "add_mesh_size",
     "add_output",
@@ -118,6 +120,14 @@ def add_output(
         p.add_argument("--out", required=True, metavar=metavar, help=help)
     else:
         p.add_argument("--out", default=default, metavar=metavar, help=help)
+
+
+def add_force(p: argparse.ArgumentParser, *, help: str = "replace existing output files") -> None:
+    """Add the ``--force`` flag (``args.force``): outputs may replace existing files.
+
+    The output options are checked with :mod:`hexiso.io.output` before any work.
+    """
+    p.add_argument("--force", action="store_true", help=help)
 
 
 def add_mesh_size(p: argparse.ArgumentParser, *, help: str, metavar: str = "MM") -> None:

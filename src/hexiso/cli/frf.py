@@ -13,6 +13,7 @@ from hexiso.cli.textout import format_table, to_json
 from hexiso.core.modal import DOF_NAMES
 from hexiso.errors import InputError
 from hexiso.io.config import load_design
+from hexiso.io.output import check_output_file, write_figure_atomic
 from hexiso.io.response import parse_point, read_psd, read_response_settings
 from hexiso.response import (
     BasePSD,
@@ -72,6 +73,7 @@ def register(sub: Any) -> argparse.ArgumentParser:
     p.add_argument("--plot", default=None, metavar="PNG", help="write the diagonal plot")
     p.add_argument("--grid", action="store_true", help="with --plot: the full 6x6 grid")
     p.add_argument("--rms-plot", default=None, metavar="PNG", help="write the cumulative RMS")
+    cmd.add_force(p, help="replace existing --plot / --rms-plot files")
     return p
 
 
@@ -131,30 +133,29 @@ def _plots(
 ) -> None:
     """Write the ``--plot`` and ``--rms-plot`` images that were asked for."""
     if args.plot:
-        from hexiso.response.plots import (
-            plot_transmissibility,
-            plot_transmissibility_grid,
-            save_png,
-        )
+        from hexiso.response.plots import plot_transmissibility, plot_transmissibility_grid
 
         if args.grid:
             fig, _ = plot_transmissibility_grid(response)
         else:
             fig, _ = plot_transmissibility(response, summary=summary)
-        save_png(fig, args.plot)
+        write_figure_atomic(fig, args.plot, dpi=120, fmt="png")
     if args.rms_plot:
         if random is None:
             raise InputError(
                 "--rms-plot", args.rms_plot, "a design with a [psd] section or --psd CSV"
             )
-        from hexiso.response.plots import plot_cumulative_rms, save_png
+        from hexiso.response.plots import plot_cumulative_rms
 
         fig, _ = plot_cumulative_rms(random)
-        save_png(fig, args.rms_plot)
+        write_figure_atomic(fig, args.rms_plot, dpi=120, fmt="png")
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso frf``."""
+    for option, path in (("--plot", args.plot), ("--rms-plot", args.rms_plot)):
+        if path:
+            check_output_file(path, option=option, force=args.force)
     design = load_design(args.file)
     settings = read_response_settings(design.section("response"))
     f = _grid(args, settings)

@@ -14,6 +14,9 @@ from hexiso.isolator.model import Design
 
 __all__ = ["register", "run"]
 
+#: The files ``--out DIR`` receives.
+_OUT_FILES = ("los_panels.png", "jitter.json")
+
 _HELP = "line-of-sight jitter of the telescope on the isolators (note Fig. 5)"
 _DESCRIPTION = """
 Couple the built-in telescope (Craig-Bampton superelement; [telescope] of FILE overrides it)
@@ -56,6 +59,7 @@ def register(sub: Any) -> argparse.ArgumentParser:
     cmd.add_output(
         p, metavar="DIR", help="write the six-panel figure (PNG) and the results (JSON) to DIR"
     )
+    cmd.add_force(p, help="replace los_panels.png and jitter.json in --out")
     return p
 
 
@@ -137,12 +141,15 @@ def _inputs(args: argparse.Namespace, progress: cmd.Progress) -> tuple[Any, Any,
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso jitter``."""
     from hexiso.cli.textout import to_json
+    from hexiso.io.output import check_output_files
     from hexiso.optics.jitter import analysis_from_telescope
     from hexiso.structure.superelement import Superelement
     from hexiso.telescope import build_telescope
 
     progress = cmd.progress_printer(quiet=bool(args.json))
     # Everything that can be wrong with the input is checked before the work starts.
+    if args.out:
+        check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
     settings, psd, telescope, isolators = _inputs(args, progress)
 
     mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
@@ -174,15 +181,12 @@ def run(args: argparse.Namespace) -> int:
 def _write(out_dir: Path, los: Any, analysis: Any, se: Any, result: dict[str, Any]) -> None:
     """The six-panel figure (PNG) and the results (JSON) in ``out_dir``."""
     from hexiso.cli.textout import to_json
-    from hexiso.io.config import write_text_atomic
+    from hexiso.io.output import write_figure_atomic, write_text_atomic
     from hexiso.optics.plots import plot_los_panels
 
     fig = plot_los_panels(los, annotate=_annotations(analysis, se))
-    out_dir.mkdir(parents=True, exist_ok=True)
-    tmp = out_dir / ".los_panels.png.tmp"
-    fig.savefig(tmp, format="png", dpi=110)
-    tmp.replace(out_dir / "los_panels.png")
-    write_text_atomic(out_dir / "jitter.json", to_json(result))
+    write_figure_atomic(fig, out_dir / _OUT_FILES[0], dpi=110, fmt="png")
+    write_text_atomic(out_dir / _OUT_FILES[1], to_json(result))
 
 
 def _text(analysis: Any, los: Any, random: Any, settings: Any, result: dict[str, Any]) -> str:

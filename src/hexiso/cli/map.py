@@ -13,6 +13,7 @@ from hexiso.design.maps import check_map_variables, design_map
 from hexiso.errors import InputError
 from hexiso.io.config import load_design
 from hexiso.io.design import problem_from_file
+from hexiso.io.output import check_output_file, write_figure_atomic
 
 _HELP = "contour map of kappa over two design variables"
 _DESCRIPTION = """
@@ -32,6 +33,7 @@ def register(sub: Any) -> argparse.ArgumentParser:
     cmd.add_problem(p)
     p.add_argument("--resolution", type=int, default=121, help="grid points per axis")
     cmd.add_json(p, help="also print the map as JSON")
+    cmd.add_force(p, help="replace an existing --out file")
     return p
 
 
@@ -40,6 +42,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.suffix.lower() not in (".png", ".pdf", ".svg"):
         raise InputError("--out", args.out, "an image file name ending in .png, .pdf or .svg")
+    check_output_file(out, option="--out", force=args.force)
     df = load_design(args.file)
     problem = problem_from_file(df, args.problem, decouple=args.decouple)
     check_map_variables(problem, args.x, args.y)
@@ -51,10 +54,7 @@ def run(args: argparse.Namespace) -> int:
     fig, _ = plot_design_map(
         dmap, optimum=result.design, marks=marks, title=f"{problem.name}: kappa"
     )
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.tmp{out.suffix}")
-    fig.savefig(tmp, dpi=120)
-    tmp.replace(out)
+    write_figure_atomic(fig, out, dpi=120)
     if args.json:
         print(to_json(dmap.as_dict()))
     else:

@@ -18,6 +18,10 @@ from hexiso.design import (
 )
 from hexiso.io.config import design_to_dict, dump_toml, load_design, write_design, write_text_atomic
 from hexiso.io.design import problem_from_file
+from hexiso.io.output import check_output_files
+
+#: The files ``--out DIR`` receives.
+_OUT_FILES = ("optimum.toml", "optimum.json")
 
 _HELP = "optimise the hexapod for dynamic isotropy (global search with a certificate)"
 _DESCRIPTION = """
@@ -38,11 +42,14 @@ def register(sub: Any) -> argparse.ArgumentParser:
     )
     cmd.add_json(p, help="print one JSON object")
     cmd.add_output(p, metavar="DIR", help="write optimum.toml and optimum.json there")
+    cmd.add_force(p, help="replace optimum.toml and optimum.json in --out")
     return p
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso optimize``."""
+    if args.out:
+        check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
     df = load_design(args.file)
     problem = problem_from_file(df, args.problem, decouple=args.decouple)
     result = optimize(problem)
@@ -53,8 +60,8 @@ def run(args: argparse.Namespace) -> int:
     )
     if args.out:
         out = Path(args.out)
-        write_design(out / "optimum.toml", doc, header)
-        write_text_atomic(out / "optimum.json", to_json(result.as_dict()) + "\n")
+        write_design(out / _OUT_FILES[0], doc, header)
+        write_text_atomic(out / _OUT_FILES[1], to_json(result.as_dict()) + "\n")
     if args.json:
         print(to_json(result.as_dict()))
     else:

@@ -34,7 +34,7 @@ def register(sub: Any) -> argparse.ArgumentParser:
     p.add_argument(
         "--quick", action="store_true", help="coarse mesh, fewer frequencies (CI settings)"
     )
-    p.add_argument("--force", action="store_true", help="replace an existing DIR")
+    cmd.add_force(p, help="replace an existing DIR")
     cmd.add_json(p, help="print results.json on stdout (no progress)")
     return p
 
@@ -42,24 +42,27 @@ def register(sub: Any) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso study``."""
     from hexiso.cli.textout import to_json
+    from hexiso.io.output import lock_output_dir
     from hexiso.io.study import load_inputs
-    from hexiso.report import check_output_dir, present_study, write_report
+    from hexiso.report import present_study, write_report
     from hexiso.study import run_study
 
     printer = cmd.progress_printer(quiet=args.json)
-    # Everything that can be wrong with the input is found before any work starts.
+    # Everything that can be wrong with the input is found before any work starts; the
+    # folder stays locked from its check until the report is in place.
     inputs = load_inputs(args.file, quick=args.quick, mesh_size_mm=args.mesh_size)
-    out = check_output_dir(args.out, force=args.force)
+    with lock_output_dir(args.out, option="--out", force=args.force) as lock:
+        out = lock.target
 
-    def progress(step: str, message: str) -> None:
-        printer(f"{step}: {message}")
+        def progress(step: str, message: str) -> None:
+            printer(f"{step}: {message}")
 
-    study = run_study(inputs, progress=None if args.json else progress)
-    progress("report", f"writing {out}")
-    t_write = time.perf_counter()
-    report = present_study(study)
-    write_report(report, out, force=args.force)
-    t_write = time.perf_counter() - t_write
+        study = run_study(inputs, progress=None if args.json else progress)
+        progress("report", f"writing {out}")
+        t_write = time.perf_counter()
+        report = present_study(study)
+        write_report(report, out, force=args.force, lock=lock)
+        t_write = time.perf_counter() - t_write
     if args.json:
         print(to_json({**report.as_dict(), "report": str(out)}))
         return 0

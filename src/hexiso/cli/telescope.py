@@ -40,6 +40,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         metavar="OUT.vtu",
         help="write the mesh, part ids and mode shapes to a VTU file",
     )
+    cmd.add_force(p, help="replace an existing --vtu file")
     return p
 
 
@@ -90,6 +91,7 @@ def _summary(
 
 def run(args: argparse.Namespace) -> int:
     """Run the command; returns the exit status (0: all checks pass, 1: a check fails)."""
+    from hexiso.io.output import check_output_file
     from hexiso.io.telescope import load_design
     from hexiso.isolator.note import reference_payload
     from hexiso.telescope import build_telescope
@@ -97,6 +99,8 @@ def run(args: argparse.Namespace) -> int:
 
     cmd.check_int_range("--modes", args.modes, 1, 200)
     cmd.check_positive("--mesh-size", args.mesh_size, "a positive element size in mm")
+    if args.vtu:
+        check_output_file(args.vtu, option="--vtu", force=args.force)
     progress = cmd.progress_printer(quiet=bool(args.json))
 
     design = load_design(args.file)

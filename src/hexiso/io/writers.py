@@ -1,4 +1,6 @@
-"""Writing design files: a design as a TOML document, the TOML text, atomic writes.
+"""Writing design files: a design as a TOML document, the TOML text, JSON.
+
+The atomic :func:`write_text_atomic` is :mod:`hexiso.io.output`'s (re-exported here).
 
 :func:`hexiso.io.config.write_design` checks a document with the parser before it
 writes it with these.
@@ -8,10 +10,7 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from collections.abc import Mapping
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,6 +18,7 @@ import numpy as np
 from hexiso.core.geometry import Hexapod
 from hexiso.core.payload import RigidPayload
 from hexiso.errors import HexisoError
+from hexiso.io.output import write_text_atomic
 
 __all__ = ["design_to_dict", "dump_toml", "to_json", "write_text_atomic"]
 
@@ -88,21 +88,6 @@ def dump_toml(doc: Mapping[str, Any], header: str = "") -> str:
             raise HexisoError(f"top-level TOML entry {name!r} must be a table")
         table(name, tbl)
     return "\n".join(lines) + "\n"
-
-
-def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
-    """Write a text file atomically: a temporary file in the same folder, then a rename."""
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, p)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return p
 
 
 def _default(obj: Any) -> Any:

@@ -11,9 +11,11 @@ Layout of the report folder (``hexiso-study/`` by default)::
     designs/*.toml       the designs, loadable by every command
     modes/*.vtu          mode shapes (when the telescope step ran)
 
-Safety: the report is written into a temporary folder next to the target and moved into
-place at the end, so an interrupted or failed run leaves no half report and never damages
-an earlier one. An existing folder is replaced only with ``force``.
+Safety (:mod:`hexiso.io.output`): the report is written into a temporary folder next to
+the target and moved into place at the end, under an exclusive lock on the target, so an
+interrupted or failed run leaves no half report and never damages an earlier one, and two
+runs to one folder never both succeed. An existing folder is replaced only with ``force``;
+the temporaries of killed runs are removed by the next run.
 """
 
 from __future__ import annotations
@@ -24,13 +26,12 @@ import html
 import io
 import os
 import re
-import shutil
-import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 from hexiso.errors import InputError
+from hexiso.io.output import OutputLock, build_dir_atomic, check_output_dir
 from hexiso.io.writers import to_json
 from hexiso.report.document import (
     Block,
@@ -63,57 +64,6 @@ REPORT_FILES = ("report.md", "report.html", "results.json")
 
 #: Resolution of the PNG figures, dots per inch.
 PNG_DPI = 110
-
-
-# ----------------------------------------------------------------------------- output folder
-def check_output_dir(out: str | os.PathLike[str], *, force: bool = False) -> Path:
-    """Check that the report can be written to ``out``, before any work starts.
-
-    Parameters
-    ----------
-    out : path-like
-        The report folder.
-    force : bool
-        Allow replacing an existing report folder.
-
-    Returns
-    -------
-    Path
-        The absolute folder.
-
-    Raises
-    ------
-    InputError
-        When ``out`` exists (without ``force``), is a file, or its parent cannot be
-        created or written.
-    """
-    p = Path(out).expanduser().absolute()
-    if p.exists() or p.is_symlink():
-        if not p.is_dir():
-            raise InputError("--out", str(out), "a folder name (a file of that name exists)")
-        if not force:
-            raise InputError(
-                "--out",
-                str(out),
-                "a folder that does not exist yet (it exists: keep it, choose another "
-                "--out, or pass --force to replace it)",
-            )
-    # The nearest existing ancestor must be a writable folder.
-    anc = p.parent
-    while not anc.exists():
-        if anc.parent == anc:
-            break
-        anc = anc.parent
-    if not anc.is_dir():
-        raise InputError("--out", str(out), f"a path inside a folder ({anc} is a file)")
-    try:
-        probe = tempfile.mkdtemp(dir=anc, prefix=".hexiso-write-test-")
-    except OSError as exc:
-        raise InputError(
-            "--out", str(out), f"a writable location ({anc}: {exc.strerror or exc})"
-        ) from None
-    os.rmdir(probe)
-    return p
 
 
 # ----------------------------------------------------------------------------- rendering
@@ -307,6 +257,7 @@ def write_report(
     *,
     force: bool = False,
     presenters: Mapping[type, Presenter] | None = None,
+    lock: OutputLock | None = None,
 ) -> Path:
     """Write the report of a study into the folder ``out``, atomically.
 
@@ -320,6 +271,9 @@ def write_report(
         Replace an existing folder (it is kept until the new report is complete).
     presenters : mapping of type to presenter, optional
         Presenters of user step results (see :func:`present_study`).
+    lock : OutputLock, optional
+        The lock of ``out`` the caller holds (:func:`hexiso.io.output.lock_output_dir`,
+        taken before the study ran); without it the lock is taken here.
 
     Returns
     -------
@@ -329,32 +283,16 @@ def write_report(
     Raises
     ------
     InputError
-        For an existing folder without ``force`` or an unwritable location.
+        For an existing folder without ``force`` (also one that appeared while the
+        report was written), an unwritable location, or a folder another run holds
+        locked.
 
     Notes
     -----
     Everything is written into a temporary folder next to ``out`` and renamed into place
-    at the end. On any failure or interruption the temporary folder is removed and an
+    at the end (:func:`hexiso.io.output.build_dir_atomic`), under the exclusive lock of
+    ``out``. On any failure or interruption the temporary folder is removed and an
     earlier report at ``out`` is left as it was.
     """
     report = study if isinstance(study, StudyReport) else present_study(study, presenters)
-    target = check_output_dir(out, force=force)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}.tmp-"))
-    old: Path | None = None
-    try:
-        _fill(report, tmp)
-        if target.exists():
-            old = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}.old-"))
-            os.rmdir(old)
-            os.rename(target, old)
-        os.rename(tmp, target)
-    except BaseException:
-        if old is not None and old.exists() and not target.exists():
-            os.rename(old, target)  # put the earlier report back
-            old = None
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
-    return target
+    return build_dir_atomic(out, lambda root: _fill(report, root), force=force, lock=lock)

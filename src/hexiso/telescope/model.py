@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 import os
-import shutil
 import tempfile
 import time
 from collections.abc import Callable
@@ -367,20 +366,27 @@ class TelescopeModel:
     ) -> Path:
         """Write the mesh, part ids and mode shapes to a VTU file (ParaView).
 
-        The file is written to a temporary name in the same folder and moved into place.
+        The file is written atomically: a temporary ``.hexiso-tmp-<name>.<pid>.*`` in the
+        same folder (created with its parents), fsync, then a rename. An existing file is
+        replaced (the command line checks ``--vtu`` with :mod:`hexiso.io.output` first).
 
         Parameters
         ----------
         path : path
-            Output ``.vtu`` file.
+            Output ``.vtu`` file (not an existing folder).
         modes : Modes, optional
             Mode shapes to include (vertex displacements), at most ``n_max``.
+
+        Raises
+        ------
+        InputError
+            When ``path`` is an existing folder.
         """
         import meshio
 
         out = Path(path)
-        if not out.parent.exists():
-            raise InputError("vtu", str(out), "a path in an existing folder")
+        if out.is_dir():
+            raise InputError("vtu", str(out), "a file name (a folder of that name exists)")
         point_data: dict[str, NDArray[np.float64]] = {}
         if modes is not None:
             vd = self.assembly.vertex_dofs
@@ -393,11 +399,18 @@ class TelescopeModel:
             point_data=point_data,
             cell_data={"part": [self.mesh.tet_part.astype(np.int32)]},
         )
-        fd, tmp = tempfile.mkstemp(suffix=".vtu", dir=out.parent)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        # The prefix of hexiso.io.output.TMP_PREFIX (io comes after telescope).
+        fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".hexiso-tmp-{out.name}.{os.getpid()}.")
         os.close(fd)
         try:
-            meshio.write(tmp, m)
-            shutil.move(tmp, out)
+            meshio.write(tmp, m, file_format="vtu")
+            fd = os.open(tmp, os.O_RDONLY)
+            try:
+                os.fsync(fd)
+            finally:
+                os.close(fd)
+            os.replace(tmp, out)
         finally:
             if os.path.exists(tmp):
                 os.remove(tmp)
