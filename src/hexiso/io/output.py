@@ -23,6 +23,7 @@ import contextlib
 import fcntl
 import io
 import os
+import re
 import shutil
 import sys
 import tempfile
@@ -54,6 +55,10 @@ TMP_PREFIX = ".hexiso-tmp-"
 #: Suffix of the lock file ``.<name>.hexiso-lock`` beside a locked folder.
 LOCK_SUFFIX = ".hexiso-lock"
 
+#: What follows ``.hexiso-tmp-<name>.`` in a temporary's name: the pid, then the random
+#: part of :func:`tempfile.mkstemp` (8 characters).
+_TMP_TAIL = re.compile(r"(\d+)\.[a-z0-9_]{8}")
+
 #: A ``notify(message)`` that reports what was cleaned up (default: a line on stderr).
 Notify = Callable[[str], None]
 
@@ -75,9 +80,20 @@ def _check_parent(p: Path, option: str, value: str) -> None:
         probe = tempfile.mkdtemp(dir=anc, prefix=f"{TMP_PREFIX}probe.")
     except OSError as exc:
         raise InputError(
-            option, value, f"a writable location ({anc}: {exc.strerror or exc})"
+            option,
+            value,
+            f"a writable location (cannot create files in {anc}: {exc.strerror or exc})",
         ) from None
     os.rmdir(probe)
+
+
+def _exists(option: str, value: str, accepted: str, other: str) -> InputError:
+    """The error for an existing target without ``--force``."""
+    return InputError(
+        option,
+        value,
+        f"{accepted} (it exists: keep it, choose another {other}, or pass --force to replace it)",
+    )
 
 
 def check_output_file(
@@ -121,12 +137,7 @@ def check_output_file(
         if not p.is_file():
             raise InputError(option, value, "a regular file name (another kind of file exists)")
         if not force:
-            raise InputError(
-                option,
-                value,
-                "a file that does not exist yet (it exists: keep it, choose another "
-                "name, or pass --force to replace it)",
-            )
+            raise _exists(option, value, "a file that does not exist yet", "name")
     _check_parent(p, option, value)
     return p
 
@@ -162,12 +173,7 @@ def check_output_dir(
         if not p.is_dir():
             raise InputError(option, value, "a folder name (a file of that name exists)")
         if not force:
-            raise InputError(
-                option,
-                value,
-                "a folder that does not exist yet (it exists: keep it, choose another "
-                f"{option}, or pass --force to replace it)",
-            )
+            raise _exists(option, value, "a folder that does not exist yet", option)
     _check_parent(p, option, value)
     return p
 
@@ -205,12 +211,7 @@ def check_output_files(
         if f.is_dir() or ((f.exists() or f.is_symlink()) and not f.is_file()):
             raise InputError(option, value, f"a folder without a folder named {name}")
         if f.exists() and not force:
-            raise InputError(
-                option,
-                value,
-                f"a folder without {name} (it exists: keep it, choose another "
-                f"{option}, or pass --force to replace it)",
-            )
+            raise _exists(option, value, f"a folder without {name}", option)
     _check_parent(p / names[0] if names else p / "x", option, value)
     return p
 
@@ -221,7 +222,9 @@ def _tmp_prefix(name: str) -> str:
     return f"{TMP_PREFIX}{name}.{os.getpid()}."
 
 
-def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> Path:
+def write_bytes_atomic(
+    path: str | os.PathLike[str], data: bytes, *, notify: Notify | None = _stderr
+) -> Path:
     """Write a file atomically: a temporary file in the same folder, fsync, then a rename.
 
     Parameters
@@ -231,6 +234,8 @@ def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> Path:
         (check with :func:`check_output_file` first).
     data : bytes
         The content.
+    notify : callable, optional
+        Told of the temporaries of killed writers of ``path`` that are removed first.
 
     Returns
     -------
@@ -241,6 +246,7 @@ def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> Path:
     if p.is_dir():
         raise IsADirectoryError(f"{p} is a folder")
     p.parent.mkdir(parents=True, exist_ok=True)
+    remove_stale_temporaries(p, notify)
     fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=_tmp_prefix(p.name))
     try:
         with os.fdopen(fd, "wb") as fh:
@@ -360,8 +366,8 @@ def _pid_alive(pid: int) -> bool:
 def remove_stale_temporaries(target: Path, notify: Notify | None = _stderr) -> list[Path]:
     """Remove the temporaries that dead runs left beside ``target`` (call under its lock).
 
-    A temporary is ``.hexiso-tmp-<name>.<pid>.*`` in the target's parent; one whose pid
-    is a live process other than this one is kept.
+    A temporary is ``.hexiso-tmp-<name>.<pid>.<8 random characters>`` in the target's
+    parent; one whose pid is a live process (or this one) is kept.
 
     Returns
     -------
@@ -373,10 +379,10 @@ def remove_stale_temporaries(target: Path, notify: Notify | None = _stderr) -> l
     for p in sorted(target.parent.glob(f"{TMP_PREFIX}*")):
         if not p.name.startswith(prefix):
             continue
-        pid_text = p.name[len(prefix) :].split(".", 1)[0]
-        if not pid_text.isdigit():
+        m = _TMP_TAIL.fullmatch(p.name[len(prefix) :])
+        if m is None:
             continue
-        pid = int(pid_text)
+        pid = int(m.group(1))
         if pid == os.getpid() or _pid_alive(pid):
             continue
         if p.is_dir() and not p.is_symlink():
