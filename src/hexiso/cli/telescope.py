@@ -100,7 +100,8 @@ def run(args: argparse.Namespace) -> int:
     cmd.check_int_range("--modes", args.modes, 1, 200)
     cmd.check_positive("--mesh-size", args.mesh_size, "a positive element size in mm")
     if args.vtu:
-        check_output_file(args.vtu, option="--vtu", force=args.force)
+        # (a Namespace built without --force, as by an API caller, does not replace files)
+        check_output_file(args.vtu, option="--vtu", force=getattr(args, "force", False))
     progress = cmd.progress_printer(quiet=bool(args.json))
 
     design = load_design(args.file)
