@@ -211,3 +211,12 @@ def test_atomic_write_removes_temporaries_of_killed_writers(
     assert main(["frf", CUBIC, "--plot", str(tmp_path / "t.png")]) == 0
     assert f"removed {stale}" in capsys.readouterr().err
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["t.png", live.name, other.name])
+
+
+def test_rms_plot_without_psd_refused_before_the_solve(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setattr(hexiso.cli.frf, "transmissibility", _no_work)
+    assert main(["frf", CUBIC, "--rms-plot", str(tmp_path / "r.png")]) == 2
+    assert "[psd]" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []

@@ -141,10 +141,7 @@ def _plots(
             fig, _ = plot_transmissibility(response, summary=summary)
         write_figure_atomic(fig, args.plot, dpi=120, fmt="png")
     if args.rms_plot:
-        if random is None:
-            raise InputError(
-                "--rms-plot", args.rms_plot, "a design with a [psd] section or --psd CSV"
-            )
+        assert random is not None  # checked before the work
         from hexiso.response.plots import plot_cumulative_rms
 
         fig, _ = plot_cumulative_rms(random)
@@ -157,6 +154,9 @@ def run(args: argparse.Namespace) -> int:
         if path:
             check_output_file(path, option=option, force=args.force)
     design = load_design(args.file)
+    psd = _psd(args, design)
+    if args.rms_plot and (psd is None or args.input != "base-motion"):
+        raise InputError("--rms-plot", args.rms_plot, "a design with a [psd] section or --psd CSV")
     settings = read_response_settings(design.section("response"))
     f = _grid(args, settings)
     att = settings.attenuation_hz if args.attenuation is None else _attenuation(args.attenuation)
@@ -166,7 +166,6 @@ def run(args: argparse.Namespace) -> int:
     response = solve(model, f)
     summary = response.summary(att)
 
-    psd = _psd(args, design)
     random = None
     if psd is not None and args.input == "base-motion":
         random = random_response(response, psd)
