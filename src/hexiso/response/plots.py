@@ -1,12 +1,12 @@
 """Plots of frequency responses: transmissibility (diagonal or 6x6 grid), cumulative RMS.
 
 Every function takes ``ax=None`` (a new figure is made) and returns the figure and the
-axes; none calls ``plt.show()``. Save with :func:`save_png`.
+axes; none calls ``plt.show()``. Write them with
+:func:`hexiso.io.output.write_figure_atomic`.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -21,7 +21,6 @@ __all__ = [
     "plot_cumulative_rms",
     "plot_transmissibility",
     "plot_transmissibility_grid",
-    "save_png",
 ]
 
 
@@ -163,11 +162,3 @@ def plot_cumulative_rms(
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     return fig, ax
-
-
-def save_png(fig: Any, path: str | Path, *, dpi: int = 120) -> Path:
-    """Save a figure as PNG (the folder is created)."""
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(p, dpi=dpi, format="png")
-    return p
