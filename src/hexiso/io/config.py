@@ -60,6 +60,30 @@ KNOWN_SECTIONS = (
     "study",
 )
 
+#: Largest length of the isolator geometry (radii, height, joint coordinates, CoM), m:
+#: twenty times the radius of the largest launcher fairing (about 5 m); far below it,
+#: products of lengths stay far from float overflow (no RuntimeWarning reaches the user).
+MAX_LENGTH_M = 100.0
+_WHY_LENGTH = "at most 100 m: 20 times the largest launcher fairing radius"
+#: Payload mass range, kg: from a gram (a sensor) to a thousand tonnes (beyond any
+#: spacecraft); outside it the 6x6 mass matrix spans more than the solvers resolve.
+MASS_RANGE_KG = (1e-3, 1e6)
+#: Largest magnitude of an inertia entry, kg m^2 (1e6 kg at 30 m radius of gyration).
+MAX_INERTIA_KGM2 = 1e9
+#: Smallest moment of inertia, kg m^2 (1 g at 1 mm radius of gyration).
+MIN_INERTIA_KGM2 = 1e-9
+
+HEXAPOD_KEYS = (
+    "payload_radius",
+    "base_radius",
+    "payload_pair_angle_deg",
+    "base_pair_angle_deg",
+    "height",
+    "payload_joints",
+    "base_joints",
+)
+PAYLOAD_KEYS = ("mass", "center_of_mass", "inertia")
+
 _SYMMETRIC_KEYS = (
     "payload_radius",
     "base_radius",
@@ -116,8 +140,10 @@ def load_design(path: str | os.PathLike[str]) -> DesignFile:
 
 
 def _reraise_as_config(section: str, exc: InputError) -> ConfigError:
+    """The error of a core check, renamed to the key (arrays shown on one line)."""
     name = exc.field if exc.field.startswith(section + ".") else f"{section}.{exc.field}"
-    return ConfigError(name, exc.value, exc.accepted)
+    value = exc.value.tolist() if isinstance(exc.value, np.ndarray) else exc.value
+    return ConfigError(name, value, exc.accepted)
 
 
 def parse_design(doc: Mapping[str, Any], path: Path | None = None) -> DesignFile:
@@ -128,14 +154,14 @@ def parse_design(doc: Mapping[str, Any], path: Path | None = None) -> DesignFile
         if key not in KNOWN_SECTIONS:
             raise ConfigError(key, value, "a known section: " + ", ".join(KNOWN_SECTIONS))
 
-    def section(name: str) -> SectionReader:
+    def section(name: str, known: tuple[str, ...] = ()) -> SectionReader:
         if name not in doc:
             raise ConfigError(name, "missing", f"a [{name}] section")
-        return SectionReader(name, doc[name])
+        return SectionReader(name, doc[name], known)
 
-    hexapod = parse_hexapod(section("hexapod"))
+    hexapod = parse_hexapod(section("hexapod", HEXAPOD_KEYS))
     struts = parse_struts(section("struts"))
-    payload = parse_payload(section("payload"))
+    payload = parse_payload(section("payload", PAYLOAD_KEYS))
     return DesignFile(hexapod, payload, struts, dict(doc), path)
 
 
@@ -151,21 +177,21 @@ def parse_hexapod(r: SectionReader) -> Hexapod:
         )
     try:
         if general:
-            p = r.array("payload_joints", (6, 3), unit="m")
-            b = r.array("base_joints", (6, 3), unit="m")
-            H = r.number("height", unit="m")
+            p = _lengths(r, "payload_joints", (6, 3))
+            b = _lengths(r, "base_joints", (6, 3))
+            H = r.number("height", minimum=-MAX_LENGTH_M, **_LEN)
             r.finish()
             return Hexapod.from_joints(p, b, H)
         values = {
-            "payload_radius": r.number("payload_radius", minimum=0.0, strict=True, unit="m"),
-            "base_radius": r.number("base_radius", minimum=0.0, strict=True, unit="m"),
+            "payload_radius": r.number("payload_radius", minimum=0.0, strict=True, **_LEN),
+            "base_radius": r.number("base_radius", minimum=0.0, strict=True, **_LEN),
             "payload_pair_angle_deg": r.number(
                 "payload_pair_angle_deg", minimum=0.0, maximum=180.0, unit="deg"
             ),
             "base_pair_angle_deg": r.number(
                 "base_pair_angle_deg", minimum=0.0, maximum=180.0, unit="deg"
             ),
-            "height": r.number("height", minimum=0.0, strict=True, unit="m"),
+            "height": r.number("height", minimum=0.0, strict=True, **_LEN),
         }
         r.finish()
         return Hexapod.symmetric(**values)
@@ -173,6 +199,17 @@ def parse_hexapod(r: SectionReader) -> Hexapod:
         raise
     except InputError as exc:
         raise _reraise_as_config("hexapod", exc) from None
+
+
+_LEN: dict[str, Any] = {"maximum": MAX_LENGTH_M, "unit": "m", "why": _WHY_LENGTH}
+
+
+def _lengths(r: SectionReader, key: str, shape: tuple[int, ...]) -> np.ndarray:
+    """An array of coordinates, m, each within +-MAX_LENGTH_M."""
+    arr = r.array(key, shape, unit="m")
+    if np.any(np.abs(arr) > MAX_LENGTH_M):
+        raise ConfigError(r.field(key), r.table[key], f"coordinates within +-{_WHY_LENGTH}")
+    return arr
 
 
 def parse_struts(r: SectionReader) -> StrutModel:
@@ -187,25 +224,38 @@ def parse_struts(r: SectionReader) -> StrutModel:
 
 
 def parse_payload(r: SectionReader) -> RigidPayload:
-    """The ``[payload]`` section: mass (kg), center_of_mass (m, in {P}), inertia (kg m^2)."""
-    mass = r.number("mass", minimum=0.0, strict=True, unit="kg")
-    com = r.array("center_of_mass", (3,), unit="m")
+    """The ``[payload]`` section: mass (kg), center_of_mass (m, in {P}), inertia (kg m^2).
+
+    ``inertia`` is 3 principal values or a 3x3 list; every entry within
+    +-:data:`MAX_INERTIA_KGM2`; the mass within :data:`MASS_RANGE_KG`.
+    """
+    lo, hi = MASS_RANGE_KG
+    mass = r.number(
+        "mass", minimum=lo, maximum=hi, strict=True, unit="kg", why="a gram to a thousand tonnes"
+    )
+    com = _lengths(r, "center_of_mass", (3,))
     inertia_raw = r.raw("inertia")
+    accepted = "3 principal values or a 3x3 list of numbers, kg m^2"
+    nested = isinstance(inertia_raw, list) and bool(inertia_raw)
+    shape = (3, 3) if nested and isinstance(inertia_raw[0], list) else (3,)
     try:
-        arr = np.asarray(inertia_raw, dtype=float)
-    except (TypeError, ValueError):
-        raise ConfigError(
-            "payload.inertia", inertia_raw, "3 principal values or a 3x3 list, kg m^2"
-        ) from None
-    if arr.shape not in ((3,), (3, 3)):
-        raise ConfigError(
-            "payload.inertia", inertia_raw, "3 principal values or a 3x3 list, kg m^2"
-        )
+        arr = check_array("payload.inertia", inertia_raw, shape, unit="kg m^2")
+    except ConfigError as exc:
+        raise ConfigError("payload.inertia", inertia_raw, f"{accepted} ({exc.accepted})") from None
     r.finish()
     try:
-        return RigidPayload(mass, com, arr)
+        payload = RigidPayload(mass, com, arr)
     except InputError as exc:
         raise _reraise_as_config("payload", exc) from None
+    diag = arr if arr.shape == (3,) else np.diag(arr)
+    if np.any(np.abs(arr) > MAX_INERTIA_KGM2) or np.any(diag < MIN_INERTIA_KGM2):
+        raise ConfigError(
+            "payload.inertia",
+            inertia_raw,
+            f"moments from {MIN_INERTIA_KGM2:g} to {MAX_INERTIA_KGM2:g} kg m^2 "
+            "(1 g at 1 mm to 1000 t at 30 m radius of gyration)",
+        )
+    return payload
 
 
 def write_design(path: str | os.PathLike[str], doc: Mapping[str, Any], header: str = "") -> Path:

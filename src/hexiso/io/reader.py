@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import os
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -19,7 +19,13 @@ from numpy.typing import NDArray
 
 from hexiso.errors import ConfigError
 
-__all__ = ["SectionReader", "check_array", "check_number", "load_toml"]
+__all__ = [
+    "SectionReader",
+    "check_array",
+    "check_integer",
+    "check_number",
+    "load_toml",
+]
 
 Array = NDArray[np.float64]
 
@@ -33,6 +39,9 @@ class SectionReader:
         The section's name (``"hexapod"``), used as the prefix of field names.
     table : mapping
         The parsed table.
+    known : sequence of str, optional
+        The section's schema: every key it accepts. An unknown key is refused with this
+        complete list (without it, the list is the keys read so far).
 
     Examples
     --------
@@ -42,12 +51,25 @@ class SectionReader:
     >>> r.finish()
     """
 
-    def __init__(self, name: str, table: Any) -> None:
+    def __init__(self, name: str, table: Any, known: Sequence[str] = ()) -> None:
         if not isinstance(table, Mapping):
             raise ConfigError(name, table, "a TOML table ([" + name + "])")
         self.name = name
         self.table = dict(table)
+        self.known = tuple(known)
         self._used: set[str] = set()
+        if self.known:
+            self.refuse_unknown()
+
+    def refuse_unknown(self) -> None:
+        """Raise for the first key outside :attr:`known` (before any value is used)."""
+        for key, value in self.table.items():
+            if key not in self.known:
+                raise ConfigError(
+                    self.field(key),
+                    value,
+                    f"a known key (unknown key; known: {', '.join(self.known)})",
+                )
 
     def field(self, key: str) -> str:
         """The full field name ``section.key``."""
@@ -77,21 +99,33 @@ class SectionReader:
         maximum: float | None = None,
         strict: bool = False,
         unit: str = "",
+        why: str = "",
     ) -> float:
-        """A finite real number, optionally bounded (``strict``: minimum excluded)."""
+        """A finite real number, optionally bounded (``strict``: minimum excluded;
+        ``why``: the reason of the bounds, shown when they are not met)."""
         value = self.raw(key, default)
         return check_number(
-            self.field(key), value, minimum=minimum, maximum=maximum, strict=strict, unit=unit
+            self.field(key),
+            value,
+            minimum=minimum,
+            maximum=maximum,
+            strict=strict,
+            unit=unit,
+            why=why,
         )
 
-    def integer(self, key: str, default: Any = ..., *, minimum: int | None = None) -> int:
-        """An integer, optionally bounded below."""
+    def integer(
+        self,
+        key: str,
+        default: Any = ...,
+        *,
+        minimum: int | None = None,
+        maximum: int | None = None,
+        why: str = "",
+    ) -> int:
+        """An integer, optionally bounded (``why``: the reason of the upper bound)."""
         value = self.raw(key, default)
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise ConfigError(self.field(key), value, "an integer")
-        if minimum is not None and value < minimum:
-            raise ConfigError(self.field(key), value, f"an integer >= {minimum}")
-        return value
+        return check_integer(self.field(key), value, minimum=minimum, maximum=maximum, why=why)
 
     def string(self, key: str, default: Any = ..., *, choices: tuple[str, ...] = ()) -> str:
         """A string, optionally one of ``choices``."""
@@ -116,12 +150,15 @@ class SectionReader:
         value = self.raw(key, default)
         return check_array(self.field(key), value, shape, unit=unit)
 
-    def table_of(self, key: str, default: Any = ...) -> SectionReader:
-        """A sub-table, as a reader of its own."""
-        return SectionReader(self.field(key), self.raw(key, default))
+    def table_of(self, key: str, default: Any = ..., known: Sequence[str] = ()) -> SectionReader:
+        """A sub-table, as a reader of its own (``known``: its schema)."""
+        return SectionReader(self.field(key), self.raw(key, default), known)
 
     def finish(self) -> None:
         """Raise for keys that were present but never read (unknown keys)."""
+        if self.known:
+            self.refuse_unknown()
+            return
         unknown = sorted(set(self.table) - self._used)
         if unknown:
             known = ", ".join(sorted(self._used)) or "(none read)"
@@ -144,29 +181,68 @@ def check_number(
     maximum: float | None = None,
     strict: bool = False,
     unit: str = "",
+    why: str = "",
 ) -> float:
-    """Check that ``value`` is a finite number within bounds; return it as float."""
+    """Check that ``value`` is a finite number within bounds; return it as float.
+
+    ``why`` (appended in parentheses) says why the bounds are what they are.
+    """
     u = f" {unit}" if unit else ""
+    w = f" ({why})" if why else ""
     if not _is_number(value):
         raise ConfigError(name, value, f"a number{u}")
     x = float(value)
     if not math.isfinite(x):
         raise ConfigError(name, value, f"a finite number{u}")
+    if strict and minimum is not None and minimum > 0 and x <= 0:
+        raise ConfigError(name, value, f"a number > 0{u}")
     if minimum is not None and (x < minimum or (strict and x == minimum)):
         op = ">" if strict else ">="
         bound = f"a number {op} {minimum:g}{u}"
         if maximum is not None:
             bound += f" and <= {maximum:g}{u}"
-        raise ConfigError(name, value, bound)
+        raise ConfigError(name, value, bound + w)
     if maximum is not None and x > maximum:
-        raise ConfigError(name, value, f"a number <= {maximum:g}{u}")
+        raise ConfigError(name, value, f"a number <= {maximum:g}{u}{w}")
     return x
+
+
+def check_integer(
+    name: str,
+    value: Any,
+    *,
+    minimum: int | None = None,
+    maximum: int | None = None,
+    why: str = "",
+) -> int:
+    """Check that ``value`` is an integer (not a boolean) within bounds; return it."""
+    w = f" ({why})" if why else ""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ConfigError(name, value, "an integer")
+    if minimum is not None and maximum is not None and not minimum <= value <= maximum:
+        raise ConfigError(name, value, f"an integer from {minimum} to {maximum}{w}")
+    if minimum is not None and value < minimum:
+        raise ConfigError(name, value, f"an integer >= {minimum}")
+    if maximum is not None and value > maximum:
+        raise ConfigError(name, value, f"an integer <= {maximum}{w}")
+    return value
+
+
+def _has_bool(value: Any) -> bool:
+    """Whether a (nested) list holds a boolean (TOML true/false are not numbers)."""
+    if isinstance(value, bool):
+        return True
+    if isinstance(value, list | tuple):
+        return any(_has_bool(v) for v in value)
+    return False
 
 
 def check_array(name: str, value: Any, shape: tuple[int, ...], *, unit: str = "") -> Array:
     """Check that ``value`` is a finite numeric array of ``shape``."""
     u = f", {unit}" if unit else ""
     what = "x".join(str(s) for s in shape)
+    if _has_bool(value) or isinstance(value, Mapping):
+        raise ConfigError(name, value, f"a {what} array of numbers{u} (not true/false)")
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
