@@ -8,10 +8,26 @@ from __future__ import annotations
 
 from typing import Any
 
-from hexiso.io.config import SectionReader
+from hexiso.errors import ConfigError
+from hexiso.io.reader import MAX_POINTS, SectionReader, check_frequency_range
 from hexiso.optics.jitter import JitterSettings
+from hexiso.optics.loadcases import LOAD_CASE_NAMES
 
-__all__ = ["read_jitter_settings"]
+__all__ = ["JITTER_KEYS", "read_jitter_settings"]
+
+#: The keys of ``[jitter]``.
+JITTER_KEYS = (
+    "fmin_hz",
+    "fmax_hz",
+    "points",
+    "modal_damping",
+    "translational_acceleration",
+    "angular_acceleration",
+    "strut_damping_ratio",
+    "fsm_bandwidth_hz",
+    "requirement_arcsec",
+    "cases",
+)
 
 
 def read_jitter_settings(r: SectionReader | None) -> JitterSettings:
@@ -35,39 +51,66 @@ def read_jitter_settings(r: SectionReader | None) -> JitterSettings:
     d = JitterSettings()
     if r is None:
         return d
+    r = SectionReader(r.name, r.table, JITTER_KEYS)
+    fmin, fmax = check_frequency_range(r, d.fmin_hz, d.fmax_hz)
     # fsm_bandwidth_hz: a frequency > 0, or false for no FSM curve.
     fsm: Any = d.fsm_bandwidth_hz
     if r.has("fsm_bandwidth_hz"):
         fsm = r.raw("fsm_bandwidth_hz")
         if fsm is not False:
-            fsm = r.number("fsm_bandwidth_hz", minimum=0.0, strict=True, unit="Hz")
+            fsm = r.number("fsm_bandwidth_hz", minimum=0.0, maximum=1e5, strict=True, unit="Hz")
     out = JitterSettings(
-        fmin_hz=r.number("fmin_hz", d.fmin_hz, minimum=0.0, strict=True, unit="Hz"),
-        fmax_hz=r.number("fmax_hz", d.fmax_hz, minimum=0.0, strict=True, unit="Hz"),
-        points=r.integer("points", d.points, minimum=2),
+        fmin_hz=fmin,
+        fmax_hz=fmax,
+        points=r.integer("points", d.points, minimum=2, maximum=MAX_POINTS, why=_WHY_POINTS),
         modal_damping=r.number("modal_damping", d.modal_damping, minimum=0.0, maximum=0.99),
         translational_acceleration=r.number(
             "translational_acceleration",
             d.translational_acceleration,
             minimum=0.0,
+            maximum=1e3,
             strict=True,
             unit="m/s^2",
+            why="at most 100 g",
         ),
         angular_acceleration=r.number(
             "angular_acceleration",
             d.angular_acceleration,
             minimum=0.0,
+            maximum=1e3,
             strict=True,
             unit="rad/s^2",
+            why="at most 1000 rad/s^2",
         ),
         strut_damping_ratio=r.number(
             "strut_damping_ratio", d.strut_damping_ratio, minimum=0.0, maximum=0.99
         ),
         fsm_bandwidth_hz=None if fsm is False else fsm,
         requirement_arcsec=r.number(
-            "requirement_arcsec", d.requirement_arcsec, minimum=0.0, strict=True, unit="arcsec"
+            "requirement_arcsec",
+            d.requirement_arcsec,
+            minimum=0.0,
+            maximum=3600.0,
+            strict=True,
+            unit="arcsec",
+            why="at most a degree",
         ),
-        cases=tuple(r.raw("cases", list(d.cases))),
+        cases=_cases(r, d.cases),
     )
     r.finish()
     return out
+
+
+_WHY_POINTS = "at most 100,000: the line of sight holds points x modes x cases values"
+
+
+def _cases(r: SectionReader, default: tuple[str, ...]) -> tuple[str, ...]:
+    """``jitter.cases``: a non-empty list of load-case names (tx ty tz rx ry rz)."""
+    value = r.raw("cases", list(default))
+    accepted = "a non-empty list of load cases from " + ", ".join(LOAD_CASE_NAMES)
+    if not isinstance(value, list) or not value:
+        raise ConfigError(r.field("cases"), value, accepted)
+    for c in value:
+        if c not in LOAD_CASE_NAMES:
+            raise ConfigError(r.field("cases"), value, accepted)
+    return tuple(value)

@@ -20,14 +20,26 @@ from numpy.typing import NDArray
 from hexiso.errors import ConfigError
 
 __all__ = [
+    "FREQUENCY_RANGE_HZ",
+    "MAX_POINTS",
     "SectionReader",
     "check_array",
+    "check_frequency_range",
     "check_integer",
     "check_number",
     "load_toml",
 ]
 
 Array = NDArray[np.float64]
+
+#: Accepted frequencies of every analysis band, Hz: from 1 uHz (one cycle in 12 days) to
+#: 100 kHz (a hundred times the highest mode the telescope model resolves); beyond, the
+#: squared circular frequencies leave the range where the solvers work.
+FREQUENCY_RANGE_HZ = (1e-6, 1e5)
+#: Largest number of frequencies of any grid: a response holds points x 6 x 6 complex
+#: values (576 B per point) and the line of sight points x modes x cases; 100,000 keeps
+#: both far below a gigabyte.
+MAX_POINTS = 100_000
 
 
 class SectionReader:
@@ -205,6 +217,29 @@ def check_number(
     if maximum is not None and x > maximum:
         raise ConfigError(name, value, f"a number <= {maximum:g}{u}{w}")
     return x
+
+
+def check_frequency_range(
+    r: SectionReader, fmin_default: float, fmax_default: float, *, blame: str = "fmin_hz"
+) -> tuple[float, float]:
+    """``fmin_hz`` and ``fmax_hz`` of a section: within :data:`FREQUENCY_RANGE_HZ`, fmin < fmax.
+
+    Returns
+    -------
+    fmin, fmax : float
+        Hz. A reversed range is refused naming ``section.<blame>`` (``fmin_hz`` or
+        ``fmax_hz``).
+    """
+    lo, hi = FREQUENCY_RANGE_HZ
+    why = "from 1 uHz to 100 kHz"
+    kw: dict[str, Any] = {"minimum": lo, "maximum": hi, "strict": True, "unit": "Hz", "why": why}
+    fmin = r.number("fmin_hz", fmin_default, **kw)
+    fmax = r.number("fmax_hz", fmax_default, **kw)
+    if not fmin < fmax and blame == "fmax_hz":
+        raise ConfigError(r.field("fmax_hz"), fmax, f"a frequency > fmin_hz = {fmin:g} Hz")
+    if not fmin < fmax:
+        raise ConfigError(r.field("fmin_hz"), fmin, f"a frequency < fmax_hz = {fmax:g} Hz")
+    return fmin, fmax
 
 
 def check_integer(

@@ -12,11 +12,16 @@ from numpy.typing import NDArray
 
 from hexiso.core.modal import DOF_NAMES
 from hexiso.errors import ConfigError, InputError
-from hexiso.io.config import SectionReader
+from hexiso.io.reader import MAX_POINTS, SectionReader, check_frequency_range
 from hexiso.response.model import ResponseSettings
 from hexiso.response.random import BasePSD
 
-__all__ = ["parse_point", "read_psd", "read_response_settings"]
+__all__ = ["PSD_KEYS", "RESPONSE_KEYS", "parse_point", "read_psd", "read_response_settings"]
+
+#: The keys of ``[response]``.
+RESPONSE_KEYS = ("fmin_hz", "fmax_hz", "points", "output_point", "base_point", "attenuation_hz")
+#: The keys of ``[psd]``: a CSV ``file`` or ``frequencies_hz`` and one list per axis.
+PSD_KEYS = ("file", "frequencies_hz", *DOF_NAMES)
 
 Array = NDArray[np.float64]
 
@@ -73,6 +78,8 @@ def read_response_settings(r: SectionReader | None) -> ResponseSettings:
     d = ResponseSettings()
     if r is None:
         return d
+    r = SectionReader(r.name, r.table, RESPONSE_KEYS)
+    fmin, fmax = check_frequency_range(r, d.fmin_hz, d.fmax_hz, blame="fmax_hz")
 
     def point(key: str, default: Any) -> str | tuple[float, ...]:
         v = r.raw(key, default)
@@ -81,9 +88,15 @@ def read_response_settings(r: SectionReader | None) -> ResponseSettings:
         return tuple(float(x) for x in r.array(key, (3,), unit="m"))
 
     out = ResponseSettings(
-        fmin_hz=r.number("fmin_hz", d.fmin_hz, minimum=0.0, strict=True, unit="Hz"),
-        fmax_hz=r.number("fmax_hz", d.fmax_hz, minimum=0.0, strict=True, unit="Hz"),
-        points=r.integer("points", d.points, minimum=2),
+        fmin_hz=fmin,
+        fmax_hz=fmax,
+        points=r.integer(
+            "points",
+            d.points,
+            minimum=2,
+            maximum=MAX_POINTS,
+            why="at most 100,000: the response holds points x 6 x 6 complex values",
+        ),
         output_point=point("output_point", d.output_point),
         base_point=point("base_point", d.base_point),
         attenuation_hz=tuple(
@@ -93,10 +106,6 @@ def read_response_settings(r: SectionReader | None) -> ResponseSettings:
         ),
     )
     r.finish()
-    if not out.fmax_hz > out.fmin_hz:
-        raise ConfigError(
-            r.field("fmax_hz"), out.fmax_hz, f"a frequency > fmin_hz = {out.fmin_hz:g} Hz"
-        )
     return out
 
 
@@ -129,6 +138,7 @@ def read_psd(r: SectionReader, base_dir: Path | None = None) -> BasePSD:
     ConfigError
         Naming the key (``psd.x`` ...) or the file.
     """
+    r = SectionReader(r.name, r.table, PSD_KEYS)
     try:
         if r.has("file"):
             name = r.string("file")
@@ -137,11 +147,21 @@ def read_psd(r: SectionReader, base_dir: Path | None = None) -> BasePSD:
             if not path.is_absolute() and base_dir is not None:
                 path = base_dir / path
             return BasePSD.from_csv(path)
-        f = r.raw("frequencies_hz")
-        cols = {a: r.raw(a) for a in DOF_NAMES if r.has(a)}
+        f = _number_list(r, "frequencies_hz")
+        cols = {a: _number_list(r, a) for a in DOF_NAMES if r.has(a)}
         r.finish()
         return BasePSD.from_columns(f, cols, source=r.name)
     except ConfigError:
         raise
     except InputError as exc:
         raise ConfigError(exc.field, exc.value, exc.accepted) from None
+
+
+def _number_list(r: SectionReader, key: str) -> list[Any]:
+    """The raw value of a PSD column: a list of numbers (not a table, not true/false)."""
+    value = r.raw(key)
+    if not isinstance(value, list) or any(
+        isinstance(x, bool) or not isinstance(x, int | float) for x in value
+    ):
+        raise ConfigError(r.field(key), value, "a list of numbers")
+    return value
