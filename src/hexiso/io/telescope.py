@@ -30,7 +30,25 @@ from hexiso.telescope.design import NonStructuralMass, TelescopeDesign
 from hexiso.telescope.materials import Material
 from hexiso.telescope.prescription import CassegrainPrescription
 
-__all__ = ["design_from_mapping", "load_design"]
+__all__ = ["MAX_MESH_SIZE_MM", "design_from_mapping", "load_design"]
+
+#: Largest element size, mm: the telescope is about 0.6 m across, so a coarser size
+#: gives the same (coarsest) mesh; the bound also keeps the mesher's arithmetic finite.
+MAX_MESH_SIZE_MM = 1000.0
+#: Largest telescope dimension or coordinate, mm: 10 m, beyond any telescope a hexapod
+#: carries (the default one is 0.6 m across).
+_MAX_LENGTH_MM = 10_000.0
+#: Lumped masses are mounted on the telescope: centres within 2 m of its origin, mm.
+_MAX_CENTER_MM = 2000.0
+#: Bounds of the keys without a unit suffix and of the custom materials.
+_BOUNDS: dict[str, tuple[float, float, bool, str]] = {
+    "magnification": (0.0, 1e3, True, "at most 1000"),
+    "mass_kg": (0.0, 1e3, False, "at most 1000 kg, beyond any telescope payload"),
+    "inertia_kgm2": (0.0, 1e3, False, "at most 1000 kg m^2"),
+    "E_gpa": (0.0, 2000.0, True, "at most 2000 GPa, twice diamond's"),
+    "nu": (-1.0, 0.5, False, "the isotropic range -1 to 0.5"),
+    "rho_kgm3": (0.0, 25_000.0, True, "at most 25,000 kg/m^3, above osmium"),
+}
 
 _PRESCRIPTION_KEYS = {
     "primary_diameter_mm": "primary_diameter",
@@ -53,7 +71,30 @@ def _design_keys() -> dict[str, str]:
 
 
 def _number(key: str, value: Any) -> float:
-    return check_number(f"telescope.{key}", value)
+    """A finite number within the bounds of its key (the last dotted part of ``key``)."""
+    leaf = key.rsplit(".", 1)[-1]
+    name = f"telescope.{key}"
+    if leaf == "mesh_size_mm":
+        return check_number(
+            name,
+            value,
+            minimum=0.0,
+            maximum=MAX_MESH_SIZE_MM,
+            strict=True,
+            unit="mm",
+            why="at most 1000 mm: the telescope is 0.6 m across",
+        )
+    if leaf.endswith("_mm"):
+        lim = _MAX_CENTER_MM if leaf == "center_mm" else _MAX_LENGTH_MM
+        return check_number(
+            name, value, minimum=-lim, maximum=lim, unit="mm", why=f"within +-{lim:g} mm"
+        )
+    if leaf.endswith("_deg"):
+        return check_number(name, value, minimum=-90.0, maximum=90.0, unit="deg")
+    if leaf in _BOUNDS:
+        lo, hi, strict, why = _BOUNDS[leaf]
+        return check_number(name, value, minimum=lo, maximum=hi, strict=strict, why=why)
+    return check_number(name, value)
 
 
 def _convert(key: str, value: Any) -> float:
@@ -170,7 +211,7 @@ def _masses(value: Any) -> tuple[NonStructuralMass, ...]:
                 name,
                 _number(f"masses.{name}.mass_kg", spec["mass_kg"]),
                 str(spec["face"]),
-                (_convert("c_mm", c[0]), _convert("c_mm", c[1]), _convert("c_mm", c[2])),
+                tuple(_convert(f"masses.{name}.center_mm", x) for x in c),  # type: ignore[arg-type]
                 tuple(_number(f"masses.{name}.inertia_kgm2", x) for x in inertia),  # type: ignore[arg-type]
             )
         )
@@ -197,4 +238,10 @@ def load_design(path: str | os.PathLike[str] | None) -> TelescopeDesign:
     """
     if path is None:
         return TelescopeDesign()
-    return design_from_mapping(load_toml(path).get("telescope", {}))
+    from hexiso.io.config import KNOWN_SECTIONS
+
+    doc = load_toml(path)
+    for key, value in doc.items():
+        if key not in KNOWN_SECTIONS:
+            raise ConfigError(key, value, "a known section: " + ", ".join(KNOWN_SECTIONS))
+    return design_from_mapping(doc.get("telescope", {}))
