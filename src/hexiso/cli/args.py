@@ -42,8 +42,12 @@ from typing import Any
 
 from hexiso.design import PRESETS
 from hexiso.errors import InputError
+from hexiso.io.reader import MAX_POINTS
+from hexiso.io.telescope import MAX_MESH_SIZE_MM
 
 __all__ = [
+    "MAX_MESH_SIZE_MM",
+    "MAX_POINTS",
     "Handler",
     "Progress",
     "add_command",
@@ -54,6 +58,7 @@ __all__ = [
     "add_points",
     "add_problem",
     "check_int_range",
+    "check_mesh_size",
     "check_positive",
     "progress_printer",
 ]
@@ -140,6 +145,13 @@ def check_int_range(option: str, value: int | None, low: int, high: int) -> int:
     """An integer option within ``[low, high]``, or :class:`InputError` naming the option."""
     if value is None or value < low or value > high:
         raise InputError(option, value, f"an integer from {low} to {high}")
+    return value
+
+
+def check_mesh_size(option: str, value: float | None) -> float | None:
+    """An optional element size in mm: > 0 and <= :data:`MAX_MESH_SIZE_MM` when given."""
+    if value is not None and not 0 < value <= MAX_MESH_SIZE_MM:
+        raise InputError(option, value, f"an element size > 0 and <= {MAX_MESH_SIZE_MM:g} mm")
     return value
 
 

@@ -42,7 +42,7 @@ def register(sub: Any) -> argparse.ArgumentParser:
     cmd.add_design_file(p)
     p.add_argument("--fmin", type=float, default=None, help="lowest frequency, Hz (0.1)")
     p.add_argument("--fmax", type=float, default=None, help="highest frequency, Hz (1000)")
-    cmd.add_points(p, help="log-spaced frequencies (1000)")
+    cmd.add_points(p, help="log-spaced frequencies (1000; at most 100000: 576 B each)")
     p.add_argument(
         "--input",
         choices=("base-motion", "payload-force"),
@@ -116,6 +116,8 @@ def _grid(args: argparse.Namespace, settings: Any) -> Any:
     """The frequency grid of the options or of [response], Hz (errors name the option)."""
     fmin = settings.fmin_hz if args.fmin is None else args.fmin
     fmax = settings.fmax_hz if args.fmax is None else args.fmax
+    if args.points is not None:
+        cmd.check_int_range("--points", args.points, 2, cmd.MAX_POINTS)
     points = settings.points if args.points is None else args.points
     try:
         return frequency_grid(fmin, fmax, points)

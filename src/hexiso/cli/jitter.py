@@ -50,8 +50,12 @@ def register(sub: Any) -> argparse.ArgumentParser:
         metavar="HZ",
         help="fast-steering-mirror loop bandwidth, Hz (default 5; 0: no FSM curve)",
     )
-    cmd.add_mesh_size(p, help="telescope element size, mm (default: the design's)")
-    cmd.add_points(p, metavar="N", help="log-spaced frequencies before refinement (default 2000)")
+    cmd.add_mesh_size(p, help="telescope element size, mm (default: the design's; at most 1000)")
+    cmd.add_points(
+        p,
+        metavar="N",
+        help="log-spaced frequencies before refinement (default 2000, at most 100000)",
+    )
     cmd.add_json(p, help="print one JSON object")
     cmd.add_output(
         p, metavar="DIR", help="write the six-panel figure (PNG) and the results (JSON) to DIR"
@@ -81,6 +85,7 @@ def _settings(args: argparse.Namespace, doc: dict[str, Any]) -> Any:
     if args.points is not None:
         if args.points < 2:
             raise InputError("--points", args.points, "an integer >= 2")
+        cmd.check_int_range("--points", args.points, 2, cmd.MAX_POINTS)
         settings = replace(settings, points=args.points)
     return settings
 
@@ -120,15 +125,18 @@ def _inputs(args: argparse.Namespace, progress: cmd.Progress) -> tuple[Any, Any,
     from hexiso.io.config import KNOWN_SECTIONS, load_toml
     from hexiso.io.telescope import load_design as load_telescope
     from hexiso.optics.jitter import check_interface_fit
+    from hexiso.telescope.resources import check_memory
 
     doc = load_toml(args.file) if args.file else {}
     for key in doc:
         if key not in KNOWN_SECTIONS:
             raise InputError(key, doc[key], "a known section (telescope, jitter, psd, ...)")
     settings = _settings(args, doc)
-    cmd.check_positive("--mesh-size", args.mesh_size, "a positive element size in mm")
+    cmd.check_mesh_size("--mesh-size", args.mesh_size)
     psd = _psd(args, doc, settings)
     telescope = load_telescope(args.file)
+    mesh_m = None if args.mesh_size is None else args.mesh_size * 1e-3
+    check_memory(telescope, mesh_m, name="--mesh-size" if mesh_m else "telescope.mesh_size_mm")
     isolators = _isolators(args, settings, progress)
     check_interface_fit(isolators, telescope)
     return settings, psd, telescope, isolators

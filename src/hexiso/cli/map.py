@@ -13,6 +13,7 @@ from hexiso.design.maps import check_map_variables, design_map
 from hexiso.errors import InputError
 from hexiso.io.config import load_design
 from hexiso.io.design import problem_from_file
+from hexiso.io.study import MAX_MAP_RESOLUTION
 
 _HELP = "contour map of kappa over two design variables"
 _DESCRIPTION = """
@@ -30,13 +31,19 @@ def register(sub: Any) -> argparse.ArgumentParser:
     p.add_argument("--y", required=True, metavar="VAR", help="variable on the y axis")
     cmd.add_output(p, required=True, metavar="PNG", help="image file to write")
     cmd.add_problem(p)
-    p.add_argument("--resolution", type=int, default=121, help="grid points per axis")
+    p.add_argument(
+        "--resolution",
+        type=int,
+        default=121,
+        help="grid points per axis (121; 3 to 1001: 1001^2 evaluations of kappa)",
+    )
     cmd.add_json(p, help="also print the map as JSON")
     return p
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso map``."""
+    cmd.check_int_range("--resolution", args.resolution, 3, MAX_MAP_RESOLUTION)
     out = Path(args.out)
     if out.suffix.lower() not in (".png", ".pdf", ".svg"):
         raise InputError("--out", args.out, "an image file name ending in .png, .pdf or .svg")

@@ -25,7 +25,11 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     """Add the ``telescope`` subcommand to an argparse subparsers object."""
     p = cmd.add_command(subparsers, "telescope", run, help=_HELP, description=_DESCRIPTION)
     cmd.add_design_file(p, optional=True)
-    cmd.add_mesh_size(p, help="global element size in mm (default: the design's, 45 mm)")
+    cmd.add_mesh_size(
+        p,
+        help="global element size in mm (default: the design's, 45 mm; at most 1000, and "
+        "refused when the model's memory estimate exceeds 16 GiB)",
+    )
     p.add_argument(
         "--modes",
         type=int,
@@ -94,13 +98,15 @@ def run(args: argparse.Namespace) -> int:
     from hexiso.isolator.note import reference_payload
     from hexiso.telescope import build_telescope
     from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks
+    from hexiso.telescope.resources import check_memory
 
     cmd.check_int_range("--modes", args.modes, 1, 200)
-    cmd.check_positive("--mesh-size", args.mesh_size, "a positive element size in mm")
+    cmd.check_mesh_size("--mesh-size", args.mesh_size)
     progress = cmd.progress_printer(quiet=bool(args.json))
 
     design = load_design(args.file)
     mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
+    check_memory(design, mesh_size, name="--mesh-size" if mesh_size else "telescope.mesh_size_mm")
     model = build_telescope(design, mesh_size, progress=progress)
     mp, cm, fm, seconds = _modes(model, args.modes, progress)
     if args.vtu:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import replace
+from typing import Any
 
 from hexiso.core.modal import DOF_NAMES
 from hexiso.core.payload import RigidPayload
@@ -24,8 +25,22 @@ from hexiso.design.problem import (
 )
 from hexiso.errors import ConfigError, InputError
 from hexiso.io.config import DesignFile, SectionReader
+from hexiso.io.reader import FREQUENCY_RANGE_HZ
 
-__all__ = ["parse_problem", "problem_from_file"]
+__all__ = ["DESIGN_KEYS", "MAX_SAMPLES", "parse_problem", "problem_from_file"]
+
+#: The keys of ``[design]``.
+DESIGN_KEYS = ("variables", "constraints", "objective", "band", "samples", "seed")
+_CONSTRAINT_KEYS = (
+    "decouple",
+    "rotational_isotropy",
+    "angle_sum_deg",
+    "min_angle_difference_deg",
+)
+#: Largest global sample size: the Sobol stage holds samples x 6 x 6 matrices (288 B
+#: each, several at once) and solves one eigenproblem per sample; 2^20 stays below a
+#: gigabyte and a few minutes.
+MAX_SAMPLES = 2**20
 
 
 def problem_from_file(
@@ -83,11 +98,11 @@ def parse_problem(
     -------
     DesignProblem
     """
-    r = section
+    r = SectionReader(section.name, section.table, DESIGN_KEYS)
     bounds = _variables(r.table_of("variables"))
     decouple, rot, angle_sum, sep = False, False, None, 0.1
     if r.has("constraints"):
-        c = r.table_of("constraints")
+        c = r.table_of("constraints", known=_CONSTRAINT_KEYS)
         decouple = c.boolean("decouple", False)
         rot = c.boolean("rotational_isotropy", False)
         if c.has("angle_sum_deg"):
@@ -96,8 +111,14 @@ def parse_problem(
         c.finish()
     objective = _objective(r.raw("objective", "all"))
     band = _band(r.table_of("band")) if r.has("band") else None
-    samples = r.integer("samples", 8192, minimum=16)
-    seed = r.integer("seed", 0, minimum=0)
+    samples = r.integer(
+        "samples",
+        8192,
+        minimum=16,
+        maximum=MAX_SAMPLES,
+        why="at most 2^20: one 6x6 eigenproblem and 288 B per sample",
+    )
+    seed = r.integer("seed", 0, minimum=0, maximum=2**63 - 1)
     r.finish()
     fx = {k: float(v) for k, v in fixed.items() if k in PARAMETERS}
     fx.setdefault("payload_offset", 0.0)
@@ -161,8 +182,11 @@ def _objective(obj_raw: object) -> tuple[str, ...]:
 
 def _band(br: SectionReader) -> Band:
     """``[design.band]``: f_lo, f_hi (Hz) and the stiffness rule."""
-    f_lo = br.number("f_lo", 1.0, minimum=0.0, strict=True, unit="Hz")
-    f_hi = br.number("f_hi", 3.0, minimum=0.0, strict=True, unit="Hz")
+    br = SectionReader(br.name, br.table, ("f_lo", "f_hi", "rule"))
+    lo, hi = FREQUENCY_RANGE_HZ
+    kw: dict[str, Any] = {"minimum": lo, "maximum": hi, "strict": True, "unit": "Hz"}
+    f_lo = br.number("f_lo", 1.0, **kw)
+    f_hi = br.number("f_hi", 3.0, **kw)
     rule = br.string("rule", "lowest", choices=BAND_RULES)
     br.finish()
     return Band(f_lo, f_hi, rule)  # type: ignore[arg-type]

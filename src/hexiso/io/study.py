@@ -18,9 +18,12 @@ from typing import Any
 import numpy as np
 
 from hexiso.errors import ConfigError, InputError
+from hexiso.io.reader import FREQUENCY_RANGE_HZ, MAX_POINTS, SectionReader
+from hexiso.io.telescope import MAX_MESH_SIZE_MM
 from hexiso.reference import NOTE_TABLE4, REFERENCE_PAYLOAD
 
 __all__ = [
+    "MAX_MAP_RESOLUTION",
     "QUICK_JITTER_POINTS",
     "QUICK_MESH_SIZE_MM",
     "StudyInputs",
@@ -36,6 +39,11 @@ __all__ = [
 QUICK_MESH_SIZE_MM = 100.0
 #: Line-of-sight frequencies (before refinement) of ``--quick``.
 QUICK_JITTER_POINTS = 400
+#: Largest design-map grid per axis: 1001^2 = 1e6 evaluations of kappa (one 6x6
+#: eigenproblem each, 288 B per matrix), minutes of work and a few hundred MB.
+MAX_MAP_RESOLUTION = 1001
+_WHY_MAP = "at most 1001 per axis: 1e6 evaluations of kappa"
+_WHY_POINTS = "at most 100,000: the response holds points x 6 x 6 complex values"
 
 
 @dataclass(frozen=True)
@@ -147,26 +155,36 @@ def parse_settings(
         Naming the key, its value and what is accepted.
     """
     if mesh_size_mm is not None and (
-        isinstance(mesh_size_mm, bool) or not math.isfinite(mesh_size_mm) or mesh_size_mm <= 0
+        isinstance(mesh_size_mm, bool)
+        or not math.isfinite(mesh_size_mm)
+        or not 0 < mesh_size_mm <= MAX_MESH_SIZE_MM
     ):
-        raise InputError("--mesh-size", mesh_size_mm, "an element size > 0, mm")
+        raise InputError(
+            "--mesh-size", mesh_size_mm, f"an element size > 0 and <= {MAX_MESH_SIZE_MM:g}, mm"
+        )
     if section is not None and section.has("quick"):
         quick = quick or section.boolean("quick")
     base = StudySettings.defaults(quick)
     if section is None:
         return replace(base, mesh_size_mm=mesh_size_mm or base.mesh_size_mm)
-    r = section
+    r = SectionReader(section.name, section.table, _SETTING_KEYS)
     values: dict[str, Any] = {}
     if r.has("mesh_size_mm"):
-        values["mesh_size_mm"] = r.number("mesh_size_mm", minimum=0.0, strict=True, unit="mm")
+        values["mesh_size_mm"] = r.number(
+            "mesh_size_mm", minimum=0.0, maximum=MAX_MESH_SIZE_MM, strict=True, unit="mm"
+        )
     if r.has("frequency_points"):
-        values["frequency_points"] = r.integer("frequency_points", minimum=10)
-    if r.has("fmin_hz"):
-        values["fmin_hz"] = r.number("fmin_hz", minimum=0.0, strict=True, unit="Hz")
-    if r.has("fmax_hz"):
-        values["fmax_hz"] = r.number("fmax_hz", minimum=0.0, strict=True, unit="Hz")
+        values["frequency_points"] = r.integer(
+            "frequency_points", minimum=10, maximum=MAX_POINTS, why=_WHY_POINTS
+        )
+    lo, hi = FREQUENCY_RANGE_HZ
+    for key in ("fmin_hz", "fmax_hz"):
+        if r.has(key):
+            values[key] = r.number(key, minimum=lo, maximum=hi, strict=True, unit="Hz")
     if r.has("map_resolution"):
-        values["map_resolution"] = r.integer("map_resolution", minimum=3)
+        values["map_resolution"] = r.integer(
+            "map_resolution", minimum=3, maximum=MAX_MAP_RESOLUTION, why=_WHY_MAP
+        )
     if r.has("strut_damping_ratio"):
         values["strut_damping_ratio"] = r.number(
             "strut_damping_ratio", minimum=0.0, maximum=2.0, strict=True
@@ -330,7 +348,8 @@ def load_inputs(
         settings = parse_settings(baseline.section("study"), quick=quick, mesh_size_mm=mesh_size_mm)
         p = Path(path)
         sections = dict(baseline.sections)
-    telescope_design = _telescope_design(settings, sections.get("telescope"))
+    size_key = "--mesh-size" if mesh_size_mm is not None else "study.mesh_size_mm"
+    telescope_design = _telescope_design(settings, sections.get("telescope"), size_key)
     jitter_settings = _jitter_settings(settings, sections.get("jitter"))
     psd = None
     if p is not None and "psd" in sections:
@@ -338,21 +357,32 @@ def load_inputs(
     return StudyInputs(settings, baseline, telescope_design, p, jitter_settings, psd)
 
 
-def _telescope_design(settings: StudySettings, section: Any) -> Any:
-    """The ``[telescope]`` section (the built-in telescope when absent); None when off."""
+def _telescope_design(settings: StudySettings, section: Any, size_key: str) -> Any:
+    """The ``[telescope]`` section (the built-in telescope when absent); None when off.
+
+    Its memory estimate is checked here, before any mesh (an error names ``size_key``
+    when the study sets the mesh size, ``telescope.mesh_size_mm`` otherwise).
+    """
     if not settings.telescope:
         return None
     from hexiso.io.telescope import design_from_mapping
     from hexiso.telescope.design import TelescopeDesign
+    from hexiso.telescope.resources import check_memory
 
-    return TelescopeDesign() if section is None else design_from_mapping(dict(section))
+    design = TelescopeDesign() if section is None else design_from_mapping(dict(section))
+    size_mm = settings.telescope_mesh_size_mm
+    check_memory(
+        design,
+        None if size_mm is None else size_mm * 1e-3,
+        name=size_key if size_mm is not None else "telescope.mesh_size_mm",
+    )
+    return design
 
 
 def _jitter_settings(settings: StudySettings, section: Any) -> Any:
     """The ``[jitter]`` section, validated (fewer frequencies with quick); None when off."""
     if not settings.jitter:
         return None
-    from hexiso.io.config import SectionReader
     from hexiso.io.jitter import read_jitter_settings
 
     js = read_jitter_settings(None if section is None else SectionReader("jitter", section))
@@ -363,7 +393,6 @@ def _jitter_settings(settings: StudySettings, section: Any) -> Any:
 
 def _psd(section: Any, folder: Path, jitter_settings: Any) -> Any:
     """The ``[psd]`` section; it must cover the line-of-sight band (when there is one)."""
-    from hexiso.io.config import SectionReader
     from hexiso.io.response import read_psd
 
     psd = read_psd(SectionReader("psd", section), folder)

@@ -32,11 +32,11 @@ from hexiso.telescope.prescription import CassegrainPrescription
 
 __all__ = ["MAX_MESH_SIZE_MM", "design_from_mapping", "load_design"]
 
-#: Largest element size, mm: the telescope is about 0.6 m across, so a coarser size
+#: Largest element size, mm: the telescope is about 0.4 m across, so a coarser size
 #: gives the same (coarsest) mesh; the bound also keeps the mesher's arithmetic finite.
 MAX_MESH_SIZE_MM = 1000.0
 #: Largest telescope dimension or coordinate, mm: 10 m, beyond any telescope a hexapod
-#: carries (the default one is 0.6 m across).
+#: carries (the default one is 0.4 m across).
 _MAX_LENGTH_MM = 10_000.0
 #: Lumped masses are mounted on the telescope: centres within 2 m of its origin, mm.
 _MAX_CENTER_MM = 2000.0
@@ -82,7 +82,7 @@ def _number(key: str, value: Any) -> float:
             maximum=MAX_MESH_SIZE_MM,
             strict=True,
             unit="mm",
-            why="at most 1000 mm: the telescope is 0.6 m across",
+            why="at most 1000 mm: the telescope is 0.4 m across",
         )
     if leaf.endswith("_mm"):
         lim = _MAX_CENTER_MM if leaf == "center_mm" else _MAX_LENGTH_MM
