@@ -151,7 +151,9 @@ def check_int_range(option: str, value: int | None, low: int, high: int) -> int:
 def check_mesh_size(option: str, value: float | None) -> float | None:
     """An optional element size in mm: > 0 and <= :data:`MAX_MESH_SIZE_MM` when given."""
     if value is not None and not 0 < value <= MAX_MESH_SIZE_MM:
-        raise InputError(option, value, f"an element size > 0 and <= {MAX_MESH_SIZE_MM:g} mm")
+        raise InputError(
+            option, value, f"a positive element size in mm, at most {MAX_MESH_SIZE_MM:g}"
+        )
     return value
 
 

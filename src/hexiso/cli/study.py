@@ -29,7 +29,8 @@ def register(sub: Any) -> argparse.ArgumentParser:
     cmd.add_mesh_size(
         p,
         metavar="S",
-        help="telescope element size, mm (default: the telescope's; 100 with --quick)",
+        help="telescope element size, mm (default: the telescope's; 100 with --quick; at most "
+        "1000, and refused when the model's memory estimate exceeds 16 GiB)",
     )
     p.add_argument(
         "--quick", action="store_true", help="coarse mesh, fewer frequencies (CI settings)"

@@ -92,8 +92,8 @@ def check_memory(
         raise InputError(
             name,
             round(h * 1e3, 6),
-            f"a coarser mesh: about {need / _GIB:.1f} GiB estimated "
-            f"({estimate_dofs(design, h)} DOF x {BYTES_PER_DOF} B), above the limit of "
-            f"{limit / _GIB:g} GiB",
+            f"a coarser mesh: about {need / _GIB:.1f} GiB estimated at mesh_size_mm = "
+            f"{h * 1e3:g} ({estimate_dofs(design, h)} DOF x {BYTES_PER_DOF} B), above the "
+            f"limit of {limit / _GIB:g} GiB",
         )
     return need
