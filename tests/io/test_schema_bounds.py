@@ -213,3 +213,13 @@ def test_valid_values_keep_their_numbers(tmp_path):
     js = read_jitter_settings(SectionReader("jitter", {"cases": ["tz"], "points": 100_000}))
     assert js.cases == ("tz",) and js.points == 100_000
     assert isinstance(ConfigError("a", 1, "b"), InputError)
+
+
+def test_design_variable_bounds_refused_at_reading(tmp_path, examples_dir):
+    text = (examples_dir / "custom_problem.toml").read_text()
+    p = tmp_path / "c.toml"
+    p.write_text(text.replace("height = [0.05, 0.6]", "height = [0.05, 1e300]"))
+    from hexiso.io.design import problem_from_file
+
+    d = load_design(p)
+    _refused(lambda: problem_from_file(d), "design.variables.height")

@@ -37,6 +37,15 @@ _CONSTRAINT_KEYS = (
     "angle_sum_deg",
     "min_angle_difference_deg",
 )
+#: Largest magnitude of a variable's bounds, with its reason (as the design-file keys of
+#: :mod:`hexiso.io.config` and :mod:`hexiso.io.struts`); the angles have their own range.
+_VARIABLE_LIMITS: dict[str, tuple[float, str]] = {
+    "payload_radius": (100.0, "100 m, 20 times the largest launcher fairing radius"),
+    "base_radius": (100.0, "100 m, 20 times the largest launcher fairing radius"),
+    "height": (100.0, "100 m, 20 times the largest launcher fairing radius"),
+    "payload_offset": (100.0, "100 m, as the lengths of the geometry"),
+    "stiffness": (1e10, "1e10 N/m, a rigid steel mount"),
+}
 #: Largest global sample size: the Sobol stage holds samples x 6 x 6 matrices (288 B
 #: each, several at once) and solves one eigenproblem per sample; 2^20 stays below a
 #: gigabyte and a few minutes.
@@ -155,6 +164,9 @@ def _variables(var_r: SectionReader) -> tuple[Bound, ...]:
         for x in raw:
             if isinstance(x, bool) or not isinstance(x, int | float):
                 raise ConfigError(var_r.field(key), raw, f"two numbers in {UNITS[key]}")
+            limit = _VARIABLE_LIMITS.get(key)
+            if limit is not None and not abs(x) <= limit[0]:
+                raise ConfigError(var_r.field(key), raw, f"bounds within +-{limit[1]}")
         bounds.append(Bound(key, float(raw[0]), float(raw[1])))
     var_r.finish()
     if not bounds:
