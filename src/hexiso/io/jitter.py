@@ -13,7 +13,16 @@ from hexiso.io.reader import MAX_POINTS, SectionReader, check_frequency_range
 from hexiso.optics.jitter import JitterSettings
 from hexiso.optics.loadcases import LOAD_CASE_NAMES
 
-__all__ = ["JITTER_KEYS", "read_jitter_settings"]
+__all__ = ["JITTER_BOUNDS", "JITTER_KEYS", "read_jitter_settings"]
+
+#: The bounded numbers of ``[jitter]``: (lowest, highest, lowest excluded, unit, why).
+JITTER_BOUNDS: dict[str, tuple[float, float, bool, str, str]] = {
+    "modal_damping": (0.0, 0.99, False, "", "a damping ratio below critical"),
+    "translational_acceleration": (0.0, 1e3, True, "m/s^2", "at most 100 g"),
+    "angular_acceleration": (0.0, 1e3, True, "rad/s^2", "at most 1000 rad/s^2"),
+    "strut_damping_ratio": (0.0, 0.99, False, "", "a damping ratio below critical"),
+    "requirement_arcsec": (0.0, 3600.0, True, "arcsec", "at most a degree"),
+}
 
 #: The keys of ``[jitter]``.
 JITTER_KEYS = (
@@ -59,43 +68,17 @@ def read_jitter_settings(r: SectionReader | None) -> JitterSettings:
         fsm = r.raw("fsm_bandwidth_hz")
         if fsm is not False:
             fsm = r.number("fsm_bandwidth_hz", minimum=0.0, maximum=1e5, strict=True, unit="Hz")
+    values = {
+        key: r.number(key, getattr(d, key), minimum=lo, maximum=hi, strict=st, unit=u, why=w)
+        for key, (lo, hi, st, u, w) in JITTER_BOUNDS.items()
+    }
     out = JitterSettings(
         fmin_hz=fmin,
         fmax_hz=fmax,
         points=r.integer("points", d.points, minimum=2, maximum=MAX_POINTS, why=_WHY_POINTS),
-        modal_damping=r.number("modal_damping", d.modal_damping, minimum=0.0, maximum=0.99),
-        translational_acceleration=r.number(
-            "translational_acceleration",
-            d.translational_acceleration,
-            minimum=0.0,
-            maximum=1e3,
-            strict=True,
-            unit="m/s^2",
-            why="at most 100 g",
-        ),
-        angular_acceleration=r.number(
-            "angular_acceleration",
-            d.angular_acceleration,
-            minimum=0.0,
-            maximum=1e3,
-            strict=True,
-            unit="rad/s^2",
-            why="at most 1000 rad/s^2",
-        ),
-        strut_damping_ratio=r.number(
-            "strut_damping_ratio", d.strut_damping_ratio, minimum=0.0, maximum=0.99
-        ),
         fsm_bandwidth_hz=None if fsm is False else fsm,
-        requirement_arcsec=r.number(
-            "requirement_arcsec",
-            d.requirement_arcsec,
-            minimum=0.0,
-            maximum=3600.0,
-            strict=True,
-            unit="arcsec",
-            why="at most a degree",
-        ),
         cases=_cases(r, d.cases),
+        **values,
     )
     r.finish()
     return out
