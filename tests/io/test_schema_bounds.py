@@ -223,3 +223,9 @@ def test_design_variable_bounds_refused_at_reading(tmp_path, examples_dir):
 
     d = load_design(p)
     _refused(lambda: problem_from_file(d), "design.variables.height")
+
+
+def test_singular_geometry_names_the_section_once(tmp_path):
+    p = _file(tmp_path, ("hexapod", "height", "height = 1e-9"))
+    msg = _refused(lambda: load_design(p), "hexapod")
+    assert "hexapod.hexapod" not in msg

@@ -141,7 +141,10 @@ def load_design(path: str | os.PathLike[str]) -> DesignFile:
 
 def _reraise_as_config(section: str, exc: InputError) -> ConfigError:
     """The error of a core check, renamed to the key (arrays shown on one line)."""
-    name = exc.field if exc.field.startswith(section + ".") else f"{section}.{exc.field}"
+    if exc.field == section or exc.field.startswith(section + "."):
+        name = exc.field  # the whole section (a singular geometry) or already a key
+    else:
+        name = f"{section}.{exc.field}"
     value = exc.value.tolist() if isinstance(exc.value, np.ndarray) else exc.value
     return ConfigError(name, value, exc.accepted)
 
