@@ -229,3 +229,17 @@ def test_singular_geometry_names_the_section_once(tmp_path):
     p = _file(tmp_path, ("hexapod", "height", "height = 1e-9"))
     msg = _refused(lambda: load_design(p), "hexapod")
     assert "hexapod.hexapod" not in msg
+
+
+@pytest.mark.parametrize("kind", ["directory", "binary"])
+def test_telescope_file_that_is_no_toml_text(tmp_path, capsys, kind):
+    from hexiso.cli import main
+
+    p = tmp_path / "t.toml"
+    if kind == "directory":
+        p.mkdir()
+    else:
+        p.write_bytes(b"\x00\x01\xff\xfe")
+    assert main(["telescope", str(p)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"hexiso telescope: error: FILE = '{p}'")
