@@ -15,29 +15,26 @@ or a Python warning. ``HEXISO_FUZZ_EXAMPLES`` sets the number of hypothesis case
 (default :data:`DEFAULT_EXAMPLES`, about 6 s on the CI machine); the cases are
 derandomised and no example database is used, so every run sees the same cases.
 
-The failure classes found today are kept as explicit ``xfail(strict=True)`` cases
-(:data:`KNOWN_BAD`, :func:`test_boolean_in_number_array_is_refused`): each turns into a
-strict XPASS failure when its bug is fixed. The hypothesis test draws only mutations
-outside those classes (:func:`known_bad`): numbers replaced by an extreme magnitude
-(1e-300, 5e-324, 1e300, 2**63-1), any replacement inside ``psd.frequencies_hz``,
-``struts.model`` deleted or misspelt, a pair angle set to 0, and ``optimize`` with a
-changed ``[payload]``. When a class is fixed, remove its filter. The classes:
+An infeasible optimisation (``problem NAME: infeasible constraints: ...``) is an
+answer about the design problem, not a misread input: it counts as a clear refusal.
 
-1. LinAlgError escapes ``main`` (denormal or huge mass matrix).
+The failure classes the fuzzer first found are kept as explicit regression cases
+(:data:`FOUND_CLASSES`, :func:`test_boolean_in_number_array_is_refused`), one per class:
+
+1. LinAlgError escaping ``main`` (denormal or huge mass matrix).
 2. ValueError "math domain error" in ``frf`` (a zero peak magnitude).
-3. ValueError/TypeError escapes for a non-number in ``psd.frequencies_hz``.
+3. ValueError/TypeError escaping for a non-number in ``psd.frequencies_hz``.
 4. RuntimeWarnings (overflow, divide by zero, invalid value) for accepted inputs.
-5. Mass-matrix errors name ``M`` or ``mass``, not the ``[payload]`` key.
-6. Geometry errors name ``payload_joints/base_joints`` or ``hexapod.hexapod``.
-7. ``struts.model`` deleted or misspelt: the error names ``struts.stiffness``.
+5. Mass-matrix errors naming ``M`` or ``mass``, not the ``[payload]`` key.
+6. Geometry errors naming ``payload_joints/base_joints`` or ``hexapod.hexapod``.
+7. ``struts.model`` deleted or misspelt: the error named ``struts.stiffness``.
 8. A huge ``response.attenuation_hz``: an error naming no key, with warnings.
-9. ``psd.frequencies_hz`` of another length: the error names ``psd.x``.
-10. ``optimize`` with a changed payload: the error names a constraint or ``design.band``.
-11. A boolean inside a number array is read as 0 or 1 (accepted).
+9. ``psd.frequencies_hz`` of another length: the error named ``psd.x``.
+10. ``optimize`` with a changed payload: the error named a constraint, not the key.
+11. A boolean inside a number array read as 0 or 1 (accepted).
 
-Run ``python tests/test_fuzz.py N [SEED] [--filtered]`` to draw N cases (all mutations,
-or only those the hypothesis test draws) and print every distinct failure signature
-(exploration by hand; not part of the suite).
+Run ``python tests/test_fuzz.py N [SEED]`` to draw N cases and print every distinct
+failure signature (exploration by hand; not part of the suite).
 """
 
 from __future__ import annotations
@@ -48,6 +45,7 @@ import io
 import json
 import math
 import os
+import re
 import signal
 import sys
 import tomllib
@@ -306,6 +304,10 @@ def message_field(line: str) -> str:
     return text if " " in field else field
 
 
+#: An optimisation refused as infeasible names its problem: ``problem NAME: infeasible``.
+INFEASIBLE = re.compile(r": error: problem \S+: infeasible constraints: ")
+
+
 def problems(outcome: Outcome, keys: tuple[str, ...]) -> list[str]:
     """What is wrong with an outcome (empty when it is acceptable)."""
     found = []
@@ -322,6 +324,8 @@ def problems(outcome: Outcome, keys: tuple[str, ...]) -> list[str]:
         lines = outcome.stderr.splitlines()
         if len(lines) != 1 or not lines[0].startswith("hexiso "):
             found.append(f"stderr is not one 'hexiso ' line: {outcome.stderr[:300]!r}")
+        elif INFEASIBLE.search(lines[0]):
+            pass  # an answer about the design problem, which the message names
         elif not any(k in message_field(lines[0]) for k in keys):
             found.append(f"message does not name {' or '.join(keys)}: {lines[0][:300]}")
     else:
@@ -355,31 +359,10 @@ def _is_number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
-def known_bad(command: str, name: str, mutation: Mutation) -> str | None:
-    """The known failure class a case may fall in (filtered out of the hypothesis test).
-
-    The filters are by mutation, wider than the classes (a filtered case may be handled
-    well); the classes themselves are the explicit cases of :data:`KNOWN_BAD`.
-    """
-    path, value = mutation.path, mutation.value
-    if mutation.kind == "replace" and _is_number(value) and value in EXTREME_MAGNITUDES:
-        return "extreme magnitude (classes 1-6)"
-    if path[:2] == ("psd", "frequencies_hz") and mutation.kind == "replace":
-        return "psd.frequencies_hz element or length (classes 3, 9)"
-    if path == ("struts", "model") and mutation.kind in ("delete", "rename"):
-        return "struts.model deleted or misspelt (class 7)"
-    if path[0] == "hexapod" and str(path[-1]).endswith("_pair_angle_deg") and value == 0:
-        return "two struts on the same joints (class 6)"
-    if command == "optimize" and path[0] == "payload":
-        return "payload outside the optimisation problem's assumptions (class 10)"
-    return None
-
-
 R = "replace"
 
-#: One representative case per failure class found today: (class, command, file, mutation).
-#: Each fails the checks of :func:`problems` now; fixing the class makes it a strict XPASS.
-KNOWN_BAD: list[tuple[str, str, str, Mutation]] = [
+#: One case per failure class the fuzzer found, now handled: (class, command, file, mutation).
+FOUND_CLASSES: list[tuple[str, str, str, Mutation]] = [
     (
         "1 LinAlgError escapes (modal.py:174)",
         "modes",
@@ -547,19 +530,14 @@ KNOWN_BAD: list[tuple[str, str, str, Mutation]] = [
 
 @pytest.mark.parametrize(
     ("label", "command", "name", "mutation"),
-    [pytest.param(*case, id=f"{case[1]}-{case[2]}-{case[3]}") for case in KNOWN_BAD],
+    [pytest.param(*case, id=f"{case[1]}-{case[2]}-{case[3]}") for case in FOUND_CLASSES],
 )
-@pytest.mark.xfail(strict=True, reason="a failure class found by the fuzzer (see label)")
-def test_known_bad_case(
+def test_found_failure_class_is_handled(
     label: str, command: str, name: str, mutation: Mutation, tmp_path: Path
 ) -> None:
-    assert known_bad(command, name, mutation) is not None, "filtered out of the fuzz test"
     assert run_mutation(command, name, mutation, tmp_path) == [], label
 
 
-@pytest.mark.xfail(
-    strict=True, reason="class 11: a boolean in a number array is read as 0/1 (io/reader.py:171)"
-)
 @pytest.mark.parametrize("command", ["modes", "frf"])
 def test_boolean_in_number_array_is_refused(command: str, tmp_path: Path) -> None:
     mutation = Mutation(R, ("payload", "center_of_mass", 2), True)
@@ -611,9 +589,9 @@ def test_time_limit_fails_a_hanging_case() -> None:
             pass
 
 
-#: The mutations the hypothesis test draws from: those of no known failure class.
+#: The mutations the hypothesis test draws from: every mutation of every file.
 FUZZ_MUTATIONS = {
-    (command, name): [m for m in MUTATIONS[name] if known_bad(command, name, m) is None]
+    (command, name): MUTATIONS[name]
     for command in ("modes", "frf", "optimize")
     for name in (OPTIMIZE_ARGS if command == "optimize" else DOCS)
 }
@@ -728,9 +706,7 @@ def test_file_level_abuse(abuse: str, command: str, tmp_path: Path) -> None:
 # --------------------------------------------------------------------------- exploration
 
 
-def explore(
-    n: int, seed: int = 0, filtered: bool = False
-) -> None:  # pragma: no cover - run by hand
+def explore(n: int, seed: int = 0) -> None:  # pragma: no cover - run by hand
     """Draw ``n`` cases (plus every file-level abuse) and print the distinct failures."""
     import random
     import re
@@ -745,8 +721,6 @@ def explore(
             command = rng.choice(["modes"] * 5 + ["frf"] * 4 + ["optimize"])
             name = rng.choice(sorted(OPTIMIZE_ARGS) if command == "optimize" else sorted(DOCS))
             mutation = rng.choice(MUTATIONS[name])
-            if filtered and known_bad(command, name, mutation) is not None:
-                continue
             folder = Path(tmp) / str(i)
             folder.mkdir()
             for p in run_mutation(command, name, mutation, folder):
@@ -761,5 +735,4 @@ if __name__ == "__main__":  # pragma: no cover
     explore(
         int(sys.argv[1]) if len(sys.argv) > 1 else 200,
         seed=int(sys.argv[2]) if len(sys.argv) > 2 else 0,
-        filtered="--filtered" in sys.argv,
     )

@@ -80,9 +80,9 @@ BAD = [
     ("stiffness = 710.0", "stiffness = [1.0, 2.0]", "struts.stiffness", "list of 6"),
     ("damping = 0.0", "damping = -1.0", "struts.damping", ">= 0"),
     ("damping = 0.0", "damping = inf", "struts.damping", "finite"),
-    ("base_radius = 0.178", "base_radius = 0.0", "hexapod.base_radius", "> 0"),
-    ("payload_radius = 0.178", "payload_radius = -0.1", "hexapod.payload_radius", "> 0"),
-    ("height = 0.1259", "height = 0.0", "hexapod.height", "> 0"),
+    ("base_radius = 0.178", "base_radius = 0.0", "hexapod.base_radius", ">= 0.001 m"),
+    ("payload_radius = 0.178", "payload_radius = -0.1", "hexapod.payload_radius", ">= 0.001 m"),
+    ("height = 0.1259", "height = 0.0", "hexapod.height", ">= 0.001 m"),
     ("height = 0.1259", "height = true", "hexapod.height", "a number"),
     (
         "base_pair_angle_deg = 120.0",

@@ -227,8 +227,19 @@ def test_design_variable_bounds_refused_at_reading(tmp_path, examples_dir):
 
 def test_singular_geometry_names_the_section_once(tmp_path):
     p = _file(tmp_path, ("hexapod", "height", "height = 1e-9"))
-    msg = _refused(lambda: load_design(p), "hexapod")
+    msg = _refused(lambda: load_design(p), "hexapod.height")  # below the 1 mm bound
     assert "hexapod.hexapod" not in msg
+
+
+def test_coincident_struts_name_the_pair_angles(tmp_path):
+    # phi = theta = 0 with R_P != R_B: the two struts of a pair join the same joints (a
+    # singular geometry of the symmetric form is named by the keys that made it).
+    p = _file(tmp_path, ("hexapod", "base_radius", "base_radius = 0.2"))
+    p.write_text(p.read_text().replace("base_pair_angle_deg = 120.0", "base_pair_angle_deg = 0.0"))
+    msg = _refused(
+        lambda: load_design(p), "hexapod.payload_pair_angle_deg, hexapod.base_pair_angle_deg"
+    )
+    assert "join the same joints" in msg
 
 
 @pytest.mark.parametrize("kind", ["directory", "binary"])

@@ -322,20 +322,8 @@ def _validate(p: DesignProblem) -> None:
         )
     if p.band is not None:
         _check_band(p)
-    if p.rotational_isotropy:
-        ixx, iyy, _ = p.inertia_diag
-        if not math.isclose(ixx, iyy, rel_tol=1e-12) or not p.closed_form_applies:
-            raise OptimizationError(
-                "constraint rotational_isotropy (f_rx = f_ry = f_rz) needs a payload with "
-                f"I_xx = I_yy, the CoM on the z axis and a diagonal inertia (got I_xx = {ixx:g}, "
-                f"I_yy = {iyy:g} kg m^2)"
-            )
-    if (p.decouple or p.rotational_isotropy) and not p.closed_form_applies:
-        raise OptimizationError(
-            "constraint decouple (h = h*) needs the CoM on the z axis and a diagonal inertia "
-            'about it (the compliance centre of docs/theory.md, section "Closed forms and '
-            'the corrections to the note")'
-        )
+    if p.rotational_isotropy or p.decouple:
+        _check_axisymmetric_payload(p)
     if p.min_angle_difference_deg < 0 or not math.isfinite(p.min_angle_difference_deg):
         raise InputError(
             "design.constraints.min_angle_difference_deg",
@@ -416,6 +404,34 @@ def _kappa_lower_bound(p: DesignProblem) -> float:
         _, iyy, izz = p.inertia_diag
         return float(cf.rotational_isotropy_kappa(iyy, izz))
     return symmetric_kappa_bound(p.payload)
+
+
+def _check_axisymmetric_payload(p: DesignProblem) -> None:
+    """The payload the constraints decouple and rotational_isotropy need, by its keys.
+
+    Both rest on the closed forms (docs/theory.md, section 4): the CoM on the z axis and
+    a diagonal inertia about it; rotational isotropy also needs I_xx = I_yy. A payload
+    without them is refused naming the payload key, with the constraint that needs it.
+    """
+    pl = p.payload
+    need = "rotational_isotropy" if p.rotational_isotropy else "decouple"
+    if not np.allclose(pl.center_of_mass[:2], 0.0, atol=1e-15):
+        raise InputError(
+            "payload.center_of_mass",
+            [float(x) for x in pl.center_of_mass],
+            f"a CoM on the z axis, [0, 0, h] m, for the constraint {need}",
+        )
+    ixx, iyy, _ = p.inertia_diag
+    if not p.closed_form_applies or (
+        p.rotational_isotropy and not math.isclose(ixx, iyy, rel_tol=1e-12)
+    ):
+        raise InputError(
+            "payload.inertia",
+            [[float(x) for x in row] for row in pl.inertia],
+            "a diagonal inertia"
+            + (" with I_xx = I_yy" if p.rotational_isotropy else "")
+            + f", kg m^2, for the constraint {need}",
+        )
 
 
 def symmetric_kappa_bound(payload: RigidPayload) -> float:

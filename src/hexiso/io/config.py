@@ -23,7 +23,7 @@ import numpy as np
 from hexiso.core.geometry import Hexapod
 from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import StrutModel
-from hexiso.errors import ConfigError, InputError
+from hexiso.errors import ConfigError, GeometryError, InputError
 from hexiso.io.reader import SectionReader, check_array, check_number, load_toml
 from hexiso.io.struts import parse_strut_model
 from hexiso.io.writers import design_to_dict, dump_toml, write_text_atomic
@@ -186,18 +186,18 @@ def parse_hexapod(r: SectionReader) -> Hexapod:
             r.finish()
             return Hexapod.from_joints(p, b, H)
         values = {
-            "payload_radius": r.number("payload_radius", minimum=0.0, strict=True, **_LEN),
-            "base_radius": r.number("base_radius", minimum=0.0, strict=True, **_LEN),
+            "payload_radius": r.number("payload_radius", **_SIZE),
+            "base_radius": r.number("base_radius", **_SIZE),
             "payload_pair_angle_deg": r.number(
                 "payload_pair_angle_deg", minimum=0.0, maximum=180.0, unit="deg"
             ),
             "base_pair_angle_deg": r.number(
                 "base_pair_angle_deg", minimum=0.0, maximum=180.0, unit="deg"
             ),
-            "height": r.number("height", minimum=0.0, strict=True, **_LEN),
+            "height": r.number("height", **_SIZE),
         }
         r.finish()
-        return Hexapod.symmetric(**values)
+        return _symmetric(values)
     except ConfigError:
         raise
     except InputError as exc:
@@ -205,6 +205,38 @@ def parse_hexapod(r: SectionReader) -> Hexapod:
 
 
 _LEN: dict[str, Any] = {"maximum": MAX_LENGTH_M, "unit": "m", "why": _WHY_LENGTH}
+#: Radii and height of the symmetric form, m: from 1 mm (joints and struts of a smaller
+#: hexapod cannot be built, and below it the joints of a pair merge numerically) to 100 m.
+_SIZE: dict[str, Any] = {
+    "minimum": 1e-3,
+    "maximum": MAX_LENGTH_M,
+    "unit": "m",
+    "why": "from 1 mm, the smallest buildable hexapod, to " + _WHY_LENGTH.removeprefix("at most "),
+}
+
+
+def _symmetric(values: dict[str, float]) -> Hexapod:
+    """The symmetric hexapod of ``values``; a singular one is refused by its own keys.
+
+    The geometry check speaks of joints and struts; a design file of the symmetric form
+    has none of those keys, so the message names the keys that made the geometry:
+    the two pair angles when two struts would join the same joints, the five keys
+    otherwise.
+    """
+    try:
+        return Hexapod.symmetric(**values)
+    except GeometryError as exc:
+        if exc.field in values:
+            raise  # already named by its key
+        if "join the same joints" in exc.accepted:
+            keys: tuple[str, ...] = ("payload_pair_angle_deg", "base_pair_angle_deg")
+        else:
+            keys = tuple(values)
+        raise ConfigError(
+            ", ".join(f"hexapod.{k}" for k in keys),
+            {k: values[k] for k in keys},
+            exc.accepted,
+        ) from None
 
 
 def _lengths(r: SectionReader, key: str, shape: tuple[int, ...]) -> np.ndarray:

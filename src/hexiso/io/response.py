@@ -12,7 +12,12 @@ from numpy.typing import NDArray
 
 from hexiso.core.modal import DOF_NAMES
 from hexiso.errors import ConfigError, InputError
-from hexiso.io.reader import MAX_POINTS, SectionReader, check_frequency_range
+from hexiso.io.reader import (
+    FREQUENCY_RANGE_HZ,
+    MAX_POINTS,
+    SectionReader,
+    check_frequency_range,
+)
 from hexiso.response.model import ResponseSettings
 from hexiso.response.random import BasePSD
 
@@ -110,11 +115,15 @@ def read_response_settings(r: SectionReader | None) -> ResponseSettings:
 
 
 def _positive_list(name: str, value: Any) -> list[float]:
+    lo, hi = FREQUENCY_RANGE_HZ
     if not isinstance(value, list) or not all(
-        isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) and x > 0
+        isinstance(x, int | float)
+        and not isinstance(x, bool)
+        and math.isfinite(x)
+        and lo <= x <= hi
         for x in value
     ):
-        raise ConfigError(name, value, "a list of frequencies > 0, Hz")
+        raise ConfigError(name, value, f"a list of frequencies from {lo:g} to {hi:g} Hz")
     return [float(x) for x in value]
 
 
@@ -148,13 +157,35 @@ def read_psd(r: SectionReader, base_dir: Path | None = None) -> BasePSD:
                 path = base_dir / path
             return BasePSD.from_csv(path)
         f = _number_list(r, "frequencies_hz")
+        lo, hi = FREQUENCY_RANGE_HZ
+        if not all(lo <= x <= hi for x in f):
+            accepted = f"frequencies from {lo:g} to {hi:g} Hz"
+            raise ConfigError(r.field("frequencies_hz"), f, accepted)
         cols = {a: _number_list(r, a) for a in DOF_NAMES if r.has(a)}
         r.finish()
+        _check_lengths(r, f, cols)
         return BasePSD.from_columns(f, cols, source=r.name)
     except ConfigError:
         raise
     except InputError as exc:
         raise ConfigError(exc.field, exc.value, exc.accepted) from None
+
+
+def _check_lengths(r: SectionReader, f: list[Any], cols: dict[str, list[Any]]) -> None:
+    """One PSD value per frequency: the odd one out is named.
+
+    When every column has the same length and ``frequencies_hz`` another, the frequencies
+    are the odd one out; otherwise the first column whose length differs from them.
+    """
+    lengths = {len(v) for v in cols.values()}
+    if len(lengths) == 1 and len(f) not in lengths and len(cols) > 1:
+        n = lengths.pop()
+        raise ConfigError(
+            r.field("frequencies_hz"), f, f"{n} frequencies, as many as every PSD column has"
+        )
+    for axis, v in cols.items():
+        if len(v) != len(f):
+            raise ConfigError(r.field(axis), v, f"{len(f)} values, one per frequency")
 
 
 def _number_list(r: SectionReader, key: str) -> list[Any]:

@@ -47,6 +47,25 @@ def _bounded(r: SectionReader, key: str, default: Any = ...) -> Any:
     return value
 
 
+def _check_default_model(r: SectionReader) -> None:
+    """Without ``model`` the struts are spring-dampers: keys of another model name it.
+
+    A missing or misspelt ``model`` with the keys of a D-strut (or of a hysteretic
+    strut) is reported as the missing ``struts.model``, not as an unknown ``k_a``.
+    """
+    keys = set(r.table) if isinstance(r.table, dict) else set()
+    own = set(STRUT_KEYS["spring-damper"])
+    for name, known in STRUT_KEYS.items():
+        theirs = (keys & set(known)) - own
+        if name != "spring-damper" and theirs:
+            raise ConfigError(
+                r.field("model"),
+                "missing",
+                f'model = "{name}" for the keys {", ".join(sorted(theirs))} '
+                f"(without model the struts are spring-dampers: {', '.join(sorted(own))})",
+            )
+
+
 def parse_strut_model(r: SectionReader) -> StrutModel:
     """The ``[struts]`` section of a design file as a strut model.
 
@@ -72,6 +91,8 @@ def parse_strut_model(r: SectionReader) -> StrutModel:
         Naming the key (``struts.k_b``), the value and what is accepted.
     """
     model = r.string("model", "spring-damper", choices=STRUT_MODELS)
+    if not r.has("model"):
+        _check_default_model(r)
     r = SectionReader(r.name, r.table, STRUT_KEYS[model])
     try:
         result: StrutModel
