@@ -26,7 +26,7 @@ from hexiso.core.geometry import symmetric_joints
 from hexiso.core.payload import rigid_mass_matrix
 from hexiso.design import closed_form_kappa, numerical_kappa
 
-M, IXX, IZZ, H0 = 14.233, 0.19728, 0.20323, 0.03592  # docs/theory.md, "The reference payload"
+M, IXX, IZZ, H0 = 14.233, 0.19728, 0.20323, 0.03592  # docs/theory.md, section 6
 
 
 def best_rate(fn, n, repeat=3):

@@ -20,7 +20,7 @@ settings.load_profile("hexiso")
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 
-# The note's reference payload (docs/theory.md, section "The reference payload", derived
+# The note's reference payload (docs/theory.md, section 6, derived
 # from note Tables 4-5).
 REFERENCE_MASS = 14.233  # kg
 REFERENCE_INERTIA = (0.19728, 0.19728, 0.20323)  # kg m^2 about the CoM

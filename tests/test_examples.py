@@ -48,7 +48,7 @@ def test_custom_payload_example(capsys):
     H, hstar, h = _floats(lines[8])
     assert hstar == pytest.approx(h, abs=5e-5)  # the design's aim: h* at the CoM height
     # At h = h* the lateral pair decouples: omega_x^2 = 3 k D^2 / (m L^2)
-    # (docs/theory.md, section "Closed forms and the corrections to the note").
+    # (docs/theory.md, section 4).
     g = cf.geometry_terms(0.25, 0.45, 0.0, math.radians(60.0), 0.0)
     f_x = math.sqrt(3 * 2000.0 * g.D2 / (40.0 * (g.D2 + H**2))) / (2 * math.pi)
     modes = _floats(lines[9].split("coupling")[0])
@@ -59,8 +59,7 @@ def test_custom_problem_reaches_rotational_isotropy(capsys):
     runpy.run_path(str(EXAMPLES / "custom_problem.py"), run_name="__main__")
     out = capsys.readouterr().out
     # h = h* with the rotational subset as objective: the three rotational modes can be
-    # made equal (kappa of the subset = 1, docs/theory.md, section "Closed forms and the
-    # corrections to the note").
+    # made equal (kappa of the subset = 1, docs/theory.md, section 4).
     kappa = float(re.search(r"kappa \(rotational modes\): ([0-9.]+)", out).group(1))
     assert kappa == pytest.approx(1.0, abs=1e-6)
     f = ast.literal_eval(re.search(r"frequencies \(Hz\): (\[.*\])", out).group(1))
@@ -94,7 +93,7 @@ def test_user_guide_python_examples(tmp_path, monkeypatch, capsys):
     lines = capsys.readouterr().out.splitlines()
     kappa = float(lines[0].split()[0])
     # note-di preset: H = H* and h = h* give kappa = sqrt(4 I_yy / I_zz) for the payload
-    # (0.6, 0.6, 0.5) kg m^2 (docs/theory.md, "Closed forms and the corrections to the note").
+    # (0.6, 0.6, 0.5) kg m^2 (docs/theory.md, section 4).
     assert kappa == pytest.approx(math.sqrt(4 * 0.6 / 0.5), rel=1e-6)
     rebuilt = _floats(lines[-1])
     assert rebuilt[0] == pytest.approx(1.0, abs=1e-6)  # the preset's 1 Hz lowest mode

@@ -2,7 +2,7 @@
 
 The note ("Design of a Vibration Isolation System for the Space Telescope") gives its
 designs in Tables 1 and 4 and their frequencies in Tables 2 and 5. The reference payload
-is not printed in the note: docs/theory.md, section "The reference payload", derives it
+is not printed in the note: docs/theory.md, section 6, derives it
 from Tables 4 and 5 (it
 is the one physical solution, with the CoM beyond the payload joint plane).
 """
@@ -66,7 +66,7 @@ NOTE_TABLE1: Mapping[str, Mapping[str, float]] = {
 }
 
 #: The note's Table 2 frequencies of those designs, Hz. They do not follow from Table 1
-#: with any rigid payload (docs/theory.md, section "The reference payload").
+#: with any rigid payload (docs/theory.md, section 6).
 NOTE_TABLE2_HZ: Mapping[str, tuple[float, ...]] = {
     "note-ldi": (1.00, 1.00, 1.92, 1.92, 1.93, 1.95),
     "note-di": (1.05, 1.05, 2.04, 2.18, 2.18, 2.18),

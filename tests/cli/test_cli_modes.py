@@ -23,7 +23,7 @@ def test_modes_json_cubic(examples_dir, capsys):
     assert out["dominant_dof"] == ["rx", "ry", "z", "rx", "ry", "rz"]
     assert out["damping_ratios"] == [0.0] * 6
     K = np.array(out["stiffness_matrix"])
-    # docs/theory.md, section "The reference payload"
+    # docs/theory.md, section 6
     assert K[0, 0] == pytest.approx(1419.74, rel=1e-4)
     assert K[5, 5] == pytest.approx(67.474, rel=1e-4)
     assert np.array(out["mass_matrix"])[0, 0] == pytest.approx(14.233)

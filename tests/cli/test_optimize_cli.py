@@ -17,7 +17,7 @@ PAYLOAD_TOML = """
 mass = 14.233
 center_of_mass = [0.0, 0.0, 0.03592]
 inertia = [0.19728, 0.19728, 0.20323]
-"""  # the note's reference payload (docs/theory.md, "The reference payload")
+"""  # the note's reference payload (docs/theory.md, section 6)
 BASE = (
     """
 [hexapod]
@@ -85,7 +85,7 @@ def test_optimize_custom_problem_payload_offset(capsys):
     assert main(["optimize", "examples/custom_problem.toml", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert "payload_offset" in d["design"]
-    # docs/theory.md, "Closed forms": H = H*, h = h* gives kappa = sqrt(4 I_yy/I_zz)
+    # docs/theory.md, section 4: H = H*, h = h* gives kappa = sqrt(4 I_yy/I_zz)
     assert d["kappa"] == pytest.approx(math.sqrt(4 * 0.19728 / 0.20323), rel=1e-9)
 
 

@@ -1,4 +1,4 @@
-"""The corrected closed forms (docs/theory.md, "Closed forms") against the general model."""
+"""The corrected closed forms (docs/theory.md, section 4) against the general model."""
 
 from __future__ import annotations
 
@@ -139,8 +139,8 @@ def test_rotational_isotropy_eqs_10_to_13(system):
 
 
 def test_rotational_isotropy_kappa_for_reference_payload():
-    # docs/theory.md, "Closed forms": with H = H*, kappa = sqrt(4 I_yy/I_zz) (reference payload,
-    # docs/theory.md, "The reference payload": I_yy = 0.19728, I_zz = 0.20323 kg m^2).
+    # docs/theory.md, section 4: with H = H*, kappa = sqrt(4 I_yy/I_zz) (reference payload,
+    # docs/theory.md, section 6: I_yy = 0.19728, I_zz = 0.20323 kg m^2).
     assert float(cf.rotational_isotropy_kappa(0.19728, 0.20323)) == pytest.approx(
         math.sqrt(4 * 0.19728 / 0.20323)
     )
@@ -187,7 +187,7 @@ def test_full_isotropy_conditions_give_six_equal_frequencies():
 
 def test_cubic_closed_forms_consistent_with_reference_payload():
     """Consistency check, not a reproduction of the note: the reference payload is derived
-    from note Table 5 (docs/theory.md, "The reference payload"), so the closed forms with
+    from note Table 5 (docs/theory.md, section 6), so the closed forms with
     it on the cubic design must give back the Table 5 frequencies it was fitted to."""
     f = cf.sorted_frequencies(
         cf.natural_frequencies(

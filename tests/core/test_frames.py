@@ -1,4 +1,4 @@
-"""The rigid-body kernels of hexiso.core.frames (docs/theory.md, "Kinematics and dynamics")."""
+"""The rigid-body kernels of hexiso.core.frames (docs/theory.md, sections 2-3)."""
 
 from __future__ import annotations
 

@@ -15,7 +15,7 @@ from hexiso.core.geometry import nominal_jacobian, rotation_matrix, symmetric_jo
 
 
 def test_cubic_struts_are_mutually_orthogonal_in_parallel_pairs():
-    # docs/theory.md, "Geometry": phi = 0, theta = 120 deg, R_P = R_B = R, H = R/sqrt(2)
+    # docs/theory.md, section 1: phi = 0, theta = 120 deg, R_P = R_B = R, H = R/sqrt(2)
     # gives a cube: struts mutually orthogonal, in three parallel pairs.
     hx = Hexapod.cubic(0.178)
     u = hx.unit_vectors()
@@ -52,7 +52,7 @@ def test_symmetric_joint_layout():
     np.testing.assert_allclose(angles_b, [290, 70, 50, 190, 170, 310], atol=1e-9)
     np.testing.assert_allclose(np.linalg.norm(hx.payload_joints, axis=1), 0.178)
     np.testing.assert_allclose(np.linalg.norm(hx.base_joints, axis=1), 0.2)
-    # Mirror pairing: the strut length squared is D^2 + H^2 (docs/theory.md, "Geometry").
+    # Mirror pairing: the strut length squared is D^2 + H^2 (docs/theory.md, section 1).
     beta = math.radians(50.0)
     D2 = 0.178**2 + 0.2**2 - 2 * 0.178 * 0.2 * math.cos(beta)
     np.testing.assert_allclose(hx.strut_lengths() ** 2, D2 + 0.01, rtol=1e-12)
@@ -64,7 +64,7 @@ def test_rotation_matrix_is_rz_ry_rx():
     Ry = np.array([[math.cos(b), 0, math.sin(b)], [0, 1, 0], [-math.sin(b), 0, math.cos(b)]])
     Rz = np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1]])
     np.testing.assert_allclose(rotation_matrix(g, b, a), Rz @ Ry @ Rx, atol=1e-15)
-    # The corrected element (2, 3) of the Appendix (docs/theory.md, "Conventions").
+    # The corrected element (2, 3) of the Appendix (docs/theory.md, section 0).
     R = rotation_matrix(g, b, a)
     assert R[1, 2] == pytest.approx(
         math.sin(a) * math.sin(b) * math.cos(g) - math.cos(a) * math.sin(g)

@@ -10,7 +10,7 @@ from hexiso.core.geometry import rotation_matrix
 
 
 def test_mass_matrix_about_op_reference_payload(reference_payload):
-    # docs/theory.md, section "Kinematics and dynamics":
+    # docs/theory.md, sections 2-3:
     # M = [[m E3, -m skew(c)], [m skew(c), I_c + m skew(c)^T skew(c)]].
     M = reference_payload.mass_matrix()
     m, h = 14.233, 0.03592

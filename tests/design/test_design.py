@@ -31,7 +31,7 @@ from hexiso.io.design import problem_from_file
 from hexiso.isolator.model import Design
 from hexiso.isolator.system import IsolationSystem
 
-# The note's reference payload (docs/theory.md, "The reference payload").
+# The note's reference payload (docs/theory.md, section 6).
 M, IXX, IZZ, H0 = 14.233, 0.19728, 0.20323, 0.03592
 PAYLOAD = RigidPayload(M, [0.0, 0.0, H0], [IXX, IXX, IZZ])
 FIXED = {
@@ -43,7 +43,7 @@ FIXED = {
     "stiffness": 546.4,
     "payload_offset": 0.0,
 }  # note Table 1, local dynamic isotropy column
-BOUND = (4 * IXX / IZZ) ** 0.25  # docs/theory.md, "Closed forms": kappa >= (4 I/I_zz)^(1/4)
+BOUND = (4 * IXX / IZZ) ** 0.25  # docs/theory.md, section 4: kappa >= (4 I/I_zz)^(1/4)
 
 
 @pytest.fixture(scope="module")
@@ -75,7 +75,7 @@ def _random_designs(n, seed=3):
 
 # ------------------------------------------------------------------ objectives
 def test_closed_form_kappa_matches_general_model():
-    # docs/theory.md, "Kinematics and dynamics": kappa from the eigenvalues of (J^T J, M)
+    # docs/theory.md, sections 2-3: kappa from the eigenvalues of (J^T J, M)
     rp, rb, phi, th, H, h = _random_designs(500)
     k_cf = closed_form_kappa(rp, rb, phi, th, H, M, IXX, IXX, IZZ, h)
     p, b = symmetric_joints(rp, rb, phi, th)
@@ -105,7 +105,7 @@ def test_kappa_does_not_depend_on_k():
 
 
 def test_kappa_bound_holds_for_any_com_height():
-    # docs/theory.md, "Closed forms"; the pair product does not depend on h, so the bound holds
+    # docs/theory.md, section 4; the pair product does not depend on h, so the bound holds
     # for every symmetric design, decoupled or not
     rp, rb, phi, th, H, h = _random_designs(20000, seed=11)
     k = closed_form_kappa(rp, rb, phi, th, H, M, IXX, IXX, IZZ, h)
@@ -168,7 +168,7 @@ def test_ldi_decoupled(ldi_decoupled, ldi):
     d = r.design
     hexa = Hexapod.symmetric(*(d[k] for k in list(FIXED)[:5]))
     K = IsolationSystem(hexa, PAYLOAD, d["stiffness"]).stiffness_matrix([0.0, 0.0, H0])
-    # h = h*: about the CoM, K_x,ry = K_y,rx = 0 (docs/theory.md, "Closed forms", Eq. 3)
+    # h = h*: about the CoM, K_x,ry = K_y,rx = 0 (docs/theory.md, section 4, Eq. 3)
     assert abs(K[0, 4]) < 1e-10 * K[0, 0] and abs(K[1, 3]) < 1e-10 * K[0, 0]
     assert r.certificate_gap >= -1e-12
 
@@ -188,7 +188,7 @@ def test_di_rotational_isotropy(di):
 def test_di_kappa_is_fixed_by_rp_and_h(di):
     # On h = h*, H = H*: e/D = t = -h/(R_P a), a = sqrt(2 I_yy/I_zz); since
     # D^2 = e^2 + R_B^2 s^2, f_rot^2/f_lat^2 = 2 m R_P^2 (1 - t^2)/I_zz for every feasible
-    # design (docs/theory.md, "Closed forms", Eqs. 12-13): the whole feasible set has one kappa.
+    # design (docs/theory.md, section 4, Eqs. 12-13): the whole feasible set has one kappa.
     a = math.sqrt(2 * IXX / IZZ)
     t = -H0 / (0.178 * a)
     expected = math.sqrt(2 * M * 0.178**2 * (1 - t * t) / IZZ)
@@ -204,7 +204,7 @@ def test_di_flat_angle_direction_stated(di):
 def test_adapter_reaches_rotational_isotropy_kappa():
     df = load_design("examples/custom_problem.toml")
     r = optimize(problem_from_file(df))
-    # docs/theory.md, "Closed forms": with H = H*, kappa = sqrt(4 I_yy/I_zz) = 1.9706
+    # docs/theory.md, section 4: with H = H*, kappa = sqrt(4 I_yy/I_zz) = 1.9706
     assert r.kappa == pytest.approx(math.sqrt(4 * IXX / IZZ), rel=1e-9)
     assert "payload_offset" in r.design_section()
     assert abs(r.center_of_mass_height - r.compliance_center_height) < 1e-12

@@ -20,14 +20,14 @@ TABLE5_HZ = [1.00, 1.00, 1.59, 2.34, 2.34, 2.90]
 
 def test_reference_payload_consistent_with_table5_frequencies(cubic_system):
     """Consistency check, not a validation: the reference payload's mass properties are
-    derived from note Tables 4 and 5 (docs/theory.md, section "The reference payload"),
+    derived from note Tables 4 and 5 (docs/theory.md, section 6),
     so the cubic design with it must give back the Table 5 frequencies."""
     f = cubic_system.modes().frequencies_hz
     np.testing.assert_allclose(f, TABLE5_HZ, atol=0.005)
 
 
 def test_cubic_design_stiffness_matrix_reference_values(cubic_system):
-    # docs/theory.md, section "The reference payload": the stiffness of the cubic
+    # docs/theory.md, section 6: the stiffness of the cubic
     # design about O_P.
     K = cubic_system.stiffness_matrix()
     ref = {
@@ -46,7 +46,7 @@ def test_cubic_design_stiffness_matrix_reference_values(cubic_system):
 
 def test_reference_payload_consistent_with_table5_mode_shape_couplings(cubic_system):
     """Consistency check, not a validation: the reference payload is derived from note
-    Table 5 (docs/theory.md, section "The reference payload"), so the cubic design with
+    Table 5 (docs/theory.md, section 6), so the cubic design with
     it must give back the Table 5 mode-shape couplings."""
     # Note Table 5: mode 1 [0, -0.13, 0, 1, 0.01, 0], mode 4 [0, 0.12, 0, 1, 0, 0]
     # (about 0.13 m/rad in the first pair, 0.12 in the second). The pairs are
@@ -104,7 +104,7 @@ def test_stiffness_is_symmetric_positive_semidefinite(system):
 @settings(max_examples=60, deadline=None)
 @given(systems(), st.lists(st.floats(-0.3, 0.3), min_size=3, max_size=3))
 def test_reference_point_move_is_a_congruence(system, r):
-    # docs/theory.md, section "Kinematics and dynamics": moving the reference point is
+    # docs/theory.md, sections 2-3: moving the reference point is
     # a congruence transform of K, C and M: X_r = T^T X_P T, and the natural frequencies
     # do not change.
     r = np.array(r)

@@ -86,7 +86,7 @@ def test_rigid_telescope_reduces_to_rigid_model(isolators):
     got = a.transmissibilities(f)["cubic"].values
     np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-9 * np.max(np.abs(expected)))
     # A rigid telescope rotated by theta has LOS = theta exactly (docs/theory.md,
-    # section "Kinematics and dynamics"): at 0.01 Hz the isolated payload follows the
+    # sections 2-3): at 0.01 Hz the isolated payload follows the
     # base rotation quasi-statically.
     los = a.run(np.array([0.01]))
     theta = 1e-6 / (2 * np.pi * 0.01) ** 2  # rad, base rotation amplitude

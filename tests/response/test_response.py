@@ -30,7 +30,7 @@ from hexiso.structure.superelement import Superelement
 
 K = 546.4  # N/m, note Table 1 (LDI design)
 HEX = Hexapod.symmetric(0.178, 0.200, 0.0, 120.0, 0.0951)  # note Table 1, first column
-INERTIA = [0.19728, 0.19728, 0.20323]  # docs/theory.md, section "The reference payload"
+INERTIA = [0.19728, 0.19728, 0.20323]  # docs/theory.md, section 6
 MASS = 14.233
 
 

@@ -14,7 +14,7 @@ def test_boundary_mass_block_is_rigid_body_mass_matrix(coarse_model, coarse_supe
         coarse_superelement.rigid_body_mass_matrix(), M6, rtol=1e-9, atol=1e-9 * np.abs(M6).max()
     )
     # and it equals the mass matrix of the model's mass properties (docs/theory.md,
-    # section "Kinematics and dynamics")
+    # sections 2-3)
     np.testing.assert_allclose(
         coarse_model.mass_properties().mass_matrix(), M6, atol=1e-10 * np.abs(M6).max()
     )

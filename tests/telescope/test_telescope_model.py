@@ -13,7 +13,7 @@ from hexiso.errors import GeometryError, HexisoError, InputError
 from hexiso.telescope import CassegrainPrescription, default_design
 from hexiso.telescope.geometry import mesh_telescope
 
-# the note's payload (docs/theory.md, section "The reference payload") and the required tolerances
+# the note's payload (docs/theory.md, section 6) and the required tolerances
 REF_MASS, REF_I, REF_H = 14.233, np.array([0.19728, 0.19728, 0.20323]), 0.03592
 
 

@@ -1,8 +1,8 @@
 """The note's closed forms (Eqs. 3, 5-13), corrected, vectorised over designs.
 
 Every function broadcasts over its array arguments, so one call evaluates many designs.
-Assumptions (docs/theory.md, section "Closed forms and the corrections to the note"): the
-symmetric geometry of docs/theory.md, section "Geometry", with mirror pairing, the
+Assumptions (docs/theory.md, section 4): the
+symmetric geometry of docs/theory.md, section 1, with mirror pairing, the
 nominal pose, the centre of mass on the z axis at height ``h`` above the payload joint
 plane (positive away from the base), and a diagonal inertia about the centre of mass
 (I_xx, I_yy, I_zz). Angles are in rad.
@@ -50,7 +50,7 @@ TWO_PI = 2.0 * np.pi
 
 @dataclass(frozen=True)
 class GeometryTerms:
-    """The shorthands of docs/theory.md, section "Geometry", each broadcast over designs.
+    """The shorthands of docs/theory.md, section 1, each broadcast over designs.
 
     Attributes
     ----------
@@ -119,7 +119,7 @@ def stiffness_matrix(
 ) -> Array:
     """The stiffness matrix about O_P in closed form.
 
-    docs/theory.md, section "Closed forms and the corrections to the note".
+    docs/theory.md, section 4.
 
     Returns
     -------
@@ -212,8 +212,7 @@ def _tilt_pair(
 
     ``Lambda = (m/I) tilt + D^2`` with ``tilt = D^2 h^2 + 2 R_P H e h + R_P^2 H^2`` (the
     tilt stiffness about the centre of mass, per 3k/L^2) and ``P = R_P^2 R_B^2 s^2``;
-    omega^2 = 3k root / (2 m L^2) (docs/theory.md, section "Closed forms and the
-    corrections to the note", Eqs. 7-8).
+    omega^2 = 3k root / (2 m L^2) (docs/theory.md, section 4, Eqs. 7-8).
     """
     lam = mass_over_inertia * tilt + D2
     root = np.sqrt(np.maximum(lam * lam - 4.0 * mass_over_inertia * H2 * P, 0.0))
@@ -290,7 +289,7 @@ def omega2_per_stiffness(
 
     Notes
     -----
-    docs/theory.md, section "Closed forms and the corrections to the note" (note Eqs.
+    docs/theory.md, section 4 (note Eqs.
     5-8 corrected). In each coupled pair the low mode is the translational one when
     K_xx/m < K_tilt,c/I, K_tilt,c being the tilt stiffness about the centre of mass (for
     a 2x2 symmetric eigenproblem the lower eigenvector leans on the smaller diagonal
@@ -377,7 +376,7 @@ def decoupled_frequencies(
 ) -> dict[str, Array]:
     """The six frequencies at h = h* (decoupled pairs), Hz.
 
-    docs/theory.md, section "Closed forms and the corrections to the note".
+    docs/theory.md, section 4.
 
     Returns ``z``, ``rz``, ``x`` = ``y`` (omega_x^2 = 3k D^2/(m L^2)), ``rx`` (I = I_xx)
     and ``ry`` (I = I_yy) with omega_tilt^2 = 3k H^2 R_P^2 R_B^2 s^2/(I D^2 L^2).
@@ -435,7 +434,7 @@ def full_isotropy_requirements(
 ) -> FullIsotropy:
     """The conditions of note Eq. 9, corrected.
 
-    docs/theory.md, section "Closed forms and the corrections to the note".
+    docs/theory.md, section 4.
 
     Full isotropy needs D^2 = 2 H^2, h = h* and I_zz = 4 I_xx = 2 m R_P^2 R_B^2 s^2/D^2.
     At beta = 60 deg (s^2 = 3/4, cos beta = 1/2) this is the note's Eq. 9,
@@ -530,8 +529,7 @@ def kappa_bound(Ixx: ArrayLike, Izz: ArrayLike) -> Array:
 
     At h = h*, (omega_z/omega_x)(omega_rz/omega_tilt) = sqrt(4 I/I_zz) whatever the
     geometry, hence ``kappa >= (4 I / I_zz)^(1/4)`` (or its inverse when 4 I < I_zz),
-    with I the tilt inertia about the centre of mass (docs/theory.md, section "Closed
-    forms and the corrections to the note").
+    with I the tilt inertia about the centre of mass (docs/theory.md, section 4).
     """
     c = 4.0 * np.asarray(Ixx, float) / np.asarray(Izz, float)
     return np.asarray(np.maximum(c, 1.0 / c) ** 0.25)

@@ -1,7 +1,7 @@
 """Frames and rigid-body kernels: the one place for skew, transport, rigid basis, mass.
 
 Every formula here is written once and vectorised over leading axes; the rest of the
-package calls these (docs/theory.md, section "Kinematics and dynamics", for the mass matrix and the
+package calls these (docs/theory.md, sections 2-3, for the mass matrix and the
 transport of a twist, of which the rigid-body basis of a surface is the translation rows).
 """
 
@@ -86,7 +86,7 @@ def rigid_body_basis(r: ArrayLike) -> Array:
 def rigid_mass_matrix(mass: ArrayLike, offset: ArrayLike, inertia: ArrayLike) -> Array:
     """The 6x6 mass matrix of a rigid body about a point.
 
-    See docs/theory.md, section "Kinematics and dynamics".
+    See docs/theory.md, sections 2-3.
 
     Parameters
     ----------
@@ -125,7 +125,7 @@ def mass_properties_from_matrix(
     ----------
     M6 : (6, 6) array_like
         M = [[m E3, -m skew(c)], [m skew(c), I_c + m skew(c)^T skew(c)]] about a point O
-        (docs/theory.md, section "Kinematics and dynamics").
+        (docs/theory.md, sections 2-3).
 
     Returns
     -------

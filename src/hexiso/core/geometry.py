@@ -1,6 +1,6 @@
 """Hexapod geometry: joints, the symmetric and cubic constructors, pose, struts, Jacobian.
 
-Frames (docs/theory.md, section "Conventions"): {B} is the base frame with origin O_B at
+Frames (docs/theory.md, section 0): {B} is the base frame with origin O_B at
 the centre of the base joint plane; {P} is the payload frame with origin O_P at the
 centre of the payload joint plane; z points from the base to the payload. At the nominal
 pose O_P is at (0, 0, H) in {B} and {P} is not rotated.
@@ -84,7 +84,7 @@ def rotation_matrix(gamma: float, beta: float, alpha: float) -> Array:
 class SymmetricParameters:
     """The five parameters of the note's symmetric 6-6 hexapod.
 
-    docs/theory.md, section "Geometry".
+    docs/theory.md, section 1.
 
     Attributes
     ----------
@@ -220,7 +220,7 @@ class Hexapod:
         base_pair_angle_deg: float,
         height: float,
     ) -> Hexapod:
-        """The note's symmetric 6-6 hexapod with mirror pairing (docs/theory.md, "Geometry").
+        """The note's symmetric 6-6 hexapod with mirror pairing (docs/theory.md, section 1).
 
         Parameters
         ----------
@@ -368,7 +368,7 @@ class Hexapod:
         """The Jacobian mapping the payload twist to strut elongation rates.
 
         Row i is ``[u_i^T, (r_i x u_i)^T]`` with ``r_i`` the vector from the reference
-        point to payload joint i, in {B} (docs/theory.md, section "Kinematics and dynamics").
+        point to payload joint i, in {B} (docs/theory.md, sections 2-3).
 
         Parameters
         ----------
@@ -408,7 +408,7 @@ def symmetric_joints(
     -------
     payload_joints, base_joints : (..., 6, 3) ndarray
         In {P} and {B} respectively, both at z = 0, m ((6, 3) for scalar arguments).
-        Joint order of :meth:`Hexapod.symmetric` (docs/theory.md, section "Geometry").
+        Joint order of :meth:`Hexapod.symmetric` (docs/theory.md, section 1).
     """
     rp, rb, ph, th = (
         np.asarray(a, float)[..., None] for a in (payload_radius, base_radius, phi, theta)
@@ -438,7 +438,7 @@ def strut_jacobian(unit_vectors: ArrayLike, arms: ArrayLike) -> Array:
     -------
     (..., 6, 6) ndarray
         Translational columns dimensionless, rotational ones in m/rad (docs/theory.md,
-        section "Kinematics and dynamics").
+        sections 2-3).
     """
     u = np.asarray(unit_vectors, float)
     return np.concatenate([u, np.cross(np.asarray(arms, float), u)], axis=-1)

@@ -103,7 +103,7 @@ class RigidPayload:
     ) -> Array:
         """The 6x6 mass matrix about a point, in {B} axes.
 
-        See docs/theory.md, section "Kinematics and dynamics".
+        See docs/theory.md, sections 2-3.
 
         Parameters
         ----------

@@ -1,10 +1,9 @@
 """Design optimisation: the dynamic-isotropy objective, design problems and a global solver.
 
-The objective (note Eqs. 4 and 14; docs/theory.md, section "Closed forms and the
-corrections to the note") is the isotropy index ``kappa = f_max / f_min`` over all six
-modes or over a subset of them. With equal struts it does not depend on the strut
-stiffness k, so a problem is solved in two steps: the geometry minimises kappa, then k
-places the spectrum in the frequency band (note section IV.C: 1 to 3 Hz).
+The objective (note Eqs. 4 and 14; docs/theory.md, section 4) is the isotropy index
+``kappa = f_max / f_min`` over all six modes or over a subset of them. With equal struts
+it does not depend on the strut stiffness k, so a problem is solved in two steps: the
+geometry minimises kappa, then k places the spectrum in the frequency band (note section IV.C: 1 to 3 Hz).
 
 Modules:
 

@@ -5,8 +5,7 @@ all six modes or over a subset of them. With equal struts it does not depend on 
 strut stiffness k. :func:`expand` turns the solver's reduced variables into full designs
 (the equalities of the problem eliminated exactly) and :func:`evaluate` gives their
 kappa: the closed forms of :mod:`hexiso.core.closed_form` where they hold, else the
-generalised eigenvalues of (J^T J, M) (docs/theory.md, section "Kinematics and
-dynamics"), batched.
+generalised eigenvalues of (J^T J, M) (docs/theory.md, sections 2-3), batched.
 """
 
 from __future__ import annotations
@@ -105,7 +104,7 @@ def numerical_omega2(
     """Squared frequencies per unit strut stiffness of any geometry, batched.
 
     The generalised eigenvalues of (J^T J, M) (note Eq. 4 without inverting J,
-    docs/theory.md, section "Kinematics and dynamics"): ``A = L^-1 J^T J L^-T`` with
+    docs/theory.md, sections 2-3): ``A = L^-1 J^T J L^-T`` with
     ``M = L L^T`` (Cholesky), then ``numpy.linalg.eigvalsh`` (or ``eigh``) on the stacked
     6x6 matrices. J is :func:`hexiso.core.geometry.nominal_jacobian`.
 
@@ -254,8 +253,7 @@ def _decoupling_cos_beta(problem: DesignProblem, v: Mapping[str, Array]) -> Arra
 
     nan where no beta solves it. With rotational isotropy H = a D (a = sqrt(2 I_yy/I_zz))
     and h = h* reads (R_P - R_B cos(beta))/D = -h/(a R_P): a quadratic in cos(beta);
-    otherwise h = h* is linear in cos(beta) (docs/theory.md, section "Closed forms and
-    the corrections to the note").
+    otherwise h = h* is linear in cos(beta) (docs/theory.md, section 4).
     """
     rp, rb = v["payload_radius"], v["base_radius"]
     h = problem.payload.com_height + v["payload_offset"]

@@ -6,7 +6,7 @@ isotropy H = H*, decoupling h = h*: each one makes a variable a function of the 
 see :meth:`DesignProblem.plan`), inequality constraints (the bounds of every variable,
 derived ones included; |theta - phi| >= a margin, i.e. theta != phi) and a band.
 Construction validates it (physical ranges, the band against the kappa bound of
-docs/theory.md, section "Closed forms and the corrections to the note").
+docs/theory.md, section 4).
 
 References
 ----------
@@ -391,8 +391,7 @@ def _check_band(p: DesignProblem) -> None:
                 + (
                     "(kappa = sqrt(4 I_yy/I_zz) under rotational isotropy)"
                     if p.rotational_isotropy
-                    else '(4 I/I_zz)^(1/4) (docs/theory.md, section "Closed forms and the '
-                    'corrections to the note")'
+                    else "(4 I/I_zz)^(1/4) (docs/theory.md, section 4)"
                 ),
             )
 
@@ -439,8 +438,7 @@ def symmetric_kappa_bound(payload: RigidPayload) -> float:
 
     (omega_z omega_rz) / (omega_lo omega_hi) = sqrt(4 I/I_zz) holds for every CoM height
     (the product of a coupled pair does not depend on h), so kappa >= (4 I/I_zz)^(1/4)
-    for all symmetric designs, I being I_xx or I_yy (docs/theory.md, section "Closed
-    forms and the corrections to the note"). Dimensionless.
+    for all symmetric designs, I being I_xx or I_yy (docs/theory.md, section 4). Dimensionless.
     """
     ixx, iyy, izz = (float(x) for x in np.diag(payload.inertia))
     return float(max(cf.kappa_bound(ixx, izz), cf.kappa_bound(iyy, izz)))

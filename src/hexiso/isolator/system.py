@@ -74,7 +74,7 @@ class IsolationSystem:
     ) -> Array:
         """K = J^T diag(k_i) J about a point (note Appendix).
 
-        See docs/theory.md, section "Kinematics and dynamics".
+        See docs/theory.md, sections 2-3.
 
         Parameters
         ----------

@@ -8,7 +8,7 @@ hard-mounted ("no isolator"), and solved by :func:`hexiso.response.transmissibil
 The outputs are the image motion on the detector, ``L_img`` (note Eq. 19) applied to
 the rigid-body fits (note Eqs. 16-18) of the M1 and M2 reflecting faces and of the
 detector, each a linear function of the superelement's coordinates (docs/theory.md,
-section "Kinematics and dynamics"). So the whole line-of-sight computation is a modal
+sections 2-3). So the whole line-of-sight computation is a modal
 sum: no solve on the full FE model per frequency.
 """
 

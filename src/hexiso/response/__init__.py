@@ -2,7 +2,7 @@
 
 The model is a :class:`~hexiso.structure.coupled.CoupledModel`: a payload superelement
 (the flexible telescope, or a rigid payload with no modes) on six struts over a moving
-rigid base, or hard-mounted on it (docs/theory.md, section "Kinematics and dynamics").
+rigid base, or hard-mounted on it (docs/theory.md, sections 2-3).
 This package solves it:
 
 - :mod:`hexiso.response.grid`: frequency grids and the intervals of a mask on them;

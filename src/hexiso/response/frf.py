@@ -4,7 +4,7 @@ A :class:`FrequencyResponse` is a matrix H(f) with named inputs and outputs (lik
 python-control's ``FrequencyResponseData``); every solve of the package returns one
 (:func:`hexiso.response.solve.transmissibility`). The summaries report the resonance
 peak, the isolation frequency and the attenuation of each curve (docs/theory.md,
-section "Kinematics and dynamics").
+sections 2-3).
 """
 
 from __future__ import annotations

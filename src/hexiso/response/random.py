@@ -2,7 +2,7 @@
 
 For uncorrelated inputs of PSD ``S_u,j`` the output PSD is
 ``S_y,i(f) = sum_j |H_ij(f)|^2 S_u,j(f)`` and the RMS its integral (trapezoid rule on
-the grid) (docs/theory.md, section "Kinematics and dynamics").
+the grid) (docs/theory.md, sections 2-3).
 """
 
 from __future__ import annotations

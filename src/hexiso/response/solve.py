@@ -1,9 +1,9 @@
 """The one frequency solve of a :class:`~hexiso.structure.coupled.CoupledModel`.
 
 Isolated model, base motion: ``(-omega^2 M + i omega C + K + J^T Z J) x = J^T Z J_B x_B``
-and ``y = R x``, so ``T = R D^-1 J^T Z J_B`` (docs/theory.md, section "Kinematics and
-dynamics"). It is the same ratio for displacement, velocity and acceleration. Two ways
-to solve it, chosen by the model's structure:
+and ``y = R x``, so ``T = R D^-1 J^T Z J_B`` (docs/theory.md, sections 2-3). It is the
+same ratio for displacement, velocity and acceleration. Two ways to solve it, chosen by
+the model's structure:
 
 - **Schur complement** for a Craig-Bampton payload with modes (unit modal mass,
   diagonal modal stiffness and damping, coupled to the boundary through the mass only,

@@ -1,8 +1,8 @@
 """State-space form of a coupled model: base acceleration in, outputs out.
 
 States ``[y, y', w]`` with ``y = x - T0 x_B`` the motion relative to the rigid transport
-of the base and ``w`` the strut internal states (docs/theory.md, section "Kinematics and
-dynamics"). Since ``J T0 = J_B`` the strut elongation is ``J y`` and
+of the base and ``w`` the strut internal states (docs/theory.md, sections 2-3). Since
+``J T0 = J_B`` the strut elongation is ``J y`` and
 
     M y'' + C y' + K y + J^T f = -M T0 a_B,
     f = K_0 J y + C_0 J y' + C_w w,   w' = A_w w + B_w J y.

@@ -1,7 +1,7 @@
 """The coupled model: a payload superelement on an isolator, or hard-mounted on the base.
 
 One data object for every structure that a moving rigid base drives (docs/theory.md,
-section "Kinematics and dynamics"). The payload is a :class:`Superelement`: ``n``
+sections 2-3). The payload is a :class:`Superelement`: ``n``
 generalised coordinates ``x``, the six boundary DOF (the twist of O_P) first, then the
 fixed-interface modes (none for a rigid payload, :meth:`Superelement.from_rigid`).
 Everything is expressed in {B} axes at the nominal pose, DOF order

@@ -1,7 +1,7 @@
 """Acceptance checks of the telescope FE model against the payload it stands for.
 
 The FE telescope replaces the rigid payload of the isolator design, so its mass
-properties must match that payload's (docs/theory.md, section "The reference payload")
+properties must match that payload's (docs/theory.md, section 6)
 and its structure must be stiff enough to be seen as rigid by the isolator: a first
 clamped-interface mode in a band well above the isolator's modes, and six free-free
 rigid-body modes near 0 Hz. :func:`acceptance_checks` makes these checks once for the

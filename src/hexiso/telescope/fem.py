@@ -43,7 +43,7 @@ def rigid_body_matrix(points: ArrayLike, reference: ArrayLike = (0.0, 0.0, 0.0))
     -------
     (3n, 6) ndarray
         Rows ``3i..3i+2`` are A_i = [E3, -skew(p_i - reference)] (docs/theory.md,
-        section "Kinematics and dynamics"),
+        sections 2-3),
         columns x, y, z (m), rx, ry, rz (rad).
     """
     r = np.asarray(points, dtype=float) - np.asarray(reference, dtype=float)

@@ -78,7 +78,7 @@ class MassProperties:
     def mass_matrix(self) -> NDArray[np.float64]:
         """(6, 6) rigid-body mass matrix about O_P, kg, kg m, kg m^2.
 
-        See docs/theory.md, section "Kinematics and dynamics".
+        See docs/theory.md, sections 2-3.
         """
         return rigid_mass_matrix(self.mass, self.center_of_mass, self.inertia)
 
