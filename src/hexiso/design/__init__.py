@@ -3,7 +3,8 @@
 The objective (note Eqs. 4 and 14; docs/theory.md, section 4) is the isotropy index
 ``kappa = f_max / f_min`` over all six modes or over a subset of them. With equal struts
 it does not depend on the strut stiffness k, so a problem is solved in two steps: the
-geometry minimises kappa, then k places the spectrum in the frequency band (note section IV.C: 1 to 3 Hz).
+geometry minimises kappa, then k places the spectrum in the frequency band (note section
+IV.C: 1 to 3 Hz).
 
 Modules:
 
