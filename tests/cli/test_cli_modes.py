@@ -129,3 +129,17 @@ def test_args_check_positive_and_progress(capsys):
     err = capsys.readouterr().err
     assert "hidden" not in err
     assert re.fullmatch(r"  \[ +\d+\.\d s\] meshing\n", err)
+
+
+def test_modes_json_reports_overdamped_modes(examples_dir, tmp_path, capsys):
+    # Proportional damping c = 1e6 N s/m per strut on the cubic design: C = (c/k) K, so
+    # zeta_j = c omega_j / (2 k) = 4424.7 for the lowest mode (far above 1: overdamped).
+    text = (examples_dir / "cubic_hexapod.toml").read_text()
+    p = tmp_path / "damped.toml"
+    p.write_text(re.sub(r"(?m)^damping = .*$", "damping = 1e6", text))
+    assert main(["modes", str(p), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["overdamped"] == [True] * 6
+    assert out["damping_ratios"][0] == pytest.approx(1e6 * 2 * np.pi * 1.0 / (2 * 710.0), rel=2e-3)
+    assert main(["modes", str(examples_dir / "cubic_hexapod.toml"), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["overdamped"] == [False] * 6

@@ -178,3 +178,12 @@ def test_undamped_at_natural_frequency_exit_2(capsys, tmp_path):
     fz = model_from_design(load_design(f)).natural_frequencies_hz()[2]
     assert main(["frf", f, "--fmin", repr(float(fz)), "--fmax", "10", "--points", "2"]) == 2
     assert "natural frequenc" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("option", "value"), [("--fmax", "1e300"), ("--fmin", "1e-9")])
+def test_frequency_options_are_bounded(capsys, tmp_path, option, value):
+    # 1e-6 to 1e5 Hz, as every frequency of a design file (docs/user-guide.md).
+    f = design(tmp_path, "[struts]\nstiffness = 710.0\ndamping = 5.0\n")
+    assert main(["frf", f, option, value, "--json"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"hexiso frf: error: {option} = ")

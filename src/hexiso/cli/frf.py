@@ -14,6 +14,7 @@ from hexiso.core.modal import DOF_NAMES
 from hexiso.errors import InputError
 from hexiso.io.config import load_design
 from hexiso.io.output import check_output_file, write_figure_atomic
+from hexiso.io.reader import FREQUENCY_RANGE_HZ
 from hexiso.io.response import parse_point, read_psd, read_response_settings
 from hexiso.response import (
     BasePSD,
@@ -41,8 +42,12 @@ def register(sub: Any) -> argparse.ArgumentParser:
     """Add the ``frf`` subcommand."""
     p = cmd.add_command(sub, "frf", run, help=_HELP, description=_DESCRIPTION)
     cmd.add_design_file(p)
-    p.add_argument("--fmin", type=float, default=None, help="lowest frequency, Hz (0.1)")
-    p.add_argument("--fmax", type=float, default=None, help="highest frequency, Hz (1000)")
+    p.add_argument(
+        "--fmin", type=float, default=None, help="lowest frequency, Hz (0.1; 1e-6 to 1e5)"
+    )
+    p.add_argument(
+        "--fmax", type=float, default=None, help="highest frequency, Hz (1000; 1e-6 to 1e5)"
+    )
     cmd.add_points(p, help="log-spaced frequencies (1000; at most 100000: 576 B each)")
     p.add_argument(
         "--input",
@@ -118,6 +123,10 @@ def _grid(args: argparse.Namespace, settings: Any) -> Any:
     """The frequency grid of the options or of [response], Hz (errors name the option)."""
     fmin = settings.fmin_hz if args.fmin is None else args.fmin
     fmax = settings.fmax_hz if args.fmax is None else args.fmax
+    lo, hi = FREQUENCY_RANGE_HZ
+    for option, value in (("--fmin", args.fmin), ("--fmax", args.fmax)):
+        if value is not None and not lo <= value <= hi:
+            raise InputError(option, value, f"a frequency from {lo:g} to {hi:g} Hz")
     if args.points is not None:
         cmd.check_int_range("--points", args.points, 2, cmd.MAX_POINTS)
     points = settings.points if args.points is None else args.points

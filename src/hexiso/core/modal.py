@@ -94,6 +94,7 @@ class Modes:
             "damping_ratios": self.damping_ratios.tolist(),
             "damped_frequencies_hz": self.damped_frequencies_hz.tolist(),
             "coupling": self.coupling.tolist(),
+            "overdamped": self.overdamped.tolist(),
         }
 
 
