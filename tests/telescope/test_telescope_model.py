@@ -145,6 +145,7 @@ def test_command_json(capsys, tmp_path):
         "center_of_mass",
         "inertia",
         "interface_height",
+        "com_height_above_interface",
         "clamped_modes_hz",
         "free_modes_hz",
         "mode_parts",
@@ -154,7 +155,10 @@ def test_command_json(capsys, tmp_path):
     assert code == 0, out["checks"]
     assert len(out["clamped_modes_hz"]) == 4 and len(out["free_modes_hz"]) == 10
     assert np.asarray(out["inertia"]).shape == (3, 3)
-    assert math.isclose(out["interface_height"], out["center_of_mass"][2])
+    # The interface plane is the origin plane of {P}: z = 0 on the mesh; the CoM height
+    # above it is a key of its own.
+    assert abs(out["interface_height"]) < 1e-12
+    assert math.isclose(out["com_height_above_interface"], out["center_of_mass"][2])
 
 
 def test_command_bad_input(tmp_path):

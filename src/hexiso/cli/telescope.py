@@ -77,7 +77,8 @@ def _summary(
         "mass": mp.mass,
         "center_of_mass": mp.center_of_mass.tolist(),
         "inertia": mp.inertia.tolist(),
-        "interface_height": float(mp.center_of_mass[2]),
+        "interface_height": model.interface_height,
+        "com_height_above_interface": float(mp.center_of_mass[2]) - model.interface_height,
         "reference": {
             "mass": ref.mass,
             "inertia": [float(x) for x in np.diag(ref.inertia)],

@@ -173,6 +173,16 @@ class TelescopeModel:
         M6 = Phi.T @ (self.M @ Phi)
         return np.asarray(0.5 * (M6 + M6.T))
 
+    @property
+    def interface_height(self) -> float:
+        """z of the interface plane in the model frame {P}, m (the mean z of its vertices).
+
+        The interface plane (the bottom face of the support ring) is the frame's origin
+        plane by construction, so this is 0 up to round-off; it is measured on the mesh.
+        """
+        tri = self.mesh.surfaces["interface"]
+        return float(np.mean(self.mesh.nodes[np.unique(tri), 2]))
+
     def mass_properties(self) -> MassProperties:
         """Mass, CoM (in {P}) and inertia about the CoM from the FE model."""
         m, c, I = frames.mass_properties_from_matrix(self.rigid_body_mass_matrix())
