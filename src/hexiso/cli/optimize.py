@@ -130,6 +130,7 @@ def format_result(r: DesignResult) -> str:
     ]
     if r.flat_directions:
         parts.append("flat directions: " + "; ".join(r.flat_directions))
+    parts.append(r.optimal_set.sentence())
     parts += [
         "",
         format_table(

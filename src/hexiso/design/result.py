@@ -18,6 +18,7 @@ from hexiso.core import closed_form as cf
 from hexiso.core.geometry import Hexapod
 from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import SpringDamper
+from hexiso.design.optset import OptimalSet
 from hexiso.design.problem import _PHI, _THETA, PARAMETERS, UNITS, DesignProblem
 from hexiso.isolator.model import Design
 
@@ -61,6 +62,9 @@ class DesignResult:
         Whether the band holds the spectrum (None without a band).
     flat_directions : tuple of str
         Directions along which kappa does not change: the optimum is not unique there.
+    optimal_set : OptimalSet
+        The set of designs that reach the optimum kappa: dimension, ranges, two members
+        (:func:`hexiso.design.optset.optimal_set`).
     evaluations : int
         Objective evaluations of the search (sample + refinement).
     certificate_evaluations : int
@@ -70,6 +74,8 @@ class DesignResult:
         Best kappa of the independent dense sample.
     certificate_gap : float
         certificate_kappa - kappa_search: >= 0 means no sampled point beats the optimum.
+    optimal_set_evaluations : int
+        Objective evaluations of the optimal-set analysis (included in ``seconds``).
     notes : tuple of str
     """
 
@@ -90,11 +96,13 @@ class DesignResult:
     constraints: list[dict[str, Any]]
     band_fits: bool | None
     flat_directions: tuple[str, ...]
+    optimal_set: OptimalSet
     evaluations: int
     certificate_evaluations: int
     seconds: float
     certificate_kappa: float
     certificate_gap: float
+    optimal_set_evaluations: int = 0
     notes: tuple[str, ...] = ()
 
     @property
@@ -141,6 +149,8 @@ class DesignResult:
             "constraints": self.constraints,
             "band_fits": self.band_fits,
             "flat_directions": list(self.flat_directions),
+            "optimal_set": self.optimal_set.as_dict(),
+            "optimal_set_evaluations": self.optimal_set_evaluations,
             "eliminated": plan.derived,
             "search_variables": list(plan.reduced),
             "evaluations": self.evaluations,

@@ -26,6 +26,7 @@ from hexiso.core.geometry import Hexapod, symmetric_joints
 from hexiso.core.modal import DOF_NAMES
 from hexiso.core.payload import RigidPayload
 from hexiso.design.objective import evaluate, expand, numerical_kappa
+from hexiso.design.optset import OptimalSet, optimal_set
 from hexiso.design.presets import band_stiffness
 from hexiso.design.problem import (
     _FLAT_ANGLES,
@@ -99,8 +100,10 @@ def optimize(problem: DesignProblem, *, refine_starts: int = 6) -> DesignResult:
     else:
         U_best, f_best_val, evals = _search(problem, lo, hi, refine_starts)
         cert, cert_evals = _certificate(problem, lo, hi)
+    oset, set_evals = optimal_set(problem, lo, hi, U_best, f_best_val)
     seconds = time.perf_counter() - t0
-    return _finish(problem, lo + U_best * (hi - lo), f_best_val, evals, cert_evals, seconds, cert)
+    x_best = lo + U_best * (hi - lo)
+    return _finish(problem, x_best, f_best_val, (evals, cert_evals, set_evals), seconds, cert, oset)
 
 
 def _search(
@@ -201,12 +204,16 @@ def _finish(
     problem: DesignProblem,
     x: Array,
     kappa_search: float,
-    evals: int,
-    cert_evals: int,
+    evaluations: tuple[int, int, int],
     seconds: float,
     cert: float,
+    oset: OptimalSet,
 ) -> DesignResult:
-    """The result at the optimum ``x`` (reduced variables): k by the band rule, modes."""
+    """The result at the optimum ``x`` (reduced variables): k by the band rule, modes.
+
+    ``evaluations``: of the search, the certificate and the optimal-set analysis.
+    """
+    evals, cert_evals, set_evals = evaluations
     vals, viol = expand(problem, x[None, :])
     design = {k: float(vals[k][0]) for k in PARAMETERS}
     payload = problem.payload.shifted(design["payload_offset"])
@@ -247,11 +254,13 @@ def _finish(
         constraints=constraint_report(problem, design, f, hstar, h),
         band_fits=band_fits,
         flat_directions=tuple(flat),
+        optimal_set=oset,
         evaluations=evals,
         certificate_evaluations=cert_evals,
         seconds=seconds,
         certificate_kappa=cert,
         certificate_gap=cert - kappa_search,
+        optimal_set_evaluations=set_evals,
         notes=tuple(notes),
     )
 
