@@ -321,6 +321,8 @@ def _text(r: OptimisationResult, disagree: list[tuple[str, float]]) -> list[str]
         f"at O_P. The note's own Table 1 DI design, with this payload, is not decoupled "
         f"(h - h* = {math.nan if h_t1 is None else h_t1:+.4f} m) and couples translation and "
         f"rotation by up to {c_t1:.3f} m/rad.",
+        "**The optima are families, not points.** "
+        + " ".join(f"{n}: {o.optimal_set.sentence()}." for n, o in r.optima.items()),
     ]
 
 
