@@ -211,7 +211,12 @@ def _dimension(
 
 
 def _cloud(
-    obj: _Objective, u_best: Array, reach: Callable[[float], bool], *, n: int = 1024, starts: int = 12
+    obj: _Objective,
+    u_best: Array,
+    reach: Callable[[float], bool],
+    *,
+    n: int = 1024,
+    starts: int = 12,
 ) -> list[Array]:
     """Polished points of the set from the best spread-out points of a Sobol sample."""
     from scipy.stats import qmc
