@@ -67,6 +67,10 @@ def test_optimize_json_and_out(tmp_path, capsys):
     }
     assert all("residual" in c for c in d["constraints"])
     assert d["flat_directions"] == []
+    # the optimum is a family: a surface in (R_B, phi, H) (docs/optimization.md)
+    assert d["optimal_set"]["dimension"] == 2
+    assert set(d["optimal_set"]["ranges"]) >= {"base_radius", "payload_pair_angle_deg", "height"}
+    assert len(d["optimal_set"]["members"]) == 2
     # the written design loads back and has the reported frequencies
     df = load_design(tmp_path / "optimum.toml")
     m = df.system().modes()
@@ -78,6 +82,7 @@ def test_optimize_di_text(capsys):
     assert main(["optimize", "examples/note_di.toml", "--problem", "note-di"]) == 0
     out = capsys.readouterr().out
     assert "flat directions: payload_pair_angle_deg + base_pair_angle_deg" in out
+    assert "optimal set: dimension 2; base_radius, payload_pair_angle_deg free" in out
     assert "[hexapod]" in out  # the printed design is a design file
 
 

@@ -222,6 +222,8 @@ def _cloud(
     from scipy.stats import qmc
 
     d = u_best.size
+    if d == 0:
+        return []
     U = np.asarray(qmc.Sobol(d, scramble=True, seed=20261).random(n))
     f = obj.batch(U)
     good = np.flatnonzero(np.isfinite(f))
