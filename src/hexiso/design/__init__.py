@@ -16,6 +16,8 @@ Modules:
   and the band rule :func:`band_stiffness`.
 - :mod:`hexiso.design.solver` and :mod:`hexiso.design.result`: :func:`optimize` and
   :class:`DesignResult` (certificate, constraint report, flat directions).
+- :mod:`hexiso.design.optset`: :class:`OptimalSet`, :func:`optimal_set`: the set of
+  designs reaching the optimum (dimension, ranges, two far-apart members).
 - :mod:`hexiso.design.maps`, :mod:`hexiso.design.plots`: kappa maps of a design plane.
 
 Reading a problem from a design file's ``[design]`` section is in
@@ -35,6 +37,7 @@ from hexiso.design.objective import (
     numerical_kappa,
     numerical_omega2,
 )
+from hexiso.design.optset import OptimalSet, optimal_set
 from hexiso.design.presets import (
     PRESETS,
     band_stiffness,
@@ -69,6 +72,7 @@ __all__ = [
     "Bound",
     "DesignProblem",
     "DesignResult",
+    "OptimalSet",
     "Plan",
     "band_stiffness",
     "band_stiffnesses",
@@ -79,6 +83,7 @@ __all__ = [
     "fixed_values",
     "numerical_kappa",
     "numerical_omega2",
+    "optimal_set",
     "optimize",
     "preset",
 ]
