@@ -280,3 +280,18 @@ def test_html_renders_in_headless_chromium(cli_report: Path, tmp_path: Path) -> 
     for alt, w, h, shown in images:
         assert int(w) > 100 and int(h) > 100, f"figure {alt} did not load"
         assert int(shown) > 100, f"figure {alt} is not displayed"
+
+
+def test_values_that_round_to_zero_print_without_sign() -> None:
+    from hexiso.report.document import format_value, noise_to_zero
+
+    assert format_value("{:.3f}", -1e-4) == "0.000"
+    assert format_value("{:8.3f}", -1e-4) == "   0.000"  # the field keeps its width
+    assert format_value("{:.3f}", -0.5) == "-0.500"
+    assert format_value("{:9.4g}", -0.0) == "        0"
+    A = noise_to_zero([[1.0, -1e-12], [3e-10, -2.0]])  # below 1e-10 of the largest: 0
+    assert A.tolist() == [[1.0, 0.0], [3e-10, -2.0]]
+    from hexiso.report.document import Table
+
+    t = Table("t", "T", ("a", "b", "c"), (("-0.0000", "-0.5", 1.0),), "-")
+    assert t.rows == (("0.0000", "-0.5", 1.0),)

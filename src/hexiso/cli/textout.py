@@ -5,10 +5,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-import numpy as np
-
 from hexiso.core.modal import DOF_NAMES
 from hexiso.io.writers import to_json
+from hexiso.report.document import format_value, noise_to_zero
 
 __all__ = ["format_dof_matrix", "format_matrix", "format_mode_matrix", "format_table", "to_json"]
 
@@ -46,10 +45,8 @@ def format_matrix(
     title: str = "",
 ) -> str:
     """A labelled matrix as text."""
-    arr = np.asarray(A, dtype=float)
-    scale = float(np.max(np.abs(arr))) if arr.size else 0.0
-    arr = np.where(np.abs(arr) <= 1e-10 * scale, 0.0, arr)  # round-off noise prints as 0
-    rows = [[row_labels[i], *(fmt.format(v) for v in arr[i])] for i in range(arr.shape[0])]
+    arr = noise_to_zero(A)  # round-off noise prints as 0, and no -0.000
+    rows = [[row_labels[i], *(format_value(fmt, v) for v in arr[i])] for i in range(arr.shape[0])]
     return format_table(["", *col_labels], rows, title=title)
 
 

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from hexiso.io.study import StudyInputs, is_reference_payload
-from hexiso.report.document import ExtraFile, Presentation, Table
+from hexiso.report.document import ExtraFile, Presentation, Table, format_value, noise_to_zero
 from hexiso.study.steps.transmissibility import DOF
 
 __all__ = [
@@ -72,10 +72,8 @@ def pct(a: float, b: float) -> str:
 
 def matrix_table(key: str, title: str, U: Any, source: str = "", note: str = "") -> Table:
     """A (6, n) mode matrix (m and rad per unit modal coordinate) as a table."""
-    A = np.asarray(U, float)
-    scale = float(np.max(np.abs(A))) if A.size else 0.0
-    A = np.where(np.abs(A) <= 1e-10 * scale, 0.0, A)
-    rows = tuple((DOF[i], *(f"{v:.3f}" for v in A[i])) for i in range(A.shape[0]))
+    A = noise_to_zero(U)
+    rows = tuple((DOF[i], *(format_value("{:.3f}", v) for v in A[i])) for i in range(A.shape[0]))
     return Table(
         key,
         title,
