@@ -187,3 +187,11 @@ def test_frequency_options_are_bounded(capsys, tmp_path, option, value):
     assert main(["frf", f, option, value, "--json"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"hexiso frf: error: {option} = ")
+
+
+def test_plot_names_the_file_written(capsys, tmp_path):
+    f = design(tmp_path, "[struts]\nstiffness = 710.0\ndamping = 5.0\n")
+    png = tmp_path / "t.png"
+    assert main(["frf", f, "--points", "20", "--plot", str(png)]) == 0
+    assert png.stat().st_size > 0
+    assert f"wrote {png}" in capsys.readouterr().err

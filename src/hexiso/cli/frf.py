@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -151,12 +152,14 @@ def _plots(
         else:
             fig, _ = plot_transmissibility(response, summary=summary)
         write_figure_atomic(fig, args.plot, dpi=120, fmt="png")
+        print(f"wrote {args.plot}", file=sys.stderr)
     if args.rms_plot:
         assert random is not None  # checked before the work
         from hexiso.response.plots import plot_cumulative_rms
 
         fig, _ = plot_cumulative_rms(random)
         write_figure_atomic(fig, args.rms_plot, dpi=120, fmt="png")
+        print(f"wrote {args.rms_plot}", file=sys.stderr)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -195,6 +196,8 @@ def _write(out_dir: Path, los: Any, analysis: Any, se: Any, result: dict[str, An
     fig = plot_los_panels(los, annotate=_annotations(analysis, se))
     write_figure_atomic(fig, out_dir / _OUT_FILES[0], dpi=110, fmt="png")
     write_text_atomic(out_dir / _OUT_FILES[1], to_json(result))
+    for name in _OUT_FILES:
+        print(f"wrote {out_dir / name}", file=sys.stderr)
 
 
 def _text(analysis: Any, los: Any, random: Any, settings: Any, result: dict[str, Any]) -> str:
