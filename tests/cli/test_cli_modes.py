@@ -143,3 +143,17 @@ def test_modes_json_reports_overdamped_modes(examples_dir, tmp_path, capsys):
     assert out["damping_ratios"][0] == pytest.approx(1e6 * 2 * np.pi * 1.0 / (2 * 710.0), rel=2e-3)
     assert main(["modes", str(examples_dir / "cubic_hexapod.toml"), "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["overdamped"] == [False] * 6
+
+
+def test_modes_energy_split_and_coupled_modes(examples_dir, capsys):
+    # By the symmetry of the note's designs z and rz are uncoupled (docs/theory.md,
+    # section 4): pure modes; the two lateral pairs mix a translation and a tilt.
+    assert main(["modes", str(examples_dir / "note_ldi.toml"), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    shares = np.array(out["energy_shares"])
+    np.testing.assert_allclose(shares.sum(axis=1), 1.0, rtol=1e-12)
+    assert out["coupled"] == [True, True, False, True, True, False]
+    np.testing.assert_allclose(1 - shares.max(axis=1)[[2, 5]], 0.0, atol=1e-12)
+    assert main(["modes", str(examples_dir / "note_ldi.toml")]) == 0
+    text = capsys.readouterr().out
+    assert re.search(r"\bz 100 %\s+pure\b", text) and "coupled" in text

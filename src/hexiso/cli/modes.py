@@ -51,18 +51,25 @@ def format_modes_report(r: ModesReport) -> str:
             f"{m.damping_ratios[i]:.4f}",
             m.dominant_dof[i],
             f"{m.coupling[i]:.3f}",
+            ", ".join(
+                f"{d} {100 * e:.0f} %"
+                for k, (d, e) in enumerate(m.energy_split(i))
+                if k == 0 or e >= 0.005
+            ),
+            "coupled" if m.is_coupled[i] else "pure",
         ]
         if has_cf:
             assert r.closed_form_hz is not None
             row.append(f"{r.closed_form_hz[i]:.4f}")
         rows.append(row)
-    headers = ["mode", "f (Hz)", "f_d (Hz)", "zeta", "dominant", "coupling"]
+    headers = ["mode", "f (Hz)", "f_d (Hz)", "zeta", "dominant", "coupling", "energy", "kind"]
     if has_cf:
         headers.append("Eqs.5-8 (Hz)")
     parts = [
         format_table(headers, rows, title="Natural frequencies (about O_P, nominal pose)"),
         "",
-        "coupling: share of the modal kinetic energy outside the dominant DOF (0 = pure).",
+        "coupling: share of the modal kinetic energy outside the dominant DOF (0 = pure);",
+        "energy: the two DOF with most of it; a mode is coupled when no DOF holds 90 %.",
         f"kappa = f_max/f_min = {m.kappa:.4f}",
     ]
     if r.compliance_center_height is not None:

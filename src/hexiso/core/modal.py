@@ -13,6 +13,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import scipy.linalg
@@ -60,6 +61,9 @@ class Modes:
         Per mode, the fraction of the diagonal modal kinetic energy
         ``M_jj phi_j^2 / sum_k M_kk phi_k^2`` that lies outside the dominant DOF:
         0 for a pure single-DOF mode, dimensionless.
+    energy_shares : (n, n) ndarray
+        Column j: the shares ``M_kk phi_kj^2 / sum_i M_ii phi_ij^2`` of mode j's diagonal
+        modal kinetic energy in each DOF k (each column sums to 1), dimensionless.
     """
 
     frequencies_hz: Array
@@ -69,6 +73,25 @@ class Modes:
     damped_frequencies_hz: Array
     dominant_dof: tuple[str, ...]
     coupling: Array
+    energy_shares: Array
+
+    #: A mode is called pure when one DOF holds at least this share of its energy.
+    PURE_SHARE: ClassVar[float] = 0.9
+
+    @property
+    def is_coupled(self) -> NDArray[np.bool_]:
+        """Per mode, whether no DOF holds :attr:`PURE_SHARE` (90 %) of its energy."""
+        return np.asarray(np.max(self.energy_shares, axis=0) < self.PURE_SHARE)
+
+    def energy_split(self, j: int, count: int = 2) -> list[tuple[str, float]]:
+        """The ``count`` DOF holding most of mode j's energy, with their shares (0-1)."""
+        names = (
+            DOF_NAMES
+            if self.energy_shares.shape[0] == 6
+            else tuple(f"q{i + 1}" for i in range(self.energy_shares.shape[0]))
+        )
+        order = np.argsort(self.energy_shares[:, j])[::-1][:count]
+        return [(names[k], float(self.energy_shares[k, j])) for k in order]
 
     @property
     def omega(self) -> Array:
@@ -95,6 +118,8 @@ class Modes:
             "damped_frequencies_hz": self.damped_frequencies_hz.tolist(),
             "coupling": self.coupling.tolist(),
             "overdamped": self.overdamped.tolist(),
+            "energy_shares": self.energy_shares.T.tolist(),
+            "coupled": self.is_coupled.tolist(),
         }
 
 
@@ -219,7 +244,7 @@ def modes(K: ArrayLike, M: ArrayLike, C: ArrayLike | None = None) -> Modes:
         Cc = _check_damping(C, n)
         if np.any(Cc):
             zeta, fd = _damping(Kc, Mc, Cc, V, 2.0 * np.pi * freq)
-    return Modes(freq, V, eq15, zeta, fd, dominant, coupling)
+    return Modes(freq, V, eq15, zeta, fd, dominant, coupling, energy)
 
 
 def _check_damping(C: ArrayLike, n: int) -> Array:
