@@ -33,7 +33,11 @@ def register(sub: Any) -> argparse.ArgumentParser:
         "1000, and refused when the model's memory estimate exceeds 16 GiB)",
     )
     p.add_argument(
-        "--quick", action="store_true", help="coarse mesh, fewer frequencies (CI settings)"
+        "--quick",
+        action="store_true",
+        help="a smoke run: 100 mm telescope mesh (about 3,100 elements instead of 8,000), "
+        "300 frequencies instead of 1000, 41x41 design maps instead of 101x101, 6 telescope "
+        "modes tabulated; the steps take about a third of the default's time",
     )
     cmd.add_force(p, help="replace an existing DIR")
     cmd.add_json(p, help="print results.json on stdout (no progress)")
@@ -73,7 +77,13 @@ def run(args: argparse.Namespace) -> int:
 
 def _print_summary(report: Any, out: Path, seconds: float, seconds_write: float) -> None:
     """The terminal summary: where the report is, each step's time, the checks not met."""
-    print(f"hexiso study: report in {out}/ ({seconds:.1f} s)")
+    # The report's header states the steps' time (study.seconds): the same clock here,
+    # then the report writing and the whole run.
+    steps = report.study.seconds
+    print(
+        f"hexiso study: report in {out}/ (steps {steps:.1f} s, report {seconds_write:.1f} s, "
+        f"whole run {seconds:.1f} s)"
+    )
     print(f"  open {out / 'report.html'} (self-contained) or read {out / 'report.md'}")
     for step in report.steps:
         rec = step.record

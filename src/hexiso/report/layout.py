@@ -60,7 +60,7 @@ def _preamble(report: StudyReport) -> Paragraph:
     return Paragraph(
         f"hexiso {__version__}, run {study.started}, inputs: {src}"
         f"{' (quick settings)' if s.quick else ''}; telescope mesh "
-        f"{'default' if mesh is None else f'{mesh:g} mm'}; {study.seconds:.1f} s. "
+        f"{'default' if mesh is None else f'{mesh:g} mm'}; steps {study.seconds:.1f} s. "
         "SI units; DOF order x, y, z, rx, ry, rz; {B} base frame (origin O_B), "
         "{P} payload frame (origin O_P, centre of the payload joint plane). "
         "Every number is in `results.json`, every table in `tables/`, every figure in "
