@@ -8,9 +8,11 @@ import math
 import numpy as np
 import pytest
 
+# The note's reference payload (docs/theory.md, section 6).
+from note_problems import FIXED, H0, IXX, IZZ, PAYLOAD, M  # reference payload, note Table 1
+
 from hexiso.core import closed_form as cf
 from hexiso.core.geometry import Hexapod, symmetric_joints
-from hexiso.core.payload import RigidPayload
 from hexiso.design import (
     Band,
     Bound,
@@ -31,34 +33,7 @@ from hexiso.io.design import problem_from_file
 from hexiso.isolator.model import Design
 from hexiso.isolator.system import IsolationSystem
 
-# The note's reference payload (docs/theory.md, section 6).
-M, IXX, IZZ, H0 = 14.233, 0.19728, 0.20323, 0.03592
-PAYLOAD = RigidPayload(M, [0.0, 0.0, H0], [IXX, IXX, IZZ])
-FIXED = {
-    "payload_radius": 0.178,
-    "base_radius": 0.2,
-    "payload_pair_angle_deg": 0.0,
-    "base_pair_angle_deg": 120.0,
-    "height": 0.0951,
-    "stiffness": 546.4,
-    "payload_offset": 0.0,
-}  # note Table 1, local dynamic isotropy column
 BOUND = (4 * IXX / IZZ) ** 0.25  # docs/theory.md, section 4: kappa >= (4 I/I_zz)^(1/4)
-
-
-@pytest.fixture(scope="module")
-def ldi():
-    return optimize(preset("note-ldi", PAYLOAD, FIXED))
-
-
-@pytest.fixture(scope="module")
-def ldi_decoupled():
-    return optimize(preset("note-ldi", PAYLOAD, FIXED, decouple=True))
-
-
-@pytest.fixture(scope="module")
-def di():
-    return optimize(preset("note-di", PAYLOAD, FIXED))
 
 
 def _random_designs(n, seed=3):

@@ -6,41 +6,14 @@ import dataclasses
 
 import numpy as np
 import pytest
+from note_problems import FIXED, PAYLOAD  # the note's reference payload and Table 1 LDI design
 
 from hexiso.core.geometry import symmetric_joints
-from hexiso.core.payload import RigidPayload
 from hexiso.design import Bound, optimize, preset
 from hexiso.design.objective import numerical_kappa
 from hexiso.design.optset import TOL
 
-# The note's reference payload (docs/theory.md, section 6).
-PAYLOAD = RigidPayload(14.233, [0.0, 0.0, 0.03592], [0.19728, 0.19728, 0.20323])
-FIXED = {
-    "payload_radius": 0.178,
-    "base_radius": 0.2,
-    "payload_pair_angle_deg": 0.0,
-    "base_pair_angle_deg": 120.0,
-    "height": 0.0951,
-    "stiffness": 546.4,
-    "payload_offset": 0.0,
-}  # note Table 1, local dynamic isotropy column
-
 KEYS = ("payload_pair_angle_deg", "base_pair_angle_deg", "base_radius", "height")
-
-
-@pytest.fixture(scope="module")
-def ldi():
-    return optimize(preset("note-ldi", PAYLOAD, FIXED))
-
-
-@pytest.fixture(scope="module")
-def ldi_decoupled():
-    return optimize(preset("note-ldi", PAYLOAD, FIXED, decouple=True))
-
-
-@pytest.fixture(scope="module")
-def di():
-    return optimize(preset("note-di", PAYLOAD, FIXED))
 
 
 def _independent_kappa(result, member):
