@@ -47,14 +47,6 @@ def fast_report(fast_study, tmp_path_factory: pytest.TempPathFactory) -> Path:
     return write_report(fast_study, tmp_path_factory.mktemp("fast") / "rep")
 
 
-@pytest.fixture(scope="module")
-def cli_report(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """``hexiso study --quick`` end to end, telescope included."""
-    out = tmp_path_factory.mktemp("cli") / "hexiso-study"
-    assert main(["study", "--quick", "--out", str(out)]) == 0
-    return out
-
-
 def _failing_step(exc: BaseException) -> Step:
     class Broken:
         def savefig(self, *args: object, **kwargs: object) -> None:
@@ -239,22 +231,19 @@ def test_user_guide_study_example(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
     assert (tmp_path / "report" / "report.html").is_file()
 
 
-@pytest.mark.skipif(
+needs_chromium = pytest.mark.skipif(
     not CHROMIUM.exists(),
     reason="no /usr/bin/chromium (Debian: apt-get install -y chromium) to render report.html",
 )
-def test_html_renders_in_headless_chromium(cli_report: Path, tmp_path: Path) -> None:
-    page = (cli_report / "report.html").read_text()
-    probe = (
-        '<script>window.addEventListener("load", function () {'
-        'var o = document.createElement("pre"); o.id = "imgcheck"; var a = [];'
-        "for (const i of document.images) {"
-        'a.push(i.alt + ":" + i.naturalWidth + ":" + i.naturalHeight + ":" + i.offsetWidth);}'
-        'o.textContent = a.join("\\n"); document.body.appendChild(o);});</script>'
-    )
+
+
+def _render(report: Path, tmp_path: Path, probe: str, size: str) -> str:
+    """report.html with ``probe`` (a script that writes ``<pre id="probe">``) appended,
+    loaded in headless Chromium at window ``size``; the probe's text."""
+    page = (report / "report.html").read_text()
     html = tmp_path / "check.html"
     html.write_text(page.replace("</body>", probe + "</body>"))
-    shutil.copytree(cli_report, tmp_path / "copy")  # relative links resolve like the original
+    shutil.copytree(report, tmp_path / "copy")  # relative links resolve like the original
     cmd = [
         str(CHROMIUM),
         "--headless",
@@ -265,21 +254,60 @@ def test_html_renders_in_headless_chromium(cli_report: Path, tmp_path: Path) -> 
         "--disable-background-networking",
         "--disable-component-update",
         "--disable-sync",
+        "--hide-scrollbars",
         f"--user-data-dir={tmp_path / 'profile'}",
-        "--window-size=1200,900",
+        f"--window-size={size}",
         "--virtual-time-budget=10000",
         "--dump-dom",
         html.as_uri(),
     ]
     dom = subprocess.run(cmd, capture_output=True, text=True, timeout=120, check=True).stdout
-    m = re.search(r'<pre id="imgcheck">(.*?)</pre>', dom, re.S)
+    m = re.search(r'<pre id="probe">(.*?)</pre>', dom, re.S)
     assert m, "the page did not finish loading"
-    images = [ln.split(":") for ln in m.group(1).strip().splitlines()]
-    n_fig = len(re.findall(r"<figure", page))
+    return m.group(1).strip()
+
+
+def _probe(body: str) -> str:
+    """A script that, once the page has loaded, runs ``body`` (JS computing a string
+    ``out``) and shows ``out`` in ``<pre id="probe">``."""
+    return (
+        '<script>window.addEventListener("load", function () {var out = "";'
+        + body
+        + 'var o = document.createElement("pre"); o.id = "probe"; o.textContent = out;'
+        "document.body.appendChild(o);});</script>"
+    )
+
+
+@needs_chromium
+def test_html_renders_in_headless_chromium(cli_report: Path, tmp_path: Path) -> None:
+    probe = _probe(
+        "var a = []; for (const i of document.images) {"
+        'a.push(i.alt + ":" + i.naturalWidth + ":" + i.naturalHeight + ":" + i.offsetWidth);}'
+        'out = a.join("\\n");'
+    )
+    text = _render(cli_report, tmp_path, probe, "1200,900")
+    images = [ln.split(":") for ln in text.splitlines()]
+    n_fig = len(re.findall(r"<figure", (cli_report / "report.html").read_text()))
     assert len(images) == n_fig >= 4
     for alt, w, h, shown in images:
         assert int(w) > 100 and int(h) > 100, f"figure {alt} did not load"
         assert int(shown) > 100, f"figure {alt} is not displayed"
+
+
+@needs_chromium
+def test_verdict_table_is_on_the_first_screen(cli_report: Path, tmp_path: Path) -> None:
+    """A reviewer opening report.html at 1400 x 900 px sees the whole verdict table."""
+    probe = _probe(
+        "var t = null; for (const c of document.querySelectorAll('p.caption')) {"
+        "if (c.textContent.startsWith('Table: Verdict')) {t = c.nextElementSibling;}}"
+        "if (t) {var r = t.getBoundingClientRect();"
+        'out = r.top + " " + r.bottom + " " + window.innerHeight + " " + window.scrollY;}'
+    )
+    text = _render(cli_report, tmp_path, probe, "1400,900")
+    assert text, "no verdict table in report.html"
+    top, bottom, height, scroll = map(float, text.split())
+    assert scroll == 0.0
+    assert 0.0 <= top < bottom <= height <= 900.0, f"verdict table at {top}-{bottom} px of {height}"
 
 
 def test_values_that_round_to_zero_print_without_sign() -> None:

@@ -104,8 +104,9 @@ def test_jitter_step_alone(jitter_alone) -> None:
 
 
 def test_jitter_fallback_is_the_optimisation_steps_design(jitter_alone) -> None:
-    """The fallback isolator equals the optimisation step's adopted design."""
-    study = run_study(jitter_alone.inputs, _steps("optimisation"))
+    """The fallback isolator equals the optimisation step's adopted design (both for the
+    telescope model's mass properties)."""
+    study = run_study(jitter_alone.inputs, _steps("telescope", "optimisation"))
     adopted = study.result("optimisation").adopted_design
     own = jitter_alone.result("jitter").isolators["optimal"]
     assert np.allclose(own.hexapod.payload_joints, adopted.hexapod.payload_joints, atol=1e-12)
@@ -118,7 +119,7 @@ def test_study_without_the_optimisation_step(jitter_alone) -> None:
     steps = [s for s in default_steps() if s.name not in ("optimisation", "telescope")]
     study = run_study(jitter_alone.inputs, steps)
     names = [r.step.name for r in study.records]
-    assert names == ["cubic", "transmissibility", "telescope", "jitter", "summary"]
+    assert names == ["cubic", "transmissibility", "telescope", "jitter", "summary", "verdict"]
     assert study.result("jitter").adopted_source == "own"
     report = present_study(study)
     rms_alone = present_study(jitter_alone).step("jitter").presentation.numbers["random"]

@@ -46,6 +46,7 @@ from hexiso.response import (
     StateSpaceModel,
     random_response,
     state_space,
+    strut_elongation,
     transmissibility,
 )
 from hexiso.structure.coupled import CoupledModel
@@ -270,6 +271,39 @@ class JitterAnalysis:
             cum[name] = np.sqrt(np.sum(rr.cumulative_rms**2, axis=1)) * scale
             rms[name] = float(cum[name][-1])
         return RandomJitter(f, psd_out, cum, rms, s.requirement_arcsec)
+
+    def strut_stroke_m(
+        self, configuration: str, frequencies_hz: ArrayLike | None = None
+    ) -> dict[str, float]:
+        """The stroke each load case asks of the struts: peak elongation amplitude, m.
+
+        For each harmonic base-acceleration load case (note Table 3 amplitudes, the
+        ``[jitter]`` settings), the largest strut elongation amplitude over the struts
+        and the frequencies (:func:`hexiso.response.strut_elongation` of the coupled
+        model, base displacement ``a / omega^2``).
+
+        Parameters
+        ----------
+        configuration : str
+            An isolated configuration.
+        frequencies_hz : (N,) array_like, optional
+            Hz (> 0); :meth:`frequencies` by default.
+
+        Returns
+        -------
+        dict of str to float
+            ``{case: stroke}``, m.
+        """
+        model = self.models[configuration]
+        if model.mount != "isolated":
+            raise InputError("configuration", configuration, "an isolated configuration")
+        f = self.frequencies() if frequencies_hz is None else np.asarray(frequencies_hz, float)
+        if not np.all(f > 0):
+            raise InputError("frequencies_hz", float(f.min()), "frequencies > 0 Hz")
+        E = np.abs(strut_elongation(model, f).values) / ((2 * np.pi * f) ** 2)[:, None, None]
+        s = self.settings
+        cases = note_load_cases(s.translational_acceleration, s.angular_acceleration, s.cases)
+        return {c.name: float(np.max(E[:, :, c.dof]) * c.amplitude) for c in cases}
 
     def state_space(self, configuration: str = "optimal") -> StateSpaceModel:
         """The coupled model as a state-space system: 6 base accelerations (m/s^2, rad/s^2)

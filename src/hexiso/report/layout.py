@@ -18,9 +18,21 @@ from hexiso.report.results import StudyReport
 __all__ = ["report_blocks"]
 
 
-def _step_blocks(res: Presentation, pngs: dict[str, bytes]) -> list[Block]:
-    """The blocks of one step's section (after its heading)."""
-    blocks: list[Block] = paragraph_blocks(res.text)
+def _step_blocks(
+    res: Presentation, pngs: dict[str, bytes], *, lead_table: bool = False
+) -> list[Block]:
+    """The blocks of one step's section (after its heading).
+
+    Text, checks, tables, figures, files; with ``lead_table`` the first paragraph and
+    the tables come first (the verdict: what must fit on the first screen).
+    """
+    blocks: list[Block] = []
+    text = res.text
+    if lead_table:
+        blocks += paragraph_blocks(text[:1])
+        blocks += [TableBlock(t, f"tables/{t.key}.csv") for t in res.tables]
+        text = text[1:]
+    blocks += paragraph_blocks(text)
     if res.checks:
         blocks.append(
             Bullets(
@@ -31,8 +43,8 @@ def _step_blocks(res: Presentation, pngs: dict[str, bytes]) -> list[Block]:
                 )
             )
         )
-    for t in res.tables:
-        blocks.append(TableBlock(t, f"tables/{t.key}.csv"))
+    if not lead_table:
+        blocks += [TableBlock(t, f"tables/{t.key}.csv") for t in res.tables]
     for fig in res.figures:
         blocks.append(
             FigureBlock(
@@ -60,7 +72,13 @@ def _preamble(report: StudyReport) -> Paragraph:
     return Paragraph(
         f"hexiso {__version__}, run {study.started}, inputs: {src}"
         f"{' (quick settings)' if s.quick else ''}; telescope mesh "
-        f"{'default' if mesh is None else f'{mesh:g} mm'}; steps {study.seconds:.1f} s. "
+        f"{'default' if mesh is None else f'{mesh:g} mm'}; steps {study.seconds:.1f} s."
+    )
+
+
+def _conventions() -> Paragraph:
+    """Units, frames and where the files are."""
+    return Paragraph(
         "SI units; DOF order x, y, z, rx, ry, rz; {B} base frame (origin O_B), "
         "{P} payload frame (origin O_P, centre of the payload joint plane). "
         "Every number is in `results.json`, every table in `tables/`, every figure in "
@@ -78,6 +96,11 @@ def report_blocks(report: StudyReport, pngs: dict[str, bytes]) -> list[Block]:
         The PNG of each figure, by key.
     """
     blocks: list[Block] = [Heading(1, "hexiso design study"), _preamble(report)]
+    # The verdict opens the report; the other steps follow the summary.
+    first = [s for s in report.steps if s.name == "verdict"]
+    for step in first:
+        blocks.append(Heading(2, step.record.step.title, slug(step.record.step.title)))
+        blocks.extend(_step_blocks(step.presentation, pngs, lead_table=True))
     failed = report.failed_checks()
     if failed:
         blocks.append(
@@ -87,13 +110,15 @@ def report_blocks(report: StudyReport, pngs: dict[str, bytes]) -> list[Block]:
             )
         )
     # Summary first, then the steps in the order they ran.
-    order = sorted(report.steps, key=lambda s: 0 if s.name == "summary" else 1)
+    rest = [s for s in report.steps if s.name != "verdict"]
+    order = sorted(rest, key=lambda s: 0 if s.name == "summary" else 1)
     titles = [
         s.record.step.title + (" (not run)" if s.presentation.status == "skipped" else "")
         for s in order
     ]
     extra = ["Checks", "Where the time goes"]
     blocks.append(Bullets(tuple(f"[{t}](#{slug(t)})" for t in [*titles, *extra])))
+    blocks.append(_conventions())
     for step, title in zip(order, titles, strict=True):
         blocks.append(Heading(2, title, slug(title)))
         blocks.extend(_step_blocks(step.presentation, pngs))

@@ -94,11 +94,14 @@ class StudyReport:
                 "files": {f.path: f.description for f in p.files},
             }
         study = self.study
+        verdict = steps.get("verdict", {}).get("numbers", {})
         return {
             "hexiso_version": __version__,
             "started": study.started,
             "settings": study.inputs.settings.as_dict(),
             "inputs": study.inputs.as_dict(),
+            "adopted_design": verdict.get("adopted_design"),
+            "verdict": {k: v for k, v in verdict.items() if k != "adopted_design"} or None,
             "steps": steps,
             "checks_failed": [{"step": s, **c.as_dict()} for s, c in self.failed_checks()],
             "timings": [{"step": s, "stage": st, "seconds": t} for s, st, t in study.timing_rows()],

@@ -37,6 +37,7 @@ from hexiso.response.solve import (
     RESONANCE_TOLERANCE,
     force_transmissibility,
     frequency_response,
+    strut_elongation,
     transmissibility,
 )
 from hexiso.response.statespace import StateSpaceModel, state_space
@@ -66,5 +67,6 @@ __all__ = [
     "random_response",
     "rigid_model",
     "state_space",
+    "strut_elongation",
     "transmissibility",
 ]

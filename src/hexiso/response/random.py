@@ -318,18 +318,36 @@ def random_response(response: FrequencyResponse, psd: BasePSD | ArrayLike) -> Ra
 MICROVIBRATION_FMIN_HZ = 5.0
 
 
-def default_base_psd(fmin_hz: float = 0.1, fmax_hz: float = 1000.0) -> BasePSD:
+def default_base_psd(
+    fmin_hz: float = 0.1, fmax_hz: float = 1000.0, *, start_hz: float = MICROVIBRATION_FMIN_HZ
+) -> BasePSD:
     """An illustrative microvibration base-acceleration PSD.
 
-    White from :data:`MICROVIBRATION_FMIN_HZ` (5 Hz) to ``fmax_hz`` at 1 mg RMS per
-    translation and 1e-6 rad/s^2 RMS per rotation (the amplitudes of note Table 3), and
-    nothing below 5 Hz: that band belongs to the attitude control and the fast steering
-    mirror, not to the microvibration sources (reaction wheels, cryocoolers) an isolator
-    is for. The note gives no spectrum; bring your own with a ``[psd]`` section.
+    White from ``start_hz`` (:data:`MICROVIBRATION_FMIN_HZ`, 5 Hz, by default) to
+    ``fmax_hz`` at 1 mg RMS per translation and 1e-6 rad/s^2 RMS per rotation (the
+    amplitudes of note Table 3), and nothing below ``start_hz``: by default that band
+    belongs to the attitude control and the fast steering mirror, not to the
+    microvibration sources (reaction wheels, cryocoolers) an isolator is for. The note
+    gives no spectrum; bring your own with a ``[psd]`` section.
+
+    Parameters
+    ----------
+    fmin_hz, fmax_hz : float
+        The range the table covers, Hz.
+    start_hz : float
+        Where the white band starts, Hz (clipped to ``fmin_hz``); ``start_hz = fmin_hz``
+        spreads the same RMS over the whole range (the what-if of a spectrum that does
+        not stop at 5 Hz).
     """
-    lo = max(MICROVIBRATION_FMIN_HZ, fmin_hz)
+    lo = max(start_hz, fmin_hz)
     band = fmax_hz - lo
-    f = np.array([fmin_hz, lo * (1 - 1e-9), lo, fmax_hz])
-    on = np.array([0.0, 0.0, 1.0, 1.0])
+    if not lo < fmax_hz:
+        raise InputError("start_hz", start_hz, f"a frequency below fmax_hz = {fmax_hz:g} Hz")
+    if lo > fmin_hz:
+        f = np.array([fmin_hz, lo * (1 - 1e-9), lo, fmax_hz])
+        on = np.array([0.0, 0.0, 1.0, 1.0])
+    else:
+        f = np.array([fmin_hz, fmax_hz])
+        on = np.ones(2)
     values = np.column_stack([on * MILLI_G**2 / band] * 3 + [on * (1e-6) ** 2 / band] * 3)
     return BasePSD(f, values)

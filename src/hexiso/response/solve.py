@@ -22,6 +22,7 @@ of ``T`` (reciprocity).
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Literal
 
 import numpy as np
@@ -38,6 +39,7 @@ __all__ = [
     "force_transmissibility",
     "frequency_response",
     "is_craig_bampton",
+    "strut_elongation",
     "transmissibility",
 ]
 
@@ -80,6 +82,41 @@ def transmissibility(
         For an undamped system evaluated at one of its natural frequencies.
     """
     return frequency_response(model, frequencies_hz, "base-motion", method=method)
+
+
+def strut_elongation(model: CoupledModel, frequencies_hz: ArrayLike) -> FrequencyResponse:
+    """Strut elongation per unit base motion: ``delta = J x - J_B x_B``.
+
+    Parameters
+    ----------
+    model : CoupledModel
+        Isolated.
+    frequencies_hz : (N,) array_like
+        Frequencies, Hz (>= 0).
+
+    Returns
+    -------
+    FrequencyResponse
+        ``values[k, i, j]``: elongation of strut i (m) per unit base motion j at the base
+        point (m for translations, rad for rotations) at frequency k, (N, 6, 6). At 0 Hz
+        it is 0 (the payload follows the base). Per unit base *acceleration* divide by
+        ``-omega^2``. See docs/theory.md, sections 2-3.
+
+    Raises
+    ------
+    InputError
+        For a hard-mounted model (it has no struts).
+    """
+    if model.strut_jacobian is None:
+        raise InputError("model", "hard-mounted", "an isolated model (it has struts)")
+    labels = tuple(f"strut {i + 1}" for i in range(6))
+    T = transmissibility(model.with_outputs(model.strut_jacobian, labels), frequencies_hz)
+    return replace(
+        T,
+        values=np.asarray(T.values - model.base_jacobian[None, :, :]),
+        description={**T.description, "outputs": "strut elongation, m"},
+        evaluator=None,
+    )
 
 
 def force_transmissibility(model: CoupledModel, frequencies_hz: ArrayLike) -> FrequencyResponse:

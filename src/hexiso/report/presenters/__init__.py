@@ -21,6 +21,7 @@ from hexiso.report.presenters.optimisation import present_optimisation
 from hexiso.report.presenters.summary import present_summary
 from hexiso.report.presenters.telescope import present_telescope
 from hexiso.report.presenters.transmissibility import present_transmissibility
+from hexiso.report.presenters.verdict import present_verdict
 from hexiso.study.runner import Skipped
 from hexiso.study.steps import (
     CubicResult,
@@ -29,6 +30,7 @@ from hexiso.study.steps import (
     SummaryResult,
     TelescopeResult,
     TransmissibilityResult,
+    VerdictResult,
 )
 
 __all__ = ["PresentContext", "Presenter", "default_presenters", "present_result"]
@@ -46,6 +48,7 @@ def default_presenters() -> dict[type, Presenter]:
         TransmissibilityResult: present_transmissibility,
         JitterResult: present_jitter,
         SummaryResult: present_summary,
+        VerdictResult: present_verdict,
     }
 
 

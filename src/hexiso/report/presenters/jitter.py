@@ -11,6 +11,7 @@ from hexiso.reference import NOTE_TABLE5_HZ
 from hexiso.report.document import Check, FigureItem, Presentation, Table
 from hexiso.report.figures import los_figures
 from hexiso.report.presenters.common import PresentContext
+from hexiso.report.presenters.fig5 import fig5_table
 from hexiso.study.steps.jitter import JitterResult
 
 __all__ = ["JITTER_CHECK_HZ", "present_jitter"]
@@ -236,10 +237,11 @@ def present_jitter(r: JitterResult, ctx: PresentContext) -> Presentation:
         "arcsec",
         "",
     )
+    fig5 = fig5_table(r)
     return Presentation(
         text=_text(r),
         numbers=numbers,
-        tables=(_los_table(r), rms),
+        tables=(_los_table(r), rms) + (() if fig5 is None else (fig5,)),
         figures=_figures(r),
         checks=_checks(r),
         highlights=_highlights(r),

@@ -138,9 +138,11 @@ def present_summary(r: SummaryResult, ctx: PresentContext) -> Presentation:
         numbers["adopted_lower_than_cubic_hz"] = tr.lower_hz
         numbers["adopted_higher_than_cubic_hz"] = tr.higher_hz
         text.append(_band_text(tr))
+    payload = "the mounted telescope's mass properties" if d is not None and d.mounted else ""
     table = Table(
         "summary",
-        f"Adopted (hexiso note-di optimum) against cubic design (note Table 4), {ctx.payload_name}",
+        "Adopted (hexiso note-di optimum) against cubic design (note Table 4), "
+        + (payload or ctx.payload_name),
         ("quantity", "cubic", "adopted", "change", "unit"),
         tuple(rows),
         "as stated per row; dB = 20 log10 |T| (negative: less transmitted)",

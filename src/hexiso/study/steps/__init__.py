@@ -9,6 +9,7 @@ from hexiso.study.steps.optimisation import OptimisationResult, optimisation_ste
 from hexiso.study.steps.summary import SummaryResult, summary_step
 from hexiso.study.steps.telescope import TelescopeResult, telescope_step
 from hexiso.study.steps.transmissibility import TransmissibilityResult, transmissibility_step
+from hexiso.study.steps.verdict import VerdictResult, verdict_step
 
 __all__ = [
     "CubicResult",
@@ -17,6 +18,7 @@ __all__ = [
     "SummaryResult",
     "TelescopeResult",
     "TransmissibilityResult",
+    "VerdictResult",
     "cubic_step",
     "default_steps",
     "jitter_step",
@@ -24,6 +26,7 @@ __all__ = [
     "summary_step",
     "telescope_step",
     "transmissibility_step",
+    "verdict_step",
 ]
 
 
@@ -40,7 +43,7 @@ def default_steps() -> tuple[Step, ...]:
             "optimisation",
             "The two optimisations against note Tables 1 and 2",
             optimisation_step,
-            uses=("cubic",),
+            uses=("cubic", "telescope"),
         ),
         Step(
             "transmissibility",
@@ -61,4 +64,5 @@ def default_steps() -> tuple[Step, ...]:
             summary_step,
             uses=("cubic", "optimisation", "transmissibility"),
         ),
+        Step("verdict", "Verdict", verdict_step, uses=("optimisation", "jitter")),
     )

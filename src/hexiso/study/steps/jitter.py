@@ -13,6 +13,7 @@ from hexiso.study.steps.optimisation import (
     ADOPTED_PROBLEM,
     OptimisationResult,
     adopted_design,
+    mounted_payload,
     note_problem,
 )
 from hexiso.study.steps.telescope import TelescopeResult
@@ -46,7 +47,14 @@ class JitterResult:
         States of the ``optimal`` state-space model.
     adopted_source : str
         ``"optimisation"`` (the optimisation step's result) or ``"own"`` (the note-di
-        optimum computed by this step).
+        optimum for the telescope's mass properties, computed by this step).
+    stroke_m : dict of str to dict of str to float, m
+        ``{isolator: {load case: peak strut elongation amplitude}}``
+        (:meth:`~hexiso.optics.jitter.JitterAnalysis.strut_stroke_m`).
+    random_from_low : RandomJitter or None
+        With the illustrative default spectrum only: the RMS jitter if the same RMS
+        acceleration were spread from the lowest analysed frequency (``fmin_hz``)
+        instead of 5 Hz; None with a ``[psd]`` of the design file.
     """
 
     settings: Any
@@ -59,6 +67,8 @@ class JitterResult:
     sensitivity: dict[str, Any]
     state_space_states: int
     adopted_source: str
+    stroke_m: dict[str, dict[str, float]]
+    random_from_low: Any = None
 
     @property
     def first_mode(self) -> tuple[float, str]:
@@ -69,12 +79,14 @@ class JitterResult:
         return float(se.modal_frequencies_hz[0]), str(se.part_of_mode[0])
 
 
-def _adopted(ctx: StepContext, optimisation: OptimisationResult | None) -> tuple[Any, str]:
+def _adopted(
+    ctx: StepContext, telescope: TelescopeResult, optimisation: OptimisationResult | None
+) -> tuple[Any, str]:
     """The adopted design: the optimisation step's, else the note-di optimum computed here.
 
-    The fallback solves the same problem as the optimisation step (and as ``hexiso
-    jitter``'s default isolator) for the study's payload, so the line of sight does not
-    depend on whether the optimisation step ran.
+    The fallback solves the same problem as the optimisation step for the telescope's
+    mass properties, so the line of sight does not depend on whether the optimisation
+    step ran.
     """
     if optimisation is not None:
         return optimisation.adopted_design, "optimisation"
@@ -82,7 +94,7 @@ def _adopted(ctx: StepContext, optimisation: OptimisationResult | None) -> tuple
 
     ctx.say(f"optimising {ADOPTED_PROBLEM} (no optimisation step in this study)")
     with ctx.timer(f"{ADOPTED_PROBLEM} search"):
-        result = optimize(note_problem(ADOPTED_PROBLEM, ctx.inputs.payload))
+        result = optimize(note_problem(ADOPTED_PROBLEM, mounted_payload(telescope)))
     return adopted_design(result), "own"
 
 
@@ -100,7 +112,7 @@ def jitter_step(
         The telescope step (required: the superelement is reduced from its model).
     optimisation : OptimisationResult, optional
         Gives the adopted (``optimal``) isolator. Fallback without it: the note-di
-        optimum for the study's payload, computed by this step.
+        optimum for the telescope's mass properties, computed by this step.
     """
     if not ctx.settings.jitter:
         return Skipped("The line-of-sight step is off (`study.jitter = false`).")
@@ -116,7 +128,7 @@ def jitter_step(
     with ctx.timer("Craig-Bampton reduction"):
         ctx.say("Craig-Bampton reduction of the telescope")
         se = Superelement.from_telescope(telescope.model, progress=ctx.say)
-    design, source = _adopted(ctx, optimisation)
+    design, source = _adopted(ctx, telescope, optimisation)
     iso = {
         "optimal": design.isolator(js.strut_damping_ratio),
         "cubic": ctx.inputs.baseline.isolator(js.strut_damping_ratio),
@@ -125,9 +137,16 @@ def jitter_step(
         ctx.say("line of sight: 6 load cases, 4 configurations")
         analysis = analysis_from_telescope(ctx.inputs.telescope_design, se, iso, js)
         los = analysis.run()
-    psd = ctx.inputs.psd if ctx.inputs.psd is not None else default_base_psd(js.fmin_hz, js.fmax_hz)
+    own_psd = ctx.inputs.psd
+    psd = own_psd if own_psd is not None else default_base_psd(js.fmin_hz, js.fmax_hz)
     with ctx.timer("RMS jitter"):
         rnd = analysis.random(psd, los.frequencies_hz)
+        low = None
+        if own_psd is None:
+            whole = default_base_psd(js.fmin_hz, js.fmax_hz, start_hz=js.fmin_hz)
+            low = analysis.random(whole, los.frequencies_hz)
+    with ctx.timer("strut stroke"):
+        stroke = {k: analysis.strut_stroke_m(k, los.frequencies_hz) for k in iso}
     return JitterResult(
         js,
         se,
@@ -139,4 +158,6 @@ def jitter_step(
         analysis.sensitivity_dict(),
         analysis.state_space("optimal").n_states,
         source,
+        stroke,
+        low,
     )

@@ -1,4 +1,11 @@
-"""Step ``optimisation``: the note's problems ``note-ldi`` and ``note-di``, their maps."""
+"""Step ``optimisation``: the note's problems ``note-ldi`` and ``note-di``, their maps.
+
+The two problems are solved for the study's payload (the reference payload of note
+Table 5 by default: the comparison with note Tables 1 and 2). The adopted design is the
+``note-di`` optimum for the payload the isolator actually carries: the telescope model's
+mass properties when the ``telescope`` step ran (else the study's payload), so that it
+is decoupled (h = h*, docs/theory.md, section 4) for that payload.
+"""
 
 from __future__ import annotations
 
@@ -8,14 +15,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexiso.study.runner import StepContext
+from hexiso.study.runner import Skipped, StepContext
 from hexiso.study.steps.cubic import CubicResult
+from hexiso.study.steps.telescope import TelescopeResult
 
 __all__ = [
     "ADOPTED_PROBLEM",
     "DesignMapResult",
     "OptimisationResult",
     "adopted_design",
+    "mounted_payload",
     "note_problem",
     "optimisation_step",
 ]
@@ -46,17 +55,22 @@ class OptimisationResult:
     Attributes
     ----------
     payload : RigidPayload
-        The payload of the study.
+        The payload of the study (the comparison with note Tables 1 and 2).
     optima : dict of str to DesignResult
-        The global optimum of each problem (``note-ldi``, ``note-di``).
+        The global optimum of each problem (``note-ldi``, ``note-di``) for ``payload``.
     note_designs : dict of str to ModesReport
         The modes of the note's Table 1 design of each problem, with this payload.
     maps : dict of str to DesignMapResult
         The design map of each problem with two or more geometric variables.
     adopted_design : Design
-        The ``note-di`` optimum as a design (undamped spring-damper struts).
+        The adopted design (:attr:`adopted` as a design, undamped spring-damper struts).
     baseline_hz : (6,) ndarray or None, Hz
         The baseline's frequencies when the ``cubic`` step ran (for the spectra figure).
+    mounted_payload : RigidPayload or None
+        The telescope model's rigid-body properties (None when the ``telescope`` step
+        did not run: the adopted design is then the one for ``payload``).
+    mounted : DesignResult or None
+        The ``note-di`` optimum for ``mounted_payload``.
     """
 
     payload: Any
@@ -65,11 +79,19 @@ class OptimisationResult:
     maps: dict[str, DesignMapResult]
     adopted_design: Any
     baseline_hz: NDArray[np.float64] | None
+    mounted_payload: Any = None
+    mounted: Any = None
 
     @property
     def adopted(self) -> Any:
-        """The DesignResult of the adopted design (the ``note-di`` optimum)."""
-        return self.optima[ADOPTED_PROBLEM]
+        """The DesignResult of the adopted design: the ``note-di`` optimum for the
+        mounted payload (for the study's payload without a telescope model)."""
+        return self.optima[ADOPTED_PROBLEM] if self.mounted is None else self.mounted
+
+    @property
+    def adopted_payload(self) -> Any:
+        """The payload the adopted design is optimised for (RigidPayload)."""
+        return self.payload if self.mounted_payload is None else self.mounted_payload
 
 
 def note_problem(name: str, payload: Any) -> Any:
@@ -77,6 +99,13 @@ def note_problem(name: str, payload: Any) -> Any:
     from hexiso.design import NOTE_TABLE1, preset
 
     return preset(name, payload, {**NOTE_TABLE1[name], "payload_offset": 0.0})
+
+
+def mounted_payload(telescope: TelescopeResult | Skipped | None) -> Any:
+    """The telescope model's rigid-body properties as a RigidPayload (None without it)."""
+    if telescope is None or isinstance(telescope, Skipped):
+        return None
+    return telescope.mass_properties.as_payload()
 
 
 def adopted_design(result: Any) -> Any:
@@ -105,14 +134,23 @@ def _note_table1_report(name: str, payload: Any) -> Any:
     return modes_report(IsolationSystem(hexapod, payload, np.full(6, t1["stiffness"])))
 
 
-def optimisation_step(ctx: StepContext, cubic: CubicResult | None = None) -> OptimisationResult:
-    """Solve ``note-ldi`` and ``note-di`` for the study's payload and map them.
+def optimisation_step(
+    ctx: StepContext,
+    cubic: CubicResult | None = None,
+    telescope: TelescopeResult | Skipped | None = None,
+) -> OptimisationResult:
+    """Solve ``note-ldi`` and ``note-di`` for the study's payload and map them; solve
+    ``note-di`` for the mounted telescope (the adopted design).
 
     Parameters
     ----------
     ctx : StepContext
     cubic : CubicResult, optional
         The baseline's modes, shown beside the optima (the ``cubic`` step, when it ran).
+    telescope : TelescopeResult, optional
+        The telescope model whose mass properties the adopted design is optimised for.
+        Fallback without it: the adopted design is the ``note-di`` optimum for the
+        study's payload.
     """
     from hexiso.design import PRESETS, optimize
     from hexiso.design.maps import design_map
@@ -134,11 +172,19 @@ def optimisation_step(ctx: StepContext, cubic: CubicResult | None = None) -> Opt
                     problem, geo[0], geo[1], optima[name].design, ctx.settings.map_resolution
                 )
             maps[name] = DesignMapResult(m, problem)
+    mounted_pl = mounted_payload(telescope)
+    mounted = None
+    if mounted_pl is not None:
+        ctx.say(f"optimising {ADOPTED_PROBLEM} for the telescope model's mass properties")
+        with ctx.timer(f"{ADOPTED_PROBLEM} search, mounted payload"):
+            mounted = optimize(note_problem(ADOPTED_PROBLEM, mounted_pl))
     return OptimisationResult(
         payload,
         optima,
         note_reps,
         maps,
-        adopted_design(optima[ADOPTED_PROBLEM]),
+        adopted_design(optima[ADOPTED_PROBLEM] if mounted is None else mounted),
         None if cubic is None else cubic.frequencies_hz,
+        mounted_pl,
+        mounted,
     )

@@ -1,20 +1,26 @@
-"""Step ``summary``: the adopted against the baseline design, from the earlier steps."""
+"""Step ``summary``: the adopted against the baseline design, from the earlier steps.
+
+Both designs are compared with the payload the adopted design is optimised for (the
+mounted telescope's mass properties when the ``telescope`` step ran).
+"""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from hexiso.isolator.analysis import coupling_ratios
+from hexiso.isolator.analysis import coupling_ratios, modes_report
+from hexiso.isolator.system import IsolationSystem
 from hexiso.study.runner import StepContext
 from hexiso.study.steps.cubic import CubicResult
 from hexiso.study.steps.optimisation import OptimisationResult
 from hexiso.study.steps.transmissibility import TransmissibilityResult
 
-__all__ = ["DesignComparison", "SummaryResult", "summary_step"]
+__all__ = ["DesignComparison", "SummaryResult", "design_modes", "h_minus_h_star", "summary_step"]
 
 
 @dataclass(frozen=True)
@@ -30,6 +36,9 @@ class DesignComparison:
     cubic_h_minus_h_star, adopted_h_minus_h_star : float, m
         Centre of mass height less compliance centre height (note Eq. 3; nan when the
         baseline has no compliance centre).
+    mounted : bool
+        Whether both are evaluated with the telescope model's mass properties (else
+        with the study's payload).
     """
 
     cubic_hz: NDArray[np.float64]
@@ -38,6 +47,7 @@ class DesignComparison:
     adopted_coupling: float
     cubic_h_minus_h_star: float
     adopted_h_minus_h_star: float
+    mounted: bool = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,17 +69,30 @@ class SummaryResult:
     attenuation_hz: tuple[float, ...]
 
 
-def _compare(cubic: CubicResult, optimisation: OptimisationResult) -> DesignComparison:
-    di = optimisation.adopted
-    rep = cubic.report
+def design_modes(design: Any, payload: Any) -> Any:
+    """The modes report of a design's geometry and stiffness with another payload."""
+    return modes_report(IsolationSystem(design.hexapod, payload, design.stiffness))
+
+
+def h_minus_h_star(rep: Any) -> float:
+    """h - h* of a ModesReport, m (nan without a compliance centre)."""
     h_star = rep.compliance_center_height
+    return float(rep.com_height - (math.nan if h_star is None else h_star))
+
+
+def _compare(cubic: CubicResult, optimisation: OptimisationResult) -> DesignComparison:
+    """Both designs with the payload the adopted design is optimised for."""
+    payload = optimisation.adopted_payload
+    rc = design_modes(cubic.design, payload)
+    ra = design_modes(optimisation.adopted_design, payload)
     return DesignComparison(
-        cubic.frequencies_hz,
-        np.asarray(di.frequencies_hz, float),
-        float(max(cubic.coupling.tolist())),
-        float(np.max(coupling_ratios(np.asarray(di.shapes_eq15)))),
-        rep.com_height - (h_star or math.nan),
-        di.center_of_mass_height - di.compliance_center_height,
+        np.asarray(rc.modes.frequencies_hz, float),
+        np.asarray(ra.modes.frequencies_hz, float),
+        float(np.max(coupling_ratios(rc.modes.shapes_eq15))),
+        float(np.max(coupling_ratios(ra.modes.shapes_eq15))),
+        h_minus_h_star(rc),
+        h_minus_h_star(ra),
+        optimisation.mounted_payload is not None,
     )
 
 
@@ -79,7 +102,7 @@ def summary_step(
     optimisation: OptimisationResult | None = None,
     transmissibility: TransmissibilityResult | None = None,
 ) -> SummaryResult:
-    """Collect the comparison of the adopted and the baseline design.
+    """The comparison of the adopted and the baseline design.
 
     Each part is left out (None) when the steps it compares did not run; the report's
     summary then says less. The highlights and failed checks of every step are

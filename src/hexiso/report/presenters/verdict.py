@@ -1,0 +1,280 @@
+"""The verdict that opens the report: the adopted design, the RMS line of sight against
+the requirement, the disturbance it rests on."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from hexiso.report.document import Check, Presentation, Table
+from hexiso.report.presenters.common import PresentContext, design_doc
+from hexiso.study.steps.verdict import LOW_BAND_HZ, AdoptedDesign, Verdict, VerdictResult
+
+__all__ = [
+    "CONFIGURATION_NAMES",
+    "adopted_numbers",
+    "margin_words",
+    "verdict_table",
+    "verdict_text",
+]
+
+#: How the report names each line-of-sight configuration.
+CONFIGURATION_NAMES = {
+    "none": "no isolator (hard-mounted)",
+    "optimal": "adopted isolator",
+    "cubic": "cubic isolator (note Table 4)",
+    "fsm": "adopted isolator + FSM",
+}
+
+
+def margin_words(value: float, requirement: float) -> str:
+    """The verdict on a value against an upper limit, in words.
+
+    ``"meets with margin x"`` (x = requirement / value) or ``"fails by x"`` (x = value /
+    requirement), x to two or three significant figures; "meets (zero)" for 0.
+    """
+    if not (math.isfinite(value) and value >= 0):
+        return "not computed"
+    if value <= requirement:
+        return "meets (zero)" if value == 0 else f"meets with margin {requirement / value:.3g}"
+    return f"fails by {value / requirement:.3g}"
+
+
+Row = tuple[str, ...]
+
+
+def _design_rows(a: AdoptedDesign, width: int) -> list[Row]:
+    p = a.design.hexapod.parameters
+    k = float(a.design.stiffness[0])
+    pad = ("",) * (width - 4)
+    rows: list[Row] = []
+    if p is not None:
+        rows += [
+            (
+                "R_P / R_B, payload / base joint radius",
+                f"{p.payload_radius * 1e3:.1f} / {p.base_radius * 1e3:.1f}",
+                "mm",
+                "",
+            ),
+            (
+                "phi / theta, payload / base joint pair angle",
+                f"{p.payload_pair_angle_deg:.2f} / {p.base_pair_angle_deg:.2f}",
+                "deg",
+                "",
+            ),
+            ("H, platform separation", f"{p.height * 1e3:.1f}", "mm", ""),
+        ]
+    f = a.frequencies_hz
+    rows += [
+        ("k, strut stiffness", f"{k:.1f}", "N/m", ""),
+        ("strut length", f"{a.strut_length_m * 1e3:.1f}", "mm", ""),
+        (
+            "h - h*, with the payload it carries",
+            f"{a.h_minus_h_star_m:+.1e}",
+            "m",
+            "decoupled" if abs(a.h_minus_h_star_m) < 1e-6 else "not decoupled",
+        ),
+        ("natural frequencies", f"{f[0]:.3f}-{f[-1]:.3f}", "Hz", f"kappa {f[-1] / f[0]:.4f}"),
+    ]
+    if a.stroke_m:
+        case = max(a.stroke_m, key=lambda c: a.stroke_m[c])
+        rows.append(
+            (
+                "strut stroke, load cases of note Table 3",
+                f"{a.stroke_m[case] * 1e3:.3g}",
+                "mm",
+                f"largest in case {case}",
+            )
+        )
+    return [(*r, *pad) for r in rows]
+
+
+def _spectrum_row(v: Verdict, width: int) -> Row:
+    lo, hi = v.band_hz
+    row: Row
+    if v.psd_from_file:
+        row = ("base-acceleration spectrum", "design file", "", f"[psd], {lo:g}-{hi:g} Hz")
+        return (*row, "") if width > 4 else row
+    row = (
+        "illustrative base acceleration, RMS per axis",
+        "1 mg; 1e-6",
+        "rad/s^2",
+        f"white 5-{hi:g} Hz",
+    )
+    return (*row, f"white {lo:g}-{hi:g} Hz") if width > 4 else row
+
+
+def _los_rows(v: Verdict, width: int) -> list[Row]:
+    low = v.rms_from_low_arcsec
+    rows: list[Row] = [_spectrum_row(v, width)]
+    for conf, rms in v.rms_arcsec.items():
+        row: Row = (
+            f"RMS LOS, {CONFIGURATION_NAMES.get(conf, conf)}",
+            f"{rms:.2e}",
+            "arcsec",
+            margin_words(rms, v.requirement_arcsec),
+        )
+        if width > 4:
+            x = None if low is None else low.get(conf)
+            row += ("" if x is None else f"{x:.2e}, {margin_words(x, v.requirement_arcsec)}",)
+        rows.append(row)
+    return rows
+
+
+def verdict_table(adopted: AdoptedDesign | None, verdict: Verdict | None) -> Table | None:
+    """The verdict table: the adopted design, then the RMS line of sight per configuration.
+
+    With the illustrative spectrum a fifth column gives the RMS if the same RMS
+    acceleration started at the band's low end. Returns None when neither part was
+    computed.
+    """
+    what_if = verdict is not None and verdict.rms_from_low_arcsec is not None
+    width = 5 if what_if else 4
+    rows: list[Row] = []
+    if adopted is not None:
+        rows += _design_rows(adopted, width)
+    if verdict is not None:
+        rows += _los_rows(verdict, width)
+    if not rows:
+        return None
+    headers: Row = ("quantity", "value", "unit", "verdict")
+    if what_if and verdict is not None:
+        headers += (f"same RMS from {verdict.band_hz[0]:g} Hz",)
+    req = f"; requirement {verdict.requirement_arcsec:g} arcsec RMS" if verdict else ""
+    return Table(
+        "verdict",
+        f"Verdict: the adopted design and the RMS line of sight{req}",
+        headers,
+        tuple(rows),
+        "as stated per row",
+    )
+
+
+def disturbance_text(v: Verdict) -> str:
+    """The disturbance the RMS verdict assumes, with the what-if from the band's low end."""
+    if v.psd_from_file:
+        return (
+            "The RMS line of sight is for the `[psd]` base-acceleration table of the design "
+            f"file over {v.band_hz[0]:g}-{v.band_hz[1]:g} Hz."
+        )
+    text = "The spectrum is **illustrative**, with **nothing below 5 Hz**"
+    low = v.rms_from_low_arcsec
+    if low is not None and "optimal" in low:
+        text += (
+            f"; from {v.band_hz[0]:g} Hz the same RMS would give {low['optimal']:.2e} arcsec "
+            f"({margin_words(low['optimal'], v.requirement_arcsec)})"
+        )
+    return text + "."
+
+
+def verdict_text(adopted: AdoptedDesign | None, verdict: Verdict | None, payload: str) -> str:
+    """The verdict paragraph (Markdown); "" when there is nothing to say."""
+    parts: list[str] = []
+    if adopted is not None:
+        carried = "the telescope model's mass properties" if adopted.mounted else payload
+        parts.append(f"The adopted isolator (the {adopted.problem} optimum for {carried})")
+    if verdict is not None:
+        req = verdict.requirement_arcsec
+        rms = verdict.rms_arcsec
+        if "optimal" in rms:
+            parts.append(
+                f"against the {req:g} arcsec RMS requirement: "
+                f"**{margin_words(rms['optimal'], req)}** ({rms['optimal']:.2e} arcsec)"
+                + (
+                    f"; without an isolator the telescope {margin_words(rms['none'], req)}."
+                    if "none" in rms
+                    else "."
+                )
+            )
+        parts.append(disturbance_text(verdict))
+    return "**Verdict.** " + " ".join(parts) if parts else ""
+
+
+def adopted_numbers(adopted: AdoptedDesign, verdict: Verdict | None) -> dict[str, Any]:
+    """The adopted design's entry of ``results.json`` (SI)."""
+    d = adopted.design
+    return {
+        "problem": adopted.problem,
+        "payload": "telescope model" if adopted.mounted else "study payload",
+        "design": design_doc(d.hexapod, d.payload, d.stiffness, d.damping),
+        "h_minus_h_star_m": adopted.h_minus_h_star_m,
+        "frequencies_hz": adopted.frequencies_hz.tolist(),
+        "strut_length_m": adopted.strut_length_m,
+        "stroke_m": dict(adopted.stroke_m),
+        "los_tx_low_arcsec": {} if verdict is None else dict(verdict.los_tx_low_arcsec),
+        "los_tx_low_band_hz": list(LOW_BAND_HZ),
+    }
+
+
+def present_verdict(r: VerdictResult, ctx: PresentContext) -> Presentation:
+    """The verdict section: one paragraph and one table (the report opens with it)."""
+    numbers: dict[str, Any] = {}
+    if r.adopted is not None:
+        numbers["adopted_design"] = adopted_numbers(r.adopted, r.verdict)
+    v = r.verdict
+    if v is not None:
+        numbers["rms_arcsec"] = dict(v.rms_arcsec)
+        numbers["requirement_arcsec"] = v.requirement_arcsec
+        numbers["verdict"] = {
+            k: margin_words(x, v.requirement_arcsec) for k, x in v.rms_arcsec.items()
+        }
+        numbers["psd"] = "design file [psd]" if v.psd_from_file else "illustrative default"
+        numbers["band_hz"] = list(v.band_hz)
+        numbers["rms_from_band_start_arcsec"] = v.rms_from_low_arcsec
+    text = verdict_text(r.adopted, r.verdict, ctx.payload_name)
+    table = verdict_table(r.adopted, r.verdict)
+    return Presentation(
+        text=(
+            text or "No verdict: the optimisation and line-of-sight steps did not run.",
+            _reading(r),
+        ),
+        numbers=numbers,
+        tables=() if table is None else (table,),
+        checks=_checks(r),
+    )
+
+
+def _checks(r: VerdictResult) -> tuple[Check, ...]:
+    """The adopted design is decoupled for the payload it carries, and so it follows the
+    base below its modes like the hard-mounted telescope."""
+    out: list[Check] = []
+    a, v = r.adopted, r.verdict
+    if a is not None and a.mounted:
+        out.append(
+            Check(
+                "adopted design decoupled for the mounted telescope: |h - h*| < 1e-6 m",
+                abs(a.h_minus_h_star_m) < 1e-6,
+                f"h - h* = {a.h_minus_h_star_m:+.2e} m",
+            )
+        )
+    if v is not None and {"none", "optimal"} <= set(v.los_tx_low_arcsec):
+        lo, hi = LOW_BAND_HZ
+        ratio = v.los_tx_low_arcsec["optimal"] / v.los_tx_low_arcsec["none"]
+        out.append(
+            Check(
+                f"tx line of sight at {lo:g}-{hi:g} Hz within a factor 2 of the hard-mounted "
+                "telescope's (no static tilt from the isolator)",
+                0.5 <= ratio <= 2.0,
+                f"adopted {v.los_tx_low_arcsec['optimal']:.2e}, hard-mounted "
+                f"{v.los_tx_low_arcsec['none']:.2e} arcsec (ratio {ratio:.3g})",
+            )
+        )
+    return tuple(out)
+
+
+def _reading(r: VerdictResult) -> str:
+    """How to read the verdict table (after it)."""
+    text = (
+        'Verdict words: "meets with margin x" when the RMS is x times below the '
+        'requirement, "fails by x" when it is x times above. The adopted design is the '
+        "isolator of every later section; the strut stroke is the largest strut elongation "
+        "amplitude over the harmonic load cases of note Table 3 on the flexible telescope."
+    )
+    if r.verdict is not None and not r.verdict.psd_from_file:
+        text += " Bring the mission's spectrum as a `[psd]` section of the design file."
+    if r.adopted is not None and r.adopted.mounted:
+        text += (
+            " The note's own problems are solved for the reference payload in the "
+            "optimisation section (the comparison with note Tables 1 and 2)."
+        )
+    return text

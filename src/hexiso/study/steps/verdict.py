@@ -1,0 +1,149 @@
+"""Step ``verdict``: what a design review reads first.
+
+The adopted design with the strut stroke its load cases need, the RMS line of sight of
+each configuration against the requirement, and the disturbance it assumes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexiso.study.runner import Skipped, StepContext
+from hexiso.study.steps.jitter import JitterResult
+from hexiso.study.steps.optimisation import ADOPTED_PROBLEM, OptimisationResult
+from hexiso.study.steps.summary import design_modes, h_minus_h_star
+
+__all__ = ["LOW_BAND_HZ", "AdoptedDesign", "Verdict", "VerdictResult", "verdict_step"]
+
+#: The band where the isolator is stiff (below its modes), Hz: there the isolated
+#: telescope's line of sight should be the hard-mounted one.
+LOW_BAND_HZ = (0.1, 0.5)
+
+
+@dataclass(frozen=True, eq=False)
+class AdoptedDesign:
+    """The adopted design and what it asks of the hardware.
+
+    Attributes
+    ----------
+    design : Design
+        The adopted design (its payload: the one it is optimised for).
+    problem : str
+        The problem it solves (``note-di``).
+    mounted : bool
+        Whether the payload is the telescope model's (else the study's payload).
+    h_minus_h_star_m : float, m
+        CoM height less compliance-centre height for the mounted payload (note Eq. 3),
+        from the modes of the design with that payload.
+    frequencies_hz : (6,) ndarray, Hz
+        Rigid-payload modes with the mounted payload.
+    strut_length_m : float, m
+        Nominal strut length (the longest, for a general geometry).
+    stroke_m : dict of str to float, m
+        Peak strut elongation per load case on the flexible telescope (empty without
+        the ``jitter`` step).
+    """
+
+    design: Any
+    problem: str
+    mounted: bool
+    h_minus_h_star_m: float
+    frequencies_hz: NDArray[np.float64]
+    strut_length_m: float
+    stroke_m: dict[str, float]
+
+
+@dataclass(frozen=True, eq=False)
+class Verdict:
+    """The RMS line of sight of each configuration against the requirement.
+
+    Attributes
+    ----------
+    rms_arcsec : dict of str to float
+        By configuration (``none``, ``optimal``, ``cubic``, ``fsm``), arcsec.
+    requirement_arcsec : float
+    psd_from_file : bool
+        The spectrum is the design file's ``[psd]`` (else the illustrative default).
+    band_hz : tuple of float
+        The analysed band, Hz.
+    rms_from_low_arcsec : dict of str to float or None
+        With the default spectrum: the RMS if the same RMS acceleration started at the
+        band's low end instead of 5 Hz.
+    los_tx_low_arcsec : dict of str to float
+        The largest tx-case line of sight over :data:`LOW_BAND_HZ`, per configuration.
+    """
+
+    rms_arcsec: dict[str, float]
+    requirement_arcsec: float
+    psd_from_file: bool
+    band_hz: tuple[float, float]
+    rms_from_low_arcsec: dict[str, float] | None
+    los_tx_low_arcsec: dict[str, float]
+
+
+@dataclass(frozen=True, eq=False)
+class VerdictResult:
+    """The verdict's parts.
+
+    Attributes
+    ----------
+    adopted : AdoptedDesign or None
+        None unless the ``optimisation`` step ran.
+    verdict : Verdict or None
+        None unless the ``jitter`` step ran.
+    """
+
+    adopted: AdoptedDesign | None
+    verdict: Verdict | None
+
+
+def _adopted(optimisation: OptimisationResult, jitter: JitterResult | None) -> AdoptedDesign:
+    design = optimisation.adopted_design
+    rep = design_modes(design, optimisation.adopted_payload)
+    return AdoptedDesign(
+        design,
+        ADOPTED_PROBLEM,
+        optimisation.mounted_payload is not None,
+        h_minus_h_star(rep),
+        np.asarray(rep.modes.frequencies_hz, float),
+        float(np.max(rep.strut_lengths)),
+        {} if jitter is None else dict(jitter.stroke_m.get("optimal", {})),
+    )
+
+
+def _verdict(jitter: JitterResult) -> Verdict:
+    rnd, los = jitter.random, jitter.los
+    f = los.frequencies_hz
+    low = (f >= LOW_BAND_HZ[0]) & (f <= LOW_BAND_HZ[1])
+    tx_low = {}
+    if "tx" in los.image_motion_m and np.any(low):
+        tx_low = {k: float(np.max(los.los_arcsec("tx", k)[low])) for k in los.configurations}
+    s = jitter.settings
+    return Verdict(
+        dict(rnd.rms_arcsec),
+        float(rnd.requirement_arcsec),
+        jitter.psd_from_file,
+        (float(s.fmin_hz), float(s.fmax_hz)),
+        None if jitter.random_from_low is None else dict(jitter.random_from_low.rms_arcsec),
+        tx_low,
+    )
+
+
+def verdict_step(
+    ctx: StepContext,
+    optimisation: OptimisationResult | None = None,
+    jitter: JitterResult | Skipped | None = None,
+) -> VerdictResult:
+    """The adopted design and the RMS line of sight against the requirement.
+
+    Each part is None when its step did not run; the report's verdict then says less.
+    """
+    jit = None if isinstance(jitter, Skipped) else jitter
+    return VerdictResult(
+        None if optimisation is None else _adopted(optimisation, jit),
+        None if jit is None else _verdict(jit),
+    )
