@@ -22,6 +22,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 from numpy.typing import NDArray
 
+from hexiso.core.progress import ProgressEvent
 from hexiso.errors import InputError
 
 __all__ = ["Factor", "Solver", "count_below", "eigenmodes", "factorize"]
@@ -183,7 +184,11 @@ def eigenmodes(
         many right-hand sides per solve, exact multiplicities); ``"arpack"``:
         :func:`scipy.sparse.linalg.eigsh` with the factorisation as ``OPinv``.
     progress : callable, optional
-        Receives status strings.
+        Receives status strings: plain ones when a stage starts (``"factorising ..."``)
+        and, once per block of the ``"block"`` method, a
+        :class:`~hexiso.core.progress.ProgressEvent` (a str) of stage ``"block Lanczos"``
+        counting the converged modes (``total``: ``n_modes``, or None for ``f_max`` until
+        the last event, whose ``done == total`` is the number of modes returned).
 
     Returns
     -------
@@ -341,7 +346,7 @@ def _block_shift_invert(
         G = Z.T @ MZ
         Y, lam, n_conv = _ritz(H, G, k0, sigma, res_tol)
         done, k_out = _converged(lam, n_conv, want, lam_max, cap)
-        say(f"block Lanczos: {m} vectors, {n_conv} modes converged")
+        say(_lanczos_event(m, n_conv, min(n_conv, k_out), k_out if done else want))
         if done:
             break
         if m + b > m_cap:
@@ -356,6 +361,19 @@ def _block_shift_invert(
     order = np.argsort(lam_out)
     f = np.sqrt(np.clip(lam_out[order], 0.0, None)) / (2.0 * math.pi)
     return f, x[:, order]
+
+
+def _lanczos_event(m: int, n_conv: int, done: int, total: int | None) -> ProgressEvent:
+    """The progress of one block: ``m`` basis vectors, ``done`` of ``total`` wanted modes
+    converged (``n_conv`` converged in all, beyond ``f_max`` included)."""
+    return ProgressEvent(
+        f"block Lanczos: {m} vectors, {n_conv} modes converged",
+        stage="block Lanczos",
+        done=done,
+        total=total,
+        unit="modes",
+        detail=f"{m} vectors",
+    )
 
 
 def _grown(buf: NDArray[np.float64], used: int, size: int) -> NDArray[np.float64]:
