@@ -46,24 +46,22 @@ def register(sub: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso study``."""
+    from hexiso.cli.progress import StageProgress
     from hexiso.cli.textout import to_json
     from hexiso.io.output import lock_output_dir
     from hexiso.io.study import load_inputs
     from hexiso.report import present_study, write_report
     from hexiso.study import run_study
 
-    printer = cmd.progress_printer(quiet=args.json)
+    # stage lines on stderr, and a bar per counted stage when stderr is a terminal
+    printer = StageProgress(quiet=args.json)
     # Everything that can be wrong with the input is found before any work starts; the
     # folder stays locked from its check until the report is in place.
     inputs = load_inputs(args.file, quick=args.quick, mesh_size_mm=args.mesh_size)
-    with lock_output_dir(args.out, option="--out", force=args.force) as lock:
+    with printer, lock_output_dir(args.out, option="--out", force=args.force) as lock:
         out = lock.target
-
-        def progress(step: str, message: str) -> None:
-            printer(f"{step}: {message}")
-
-        study = run_study(inputs, progress=None if args.json else progress)
-        progress("report", f"writing {out}")
+        study = run_study(inputs, progress=None if args.json else printer.step)
+        printer.step("report", f"writing {out}")
         t_write = time.perf_counter()
         report = present_study(study)
         write_report(report, out, force=args.force, lock=lock)
