@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+import textwrap
 import time
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -125,7 +126,7 @@ def _isolators(args: argparse.Namespace, settings: Any, progress: Any) -> dict[s
     }
 
 
-def _inputs(args: argparse.Namespace, progress: cmd.Progress) -> tuple[Any, Any, Any, Any]:
+def _inputs(args: argparse.Namespace, progress: Any) -> tuple[Any, Any, Any, Any]:
     """Settings, PSD (or None), telescope design and isolators, all checked before the work."""
     from hexiso.io.config import KNOWN_SECTIONS, load_toml
     from hexiso.io.telescope import load_design as load_telescope
@@ -149,42 +150,95 @@ def _inputs(args: argparse.Namespace, progress: cmd.Progress) -> tuple[Any, Any,
 
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso jitter``."""
+    from hexiso.cli.progress import StageProgress
     from hexiso.cli.textout import to_json
     from hexiso.io.output import check_output_files
     from hexiso.optics.jitter import analysis_from_telescope
     from hexiso.structure.superelement import Superelement
     from hexiso.telescope import build_telescope
 
-    progress = cmd.progress_printer(quiet=bool(args.json))
+    # stage lines on stderr, and a bar per counted stage when stderr is a terminal
+    progress = StageProgress(quiet=bool(args.json))
     # Everything that can be wrong with the input is checked before the work starts.
     if args.out:
         check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
-    settings, psd, telescope, isolators = _inputs(args, progress)
-
-    mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
-    model = build_telescope(telescope, mesh_size, progress=progress)
-    progress("Craig-Bampton reduction")
-    se = Superelement.from_telescope(model, progress=progress)
+    with progress:
+        settings, psd_file, telescope, isolators = _inputs(args, progress)
+        mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
+        model = build_telescope(telescope, mesh_size, progress=progress)
+        progress("Craig-Bampton reduction")
+        se = Superelement.from_telescope(model, progress=progress)
     t0 = time.perf_counter()
     analysis = analysis_from_telescope(telescope, se, isolators, settings)
     los = analysis.run()
     seconds_los = time.perf_counter() - t0
-    random = analysis.random(psd) if psd is not None else None
+    psd = _psd_used(psd_file, settings, args.file)
+    random = analysis.random(psd.psd, los.frequencies_hz)
     result: dict[str, Any] = los.as_dict()
     result["sensitivity"] = analysis.sensitivity_dict()
     result["isolator_modes_hz"] = {k: analysis.isolator_modes_hz(k).tolist() for k in isolators}
     result["telescope_modes_hz"] = se.modal_frequencies_hz.tolist()
     result["settings"] = {k: getattr(settings, k) for k in settings.__dataclass_fields__}
-    if random is not None:
-        result["random"] = random.as_dict()
+    result["random"] = _random_dict(random)
+    result["psd"] = {"source": psd.source, "description": psd.description}
     result["seconds"] = {"los": seconds_los, "total": progress.elapsed()}
     if args.out:
         _write(Path(args.out), los, analysis, se, result)
     if args.json:
         print(to_json(result))
         return 0
-    print(_text(analysis, los, random, settings, result))
+    print(_text(analysis, los, random, psd, result))
     return 0
+
+
+@dataclass(frozen=True)
+class _PSDUsed:
+    """The base-acceleration PSD of the RMS jitter and what it is, in words."""
+
+    psd: Any
+    source: str  # "file" (the [psd] section) or "default" (the illustrative spectrum)
+    description: str
+
+
+def _psd_used(psd_file: Any, settings: Any, file: str | None) -> _PSDUsed:
+    """The [psd] of FILE, or the illustrative default spectrum over the analysis band."""
+    import numpy as np
+    import scipy.integrate
+
+    from hexiso.response import default_base_psd
+    from hexiso.response.random import MICROVIBRATION_FMIN_HZ
+    from hexiso.units import MILLI_G
+
+    if psd_file is not None:
+        f = psd_file.frequencies_hz
+        return _PSDUsed(
+            psd_file,
+            "file",
+            f"the [psd] section of {file}: {f.size} points from {f[0]:g} to {f[-1]:g} Hz",
+        )
+    psd = default_base_psd(settings.fmin_hz, settings.fmax_hz)
+    rms = np.sqrt(scipy.integrate.trapezoid(psd.values, psd.frequencies_hz, axis=0))
+    lo = max(MICROVIBRATION_FMIN_HZ, settings.fmin_hz)
+    return _PSDUsed(
+        psd,
+        "default",
+        f"the illustrative default (no [psd] section): white base acceleration from {lo:g} "
+        f"to {settings.fmax_hz:g} Hz, {rms[0] / MILLI_G:.3g} mg RMS per translation and "
+        f"{rms[3]:.3g} rad/s^2 RMS per rotation, nothing below {lo:g} Hz (that band is "
+        "left to the attitude control and the fast steering mirror); give your own "
+        "spectrum in a [psd] section",
+    )
+
+
+def _random_dict(random: Any) -> dict[str, Any]:
+    """The RMS jitter, JSON-ready, with the verdict of each configuration in words."""
+    from hexiso.optics.requirement import requirement_verdict
+
+    out: dict[str, Any] = random.as_dict()
+    out["verdict"] = {
+        k: requirement_verdict(v, random.requirement_arcsec) for k, v in random.rms_arcsec.items()
+    }
+    return out
 
 
 def _write(out_dir: Path, los: Any, analysis: Any, se: Any, result: dict[str, Any]) -> None:
@@ -200,7 +254,35 @@ def _write(out_dir: Path, los: Any, analysis: Any, se: Any, result: dict[str, An
         print(f"wrote {out_dir / name}", file=sys.stderr)
 
 
-def _text(analysis: Any, los: Any, random: Any, settings: Any, result: dict[str, Any]) -> str:
+#: How the terminal names each configuration of the line of sight.
+_CONFIGURATION_NAMES = {
+    "none": "no isolator",
+    "optimal": "optimal",
+    "cubic": "cubic",
+    "fsm": "optimal + FSM",
+}
+
+
+def _rms_lines(random: Any, psd: _PSDUsed, settings: Any) -> list[str]:
+    """The RMS line of sight of each configuration against the requirement, and the PSD."""
+    from hexiso.cli.textout import format_table
+
+    req = random.requirement_arcsec
+    names = dict(_CONFIGURATION_NAMES)
+    if settings.fsm_bandwidth_hz is not None:
+        names["fsm"] = f"optimal + FSM ({settings.fsm_bandwidth_hz:g} Hz)"
+    verdicts = _random_dict(random)["verdict"]
+    return [
+        format_table(
+            ["configuration", "RMS LOS (arcsec)", f"against {req:g} arcsec"],
+            [[names.get(k, k), f"{v:.4g}", verdicts[k]] for k, v in random.rms_arcsec.items()],
+            title=f"RMS line of sight against the requirement ({req:g} arcsec RMS)",
+        ),
+        textwrap.fill(f"PSD: {psd.description}.", width=92, subsequent_indent="  "),
+    ]
+
+
+def _text(analysis: Any, los: Any, random: Any, psd: _PSDUsed, result: dict[str, Any]) -> str:
     """The readable terminal form of ``hexiso jitter``."""
     from hexiso.cli.textout import format_matrix, format_table
     from hexiso.optics.coupled import los_table_rows
@@ -222,23 +304,11 @@ def _text(analysis: Any, los: Any, random: Any, settings: Any, result: dict[str,
             ],
             title="Line of sight (object space, arcsec) per load case (note Table 3)",
         ),
-    ]
-    if random is not None:
-        parts += [
-            "",
-            format_table(
-                ["configuration", "RMS LOS (arcsec)", f"meets {settings.requirement_arcsec:g}"],
-                [
-                    [k, f"{v:.4g}", "yes" if random.meets(k) else "no"]
-                    for k, v in random.rms_arcsec.items()
-                ],
-                title="RMS jitter for the base-acceleration PSD",
-            ),
-        ]
-    parts.append(
+        "",
+        *_rms_lines(random, psd, analysis.settings),
         f"\n{los.frequencies_hz.size} frequencies; LOS of all cases and configurations in "
-        f"{result['seconds']['los']:.2f} s; total {result['seconds']['total']:.1f} s"
-    )
+        f"{result['seconds']['los']:.2f} s; total {result['seconds']['total']:.1f} s",
+    ]
     return "\n".join(parts)
 
 

@@ -1,0 +1,113 @@
+"""``hexiso jitter``: the RMS line of sight against the requirement, the PSD, the files."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+from hexiso.cli import main
+from hexiso.optics.jitter import DEFAULT_REQUIREMENT_ARCSEC
+from hexiso.optics.requirement import requirement_verdict
+
+ROOT = Path(__file__).resolve().parents[2]
+#: A coarse telescope and few frequencies: the output, not the numbers, is under test.
+FAST = ["--mesh-size", "250", "--points", "100", "--optimal", str(ROOT / "examples/note_di.toml")]
+
+#: The keys of the JSON before the RMS jitter was always computed (they stay).
+KEYS = {
+    "sensitivity",
+    "isolator_modes_hz",
+    "telescope_modes_hz",
+    "settings",
+    "seconds",
+    "frequencies_hz",
+}
+
+
+def _run(argv: list[str]) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()  # not terminals
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(argv)
+    return code, out.getvalue(), err.getvalue()
+
+
+@pytest.fixture(scope="module")
+def default_psd_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str, str]:
+    """``hexiso jitter --out DIR`` without a FILE: the illustrative default PSD."""
+    out = tmp_path_factory.mktemp("jitter") / "out"
+    code, stdout, stderr = _run(["jitter", *FAST, "--out", str(out)])
+    assert code == 0, stderr
+    return out, stdout, stderr
+
+
+@pytest.fixture(scope="module")
+def file_psd_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict, str]:
+    """``hexiso jitter FILE --json`` with a [psd] section and a 0.01 arcsec requirement."""
+    d = tmp_path_factory.mktemp("jitter-file")
+    f = d / "jitter.toml"
+    f.write_text(
+        "[jitter]\nrequirement_arcsec = 0.01\n"
+        "[psd]\nfrequencies_hz = [0.1, 1000.0]\n"
+        "x = [1e-8, 1e-8]\ny = [1e-8, 1e-8]\nz = [1e-8, 1e-8]\n"
+        "rx = [0.0, 0.0]\nry = [0.0, 0.0]\nrz = [0.0, 0.0]\n"
+    )
+    code, stdout, stderr = _run(["jitter", str(f), *FAST, "--json"])
+    assert code == 0, stderr
+    return f, json.loads(stdout), stderr
+
+
+def test_out_prints_the_rms_and_verdict_of_every_configuration(default_psd_run) -> None:
+    out, stdout, _ = default_psd_run
+    result = json.loads((out / "jitter.json").read_text())
+    rms = result["random"]["rms_arcsec"]
+    assert set(rms) == {"none", "optimal", "cubic", "fsm"}
+    names = {"none": "no isolator", "optimal": "optimal", "cubic": "cubic", "fsm": "optimal + FSM"}
+    assert f"requirement ({DEFAULT_REQUIREMENT_ARCSEC:g} arcsec RMS)" in stdout
+    for key, value in rms.items():
+        verdict = requirement_verdict(value, DEFAULT_REQUIREMENT_ARCSEC)
+        assert result["random"]["verdict"][key] == verdict
+        row = [x for x in stdout.splitlines() if x.strip().startswith(names[key] + " ")]
+        row = [x for x in row if not (key == "optimal" and "FSM" in x)]
+        assert len(row) == 1 and f"{value:.4g}" in row[0] and row[0].endswith(verdict), row
+    # the verdict agrees with the requirement check of the analysis
+    for key, meets in result["random"]["meets_requirement"].items():
+        assert result["random"]["verdict"][key].startswith("meets" if meets else "fails")
+
+
+def test_out_states_the_default_psd_and_names_the_files(default_psd_run) -> None:
+    out, stdout, stderr = default_psd_run
+    text = " ".join(stdout.split())  # the PSD sentence is wrapped
+    assert "PSD: the illustrative default (no [psd] section)" in text
+    assert "from 5 to 1000 Hz" in text and "nothing below 5 Hz" in text
+    assert "1 mg RMS per translation" in text  # 1 mg: default_base_psd (docs/jitter.md)
+    for name in ("los_panels.png", "jitter.json"):
+        assert f"wrote {out / name}" in stderr
+    result = json.loads((out / "jitter.json").read_text())
+    assert result["psd"]["source"] == "default"
+    assert set(result) >= KEYS
+
+
+def test_progress_is_stage_lines_without_iterations(default_psd_run) -> None:
+    _, _, stderr = default_psd_run
+    assert "\r" not in stderr and "Lanczos" not in stderr
+    stage = [x for x in stderr.splitlines() if not x.startswith("wrote ")]
+    assert stage and all(re.match(r"^  \[ *\d+\.\d s\] ", x) for x in stage)
+    assert any(x.endswith("] Craig-Bampton reduction") for x in stage)
+
+
+def test_json_with_a_psd_file(file_psd_run) -> None:
+    f, result, stderr = file_psd_run
+    assert stderr == ""  # --json: no progress
+    assert set(result) >= KEYS
+    assert result["psd"]["source"] == "file" and str(f) in result["psd"]["description"]
+    rnd = result["random"]
+    assert rnd["requirement_arcsec"] == 0.01
+    for key, value in rnd["rms_arcsec"].items():
+        assert rnd["verdict"][key] == requirement_verdict(value, 0.01)
+    # no rotation in this PSD, translations white from 0.1 Hz: more RMS than nothing
+    assert all(v > 0 for v in rnd["rms_arcsec"].values())
