@@ -195,3 +195,23 @@ def test_plot_names_the_file_written(capsys, tmp_path):
     assert main(["frf", f, "--points", "20", "--plot", str(png)]) == 0
     assert png.stat().st_size > 0
     assert f"wrote {png}" in capsys.readouterr().err
+
+
+def test_plot_names_the_coincident_curves(capsys, tmp_path):
+    # BASE is note Table 4 (three-fold symmetric): x = y and rx = ry; --grid has one
+    # panel per term, nothing drawn over anything.
+    f = design(tmp_path, "[struts]\nstiffness = 710.0\ndamping = 5.0\n")
+    png, grid = tmp_path / "t.png", tmp_path / "g.png"
+    assert main(["frf", f, "--points", "20", "--plot", str(png)]) == 0
+    err = capsys.readouterr().err
+    assert f"wrote {png} (x = y, rx = ry: coincident, drawn dashed over each other)" in err
+    assert main(["frf", f, "--points", "20", "--plot", str(grid), "--grid"]) == 0
+    assert capsys.readouterr().err.strip() == f"wrote {grid}"
+    # the centre of mass off the z axis: no two axes alike, the plain line
+    g = tmp_path / "off.toml"
+    g.write_text(
+        BASE.replace("[0.0, 0.0, 0.03592]", "[0.03, 0.0, 0.03592]")
+        + "[struts]\nstiffness = 710.0\ndamping = 5.0\n"
+    )
+    assert main(["frf", str(g), "--points", "20", "--plot", str(png), "--force"]) == 0
+    assert capsys.readouterr().err.strip() == f"wrote {png}"

@@ -147,12 +147,14 @@ def _plots(
     if args.plot:
         from hexiso.response.plots import plot_transmissibility, plot_transmissibility_grid
 
+        note = ""
         if args.grid:
             fig, _ = plot_transmissibility_grid(response)
         else:
             fig, _ = plot_transmissibility(response, summary=summary)
+            note = _coincident_note(response)
         write_figure_atomic(fig, args.plot, dpi=120, fmt="png")
-        print(f"wrote {args.plot}", file=sys.stderr)
+        print(f"wrote {args.plot}{note}", file=sys.stderr)
     if args.rms_plot:
         assert random is not None  # checked before the work
         from hexiso.response.plots import plot_cumulative_rms
@@ -160,6 +162,16 @@ def _plots(
         fig, _ = plot_cumulative_rms(random)
         write_figure_atomic(fig, args.rms_plot, dpi=120, fmt="png")
         print(f"wrote {args.rms_plot}", file=sys.stderr)
+
+
+def _coincident_note(response: FrequencyResponse) -> str:
+    """``" (x = y, rx = ry: coincident, drawn dashed over each other)"``, or "" if none."""
+    from hexiso.response.plots import coincident_curves
+
+    names = response.input_labels
+    same = [" = ".join(names[j] for j in g) for g in coincident_curves(response.diagonal())]
+    same = [t for t in same if "=" in t]
+    return f" ({', '.join(same)}: coincident, drawn dashed over each other)" if same else ""
 
 
 def run(args: argparse.Namespace) -> int:

@@ -11,17 +11,62 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from hexiso.errors import InputError
+
 if TYPE_CHECKING:
     from hexiso.response.frf import FrequencyResponse, ResponseSummary
     from hexiso.response.random import RandomResponse
 
 __all__ = [
+    "COINCIDENCE_RTOL",
     "axes_or_new",
+    "coincident_curves",
     "new_figure",
     "plot_cumulative_rms",
     "plot_transmissibility",
     "plot_transmissibility_grid",
 ]
+
+
+#: Relative tolerance under which two curves count as one (round-off of a symmetric design
+#: is about 1e-13; a visible difference on a log plot is about 1e-2).
+COINCIDENCE_RTOL = 1e-6
+
+
+def coincident_curves(curves: Any, rtol: float = COINCIDENCE_RTOL) -> list[tuple[int, ...]]:
+    """Group the columns of ``curves`` that are equal over the whole grid.
+
+    Columns j and k coincide when ``|c_j - c_k| <= rtol * max(|c_j|, |c_k|)`` at every
+    row (both zero counts as equal). The grouping takes each column in order into the
+    first earlier group whose first column it coincides with.
+
+    Parameters
+    ----------
+    curves : (N, m) array_like
+        One curve per column over a common grid of N points (a magnitude, any unit).
+    rtol : float
+        Relative tolerance, >= 0.
+
+    Returns
+    -------
+    list of tuple of int
+        The groups in order of their first column, each ascending; a column that
+        coincides with no other is a group of one. For the transmissibility of a
+        design with three-fold symmetry: ``[(0, 1), (2,), (3, 4), (5,)]`` (x = y, rx = ry).
+    """
+    c = np.abs(np.asarray(curves)).astype(float)  # magnitudes, also of complex curves
+    if c.ndim != 2:
+        raise InputError("curves", c.shape, "an (N, m) array")
+    groups: list[list[int]] = []
+    for j in range(c.shape[1]):
+        for g in groups:
+            a, b = c[:, g[0]], c[:, j]
+            if np.all(np.abs(a - b) <= rtol * np.maximum(a, b)):
+                g.append(j)
+                break
+        else:
+            groups.append([j])
+    return [tuple(g) for g in groups]
 
 
 def new_figure(**kwargs: Any) -> Any:
@@ -56,6 +101,10 @@ def plot_transmissibility(
 ) -> tuple[Any, Any]:
     """The diagonal transmissibility |T_ii(f)| on log-log axes, resonances marked.
 
+    Curves that coincide over the grid (:func:`coincident_curves`: x and y, rx and ry of
+    a symmetric design) are drawn the later dashed over the first, each in its colour,
+    under one legend entry ``"x = y"``.
+
     Parameters
     ----------
     response : FrequencyResponse
@@ -70,16 +119,30 @@ def plot_transmissibility(
     -------
     (Figure, Axes)
     """
+    from matplotlib.legend_handler import HandlerTuple
+
     fig, ax = axes_or_new(ax, (7.5, 5.0))
     f = response.frequencies_hz
     diag = np.abs(response.diagonal())
     s = summary if summary is not None else response.summary()
-    for j, name in enumerate(response.input_labels[: diag.shape[1]]):
-        (line,) = ax.loglog(f, diag[:, j], label=name, lw=1.3)
-        a = s.axes[j]
-        ax.plot(a.peak_frequency_hz, a.peak_magnitude, "o", color=line.get_color(), ms=4)
+    names = response.input_labels[: diag.shape[1]]
+    handles: list[Any] = []
+    labels: list[str] = []
+    for group in coincident_curves(diag):
+        # Coincident curves (x = y of a symmetric design): the later ones dashed over the
+        # first, in their own colours, one legend entry "x = y" showing both line styles.
+        lines = []
+        for k, j in enumerate(group):
+            (line,) = ax.loglog(f, diag[:, j], lw=1.3, ls="-" if k == 0 else (0, (4, 4)))
+            a = s.axes[j]
+            ax.plot(a.peak_frequency_hz, a.peak_magnitude, "o", color=line.get_color(), ms=4)
+            lines.append(line)
+        handles.append(tuple(lines) if len(lines) > 1 else lines[0])
+        labels.append(" = ".join(names[j] for j in group))
     if frobenius:
-        ax.loglog(f, response.frobenius(), "k--", lw=1.0, label="||T||_F/sqrt(6)")
+        (line,) = ax.loglog(f, response.frobenius(), "k--", lw=1.0)
+        handles.append(line)
+        labels.append("||T||_F/sqrt(6)")
     for fn in response.natural_frequencies_hz:
         if f[0] <= fn <= f[-1]:
             ax.axvline(fn, color="0.8", lw=0.7, zorder=0)
@@ -89,7 +152,7 @@ def plot_transmissibility(
     ax.set_ylabel(f"|{what}|")
     ax.set_title(title or f"{what} (diagonal; dots: peaks, grey: natural frequencies)")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8, ncol=2)
+    ax.legend(handles, labels, fontsize=8, ncol=2, handler_map={tuple: HandlerTuple(ndivide=1)})
     return fig, ax
 
 
