@@ -12,8 +12,8 @@ import pytest
 from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import SpringDamper
 from hexiso.design import optimize
+from hexiso.optics.requirement import requirement_verdict
 from hexiso.reference import REFERENCE_PAYLOAD
-from hexiso.report.presenters.verdict import margin_words
 from hexiso.response import rigid_model, transmissibility
 from hexiso.study.steps.optimisation import note_problem
 
@@ -53,21 +53,13 @@ def test_verdict_opens_the_report(cli_report: Path) -> None:
     v = res["verdict"]
     assert set(v["rms_arcsec"]) == {"none", "optimal", "cubic", "fsm"}
     for conf, rms in v["rms_arcsec"].items():
-        assert v["verdict"][conf] == margin_words(rms, v["requirement_arcsec"])
+        assert v["verdict"][conf] == requirement_verdict(rms, v["requirement_arcsec"])
         assert v["verdict"][conf] in head
     # From 0.1 Hz the same RMS acceleration costs more line of sight.
     low = v["rms_from_band_start_arcsec"]
     assert low["optimal"] > v["rms_arcsec"]["optimal"]
     stroke = res["adopted_design"]["stroke_m"]
     assert set(stroke) == {"tx", "ty", "tz", "rx", "ry", "rz"} and stroke["tx"] > 0
-
-
-def test_margin_words() -> None:
-    assert margin_words(0.0035, 0.007) == "meets with margin 2"
-    assert margin_words(0.007, 0.007) == "meets with margin 1"
-    assert margin_words(0.021, 0.007) == "fails by 3"
-    assert margin_words(0.0, 0.007) == "meets (zero)"
-    assert margin_words(float("nan"), 0.007) == "not computed"
 
 
 def test_design_for_the_reference_payload_tilts_the_real_one() -> None:

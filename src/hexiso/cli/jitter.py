@@ -40,7 +40,7 @@ def register(sub: Any) -> argparse.ArgumentParser:
         metavar="D.toml",
         default=None,
         help="the optimal isolator's design file (default: the note-di optimum "
-        "with the reference payload)",
+        "for the telescope model's mass properties, as the study adopts)",
     )
     p.add_argument(
         "--cubic",
@@ -69,12 +69,22 @@ def register(sub: Any) -> argparse.ArgumentParser:
     return p
 
 
-def default_optimal_design() -> Design:
-    """The note-di optimum with the reference payload (undamped struts, as the note)."""
+def default_optimal_design(payload: Any = None) -> Design:
+    """The note-di optimum for ``payload`` (undamped struts, as the note).
+
+    Parameters
+    ----------
+    payload : RigidPayload, optional
+        The payload the isolator carries (the telescope model's mass properties in
+        ``hexiso jitter``); the reference payload by default.
+    """
     from hexiso.design import design_preset, optimize
     from hexiso.isolator.note import note_design
 
-    return optimize(design_preset(note_design("cubic"), "note-di")).to_design_file()
+    base = note_design("cubic")
+    if payload is not None:
+        base = replace(base, payload=payload)
+    return optimize(design_preset(base, "note-di")).to_design_file()
 
 
 def _settings(args: argparse.Namespace, doc: dict[str, Any]) -> Any:
@@ -109,21 +119,18 @@ def _psd(args: argparse.Namespace, doc: dict[str, Any], settings: Any) -> Any:
 
 
 def _isolators(args: argparse.Namespace, settings: Any, progress: Any) -> dict[str, Any]:
-    """The optimal and the cubic isolator, their strut models as the design files give."""
+    """The optimal and the cubic isolator, their strut models as the design files give;
+    without ``--optimal`` only the cubic one (the optimal one is designed for the
+    telescope model once it is built)."""
     from hexiso.io.config import load_design
     from hexiso.isolator.note import note_design
 
     cubic: Design = load_design(args.cubic) if args.cubic else note_design("cubic")
-    optimal: Design
+    out = {"cubic": cubic.isolator(settings.strut_damping_ratio, "cubic")}
     if args.optimal:
         optimal = load_design(args.optimal)
-    else:
-        progress("optimising the note-di design for the reference payload")
-        optimal = default_optimal_design()
-    return {
-        "optimal": optimal.isolator(settings.strut_damping_ratio, "optimal"),
-        "cubic": cubic.isolator(settings.strut_damping_ratio, "cubic"),
-    }
+        out = {"optimal": optimal.isolator(settings.strut_damping_ratio, "optimal"), **out}
+    return out
 
 
 def _inputs(args: argparse.Namespace, progress: Any) -> tuple[Any, Any, Any, Any]:
@@ -153,7 +160,7 @@ def run(args: argparse.Namespace) -> int:
     from hexiso.cli.progress import StageProgress
     from hexiso.cli.textout import to_json
     from hexiso.io.output import check_output_files
-    from hexiso.optics.jitter import analysis_from_telescope
+    from hexiso.optics.jitter import analysis_from_telescope, check_interface_fit
     from hexiso.structure.superelement import Superelement
     from hexiso.telescope import build_telescope
 
@@ -166,6 +173,12 @@ def run(args: argparse.Namespace) -> int:
         settings, psd_file, telescope, isolators = _inputs(args, progress)
         mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
         model = build_telescope(telescope, mesh_size, progress=progress)
+        if "optimal" not in isolators:
+            progress("optimising the note-di design for the telescope model's mass properties")
+            design = default_optimal_design(model.mass_properties().as_payload())
+            iso = design.isolator(settings.strut_damping_ratio, "optimal")
+            isolators = {"optimal": iso, **isolators}
+            check_interface_fit(isolators, telescope)
         progress("Craig-Bampton reduction")
         se = Superelement.from_telescope(model, progress=progress)
     t0 = time.perf_counter()

@@ -3,9 +3,9 @@ the requirement, the disturbance it rests on."""
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
+from hexiso.optics.requirement import requirement_verdict
 from hexiso.report.document import Check, Presentation, Table
 from hexiso.report.presenters.common import PresentContext, design_doc
 from hexiso.study.steps.verdict import LOW_BAND_HZ, AdoptedDesign, Verdict, VerdictResult
@@ -13,7 +13,6 @@ from hexiso.study.steps.verdict import LOW_BAND_HZ, AdoptedDesign, Verdict, Verd
 __all__ = [
     "CONFIGURATION_NAMES",
     "adopted_numbers",
-    "margin_words",
     "verdict_table",
     "verdict_text",
 ]
@@ -25,19 +24,6 @@ CONFIGURATION_NAMES = {
     "cubic": "cubic isolator (note Table 4)",
     "fsm": "adopted isolator + FSM",
 }
-
-
-def margin_words(value: float, requirement: float) -> str:
-    """The verdict on a value against an upper limit, in words.
-
-    ``"meets with margin x"`` (x = requirement / value) or ``"fails by x"`` (x = value /
-    requirement), x to two or three significant figures; "meets (zero)" for 0.
-    """
-    if not (math.isfinite(value) and value >= 0):
-        return "not computed"
-    if value <= requirement:
-        return "meets (zero)" if value == 0 else f"meets with margin {requirement / value:.3g}"
-    return f"fails by {value / requirement:.3g}"
 
 
 Row = tuple[str, ...]
@@ -112,11 +98,13 @@ def _los_rows(v: Verdict, width: int) -> list[Row]:
             f"RMS LOS, {CONFIGURATION_NAMES.get(conf, conf)}",
             f"{rms:.2e}",
             "arcsec",
-            margin_words(rms, v.requirement_arcsec),
+            requirement_verdict(rms, v.requirement_arcsec),
         )
         if width > 4:
             x = None if low is None else low.get(conf)
-            row += ("" if x is None else f"{x:.2e}, {margin_words(x, v.requirement_arcsec)}",)
+            row += (
+                "" if x is None else f"{x:.2e}, {requirement_verdict(x, v.requirement_arcsec)}",
+            )
         rows.append(row)
     return rows
 
@@ -162,7 +150,7 @@ def disturbance_text(v: Verdict) -> str:
     if low is not None and "optimal" in low:
         text += (
             f"; from {v.band_hz[0]:g} Hz the same RMS would give {low['optimal']:.2e} arcsec "
-            f"({margin_words(low['optimal'], v.requirement_arcsec)})"
+            f"({requirement_verdict(low['optimal'], v.requirement_arcsec)})"
         )
     return text + "."
 
@@ -179,9 +167,9 @@ def verdict_text(adopted: AdoptedDesign | None, verdict: Verdict | None, payload
         if "optimal" in rms:
             parts.append(
                 f"against the {req:g} arcsec RMS requirement: "
-                f"**{margin_words(rms['optimal'], req)}** ({rms['optimal']:.2e} arcsec)"
+                f"**{requirement_verdict(rms['optimal'], req)}** ({rms['optimal']:.2e} arcsec)"
                 + (
-                    f"; without an isolator the telescope {margin_words(rms['none'], req)}."
+                    f"; without an isolator the telescope {requirement_verdict(rms['none'], req)}."
                     if "none" in rms
                     else "."
                 )
@@ -216,7 +204,7 @@ def present_verdict(r: VerdictResult, ctx: PresentContext) -> Presentation:
         numbers["rms_arcsec"] = dict(v.rms_arcsec)
         numbers["requirement_arcsec"] = v.requirement_arcsec
         numbers["verdict"] = {
-            k: margin_words(x, v.requirement_arcsec) for k, x in v.rms_arcsec.items()
+            k: requirement_verdict(x, v.requirement_arcsec) for k, x in v.rms_arcsec.items()
         }
         numbers["psd"] = "design file [psd]" if v.psd_from_file else "illustrative default"
         numbers["band_hz"] = list(v.band_hz)
@@ -265,8 +253,8 @@ def _checks(r: VerdictResult) -> tuple[Check, ...]:
 def _reading(r: VerdictResult) -> str:
     """How to read the verdict table (after it)."""
     text = (
-        'Verdict words: "meets with margin x" when the RMS is x times below the '
-        'requirement, "fails by x" when it is x times above. The adopted design is the '
+        'Verdict words: "meets with margin Rx" when the RMS is R times below the '
+        'requirement, "fails by Rx" when it is R times above. The adopted design is the '
         "isolator of every later section; the strut stroke is the largest strut elongation "
         "amplitude over the harmonic load cases of note Table 3 on the flexible telescope."
     )
