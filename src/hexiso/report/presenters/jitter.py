@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 
 from hexiso.optics.coupled import los_table_rows
+from hexiso.optics.requirement import requirement_verdict
 from hexiso.reference import NOTE_TABLE5_HZ
 from hexiso.report.document import Check, FigureItem, Presentation, Table
 from hexiso.report.figures import los_figures
@@ -217,8 +218,9 @@ def _figures(r: JitterResult) -> tuple[FigureItem, FigureItem]:
 def present_jitter(r: JitterResult, ctx: PresentContext) -> Presentation:
     """The line-of-sight section: table, RMS jitter, checks, note Fig. 5."""
     rnd = r.random
+    req = rnd.requirement_arcsec
     rms_rows = tuple(
-        (k, f"{v:.4e}", "yes" if rnd.meets(k) else "no") for k, v in rnd.rms_arcsec.items()
+        (k, f"{v:.4e}", requirement_verdict(v, req)) for k, v in rnd.rms_arcsec.items()
     )
     numbers: dict[str, Any] = {
         "line_of_sight": r.los.as_dict(),
@@ -232,7 +234,7 @@ def present_jitter(r: JitterResult, ctx: PresentContext) -> Presentation:
     rms = Table(
         "rms-jitter",
         f"RMS line of sight, {_psd_text(r)}",
-        ("configuration", "RMS LOS (arcsec)", "meets requirement"),
+        ("configuration", "RMS LOS (arcsec)", f"against {req:g} arcsec"),
         rms_rows,
         "arcsec",
         "",
