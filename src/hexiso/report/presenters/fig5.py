@@ -16,7 +16,7 @@ from hexiso.report.document import Table
 from hexiso.response import local_peaks
 from hexiso.study.steps.jitter import JitterResult
 
-__all__ = ["fig5_rows", "fig5_table"]
+__all__ = ["fig5_rows", "fig5_table", "los_at", "los_symmetry"]
 
 #: The note's frequency of the support frame's elastic resonance, Hz (section VI).
 NOTE_FRAME_MODE_HZ = 285.0
@@ -24,9 +24,21 @@ NOTE_FRAME_MODE_HZ = 285.0
 Row = tuple[str, str, str, str]
 
 
-def _at(r: JitterResult, case: str, conf: str, fq: float) -> float:
+def los_at(r: JitterResult, case: str, conf: str, fq: float) -> float:
+    """The LOS of a load case and configuration at ``fq`` Hz, arcsec (interpolated)."""
     los = r.los
     return float(np.interp(fq, los.frequencies_hz, los.los_arcsec(case, conf)))
+
+
+def los_symmetry(r: JitterResult) -> float:
+    """Largest relative difference of the ty from the tx (ry from rx) curves."""
+    los, sym = r.los, 0.0
+    for a, b in (("tx", "ty"), ("rx", "ry")):
+        for k in los.configurations:
+            ya, yb = los.los_arcsec(a, k), los.los_arcsec(b, k)
+            big = ya > 1e-3 * ya.max()
+            sym = max(sym, float(np.max(np.abs(yb[big] / ya[big] - 1))))
+    return sym
 
 
 def _low_peaks(r: JitterResult, case: str, conf: str, below_hz: float = 5.0) -> list[float]:
@@ -44,9 +56,9 @@ def _low_peaks(r: JitterResult, case: str, conf: str, below_hz: float = 5.0) -> 
 
 def _reduces(r: JitterResult) -> Row:
     pts = [(c, fq) for c in ("tx", "rx") for fq in (10.0, 30.0, 100.0)]
-    ok = all(_at(r, c, "optimal", fq) < _at(r, c, "none", fq) for c, fq in pts)
+    ok = all(los_at(r, c, "optimal", fq) < los_at(r, c, "none", fq) for c, fq in pts)
     nums = "; ".join(
-        f"{c} at {fq:g} Hz {_at(r, c, 'none', fq):.1e} -> {_at(r, c, 'optimal', fq):.1e}"
+        f"{c} at {fq:g} Hz {los_at(r, c, 'none', fq):.1e} -> {los_at(r, c, 'optimal', fq):.1e}"
         for c, fq in pts
     )
     return (
@@ -58,9 +70,9 @@ def _reduces(r: JitterResult) -> Row:
 
 
 def _low_frequency(r: JitterResult) -> Row:
-    none, opt = _at(r, "tx", "none", 1.0), _at(r, "tx", "optimal", 1.0)
+    none, opt = los_at(r, "tx", "none", 1.0), los_at(r, "tx", "optimal", 1.0)
     has_fsm = "fsm" in r.los.configurations
-    fsm = _at(r, "tx", "fsm", 1.0) if has_fsm else float("nan")
+    fsm = los_at(r, "tx", "fsm", 1.0) if has_fsm else float("nan")
     ok = opt > none and (not has_fsm or fsm < opt)
     return (
         "... but degrades it at low frequency, which a fast steering mirror (FSM) can fix",
@@ -72,12 +84,7 @@ def _low_frequency(r: JitterResult) -> Row:
 
 
 def _symmetry(r: JitterResult) -> Row:
-    los, sym = r.los, 0.0
-    for a, b in (("tx", "ty"), ("rx", "ry")):
-        for k in los.configurations:
-            ya, yb = los.los_arcsec(a, k), los.los_arcsec(b, k)
-            big = ya > 1e-3 * ya.max()
-            sym = max(sym, float(np.max(np.abs(yb[big] / ya[big] - 1))))
+    sym = los_symmetry(r)
     return (
         "Figs. 5a and 5b are almost identical, as are 5c and 5d (symmetric payload)",
         f"largest relative difference tx/ty and rx/ry: {sym:.1e}",
@@ -89,7 +96,7 @@ def _symmetry(r: JitterResult) -> Row:
 def _translation(r: JitterResult) -> Row:
     po = float(r.los.los_arcsec("tx", "optimal").max())
     pc = float(r.los.los_arcsec("tx", "cubic").max())
-    o10, c10 = _at(r, "tx", "optimal", 10.0), _at(r, "tx", "cubic", 10.0)
+    o10, c10 = los_at(r, "tx", "optimal", 10.0), los_at(r, "tx", "cubic", 10.0)
     return (
         "The optimal configuration isolates translation better than the cubic one (decoupling)",
         f"tx peak: adopted {po:.2g}, cubic {pc:.2g} arcsec; at 10 Hz {o10:.1e} against {c10:.1e}",
@@ -99,7 +106,7 @@ def _translation(r: JitterResult) -> Row:
 
 
 def _rotation(r: JitterResult) -> Row:
-    ratios = [_at(r, "rx", "optimal", fq) / _at(r, "rx", "cubic", fq) for fq in (10.0, 100.0)]
+    ratios = [los_at(r, "rx", "optimal", fq) / los_at(r, "rx", "cubic", fq) for fq in (10.0, 100.0)]
     worst = max(max(ratios), 1 / min(ratios))
     verdict = "yes" if worst <= 2 else ("partly" if worst <= 10 else "no")
     return (

@@ -12,7 +12,7 @@ from hexiso.reference import NOTE_TABLE5_HZ
 from hexiso.report.document import Check, FigureItem, Presentation, Table
 from hexiso.report.figures import los_figures
 from hexiso.report.presenters.common import PresentContext
-from hexiso.report.presenters.fig5 import fig5_table
+from hexiso.report.presenters.fig5 import fig5_table, los_at, los_symmetry
 from hexiso.study.steps.jitter import JitterResult
 
 __all__ = ["JITTER_CHECK_HZ", "present_jitter"]
@@ -21,12 +21,6 @@ __all__ = ["JITTER_CHECK_HZ", "present_jitter"]
 JITTER_CHECK_HZ = (10.0, 30.0, 100.0)
 #: The lateral load cases whose isolation is checked.
 _LATERAL = ("tx", "ty", "rx", "ry")
-
-
-def _at(r: JitterResult, case: str, conf: str, fq: float) -> float:
-    """The LOS of a load case and configuration at ``fq`` Hz, arcsec (interpolated)."""
-    los = r.los
-    return float(np.interp(fq, los.frequencies_hz, los.los_arcsec(case, conf)))
 
 
 def _los_table(r: JitterResult) -> Table:
@@ -58,17 +52,6 @@ def _los_table(r: JitterResult) -> Table:
     )
 
 
-def _symmetry(r: JitterResult) -> float:
-    """Largest relative difference of the ty from the tx (ry from rx) curves."""
-    los, sym = r.los, 0.0
-    for a, b in (("tx", "ty"), ("rx", "ry")):
-        for k in los.configurations:
-            ya, yb = los.los_arcsec(a, k), los.los_arcsec(b, k)
-            big = ya > 1e-3 * ya.max()
-            sym = max(sym, float(np.max(np.abs(yb[big] / ya[big] - 1))))
-    return sym
-
-
 def _none_peak_hz(r: JitterResult) -> float:
     return float(r.los.frequencies_hz[np.argmax(r.los.los_arcsec("tx", "none"))])
 
@@ -79,9 +62,11 @@ def _checks(r: JitterResult) -> tuple[Check, ...]:
     confs = los.configurations
     tx_peak = max(float(los.los_arcsec("tx", c).max()) for c in confs)
     axial = max(float(los.los_arcsec(c, k).max()) for c in ("tz", "rz") for k in confs)
-    sym = _symmetry(r)
+    sym = los_symmetry(r)
     reduces = all(
-        _at(r, c, "optimal", fq) < _at(r, c, "none", fq) for c in _LATERAL for fq in JITTER_CHECK_HZ
+        los_at(r, c, "optimal", fq) < los_at(r, c, "none", fq)
+        for c in _LATERAL
+        for fq in JITTER_CHECK_HZ
     )
     first, first_part = r.first_mode
     none_peak_f = _none_peak_hz(r)
@@ -159,7 +144,7 @@ def _text(r: JitterResult) -> tuple[str, ...]:
         f"{c} at {fq:g} Hz"
         for c in _LATERAL
         for fq in JITTER_CHECK_HZ
-        if not _at(r, c, "cubic", fq) < _at(r, c, "none", fq)
+        if not los_at(r, c, "cubic", fq) < los_at(r, c, "none", fq)
     ]
     if not_reduced:
         text = (
@@ -178,9 +163,9 @@ def _highlights(r: JitterResult) -> tuple[str, ...]:
         f"Line of sight (note Fig. 5): without isolator the tx case peaks at "
         f"{float(np.max(r.los.los_arcsec('tx', 'none'))):.3g} arcsec at "
         f"{_none_peak_hz(r):.0f} Hz (first telescope mode {first:.0f} Hz, {first_part}); at "
-        f"100 Hz the optimal isolator cuts the tx LOS from {_at(r, 'tx', 'none', 100):.2e} to "
-        f"{_at(r, 'tx', 'optimal', 100):.2e} arcsec, the cubic one to "
-        f"{_at(r, 'tx', 'cubic', 100):.2e}.",
+        f"100 Hz the optimal isolator cuts the tx LOS from {los_at(r, 'tx', 'none', 100):.2e} to "
+        f"{los_at(r, 'tx', 'optimal', 100):.2e} arcsec, the cubic one to "
+        f"{los_at(r, 'tx', 'cubic', 100):.2e}.",
         f"RMS jitter ({'[psd]' if r.psd_from_file else 'illustrative PSD'}): "
         + ", ".join(f"{k} {v:.3g}" for k, v in rnd.rms_arcsec.items())
         + f" arcsec against {js.requirement_arcsec:g} arcsec.",
