@@ -24,6 +24,7 @@ from hexiso.design.problem import _PHI, _THETA, PARAMETERS, DesignProblem
 
 __all__ = [
     "closed_form_kappa",
+    "constraint_terms",
     "evaluate",
     "expand",
     "numerical_kappa",
@@ -301,18 +302,43 @@ def _eliminate_height_or_offset(problem: DesignProblem, v: dict[str, Array]) -> 
     return np.asarray(bad)
 
 
+def constraint_terms(problem: DesignProblem, v: Mapping[str, Array]) -> dict[str, Array]:
+    """The violation of each inequality of full designs, relative to its range (0: met).
+
+    Parameters
+    ----------
+    problem : DesignProblem
+    v : dict of str to (N,) ndarray
+        Every parameter (see :func:`expand`), units of :data:`UNITS`.
+
+    Returns
+    -------
+    dict of str to (N,) ndarray
+        Keyed ``"bound NAME"`` (the bounds of the problem's variables, derived ones
+        included), ``"positive NAME"`` (R_P, R_B, H > 0), ``"range NAME"`` (a pair
+        angle within 0-180 deg) and ``"angle difference"`` (|theta - phi| >= the margin).
+        Their sum is the total violation of :func:`expand`.
+    """
+    terms: dict[str, Array] = {}
+    for b in problem.bounds:
+        if b.name != "stiffness":
+            terms[f"bound {b.name}"] = b.violation(v[b.name])
+    for name in ("payload_radius", "base_radius", "height"):
+        terms[f"positive {name}"] = np.maximum(-v[name], 0.0) * 1e3
+    for name in (_PHI, _THETA):
+        terms[f"range {name}"] = (
+            np.maximum(-v[name], 0.0) + np.maximum(v[name] - 180.0, 0.0)
+        ) / 180.0
+    sep = problem.min_angle_difference_deg
+    terms["angle difference"] = np.maximum(sep - np.abs(v[_THETA] - v[_PHI]), 0.0) / 180.0
+    return terms
+
+
 def _violation(problem: DesignProblem, v: Mapping[str, Array]) -> Array:
     """Total violation of the inequalities, each term relative to its range (0: feasible)."""
     viol = np.zeros(v[_PHI].shape)
-    for b in problem.bounds:
-        if b.name != "stiffness":
-            viol += b.violation(v[b.name])
-    for name in ("payload_radius", "base_radius", "height"):
-        viol += np.maximum(-v[name], 0.0) * 1e3
-    for name in (_PHI, _THETA):
-        viol += (np.maximum(-v[name], 0.0) + np.maximum(v[name] - 180.0, 0.0)) / 180.0
-    sep = problem.min_angle_difference_deg
-    viol += np.maximum(sep - np.abs(v[_THETA] - v[_PHI]), 0.0) / 180.0
+    for term in constraint_terms(problem, v).values():
+        viol += term
     return viol
 
 

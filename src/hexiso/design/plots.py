@@ -1,16 +1,193 @@
-"""Contour plots of design maps (matplotlib; no window is ever opened)."""
+"""Plots of design maps (matplotlib; no window is ever opened), and the design variables'
+axis labels.
+
+:data:`VARIABLE_AXES` is the one mapping from a design variable to its symbol, unit and
+plotting scale: every figure that labels a design variable uses :func:`axis_label`.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
-from hexiso.design.maps import DesignMap
-from hexiso.design.problem import UNITS
+from hexiso.design.maps import DesignMap, MapConstraint
 
-__all__ = ["plot_design_map"]
+__all__ = [
+    "VARIABLE_AXES",
+    "VariableAxis",
+    "axis_label",
+    "constraint_label",
+    "contour_notes",
+    "is_flat",
+    "parameter_line",
+    "plain_axis_label",
+    "plot_design_map",
+]
+
+
+@dataclass(frozen=True)
+class VariableAxis:
+    """How a design variable is labelled and scaled on a figure axis.
+
+    Attributes
+    ----------
+    words : str
+        What it is (``base radius``).
+    symbol : str
+        Its symbol in matplotlib mathtext (``$R_B$``).
+    unit : str
+        The unit drawn (``mm``).
+    scale : float
+        Drawn value per SI value (1000 for m drawn in mm; 1 for deg and N/m).
+    """
+
+    words: str
+    symbol: str
+    unit: str
+    scale: float
+
+    @property
+    def label(self) -> str:
+        """``base radius $R_B$ (mm)``."""
+        return f"{self.words} {self.symbol} ({self.unit})"
+
+
+#: Symbol, unit and scale of each design variable of :data:`hexiso.design.problem.PARAMETERS`
+#: (lengths drawn in mm, angles in deg; docs/theory.md, section 1).
+VARIABLE_AXES: Mapping[str, VariableAxis] = MappingProxyType(
+    {
+        "payload_radius": VariableAxis("payload radius", "$R_P$", "mm", 1e3),
+        "base_radius": VariableAxis("base radius", "$R_B$", "mm", 1e3),
+        "payload_pair_angle_deg": VariableAxis("payload pair angle", r"$\varphi$", "deg", 1.0),
+        "base_pair_angle_deg": VariableAxis("base pair angle", r"$\theta$", "deg", 1.0),
+        "height": VariableAxis("height", "$H$", "mm", 1e3),
+        "stiffness": VariableAxis("strut stiffness", "$k$", "N/m", 1.0),
+        "payload_offset": VariableAxis("payload offset", r"$\Delta h$", "mm", 1e3),
+    }
+)
+
+#: Relative spread of kappa over the feasible region below which a map is "flat": it then
+#: shows the feasible region and its constraints instead of colours of one value.
+FLAT_TOLERANCE = 1e-4
+
+_KAPPA = r"$\kappa$"
+
+
+def axis_label(name: str) -> str:
+    """The axis label of a design variable, e.g. ``base radius $R_B$ (mm)``."""
+    return VARIABLE_AXES[name].label
+
+
+def _value_text(name: str, value: float) -> str:
+    a = VARIABLE_AXES[name]
+    return f"{a.symbol} = {value * a.scale:.4g} {a.unit}"
+
+
+def parameter_line(values: Mapping[str, float]) -> str:
+    """Design variables as one line of symbols and drawn units, in the order of
+    :data:`VARIABLE_AXES` (e.g. ``$R_P$ = 178 mm, $H$ = 122.2 mm``)."""
+    return ", ".join(_value_text(n, float(values[n])) for n in VARIABLE_AXES if n in values)
+
+
+def plain_axis_label(name: str) -> str:
+    """:func:`axis_label` without mathtext (for captions and the terminal)."""
+    return _plain(axis_label(name))
+
+
+def constraint_label(c: MapConstraint) -> str:
+    """What a violated constraint says, in symbols and drawn units."""
+    if c.kind == "angle difference":
+        return rf"$|\theta - \varphi|$ < {c.limit:g} deg ($\theta \neq \varphi$)"
+    if c.kind == "equation":
+        return f"no solution of {c.equation}"
+    if c.kind == "singular":
+        return f"no finite {_KAPPA} (a zero frequency)"
+    a = VARIABLE_AXES[c.name]
+    limit = f"{c.limit * a.scale:g} {a.unit}"
+    if c.kind == "positive":
+        return f"{a.symbol} <= 0"
+    if c.kind == "range":
+        return f"{a.symbol} {'<' if c.limit == 0 else '>'} {limit}"
+    which = "lower" if c.kind == "lower" else "upper"
+    return f"{a.symbol} {'<' if c.kind == 'lower' else '>'} {limit} ({which} bound)"
+
+
+def is_flat(dmap: DesignMap, tolerance: float = FLAT_TOLERANCE) -> bool:
+    """Whether kappa is constant within ``tolerance`` (relative) over the feasible points."""
+    K = dmap.kappa[dmap.feasible]
+    return bool(K.size) and float(K.max() - K.min()) <= tolerance * float(K.min())
+
+
+def _decoupling_drawn(dmap: DesignMap) -> bool:
+    """Whether the plane holds a line h = h* (h - h* changes sign, not zero everywhere)."""
+    d = dmap.decoupling
+    if d is None or not np.any(np.isfinite(d)):
+        return False
+    scale = max(float(np.nanmax(np.abs(d))), 1e-300)
+    return bool(np.nanmin(d) < 0 < np.nanmax(d)) and scale > 1e-9
+
+
+def contour_notes(dmap: DesignMap, tolerance: float = FLAT_TOLERANCE) -> list[str]:
+    """What the lines and areas of :func:`plot_design_map` mean, one sentence each.
+
+    The same sentences label the figure's legend and are printed by ``hexiso map``.
+    """
+    notes = []
+    if is_flat(dmap, tolerance):
+        K = dmap.kappa[dmap.feasible]
+        notes.append(
+            f"shaded green: the feasible region; kappa = {float(K.min()):.6g} at every "
+            f"feasible point (relative spread below {tolerance:.0e}), so no colour map"
+        )
+        for name in _active_derived(dmap):
+            notes.append(
+                f"grey lines: {VARIABLE_AXES[name].words} of the eliminated equation "
+                f"({VARIABLE_AXES[name].unit}), whose bound closes the region"
+            )
+    elif np.any(dmap.feasible):
+        notes.append(
+            "colours and thin labelled lines: kappa = f_max/f_min over the problem's "
+            "modes (dimensionless)"
+        )
+        br = dmap.band_ratio
+        K = dmap.kappa[dmap.feasible]
+        if br is not None and float(K.min()) < br < float(K.max()):
+            notes.append(
+                f"red dashed: kappa = f_hi/f_lo = {br:g}; beyond it the spectrum cannot "
+                "fit the frequency band"
+            )
+    if _decoupling_drawn(dmap):
+        notes.append("black dotted: h = h*, the centre of mass at the compliance centre (Eq. 3)")
+    for c in dmap.violated:
+        notes.append(f"hatched: infeasible, {_plain(constraint_label(c))}")
+    return notes
+
+
+def _plain(text: str) -> str:
+    """A mathtext label as plain text (for the terminal)."""
+    for a, b in (
+        ("$", ""),
+        (r"\varphi", "phi"),
+        (r"\theta", "theta"),
+        (r"\neq", "!="),
+        (r"\kappa", "kappa"),
+        (r"\Delta ", "d"),
+    ):
+        text = text.replace(a, b)
+    return text
+
+
+def _active_derived(dmap: DesignMap) -> list[str]:
+    """The eliminated variable whose bound closes the most of the plane (none or one)."""
+    count: dict[str, int] = {}
+    for c, mask in dmap.violated.items():
+        if c.kind in ("lower", "upper") and c.name in dmap.derived:
+            count[c.name] = count.get(c.name, 0) + int(np.sum(mask))
+    return [max(count, key=lambda n: count[n])] if count else []
 
 
 def plot_design_map(
@@ -20,8 +197,9 @@ def plot_design_map(
     optimum: Mapping[str, float] | None = None,
     marks: Mapping[str, Mapping[str, float]] | None = None,
     title: str = "",
+    flat_tolerance: float = FLAT_TOLERANCE,
 ) -> tuple[Any, Any]:
-    """kappa contours over two design variables, with the optimum and other designs marked.
+    """kappa over two design variables, with the optimum and other designs marked.
 
     Parameters
     ----------
@@ -29,80 +207,240 @@ def plot_design_map(
     ax : matplotlib Axes, optional
         Drawn into when given; otherwise a new figure (Agg canvas) is made.
     optimum : mapping, optional
-        The optimum's design (needs the map's two variable names).
+        The optimum's design (needs the map's two variable names; SI units, deg).
     marks : mapping of label to design, optional
         Other designs to mark (e.g. the note's Table 1 designs); those lacking one of the
-        two variables are skipped.
+        two variables are skipped; those outside the plane's range are drawn at its edge.
     title : str
+    flat_tolerance : float
+        Relative spread of kappa below which the map is flat (:func:`is_flat`): the
+        feasible region and the constraints that bound it are drawn instead of colours.
 
     Returns
     -------
     fig, ax
-        The figure and axes; the caller saves or shows them.
+        The figure and axes; the caller saves or shows them. The legend (below the
+        axes) names every line, area and mark (:func:`contour_notes`).
 
     Notes
     -----
-    A dashed contour marks kappa = f_hi/f_lo, the largest kappa the band can hold.
+    Axes in the units of :data:`VARIABLE_AXES` (lengths in mm). Infeasible points are
+    hatched, one hatch per constraint (the one each point violates most), a dotted line
+    marks h = h* where the plane crosses it.
     """
     if ax is None:
         from matplotlib.figure import Figure
 
-        fig = Figure(figsize=(7.0, 5.6), layout="constrained")
+        fig = Figure(figsize=(7.4, 6.6), layout="constrained")
         ax = fig.add_subplot()
     else:
         fig = ax.figure
-    _contours(fig, ax, dmap)
-    for label, d in (marks or {}).items():
-        if dmap.x_name in d and dmap.y_name in d:
-            ax.plot(d[dmap.x_name], d[dmap.y_name], "s", mfc="none", mec="tab:red", ms=8)
-            ax.annotate(
-                label,
-                (d[dmap.x_name], d[dmap.y_name]),
-                xytext=(5, 5),
-                textcoords="offset points",
-                color="tab:red",
-                fontsize=8,
-            )
-    if optimum is not None:
-        ax.plot(
-            optimum[dmap.x_name],
-            optimum[dmap.y_name],
-            "*",
-            color="tab:orange",
-            ms=14,
-            mec="k",
-            label="optimum",
+    sx, sy = VARIABLE_AXES[dmap.x_name].scale, VARIABLE_AXES[dmap.y_name].scale
+    X, Y = dmap.x * sx, dmap.y * sy
+    handles: list[Any] = []
+    if not np.any(dmap.feasible):
+        ax.text(0.5, 0.5, "no feasible design in this plane", ha="center", transform=ax.transAxes)
+    elif is_flat(dmap, flat_tolerance):
+        handles += _feasible_region(ax, dmap, X, Y, flat_tolerance)
+    else:
+        handles += _contours(fig, ax, dmap, X, Y)
+    handles += _decoupling_line(ax, dmap, X, Y)
+    handles += _infeasible(ax, dmap, X, Y)
+    handles += _marks(ax, dmap, optimum, marks)
+    _frame(ax, X, Y)
+    ax.set_xlabel(axis_label(dmap.x_name))
+    ax.set_ylabel(axis_label(dmap.y_name))
+    ax.set_title(
+        title
+        or f"{_KAPPA} over {VARIABLE_AXES[dmap.x_name].symbol} and "
+        f"{VARIABLE_AXES[dmap.y_name].symbol}; others at the plane's centre"
+    )
+    if handles:
+        ax.legend(
+            handles=handles,
+            loc="upper center",
+            bbox_to_anchor=(0.5, -0.11),
+            fontsize=8,
+            ncols=1,
+            frameon=False,
         )
-        ax.legend(loc="best", fontsize=8)
-    ax.set_xlabel(f"{dmap.x_name} ({UNITS[dmap.x_name]})")
-    ax.set_ylabel(f"{dmap.y_name} ({UNITS[dmap.y_name]})")
-    ax.set_title(title or "kappa; others at the optimum; dashed: kappa = f_hi/f_lo")
     return fig, ax
 
 
-def _contours(fig: Any, ax: Any, dmap: DesignMap) -> None:
-    """Filled kappa contours (clipped at 3 kappa_min) and the dashed band-ratio contour."""
+def _frame(ax: Any, X: Any, Y: Any) -> None:
+    """Limits with a margin of 3 % so that marks on the bounds are drawn whole."""
+    for setter, v in ((ax.set_xlim, X), (ax.set_ylim, Y)):
+        w = float(v[-1] - v[0]) or 1.0
+        setter(float(v[0]) - 0.03 * w, float(v[-1]) + 0.03 * w)
+
+
+def _contours(fig: Any, ax: Any, dmap: DesignMap, X: Any, Y: Any) -> list[Any]:
+    """Filled kappa (colours saturate at 3 kappa_min), labelled iso-lines, the band line."""
+    from matplotlib.lines import Line2D
+    from matplotlib.ticker import MaxNLocator
+
     K = np.ma.masked_invalid(dmap.kappa)
-    if K.count() == 0:
-        ax.text(0.5, 0.5, "no feasible design in this plane", ha="center", transform=ax.transAxes)
-    else:
-        kmin = float(K.min())
-        kmax = float(min(K.max(), 3.0 * kmin))
-        flat = kmax - kmin <= 1e-9 * kmin
-        if flat:  # kappa constant over the plane (e.g. note-di): one colour band
-            kmin, kmax = kmin * (1 - 1e-3), kmin * (1 + 1e-3)
-        levels = np.linspace(kmin, kmax, 25)
-        cs = ax.contourf(dmap.x, dmap.y, np.ma.clip(K, kmin, kmax), levels=levels, cmap="viridis_r")
-        fig.colorbar(cs, ax=ax, label="kappa = f_max / f_min")
-        if not flat:
-            ax.contour(dmap.x, dmap.y, K, levels=10, colors="k", linewidths=0.4, alpha=0.5)
-        if dmap.band_ratio is not None and kmin < dmap.band_ratio < float(K.max()):
-            ax.contour(
-                dmap.x,
-                dmap.y,
-                K,
-                levels=[dmap.band_ratio],
-                colors="w",
-                linestyles="--",
-                linewidths=1.2,
+    kmin = float(K.min())
+    kmax = float(min(K.max(), 3.0 * kmin))
+    cs = ax.contourf(
+        X, Y, np.ma.clip(K, kmin, kmax), levels=np.linspace(kmin, kmax, 25), cmap="viridis_r"
+    )
+    sat = " (colours saturate)" if float(K.max()) > kmax else ""
+    fig.colorbar(cs, ax=ax, label=rf"{_KAPPA} = $f_{{max}} / f_{{min}}${sat}", ticks=MaxNLocator(8))
+    levels = [v for v in MaxNLocator(8).tick_values(kmin, kmax) if kmin < v < kmax]
+    handles: list[Any] = []
+    if levels:
+        lines = ax.contour(X, Y, K, levels=levels, colors="k", linewidths=0.5, alpha=0.6)
+        ax.clabel(lines, fmt="%.3g", fontsize=7)
+        handles.append(Line2D([], [], color="k", lw=0.5, label=f"iso-{_KAPPA} lines (labelled)"))
+    br = dmap.band_ratio
+    if br is not None and kmin < br < float(K.max()):
+        ax.contour(X, Y, K, levels=[br], colors="tab:red", linestyles="--", linewidths=1.6)
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color="tab:red",
+                ls="--",
+                lw=1.6,
+                label=f"{_KAPPA} = $f_{{hi}}/f_{{lo}}$ = {br:g}: above it the spectrum "
+                "cannot fit the band",
             )
+        )
+    ax.set_facecolor("0.97")
+    return handles
+
+
+def _feasible_region(ax: Any, dmap: DesignMap, X: Any, Y: Any, tol: float) -> list[Any]:
+    """The feasible region of a flat map, its boundary, iso-lines of the active derived
+    variable."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    F = dmap.feasible.astype(float)
+    ax.contourf(X, Y, F, levels=[0.5, 1.5], colors=["#cfe8cf"])
+    ax.contour(X, Y, F, levels=[0.5], colors="k", linewidths=1.2)
+    K = dmap.kappa[dmap.feasible]
+    handles: list[Any] = [
+        Patch(
+            facecolor="#cfe8cf",
+            edgecolor="k",
+            label=f"feasible: {_KAPPA} = {float(K.min()):.5g} at every point "
+            f"(relative spread < {tol:.0e}): the constraints decide",
+        )
+    ]
+    for name in _active_derived(dmap):
+        a = VARIABLE_AXES[name]
+        Z = np.where(dmap.feasible, dmap.derived[name] * a.scale, np.nan)
+        lines = ax.contour(X, Y, np.ma.masked_invalid(Z), levels=7, colors="0.35", linewidths=0.6)
+        ax.clabel(lines, fmt="%.4g", fontsize=7)
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color="0.35",
+                lw=0.6,
+                label=f"{a.words} {a.symbol} ({a.unit}) set by its equation, labelled",
+            )
+        )
+    return handles
+
+
+_HATCHES = ("////", "\\\\\\\\", "xx", "..", "++", "oo")
+_HATCH_COLORS = ("0.3", "C1", "C4", "C5", "C6", "C7")
+
+
+def _infeasible(ax: Any, dmap: DesignMap, X: Any, Y: Any) -> list[Any]:
+    """Hatch each constraint's infeasible points, one style per constraint."""
+    from matplotlib.patches import Patch
+
+    handles = []
+    for i, (c, mask) in enumerate(dmap.violated.items()):
+        h, col = _HATCHES[i % len(_HATCHES)], _HATCH_COLORS[i % len(_HATCH_COLORS)]
+        cs = ax.contourf(X, Y, mask.astype(float), levels=[0.5, 1.5], colors="none", hatches=[h])
+        cs.set_edgecolor(col)
+        cs.set_linewidth(0.0)
+        handles.append(
+            Patch(
+                facecolor="white",
+                edgecolor=col,
+                hatch=h,
+                label=f"infeasible: {constraint_label(c)}",
+            )
+        )
+    return handles
+
+
+def _decoupling_line(ax: Any, dmap: DesignMap, X: Any, Y: Any) -> list[Any]:
+    """The dotted line h = h* where the plane crosses it."""
+    from matplotlib.lines import Line2D
+
+    if not _decoupling_drawn(dmap):
+        return []
+    assert dmap.decoupling is not None
+    ax.contour(
+        X,
+        Y,
+        np.ma.masked_invalid(dmap.decoupling),
+        levels=[0.0],
+        colors="k",
+        linestyles=":",
+        linewidths=1.3,
+    )
+    return [
+        Line2D(
+            [],
+            [],
+            color="k",
+            ls=":",
+            lw=1.3,
+            label="h = h*: centre of mass at the compliance centre (decoupled)",
+        )
+    ]
+
+
+_MARK_STYLES = (
+    {"marker": "s", "mfc": "none", "mec": "k", "mew": 1.8, "ms": 9},
+    {"marker": "o", "mfc": "none", "mec": "tab:blue", "mew": 1.8, "ms": 10},
+    {"marker": "^", "mfc": "none", "mec": "tab:purple", "mew": 1.6, "ms": 9},
+    {"marker": "D", "mfc": "none", "mec": "tab:brown", "mew": 1.6, "ms": 8},
+)
+
+
+def _marks(
+    ax: Any,
+    dmap: DesignMap,
+    optimum: Mapping[str, float] | None,
+    marks: Mapping[str, Mapping[str, float]] | None,
+) -> list[Any]:
+    """The optimum (star) and the marked designs, whole (clip_on=False), in the legend."""
+    ax_x, ax_y = VARIABLE_AXES[dmap.x_name], VARIABLE_AXES[dmap.y_name]
+    out = []
+    items = [
+        (label, d, _MARK_STYLES[i % len(_MARK_STYLES)])
+        for i, (label, d) in enumerate((marks or {}).items())
+    ]
+    if optimum is not None:
+        star = {"marker": "*", "color": "tab:orange", "mec": "k", "ms": 15}
+        items.append(("optimum", optimum, star))
+    for label, d, style in items:
+        if dmap.x_name not in d or dmap.y_name not in d:
+            continue
+        x, y = float(d[dmap.x_name]), float(d[dmap.y_name])
+        xc = min(max(x, float(dmap.x[0])), float(dmap.x[-1]))
+        yc = min(max(y, float(dmap.y[0])), float(dmap.y[-1]))
+        text = f"{label} ({_value_text(dmap.x_name, x)}, {_value_text(dmap.y_name, y)})"
+        if (xc, yc) != (x, y):
+            text += ", outside the plane: drawn at its edge"
+        (line,) = ax.plot(
+            xc * ax_x.scale,
+            yc * ax_y.scale,
+            ls="none",
+            clip_on=False,
+            zorder=5,
+            label=text,
+            gid=f"mark:{label}",
+            **style,
+        )
+        out.append(line)
+    return out
