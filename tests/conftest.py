@@ -67,3 +67,9 @@ def telescope_superelement(telescope_model):
     from hexiso.structure.superelement import Superelement
 
     return Superelement.from_telescope(telescope_model, cutoff_hz=3000.0)
+
+
+@pytest.fixture(scope="session")
+def telescope_clamped_modes(telescope_model):
+    """Its first four clamped-interface modes (the report's mode-shape figure)."""
+    return telescope_model.clamped_modes(4)
