@@ -15,7 +15,13 @@ from hexiso.response.plots import axes_or_new, new_figure
 if TYPE_CHECKING:
     from hexiso.optics.coupled import LineOfSight
 
-__all__ = ["CONFIGURATION_STYLES", "plot_cumulative_jitter", "plot_los_panels"]
+__all__ = [
+    "CONFIGURATION_STYLES",
+    "MARK_STYLE",
+    "REQUIREMENT_STYLE",
+    "plot_cumulative_jitter",
+    "plot_los_panels",
+]
 
 #: Line styles as in note Fig. 5: dashed without isolator, solid with the optimal
 #: isolator, dotted with the cubic one; dash-dot for the optimal isolator with an FSM.
@@ -25,6 +31,9 @@ CONFIGURATION_STYLES: Mapping[str, dict[str, Any]] = {
     "cubic": {"ls": ":", "color": "C3", "label": "cubic isolator", "lw": 1.8},
     "fsm": {"ls": "-.", "color": "C2", "label": "optimal isolator + FSM"},
 }
+
+#: The style of the vertical lines that mark resonances on the panels.
+MARK_STYLE: Mapping[str, Any] = {"color": "0.45", "lw": 0.8, "ls": (0, (2, 2))}
 
 _PANEL_TITLES = {
     "tx": "a) translation along x",
@@ -55,7 +64,9 @@ def plot_los_panels(
     configurations : sequence of str, optional
         Curves to draw (all by default).
     annotate : mapping, optional
-        ``{label: frequency_hz}`` of resonances to mark with a vertical line.
+        ``{label: frequency_hz}`` of resonances to mark: a thin vertical line on every
+        panel, the frequency written above the panel's top edge (clear of the curves)
+        and the label in the legend.
     unit : {"arcsec", "um"}
         Line of sight in object space, or image motion on the detector.
     floor : float, optional
@@ -79,7 +90,8 @@ def plot_los_panels(
         ax.set_ylabel(ylabel)
     for ax in axes[-1]:
         ax.set_xlabel("frequency (Hz)")
-    axes[0, 0].legend(fontsize=8, loc="lower left")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=8)
     fig.suptitle("Line of sight under harmonic base acceleration (cf. note Fig. 5)")
     return fig
 
@@ -107,22 +119,90 @@ def plot_cumulative_jitter(
     (Figure, Axes)
     """
     fig, ax = axes_or_new(ax, (7.5, 4.8))
+    f = np.asarray(frequencies_hz, float)
     for k, y in cumulative.items():
-        ax.semilogx(frequencies_hz, y, **CONFIGURATION_STYLES.get(k, {"label": k}))
+        ax.semilogx(f, y, **CONFIGURATION_STYLES.get(k, {"label": k}))
+    ax.set_yscale("log")
+    started = [np.flatnonzero(np.asarray(y) > 0) for y in cumulative.values()]
+    first = min((int(i[0]) for i in started if i.size), default=0)
+    if 0 < first < f.size - 1:  # below the PSD's first frequency every curve is 0
+        ax.set_xlim(f[first - 1], f[-1])
     if requirement is not None:
-        ax.axhline(
-            requirement,
-            color="k",
-            lw=1.0,
-            ls=(0, (5, 2)),
-            label=f"requirement {requirement:g} arcsec",
-        )
+        _requirement_line(ax, requirement, f, cumulative)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("cumulative RMS LOS (arcsec)")
-    ax.set_yscale("log")
     ax.grid(True, which="both", lw=0.3, alpha=0.5)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="best")
     return fig, ax
+
+
+#: The style of the requirement: a colour no configuration has, solid and heavy, with
+#: the region above it shaded (configurations are dashed, solid, dotted, dash-dot).
+REQUIREMENT_STYLE: Mapping[str, Any] = {"color": "tab:purple", "lw": 2.2, "ls": "-"}
+
+
+def _requirement_line(
+    ax: Any, requirement: float, f: np.ndarray, curves: Mapping[str, np.ndarray]
+) -> None:
+    """The requirement as a heavy purple line labelled on the line, the region above
+    it shaded; the label goes where the curves are farthest from the line."""
+    label = f"requirement {requirement:g} arcsec"
+    ylim = ax.get_ylim()
+    ax.axhline(requirement, label=label, zorder=1.5, gid="requirement", **REQUIREMENT_STYLE)
+    ax.axhspan(
+        requirement, max(ylim[1], requirement) * 1e3, color="tab:purple", alpha=0.06, lw=0, zorder=0
+    )
+    ax.set_ylim(min(ylim[0], requirement / 3), max(ylim[1], requirement * 3))
+    ax.text(
+        _label_position(ax, requirement, f, curves),
+        requirement * 1.12,
+        f"{label} (shaded above: not met)",
+        transform=ax.get_yaxis_transform(),
+        color="tab:purple",
+        fontsize=8,
+        va="bottom",
+        ha="left",
+        gid="requirement-label",
+    )
+
+
+def _label_position(
+    ax: Any, level: float, f: np.ndarray, curves: Mapping[str, np.ndarray]
+) -> float:
+    """Where (axes fraction, left end) a label of 40 % of the width just above ``level``
+    is farthest, in decades, from every curve."""
+    lo, hi = (np.log10(v) for v in ax.get_xlim())
+    lf = np.log10(np.maximum(f, 1e-300))
+    best, where = -np.inf, 0.02
+    for a in np.linspace(0.02, 0.58, 15):
+        inside = (lf >= lo + a * (hi - lo)) & (lf <= lo + (a + 0.4) * (hi - lo))
+        if not inside.any():
+            continue
+        gap = min(
+            (
+                float(np.min(np.abs(np.log10(np.maximum(y[inside], 1e-300)) - np.log10(level))))
+                for y in (np.asarray(c, float) for c in curves.values())
+            ),
+            default=np.inf,
+        )
+        if gap > best:
+            best, where = gap, float(a)
+    return where
+
+
+def _mark_frequencies(ax: Any, annotate: Mapping[str, float]) -> None:
+    """Thin vertical lines at the marked frequencies, labelled above the axes' top edge
+    (outside the curves) with the frequency; the full labels go to the legend."""
+    if not annotate:
+        return
+    for label, fr in annotate.items():
+        ax.axvline(fr, label=label, gid=f"mark:{label}", **MARK_STYLE)
+    from matplotlib.ticker import NullLocator
+
+    top = ax.secondary_xaxis("top")
+    top.set_xticks(list(annotate.values()), [f"{fr:.0f} Hz" for fr in annotate.values()])
+    top.xaxis.set_minor_locator(NullLocator())
+    top.tick_params(labelsize=7, colors="0.35", length=3)
 
 
 def _los_panel(
@@ -152,18 +232,7 @@ def _los_panel(
             va="center",
             fontsize=9,
         )
-    for label, fr in annotate.items():
-        ax.axvline(fr, color="0.6", lw=0.7, ls=(0, (2, 3)))
-        ax.text(
-            fr,
-            0.02,
-            f" {label}",
-            rotation=90,
-            transform=ax.get_xaxis_transform(),
-            fontsize=7,
-            color="0.35",
-            va="bottom",
-        )
+    _mark_frequencies(ax, annotate)
     amp = next((c for c in los.cases if c.name == case), None)
     title = _PANEL_TITLES.get(case, case)
     if amp is not None:
