@@ -12,9 +12,11 @@ from hexiso.study.steps.transmissibility import DOF
 
 __all__ = [
     "design_map_figure",
+    "hexapod_figure",
     "los_figures",
     "plot_spectra",
     "plot_transmissibility_pair",
+    "telescope_figures",
 ]
 
 Array = NDArray[np.float64]
@@ -116,11 +118,56 @@ def design_map_figure(
     mark : mapping of str to mapping
         ``{label: design variables}`` of the marked design.
     """
-    from hexiso.design.plots import plot_design_map
+    from hexiso.design.plots import VARIABLE_AXES, is_flat, plot_design_map
 
-    title = f"{name}: kappa over {dmap.x_name} x {dmap.y_name}"
+    sx, sy = VARIABLE_AXES[dmap.x_name].symbol, VARIABLE_AXES[dmap.y_name].symbol
+    title = f"{name}: $\\kappa$ over {sx} and {sy}"
+    if is_flat(dmap):
+        title += ": constant, so the feasible region and what bounds it"
     fig, _ = plot_design_map(dmap, optimum=optimum, marks=mark, title=title)
     return fig
+
+
+def hexapod_figure(design: Any, title: str) -> Any:
+    """The picture of a hexapod design (3-D and top views), its parameters as a subtitle.
+
+    Parameters
+    ----------
+    design : Design
+    title : str
+    """
+    from hexiso.design.plots import parameter_line
+    from hexiso.isolator.plots import plot_hexapod
+
+    params = design.hexapod.parameters
+    values = {} if params is None else dict(params.as_dict())
+    k = np.asarray(design.stiffness, float)
+    if np.all(k == k[0]):
+        values["stiffness"] = float(k[0])
+    return plot_hexapod(design, title=title, subtitle=parameter_line(values))
+
+
+def telescope_figures(model: Any, modes: Any, n_modes: int = 4) -> tuple[Any, Any]:
+    """The telescope mesh (two views) and its first mode shapes.
+
+    Parameters
+    ----------
+    model : TelescopeModel
+    modes : Modes
+        The clamped-interface modes.
+    n_modes : int
+        Mode shapes drawn (the first ones).
+    """
+    from hexiso.telescope.plotting import plot_mesh_views, plot_mode_shapes
+
+    mesh = plot_mesh_views(model)
+    shapes = plot_mode_shapes(
+        model,
+        modes,
+        indices=range(n_modes),
+        title="First telescope modes, interface clamped (no isolator); grey: undeformed",
+    )
+    return mesh, shapes
 
 
 def los_figures(

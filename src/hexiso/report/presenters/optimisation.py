@@ -11,7 +11,7 @@ from hexiso.design import NOTE_TABLE1, NOTE_TABLE2_HZ, PRESETS
 from hexiso.isolator.analysis import coupling_ratios
 from hexiso.reference import NOTE_EQ15, NOTE_TABLE5_HZ
 from hexiso.report.document import Check, ExtraFile, FigureItem, Presentation, Table
-from hexiso.report.figures import design_map_figure, plot_spectra
+from hexiso.report.figures import design_map_figure, hexapod_figure, plot_spectra
 from hexiso.report.presenters.common import (
     PARAM_LABELS,
     PresentContext,
@@ -20,7 +20,7 @@ from hexiso.report.presenters.common import (
     payload_text,
     toml_file,
 )
-from hexiso.study.steps.optimisation import OptimisationResult
+from hexiso.study.steps.optimisation import ADOPTED_PROBLEM, OptimisationResult
 
 __all__ = ["present_optimisation"]
 
@@ -235,12 +235,14 @@ def _spectra_figure(r: OptimisationResult, ctx: PresentContext) -> FigureItem:
 
 
 def _map_figures(r: OptimisationResult, ctx: PresentContext) -> list[FigureItem]:
+    from hexiso.design.plots import contour_notes, plain_axis_label
+
     figures = []
     for name, mr in r.maps.items():
         dmap, problem, opt = mr.map, mr.problem, r.optima[name]
         fig = design_map_figure(name, dmap, opt.design, {f"note Table 1 {name}": NOTE_TABLE1[name]})
         others = ", ".join(
-            f"{k} = {v:.4g}"
+            f"{PARAM_LABELS[k][0]} = {v:.4g} {PARAM_LABELS[k][1]}"
             for k, v in opt.design.items()
             if k in problem.plan().reduced and k not in (dmap.x_name, dmap.y_name)
         )
@@ -249,16 +251,41 @@ def _map_figures(r: OptimisationResult, ctx: PresentContext) -> list[FigureItem]
                 f"map-{name}",
                 fig,
                 f"Design map of problem {name} ({problem.description}; "
-                f"{ctx.payload_name}): kappa (dimensionless) over {dmap.x_name} "
-                f"({dmap.x.size} points) and {dmap.y_name} ({dmap.y.size} points), "
+                f"{ctx.payload_name}): kappa (dimensionless) over "
+                f"{plain_axis_label(dmap.x_name)} ({dmap.x.size} points) and "
+                f"{plain_axis_label(dmap.y_name)} ({dmap.y.size} points), "
                 + (f"{others} at the optimum, " if others else "")
                 + "the eliminated variables following their equations; star: optimum, "
                 "square: the note's Table 1 design of this problem projected onto the "
-                "plane (its other parameters differ from the plane's).",
+                "plane (its other parameters differ from the plane's). "
+                + "; ".join(n[0].upper() + n[1:] for n in contour_notes(dmap))
+                + ".",
                 "note Table 1",
             )
         )
     return figures
+
+
+def _hexapod_figure(r: OptimisationResult, ctx: PresentContext) -> FigureItem:
+    from hexiso.isolator.plots import compliance_centre_height
+
+    design = r.adopted_design
+    h = float(design.payload.center_of_mass[2])
+    hs = compliance_centre_height(design)
+    fig = hexapod_figure(design, f"Adopted design (hexiso {ADOPTED_PROBLEM} optimum)")
+    return FigureItem(
+        "adopted-hexapod",
+        fig,
+        f"The adopted hexapod (hexiso {ADOPTED_PROBLEM} optimum, {ctx.payload_name}) to "
+        "scale, in mm, frame {B} (O_B at the centre of the base joint plane, O_P at height "
+        "H): 3-D view and top view; struts numbered in the design file's order, base "
+        "joints squares, payload joints circles, platforms the circles of the joint radii. "
+        f"Open circle: payload centre of mass, h = {1e3 * h:.2f} mm above O_P; diamond: "
+        f"compliance centre, h* = {1e3 * hs:.2f} mm (Eq. 3, corrected); "
+        f"h - h* = {1e3 * (h - hs):+.2g} mm"
+        + (": the design is decoupled." if abs(h - hs) < 1e-6 else "."),
+        "",
+    )
 
 
 def _files(r: OptimisationResult) -> list[ExtraFile]:
@@ -388,7 +415,7 @@ def present_optimisation(r: OptimisationResult, ctx: PresentContext) -> Presenta
         _kappa_table(r),
         *_matrix_tables(r, ctx),
     )
-    figures = (_spectra_figure(r, ctx), *_map_figures(r, ctx))
+    figures = (_hexapod_figure(r, ctx), _spectra_figure(r, ctx), *_map_figures(r, ctx))
     hl = (
         f"Optimisation: note-ldi kappa {ldi.kappa:.4f} (note's Table 1 LDI design: "
         f"{nd['note-ldi'].modes.kappa:.4f}); note-di kappa {di.kappa:.4f} (note's "

@@ -7,12 +7,14 @@ from typing import Any
 
 import numpy as np
 
-from hexiso.report.document import Check, ExtraFile, Presentation, Table
+from hexiso.report.document import Check, ExtraFile, FigureItem, Presentation, Table
+from hexiso.report.figures import telescope_figures
 from hexiso.report.presenters.common import PresentContext, payload_text, pct
 from hexiso.study.steps.telescope import TelescopeResult
 from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks
+from hexiso.telescope.plotting import DEFORMATION_FRACTION
 
-__all__ = ["present_telescope"]
+__all__ = ["FIGURE_MODES", "present_telescope", "telescope_section_figures"]
 
 
 def _mass_table(r: TelescopeResult, ref_name: str) -> Table:
@@ -126,6 +128,40 @@ def _numbers(r: TelescopeResult) -> dict[str, Any]:
     }
 
 
+#: Mode shapes drawn in the report (the first ones, interface clamped).
+FIGURE_MODES = 4
+
+
+def telescope_section_figures(r: TelescopeResult) -> tuple[FigureItem, FigureItem]:
+    """The mesh (two views) and the first clamped-interface mode shapes."""
+    model, cm = r.model, r.clamped
+    mesh, shapes = telescope_figures(model, cm, FIGURE_MODES)
+    n = min(FIGURE_MODES, cm.frequencies_hz.size)
+    listed = "; ".join(
+        f"mode {j + 1} {cm.frequencies_hz[j]:.1f} Hz ({cm.dominant_parts[j]})" for j in range(n)
+    )
+    return (
+        FigureItem(
+            "telescope-mesh",
+            mesh,
+            f"The telescope finite-element mesh ({r.mesh_size_mm:g} mm, "
+            f"{model.mesh.tets.shape[0]} tetrahedra, {model.ndof} DOF), boundary triangles "
+            "coloured by part, mm in frame {P} (z = 0 at the interface with the payload "
+            "platform): the whole model, and the far half cut at y = 0 showing the mirrors, "
+            "the main plate and the detector inside.",
+        ),
+        FigureItem(
+            "telescope-modes",
+            shapes,
+            f"The first {n} telescope modes with the interface clamped (no isolator): "
+            "boundary surface displaced by the mode shape (largest displacement drawn at "
+            f"{DEFORMATION_FRACTION:.0%} of the model's size), coloured by displacement "
+            f"magnitude normalised to its largest, undeformed surface in grey; {listed} "
+            "(part: the most strain energy).",
+        ),
+    )
+
+
 def present_telescope(r: TelescopeResult, ctx: PresentContext) -> Presentation:
     """The telescope section: mass properties against the payload, modes, VTU."""
     ref_name = ctx.payload_name
@@ -165,6 +201,7 @@ def present_telescope(r: TelescopeResult, ctx: PresentContext) -> Presentation:
         text=text,
         numbers=_numbers(r),
         tables=(_mass_table(r, ref_name), parts, clamped, free),
+        figures=telescope_section_figures(r),
         files=files,
         checks=checks,
         highlights=tuple(hl),

@@ -1,0 +1,55 @@
+"""The report's pictures: the adopted hexapod and the maps (optimisation section), the
+telescope mesh and mode shapes (telescope section)."""
+
+from __future__ import annotations
+
+import pytest
+
+from hexiso.report.presenters.common import PresentContext
+from hexiso.report.presenters.optimisation import present_optimisation
+from hexiso.report.presenters.telescope import FIGURE_MODES, telescope_section_figures
+from hexiso.study import default_steps, load_inputs, run_study
+from hexiso.study.steps.telescope import TelescopeResult
+
+
+@pytest.fixture(scope="module")
+def inputs():
+    return load_inputs(None, quick=True)
+
+
+@pytest.fixture(scope="module")
+def optimisation(inputs):
+    steps = tuple(s for s in default_steps() if s.name in ("cubic", "optimisation"))
+    study = run_study(inputs, steps)
+    (rec,) = [r for r in study.records if r.step.name == "optimisation"]
+    return rec.result
+
+
+def test_optimisation_section_has_the_adopted_hexapod(optimisation, inputs):
+    p = present_optimisation(optimisation, PresentContext(inputs))
+    figs = {f.key: f for f in p.figures}
+    assert list(figs)[:2] == ["adopted-hexapod", "spectra"]
+    hexapod = figs["adopted-hexapod"]
+    struts = [
+        ln for ln in hexapod.figure.axes[0].get_lines() if (ln.get_gid() or "").startswith("strut")
+    ]
+    assert len(struts) == 6
+    # The adopted design is the note-di optimum: h = h*, so the caption says decoupled.
+    assert "the design is decoupled" in hexapod.caption
+    # The flat note-di map says so in its caption; the note-ldi map explains its lines.
+    assert "shaded green: the feasible region" in figs["map-note-di"].caption.lower()
+    assert "Red dashed: kappa = f_hi/f_lo = 3" in figs["map-note-ldi"].caption
+    assert "base radius R_B (mm)" in figs["map-note-ldi"].caption
+
+
+def test_telescope_section_has_mesh_and_modes(telescope_model, telescope_clamped_modes, inputs):
+    cm = telescope_clamped_modes
+    # The figures read the model and the clamped modes only (no free-free modes needed).
+    r = TelescopeResult(telescope_model, 60.0, None, {}, cm, None, inputs.payload)
+    figs = {f.key: f for f in telescope_section_figures(r)}
+    assert set(figs) == {"telescope-mesh", "telescope-modes"}
+    titles = [ax.get_title() for ax in figs["telescope-modes"].figure.axes if ax.name == "3d"]
+    assert len(titles) == FIGURE_MODES
+    assert titles[0] == f"mode 1: {cm.frequencies_hz[0]:.1f} Hz, {cm.dominant_parts[0]}"
+    assert f"mode 1 {cm.frequencies_hz[0]:.1f} Hz" in figs["telescope-modes"].caption
+    assert f"{telescope_model.ndof} DOF" in figs["telescope-mesh"].caption
