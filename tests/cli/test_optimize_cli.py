@@ -1,4 +1,4 @@
-"""Tests of ``hexiso optimize`` and ``hexiso map``."""
+"""Tests of ``hexiso optimize``."""
 
 from __future__ import annotations
 
@@ -144,26 +144,3 @@ def test_decouple_rejected_for_note_di(capsys):
 def test_problem_file_without_section(capsys):
     assert main(["optimize", NOTE_LDI, "--problem", "file"]) == 2
     assert "[design] section" in capsys.readouterr().err
-
-
-def test_map_writes_png(tmp_path, capsys):
-    out = tmp_path / "map.png"
-    argv = ["map", NOTE_LDI, "--x", "payload_pair_angle_deg", "--y", "base_radius"]
-    assert main([*argv, "--out", str(out), "--resolution", "21"]) == 0
-    assert out.stat().st_size > 1000
-    assert out.read_bytes()[:4] == b"\x89PNG"
-
-
-@pytest.mark.parametrize(
-    ("x", "y", "match"),
-    [
-        ("base_pair_angle_deg", "height", "eliminated"),
-        ("mass", "height", "a design parameter"),
-        ("height", "height", "different from --x"),
-        ("payload_radius", "height", "give it bounds"),
-    ],
-)
-def test_map_bad_variables(tmp_path, capsys, x, y, match):
-    argv = ["map", NOTE_LDI, "--x", x, "--y", y, "--out", str(tmp_path / "m.png")]
-    assert main([*argv, "--resolution", "5"]) == 2
-    assert match in capsys.readouterr().err
