@@ -38,7 +38,7 @@ def test_default_plane_is_through_the_files_design():
     f = df.system().modes().frequencies_hz
     assert r.design_kappa == pytest.approx(f.max() / f.min(), rel=1e-12)
     assert r.design_kappa == pytest.approx(2.90 / 1.00, abs=0.01)
-    assert r.notes and r.notes[0].startswith("colours and thin labelled lines")
+    assert r.notes and r.notes[0].startswith("colours: kappa = f_max/f_min")
 
 
 def test_given_variables_and_problem_mode():
@@ -64,7 +64,7 @@ def test_cli_prints_what_the_contours_mean(tmp_path, capsys):
     assert out.read_bytes()[:4] == b"\x89PNG"
     assert "design of cubic_hexapod.toml (marked)" in text
     assert "kappa = 2.90" in text and "the figure shows:" in text
-    assert "colours and thin labelled lines: kappa" in text
+    assert "thin labelled lines: kappa 1, 2, 5, 10, 20, 50, 100 % above" in text
     assert main(["map", CUBIC, "--out", str(out), "--force", "--resolution", "5", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["plane"] == "design" and doc["marks"]["design of cubic_hexapod.toml"] == {

@@ -15,6 +15,7 @@ from hexiso.design import PARAMETERS, preset
 from hexiso.design.maps import MapConstraint, design_map, plane_problem, point_kappa
 from hexiso.design.objective import constraint_terms, expand
 from hexiso.design.plots import (
+    ISO_KAPPA_RISES,
     VARIABLE_AXES,
     axis_label,
     contour_notes,
@@ -80,6 +81,10 @@ def test_non_flat_map_explains_its_lines(ldi_map, ldi):
     assert len(fig.axes) == 2  # the colour bar of kappa
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert any("= 3: above it the spectrum cannot fit the band" in t for t in labels)
+    # The iso-kappa lines: 1 % ... 100 % above the plane's lowest kappa.
+    kmin = float(np.nanmin(ldi_map.kappa))
+    iso = [c for c in ax.collections if c.get_linewidth()[0] == 0.5]
+    assert list(iso[0].levels) == pytest.approx([kmin * (1 + r) for r in ISO_KAPPA_RISES])
     assert any(t.startswith("h = h*") for t in labels)
     # The plane crosses h = h*: h - h* changes sign, and equals Eq. 3 at the optimum's
     # nearest grid point (checked against the isolation system's compliance centre).

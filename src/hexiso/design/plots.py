@@ -17,6 +17,8 @@ import numpy as np
 from hexiso.design.maps import DesignMap, MapConstraint
 
 __all__ = [
+    "FLAT_TOLERANCE",
+    "ISO_KAPPA_RISES",
     "VARIABLE_AXES",
     "VariableAxis",
     "axis_label",
@@ -75,6 +77,9 @@ VARIABLE_AXES: Mapping[str, VariableAxis] = MappingProxyType(
 FLAT_TOLERANCE = 1e-4
 
 _KAPPA = r"$\kappa$"
+
+#: The iso-kappa lines of a map: kappa this fraction above the plane's lowest.
+ISO_KAPPA_RISES = (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0)
 
 
 def axis_label(name: str) -> str:
@@ -144,14 +149,17 @@ def contour_notes(dmap: DesignMap, tolerance: float = FLAT_TOLERANCE) -> list[st
             f"feasible point (relative spread below {tolerance:.0e}), so no colour map"
         )
         for name in _active_derived(dmap):
+            a = VARIABLE_AXES[name]
             notes.append(
-                f"grey lines: {VARIABLE_AXES[name].words} of the eliminated equation "
-                f"({VARIABLE_AXES[name].unit}), whose bound closes the region"
+                f"grey labelled lines: {a.words} {_plain(a.symbol)} ({a.unit}), set by its "
+                "eliminated equation; its bound closes the region"
             )
     elif np.any(dmap.feasible):
         notes.append(
-            "colours and thin labelled lines: kappa = f_max/f_min over the problem's "
-            "modes (dimensionless)"
+            "colours: kappa = f_max/f_min over the problem's modes (dimensionless); thin "
+            "labelled lines: kappa "
+            + ", ".join(f"{100 * r:g}" for r in ISO_KAPPA_RISES)
+            + " % above the plane's lowest"
         )
         br = dmap.band_ratio
         K = dmap.kappa[dmap.feasible]
@@ -175,7 +183,7 @@ def _plain(text: str) -> str:
         (r"\theta", "theta"),
         (r"\neq", "!="),
         (r"\kappa", "kappa"),
-        (r"\Delta ", "d"),
+        (r"\Delta ", "delta_"),
     ):
         text = text.replace(a, b)
     return text
@@ -282,17 +290,35 @@ def _contours(fig: Any, ax: Any, dmap: DesignMap, X: Any, Y: Any) -> list[Any]:
     K = np.ma.masked_invalid(dmap.kappa)
     kmin = float(K.min())
     kmax = float(min(K.max(), 3.0 * kmin))
-    cs = ax.contourf(
-        X, Y, np.ma.clip(K, kmin, kmax), levels=np.linspace(kmin, kmax, 25), cmap="viridis_r"
-    )
+    # Levels closer together near the minimum (quadratic spacing): the valley shows.
+    fill = kmin + (kmax - kmin) * np.linspace(0.0, 1.0, 25) ** 2
+    cs = ax.contourf(X, Y, np.ma.clip(K, kmin, kmax), levels=fill, cmap="viridis_r")
     sat = " (colours saturate)" if float(K.max()) > kmax else ""
     fig.colorbar(cs, ax=ax, label=rf"{_KAPPA} = $f_{{max}} / f_{{min}}${sat}", ticks=MaxNLocator(8))
-    levels = [v for v in MaxNLocator(8).tick_values(kmin, kmax) if kmin < v < kmax]
+    rises = [r for r in ISO_KAPPA_RISES if kmin * (1 + r) < float(K.max())]
     handles: list[Any] = []
-    if levels:
-        lines = ax.contour(X, Y, K, levels=levels, colors="k", linewidths=0.5, alpha=0.6)
-        ax.clabel(lines, fmt="%.3g", fontsize=7)
-        handles.append(Line2D([], [], color="k", lw=0.5, label=f"iso-{_KAPPA} lines (labelled)"))
+    if rises:
+        lines = ax.contour(
+            X,
+            Y,
+            K,
+            levels=[kmin * (1 + r) for r in rises],
+            colors="k",
+            linewidths=0.5,
+            alpha=0.7,
+        )
+        ax.clabel(lines, fmt="%.4g", fontsize=7)
+        pct = ", ".join(f"{100 * r:g}" for r in rises)
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color="k",
+                lw=0.5,
+                label=f"iso-{_KAPPA} lines {pct} % above the plane's lowest {_KAPPA} "
+                f"({kmin:.4g}), labelled",
+            )
+        )
     br = dmap.band_ratio
     if br is not None and kmin < br < float(K.max()):
         ax.contour(X, Y, K, levels=[br], colors="tab:red", linestyles="--", linewidths=1.6)
