@@ -258,8 +258,7 @@ def _map_figures(r: OptimisationResult, ctx: PresentContext) -> list[FigureItem]
                 + "the eliminated variables following their equations; star: optimum, "
                 "square: the note's Table 1 design of this problem projected onto the "
                 "plane (its other parameters differ from the plane's). "
-                + "; ".join(n[0].upper() + n[1:] for n in contour_notes(dmap))
-                + ".",
+                + "".join(f"{n[0].upper()}{n[1:]}. " for n in contour_notes(dmap)).rstrip(),
                 "note Table 1",
             )
         )
@@ -282,8 +281,11 @@ def _hexapod_figure(r: OptimisationResult, ctx: PresentContext) -> FigureItem:
         "joints squares, payload joints circles, platforms the circles of the joint radii. "
         f"Open circle: payload centre of mass, h = {1e3 * h:.2f} mm above O_P; diamond: "
         f"compliance centre, h* = {1e3 * hs:.2f} mm (Eq. 3, corrected); "
-        f"h - h* = {1e3 * (h - hs):+.2g} mm"
-        + (": the design is decoupled." if abs(h - hs) < 1e-6 else "."),
+        + (
+            "h - h* = 0 (to 1e-9 m): the design is decoupled."
+            if abs(h - hs) < 1e-9
+            else f"h - h* = {1e3 * (h - hs):+.3f} mm."
+        ),
         "",
     )
 
