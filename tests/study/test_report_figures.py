@@ -3,6 +3,8 @@ telescope mesh and mode shapes (telescope section)."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from hexiso.report.presenters.common import PresentContext
@@ -40,6 +42,24 @@ def test_optimisation_section_has_the_adopted_hexapod(optimisation, inputs):
     assert "shaded green: the feasible region" in figs["map-note-di"].caption.lower()
     assert "Red dashed: kappa = f_hi/f_lo = 3" in figs["map-note-ldi"].caption
     assert "base radius R_B (mm)" in figs["map-note-ldi"].caption
+
+
+def test_adopted_hexapod_names_the_payload_it_is_optimised_for(optimisation, inputs):
+    # With a telescope model the adopted design is the note-di optimum for its mass
+    # properties: the picture and the tables say so, and stop calling the optimum for the
+    # study's payload "adopted".
+    mounted = replace(
+        optimisation, mounted_payload=optimisation.payload, mounted=optimisation.adopted
+    )
+    for r, words, adopted in (
+        (optimisation, "for the reference payload", True),
+        (mounted, "for the telescope model's mass properties", False),
+    ):
+        p = present_optimisation(r, PresentContext(inputs))
+        (fig,) = [f for f in p.figures if f.key == "adopted-hexapod"]
+        assert f"hexiso note-di optimum {words}" in fig.caption
+        headers = next(t for t in p.tables if t.key == "optimisation-designs").headers
+        assert ("hexiso note-di (adopted)" in headers) is adopted
 
 
 def test_telescope_section_has_mesh_and_modes(telescope_model, telescope_clamped_modes, inputs):

@@ -25,6 +25,19 @@ from hexiso.study.steps.optimisation import ADOPTED_PROBLEM, OptimisationResult
 __all__ = ["present_optimisation"]
 
 
+def _adopted_mark(r: OptimisationResult) -> str:
+    """ " (adopted)" when the note-di optimum for the study's payload is the adopted design
+    (no telescope model: else the adopted design is the one for its mass properties)."""
+    return " (adopted)" if r.mounted is None else ""
+
+
+def _adopted_for(r: OptimisationResult, ctx: PresentContext) -> str:
+    """For which payload the adopted design is the note-di optimum, in words."""
+    if r.mounted_payload is not None:
+        return "the telescope model's mass properties"
+    return ctx.payload_name
+
+
 def _h_minus_h_star(rep: Any) -> float | None:
     """h - h* of a ModesReport, m (None without a compliance centre)."""
     if rep.compliance_center_height is None:
@@ -63,7 +76,7 @@ def _design_table(r: OptimisationResult, ctx: PresentContext) -> Table:
             "note Table 1 LDI",
             "hexiso note-ldi",
             "note Table 1 DI",
-            "hexiso note-di (adopted)",
+            "hexiso note-di" + _adopted_mark(r),
             "unit",
         ),
         rows,
@@ -219,7 +232,7 @@ def _spectra_figure(r: OptimisationResult, ctx: PresentContext) -> FigureItem:
         "hexiso note-ldi": r.optima["note-ldi"].frequencies_hz,
         "note Table 2 DI": np.array(NOTE_TABLE2_HZ["note-di"]),
         "note Table 1 DI design": nd["note-di"].modes.frequencies_hz,
-        "hexiso note-di (adopted)": r.optima["note-di"].frequencies_hz,
+        "hexiso note-di" + _adopted_mark(r): r.optima["note-di"].frequencies_hz,
         "cubic (note Table 4)": np.array(NOTE_TABLE5_HZ)
         if r.baseline_hz is None
         else r.baseline_hz,
@@ -271,11 +284,12 @@ def _hexapod_figure(r: OptimisationResult, ctx: PresentContext) -> FigureItem:
     design = r.adopted_design
     h = float(design.payload.center_of_mass[2])
     hs = compliance_centre_height(design)
-    fig = hexapod_figure(design, f"Adopted design (hexiso {ADOPTED_PROBLEM} optimum)")
+    carried = _adopted_for(r, ctx)
+    fig = hexapod_figure(design, f"Adopted design (hexiso {ADOPTED_PROBLEM} optimum for {carried})")
     return FigureItem(
         "adopted-hexapod",
         fig,
-        f"The adopted hexapod (hexiso {ADOPTED_PROBLEM} optimum, {ctx.payload_name}) to "
+        f"The adopted hexapod (hexiso {ADOPTED_PROBLEM} optimum for {carried}) to "
         "scale, in mm, frame {B} (O_B at the centre of the base joint plane, O_P at height "
         "H): 3-D view and top view; struts numbered in the design file's order, base "
         "joints squares, payload joints circles, platforms the circles of the joint radii. "
@@ -293,7 +307,7 @@ def _hexapod_figure(r: OptimisationResult, ctx: PresentContext) -> FigureItem:
 def _files(r: OptimisationResult) -> list[ExtraFile]:
     files = []
     for name, o in r.optima.items():
-        label = "adopted design, " if name == "note-di" else ""
+        label = "adopted design, " if name == ADOPTED_PROBLEM and r.mounted is None else ""
         files.append(
             toml_file(
                 f"designs/{name}-optimum.toml",
