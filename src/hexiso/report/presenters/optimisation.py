@@ -327,6 +327,19 @@ def _files(r: OptimisationResult) -> list[ExtraFile]:
                 + " ".join(f"{x:.4f}" for x in rep.modes.frequencies_hz),
             )
         )
+    m = r.mounted
+    if m is not None:
+        files.append(
+            toml_file(
+                "designs/adopted.toml",
+                f"the adopted design: {ADOPTED_PROBLEM} optimum for the telescope model's mass "
+                f"properties (kappa {m.kappa:.4f})",
+                design_doc(m.hexapod, m.payload, m.stiffness),
+                f"adopted design ({ADOPTED_PROBLEM} optimum for the telescope model's mass "
+                "properties), written by hexiso study\nfrequencies (Hz): "
+                + " ".join(f"{x:.4f}" for x in m.frequencies_hz),
+            )
+        )
     return files
 
 
