@@ -62,6 +62,7 @@ __all__ = [
     "analysis_from_telescope",
     "build_jitter_analysis",
     "check_interface_fit",
+    "jitter_analysis",
     "optic_vertices",
     "surfaces_from_superelement",
 ]
@@ -183,14 +184,17 @@ class JitterAnalysis:
         (m).
     isolators : mapping
         The isolator designs by configuration name.
-    sensitivity : (2, 18) ndarray
-        L_img (note Eq. 19), rows dx dy, columns m1/m2/detector x (Tx..Rz).
+    sensitivity : (2, 6 k) ndarray
+        L_img (note Eq. 19), rows dx dy, columns optic x (Tx..Rz): m1/m2/detector for
+        the built-in telescope (k = 3).
     efl : float
         m.
     settings : JitterSettings
     telescope_modes_hz : (n,) ndarray
         The payload's fixed-interface modes (empty for a rigid payload).
     fsm : FastSteeringMirror or None
+    sensitivity_columns : tuple of str
+        The column labels of ``sensitivity`` (optic.DOF).
     """
 
     models: Mapping[str, CoupledModel]
@@ -200,6 +204,7 @@ class JitterAnalysis:
     settings: JitterSettings
     telescope_modes_hz: Array = field(default_factory=lambda: np.zeros(0))
     fsm: FastSteeringMirror | None = None
+    sensitivity_columns: tuple[str, ...] = SENSITIVITY_COLUMNS
 
     def isolator_modes_hz(self, configuration: str) -> Array:
         """Undamped modes of an isolated configuration (static strut stiffness), Hz."""
@@ -324,7 +329,7 @@ class JitterAnalysis:
         return {
             "matrix": self.sensitivity.tolist(),
             "rows": list(SENSITIVITY_ROWS),
-            "columns": list(SENSITIVITY_COLUMNS),
+            "columns": list(self.sensitivity_columns),
             "units": "m of image motion per m (T) or per rad (R) of optic motion",
         }
 
@@ -359,6 +364,52 @@ def build_jitter_analysis(
     -------
     JitterAnalysis
     """
+    L = first_order_sensitivity(optics)
+    R = los_output_matrix(surfaces, L)
+    return jitter_analysis(payload, R, L, optics.efl, isolators, settings)
+
+
+def jitter_analysis(
+    payload: Superelement,
+    output_matrix: ArrayLike,
+    sensitivity: ArrayLike,
+    efl: float,
+    isolators: Mapping[str, Isolator],
+    settings: JitterSettings | None = None,
+    *,
+    damping: ArrayLike | None = None,
+    sensitivity_columns: Sequence[str] = SENSITIVITY_COLUMNS,
+) -> JitterAnalysis:
+    """Couple a payload superelement whose image motion is known with isolators.
+
+    :func:`build_jitter_analysis` computes the image motion from the optical surfaces;
+    an imported superelement (:func:`hexiso.optics.imported.analysis_from_imported`)
+    brings it with the file.
+
+    Parameters
+    ----------
+    payload : Superelement
+        Boundary DOF (the platform twist at O_P) first; the analysis refuses frequencies
+        above half its modal cut-off (when it has one).
+    output_matrix : (2, 6 + n_modes) array_like
+        Image motion dx, dy (m) per superelement coordinate.
+    sensitivity : (2, 6 k) array_like
+        L_img, for the reports.
+    efl : float
+        Effective focal length, m (line of sight = image motion / EFL).
+    isolators : mapping
+        ``{configuration: Isolator}``; their strut models are used unchanged.
+    settings : JitterSettings, optional
+    damping : (6 + n_modes, 6 + n_modes) array_like, optional
+        The payload's own damping; by default the settings' modal damping on its
+        fixed-interface modes (:func:`~hexiso.optics.coupled.modal_damping_matrix`).
+    sensitivity_columns : sequence of str
+        The 6 k column labels of ``sensitivity`` (optic.DOF).
+
+    Returns
+    -------
+    JitterAnalysis
+    """
     s = settings or JitterSettings()
     cutoff_hz = payload.cutoff_hz
     if cutoff_hz > 0 and s.fmax_hz > 0.5 * cutoff_hz:
@@ -369,9 +420,11 @@ def build_jitter_analysis(
             "cut-off or lower fmax",
         )
     fm = np.asarray(payload.modal_frequencies_hz, float)
-    C = modal_damping_matrix(6, fm, s.modal_damping)
-    L = first_order_sensitivity(optics)
-    R = los_output_matrix(surfaces, L)
+    C = modal_damping_matrix(6, fm, s.modal_damping) if damping is None else damping
+    L = np.asarray(sensitivity, float)
+    if len(sensitivity_columns) != L.shape[1]:
+        raise InputError("sensitivity_columns", len(sensitivity_columns), f"{L.shape[1]} labels")
+    R = np.asarray(output_matrix, float)
     labels = ("dx", "dy")
     height = next(iter(isolators.values())).hexapod.height if isolators else 0.0
     models = {
@@ -384,7 +437,9 @@ def build_jitter_analysis(
             raise InputError("configuration", name, "a name other than 'none' and 'fsm'")
         models[name] = CoupledModel.isolated(payload, iso, R, damping=C, output_labels=labels)
     fsm = FastSteeringMirror(s.fsm_bandwidth_hz) if s.fsm_bandwidth_hz else None
-    return JitterAnalysis(models, dict(isolators), L, optics.efl, s, fm, fsm)
+    return JitterAnalysis(
+        models, dict(isolators), L, float(efl), s, fm, fsm, tuple(sensitivity_columns)
+    )
 
 
 def surfaces_from_superelement(se: Any, vertices: Mapping[str, ArrayLike]) -> list[OpticalSurface]:

@@ -39,6 +39,7 @@ __all__ = [
     "SENSITIVITY_ROWS",
     "CassegrainOptics",
     "first_order_sensitivity",
+    "prescription_sensitivity",
     "trace_image",
     "traced_sensitivity",
 ]
@@ -145,9 +146,37 @@ def first_order_sensitivity(optics: CassegrainOptics) -> Array:
     sign of Ry on x. Piston, despace and rotations about the axis do not move an on-axis
     image to first order.
     """
-    m = optics.magnification
-    f = optics.efl
-    q = optics.m2_image_distance
+    return _first_order(optics.magnification, optics.efl, optics.m2_image_distance)
+
+
+def prescription_sensitivity(
+    primary_focal_length: float, separation: float, magnification: float
+) -> Array:
+    """L_img of a Cassegrain from its first-order prescription (f1, d, m).
+
+    See docs/jitter.md, section "From structure to line of sight", and
+    :func:`first_order_sensitivity`: EFL f = m f1, q = m (f1 - d).
+
+    Parameters
+    ----------
+    primary_focal_length : float
+        f1, m.
+    separation : float
+        d, M1 vertex to M2 vertex, m.
+    magnification : float
+        m.
+
+    Returns
+    -------
+    (2, 18) ndarray
+        Rows dx, dy (m); columns :data:`SENSITIVITY_COLUMNS` (per m or per rad).
+    """
+    f1, d, m = float(primary_focal_length), float(separation), float(magnification)
+    return _first_order(m, m * f1, m * (f1 - d))
+
+
+def _first_order(m: float, f: float, q: float) -> Array:
+    """L_img from the magnification m, the EFL f (m) and the M2-to-focus distance q (m)."""
     L = np.zeros((2, 18))
     per_optic = {
         "m1": (m, 2.0 * f),

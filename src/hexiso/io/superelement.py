@@ -1,0 +1,353 @@
+"""The superelement file: a reduced model with its optics, in HDF5 (docs/superelement.md).
+
+- :func:`write_superelement_file`: a :class:`~hexiso.structure.reduced.ReducedModel` to
+  a file, written atomically (:func:`hexiso.io.output.write_bytes_atomic`);
+- :func:`read_reduced_model`: a file's content, checked for its schema only (shapes,
+  finite numbers, names), for ``hexiso superelement check``;
+- :func:`read_superelement_file`: the content checked
+  (:func:`~hexiso.structure.model_checks.check_reduced_model`) and put on the
+  coordinates the coupled models take (an
+  :class:`~hexiso.structure.reduced.ImportedSuperelement`);
+- :func:`export_telescope`: the built-in telescope's superelement to a file;
+- :func:`jitter_analysis_from_file`: the line-of-sight analysis of a file's model.
+
+The file is SI (m, kg, s, rad) whatever units the model came in.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hexiso._version import __version__
+from hexiso.errors import InputError
+from hexiso.io.output import write_bytes_atomic
+from hexiso.isolator.model import Isolator
+from hexiso.optics.imported import analysis_from_imported, telescope_reduced_model
+from hexiso.optics.jitter import JitterAnalysis, JitterSettings
+from hexiso.optics.optics import prescription_sensitivity
+from hexiso.structure.modal_form import ModalData
+from hexiso.structure.model_checks import check_reduced_model
+from hexiso.structure.reduced import (
+    ImportedSuperelement,
+    Prescription,
+    ReducedModel,
+    import_reduced_model,
+)
+
+__all__ = [
+    "FORMAT",
+    "VERSION",
+    "export_telescope",
+    "jitter_analysis_from_file",
+    "read_reduced_model",
+    "read_superelement_file",
+    "write_superelement_file",
+]
+
+#: The ``format`` attribute of the file's root group.
+FORMAT = "hexiso-superelement"
+#: The schema version this hexiso writes and reads.
+VERSION = 1
+
+_MODAL = ("frequencies_hz", "damping", "interface_shapes", "optic_shapes", "rigid_body_mass")
+_PRESCRIPTION = Prescription._fields
+
+#: Units and meaning of each dataset, written as its attributes.
+_DESCRIPTIONS = {
+    "interface_point": ("m", "the rigid interface point in {P}"),
+    "matrices/stiffness": ("SI", "K on [x y z rx ry rz of the interface point, q]"),
+    "matrices/mass": ("SI", "M on the same coordinates"),
+    "matrices/modal_damping": ("1", "damping ratio of each fixed-interface mode"),
+    "modal/frequencies_hz": ("Hz", "free-free natural frequencies"),
+    "modal/damping": ("1", "damping ratio of each mode"),
+    "modal/interface_shapes": ("SI", "mass-normalised shapes at the interface point (6 x N)"),
+    "modal/optic_shapes": ("SI", "mass-normalised optic rigid-body motions (6 k x N)"),
+    "modal/rigid_body_mass": ("SI", "rigid-body mass about the interface point"),
+    "optics/rows": ("m, rad per coordinate", "x y z rx ry rz of each optic (6 k x n)"),
+    "optics/reference_points": ("m", "the point each optic's motion is about, in {P}"),
+    "sensitivity/matrix": ("m per m, m per rad", "image motion dx dy per optic motion"),
+}
+
+
+def _h5py() -> Any:
+    import h5py
+
+    return h5py
+
+
+def _dataset(f: Any, name: str, data: Any) -> None:
+    ds = f.create_dataset(name, data=np.asarray(data, float))
+    unit, text = _DESCRIPTIONS[name]
+    ds.attrs["unit"] = unit
+    ds.attrs["description"] = text
+
+
+def write_superelement_file(path: str | os.PathLike[str], model: ReducedModel) -> Path:
+    """Write a reduced model to a superelement file (docs/superelement.md), atomically.
+
+    Parameters
+    ----------
+    path : path-like
+        The file (``.h5``); an existing file is replaced (check it with
+        :func:`hexiso.io.output.check_output_file` first).
+    model : ReducedModel
+        In SI; the modal form is written as its modes.
+
+    Returns
+    -------
+    Path
+    """
+    h5py = _h5py()
+    buf = io.BytesIO()
+    with h5py.File(buf, "w") as f:
+        attrs = {
+            "format": FORMAT,
+            "version": VERSION,
+            "form": model.form,
+            "units": "SI",
+            "length_unit": "m",
+            "mass_unit": "kg",
+            "time_unit": "s",
+            "angle_unit": "rad",
+            "source_units": model.source_units,
+            "source": model.source,
+            "cutoff_hz": float(model.cutoff_hz),
+            "written_by": f"hexiso {__version__}",
+        }
+        f.attrs.update(attrs)
+        _dataset(f, "interface_point", model.interface_point)
+        if model.modal is None:
+            _dataset(f, "matrices/stiffness", model.stiffness)
+            _dataset(f, "matrices/mass", model.mass)
+            _dataset(f, "matrices/modal_damping", model.modal_damping)
+        else:
+            for name in _MODAL:
+                _dataset(f, f"modal/{name}", getattr(model.modal, name))
+        opt = f.require_group("optics")
+        opt.attrs["names"] = np.array(model.optics, dtype=h5py.string_dtype())
+        if model.modal is None:
+            _dataset(f, "optics/rows", model.outputs)
+        if model.reference_points is not None:
+            _dataset(f, "optics/reference_points", model.reference_points)
+        _dataset(f, "sensitivity/matrix", model.sensitivity)
+        sens = f["sensitivity"]
+        if model.prescription is not None:
+            for key, value in zip(_PRESCRIPTION, model.prescription, strict=True):
+                sens.attrs[key] = float(value)
+        if model.efl is not None:
+            sens.attrs["efl"] = float(model.efl)
+    return write_bytes_atomic(path, buf.getvalue())
+
+
+# ----------------------------------------------------------------------------- reading
+def _open(path: str | os.PathLike[str]) -> Any:
+    h5py = _h5py()
+    p = Path(path)
+    if not p.is_file():
+        what = "a folder" if p.is_dir() else "not found"
+        raise InputError("FILE", str(p), f"an existing superelement file ({what})")
+    try:
+        return h5py.File(p, "r")
+    except OSError as exc:
+        raise InputError("FILE", str(p), f"an HDF5 superelement file ({exc})") from None
+
+
+def _read(f: Any, name: str, required: bool = True) -> Any:
+    if name not in f:
+        if not required:
+            return None
+        raise InputError(f"/{name}", "missing", "a dataset of the schema (docs/superelement.md)")
+    ds = f[name]
+    if not hasattr(ds, "dtype") or ds.dtype.kind not in "fiu":
+        raise InputError(f"/{name}", getattr(ds, "dtype", "a group"), "a dataset of numbers")
+    return np.asarray(ds[()], float)
+
+
+def _text(value: Any) -> str:
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def _header(f: Any, path: str) -> str:
+    fmt = _text(f.attrs.get("format", ""))
+    if fmt != FORMAT:
+        raise InputError("/format", fmt or "missing", f'"{FORMAT}": a hexiso superelement file')
+    version = f.attrs.get("version")
+    version = version.item() if isinstance(version, np.generic) else version
+    if not isinstance(version, int) or not 1 <= version <= VERSION:
+        raise InputError(
+            "/version", version, f"a schema version this hexiso reads ({VERSION} and earlier)"
+        )
+    form = _text(f.attrs.get("form", ""))
+    if form not in ("matrices", "modal"):
+        raise InputError("/form", form or "missing", '"matrices" or "modal"')
+    units = _text(f.attrs.get("units", ""))
+    if units != "SI":
+        raise InputError("/units", units or "missing", '"SI" (the file is stored in SI)')
+    return form
+
+
+def _sensitivity(f: Any, k: int) -> tuple[Any, Prescription | None, float | None]:
+    if "sensitivity" not in f:
+        raise InputError("/sensitivity", "missing", "a group with a matrix or a prescription")
+    attrs = f["sensitivity"].attrs
+    given = [key for key in _PRESCRIPTION if key in attrs]
+    prescription = None
+    if given:
+        if len(given) != len(_PRESCRIPTION):
+            missing = sorted(set(_PRESCRIPTION) - set(given))
+            raise InputError("/sensitivity", f"missing {missing}", "all three prescription values")
+        prescription = Prescription(*(float(attrs[key]) for key in _PRESCRIPTION)).validate(
+            "/sensitivity"
+        )
+    L = _read(f, "sensitivity/matrix", required=prescription is None)
+    if L is None and prescription is not None:
+        if k != 3:
+            raise InputError(
+                "/sensitivity/matrix",
+                "missing",
+                f"a 2 x {6 * k} matrix (a prescription needs 3 optics)",
+            )
+        L = prescription_sensitivity(*prescription)
+    efl = float(attrs["efl"]) if "efl" in attrs else None
+    return L, prescription, efl
+
+
+def _labels(form: str) -> dict[str, str]:
+    if form == "modal":
+        return {
+            "stiffness": "/modal/frequencies_hz",
+            "mass": "/modal/interface_shapes",
+            "outputs": "/modal/optic_shapes",
+            "sensitivity": "/sensitivity/matrix",
+            "optics": "/optics names",
+        }
+    return {
+        "stiffness": "/matrices/stiffness",
+        "mass": "/matrices/mass",
+        "outputs": "/optics/rows",
+        "sensitivity": "/sensitivity/matrix",
+        "modal_damping": "/matrices/modal_damping",
+        "optics": "/optics names",
+    }
+
+
+def read_reduced_model(path: str | os.PathLike[str]) -> ReducedModel:
+    """A superelement file's content, its schema checked (not the model: see
+    :func:`read_superelement_file`).
+
+    Raises
+    ------
+    InputError
+        For a file that is missing, not HDF5, of another format or a later version, or
+        whose datasets are missing, of the wrong shape or not finite.
+    """
+    with _open(path) as f:
+        form = _header(f, str(path))
+        if "optics" not in f or "names" not in f["optics"].attrs:
+            raise InputError("/optics", "missing", "a group with the attribute names")
+        optics = tuple(_text(s) for s in np.atleast_1d(f["optics"].attrs["names"]))
+        L, prescription, efl = _sensitivity(f, len(optics))
+        common: dict[str, Any] = {
+            "interface_point": _read(f, "interface_point"),
+            "prescription": prescription,
+            "efl": efl,
+            "reference_points": _read(f, "optics/reference_points", required=False),
+            "cutoff_hz": float(f.attrs.get("cutoff_hz", 0.0)),
+            "source_units": _text(f.attrs.get("source_units", "SI")),
+            "source": _text(f.attrs.get("source", "")),
+            "labels": _labels(form),
+        }
+        if form == "modal":
+            modal = ModalData(*(_read(f, f"modal/{name}") for name in _MODAL))
+            return ReducedModel.from_modal(modal, optics, L, **common)
+        return ReducedModel(
+            stiffness=_read(f, "matrices/stiffness"),
+            mass=_read(f, "matrices/mass"),
+            outputs=_read(f, "optics/rows"),
+            optics=optics,
+            sensitivity=L,
+            modal_damping=_read(f, "matrices/modal_damping"),
+            **common,
+        )
+
+
+def read_superelement_file(path: str | os.PathLike[str]) -> ImportedSuperelement:
+    """Read a superelement file, check the model and give its superelement.
+
+    Parameters
+    ----------
+    path : path-like
+
+    Returns
+    -------
+    ImportedSuperelement
+        The Craig-Bampton superelement (boundary at O_P), its damping, the optics' rows,
+        the sensitivity and the EFL.
+
+    Raises
+    ------
+    InputError
+        As :func:`read_reduced_model`, and for the first check of docs/superelement.md
+        that fails.
+    """
+    model = read_reduced_model(path)
+    check_reduced_model(model).raise_on_failure()
+    return import_reduced_model(model)
+
+
+def export_telescope(
+    model: Any,
+    superelement: Any,
+    design: Any,
+    path: str | os.PathLike[str],
+    *,
+    modal_damping: float = 0.005,
+) -> Path:
+    """Write the built-in telescope's superelement to a superelement file.
+
+    Parameters
+    ----------
+    model : hexiso.telescope.TelescopeModel
+        The FE model (for the file's description: DOF and elements).
+    superelement : hexiso.structure.superelement.Superelement
+        Its Craig-Bampton reduction (``Superelement.from_telescope``).
+    design : hexiso.telescope.TelescopeDesign
+        For the optics' vertices and the prescription.
+    path : path-like
+        The ``.h5`` file (replaced when it exists).
+    modal_damping : float
+        Damping ratio of every fixed-interface mode.
+
+    Returns
+    -------
+    Path
+    """
+    source = (
+        f"hexiso built-in telescope: {model.ndof} DOF, {model.mesh.tets.shape[0]} "
+        f"tetrahedra; {superelement.n_modes} fixed-interface modes to "
+        f"{superelement.cutoff_hz:g} Hz"
+    )
+    reduced = telescope_reduced_model(
+        superelement, design, modal_damping=modal_damping, source=source
+    )
+    check_reduced_model(reduced).raise_on_failure()
+    return write_superelement_file(path, reduced)
+
+
+def jitter_analysis_from_file(
+    path: str | os.PathLike[str],
+    isolators: Mapping[str, Isolator],
+    settings: JitterSettings | None = None,
+) -> JitterAnalysis:
+    """The line-of-sight analysis of a superelement file's model on the isolators.
+
+    See :func:`read_superelement_file` and
+    :func:`hexiso.optics.imported.analysis_from_imported` (the file's damping is used).
+    """
+    return analysis_from_imported(read_superelement_file(path), isolators, settings)

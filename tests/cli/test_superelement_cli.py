@@ -1,0 +1,145 @@
+"""``hexiso superelement convert`` and ``check``: output, JSON, bad input (exit 2)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from hexiso.cli import main
+from hexiso.core.frames import point_transport
+from superelement_models import bench_model, to_mm_t_s, write_layout
+
+op4 = pytest.importorskip("pyyeti.nastran.op4", reason="the nastran extra (pyyeti)")
+
+
+def _bench_mats(edit=None):
+    b = bench_model()
+    K, M, O = (np.array(a) for a in to_mm_t_s(b.K, b.M, b.O))
+    mats = {"KAA": K, "MAA": M, "OTM": O}
+    if edit is not None:
+        edit(mats)
+    return mats
+
+
+def _files(tmp_path, edit=None, **layout):
+    op4.write(str(tmp_path / "model.op4"), _bench_mats(edit))
+    return write_layout(tmp_path / "layout.toml", **layout), tmp_path / "bench.h5"
+
+
+def _leftovers(folder):
+    return sorted(p.name for p in folder.iterdir() if p.suffix == ".h5" or ".hexiso-tmp" in p.name)
+
+
+def test_convert_writes_a_checked_file_and_check_reads_it(tmp_path, capsys):
+    layout, out = _files(tmp_path)
+    assert main(["superelement", "convert", str(layout), "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "ok    KAA: symmetric: largest asymmetry" in text
+    assert "ok    KAA: six rigid-body modes with the interface free: 6 modes below" in text
+    assert "warn  KAA: Craig-Bampton form: a general reduced model" in text
+    assert "info  file: units: stored in SI (m, kg, s, rad); converted from mm-t-s" in text
+    assert "mass 10.9 kg" in text  # bench 8 kg + M1 2.5 kg + M2 0.4 kg
+    assert "free-free frequencies (interface free), Hz:" in text
+    assert f"wrote {out}" in text and out.is_file()
+    assert main(["superelement", "check", str(out)]) == 0
+    checked = capsys.readouterr().out
+    assert "ok    /matrices/stiffness: six rigid-body modes" in checked
+    assert main(["superelement", "check", str(out), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["passed"] is True and doc["source_units"] == "mm-t-s"
+    assert {c["key"] for c in doc["checks"]} >= {"symmetry", "rigid_body_modes", "units"}
+
+
+def test_convert_json_names_the_file_written(tmp_path, capsys):
+    layout, out = _files(tmp_path)
+    assert main(["superelement", "convert", str(layout), "--out", str(out), "--json"]) == 0
+    captured = capsys.readouterr()
+    doc = json.loads(captured.out)
+    assert doc["written"] == str(out) and doc["coordinates"] == 18
+    assert captured.err == ""
+
+
+def _grounded(m):
+    m["KAA"][2, 2] += 11.0  # N/mm (1.1e4 N/m): a 5 Hz spring to the ground
+
+
+def _mechanism(m):
+    # remove M2's 1e6 N/m z spring (tests/superelement_models.py): M2 is free along z
+    b = bench_model()
+    s = np.zeros(18)
+    s[:6] = -point_transport(b.vertices["M2"])[2]
+    s[14] = 1.0
+    K, _, _ = to_mm_t_s(b.K - 1e6 * np.outer(s, s), b.M, b.O)
+    m["KAA"] = K
+
+
+@pytest.mark.parametrize(
+    ("edit", "layout", "message"),
+    [
+        (None, {"extra": 'color = "red"'}, "superelement.color = 'red': a known key"),
+        (None, {"units": "cm-g-s"}, "superelement.units = 'cm-g-s': one of SI, m-kg-s, mm-t-s"),
+        (None, {"damping": "-0.005"}, "superelement.modal_damping = -0.005: a damping ratio"),
+        (lambda m: m.pop("OTM"), {}, "OTM = 'not in the OP4 file'"),
+        (lambda m: m.update(KAA=m["KAA"][:-1]), {}, "KAA = (17, 18): a square matrix"),
+        (lambda m: m.update(MAA=m["MAA"][1:, 1:]), {}, "MAA = (17, 17): a 18 x 18 matrix"),
+        (lambda m: m["KAA"].__setitem__((0, 0), np.nan), {}, "KAA = '1 non-finite entries"),
+        (lambda m: m["MAA"].__setitem__((5, 5), np.inf), {}, "MAA = '1 non-finite entries"),
+        (lambda m: m.update(OTM=m["OTM"][:13]), {}, "OTM = (13, 18): a 18 x 18 matrix"),
+        (_grounded, {}, "KAA: six rigid-body modes with the interface free: 5 modes below"),
+        (_mechanism, {}, "KAA: six rigid-body modes with the interface free: 7 modes below"),
+    ],
+)
+def test_bad_input_exits_2_with_one_message_and_writes_nothing(
+    tmp_path, capsys, edit, layout, message
+):
+    layout_path, out = _files(tmp_path, edit, **layout)
+    assert main(["superelement", "convert", str(layout_path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("hexiso superelement: error: ")
+    assert message in err
+    assert "Traceback" not in err
+    assert _leftovers(tmp_path) == []
+
+
+def test_a_missing_layout_key_exits_2(tmp_path, capsys):
+    layout, out = _files(tmp_path)
+    layout.write_text(layout.read_text().replace('output = "OTM"\n', ""))
+    assert main(["superelement", "convert", str(layout), "--out", str(out)]) == 2
+    assert (
+        "superelement.output = 'missing': a value (this key is required)" in capsys.readouterr().err
+    )
+    assert _leftovers(tmp_path) == []
+
+
+def test_check_of_a_failing_file_exits_2_naming_the_check(tmp_path, capsys):
+    from hexiso.io.superelement import write_superelement_file
+    from hexiso.optics.optics import prescription_sensitivity
+    from hexiso.structure.reduced import ReducedModel
+
+    b = bench_model()
+    M = b.M.copy()
+    M[5, 5] += 2.0  # I_zz beyond I_xx + I_yy
+    model = ReducedModel(b.K, M, b.O, b.optics, prescription_sensitivity(0.36, 0.25, 4.0), 0.01)
+    path = write_superelement_file(tmp_path / "bad.h5", model)
+    assert main(["superelement", "check", str(path), "--json"]) == 2
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["passed"] is False
+    assert "hexiso superelement: error: /matrices/mass: rigid-body mass matrix:" in captured.err
+    assert "I1 + I2 >= I3 off by 0.537" in captured.err
+
+
+def test_an_existing_output_needs_force(tmp_path, capsys):
+    layout, out = _files(tmp_path)
+    out.write_bytes(b"keep")
+    assert main(["superelement", "convert", str(layout), "--out", str(out)]) == 2
+    assert "pass --force to replace it" in capsys.readouterr().err
+    assert out.read_bytes() == b"keep"
+    assert main(["superelement", "convert", str(layout), "--out", str(out), "--force"]) == 0
+    assert out.read_bytes()[:4] == b"\x89HDF"
+
+
+def test_check_of_a_missing_file_exits_2(tmp_path, capsys):
+    assert main(["superelement", "check", str(tmp_path / "none.h5")]) == 2
+    assert "an existing superelement file (not found)" in capsys.readouterr().err
