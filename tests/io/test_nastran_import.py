@@ -52,7 +52,10 @@ def test_telescope_round_trip_gives_the_same_superelement_and_rows(
     kind, telescope_op4, telescope_model, telescope_superelement
 ):
     model = model_from_layout(read_layout(telescope_op4[kind]))
-    assert check_reduced_model(model).passed
+    report = check_reduced_model(model)
+    assert report.passed
+    # unit modal mass survives the conversion: the file is used as it is (no transform)
+    assert report["craig_bampton"].status == "pass"
     imp = import_reduced_model(model)
     se = telescope_superelement
     rows = telescope_reduced_model(se, telescope_model.design).outputs

@@ -103,6 +103,13 @@ def _negative_mass():
     return {"M": M}
 
 
+def _indefinite_mass():
+    M = bench_model().M.copy()
+    c = 1.5 * np.sqrt(M[0, 0] * M[6, 6])  # a coupling beyond the diagonal's geometric mean
+    M[0, 6] = M[6, 0] = c
+    return {"M": M}
+
+
 def _anisotropic_mass():
     M = bench_model().M.copy()
     M[0, 0] += 0.5  # 0.5 kg more along x only: no rigid body
@@ -118,6 +125,18 @@ def _triangle():
 def _scaled_output():
     O = bench_model().O.copy()
     O[0] *= 1.01  # M1 moves 1.01 m per m of the interface along x
+    return {"O": O}
+
+
+def _rotating_output():
+    O = bench_model().O.copy()
+    O[3, 0] += 0.05  # M1 rotates 0.05 rad per m of interface translation along x
+    return {"O": O}
+
+
+def _no_lever_arm():
+    O = bench_model().O.copy()
+    O[0, 3] += 0.05  # M1 moves along x per rotation about x: no lever arm does that
     return {"O": O}
 
 
@@ -146,12 +165,15 @@ def _decentering_matrix():
         (_asymmetric_k, "symmetry", "KAA", "largest asymmetry 0.001 at (1, 8)"),
         (_asymmetric_m, "symmetry", "MAA", "largest asymmetry 0.0001 at (2, 9)"),
         (_negative_mass, "mass_positive_definite", "MAA", "diagonal entry 13 is -0.4"),
+        (_indefinite_mass, "mass_positive_definite", "MAA", "of the unit-diagonal mass -0."),
         (_negative_spring, "stiffness_positive_semidefinite", "KAA", "smallest eigenvalue"),
         (_grounded, "rigid_body_modes", "KAA", "5 modes below"),
         (_mechanism, "rigid_body_modes", "KAA", "7 modes below"),
         (_anisotropic_mass, "rigid_body_mass", "MAA", "translational block m E3 off by"),
         (_triangle, "rigid_body_mass", "MAA", "I1 + I2 >= I3 off by"),
         (_scaled_output, "outputs_rigid_body", "OTM", "(M1, translation per translation)"),
+        (_rotating_output, "outputs_rigid_body", "OTM", "(M1, rotation per translation)"),
+        (_no_lever_arm, "outputs_rigid_body", "OTM", "(M1, translation per rotation (not a"),
         (_wrong_reference_point, "outputs_rigid_body", "OTM", "lever arm against the reference"),
         (_wrong_prescription, "line_of_sight_rigid_body", "LIMG", "EFL against the prescription"),
         (_decentering_matrix, "line_of_sight_rigid_body", "LIMG", "image motion per translation"),
@@ -168,6 +190,13 @@ def test_each_check_fails_naming_the_matrix_and_the_worst_value(mutate, key, mat
     with pytest.raises(InputError) as err:
         report.raise_on_failure()
     assert matrix in str(err.value)
+
+
+def test_indefinite_mass_worst_value_is_below_its_two_by_two_bound():
+    # Cauchy interlacing: the smallest eigenvalue of the unit-diagonal mass is at most
+    # that of its principal 2 x 2 block [[1, 1.5], [1.5, 1]], 1 - 1.5 = -0.5.
+    c = check_reduced_model(_model(**_indefinite_mass()))["mass_positive_definite"]
+    assert c.status == "fail" and c.value <= -0.5
 
 
 def test_checks_that_need_the_rigid_body_modes_are_skipped_for_a_mechanism():

@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.errors import ConfigError, InputError
-from hexiso.io.reader import SectionReader, load_toml
+from hexiso.io.reader import SectionReader, check_number, load_toml
 from hexiso.optics.optics import prescription_sensitivity
 from hexiso.structure.reduced import Prescription, ReducedModel
 from hexiso.structure.unit_systems import (
@@ -130,8 +130,6 @@ def _damping(r: SectionReader) -> float | tuple[float, ...]:
 
 
 def _ratio(name: str, value: Any) -> float:
-    from hexiso.io.reader import check_number
-
     x = check_number(name, value)
     if not 0 <= x < 1:
         raise ConfigError(name, value, "a damping ratio in [0, 1) (fraction of critical)")
@@ -292,14 +290,13 @@ def model_from_layout(layout: Layout) -> ReducedModel:
     units = unit_system(layout.units, "superelement.units")
     k = len(layout.optics)
     y = motion_scales(units, k)
-    if layout.sensitivity_matrix is None:
-        assert layout.prescription is not None
+    prescription = None
+    if layout.prescription is not None:
         f1, d, m = layout.prescription
         prescription = Prescription(f1 * units.length, d * units.length, m)
         L = prescription_sensitivity(*prescription)
     else:
-        prescription = None
-        Lf = mats[layout.sensitivity_matrix]
+        Lf = mats[str(layout.sensitivity_matrix)]
         L = Lf * units.length / y[None, :] if Lf.shape == (2, 6 * k) else Lf
     damping = layout.modal_damping
     if isinstance(damping, tuple) and len(damping) != n - 6:

@@ -173,7 +173,7 @@ def _text(value: Any) -> str:
     return value.decode() if isinstance(value, bytes) else str(value)
 
 
-def _header(f: Any, path: str) -> str:
+def _header(f: Any) -> str:
     fmt = _text(f.attrs.get("format", ""))
     if fmt != FORMAT:
         raise InputError("/format", fmt or "missing", f'"{FORMAT}": a hexiso superelement file')
@@ -248,7 +248,7 @@ def read_reduced_model(path: str | os.PathLike[str]) -> ReducedModel:
         whose datasets are missing, of the wrong shape or not finite.
     """
     with _open(path) as f:
-        form = _header(f, str(path))
+        form = _header(f)
         if "optics" not in f or "names" not in f["optics"].attrs:
             raise InputError("/optics", "missing", "a group with the attribute names")
         optics = tuple(_text(s) for s in np.atleast_1d(f["optics"].attrs["names"]))

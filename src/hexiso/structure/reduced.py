@@ -119,8 +119,8 @@ class ReducedModel:
         ``outputs``.
     modal_damping : (n - 6,) ndarray
         Damping ratio of each fixed-interface mode (in ascending frequency when the
-        model is not in Craig-Bampton form); unused for the modal form, whose damping
-        is ``damping``.
+        model is not in Craig-Bampton form); a number is one ratio for every mode (0 by
+        default). Unused for the modal form, whose damping is ``damping``.
     interface_point : (3,) ndarray
         The interface point in {P}, m.
     damping : (n, n) ndarray or None
@@ -149,7 +149,7 @@ class ReducedModel:
     outputs: Array
     optics: tuple[str, ...]
     sensitivity: Array
-    modal_damping: Array = field(default_factory=lambda: np.zeros(0))
+    modal_damping: Array | float = 0.0
     interface_point: Array = field(default_factory=lambda: np.zeros(3))
     damping: Array | None = None
     modal: ModalData | None = None
