@@ -121,6 +121,23 @@ def test_general_model_is_transformed_exactly_to_craig_bampton_form():
     np.testing.assert_allclose(imp.output_rows, b.O @ imp.transform, atol=1e-15)
 
 
+def test_a_rigid_payload_without_modes_gives_note_table_5():
+    # Six coordinates, no stiffness: the reference payload as a reduced model (its mass
+    # matrix about O_P, docs/theory.md, section 3) on the cubic isolator has the rigid
+    # model's modes, 1.000 1.000 1.590 2.340 2.340 2.900 Hz (note Table 5).
+    from hexiso.reference import NOTE_TABLE5_HZ
+
+    design = note_design("cubic")
+    M = design.payload.mass_matrix()
+    optics = ("M1", "M2", "detector")
+    O = np.vstack([point_transport([0, 0, z]) for z in (0.2, 0.45, 0.01)])
+    model = _model(stiffness=np.zeros((6, 6)), mass=M, outputs=O, optics=optics)
+    assert check_reduced_model(model).passed
+    f = _imported_modes_hz(model)
+    np.testing.assert_allclose(f, design.system().modes().frequencies_hz, rtol=1e-9)
+    np.testing.assert_allclose(f, NOTE_TABLE5_HZ, atol=6e-3)
+
+
 def test_interface_point_away_from_op_is_moved_to_op():
     # The same bench written about the interface point r0 (a congruence with the
     # transport of the twist, docs/theory.md, section 2): the import moves it back.

@@ -38,7 +38,9 @@ def register(sub: Any) -> argparse.ArgumentParser:
     )
     conv.set_defaults(handler=run_convert)
     conv.add_argument("layout", metavar="LAYOUT.toml", help="the layout file ([superelement])")
-    cmd.add_output(conv, metavar="FILE.h5", help="the superelement file to write", required=True)
+    cmd.add_output(
+        conv, metavar="FILE.h5", help="the superelement file to write (.h5 or .hdf5)", required=True
+    )
     cmd.add_force(conv, help="replace an existing FILE.h5")
     cmd.add_json(conv, help="print the checks as one JSON object")
     chk = actions.add_parser(

@@ -190,9 +190,9 @@ def _hz(lam: Array) -> Array:
 def _symmetry(A: Array, label: str) -> ModelCheck:
     d = np.sqrt(np.abs(np.diag(A)))
     scale = np.outer(d, d)
-    floor = max(float(np.max(np.abs(A))), 1e-300) * 1e-300
-    rel = np.abs(A - A.T) / np.maximum(scale, floor)
-    rel[scale == 0] = np.abs(A - A.T)[scale == 0] / max(float(np.max(np.abs(A))), 1e-300)
+    # where a diagonal entry is zero, relative to the matrix's largest entry
+    largest = max(float(np.max(np.abs(A))), 1e-300)
+    rel = np.abs(A - A.T) / np.where(scale > 0, scale, largest)
     i, j = np.unravel_index(int(np.argmax(rel)), rel.shape)
     worst = float(rel[i, j])
     ok = worst <= SYMMETRY_TOLERANCE
