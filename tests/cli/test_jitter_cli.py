@@ -111,3 +111,42 @@ def test_json_with_a_psd_file(file_psd_run) -> None:
         assert rnd["verdict"][key] == requirement_verdict(value, 0.01)
     # no rotation in this PSD, translations white from 0.1 Hz: more RMS than nothing
     assert all(v > 0 for v in rnd["rms_arcsec"].values())
+
+
+def test_imported_telescope_gives_the_built_in_line_of_sight(
+    tmp_path: Path, telescope_model, telescope_superelement
+) -> None:
+    """``hexiso jitter --superelement FILE.h5`` of the exported built-in telescope gives
+    the line of sight of the built-in path on the same isolators (round trip)."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    from hexiso.io.config import load_design
+    from hexiso.io.superelement import export_telescope
+    from hexiso.isolator.note import note_design
+    from hexiso.optics.jitter import JitterSettings, analysis_from_telescope
+
+    path = tmp_path / "telescope.h5"
+    export_telescope(telescope_model, telescope_superelement, telescope_model.design, path)
+    optimal = ROOT / "examples/note_di.toml"
+    argv = ["jitter", "--superelement", str(path), "--points", "100", "--optimal", str(optimal)]
+    code, stdout, stderr = _run([*argv, "--json"])
+    assert code == 0, stderr
+    got = json.loads(stdout)
+    assert got["telescope_source"] == str(path)
+    s = replace(JitterSettings(), points=100)
+    iso = {
+        "optimal": load_design(optimal).isolator(s.strut_damping_ratio, "optimal"),
+        "cubic": note_design("cubic").isolator(s.strut_damping_ratio, "cubic"),
+    }
+    ref = analysis_from_telescope(telescope_model.design, telescope_superelement, iso, s)
+    los = ref.run(np.asarray(got["frequencies_hz"]))
+    for case, confs in got["los_arcsec"].items():
+        for conf, values in confs.items():
+            want = los.los_arcsec(case, conf)
+            assert np.allclose(values, want, rtol=1e-9, atol=1e-12 * want.max()), (case, conf)
+    for conf in ("optimal", "cubic"):
+        assert np.allclose(got["coupled_modes_hz"][conf], ref.isolator_modes_hz(conf), rtol=1e-9)
+    code, _, stderr = _run([*argv, "--mesh-size", "100"])
+    assert code == 2 and "--mesh-size" in stderr

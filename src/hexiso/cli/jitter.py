@@ -55,6 +55,13 @@ def register(sub: Any) -> argparse.ArgumentParser:
         metavar="HZ",
         help="fast-steering-mirror loop bandwidth, Hz (default 5; 0: no FSM curve)",
     )
+    p.add_argument(
+        "--superelement",
+        metavar="FILE.h5",
+        default=None,
+        help="an imported telescope (superelement file, docs/superelement.md) instead of "
+        "the built-in one; its own modal damping is used",
+    )
     cmd.add_mesh_size(p, help="telescope element size, mm (default: the design's; at most 1000)")
     cmd.add_points(
         p,
@@ -147,12 +154,55 @@ def _inputs(args: argparse.Namespace, progress: Any) -> tuple[Any, Any, Any, Any
     settings = _settings(args, doc)
     cmd.check_mesh_size("--mesh-size", args.mesh_size)
     psd = _psd(args, doc, settings)
+    isolators = _isolators(args, settings, progress)
+    if args.superelement:
+        from hexiso.io.superelement import read_superelement_file
+
+        if args.mesh_size is not None:
+            raise InputError("--mesh-size", args.mesh_size, "no mesh size with --superelement")
+        # An imported model carries no interface-ring geometry to check the joints on.
+        return settings, psd, read_superelement_file(args.superelement), isolators
     telescope = load_telescope(args.file)
     mesh_m = None if args.mesh_size is None else args.mesh_size * 1e-3
     check_memory(telescope, mesh_m, name="--mesh-size" if mesh_m else "telescope.mesh_size_mm")
-    isolators = _isolators(args, settings, progress)
     check_interface_fit(isolators, telescope)
     return settings, psd, telescope, isolators
+
+
+def _analysis(args: argparse.Namespace, progress: Any) -> tuple[Any, Any, Any, Any]:
+    """The jitter analysis of the built-in (or the imported) telescope on the isolators.
+
+    Returns the settings, the PSD of FILE (or None), the analysis and the superelement.
+    """
+    from hexiso.optics.imported import analysis_from_imported
+    from hexiso.optics.jitter import analysis_from_telescope, check_interface_fit
+    from hexiso.structure.superelement import Superelement
+    from hexiso.telescope import build_telescope
+
+    settings, psd_file, telescope, isolators = _inputs(args, progress)
+    imported = telescope if args.superelement else None
+    if imported is not None:
+        payload = imported.superelement.to_payload()
+    else:
+        mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
+        model = build_telescope(telescope, mesh_size, progress=progress)
+        payload = model.mass_properties().as_payload()
+    if "optimal" not in isolators:
+        progress("optimising the note-di design for the telescope's mass properties")
+        iso = default_optimal_design(payload).isolator(settings.strut_damping_ratio, "optimal")
+        isolators = {"optimal": iso, **isolators}
+        if imported is None:
+            check_interface_fit(isolators, telescope)
+    if imported is not None:
+        return (
+            settings,
+            psd_file,
+            analysis_from_imported(imported, isolators, settings),
+            (imported.superelement),
+        )
+    progress("Craig-Bampton reduction")
+    se = Superelement.from_telescope(model, progress=progress)
+    return settings, psd_file, analysis_from_telescope(telescope, se, isolators, settings), se
 
 
 def run(args: argparse.Namespace) -> int:
@@ -160,9 +210,6 @@ def run(args: argparse.Namespace) -> int:
     from hexiso.cli.progress import StageProgress
     from hexiso.cli.textout import to_json
     from hexiso.io.output import check_output_files
-    from hexiso.optics.jitter import analysis_from_telescope, check_interface_fit
-    from hexiso.structure.superelement import Superelement
-    from hexiso.telescope import build_telescope
 
     # stage lines on stderr, and a bar per counted stage when stderr is a terminal
     progress = StageProgress(quiet=bool(args.json))
@@ -170,19 +217,9 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
     with progress:
-        settings, psd_file, telescope, isolators = _inputs(args, progress)
-        mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
-        model = build_telescope(telescope, mesh_size, progress=progress)
-        if "optimal" not in isolators:
-            progress("optimising the note-di design for the telescope model's mass properties")
-            design = default_optimal_design(model.mass_properties().as_payload())
-            iso = design.isolator(settings.strut_damping_ratio, "optimal")
-            isolators = {"optimal": iso, **isolators}
-            check_interface_fit(isolators, telescope)
-        progress("Craig-Bampton reduction")
-        se = Superelement.from_telescope(model, progress=progress)
+        settings, psd_file, analysis, se = _analysis(args, progress)
+    isolators = analysis.isolators
     t0 = time.perf_counter()
-    analysis = analysis_from_telescope(telescope, se, isolators, settings)
     los = analysis.run()
     seconds_los = time.perf_counter() - t0
     psd = _psd_used(psd_file, settings, args.file)
@@ -190,6 +227,9 @@ def run(args: argparse.Namespace) -> int:
     result: dict[str, Any] = los.as_dict()
     result["sensitivity"] = analysis.sensitivity_dict()
     result["isolator_modes_hz"] = {k: analysis.isolator_modes_hz(k).tolist() for k in isolators}
+    # the payload's coupled modes on each isolator (isolator and flexible modes)
+    result["coupled_modes_hz"] = result["isolator_modes_hz"]
+    result["telescope_source"] = args.superelement or "built-in"
     result["telescope_modes_hz"] = se.modal_frequencies_hz.tolist()
     result["settings"] = {k: getattr(settings, k) for k in settings.__dataclass_fields__}
     result["random"] = _random_dict(random)
@@ -328,7 +368,6 @@ def _text(analysis: Any, los: Any, random: Any, psd: _PSDUsed, result: dict[str,
 def _annotations(analysis: Any, se: Any) -> dict[str, float]:
     out = {}
     if se.n_modes:
-        out[f"{se.modal_frequencies_hz[0]:.0f} Hz ({se.part_of_mode[0]})"] = float(
-            se.modal_frequencies_hz[0]
-        )
+        part = f" ({se.part_of_mode[0]})" if se.part_of_mode else ""
+        out[f"{se.modal_frequencies_hz[0]:.0f} Hz{part}"] = float(se.modal_frequencies_hz[0])
     return out
