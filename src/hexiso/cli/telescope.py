@@ -10,14 +10,19 @@ from typing import Any
 import numpy as np
 
 from hexiso.cli import args as cmd
+from hexiso.errors import InputError
+from hexiso.telescope.design import DEFAULT_VARIANT, VARIANTS
 
 __all__ = ["register", "run"]
 
 _HELP = "build the telescope finite-element model; mass properties and modes"
 _DESCRIPTION = """
-Mesh and assemble the Cassegrain telescope (a [telescope] section of FILE overrides the
-defaults), compare its mass properties with the reference payload and print its
-clamped-interface and free-free modes.
+Mesh and assemble the Cassegrain telescope (the `note` variant unless --variant or the
+[telescope] section of FILE says otherwise; the section's other keys change it), compare
+its mass properties with the reference payload and print its clamped-interface and
+free-free modes. With --tune TARGETS.toml, fit the design's parameters to the targets
+of that file instead (model updating) and print the residuals, the fitted parameters and
+the sensitivities; --out writes the tuned [telescope] section.
 """
 
 
@@ -25,6 +30,21 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     """Add the ``telescope`` subcommand to an argparse subparsers object."""
     p = cmd.add_command(subparsers, "telescope", run, help=_HELP, description=_DESCRIPTION)
     cmd.add_design_file(p, optional=True)
+    p.add_argument(
+        "--variant",
+        choices=list(VARIANTS),
+        default=None,
+        help=f"the built-in telescope (default: the file's variant, else {DEFAULT_VARIANT})",
+    )
+    p.add_argument(
+        "--tune",
+        default=None,
+        metavar="TARGETS.toml",
+        help="fit the design to the targets of this file (model updating)",
+    )
+    cmd.add_output(
+        p, metavar="OUT.toml", help="with --tune: write the tuned [telescope] section there"
+    )
     cmd.add_mesh_size(
         p,
         help="global element size in mm (default: the design's, 45 mm; at most 1000, and "
@@ -44,7 +64,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         metavar="OUT.vtu",
         help="write the mesh, part ids and mode shapes to a VTU file",
     )
-    cmd.add_force(p, help="replace an existing --vtu file")
+    cmd.add_force(p, help="replace an existing --vtu or --out file")
     return p
 
 
@@ -71,6 +91,7 @@ def _summary(
     """The printed and JSON summary of the model (``checks``, ``seconds``: the caller's)."""
     mp, cm, fm = modes
     return {
+        "variant": design.variant,
         "dofs": model.ndof,
         "elements": int(model.mesh.tets.shape[0]),
         "mesh_size_mm": mesh_size * 1e3,
@@ -105,12 +126,18 @@ def run(args: argparse.Namespace) -> int:
 
     cmd.check_int_range("--modes", args.modes, 1, 200)
     cmd.check_mesh_size("--mesh-size", args.mesh_size)
+    if getattr(args, "tune", None):
+        from hexiso.cli.tune import run_tune
+
+        return run_tune(args)
+    if getattr(args, "out", None):
+        raise InputError("--out", args.out, "only with --tune (the tuned [telescope] section)")
     if args.vtu:
         # (a Namespace built without --force, as by an API caller, does not replace files)
         check_output_file(args.vtu, option="--vtu", force=getattr(args, "force", False))
     progress = cmd.progress_printer(quiet=bool(args.json))
 
-    design = load_design(args.file)
+    design = load_design(args.file, variant=getattr(args, "variant", None))
     mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
     check_memory(design, mesh_size, name="--mesh-size" if mesh_size else "telescope.mesh_size_mm")
     model = build_telescope(design, mesh_size, progress=progress)

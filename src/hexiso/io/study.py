@@ -237,8 +237,9 @@ class StudyInputs:
         The comparison design (note Table 4, the cubic hexapod, by default) with the
         payload of the study.
     telescope_design : TelescopeDesign or None
-        The ``[telescope]`` section (the built-in telescope when absent); None when the
-        telescope step is off.
+        The ``[telescope]`` section: its ``variant`` (the ``note`` telescope,
+        :data:`~hexiso.telescope.design.DEFAULT_VARIANT`, when absent) with the
+        section's other keys; None when the telescope step is off.
     path : Path or None
         The design file, or None for the built-in note settings.
     jitter_settings : JitterSettings or None
@@ -262,6 +263,22 @@ class StudyInputs:
         return self.baseline.payload
 
     @property
+    def telescope_variant(self) -> str | None:
+        """The built-in telescope the study's one starts from (``"note"`` or
+        ``"parametric"``), or None when the telescope step is off."""
+        if self.telescope_design is None:
+            return None
+        return str(self.telescope_design.variant)
+
+    @property
+    def telescope_overrides(self) -> tuple[str, ...]:
+        """The ``[telescope]`` keys that change the variant (``variant`` excluded)."""
+        if self.telescope_design is None or self.baseline is None:
+            return ()
+        sections = getattr(self.baseline, "sections", {}) or {}
+        return tuple(k for k in sections.get("telescope", {}) if k != "variant")
+
+    @property
     def is_note_setup(self) -> bool:
         """Whether the baseline is note Table 4 with the reference payload."""
         return is_table4(self.baseline) and is_reference_payload(self.payload)
@@ -276,6 +293,8 @@ class StudyInputs:
             "baseline_design": design_to_dict(b.hexapod, b.payload, b.stiffness, b.damping),
             "baseline_struts": b.struts.as_dict() if b.struts is not None else None,
             "note_setup": self.is_note_setup,
+            "telescope_variant": self.telescope_variant,
+            "telescope_overrides": list(self.telescope_overrides),
         }
 
 
@@ -321,7 +340,7 @@ def load_inputs(
         A design file: its ``[hexapod]``, ``[struts]``, ``[payload]`` are the baseline
         design and the payload of the study (the optimisations use that payload);
         ``[study]`` the settings; ``[telescope]`` the telescope. None: the note's
-        settings (note Table 4 with the reference payload, the built-in telescope).
+        settings (note Table 4 with the reference payload, the `note` telescope).
     quick : bool
         ``--quick``.
     mesh_size_mm : float, optional
@@ -358,7 +377,8 @@ def load_inputs(
 
 
 def _telescope_design(settings: StudySettings, section: Any, size_key: str) -> Any:
-    """The ``[telescope]`` section (the built-in telescope when absent); None when off.
+    """The ``[telescope]`` section (the default variant, ``note``, when absent); None when
+    the telescope step is off.
 
     Its memory estimate is checked here, before any mesh (an error names ``size_key``
     when the study sets the mesh size, ``telescope.mesh_size_mm`` otherwise).
@@ -366,10 +386,9 @@ def _telescope_design(settings: StudySettings, section: Any, size_key: str) -> A
     if not settings.telescope:
         return None
     from hexiso.io.telescope import design_from_mapping
-    from hexiso.telescope.design import TelescopeDesign
     from hexiso.telescope.resources import check_memory
 
-    design = TelescopeDesign() if section is None else design_from_mapping(dict(section))
+    design = design_from_mapping({} if section is None else dict(section))
     size_mm = settings.telescope_mesh_size_mm
     check_memory(
         design,

@@ -1,9 +1,12 @@
 """The ``[telescope]`` section of a design file (TOML).
 
-Lengths in mm (keys ending in ``_mm``), angles in degrees (``_deg``), masses in kg. Every
-key is optional; unknown keys are errors. Example::
+Lengths in mm (keys ending in ``_mm``), angles in degrees (``_deg``), masses in kg
+(``_kg``). Every key is optional; unknown keys are errors. ``variant`` names the built-in
+telescope the other keys change (:data:`~hexiso.telescope.design.VARIANTS`; default
+:data:`~hexiso.telescope.design.DEFAULT_VARIANT`, ``"note"``). Example::
 
     [telescope]
+    variant = "parametric"
     mesh_size_mm = 40
     separation_mm = 250
     strut_width_mm = 14
@@ -21,16 +24,32 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import fields
+from dataclasses import replace
 from typing import Any
 
 from hexiso.errors import ConfigError
 from hexiso.io.reader import check_number, load_toml
-from hexiso.telescope.design import NonStructuralMass, TelescopeDesign
+from hexiso.telescope.design import (
+    DEFAULT_VARIANT,
+    VARIANTS,
+    NonStructuralMass,
+    TelescopeDesign,
+    file_key,
+    file_unit_factor,
+    numeric_fields,
+    telescope_variant,
+)
 from hexiso.telescope.materials import Material
-from hexiso.telescope.prescription import CassegrainPrescription
 
-__all__ = ["MAX_MESH_SIZE_MM", "design_from_mapping", "load_design"]
+__all__ = [
+    "MAX_MESH_SIZE_MM",
+    "PRESCRIPTION_KEYS",
+    "design_from_mapping",
+    "design_keys",
+    "design_to_mapping",
+    "load_design",
+    "parameter_value",
+]
 
 #: Largest element size, mm: the telescope is about 0.4 m across, so a coarser size
 #: gives the same (coarsest) mesh; the bound also keeps the mesher's arithmetic finite.
@@ -50,7 +69,8 @@ _BOUNDS: dict[str, tuple[float, float, bool, str]] = {
     "rho_kgm3": (0.0, 25_000.0, True, "at most 25,000 kg/m^3, above osmium"),
 }
 
-_PRESCRIPTION_KEYS = {
+#: The prescription's keys and their :class:`CassegrainPrescription` fields.
+PRESCRIPTION_KEYS = {
     "primary_diameter_mm": "primary_diameter",
     "primary_hole_diameter_mm": "primary_hole_diameter",
     "primary_focal_length_mm": "primary_focal_length",
@@ -60,14 +80,18 @@ _PRESCRIPTION_KEYS = {
 }
 
 
-def _design_keys() -> dict[str, str]:
-    keys: dict[str, str] = {}
-    for f in fields(TelescopeDesign):
-        if f.name in ("prescription", "materials", "custom_materials", "masses"):
-            continue
-        suffix = "_deg" if f.name.endswith("_angle") else "_mm"
-        keys[f.name + suffix] = f.name
-    return keys
+def design_keys() -> dict[str, str]:
+    """The numeric ``[telescope]`` keys of :class:`TelescopeDesign`: key -> field name."""
+    return {file_key(name): name for name in numeric_fields()}
+
+
+def parameter_value(key: str, value: Any) -> float:
+    """A ``[telescope]`` number checked against its key's bounds, in SI (m, rad, kg).
+
+    ``key`` is a key of :func:`design_keys` or :data:`PRESCRIPTION_KEYS`; the error names
+    ``telescope.<key>``.
+    """
+    return _convert(key, value)
 
 
 def _number(key: str, value: Any) -> float:
@@ -91,6 +115,8 @@ def _number(key: str, value: Any) -> float:
         )
     if leaf.endswith("_deg"):
         return check_number(name, value, minimum=-90.0, maximum=90.0, unit="deg")
+    if leaf.endswith("_mass_kg"):
+        leaf = "mass_kg"
     if leaf in _BOUNDS:
         lo, hi, strict, why = _BOUNDS[leaf]
         return check_number(name, value, minimum=lo, maximum=hi, strict=strict, why=why)
@@ -106,24 +132,34 @@ def _convert(key: str, value: Any) -> float:
     return v
 
 
+_TABLES = ("materials", "custom_materials", "masses")
+
+
 def design_from_mapping(section: dict[str, Any]) -> TelescopeDesign:
     """Build a :class:`TelescopeDesign` from the contents of a ``[telescope]`` table.
+
+    ``variant`` (a name of :data:`~hexiso.telescope.design.VARIANTS`, default
+    :data:`~hexiso.telescope.design.DEFAULT_VARIANT`) is the design the other keys change.
 
     Raises
     ------
     ConfigError
-        For an unknown key or a value of the wrong type.
+        For an unknown key or a value of the wrong type, or lumped masses given both as
+        ``*_mass_kg`` keys and a ``[telescope.masses]`` table.
     GeometryError, InputError
         For a geometry that cannot be built or an unknown material.
     """
     if not isinstance(section, dict):
         raise ConfigError("telescope", section, "a table")
-    dkeys = _design_keys()
+    dkeys = design_keys()
     pres: dict[str, float] = {}
     kwargs: dict[str, Any] = {}
     for key, value in section.items():
-        if key in _PRESCRIPTION_KEYS:
-            pres[_PRESCRIPTION_KEYS[key]] = _convert(key, value)
+        if key == "variant":
+            if not isinstance(value, str) or value not in VARIANTS:
+                raise ConfigError("telescope.variant", value, "one of " + ", ".join(VARIANTS))
+        elif key in PRESCRIPTION_KEYS:
+            pres[PRESCRIPTION_KEYS[key]] = _convert(key, value)
         elif key in dkeys:
             kwargs[dkeys[key]] = _convert(key, value)
         elif key == "materials":
@@ -133,17 +169,65 @@ def design_from_mapping(section: dict[str, Any]) -> TelescopeDesign:
         elif key == "masses":
             kwargs["masses"] = _masses(value)
         else:
-            accepted = sorted(
-                [*_PRESCRIPTION_KEYS, *dkeys, "materials", "custom_materials", "masses"]
-            )
+            accepted = sorted([*PRESCRIPTION_KEYS, *dkeys, "variant", *_TABLES])
             raise ConfigError(f"telescope.{key}", value, "a known key: " + ", ".join(accepted))
-    base = TelescopeDesign()
+    lumped = sorted(k for k in section if k.endswith("_mass_kg"))
+    if "masses" in kwargs and lumped:
+        raise ConfigError(
+            f"telescope.{lumped[0]}",
+            section[lumped[0]],
+            "no *_mass_kg key with a [telescope.masses] table (those keys set the default "
+            "budget's masses, which the table replaces)",
+        )
+    base = telescope_variant(section.get("variant", DEFAULT_VARIANT))
     if "materials" in kwargs:
-        mats = dict(base.materials)
-        mats.update(kwargs["materials"])
-        kwargs["materials"] = mats
-    prescription = CassegrainPrescription(**pres)
-    return TelescopeDesign(prescription=prescription, **kwargs)
+        kwargs["materials"] = {**base.materials, **kwargs["materials"]}
+    return replace(base, prescription=replace(base.prescription, **pres), **kwargs)
+
+
+def design_to_mapping(design: TelescopeDesign) -> dict[str, Any]:
+    """The ``[telescope]`` table of a design: its variant and what differs from it.
+
+    The inverse of :func:`design_from_mapping`: numbers in the file's units (mm, deg,
+    kg), rounded to 1e-9 of them; the materials, custom materials and lumped masses that
+    differ from the variant's.
+    """
+    base = telescope_variant(design.variant)
+    out: dict[str, Any] = {"variant": design.variant}
+    for key, name in PRESCRIPTION_KEYS.items():
+        v, b = getattr(design.prescription, name), getattr(base.prescription, name)
+        if v != b:
+            out[key] = _in_file_unit(key, v)
+    for key, name in design_keys().items():
+        if getattr(design, name) != getattr(base, name):
+            out[key] = round(getattr(design, name) / file_unit_factor(name), 9)
+    mats = {p: m for p, m in design.materials.items() if base.materials.get(p) != m}
+    if mats:
+        out["materials"] = mats
+    if design.custom_materials:
+        out["custom_materials"] = {
+            n: {"E_gpa": m.E * 1e-9, "nu": m.nu, "rho_kgm3": m.rho, "source": m.source}
+            for n, m in design.custom_materials.items()
+        }
+    if design.masses is not None:
+        out["masses"] = {
+            m.name: {
+                "mass_kg": m.mass,
+                "face": m.face,
+                "center_mm": [round(1e3 * c, 9) for c in m.center],
+                "inertia_kgm2": list(m.inertia),
+            }
+            for m in design.masses
+        }
+    return out
+
+
+def _in_file_unit(key: str, v: float) -> float:
+    if key.endswith("_mm"):
+        return round(v * 1e3, 9)
+    if key.endswith("_deg"):
+        return round(math.degrees(v), 9)
+    return v
 
 
 def _materials(value: Any) -> dict[str, str]:
@@ -218,14 +302,19 @@ def _masses(value: Any) -> tuple[NonStructuralMass, ...]:
     return tuple(out)
 
 
-def load_design(path: str | os.PathLike[str] | None) -> TelescopeDesign:
-    """Read the ``[telescope]`` section of a TOML design file (default design if None).
+def load_design(
+    path: str | os.PathLike[str] | None, *, variant: str | None = None
+) -> TelescopeDesign:
+    """Read the ``[telescope]`` section of a TOML design file (default variant if None).
 
     Parameters
     ----------
     path : path-like or None
-        The design file; None gives :class:`~hexiso.telescope.design.TelescopeDesign`'s
-        defaults.
+        The design file; None gives the default variant
+        (:data:`~hexiso.telescope.design.DEFAULT_VARIANT`).
+    variant : str, optional
+        A variant that replaces the file's ``variant`` (``--variant``); the file's other
+        keys still apply.
 
     Returns
     -------
@@ -236,12 +325,17 @@ def load_design(path: str | os.PathLike[str] | None) -> TelescopeDesign:
     ConfigError
         If the file cannot be read or parsed, or a key is wrong.
     """
-    if path is None:
-        return TelescopeDesign()
-    from hexiso.io.config import KNOWN_SECTIONS
+    section: dict[str, Any] = {}
+    if path is not None:
+        from hexiso.io.config import KNOWN_SECTIONS
 
-    doc = load_toml(path)
-    for key, value in doc.items():
-        if key not in KNOWN_SECTIONS:
-            raise ConfigError(key, value, "a known section: " + ", ".join(KNOWN_SECTIONS))
-    return design_from_mapping(doc.get("telescope", {}))
+        doc = load_toml(path)
+        for key, value in doc.items():
+            if key not in KNOWN_SECTIONS:
+                raise ConfigError(key, value, "a known section: " + ", ".join(KNOWN_SECTIONS))
+        section = doc.get("telescope", {})
+        if not isinstance(section, dict):
+            raise ConfigError("telescope", section, "a table")
+    if variant is not None:
+        section = {**section, "variant": variant}
+    return design_from_mapping(section)

@@ -2,7 +2,9 @@
 
 Heavy dependencies (gmsh, scikit-fem) are imported only by the functions that use them.
 The ``[telescope]`` section of a design file is read by :mod:`hexiso.io.telescope`
-(``load_design``, ``design_from_mapping``); this package reads no files.
+(``load_design``, ``design_from_mapping``); this package reads no files. The named
+variants (``parametric``, ``note``) are :data:`VARIANTS`; model updating is
+:mod:`hexiso.telescope.tuning`.
 """
 
 from hexiso.telescope.acceptance import (
@@ -11,7 +13,14 @@ from hexiso.telescope.acceptance import (
     AcceptanceLimits,
     acceptance_checks,
 )
-from hexiso.telescope.design import NonStructuralMass, TelescopeDesign, default_design
+from hexiso.telescope.design import (
+    DEFAULT_VARIANT,
+    VARIANTS,
+    NonStructuralMass,
+    TelescopeDesign,
+    default_design,
+    telescope_variant,
+)
 from hexiso.telescope.materials import MATERIALS, Material, get_material
 from hexiso.telescope.model import (
     REFERENCE_PAYLOAD,
@@ -23,9 +32,11 @@ from hexiso.telescope.model import (
 from hexiso.telescope.prescription import CassegrainPrescription, conic_sag
 
 __all__ = [
+    "DEFAULT_VARIANT",
     "MATERIALS",
     "REFERENCE_PAYLOAD",
     "TELESCOPE_LIMITS",
+    "VARIANTS",
     "AcceptanceCheck",
     "AcceptanceLimits",
     "CassegrainPrescription",
@@ -40,4 +51,5 @@ __all__ = [
     "conic_sag",
     "default_design",
     "get_material",
+    "telescope_variant",
 ]

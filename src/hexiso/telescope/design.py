@@ -21,11 +21,16 @@ from hexiso.telescope.materials import MATERIALS, Material, get_material
 from hexiso.telescope.prescription import CassegrainPrescription, Validated, conic_sag, to_mm
 
 __all__ = [
+    "DEFAULT_VARIANT",
     "MOUNTING_FACES",
     "PARTS",
+    "VARIANTS",
     "NonStructuralMass",
     "TelescopeDesign",
     "default_design",
+    "file_key",
+    "numeric_fields",
+    "telescope_variant",
 ]
 
 #: Part names, in the priority order used where two solids overlap.
@@ -113,6 +118,10 @@ class TelescopeDesign(Validated):
     three-vane spider) carrying the minor ring, three minor flexures and the secondary
     mirror (M2) facing down. Below the main plate, three legs carry the detector plate
     whose top face is the focal plane.
+
+    The numeric fields (:func:`numeric_fields`) are the ``[telescope]`` keys of a design
+    file with a unit suffix (:func:`file_key`): lengths ``_mm``, angles ``_deg``, the
+    default budget's lumped masses ``_kg``.
     """
 
     prescription: CassegrainPrescription = field(default_factory=CassegrainPrescription)
@@ -158,6 +167,10 @@ class TelescopeDesign(Validated):
     detector_leg_thickness: float = 0.010
     detector_plate_radius: float = 0.060
     detector_plate_thickness: float = 0.008
+    # the default budget's lumped masses, kg (used when ``masses`` is None)
+    detector_electronics_mass: float = DETECTOR_MASS
+    electronics_box_mass: float = BOX_MASS
+    thermal_hardware_mass: float = THERMAL_MASS
     # materials per part (part -> material name) and extra user materials
     materials: dict[str, str] = field(default_factory=lambda: dict(DEFAULT_MATERIALS))
     custom_materials: dict[str, Material] = field(default_factory=dict)
@@ -165,6 +178,8 @@ class TelescopeDesign(Validated):
     masses: tuple[NonStructuralMass, ...] | None = None
     # mesh
     mesh_size: float = 0.045
+    # the built-in variant this design starts from (a label, see :data:`VARIANTS`)
+    variant: str = field(default="parametric", compare=False)
 
     # derived positions -----------------------------------------------------------
     @property
@@ -258,8 +273,13 @@ class TelescopeDesign(Validated):
         """Positive dimensions; a known material for every part."""
         for f in fields(self):
             v = getattr(self, f.name)
-            if isinstance(v, float) and f.name not in ("m1_vertex_z",) and not v > 0:
-                raise GeometryError(_key(f.name), _mm_or_deg(f.name, v), "a positive value")
+            if not isinstance(v, float) or f.name == "m1_vertex_z":
+                continue
+            if f.name.endswith("_mass"):
+                if not v >= 0:
+                    raise InputError(file_key(f.name), v, "a mass >= 0 kg")
+            elif not v > 0:
+                raise GeometryError(file_key(f.name), _in_file_unit(f.name, v), "a positive value")
         for part in self.materials:
             if part not in PARTS:
                 raise InputError(f"materials.{part}", part, f"a part name, one of {PARTS}")
@@ -407,17 +427,24 @@ def default_masses(design: TelescopeDesign) -> tuple[NonStructuralMass, ...]:
     The detector with its front-end electronics (a box 25 mm below the detector plate),
     the main electronics box under the main plate, and the thermal hardware and harness
     (heaters, multi-layer insulation, cables) along the support ring, modelled by its mass
-    and the inertia of a thin ring at the ring's outer radius.
+    and the inertia of a thin ring at the ring's outer radius. The three masses are the
+    design's ``detector_electronics_mass``, ``electronics_box_mass`` and
+    ``thermal_hardware_mass``, kg.
     """
     z_det = design.focal_plane_z - design.detector_plate_thickness - 0.025
     z_box = design.main_plate_bottom_z - 0.015
-    m_th = THERMAL_MASS
+    m_th = design.thermal_hardware_mass
     r_th = design.ring_outer_radius
     return (
         NonStructuralMass(
-            "detector_electronics", DETECTOR_MASS, "detector_back", (0.0, 0.0, z_det)
+            "detector_electronics",
+            design.detector_electronics_mass,
+            "detector_back",
+            (0.0, 0.0, z_det),
         ),
-        NonStructuralMass("electronics_box", BOX_MASS, "main_plate_back", (0.0, 0.0, z_box)),
+        NonStructuralMass(
+            "electronics_box", design.electronics_box_mass, "main_plate_back", (0.0, 0.0, z_box)
+        ),
         NonStructuralMass(
             "thermal_hardware",
             m_th,
@@ -429,18 +456,82 @@ def default_masses(design: TelescopeDesign) -> tuple[NonStructuralMass, ...]:
 
 
 def default_design() -> TelescopeDesign:
-    """The default telescope: the seed note's payload (about 14.2 kg)."""
+    """The parametric telescope, :class:`TelescopeDesign`'s own values (about 14.3 kg).
+
+    It is the design of :func:`~hexiso.telescope.model.build_telescope` called without
+    one. Design files, ``hexiso telescope`` and the study start from
+    ``telescope_variant(DEFAULT_VARIANT)`` instead (the ``note`` variant).
+    """
     return TelescopeDesign()
 
 
-def _key(name: str) -> str:
+#: The built-in telescopes, by name: the fields (SI) that differ from
+#: :class:`TelescopeDesign`'s values. ``parametric``: those values (the first support-frame
+#: mode, interface clamped, at 191 Hz at the 45 mm mesh). ``note``: the same telescope
+#: updated to the note's support-frame mode, 285 Hz, keeping the reference payload's mass
+#: properties: stiffer, wider-spread frame struts and a lighter top ring, the lumped
+#: masses and the primary and main plate re-balanced. It is the fit of
+#: ``examples/tuning/note.toml`` (``hexiso telescope --tune``; docs/telescope.md, "Model
+#: updating"), rounded to 0.1 mm, 0.1 deg and 0.01 kg.
+VARIANTS: dict[str, dict[str, float]] = {
+    "parametric": {},
+    "note": {
+        "strut_base_half_angle": math.radians(51.5),
+        "strut_top_half_angle": math.radians(6.4),
+        "vane_thickness": 0.0095,
+        "top_ring_height": 0.0128,
+        "m2_thickness": 0.0084,
+        "detector_leg_thickness": 0.0147,
+        "m1_thickness": 0.0225,
+        "electronics_box_mass": 1.99,
+        "detector_electronics_mass": 0.16,
+        "thermal_hardware_mass": 0.37,
+    },
+}
+
+#: The variant of a design file without ``[telescope] variant`` (and of the study).
+DEFAULT_VARIANT = "note"
+
+
+def telescope_variant(name: str = DEFAULT_VARIANT) -> TelescopeDesign:
+    """A built-in telescope by name (one of :data:`VARIANTS`).
+
+    Raises
+    ------
+    InputError
+        For an unknown name.
+    """
+    if name not in VARIANTS:
+        raise InputError("telescope.variant", name, "one of " + ", ".join(VARIANTS))
+    return TelescopeDesign(**VARIANTS[name], variant=name)  # type: ignore[arg-type]
+
+
+def numeric_fields() -> tuple[str, ...]:
+    """The names of the design's numeric (float) fields, in declaration order."""
+    return tuple(f.name for f in fields(TelescopeDesign) if f.type in ("float", float))
+
+
+def file_key(name: str) -> str:
+    """The design-file key of a numeric field: ``_deg`` for angles, ``_kg`` for masses,
+    ``_mm`` for lengths (``strut_width`` -> ``strut_width_mm``)."""
     if name.endswith("_angle"):
         return name + "_deg"
+    if name.endswith("_mass"):
+        return name + "_kg"
     return name + "_mm"
 
 
-def _mm_or_deg(name: str, v: float) -> float:
-    return round(math.degrees(v), 6) if name.endswith("_angle") else to_mm(v)
+def file_unit_factor(name: str) -> float:
+    """SI value per design-file unit of a numeric field (m per mm, rad per deg, 1 for kg)."""
+    if name.endswith("_angle"):
+        return math.pi / 180.0
+    if name.endswith("_mass"):
+        return 1.0
+    return 1e-3
+
+
+def _in_file_unit(name: str, v: float) -> float:
+    return round(v / file_unit_factor(name), 6)
 
 
 def rotation_z(angle: float) -> np.ndarray:

@@ -1,0 +1,146 @@
+"""``hexiso telescope --tune TARGETS.toml``: model updating of the telescope FE model.
+
+Reads the targets file (:mod:`hexiso.io.tuning`), fits the design
+(:func:`hexiso.telescope.tuning.tune`), prints the residual table, the parameter table and
+the sensitivity matrix (or one JSON object with ``--json``) and writes the tuned
+``[telescope]`` section with ``--out``. Exit status 0 when every target is within its
+tolerance, 1 otherwise, 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Any
+
+import numpy as np
+
+from hexiso.cli import args as cmd
+from hexiso.cli.textout import format_table, to_json
+from hexiso.errors import InputError
+
+__all__ = ["run_tune"]
+
+#: Display unit and SI value per display unit of each target quantity's unit.
+_SHOW: dict[str, tuple[str, float]] = {
+    "kg": ("kg", 1.0),
+    "m": ("mm", 1e-3),
+    "kg m^2": ("kg m^2", 1.0),
+    "Hz": ("Hz", 1.0),
+}
+
+
+def _base_design(args: argparse.Namespace, spec: Any) -> Any:
+    """The design the fit starts from: the targets file's [telescope], else FILE/--variant."""
+    from hexiso.io.telescope import load_design
+
+    variant = getattr(args, "variant", None)
+    if spec.design is not None:
+        if args.file is not None or variant is not None:
+            raise InputError(
+                "--tune",
+                args.tune,
+                "a targets file without [telescope] when FILE or --variant gives the design",
+            )
+        return spec.design
+    return load_design(args.file, variant=variant)
+
+
+def run_tune(args: argparse.Namespace) -> int:
+    """Run ``hexiso telescope --tune``; returns the exit status (0: all targets met)."""
+    from hexiso.io.output import check_output_file, write_text_atomic
+    from hexiso.io.telescope import design_to_mapping
+    from hexiso.io.tuning import load_tune_spec, tuned_design_toml
+    from hexiso.telescope.resources import check_memory
+    from hexiso.telescope.tuning import TUNING_MESH_SIZE, tune
+
+    if args.vtu:
+        raise InputError("--vtu", args.vtu, "no --vtu with --tune (build the tuned file then)")
+    force = bool(getattr(args, "force", False))
+    out = getattr(args, "out", None)
+    if out:
+        check_output_file(out, option="--out", force=force)
+    spec = load_tune_spec(args.tune)
+    design = _base_design(args, spec)
+    if args.mesh_size is not None:
+        h, name = args.mesh_size * 1e-3, "--mesh-size"
+    else:
+        h = spec.mesh_size if spec.mesh_size is not None else TUNING_MESH_SIZE
+        name = "tune.mesh_size_mm"
+    check_memory(design, h, name=name)
+    progress = cmd.progress_printer(quiet=bool(args.json))
+    progress(f"model updating: {len(spec.parameters)} parameters, {len(spec.targets)} targets")
+    result = tune(
+        design,
+        spec.parameters,
+        spec.targets,
+        mesh_size=h,
+        diff_step=spec.diff_step,
+        max_iterations=spec.max_iterations,
+        progress=progress,
+    )
+    if out:
+        header = (
+            f"The telescope tuned by hexiso telescope --tune {args.tune} at a {h * 1e3:g} mm "
+            f"mesh: every target {'met' if result.all_within else 'NOT met'}."
+        )
+        write_text_atomic(out, tuned_design_toml(result.design, header))
+    doc = {**result.as_dict(), "telescope": design_to_mapping(result.design), "out": out}
+    if args.json:
+        print(to_json(doc))
+    else:
+        print(format_report(result))
+        if out:
+            print(f"\ntuned [telescope] section written to {out}")
+    return 0 if result.all_within else 1
+
+
+def _num(x: float, digits: int = 5) -> str:
+    return "-" if not math.isfinite(x) else f"{x:.{digits}g}"
+
+
+def format_report(result: Any) -> str:
+    """The three tables of a fit: residuals, parameters, sensitivities (plain text)."""
+    lines = [
+        f"model updating at a {result.mesh_size * 1e3:g} mm mesh: {result.evaluations} FE "
+        f"evaluations, {result.iterations} iterations, {result.seconds:.0f} s; cost "
+        f"{result.cost:.4g} ({result.message})",
+        "",
+    ]
+    rows = []
+    for t in result.targets:
+        unit, k = _SHOW[t.target.unit]
+        mode = "" if t.mode_number is None else f" (mode {t.mode_number})"
+        rel = t.relative_error
+        rows.append(
+            [
+                f"{t.target.label}{mode}, {unit}",
+                _num(t.value / k, 6),
+                _num(t.target.value / k, 6),
+                _num(t.target.absolute_tolerance / k, 3),
+                _num(t.error / k, 3),
+                "-" if not math.isfinite(rel) else f"{100 * rel:+.2f}",
+                "yes" if t.within else "NO",
+            ]
+        )
+    heads = ["target", "model", "value", "tolerance", "error", "error %", "within"]
+    lines.append(format_table(heads, rows, title="targets at the solution"))
+    rows = [
+        [
+            f"[{j + 1}] {p.parameter.key}",
+            _num(p.start, 6),
+            _num(p.fitted, 6),
+            _num(p.parameter.lower, 6),
+            _num(p.parameter.upper, 6),
+            "at a bound" if p.at_bound else "",
+        ]
+        for j, p in enumerate(result.parameters)
+    ]
+    heads = ["parameter", "start", "fitted", "lower", "upper", ""]
+    lines += ["", format_table(heads, rows, title="parameters (the [telescope] keys' units)")]
+    S = np.asarray(result.sensitivity)
+    rows = [[t.target.label, *(_num(s, 3) for s in S[i])] for i, t in enumerate(result.targets)]
+    heads = ["target", *(f"[{j + 1}]" for j in range(S.shape[1]))]
+    title = "sensitivity at the solution: % change of the target per % change of the parameter"
+    lines += ["", format_table(heads, rows, title=title)]
+    return "\n".join(lines)
