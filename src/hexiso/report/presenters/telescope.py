@@ -162,6 +162,20 @@ def telescope_section_figures(r: TelescopeResult) -> tuple[FigureItem, FigureIte
     )
 
 
+def _variant_text(variant: str) -> str:
+    """Which built-in telescope the study uses, in one sentence."""
+    if variant == "note":
+        return (
+            "The built-in Cassegrain telescope, `note` variant (the default): the parametric "
+            "telescope updated by `hexiso telescope --tune` to the note's 285 Hz "
+            "support-frame mode with the reference payload's mass properties "
+            '(docs/telescope.md, "Model updating").'
+        )
+    if variant:
+        return f"The built-in Cassegrain telescope, `{variant}` variant."
+    return "The built-in Cassegrain telescope."
+
+
 def present_telescope(r: TelescopeResult, ctx: PresentContext) -> Presentation:
     """The telescope section: mass properties against the payload, modes, VTU."""
     ref_name = ctx.payload_name
@@ -183,7 +197,8 @@ def present_telescope(r: TelescopeResult, ctx: PresentContext) -> Presentation:
         ),
     )
     text = (
-        f"The built-in Cassegrain telescope meshed with quadratic tetrahedra at {used_mm:g} mm "
+        f"{_variant_text(getattr(model.design, 'variant', ''))} "
+        f"Meshed with quadratic tetrahedra at {used_mm:g} mm "
         f"({model.mesh.tets.shape[0]} elements, {model.ndof} DOF), compared with {ref_name} "
         f"({payload_text(payload)}).",
         f"First clamped-interface mode {f1:.1f} Hz ({cm.dominant_parts[0]}); first free-free "
