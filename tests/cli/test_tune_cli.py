@@ -103,3 +103,11 @@ def test_tune_refusals_exit_2_with_one_line(tmp_path, capsys, extra, names):
 def test_unknown_variant_is_a_usage_error(capsys):
     assert main(["telescope", "--variant", "hubble"]) == 2
     assert "invalid choice: 'hubble'" in capsys.readouterr().err
+
+
+def test_variant_option_replaces_the_files_variant(tmp_path, capsys):
+    f = tmp_path / "t.toml"
+    f.write_text('[telescope]\nvariant = "parametric"\nmesh_size_mm = 300\n')
+    assert main(["telescope", str(f), "--variant", "note", "--modes", "1"]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first.startswith("telescope FE model (note variant):") and "300 mm" in first

@@ -126,11 +126,12 @@ def test_mode_directions_from_effective_masses(telescope_model):
             [
                 [1.0, 0.0, 0.0, 0.0, 0.5, 0.0],  # x with rocking about y: lateral
                 [0.0, 0.0, 3.0, 0.0, 0.0, 0.0],  # z: axial
-                [0.1, 0.1, 0.0, 0.0, 0.0, 0.5],  # rz 50 %, lateral 2 %: torsion
+                [0.0, 0.0, 2.0, 0.0, 0.0, 0.5],  # shares z 20 %, rz 50 %: torsion
+                [0.0, 0.0, 1.5, 0.4, 0.0, 0.0],  # shares z 15 %, rx 20 %: lateral
             ]
         )
     )
-    assert mode_directions(fake, m6) == ["lateral", "axial", "torsion"]
+    assert mode_directions(fake, m6) == ["lateral", "axial", "torsion", "lateral"]
     modes = telescope_model.clamped_modes(3)
     m6 = np.diag(telescope_model.mass_properties().mass_matrix())
     assert mode_directions(modes, m6) == ["lateral", "lateral", "axial"]
@@ -187,3 +188,39 @@ def test_bad_problems_are_refused_before_any_model_is_built():
         assert err.value.field == field
     with pytest.raises(InputError, match=r"tune\.diff_step"):
         tune(d, width, mass, diff_step=0.0, progress=pytest.fail)
+
+
+def _fake_build(fail_first: int):
+    """A stand-in for build_telescope: an analytic model, mass = 10 kg + the box's mass,
+    whose first ``fail_first`` calls raise MeshError (as gmsh does on a bad geometry)."""
+    from hexiso.errors import MeshError
+    from hexiso.telescope.model import MassProperties
+
+    calls = {"n": 0}
+
+    def build(design, mesh_size, mesh=None):
+        calls["n"] += 1
+        if calls["n"] <= fail_first:
+            raise MeshError("gmsh produced an empty mesh")
+        mp = MassProperties(10.0 + design.electronics_box_mass, np.zeros(3), np.eye(3))
+        return SimpleNamespace(mass_properties=lambda: mp, interface_height=0.0, mesh=None)
+
+    return build
+
+
+def test_a_failed_mesh_is_tried_again_then_reported(monkeypatch):
+    import hexiso.telescope.model as model
+
+    params = [TuningParameter("electronics_box_mass_kg", 1.0, 3.0)]
+    targets = [TuningTarget("mass", 11.5, 1e-6, relative=True)]
+    monkeypatch.setattr(model, "build_telescope", _fake_build(fail_first=1))
+    lines: list[str] = []
+    r = tune(TelescopeDesign(), params, targets, progress=lines.append)
+    assert "the mesher failed" in lines[0]
+    # mass = 10 kg + m_box: the box must be 1.5 kg
+    assert r.parameters[0].fitted == pytest.approx(1.5, abs=1e-5) and r.all_within
+    monkeypatch.setattr(model, "build_telescope", _fake_build(fail_first=2))
+    from hexiso.errors import MeshError
+
+    with pytest.raises(MeshError, match=r"empty mesh at \{'electronics_box_mass_kg': 2\.15\}"):
+        tune(TelescopeDesign(), params, targets)
