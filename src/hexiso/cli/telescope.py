@@ -173,7 +173,8 @@ def _print_report(out: dict[str, Any], cm: Any, fm: Any) -> None:
     I = np.array(out["inertia"])
     c = out["checks"]
     print(
-        f"telescope FE model: {out['elements']} quadratic tetrahedra, {out['dofs']} DOF "
+        f"telescope FE model ({out['variant']} variant): {out['elements']} quadratic "
+        f"tetrahedra, {out['dofs']} DOF "
         f"(mesh size {out['mesh_size_mm']:g} mm)"
     )
     print("\nmass properties (about the CoM, frame {P}; reference: the note's payload)")
