@@ -4,7 +4,7 @@ Given a base :class:`~hexiso.telescope.design.TelescopeDesign`, a set of tunable
 fields with bounds (:class:`TuningParameter`, named by their ``[telescope]`` keys in the
 design file's units) and targets (:class:`TuningTarget`: mass, centre of mass, inertia
 about it, clamped-interface natural frequencies), :func:`tune` solves the bounded
-nonlinear least-squares problem of docs/theory.md, section 11, with
+nonlinear least-squares problem of docs/theory.md, section 12, with
 :func:`scipy.optimize.least_squares`: the residuals are (model - target) / tolerance,
 the unknowns each parameter scaled to its bounds (0 at the lower, 1 at the upper bound).
 
