@@ -135,13 +135,17 @@ def run(args: argparse.Namespace) -> int:
     if args.vtu:
         # (a Namespace built without --force, as by an API caller, does not replace files)
         check_output_file(args.vtu, option="--vtu", force=getattr(args, "force", False))
-    progress = cmd.progress_printer(quiet=bool(args.json))
+    from hexiso.cli.progress import StageProgress
+
+    # stage lines on stderr, and a bar per counted stage when stderr is a terminal
+    progress = StageProgress(quiet=bool(args.json))
 
     design = load_design(args.file, variant=getattr(args, "variant", None))
     mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
     check_memory(design, mesh_size, name="--mesh-size" if mesh_size else "telescope.mesh_size_mm")
-    model = build_telescope(design, mesh_size, progress=progress)
-    mp, cm, fm, seconds = _modes(model, args.modes, progress)
+    with progress:
+        model = build_telescope(design, mesh_size, progress=progress)
+        mp, cm, fm, seconds = _modes(model, args.modes, progress)
     if args.vtu:
         t0 = time.perf_counter()
         model.write_vtu(args.vtu, cm)
