@@ -143,3 +143,30 @@ def test_an_existing_output_needs_force(tmp_path, capsys):
 def test_check_of_a_missing_file_exits_2(tmp_path, capsys):
     assert main(["superelement", "check", str(tmp_path / "none.h5")]) == 2
     assert "an existing superelement file (not found)" in capsys.readouterr().err
+
+
+def test_telescope_export_writes_a_checked_superelement_file(tmp_path) -> None:
+    """``hexiso telescope --export FILE.h5`` writes the built-in telescope's superelement;
+    it reads back with the telescope's rigid-body mass and passes every check."""
+    import contextlib
+    import io as _io
+
+    from hexiso.cli import main as _main
+    from hexiso.io.superelement import read_superelement_file
+
+    path = tmp_path / "tel.h5"
+    argv = ["telescope", "--mesh-size", "250", "--modes", "3", "--json", "--export", str(path)]
+    out = _io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(_io.StringIO()):
+        _main(argv)
+    tel = json.loads(out.getvalue())
+    imported = read_superelement_file(path)
+    pl = imported.superelement.to_payload()
+    assert pl.mass == pytest.approx(tel["mass"], rel=1e-9)
+    assert np.allclose(pl.center_of_mass, tel["center_of_mass"], atol=1e-9)
+    assert np.allclose(pl.inertia, tel["inertia"], rtol=1e-8, atol=1e-12)
+    # an existing file is kept without --force
+    err = _io.StringIO()
+    with contextlib.redirect_stdout(_io.StringIO()), contextlib.redirect_stderr(err):
+        assert _main(argv) == 2
+    assert "--export" in err.getvalue()

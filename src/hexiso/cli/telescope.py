@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 import time
 from typing import Any
 
@@ -64,7 +65,14 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         metavar="OUT.vtu",
         help="write the mesh, part ids and mode shapes to a VTU file",
     )
-    cmd.add_force(p, help="replace an existing --vtu or --out file")
+    p.add_argument(
+        "--export",
+        default=None,
+        metavar="FILE.h5",
+        help="write the telescope's Craig-Bampton superelement with its optics as a "
+        "superelement file (docs/superelement.md)",
+    )
+    cmd.add_force(p, help="replace an existing --vtu, --export or --out file")
     return p
 
 
@@ -135,6 +143,9 @@ def run(args: argparse.Namespace) -> int:
     if args.vtu:
         # (a Namespace built without --force, as by an API caller, does not replace files)
         check_output_file(args.vtu, option="--vtu", force=getattr(args, "force", False))
+    export = getattr(args, "export", None)
+    if export:
+        check_output_file(export, option="--export", force=getattr(args, "force", False))
     from hexiso.cli.progress import StageProgress
 
     # stage lines on stderr, and a bar per counted stage when stderr is a terminal
@@ -150,6 +161,17 @@ def run(args: argparse.Namespace) -> int:
         t0 = time.perf_counter()
         model.write_vtu(args.vtu, cm)
         seconds["vtu"] = time.perf_counter() - t0
+    if export:
+        from hexiso.io.superelement import export_telescope
+        from hexiso.structure.superelement import Superelement
+
+        t0 = time.perf_counter()
+        with progress:
+            progress("Craig-Bampton reduction")
+            se = Superelement.from_telescope(model, progress=progress)
+        export_telescope(model, se, design, export)
+        print(f"wrote {export}", file=sys.stderr)
+        seconds["export"] = time.perf_counter() - t0
     seconds["total"] = progress.elapsed()
 
     ref = reference_payload()
