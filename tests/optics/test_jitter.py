@@ -282,3 +282,20 @@ def test_los_table_rows(los):
         k = int(np.searchsorted(f, p["frequency_hz"]))
         y = los.los_arcsec("tx", "none")
         assert y[k] == p["los_arcsec"] and y[k - 1] < y[k] >= y[k + 1]
+
+
+def test_line_of_sight_and_rms_from_one_solve(analysis) -> None:
+    """Given the transmissibilities already solved, run() and random() give what they
+    compute themselves; responses on another grid are refused."""
+    from hexiso.response import default_base_psd
+
+    f = np.geomspace(0.5, 400.0, 40)
+    T = analysis.transmissibilities(f)
+    a, b = analysis.run(f), analysis.run(f, responses=T)
+    for case in a.image_motion_m:
+        for conf in a.configurations:
+            assert np.array_equal(a.los_arcsec(case, conf), b.los_arcsec(case, conf))
+    psd = default_base_psd(0.1, 1000.0)
+    assert analysis.random(psd, f).rms_arcsec == analysis.random(psd, f, responses=T).rms_arcsec
+    with pytest.raises(InputError, match="responses"):
+        analysis.run(f[:-1], responses=T)

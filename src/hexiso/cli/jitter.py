@@ -220,10 +220,12 @@ def run(args: argparse.Namespace) -> int:
         settings, psd_file, analysis, se = _analysis(args, progress)
     isolators = analysis.isolators
     t0 = time.perf_counter()
-    los = analysis.run()
+    f = analysis.frequencies()
+    responses = analysis.transmissibilities(f)  # one solve for the LOS and the RMS
+    los = analysis.run(f, responses=responses)
     seconds_los = time.perf_counter() - t0
     psd = _psd_used(psd_file, settings, args.file)
-    random = analysis.random(psd.psd, los.frequencies_hz)
+    random = analysis.random(psd.psd, f, responses=responses)
     result: dict[str, Any] = los.as_dict()
     result["sensitivity"] = analysis.sensitivity_dict()
     result["isolator_modes_hz"] = {k: analysis.isolator_modes_hz(k).tolist() for k in isolators}

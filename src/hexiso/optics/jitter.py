@@ -245,15 +245,44 @@ class JitterAnalysis:
             )
         return out
 
-    def run(self, frequencies_hz: ArrayLike | None = None) -> LineOfSight:
-        """The line of sight of the load cases for every configuration."""
+    def _responses(
+        self, f: Array, responses: Mapping[str, FrequencyResponse] | None
+    ) -> Mapping[str, FrequencyResponse]:
+        """:meth:`transmissibilities` at ``f``, or ``responses`` when given (checked to be
+        on the same grid)."""
+        if responses is None:
+            return self.transmissibilities(f)
+        for name, T in responses.items():
+            if not np.array_equal(T.frequencies_hz, f):
+                raise InputError(f"responses[{name!r}]", "another grid", "the frequencies given")
+        return responses
+
+    def run(
+        self,
+        frequencies_hz: ArrayLike | None = None,
+        *,
+        responses: Mapping[str, FrequencyResponse] | None = None,
+    ) -> LineOfSight:
+        """The line of sight of the load cases for every configuration.
+
+        ``responses``: :meth:`transmissibilities` at ``frequencies_hz`` when already
+        computed (one solve for the line of sight and every RMS).
+        """
         f = self.frequencies() if frequencies_hz is None else np.asarray(frequencies_hz, float)
         s = self.settings
         cases = note_load_cases(s.translational_acceleration, s.angular_acceleration, s.cases)
-        return line_of_sight(f, self.transmissibilities(f), cases, self.efl)
+        return line_of_sight(f, self._responses(f, responses), cases, self.efl)
 
-    def random(self, psd: BasePSD, frequencies_hz: ArrayLike | None = None) -> RandomJitter:
+    def random(
+        self,
+        psd: BasePSD,
+        frequencies_hz: ArrayLike | None = None,
+        *,
+        responses: Mapping[str, FrequencyResponse] | None = None,
+    ) -> RandomJitter:
         """RMS line of sight for uncorrelated base accelerations of PSD ``psd``.
+
+        ``responses`` as for :meth:`run`.
 
         Raises
         ------
@@ -267,7 +296,7 @@ class JitterAnalysis:
         psd_out: dict[str, Array] = {}
         cum: dict[str, Array] = {}
         rms: dict[str, float] = {}
-        for name, T in self.transmissibilities(f).items():
+        for name, T in self._responses(f, responses).items():
             # Image motion per unit base acceleration: displacement = -a / omega^2.
             H = replace(T, values=-T.values / w2[:, None, None], evaluator=None)
             rr = random_response(H, psd)

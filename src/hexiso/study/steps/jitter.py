@@ -136,15 +136,17 @@ def jitter_step(
     with ctx.timer("line of sight"):
         ctx.say("line of sight: 6 load cases, 4 configurations")
         analysis = analysis_from_telescope(ctx.inputs.telescope_design, se, iso, js)
-        los = analysis.run()
+        f = analysis.frequencies()
+        responses = analysis.transmissibilities(f)  # one solve for the LOS and every RMS
+        los = analysis.run(f, responses=responses)
     own_psd = ctx.inputs.psd
     psd = own_psd if own_psd is not None else default_base_psd(js.fmin_hz, js.fmax_hz)
     with ctx.timer("RMS jitter"):
-        rnd = analysis.random(psd, los.frequencies_hz)
+        rnd = analysis.random(psd, f, responses=responses)
         low = None
         if own_psd is None:
             whole = default_base_psd(js.fmin_hz, js.fmax_hz, start_hz=js.fmin_hz)
-            low = analysis.random(whole, los.frequencies_hz)
+            low = analysis.random(whole, f, responses=responses)
     with ctx.timer("strut stroke"):
         stroke = {k: analysis.strut_stroke_m(k, los.frequencies_hz) for k in iso}
     return JitterResult(
