@@ -20,6 +20,22 @@ settings.load_profile("hexiso")
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 
+
+@pytest.fixture(scope="session", autouse=True)
+def _model_cache_of_the_session(tmp_path_factory: pytest.TempPathFactory):
+    """The commands' model cache in a folder of the test session, never the user's: the
+    tests that run the same telescope share it; tests of the cache use their own."""
+    from hexiso.io.cache import CACHE_ENV
+
+    old = os.environ.get(CACHE_ENV)
+    os.environ[CACHE_ENV] = str(tmp_path_factory.mktemp("model-cache"))
+    yield
+    if old is None:
+        os.environ.pop(CACHE_ENV, None)
+    else:
+        os.environ[CACHE_ENV] = old
+
+
 # The note's reference payload (docs/theory.md, section 6, derived
 # from note Tables 4-5).
 REFERENCE_MASS = 14.233  # kg

@@ -164,7 +164,9 @@ def test_telescope_export_writes_a_checked_superelement_file(tmp_path) -> None:
     pl = imported.superelement.to_payload()
     assert pl.mass == pytest.approx(tel["mass"], rel=1e-9)
     assert np.allclose(pl.center_of_mass, tel["center_of_mass"], atol=1e-9)
-    assert np.allclose(pl.inertia, tel["inertia"], rtol=1e-8, atol=1e-12)
+    # (products of inertia: round-off of the reduction, about 1e-12 kg m^2 with PARDISO,
+    # against principal moments of 0.19 kg m^2)
+    assert np.allclose(pl.inertia, tel["inertia"], rtol=1e-8, atol=1e-10)
     # an existing file is kept without --force
     err = _io.StringIO()
     with contextlib.redirect_stdout(_io.StringIO()), contextlib.redirect_stderr(err):

@@ -32,6 +32,7 @@ COMMANDS = (
     "montecarlo",
     "superelement",
     "study",
+    "cache",
 )
 
 

@@ -56,12 +56,14 @@ __all__ = [
     "add_force",
     "add_json",
     "add_mesh_size",
+    "add_no_cache",
     "add_output",
     "add_points",
     "add_problem",
     "check_int_range",
     "check_mesh_size",
     "check_positive",
+    "model_cache",
     "progress_printer",
 ]
 
@@ -138,6 +140,26 @@ def add_force(p: argparse.ArgumentParser, *, help: str = "replace existing outpu
 def add_mesh_size(p: argparse.ArgumentParser, *, help: str, metavar: str = "MM") -> None:
     """Add ``--mesh-size`` (``args.mesh_size``): the telescope element size in mm, or None."""
     p.add_argument("--mesh-size", type=float, default=None, metavar=metavar, help=help)
+
+
+def add_no_cache(p: argparse.ArgumentParser) -> None:
+    """Add ``--no-cache`` (``args.no_cache``): build the telescope without the model cache."""
+    p.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="build the telescope, its modes and its superelement again instead of reading "
+        "them from the model cache (see `hexiso cache info`); nothing is stored",
+    )
+
+
+def model_cache(args: argparse.Namespace) -> Any:
+    """The model cache of a command: disabled with ``--no-cache``, else the user's
+    (:func:`hexiso.io.cache.default_cache_dir`); its notices go to stderr."""
+    from hexiso.io.cache import ModelCache
+
+    if getattr(args, "no_cache", False):
+        return ModelCache.disabled()
+    return ModelCache.default(notify=lambda m: print(f"hexiso: {m}", file=sys.stderr))
 
 
 def add_points(p: argparse.ArgumentParser, *, help: str, metavar: str | None = None) -> None:

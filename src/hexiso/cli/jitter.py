@@ -81,6 +81,7 @@ def add_analysis_options(p: argparse.ArgumentParser) -> None:
         "the built-in one; its own modal damping is used",
     )
     cmd.add_mesh_size(p, help="telescope element size, mm (default: the design's; at most 1000)")
+    cmd.add_no_cache(p)
     cmd.add_points(
         p,
         metavar="N",
@@ -189,19 +190,19 @@ def jitter_analysis_of(args: argparse.Namespace, progress: Any) -> tuple[Any, An
 
     Returns the settings, the PSD of FILE (or None), the analysis and the superelement.
     """
+    from hexiso.io.models import telescope_model, telescope_superelement
     from hexiso.optics.imported import analysis_from_imported
     from hexiso.optics.jitter import analysis_from_telescope, check_interface_fit
-    from hexiso.structure.superelement import Superelement
-    from hexiso.telescope import build_telescope
 
     settings, psd_file, telescope, isolators = _inputs(args, progress)
     imported = telescope if args.superelement else None
+    cache = cmd.model_cache(args)
     if imported is not None:
         payload = imported.superelement.to_payload()
     else:
         mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
-        model = build_telescope(telescope, mesh_size, progress=progress)
-        payload = model.mass_properties().as_payload()
+        built = telescope_model(telescope, mesh_size, cache, progress=progress)
+        payload = built.model.mass_properties().as_payload()
     if "optimal" not in isolators:
         progress("optimising the note-di design for the telescope's mass properties")
         iso = default_optimal_design(payload).isolator(settings.strut_damping_ratio, "optimal")
@@ -216,7 +217,7 @@ def jitter_analysis_of(args: argparse.Namespace, progress: Any) -> tuple[Any, An
             (imported.superelement),
         )
     progress("Craig-Bampton reduction")
-    se = Superelement.from_telescope(model, progress=progress)
+    se = telescope_superelement(built, cache, progress=progress)
     return settings, psd_file, analysis_from_telescope(telescope, se, isolators, settings), se
 
 

@@ -40,6 +40,7 @@ def register(sub: Any) -> argparse.ArgumentParser:
     )
     cmd.add_output(p, metavar="DIR", help="folder of the chunk files, summary.json and figures")
     p.add_argument("--resume", action="store_true", help="continue the run in --out DIR")
+    cmd.add_no_cache(p)
     cmd.add_json(p)
     return p
 
@@ -101,15 +102,15 @@ def _reduced_los(args: argparse.Namespace, design: Any, spec: Any, progress: Any
         path = raw if raw.is_absolute() else Path(args.file).resolve().parent / raw
         analysis = analysis_from_imported(read_superelement_file(path), iso, settings)
     elif "telescope" in doc:
+        from hexiso.io.models import telescope_model, telescope_superelement
         from hexiso.io.telescope import load_design as load_telescope
         from hexiso.optics.jitter import analysis_from_telescope
-        from hexiso.structure.superelement import Superelement
-        from hexiso.telescope import build_telescope
 
         telescope = load_telescope(args.file)
-        model = build_telescope(telescope, None, progress=progress)
+        cache = cmd.model_cache(args)
+        built = telescope_model(telescope, None, cache, progress=progress)
         progress("Craig-Bampton reduction")
-        se = Superelement.from_telescope(model, progress=progress)
+        se = telescope_superelement(built, cache, progress=progress)
         analysis = analysis_from_telescope(telescope, se, iso, settings)
     else:
         raise ConfigError(

@@ -40,6 +40,7 @@ def register(sub: Any) -> argparse.ArgumentParser:
         "modes tabulated; the steps take about a third of the default's time",
     )
     cmd.add_force(p, help="replace an existing DIR")
+    cmd.add_no_cache(p)
     cmd.add_json(p, help="print results.json on stdout (no progress)")
     return p
 
@@ -57,7 +58,9 @@ def run(args: argparse.Namespace) -> int:
     printer = StageProgress(quiet=args.json)
     # Everything that can be wrong with the input is found before any work starts; the
     # folder stays locked from its check until the report is in place.
-    inputs = load_inputs(args.file, quick=args.quick, mesh_size_mm=args.mesh_size)
+    inputs = load_inputs(
+        args.file, quick=args.quick, mesh_size_mm=args.mesh_size, cache=cmd.model_cache(args)
+    )
     with printer, lock_output_dir(args.out, option="--out", force=args.force) as lock:
         out = lock.target
         study = run_study(inputs, progress=None if args.json else printer.step)

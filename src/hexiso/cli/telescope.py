@@ -59,6 +59,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         help="number of elastic modes to print (default 12)",
     )
     cmd.add_json(p, help="print JSON instead of tables")
+    cmd.add_no_cache(p)
     p.add_argument(
         "--vtu",
         default=None,
@@ -76,19 +77,25 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     return p
 
 
-def _modes(model: Any, n_modes: int, progress: Any) -> tuple[Any, Any, Any, dict[str, float]]:
-    """Mass properties, clamped-interface and free-free modes, and the seconds of each, s."""
+def _modes(
+    built: Any, n_modes: int, cache: Any, progress: Any
+) -> tuple[Any, Any, Any, dict[str, float]]:
+    """Mass properties, clamped-interface and free-free modes, and the seconds of each, s
+    (the modes from the model cache when it holds them)."""
+    from hexiso.io.models import telescope_modes
+
+    model = built.model
     seconds = dict(model.seconds)
     t0 = time.perf_counter()
     mp = model.mass_properties()
     seconds["mass_properties"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     progress("clamped-interface modes")
-    cm = model.clamped_modes(n_modes, progress=progress)
+    cm = telescope_modes(built, "clamped", n_modes, cache, progress=progress)
     seconds["clamped_modes"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     progress("free-free modes")
-    fm = model.free_modes(n_modes + 6, progress=progress)
+    fm = telescope_modes(built, "free", n_modes + 6, cache, progress=progress)
     seconds["free_modes"] = time.perf_counter() - t0
     return mp, cm, fm, seconds
 
@@ -125,10 +132,10 @@ def _summary(
 
 def run(args: argparse.Namespace) -> int:
     """Run the command; returns the exit status (0: all checks pass, 1: a check fails)."""
+    from hexiso.io.models import telescope_model, telescope_superelement
     from hexiso.io.output import check_output_file
     from hexiso.io.telescope import load_design
     from hexiso.isolator.note import reference_payload
-    from hexiso.telescope import build_telescope
     from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks
     from hexiso.telescope.resources import check_memory
 
@@ -154,21 +161,22 @@ def run(args: argparse.Namespace) -> int:
     design = load_design(args.file, variant=getattr(args, "variant", None))
     mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
     check_memory(design, mesh_size, name="--mesh-size" if mesh_size else "telescope.mesh_size_mm")
+    cache = cmd.model_cache(args)
     with progress:
-        model = build_telescope(design, mesh_size, progress=progress)
-        mp, cm, fm, seconds = _modes(model, args.modes, progress)
+        built = telescope_model(design, mesh_size, cache, progress=progress)
+        model = built.model
+        mp, cm, fm, seconds = _modes(built, args.modes, cache, progress)
     if args.vtu:
         t0 = time.perf_counter()
         model.write_vtu(args.vtu, cm)
         seconds["vtu"] = time.perf_counter() - t0
     if export:
         from hexiso.io.superelement import export_telescope
-        from hexiso.structure.superelement import Superelement
 
         t0 = time.perf_counter()
         with progress:
             progress("Craig-Bampton reduction")
-            se = Superelement.from_telescope(model, progress=progress)
+            se = telescope_superelement(built, cache, progress=progress)
         export_telescope(model, se, design, export)
         print(f"wrote {export}", file=sys.stderr)
         seconds["export"] = time.perf_counter() - t0

@@ -15,6 +15,7 @@ References
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -225,15 +226,16 @@ class DesignProblem:
                 return b
         return None
 
-    @property
+    @functools.cached_property
     def inertia_diag(self) -> tuple[float, float, float]:
-        """(I_xx, I_yy, I_zz) about the centre of mass, kg m^2."""
+        """(I_xx, I_yy, I_zz) about the centre of mass, kg m^2 (computed once)."""
         d = np.diag(self.payload.inertia)
         return float(d[0]), float(d[1]), float(d[2])
 
-    @property
+    @functools.cached_property
     def closed_form_applies(self) -> bool:
-        """Whether the closed forms hold (CoM on the z axis, diagonal inertia)."""
+        """Whether the closed forms hold (CoM on the z axis, diagonal inertia); computed
+        once per problem (the objective asks it at every evaluation)."""
         pl = self.payload
         return bool(
             np.allclose(pl.center_of_mass[:2], 0.0, atol=1e-15)

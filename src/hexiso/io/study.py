@@ -263,6 +263,9 @@ class StudyInputs:
         file has none); None when the line-of-sight step is off.
     uncertainty : UncertaintySpec or None
         The ``[uncertainty]`` section (checked against the file's design), or None.
+    cache : ModelCache or None
+        Where the built telescope, its modes and its superelement are kept
+        (:mod:`hexiso.io.cache`); None: built every time.
     """
 
     settings: StudySettings
@@ -275,6 +278,15 @@ class StudyInputs:
     imported_telescope: Any = None
     budget: Any = None
     uncertainty: Any = None
+    cache: Any = None
+
+    @property
+    def model_cache(self) -> Any:
+        """The model cache (:class:`~hexiso.io.cache.ModelCache`; a disabled one when
+        ``cache`` is None)."""
+        from hexiso.io.cache import ModelCache
+
+        return self.cache if self.cache is not None else ModelCache.disabled()
 
     @property
     def payload(self) -> Any:
@@ -369,6 +381,7 @@ def load_inputs(
     *,
     quick: bool = False,
     mesh_size_mm: float | None = None,
+    cache: Any = None,
 ) -> StudyInputs:
     """Read and validate everything a study needs, before any work.
 
@@ -379,10 +392,10 @@ def load_inputs(
         design and the payload of the study (the optimisations use that payload);
         ``[study]`` the settings; ``[telescope]`` the telescope. None: the note's
         settings (note Table 4 with the reference payload, the `note` telescope).
-    quick : bool
-        ``--quick``.
-    mesh_size_mm : float, optional
-        ``--mesh-size``, mm.
+    quick, mesh_size_mm : bool, float or None
+        ``--quick``, ``--mesh-size`` (mm).
+    cache : ModelCache, optional
+        The model cache of the study's telescope (None: none; docs/performance.md).
 
     Returns
     -------
@@ -440,6 +453,7 @@ def load_inputs(
         imported_telescope=model,
         budget=budget,
         uncertainty=uncertainty,
+        cache=cache,
     )
 
 

@@ -127,7 +127,18 @@ def _numbers(r: TelescopeResult) -> dict[str, Any]:
         "free_modes_hz": fm.frequencies_hz.tolist(),
         "free_mode_parts": list(fm.dominant_parts),
         "model_seconds": dict(r.model.seconds),
+        "model_cache": _cache_text(r),
     }
+
+
+def _cache_text(r: TelescopeResult) -> str:
+    """Whether the model was built or read from the model cache (and its entry)."""
+    c = r.cached
+    if c is None or not c.from_cache:
+        return "built"
+    from hexiso.io.cache import key_digest
+
+    return f"read from the model cache (entry telescope/{key_digest(c.key)[:16]})"
 
 
 #: Mode shapes drawn in the report (the first ones, interface clamped).
@@ -202,7 +213,7 @@ def present_telescope(r: TelescopeResult, ctx: PresentContext) -> Presentation:
         f"{_variant_text(getattr(model.design, 'variant', ''))} "
         f"Meshed with quadratic tetrahedra at {used_mm:g} mm "
         f"({model.mesh.tets.shape[0]} elements, {model.ndof} DOF), compared with {ref_name} "
-        f"({payload_text(payload)}).",
+        f"({payload_text(payload)}). Model {_cache_text(r)}.",
         f"First clamped-interface mode {f1:.1f} Hz ({cm.dominant_parts[0]}); first free-free "
         f"elastic mode {r.free.frequencies_hz[6]:.1f} Hz.",
     )

@@ -108,9 +108,9 @@ def _analysis(
 ) -> tuple[Any, Any]:
     """The jitter analysis and the superelement: the file's, or the built-in telescope's
     Craig-Bampton reduction."""
+    from hexiso.io.models import telescope_superelement
     from hexiso.optics.imported import analysis_from_imported
     from hexiso.optics.jitter import analysis_from_telescope
-    from hexiso.structure.superelement import Superelement
 
     js = ctx.inputs.jitter_settings
     if isinstance(telescope, ImportedTelescopeResult):
@@ -118,7 +118,8 @@ def _analysis(
         return analysis_from_imported(telescope.imported, iso, js), se
     with ctx.timer("Craig-Bampton reduction"):
         ctx.say("Craig-Bampton reduction of the telescope")
-        se = Superelement.from_telescope(telescope.model, progress=ctx.say)
+        built = telescope.model if telescope.cached is None else telescope.cached
+        se = telescope_superelement(built, ctx.inputs.model_cache, progress=ctx.say)
     return analysis_from_telescope(ctx.inputs.telescope_design, se, iso, js), se
 
 

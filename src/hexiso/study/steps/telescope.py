@@ -30,6 +30,8 @@ class TelescopeResult:
         Free-free modes (six rigid-body modes first).
     payload : RigidPayload
         The payload of the study, the model is compared with.
+    cached : CachedTelescope
+        The model with its cache key (:func:`hexiso.io.models.telescope_model`).
     """
 
     model: Any
@@ -39,6 +41,7 @@ class TelescopeResult:
     clamped: Any
     free: Any
     payload: Any
+    cached: Any = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -110,22 +113,24 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
     design = ctx.inputs.telescope_design
     if not s.telescope or design is None:
         return Skipped("The telescope step is off (`study.telescope = false`).")
-    from hexiso.telescope import build_telescope
+    from hexiso.io.models import telescope_model, telescope_modes
 
     mesh_mm = s.telescope_mesh_size_mm
     mesh_m = None if mesh_mm is None else mesh_mm * 1e-3
+    cache = ctx.inputs.model_cache
     with ctx.timer("mesh and assembly"):
-        model = build_telescope(design, mesh_m, progress=ctx.say)
+        built = telescope_model(design, mesh_m, cache, progress=ctx.say)
+    model = built.model
     used_mm = (design.mesh_size if mesh_m is None else mesh_m) * 1e3
     with ctx.timer("mass properties"):
         mp = model.mass_properties()
     n = s.telescope_modes
     ctx.say(f"clamped-interface modes ({model.ndof} DOF)")
     with ctx.timer("clamped modes"):
-        cm = model.clamped_modes(n, progress=ctx.say)
+        cm = telescope_modes(built, "clamped", n, cache, progress=ctx.say)
     ctx.say("free-free modes")
     with ctx.timer("free modes"):
-        fm = model.free_modes(n + 6, progress=ctx.say)
+        fm = telescope_modes(built, "free", n + 6, cache, progress=ctx.say)
     return TelescopeResult(
-        model, used_mm, mp, dict(model.part_masses()), cm, fm, ctx.inputs.payload
+        model, used_mm, mp, dict(model.part_masses()), cm, fm, ctx.inputs.payload, built
     )

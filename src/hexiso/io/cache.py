@@ -1,0 +1,288 @@
+"""The model cache: built models stored under a content hash of their inputs.
+
+An entry is a folder ``<root>/<kind>/<hash>/`` holding ``data.npz`` (numpy arrays only,
+read without pickle) and ``entry.json`` (the key it was built for, the SHA-256 of
+``data.npz``, the hexiso version). ``<hash>`` is the SHA-256 of the key, a JSON object of
+every input that affects the entry (the design, the mesh size, the solver, the versions
+of hexiso and of the libraries that build it). An entry is used only when its
+``entry.json`` names the same key and ``data.npz`` has the recorded hash: a corrupted,
+truncated, edited or foreign entry is reported, removed and rebuilt, never trusted.
+
+Entries are written into a temporary folder and renamed into place, so a reader never
+sees half an entry; two processes building the same entry both succeed (the second
+rename loses and its copy is dropped). A cache that cannot be written (read-only, disk
+full) is reported once and the work goes on without it.
+
+The cache folder is ``$HEXISO_CACHE_DIR`` when set, else the user cache folder of the
+platform (:func:`platformdirs.user_cache_dir`, ``~/.cache/hexiso`` on Linux).
+
+See docs/performance.md, "The model cache".
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import os
+import shutil
+import tempfile
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexiso._version import __version__
+
+__all__ = [
+    "CACHE_ENV",
+    "CACHE_FORMAT",
+    "CacheEntry",
+    "ModelCache",
+    "default_cache_dir",
+    "key_digest",
+]
+
+#: Environment variable that moves the cache folder.
+CACHE_ENV = "HEXISO_CACHE_DIR"
+
+#: Layout version of an entry; a change makes every older entry a miss.
+CACHE_FORMAT = 1
+
+_DATA = "data.npz"
+_ENTRY = "entry.json"
+_TMP = ".tmp-"
+
+Arrays = dict[str, NDArray[Any]]
+Notify = Callable[[str], None]
+
+
+def default_cache_dir() -> Path:
+    """The cache folder: ``$HEXISO_CACHE_DIR``, else the platform's user cache folder."""
+    env = os.environ.get(CACHE_ENV)
+    if env:
+        return Path(env).expanduser()
+    import platformdirs
+
+    return Path(platformdirs.user_cache_dir("hexiso", appauthor=False))
+
+
+def _canonical(key: Mapping[str, Any]) -> str:
+    """The key as canonical JSON (sorted keys, floats as their shortest exact repr)."""
+    return json.dumps(key, sort_keys=True, separators=(",", ":"), allow_nan=True)
+
+
+def key_digest(key: Mapping[str, Any]) -> str:
+    """SHA-256 (hex) of a key's canonical JSON."""
+    return hashlib.sha256(_canonical(key).encode("utf-8")).hexdigest()
+
+
+@dataclass(frozen=True)
+class CacheEntry:
+    """One entry of the cache, as listed by :meth:`ModelCache.entries`.
+
+    Attributes
+    ----------
+    kind : str
+        What it holds (``telescope``, ``modes``, ``superelement``).
+    digest : str
+        The SHA-256 of its key (its folder name).
+    bytes : int
+        Size of its files, bytes.
+    version : str
+        The hexiso version that wrote it.
+    """
+
+    kind: str
+    digest: str
+    bytes: int
+    version: str
+
+
+@dataclass
+class ModelCache:
+    """A folder of built models, each stored under the hash of its inputs.
+
+    Parameters
+    ----------
+    root : Path or None
+        The cache folder (created when first written); None: a disabled cache (every
+        :meth:`get` misses, :meth:`put` does nothing).
+    notify : callable, optional
+        Receives one line per event worth telling (an entry rejected and rebuilt, a
+        cache that cannot be written); nothing is said otherwise.
+
+    Attributes
+    ----------
+    hits, misses, rejected : list of str
+        ``kind/digest`` of the entries found, not found, and found but rejected, in
+        this session (for reports and tests).
+    """
+
+    root: Path | None
+    notify: Notify | None = None
+    hits: list[str] = field(default_factory=list)
+    misses: list[str] = field(default_factory=list)
+    rejected: list[str] = field(default_factory=list)
+    _unwritable: bool = False
+
+    @classmethod
+    def default(cls, notify: Notify | None = None) -> ModelCache:
+        """The cache in :func:`default_cache_dir`."""
+        return cls(default_cache_dir(), notify)
+
+    @classmethod
+    def disabled(cls) -> ModelCache:
+        """A cache that stores nothing (``--no-cache``)."""
+        return cls(None)
+
+    @property
+    def enabled(self) -> bool:
+        """Whether entries are read and written."""
+        return self.root is not None
+
+    def _say(self, message: str) -> None:
+        if self.notify is not None:
+            self.notify(message)
+
+    def _folder(self, kind: str, digest: str) -> Path:
+        assert self.root is not None
+        return self.root / kind / digest
+
+    # reading -----------------------------------------------------------------------
+    def get(self, kind: str, key: Mapping[str, Any]) -> Arrays | None:
+        """The arrays stored for ``key``, or None (absent, disabled, or rejected).
+
+        Parameters
+        ----------
+        kind : str
+            The entry's kind (a folder name).
+        key : mapping
+            JSON-serialisable: every input the entry depends on.
+
+        Returns
+        -------
+        dict of str to ndarray, or None
+            None also when the entry fails a check; it is then removed (and reported),
+            so that the caller rebuilds it.
+        """
+        if self.root is None:
+            return None
+        digest = key_digest(key)
+        name = f"{kind}/{digest[:16]}"
+        folder = self._folder(kind, digest)
+        if not folder.is_dir():
+            self.misses.append(name)
+            return None
+        try:
+            arrays = _read_entry(folder, kind, _canonical(key))
+        except _RejectedError as exc:
+            self.rejected.append(name)
+            self._say(f"cache: entry {name} rejected ({exc}); rebuilding it")
+            shutil.rmtree(folder, ignore_errors=True)
+            return None
+        self.hits.append(name)
+        return arrays
+
+    # writing -----------------------------------------------------------------------
+    def put(self, kind: str, key: Mapping[str, Any], arrays: Mapping[str, NDArray[Any]]) -> bool:
+        """Store ``arrays`` under ``key``; False when the cache is off or not writable.
+
+        The entry is written into a temporary folder in the cache and renamed into
+        place; an entry another process placed first is kept.
+        """
+        if self.root is None or self._unwritable:
+            return False
+        digest = key_digest(key)
+        target = self._folder(kind, digest)
+        try:
+            target.parent.mkdir(parents=True, exist_ok=True)
+            tmp = Path(tempfile.mkdtemp(prefix=f"{_TMP}{digest[:16]}.", dir=target.parent))
+        except OSError as exc:
+            return self._not_writable(exc)
+        try:
+            buf = io.BytesIO()
+            payload: dict[str, Any] = {k: np.asarray(v) for k, v in arrays.items()}
+            np.savez(buf, **payload)
+            data = buf.getvalue()
+            (tmp / _DATA).write_bytes(data)
+            entry = {
+                "format": CACHE_FORMAT,
+                "kind": kind,
+                "key": _canonical(key),
+                "sha256": hashlib.sha256(data).hexdigest(),
+                "bytes": len(data),
+                "hexiso": __version__,
+            }
+            (tmp / _ENTRY).write_text(json.dumps(entry, indent=1), encoding="utf-8")
+            try:
+                os.rename(tmp, target)
+            except OSError:
+                if not target.is_dir():
+                    raise
+        except OSError as exc:
+            return self._not_writable(exc)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+        return True
+
+    def _not_writable(self, exc: OSError) -> bool:
+        if not self._unwritable:
+            self._say(f"cache: {self.root} cannot be written ({exc}); going on without it")
+        self._unwritable = True
+        return False
+
+    # housekeeping ------------------------------------------------------------------
+    def entries(self) -> list[CacheEntry]:
+        """Every complete entry in the cache folder (none when disabled or absent)."""
+        if self.root is None or not self.root.is_dir():
+            return []
+        out = []
+        for folder in sorted(self.root.glob(f"*/*/{_ENTRY}")):
+            d = folder.parent
+            try:
+                version = str(json.loads(folder.read_text(encoding="utf-8")).get("hexiso", "?"))
+            except (OSError, ValueError, AttributeError):
+                version = "?"
+            size = sum(p.stat().st_size for p in d.iterdir() if p.is_file())
+            out.append(CacheEntry(d.parent.name, d.name, size, version))
+        return out
+
+    def clear(self) -> tuple[int, int]:
+        """Remove every entry (and temporaries); returns (entries, bytes) removed."""
+        found = self.entries()
+        if self.root is not None and self.root.is_dir():
+            for kind in {e.kind for e in found} | {
+                p.name for p in self.root.iterdir() if p.is_dir()
+            }:
+                shutil.rmtree(self.root / kind, ignore_errors=True)
+        return len(found), sum(e.bytes for e in found)
+
+
+class _RejectedError(Exception):
+    """An entry that fails a check (its message says which)."""
+
+
+def _read_entry(folder: Path, kind: str, key: str) -> Arrays:
+    """The arrays of an entry after its checks; raises _RejectedError."""
+    try:
+        entry = json.loads((folder / _ENTRY).read_text(encoding="utf-8"))
+        data = (folder / _DATA).read_bytes()
+    except (OSError, ValueError) as exc:
+        raise _RejectedError(f"unreadable: {exc.__class__.__name__}") from exc
+    if not isinstance(entry, dict):
+        raise _RejectedError("entry.json is not an object")
+    if entry.get("format") != CACHE_FORMAT or entry.get("kind") != kind:
+        raise _RejectedError("another format or kind")
+    if entry.get("key") != key:
+        raise _RejectedError("built for other inputs")
+    if entry.get("sha256") != hashlib.sha256(data).hexdigest():
+        raise _RejectedError("its data does not have the recorded SHA-256")
+    try:
+        with np.load(io.BytesIO(data), allow_pickle=False) as z:
+            return {k: z[k] for k in z.files}
+    except (OSError, ValueError) as exc:
+        raise _RejectedError(f"data not readable: {exc}") from exc

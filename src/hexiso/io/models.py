@@ -1,0 +1,364 @@
+"""The built telescope through the model cache: model, modes, superelement.
+
+:func:`telescope_model` meshes and assembles a telescope, or reads it from the cache
+(:mod:`hexiso.io.cache`) when one was built for the same inputs; :func:`telescope_modes`
+and :func:`telescope_superelement` do the same for its clamped or free-free modes and its
+Craig-Bampton reduction. A cached result is the stored arrays of the one built then, bit
+for bit, so a study gives the same numbers from an empty or a filled cache.
+
+The key of each entry holds every input that changes it: the telescope design (every
+field, materials included), the element size, the number of modes or the reduction's
+cut-off, the factorisation backend, and the versions of hexiso, numpy, scipy,
+scikit-fem and gmsh.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from hexiso._version import __version__
+from hexiso.io.cache import Arrays, ModelCache
+
+__all__ = [
+    "CachedTelescope",
+    "telescope_key",
+    "telescope_model",
+    "telescope_modes",
+    "telescope_superelement",
+]
+
+Progress = Callable[[str], None]
+
+
+def _versions() -> dict[str, str]:
+    """Versions of the libraries a built telescope depends on."""
+    from importlib import metadata
+
+    out = {"hexiso": __version__}
+    for dist in ("numpy", "scipy", "scikit-fem", "gmsh"):
+        try:
+            out[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            out[dist] = "absent"
+    return out
+
+
+def _backend(solver: str) -> str:
+    """The factorisation backend ``solver`` resolves to here."""
+    from hexiso.core.eigen import auto_backend
+
+    return auto_backend() if solver == "auto" else solver
+
+
+def telescope_key(design: Any, mesh_size: float | None) -> dict[str, Any]:
+    """The cache key of a built telescope (JSON-ready).
+
+    Parameters
+    ----------
+    design : TelescopeDesign
+    mesh_size : float or None
+        Element size, m (None: the design's).
+    """
+    h = design.mesh_size if mesh_size is None else float(mesh_size)
+    return {
+        "design": dataclasses.asdict(design),
+        "mesh_size_m": float(h),
+        "versions": _versions(),
+    }
+
+
+@dataclass(frozen=True, eq=False)
+class CachedTelescope:
+    """A telescope model with the key it is cached under.
+
+    Attributes
+    ----------
+    model : TelescopeModel
+    key : dict
+        :func:`telescope_key`.
+    from_cache : bool
+        Whether it was read from the cache.
+    seconds : float
+        Time to build or read it, s.
+    """
+
+    model: Any
+    key: dict[str, Any]
+    from_cache: bool
+    seconds: float
+
+
+# ----------------------------------------------------------------------------- codecs
+def _put_csr(out: Arrays, name: str, A: sp.spmatrix) -> None:
+    C = sp.csr_matrix(A)
+    out[f"{name}.data"] = C.data
+    out[f"{name}.indices"] = C.indices
+    out[f"{name}.indptr"] = C.indptr
+    out[f"{name}.shape"] = np.asarray(C.shape, dtype=np.int64)
+
+
+def _get_csr(a: Arrays, name: str) -> sp.csr_matrix:
+    shape = tuple(int(n) for n in a[f"{name}.shape"])
+    return sp.csr_matrix((a[f"{name}.data"], a[f"{name}.indices"], a[f"{name}.indptr"]), shape)
+
+
+def _put_dict(out: Arrays, name: str, d: dict[str, NDArray[Any]]) -> None:
+    out[f"{name}.names"] = np.asarray(list(d), dtype=str)
+    for i, v in enumerate(d.values()):
+        out[f"{name}.{i}"] = np.asarray(v)
+
+
+def _get_dict(a: Arrays, name: str) -> dict[str, NDArray[Any]]:
+    return {str(k): a[f"{name}.{i}"] for i, k in enumerate(a[f"{name}.names"])}
+
+
+def _names(a: NDArray[Any]) -> tuple[str, ...]:
+    return tuple(str(s) for s in a)
+
+
+def model_arrays(model: Any) -> Arrays:
+    """The arrays of a TelescopeModel (all but its design, the key's)."""
+    m, asm = model.mesh, model.assembly
+    out: Arrays = {
+        "mesh.nodes": m.nodes,
+        "mesh.tets": m.tets,
+        "mesh.tet_part": m.tet_part,
+        "mesh.part_names": np.asarray(m.part_names, dtype=str),
+        "dof_coords": asm.dof_coords,
+        "dof_component": asm.dof_component,
+        "vertex_dofs": asm.vertex_dofs,
+        "interface_dofs": model.interface_dofs,
+        "interface_map": model.interface_map,
+        "n_parts": np.asarray(len(asm.K_parts)),
+    }
+    _put_dict(out, "surfaces", m.surfaces)
+    _put_dict(out, "node_sets", model.node_sets)
+    _put_dict(out, "node_weights", model.node_weights)
+    _put_csr(out, "K", asm.K)
+    _put_csr(out, "M_structure", asm.M)
+    _put_csr(out, "M", model.M)
+    for i, Kp in enumerate(asm.K_parts):
+        _put_csr(out, f"K_part{i}", Kp)
+    return out
+
+
+def model_from_arrays(design: Any, a: Arrays, seconds: float) -> Any:
+    """The TelescopeModel of :func:`model_arrays` (its assembly without a basis)."""
+    from hexiso.telescope.fem import Assembly
+    from hexiso.telescope.geometry import TelescopeMesh
+    from hexiso.telescope.model import TelescopeModel
+
+    mesh = TelescopeMesh(
+        a["mesh.nodes"],
+        a["mesh.tets"],
+        a["mesh.tet_part"],
+        _names(a["mesh.part_names"]),
+        _get_dict(a, "surfaces"),
+    )
+    parts = tuple(_get_csr(a, f"K_part{i}") for i in range(int(a["n_parts"])))
+    asm = Assembly(
+        None,
+        _get_csr(a, "K"),
+        _get_csr(a, "M_structure"),
+        parts,
+        a["dof_coords"],
+        a["dof_component"],
+        a["vertex_dofs"],
+    )
+    return TelescopeModel(
+        design,
+        mesh,
+        asm,
+        _get_csr(a, "M"),
+        a["interface_dofs"],
+        a["interface_map"],
+        _get_dict(a, "node_sets"),
+        _get_dict(a, "node_weights"),
+        {"cache": seconds},
+    )
+
+
+def _modes_arrays(modes: Any) -> Arrays:
+    out: Arrays = {
+        "frequencies_hz": modes.frequencies_hz,
+        "shapes": modes.shapes,
+        "energy_fraction": modes.energy_fraction,
+        "part_names": np.asarray(modes.part_names, dtype=str),
+        "boundary": np.asarray(modes.boundary),
+    }
+    if modes.effective_mass is not None:
+        out["effective_mass"] = modes.effective_mass
+    return out
+
+
+def _modes_from(a: Arrays) -> Any:
+    from hexiso.telescope.model import Modes
+
+    return Modes(
+        a["frequencies_hz"],
+        a["shapes"],
+        a["energy_fraction"],
+        _names(a["part_names"]),
+        a.get("effective_mass"),
+        str(a["boundary"]),
+    )
+
+
+def _superelement_arrays(se: Any) -> Arrays:
+    out: Arrays = {
+        "mass": se.mass,
+        "stiffness": se.stiffness,
+        "modal_frequencies_hz": se.modal_frequencies_hz,
+        "cutoff_hz": np.asarray(se.cutoff_hz),
+        "part_of_mode": np.asarray(se.part_of_mode, dtype=str),
+    }
+    _put_dict(out, "recovery", se.recovery)
+    _put_dict(out, "coordinates", se.coordinates)
+    _put_dict(out, "weights", se.weights)
+    return out
+
+
+def _superelement_from(a: Arrays) -> Any:
+    from hexiso.structure.superelement import Superelement
+
+    return Superelement(
+        mass=a["mass"],
+        stiffness=a["stiffness"],
+        modal_frequencies_hz=a["modal_frequencies_hz"],
+        recovery=_get_dict(a, "recovery"),
+        coordinates=_get_dict(a, "coordinates"),
+        weights=_get_dict(a, "weights"),
+        cutoff_hz=float(a["cutoff_hz"]),
+        part_of_mode=_names(a["part_of_mode"]),
+    )
+
+
+# ----------------------------------------------------------------------------- builders
+def telescope_model(
+    design: Any,
+    mesh_size: float | None,
+    cache: ModelCache,
+    *,
+    progress: Progress | None = None,
+) -> CachedTelescope:
+    """The meshed and assembled telescope, from the cache when it holds it.
+
+    Parameters
+    ----------
+    design : TelescopeDesign
+    mesh_size : float or None
+        Element size, m (None: the design's).
+    cache : ModelCache
+        Where to look (:meth:`ModelCache.disabled` to always build).
+    progress : callable, optional
+        Status lines.
+
+    Returns
+    -------
+    CachedTelescope
+    """
+    from hexiso.telescope import build_telescope
+
+    key = telescope_key(design, mesh_size)
+    t0 = time.perf_counter()
+    found = cache.get("telescope", key)
+    if found is not None:
+        model = model_from_arrays(design, found, time.perf_counter() - t0)
+        if progress is not None:
+            progress(f"telescope model from the cache ({model.ndof} DOF)")
+        return CachedTelescope(model, key, True, time.perf_counter() - t0)
+    model = build_telescope(design, mesh_size, progress=progress)
+    cache.put("telescope", key, model_arrays(model))
+    return CachedTelescope(model, key, False, time.perf_counter() - t0)
+
+
+def telescope_modes(
+    telescope: CachedTelescope,
+    boundary: str,
+    n_modes: int,
+    cache: ModelCache,
+    *,
+    solver: str = "auto",
+    progress: Progress | None = None,
+) -> Any:
+    """The clamped-interface or free-free modes of a telescope, from the cache if there.
+
+    Parameters
+    ----------
+    telescope : CachedTelescope
+    boundary : {"clamped", "free"}
+    n_modes : int
+        Number of modes (the free-free count includes the six rigid-body modes).
+    cache : ModelCache
+    solver : str
+        See :func:`hexiso.core.eigen.factorize`.
+
+    Returns
+    -------
+    Modes
+    """
+    key = {
+        "telescope": telescope.key,
+        "boundary": boundary,
+        "n_modes": int(n_modes),
+        "backend": _backend(solver),
+    }
+    found = cache.get("modes", key)
+    if found is not None:
+        return _modes_from(found)
+    model = telescope.model
+    if boundary == "clamped":
+        modes = model.clamped_modes(n_modes, solver=solver, progress=progress)
+    else:
+        modes = model.free_modes(n_modes, solver=solver, progress=progress)
+    cache.put("modes", key, _modes_arrays(modes))
+    return modes
+
+
+def telescope_superelement(
+    telescope: CachedTelescope | Any,
+    cache: ModelCache,
+    cutoff_hz: float = 3000.0,
+    *,
+    solver: str = "auto",
+    progress: Progress | None = None,
+) -> Any:
+    """The Craig-Bampton reduction of a telescope, from the cache if there.
+
+    See :meth:`hexiso.structure.superelement.Superelement.from_telescope`.
+
+    Parameters
+    ----------
+    telescope : CachedTelescope or TelescopeModel
+        A bare model is reduced without the cache.
+    cache : ModelCache
+    cutoff_hz : float
+        Highest fixed-interface mode kept, Hz.
+    solver : str
+        See :func:`hexiso.core.eigen.factorize`.
+
+    Returns
+    -------
+    Superelement
+    """
+    from hexiso.structure.superelement import Superelement
+
+    if not isinstance(telescope, CachedTelescope):
+        return Superelement.from_telescope(telescope, cutoff_hz, solver=solver, progress=progress)
+    key = {"telescope": telescope.key, "cutoff_hz": float(cutoff_hz), "backend": _backend(solver)}
+    found = cache.get("superelement", key)
+    if found is not None:
+        if progress is not None:
+            progress("Craig-Bampton superelement from the cache")
+        return _superelement_from(found)
+    se = Superelement.from_telescope(telescope.model, cutoff_hz, solver=solver, progress=progress)
+    cache.put("superelement", key, _superelement_arrays(se))
+    return se
