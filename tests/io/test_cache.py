@@ -55,7 +55,7 @@ def filled(tmp_path_factory: pytest.TempPathFactory) -> tuple[ModelCache, object
     what was built (cold)."""
     cache = ModelCache(tmp_path_factory.mktemp("cache"))
     built = telescope_model(default_design(), MESH, cache)
-    modes = telescope_modes(built, "clamped", 4, cache)
+    modes = telescope_modes(built, "clamped", 5, cache)
     se = telescope_superelement(built, cache, 800.0)
     assert not built.from_cache
     return cache, built, (modes, se)
@@ -73,7 +73,7 @@ def test_warm_equals_cold_bit_for_bit(filled: tuple) -> None:
     assert np.array_equal(a.interface_map, b.interface_map)
     assert a.mesh.part_names == b.mesh.part_names
     assert a.mass_properties().mass == b.mass_properties().mass
-    m2 = telescope_modes(warm, "clamped", 4, cache)
+    m2 = telescope_modes(warm, "clamped", 5, cache)
     assert np.array_equal(m2.frequencies_hz, modes.frequencies_hz)
     assert np.array_equal(m2.shapes, modes.shapes)
     assert np.array_equal(m2.effective_mass, modes.effective_mass)
@@ -197,3 +197,23 @@ def test_cli_cache_info_clear_and_no_cache(
     assert main(["cache", "clear"]) == 0
     assert "removed 3 entries" in capsys.readouterr().out
     assert ModelCache(root).entries() == []
+
+
+def test_clamped_modes_of_the_reduction_equal_a_separate_solve(filled: tuple) -> None:
+    """The study's clamped modes are the first of the Craig-Bampton fixed-interface set:
+    the same eigenpairs as a separate solve for those modes (round-off), and the same
+    superelement as the reduction alone (bit for bit)."""
+    from hexiso.io.models import telescope_clamped_and_superelement
+
+    _, built, (modes, se) = filled
+    cm, se2 = telescope_clamped_and_superelement(built, 5, ModelCache.disabled(), 800.0)
+    np.testing.assert_allclose(cm.frequencies_hz, modes.frequencies_hz, rtol=1e-10)
+    assert np.array_equal(se2.stiffness, se.stiffness) and np.array_equal(se2.mass, se.mass)
+    # effective mass: per direction over the five modes (a degenerate pair may be another
+    # basis of its plane, its sum is not); kg and kg m^2
+    f = modes.frequencies_hz
+    all_f = se.modal_frequencies_hz
+    assert all_f[5] > f[4] * (1 + 1e-6)  # no pair split at the fifth mode
+    np.testing.assert_allclose(
+        cm.effective_mass.sum(axis=0), modes.effective_mass.sum(axis=0), rtol=1e-8, atol=1e-12
+    )

@@ -29,6 +29,7 @@ from hexiso.io.cache import Arrays, ModelCache
 
 __all__ = [
     "CachedTelescope",
+    "telescope_clamped_and_superelement",
     "telescope_key",
     "telescope_model",
     "telescope_modes",
@@ -323,6 +324,67 @@ def telescope_modes(
     return modes
 
 
+def _superelement_key(telescope: CachedTelescope, cutoff_hz: float, solver: str) -> dict:
+    return {"telescope": telescope.key, "cutoff_hz": float(cutoff_hz), "backend": _backend(solver)}
+
+
+def telescope_clamped_and_superelement(
+    telescope: CachedTelescope,
+    n_modes: int,
+    cache: ModelCache,
+    cutoff_hz: float = 3000.0,
+    *,
+    solver: str = "auto",
+    progress: Progress | None = None,
+) -> tuple[Any, Any]:
+    """The first clamped-interface modes and the Craig-Bampton superelement from one
+    eigen-solution (the fixed-interface modes below ``cutoff_hz``), from the cache if there.
+
+    The clamped modes are the first ``n_modes`` of the reduction's fixed-interface set
+    (one factorisation and one Lanczos run instead of two); they equal the modes of a
+    separate ``n_modes`` solve to round-off (5e-16 relative in frequency at the quick
+    mesh; the shapes of a degenerate pair may be another basis of their plane). When
+    fewer than ``n_modes`` modes lie below the cut-off, the clamped modes are solved apart.
+
+    Parameters
+    ----------
+    telescope : CachedTelescope
+    n_modes : int
+        Clamped-interface modes wanted.
+    cache : ModelCache
+    cutoff_hz : float
+        The reduction's cut-off, Hz.
+    solver : str
+        See :func:`hexiso.core.eigen.factorize`.
+
+    Returns
+    -------
+    Modes, Superelement
+    """
+    from hexiso.structure.superelement import craig_bampton, fixed_interface_modes
+
+    skey = _superelement_key(telescope, cutoff_hz, solver)
+    mkey = {**skey, "boundary": "clamped", "n_modes": int(n_modes), "of": "fixed-interface set"}
+    found_m, found_s = cache.get("modes", mkey), cache.get("superelement", skey)
+    if found_m is not None and found_s is not None:
+        if progress is not None:
+            progress("clamped modes and Craig-Bampton superelement from the cache")
+        return _modes_from(found_m), _superelement_from(found_s)
+    model = telescope.model
+    fixed = fixed_interface_modes(model, cutoff_hz, solver=solver, progress=progress)
+    f, v, _ = fixed
+    if f.size >= n_modes:
+        modes = model.clamped_modes_from(f[:n_modes], v[:, :n_modes])
+    else:
+        modes = model.clamped_modes(n_modes, solver=solver, progress=progress)
+    if progress is not None:
+        progress("Craig-Bampton reduction")
+    se = craig_bampton(model, cutoff_hz, solver=solver, progress=progress, fixed=fixed)
+    cache.put("modes", mkey, _modes_arrays(modes))
+    cache.put("superelement", skey, _superelement_arrays(se))
+    return modes, se
+
+
 def telescope_superelement(
     telescope: CachedTelescope | Any,
     cache: ModelCache,
@@ -353,7 +415,7 @@ def telescope_superelement(
 
     if not isinstance(telescope, CachedTelescope):
         return Superelement.from_telescope(telescope, cutoff_hz, solver=solver, progress=progress)
-    key = {"telescope": telescope.key, "cutoff_hz": float(cutoff_hz), "backend": _backend(solver)}
+    key = _superelement_key(telescope, cutoff_hz, solver)
     found = cache.get("superelement", key)
     if found is not None:
         if progress is not None:

@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 
 from hexiso.errors import InputError
 
-__all__ = ["Superelement", "craig_bampton"]
+__all__ = ["Superelement", "craig_bampton", "fixed_interface_modes"]
 
 Boundary = Literal["free", "clamped"]
 
@@ -168,6 +168,35 @@ class Superelement:
         return RigidPayload(mass=m, center_of_mass=c, inertia=I)
 
 
+def fixed_interface_modes(
+    model: Any,
+    cutoff_hz: float = 3000.0,
+    *,
+    solver: str = "auto",
+    max_modes: int = 400,
+    progress: Callable[[str], None] | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], Any]:
+    """The clamped-interface modes of a telescope model below ``cutoff_hz``.
+
+    Returns
+    -------
+    f : (n,) ndarray, Hz
+    Phi_i : (ni, n) ndarray
+        Mass-normalised shapes on the interior DOFs (``model.interior_dofs``).
+    factor : Factor
+        The factorisation of the clamped stiffness (for the constraint modes).
+    """
+    if not (cutoff_hz > 0 and math.isfinite(cutoff_hz)):
+        raise InputError("cutoff_hz", cutoff_hz, "a positive frequency in Hz")
+    from hexiso.core.eigen import eigenmodes
+
+    Kc, Mc, _ = model.clamped_matrices()
+    f, Phi_i, factor = eigenmodes(
+        Kc, Mc, f_max=cutoff_hz, sigma=0.0, solver=solver, max_modes=max_modes, progress=progress
+    )
+    return f, Phi_i, factor
+
+
 def craig_bampton(
     model: Any,
     cutoff_hz: float = 3000.0,
@@ -175,6 +204,7 @@ def craig_bampton(
     solver: str = "auto",
     max_modes: int = 400,
     progress: Callable[[str], None] | None = None,
+    fixed: tuple[NDArray[np.float64], NDArray[np.float64], Any] | None = None,
 ) -> Superelement:
     """Craig-Bampton reduction of the telescope at its rigid interface.
 
@@ -194,19 +224,20 @@ def craig_bampton(
         Cap on the number of modes kept.
     progress : callable, optional
         Receives status strings.
+    fixed : tuple, optional
+        The :func:`fixed_interface_modes` of the model at ``cutoff_hz``, when computed
+        already (they are not computed again).
 
     Returns
     -------
     Superelement
     """
-    if not (cutoff_hz > 0 and math.isfinite(cutoff_hz)):
-        raise InputError("cutoff_hz", cutoff_hz, "a positive frequency in Hz")
-    from hexiso.core.eigen import eigenmodes
-
-    Kc, Mc, i = model.clamped_matrices()
-    f, Phi_i, factor = eigenmodes(
-        Kc, Mc, f_max=cutoff_hz, sigma=0.0, solver=solver, max_modes=max_modes, progress=progress
-    )
+    if fixed is None:
+        fixed = fixed_interface_modes(
+            model, cutoff_hz, solver=solver, max_modes=max_modes, progress=progress
+        )
+    f, Phi_i, factor = fixed
+    i = model.interior_dofs
     s, T = model.interface_dofs, model.interface_map
     K, M = model.K, model.M
     # constraint modes: K_ii Psi_i = -K_is T, one solve with six right-hand sides on the

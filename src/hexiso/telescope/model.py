@@ -299,18 +299,29 @@ class TelescopeModel:
         """
         if n_modes is None and f_max is None:
             n_modes = 12
-        Kc, Mc, i = self.clamped_matrices()
+        Kc, Mc, _ = self.clamped_matrices()
         f, v, factor = eigenmodes(
             Kc, Mc, n_modes=n_modes, f_max=f_max, sigma=0.0, solver=solver, progress=progress
         )
+        modes = self.clamped_modes_from(f, v)
+        return (modes, factor) if return_factor else modes
+
+    def clamped_modes_from(self, f: NDArray[np.float64], v: NDArray[np.float64]) -> Modes:
+        """The clamped-interface :class:`Modes` of solved eigenpairs.
+
+        Parameters
+        ----------
+        f : (n,) ndarray, Hz
+        v : (ni, n) ndarray
+            Mass-normalised shapes on :attr:`interior_dofs`.
+        """
         shapes = np.zeros((self.ndof, f.size))
-        shapes[i] = v
+        shapes[self.interior_dofs] = v
         Phi_rb = fem.rigid_body_modes(self.assembly)
         gamma = shapes.T @ (self.M @ Phi_rb)  # participation, (n, 6)
-        modes = Modes(
+        return Modes(
             f, shapes, self.energy_fractions(shapes), self.mesh.part_names, gamma**2, "clamped"
         )
-        return (modes, factor) if return_factor else modes
 
     def free_modes(
         self,

@@ -116,10 +116,12 @@ def _analysis(
     if isinstance(telescope, ImportedTelescopeResult):
         se = telescope.imported.superelement
         return analysis_from_imported(telescope.imported, iso, js), se
-    with ctx.timer("Craig-Bampton reduction"):
-        ctx.say("Craig-Bampton reduction of the telescope")
-        built = telescope.model if telescope.cached is None else telescope.cached
-        se = telescope_superelement(built, ctx.inputs.model_cache, progress=ctx.say)
+    se = telescope.superelement  # the telescope step's, solved with its clamped modes
+    if se is None:
+        with ctx.timer("Craig-Bampton reduction"):
+            ctx.say("Craig-Bampton reduction of the telescope")
+            built = telescope.model if telescope.cached is None else telescope.cached
+            se = telescope_superelement(built, ctx.inputs.model_cache, progress=ctx.say)
     return analysis_from_telescope(ctx.inputs.telescope_design, se, iso, js), se
 
 

@@ -32,6 +32,9 @@ class TelescopeResult:
         The payload of the study, the model is compared with.
     cached : CachedTelescope
         The model with its cache key (:func:`hexiso.io.models.telescope_model`).
+    superelement : Superelement or None
+        The Craig-Bampton reduction (fixed-interface modes to 3 kHz), solved with the
+        clamped modes (:func:`hexiso.io.models.telescope_clamped_and_superelement`).
     """
 
     model: Any
@@ -42,6 +45,7 @@ class TelescopeResult:
     free: Any
     payload: Any
     cached: Any = None
+    superelement: Any = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -113,7 +117,11 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
     design = ctx.inputs.telescope_design
     if not s.telescope or design is None:
         return Skipped("The telescope step is off (`study.telescope = false`).")
-    from hexiso.io.models import telescope_model, telescope_modes
+    from hexiso.io.models import (
+        telescope_clamped_and_superelement,
+        telescope_model,
+        telescope_modes,
+    )
 
     mesh_mm = s.telescope_mesh_size_mm
     mesh_m = None if mesh_mm is None else mesh_mm * 1e-3
@@ -125,12 +133,12 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
     with ctx.timer("mass properties"):
         mp = model.mass_properties()
     n = s.telescope_modes
-    ctx.say(f"clamped-interface modes ({model.ndof} DOF)")
-    with ctx.timer("clamped modes"):
-        cm = telescope_modes(built, "clamped", n, cache, progress=ctx.say)
+    ctx.say(f"clamped-interface modes to 3 kHz ({model.ndof} DOF)")
+    with ctx.timer("clamped modes and Craig-Bampton reduction"):
+        cm, se = telescope_clamped_and_superelement(built, n, cache, progress=ctx.say)
     ctx.say("free-free modes")
     with ctx.timer("free modes"):
         fm = telescope_modes(built, "free", n + 6, cache, progress=ctx.say)
     return TelescopeResult(
-        model, used_mm, mp, dict(model.part_masses()), cm, fm, ctx.inputs.payload, built
+        model, used_mm, mp, dict(model.part_masses()), cm, fm, ctx.inputs.payload, built, se
     )
