@@ -209,7 +209,7 @@ def test_cli_quick_end_to_end(cli_report: Path) -> None:
     assert (out / "modes" / "telescope_clamped_modes.vtu").stat().st_size > 1000
     assert (out / "designs" / "note-di-optimum.toml").is_file()
     stages = {(t["step"], t["stage"]) for t in results["timings"]}
-    assert ("telescope", "clamped modes") in stages
+    assert ("telescope", "clamped modes and Craig-Bampton reduction") in stages
     md = (out / "report.md").read_text()
     assert "note Table 5" in md and "Where the time goes" in md
     jitter = results["steps"]["jitter"]

@@ -70,9 +70,11 @@ def test_note_first_frame_mode_is_lateral(note_json):
 
 
 def test_note_variant_at_the_quick_mesh():
-    """At the --quick mesh (100 mm) the mass properties still hold, and the first mode is
+    """At the --quick mesh (150 mm) the mass properties still hold, and the first mode is
     still the frame's lateral one (the quick study's line of sight peaks there); the
     coarse mesh puts it higher than 285 Hz (docs/validation.md)."""
+    from hexiso.io.study import QUICK_MESH_SIZE_MM
+
     targets = [
         TuningTarget("mass", 1.0, 1.0),
         TuningTarget("com_height", 0.0, 1.0),
@@ -81,7 +83,8 @@ def test_note_variant_at_the_quick_mesh():
         TuningTarget("frequency", 1.0, 1.0, mode=1),
         TuningTarget("frequency", 1.0, 1.0, part="support_frame", direction="lateral"),
     ]
-    values, chosen, _ = evaluate_targets(build_telescope(telescope_variant("note"), 0.1), targets)
+    model = build_telescope(telescope_variant("note"), QUICK_MESH_SIZE_MM * 1e-3)
+    values, chosen, _ = evaluate_targets(model, targets)
     assert abs(values[0] / REF_MASS - 1) <= 0.01
     assert abs(values[1] - REF_COM_Z) <= 1e-3
     assert abs(values[2] / REF_INERTIA[0] - 1) <= 0.03

@@ -29,15 +29,16 @@ def register(sub: Any) -> argparse.ArgumentParser:
     cmd.add_mesh_size(
         p,
         metavar="S",
-        help="telescope element size, mm (default: the telescope's; 100 with --quick; at most "
+        help="telescope element size, mm (default: the telescope's; 150 with --quick; at most "
         "1000, and refused when the model's memory estimate exceeds 16 GiB)",
     )
     p.add_argument(
         "--quick",
         action="store_true",
-        help="a smoke run: 100 mm telescope mesh (about 3,100 elements instead of 8,000), "
-        "300 frequencies instead of 1000, 41x41 design maps instead of 101x101, 6 telescope "
-        "modes tabulated; the steps take about a third of the default's time",
+        help="a smoke run that checks that every step runs, in seconds: 150 mm telescope "
+        "mesh (about 2,400 elements instead of 8,000), 300 frequencies instead of 1000, 41x41 "
+        "design maps instead of 101x101, 6 telescope modes tabulated, two local searches per "
+        "optimisation instead of six; its numbers are coarse (the report says so)",
     )
     cmd.add_force(p, help="replace an existing DIR")
     cmd.add_no_cache(p)

@@ -133,7 +133,14 @@ class _Objective:
 
 
 def optimal_set(
-    problem: DesignProblem, lo: Array, hi: Array, u_best: Array, f_best: float, *, tol: float = TOL
+    problem: DesignProblem,
+    lo: Array,
+    hi: Array,
+    u_best: Array,
+    f_best: float,
+    *,
+    tol: float = TOL,
+    starts: int = 12,
 ) -> tuple[OptimalSet, int]:
     """The optimal set around the optimum ``u_best`` (unit cube of the reduced box).
 
@@ -148,6 +155,8 @@ def optimal_set(
         Its kappa.
     tol : float
         Relative tolerance on kappa.
+    starts : int
+        Spread-out sample points polished onto the set (its members beyond the probes).
 
     Returns
     -------
@@ -159,7 +168,7 @@ def optimal_set(
     names = problem.plan().reduced
     reach = _reacher(f_best, tol)
     free, probes = _dimension(obj, u_best, reach)
-    kept = [u_best, *probes, *_cloud(obj, u_best, reach)]
+    kept = [u_best, *probes, *_cloud(obj, u_best, reach, starts=starts)]
     P = np.array(kept).reshape(len(kept), lo.size)
     vals, _ = expand(problem, lo + P * (hi - lo))
     keys = [k for k in PARAMETERS if k in problem.free and k != "stiffness"]

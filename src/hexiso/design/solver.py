@@ -68,7 +68,9 @@ def _penalised(problem: DesignProblem, U: Array, lo: Array, hi: Array) -> tuple[
     return out, viol
 
 
-def optimize(problem: DesignProblem, *, refine_starts: int = 6) -> DesignResult:
+def optimize(
+    problem: DesignProblem, *, refine_starts: int = 6, set_starts: int = 12
+) -> DesignResult:
     """Minimise kappa globally (Sobol sample + Nelder-Mead refinement), then fit k.
 
     Parameters
@@ -76,6 +78,9 @@ def optimize(problem: DesignProblem, *, refine_starts: int = 6) -> DesignResult:
     problem : DesignProblem
     refine_starts : int
         How many distinct best sample points start a local refinement.
+    set_starts : int
+        How many spread-out sample points are polished onto the optimal set
+        (:func:`~hexiso.design.optset.optimal_set`).
 
     Returns
     -------
@@ -100,7 +105,7 @@ def optimize(problem: DesignProblem, *, refine_starts: int = 6) -> DesignResult:
     else:
         U_best, f_best_val, evals = _search(problem, lo, hi, refine_starts)
         cert, cert_evals = _certificate(problem, lo, hi)
-    oset, set_evals = optimal_set(problem, lo, hi, U_best, f_best_val)
+    oset, set_evals = optimal_set(problem, lo, hi, U_best, f_best_val, starts=set_starts)
     seconds = time.perf_counter() - t0
     x_best = lo + U_best * (hi - lo)
     return _finish(problem, x_best, f_best_val, (evals, cert_evals, set_evals), seconds, cert, oset)

@@ -42,7 +42,7 @@ __all__ = [
 ]
 
 #: Telescope mesh size of ``--quick``, mm.
-QUICK_MESH_SIZE_MM = 100.0
+QUICK_MESH_SIZE_MM = 150.0
 #: Line-of-sight frequencies (before refinement) of ``--quick``.
 QUICK_JITTER_POINTS = 400
 #: Largest design-map grid per axis: 1001^2 = 1e6 evaluations of kappa (one 6x6
@@ -61,7 +61,7 @@ class StudySettings:
     quick : bool
         Coarse telescope mesh, fewer frequencies and map points (for CI).
     mesh_size_mm : float or None
-        Telescope element size, mm; None: the telescope's default (100 mm with quick).
+        Telescope element size, mm; None: the telescope's default (150 mm with quick).
     frequency_points : int
         Log-spaced frequencies of the transmissibility (1000; 300 with quick).
     fmin_hz, fmax_hz : float

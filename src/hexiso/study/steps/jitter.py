@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 from hexiso.study.runner import Skipped, StepContext
 from hexiso.study.steps.optimisation import (
     ADOPTED_PROBLEM,
+    QUICK_SEARCH,
     OptimisationResult,
     adopted_design,
     mounted_payload,
@@ -99,7 +100,8 @@ def _adopted(
 
     ctx.say(f"optimising {ADOPTED_PROBLEM} (no optimisation step in this study)")
     with ctx.timer(f"{ADOPTED_PROBLEM} search"):
-        result = optimize(note_problem(ADOPTED_PROBLEM, mounted_payload(telescope)))
+        effort = QUICK_SEARCH if ctx.settings.quick else {}
+        result = optimize(note_problem(ADOPTED_PROBLEM, mounted_payload(telescope)), **effort)
     return adopted_design(result), "own"
 
 

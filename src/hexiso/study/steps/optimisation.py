@@ -151,6 +151,11 @@ def _note_table1_report(name: str, payload: Any) -> Any:
     return modes_report(IsolationSystem(hexapod, payload, np.full(6, t1["stiffness"])))
 
 
+#: The search effort of ``--quick`` (:func:`hexiso.design.optimize`): two local
+#: refinements instead of six, four polished members of the optimal set instead of 12.
+QUICK_SEARCH: dict[str, int] = {"refine_starts": 2, "set_starts": 4}
+
+
 def optimisation_step(
     ctx: StepContext,
     cubic: CubicResult | None = None,
@@ -173,6 +178,7 @@ def optimisation_step(
     from hexiso.design.maps import design_map
 
     payload = designable_payload(ctx.inputs.payload)
+    effort = QUICK_SEARCH if ctx.settings.quick else {}
     optima: dict[str, Any] = {}
     note_reps: dict[str, Any] = {}
     maps: dict[str, DesignMapResult] = {}
@@ -180,7 +186,7 @@ def optimisation_step(
         ctx.say(f"optimising {name} (global search and certificate)")
         problem = note_problem(name, payload)
         with ctx.timer(f"{name} search"):
-            optima[name] = optimize(problem)
+            optima[name] = optimize(problem, **effort)
         note_reps[name] = _note_table1_report(name, payload)
         geo = [v for v in problem.plan().reduced if v != "stiffness"]
         if len(geo) >= 2:
@@ -194,7 +200,7 @@ def optimisation_step(
     if mounted_pl is not None:
         ctx.say(f"optimising {ADOPTED_PROBLEM} for the telescope model's mass properties")
         with ctx.timer(f"{ADOPTED_PROBLEM} search, mounted payload"):
-            mounted = optimize(note_problem(ADOPTED_PROBLEM, mounted_pl))
+            mounted = optimize(note_problem(ADOPTED_PROBLEM, mounted_pl), **effort)
     return OptimisationResult(
         payload,
         optima,
