@@ -217,3 +217,34 @@ def test_clamped_modes_of_the_reduction_equal_a_separate_solve(filled: tuple) ->
     np.testing.assert_allclose(
         cm.effective_mass.sum(axis=0), modes.effective_mass.sum(axis=0), rtol=1e-8, atol=1e-12
     )
+
+
+def test_a_cached_design_search_gives_the_same_result(tmp_path: Path) -> None:
+    """The study's optimisations through the cache: the second run reads the search and
+    re-evaluates the optimum, equal field for field; another payload is another entry."""
+    from hexiso.core.payload import RigidPayload
+    from hexiso.design import optimize
+    from hexiso.io.models import cached_optimize
+    from hexiso.reference import REFERENCE_PAYLOAD
+    from hexiso.study.steps.optimisation import QUICK_SEARCH, note_problem
+
+    payload = RigidPayload(
+        REFERENCE_PAYLOAD["mass"], REFERENCE_PAYLOAD["center_of_mass"], REFERENCE_PAYLOAD["inertia"]
+    )
+    problem = note_problem("note-di", payload)
+    cache = ModelCache(tmp_path)
+    cold = cached_optimize(problem, cache, **QUICK_SEARCH)
+    warm = cached_optimize(problem, cache, **QUICK_SEARCH)
+    plain = optimize(problem, **QUICK_SEARCH)
+    assert len(cache.misses) == 1 and len(cache.hits) == 1
+    for r in (warm, plain):
+        assert r.design == cold.design and r.kappa == cold.kappa
+        assert np.array_equal(r.frequencies_hz, cold.frequencies_hz)
+        assert r.optimal_set == cold.optimal_set
+        assert r.certificate_kappa == cold.certificate_kappa
+        assert r.evaluations == cold.evaluations
+    heavier = note_problem("note-di", payload.shifted(0.001))
+    cached_optimize(heavier, cache, **QUICK_SEARCH)
+    assert len(cache.misses) == 2  # the payload is part of the key
+    cached_optimize(problem, cache)  # and so is the effort
+    assert len(cache.misses) == 3

@@ -39,9 +39,10 @@ def test_results_identical_cold_and_warm(tmp_path: Path) -> None:
     inputs = load_inputs(None, quick=True, mesh_size_mm=150.0, cache=cache)
     steps = [s for s in default_steps() if s.name in ("telescope", "jitter", "budget")]
     cold = run_study(inputs, steps)
-    assert cache.hits == [] and len(cache.misses) == 4  # model, 2 x modes, superelement
+    # the model, 2 x modes, the superelement, the adopted design's search
+    assert cache.hits == [] and len(cache.misses) == 5
     warm = run_study(inputs, steps)
-    assert len(cache.hits) == 4 and len(cache.misses) == 4
+    assert len(cache.hits) == 5 and len(cache.misses) == 5
     a = _without_timings(present_study(cold).as_dict())
     b = _without_timings(present_study(warm).as_dict())
     assert _diff(a, b) == []  # every number, to the last bit

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -41,7 +42,7 @@ from hexiso.design.result import DesignResult, constraint_report
 from hexiso.errors import OptimizationError
 from hexiso.isolator.system import IsolationSystem
 
-__all__ = ["optimize"]
+__all__ = ["SearchOutcome", "finish", "optimize", "search"]
 
 Array = NDArray[np.float64]
 
@@ -68,6 +69,33 @@ def _penalised(problem: DesignProblem, U: Array, lo: Array, hi: Array) -> tuple[
     return out, viol
 
 
+@dataclass(frozen=True)
+class SearchOutcome:
+    """What the global search found, before the result is re-evaluated (:func:`finish`).
+
+    Attributes
+    ----------
+    x : (d,) ndarray
+        The optimum in the problem's reduced variables (units of :data:`UNITS`).
+    kappa : float
+        Its kappa (search model).
+    evaluations : (int, int, int)
+        Objective evaluations of the search, the certificate and the optimal-set analysis.
+    seconds : float
+        Wall time of the search, s.
+    certificate : float
+        Best feasible kappa of the independent dense sample.
+    optimal_set : OptimalSet
+    """
+
+    x: Array
+    kappa: float
+    evaluations: tuple[int, int, int]
+    seconds: float
+    certificate: float
+    optimal_set: OptimalSet
+
+
 def optimize(
     problem: DesignProblem, *, refine_starts: int = 6, set_starts: int = 12
 ) -> DesignResult:
@@ -91,6 +119,21 @@ def optimize(
     OptimizationError
         When no sampled point satisfies the constraints; the message gives the closest
         point found (least total violation) and what it violates.
+
+    Notes
+    -----
+    ``optimize(p) == finish(p, search(p))``: :func:`search` is the costly part (its
+    outcome is what a cache keeps), :func:`finish` the re-evaluation at the optimum.
+    """
+    return finish(problem, search(problem, refine_starts=refine_starts, set_starts=set_starts))
+
+
+def search(
+    problem: DesignProblem, *, refine_starts: int = 6, set_starts: int = 12
+) -> SearchOutcome:
+    """The global search of :func:`optimize`: sample, refinements, certificate, optimal set.
+
+    Parameters and errors as :func:`optimize`.
     """
     t0 = time.perf_counter()
     names = problem.plan().reduced
@@ -108,7 +151,20 @@ def optimize(
     oset, set_evals = optimal_set(problem, lo, hi, U_best, f_best_val, starts=set_starts)
     seconds = time.perf_counter() - t0
     x_best = lo + U_best * (hi - lo)
-    return _finish(problem, x_best, f_best_val, (evals, cert_evals, set_evals), seconds, cert, oset)
+    return SearchOutcome(x_best, f_best_val, (evals, cert_evals, set_evals), seconds, cert, oset)
+
+
+def finish(problem: DesignProblem, outcome: SearchOutcome) -> DesignResult:
+    """The :class:`DesignResult` of a search outcome: k by the band rule, the modes."""
+    return _finish(
+        problem,
+        outcome.x,
+        outcome.kappa,
+        outcome.evaluations,
+        outcome.seconds,
+        outcome.certificate,
+        outcome.optimal_set,
+    )
 
 
 def _search(

@@ -1,4 +1,5 @@
-"""The built telescope through the model cache: model, modes, superelement.
+"""Built models through the model cache: the telescope (model, modes, superelement) and
+the design searches.
 
 :func:`telescope_model` meshes and assembles a telescope, or reads it from the cache
 (:mod:`hexiso.io.cache`) when one was built for the same inputs; :func:`telescope_modes`
@@ -9,12 +10,15 @@ for bit, so a study gives the same numbers from an empty or a filled cache.
 The key of each entry holds every input that changes it: the telescope design (every
 field, materials included), the element size, the number of modes or the reduction's
 cut-off, the factorisation backend, and the versions of hexiso, numpy, scipy,
-scikit-fem and gmsh.
+scikit-fem and gmsh. A design search (:func:`cached_optimize`) is keyed by every field
+of its problem (payload, bounds, constraints, objective, samples and seed) and the
+search effort, with the versions of hexiso, numpy and scipy.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import json
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -29,6 +33,7 @@ from hexiso.io.cache import Arrays, ModelCache
 
 __all__ = [
     "CachedTelescope",
+    "cached_optimize",
     "telescope_clamped_and_superelement",
     "telescope_key",
     "telescope_model",
@@ -424,3 +429,100 @@ def telescope_superelement(
     se = Superelement.from_telescope(telescope.model, cutoff_hz, solver=solver, progress=progress)
     cache.put("superelement", key, _superelement_arrays(se))
     return se
+
+
+# ----------------------------------------------------------------------------- searches
+def _jsonable(obj: Any) -> Any:
+    """A JSON-ready image of a value: dataclasses field by field, arrays as lists (every
+    float exactly, by its shortest repr); anything else by its repr."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return {
+            "type": type(obj).__name__,
+            **{f.name: _jsonable(getattr(obj, f.name)) for f in dataclasses.fields(obj)},
+        }
+    if isinstance(obj, np.ndarray):
+        return {"dtype": str(obj.dtype), "shape": list(obj.shape), "data": obj.ravel().tolist()}
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if obj is None or isinstance(obj, (bool, int, float, str)):
+        return obj
+    return repr(obj)
+
+
+def _search_arrays(o: Any) -> Arrays:
+    oset = dataclasses.asdict(o.optimal_set)
+    return {
+        "x": np.asarray(o.x, dtype=float),
+        "kappa": np.asarray(o.kappa),
+        "evaluations": np.asarray(o.evaluations, dtype=np.int64),
+        "seconds": np.asarray(o.seconds),
+        "certificate": np.asarray(o.certificate),
+        "optimal_set": np.asarray(json.dumps(oset)),
+    }
+
+
+def _search_from(a: Arrays) -> Any:
+    from hexiso.design.optset import OptimalSet
+    from hexiso.design.solver import SearchOutcome
+
+    d = json.loads(str(a["optimal_set"]))
+    oset = OptimalSet(
+        dimension=int(d["dimension"]),
+        free=tuple(d["free"]),
+        ranges={k: (float(v[0]), float(v[1])) for k, v in d["ranges"].items()},
+        members=tuple(dict(m) for m in d["members"]),
+        member_kappa=tuple(float(k) for k in d["member_kappa"]),
+        points=int(d["points"]),
+        tolerance=float(d["tolerance"]),
+    )
+    ev = tuple(int(n) for n in a["evaluations"])
+    return SearchOutcome(
+        a["x"],
+        float(a["kappa"]),
+        (ev[0], ev[1], ev[2]),
+        float(a["seconds"]),
+        float(a["certificate"]),
+        oset,
+    )
+
+
+def cached_optimize(
+    problem: Any, cache: ModelCache, *, refine_starts: int = 6, set_starts: int = 12
+) -> Any:
+    """:func:`hexiso.design.optimize`, its search read from the cache when it holds it.
+
+    The search (:func:`hexiso.design.solver.search`, the costly part) is cached; the
+    result is then re-evaluated at the optimum (:func:`hexiso.design.solver.finish`), so
+    a cached and a computed result are equal field for field (``seconds`` is the
+    search's own, when it ran).
+
+    Parameters
+    ----------
+    problem : DesignProblem
+    cache : ModelCache
+    refine_starts, set_starts : int
+        The search effort (see :func:`hexiso.design.optimize`).
+
+    Returns
+    -------
+    DesignResult
+    """
+    from hexiso.design.solver import finish, search
+
+    versions = {k: v for k, v in _versions().items() if k in ("hexiso", "numpy", "scipy")}
+    key = {
+        "problem": _jsonable(problem),
+        "refine_starts": int(refine_starts),
+        "set_starts": int(set_starts),
+        "versions": versions,
+    }
+    found = cache.get("search", key)
+    if found is not None:
+        return finish(problem, _search_from(found))
+    outcome = search(problem, refine_starts=refine_starts, set_starts=set_starts)
+    cache.put("search", key, _search_arrays(outcome))
+    return finish(problem, outcome)

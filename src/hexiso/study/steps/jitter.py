@@ -96,12 +96,13 @@ def _adopted(
     """
     if optimisation is not None:
         return optimisation.adopted_design, "optimisation"
-    from hexiso.design import optimize
+    from hexiso.io.models import cached_optimize
 
     ctx.say(f"optimising {ADOPTED_PROBLEM} (no optimisation step in this study)")
     with ctx.timer(f"{ADOPTED_PROBLEM} search"):
         effort = QUICK_SEARCH if ctx.settings.quick else {}
-        result = optimize(note_problem(ADOPTED_PROBLEM, mounted_payload(telescope)), **effort)
+        problem = note_problem(ADOPTED_PROBLEM, mounted_payload(telescope))
+        result = cached_optimize(problem, ctx.inputs.model_cache, **effort)
     return adopted_design(result), "own"
 
 

@@ -174,11 +174,13 @@ def optimisation_step(
         Fallback without it: the adopted design is the ``note-di`` optimum for the
         study's payload.
     """
-    from hexiso.design import PRESETS, optimize
+    from hexiso.design import PRESETS
     from hexiso.design.maps import design_map
+    from hexiso.io.models import cached_optimize
 
     payload = designable_payload(ctx.inputs.payload)
     effort = QUICK_SEARCH if ctx.settings.quick else {}
+    cache = ctx.inputs.model_cache
     optima: dict[str, Any] = {}
     note_reps: dict[str, Any] = {}
     maps: dict[str, DesignMapResult] = {}
@@ -186,7 +188,7 @@ def optimisation_step(
         ctx.say(f"optimising {name} (global search and certificate)")
         problem = note_problem(name, payload)
         with ctx.timer(f"{name} search"):
-            optima[name] = optimize(problem, **effort)
+            optima[name] = cached_optimize(problem, cache, **effort)
         note_reps[name] = _note_table1_report(name, payload)
         geo = [v for v in problem.plan().reduced if v != "stiffness"]
         if len(geo) >= 2:
@@ -200,7 +202,7 @@ def optimisation_step(
     if mounted_pl is not None:
         ctx.say(f"optimising {ADOPTED_PROBLEM} for the telescope model's mass properties")
         with ctx.timer(f"{ADOPTED_PROBLEM} search, mounted payload"):
-            mounted = optimize(note_problem(ADOPTED_PROBLEM, mounted_pl), **effort)
+            mounted = cached_optimize(note_problem(ADOPTED_PROBLEM, mounted_pl), cache, **effort)
     return OptimisationResult(
         payload,
         optima,
