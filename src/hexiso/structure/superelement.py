@@ -240,8 +240,7 @@ def craig_bampton(
     i = model.interior_dofs
     s, T = model.interface_dofs, model.interface_map
     K, M = model.K, model.M
-    # constraint modes: K_ii Psi_i = -K_is T, one solve with six right-hand sides on the
-    # factorisation of the clamped stiffness that the eigen-solution made
+    # constraint modes: K_ii Psi_i = -K_is T, six right-hand sides on the eigen-solution's factor
     Kis_T = np.ascontiguousarray(K[i][:, s] @ T)
     Psi_i = -np.asarray(factor.solve(Kis_T)).reshape(-1, 6)
     ndof = model.ndof
@@ -259,9 +258,8 @@ def craig_bampton(
     Kr[6:, 6:] = np.diag(omega2)
     Kr[6:, :6] = 0.0
     Kr[:6, 6:] = 0.0
-    # The interface is statically determinate (six DOF of one point), so the constraint
-    # modes are rigid-body modes and carry no strain energy: the boundary block is zero
-    # (the assembled value is round-off, about 1e-12 of the structure's stiffness).
+    # The interface is statically determinate (six DOF of one point): the constraint modes
+    # are rigid-body modes, no strain energy, the boundary block is zero (not round-off).
     Kr[:6, :6] = 0.0
     Mr[6:, 6:] = np.eye(n)
     Mr = 0.5 * (Mr + Mr.T)
