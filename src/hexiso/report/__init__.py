@@ -6,6 +6,8 @@
 - :mod:`hexiso.report.figures`: the figures (matplotlib);
 - :mod:`hexiso.report.results`: :func:`present_study`, the :class:`StudyReport` that the
   report, ``results.json`` and the command-line summary read;
+- :mod:`hexiso.report.render`: the figures saved as PNG and SVG, shared between forked
+  processes;
 - :mod:`hexiso.report.layout` and :mod:`hexiso.report.writers`: Markdown, HTML, CSV,
   figures, JSON and the atomic :func:`write_report`.
 """

@@ -15,7 +15,8 @@ Safety (:mod:`hexiso.io.output`): the report is written into a temporary folder 
 the target and moved into place at the end, under an exclusive lock on the target, so an
 interrupted or failed run leaves no half report and never damages an earlier one, and two
 runs to one folder never both succeed. An existing folder is replaced only with ``force``;
-the temporaries of killed runs are removed by the next run.
+the temporaries of killed runs are removed by the next run. The figures are rendered by
+two processes where the system allows (:mod:`hexiso.report.render`).
 """
 
 from __future__ import annotations
@@ -31,13 +32,12 @@ from pathlib import Path
 from typing import Any
 
 from hexiso.errors import InputError
-from hexiso.io.output import OutputLock, build_dir_atomic, check_output_dir
+from hexiso.io.output import OutputLock, build_dir_atomic, check_output_dir, lock_output_dir
 from hexiso.io.writers import to_json
 from hexiso.report.document import (
     Block,
     Bullets,
     FigureBlock,
-    FigureItem,
     Heading,
     Paragraph,
     Table,
@@ -46,6 +46,7 @@ from hexiso.report.document import (
 )
 from hexiso.report.layout import report_blocks
 from hexiso.report.presenters import Presenter
+from hexiso.report.render import PNG_DPI, render_figures, render_processes
 from hexiso.report.results import StudyReport, present_study
 from hexiso.study.runner import StudyResult
 
@@ -61,9 +62,6 @@ __all__ = [
 
 #: Files every report holds (besides figures/, tables/, designs/, modes/).
 REPORT_FILES = ("report.md", "report.html", "results.json")
-
-#: Resolution of the PNG figures, dots per inch.
-PNG_DPI = 110
 
 
 # ----------------------------------------------------------------------------- rendering
@@ -193,15 +191,6 @@ def _csv_text(t: Table) -> str:
 
 
 # ----------------------------------------------------------------------------- writing
-def _figure_bytes(fig: FigureItem, fmt: str) -> bytes:
-    buf = io.BytesIO()
-    kwargs: dict[str, Any] = {"dpi": PNG_DPI} if fmt == "png" else {}
-    if fmt == "svg":
-        kwargs["metadata"] = {"Date": None}
-    fig.figure.savefig(buf, format=fmt, **kwargs)
-    return buf.getvalue()
-
-
 def _write(path: Path, data: str | bytes) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     if isinstance(data, bytes):
@@ -210,23 +199,20 @@ def _write(path: Path, data: str | bytes) -> None:
         path.write_text(data, encoding="utf-8")
 
 
-def _fill(report: StudyReport, root: Path) -> None:
-    """Write every file of the report into ``root`` (an empty folder)."""
-    pngs: dict[str, bytes] = {}
+def _fill(report: StudyReport, root: Path, jobs: int | None, lock: OutputLock) -> None:
+    """Write every file of the report into ``root`` (an empty folder).
+
+    ``jobs`` is the number of processes that render the figures (None: automatic; see
+    :func:`hexiso.report.render.render_figures`); the processes forked for them close the
+    descriptor of ``lock``, the output folder's lock.
+    """
+    figures = [fig for step in report.steps for fig in step.presentation.figures]
     keys: set[str] = set()
-    for step in report.steps:
-        for fig in step.presentation.figures:
-            if fig.key in keys:
-                raise InputError("figure", fig.key, "a figure key used once in a study")
-            keys.add(fig.key)
-            pngs[fig.key] = _figure_bytes(fig, "png")
-            _write(root / "figures" / f"{fig.key}.png", pngs[fig.key])
-            # The layout is settled by the first save: keep it for the SVG (the layout
-            # engine would lay out every tick label again).
-            engine = fig.figure.get_layout_engine()
-            fig.figure.set_layout_engine("none")
-            _write(root / "figures" / f"{fig.key}.svg", _figure_bytes(fig, "svg"))
-            fig.figure.set_layout_engine(engine)
+    for fig in figures:
+        if fig.key in keys:
+            raise InputError("figure", fig.key, "a figure key used once in a study")
+        keys.add(fig.key)
+    pngs = render_figures(figures, root, jobs=jobs, close_in_children=(lock.fd,))
     tables = [t for s in report.steps for t in s.presentation.tables]
     tables.append(report.timing_table())
     tkeys = [t.key for t in tables]
@@ -258,6 +244,7 @@ def write_report(
     force: bool = False,
     presenters: Mapping[type, Presenter] | None = None,
     lock: OutputLock | None = None,
+    jobs: int | None = None,
 ) -> Path:
     """Write the report of a study into the folder ``out``, atomically.
 
@@ -274,6 +261,10 @@ def write_report(
     lock : OutputLock, optional
         The lock of ``out`` the caller holds (:func:`hexiso.io.output.lock_output_dir`,
         taken before the study ran); without it the lock is taken here.
+    jobs : int, optional
+        Processes that render the figures: 1 renders them in this process; None (the
+        default) uses the usable CPUs, at most two, on POSIX systems (forked processes,
+        :mod:`hexiso.report.render`). The files are the same either way.
 
     Returns
     -------
@@ -284,8 +275,8 @@ def write_report(
     ------
     InputError
         For an existing folder without ``force`` (also one that appeared while the
-        report was written), an unwritable location, or a folder another run holds
-        locked.
+        report was written), an unwritable location, a folder another run holds locked,
+        or ``jobs`` not a positive integer.
 
     Notes
     -----
@@ -294,5 +285,12 @@ def write_report(
     ``out``. On any failure or interruption the temporary folder is removed and an
     earlier report at ``out`` is left as it was.
     """
+    render_processes(jobs, 0)  # a bad ``jobs`` is refused before any work
     report = study if isinstance(study, StudyReport) else present_study(study, presenters)
-    return build_dir_atomic(out, lambda root: _fill(report, root), force=force, lock=lock)
+    if lock is None:
+        with lock_output_dir(out, force=force) as held:
+            return write_report(report, out, force=force, lock=held, jobs=jobs)
+    locked = lock
+    return build_dir_atomic(
+        out, lambda root: _fill(report, root, jobs, locked), force=force, lock=lock
+    )

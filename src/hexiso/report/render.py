@@ -1,0 +1,342 @@
+"""The report's figures saved as PNG and SVG, by one process or shared with forked ones.
+
+Each figure is saved as ``figures/<key>.png`` (at :data:`PNG_DPI`), then as
+``figures/<key>.svg`` with the layout of the PNG save kept: the figure's layout engine is
+set to ``"none"`` for the SVG and restored after it (the engine would lay out every tick
+label again). The SVG's element ids are derived from the figure's key
+(``svg.hashsalt``, set for that save only), so that the same figure gives the same file
+on every run.
+
+Parallel rendering (POSIX, :func:`os.fork`): the figures are rendered by the calling
+process and ``jobs - 1`` forked children, which inherit the figure objects (nothing is
+pickled). Every process takes the figures one at a time in the same order, the estimated
+heaviest first (:func:`figure_cost`, from the numbers of axes, artists and data points),
+and claims one by creating its PNG file exclusively (``O_CREAT | O_EXCL``), so that the
+work is shared dynamically. A child first closes the output folder's lock (a child never
+holds it), writes its figures straight into the folder and leaves with :func:`os._exit`
+(status 0, or 1 on any failure), never running the caller's clean-up. The caller renders
+its share, waits for the children and reads their PNG bytes back. When a child failed or
+was killed, the caller renders every figure that it did not render itself again, so the
+folder is always complete; a figure that cannot be rendered raises its own error in the
+caller, with a note that names the figure.
+
+On any exception or interruption of the caller its children are killed and reaped
+before the exception leaves. When the caller is killed (SIGKILL), the kernel kills its
+children on Linux (``PR_SET_PDEATHSIG``); elsewhere a child whose parent is gone stops
+before its next figure. A child never makes a folder (the next run removes a killed
+run's temporary folder).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import io
+import os
+import signal
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, NoReturn
+
+from hexiso.errors import InputError
+from hexiso.report.document import FigureItem
+
+__all__ = [
+    "AUTO_MAX_JOBS",
+    "PNG_DPI",
+    "figure_bytes",
+    "figure_cost",
+    "render_figure",
+    "render_figures",
+    "render_processes",
+]
+
+#: Resolution of the PNG figures, dots per inch.
+PNG_DPI = 110
+
+#: The most processes that render the figures when ``jobs`` is automatic (None).
+AUTO_MAX_JOBS = 2
+
+#: ``prctl`` option: the signal a process gets when its parent dies (linux/prctl.h).
+_PR_SET_PDEATHSIG = 1
+
+
+def figure_bytes(fig: FigureItem, fmt: str) -> bytes:
+    """One figure as image bytes.
+
+    Parameters
+    ----------
+    fig : FigureItem
+        The figure.
+    fmt : str
+        ``"png"`` (at :data:`PNG_DPI`) or ``"svg"`` (no date; element ids from the key).
+
+    Returns
+    -------
+    bytes
+        The file's content.
+    """
+    from matplotlib import rc_context
+
+    buf = io.BytesIO()
+    if fmt == "svg":
+        with rc_context({"svg.hashsalt": f"hexiso-{fig.key}"}):
+            fig.figure.savefig(buf, format=fmt, metadata={"Date": None})
+    else:
+        kwargs: dict[str, Any] = {"dpi": PNG_DPI} if fmt == "png" else {}
+        fig.figure.savefig(buf, format=fmt, **kwargs)
+    return buf.getvalue()
+
+
+def _paths(folder: Path, key: str) -> tuple[Path, Path]:
+    """The PNG and SVG files of the figure ``key`` in ``folder``."""
+    return folder / f"{key}.png", folder / f"{key}.svg"
+
+
+def render_figure(fig: FigureItem, folder: Path) -> bytes:
+    """Save one figure as ``folder/<key>.png``, then ``.svg`` with the PNG's layout.
+
+    Parameters
+    ----------
+    fig : FigureItem
+        The figure.
+    folder : Path
+        An existing folder (the report's ``figures/``).
+
+    Returns
+    -------
+    bytes
+        The PNG file's content.
+    """
+    png_path, svg_path = _paths(folder, fig.key)
+    try:
+        png = figure_bytes(fig, "png")
+        png_path.write_bytes(png)
+        # The layout is settled by the first save: keep it for the SVG.
+        engine = fig.figure.get_layout_engine()
+        fig.figure.set_layout_engine("none")
+        try:
+            svg = figure_bytes(fig, "svg")
+        finally:
+            fig.figure.set_layout_engine(engine)
+        svg_path.write_bytes(svg)
+    except Exception as exc:
+        exc.add_note(f"while rendering the report figure {fig.key!r}")
+        raise
+    return png
+
+
+def figure_cost(fig: FigureItem) -> float:
+    """A cheap estimate of a figure's rendering cost, to render the heaviest first.
+
+    Counts what the figure holds without drawing it (the axes' ticks are not made):
+    100 per axes (ticks, labels, layout), 1 per artist in an axes (lines, collections,
+    patches, texts, images) and 1 per 100 data points (of the lines, and the paths or
+    offsets of the collections).
+
+    Parameters
+    ----------
+    fig : FigureItem
+        The figure (one without axes counts 0).
+
+    Returns
+    -------
+    float
+        The estimate, in the units above; only the order of the figures matters.
+    """
+    cost = 0.0
+    for ax in getattr(fig.figure, "axes", ()):
+        lines, collections = ax.lines, ax.collections
+        cost += 100 + len(lines) + len(collections)
+        cost += len(ax.patches) + len(ax.texts) + len(ax.images)
+        points = sum(len(line.get_xdata()) for line in lines)
+        points += sum(max(len(c.get_paths()), len(c.get_offsets())) for c in collections)
+        cost += points / 100
+    return cost
+
+
+def render_processes(jobs: int | None, n_figures: int) -> int:
+    """How many processes render ``n_figures`` figures.
+
+    Parameters
+    ----------
+    jobs : int or None
+        Processes asked for: 1 renders in the calling process; None is automatic (the
+        usable CPUs, at most :data:`AUTO_MAX_JOBS`).
+    n_figures : int
+        The number of figures.
+
+    Returns
+    -------
+    int
+        At least 1 and at most ``n_figures``; 1 without :func:`os.fork`.
+
+    Raises
+    ------
+    InputError
+        For ``jobs`` neither None nor a positive integer.
+    """
+    if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
+        raise InputError("jobs", jobs, "a positive number of processes, or None (automatic)")
+    if not hasattr(os, "fork") or n_figures < 2:
+        return 1
+    if jobs is None:
+        if hasattr(os, "sched_getaffinity"):
+            cpus = len(os.sched_getaffinity(0))
+        else:
+            cpus = os.cpu_count() or 1
+        jobs = min(cpus, AUTO_MAX_JOBS)
+    return max(1, min(jobs, n_figures))
+
+
+def render_figures(
+    figures: Sequence[FigureItem],
+    root: Path,
+    *,
+    jobs: int | None = None,
+    close_in_children: Sequence[int] = (),
+) -> dict[str, bytes]:
+    """Save every figure as PNG and SVG into ``root/figures``, by one or more processes.
+
+    Parameters
+    ----------
+    figures : sequence of FigureItem
+        The figures, keys distinct.
+    root : Path
+        The report folder (``figures/`` in it is made if there are figures; it holds no
+        file of their names).
+    jobs : int or None
+        Processes (see :func:`render_processes`); 1 renders serially in this process.
+    close_in_children : sequence of int
+        File descriptors that a forked child closes first: the output folder's lock, so
+        that no child holds it.
+
+    Returns
+    -------
+    dict of str to bytes
+        The PNG content of each figure by key, in the order of ``figures``; the files are
+        the same whatever the number of processes.
+    """
+    n = render_processes(jobs, len(figures))
+    folder = root / "figures"
+    if figures:
+        folder.mkdir(parents=True, exist_ok=True)
+    if n == 1:
+        return {f.key: render_figure(f, folder) for f in figures}
+    costs = [figure_cost(f) for f in figures]
+    order = [figures[i] for i in sorted(range(len(figures)), key=lambda i: -costs[i])]
+    mine: dict[str, bytes] = {}
+    children_ok = _render_shared(order, folder, n, mine, tuple(close_in_children))
+    pngs: dict[str, bytes] = {}
+    for f in figures:
+        if f.key in mine:
+            pngs[f.key] = mine[f.key]
+        else:
+            done = _read_back(folder, f.key) if children_ok else None
+            pngs[f.key] = done if done is not None else render_figure(f, folder)
+    return pngs
+
+
+def _read_back(folder: Path, key: str) -> bytes | None:
+    """The PNG that a child wrote for ``key`` (None if its PNG or SVG is missing)."""
+    png_path, svg_path = _paths(folder, key)
+    if not svg_path.is_file():
+        return None
+    with contextlib.suppress(FileNotFoundError):
+        data = png_path.read_bytes()
+        return data or None
+    return None
+
+
+def _claim(path: Path) -> bool:
+    """Create ``path`` exclusively: True for the one process that created it."""
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+    except FileExistsError:
+        return False
+    os.close(fd)
+    return True
+
+
+def _take(
+    order: Sequence[FigureItem], folder: Path, pngs: dict[str, bytes], parent: int | None
+) -> None:
+    """Render every figure of ``order`` that no other process has claimed yet.
+
+    ``parent`` is the pid of the process that forked this one (None in the caller): a
+    child stops when it is no longer its parent's.
+    """
+    for fig in order:
+        if parent is not None and os.getppid() != parent:
+            return
+        if _claim(_paths(folder, fig.key)[0]):
+            pngs[fig.key] = render_figure(fig, folder)
+
+
+def _die_with_parent(parent: int) -> None:
+    """Have the kernel kill this process when its parent dies (Linux); leave if it has."""
+    if sys.platform.startswith("linux"):
+        with contextlib.suppress(OSError, AttributeError):
+            ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    if os.getppid() != parent:
+        os._exit(1)
+
+
+def _child(
+    order: Sequence[FigureItem], folder: Path, parent: int, close: tuple[int, ...]
+) -> NoReturn:
+    """A forked child: close ``close``, render its share of ``order``, :func:`os._exit`."""
+    code = 1
+    try:
+        for fd in close:
+            with contextlib.suppress(OSError):
+                os.close(fd)
+        _die_with_parent(parent)
+        _take(order, folder, {}, parent)
+        code = 0
+    finally:
+        os._exit(code)
+
+
+def _render_shared(
+    order: Sequence[FigureItem],
+    folder: Path,
+    n: int,
+    pngs: dict[str, bytes],
+    close: tuple[int, ...],
+) -> bool:
+    """Render ``order`` with ``n - 1`` forked children; this process's PNGs into ``pngs``.
+
+    The children close the descriptors ``close`` first.
+
+    Returns
+    -------
+    bool
+        Whether every child exited with status 0 (a fork that failed counts as a child
+        that rendered nothing).
+    """
+    parent = os.getpid()
+    pids: list[int] = []
+    try:
+        for _ in range(n - 1):
+            try:
+                pid = os.fork()
+            except OSError:
+                break
+            if pid == 0:
+                _child(order, folder, parent, close)  # never returns
+            pids.append(pid)
+        _take(order, folder, pngs, None)
+        ok = True
+        while pids:
+            status = os.waitpid(pids[0], 0)[1]
+            pids.pop(0)
+            ok = ok and os.waitstatus_to_exitcode(status) == 0
+        return ok
+    finally:
+        for pid in (p for p in pids if p > 0):  # never 0: the whole process group
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)
+            with contextlib.suppress(ChildProcessError):
+                os.waitpid(pid, 0)
