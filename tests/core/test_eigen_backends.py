@@ -82,6 +82,43 @@ def test_pardiso_reports_fill_and_flops():
     assert fac.flops is not None and fac.flops > 0
 
 
+def _elasticity_like(m=12):
+    """An SPD matrix like a 3D solid's stiffness: a 7-point Laplacian on an m^3 grid
+    coupled to three DOFs per node (n = 3 m^3), large enough for PARDISO's parallel
+    substitution on two threads."""
+    L1 = sp.diags([-np.ones(m - 1), 2.0 * np.ones(m), -np.ones(m - 1)], [-1, 0, 1])
+    eye = sp.identity(m)
+    L = (
+        sp.kron(sp.kron(L1, eye), eye)
+        + sp.kron(sp.kron(eye, L1), eye)
+        + sp.kron(sp.kron(eye, eye), L1)
+    )
+    C = np.array([[2.0, 0.5, 0.2], [0.5, 2.0, 0.5], [0.2, 0.5, 2.0]])
+    return sp.csr_matrix(sp.kron(L, C) + 1e-3 * sp.identity(3 * m**3))
+
+
+@pytest.mark.skipif(not backends.pardiso_available(), reason="hexiso[mkl] not installed")
+def test_pardiso_repeats_bit_for_bit():
+    # without conditional numerical reproducibility (iparm(34)) about one solve of one
+    # right-hand side in 25 differed from the others in its last bits on two
+    # threads; a single-threaded MKL repeats either way
+    A = _elasticity_like()
+    rng = np.random.default_rng(2)
+    b, B = rng.standard_normal(A.shape[0]), rng.standard_normal((A.shape[0], 12))
+    first = factorize(A, "pardiso")
+    x = first.solve(b)
+    assert all(np.array_equal(first.solve(b), x) for _ in range(300))
+    second = factorize(A, "pardiso")  # a second live handle of the same matrix
+    assert np.array_equal(second.solve(b), x)
+    assert np.array_equal(second.solve(B), first.solve(B))
+    # and as accurate as CHOLMOD (the default install's backend), 1e-15 here
+    res = np.linalg.norm(A @ x - b) / np.linalg.norm(b)
+    if backends.cholmod_available():
+        y = factorize(A, "cholmod").solve(b)
+        assert res <= 10.0 * max(np.linalg.norm(A @ y - b) / np.linalg.norm(b), 1e-16)
+    assert res < 1e-13
+
+
 def test_lanczos_time_split_recorded():
     tm: dict[str, float] = {}
     eigenmodes(_spd(), _mass(), n_modes=6, timings=tm)

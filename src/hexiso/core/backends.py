@@ -18,7 +18,9 @@ many right-hand sides:
     LU, accepts the full matrix but factorises twice as slowly). The backend passes
     ``triu(A)`` with 1-based int32 indices to MKL's ``pardiso`` directly (ctypes) and
     switches on PARDISO's matrix checker (``iparm(27) = 1``), which turns a malformed
-    matrix into error -1 instead of a crash.
+    matrix into error -1 instead of a crash, and its conditional numerical
+    reproducibility (``iparm(34)``): without it, on two threads, one solve of one
+    right-hand side in 25 to 70 differed from a repeated one in its last bits.
 ``"cholmod"``
     CHOLMOD's supernodal Cholesky through ``cholespy`` (a dependency of the default
     install; its wheel bundles a reference BLAS).
@@ -196,9 +198,11 @@ def factor_cholmod(A: sp.spmatrix) -> Factor:
 
 
 #: PARDISO's input iparm (1-based, as in MKL's documentation) set by the backend; the
-#: others are 0. 1: not the defaults; 2: METIS nested dissection; 18, 19: report the
-#: factor's non-zeros and MFLOP (negative on input); 27: check the matrix (sorted
-#: upper-triangle CSR, else error -1 instead of a crash).
+#: others are 0. 1: not the defaults; 2: METIS nested dissection (the sequential one:
+#: the parallel ``iparm(2) = 3`` excludes CNR); 18, 19: report the factor's non-zeros and
+#: MFLOP (negative on input); 27: check the matrix (sorted upper-triangle CSR, else error
+#: -1 instead of a crash). ``iparm(34)``, conditional numerical reproducibility, is set per
+#: handle to MKL's thread count (:func:`_cnr_threads`).
 _PARDISO_IPARM: dict[int, int] = {1: 1, 2: 2, 18: -1, 19: -1, 27: 1}
 
 
@@ -264,6 +268,7 @@ class _Pardiso:
         self.iparm = np.zeros(64, dtype=np.int32)
         for i, v in _PARDISO_IPARM.items():
             self.iparm[i - 1] = v
+        self.iparm[33] = _cnr_threads(lib)
         self.perm = np.zeros(self.n, dtype=np.int32)
         self._arrays = (self.pt, self.a, self.ia, self.ja, self.perm, self.iparm)
         # MKL holds the factor until phase -1: released when this handle is collected
@@ -283,6 +288,34 @@ class _Pardiso:
         x = self.call(33, np.asfortranarray(bb.reshape(self.n, -1)))
         _check_finite(x)
         return x.reshape(bb.shape)
+
+
+def _cnr_threads(lib: ctypes.CDLL) -> int:
+    """PARDISO's ``iparm(34)``: the number of OpenMP threads of its CNR mode.
+
+    A positive value switches on conditional numerical reproducibility: the same bits from
+    run to run for a given number of threads (not across thread counts). Without it the
+    parallel forward and backward substitution of one right-hand side is not
+    reproducible: on two threads one solve in 25 to 70 differs from the others by up to
+    3e-15 relative (the telescope's clamped stiffness, 20k and 70k DOF; the factorisation
+    and blocks of several right-hand sides repeated). With it such a solve takes about
+    twice as long (0.044 s instead of 0.021 s at 70k DOF), a block of 6 or 12 the same.
+
+    Parameters
+    ----------
+    lib : ctypes.CDLL
+        MKL's runtime library.
+
+    Returns
+    -------
+    int
+        MKL's maximum number of threads, at least 1.
+    """
+    try:
+        threads = int(lib.MKL_Get_Max_Threads())
+    except AttributeError:
+        threads = 1
+    return max(threads, 1)
 
 
 def _pardiso_call(
