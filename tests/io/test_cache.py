@@ -194,9 +194,12 @@ def test_cli_cache_info_clear_and_no_cache(
     info = json.loads(capsys.readouterr().out)
     assert info["folder"] == str(root)
     assert sorted(e["kind"] for e in info["entries"]) == ["modes", "modes", "telescope"]
+    (root / "notes").mkdir()  # a folder of the user's in a shared cache folder
+    (root / "notes" / "keep.txt").write_text("mine")
     assert main(["cache", "clear"]) == 0
     assert "removed 3 entries" in capsys.readouterr().out
     assert ModelCache(root).entries() == []
+    assert (root / "notes" / "keep.txt").read_text() == "mine"  # clear removes entries only
 
 
 def test_clamped_modes_of_the_reduction_equal_a_separate_solve(filled: tuple) -> None:

@@ -21,6 +21,7 @@ See docs/performance.md, "The model cache".
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import io
 import json
@@ -243,6 +244,8 @@ class ModelCache:
         out = []
         for folder in sorted(self.root.glob(f"*/*/{_ENTRY}")):
             d = folder.parent
+            if d.name.startswith(_TMP):  # an entry being written
+                continue
             try:
                 version = str(json.loads(folder.read_text(encoding="utf-8")).get("hexiso", "?"))
             except (OSError, ValueError, AttributeError):
@@ -252,13 +255,21 @@ class ModelCache:
         return out
 
     def clear(self) -> tuple[int, int]:
-        """Remove every entry (and temporaries); returns (entries, bytes) removed."""
+        """Remove every entry (and temporaries); returns (entries, bytes) removed.
+
+        Only the entries' folders and temporaries go: a cache folder shared with other
+        files (``$HEXISO_CACHE_DIR``) keeps them.
+        """
         found = self.entries()
-        if self.root is not None and self.root.is_dir():
-            for kind in {e.kind for e in found} | {
-                p.name for p in self.root.iterdir() if p.is_dir()
-            }:
-                shutil.rmtree(self.root / kind, ignore_errors=True)
+        if self.root is None:
+            return 0, 0
+        for e in found:
+            shutil.rmtree(self.root / e.kind / e.digest, ignore_errors=True)
+        for tmp in self.root.glob(f"*/{_TMP}*"):
+            shutil.rmtree(tmp, ignore_errors=True)
+        for kind in {e.kind for e in found}:
+            with contextlib.suppress(OSError):
+                (self.root / kind).rmdir()
         return len(found), sum(e.bytes for e in found)
 
 

@@ -64,6 +64,27 @@ def _backend(solver: str) -> str:
     return auto_backend() if solver == "auto" else solver
 
 
+def _jsonable(obj: Any) -> Any:
+    """A JSON-ready image of a value: dataclasses field by field, arrays as lists (every
+    float exactly, by its shortest repr); anything else by its repr."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return {
+            "type": type(obj).__name__,
+            **{f.name: _jsonable(getattr(obj, f.name)) for f in dataclasses.fields(obj)},
+        }
+    if isinstance(obj, np.ndarray):
+        return {"dtype": str(obj.dtype), "shape": list(obj.shape), "data": obj.ravel().tolist()}
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if obj is None or isinstance(obj, (bool, int, float, str)):
+        return obj
+    return repr(obj)
+
+
 def telescope_key(design: Any, mesh_size: float | None) -> dict[str, Any]:
     """The cache key of a built telescope (JSON-ready).
 
@@ -75,7 +96,7 @@ def telescope_key(design: Any, mesh_size: float | None) -> dict[str, Any]:
     """
     h = design.mesh_size if mesh_size is None else float(mesh_size)
     return {
-        "design": dataclasses.asdict(design),
+        "design": _jsonable(design),
         "mesh_size_m": float(h),
         "versions": _versions(),
     }
@@ -432,27 +453,6 @@ def telescope_superelement(
 
 
 # ----------------------------------------------------------------------------- searches
-def _jsonable(obj: Any) -> Any:
-    """A JSON-ready image of a value: dataclasses field by field, arrays as lists (every
-    float exactly, by its shortest repr); anything else by its repr."""
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return {
-            "type": type(obj).__name__,
-            **{f.name: _jsonable(getattr(obj, f.name)) for f in dataclasses.fields(obj)},
-        }
-    if isinstance(obj, np.ndarray):
-        return {"dtype": str(obj.dtype), "shape": list(obj.shape), "data": obj.ravel().tolist()}
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if obj is None or isinstance(obj, (bool, int, float, str)):
-        return obj
-    return repr(obj)
-
-
 def _search_arrays(o: Any) -> Arrays:
     oset = dataclasses.asdict(o.optimal_set)
     return {
