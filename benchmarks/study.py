@@ -5,7 +5,9 @@ imports included), timed by the wall clock around it; the model cache is a tempo
 folder (``HEXISO_CACHE_DIR``) emptied before every cold run. Prints, per scenario, the
 whole run and each step's time from its results.json, the best of ``--repeat`` runs, the
 targets of docs/performance.md with met / not met, whether the warm results equal the
-cold ones (every number of results.json but the timings), the factorisation backend, and
+cold ones (every number of results.json but the timings) and whether the warm figure files
+are byte for byte the cold ones (the warm run takes them from the cache), the
+factorisation backend, and
 a reference of this machine's speed measured in the same run (a dense LAPACK Cholesky's
 rate and a pure-Python loop's), so that figures of different days or machines can be
 compared.
@@ -81,6 +83,11 @@ def run_once(args: list[str], cache: Path, out: Path) -> tuple[float, dict[str, 
     return wall, json.loads((out / "results.json").read_text(encoding="utf-8"))
 
 
+def _figure_files(out: Path) -> dict[str, bytes]:
+    """The report's figure files of the run written to ``out``, by name."""
+    return {p.name: p.read_bytes() for p in sorted((out / "figures").glob("*"))}
+
+
 def _steps(results: dict[str, Any]) -> dict[str, float]:
     return {k: float(v.get("seconds", 0.0)) for k, v in results["steps"].items()}
 
@@ -121,6 +128,11 @@ def main(argv: list[str] | None = None) -> int:
         if "cold" in best and "warm" in best:
             same = _strip(best["cold"][1]) == _strip(best["warm"][1])
             print(f"warm results equal the cold ones (every number but timings): {same}")
+            figs = [_figure_files(work / n) for n in ("cold", "warm")]
+            print(
+                f"warm figures byte for byte the cold ones: {figs[0] == figs[1]} "
+                f"({len(figs[0])} files)"
+            )
             print(f"warm / cold: {best['warm'][0] / best['cold'][0]:.2f}")
     finally:
         shutil.rmtree(work, ignore_errors=True)

@@ -48,3 +48,29 @@ def test_strut_section_reader():
         )
     with pytest.raises(ConfigError, match=r"struts\.stiffnes"):
         struts.parse_strut_model(SectionReader("struts", {"stiffness": 1.0, "stiffnes": 2.0}))
+
+
+def test_to_json_is_strict_and_lays_lists_of_numbers_on_one_line():
+    import json
+
+    doc = {
+        "curve": np.array([0.5, np.nan, np.inf, -np.inf]),
+        "nested": {"rows": [[1, 2], [3, 4]], "empty": [], "none": {}},
+        "mixed": [1, {"k": np.float64(2.5)}],
+        3: "int key",
+    }
+    text = writers.to_json(doc)
+    # nan and inf as null (strict JSON: the parser refuses the bare constants)
+    back = json.loads(text, parse_constant=lambda c: pytest.fail(f"non-strict {c}"))
+    assert back == {
+        "curve": [0.5, None, None, None],
+        "nested": {"rows": [[1, 2], [3, 4]], "empty": [], "none": {}},
+        "mixed": [1, {"k": 2.5}],
+        "3": "int key",
+    }
+    lines = text.splitlines()
+    assert '  "curve": [0.5, null, null, null],' in lines
+    assert "      [1, 2]," in lines  # a list of lists: one row per line
+    assert '      "k": 2.5' in lines
+    assert json.loads(writers.to_json(doc, indent=None)) == back
+    assert "\n" not in writers.to_json(doc, indent=None)

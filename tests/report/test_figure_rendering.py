@@ -257,10 +257,10 @@ def test_serial_write_forks_nothing_and_keeps_the_layout_engine(
 
     monkeypatch.setattr(os, "fork", no_fork, raising=False)
     figures = _figures()
-    engines = [f.figure.get_layout_engine() for f in figures]
+    engines = [f.drawn.get_layout_engine() for f in figures]
     out = write_report(_report(tiny_study, figures), tmp_path / "rep", jobs=1)
     assert _files(out) == serial_files
-    assert [f.figure.get_layout_engine() for f in figures] == engines
+    assert [f.drawn.get_layout_engine() for f in figures] == engines
 
 
 _KILLED_WRITER = """

@@ -33,7 +33,7 @@ def test_optimisation_section_has_the_adopted_hexapod(optimisation, inputs):
     assert list(figs)[:2] == ["adopted-hexapod", "spectra"]
     hexapod = figs["adopted-hexapod"]
     struts = [
-        ln for ln in hexapod.figure.axes[0].get_lines() if (ln.get_gid() or "").startswith("strut")
+        ln for ln in hexapod.drawn.axes[0].get_lines() if (ln.get_gid() or "").startswith("strut")
     ]
     assert len(struts) == 6
     # The adopted design is the note-di optimum: h = h*, so the caption says decoupled.
@@ -68,7 +68,7 @@ def test_telescope_section_has_mesh_and_modes(telescope_model, telescope_clamped
     r = TelescopeResult(telescope_model, 60.0, None, {}, cm, None, inputs.payload)
     figs = {f.key: f for f in telescope_section_figures(r)}
     assert set(figs) == {"telescope-mesh", "telescope-modes"}
-    titles = [ax.get_title() for ax in figs["telescope-modes"].figure.axes if ax.name == "3d"]
+    titles = [ax.get_title() for ax in figs["telescope-modes"].drawn.axes if ax.name == "3d"]
     assert len(titles) == FIGURE_MODES
     assert titles[0] == f"mode 1: {cm.frequencies_hz[0]:.1f} Hz, {cm.dominant_parts[0]}"
     assert f"mode 1 {cm.frequencies_hz[0]:.1f} Hz" in figs["telescope-modes"].caption

@@ -74,7 +74,21 @@ def run(args: argparse.Namespace) -> int:
         print(to_json({**report.as_dict(), "report": str(out)}))
         return 0
     _print_summary(report, out, printer.elapsed(), t_write)
+    _print_figures(inputs.model_cache)
     return 0
+
+
+def _print_figures(cache: Any) -> None:
+    """How many figures the model cache gave and how many were drawn (with a cache)."""
+    from hexiso.report.figcache import FIGURE_KIND
+
+    if not cache.enabled:
+        return
+    prefix = f"{FIGURE_KIND}/"
+    hits = sum(1 for n in cache.hits if n.startswith(prefix))
+    drawn = sum(1 for n in cache.misses + cache.rejected if n.startswith(prefix))
+    if hits or drawn:
+        print(f"  figures: {hits} from the model cache, {drawn} drawn")
 
 
 def _print_summary(report: Any, out: Path, seconds: float, seconds_write: float) -> None:

@@ -100,15 +100,30 @@ def _default(obj: Any) -> Any:
     raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
 
 
-def _clean(obj: Any) -> Any:
-    """Replace non-finite floats by None so that the output is strict JSON."""
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
+#: The types of the values of a list written on one line (after ``json.loads``).
+_SCALARS = frozenset({str, int, float, bool, type(None)})
+
+
+def _none(_constant: str) -> None:
+    """``NaN``, ``Infinity`` and ``-Infinity`` read as null."""
+    return None
+
+
+def _indented(obj: Any, indent: int, level: int) -> str:
+    """JSON text of plain ``obj``: objects and nested lists indented, one level per line,
+    and a list of scalars on one line (encoded by :mod:`json`'s C encoder)."""
     if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    return obj
+        parts = [f"{json.dumps(k)}: {_indented(v, indent, level + 1)}" for k, v in obj.items()]
+        brackets = "{}"
+    elif isinstance(obj, list) and not _SCALARS.issuperset(map(type, obj)):
+        parts = [_indented(v, indent, level + 1) for v in obj]
+        brackets = "[]"
+    else:
+        return json.dumps(obj, allow_nan=False)
+    if not parts:
+        return brackets
+    pad = "\n" + " " * (indent * (level + 1))
+    return brackets[0] + pad + ("," + pad).join(parts) + "\n" + " " * (indent * level) + brackets[1]
 
 
 def to_json(obj: Any, *, indent: int | None = 2) -> str:
@@ -120,6 +135,14 @@ def to_json(obj: Any, *, indent: int | None = 2) -> str:
         Mappings, sequences, numbers, numpy arrays and scalars, and objects with an
         ``as_dict()`` method.
     indent : int or None
-        As for :func:`json.dumps`.
+        Spaces per level of objects and of lists that hold objects or lists (a list of
+        numbers or strings is written on one line); None writes everything on one line.
+
+    Returns
+    -------
+    str
     """
-    return json.dumps(_clean(json.loads(json.dumps(obj, default=_default))), indent=indent)
+    plain = json.loads(json.dumps(obj, default=_default), parse_constant=_none)
+    if indent is None:
+        return json.dumps(plain, allow_nan=False)
+    return _indented(plain, int(indent), 0)

@@ -1,13 +1,14 @@
 """The report of a study: presenters turn step results into a document, writers write it.
 
 - :mod:`hexiso.report.document`: the document model (:class:`Presentation`,
-  :class:`Table`, :class:`FigureItem`, :class:`ExtraFile`, :class:`Check`, blocks);
+  :class:`Table`, :class:`FigureItem`, :class:`FigureSpec`, :class:`ExtraFile`,
+  :class:`Check`, blocks);
 - :mod:`hexiso.report.presenters`: one presenter per step result;
 - :mod:`hexiso.report.figures`: the figures (matplotlib);
 - :mod:`hexiso.report.results`: :func:`present_study`, the :class:`StudyReport` that the
   report, ``results.json`` and the command-line summary read;
 - :mod:`hexiso.report.render`: the figures saved as PNG and SVG, shared between forked
-  processes;
+  processes; :mod:`hexiso.report.figcache`: rendered figures kept in the model cache;
 - :mod:`hexiso.report.layout` and :mod:`hexiso.report.writers`: Markdown, HTML, CSV,
   figures, JSON and the atomic :func:`write_report`.
 """
@@ -18,6 +19,7 @@ from hexiso.report.document import (
     Check,
     ExtraFile,
     FigureItem,
+    FigureSpec,
     Presentation,
     Table,
 )
@@ -38,6 +40,7 @@ __all__ = [
     "Check",
     "ExtraFile",
     "FigureItem",
+    "FigureSpec",
     "PresentContext",
     "Presentation",
     "PresentedStep",

@@ -12,6 +12,7 @@ from __future__ import annotations
 import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any, Literal
 
@@ -24,11 +25,13 @@ __all__ = [
     "ExtraFile",
     "FigureBlock",
     "FigureItem",
+    "FigureSpec",
     "Heading",
     "Paragraph",
     "Presentation",
     "Table",
     "TableBlock",
+    "figure_spec",
     "format_value",
     "noise_to_zero",
     "paragraph_blocks",
@@ -88,6 +91,38 @@ class Table:
 
 
 @dataclass(frozen=True, eq=False)
+class FigureSpec:
+    """A figure not drawn yet: ``build(*args, **kwargs)`` draws it.
+
+    The report draws a figure given this way only when its files are not already in the
+    model cache (:mod:`hexiso.report.figcache`, keyed by ``build``'s name and the content
+    of its arguments), so ``build`` must be a module-level function whose figure depends
+    on its arguments alone (and on matplotlib's settings).
+
+    Attributes
+    ----------
+    build : callable
+        Returns a pyplot-free ``matplotlib.figure.Figure``.
+    args : tuple
+    kwargs : mapping of str to any
+    """
+
+    build: Callable[..., Any]
+    args: tuple[Any, ...] = ()
+    kwargs: Mapping[str, Any] = field(default_factory=dict)
+
+    def draw(self) -> Any:
+        """The figure (``matplotlib.figure.Figure``), drawn now."""
+        return self.build(*self.args, **self.kwargs)
+
+
+def figure_spec(build: Callable[..., Any], *args: Any, **kwargs: Any) -> FigureSpec:
+    """``FigureSpec(build, args, kwargs)``: the figure ``build(*args, **kwargs)``, drawn
+    when needed."""
+    return FigureSpec(build, args, kwargs)
+
+
+@dataclass(frozen=True, eq=False)
 class FigureItem:
     """A figure of the report (PNG and SVG).
 
@@ -95,8 +130,9 @@ class FigureItem:
     ----------
     key : str
         File stem (``figures/<key>.png`` and ``.svg``).
-    figure : matplotlib.figure.Figure
-        A pyplot-free figure.
+    figure : matplotlib.figure.Figure or FigureSpec
+        A pyplot-free figure, or how to draw one (drawn on first use of :attr:`drawn`;
+        the only form whose rendered files the report can take from the model cache).
     caption : str
         States the configuration and the units; names the note's figure when compared.
     source : str
@@ -107,6 +143,11 @@ class FigureItem:
     figure: Any
     caption: str
     source: str = ""
+
+    @cached_property
+    def drawn(self) -> Any:
+        """The ``matplotlib.figure.Figure`` (a :class:`FigureSpec` is drawn once, here)."""
+        return self.figure.draw() if isinstance(self.figure, FigureSpec) else self.figure
 
 
 @dataclass(frozen=True, eq=False)

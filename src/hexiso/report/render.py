@@ -7,6 +7,11 @@ label again). The SVG's element ids are derived from the figure's key
 (``svg.hashsalt``, set for that save only), so that the same figure gives the same file
 on every run.
 
+With a model cache (:func:`render_figures`' ``cache``), a figure given as a
+:class:`~hexiso.report.document.FigureSpec` whose files are in the cache is copied from
+there without being drawn, and every figure drawn here with a key is stored after its
+rendering (:mod:`hexiso.report.figcache`); only the others are rendered as below.
+
 Parallel rendering (POSIX, :func:`os.fork`): the figures are rendered by the calling
 process and ``jobs - 1`` forked children, which inherit the figure objects (nothing is
 pickled). Every process takes the figures one at a time in the same order, the estimated
@@ -41,6 +46,7 @@ from typing import Any, NoReturn
 
 from hexiso.errors import InputError
 from hexiso.report.document import FigureItem
+from hexiso.report.figcache import FigureCache
 
 __all__ = [
     "AUTO_MAX_JOBS",
@@ -82,10 +88,10 @@ def figure_bytes(fig: FigureItem, fmt: str) -> bytes:
     buf = io.BytesIO()
     if fmt == "svg":
         with rc_context({"svg.hashsalt": f"hexiso-{fig.key}"}):
-            fig.figure.savefig(buf, format=fmt, metadata={"Date": None})
+            fig.drawn.savefig(buf, format=fmt, metadata={"Date": None})
     else:
         kwargs: dict[str, Any] = {"dpi": PNG_DPI} if fmt == "png" else {}
-        fig.figure.savefig(buf, format=fmt, **kwargs)
+        fig.drawn.savefig(buf, format=fmt, **kwargs)
     return buf.getvalue()
 
 
@@ -114,12 +120,12 @@ def render_figure(fig: FigureItem, folder: Path) -> bytes:
         png = figure_bytes(fig, "png")
         png_path.write_bytes(png)
         # The layout is settled by the first save: keep it for the SVG.
-        engine = fig.figure.get_layout_engine()
-        fig.figure.set_layout_engine("none")
+        engine = fig.drawn.get_layout_engine()
+        fig.drawn.set_layout_engine("none")
         try:
             svg = figure_bytes(fig, "svg")
         finally:
-            fig.figure.set_layout_engine(engine)
+            fig.drawn.set_layout_engine(engine)
         svg_path.write_bytes(svg)
     except Exception as exc:
         exc.add_note(f"while rendering the report figure {fig.key!r}")
@@ -130,8 +136,9 @@ def render_figure(fig: FigureItem, folder: Path) -> bytes:
 def figure_cost(fig: FigureItem) -> float:
     """A cheap estimate of a figure's rendering cost, to render the heaviest first.
 
-    Counts what the figure holds without drawing it (the axes' ticks are not made):
-    100 per axes (ticks, labels, layout), 1 per artist in an axes (lines, collections,
+    Counts what the figure holds without rendering it (the axes' ticks are not made; a
+    figure given as a :class:`~hexiso.report.document.FigureSpec` is built here): 100 per
+    axes (ticks, labels, layout), 1 per artist in an axes (lines, collections,
     patches, texts, images) and 1 per 100 data points (of the lines, and the paths or
     offsets of the collections).
 
@@ -145,8 +152,13 @@ def figure_cost(fig: FigureItem) -> float:
     float
         The estimate, in the units above; only the order of the figures matters.
     """
+    try:
+        drawn = fig.drawn
+    except Exception as exc:
+        exc.add_note(f"while drawing the report figure {fig.key!r}")
+        raise
     cost = 0.0
-    for ax in getattr(fig.figure, "axes", ()):
+    for ax in getattr(drawn, "axes", ()):
         lines, collections = ax.lines, ax.collections
         cost += 100 + len(lines) + len(collections)
         cost += len(ax.patches) + len(ax.texts) + len(ax.images)
@@ -196,8 +208,13 @@ def render_figures(
     *,
     jobs: int | None = None,
     close_in_children: Sequence[int] = (),
+    cache: Any = None,
 ) -> dict[str, bytes]:
     """Save every figure as PNG and SVG into ``root/figures``, by one or more processes.
+
+    With a model cache, a figure whose files are in it (:mod:`hexiso.report.figcache`)
+    is copied from there without being drawn, and every figure rendered here that has a
+    key is stored in it.
 
     Parameters
     ----------
@@ -211,6 +228,8 @@ def render_figures(
     close_in_children : sequence of int
         File descriptors that a forked child closes first: the output folder's lock, so
         that no child holds it.
+    cache : ModelCache, optional
+        Where rendered figures are looked up and stored (None or disabled: nowhere).
 
     Returns
     -------
@@ -218,16 +237,40 @@ def render_figures(
         The PNG content of each figure by key, in the order of ``figures``; the files are
         the same whatever the number of processes.
     """
-    n = render_processes(jobs, len(figures))
     folder = root / "figures"
     if figures:
         folder.mkdir(parents=True, exist_ok=True)
+    store = FigureCache.of(cache, PNG_DPI)
+    keys = {f.key: store.key(f) for f in figures} if store is not None else {}
+    pngs: dict[str, bytes] = {}
+    for f in figures:
+        key = keys.get(f.key)
+        found = store.get(key) if store is not None and key is not None else None
+        if found is not None:
+            png_path, svg_path = _paths(folder, f.key)
+            png_path.write_bytes(found[0])
+            svg_path.write_bytes(found[1])
+            pngs[f.key] = found[0]
+    todo = [f for f in figures if f.key not in pngs]
+    pngs.update(_render_all(todo, folder, jobs, tuple(close_in_children)))
+    for f in todo:
+        key = keys.get(f.key)
+        if store is not None and key is not None:
+            store.put(key, pngs[f.key], _paths(folder, f.key)[1].read_bytes())
+    return {f.key: pngs[f.key] for f in figures}
+
+
+def _render_all(
+    figures: Sequence[FigureItem], folder: Path, jobs: int | None, close: tuple[int, ...]
+) -> dict[str, bytes]:
+    """Render ``figures`` into ``folder`` (see :func:`render_figures`): PNGs by key."""
+    n = render_processes(jobs, len(figures))
     if n == 1:
         return {f.key: render_figure(f, folder) for f in figures}
     costs = [figure_cost(f) for f in figures]
     order = [figures[i] for i in sorted(range(len(figures)), key=lambda i: -costs[i])]
     mine: dict[str, bytes] = {}
-    children_ok = _render_shared(order, folder, n, mine, tuple(close_in_children))
+    children_ok = _render_shared(order, folder, n, mine, close)
     pngs: dict[str, bytes] = {}
     for f in figures:
         if f.key in mine:

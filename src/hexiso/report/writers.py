@@ -199,12 +199,13 @@ def _write(path: Path, data: str | bytes) -> None:
         path.write_text(data, encoding="utf-8")
 
 
-def _fill(report: StudyReport, root: Path, jobs: int | None, lock: OutputLock) -> None:
+def _fill(report: StudyReport, root: Path, jobs: int | None, lock: OutputLock, cache: Any) -> None:
     """Write every file of the report into ``root`` (an empty folder).
 
     ``jobs`` is the number of processes that render the figures (None: automatic; see
     :func:`hexiso.report.render.render_figures`); the processes forked for them close the
-    descriptor of ``lock``, the output folder's lock.
+    descriptor of ``lock``, the output folder's lock. ``cache`` is the model cache of
+    rendered figures (or None).
     """
     figures = [fig for step in report.steps for fig in step.presentation.figures]
     keys: set[str] = set()
@@ -212,7 +213,7 @@ def _fill(report: StudyReport, root: Path, jobs: int | None, lock: OutputLock) -
         if fig.key in keys:
             raise InputError("figure", fig.key, "a figure key used once in a study")
         keys.add(fig.key)
-    pngs = render_figures(figures, root, jobs=jobs, close_in_children=(lock.fd,))
+    pngs = render_figures(figures, root, jobs=jobs, close_in_children=(lock.fd,), cache=cache)
     tables = [t for s in report.steps for t in s.presentation.tables]
     tables.append(report.timing_table())
     tkeys = [t.key for t in tables]
@@ -245,6 +246,7 @@ def write_report(
     presenters: Mapping[type, Presenter] | None = None,
     lock: OutputLock | None = None,
     jobs: int | None = None,
+    cache: Any = None,
 ) -> Path:
     """Write the report of a study into the folder ``out``, atomically.
 
@@ -265,6 +267,11 @@ def write_report(
         Processes that render the figures: 1 renders them in this process; None (the
         default) uses the usable CPUs, at most two, on POSIX systems (forked processes,
         :mod:`hexiso.report.render`). The files are the same either way.
+    cache : ModelCache, optional
+        Where the rendered figures are looked up and stored
+        (:mod:`hexiso.report.figcache`); by default the cache the study's inputs were
+        loaded with (``load_inputs(..., cache=...)``; none when they were loaded without
+        one). The files are the same either way.
 
     Returns
     -------
@@ -287,10 +294,12 @@ def write_report(
     """
     render_processes(jobs, 0)  # a bad ``jobs`` is refused before any work
     report = study if isinstance(study, StudyReport) else present_study(study, presenters)
+    if cache is None:
+        cache = report.study.inputs.cache
     if lock is None:
         with lock_output_dir(out, force=force) as held:
-            return write_report(report, out, force=force, lock=held, jobs=jobs)
+            return write_report(report, out, force=force, lock=held, jobs=jobs, cache=cache)
     locked = lock
     return build_dir_atomic(
-        out, lambda root: _fill(report, root, jobs, locked), force=force, lock=lock
+        out, lambda root: _fill(report, root, jobs, locked, cache), force=force, lock=lock
     )

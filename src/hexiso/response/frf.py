@@ -189,7 +189,7 @@ class FrequencyResponse:
     undamped: bool = False
     natural_frequencies_hz: Array = field(default_factory=lambda: np.zeros(0))
     description: Mapping[str, Any] = field(default_factory=dict)
-    evaluator: Evaluator | None = field(default=None, repr=False)
+    evaluator: Evaluator | None = field(default=None, repr=False, compare=False)
 
     @property
     def magnitude(self) -> Array:

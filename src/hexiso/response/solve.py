@@ -307,8 +307,8 @@ def _schur(model: CoupledModel, J: Array, f: Array) -> CArray:
     R = model.output_matrix
     Mqb = M[6:, :6]
     inv = 1.0 / _modal_dynamic(model, w)  # (N, n_modes)
-    # S = Dbb - w^4 Mbq diag(inv) Mqb
-    S = Dbb - (w**4)[:, None, None] * np.einsum("ib,ki,ic->kbc", Mqb, inv, Mqb)
+    # S = Dbb - w^4 Mbq diag(inv) Mqb, one (6 x n)(n x 6) product per frequency
+    S = Dbb - (w**4)[:, None, None] * np.matmul(Mqb.T, inv[:, :, None] * Mqb)
     xb = _solve(S, rhs, f)
     q = (w**2)[:, None, None] * inv[:, :, None] * (Mqb[None] @ xb)
     return np.asarray(R[:, :6] @ xb + R[:, 6:] @ q)

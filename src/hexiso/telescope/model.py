@@ -137,7 +137,8 @@ class TelescopeModel:
     node_weights : dict of str -> (n,) ndarray, m^2
         Tributary areas of those vertices.
     seconds : dict of str -> float
-        Wall time per stage.
+        Wall time per stage (not part of the model: no comparison or content digest
+        reads it).
     """
 
     design: TelescopeDesign
@@ -148,7 +149,7 @@ class TelescopeModel:
     interface_map: NDArray[np.float64]
     node_sets: dict[str, NDArray[np.int64]]
     node_weights: dict[str, NDArray[np.float64]]
-    seconds: dict[str, float] = field(default_factory=dict)
+    seconds: dict[str, float] = field(default_factory=dict, compare=False)
 
     @property
     def K(self) -> sp.csr_matrix:

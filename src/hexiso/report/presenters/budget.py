@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from hexiso.optics.requirement import requirement_verdict
-from hexiso.report.document import Check, FigureItem, Presentation, Table
+from hexiso.report.document import Check, FigureItem, Presentation, Table, figure_spec
 from hexiso.report.presenters.common import PresentContext
 from hexiso.report.presenters.verdict import CONFIGURATION_NAMES
 from hexiso.study.steps.budget import BudgetResult
@@ -139,7 +139,7 @@ def _figures(r: BudgetResult) -> tuple[FigureItem, ...]:
     figs = [
         FigureItem(
             "budget-psd",
-            plot_budget_psd(b),
+            figure_spec(plot_budget_psd, b),
             "Line-of-sight PSD of all sources (arcsec^2/Hz, object space) and the cumulative "
             "RMS from the top of the band down (arcsec), per configuration, with the "
             "requirement",
@@ -151,7 +151,7 @@ def _figures(r: BudgetResult) -> tuple[FigureItem, ...]:
         figs.append(
             FigureItem(
                 "budget-waterfall",
-                plot_waterfall(b, name, "optimal"),
+                figure_spec(plot_waterfall, b, name, "optimal"),
                 f"Waterfall of {name} on the adopted isolator: each line's RMS line of sight "
                 "(arcsec, colour) at its frequency and wheel speed; grey: the harmonic "
                 "lines; dotted: the coupled modes; circled: the worst",
@@ -160,7 +160,7 @@ def _figures(r: BudgetResult) -> tuple[FigureItem, ...]:
         figs.append(
             FigureItem(
                 "budget-speed",
-                plot_rms_against_speed(b, name),
+                figure_spec(plot_rms_against_speed, b, name),
                 f"RMS line of sight of {name} against wheel speed (every wheel at that "
                 "speed), per configuration; triangles: the worst speed",
             )

@@ -8,7 +8,7 @@ import numpy as np
 
 from hexiso.optics.coupled import los_table_rows
 from hexiso.reference import NOTE_TABLE5_HZ
-from hexiso.report.document import Check, FigureItem, Presentation, Table
+from hexiso.report.document import Check, FigureItem, Presentation, Table, figure_spec
 from hexiso.report.presenters.common import PresentContext
 from hexiso.report.presenters.fig5 import fig5_table, los_at, los_symmetry
 from hexiso.study.steps.jitter import JitterResult
@@ -178,7 +178,7 @@ def _figures(r: JitterResult) -> tuple[FigureItem]:
     return (
         FigureItem(
             "los-panels",
-            plot_los_panels(r.los, annotate=annotate),
+            figure_spec(plot_los_panels, r.los, annotate=annotate),
             "Line-of-sight magnitude (arcsec, object space) per load case: no "
             "isolator (dashed), optimal isolator (solid), cubic isolator (dotted), "
             "optimal + FSM (dash-dot)",

@@ -3,7 +3,7 @@ histograms and scatter plots."""
 
 from __future__ import annotations
 
-from hexiso.report.document import Check, FigureItem, Presentation, Table
+from hexiso.report.document import Check, FigureItem, Presentation, Table, figure_spec
 from hexiso.report.presenters.common import PresentContext
 from hexiso.study.steps.montecarlo import MonteCarloStepResult
 
@@ -62,13 +62,13 @@ def present_montecarlo(r: MonteCarloStepResult, ctx: PresentContext) -> Presenta
     figures = (
         FigureItem(
             "montecarlo-histograms",
-            plot_histograms(res.outputs, s["percentiles"]),
+            figure_spec(plot_histograms, res.outputs, s["percentiles"]),
             "Histograms of the six frequencies (Hz), kappa and h - h* (m) over the samples, "
             "with the 1st, 50th and 99th percentiles",
         ),
         FigureItem(
             "montecarlo-scatter",
-            plot_scatter(res.inputs, res.outputs, s["rank_correlations"]),
+            figure_spec(plot_scatter, res.inputs, res.outputs, s["rank_correlations"]),
             "Each output against the input that drives it most (largest rank correlation)",
         ),
     )

@@ -10,7 +10,7 @@ import numpy as np
 from hexiso.design import NOTE_TABLE1, NOTE_TABLE2_HZ, PRESETS
 from hexiso.isolator.analysis import coupling_ratios
 from hexiso.reference import NOTE_EQ15, NOTE_TABLE5_HZ
-from hexiso.report.document import Check, ExtraFile, FigureItem, Presentation, Table
+from hexiso.report.document import Check, ExtraFile, FigureItem, Presentation, Table, figure_spec
 from hexiso.report.figures import design_map_figure, hexapod_figure, plot_spectra
 from hexiso.report.presenters.common import (
     PARAM_LABELS,
@@ -239,7 +239,7 @@ def _spectra_figure(r: OptimisationResult, ctx: PresentContext) -> FigureItem:
     }
     return FigureItem(
         "spectra",
-        plot_spectra(spectra),
+        figure_spec(plot_spectra, spectra),
         f"Natural frequencies of each design ({ctx.payload_name}, rigid payload, "
         "general model; Hz); the 1-3 Hz band of the note shaded. Published values "
         "(note Tables 2 and 5) and what the designs really give.",
@@ -253,7 +253,9 @@ def _map_figures(r: OptimisationResult, ctx: PresentContext) -> list[FigureItem]
     figures = []
     for name, mr in r.maps.items():
         dmap, problem, opt = mr.map, mr.problem, r.optima[name]
-        fig = design_map_figure(name, dmap, opt.design, {f"note Table 1 {name}": NOTE_TABLE1[name]})
+        fig = figure_spec(
+            design_map_figure, name, dmap, opt.design, {f"note Table 1 {name}": NOTE_TABLE1[name]}
+        )
         others = ", ".join(
             f"{PARAM_LABELS[k][0]} = {v:.4g} {PARAM_LABELS[k][1]}"
             for k, v in opt.design.items()
@@ -285,7 +287,9 @@ def _hexapod_figure(r: OptimisationResult, ctx: PresentContext) -> FigureItem:
     h = float(design.payload.center_of_mass[2])
     hs = compliance_centre_height(design)
     carried = _adopted_for(r, ctx)
-    fig = hexapod_figure(design, f"Adopted design (hexiso {ADOPTED_PROBLEM} optimum for {carried})")
+    fig = figure_spec(
+        hexapod_figure, design, f"Adopted design (hexiso {ADOPTED_PROBLEM} optimum for {carried})"
+    )
     return FigureItem(
         "adopted-hexapod",
         fig,

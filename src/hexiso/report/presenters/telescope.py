@@ -7,8 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from hexiso.report.document import Check, ExtraFile, FigureItem, Presentation, Table
-from hexiso.report.figures import telescope_figures
+from hexiso.report.document import Check, ExtraFile, FigureItem, Presentation, Table, figure_spec
 from hexiso.report.presenters.common import PresentContext, payload_text, pct
 from hexiso.study.steps.telescope import TelescopeResult
 from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks
@@ -147,9 +146,18 @@ FIGURE_MODES = 4
 
 def telescope_section_figures(r: TelescopeResult) -> tuple[FigureItem, FigureItem]:
     """The mesh (two views) and the first clamped-interface mode shapes."""
+    from hexiso.telescope.plotting import plot_mesh_views, plot_mode_shapes
+
     model, cm = r.model, r.clamped
-    mesh, shapes = telescope_figures(model, cm, FIGURE_MODES)
     n = min(FIGURE_MODES, cm.frequencies_hz.size)
+    mesh = figure_spec(plot_mesh_views, model)
+    shapes = figure_spec(
+        plot_mode_shapes,
+        model,
+        cm,
+        indices=tuple(range(n)),
+        title="First telescope modes, interface clamped (no isolator); grey: undeformed",
+    )
     listed = "; ".join(
         f"mode {j + 1} {cm.frequencies_hz[j]:.1f} Hz ({cm.dominant_parts[j]})" for j in range(n)
     )

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from hexiso.report.document import FigureItem, Presentation, Table
+from hexiso.report.document import FigureItem, Presentation, Table, figure_spec
 from hexiso.report.figures import plot_transmissibility_pair
 from hexiso.report.presenters.common import DOF, PresentContext, fmt
 from hexiso.study.steps.transmissibility import BAND_MARGIN_DB, TransmissibilityResult
@@ -76,7 +76,7 @@ def present_transmissibility(r: TransmissibilityResult, ctx: PresentContext) -> 
     desc = {lab: describe_struts(r.struts[lab]) for lab in labels}
     figure = FigureItem(
         "transmissibility",
-        plot_transmissibility_pair(r.responses, names, f),
+        figure_spec(plot_transmissibility_pair, r.responses, names, f),
         f"Transmissibility |T_ii| per axis (dimensionless; log-log, Hz): {_config(r, ctx)}. "
         "Solid: adopted design; dotted: cubic design (line styles of note Fig. 5); "
         "grey: |T| = 1.",

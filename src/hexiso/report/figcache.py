@@ -1,0 +1,119 @@
+"""The report's rendered figures kept in the model cache, keyed by what they are drawn from.
+
+A figure that a presenter gives as a :class:`~hexiso.report.document.FigureSpec` (a
+module-level builder and its arguments) has a key: the figure's file stem (the SVG's
+element ids derive from it), the builder's qualified name, the content digest of its
+arguments (:func:`hexiso.io.digest.content_digest`: every number, string and field they
+hold), the digest of the hexiso package's source files (any change of the code makes
+every figure a miss), the matplotlib version, its settings (``rcParams``) and the PNG
+resolution. Its entry (kind ``figure``) holds the PNG and SVG files as rendered. A study
+run again on the same inputs therefore takes its figures from the cache without drawing
+them; when one input changes, only the figures drawn from it are drawn again.
+
+A figure given already drawn (a ``Figure``), or whose arguments hold a value that cannot
+be digested, is rendered every time. Entries are checked like every model-cache entry
+(SHA-256 of the data, the key in ``entry.json``); a rejected one is rendered again.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from hexiso.io.cache import ModelCache, key_digest
+from hexiso.io.digest import UndigestableError, content_digest, package_digest
+from hexiso.report.document import FigureItem, FigureSpec
+
+__all__ = ["FIGURE_KIND", "FigureCache", "matplotlib_style"]
+
+#: The model-cache kind (folder) of rendered figures.
+FIGURE_KIND = "figure"
+
+#: ``rcParams`` that do not change a saved file (and whose values may name objects).
+_NOT_STYLE = frozenset({"backend", "backend_fallback", "interactive", "toolbar"})
+
+
+def matplotlib_style() -> str:
+    """The matplotlib version and a digest of its settings (``rcParams``)."""
+    import matplotlib
+
+    items = sorted((k, repr(v)) for k, v in dict.items(matplotlib.rcParams) if k not in _NOT_STYLE)
+    return f"{matplotlib.__version__}:{key_digest({'rc': items})}"
+
+
+@dataclass(frozen=True)
+class FigureCache:
+    """Rendered figures in a model cache.
+
+    Attributes
+    ----------
+    cache : ModelCache
+    code : str
+        :func:`~hexiso.io.digest.package_digest` of the running hexiso.
+    style : str
+        :func:`matplotlib_style` now.
+    dpi : int
+        The PNG resolution, dots per inch.
+    """
+
+    cache: ModelCache
+    code: str
+    style: str
+    dpi: int
+    #: Digests of the arguments seen, by ``id``: an argument shared by several figures
+    #: (the telescope model) is read once. Valid while the figures hold their arguments.
+    _seen: dict[int, tuple[Any, str]] = field(default_factory=dict, repr=False, compare=False)
+
+    @classmethod
+    def of(cls, cache: ModelCache | None, dpi: int) -> FigureCache | None:
+        """The figure cache of ``cache`` (None when there is none or it is disabled)."""
+        if cache is None or not cache.enabled:
+            return None
+        return cls(cache, package_digest(), matplotlib_style(), int(dpi))
+
+    def key(self, fig: FigureItem) -> dict[str, Any] | None:
+        """The key of ``fig``'s rendered files, or None (not a spec, or undigestable)."""
+        spec = fig.figure
+        if not isinstance(spec, FigureSpec):
+            return None
+        try:
+            builder = content_digest(spec.build)
+            args = [self._digest(a) for a in spec.args]
+            kwargs = {k: self._digest(v) for k, v in spec.kwargs.items()}
+        except UndigestableError:
+            return None
+        arguments = content_digest((args, kwargs))
+        return {
+            "figure": fig.key,
+            "builder": builder,
+            "arguments": arguments,
+            "hexiso_code": self.code,
+            "matplotlib": self.style,
+            "png_dpi": self.dpi,
+        }
+
+    def _digest(self, value: Any) -> str:
+        """:func:`content_digest` of ``value``, once per object."""
+        seen = self._seen.get(id(value))
+        if seen is not None and seen[0] is value:
+            return seen[1]
+        digest = content_digest(value)
+        self._seen[id(value)] = (value, digest)
+        return digest
+
+    def get(self, key: dict[str, Any]) -> tuple[bytes, bytes] | None:
+        """The PNG and SVG bytes stored for ``key``, or None."""
+        found = self.cache.get(FIGURE_KIND, key)
+        if found is None or set(found) != {"png", "svg"}:
+            return None
+        return found["png"].tobytes(), found["svg"].tobytes()
+
+    def put(self, key: dict[str, Any], png: bytes, svg: bytes) -> bool:
+        """Store a figure's PNG and SVG bytes under ``key``."""
+        arrays = {
+            "png": np.frombuffer(png, dtype=np.uint8),
+            "svg": np.frombuffer(svg, dtype=np.uint8),
+        }
+        return self.cache.put(FIGURE_KIND, key, arrays)
