@@ -216,6 +216,32 @@ def test_cli_quick_end_to_end(cli_report: Path) -> None:
     assert jitter["status"] == "ok" and jitter["numbers"]["adopted_design_source"] == "optimisation"
 
 
+def test_cached_and_early_figures_equal_a_run_without_cache(
+    cli_report: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The session's quick study ran with the model cache (each step's figures rendered
+    while the next step ran, or read back): its figures and report text are those of a
+    run that draws every figure at the end, without any cache."""
+    out = tmp_path / "plain"
+    assert main(["study", "--quick", "--no-cache", "--out", str(out)]) == 0
+    assert "figures:" not in capsys.readouterr().out  # no cache, nothing counted
+    figures = sorted(p.name for p in (out / "figures").iterdir())
+    assert len(figures) >= 16
+    for name in figures:
+        assert (out / "figures" / name).read_bytes() == (
+            cli_report / "figures" / name
+        ).read_bytes(), name
+
+    def text(folder: Path) -> list[str]:
+        # the report without its wall-clock times (sentences and the timing table's
+        # rows) and its lines on the cache
+        lines = (folder / "report.md").read_text().splitlines()
+        timing = r"\d s\b|seconds|cache|\|\s*[\d.]+\s*\|$"
+        return [ln for ln in lines if not re.search(timing, ln)]
+
+    assert text(out) == text(cli_report)
+
+
 def test_user_guide_study_example(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys) -> None:
     """The study example of docs/user-guide.md runs (tests/test_examples.py skips it)."""
     root = Path(__file__).resolve().parents[2]

@@ -53,6 +53,7 @@ def run(args: argparse.Namespace) -> int:
     from hexiso.io.output import lock_output_dir
     from hexiso.io.study import load_inputs
     from hexiso.report import present_study, write_report
+    from hexiso.report.early import EarlyFigures
     from hexiso.study import run_study
 
     # stage lines on stderr, and a bar per counted stage when stderr is a terminal
@@ -64,7 +65,12 @@ def run(args: argparse.Namespace) -> int:
     )
     with printer, lock_output_dir(args.out, option="--out", force=args.force) as lock:
         out = lock.target
-        study = run_study(inputs, progress=None if args.json else printer.step)
+        # each step's figures are rendered into the model cache while the next runs
+        with EarlyFigures(inputs, close_in_children=(lock.fd,)) as early:
+            progress = None if args.json else printer.step
+            study = run_study(inputs, progress=progress, on_record=early.step_done)
+            if early.busy:
+                printer.step("report", "waiting for the figures drawn during the study")
         printer.step("report", f"writing {out}")
         t_write = time.perf_counter()
         report = present_study(study)

@@ -154,6 +154,10 @@ class ModelCache:
         return self.root / kind / digest
 
     # reading -----------------------------------------------------------------------
+    def has(self, kind: str, key: Mapping[str, Any]) -> bool:
+        """Whether an entry for ``key`` is there (not checked: :meth:`get` checks it)."""
+        return self.root is not None and self._folder(kind, key_digest(key)).is_dir()
+
     def get(self, kind: str, key: Mapping[str, Any]) -> Arrays | None:
         """The arrays stored for ``key``, or None (absent, disabled, or rejected).
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from hexiso.io.study import StudyInputs
@@ -25,6 +25,7 @@ def run_study(
     steps: Sequence[Step] | None = None,
     *,
     progress: Progress | None = None,
+    on_record: Callable[[tuple[StepRecord, ...]], Any] | None = None,
 ) -> StudyResult:
     """Run the steps of a study, every dependency first.
 
@@ -38,6 +39,10 @@ def run_study(
     progress : callable, optional
         ``progress(step_name, message)``; called when each step starts and with the
         step's own messages. Nothing is printed without it.
+    on_record : callable, optional
+        ``on_record(records)`` after each step, with the records of the steps so far
+        (the last one just finished), e.g.
+        :meth:`hexiso.report.early.EarlyFigures.step_done`.
 
     Returns
     -------
@@ -64,4 +69,6 @@ def run_study(
         seconds = time.perf_counter() - t0
         results[step.name] = result
         records.append(StepRecord(step, result, seconds, dict(ctx.timings)))
+        if on_record is not None:
+            on_record(tuple(records))
     return StudyResult(inputs, tuple(records), time.perf_counter() - t_study, started)

@@ -1,0 +1,179 @@
+"""Report figures rendered while the study runs, into the model cache.
+
+A study's steps are mostly one busy core (the design searches, the frequency responses);
+its report's figures are drawn at the end. :class:`EarlyFigures` moves that work into
+the idle time: after each step it presents the step (as :func:`~hexiso.report.present_study`
+will, with the presentations of the steps before it) and a forked process draws and
+renders the step's figures into the model cache (:mod:`hexiso.report.figcache`), while
+the study goes on with the next step. When the report is written its figures are then
+found in the cache. Nothing else changes: the files are those of a rendering at the end
+(the same key, the same code), and a figure that is not ready (its process still busy,
+or failed) is rendered by the report writer as before.
+
+One process at a time: the figures of steps that finish while it is busy wait for the
+next one (those still waiting when the study ends are left to the report writer).
+Without :func:`os.fork`, without a writable model cache, or with ``enabled=False``
+nothing is rendered early. The processes never write anywhere but the cache and their
+own temporary folder, close the output folder's lock, and are killed on any exception
+of the study (and by the kernel when the study's process is killed, on Linux).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import os
+import shutil
+import signal
+import tempfile
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from types import TracebackType
+from typing import Any
+
+from hexiso.report.document import FigureItem, FigureSpec
+from hexiso.report.figcache import FIGURE_KIND, FigureCache
+from hexiso.report.presenters import PresentContext, Presenter, default_presenters, present_result
+from hexiso.report.render import PNG_DPI, _die_with_parent, render_figure
+from hexiso.study.runner import StepRecord
+
+__all__ = ["EarlyFigures"]
+
+
+class EarlyFigures:
+    """Render each finished step's figures into the model cache in a forked process.
+
+    Parameters
+    ----------
+    inputs : StudyInputs
+        The study's inputs (their model cache receives the figures).
+    close_in_children : sequence of int
+        File descriptors a forked process closes first (the output folder's lock).
+    presenters : mapping of type to presenter, optional
+        As for :func:`~hexiso.report.present_study`.
+    enabled : bool
+        False renders nothing early.
+
+    Notes
+    -----
+    Use as a context manager around the study, and pass :meth:`step_done` to
+    :func:`hexiso.study.run_study` as ``on_record``; leaving the block waits for the
+    process that is rendering (or kills it on an exception).
+    """
+
+    def __init__(
+        self,
+        inputs: Any,
+        *,
+        close_in_children: Sequence[int] = (),
+        presenters: Mapping[type, Presenter] | None = None,
+        enabled: bool = True,
+    ) -> None:
+        cache = inputs.model_cache
+        self._inputs = inputs
+        self._cache = cache if enabled and cache.enabled and hasattr(os, "fork") else None
+        self._close = tuple(close_in_children)
+        self._known = {**default_presenters(), **(presenters or {})}
+        self._done: list[tuple[str, Any]] = []
+        self._waiting: list[FigureItem] = []
+        self._pid: int | None = None
+        #: The figures handed to a forked process, by key.
+        self.sent: list[str] = []
+
+    @property
+    def active(self) -> bool:
+        """Whether figures are rendered early."""
+        return self._cache is not None
+
+    @property
+    def busy(self) -> bool:
+        """Whether a forked process is rendering now."""
+        self._reap(block=False)
+        return self._pid is not None
+
+    def step_done(self, records: Sequence[StepRecord]) -> None:
+        """Present the last of ``records`` (the steps so far) and send its figures."""
+        if self._cache is None:
+            return
+        rec = records[-1]
+        ctx = PresentContext(self._inputs, tuple(self._done))
+        presentation = present_result(rec.step.name, rec.result, ctx, self._known)
+        self._done.append((rec.step.name, presentation))
+        self._waiting += [f for f in presentation.figures if isinstance(f.figure, FigureSpec)]
+        self._reap(block=False)
+        if self._pid is None and self._waiting:
+            self._start(self._waiting)
+            self._waiting = []
+
+    def wait(self) -> None:
+        """Wait for the process rendering now (the waiting figures are dropped)."""
+        self._waiting = []
+        self._reap(block=True)
+
+    def __enter__(self) -> EarlyFigures:
+        return self
+
+    def __exit__(
+        self,
+        kind: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        if kind is None:
+            self.wait()
+            return
+        if self._pid is not None:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(self._pid, signal.SIGKILL)
+            self._reap(block=True)
+
+    def _reap(self, *, block: bool) -> None:
+        if self._pid is None:
+            return
+        with contextlib.suppress(ChildProcessError):
+            pid, _ = os.waitpid(self._pid, 0 if block else os.WNOHANG)
+            if pid == 0:
+                return
+        self._pid = None
+
+    def _start(self, figures: list[FigureItem]) -> None:
+        parent = os.getpid()
+        try:
+            pid = os.fork()
+        except OSError:
+            return
+        if pid == 0:
+            _render_into_cache(figures, self._cache, parent, self._close)  # never returns
+        self._pid = pid
+        self.sent += [f.key for f in figures]
+
+
+def _render_into_cache(
+    figures: list[FigureItem], cache: Any, parent: int, close: tuple[int, ...]
+) -> None:
+    """A forked process: render every figure not in the cache into it, then leave (a
+    figure that fails is skipped)."""
+    code = 1
+    try:
+        for fd in close:
+            with contextlib.suppress(OSError):
+                os.close(fd)
+        _die_with_parent(parent)
+        # the caller reports what goes wrong with the cache; this process stays silent
+        store = FigureCache.of(dataclasses.replace(cache, notify=None), PNG_DPI)
+        folder = Path(tempfile.mkdtemp(prefix="hexiso-figures-"))
+        try:
+            for fig in figures:
+                key = store.key(fig) if store is not None else None
+                if key is None or store is None or store.cache.has(FIGURE_KIND, key):
+                    continue
+                try:
+                    png = render_figure(fig, folder)
+                except Exception:  # the report writer draws it again and says why
+                    continue
+                store.put(key, png, (folder / f"{fig.key}.svg").read_bytes())
+        finally:
+            shutil.rmtree(folder, ignore_errors=True)
+        code = 0
+    finally:
+        os._exit(code)

@@ -1,0 +1,124 @@
+"""Figures rendered while the study runs: a finished step's figures are in the model
+cache when the report is written, byte for byte a rendering at the end; a failing or
+slow rendering process never breaks or holds up the study, and is killed with it."""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+
+from hexiso.io.cache import ModelCache
+from hexiso.report import FigureItem, FigureSpec, Presentation
+from hexiso.report.early import EarlyFigures
+from hexiso.report.figcache import FIGURE_KIND
+from hexiso.report.render import render_figures
+from hexiso.study import Step, StepRecord
+
+needs_fork = pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
+
+
+def curve_figure(n: int, pause_s: float = 0.0, fail: bool = False) -> Figure:
+    """A small figure; ``pause_s`` makes its drawing slow, ``fail`` makes it raise."""
+    if fail:
+        raise RuntimeError("a figure that cannot be drawn")
+    time.sleep(pause_s)
+    fig = Figure(figsize=(3, 2), layout="constrained")
+    ax = fig.add_subplot()
+    x = np.linspace(0.0, 1.0, 50)
+    ax.plot(x, x**n)
+    ax.set(title=f"x^{n}", xlabel="x")
+    return fig
+
+
+def _record(name: str, *figures: FigureItem) -> StepRecord:
+    step = Step(name, name, lambda ctx: None)
+    return StepRecord(step, Presentation(figures=figures), 0.0)
+
+
+def _item(key: str, n: int, **kwargs: object) -> FigureItem:
+    return FigureItem(key, FigureSpec(curve_figure, (n,), kwargs), f"figure {key}")
+
+
+def _inputs(tmp_path: Path) -> SimpleNamespace:
+    return SimpleNamespace(model_cache=ModelCache(tmp_path / "cache"))
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in folder.iterdir()}
+
+
+@needs_fork
+def test_figures_of_finished_steps_are_cached_and_equal(tmp_path: Path) -> None:
+    inputs = _inputs(tmp_path)
+    records = [_record("one", _item("a", 1), _item("b", 2)), _record("two", _item("c", 3))]
+    with EarlyFigures(inputs) as early:
+        early.step_done(records[:1])
+        early.wait()  # the first process is done: the second step's figures go at once
+        early.step_done(records)
+    assert early.sent == ["a", "b", "c"]
+    cache = inputs.model_cache
+    assert sum(e.kind == FIGURE_KIND for e in cache.entries()) == 3
+    later = [_item("a", 1), _item("b", 2), _item("c", 3)]
+    render_figures(later, tmp_path / "report", jobs=1, cache=cache)
+    assert len(cache.hits) == 3 and all("drawn" not in f.__dict__ for f in later)
+    render_figures([_item("a", 1), _item("b", 2), _item("c", 3)], tmp_path / "plain", jobs=1)
+    assert _files(tmp_path / "report" / "figures") == _files(tmp_path / "plain" / "figures")
+
+
+@needs_fork
+def test_a_busy_process_makes_later_figures_wait_then_drop(tmp_path: Path) -> None:
+    inputs = _inputs(tmp_path)
+    slow = _record("slow", _item("s", 1, pause_s=1.0))
+    with EarlyFigures(inputs) as early:
+        early.step_done([slow])
+        assert early.busy
+        early.step_done([slow, _record("next", _item("n", 2))])  # waits: one at a time
+        assert early.sent == ["s"]
+    # leaving the block waits for the slow one and drops the waiting one
+    kinds = [e.kind for e in inputs.model_cache.entries()]
+    assert kinds == [FIGURE_KIND]
+
+
+@needs_fork
+def test_a_failing_figure_leaves_the_study_and_the_others_alone(tmp_path: Path) -> None:
+    inputs = _inputs(tmp_path)
+    with EarlyFigures(inputs) as early:
+        early.step_done([_record("one", _item("bad", 2, fail=True), _item("good", 1))])
+    # the process skipped the failing figure and rendered the next; the report writer
+    # draws the failing one again, raising its own error there
+    assert sum(e.kind == FIGURE_KIND for e in inputs.model_cache.entries()) == 1
+    with pytest.raises(RuntimeError, match="cannot be drawn") as info:
+        render_figures([_item("bad", 2, fail=True)], tmp_path / "r", jobs=1)
+    assert any("'bad'" in note for note in info.value.__notes__)
+
+
+@needs_fork
+def test_an_exception_of_the_study_kills_the_rendering_process(tmp_path: Path) -> None:
+    inputs = _inputs(tmp_path)
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt), EarlyFigures(inputs) as early:
+        early.step_done([_record("slow", _item("s", 1, pause_s=60.0))])
+        pid = early._pid
+        assert pid is not None
+        raise KeyboardInterrupt
+    assert time.monotonic() - t0 < 30.0
+    with pytest.raises(ChildProcessError):
+        os.waitpid(pid, os.WNOHANG)  # reaped: no such child any more
+    assert not inputs.model_cache.entries()
+
+
+def test_nothing_is_rendered_without_a_cache_or_when_disabled(tmp_path: Path) -> None:
+    for early in (
+        EarlyFigures(SimpleNamespace(model_cache=ModelCache.disabled())),
+        EarlyFigures(_inputs(tmp_path), enabled=False),
+    ):
+        with early:
+            early.step_done([_record("one", _item("a", 1))])
+        assert not early.active and early.sent == [] and not early.busy
+    assert not (tmp_path / "cache").exists()
