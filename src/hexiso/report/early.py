@@ -34,7 +34,7 @@ from typing import Any
 from hexiso.report.document import FigureItem, FigureSpec
 from hexiso.report.figcache import FIGURE_KIND, FigureCache
 from hexiso.report.presenters import PresentContext, Presenter, default_presenters, present_result
-from hexiso.report.render import PNG_DPI, _die_with_parent, render_figure
+from hexiso.report.render import PNG_DPI, render_figure, start_child
 from hexiso.study.runner import StepRecord
 
 __all__ = ["EarlyFigures"]
@@ -155,10 +155,7 @@ def _render_into_cache(
     figure that fails is skipped)."""
     code = 1
     try:
-        for fd in close:
-            with contextlib.suppress(OSError):
-                os.close(fd)
-        _die_with_parent(parent)
+        start_child(parent, close)
         # the caller reports what goes wrong with the cache; this process stays silent
         store = FigureCache.of(dataclasses.replace(cache, notify=None), PNG_DPI)
         folder = Path(tempfile.mkdtemp(prefix="hexiso-figures-"))

@@ -56,6 +56,7 @@ __all__ = [
     "render_figure",
     "render_figures",
     "render_processes",
+    "start_child",
 ]
 
 #: Resolution of the PNG figures, dots per inch.
@@ -317,8 +318,13 @@ def _take(
             pngs[fig.key] = render_figure(fig, folder)
 
 
-def _die_with_parent(parent: int) -> None:
-    """Have the kernel kill this process when its parent dies (Linux); leave if it has."""
+def start_child(parent: int, close: Sequence[int]) -> None:
+    """The first thing a forked child does: close the descriptors ``close`` (the output
+    folder's lock), and have the kernel kill it when ``parent`` dies (Linux); leave at
+    once if it has."""
+    for fd in close:
+        with contextlib.suppress(OSError):
+            os.close(fd)
     if sys.platform.startswith("linux"):
         with contextlib.suppress(OSError, AttributeError):
             ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
@@ -332,10 +338,7 @@ def _child(
     """A forked child: close ``close``, render its share of ``order``, :func:`os._exit`."""
     code = 1
     try:
-        for fd in close:
-            with contextlib.suppress(OSError):
-                os.close(fd)
-        _die_with_parent(parent)
+        start_child(parent, close)
         _take(order, folder, {}, parent)
         code = 0
     finally:
