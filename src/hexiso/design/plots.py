@@ -236,10 +236,11 @@ def plot_design_map(
     hatched, one hatch per constraint (the one each point violates most), a dotted line
     marks h = h* where the plane crosses it.
     """
+    own = ax is None
     if ax is None:
         from matplotlib.figure import Figure
 
-        fig = Figure(figsize=(7.4, 6.6), layout="constrained")
+        fig = Figure(figsize=(7.4, 6.6))
         ax = fig.add_subplot()
     else:
         fig = ax.figure
@@ -263,7 +264,9 @@ def plot_design_map(
         or f"{_KAPPA} over {VARIABLE_AXES[dmap.x_name].symbol} and "
         f"{VARIABLE_AXES[dmap.y_name].symbol}; others at the plane's centre"
     )
-    if handles:
+    if own:
+        _own_layout(fig, ax, handles)
+    elif handles:
         ax.legend(
             handles=handles,
             loc="upper center",
@@ -273,6 +276,32 @@ def plot_design_map(
             frameon=False,
         )
     return fig, ax
+
+
+#: Height of one legend entry (font size 8, one line), inches.
+_LEGEND_ROW = 0.175
+
+
+def _own_layout(fig: Any, ax: Any, handles: list[Any]) -> None:
+    """A fixed layout for a map in its own figure: the legend at the bottom of the
+    figure under the axes, the axes (and colour bar) above it."""
+    from matplotlib.transforms import blended_transform_factory
+
+    from hexiso.core.plotstyle import fixed_layout
+
+    colorbar = len(fig.axes) > 1
+    legend = _LEGEND_ROW * len(handles) + 0.15 if handles else 0.0
+    fixed_layout(fig, left=0.75, right=0.25 if colorbar else 0.3, bottom=0.55 + legend, top=0.4)
+    if handles:
+        ax.legend(
+            handles=handles,
+            loc="lower center",
+            bbox_to_anchor=(0.5, 0.0),
+            bbox_transform=blended_transform_factory(ax.transAxes, fig.transFigure),
+            fontsize=8,
+            ncols=1,
+            frameon=False,
+        )
 
 
 def _frame(ax: Any, X: Any, Y: Any) -> None:

@@ -116,9 +116,15 @@ def plot_hexapod(design: Design, *, title: str = "", subtitle: str = "") -> Any:
     """
     from matplotlib.figure import Figure
 
+    from hexiso.core.plotstyle import fixed_layout
+
     pic = hexapod_picture(design)
-    fig = Figure(figsize=(11.0, 5.6), layout="constrained")
+    fig = Figure(figsize=(11.0, 5.6))
     grid = fig.add_gridspec(1, 2, width_ratios=(1.3, 1.0))
+    # A fixed layout (no layout engine): the legend in the bottom margin, the title
+    # (two lines with a subtitle) in the top one.
+    top = 0.7 if subtitle else 0.5
+    fixed_layout(fig, left=0.2, right=0.2, bottom=1.2, top=top, wspace=0.6, shape=(1, 2))
     ax3 = fig.add_subplot(grid[0], projection="3d")
     ax2 = fig.add_subplot(grid[1])
     h = float(design.payload.center_of_mass[2])
@@ -130,7 +136,7 @@ def plot_hexapod(design: Design, *, title: str = "", subtitle: str = "") -> Any:
     _draw_3d(ax3, pic, labels)
     _draw_top(ax2, pic)
     handles, names = ax3.get_legend_handles_labels()
-    fig.legend(handles, names, loc="outside lower center", ncols=3, fontsize=8)
+    fig.legend(handles, names, loc="lower center", ncols=3, fontsize=8)
     heading = title or "Hexapod"
     fig.suptitle(heading + (f"\n{subtitle}" if subtitle else ""), fontsize=10)
     return fig

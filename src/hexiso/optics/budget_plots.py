@@ -37,10 +37,13 @@ def plot_budget_psd(budget: JitterBudget, configurations: Sequence[str] | None =
     -------
     Figure
     """
+    from hexiso.core.plotstyle import engineering_grid, fixed_layout, log_axis
+
     confs = tuple(configurations or budget.configurations)
     f = budget.frequencies_hz
-    fig = new_figure(figsize=(7.5, 7.0), layout="constrained")
+    fig = new_figure(figsize=(7.5, 7.0))
     ax_psd, ax_cum = fig.subplots(2, 1, sharex=True)
+    fixed_layout(fig, left=0.85, right=0.15, bottom=0.5, top=0.12, hspace=0.32)
     floor = np.inf
     for c in confs:
         S = budget.psd(c)
@@ -54,11 +57,13 @@ def plot_budget_psd(budget: JitterBudget, configurations: Sequence[str] | None =
         ax_psd.set_ylim(bottom=floor)
     req = budget.settings.requirement_arcsec
     ax_cum.axhline(req, label=f"requirement {req:g} arcsec", **REQUIREMENT_STYLE)
-    ax_psd.set_ylabel("LOS PSD (arcsec$^2$/Hz)")
+    ax_psd.set_ylabel("LOS PSD (arcsec²/Hz)")
     ax_cum.set_ylabel("cumulative RMS from the top (arcsec)")
     ax_cum.set_xlabel("frequency (Hz)")
     for ax in (ax_psd, ax_cum):
-        ax.grid(True, which="both", lw=0.3, alpha=0.5)
+        log_axis(ax.xaxis)
+        log_axis(ax.yaxis)
+        engineering_grid(ax)
     ax_psd.legend(fontsize=8, loc="best")
     ax_cum.legend(fontsize=8, loc="best")
     ax_cum.set_title("read from right to left: each step is a band that costs", fontsize=8)
@@ -85,8 +90,11 @@ def plot_waterfall(budget: JitterBudget, source: str, configuration: str = "opti
         raise ValueError(f"{source!r} has no tonal sweep")
     from matplotlib.colors import LogNorm
 
-    fig = new_figure(figsize=(7.5, 5.2), layout="constrained")
+    from hexiso.core.plotstyle import fixed_layout, log_axis
+
+    fig = new_figure(figsize=(7.5, 5.2))
     ax = fig.add_subplot()
+    fixed_layout(fig, left=0.75, right=0.2, bottom=0.5, top=0.3)
     speeds = np.broadcast_to(sw.speeds_rpm[:, None], sw.frequencies_hz.shape)
     v = sw.line_rms_arcsec
     pos = v > 0
@@ -95,11 +103,17 @@ def plot_waterfall(budget: JitterBudget, source: str, configuration: str = "opti
         return fig
     vmax = float(v[pos].max())
     norm = LogNorm(vmin=max(float(v[pos].min()), vmax * 1e-6), vmax=vmax)
-    # the harmonic lines: each line's frequency against speed
-    for j in range(sw.frequencies_hz.shape[1]):
-        ax.plot(
-            sw.frequencies_hz[:, j], sw.speeds_rpm, color="0.85", lw=0.5, zorder=0, rasterized=True
-        )
+    # The harmonic lines, each line's frequency against speed: one polyline, a NaN
+    # between two lines (one artist instead of one per line).
+    gap = np.full((1, sw.frequencies_hz.shape[1]), np.nan)
+    ax.plot(
+        np.vstack([sw.frequencies_hz, gap]).T.ravel(),
+        np.vstack([speeds, gap]).T.ravel(),
+        color="0.85",
+        lw=0.5,
+        zorder=0,
+        rasterized=True,
+    )
     order = np.argsort(v[pos])
     sc = ax.scatter(
         sw.frequencies_hz[pos][order],
@@ -107,7 +121,10 @@ def plot_waterfall(budget: JitterBudget, source: str, configuration: str = "opti
         c=v[pos][order],
         norm=norm,
         cmap="viridis",
-        s=9,
+        # Dots of 4.5 pt filled, no outline: as a 3 pt dot outlined 1.5 pt in its own
+        # colour (the default), drawn once instead of twice.
+        s=4.5**2,
+        linewidths=0.0,
         zorder=2,
         rasterized=True,  # thousands of points: a bitmap layer keeps the SVG small
     )
@@ -126,13 +143,15 @@ def plot_waterfall(budget: JitterBudget, source: str, configuration: str = "opti
         color="tab:red",
     )
     ax.set_xscale("log")
+    log_axis(ax.xaxis)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("wheel speed (rpm)")
     ax.set_title(
         f"{source}, {_style(configuration)['label']}: RMS LOS per line (dotted: coupled modes)",
         fontsize=9,
     )
-    fig.colorbar(sc, ax=ax, label="line RMS LOS (arcsec)")
+    cbar = fig.colorbar(sc, ax=ax, label="line RMS LOS (arcsec)", fraction=0.1, pad=0.03)
+    log_axis(cbar.ax.yaxis)
     return fig
 
 
@@ -146,9 +165,12 @@ def plot_rms_against_speed(
     -------
     Figure
     """
+    from hexiso.core.plotstyle import engineering_grid, fixed_layout, log_axis
+
     confs = tuple(configurations or budget.configurations)
-    fig = new_figure(figsize=(7.5, 4.5), layout="constrained")
+    fig = new_figure(figsize=(7.5, 4.5))
     ax = fig.add_subplot()
+    fixed_layout(fig, left=0.75, right=0.4, bottom=0.5, top=0.3)
     for c in confs:
         sw = budget.sources[c][source].sweep
         if sw is None:
@@ -167,7 +189,8 @@ def plot_rms_against_speed(
     ax.axhline(req, label=f"requirement {req:g} arcsec", **REQUIREMENT_STYLE)
     ax.set_xlabel("wheel speed (rpm)")
     ax.set_ylabel("RMS LOS (arcsec)")
-    ax.grid(True, which="both", lw=0.3, alpha=0.5)
+    log_axis(ax.yaxis)
+    engineering_grid(ax)
     ax.legend(fontsize=8, loc="best")
     ax.set_title(f"{source}: every wheel at the same speed (worst speed marked)", fontsize=9)
     return fig

@@ -78,9 +78,12 @@ def plot_los_panels(
     -------
     matplotlib.figure.Figure
     """
+    from hexiso.core.plotstyle import fixed_layout
+
     confs = list(configurations or los.configurations)
-    fig = new_figure(figsize=(11.0, 11.5), layout="constrained")
+    fig = new_figure(figsize=(11.0, 11.5))
     axes = fig.subplots(3, 2, sharex=True)
+    fixed_layout(fig, left=0.8, right=0.15, bottom=1.0, top=0.88, wspace=0.85, hspace=0.6)
     get = los.los_arcsec if unit == "arcsec" else los.image_motion_um
     ylabel = "LOS (arcsec)" if unit == "arcsec" else "image motion (um)"
     top = max(float(np.max(get(c, k))) for c in cases for k in confs)
@@ -91,7 +94,7 @@ def plot_los_panels(
     for ax in axes[-1]:
         ax.set_xlabel("frequency (Hz)")
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=8)
+    fig.legend(handles, labels, loc="lower center", ncols=3, fontsize=8)
     fig.suptitle("Line of sight under harmonic base acceleration (cf. note Fig. 5)")
     return fig
 
@@ -118,6 +121,8 @@ def plot_cumulative_jitter(
     -------
     (Figure, Axes)
     """
+    from hexiso.core.plotstyle import engineering_grid, log_axis
+
     fig, ax = axes_or_new(ax, (7.5, 4.8))
     f = np.asarray(frequencies_hz, float)
     for k, y in cumulative.items():
@@ -131,7 +136,9 @@ def plot_cumulative_jitter(
         _requirement_line(ax, requirement, f, cumulative)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("cumulative RMS LOS (arcsec)")
-    ax.grid(True, which="both", lw=0.3, alpha=0.5)
+    log_axis(ax.xaxis)
+    log_axis(ax.yaxis)
+    engineering_grid(ax)
     ax.legend(fontsize=8, loc="best")
     return fig, ax
 
@@ -203,6 +210,7 @@ def _mark_frequencies(ax: Any, annotate: Mapping[str, float]) -> None:
     top.set_xticks(list(annotate.values()), [f"{fr:.0f} Hz" for fr in annotate.values()])
     top.xaxis.set_minor_locator(NullLocator())
     top.tick_params(labelsize=7, colors="0.35", length=3)
+    top.spines["top"].set_visible(False)  # the panel's own top spine is drawn
 
 
 def _los_panel(
@@ -214,7 +222,7 @@ def _los_panel(
     annotate: Mapping[str, float],
 ) -> None:
     """One panel of :func:`plot_los_panels`: the curves of one load case above ``lo``."""
-    from matplotlib.ticker import LogLocator, NullLocator
+    from hexiso.core.plotstyle import log_axis
 
     f = los.frequencies_hz
     small = True
@@ -241,8 +249,6 @@ def _los_panel(
     ax.set_ylim(bottom=lo, top=None if not small else lo * 100)
     # A few decades per tick: laying out hundreds of minor log ticks would cost
     # seconds per figure and add nothing to a curve spanning ten decades.
-    ax.yaxis.set_major_locator(LogLocator(base=10.0, numticks=7))
-    ax.yaxis.set_minor_locator(NullLocator())
-    ax.xaxis.set_major_locator(LogLocator(base=10.0, numticks=6))
-    ax.xaxis.set_minor_locator(NullLocator())
+    log_axis(ax.yaxis, numticks=7, minor=False)
+    log_axis(ax.xaxis, numticks=6, minor=False)
     ax.grid(True, which="major", lw=0.3, alpha=0.5)

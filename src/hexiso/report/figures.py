@@ -36,8 +36,13 @@ def plot_spectra(spectra: Mapping[str, Array]) -> Any:
     """
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(7.5, 0.5 * len(spectra) + 1.4), layout="constrained")
+    from hexiso.core.plotstyle import fixed_layout, text_width
+
+    fig = Figure(figsize=(7.5, 0.5 * len(spectra) + 1.4))
     ax = fig.add_subplot()
+    # A fixed layout: the left margin holds the longest design name.
+    left = 0.25 + text_width(spectra)
+    fixed_layout(fig, left=left, right=0.15, bottom=0.5, top=0.35)
     ax.axvspan(1.0, 3.0, color="0.93", zorder=0, label="band 1-3 Hz")
     names = list(spectra)
     for i, name in enumerate(names):
@@ -73,7 +78,8 @@ def plot_transmissibility_pair(
     matplotlib.figure.Figure
     """
     from matplotlib.figure import Figure
-    from matplotlib.ticker import LogLocator, NullLocator
+
+    from hexiso.core.plotstyle import log_axis
 
     fig = Figure(figsize=(10.0, 6.0))
     axes = fig.subplots(2, 3, sharex=True)
@@ -87,10 +93,8 @@ def plot_transmissibility_pair(
         for lab, T in responses.items():
             ax.loglog(f, np.abs(T.diagonal()[:, j]), label=names[lab], **styles.get(lab, {}))
         ax.axhline(1.0, color="0.6", lw=0.7)
-        ax.yaxis.set_major_locator(LogLocator(numticks=6))
-        ax.yaxis.set_minor_locator(NullLocator())
-        ax.xaxis.set_major_locator(LogLocator(numticks=6))
-        ax.xaxis.set_minor_locator(NullLocator())
+        log_axis(ax.yaxis, numticks=6, minor=False)
+        log_axis(ax.xaxis, numticks=6, minor=False)
         unit = "m/m" if j < 3 else "rad/rad"
         ax.set_title(f"{dof} ({unit})", fontsize=10)
         ax.grid(True, which="both", alpha=0.25)

@@ -121,6 +121,8 @@ def plot_transmissibility(
     """
     from matplotlib.legend_handler import HandlerTuple
 
+    from hexiso.core.plotstyle import engineering_grid, log_axis
+
     fig, ax = axes_or_new(ax, (7.5, 5.0))
     f = response.frequencies_hz
     diag = np.abs(response.diagonal())
@@ -151,7 +153,9 @@ def plot_transmissibility(
     what = "force transmissibility" if response.kind == "payload-force" else "transmissibility"
     ax.set_ylabel(f"|{what}|")
     ax.set_title(title or f"{what} (diagonal; dots: peaks, grey: natural frequencies)")
-    ax.grid(True, which="both", alpha=0.3)
+    log_axis(ax.xaxis)
+    log_axis(ax.yaxis)
+    engineering_grid(ax)
     ax.legend(handles, labels, fontsize=8, ncol=2, handler_map={tuple: HandlerTuple(ndivide=1)})
     return fig, ax
 
@@ -165,7 +169,7 @@ def plot_transmissibility_grid(
     -------
     (Figure, (p, m) ndarray of Axes)
     """
-    from matplotlib.ticker import LogLocator, NullLocator
+    from hexiso.core.plotstyle import log_axis
 
     p, m = response.values.shape[1:]
     fig = new_figure(figsize=(2.0 * m, 1.6 * p))
@@ -188,14 +192,13 @@ def plot_transmissibility_grid(
                     max(float(np.min(y[y > floor])), float(np.max(y)) * 1e-8) / 2,
                     float(np.max(y)) * 2,
                 )
-                ax.yaxis.set_major_locator(LogLocator(numticks=4))
-                ax.yaxis.set_minor_locator(NullLocator())
+                log_axis(ax.yaxis, numticks=4, minor=False)
             else:
                 ax.text(0.5, 0.5, "0", transform=ax.transAxes, ha="center", va="center")
                 ax.set_yticks([])
             for x in fn:
                 ax.axvline(x, color="0.85", lw=0.6, zorder=0)
-            ax.xaxis.set_minor_locator(NullLocator())
+            log_axis(ax.xaxis, numticks=4, minor=False)
             ax.tick_params(labelsize=6)
             if i == 0:
                 ax.set_title(f"in {response.input_labels[j]}", fontsize=8)
@@ -214,6 +217,8 @@ def plot_cumulative_rms(
     -------
     (Figure, Axes)
     """
+    from hexiso.core.plotstyle import engineering_grid, log_axis
+
     fig, ax = axes_or_new(ax, (7.5, 4.5))
     f = random.frequencies_hz
     for j, name in enumerate(random.output_labels):
@@ -222,6 +227,7 @@ def plot_cumulative_rms(
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("cumulative RMS acceleration (m/s^2, rad/s^2)")
     ax.set_title(title or "cumulative RMS of the payload acceleration")
-    ax.grid(True, which="both", alpha=0.3)
+    log_axis(ax.xaxis)
+    engineering_grid(ax)
     ax.legend(fontsize=8)
     return fig, ax

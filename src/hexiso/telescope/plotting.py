@@ -198,11 +198,15 @@ def plot_mesh_views(model: Any, *, title: str = "") -> Any:
     from matplotlib.figure import Figure
     from matplotlib.patches import Patch
 
+    from hexiso.core.plotstyle import fixed_layout
+
     p = np.asarray(model.mesh.nodes, float)
     faces, part = boundary_faces(model.mesh.tets, model.mesh.tet_part)
     cmap = colormaps["tab10"]
     rgba = cmap(part % 10)
-    fig = Figure(figsize=(11.0, 6.0), layout="constrained")
+    fig = Figure(figsize=(11.0, 6.0))
+    # A fixed layout (no layout engine); the legend in the bottom margin.
+    fixed_layout(fig, left=0.1, right=0.1, bottom=0.65, top=0.55, wspace=0.3, shape=(1, 2))
     keep = p[faces][:, :, 1].mean(axis=1) >= 0.0
     views = (
         ("whole model", np.ones(faces.shape[0], bool), (22.0, -58.0)),
@@ -219,7 +223,7 @@ def plot_mesh_views(model: Any, *, title: str = "") -> Any:
         ax.set_title(f"{name} ({int(np.sum(sel))} boundary triangles)", fontsize=9)
     used = sorted(set(part.tolist()))
     handles = [Patch(color=cmap(i % 10), label=model.mesh.part_names[i]) for i in used]
-    fig.legend(handles=handles, loc="outside lower center", ncols=5, fontsize=8)
+    fig.legend(handles=handles, loc="lower center", ncols=5, fontsize=8)
     fig.suptitle(title or "Telescope finite-element mesh, frame {P} (z = 0: the interface)")
     return fig
 
@@ -260,7 +264,8 @@ def plot_mode_shapes(
     from matplotlib.cm import ScalarMappable
     from matplotlib.colors import Normalize
     from matplotlib.figure import Figure
-    from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+    from hexiso.core.plotstyle import fixed_layout
 
     idx = [int(j) for j in indices if 0 <= int(j) < modes.frequencies_hz.size]
     p = np.asarray(model.mesh.nodes, float)
@@ -268,13 +273,18 @@ def plot_mode_shapes(
     cmap = colormaps["viridis"]
     ncol = min(len(idx), 2) or 1
     nrow = max(1, -(-len(idx) // ncol))
-    # 3-D axes' labels reach past their box: a margin at the bottom of the figure.
-    layout = ConstrainedLayoutEngine(rect=(0.0, 0.03, 1.0, 0.97))
-    fig = Figure(figsize=(5.2 * ncol + 0.8, 4.6 * nrow), layout=layout)
+    w, h = 5.2 * ncol + 0.8, 4.6 * nrow
+    fig = Figure(figsize=(w, h))
+    grid = fig.add_gridspec(nrow, ncol)
+    # A fixed layout (no layout engine): 3-D axes' labels reach past their box, so the
+    # margins are wide; the colour bar in the right margin.
+    fixed_layout(
+        fig, left=0.1, right=1.3, bottom=0.3, top=0.75, wspace=0.35, hspace=0.55, shape=(nrow, ncol)
+    )
     parts = modes.dominant_parts
     axes = []
     for k, j in enumerate(idx):
-        ax = fig.add_subplot(nrow, ncol, k + 1, projection="3d")
+        ax = fig.add_subplot(grid[k // ncol, k % ncol], projection="3d")
         q, mag = deformed_shape(model, modes.shapes[:, j])
         ghost = np.tile([0.7, 0.7, 0.7, 0.07], (faces.shape[0], 1))
         _surface(ax, p, faces, ghost, edgecolors="none")
@@ -285,7 +295,8 @@ def plot_mode_shapes(
         ax.set_title(f"mode {j + 1}: {f:.1f} Hz, {parts[j]}", fontsize=10)
         axes.append(ax)
     sm = ScalarMappable(Normalize(0.0, 1.0), cmap)
-    fig.colorbar(sm, ax=axes, shrink=0.6, label="|u| / max |u| (displacement magnitude)")
+    cax = fig.add_axes((1.0 - 1.15 / w, 0.2, 0.22 / w, 0.6))
+    fig.colorbar(sm, cax=cax, label="|u| / max |u| (displacement magnitude)")
     fig.suptitle(
         title
         or f"Mode shapes, interface {modes.boundary}; grey: undeformed; largest displacement "
