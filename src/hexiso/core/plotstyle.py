@@ -11,7 +11,8 @@ One place for what every figure builder does to its axes:
   and the minor grid where there are minor ticks;
 * :func:`fixed_layout` places the subplots from margins in inches, so that a figure
   of a fixed structure needs no layout engine (which lays out every tick label again
-  at each save); :func:`text_width` measures a label for a margin that holds it.
+  at each save); :func:`text_width` measures a label for a margin that holds it;
+  :func:`fixed_title` puts an axes' title at a fixed height above it.
 
 Matplotlib is imported here at module level: the plotting modules import this module
 inside their functions, as they import matplotlib. Nothing here changes rcParams.
@@ -31,6 +32,7 @@ __all__ = [
     "decade_label",
     "engineering_grid",
     "fixed_layout",
+    "fixed_title",
     "log_axis",
     "text_width",
 ]
@@ -184,6 +186,30 @@ def fixed_layout(
     if hspace is not None:
         kw["hspace"] = n_rows * hspace / max(inner_h - (n_rows - 1) * hspace, 1e-9)
     fig.subplots_adjust(**kw)
+
+
+def fixed_title(ax: Any, label: str, *, pad: float | None = None, **kwargs: Any) -> Any:
+    """The axes' title at a fixed place: ``pad`` points above the top of the axes.
+
+    With no place given, matplotlib measures the tick labels of the axes (and of its
+    twins and children) at every draw to lift the title over any on the top edge; an
+    axes whose top edge holds tick labels gives a ``pad`` that clears them.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        2-D or 3-D (a 3-D axes puts it a little lower, as its own titles).
+    label : str
+    pad : float, optional
+        Points between the top of the axes and the title (:rc:`axes.titlepad`).
+    **kwargs
+        Passed to ``ax.set_title`` (``fontsize``, ...).
+
+    Returns
+    -------
+    matplotlib.text.Text
+    """
+    return ax.set_title(label, pad=pad, y=1.0, **kwargs)
 
 
 def _grid_shape(fig: Any) -> tuple[int, int]:

@@ -237,6 +237,8 @@ def plot_design_map(
     marks h = h* where the plane crosses it.
     """
     own = ax is None
+    from hexiso.core.plotstyle import fixed_title
+
     if ax is None:
         from matplotlib.figure import Figure
 
@@ -259,22 +261,13 @@ def plot_design_map(
     _frame(ax, X, Y)
     ax.set_xlabel(axis_label(dmap.x_name))
     ax.set_ylabel(axis_label(dmap.y_name))
-    ax.set_title(
+    fixed_title(
+        ax,
         title
         or f"{_KAPPA} over {VARIABLE_AXES[dmap.x_name].symbol} and "
-        f"{VARIABLE_AXES[dmap.y_name].symbol}; others at the plane's centre"
+        f"{VARIABLE_AXES[dmap.y_name].symbol}; others at the plane's centre",
     )
-    if own:
-        _own_layout(fig, ax, handles)
-    elif handles:
-        ax.legend(
-            handles=handles,
-            loc="upper center",
-            bbox_to_anchor=(0.5, -0.11),
-            fontsize=8,
-            ncols=1,
-            frameon=False,
-        )
+    _legend_below(fig, ax, handles, own)
     return fig, ax
 
 
@@ -282,26 +275,25 @@ def plot_design_map(
 _LEGEND_ROW = 0.175
 
 
-def _own_layout(fig: Any, ax: Any, handles: list[Any]) -> None:
-    """A fixed layout for a map in its own figure: the legend at the bottom of the
-    figure under the axes, the axes (and colour bar) above it."""
+def _legend_below(fig: Any, ax: Any, handles: list[Any], own: bool) -> None:
+    """The legend under the axes; in a figure of the map's own (``own``), a fixed layout
+    with the legend at the bottom of the figure, the axes and colour bar above it."""
     from matplotlib.transforms import blended_transform_factory
 
     from hexiso.core.plotstyle import fixed_layout
 
-    colorbar = len(fig.axes) > 1
-    legend = _LEGEND_ROW * len(handles) + 0.15 if handles else 0.0
-    fixed_layout(fig, left=0.75, right=0.25 if colorbar else 0.3, bottom=0.55 + legend, top=0.4)
+    kw: dict[str, Any] = {"loc": "upper center", "bbox_to_anchor": (0.5, -0.11)}
+    if own:
+        colorbar = len(fig.axes) > 1
+        legend = _LEGEND_ROW * len(handles) + 0.15 if handles else 0.0
+        fixed_layout(fig, left=0.75, right=0.25 if colorbar else 0.3, bottom=0.55 + legend, top=0.4)
+        kw = {
+            "loc": "lower center",
+            "bbox_to_anchor": (0.5, 0.0),
+            "bbox_transform": blended_transform_factory(ax.transAxes, fig.transFigure),
+        }
     if handles:
-        ax.legend(
-            handles=handles,
-            loc="lower center",
-            bbox_to_anchor=(0.5, 0.0),
-            bbox_transform=blended_transform_factory(ax.transAxes, fig.transFigure),
-            fontsize=8,
-            ncols=1,
-            frameon=False,
-        )
+        ax.legend(handles=handles, fontsize=8, ncols=1, frameon=False, **kw)
 
 
 def _frame(ax: Any, X: Any, Y: Any) -> None:

@@ -161,6 +161,8 @@ def _draw_3d(ax: Any, pic: HexapodPicture, labels: dict[str, str]) -> None:
     from matplotlib.ticker import MaxNLocator
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
+    from hexiso.core.plotstyle import fixed_title
+
     b, p = pic.base_joints * _MM, pic.payload_joints * _MM
     for radius, z, color, name in (
         (pic.base_radius, 0.0, "C0", "base platform"),
@@ -203,11 +205,13 @@ def _draw_3d(ax: Any, pic: HexapodPicture, labels: dict[str, str]) -> None:
     ax.set_ylabel("y (mm)")
     ax.set_zlabel("z (mm)")
     ax.view_init(elev=18, azim=-60)
-    ax.set_title("3-D view, frame {B} (O_B at the base joint plane)", fontsize=9)
+    fixed_title(ax, "3-D view, frame {B} (O_B at the base joint plane)", fontsize=9)
 
 
 def _draw_top(ax: Any, pic: HexapodPicture) -> None:
     """The top view (x-y): platform circles, projected struts, joints, strut numbers."""
+    from hexiso.core.plotstyle import fixed_title
+
     b, p = pic.base_joints * _MM, pic.payload_joints * _MM
     for radius, color, ls in ((pic.base_radius, "C0", "-"), (pic.payload_radius, "C1", "--")):
         c = _circle(radius, 0.0) * _MM
@@ -229,4 +233,4 @@ def _draw_top(ax: Any, pic: HexapodPicture) -> None:
     ax.axvline(0.0, color="0.85", lw=0.6, zorder=0)
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
-    ax.set_title("top view (struts numbered; base solid, payload dashed)", fontsize=9)
+    fixed_title(ax, "top view (struts numbered; base solid, payload dashed)", fontsize=9)

@@ -37,7 +37,7 @@ def plot_budget_psd(budget: JitterBudget, configurations: Sequence[str] | None =
     -------
     Figure
     """
-    from hexiso.core.plotstyle import engineering_grid, fixed_layout, log_axis
+    from hexiso.core.plotstyle import engineering_grid, fixed_layout, fixed_title, log_axis
 
     confs = tuple(configurations or budget.configurations)
     f = budget.frequencies_hz
@@ -66,7 +66,7 @@ def plot_budget_psd(budget: JitterBudget, configurations: Sequence[str] | None =
         engineering_grid(ax)
     ax_psd.legend(fontsize=8, loc="best")
     ax_cum.legend(fontsize=8, loc="best")
-    ax_cum.set_title("read from right to left: each step is a band that costs", fontsize=8)
+    fixed_title(ax_cum, "read from right to left: each step is a band that costs", fontsize=8)
     return fig
 
 
@@ -88,9 +88,7 @@ def plot_waterfall(budget: JitterBudget, source: str, configuration: str = "opti
     sw = budget.sources[configuration][source].sweep
     if sw is None:
         raise ValueError(f"{source!r} has no tonal sweep")
-    from matplotlib.colors import LogNorm
-
-    from hexiso.core.plotstyle import fixed_layout, log_axis
+    from hexiso.core.plotstyle import fixed_layout, fixed_title, log_axis
 
     fig = new_figure(figsize=(7.5, 5.2))
     ax = fig.add_subplot()
@@ -101,33 +99,7 @@ def plot_waterfall(budget: JitterBudget, source: str, configuration: str = "opti
     if not pos.any():
         ax.text(0.5, 0.5, "no line inside the band", ha="center", transform=ax.transAxes)
         return fig
-    vmax = float(v[pos].max())
-    norm = LogNorm(vmin=max(float(v[pos].min()), vmax * 1e-6), vmax=vmax)
-    # The harmonic lines, each line's frequency against speed: one polyline, a NaN
-    # between two lines (one artist instead of one per line).
-    gap = np.full((1, sw.frequencies_hz.shape[1]), np.nan)
-    ax.plot(
-        np.vstack([sw.frequencies_hz, gap]).T.ravel(),
-        np.vstack([speeds, gap]).T.ravel(),
-        color="0.85",
-        lw=0.5,
-        zorder=0,
-        rasterized=True,
-    )
-    order = np.argsort(v[pos])
-    sc = ax.scatter(
-        sw.frequencies_hz[pos][order],
-        speeds[pos][order],
-        c=v[pos][order],
-        norm=norm,
-        cmap="viridis",
-        # Dots of 4.5 pt filled, no outline: as a 3 pt dot outlined 1.5 pt in its own
-        # colour (the default), drawn once instead of twice.
-        s=4.5**2,
-        linewidths=0.0,
-        zorder=2,
-        rasterized=True,  # thousands of points: a bitmap layer keeps the SVG small
-    )
+    sc = _sweep_points(ax, sw.frequencies_hz, speeds, v)
     f = budget.frequencies_hz
     for m in budget.modes_hz[configuration]:
         if f[0] <= m <= f[-1]:
@@ -146,13 +118,49 @@ def plot_waterfall(budget: JitterBudget, source: str, configuration: str = "opti
     log_axis(ax.xaxis)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("wheel speed (rpm)")
-    ax.set_title(
+    fixed_title(
+        ax,
         f"{source}, {_style(configuration)['label']}: RMS LOS per line (dotted: coupled modes)",
         fontsize=9,
     )
     cbar = fig.colorbar(sc, ax=ax, label="line RMS LOS (arcsec)", fraction=0.1, pad=0.03)
     log_axis(cbar.ax.yaxis)
     return fig
+
+
+def _sweep_points(ax: Any, freqs: Any, speeds: Any, v: Any) -> Any:
+    """The harmonic lines (grey) and each line's RMS LOS ``v`` > 0 as coloured dots at
+    (frequency, speed), the largest on top; the dots' collection (for the colour bar)."""
+    from matplotlib.colors import LogNorm
+
+    pos = v > 0
+    vmax = float(v[pos].max())
+    norm = LogNorm(vmin=max(float(v[pos].min()), vmax * 1e-6), vmax=vmax)
+    # The harmonic lines, each line's frequency against speed: one polyline, a NaN
+    # between two lines (one artist instead of one per line).
+    gap = np.full((1, freqs.shape[1]), np.nan)
+    ax.plot(
+        np.vstack([freqs, gap]).T.ravel(),
+        np.vstack([speeds, gap]).T.ravel(),
+        color="0.85",
+        lw=0.5,
+        zorder=0,
+        rasterized=True,
+    )
+    order = np.argsort(v[pos])
+    return ax.scatter(
+        freqs[pos][order],
+        speeds[pos][order],
+        c=v[pos][order],
+        norm=norm,
+        cmap="viridis",
+        # Dots of 4.5 pt filled, no outline: as a 3 pt dot outlined 1.5 pt in its own
+        # colour (the default), drawn once instead of twice.
+        s=4.5**2,
+        linewidths=0.0,
+        zorder=2,
+        rasterized=True,  # thousands of points: a bitmap layer keeps the SVG small
+    )
 
 
 def plot_rms_against_speed(
@@ -165,7 +173,7 @@ def plot_rms_against_speed(
     -------
     Figure
     """
-    from hexiso.core.plotstyle import engineering_grid, fixed_layout, log_axis
+    from hexiso.core.plotstyle import engineering_grid, fixed_layout, fixed_title, log_axis
 
     confs = tuple(configurations or budget.configurations)
     fig = new_figure(figsize=(7.5, 4.5))
@@ -192,5 +200,5 @@ def plot_rms_against_speed(
     log_axis(ax.yaxis)
     engineering_grid(ax)
     ax.legend(fontsize=8, loc="best")
-    ax.set_title(f"{source}: every wheel at the same speed (worst speed marked)", fontsize=9)
+    fixed_title(ax, f"{source}: every wheel at the same speed (worst speed marked)", fontsize=9)
     return fig

@@ -222,7 +222,7 @@ def _los_panel(
     annotate: Mapping[str, float],
 ) -> None:
     """One panel of :func:`plot_los_panels`: the curves of one load case above ``lo``."""
-    from hexiso.core.plotstyle import log_axis
+    from hexiso.core.plotstyle import fixed_title, log_axis
 
     f = los.frequencies_hz
     small = True
@@ -245,7 +245,8 @@ def _los_panel(
     title = _PANEL_TITLES.get(case, case)
     if amp is not None:
         title += f" ({amp.amplitude:g} {amp.unit})"
-    ax.set_title(title, fontsize=10)
+    # Above the tick labels of the marked frequencies on the top edge, if any.
+    fixed_title(ax, title, fontsize=10, pad=16.0 if annotate else None)
     ax.set_ylim(bottom=lo, top=None if not small else lo * 100)
     # A few decades per tick: laying out hundreds of minor log ticks would cost
     # seconds per figure and add nothing to a curve spanning ten decades.

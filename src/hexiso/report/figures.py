@@ -36,7 +36,7 @@ def plot_spectra(spectra: Mapping[str, Array]) -> Any:
     """
     from matplotlib.figure import Figure
 
-    from hexiso.core.plotstyle import fixed_layout, text_width
+    from hexiso.core.plotstyle import fixed_layout, fixed_title, text_width
 
     fig = Figure(figsize=(7.5, 0.5 * len(spectra) + 1.4))
     ax = fig.add_subplot()
@@ -56,7 +56,7 @@ def plot_spectra(spectra: Mapping[str, Array]) -> Any:
     ax.set_xlim(0.5, 3.6)
     ax.set_ylim(-0.7, len(names) - 0.3)
     ax.grid(True, axis="x", alpha=0.3)
-    ax.set_title("Natural frequencies of the designs (rigid payload)")
+    fixed_title(ax, "Natural frequencies of the designs (rigid payload)")
     return fig
 
 
@@ -79,7 +79,7 @@ def plot_transmissibility_pair(
     """
     from matplotlib.figure import Figure
 
-    from hexiso.core.plotstyle import log_axis
+    from hexiso.core.plotstyle import fixed_title, log_axis
 
     fig = Figure(figsize=(10.0, 6.0))
     axes = fig.subplots(2, 3, sharex=True)
@@ -96,7 +96,7 @@ def plot_transmissibility_pair(
         log_axis(ax.yaxis, numticks=6, minor=False)
         log_axis(ax.xaxis, numticks=6, minor=False)
         unit = "m/m" if j < 3 else "rad/rad"
-        ax.set_title(f"{dof} ({unit})", fontsize=10)
+        fixed_title(ax, f"{dof} ({unit})", fontsize=10)
         ax.grid(True, which="both", alpha=0.25)
         if j >= 3:
             ax.set_xlabel("frequency (Hz)")

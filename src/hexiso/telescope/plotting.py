@@ -198,7 +198,7 @@ def plot_mesh_views(model: Any, *, title: str = "") -> Any:
     from matplotlib.figure import Figure
     from matplotlib.patches import Patch
 
-    from hexiso.core.plotstyle import fixed_layout
+    from hexiso.core.plotstyle import fixed_layout, fixed_title
 
     p = np.asarray(model.mesh.nodes, float)
     faces, part = boundary_faces(model.mesh.tets, model.mesh.tet_part)
@@ -220,7 +220,7 @@ def plot_mesh_views(model: Any, *, title: str = "") -> Any:
         if k == 1:  # seen along y: the y axis is edge-on
             ax.set_yticks([])
             ax.set_ylabel("")
-        ax.set_title(f"{name} ({int(np.sum(sel))} boundary triangles)", fontsize=9)
+        fixed_title(ax, f"{name} ({int(np.sum(sel))} boundary triangles)", fontsize=9)
     used = sorted(set(part.tolist()))
     handles = [Patch(color=cmap(i % 10), label=model.mesh.part_names[i]) for i in used]
     fig.legend(handles=handles, loc="lower center", ncols=5, fontsize=8)
@@ -265,7 +265,7 @@ def plot_mode_shapes(
     from matplotlib.colors import Normalize
     from matplotlib.figure import Figure
 
-    from hexiso.core.plotstyle import fixed_layout
+    from hexiso.core.plotstyle import fixed_layout, fixed_title
 
     idx = [int(j) for j in indices if 0 <= int(j) < modes.frequencies_hz.size]
     p = np.asarray(model.mesh.nodes, float)
@@ -279,7 +279,7 @@ def plot_mode_shapes(
     # A fixed layout (no layout engine): 3-D axes' labels reach past their box, so the
     # margins are wide; the colour bar in the right margin.
     fixed_layout(
-        fig, left=0.1, right=1.3, bottom=0.3, top=0.75, wspace=0.35, hspace=0.55, shape=(nrow, ncol)
+        fig, left=0.1, right=1.3, bottom=0.3, top=0.55, wspace=0.35, hspace=0.55, shape=(nrow, ncol)
     )
     parts = modes.dominant_parts
     axes = []
@@ -292,7 +292,7 @@ def plot_mode_shapes(
         _set_box(ax, np.vstack([p, q]) * _MM)
         ax.view_init(elev=20.0, azim=-58.0)
         f = float(modes.frequencies_hz[j])
-        ax.set_title(f"mode {j + 1}: {f:.1f} Hz, {parts[j]}", fontsize=10)
+        fixed_title(ax, f"mode {j + 1}: {f:.1f} Hz, {parts[j]}", fontsize=10)
         axes.append(ax)
     sm = ScalarMappable(Normalize(0.0, 1.0), cmap)
     cax = fig.add_axes((1.0 - 1.15 / w, 0.2, 0.22 / w, 0.6))
