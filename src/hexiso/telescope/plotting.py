@@ -111,7 +111,11 @@ def _shade(points: Array, faces: NDArray[np.int64]) -> Array:
 
 
 def _set_box(ax: Any, points_mm: Array) -> None:
-    """Equal scales on the three axes around the points (mm), axis labels."""
+    """Equal scales on the three axes around the points (mm), axis labels; at most five
+    round ticks per axis (the tick labels of a 3-D axes are its dearest part to draw,
+    and seven a side overlap)."""
+    from matplotlib.ticker import MaxNLocator
+
     lo, hi = points_mm.min(axis=0), points_mm.max(axis=0)
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
@@ -121,6 +125,8 @@ def _set_box(ax: Any, points_mm: Array) -> None:
     ax.set_ylabel("y (mm)", fontsize=8)
     ax.set_zlabel("z (mm)", fontsize=8)
     ax.tick_params(labelsize=7)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(5, steps=[1, 2, 5, 10]))
 
 
 def _surface(ax: Any, points: Array, faces: NDArray[np.int64], rgba: Array, **kw: Any) -> Any:
