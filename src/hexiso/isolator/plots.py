@@ -116,9 +116,15 @@ def plot_hexapod(design: Design, *, title: str = "", subtitle: str = "") -> Any:
     """
     from matplotlib.figure import Figure
 
+    from hexiso.core.plotstyle import fixed_layout
+
     pic = hexapod_picture(design)
-    fig = Figure(figsize=(11.0, 5.6), layout="constrained")
+    fig = Figure(figsize=(11.0, 5.6))
     grid = fig.add_gridspec(1, 2, width_ratios=(1.3, 1.0))
+    # A fixed layout (no layout engine): the legend in the bottom margin, the title
+    # (two lines with a subtitle) in the top one.
+    top = 0.7 if subtitle else 0.5
+    fixed_layout(fig, left=0.2, right=0.2, bottom=1.2, top=top, wspace=0.6, shape=(1, 2))
     ax3 = fig.add_subplot(grid[0], projection="3d")
     ax2 = fig.add_subplot(grid[1])
     h = float(design.payload.center_of_mass[2])
@@ -130,7 +136,7 @@ def plot_hexapod(design: Design, *, title: str = "", subtitle: str = "") -> Any:
     _draw_3d(ax3, pic, labels)
     _draw_top(ax2, pic)
     handles, names = ax3.get_legend_handles_labels()
-    fig.legend(handles, names, loc="outside lower center", ncols=3, fontsize=8)
+    fig.legend(handles, names, loc="lower center", ncols=3, fontsize=8)
     heading = title or "Hexapod"
     fig.suptitle(heading + (f"\n{subtitle}" if subtitle else ""), fontsize=10)
     return fig
@@ -154,6 +160,8 @@ def _draw_3d(ax: Any, pic: HexapodPicture, labels: dict[str, str]) -> None:
     """The 3-D view: struts, joints, platform discs, the z axis, CoM and compliance centre."""
     from matplotlib.ticker import MaxNLocator
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    from hexiso.core.plotstyle import fixed_title
 
     b, p = pic.base_joints * _MM, pic.payload_joints * _MM
     for radius, z, color, name in (
@@ -197,11 +205,13 @@ def _draw_3d(ax: Any, pic: HexapodPicture, labels: dict[str, str]) -> None:
     ax.set_ylabel("y (mm)")
     ax.set_zlabel("z (mm)")
     ax.view_init(elev=18, azim=-60)
-    ax.set_title("3-D view, frame {B} (O_B at the base joint plane)", fontsize=9)
+    fixed_title(ax, "3-D view, frame {B} (O_B at the base joint plane)", fontsize=9)
 
 
 def _draw_top(ax: Any, pic: HexapodPicture) -> None:
     """The top view (x-y): platform circles, projected struts, joints, strut numbers."""
+    from hexiso.core.plotstyle import fixed_title
+
     b, p = pic.base_joints * _MM, pic.payload_joints * _MM
     for radius, color, ls in ((pic.base_radius, "C0", "-"), (pic.payload_radius, "C1", "--")):
         c = _circle(radius, 0.0) * _MM
@@ -223,4 +233,4 @@ def _draw_top(ax: Any, pic: HexapodPicture) -> None:
     ax.axvline(0.0, color="0.85", lw=0.6, zorder=0)
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
-    ax.set_title("top view (struts numbered; base solid, payload dashed)", fontsize=9)
+    fixed_title(ax, "top view (struts numbered; base solid, payload dashed)", fontsize=9)
