@@ -16,7 +16,6 @@ __all__ = [
     "los_figures",
     "plot_spectra",
     "plot_transmissibility_pair",
-    "telescope_figures",
 ]
 
 Array = NDArray[np.float64]
@@ -149,29 +148,6 @@ def hexapod_figure(design: Any, title: str) -> Any:
     if np.all(k == k[0]):
         values["stiffness"] = float(k[0])
     return plot_hexapod(design, title=title, subtitle=parameter_line(values))
-
-
-def telescope_figures(model: Any, modes: Any, n_modes: int = 4) -> tuple[Any, Any]:
-    """The telescope mesh (two views) and its first mode shapes.
-
-    Parameters
-    ----------
-    model : TelescopeModel
-    modes : Modes
-        The clamped-interface modes.
-    n_modes : int
-        Mode shapes drawn (the first ones).
-    """
-    from hexiso.telescope.plotting import plot_mesh_views, plot_mode_shapes
-
-    mesh = plot_mesh_views(model)
-    shapes = plot_mode_shapes(
-        model,
-        modes,
-        indices=range(n_modes),
-        title="First telescope modes, interface clamped (no isolator); grey: undeformed",
-    )
-    return mesh, shapes
 
 
 def los_figures(
