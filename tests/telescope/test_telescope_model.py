@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 
+from hexiso.core.eigen import eigenmodes
 from hexiso.errors import GeometryError, HexisoError, InputError
 from hexiso.telescope import CassegrainPrescription, default_design
 from hexiso.telescope.geometry import mesh_telescope
@@ -176,3 +177,53 @@ def test_command_bad_input(tmp_path):
     with pytest.raises(HexisoError):
         cmd.run(_args(file=str(f), vtu=str(vtu)))
     assert not vtu.exists()
+
+
+def _cluster_ends(f, rel=1e-6):
+    """End indices of the groups of (nearly) equal frequencies of an ascending f."""
+    ends = [j for j in range(1, f.size) if f[j] - f[j - 1] > rel * f[j]]
+    return [*ends, f.size]
+
+
+def test_deflated_free_modes_equal_the_shift_invert_solve(coarse_model):
+    """The free-free modes through the clamped factorisation (``"deflated"``) are those of
+    shift-invert on the rigid-interface model: elastic frequencies to 1e-9, each shape (or
+    the plane of a degenerate pair) the same M-subspace, the rigid-body subspace the same.
+
+    The reference for the frequencies is shift-invert at sigma = -(2 pi 200 Hz)^2; the
+    default shift-invert (sigma = -(2 pi 10 Hz)^2) errs by up to 1.4e-9 at this mesh (it
+    splits the pairs that the three-fold symmetry makes degenerate by about that much;
+    the deflated solve and the one at -(2 pi 200 Hz)^2 agree to 3e-11 and keep them equal).
+    """
+    Kr, Mr, _ = coarse_model.rigid_interface_matrices()
+    f_ref, _, _ = eigenmodes(Kr, Mr, n_modes=18, sigma=-((2 * math.pi * 200.0) ** 2))
+    general = coarse_model.free_modes(18, method="shift-invert")
+    fm = coarse_model.free_modes(18, clamped_factor=coarse_model.clamped_factor())
+    f0, f1 = general.frequencies_hz, fm.frequencies_hz
+    assert f1.shape == (18,) and fm.shapes.shape == general.shapes.shape
+    assert np.all(f1[:6] < 0.05) and np.all(f0[:6] < 0.05)
+    np.testing.assert_allclose(f1[6:], f_ref[6:], rtol=1e-9, atol=0.0)
+    np.testing.assert_allclose(f1[6:], f0[6:], rtol=3e-9, atol=0.0)
+    M = coarse_model.M
+    A, B = general.shapes, fm.shapes
+    assert np.allclose(B.T @ (M @ B), np.eye(18), atol=1e-10)
+    start = 0
+    for end in [6] + [6 + e for e in _cluster_ends(f0[6:])]:
+        a, b = A[:, start:end], B[:, start:end]
+        off = b - a @ (a.T @ (M @ b))  # the part of b outside span(a)
+        # 1e-7: the shift-invert solve's own shape error (about 2e-8, measured)
+        assert np.sqrt(np.einsum("ij,ij->j", off, M @ off)).max() < 1e-7, (start, end)
+        start = end
+    assert fm.dominant_parts[6:] == general.dominant_parts[6:]
+
+
+def test_deflated_free_modes_counts(coarse_model):
+    """Fewer than seven modes are rigid-body ones only; ``f_max`` keeps the six."""
+    rigid = coarse_model.free_modes(4)
+    assert rigid.frequencies_hz.shape == (4,) and np.all(rigid.frequencies_hz < 0.05)
+    upto = coarse_model.free_modes(f_max=700.0)
+    general = coarse_model.free_modes(f_max=700.0, method="shift-invert")
+    assert upto.frequencies_hz.size == general.frequencies_hz.size > 6
+    np.testing.assert_allclose(upto.frequencies_hz[6:], general.frequencies_hz[6:], rtol=3e-9)
+    with pytest.raises(InputError):
+        coarse_model.free_modes(8, method="lanczos")

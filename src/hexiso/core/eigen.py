@@ -43,6 +43,7 @@ __all__ = [
     "auto_backend",
     "cholmod_available",
     "count_below",
+    "deflated_modes",
     "eigenmodes",
     "factorize",
 ]
@@ -176,6 +177,81 @@ def eigenmodes(
     return f, v / np.sqrt(mm), factor
 
 
+def deflated_modes(
+    M: sp.spmatrix,
+    factor: Factor,
+    R: NDArray[np.float64],
+    *,
+    n_modes: int | None = None,
+    f_max: float | None = None,
+    max_modes: int = 400,
+    progress: Callable[[str], None] | None = None,
+    timings: dict[str, float] | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Lowest elastic modes of an unconstrained structure through the flexibility of a
+    statically determinate support (inertia relief), no factorisation of its own.
+
+    The n DOFs are ordered [u_f, u_c]: ``factor`` factorises K_ff, the stiffness with the
+    last c = n - factor.n DOFs fixed, a support that removes the rigid-body motion and no
+    more (K_ff positive definite, c = 6 for one point). The rigid-body modes are R =
+    [R_f; R_c] with R_f = -K_ff^-1 K_fc R_c (so K R = 0 by construction). With R
+    M-orthonormal, P = I - R R^T M and G = [[K_ff^-1, 0], [0, 0]]: K P G P^T = P^T, and the
+    elastic modes of K x = lambda M x (those M-orthogonal to R) are the eigenvectors of
+    S = P G P^T M with theta = 1/lambda; the rigid-body modes are S's null space. The
+    block method of :func:`eigenmodes` on S (shift 0, random blocks projected by P) gives
+    the same eigenpairs as shift-invert on K - sigma M, without factorising K - sigma M.
+
+    Parameters
+    ----------
+    M : (n, n) sparse matrix
+        Mass, kg; positive definite.
+    factor : Factor
+        The factorisation of the supported stiffness K_ff, (n_f, n_f), N/m.
+    R : (n, r) ndarray
+        The rigid-body modes as above (any basis of them; M-orthonormalised here).
+    n_modes : int, optional
+        Number of elastic modes wanted.
+    f_max : float, optional
+        Or: every elastic mode up to this frequency, Hz (at most ``max_modes``).
+    max_modes : int
+        Cap on the number of modes.
+    progress, timings
+        As for :func:`eigenmodes`.
+
+    Returns
+    -------
+    freqs_hz : (k,) ndarray, Hz
+        The elastic modes, ascending.
+    shapes : (n, k) ndarray
+        Mass-normalised, M-orthogonal to R.
+    """
+    n, nf = M.shape[0], factor.n
+    if (n_modes is None) == (f_max is None):
+        raise InputError("n_modes/f_max", (n_modes, f_max), "exactly one of the two")
+    if not 0 < nf < n or R.shape[0] != n:
+        raise InputError("R", R.shape, f"({n}, r) rigid-body modes, K_ff of {nf} < {n} DOF")
+    Rn, MR = _m_orthonormalize(R, M)
+
+    def deflate(X: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.asarray(X - Rn @ (MR.T @ X))
+
+    def solve(b: NDArray[np.float64]) -> NDArray[np.float64]:
+        y = b - MR @ (Rn.T @ b)  # P^T b
+        z = np.zeros_like(y)
+        z[:nf] = factor.solve(np.ascontiguousarray(y[:nf]))
+        return deflate(z)  # P G P^T b
+
+    op = Factor(solve=solve, n=n, method=f"{factor.method}, deflated", fill=factor.fill)
+    tm: dict[str, float] = {} if timings is None else timings
+    cap = min(max_modes, n - Rn.shape[1] - 2)
+    say = progress or (lambda s: None)
+    f, v = _block_shift_invert(
+        M, M, op, 0.0, n_modes=n_modes, f_max=f_max, cap=cap, say=say, tm=tm, deflate=deflate
+    )
+    mm = np.einsum("ij,ij->j", v, M @ v)
+    return f, v / np.sqrt(mm)
+
+
 def _arpack(
     K: sp.spmatrix,
     M: sp.spmatrix,
@@ -253,6 +329,7 @@ def _block_shift_invert(
     tm: dict[str, float],
     res_tol: float = 1e-8,
     seed: int = 0,
+    deflate: Callable[[NDArray[np.float64]], NDArray[np.float64]] | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Lowest modes by a block Lanczos method on S = (K - sigma M)^-1 M.
 
@@ -267,14 +344,17 @@ def _block_shift_invert(
     space of a random block finds the eigenvalues from the shift outwards). A block of b
     vectors resolves multiplicities up to b; each block costs one solve with b right-hand
     sides, which a supernodal factor does several times faster per vector than single ones.
+    ``deflate``, if given, projects the random blocks (the start and any restart) onto the
+    complement of S's null space (:func:`deflated_modes`).
     """
     n = K.shape[0]
     rng = np.random.default_rng(seed)
+    project = deflate or (lambda X: X)
     want = n_modes
     lam_max = None if f_max is None else (2.0 * math.pi * f_max) ** 2
     b = int(min(max(12, (want or 36) // 3), 48, max(1, n // 4)))
     m_cap = min(n - 1, max(4 * cap, 200))
-    X, MX = _m_orthonormalize(rng.standard_normal((n, b)), M)
+    X, MX = _m_orthonormalize(project(rng.standard_normal((n, b))), M)
     # the basis V and M V as the leading m columns of Fortran-ordered buffers, so that
     # each projection is one GEMM over the whole basis; allocated once for the largest
     # basis: the pages of columns not yet written are never touched (no copies on growth)
@@ -308,7 +388,7 @@ def _block_shift_invert(
             )
         X, MX = _m_orthonormalize(Z, M, MX=MZ)
         if X.shape[1] == 0:  # an invariant subspace: go on with a random block
-            X, MX = _random_block(rng, V, MV, M, b)
+            X, MX = _random_block(rng, V, MV, M, b, project)
         _tick(tm, "orthogonalisation", t0)
     x = np.ascontiguousarray(V @ Y[:, :k_out])
     _tick(tm, "Rayleigh-Ritz", t0)
@@ -381,9 +461,11 @@ def _random_block(
     MV: NDArray[np.float64],
     M: sp.spmatrix,
     b: int,
+    project: Callable[[NDArray[np.float64]], NDArray[np.float64]],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """A random block of b vectors M-orthogonal to the basis V, and M times it."""
-    Z = rng.standard_normal((V.shape[0], b))
+    """A random block of b vectors M-orthogonal to the basis V (projected by ``project``),
+    and M times it."""
+    Z = project(rng.standard_normal((V.shape[0], b)))
     for _ in range(2):
         Z -= V @ (MV.T @ Z)
     return _m_orthonormalize(Z, M)

@@ -315,8 +315,12 @@ def telescope_modes(
     *,
     solver: str = "auto",
     progress: Progress | None = None,
+    clamped_factor: Any = None,
 ) -> Any:
     """The clamped-interface or free-free modes of a telescope, from the cache if there.
+
+    The free-free modes are those of :meth:`~hexiso.telescope.model.TelescopeModel.free_modes`
+    (the rigid interface, its ``"deflated"`` method: the key says so).
 
     Parameters
     ----------
@@ -327,17 +331,23 @@ def telescope_modes(
     cache : ModelCache
     solver : str
         See :func:`hexiso.core.eigen.factorize`.
+    clamped_factor : Factor, optional
+        The factorisation of the clamped stiffness (``solver``'s backend), for the
+        free-free modes: not factorised again (the same numbers, see
+        :func:`telescope_clamped_and_superelement`).
 
     Returns
     -------
     Modes
     """
-    key = {
+    key: dict[str, Any] = {
         "telescope": telescope.key,
         "boundary": boundary,
         "n_modes": int(n_modes),
         "backend": _backend(solver),
     }
+    if boundary != "clamped":
+        key["method"] = "deflated"
     found = cache.get("modes", key)
     if found is not None:
         return _modes_from(found)
@@ -345,7 +355,9 @@ def telescope_modes(
     if boundary == "clamped":
         modes = model.clamped_modes(n_modes, solver=solver, progress=progress)
     else:
-        modes = model.free_modes(n_modes, solver=solver, progress=progress)
+        modes = model.free_modes(
+            n_modes, solver=solver, progress=progress, clamped_factor=clamped_factor
+        )
     cache.put("modes", key, _modes_arrays(modes))
     return modes
 
@@ -362,7 +374,8 @@ def telescope_clamped_and_superelement(
     *,
     solver: str = "auto",
     progress: Progress | None = None,
-) -> tuple[Any, Any]:
+    return_factor: bool = False,
+) -> tuple[Any, ...]:
     """The first clamped-interface modes and the Craig-Bampton superelement from one
     eigen-solution (the fixed-interface modes below ``cutoff_hz``), from the cache if there.
 
@@ -382,10 +395,15 @@ def telescope_clamped_and_superelement(
         The reduction's cut-off, Hz.
     solver : str
         See :func:`hexiso.core.eigen.factorize`.
+    return_factor : bool
+        Also return the factorisation of the clamped stiffness the eigen-solution used (for
+        :func:`telescope_modes` ``"free"``), None when both came from the cache. A
+        factorisation is deterministic, so the free-free modes are the same numbers with it
+        or with one of their own.
 
     Returns
     -------
-    Modes, Superelement
+    Modes, Superelement (and Factor or None if asked)
     """
     from hexiso.structure.superelement import craig_bampton, fixed_interface_modes
 
@@ -395,7 +413,8 @@ def telescope_clamped_and_superelement(
     if found_m is not None and found_s is not None:
         if progress is not None:
             progress("clamped modes and Craig-Bampton superelement from the cache")
-        return _modes_from(found_m), _superelement_from(found_s)
+        out = (_modes_from(found_m), _superelement_from(found_s))
+        return (*out, None) if return_factor else out
     model = telescope.model
     fixed = fixed_interface_modes(model, cutoff_hz, solver=solver, progress=progress)
     f, v, _ = fixed
@@ -408,7 +427,7 @@ def telescope_clamped_and_superelement(
     se = craig_bampton(model, cutoff_hz, solver=solver, progress=progress, fixed=fixed)
     cache.put("modes", mkey, _modes_arrays(modes))
     cache.put("superelement", skey, _superelement_arrays(se))
-    return modes, se
+    return (modes, se, fixed[2]) if return_factor else (modes, se)
 
 
 def telescope_superelement(

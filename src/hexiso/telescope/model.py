@@ -21,7 +21,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from hexiso.core import frames
-from hexiso.core.eigen import Factor, eigenmodes, factorize
+from hexiso.core.eigen import Factor, deflated_modes, eigenmodes, factorize
 from hexiso.core.frames import rigid_mass_matrix
 from hexiso.errors import InputError
 from hexiso.reference import REFERENCE_PAYLOAD as _REFERENCE
@@ -331,6 +331,8 @@ class TelescopeModel:
         rigid_interface: bool = True,
         solver: str = "auto",
         progress: Progress | None = None,
+        method: str = "deflated",
+        clamped_factor: Factor | None = None,
     ) -> Modes:
         """Free-free modes (six rigid-body modes near 0 Hz first).
 
@@ -342,9 +344,24 @@ class TelescopeModel:
             Or all modes up to this frequency, Hz.
         rigid_interface : bool
             Tie the interface face rigidly (RBE2) as the payload platform does.
+        method : {"deflated", "shift-invert"}
+            With the rigid interface, ``"deflated"``: the elastic modes through the
+            flexibility of the clamped interior (:func:`hexiso.core.eigen.deflated_modes`:
+            the clamped factorisation, the six constraint modes, no factorisation of the
+            rigid-interface model), the rigid-body modes from the constraint modes;
+            ``"shift-invert"``: shift-invert of K - sigma M of the rigid-interface model,
+            sigma = -(2 pi 10 Hz)^2, the general solve (always so for the free interface).
+        clamped_factor : Factor, optional
+            The factorisation of the clamped stiffness (:meth:`clamped_factor`) to reuse
+            (``"deflated"`` only).
         """
         if n_modes is None and f_max is None:
             n_modes = 18
+        if method not in ("deflated", "shift-invert"):
+            raise InputError("method", method, "'deflated' or 'shift-invert'")
+        if rigid_interface and method == "deflated":
+            factor = clamped_factor if clamped_factor is not None else self.clamped_factor(solver)
+            return self._free_modes_deflated(n_modes, f_max, factor, progress)
         if rigid_interface:
             K, M, P = self.rigid_interface_matrices()
         else:
@@ -363,6 +380,47 @@ class TelescopeModel:
             tol=1e-12,
         )
         shapes = np.asarray(P @ v)
+        return Modes(f, shapes, self.energy_fractions(shapes), self.mesh.part_names, None, "free")
+
+    def _free_modes_deflated(
+        self, n_modes: int | None, f_max: float | None, factor: Factor, progress: Progress | None
+    ) -> Modes:
+        """:meth:`free_modes` with the rigid interface by the ``"deflated"`` method.
+
+        The DOFs of the rigid-interface model are [u_i, q_b] (interior, then O_P); its mass
+        M_r = P^T M P is assembled by blocks, its rigid-body modes are [Psi_i; I_6], Psi_i
+        the constraint modes -K_ii^-1 K_is T (six solves with ``factor``, of K_ii). Those
+        six are returned M-orthonormal, rotated to the Ritz pairs of K in their span (the
+        eigenvalues round-off, about 1e-3 Hz), then the elastic modes.
+        """
+        i, s, T = self.interior_dofs, self.interface_dofs, self.interface_map
+        ni = i.size
+        K, M = self.K, self.M
+        MisT = sp.csr_matrix(M[i][:, s] @ T)
+        Mbb = sp.csr_matrix(T.T @ (M[s][:, s] @ T))
+        Mr = sp.csr_matrix(sp.bmat([[M[i][:, i], MisT], [MisT.T, Mbb]], format="csr"))
+        Mr = sp.csr_matrix(0.5 * (Mr + Mr.T))
+        Psi_i = -np.asarray(factor.solve(np.ascontiguousarray(K[i][:, s] @ T))).reshape(ni, 6)
+        R = np.vstack([Psi_i, np.eye(6)])
+
+        def full(v: NDArray[np.float64]) -> NDArray[np.float64]:
+            u = np.zeros((self.ndof, v.shape[1]))
+            u[i], u[s] = v[:ni], T @ v[ni:]
+            return u
+
+        G = R.T @ (Mr @ R)
+        L = np.linalg.cholesky(0.5 * (G + G.T))
+        U_rb = full(np.asarray(np.linalg.solve(L, R.T).T, dtype=float))  # M-orthonormal
+        K6 = U_rb.T @ (K @ U_rb)
+        w, Q = np.linalg.eigh(0.5 * (K6 + K6.T))
+        f = np.sqrt(np.clip(w, 0.0, None)) / (2 * math.pi)
+        shapes = U_rb @ Q
+        n_el = None if n_modes is None else n_modes - 6
+        if n_el is not None and n_el <= 0:
+            f, shapes = f[: max(n_modes or 0, 0)], shapes[:, : max(n_modes or 0, 0)]
+        else:
+            f_el, v_el = deflated_modes(Mr, factor, R, n_modes=n_el, f_max=f_max, progress=progress)
+            f, shapes = np.concatenate([f, f_el]), np.hstack([shapes, full(v_el)])
         return Modes(f, shapes, self.energy_fractions(shapes), self.mesh.part_names, None, "free")
 
     def energy_fractions(self, shapes: NDArray[np.float64]) -> NDArray[np.float64]:

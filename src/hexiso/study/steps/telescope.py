@@ -135,10 +135,14 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
     n = s.telescope_modes
     ctx.say(f"clamped-interface modes to 3 kHz ({model.ndof} DOF)")
     with ctx.timer("clamped modes and Craig-Bampton reduction"):
-        cm, se = telescope_clamped_and_superelement(built, n, cache, progress=ctx.say)
+        cm, se, factor = telescope_clamped_and_superelement(
+            built, n, cache, progress=ctx.say, return_factor=True
+        )
     ctx.say("free-free modes")
     with ctx.timer("free modes"):
-        fm = telescope_modes(built, "free", n + 6, cache, progress=ctx.say)
+        # through the clamped factorisation of the reduction (one of its own if cached)
+        fm = telescope_modes(built, "free", n + 6, cache, progress=ctx.say, clamped_factor=factor)
+        del factor
     return TelescopeResult(
         model, used_mm, mp, dict(model.part_masses()), cm, fm, ctx.inputs.payload, built, se
     )
