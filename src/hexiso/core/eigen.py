@@ -23,6 +23,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 from numpy.typing import NDArray
+from threadpoolctl import ThreadpoolController
 
 from hexiso.core.backends import (
     AUTO_ORDER,
@@ -187,6 +188,7 @@ def deflated_modes(
     max_modes: int = 400,
     progress: Callable[[str], None] | None = None,
     timings: dict[str, float] | None = None,
+    start: NDArray[np.float64] | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Lowest elastic modes of an unconstrained structure through the flexibility of a
     statically determinate support (inertia relief), no factorisation of its own.
@@ -198,8 +200,8 @@ def deflated_modes(
     M-orthonormal, P = I - R R^T M and G = [[K_ff^-1, 0], [0, 0]]: K P G P^T = P^T, and the
     elastic modes of K x = lambda M x (those M-orthogonal to R) are the eigenvectors of
     S = P G P^T M with theta = 1/lambda; the rigid-body modes are S's null space. The
-    block method of :func:`eigenmodes` on S (shift 0, random blocks projected by P) gives
-    the same eigenpairs as shift-invert on K - sigma M, without factorising K - sigma M.
+    block method of :func:`eigenmodes` on S (shift 0, blocks projected by P) gives the
+    eigenpairs of shift-invert on K - sigma M without factorising K - sigma M.
 
     Parameters
     ----------
@@ -209,14 +211,11 @@ def deflated_modes(
         The factorisation of the supported stiffness K_ff, (n_f, n_f), N/m.
     R : (n, r) ndarray
         The rigid-body modes as above (any basis of them; M-orthonormalised here).
-    n_modes : int, optional
-        Number of elastic modes wanted.
-    f_max : float, optional
-        Or: every elastic mode up to this frequency, Hz (at most ``max_modes``).
-    max_modes : int
-        Cap on the number of modes.
-    progress, timings
-        As for :func:`eigenmodes`.
+    n_modes, f_max, max_modes, progress, timings
+        As for :func:`eigenmodes` (the elastic modes).
+    start : (n, b) ndarray, optional
+        The first block instead of a random one of 12: approximations of the wanted
+        modes converge in fewer blocks to the same modes (b >= 12: multiplicities).
 
     Returns
     -------
@@ -243,11 +242,9 @@ def deflated_modes(
 
     op = Factor(solve=solve, n=n, method=f"{factor.method}, deflated", fill=factor.fill)
     tm: dict[str, float] = {} if timings is None else timings
-    cap = min(max_modes, n - Rn.shape[1] - 2)
-    say = progress or (lambda s: None)
-    f, v = _block_shift_invert(
-        M, M, op, 0.0, n_modes=n_modes, f_max=f_max, cap=cap, say=say, tm=tm, deflate=deflate
-    )
+    cap, say = min(max_modes, n - Rn.shape[1] - 2), progress or (lambda s: None)
+    kw = {"n_modes": n_modes, "f_max": f_max, "cap": cap, "deflate": deflate, "start": start}
+    f, v = _block_shift_invert(M, M, op, 0.0, say=say, tm=tm, **kw)  # type: ignore[arg-type]
     mm = np.einsum("ij,ij->j", v, M @ v)
     return f, v / np.sqrt(mm)
 
@@ -330,6 +327,7 @@ def _block_shift_invert(
     res_tol: float = 1e-8,
     seed: int = 0,
     deflate: Callable[[NDArray[np.float64]], NDArray[np.float64]] | None = None,
+    start: NDArray[np.float64] | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Lowest modes by a block Lanczos method on S = (K - sigma M)^-1 M.
 
@@ -342,26 +340,25 @@ def _block_shift_invert(
     eigenvalue then errs by about res_tol^2 relative). Done when the wanted modes have
     converged and, for ``f_max``, one converged Ritz value lies beyond it (the Krylov
     space of a random block finds the eigenvalues from the shift outwards). A block of b
-    vectors resolves multiplicities up to b; each block costs one solve with b right-hand
-    sides, which a supernodal factor does several times faster per vector than single ones.
-    ``deflate``, if given, projects the random blocks (the start and any restart) onto the
-    complement of S's null space (:func:`deflated_modes`).
+    vectors resolves multiplicities up to b; a solve of b right-hand sides costs a
+    supernodal factor several times less per vector than b single ones.
+    ``start`` (the first block if not random) and ``deflate``: :func:`deflated_modes`.
     """
     n = K.shape[0]
     rng = np.random.default_rng(seed)
     project = deflate or (lambda X: X)
-    want = n_modes
+    serial = ThreadpoolController()  # see _ritz
     lam_max = None if f_max is None else (2.0 * math.pi * f_max) ** 2
-    b = int(min(max(12, (want or 36) // 3), 48, max(1, n // 4)))
-    m_cap = min(n - 1, max(4 * cap, 200))
-    X, MX = _m_orthonormalize(project(rng.standard_normal((n, b))), M)
+    b = int(min(max(12, (n_modes or 36) // 3), 48, max(1, n // 4)))
+    X0 = rng.standard_normal((n, b)) if start is None else start
+    b, m_cap = X0.shape[1], min(n - 1, max(4 * cap, 200))
+    X, MX = _m_orthonormalize(project(X0), M)
     # the basis V and M V as the leading m columns of Fortran-ordered buffers, so that
     # each projection is one GEMM over the whole basis; allocated once for the largest
     # basis: the pages of columns not yet written are never touched (no copies on growth)
     Vbuf = np.empty((n, m_cap + b), order="F")
     MVbuf = np.empty((n, m_cap + b), order="F")
-    m = 0
-    H = np.zeros((0, 0))
+    m, H = 0, np.zeros((0, 0))
     while True:
         t0 = time.perf_counter()
         W = factor.solve(MX)
@@ -376,9 +373,9 @@ def _block_shift_invert(
         Z, MZ, G = _next_block(W, V, MV, Hc, M)
         t0 = _tick(tm, "orthogonalisation", t0)
         H = _extended(H, Hc, k0)
-        Y, lam, n_conv = _ritz(H, G, k0, sigma, res_tol)
-        done, k_out = _converged(lam, n_conv, want, lam_max, cap)
-        say(_lanczos_event(m, n_conv, min(n_conv, k_out), k_out if done else want))
+        Y, lam, n_conv = _ritz(H, G, k0, sigma, res_tol, serial)
+        done, k_out = _converged(lam, n_conv, n_modes, lam_max, cap)
+        say(_lanczos_event(m, n_conv, min(n_conv, k_out), k_out if done else n_modes))
         t0 = _tick(tm, "Rayleigh-Ritz", t0)
         if done:
             break
@@ -436,14 +433,23 @@ def _lanczos_event(m: int, n_conv: int, done: int, total: int | None) -> Progres
 
 
 def _ritz(
-    H: NDArray[np.float64], G: NDArray[np.float64], k0: int, sigma: float, res_tol: float
+    H: NDArray[np.float64],
+    G: NDArray[np.float64],
+    k0: int,
+    sigma: float,
+    res_tol: float,
+    serial: ThreadpoolController,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
     """Ritz vectors Y (lowest lambda first), eigenvalues lambda and the converged count.
 
     ``G`` is the M-Gram matrix of the next block Z and ``k0`` the first row of the last
-    block of the basis: the residual of the Ritz pair j is ``sqrt(y_l^T G y_l)``.
+    block of the basis: the residual of the Ritz pair j is ``sqrt(y_l^T G y_l)``. The
+    eigen-solution of H (m <= a few hundred) runs on one BLAS thread (``serial`` limits
+    them): OpenBLAS's threaded LAPACK is several times slower at that size on two cores,
+    tens of times on a loaded machine (the same eigenvalues to the bit, measured).
     """
-    theta, Y = np.linalg.eigh(H)
+    with serial.limit(limits=1, user_api="blas"):
+        theta, Y = np.linalg.eigh(H)
     theta, Y = theta[::-1], Y[:, ::-1]  # largest theta = lowest lambda first
     lam = np.full(theta.shape, np.inf)
     pos = theta > 0
