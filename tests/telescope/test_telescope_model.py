@@ -217,6 +217,20 @@ def test_deflated_free_modes_equal_the_shift_invert_solve(coarse_model):
     assert fm.dominant_parts[6:] == general.dominant_parts[6:]
 
 
+def test_free_modes_from_craig_bampton_start(coarse_model):
+    """Started from the Craig-Bampton approximations (the study's path), the same modes as
+    from a random block, to round-off."""
+    from hexiso.structure.superelement import fixed_interface_modes
+
+    fixed = fixed_interface_modes(coarse_model, 3000.0)
+    fm = coarse_model.free_modes(18, clamped_factor=fixed[2])
+    cb = coarse_model.free_modes(18, fixed=fixed)
+    np.testing.assert_allclose(cb.frequencies_hz[6:], fm.frequencies_hz[6:], rtol=1e-11)
+    M = coarse_model.M
+    C = fm.shapes[:, 6:].T @ (M @ cb.shapes[:, 6:])
+    assert np.linalg.svd(C, compute_uv=False).min() > 1 - 1e-10
+
+
 def test_deflated_free_modes_counts(coarse_model):
     """Fewer than seven modes are rigid-body ones only; ``f_max`` keeps the six."""
     rigid = coarse_model.free_modes(4)

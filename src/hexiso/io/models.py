@@ -315,7 +315,8 @@ def telescope_modes(
     *,
     solver: str = "auto",
     progress: Progress | None = None,
-    clamped_factor: Any = None,
+    start_cutoff_hz: float | None = None,
+    fixed: Any = None,
 ) -> Any:
     """The clamped-interface or free-free modes of a telescope, from the cache if there.
 
@@ -331,10 +332,16 @@ def telescope_modes(
     cache : ModelCache
     solver : str
         See :func:`hexiso.core.eigen.factorize`.
-    clamped_factor : Factor, optional
-        The factorisation of the clamped stiffness (``solver``'s backend), for the
-        free-free modes: not factorised again (the same numbers, see
-        :func:`telescope_clamped_and_superelement`).
+    start_cutoff_hz : float, optional
+        Free-free modes: start their solve from the Craig-Bampton approximations of the
+        fixed-interface modes below this frequency, Hz (the key says so; the same modes
+        to round-off as a random start, in fewer Lanczos blocks), through their
+        factorisation (none of its own).
+    fixed : tuple, optional
+        That fixed-interface set, (f, Phi_i, factor) of
+        :func:`hexiso.structure.superelement.fixed_interface_modes` at ``start_cutoff_hz``
+        and ``solver``, when solved already (solved here otherwise: the same numbers,
+        the solve is deterministic).
 
     Returns
     -------
@@ -348,16 +355,21 @@ def telescope_modes(
     }
     if boundary != "clamped":
         key["method"] = "deflated"
+        key["start_cutoff_hz"] = None if start_cutoff_hz is None else float(start_cutoff_hz)
     found = cache.get("modes", key)
     if found is not None:
         return _modes_from(found)
     model = telescope.model
     if boundary == "clamped":
         modes = model.clamped_modes(n_modes, solver=solver, progress=progress)
+    elif start_cutoff_hz is None:
+        modes = model.free_modes(n_modes, solver=solver, progress=progress)
     else:
-        modes = model.free_modes(
-            n_modes, solver=solver, progress=progress, clamped_factor=clamped_factor
-        )
+        if fixed is None:
+            from hexiso.structure.superelement import fixed_interface_modes
+
+            fixed = fixed_interface_modes(model, start_cutoff_hz, solver=solver, progress=progress)
+        modes = model.free_modes(n_modes, solver=solver, progress=progress, fixed=fixed)
     cache.put("modes", key, _modes_arrays(modes))
     return modes
 
@@ -374,7 +386,7 @@ def telescope_clamped_and_superelement(
     *,
     solver: str = "auto",
     progress: Progress | None = None,
-    return_factor: bool = False,
+    return_fixed: bool = False,
 ) -> tuple[Any, ...]:
     """The first clamped-interface modes and the Craig-Bampton superelement from one
     eigen-solution (the fixed-interface modes below ``cutoff_hz``), from the cache if there.
@@ -395,15 +407,14 @@ def telescope_clamped_and_superelement(
         The reduction's cut-off, Hz.
     solver : str
         See :func:`hexiso.core.eigen.factorize`.
-    return_factor : bool
-        Also return the factorisation of the clamped stiffness the eigen-solution used (for
-        :func:`telescope_modes` ``"free"``), None when both came from the cache. A
-        factorisation is deterministic, so the free-free modes are the same numbers with it
-        or with one of their own.
+    return_fixed : bool
+        Also return the fixed-interface solution, (f, Phi_i, factor) of
+        :func:`~hexiso.structure.superelement.fixed_interface_modes` (for the ``fixed`` of
+        :func:`telescope_modes`), None when both came from the cache.
 
     Returns
     -------
-    Modes, Superelement (and Factor or None if asked)
+    Modes, Superelement (and the tuple or None if asked)
     """
     from hexiso.structure.superelement import craig_bampton, fixed_interface_modes
 
@@ -414,7 +425,7 @@ def telescope_clamped_and_superelement(
         if progress is not None:
             progress("clamped modes and Craig-Bampton superelement from the cache")
         out = (_modes_from(found_m), _superelement_from(found_s))
-        return (*out, None) if return_factor else out
+        return (*out, None) if return_fixed else out
     model = telescope.model
     fixed = fixed_interface_modes(model, cutoff_hz, solver=solver, progress=progress)
     f, v, _ = fixed
@@ -427,7 +438,7 @@ def telescope_clamped_and_superelement(
     se = craig_bampton(model, cutoff_hz, solver=solver, progress=progress, fixed=fixed)
     cache.put("modes", mkey, _modes_arrays(modes))
     cache.put("superelement", skey, _superelement_arrays(se))
-    return (modes, se, fixed[2]) if return_factor else (modes, se)
+    return (modes, se, fixed) if return_fixed else (modes, se)
 
 
 def telescope_superelement(

@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 
 from hexiso.errors import InputError
 
-__all__ = ["Superelement", "craig_bampton", "fixed_interface_modes"]
+__all__ = ["Superelement", "craig_bampton", "fixed_interface_modes", "free_start"]
 
 Boundary = Literal["free", "clamped"]
 
@@ -291,3 +291,48 @@ def _node_sets(
         coords[name] = model.mesh.nodes[verts]
         weights[name] = model.node_weights[name]
     return recovery, coords, weights
+
+
+def free_start(
+    Mr: Any,
+    R: NDArray[np.float64],
+    f: NDArray[np.float64],
+    Phi_i: NDArray[np.float64],
+    n_el: int,
+) -> NDArray[np.float64] | None:
+    """Craig-Bampton approximations of the first elastic free-free modes of a telescope
+    with its interface rigid: the start block of the exact solve (the ``fixed`` argument of
+    :meth:`hexiso.telescope.TelescopeModel.free_modes`).
+
+    The Rayleigh-Ritz solution of the rigid-interface model in the Craig-Bampton basis
+    B = [[Psi_i, Phi_i], [I, 0]], whose stiffness is diag(0, omega^2) exactly.
+
+    Parameters
+    ----------
+    Mr : (ni + 6, ni + 6) sparse matrix, kg
+        Mass of the rigid-interface model, DOFs [u_i, q_b] (interior, then O_P).
+    R : (ni + 6, 6) ndarray
+        The constraint modes [Psi_i; I] (m per m, m per rad).
+    f : (k,) ndarray, Hz
+        Clamped-interface frequencies.
+    Phi_i : (ni, k) ndarray
+        Their mass-normalised shapes on the interior DOFs.
+    n_el : int
+        Elastic modes wanted.
+
+    Returns
+    -------
+    (ni + 6, b) ndarray or None
+        The approximations of the first b = min(max(12, n_el), k) elastic modes, or None
+        when k < 12 (too few for a block that resolves the multiplicities).
+    """
+    ni, k = Phi_i.shape
+    b = min(max(12, n_el), k)
+    if b < 12:
+        return None
+    B = np.zeros((ni + 6, 6 + k))
+    B[:, :6], B[:ni, 6:] = R, Phi_i
+    Mb = B.T @ (Mr @ B)
+    Kb = np.diag(np.concatenate([np.zeros(6), (2 * math.pi * f) ** 2]))
+    _, Y = sla.eigh(Kb, 0.5 * (Mb + Mb.T))
+    return np.asarray(B @ Y[:, 6 : 6 + b])

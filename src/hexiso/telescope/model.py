@@ -333,6 +333,7 @@ class TelescopeModel:
         progress: Progress | None = None,
         method: str = "deflated",
         clamped_factor: Factor | None = None,
+        fixed: tuple[NDArray[np.float64], NDArray[np.float64], Factor] | None = None,
     ) -> Modes:
         """Free-free modes (six rigid-body modes near 0 Hz first).
 
@@ -354,14 +355,21 @@ class TelescopeModel:
         clamped_factor : Factor, optional
             The factorisation of the clamped stiffness (:meth:`clamped_factor`) to reuse
             (``"deflated"`` only).
+        fixed : tuple, optional
+            Or the clamped-interface modes with it, (f, Phi_i, factor) of
+            :func:`hexiso.structure.superelement.fixed_interface_modes`: the Lanczos starts
+            from the Craig-Bampton approximations of the modes (the same modes to
+            round-off, in half the blocks of a random start; ``n_modes`` only).
         """
         if n_modes is None and f_max is None:
             n_modes = 18
         if method not in ("deflated", "shift-invert"):
             raise InputError("method", method, "'deflated' or 'shift-invert'")
         if rigid_interface and method == "deflated":
+            if fixed is not None:
+                return self._free_modes_deflated(n_modes, f_max, fixed[2], progress, fixed[:2])
             factor = clamped_factor if clamped_factor is not None else self.clamped_factor(solver)
-            return self._free_modes_deflated(n_modes, f_max, factor, progress)
+            return self._free_modes_deflated(n_modes, f_max, factor, progress, None)
         if rigid_interface:
             K, M, P = self.rigid_interface_matrices()
         else:
@@ -383,7 +391,12 @@ class TelescopeModel:
         return Modes(f, shapes, self.energy_fractions(shapes), self.mesh.part_names, None, "free")
 
     def _free_modes_deflated(
-        self, n_modes: int | None, f_max: float | None, factor: Factor, progress: Progress | None
+        self,
+        n_modes: int | None,
+        f_max: float | None,
+        factor: Factor,
+        progress: Progress | None,
+        fixed: tuple[NDArray[np.float64], NDArray[np.float64]] | None,
     ) -> Modes:
         """:meth:`free_modes` with the rigid interface by the ``"deflated"`` method.
 
@@ -391,8 +404,12 @@ class TelescopeModel:
         M_r = P^T M P is assembled by blocks, its rigid-body modes are [Psi_i; I_6], Psi_i
         the constraint modes -K_ii^-1 K_is T (six solves with ``factor``, of K_ii). Those
         six are returned M-orthonormal, rotated to the Ritz pairs of K in their span (the
-        eigenvalues round-off, about 1e-3 Hz), then the elastic modes.
+        eigenvalues round-off, about 1e-3 Hz), then the elastic modes (started from
+        :func:`~hexiso.structure.superelement.free_start` of ``fixed``, (f, Phi_i), if
+        given).
         """
+        from hexiso.structure.superelement import free_start
+
         i, s, T = self.interior_dofs, self.interface_dofs, self.interface_map
         ni = i.size
         K, M = self.K, self.M
@@ -419,7 +436,10 @@ class TelescopeModel:
         if n_el is not None and n_el <= 0:
             f, shapes = f[: max(n_modes or 0, 0)], shapes[:, : max(n_modes or 0, 0)]
         else:
-            f_el, v_el = deflated_modes(Mr, factor, R, n_modes=n_el, f_max=f_max, progress=progress)
+            start = None if fixed is None or n_el is None else free_start(Mr, R, *fixed, n_el)
+            f_el, v_el = deflated_modes(
+                Mr, factor, R, n_modes=n_el, f_max=f_max, progress=progress, start=start
+            )
             f, shapes = np.concatenate([f, f_el]), np.hstack([shapes, full(v_el)])
         return Modes(f, shapes, self.energy_fractions(shapes), self.mesh.part_names, None, "free")
 

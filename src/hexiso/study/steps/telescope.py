@@ -133,16 +133,19 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
     with ctx.timer("mass properties"):
         mp = model.mass_properties()
     n = s.telescope_modes
+    cutoff = 3000.0  # the Craig-Bampton reduction's, Hz
     ctx.say(f"clamped-interface modes to 3 kHz ({model.ndof} DOF)")
     with ctx.timer("clamped modes and Craig-Bampton reduction"):
-        cm, se, factor = telescope_clamped_and_superelement(
-            built, n, cache, progress=ctx.say, return_factor=True
+        cm, se, fixed = telescope_clamped_and_superelement(
+            built, n, cache, cutoff, progress=ctx.say, return_fixed=True
         )
     ctx.say("free-free modes")
     with ctx.timer("free modes"):
-        # through the clamped factorisation of the reduction (one of its own if cached)
-        fm = telescope_modes(built, "free", n + 6, cache, progress=ctx.say, clamped_factor=factor)
-        del factor
+        # through the reduction's factorisation, from its Craig-Bampton approximations
+        fm = telescope_modes(
+            built, "free", n + 6, cache, progress=ctx.say, start_cutoff_hz=cutoff, fixed=fixed
+        )
+        del fixed
     return TelescopeResult(
         model, used_mm, mp, dict(model.part_masses()), cm, fm, ctx.inputs.payload, built, se
     )
