@@ -14,6 +14,7 @@ CHOLMOD, SuperLU); ``"auto"`` takes the fastest installed one.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from collections.abc import Callable
@@ -244,6 +245,7 @@ def deflated_modes(
     tm: dict[str, float] = {} if timings is None else timings
     cap, say = min(max_modes, n - Rn.shape[1] - 2), progress or (lambda s: None)
     kw = {"n_modes": n_modes, "f_max": f_max, "cap": cap, "deflate": deflate, "start": start}
+    kw["serial"] = True  # see _ritz
     f, v = _block_shift_invert(M, M, op, 0.0, say=say, tm=tm, **kw)  # type: ignore[arg-type]
     mm = np.einsum("ij,ij->j", v, M @ v)
     return f, v / np.sqrt(mm)
@@ -328,6 +330,7 @@ def _block_shift_invert(
     seed: int = 0,
     deflate: Callable[[NDArray[np.float64]], NDArray[np.float64]] | None = None,
     start: NDArray[np.float64] | None = None,
+    serial: bool = False,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Lowest modes by a block Lanczos method on S = (K - sigma M)^-1 M.
 
@@ -342,12 +345,13 @@ def _block_shift_invert(
     space of a random block finds the eigenvalues from the shift outwards). A block of b
     vectors resolves multiplicities up to b; a solve of b right-hand sides costs a
     supernodal factor several times less per vector than b single ones.
-    ``start`` (the first block if not random) and ``deflate``: :func:`deflated_modes`.
+    ``start`` (the first block if not random), ``deflate``: :func:`deflated_modes`;
+    ``serial``: :func:`_ritz`.
     """
     n = K.shape[0]
     rng = np.random.default_rng(seed)
     project = deflate or (lambda X: X)
-    serial = ThreadpoolController()  # see _ritz
+    ctl = ThreadpoolController() if serial else None  # see _ritz
     lam_max = None if f_max is None else (2.0 * math.pi * f_max) ** 2
     b = int(min(max(12, (n_modes or 36) // 3), 48, max(1, n // 4)))
     X0 = rng.standard_normal((n, b)) if start is None else start
@@ -373,7 +377,7 @@ def _block_shift_invert(
         Z, MZ, G = _next_block(W, V, MV, Hc, M)
         t0 = _tick(tm, "orthogonalisation", t0)
         H = _extended(H, Hc, k0)
-        Y, lam, n_conv = _ritz(H, G, k0, sigma, res_tol, serial)
+        Y, lam, n_conv = _ritz(H, G, k0, sigma, res_tol, ctl)
         done, k_out = _converged(lam, n_conv, n_modes, lam_max, cap)
         say(_lanczos_event(m, n_conv, min(n_conv, k_out), k_out if done else n_modes))
         t0 = _tick(tm, "Rayleigh-Ritz", t0)
@@ -389,10 +393,8 @@ def _block_shift_invert(
         _tick(tm, "orthogonalisation", t0)
     x = np.ascontiguousarray(V @ Y[:, :k_out])
     _tick(tm, "Rayleigh-Ritz", t0)
-    lam_out = lam[:k_out]
-    order = np.argsort(lam_out)
-    f = np.sqrt(np.clip(lam_out[order], 0.0, None)) / (2.0 * math.pi)
-    return f, x[:, order]
+    order = np.argsort(lam[:k_out])
+    return np.sqrt(np.clip(lam[:k_out][order], 0.0, None)) / (2.0 * math.pi), x[:, order]
 
 
 def _tick(tm: dict[str, float], key: str, t0: float) -> float:
@@ -438,17 +440,20 @@ def _ritz(
     k0: int,
     sigma: float,
     res_tol: float,
-    serial: ThreadpoolController,
+    serial: ThreadpoolController | None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
     """Ritz vectors Y (lowest lambda first), eigenvalues lambda and the converged count.
 
     ``G`` is the M-Gram matrix of the next block Z and ``k0`` the first row of the last
-    block of the basis: the residual of the Ritz pair j is ``sqrt(y_l^T G y_l)``. The
-    eigen-solution of H (m <= a few hundred) runs on one BLAS thread (``serial`` limits
-    them): OpenBLAS's threaded LAPACK is several times slower at that size on two cores,
-    tens of times on a loaded machine (the same eigenvalues to the bit, measured).
+    block of the basis: the residual of the Ritz pair j is ``sqrt(y_l^T G y_l)``. With
+    ``serial``, the eigen-solution of H (m <= a few hundred) runs on one BLAS thread:
+    OpenBLAS's threaded LAPACK is several times slower at that size on two cores, tens of
+    times on a loaded machine. The eigenvalues are the same to the bit (measured), the
+    vectors not always: :func:`eigenmodes` keeps the threads (the clamped modes and the
+    superelement of a study, whose coupled resonances place its jitter grid, stay the
+    same numbers), :func:`deflated_modes` takes one.
     """
-    with serial.limit(limits=1, user_api="blas"):
+    with serial.limit(limits=1, user_api="blas") if serial else contextlib.nullcontext():
         theta, Y = np.linalg.eigh(H)
     theta, Y = theta[::-1], Y[:, ::-1]  # largest theta = lowest lambda first
     lam = np.full(theta.shape, np.inf)
