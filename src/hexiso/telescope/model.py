@@ -360,6 +360,11 @@ class TelescopeModel:
             :func:`hexiso.structure.superelement.fixed_interface_modes`: the Lanczos starts
             from the Craig-Bampton approximations of the modes (the same modes to
             round-off, in half the blocks of a random start; ``n_modes`` only).
+
+        Returns
+        -------
+        Modes
+            Shapes (ndof, n) on every DOF, mass-normalised; ``boundary`` ``"free"``.
         """
         if n_modes is None and f_max is None:
             n_modes = 18
