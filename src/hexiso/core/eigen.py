@@ -14,6 +14,7 @@ CHOLMOD, SuperLU); ``"auto"`` takes the fastest installed one.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from collections.abc import Callable
@@ -23,6 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 from numpy.typing import NDArray
+from threadpoolctl import ThreadpoolController
 
 from hexiso.core.backends import (
     AUTO_ORDER,
@@ -43,6 +45,7 @@ __all__ = [
     "auto_backend",
     "cholmod_available",
     "count_below",
+    "deflated_modes",
     "eigenmodes",
     "factorize",
 ]
@@ -176,6 +179,78 @@ def eigenmodes(
     return f, v / np.sqrt(mm), factor
 
 
+def deflated_modes(
+    M: sp.spmatrix,
+    factor: Factor,
+    R: NDArray[np.float64],
+    *,
+    n_modes: int | None = None,
+    f_max: float | None = None,
+    max_modes: int = 400,
+    progress: Callable[[str], None] | None = None,
+    timings: dict[str, float] | None = None,
+    start: NDArray[np.float64] | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Lowest elastic modes of an unconstrained structure through the flexibility of a
+    statically determinate support (inertia relief), no factorisation of its own.
+
+    The n DOFs are ordered [u_f, u_c]: ``factor`` factorises K_ff, the stiffness with the
+    last c = n - factor.n DOFs fixed, a support that removes the rigid-body motion and no
+    more (K_ff positive definite, c = 6 for one point). The rigid-body modes are R =
+    [R_f; R_c] with R_f = -K_ff^-1 K_fc R_c (so K R = 0 by construction). With R
+    M-orthonormal, P = I - R R^T M and G = [[K_ff^-1, 0], [0, 0]]: K P G P^T = P^T, and the
+    elastic modes of K x = lambda M x (those M-orthogonal to R) are the eigenvectors of
+    S = P G P^T M with theta = 1/lambda; the rigid-body modes are S's null space. The
+    block method of :func:`eigenmodes` on S (shift 0, blocks projected by P) gives the
+    eigenpairs of shift-invert on K - sigma M without factorising K - sigma M.
+
+    Parameters
+    ----------
+    M : (n, n) sparse matrix
+        Mass, kg; positive definite.
+    factor : Factor
+        The factorisation of the supported stiffness K_ff, (n_f, n_f), N/m.
+    R : (n, r) ndarray
+        The rigid-body modes as above (any basis of them; M-orthonormalised here).
+    n_modes, f_max, max_modes, progress, timings
+        As for :func:`eigenmodes` (the elastic modes).
+    start : (n, b) ndarray, optional
+        The first block instead of a random one of 12: approximations of the wanted
+        modes converge in fewer blocks to the same modes (b >= 12: multiplicities).
+
+    Returns
+    -------
+    freqs_hz : (k,) ndarray, Hz
+        The elastic modes, ascending.
+    shapes : (n, k) ndarray
+        Mass-normalised, M-orthogonal to R.
+    """
+    n, nf = M.shape[0], factor.n
+    if (n_modes is None) == (f_max is None):
+        raise InputError("n_modes/f_max", (n_modes, f_max), "exactly one of the two")
+    if not 0 < nf < n or R.shape[0] != n:
+        raise InputError("R", R.shape, f"({n}, r) rigid-body modes, K_ff of {nf} < {n} DOF")
+    Rn, MR = _m_orthonormalize(R, M)
+
+    def deflate(X: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.asarray(X - Rn @ (MR.T @ X))
+
+    def solve(b: NDArray[np.float64]) -> NDArray[np.float64]:
+        y = b - MR @ (Rn.T @ b)  # P^T b
+        z = np.zeros_like(y)
+        z[:nf] = factor.solve(np.ascontiguousarray(y[:nf]))
+        return deflate(z)  # P G P^T b
+
+    op = Factor(solve=solve, n=n, method=f"{factor.method}, deflated", fill=factor.fill)
+    tm: dict[str, float] = {} if timings is None else timings
+    cap, say = min(max_modes, n - Rn.shape[1] - 2), progress or (lambda s: None)
+    kw = {"n_modes": n_modes, "f_max": f_max, "cap": cap, "deflate": deflate, "start": start}
+    kw["serial"] = True  # see _ritz
+    f, v = _block_shift_invert(M, M, op, 0.0, say=say, tm=tm, **kw)  # type: ignore[arg-type]
+    mm = np.einsum("ij,ij->j", v, M @ v)
+    return f, v / np.sqrt(mm)
+
+
 def _arpack(
     K: sp.spmatrix,
     M: sp.spmatrix,
@@ -253,6 +328,9 @@ def _block_shift_invert(
     tm: dict[str, float],
     res_tol: float = 1e-8,
     seed: int = 0,
+    deflate: Callable[[NDArray[np.float64]], NDArray[np.float64]] | None = None,
+    start: NDArray[np.float64] | None = None,
+    serial: bool = False,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Lowest modes by a block Lanczos method on S = (K - sigma M)^-1 M.
 
@@ -265,23 +343,26 @@ def _block_shift_invert(
     eigenvalue then errs by about res_tol^2 relative). Done when the wanted modes have
     converged and, for ``f_max``, one converged Ritz value lies beyond it (the Krylov
     space of a random block finds the eigenvalues from the shift outwards). A block of b
-    vectors resolves multiplicities up to b; each block costs one solve with b right-hand
-    sides, which a supernodal factor does several times faster per vector than single ones.
+    vectors resolves multiplicities up to b; a solve of b right-hand sides costs a
+    supernodal factor several times less per vector than b single ones.
+    ``start`` (the first block if not random), ``deflate``: :func:`deflated_modes`;
+    ``serial``: :func:`_ritz`.
     """
     n = K.shape[0]
     rng = np.random.default_rng(seed)
-    want = n_modes
+    project = deflate or (lambda X: X)
+    ctl = ThreadpoolController() if serial else None  # see _ritz
     lam_max = None if f_max is None else (2.0 * math.pi * f_max) ** 2
-    b = int(min(max(12, (want or 36) // 3), 48, max(1, n // 4)))
-    m_cap = min(n - 1, max(4 * cap, 200))
-    X, MX = _m_orthonormalize(rng.standard_normal((n, b)), M)
+    b = int(min(max(12, (n_modes or 36) // 3), 48, max(1, n // 4)))
+    X0 = rng.standard_normal((n, b)) if start is None else start
+    b, m_cap = X0.shape[1], min(n - 1, max(4 * cap, 200))
+    X, MX = _m_orthonormalize(project(X0), M)
     # the basis V and M V as the leading m columns of Fortran-ordered buffers, so that
     # each projection is one GEMM over the whole basis; allocated once for the largest
     # basis: the pages of columns not yet written are never touched (no copies on growth)
     Vbuf = np.empty((n, m_cap + b), order="F")
     MVbuf = np.empty((n, m_cap + b), order="F")
-    m = 0
-    H = np.zeros((0, 0))
+    m, H = 0, np.zeros((0, 0))
     while True:
         t0 = time.perf_counter()
         W = factor.solve(MX)
@@ -296,9 +377,9 @@ def _block_shift_invert(
         Z, MZ, G = _next_block(W, V, MV, Hc, M)
         t0 = _tick(tm, "orthogonalisation", t0)
         H = _extended(H, Hc, k0)
-        Y, lam, n_conv = _ritz(H, G, k0, sigma, res_tol)
-        done, k_out = _converged(lam, n_conv, want, lam_max, cap)
-        say(_lanczos_event(m, n_conv, min(n_conv, k_out), k_out if done else want))
+        Y, lam, n_conv = _ritz(H, G, k0, sigma, res_tol, ctl)
+        done, k_out = _converged(lam, n_conv, n_modes, lam_max, cap)
+        say(_lanczos_event(m, n_conv, min(n_conv, k_out), k_out if done else n_modes))
         t0 = _tick(tm, "Rayleigh-Ritz", t0)
         if done:
             break
@@ -308,14 +389,12 @@ def _block_shift_invert(
             )
         X, MX = _m_orthonormalize(Z, M, MX=MZ)
         if X.shape[1] == 0:  # an invariant subspace: go on with a random block
-            X, MX = _random_block(rng, V, MV, M, b)
+            X, MX = _random_block(rng, V, MV, M, b, project)
         _tick(tm, "orthogonalisation", t0)
     x = np.ascontiguousarray(V @ Y[:, :k_out])
     _tick(tm, "Rayleigh-Ritz", t0)
-    lam_out = lam[:k_out]
-    order = np.argsort(lam_out)
-    f = np.sqrt(np.clip(lam_out[order], 0.0, None)) / (2.0 * math.pi)
-    return f, x[:, order]
+    order = np.argsort(lam[:k_out])
+    return np.sqrt(np.clip(lam[:k_out][order], 0.0, None)) / (2.0 * math.pi), x[:, order]
 
 
 def _tick(tm: dict[str, float], key: str, t0: float) -> float:
@@ -356,14 +435,26 @@ def _lanczos_event(m: int, n_conv: int, done: int, total: int | None) -> Progres
 
 
 def _ritz(
-    H: NDArray[np.float64], G: NDArray[np.float64], k0: int, sigma: float, res_tol: float
+    H: NDArray[np.float64],
+    G: NDArray[np.float64],
+    k0: int,
+    sigma: float,
+    res_tol: float,
+    serial: ThreadpoolController | None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
     """Ritz vectors Y (lowest lambda first), eigenvalues lambda and the converged count.
 
     ``G`` is the M-Gram matrix of the next block Z and ``k0`` the first row of the last
-    block of the basis: the residual of the Ritz pair j is ``sqrt(y_l^T G y_l)``.
+    block of the basis: the residual of the Ritz pair j is ``sqrt(y_l^T G y_l)``. With
+    ``serial``, the eigen-solution of H (m <= a few hundred) runs on one BLAS thread:
+    OpenBLAS's threaded LAPACK is several times slower at that size on two cores, tens of
+    times on a loaded machine. The eigenvalues are the same to the bit (measured), the
+    vectors not always: :func:`eigenmodes` keeps the threads (the clamped modes and the
+    superelement of a study, whose coupled resonances place its jitter grid, stay the
+    same numbers), :func:`deflated_modes` takes one.
     """
-    theta, Y = np.linalg.eigh(H)
+    with serial.limit(limits=1, user_api="blas") if serial else contextlib.nullcontext():
+        theta, Y = np.linalg.eigh(H)
     theta, Y = theta[::-1], Y[:, ::-1]  # largest theta = lowest lambda first
     lam = np.full(theta.shape, np.inf)
     pos = theta > 0
@@ -381,9 +472,11 @@ def _random_block(
     MV: NDArray[np.float64],
     M: sp.spmatrix,
     b: int,
+    project: Callable[[NDArray[np.float64]], NDArray[np.float64]],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """A random block of b vectors M-orthogonal to the basis V, and M times it."""
-    Z = rng.standard_normal((V.shape[0], b))
+    """A random block of b vectors M-orthogonal to the basis V (projected by ``project``),
+    and M times it."""
+    Z = project(rng.standard_normal((V.shape[0], b)))
     for _ in range(2):
         Z -= V @ (MV.T @ Z)
     return _m_orthonormalize(Z, M)

@@ -315,8 +315,13 @@ def telescope_modes(
     *,
     solver: str = "auto",
     progress: Progress | None = None,
+    start_cutoff_hz: float | None = None,
+    fixed: Any = None,
 ) -> Any:
     """The clamped-interface or free-free modes of a telescope, from the cache if there.
+
+    The free-free modes are those of :meth:`~hexiso.telescope.model.TelescopeModel.free_modes`
+    (the rigid interface, its ``"deflated"`` method: the key says so).
 
     Parameters
     ----------
@@ -327,25 +332,44 @@ def telescope_modes(
     cache : ModelCache
     solver : str
         See :func:`hexiso.core.eigen.factorize`.
+    start_cutoff_hz : float, optional
+        Free-free modes: start their solve from the Craig-Bampton approximations of the
+        fixed-interface modes below this frequency, Hz (the key says so; the same modes
+        to round-off as a random start, in fewer Lanczos blocks), through their
+        factorisation (none of its own).
+    fixed : tuple, optional
+        That fixed-interface set, (f, Phi_i, factor) of
+        :func:`hexiso.structure.superelement.fixed_interface_modes` at ``start_cutoff_hz``
+        and ``solver``, when solved already (solved here otherwise: the same numbers,
+        the solve is deterministic).
 
     Returns
     -------
     Modes
     """
-    key = {
+    key: dict[str, Any] = {
         "telescope": telescope.key,
         "boundary": boundary,
         "n_modes": int(n_modes),
         "backend": _backend(solver),
     }
+    if boundary != "clamped":
+        key["method"] = "deflated"
+        key["start_cutoff_hz"] = None if start_cutoff_hz is None else float(start_cutoff_hz)
     found = cache.get("modes", key)
     if found is not None:
         return _modes_from(found)
     model = telescope.model
     if boundary == "clamped":
         modes = model.clamped_modes(n_modes, solver=solver, progress=progress)
-    else:
+    elif start_cutoff_hz is None:
         modes = model.free_modes(n_modes, solver=solver, progress=progress)
+    else:
+        if fixed is None:
+            from hexiso.structure.superelement import fixed_interface_modes
+
+            fixed = fixed_interface_modes(model, start_cutoff_hz, solver=solver, progress=progress)
+        modes = model.free_modes(n_modes, solver=solver, progress=progress, fixed=fixed)
     cache.put("modes", key, _modes_arrays(modes))
     return modes
 
@@ -362,7 +386,8 @@ def telescope_clamped_and_superelement(
     *,
     solver: str = "auto",
     progress: Progress | None = None,
-) -> tuple[Any, Any]:
+    return_fixed: bool = False,
+) -> tuple[Any, ...]:
     """The first clamped-interface modes and the Craig-Bampton superelement from one
     eigen-solution (the fixed-interface modes below ``cutoff_hz``), from the cache if there.
 
@@ -382,10 +407,14 @@ def telescope_clamped_and_superelement(
         The reduction's cut-off, Hz.
     solver : str
         See :func:`hexiso.core.eigen.factorize`.
+    return_fixed : bool
+        Also return the fixed-interface solution, (f, Phi_i, factor) of
+        :func:`~hexiso.structure.superelement.fixed_interface_modes` (for the ``fixed`` of
+        :func:`telescope_modes`), None when both came from the cache.
 
     Returns
     -------
-    Modes, Superelement
+    Modes, Superelement (and the tuple or None if asked)
     """
     from hexiso.structure.superelement import craig_bampton, fixed_interface_modes
 
@@ -395,7 +424,8 @@ def telescope_clamped_and_superelement(
     if found_m is not None and found_s is not None:
         if progress is not None:
             progress("clamped modes and Craig-Bampton superelement from the cache")
-        return _modes_from(found_m), _superelement_from(found_s)
+        out = (_modes_from(found_m), _superelement_from(found_s))
+        return (*out, None) if return_fixed else out
     model = telescope.model
     fixed = fixed_interface_modes(model, cutoff_hz, solver=solver, progress=progress)
     f, v, _ = fixed
@@ -408,7 +438,7 @@ def telescope_clamped_and_superelement(
     se = craig_bampton(model, cutoff_hz, solver=solver, progress=progress, fixed=fixed)
     cache.put("modes", mkey, _modes_arrays(modes))
     cache.put("superelement", skey, _superelement_arrays(se))
-    return modes, se
+    return (modes, se, fixed) if return_fixed else (modes, se)
 
 
 def telescope_superelement(
