@@ -67,9 +67,7 @@ def content_digest(value: Any) -> str:
 
 def package_digest() -> str:
     """The SHA-256 (hex) of every ``.py`` file of the hexiso package (paths and bytes)."""
-    import hexiso
-
-    root = Path(hexiso.__file__).parent
+    root = Path(__file__).resolve().parents[1]  # the hexiso package
     h = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
         rel = path.relative_to(root).as_posix().encode()
