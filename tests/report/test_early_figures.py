@@ -62,6 +62,12 @@ def test_figures_of_finished_steps_are_cached_and_equal(tmp_path: Path) -> None:
         early.wait()  # the first process is done: the second step's figures go at once
         early.step_done(records)
     assert early.sent == ["a", "b", "c"]
+    # a second run of the same steps finds them all in the cache: nothing is sent
+    with EarlyFigures(inputs) as again:
+        again.step_done(records[:1])
+        again.step_done(records)
+        assert not again.busy
+    assert again.sent == []
     cache = inputs.model_cache
     assert sum(e.kind == FIGURE_KIND for e in cache.entries()) == 3
     later = [_item("a", 1), _item("b", 2), _item("c", 3)]

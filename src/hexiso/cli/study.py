@@ -74,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
         printer.step("report", f"writing {out}")
         t_write = time.perf_counter()
         report = present_study(study)
-        write_report(report, out, force=args.force, lock=lock)
+        write_report(report, out, force=args.force, lock=lock, cache=early.store)
         t_write = time.perf_counter() - t_write
     if args.json:
         print(to_json({**report.as_dict(), "report": str(out)}))

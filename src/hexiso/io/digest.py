@@ -129,9 +129,10 @@ def _feed(h: Any, v: Any, depth: int) -> None:
         for d in sorted(content_digest(x) for x in v):
             _tag(h, d)
     elif _is_sparse(v):
-        m = v.tocsr(copy=True)
-        m.sum_duplicates()
-        m.sort_indices()
+        m = v if v.format == "csr" and v.has_canonical_format else v.tocsr(copy=True)
+        if m is not v:
+            m.sum_duplicates()  # canonical: sorted indices, no duplicates
+            m.sort_indices()
         _tag(h, f"sparse {m.shape}")
         for a in (m.data, m.indices, m.indptr):
             _feed_array(h, a, depth)
@@ -148,7 +149,7 @@ def _feed_array(h: Any, a: np.ndarray, depth: int) -> None:
             _feed(h, x, depth + 1)
         return
     _tag(h, f"array {a.dtype.str} {a.shape}")
-    h.update(a.tobytes(order="C"))
+    h.update(np.ascontiguousarray(a).reshape(-1).view(np.uint8))
 
 
 def _is_sparse(v: Any) -> bool:

@@ -31,7 +31,7 @@ from pathlib import Path
 from types import TracebackType
 from typing import Any
 
-from hexiso.report.document import FigureItem, FigureSpec
+from hexiso.report.document import FigureItem
 from hexiso.report.figcache import FIGURE_KIND, FigureCache
 from hexiso.report.presenters import PresentContext, Presenter, default_presenters, present_result
 from hexiso.report.render import PNG_DPI, render_figure, start_child
@@ -71,11 +71,15 @@ class EarlyFigures:
     ) -> None:
         cache = inputs.model_cache
         self._inputs = inputs
-        self._cache = cache if enabled and cache.enabled and hasattr(os, "fork") else None
+        on = enabled and cache.enabled and hasattr(os, "fork")
+        #: The figure cache the figures go to (None: nothing is rendered early). Pass it
+        #: to :func:`~hexiso.report.write_report` (``cache=``): it knows the digests of
+        #: the arguments already.
+        self.store = FigureCache.of(cache, PNG_DPI) if on else None
         self._close = tuple(close_in_children)
         self._known = {**default_presenters(), **(presenters or {})}
         self._done: list[tuple[str, Any]] = []
-        self._waiting: list[FigureItem] = []
+        self._waiting: list[tuple[FigureItem, dict[str, Any]]] = []
         self._pid: int | None = None
         #: The figures handed to a forked process, by key.
         self.sent: list[str] = []
@@ -83,7 +87,7 @@ class EarlyFigures:
     @property
     def active(self) -> bool:
         """Whether figures are rendered early."""
-        return self._cache is not None
+        return self.store is not None
 
     @property
     def busy(self) -> bool:
@@ -92,14 +96,19 @@ class EarlyFigures:
         return self._pid is not None
 
     def step_done(self, records: Sequence[StepRecord]) -> None:
-        """Present the last of ``records`` (the steps so far) and send its figures."""
-        if self._cache is None:
+        """Present the last of ``records`` (the steps so far) and send its figures that
+        are not in the cache yet."""
+        store = self.store
+        if store is None:
             return
         rec = records[-1]
         ctx = PresentContext(self._inputs, tuple(self._done))
         presentation = present_result(rec.step.name, rec.result, ctx, self._known)
         self._done.append((rec.step.name, presentation))
-        self._waiting += [f for f in presentation.figures if isinstance(f.figure, FigureSpec)]
+        for fig in presentation.figures:
+            key = store.key(fig)
+            if key is not None and not store.cache.has(FIGURE_KIND, key):
+                self._waiting.append((fig, key))
         self._reap(block=False)
         if self._pid is None and self._waiting:
             self._start(self._waiting)
@@ -136,33 +145,36 @@ class EarlyFigures:
                 return
         self._pid = None
 
-    def _start(self, figures: list[FigureItem]) -> None:
+    def _start(self, figures: list[tuple[FigureItem, dict[str, Any]]]) -> None:
+        assert self.store is not None
         parent = os.getpid()
         try:
             pid = os.fork()
         except OSError:
             return
         if pid == 0:
-            _render_into_cache(figures, self._cache, parent, self._close)  # never returns
+            _render_into_cache(figures, self.store, parent, self._close)  # never returns
         self._pid = pid
-        self.sent += [f.key for f in figures]
+        self.sent += [f.key for f, _ in figures]
 
 
 def _render_into_cache(
-    figures: list[FigureItem], cache: Any, parent: int, close: tuple[int, ...]
+    figures: list[tuple[FigureItem, dict[str, Any]]],
+    store: FigureCache,
+    parent: int,
+    close: tuple[int, ...],
 ) -> None:
-    """A forked process: render every figure not in the cache into it, then leave (a
-    figure that fails is skipped)."""
+    """A forked process: render the figures into the cache under their keys, then leave
+    (a figure that fails is skipped)."""
     code = 1
     try:
         start_child(parent, close)
         # the caller reports what goes wrong with the cache; this process stays silent
-        store = FigureCache.of(dataclasses.replace(cache, notify=None), PNG_DPI)
+        store = dataclasses.replace(store, cache=dataclasses.replace(store.cache, notify=None))
         folder = Path(tempfile.mkdtemp(prefix="hexiso-figures-"))
         try:
-            for fig in figures:
-                key = store.key(fig) if store is not None else None
-                if key is None or store is None or store.cache.has(FIGURE_KIND, key):
+            for fig, key in figures:
+                if store.cache.has(FIGURE_KIND, key):
                     continue
                 try:
                     png = render_figure(fig, folder)

@@ -229,8 +229,9 @@ def render_figures(
     close_in_children : sequence of int
         File descriptors that a forked child closes first: the output folder's lock, so
         that no child holds it.
-    cache : ModelCache, optional
-        Where rendered figures are looked up and stored (None or disabled: nowhere).
+    cache : ModelCache or FigureCache, optional
+        Where rendered figures are looked up and stored (None or disabled: nowhere); a
+        :class:`~hexiso.report.figcache.FigureCache` brings the digests it has made.
 
     Returns
     -------
@@ -241,7 +242,7 @@ def render_figures(
     folder = root / "figures"
     if figures:
         folder.mkdir(parents=True, exist_ok=True)
-    store = FigureCache.of(cache, PNG_DPI)
+    store = cache if isinstance(cache, FigureCache) else FigureCache.of(cache, PNG_DPI)
     keys = {f.key: store.key(f) for f in figures} if store is not None else {}
     pngs: dict[str, bytes] = {}
     for f in figures:

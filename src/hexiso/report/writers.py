@@ -267,7 +267,7 @@ def write_report(
         Processes that render the figures: 1 renders them in this process; None (the
         default) uses the usable CPUs, at most two, on POSIX systems (forked processes,
         :mod:`hexiso.report.render`). The files are the same either way.
-    cache : ModelCache, optional
+    cache : ModelCache or FigureCache, optional
         Where the rendered figures are looked up and stored
         (:mod:`hexiso.report.figcache`); by default the cache the study's inputs were
         loaded with (``load_inputs(..., cache=...)``; none when they were loaded without
