@@ -202,7 +202,8 @@ def deflated_modes(
     elastic modes of K x = lambda M x (those M-orthogonal to R) are the eigenvectors of
     S = P G P^T M with theta = 1/lambda; the rigid-body modes are S's null space. The
     block method of :func:`eigenmodes` on S (shift 0, blocks projected by P) gives the
-    eigenpairs of shift-invert on K - sigma M without factorising K - sigma M.
+    eigenpairs of shift-invert on K - sigma M without factorising K - sigma M (docs/theory.md,
+    "Free-free modes of the telescope by inertia relief").
 
     Parameters
     ----------
