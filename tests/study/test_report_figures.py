@@ -73,3 +73,25 @@ def test_telescope_section_has_mesh_and_modes(telescope_model, telescope_clamped
     assert titles[0] == f"mode 1: {cm.frequencies_hz[0]:.1f} Hz, {cm.dominant_parts[0]}"
     assert f"mode 1 {cm.frequencies_hz[0]:.1f} Hz" in figs["telescope-modes"].caption
     assert f"{telescope_model.ndof} DOF" in figs["telescope-mesh"].caption
+
+
+def test_every_report_figure_has_a_cache_key(
+    telescope_model, telescope_clamped_modes, optimisation, inputs, tmp_path
+):
+    # A freshly built telescope (its FE basis attached) and the optimisation's results:
+    # every figure can be keyed by the content of its arguments, each key its own.
+    from hexiso.io.cache import ModelCache, key_digest
+    from hexiso.report.figcache import FigureCache
+    from hexiso.report.render import PNG_DPI
+
+    assert telescope_model.assembly.basis is not None
+    store = FigureCache.of(ModelCache(tmp_path), PNG_DPI)
+    assert store is not None
+    r = TelescopeResult(telescope_model, 60.0, None, {}, telescope_clamped_modes, None, None)
+    figs = [
+        *telescope_section_figures(r),
+        *present_optimisation(optimisation, PresentContext(inputs)).figures,
+    ]
+    keys = [store.key(f) for f in figs]
+    assert [f.key for f, k in zip(figs, keys, strict=True) if k is None] == []
+    assert len({key_digest(k) for k in keys if k is not None}) == len(figs)

@@ -10,7 +10,7 @@ face's nodal displacements, so a rigid motion of the face carries it exactly.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -60,7 +60,9 @@ class Assembly:
     ----------
     basis : skfem.Basis
         The vector P2 basis on the mesh: its DOF maps, DOF locations and mesh (built
-        with one quadrature point by :func:`assemble`, four by :func:`assemble_baseline`).
+        with one quadrature point by :func:`assemble`, four by :func:`assemble_baseline`);
+        None for a model read from the model cache. Not part of the model's content
+        (``compare=False``): what it holds is in the mesh and the fields below.
     K : (ndof, ndof) scipy.sparse.csr_matrix, N/m
         Stiffness.
     M : (ndof, ndof) scipy.sparse.csr_matrix, kg
@@ -75,7 +77,7 @@ class Assembly:
         The x, y, z DOF of each mesh vertex.
     """
 
-    basis: Any
+    basis: Any = field(compare=False)
     K: sp.csr_matrix
     M: sp.csr_matrix
     K_parts: tuple[sp.csr_matrix, ...]
