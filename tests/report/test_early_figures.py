@@ -86,9 +86,17 @@ def test_a_busy_process_makes_later_figures_wait_then_drop(tmp_path: Path) -> No
         assert early.busy
         early.step_done([slow, _record("next", _item("n", 2))])  # waits: one at a time
         assert early.sent == ["s"]
-    # leaving the block waits for the slow one and drops the waiting one
+    # leaving the block renders the waiting one here while the slow one is rendered
+    assert early.sent == ["s", "n"]
     kinds = [e.kind for e in inputs.model_cache.entries()]
-    assert kinds == [FIGURE_KIND]
+    assert kinds == [FIGURE_KIND, FIGURE_KIND]
+    with EarlyFigures(inputs) as idle:
+        idle.step_done([_record("other", _item("m", 3, pause_s=1.0))])
+        idle.wait()  # the process is done first: nothing is waiting
+        idle.step_done([_record("last", _item("o", 4))])
+        idle._reap(block=True)
+        idle.step_done([_record("end", _item("p", 5))])
+    assert idle.sent == ["m", "o", "p"]
 
 
 @needs_fork

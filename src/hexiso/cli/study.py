@@ -70,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
             progress = None if args.json else printer.step
             study = run_study(inputs, progress=progress, on_record=early.step_done)
             if early.busy:
-                printer.step("report", "waiting for the figures drawn during the study")
+                printer.step("report", "finishing the figures drawn during the study")
         printer.step("report", f"writing {out}")
         t_write = time.perf_counter()
         report = present_study(study)

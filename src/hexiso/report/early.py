@@ -11,7 +11,9 @@ found in the cache. Nothing else changes: the files are those of a rendering at 
 or failed) is rendered by the report writer as before.
 
 One process at a time: the figures of steps that finish while it is busy wait for the
-next one (those still waiting when the study ends are left to the report writer).
+next one. When the study ends, the study's process renders the waiting figures itself
+while that process finishes; those still waiting when it is done are left to the report
+writer (which renders them on two processes).
 Without :func:`os.fork`, without a writable model cache, or with ``enabled=False``
 nothing is rendered early. The processes never write anywhere but the cache and their
 own temporary folder, close the output folder's lock, and are killed on any exception
@@ -115,7 +117,14 @@ class EarlyFigures:
             self._waiting = []
 
     def wait(self) -> None:
-        """Wait for the process rendering now (the waiting figures are dropped)."""
+        """Wait for the process rendering now; while it renders, render the waiting
+        figures here, one at a time (those still waiting when it is done are dropped:
+        the report writer renders them, on two processes)."""
+        store = self.store
+        while self._waiting and store is not None and self.busy:
+            fig, key = self._waiting.pop(0)
+            _render_one(fig, key, store)
+            self.sent.append(fig.key)
         self._waiting = []
         self._reap(block=True)
 
@@ -171,18 +180,23 @@ def _render_into_cache(
         start_child(parent, close)
         # the caller reports what goes wrong with the cache; this process stays silent
         store = dataclasses.replace(store, cache=dataclasses.replace(store.cache, notify=None))
-        folder = Path(tempfile.mkdtemp(prefix="hexiso-figures-"))
-        try:
-            for fig, key in figures:
-                if store.cache.has(FIGURE_KIND, key):
-                    continue
-                try:
-                    png = render_figure(fig, folder)
-                except Exception:  # the report writer draws it again and says why
-                    continue
-                store.put(key, png, (folder / f"{fig.key}.svg").read_bytes())
-        finally:
-            shutil.rmtree(folder, ignore_errors=True)
+        for fig, key in figures:
+            _render_one(fig, key, store)
         code = 0
     finally:
         os._exit(code)
+
+
+def _render_one(fig: FigureItem, key: dict[str, Any], store: FigureCache) -> None:
+    """Render ``fig`` into the cache under ``key`` unless it is there (a failure is left
+    to the report writer, which draws the figure again and says why)."""
+    if store.cache.has(FIGURE_KIND, key):
+        return
+    folder = Path(tempfile.mkdtemp(prefix="hexiso-figures-"))
+    try:
+        png = render_figure(fig, folder)
+        store.put(key, png, (folder / f"{fig.key}.svg").read_bytes())
+    except Exception:
+        return
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
