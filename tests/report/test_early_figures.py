@@ -80,7 +80,7 @@ def test_figures_of_finished_steps_are_cached_and_equal(tmp_path: Path) -> None:
 @needs_fork
 def test_a_busy_process_makes_later_figures_wait_then_drop(tmp_path: Path) -> None:
     inputs = _inputs(tmp_path)
-    slow = _record("slow", _item("s", 1, pause_s=1.0))
+    slow = _record("slow", _item("s", 1, pause_s=5.0))
     with EarlyFigures(inputs) as early:
         early.step_done([slow])
         assert early.busy
