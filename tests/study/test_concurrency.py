@@ -18,8 +18,6 @@ from hexiso.io.output import LOCK_SUFFIX, TMP_PREFIX, lock_output_dir
 from hexiso.report import REPORT_FILES, write_report
 from hexiso.study import default_steps, load_inputs, run_study
 
-ENV = {**os.environ, "MPLBACKEND": "Agg"}
-
 
 @pytest.fixture(scope="module")
 def tiny_study():
@@ -35,7 +33,9 @@ def _study(out: Path) -> subprocess.Popen[str]:
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
-        env=ENV,
+        # the environment now, not at import: the session's model cache folder is set
+        # after the tests are collected (tests/conftest.py), never the user's
+        env={**os.environ, "MPLBACKEND": "Agg"},
     )
 
 
