@@ -55,6 +55,7 @@ def run(args: argparse.Namespace) -> int:
     from hexiso.report import present_study, write_report
     from hexiso.report.early import EarlyFigures
     from hexiso.study import run_study
+    from hexiso.study.warmup import Warmup
 
     # stage lines on stderr, and a bar per counted stage when stderr is a terminal
     printer = StageProgress(quiet=args.json)
@@ -65,10 +66,14 @@ def run(args: argparse.Namespace) -> int:
     )
     with printer, lock_output_dir(args.out, option="--out", force=args.force) as lock:
         out = lock.target
+        # the design searches run on the other core while the telescope is built, and
         # each step's figures are rendered into the model cache while the next runs
-        with EarlyFigures(inputs, close_in_children=(lock.fd,)) as early:
+        with (
+            Warmup(inputs, close_in_children=(lock.fd,)) as warmup,
+            EarlyFigures(inputs, close_in_children=(lock.fd,)) as early,
+        ):
             progress = None if args.json else printer.step
-            study = run_study(inputs, progress=progress, on_record=early.step_done)
+            study = run_study(inputs, progress=progress, on_record=early.step_done, warmup=warmup)
             if early.busy:
                 printer.step("report", "finishing the figures drawn during the study")
         printer.step("report", f"writing {out}")

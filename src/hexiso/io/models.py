@@ -34,6 +34,7 @@ from hexiso.io.cache import Arrays, ModelCache
 __all__ = [
     "CachedTelescope",
     "cached_optimize",
+    "cached_search",
     "telescope_clamped_and_superelement",
     "telescope_key",
     "telescope_model",
@@ -520,15 +521,49 @@ def _search_from(a: Arrays) -> Any:
     )
 
 
+def cached_search(
+    problem: Any, cache: ModelCache, *, refine_starts: int = 6, set_starts: int = 12
+) -> Any:
+    """:func:`hexiso.design.solver.search`, read from the cache when it holds it (and
+    stored there when it ran).
+
+    Parameters
+    ----------
+    problem : DesignProblem
+    cache : ModelCache
+    refine_starts, set_starts : int
+        The search effort (see :func:`hexiso.design.optimize`).
+
+    Returns
+    -------
+    SearchOutcome
+    """
+    from hexiso.design.solver import search
+
+    versions = {k: v for k, v in _versions().items() if k in ("hexiso", "numpy", "scipy")}
+    key = {
+        "problem": _jsonable(problem),
+        "refine_starts": int(refine_starts),
+        "set_starts": int(set_starts),
+        "versions": versions,
+    }
+    found = cache.get("search", key)
+    if found is not None:
+        return _search_from(found)
+    outcome = search(problem, refine_starts=refine_starts, set_starts=set_starts)
+    cache.put("search", key, _search_arrays(outcome))
+    return outcome
+
+
 def cached_optimize(
     problem: Any, cache: ModelCache, *, refine_starts: int = 6, set_starts: int = 12
 ) -> Any:
     """:func:`hexiso.design.optimize`, its search read from the cache when it holds it.
 
-    The search (:func:`hexiso.design.solver.search`, the costly part) is cached; the
-    result is then re-evaluated at the optimum (:func:`hexiso.design.solver.finish`), so
-    a cached and a computed result are equal field for field (``seconds`` is the
-    search's own, when it ran).
+    The search (:func:`cached_search`, the costly part) is cached; the result is then
+    re-evaluated at the optimum (:func:`hexiso.design.solver.finish`), so a cached and a
+    computed result are equal field for field (``seconds`` is the search's own, when it
+    ran).
 
     Parameters
     ----------
@@ -541,18 +576,7 @@ def cached_optimize(
     -------
     DesignResult
     """
-    from hexiso.design.solver import finish, search
+    from hexiso.design.solver import finish
 
-    versions = {k: v for k, v in _versions().items() if k in ("hexiso", "numpy", "scipy")}
-    key = {
-        "problem": _jsonable(problem),
-        "refine_starts": int(refine_starts),
-        "set_starts": int(set_starts),
-        "versions": versions,
-    }
-    found = cache.get("search", key)
-    if found is not None:
-        return finish(problem, _search_from(found))
-    outcome = search(problem, refine_starts=refine_starts, set_starts=set_starts)
-    cache.put("search", key, _search_arrays(outcome))
+    outcome = cached_search(problem, cache, refine_starts=refine_starts, set_starts=set_starts)
     return finish(problem, outcome)

@@ -26,17 +26,17 @@ import contextlib
 import dataclasses
 import os
 import shutil
-import signal
 import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
 from typing import Any
 
+from hexiso.io.fork import kill_child, start_child
 from hexiso.report.document import FigureItem
 from hexiso.report.figcache import FIGURE_KIND, FigureCache
 from hexiso.report.presenters import PresentContext, Presenter, default_presenters, present_result
-from hexiso.report.render import PNG_DPI, render_figure, start_child
+from hexiso.report.render import PNG_DPI, render_figure
 from hexiso.study.runner import StepRecord
 
 __all__ = ["EarlyFigures"]
@@ -141,9 +141,8 @@ class EarlyFigures:
             self.wait()
             return
         if self._pid is not None:
-            with contextlib.suppress(ProcessLookupError):
-                os.kill(self._pid, signal.SIGKILL)
-            self._reap(block=True)
+            kill_child(self._pid)
+            self._pid = None
 
     def _reap(self, *, block: bool) -> None:
         if self._pid is None:

@@ -35,16 +35,14 @@ run's temporary folder).
 from __future__ import annotations
 
 import contextlib
-import ctypes
 import io
 import os
-import signal
-import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
 from hexiso.errors import InputError
+from hexiso.io.fork import kill_child, start_child
 from hexiso.report.document import FigureItem
 from hexiso.report.figcache import FigureCache
 
@@ -56,7 +54,6 @@ __all__ = [
     "render_figure",
     "render_figures",
     "render_processes",
-    "start_child",
 ]
 
 #: Resolution of the PNG figures, dots per inch.
@@ -64,9 +61,6 @@ PNG_DPI = 110
 
 #: The most processes that render the figures when ``jobs`` is automatic (None).
 AUTO_MAX_JOBS = 2
-
-#: ``prctl`` option: the signal a process gets when its parent dies (linux/prctl.h).
-_PR_SET_PDEATHSIG = 1
 
 
 def figure_bytes(fig: FigureItem, fmt: str) -> bytes:
@@ -319,20 +313,6 @@ def _take(
             pngs[fig.key] = render_figure(fig, folder)
 
 
-def start_child(parent: int, close: Sequence[int]) -> None:
-    """The first thing a forked child does: close the descriptors ``close`` (the output
-    folder's lock), and have the kernel kill it when ``parent`` dies (Linux); leave at
-    once if it has."""
-    for fd in close:
-        with contextlib.suppress(OSError):
-            os.close(fd)
-    if sys.platform.startswith("linux"):
-        with contextlib.suppress(OSError, AttributeError):
-            ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
-    if os.getppid() != parent:
-        os._exit(1)
-
-
 def _child(
     order: Sequence[FigureItem], folder: Path, parent: int, close: tuple[int, ...]
 ) -> NoReturn:
@@ -383,7 +363,4 @@ def _render_shared(
         return ok
     finally:
         for pid in (p for p in pids if p > 0):  # never 0: the whole process group
-            with contextlib.suppress(ProcessLookupError):
-                os.kill(pid, signal.SIGKILL)
-            with contextlib.suppress(ChildProcessError):
-                os.waitpid(pid, 0)
+            kill_child(pid)

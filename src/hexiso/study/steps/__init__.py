@@ -7,7 +7,11 @@ from hexiso.study.steps.budget import BudgetResult, budget_step
 from hexiso.study.steps.cubic import CubicResult, cubic_step
 from hexiso.study.steps.jitter import JitterResult, jitter_step
 from hexiso.study.steps.montecarlo import MonteCarloStepResult, montecarlo_step
-from hexiso.study.steps.optimisation import OptimisationResult, optimisation_step
+from hexiso.study.steps.optimisation import (
+    OptimisationResult,
+    optimisation_step,
+    optimisation_warm,
+)
 from hexiso.study.steps.summary import SummaryResult, summary_step
 from hexiso.study.steps.telescope import (
     ImportedTelescopeResult,
@@ -34,6 +38,7 @@ __all__ = [
     "jitter_step",
     "montecarlo_step",
     "optimisation_step",
+    "optimisation_warm",
     "summary_step",
     "telescope_step",
     "transmissibility_step",
@@ -55,6 +60,7 @@ def default_steps() -> tuple[Step, ...]:
             "The two optimisations against note Tables 1 and 2",
             optimisation_step,
             uses=("cubic", "telescope"),
+            warm=optimisation_warm,
         ),
         Step(
             "transmissibility",

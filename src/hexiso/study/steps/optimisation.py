@@ -28,6 +28,7 @@ __all__ = [
     "mounted_payload",
     "note_problem",
     "optimisation_step",
+    "optimisation_warm",
 ]
 
 #: The problem whose optimum the note adopts.
@@ -113,7 +114,12 @@ def mounted_payload(
     """
     if telescope is None or isinstance(telescope, Skipped):
         return None
-    return designable_payload(telescope.mass_properties.as_payload())
+    return _mounted_from(telescope.mass_properties)
+
+
+def _mounted_from(mass_properties: Any) -> Any:
+    """:func:`mounted_payload` from the telescope step's announced mass properties."""
+    return None if mass_properties is None else designable_payload(mass_properties.as_payload())
 
 
 def designable_payload(payload: Any) -> Any:
@@ -156,6 +162,35 @@ def _note_table1_report(name: str, payload: Any) -> Any:
 QUICK_SEARCH: dict[str, int] = {"refine_starts": 2, "set_starts": 4}
 
 
+def _effort(settings: Any) -> dict[str, int]:
+    """The search effort of the study's settings (:data:`QUICK_SEARCH` at ``--quick``)."""
+    return QUICK_SEARCH if settings.quick else {}
+
+
+def optimisation_warm(inputs: Any, announced: Any) -> None:
+    """Fill the model cache with the step's design searches (the ``warm`` of
+    :class:`~hexiso.study.runner.Step`): those of the study's payload at once, the
+    mounted payload's when the ``telescope`` step announces its mass properties.
+
+    Parameters
+    ----------
+    inputs : StudyInputs
+    announced : callable
+        ``announced(step, name)``: a value announced by an earlier step, or None.
+    """
+    from hexiso.design import PRESETS
+    from hexiso.io.models import cached_search
+
+    payload = designable_payload(inputs.payload)
+    effort = _effort(inputs.settings)
+    for name in PRESETS:
+        cached_search(note_problem(name, payload), inputs.model_cache, **effort)
+    mounted_pl = _mounted_from(announced("telescope", "mass_properties"))
+    if mounted_pl is not None:
+        problem = note_problem(ADOPTED_PROBLEM, mounted_pl)
+        cached_search(problem, inputs.model_cache, **effort)
+
+
 def optimisation_step(
     ctx: StepContext,
     cubic: CubicResult | None = None,
@@ -179,7 +214,7 @@ def optimisation_step(
     from hexiso.io.models import cached_optimize
 
     payload = designable_payload(ctx.inputs.payload)
-    effort = QUICK_SEARCH if ctx.settings.quick else {}
+    effort = _effort(ctx.settings)
     cache = ctx.inputs.model_cache
     optima: dict[str, Any] = {}
     note_reps: dict[str, Any] = {}

@@ -96,6 +96,7 @@ def _imported_step(ctx: StepContext) -> ImportedTelescopeResult:
         checks = check_reduced_model(imported.model)
     p = se.to_payload()
     mp = MassProperties(p.mass, np.asarray(p.center_of_mass), np.asarray(p.inertia))
+    ctx.announce("mass_properties", mp)
     with ctx.timer("free modes"):
         lam = sla.eigh(se.stiffness, se.mass, eigvals_only=True)
     free = np.sqrt(np.clip(lam, 0.0, None)) / (2 * np.pi)
@@ -132,6 +133,7 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
     used_mm = (design.mesh_size if mesh_m is None else mesh_m) * 1e3
     with ctx.timer("mass properties"):
         mp = model.mass_properties()
+    ctx.announce("mass_properties", mp)  # for the optimisation's warm-up
     n = s.telescope_modes
     cutoff = 3000.0  # the Craig-Bampton reduction's, Hz
     ctx.say(f"clamped-interface modes to 3 kHz ({model.ndof} DOF)")
