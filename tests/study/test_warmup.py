@@ -70,6 +70,23 @@ def test_warm_fills_the_cache_with_the_announced_value_before_its_step(tmp_path:
 
 
 @needs_fork
+def test_the_process_runs_niced_on_one_blas_thread(tmp_path: Path) -> None:
+    """Background work: the study's own process keeps the cores it asks for."""
+
+    def records(inputs: Any, announced: Any) -> None:
+        from threadpoolctl import threadpool_info
+
+        threads = max(p["num_threads"] for p in threadpool_info())
+        inputs.model_cache.put(KIND, KEY, {"value": np.asarray(os.nice(0)), "pid": threads})
+
+    inputs = _inputs(tmp_path)
+    with Warmup(inputs) as warmup:
+        study = run_study(inputs, [_first(True), _second(records)], warmup=warmup)
+    nice, threads = study.result("second")["value"], study.result("second")["pid"]
+    assert nice == min(os.nice(0) + 19, 19) and threads == 1
+
+
+@needs_fork
 def test_announced_is_none_when_the_step_finishes_without_it(tmp_path: Path) -> None:
     inputs = _inputs(tmp_path)
     with Warmup(inputs) as warmup:

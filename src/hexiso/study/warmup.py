@@ -17,10 +17,11 @@ when the step finishes without it. A warm function may wait only for steps its o
 needs or uses (they run before it, so the study never waits for itself).
 
 Nothing is warmed without :func:`os.fork`, without a writable model cache, or with
-``enabled=False``. The process uses one BLAS thread, never writes anywhere but the cache,
-closes the output folder's lock, stays silent (a failure only means that the study
-computes the step itself), and is killed when the study ends or fails (and by the kernel
-when the study's process is killed, on Linux).
+``enabled=False``. The process runs at the lowest priority (niceness +19: the study's
+own process keeps the cores it asks for) on one BLAS thread, never writes anywhere but
+the cache, closes the output folder's lock, stays silent (a failure only means that the
+study computes the step itself), and is killed when the study ends or fails (and by the
+kernel when the study's process is killed, on Linux).
 """
 
 from __future__ import annotations
@@ -40,6 +41,9 @@ from hexiso.io.study import StudyInputs
 from hexiso.study.runner import Step
 
 __all__ = ["Warmup"]
+
+#: The forked process's niceness increment: it takes the time the study leaves.
+_NICE = 19
 
 #: A message's length prefix: unsigned 32-bit, network order.
 _HEADER = struct.Struct("!I")
@@ -161,6 +165,8 @@ class Warmup:
         code = 1
         try:
             start_child(parent, (*self._close, parents_end))
+            with contextlib.suppress(OSError):
+                os.nice(_NICE)  # the study's own process keeps the cores it asks for
             from threadpoolctl import threadpool_limits
 
             inbox = _Inbox(channel)
