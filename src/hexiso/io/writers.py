@@ -14,6 +14,7 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from hexiso.core.geometry import Hexapod
 from hexiso.core.payload import RigidPayload
@@ -90,23 +91,53 @@ def dump_toml(doc: Mapping[str, Any], header: str = "") -> str:
     return "\n".join(lines) + "\n"
 
 
-def _default(obj: Any) -> Any:
+def _key(key: Any) -> str:
+    """A mapping key as :mod:`json` writes it (str, int, float, bool or None)."""
+    if isinstance(key, str):
+        return key
+    if key is True or key is False or key is None or isinstance(key, int | float):
+        return json.dumps(key)
+    raise TypeError(f"keys must be str, int, float, bool or None, not {type(key).__name__}")
+
+
+def _array(a: NDArray[Any]) -> Any:
+    """A numpy array as (nested) lists, non-finite numbers as None."""
+    if a.dtype.kind in "fc" and not np.isfinite(a).all():
+        o = a.astype(object)
+        o[~np.isfinite(a)] = None
+        return o.tolist()
+    if a.dtype.kind == "O":
+        return _plain(a.tolist())
+    return a.tolist()
+
+
+def _plain(obj: Any) -> Any:
+    """``obj`` as plain JSON values, in one pass: what ``json.loads(json.dumps(obj))``
+    gives with numpy arrays and scalars converted, ``as_dict()`` called, and nan and inf
+    as None."""
+    if obj is None or obj is True or obj is False or type(obj) is str:
+        return obj
+    if isinstance(obj, str):
+        return str.__str__(obj)
+    if isinstance(obj, int):
+        return int(obj)
+    if isinstance(obj, float):
+        return float(obj) if math.isfinite(obj) else None
+    if isinstance(obj, list | tuple):
+        return [_plain(v) for v in obj]
+    if isinstance(obj, dict):
+        return {_key(k): _plain(v) for k, v in obj.items()}
     if isinstance(obj, np.ndarray):
-        return obj.tolist()
+        return _array(obj)
     if isinstance(obj, np.generic):
-        return obj.item()
+        return _plain(obj.item())
     if hasattr(obj, "as_dict"):
-        return obj.as_dict()
+        return _plain(obj.as_dict())
     raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
 
 
-#: The types of the values of a list written on one line (after ``json.loads``).
+#: The types of the values of a list written on one line (after :func:`_plain`).
 _SCALARS = frozenset({str, int, float, bool, type(None)})
-
-
-def _none(_constant: str) -> None:
-    """``NaN``, ``Infinity`` and ``-Infinity`` read as null."""
-    return None
 
 
 def _indented(obj: Any, indent: int, level: int) -> str:
@@ -142,7 +173,7 @@ def to_json(obj: Any, *, indent: int | None = 2) -> str:
     -------
     str
     """
-    plain = json.loads(json.dumps(obj, default=_default), parse_constant=_none)
+    plain = _plain(obj)
     if indent is None:
         return json.dumps(plain, allow_nan=False)
     return _indented(plain, int(indent), 0)
