@@ -22,8 +22,8 @@ many right-hand sides:
     reproducibility (``iparm(34)``): without it, on two threads, one solve of one
     right-hand side in 25 to 70 differed from a repeated one in its last bits.
 ``"cholmod"``
-    CHOLMOD's supernodal Cholesky through ``cholespy`` (a dependency of the default
-    install; its wheel bundles a reference BLAS).
+    CHOLMOD's Cholesky through ``cholespy`` (a dependency of the default install),
+    which sets it up simplicial (no BLAS) with nested-dissection ordering.
 ``"superlu-sym"``
     SuperLU in symmetric mode: minimum degree on A^T + A, diagonal pivots (counts the
     negative pivots, so it also serves :func:`hexiso.core.eigen.count_below`).
@@ -168,7 +168,8 @@ def factor_superlu(A: sp.spmatrix, symmetric: bool = True) -> Factor:
 
 
 def factor_cholmod(A: sp.spmatrix) -> Factor:
-    """Supernodal sparse Cholesky factorisation (CHOLMOD, bundled by ``cholespy``)."""
+    """Sparse Cholesky factorisation (CHOLMOD as ``cholespy`` sets it up: simplicial
+    LL', nested-dissection ordering; docs/performance.md, "Telescope modes")."""
     try:
         import cholespy
     except ImportError as exc:
