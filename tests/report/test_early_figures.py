@@ -16,8 +16,8 @@ from matplotlib.figure import Figure
 from hexiso.io.cache import ModelCache
 from hexiso.report import FigureItem, FigureSpec, Presentation
 from hexiso.report.early import EarlyFigures
-from hexiso.report.figcache import FIGURE_KIND
-from hexiso.report.render import render_figures
+from hexiso.report.figcache import FIGURE_KIND, FigureCache
+from hexiso.report.render import PNG_DPI, render_figures
 from hexiso.study import Step, StepRecord
 
 needs_fork = pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
@@ -136,3 +136,29 @@ def test_nothing_is_rendered_without_a_cache_or_when_disabled(tmp_path: Path) ->
             early.step_done([_record("one", _item("a", 1))])
         assert not early.active and early.sent == [] and not early.busy
     assert not (tmp_path / "cache").exists()
+
+
+@needs_fork
+def test_figures_ahead_are_the_figures_of_the_study(tmp_path: Path) -> None:
+    """The figures rendered ahead (in the warm-up's process) are those the study's steps
+    present: the same keys, so the study finds every one of them in the cache."""
+    from hexiso.io.study import load_inputs
+    from hexiso.report.early import figures_ahead
+    from hexiso.report.presenters import PresentContext, default_presenters, present_result
+    from hexiso.study import default_steps, run_study
+
+    inputs = load_inputs(None, quick=True, cache=ModelCache(tmp_path / "cache"))
+    figures_ahead(inputs, lambda step, name: None)  # no telescope: nothing announced
+    cache = inputs.model_cache
+    ahead = {e.digest for e in cache.entries() if e.kind == FIGURE_KIND}
+    names = ("cubic", "optimisation", "transmissibility")
+    study = run_study(inputs, [s for s in default_steps() if s.name in names])
+    store = FigureCache.of(cache, PNG_DPI)
+    keys = []
+    for rec in study.records:
+        presentation = present_result(
+            rec.step.name, rec.result, PresentContext(inputs), default_presenters()
+        )
+        keys += [store.key(fig) for fig in presentation.figures]
+    assert len(keys) == len(ahead) >= 4
+    assert all(k is not None and cache.has(FIGURE_KIND, k) for k in keys)

@@ -186,3 +186,31 @@ def test_a_process_that_left_early_is_no_sigpipe(tmp_path: Path) -> None:
     )
     assert done.returncode == 0, (done.returncode, done.stderr)
     assert "study finished 2" in done.stdout
+
+
+@needs_fork
+def test_then_runs_after_the_warm_functions_and_may_wait_for_any_step(tmp_path: Path) -> None:
+    then_key = {"what": "the work after the warm functions"}
+
+    def then(inputs: Any, announced: Any) -> None:
+        value = announced("first", "value")  # "first" is no dependency of any warm
+        inputs.model_cache.put(KIND, then_key, {"value": np.asarray(value)})
+
+    def polls(ctx: Any, first: Any) -> float:
+        for _ in range(600):  # the process is still running: it has a step to wait for
+            found = ctx.inputs.model_cache.get(KIND, then_key)
+            if found is not None:
+                return float(found["value"])
+            time.sleep(0.05)
+        raise AssertionError("then() did not run")
+
+    inputs = _inputs(tmp_path)
+    steps = [
+        _first(True),
+        _second(_warm_from_announced),
+        Step("third", "Third", polls, uses=("first",)),
+    ]
+    with Warmup(inputs, then=then) as warmup:
+        study = run_study(inputs, steps, warmup=warmup)
+        assert warmup.pid is not None  # not stopped when the warm functions were done
+    assert study.result("third") == 7.0 and warmup.pid is None

@@ -53,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
     from hexiso.io.output import lock_output_dir
     from hexiso.io.study import load_inputs
     from hexiso.report import present_study, write_report
-    from hexiso.report.early import EarlyFigures
+    from hexiso.report.early import EarlyFigures, figures_ahead
     from hexiso.study import run_study
     from hexiso.study.warmup import Warmup
 
@@ -66,10 +66,11 @@ def run(args: argparse.Namespace) -> int:
     )
     with printer, lock_output_dir(args.out, option="--out", force=args.force) as lock:
         out = lock.target
-        # the design searches run on the other core while the telescope is built, and
-        # each step's figures are rendered into the model cache while the next runs
+        # the design searches, then the figures of the steps that need no telescope
+        # modes, run on the other core while the telescope is built, and each step's
+        # figures are rendered into the model cache while the next runs
         with (
-            Warmup(inputs, close_in_children=(lock.fd,)) as warmup,
+            Warmup(inputs, close_in_children=(lock.fd,), then=figures_ahead) as warmup,
             EarlyFigures(inputs, close_in_children=(lock.fd,)) as early,
         ):
             progress = None if args.json else printer.step

@@ -39,7 +39,7 @@ from hexiso.report.presenters import PresentContext, Presenter, default_presente
 from hexiso.report.render import PNG_DPI, render_figure
 from hexiso.study.runner import StepRecord
 
-__all__ = ["EarlyFigures"]
+__all__ = ["EarlyFigures", "figures_ahead"]
 
 
 class EarlyFigures:
@@ -164,6 +164,39 @@ class EarlyFigures:
             _render_into_cache(figures, self.store, parent, self._close)  # never returns
         self._pid = pid
         self.sent += [f.key for f, _ in figures]
+
+
+def figures_ahead(inputs: Any, announced: Any) -> None:
+    """Render the figures of the steps that need no telescope modes into the model cache,
+    ahead of the study: the ``then`` of :class:`hexiso.study.warmup.Warmup`.
+
+    Their results are computed as the study computes them
+    (:func:`hexiso.study.steps.results_ahead`) and presented as the report presents them;
+    each figure missing from the cache is rendered into it under its key, so the study
+    finds the files there when it reaches those steps (with other steps, or another
+    result, the keys differ and nothing is used: the work is only lost).
+
+    Parameters
+    ----------
+    inputs : StudyInputs
+        The study's inputs (their model cache receives the figures).
+    announced : callable
+        ``announced(step, name)``, as given by the warm-up.
+    """
+    from hexiso.study.steps import results_ahead
+
+    store = FigureCache.of(inputs.model_cache, PNG_DPI)
+    if store is None:  # no cache: nowhere to put them
+        return
+    known = default_presenters()
+    done: list[tuple[str, Any]] = []
+    for name, result in results_ahead(inputs, announced):
+        presentation = present_result(name, result, PresentContext(inputs, tuple(done)), known)
+        done.append((name, presentation))
+        for fig in presentation.figures:
+            key = store.key(fig)
+            if key is not None:
+                _render_one(fig, key, store)
 
 
 def _render_into_cache(

@@ -32,7 +32,7 @@ import os
 import pickle
 import socket
 import struct
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from types import TracebackType
 from typing import Any
 
@@ -58,6 +58,11 @@ class Warmup:
         The study's inputs (their model cache is filled).
     close_in_children : sequence of int
         File descriptors the forked process closes first (the output folder's lock).
+    then : callable, optional
+        ``then(inputs, announced)``: more work for the process after the ``warm``
+        functions (e.g. :func:`hexiso.report.early.figures_ahead`), where
+        ``announced(step, name)`` may wait for any step. The process then runs until
+        the study ends (it is killed there if it has not finished).
     enabled : bool
         False warms nothing.
 
@@ -70,11 +75,17 @@ class Warmup:
     """
 
     def __init__(
-        self, inputs: StudyInputs, *, close_in_children: Sequence[int] = (), enabled: bool = True
+        self,
+        inputs: StudyInputs,
+        *,
+        close_in_children: Sequence[int] = (),
+        then: Callable[[StudyInputs, Callable[[str, str], Any]], None] | None = None,
+        enabled: bool = True,
     ) -> None:
         cache = inputs.model_cache
         self._inputs = inputs
         self._close = tuple(close_in_children)
+        self._then = then
         self._on = enabled and cache.enabled and hasattr(os, "fork")
         self._pid: int | None = None
         self._channel: socket.socket | None = None
@@ -91,7 +102,7 @@ class Warmup:
         """Fork the process that runs the ``warm`` functions of ``order``, in order
         (nothing when none has one, or when disabled)."""
         steps = tuple(s for s in order if s.warm is not None)
-        if not self._on or not steps or self._pid is not None:
+        if not self._on or not (steps or self._then) or self._pid is not None:
             return
         ours, theirs = _channel()
         parent = os.getpid()
@@ -125,7 +136,7 @@ class Warmup:
     def step_done(self, step: str) -> None:
         """Tell the process that ``step`` has finished (it announces nothing more)."""
         self._send(("done", step))
-        if not self._pending:
+        if not self._pending and self._then is None:
             self._stop()
 
     def __enter__(self) -> Warmup:
@@ -178,6 +189,8 @@ class Warmup:
                     assert step.warm is not None
                     step.warm(inputs, inbox.reader(step))
                     _send(channel, step.name.encode())
+                if self._then is not None:
+                    self._then(inputs, inbox.reader(None))
             code = 0
         finally:
             os._exit(code)
@@ -192,14 +205,16 @@ class _Inbox:
         self._done: set[str] = set()
         self._closed = False
 
-    def reader(self, step: Step) -> Any:
-        """``announced(step_name, name)`` for the warm function of ``step``."""
-        allowed = set(step.needs) | set(step.uses)
+    def reader(self, step: Step | None) -> Any:
+        """``announced(step_name, name)`` for the warm function of ``step`` (None: for
+        the work after them, which may wait for any step)."""
+        allowed = None if step is None else set(step.needs) | set(step.uses)
+        who = "" if step is None else step.name
 
         def announced(source: str, name: str) -> Any:
-            if source not in allowed:
+            if allowed is not None and source not in allowed:
                 raise ValueError(
-                    f"step {step.name!r} can wait only for the steps it needs or uses "
+                    f"step {who!r} can wait only for the steps it needs or uses "
                     f"({sorted(allowed)}), not {source!r}"
                 )
             return self._wait(source, name)

@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
-from hexiso.study.runner import Step
+from collections.abc import Callable, Iterator
+from typing import Any
+
+from hexiso.io.study import StudyInputs
+from hexiso.study.runner import Step, StepContext
 from hexiso.study.steps.budget import BudgetResult, budget_step
 from hexiso.study.steps.cubic import CubicResult, cubic_step
 from hexiso.study.steps.jitter import JitterResult, jitter_step
 from hexiso.study.steps.montecarlo import MonteCarloStepResult, montecarlo_step
 from hexiso.study.steps.optimisation import (
+    MountedMass,
     OptimisationResult,
     optimisation_step,
     optimisation_warm,
@@ -39,6 +44,7 @@ __all__ = [
     "montecarlo_step",
     "optimisation_step",
     "optimisation_warm",
+    "results_ahead",
     "summary_step",
     "telescope_step",
     "transmissibility_step",
@@ -94,4 +100,39 @@ def default_steps() -> tuple[Step, ...]:
             uses=("cubic", "optimisation", "transmissibility"),
         ),
         Step("verdict", "Verdict", verdict_step, uses=("optimisation", "jitter", "budget")),
+    )
+
+
+def results_ahead(
+    inputs: StudyInputs, announced: Callable[[str, str], Any]
+) -> Iterator[tuple[str, Any]]:
+    """The results of the default steps that need no telescope modes (``cubic``,
+    ``optimisation``, ``transmissibility``), computed as the study computes them, the
+    telescope step's part from its announced mass properties (:class:`MountedMass`).
+
+    For work ahead of the study in :class:`~hexiso.study.warmup.Warmup`'s process (the
+    report's figures of those steps, :func:`hexiso.report.early.figures_ahead`): the
+    study's own results are equal to these when its steps are the default ones.
+
+    Parameters
+    ----------
+    inputs : StudyInputs
+    announced : callable
+        ``announced(step, name)``: the value a step announced, or None when it finished
+        without it (:meth:`~hexiso.study.runner.StepContext.announce`).
+
+    Yields
+    ------
+    (str, object)
+        Each step's name and result, in the study's order.
+    """
+    cubic = cubic_step(StepContext(inputs, "cubic"))
+    yield "cubic", cubic
+    mass = announced("telescope", "mass_properties")
+    telescope = None if mass is None else MountedMass(mass)
+    optimisation = optimisation_step(StepContext(inputs, "optimisation"), cubic, telescope)
+    yield "optimisation", optimisation
+    yield (
+        "transmissibility",
+        transmissibility_step(StepContext(inputs, "transmissibility"), optimisation),
     )

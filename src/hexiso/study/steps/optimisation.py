@@ -22,6 +22,7 @@ from hexiso.study.steps.telescope import ImportedTelescopeResult, TelescopeResul
 __all__ = [
     "ADOPTED_PROBLEM",
     "DesignMapResult",
+    "MountedMass",
     "OptimisationResult",
     "adopted_design",
     "designable_payload",
@@ -96,6 +97,20 @@ class OptimisationResult:
         return self.payload if self.mounted_payload is None else self.mounted_payload
 
 
+@dataclass(frozen=True, eq=False)
+class MountedMass:
+    """All that the optimisation step reads of the telescope step's result: its mass
+    properties (to compute the step ahead from the announced value,
+    :func:`hexiso.study.steps.results_ahead`).
+
+    Attributes
+    ----------
+    mass_properties : MassProperties
+    """
+
+    mass_properties: Any
+
+
 def note_problem(name: str, payload: Any) -> Any:
     """The note's problem ``name`` (a preset) for ``payload``, started at note Table 1."""
     from hexiso.design import NOTE_TABLE1, preset
@@ -104,7 +119,7 @@ def note_problem(name: str, payload: Any) -> Any:
 
 
 def mounted_payload(
-    telescope: TelescopeResult | ImportedTelescopeResult | Skipped | None,
+    telescope: TelescopeResult | ImportedTelescopeResult | MountedMass | Skipped | None,
 ) -> Any:
     """The telescope model's rigid-body properties as a RigidPayload (None without it).
 
@@ -194,7 +209,7 @@ def optimisation_warm(inputs: Any, announced: Any) -> None:
 def optimisation_step(
     ctx: StepContext,
     cubic: CubicResult | None = None,
-    telescope: TelescopeResult | ImportedTelescopeResult | Skipped | None = None,
+    telescope: TelescopeResult | ImportedTelescopeResult | MountedMass | Skipped | None = None,
 ) -> OptimisationResult:
     """Solve ``note-ldi`` and ``note-di`` for the study's payload and map them; solve
     ``note-di`` for the mounted telescope (the adopted design).
