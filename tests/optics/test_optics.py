@@ -164,3 +164,21 @@ def test_frequency_grid_refines_resonances():
         args = {"fmin": 0.1, "fmax": 1000.0, "points": 10} | bad
         with pytest.raises(InputError):
             frequency_grid(**args)
+
+
+@pytest.mark.parametrize("split", [0.0, 1e-15, 1e-12, 3e-9, 5e-8])
+def test_frequency_grid_does_not_follow_round_off_in_a_degenerate_pair(split):
+    """A pair of modes split by round-off (axisymmetry: up to ~1e-9 relative) gives the
+    grid of the exact pair, to that round-off: no near-duplicate points, whose values,
+    equal but for round-off, made spurious local maxima of the line of sight."""
+    from hexiso.optics.loadcases import MERGE_RTOL
+
+    pair = [322.7666986, 322.7666986 * (1.0 + split)]
+    exact = frequency_grid(0.1, 1000.0, 400, resonances_hz=[322.7666986] * 2)
+    f = frequency_grid(0.1, 1000.0, 400, resonances_hz=pair)
+    assert f.size == exact.size  # 21 refinement points, not 42
+    np.testing.assert_allclose(f, exact, rtol=2 * split, atol=0.0)
+    assert np.all(np.diff(f) > MERGE_RTOL * f[1:])
+    # a pair farther apart than the tolerance keeps both clusters
+    wide = frequency_grid(0.1, 1000.0, 400, resonances_hz=[322.0, 322.0 * (1 + 1e-4)])
+    assert wide.size > exact.size + 15

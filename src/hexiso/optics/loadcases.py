@@ -18,6 +18,7 @@ from hexiso.units import MILLI_G
 __all__ = [
     "DEFAULT_ANGULAR_ACCELERATION",
     "LOAD_CASE_NAMES",
+    "MERGE_RTOL",
     "LoadCase",
     "frequency_grid",
     "note_load_cases",
@@ -92,6 +93,13 @@ def note_load_cases(
     return tuple(out)
 
 
+#: Grid points closer than this relative distance are one point (:func:`frequency_grid`):
+#: 300 times below the finest spacing it places (3e-5 f) and far above the round-off
+#: that splits a degenerate pair of modes (1e-9 relative), so that the grid does not
+#: change when round-off splits or joins such a pair.
+MERGE_RTOL = 1e-7
+
+
 def frequency_grid(
     fmin: float = 0.1,
     fmax: float = 1000.0,
@@ -121,8 +129,9 @@ def frequency_grid(
     Returns
     -------
     (N,) ndarray
-        Sorted, unique frequencies, Hz: the log grid of
-        :func:`hexiso.response.frequency_grid` plus the refinement.
+        Sorted frequencies, Hz: the log grid of :func:`hexiso.response.frequency_grid`
+        plus the refinement, each point farther than :data:`MERGE_RTOL` (relative) from
+        the one below it (of a run of closer points, the lowest is kept).
     """
     f = base_grid(fmin, fmax, points)
     res = np.atleast_1d(np.asarray(resonances_hz, float))
@@ -137,4 +146,5 @@ def frequency_grid(
             extra.append(np.array([fr]))
         if extra:
             f = np.unique(np.concatenate([f, *extra]))
+            f = f[np.r_[True, np.diff(f) > MERGE_RTOL * f[1:]]]
     return f
