@@ -124,3 +124,23 @@ def test_lanczos_time_split_recorded():
     eigenmodes(_spd(), _mass(), n_modes=6, timings=tm)
     assert set(tm) == {"factorise", "solves", "orthogonalisation", "Rayleigh-Ritz"}
     assert all(v >= 0.0 for v in tm.values())
+
+
+def test_block_lanczos_gives_the_same_bits_at_any_openblas_thread_count():
+    """The block Lanczos runs OpenBLAS on one thread: the caller's thread setting does not
+    change a bit, not even the basis of a degenerate pair (a square membrane's modes come
+    in pairs; with two threads they were another rotation of each pair, by up to 0.03)."""
+    from threadpoolctl import threadpool_limits
+
+    n = 90
+    T = sp.diags([-1.0, 2.0, -1.0], [-1, 0, 1], shape=(n, n))
+    I = sp.identity(n)
+    K = (sp.kron(T, I) + sp.kron(I, T)).tocsr() * 1e6
+    M = sp.identity(n * n, format="csr")
+    runs = []
+    for threads in (1, 2):
+        with threadpool_limits(threads, user_api="blas"):
+            f, v, _ = eigenmodes(K, M, n_modes=40, solver="superlu-sym")
+        runs.append((f, v))
+    assert np.array_equal(runs[0][0], runs[1][0])
+    assert np.array_equal(runs[0][1], runs[1][1])

@@ -14,11 +14,10 @@ CHOLMOD, SuperLU); ``"auto"`` takes the fastest installed one.
 
 from __future__ import annotations
 
-import contextlib
 import math
 import time
 from collections.abc import Callable
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import scipy.sparse as sp
@@ -246,8 +245,7 @@ def deflated_modes(
     tm: dict[str, float] = {} if timings is None else timings
     cap, say = min(max_modes, n - Rn.shape[1] - 2), progress or (lambda s: None)
     kw = {"n_modes": n_modes, "f_max": f_max, "cap": cap, "deflate": deflate, "start": start}
-    kw["serial"] = True  # see _ritz
-    f, v = _block_shift_invert(M, M, op, 0.0, say=say, tm=tm, **kw)  # type: ignore[arg-type]
+    f, v = _block_shift_invert(M, M, op, 0.0, say=say, tm=tm, **kw)
     mm = np.einsum("ij,ij->j", v, M @ v)
     return f, v / np.sqrt(mm)
 
@@ -321,6 +319,29 @@ def _block_shift_invert(
     M: sp.spmatrix,
     factor: Factor,
     sigma: float,
+    **kwargs: Any,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """:func:`_block_lanczos` with OpenBLAS on one thread.
+
+    Its products are GEMMs of a tall basis (up to a few hundred vectors of tens of
+    thousands) with blocks of 12 to 48 columns, and the Rayleigh-Ritz eigen-solutions of
+    H (a few hundred rows): memory-bound, or too small for two threads to share. On this
+    two-core machine a second OpenBLAS thread saved 0.3-0.5 s of the default telescope's
+    13 s and kept the other core spinning (18.9 CPU-s against 14.0 for the same run),
+    which the study's other processes need. One thread also gives the same bits on any
+    machine, whatever its number of cores (the modes of a degenerate pair are otherwise
+    a rotation of each other from one thread count to another). MKL (PARDISO's solves)
+    keeps its threads.
+    """
+    with ThreadpoolController().select(internal_api="openblas").limit(limits=1):
+        return _block_lanczos(K, M, factor, sigma, **kwargs)
+
+
+def _block_lanczos(
+    K: sp.spmatrix,
+    M: sp.spmatrix,
+    factor: Factor,
+    sigma: float,
     *,
     n_modes: int | None,
     f_max: float | None,
@@ -331,7 +352,6 @@ def _block_shift_invert(
     seed: int = 0,
     deflate: Callable[[NDArray[np.float64]], NDArray[np.float64]] | None = None,
     start: NDArray[np.float64] | None = None,
-    serial: bool = False,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Lowest modes by a block Lanczos method on S = (K - sigma M)^-1 M.
 
@@ -346,13 +366,11 @@ def _block_shift_invert(
     space of a random block finds the eigenvalues from the shift outwards). A block of b
     vectors resolves multiplicities up to b; a solve of b right-hand sides costs a
     supernodal factor several times less per vector than b single ones.
-    ``start`` (the first block if not random), ``deflate``: :func:`deflated_modes`;
-    ``serial``: :func:`_ritz`.
+    ``start`` (the first block if not random), ``deflate``: :func:`deflated_modes`.
     """
     n = K.shape[0]
     rng = np.random.default_rng(seed)
     project = deflate or (lambda X: X)
-    ctl = ThreadpoolController() if serial else None  # see _ritz
     lam_max = None if f_max is None else (2.0 * math.pi * f_max) ** 2
     b = int(min(max(12, (n_modes or 36) // 3), 48, max(1, n // 4)))
     X0 = rng.standard_normal((n, b)) if start is None else start
@@ -378,7 +396,7 @@ def _block_shift_invert(
         Z, MZ, G = _next_block(W, V, MV, Hc, M)
         t0 = _tick(tm, "orthogonalisation", t0)
         H = _extended(H, Hc, k0)
-        Y, lam, n_conv = _ritz(H, G, k0, sigma, res_tol, ctl)
+        Y, lam, n_conv = _ritz(H, G, k0, sigma, res_tol)
         done, k_out = _converged(lam, n_conv, n_modes, lam_max, cap)
         say(_lanczos_event(m, n_conv, min(n_conv, k_out), k_out if done else n_modes))
         t0 = _tick(tm, "Rayleigh-Ritz", t0)
@@ -441,21 +459,13 @@ def _ritz(
     k0: int,
     sigma: float,
     res_tol: float,
-    serial: ThreadpoolController | None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
     """Ritz vectors Y (lowest lambda first), eigenvalues lambda and the converged count.
 
     ``G`` is the M-Gram matrix of the next block Z and ``k0`` the first row of the last
-    block of the basis: the residual of the Ritz pair j is ``sqrt(y_l^T G y_l)``. With
-    ``serial``, the eigen-solution of H (m <= a few hundred) runs on one BLAS thread:
-    OpenBLAS's threaded LAPACK is several times slower at that size on two cores, tens of
-    times on a loaded machine. The eigenvalues are the same to the bit (measured), the
-    vectors not always: :func:`eigenmodes` keeps the threads (the clamped modes and the
-    superelement of a study, whose coupled resonances place its jitter grid, stay the
-    same numbers), :func:`deflated_modes` takes one.
+    block of the basis: the residual of the Ritz pair j is ``sqrt(y_l^T G y_l)``.
     """
-    with serial.limit(limits=1, user_api="blas") if serial else contextlib.nullcontext():
-        theta, Y = np.linalg.eigh(H)
+    theta, Y = np.linalg.eigh(H)
     theta, Y = theta[::-1], Y[:, ::-1]  # largest theta = lowest lambda first
     lam = np.full(theta.shape, np.inf)
     pos = theta > 0
