@@ -327,8 +327,9 @@ def _block_shift_invert(
     thousands) with blocks of 12 to 48 columns, and the Rayleigh-Ritz eigen-solutions of
     H (a few hundred rows): memory-bound, or too small for two threads to share. On this
     two-core machine a second OpenBLAS thread saved 0.3-0.5 s of the default telescope's
-    13 s and kept the other core spinning (18.9 CPU-s against 14.0 for the same run),
-    which the study's other processes need. One thread also gives the same bits on any
+    13 s and kept the other core spinning (building and solving that telescope alone took
+    18.9 CPU-s, user and system, against 14.0 on one thread), which the study's other
+    processes need (docs/performance.md). One thread also gives the same bits on any
     machine, whatever its number of cores (the modes of a degenerate pair are otherwise
     a rotation of each other from one thread count to another). MKL (PARDISO's solves)
     keeps its threads.
