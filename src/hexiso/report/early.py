@@ -15,9 +15,9 @@ next one. When the study ends, the study's process renders the waiting figures i
 while that process finishes; those still waiting when it is done are left to the report
 writer (which renders them on two processes).
 Without :func:`os.fork`, without a writable model cache, or with ``enabled=False``
-nothing is rendered early. The processes never write anywhere but the cache and their
-own temporary folder, close the output folder's lock, and are killed on any exception
-of the study (and by the kernel when the study's process is killed, on Linux).
+nothing is rendered early. The processes never write anywhere but the cache, close the
+output folder's lock, and are killed on any exception of the study (and by the kernel
+when the study's process is killed, on Linux).
 """
 
 from __future__ import annotations
@@ -25,10 +25,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import os
-import shutil
-import tempfile
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from types import TracebackType
 from typing import Any
 
@@ -36,7 +33,7 @@ from hexiso.io.fork import kill_child, start_child
 from hexiso.report.document import FigureItem
 from hexiso.report.figcache import FIGURE_KIND, FigureCache
 from hexiso.report.presenters import PresentContext, Presenter, default_presenters, present_result
-from hexiso.report.render import PNG_DPI, render_figure
+from hexiso.report.render import PNG_DPI, figure_files
 from hexiso.study.runner import StepRecord
 
 __all__ = ["EarlyFigures", "figures_ahead"]
@@ -224,11 +221,7 @@ def _render_one(fig: FigureItem, key: dict[str, Any], store: FigureCache) -> Non
     to the report writer, which draws the figure again and says why)."""
     if store.cache.has(FIGURE_KIND, key):
         return
-    folder = Path(tempfile.mkdtemp(prefix="hexiso-figures-"))
     try:
-        png = render_figure(fig, folder)
-        store.put(key, png, (folder / f"{fig.key}.svg").read_bytes())
+        store.put(key, *figure_files(fig))
     except Exception:
         return
-    finally:
-        shutil.rmtree(folder, ignore_errors=True)

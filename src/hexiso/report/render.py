@@ -51,6 +51,7 @@ __all__ = [
     "PNG_DPI",
     "figure_bytes",
     "figure_cost",
+    "figure_files",
     "render_figure",
     "render_figures",
     "render_processes",
@@ -95,8 +96,36 @@ def _paths(folder: Path, key: str) -> tuple[Path, Path]:
     return folder / f"{key}.png", folder / f"{key}.svg"
 
 
+def figure_files(fig: FigureItem) -> tuple[bytes, bytes]:
+    """One figure's PNG and SVG contents, the SVG with the PNG's layout kept.
+
+    Parameters
+    ----------
+    fig : FigureItem
+        The figure.
+
+    Returns
+    -------
+    (bytes, bytes)
+        The PNG file's content (at :data:`PNG_DPI`), then the SVG file's.
+    """
+    try:
+        png = figure_bytes(fig, "png")
+        # The layout is settled by the first save: keep it for the SVG.
+        engine = fig.drawn.get_layout_engine()
+        fig.drawn.set_layout_engine("none")
+        try:
+            svg = figure_bytes(fig, "svg")
+        finally:
+            fig.drawn.set_layout_engine(engine)
+    except Exception as exc:
+        exc.add_note(f"while rendering the report figure {fig.key!r}")
+        raise
+    return png, svg
+
+
 def render_figure(fig: FigureItem, folder: Path) -> bytes:
-    """Save one figure as ``folder/<key>.png``, then ``.svg`` with the PNG's layout.
+    """Save one figure as ``folder/<key>.png`` and ``.svg`` (:func:`figure_files`).
 
     Parameters
     ----------
@@ -110,21 +139,10 @@ def render_figure(fig: FigureItem, folder: Path) -> bytes:
     bytes
         The PNG file's content.
     """
+    png, svg = figure_files(fig)
     png_path, svg_path = _paths(folder, fig.key)
-    try:
-        png = figure_bytes(fig, "png")
-        png_path.write_bytes(png)
-        # The layout is settled by the first save: keep it for the SVG.
-        engine = fig.drawn.get_layout_engine()
-        fig.drawn.set_layout_engine("none")
-        try:
-            svg = figure_bytes(fig, "svg")
-        finally:
-            fig.drawn.set_layout_engine(engine)
-        svg_path.write_bytes(svg)
-    except Exception as exc:
-        exc.add_note(f"while rendering the report figure {fig.key!r}")
-        raise
+    png_path.write_bytes(png)
+    svg_path.write_bytes(svg)
     return png
 
 
