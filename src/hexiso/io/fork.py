@@ -4,7 +4,8 @@ The study forks short-lived children (the report's figures, the model cache's wa
 each inherits the parent's memory (nothing is pickled), writes only to the model cache
 or its own temporary folder, and leaves with :func:`os._exit`, never running the
 parent's clean-up. :func:`start_child` is its first call; :func:`kill_child` is how the
-parent stops one.
+parent stops one. :class:`Claims` shares work among a process and its children: each
+piece is done by the first that claims it.
 """
 
 from __future__ import annotations
@@ -14,9 +15,11 @@ import ctypes
 import os
 import signal
 import sys
+import tempfile
 from collections.abc import Sequence
+from pathlib import Path
 
-__all__ = ["kill_child", "start_child"]
+__all__ = ["Claims", "kill_child", "start_child"]
 
 #: ``prctl`` option: the signal a process gets when its parent dies (linux/prctl.h).
 _PR_SET_PDEATHSIG = 1
@@ -50,3 +53,46 @@ def kill_child(pid: int) -> None:
         os.kill(pid, signal.SIGKILL)
     with contextlib.suppress(ChildProcessError):
         os.waitpid(pid, 0)
+
+
+class Claims:
+    """Pieces of work claimed once among a process and the children it forks.
+
+    A piece is named by a string; :meth:`take` creates a file of that name in a temporary
+    folder made by the parent, exclusively (``O_CREAT | O_EXCL``), so exactly one
+    process gets True for it. The parent removes the folder (:meth:`close`); children
+    inherit the object and never remove it (they leave with :func:`os._exit`).
+    """
+
+    def __init__(self) -> None:
+        self._folder = tempfile.TemporaryDirectory(prefix="hexiso-claims-")
+
+    @property
+    def folder(self) -> Path:
+        """The folder of the claims."""
+        return Path(self._folder.name)
+
+    def take(self, name: str) -> bool:
+        """Claim the piece ``name`` (a file name); True for the first caller only.
+
+        Parameters
+        ----------
+        name : str
+            The piece's name: letters, digits, ``-`` and ``_`` (a digest).
+
+        Returns
+        -------
+        bool
+            True when this call claimed it, False when another had (or the folder is
+            gone: the parent has finished).
+        """
+        try:
+            fd = os.open(self.folder / name, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o600)
+        except OSError:
+            return False
+        os.close(fd)
+        return True
+
+    def close(self) -> None:
+        """Remove the folder (the parent, when the work is done)."""
+        self._folder.cleanup()
