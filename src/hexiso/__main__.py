@@ -2,6 +2,6 @@
 
 import sys
 
-from hexiso.cli import main
+from hexiso.cli import console
 
-sys.exit(main())
+sys.exit(console())

@@ -11,6 +11,7 @@ status 2.
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import sys
 from collections.abc import Sequence
@@ -18,7 +19,7 @@ from collections.abc import Sequence
 from hexiso._version import __version__
 from hexiso.errors import HexisoError
 
-__all__ = ["COMMANDS", "build_parser", "main"]
+__all__ = ["COMMANDS", "build_parser", "console", "main"]
 
 #: The subcommand modules, in the order ``hexiso --help`` lists them.
 COMMANDS = (
@@ -53,10 +54,24 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; return the exit status (0 ok, 2 bad input)."""
+def main(argv: Sequence[str] | None = None, *, freeze_imports: bool = False) -> int:
+    """Run the command line; return the exit status (0 ok, 2 bad input).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+    freeze_imports : bool
+        Move every object that exists once the commands are imported (the modules and
+        what they hold) out of the garbage collector's reach (:func:`gc.freeze`), so that
+        its collections walk only what the command makes, and forked processes do not
+        touch those pages. For a process of its own (:func:`console`); a caller that
+        runs many commands in one process leaves it off.
+    """
     try:
         parser = build_parser()
+        if freeze_imports:
+            gc.freeze()
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
         return int(exc.code) if isinstance(exc.code, int) else 2
@@ -73,5 +88,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
 
 
+def console() -> int:
+    """The ``hexiso`` console script: :func:`main` in a process of its own.
+
+    Imports are frozen (``freeze_imports``), and so is everything left when the command
+    returns: the interpreter's exit then skips a last collection over every object of the
+    run (0.2-0.5 s after a study).
+
+    Returns
+    -------
+    int
+        The exit status.
+    """
+    status = main(freeze_imports=True)
+    gc.freeze()
+    return status
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    sys.exit(console())

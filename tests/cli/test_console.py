@@ -1,0 +1,31 @@
+"""The console script: the command's status, with the objects of imports and of the run
+frozen out of the garbage collector (no last collection over them at exit)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import textwrap
+
+
+def test_console_freezes_the_imports_and_returns_the_status() -> None:
+    script = textwrap.dedent(
+        """
+        import gc, sys
+        from hexiso.cli import console, main
+        sys.argv = ["hexiso", "--version"]
+        print("version", console(), gc.get_freeze_count() > 10_000)
+        gc.unfreeze()
+        sys.argv = ["hexiso", "modes", "no-such-file.toml"]
+        print("bad", console(), gc.get_freeze_count() > 10_000)
+        gc.unfreeze()
+        print("main", main(["modes", "no-such-file.toml"]), gc.get_freeze_count())
+        """
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.split("\n")
+    # main() itself freezes nothing (a caller may run many commands in one process)
+    assert lines[-4:-1] == ["version 0 True", "bad 2 True", "main 2 0"], done.stdout
