@@ -110,9 +110,9 @@ def test_study_stderr_has_no_iteration_lines(
 
     real = hexiso.study.run_study
 
-    def telescope_only(inputs, steps=None, *, progress=None, on_record=None, warmup=None):
+    def telescope_only(inputs, steps=None, **kwargs):
         telescope = [s for s in default_steps() if s.name == "telescope"]
-        return real(inputs, telescope, progress=progress, on_record=on_record, warmup=warmup)
+        return real(inputs, telescope, **kwargs)
 
     monkeypatch.setattr(hexiso.study, "run_study", telescope_only)
     out = tmp_path / "rep"

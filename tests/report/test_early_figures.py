@@ -36,6 +36,13 @@ def curve_figure(n: int, pause_s: float = 0.0, fail: bool = False) -> Figure:
     return fig
 
 
+def pid_figure(n: int, folder: str, pause_s: float = 0.0) -> Figure:
+    """A small figure whose drawing writes its process id into ``folder/<n>``."""
+    time.sleep(pause_s)
+    (Path(folder) / str(n)).write_text(str(os.getpid()))
+    return curve_figure(n)
+
+
 def _record(name: str, *figures: FigureItem) -> StepRecord:
     step = Step(name, name, lambda ctx: None)
     return StepRecord(step, Presentation(figures=figures), 0.0)
@@ -78,7 +85,7 @@ def test_figures_of_finished_steps_are_cached_and_equal(tmp_path: Path) -> None:
 
 
 @needs_fork
-def test_a_busy_process_makes_later_figures_wait_then_drop(tmp_path: Path) -> None:
+def test_a_busy_process_makes_later_figures_wait(tmp_path: Path) -> None:
     inputs = _inputs(tmp_path)
     slow = _record("slow", _item("s", 1, pause_s=5.0))
     with EarlyFigures(inputs) as early:
@@ -97,6 +104,52 @@ def test_a_busy_process_makes_later_figures_wait_then_drop(tmp_path: Path) -> No
         idle._reap(block=True)
         idle.step_done([_record("end", _item("p", 5))])
     assert idle.sent == ["m", "o", "p"]
+
+
+@needs_fork
+def test_waiting_figures_are_shared_with_a_new_process_when_none_is_busy(
+    tmp_path: Path,
+) -> None:
+    """At the end, the study's process draws the first waiting figure and hands the last
+    to a new process whenever none is busy: both cores draw."""
+    inputs = _inputs(tmp_path)
+    drawn = tmp_path / "pids"
+    drawn.mkdir()
+
+    def item(n: int, pause_s: float = 0.0) -> FigureItem:
+        spec = FigureSpec(pid_figure, (n, str(drawn)), {"pause_s": pause_s})
+        return FigureItem(f"f{n}", spec, f"figure {n}")
+
+    with EarlyFigures(inputs) as early:
+        early.step_done([_record("slow", item(1, pause_s=1.0))])
+        assert early.busy
+        # waits while the first is drawn; the second takes longer than the first
+        early.step_done([_record("slow", item(1)), _record("next", item(2, 2.0), item(3), item(4))])
+        early.wait()
+    pids = {int(p.name): int(p.read_text()) for p in drawn.iterdir()}
+    assert sorted(pids) == [1, 2, 3, 4]
+    here = os.getpid()
+    # 2 is drawn here while 1's process is busy; when it is done, 4 goes to a new one
+    assert pids[2] == pids[3] == here and pids[1] != here and pids[4] not in (here, pids[1])
+    assert sum(e.kind == FIGURE_KIND for e in inputs.model_cache.entries()) == 4
+
+
+@needs_fork
+def test_a_figure_another_process_claimed_is_skipped(tmp_path: Path) -> None:
+    from hexiso.io.cache import key_digest
+
+    inputs = _inputs(tmp_path)
+    fig = _item("a", 1)
+    with EarlyFigures(inputs) as early:
+        assert early.store is not None and early._claims is not None
+        key = early.store.key(fig)
+        assert key is not None
+        assert early._claims.take(key_digest(key))  # the warm-up's, say
+        early.step_done([_record("one", fig, _item("b", 2))])
+        early.wait()
+    # "a" is left to the process that claimed it; "b" is drawn
+    assert sum(e.kind == FIGURE_KIND for e in inputs.model_cache.entries()) == 1
+    assert not inputs.model_cache.has(FIGURE_KIND, key)
 
 
 @needs_fork
@@ -162,3 +215,55 @@ def test_figures_ahead_are_the_figures_of_the_study(tmp_path: Path) -> None:
         keys += [store.key(fig) for fig in presentation.figures]
     assert len(keys) == len(ahead) >= 4
     assert all(k is not None and cache.has(FIGURE_KIND, k) for k in keys)
+
+
+@needs_fork
+def test_a_shared_value_sends_its_figures_once(tmp_path: Path) -> None:
+    """A step's figures drawable from a value it shares before it ends are sent then,
+    and not again when the step ends."""
+    inputs = _inputs(tmp_path)
+    with EarlyFigures(inputs) as early:
+        early._from_shared = {"toy": lambda shared: [_item("a", shared["n"], pause_s=1.0)]}
+        early.shared("toy", "n", 1)
+        assert early.sent == ["a"] and early.busy
+        early.shared("other", "n", 2)  # no figures for that step
+        early.step_done([_record("toy", _item("a", 1, pause_s=1.0), _item("b", 2))])
+        early.wait()
+    assert early.sent == ["a", "b"]
+    assert sum(e.kind == FIGURE_KIND for e in inputs.model_cache.entries()) == 2
+
+
+def test_the_telescope_figures_of_its_shared_values_are_those_of_its_presentation(
+    tmp_path: Path,
+) -> None:
+    """The figures drawn from the telescope step's shared model and clamped modes have
+    the keys of the figures its presenter gives: the report finds them in the cache."""
+    from hexiso.io.study import load_inputs
+    from hexiso.report.presenters import (
+        PresentContext,
+        default_presenters,
+        default_shared_figures,
+        present_result,
+    )
+    from hexiso.study import default_steps, run_study
+
+    cache = ModelCache(tmp_path / "cache")
+    inputs = load_inputs(None, quick=True, mesh_size_mm=300.0, cache=cache)
+    shared: dict[str, dict[str, object]] = {}
+    seen: list[list[str]] = []
+    figures = default_shared_figures()["telescope"]
+
+    def on_share(step: str, name: str, value: object) -> None:
+        shared.setdefault(step, {})[name] = value
+        seen.append([f.key for f in figures(shared[step])])
+
+    steps = [s for s in default_steps() if s.name == "telescope"]
+    study = run_study(inputs, steps, on_share=on_share)
+    assert seen == [["telescope-mesh"], ["telescope-mesh", "telescope-modes"]]
+    result = study.result("telescope")
+    presented = present_result("telescope", result, PresentContext(inputs), default_presenters())
+    store = FigureCache.of(cache, PNG_DPI)
+    assert store is not None
+    early = [store.key(f) for f in figures(shared["telescope"])]
+    later = [store.key(f) for f in presented.figures]
+    assert len(later) == 2 and early == later and None not in early

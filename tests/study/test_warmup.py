@@ -214,3 +214,40 @@ def test_then_runs_after_the_warm_functions_and_may_wait_for_any_step(tmp_path: 
         study = run_study(inputs, steps, warmup=warmup)
         assert warmup.pid is not None  # not stopped when the warm functions were done
     assert study.result("third") == 7.0 and warmup.pid is None
+
+
+def _then_after(pause_s: float) -> Any:
+    """A ``then`` that stores its process id after ``pause_s``."""
+
+    def then(inputs: Any, announced: Any) -> None:
+        time.sleep(pause_s)
+        inputs.model_cache.put(KIND, KEY, {"pid": np.asarray(os.getpid())})
+
+    return then
+
+
+@needs_fork
+def test_finish_lets_the_process_end_its_work_and_kills_it_after_the_timeout(
+    tmp_path: Path,
+) -> None:
+    inputs = _inputs(tmp_path)
+    steps = [_first(False)]
+    # without finish, leaving the block kills the process before its work is done
+    with Warmup(inputs, then=_then_after(2.0)) as warmup:
+        run_study(inputs, steps, warmup=warmup)
+    assert not inputs.model_cache.has(KIND, KEY)
+    with Warmup(inputs, then=_then_after(0.5)) as warmup:
+        run_study(inputs, steps, warmup=warmup)
+        pid = warmup.pid
+        warmup.finish()
+        assert warmup.pid is None
+    found = inputs.model_cache.get(KIND, KEY)
+    assert found is not None and int(found["pid"]) == pid
+    with pytest.raises(ChildProcessError):
+        os.waitpid(pid, os.WNOHANG)  # reaped
+    t0 = time.monotonic()
+    with Warmup(inputs, then=_then_after(60.0)) as warmup:
+        run_study(inputs, steps, warmup=warmup)
+        warmup.finish(timeout=0.5)
+        assert warmup.pid is None
+    assert time.monotonic() - t0 < 30.0

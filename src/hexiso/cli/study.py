@@ -53,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
     from hexiso.io.output import lock_output_dir
     from hexiso.io.study import load_inputs
     from hexiso.report import present_study, write_report
-    from hexiso.report.early import EarlyFigures, figures_ahead
+    from hexiso.report.early import EarlyFigures
     from hexiso.study import run_study
     from hexiso.study.warmup import Warmup
 
@@ -70,13 +70,21 @@ def run(args: argparse.Namespace) -> int:
         # modes, run on the other core while the telescope is built, and each step's
         # figures are rendered into the model cache while the next runs
         with (
-            Warmup(inputs, close_in_children=(lock.fd,), then=figures_ahead) as warmup,
             EarlyFigures(inputs, close_in_children=(lock.fd,)) as early,
+            Warmup(inputs, close_in_children=(lock.fd,), then=early.ahead) as warmup,
         ):
             progress = None if args.json else printer.step
-            study = run_study(inputs, progress=progress, on_record=early.step_done, warmup=warmup)
-            if early.busy:
+            study = run_study(
+                inputs,
+                progress=progress,
+                on_record=early.step_done,
+                warmup=warmup,
+                on_share=early.shared,
+            )
+            if early.pending or warmup.pid is not None:
                 printer.step("report", "finishing the figures drawn during the study")
+            early.wait()
+            warmup.finish()
         printer.step("report", f"writing {out}")
         t_write = time.perf_counter()
         report = present_study(study)

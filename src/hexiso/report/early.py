@@ -11,9 +11,13 @@ found in the cache. Nothing else changes: the files are those of a rendering at 
 or failed) is rendered by the report writer as before.
 
 One process at a time: the figures of steps that finish while it is busy wait for the
-next one. When the study ends, the study's process renders the waiting figures itself
-while that process finishes; those still waiting when it is done are left to the report
-writer (which renders them on two processes).
+next one. When the study ends, the study's process renders the waiting figures itself,
+one at a time, and hands the last one waiting to a new process whenever none is busy, so
+that both cores draw until none is left. The warm-up process draws the figures of the
+first steps ahead of the study (:meth:`EarlyFigures.ahead`, :func:`figures_ahead`), so
+the same figure may be wanted by two processes: each figure is drawn by the first that
+claims it (:class:`hexiso.io.fork.Claims`) and skipped by the others, and the study waits
+for the warm-up to finish the one it draws (:meth:`hexiso.study.warmup.Warmup.finish`).
 Without :func:`os.fork`, without a writable model cache, or with ``enabled=False``
 nothing is rendered early. The processes never write anywhere but the cache, close the
 output folder's lock, and are killed on any exception of the study (and by the kernel
@@ -25,14 +29,22 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from types import TracebackType
 from typing import Any
 
-from hexiso.io.fork import kill_child, start_child
+from hexiso.io.cache import key_digest
+from hexiso.io.fork import Claims, kill_child, start_child
 from hexiso.report.document import FigureItem
 from hexiso.report.figcache import FIGURE_KIND, FigureCache
-from hexiso.report.presenters import PresentContext, Presenter, default_presenters, present_result
+from hexiso.report.presenters import (
+    PresentContext,
+    Presenter,
+    SharedFigures,
+    default_presenters,
+    default_shared_figures,
+    present_result,
+)
 from hexiso.report.render import PNG_DPI, figure_files
 from hexiso.study.runner import StepRecord
 
@@ -76,8 +88,14 @@ class EarlyFigures:
         #: the arguments already.
         self.store = FigureCache.of(cache, PNG_DPI) if on else None
         self._close = tuple(close_in_children)
+        #: Who draws which figure, among this process and those it forks.
+        self._claims = Claims() if on else None
         self._known = {**default_presenters(), **(presenters or {})}
         self._done: list[tuple[str, Any]] = []
+        self._from_shared: dict[str, SharedFigures] = default_shared_figures()
+        self._shared: dict[str, dict[str, Any]] = {}
+        #: The figures already queued, by their keys' digests.
+        self._queued: set[str] = set()
         self._waiting: list[tuple[FigureItem, dict[str, Any]]] = []
         self._pid: int | None = None
         #: The figures handed to a forked process, by key.
@@ -104,26 +122,59 @@ class EarlyFigures:
         ctx = PresentContext(self._inputs, tuple(self._done))
         presentation = present_result(rec.step.name, rec.result, ctx, self._known)
         self._done.append((rec.step.name, presentation))
-        for fig in presentation.figures:
+        self._queue(presentation.figures)
+
+    def shared(self, step: str, name: str, value: Any) -> None:
+        """A part of ``step``'s result shared before it ends (``on_share`` of
+        :func:`hexiso.study.run_study`): send the step's figures that it makes drawable
+        (:func:`~hexiso.report.presenters.default_shared_figures`)."""
+        figures = self._from_shared.get(step)
+        if self.store is None or figures is None:
+            return
+        known = self._shared.setdefault(step, {})
+        known[name] = value
+        self._queue(figures(known))
+
+    def _queue(self, figures: Sequence[FigureItem]) -> None:
+        """Queue the figures not in the cache nor queued already; start a process for
+        the queue when none is busy."""
+        store = self.store
+        assert store is not None
+        for fig in figures:
             key = store.key(fig)
-            if key is not None and not store.cache.has(FIGURE_KIND, key):
+            if key is None or store.cache.has(FIGURE_KIND, key):
+                continue
+            digest = key_digest(key)
+            if digest not in self._queued:
+                self._queued.add(digest)
                 self._waiting.append((fig, key))
         self._reap(block=False)
         if self._pid is None and self._waiting:
             self._start(self._waiting)
             self._waiting = []
 
+    @property
+    def pending(self) -> bool:
+        """Whether figures are being rendered or wait for a process."""
+        return bool(self._waiting) or self.busy
+
     def wait(self) -> None:
-        """Wait for the process rendering now; while it renders, render the waiting
-        figures here, one at a time (those still waiting when it is done are dropped:
-        the report writer renders them, on two processes)."""
+        """Render the waiting figures, here one at a time from the first and in a new
+        process for the last whenever none is busy, then wait for the process."""
         store = self.store
-        while self._waiting and store is not None and self.busy:
+        while self._waiting and store is not None:
+            if len(self._waiting) > 1 and not self.busy:
+                self._start([self._waiting.pop()])
             fig, key = self._waiting.pop(0)
-            _render_one(fig, key, store)
+            _render_one(fig, key, store, self._claims)
             self.sent.append(fig.key)
         self._waiting = []
         self._reap(block=True)
+
+    def ahead(self, inputs: Any, announced: Callable[[str, str], Any]) -> None:
+        """:func:`figures_ahead` with this object's claims: the ``then`` of
+        :class:`hexiso.study.warmup.Warmup` (in its forked process)."""
+        figures_ahead(inputs, announced, claims=self._claims)
 
     def __enter__(self) -> EarlyFigures:
         return self
@@ -134,12 +185,15 @@ class EarlyFigures:
         exc: BaseException | None,
         tb: TracebackType | None,
     ) -> None:
-        if kind is None:
-            self.wait()
-            return
-        if self._pid is not None:
-            kill_child(self._pid)
-            self._pid = None
+        try:
+            if kind is None:
+                self.wait()
+            elif self._pid is not None:
+                kill_child(self._pid)
+                self._pid = None
+        finally:
+            if self._claims is not None:
+                self._claims.close()
 
     def _reap(self, *, block: bool) -> None:
         if self._pid is None:
@@ -152,18 +206,22 @@ class EarlyFigures:
 
     def _start(self, figures: list[tuple[FigureItem, dict[str, Any]]]) -> None:
         assert self.store is not None
+        # imported here once, before the first fork, rather than by every forked process
+        # (about 0.5 s each); the study's process draws figures at the end in any case
+        import matplotlib.figure  # noqa: F401
+
         parent = os.getpid()
         try:
             pid = os.fork()
         except OSError:
             return
         if pid == 0:
-            _render_into_cache(figures, self.store, parent, self._close)  # never returns
+            _render_into_cache(figures, self.store, self._claims, parent, self._close)
         self._pid = pid
         self.sent += [f.key for f, _ in figures]
 
 
-def figures_ahead(inputs: Any, announced: Any) -> None:
+def figures_ahead(inputs: Any, announced: Any, *, claims: Claims | None = None) -> None:
     """Render the figures of the steps that need no telescope modes into the model cache,
     ahead of the study: the ``then`` of :class:`hexiso.study.warmup.Warmup`.
 
@@ -179,6 +237,9 @@ def figures_ahead(inputs: Any, announced: Any) -> None:
         The study's inputs (their model cache receives the figures).
     announced : callable
         ``announced(step, name)``, as given by the warm-up.
+    claims : Claims, optional
+        Shared with the processes that may draw the same figures (a figure another has
+        claimed is skipped).
     """
     from hexiso.study.steps import results_ahead
 
@@ -193,12 +254,13 @@ def figures_ahead(inputs: Any, announced: Any) -> None:
         for fig in presentation.figures:
             key = store.key(fig)
             if key is not None:
-                _render_one(fig, key, store)
+                _render_one(fig, key, store, claims)
 
 
 def _render_into_cache(
     figures: list[tuple[FigureItem, dict[str, Any]]],
     store: FigureCache,
+    claims: Claims | None,
     parent: int,
     close: tuple[int, ...],
 ) -> None:
@@ -210,16 +272,21 @@ def _render_into_cache(
         # the caller reports what goes wrong with the cache; this process stays silent
         store = dataclasses.replace(store, cache=dataclasses.replace(store.cache, notify=None))
         for fig, key in figures:
-            _render_one(fig, key, store)
+            _render_one(fig, key, store, claims)
         code = 0
     finally:
         os._exit(code)
 
 
-def _render_one(fig: FigureItem, key: dict[str, Any], store: FigureCache) -> None:
-    """Render ``fig`` into the cache under ``key`` unless it is there (a failure is left
-    to the report writer, which draws the figure again and says why)."""
+def _render_one(
+    fig: FigureItem, key: dict[str, Any], store: FigureCache, claims: Claims | None = None
+) -> None:
+    """Render ``fig`` into the cache under ``key`` unless it is there or another process
+    has claimed it (a failure is left to the report writer, which draws the figure again
+    and says why)."""
     if store.cache.has(FIGURE_KIND, key):
+        return
+    if claims is not None and not claims.take(key_digest(key)):
         return
     try:
         store.put(key, *figure_files(fig))

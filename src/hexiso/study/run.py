@@ -28,6 +28,7 @@ def run_study(
     progress: Progress | None = None,
     on_record: Callable[[tuple[StepRecord, ...]], Any] | None = None,
     warmup: Warmup | None = None,
+    on_share: Callable[[str, str, Any], Any] | None = None,
 ) -> StudyResult:
     """Run the steps of a study, every dependency first.
 
@@ -48,6 +49,10 @@ def run_study(
     warmup : Warmup, optional
         Runs the steps' ``warm`` functions in a forked process from the start
         (:mod:`hexiso.study.warmup`); each such step waits until it is warmed.
+    on_share : callable, optional
+        ``on_share(step_name, name, value)`` when a step shares a part of its result
+        before it ends (:meth:`~hexiso.study.runner.StepContext.share`), e.g.
+        :meth:`hexiso.report.early.EarlyFigures.shared`.
 
     Returns
     -------
@@ -68,7 +73,7 @@ def run_study(
         warmup.start(order)
     announcer = None if warmup is None else warmup.announce
     for step in order:
-        ctx = StepContext(inputs, step.name, progress, announcer=announcer)
+        ctx = StepContext(inputs, step.name, progress, announcer=announcer, sharer=on_share)
         ctx.say(step.title)
         kwargs = {n: results[n] for n in step.needs}
         kwargs.update({n: results.get(n) for n in step.uses})

@@ -94,6 +94,8 @@ class StepContext:
         Sub-stage wall times of this step, s (filled by :meth:`timer`).
     announcer : callable or None
         ``announcer(step, name, value)``: where :meth:`announce` hands values.
+    sharer : callable or None
+        ``sharer(step, name, value)``: where :meth:`share` hands values.
     """
 
     inputs: StudyInputs
@@ -101,6 +103,7 @@ class StepContext:
     progress: Progress | None = None
     timings: dict[str, float] = field(default_factory=dict)
     announcer: Callable[[str, str, Any], None] | None = None
+    sharer: Callable[[str, str, Any], None] | None = None
 
     @property
     def settings(self) -> StudySettings:
@@ -117,6 +120,13 @@ class StepContext:
         functions of the steps after it (:class:`Step`); nothing when no study waits."""
         if self.announcer is not None:
             self.announcer(self.step, name, value)
+
+    def share(self, name: str, value: Any) -> None:
+        """Hand ``value``, a part of the step's result known before the step ends, to the
+        study's own process as it is (not copied: the telescope model), e.g. for the
+        report's figures drawn early; nothing when no one listens."""
+        if self.sharer is not None:
+            self.sharer(self.step, name, value)
 
     @contextlib.contextmanager
     def timer(self, stage: str) -> Iterator[None]:

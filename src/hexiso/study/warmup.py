@@ -32,6 +32,7 @@ import os
 import pickle
 import socket
 import struct
+import time
 from collections.abc import Callable, Sequence
 from types import TracebackType
 from typing import Any
@@ -44,6 +45,9 @@ __all__ = ["Warmup"]
 
 #: The forked process's niceness increment: it takes the time the study leaves.
 _NICE = 19
+
+#: How often :meth:`Warmup.finish` looks whether the process has ended, s.
+_POLL = 0.02
 
 #: A message's length prefix: unsigned 32-bit, network order.
 _HEADER = struct.Struct("!I")
@@ -62,7 +66,8 @@ class Warmup:
         ``then(inputs, announced)``: more work for the process after the ``warm``
         functions (e.g. :func:`hexiso.report.early.figures_ahead`), where
         ``announced(step, name)`` may wait for any step. The process then runs until
-        the study ends (it is killed there if it has not finished).
+        the study ends (it is killed there if it has not finished), or until it
+        finishes that work when the study waits for it (:meth:`finish`).
     enabled : bool
         False warms nothing.
 
@@ -71,7 +76,7 @@ class Warmup:
     Use as a context manager around the study and pass it to
     :func:`hexiso.study.run_study` (``warmup=``), which calls :meth:`start`,
     :meth:`before`, :meth:`announce` and :meth:`step_done`; leaving the block kills the
-    process if it is still running.
+    process if it is still running (call :meth:`finish` first to let it end its work).
     """
 
     def __init__(
@@ -92,6 +97,11 @@ class Warmup:
         self._pending: set[str] = set()
         #: The steps the process has warmed (their names, in order).
         self.warmed: list[str] = []
+
+    @property
+    def active(self) -> bool:
+        """Whether a process is forked at the start (:meth:`start`)."""
+        return self._on
 
     @property
     def pid(self) -> int | None:
@@ -117,6 +127,28 @@ class Warmup:
         theirs.close()
         self._pid, self._channel = pid, ours
         self._pending = {s.name for s in steps}
+
+    def finish(self, timeout: float = 120.0) -> None:
+        """Let the process end its work (the ``then`` function after the study's steps),
+        waiting up to ``timeout`` s, then stop it.
+
+        Parameters
+        ----------
+        timeout : float
+            The longest wait, s; a process still running then is killed (what it had
+            not finished is done without it).
+        """
+        deadline = time.monotonic() + timeout
+        while self._pid is not None and time.monotonic() < deadline:
+            try:
+                pid, _ = os.waitpid(self._pid, os.WNOHANG)
+            except ChildProcessError:  # reaped elsewhere
+                pid = self._pid
+            if pid != 0:
+                self._pid = None
+                break
+            time.sleep(_POLL)
+        self._stop()
 
     def before(self, step: str) -> None:
         """Wait until the process has warmed ``step`` (or has stopped)."""

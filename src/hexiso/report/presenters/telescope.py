@@ -2,18 +2,33 @@
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from hexiso.report.document import Check, ExtraFile, FigureItem, Presentation, Table, figure_spec
+from hexiso.report.document import (
+    Check,
+    ExtraFile,
+    FigureItem,
+    Presentation,
+    Table,
+    figure_spec,
+)
 from hexiso.report.presenters.common import PresentContext, payload_text, pct
 from hexiso.study.steps.telescope import TelescopeResult
 from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks
-from hexiso.telescope.plotting import DEFORMATION_FRACTION
+from hexiso.telescope.plotting import DEFORMATION_FRACTION, plot_mesh_views, plot_mode_shapes
 
-__all__ = ["FIGURE_MODES", "mass_table", "present_telescope", "telescope_section_figures"]
+__all__ = [
+    "FIGURE_MODES",
+    "mass_table",
+    "present_telescope",
+    "telescope_section_figures",
+    "telescope_shared_figures",
+]
 
 
 def mass_table(mp: Any, payload: Any, title: str, model_column: str = "FE model") -> Table:
@@ -144,37 +159,56 @@ def _cache_text(r: TelescopeResult) -> str:
 FIGURE_MODES = 4
 
 
+def telescope_shared_figures(shared: Mapping[str, Any]) -> list[FigureItem]:
+    """The telescope step's figures that can be drawn from what it has shared so far
+    (:meth:`~hexiso.study.runner.StepContext.share`: ``model``, then ``clamped``), without
+    their captions (:func:`telescope_section_figures` adds them).
+
+    Parameters
+    ----------
+    shared : mapping of str to object
+        The values shared so far, by name.
+
+    Returns
+    -------
+    list of FigureItem
+    """
+    model, cm = shared.get("model"), shared.get("clamped")
+    if model is None:
+        return []
+    figures = [FigureItem("telescope-mesh", figure_spec(plot_mesh_views, model), "")]
+    if cm is not None:
+        shapes = figure_spec(
+            plot_mode_shapes,
+            model,
+            cm,
+            indices=tuple(range(min(FIGURE_MODES, cm.frequencies_hz.size))),
+            title="First telescope modes, interface clamped (no isolator); grey: undeformed",
+        )
+        figures.append(FigureItem("telescope-modes", shapes, ""))
+    return figures
+
+
 def telescope_section_figures(r: TelescopeResult) -> tuple[FigureItem, FigureItem]:
     """The mesh (two views) and the first clamped-interface mode shapes."""
-    from hexiso.telescope.plotting import plot_mesh_views, plot_mode_shapes
-
     model, cm = r.model, r.clamped
     n = min(FIGURE_MODES, cm.frequencies_hz.size)
-    mesh = figure_spec(plot_mesh_views, model)
-    shapes = figure_spec(
-        plot_mode_shapes,
-        model,
-        cm,
-        indices=tuple(range(n)),
-        title="First telescope modes, interface clamped (no isolator); grey: undeformed",
-    )
+    mesh, shapes = telescope_shared_figures({"model": model, "clamped": cm})
     listed = "; ".join(
         f"mode {j + 1} {cm.frequencies_hz[j]:.1f} Hz ({cm.dominant_parts[j]})" for j in range(n)
     )
     return (
-        FigureItem(
-            "telescope-mesh",
+        dataclasses.replace(
             mesh,
-            f"The telescope finite-element mesh ({r.mesh_size_mm:g} mm, "
+            caption=f"The telescope finite-element mesh ({r.mesh_size_mm:g} mm, "
             f"{model.mesh.tets.shape[0]} tetrahedra, {model.ndof} DOF), boundary triangles "
             "coloured by part, mm in frame {P} (z = 0 at the interface with the payload "
             "platform): the whole model, and the far half cut at y = 0 showing the mirrors, "
             "the main plate and the detector inside.",
         ),
-        FigureItem(
-            "telescope-modes",
+        dataclasses.replace(
             shapes,
-            f"The first {n} telescope modes with the interface clamped (no isolator): "
+            caption=f"The first {n} telescope modes with the interface clamped (no isolator): "
             "boundary surface displaced by the mode shape (largest displacement drawn at "
             f"{DEFORMATION_FRACTION:.0%} of the model's size), coloured by displacement "
             f"magnitude normalised to its largest, undeformed surface in grey; {listed} "

@@ -134,6 +134,7 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
     with ctx.timer("mass properties"):
         mp = model.mass_properties()
     ctx.announce("mass_properties", mp)  # for the optimisation's warm-up
+    ctx.share("model", model)  # the report's mesh figure can be drawn now
     n = s.telescope_modes
     cutoff = 3000.0  # the Craig-Bampton reduction's, Hz
     ctx.say(f"clamped-interface modes to 3 kHz ({model.ndof} DOF)")
@@ -141,6 +142,7 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
         cm, se, fixed = telescope_clamped_and_superelement(
             built, n, cache, cutoff, progress=ctx.say, return_fixed=True
         )
+    ctx.share("clamped", cm)  # and its mode shapes
     ctx.say("free-free modes")
     with ctx.timer("free modes"):
         # through the reduction's factorisation, from its Craig-Bampton approximations
