@@ -17,7 +17,7 @@ from hexiso.io.cache import ModelCache
 from hexiso.report import FigureItem, FigureSpec, Presentation
 from hexiso.report.early import EarlyFigures
 from hexiso.report.figcache import FIGURE_KIND, FigureCache
-from hexiso.report.render import PNG_DPI, render_figures
+from hexiso.report.render import PNG_DPI, render_figures, study_figure_cache
 from hexiso.study import Step, StepRecord
 
 needs_fork = pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
@@ -53,7 +53,8 @@ def _item(key: str, n: int, **kwargs: object) -> FigureItem:
 
 
 def _inputs(tmp_path: Path) -> SimpleNamespace:
-    return SimpleNamespace(model_cache=ModelCache(tmp_path / "cache"))
+    settings = SimpleNamespace(vector_figures=True)
+    return SimpleNamespace(model_cache=ModelCache(tmp_path / "cache"), settings=settings)
 
 
 def _files(folder: Path) -> dict[str, bytes]:
@@ -182,7 +183,11 @@ def test_an_exception_of_the_study_kills_the_rendering_process(tmp_path: Path) -
 
 def test_nothing_is_rendered_without_a_cache_or_when_disabled(tmp_path: Path) -> None:
     for early in (
-        EarlyFigures(SimpleNamespace(model_cache=ModelCache.disabled())),
+        EarlyFigures(
+            SimpleNamespace(
+                model_cache=ModelCache.disabled(), settings=SimpleNamespace(vector_figures=True)
+            )
+        ),
         EarlyFigures(_inputs(tmp_path), enabled=False),
     ):
         with early:
@@ -206,7 +211,7 @@ def test_figures_ahead_are_the_figures_of_the_study(tmp_path: Path) -> None:
     ahead = {e.digest for e in cache.entries() if e.kind == FIGURE_KIND}
     names = ("cubic", "optimisation", "transmissibility")
     study = run_study(inputs, [s for s in default_steps() if s.name in names])
-    store = FigureCache.of(cache, PNG_DPI)
+    store = study_figure_cache(inputs)
     keys = []
     for rec in study.records:
         presentation = present_result(

@@ -116,3 +116,26 @@ def test_figures_that_cannot_be_keyed_are_rendered_and_not_cached(tmp_path: Path
     store = FigureCache.of(cache, PNG_DPI)
     assert store is not None and store.key(FigureItem("x", odd, "x")) is None
     assert FigureCache.of(ModelCache.disabled(), PNG_DPI) is None
+
+
+def test_png_only_figures_are_cached_apart_from_those_with_svg(tmp_path: Path) -> None:
+    cache = ModelCache(tmp_path / "cache")
+    render_figures(_items(), tmp_path / "a", jobs=2, cache=cache, svg=False)
+    png_only = _files(tmp_path / "a")
+    assert set(png_only) == {"curve.png", "other.png"}
+    # the same PNG files as a rendering with SVG, serial and without a cache
+    render_figures(_items(), tmp_path / "b", jobs=1)
+    both = _files(tmp_path / "b")
+    assert set(both) == {"curve.png", "curve.svg", "other.png", "other.svg"}
+    assert {k: v for k, v in both.items() if k.endswith(".png")} == png_only
+    # a PNG-only entry never serves a rendering with SVG ...
+    with_svg = _items()
+    render_figures(with_svg, tmp_path / "c", jobs=1, cache=cache)
+    assert all("drawn" in item.__dict__ for item in with_svg)
+    assert _files(tmp_path / "c") == both
+    # ... and each kind serves its own
+    for svg, expected, folder in ((False, png_only, "d"), (True, both, "e")):
+        warm = _items()
+        render_figures(warm, tmp_path / folder, jobs=1, cache=cache, svg=svg)
+        assert not any("drawn" in item.__dict__ for item in warm)
+        assert _files(tmp_path / folder) == expected

@@ -7,6 +7,7 @@ import json
 import re
 import shutil
 import subprocess
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -29,9 +30,12 @@ CHROMIUM = Path("/usr/bin/chromium")
 
 @pytest.fixture(scope="module")
 def fast_study():
-    """The note's study without the telescope and the line of sight (quick): a few seconds."""
+    """The note's study without the telescope and the line of sight (quick, but with the
+    figures' SVG files): a few seconds."""
     steps = tuple(s for s in default_steps() if s.name not in ("telescope", "jitter"))
-    return run_study(load_inputs(None, quick=True), steps)
+    inputs = load_inputs(None, quick=True)
+    inputs = replace(inputs, settings=replace(inputs.settings, vector_figures=True))
+    return run_study(inputs, steps)
 
 
 @pytest.fixture(scope="module")
@@ -59,8 +63,6 @@ def _failing_step(exc: BaseException) -> Step:
 
 
 def _with_failure(study, exc: BaseException):
-    from dataclasses import replace
-
     rec = StepRecord(_failing_step(exc), _failing_step(exc).run(None), 0.0)
     return replace(study, records=(rec, *study.records))
 
@@ -183,8 +185,6 @@ def test_failure_mid_way_leaves_nothing(
 
 
 def test_interrupt_in_an_extra_file_writer(fast_study, tmp_path: Path) -> None:
-    from dataclasses import replace
-
     def boom(path: Path) -> None:
         path.write_text("half")
         raise KeyboardInterrupt
@@ -212,6 +212,11 @@ def test_cli_quick_end_to_end(cli_report: Path) -> None:
     assert ("telescope", "clamped modes and Craig-Bampton reduction") in stages
     md = (out / "report.md").read_text()
     assert "note Table 5" in md and "Where the time goes" in md
+    # a smoke run's figures are PNG only, and the report says so
+    assert results["settings"]["vector_figures"] is False
+    assert {p.suffix for p in (out / "figures").iterdir()} == {".png"}
+    assert "(SVG:" not in md and "PNG only" in md
+    assert ">SVG</a>" not in (out / "report.html").read_text()
     jitter = results["steps"]["jitter"]
     assert jitter["status"] == "ok" and jitter["numbers"]["adopted_design_source"] == "optimisation"
 
@@ -226,7 +231,7 @@ def test_cached_and_early_figures_equal_a_run_without_cache(
     assert main(["study", "--quick", "--no-cache", "--out", str(out)]) == 0
     assert "figures:" not in capsys.readouterr().out  # no cache, nothing counted
     figures = sorted(p.name for p in (out / "figures").iterdir())
-    assert len(figures) >= 16
+    assert len(figures) >= 11  # the quick study's, PNG only
     for name in figures:
         assert (out / "figures" / name).read_bytes() == (
             cli_report / "figures" / name

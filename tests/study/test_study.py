@@ -53,6 +53,7 @@ def test_builtin_inputs_are_the_note_setup() -> None:
     quick = load_inputs(None, quick=True).settings
     assert quick.quick and quick.frequency_points < 1000
     assert quick.telescope_mesh_size_mm is not None  # the coarse CI mesh
+    assert quick.vector_figures is False and inputs.settings.vector_figures is True
     assert load_inputs(None, mesh_size_mm=55.0).settings.telescope_mesh_size_mm == 55.0
 
 
@@ -63,6 +64,11 @@ def test_study_section_is_read_and_checked(tmp_path: Path) -> None:
     assert inputs.settings.frequency_points == 50
     assert inputs.telescope_design is None
     assert inputs.is_note_setup
+    f.write_text(CUBIC + "\n[study]\nquick = true\nvector_figures = true\n")
+    assert load_inputs(f).settings.vector_figures is True  # the file wins over quick
+    f.write_text(CUBIC + '\n[study]\nvector_figures = "yes"\n')
+    with pytest.raises(ConfigError, match=r"study\.vector_figures"):
+        load_inputs(f)
     f.write_text(CUBIC + "\n[study]\nbogus = 1\n")
     with pytest.raises(ConfigError, match=r"study\.bogus"):
         load_inputs(f)

@@ -81,6 +81,9 @@ class StudySettings:
         Elastic modes computed and tabulated (12).
     jitter : bool
         Run the line-of-sight step.
+    vector_figures : bool
+        Write each report figure as SVG beside its PNG (True; False with quick: a smoke
+        run's figures are PNG only).
     """
 
     quick: bool = False
@@ -94,12 +97,19 @@ class StudySettings:
     telescope: bool = True
     telescope_modes: int = 12
     jitter: bool = True
+    vector_figures: bool = True
 
     @classmethod
     def defaults(cls, quick: bool = False) -> StudySettings:
         """The built-in settings (``quick``: the coarse CI settings)."""
         if quick:
-            return cls(quick=True, frequency_points=300, map_resolution=41, telescope_modes=6)
+            return cls(
+                quick=True,
+                frequency_points=300,
+                map_resolution=41,
+                telescope_modes=6,
+                vector_figures=False,
+            )
         return cls()
 
     @property
@@ -123,6 +133,7 @@ class StudySettings:
             "telescope": self.telescope,
             "telescope_modes": self.telescope_modes,
             "jitter": self.jitter,
+            "vector_figures": self.vector_figures,
         }
 
 
@@ -138,6 +149,7 @@ _SETTING_KEYS = (
     "telescope",
     "telescope_modes",
     "jitter",
+    "vector_figures",
 )
 
 
@@ -197,7 +209,7 @@ def parse_settings(
         )
     if r.has("attenuation_hz"):
         values["attenuation_hz"] = _attenuation_hz(r)
-    for key in ("telescope", "jitter"):
+    for key in ("telescope", "jitter", "vector_figures"):
         if r.has(key):
             values[key] = r.boolean(key)
     if r.has("telescope_modes"):

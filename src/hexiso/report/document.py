@@ -262,12 +262,12 @@ class TableBlock:
 
 @dataclass(frozen=True)
 class FigureBlock:
-    """A figure: PNG (embedded in HTML), SVG link, caption."""
+    """A figure: PNG (embedded in HTML), SVG link (None: PNG only), caption."""
 
     key: str
     caption: str
     png_path: str
-    svg_path: str
+    svg_path: str | None
     png: bytes
 
 

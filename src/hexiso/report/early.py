@@ -45,7 +45,7 @@ from hexiso.report.presenters import (
     default_shared_figures,
     present_result,
 )
-from hexiso.report.render import PNG_DPI, figure_files
+from hexiso.report.render import figure_files, study_figure_cache
 from hexiso.study.runner import StepRecord
 
 __all__ = ["EarlyFigures", "figures_ahead"]
@@ -86,7 +86,7 @@ class EarlyFigures:
         #: The figure cache the figures go to (None: nothing is rendered early). Pass it
         #: to :func:`~hexiso.report.write_report` (``cache=``): it knows the digests of
         #: the arguments already.
-        self.store = FigureCache.of(cache, PNG_DPI) if on else None
+        self.store = study_figure_cache(inputs) if on else None
         self._close = tuple(close_in_children)
         #: Who draws which figure, among this process and those it forks.
         self._claims = Claims() if on else None
@@ -243,7 +243,7 @@ def figures_ahead(inputs: Any, announced: Any, *, claims: Claims | None = None) 
     """
     from hexiso.study.steps import results_ahead
 
-    store = FigureCache.of(inputs.model_cache, PNG_DPI)
+    store = study_figure_cache(inputs)
     if store is None:  # no cache: nowhere to put them
         return
     known = default_presenters()
@@ -289,6 +289,6 @@ def _render_one(
     if claims is not None and not claims.take(key_digest(key)):
         return
     try:
-        store.put(key, *figure_files(fig))
+        store.put(key, *figure_files(fig, svg=store.svg))
     except Exception:
         return

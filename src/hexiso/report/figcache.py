@@ -5,8 +5,9 @@ module-level builder and its arguments) has a key: the figure's file stem (the S
 element ids derive from it), the builder's qualified name, the content digest of its
 arguments (:func:`hexiso.io.digest.content_digest`: every number, string and field they
 hold), the digest of the hexiso package's source files (any change of the code makes
-every figure a miss), the matplotlib version, its settings (``rcParams``) and the PNG
-resolution. Its entry (kind ``figure``) holds the PNG and SVG files as rendered. A study
+every figure a miss), the matplotlib version, its settings (``rcParams``), the PNG
+resolution and whether the SVG is written. Its entry (kind ``figure``) holds the PNG file
+and the SVG file (only for a report with vector figures) as rendered. A study
 run again on the same inputs therefore takes its figures from the cache without drawing
 them; when one input changes, only the figures drawn from it are drawn again.
 
@@ -56,22 +57,26 @@ class FigureCache:
         :func:`matplotlib_style` now.
     dpi : int
         The PNG resolution, dots per inch.
+    svg : bool
+        Whether a figure is stored with its SVG (True) or as a PNG only.
     """
 
     cache: ModelCache
     code: str
     style: str
     dpi: int
+    svg: bool = True
     #: Digests of the arguments seen, by ``id``: an argument shared by several figures
     #: (the telescope model) is read once. Valid while the figures hold their arguments.
     _seen: dict[int, tuple[Any, str]] = field(default_factory=dict, repr=False, compare=False)
 
     @classmethod
-    def of(cls, cache: ModelCache | None, dpi: int) -> FigureCache | None:
-        """The figure cache of ``cache`` (None when there is none or it is disabled)."""
+    def of(cls, cache: ModelCache | None, dpi: int, *, svg: bool = True) -> FigureCache | None:
+        """The figure cache of ``cache`` (None when there is none or it is disabled), for
+        figures at ``dpi`` with their SVG (``svg``) or without."""
         if cache is None or not cache.enabled:
             return None
-        return cls(cache, package_digest(), matplotlib_style(), int(dpi))
+        return cls(cache, package_digest(), matplotlib_style(), int(dpi), bool(svg))
 
     def key(self, fig: FigureItem) -> dict[str, Any] | None:
         """The key of ``fig``'s rendered files, or None (not a spec, or undigestable)."""
@@ -92,6 +97,7 @@ class FigureCache:
             "hexiso_code": self.code,
             "matplotlib": self.style,
             "png_dpi": self.dpi,
+            "svg": self.svg,
         }
 
     def _digest(self, value: Any) -> str:
@@ -103,17 +109,23 @@ class FigureCache:
         self._seen[id(value)] = (value, digest)
         return digest
 
-    def get(self, key: dict[str, Any]) -> tuple[bytes, bytes] | None:
-        """The PNG and SVG bytes stored for ``key``, or None."""
+    def get(self, key: dict[str, Any]) -> tuple[bytes, bytes | None] | None:
+        """The PNG and SVG bytes stored for ``key`` (the SVG None without :attr:`svg`), or
+        None."""
         found = self.cache.get(FIGURE_KIND, key)
-        if found is None or set(found) != {"png", "svg"}:
+        if found is None or set(found) != self._formats:
             return None
-        return found["png"].tobytes(), found["svg"].tobytes()
+        return found["png"].tobytes(), found["svg"].tobytes() if self.svg else None
 
-    def put(self, key: dict[str, Any], png: bytes, svg: bytes) -> bool:
-        """Store a figure's PNG and SVG bytes under ``key``."""
-        arrays = {
-            "png": np.frombuffer(png, dtype=np.uint8),
-            "svg": np.frombuffer(svg, dtype=np.uint8),
-        }
+    def put(self, key: dict[str, Any], png: bytes, svg: bytes | None) -> bool:
+        """Store a figure's PNG and SVG bytes under ``key`` (the SVG only with
+        :attr:`svg`)."""
+        files = {"png": png, "svg": svg} if self.svg else {"png": png}
+        if any(v is None for v in files.values()):
+            raise ValueError(f"figure cache entry {key.get('figure')!r}: its SVG is missing")
+        arrays = {k: np.frombuffer(v, dtype=np.uint8) for k, v in files.items() if v is not None}
         return self.cache.put(FIGURE_KIND, key, arrays)
+
+    @property
+    def _formats(self) -> set[str]:
+        return {"png", "svg"} if self.svg else {"png"}

@@ -19,12 +19,13 @@ __all__ = ["report_blocks"]
 
 
 def _step_blocks(
-    res: Presentation, pngs: dict[str, bytes], *, lead_table: bool = False
+    res: Presentation, pngs: dict[str, bytes], *, lead_table: bool = False, svg: bool = True
 ) -> list[Block]:
     """The blocks of one step's section (after its heading).
 
-    Text, checks, tables, figures, files; with ``lead_table`` the first paragraph and
-    the tables come first (the verdict: what must fit on the first screen).
+    Text, checks, tables, figures (with their SVG files when ``svg``), files; with
+    ``lead_table`` the first paragraph and the tables come first (the verdict: what must
+    fit on the first screen).
     """
     blocks: list[Block] = []
     text = res.text
@@ -51,7 +52,7 @@ def _step_blocks(
                 fig.key,
                 fig.caption,
                 f"figures/{fig.key}.png",
-                f"figures/{fig.key}.svg",
+                f"figures/{fig.key}.svg" if svg else None,
                 pngs.get(fig.key, b""),
             )
         )
@@ -76,13 +77,14 @@ def _preamble(report: StudyReport) -> Paragraph:
     )
 
 
-def _conventions() -> Paragraph:
-    """Units, frames and where the files are."""
+def _conventions(svg: bool) -> Paragraph:
+    """Units, frames and where the files are (the figures with their SVG: ``svg``)."""
+    formats = "PNG and SVG" if svg else "PNG only: `vector_figures` is off, as in a quick run"
     return Paragraph(
         "SI units; DOF order x, y, z, rx, ry, rz; {B} base frame (origin O_B), "
         "{P} payload frame (origin O_P, centre of the payload joint plane). "
         "Every number is in `results.json`, every table in `tables/`, every figure in "
-        "`figures/` (PNG and SVG), the designs in `designs/`."
+        f"`figures/` ({formats}), the designs in `designs/`."
     )
 
 
@@ -96,11 +98,12 @@ def report_blocks(report: StudyReport, pngs: dict[str, bytes]) -> list[Block]:
         The PNG of each figure, by key.
     """
     blocks: list[Block] = [Heading(1, "hexiso design study"), _preamble(report)]
+    svg = report.study.inputs.settings.vector_figures
     # The verdict opens the report; the other steps follow the summary.
     first = [s for s in report.steps if s.name == "verdict"]
     for step in first:
         blocks.append(Heading(2, step.record.step.title, slug(step.record.step.title)))
-        blocks.extend(_step_blocks(step.presentation, pngs, lead_table=True))
+        blocks.extend(_step_blocks(step.presentation, pngs, lead_table=True, svg=svg))
     failed = report.failed_checks()
     if failed:
         blocks.append(
@@ -118,10 +121,10 @@ def report_blocks(report: StudyReport, pngs: dict[str, bytes]) -> list[Block]:
     ]
     extra = ["Checks", "Where the time goes"]
     blocks.append(Bullets(tuple(f"[{t}](#{slug(t)})" for t in [*titles, *extra])))
-    blocks.append(_conventions())
+    blocks.append(_conventions(svg))
     for step, title in zip(order, titles, strict=True):
         blocks.append(Heading(2, title, slug(title)))
-        blocks.extend(_step_blocks(step.presentation, pngs))
+        blocks.extend(_step_blocks(step.presentation, pngs, svg=svg))
     blocks.append(Heading(2, "Checks", slug("Checks")))
     checks = report.checks()
     if checks:

@@ -1,7 +1,8 @@
 """The report's figures saved as PNG and SVG, by one process or shared with forked ones.
 
-Each figure is saved as ``figures/<key>.png`` (at :data:`PNG_DPI`), then as
-``figures/<key>.svg`` with the layout of the PNG save kept: the figure's layout engine is
+Each figure is saved as ``figures/<key>.png`` (at :data:`PNG_DPI`), then (unless the
+report's figures are PNG only, ``svg=False``) as ``figures/<key>.svg`` with the layout of
+the PNG save kept: the figure's layout engine is
 set to ``"none"`` for the SVG and restored after it (the engine would lay out every tick
 label again). The SVG's element ids are derived from the figure's key
 (``svg.hashsalt``, set for that save only), so that the same figure gives the same file
@@ -35,6 +36,7 @@ run's temporary folder).
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import io
 import os
 from collections.abc import Sequence
@@ -55,6 +57,7 @@ __all__ = [
     "render_figure",
     "render_figures",
     "render_processes",
+    "study_figure_cache",
 ]
 
 #: Resolution of the PNG figures, dots per inch.
@@ -62,6 +65,23 @@ PNG_DPI = 110
 
 #: The most processes that render the figures when ``jobs`` is automatic (None).
 AUTO_MAX_JOBS = 2
+
+
+def study_figure_cache(inputs: Any) -> FigureCache | None:
+    """The figure cache of a study's inputs: their model cache, at :data:`PNG_DPI`, with
+    the SVG files when their settings ask for them (``vector_figures``); None without a
+    cache.
+
+    Parameters
+    ----------
+    inputs : StudyInputs
+
+    Returns
+    -------
+    FigureCache or None
+    """
+    svg = inputs.settings.vector_figures
+    return FigureCache.of(inputs.model_cache, PNG_DPI, svg=svg)
 
 
 def figure_bytes(fig: FigureItem, fmt: str) -> bytes:
@@ -96,35 +116,49 @@ def _paths(folder: Path, key: str) -> tuple[Path, Path]:
     return folder / f"{key}.png", folder / f"{key}.svg"
 
 
-def figure_files(fig: FigureItem) -> tuple[bytes, bytes]:
+def figure_files(fig: FigureItem, *, svg: bool = True) -> tuple[bytes, bytes | None]:
     """One figure's PNG and SVG contents, the SVG with the PNG's layout kept.
 
     Parameters
     ----------
     fig : FigureItem
         The figure.
+    svg : bool
+        Make the SVG too (False: the PNG only).
 
     Returns
     -------
-    (bytes, bytes)
-        The PNG file's content (at :data:`PNG_DPI`), then the SVG file's.
+    (bytes, bytes or None)
+        The PNG file's content (at :data:`PNG_DPI`), then the SVG file's (None without
+        ``svg``).
     """
     try:
         png = figure_bytes(fig, "png")
-        # The layout is settled by the first save: keep it for the SVG.
-        engine = fig.drawn.get_layout_engine()
-        fig.drawn.set_layout_engine("none")
-        try:
-            svg = figure_bytes(fig, "svg")
-        finally:
-            fig.drawn.set_layout_engine(engine)
+        vector = None
+        if svg:
+            # The layout is settled by the first save: keep it for the SVG.
+            engine = fig.drawn.get_layout_engine()
+            fig.drawn.set_layout_engine("none")
+            try:
+                vector = figure_bytes(fig, "svg")
+            finally:
+                fig.drawn.set_layout_engine(engine)
     except Exception as exc:
         exc.add_note(f"while rendering the report figure {fig.key!r}")
         raise
-    return png, svg
+    return png, vector
 
 
-def render_figure(fig: FigureItem, folder: Path) -> bytes:
+def _write(folder: Path, key: str, png: bytes, svg: bytes | None) -> None:
+    """Write a figure's files into ``folder``: the SVG first (when there is one), so that
+    a PNG with content means the figure is complete."""
+    png_path, svg_path = _paths(folder, key)
+    if svg is not None:
+        svg_path.write_bytes(svg)
+    png_path.write_bytes(png)
+
+
+def render_figure(fig: FigureItem, folder: Path, *, svg: bool = True) -> bytes:
     """Save one figure as ``folder/<key>.png`` and ``.svg`` (:func:`figure_files`).
 
     Parameters
@@ -133,16 +167,16 @@ def render_figure(fig: FigureItem, folder: Path) -> bytes:
         The figure.
     folder : Path
         An existing folder (the report's ``figures/``).
+    svg : bool
+        Write the SVG too (False: the PNG only).
 
     Returns
     -------
     bytes
         The PNG file's content.
     """
-    png, svg = figure_files(fig)
-    png_path, svg_path = _paths(folder, fig.key)
-    png_path.write_bytes(png)
-    svg_path.write_bytes(svg)
+    png, vector = figure_files(fig, svg=svg)
+    _write(folder, fig.key, png, vector)
     return png
 
 
@@ -222,6 +256,7 @@ def render_figures(
     jobs: int | None = None,
     close_in_children: Sequence[int] = (),
     cache: Any = None,
+    svg: bool = True,
 ) -> dict[str, bytes]:
     """Save every figure as PNG and SVG into ``root/figures``, by one or more processes.
 
@@ -244,6 +279,8 @@ def render_figures(
     cache : ModelCache or FigureCache, optional
         Where rendered figures are looked up and stored (None or disabled: nowhere); a
         :class:`~hexiso.report.figcache.FigureCache` brings the digests it has made.
+    svg : bool
+        Write each figure's SVG too (False: PNG files only).
 
     Returns
     -------
@@ -254,51 +291,58 @@ def render_figures(
     folder = root / "figures"
     if figures:
         folder.mkdir(parents=True, exist_ok=True)
-    store = cache if isinstance(cache, FigureCache) else FigureCache.of(cache, PNG_DPI)
+    if isinstance(cache, FigureCache):
+        store: FigureCache | None = dataclasses.replace(cache, svg=svg)
+    else:
+        store = FigureCache.of(cache, PNG_DPI, svg=svg)
     keys = {f.key: store.key(f) for f in figures} if store is not None else {}
     pngs: dict[str, bytes] = {}
     for f in figures:
         key = keys.get(f.key)
         found = store.get(key) if store is not None and key is not None else None
         if found is not None:
-            png_path, svg_path = _paths(folder, f.key)
-            png_path.write_bytes(found[0])
-            svg_path.write_bytes(found[1])
+            _write(folder, f.key, *found)
             pngs[f.key] = found[0]
     todo = [f for f in figures if f.key not in pngs]
-    pngs.update(_render_all(todo, folder, jobs, tuple(close_in_children)))
+    pngs.update(_render_all(todo, folder, jobs, tuple(close_in_children), svg))
     for f in todo:
         key = keys.get(f.key)
         if store is not None and key is not None:
-            store.put(key, pngs[f.key], _paths(folder, f.key)[1].read_bytes())
+            vector = _paths(folder, f.key)[1].read_bytes() if svg else None
+            store.put(key, pngs[f.key], vector)
     return {f.key: pngs[f.key] for f in figures}
 
 
 def _render_all(
-    figures: Sequence[FigureItem], folder: Path, jobs: int | None, close: tuple[int, ...]
+    figures: Sequence[FigureItem],
+    folder: Path,
+    jobs: int | None,
+    close: tuple[int, ...],
+    svg: bool,
 ) -> dict[str, bytes]:
     """Render ``figures`` into ``folder`` (see :func:`render_figures`): PNGs by key."""
     n = render_processes(jobs, len(figures))
     if n == 1:
-        return {f.key: render_figure(f, folder) for f in figures}
+        return {f.key: render_figure(f, folder, svg=svg) for f in figures}
     costs = [figure_cost(f) for f in figures]
     order = [figures[i] for i in sorted(range(len(figures)), key=lambda i: -costs[i])]
     mine: dict[str, bytes] = {}
-    children_ok = _render_shared(order, folder, n, mine, close)
+    children_ok = _render_shared(order, folder, n, mine, close, svg)
     pngs: dict[str, bytes] = {}
     for f in figures:
         if f.key in mine:
             pngs[f.key] = mine[f.key]
         else:
-            done = _read_back(folder, f.key) if children_ok else None
-            pngs[f.key] = done if done is not None else render_figure(f, folder)
+            done = _read_back(folder, f.key, svg) if children_ok else None
+            pngs[f.key] = done if done is not None else render_figure(f, folder, svg=svg)
     return pngs
 
 
-def _read_back(folder: Path, key: str) -> bytes | None:
-    """The PNG that a child wrote for ``key`` (None if its PNG or SVG is missing)."""
+def _read_back(folder: Path, key: str, svg: bool) -> bytes | None:
+    """The PNG that a child wrote for ``key`` (None if its PNG, or its SVG with ``svg``,
+    is missing)."""
     png_path, svg_path = _paths(folder, key)
-    if not svg_path.is_file():
+    if svg and not svg_path.is_file():
         return None
     with contextlib.suppress(FileNotFoundError):
         data = png_path.read_bytes()
@@ -317,9 +361,14 @@ def _claim(path: Path) -> bool:
 
 
 def _take(
-    order: Sequence[FigureItem], folder: Path, pngs: dict[str, bytes], parent: int | None
+    order: Sequence[FigureItem],
+    folder: Path,
+    pngs: dict[str, bytes],
+    parent: int | None,
+    svg: bool,
 ) -> None:
-    """Render every figure of ``order`` that no other process has claimed yet.
+    """Render every figure of ``order`` that no other process has claimed yet (with its
+    SVG when ``svg``).
 
     ``parent`` is the pid of the process that forked this one (None in the caller): a
     child stops when it is no longer its parent's.
@@ -328,17 +377,17 @@ def _take(
         if parent is not None and os.getppid() != parent:
             return
         if _claim(_paths(folder, fig.key)[0]):
-            pngs[fig.key] = render_figure(fig, folder)
+            pngs[fig.key] = render_figure(fig, folder, svg=svg)
 
 
 def _child(
-    order: Sequence[FigureItem], folder: Path, parent: int, close: tuple[int, ...]
+    order: Sequence[FigureItem], folder: Path, parent: int, close: tuple[int, ...], svg: bool
 ) -> NoReturn:
     """A forked child: close ``close``, render its share of ``order``, :func:`os._exit`."""
     code = 1
     try:
         start_child(parent, close)
-        _take(order, folder, {}, parent)
+        _take(order, folder, {}, parent, svg)
         code = 0
     finally:
         os._exit(code)
@@ -350,6 +399,7 @@ def _render_shared(
     n: int,
     pngs: dict[str, bytes],
     close: tuple[int, ...],
+    svg: bool,
 ) -> bool:
     """Render ``order`` with ``n - 1`` forked children; this process's PNGs into ``pngs``.
 
@@ -370,9 +420,9 @@ def _render_shared(
             except OSError:
                 break
             if pid == 0:
-                _child(order, folder, parent, close)  # never returns
+                _child(order, folder, parent, close, svg)  # never returns
             pids.append(pid)
-        _take(order, folder, pngs, None)
+        _take(order, folder, pngs, None, svg)
         ok = True
         while pids:
             status = os.waitpid(pids[0], 0)[1]

@@ -5,8 +5,8 @@ Layout of the report folder (``hexiso-study/`` by default)::
     report.md            the report (figures linked from figures/)
     report.html          the same, self-contained: figures embedded as base64 PNG
     results.json         every number of the study, the settings and the timings
-    figures/<key>.png    each figure, PNG and SVG
-    figures/<key>.svg
+    figures/<key>.png    each figure, PNG and SVG (PNG only when the study's
+    figures/<key>.svg    vector_figures is off, as in a quick run)
     tables/<key>.csv     each table
     designs/*.toml       the designs, loadable by every command
     modes/*.vtu          mode shapes (when the telescope step ran)
@@ -91,10 +91,8 @@ def render_markdown(blocks: Sequence[Block]) -> str:
             lines += ["", tail]
             out.append("\n".join(lines))
         elif isinstance(b, FigureBlock):
-            out.append(
-                f"![{b.key}]({b.png_path})\n\n**Figure: {b.caption}** "
-                f"(SVG: [`{b.svg_path}`]({b.svg_path}))"
-            )
+            svg = "" if b.svg_path is None else f" (SVG: [`{b.svg_path}`]({b.svg_path}))"
+            out.append(f"![{b.key}]({b.png_path})\n\n**Figure: {b.caption}**{svg}")
     return "\n\n".join(out) + "\n"
 
 
@@ -164,12 +162,12 @@ def render_html(blocks: Sequence[Block], title: str = "hexiso design study") -> 
             )
         elif isinstance(b, FigureBlock):
             data = base64.b64encode(b.png).decode("ascii")
+            svg = "" if b.svg_path is None else f'<a href="{html.escape(b.svg_path)}">SVG</a>, '
             body.append(
                 f'<figure id="fig-{html.escape(b.key)}"><img alt="{html.escape(b.key)}" '
                 f'src="data:image/png;base64,{data}">'
                 f"<figcaption><strong>Figure:</strong> {_inline_html(b.caption)} "
-                f'(<a href="{html.escape(b.svg_path)}">SVG</a>, '
-                f'<a href="{html.escape(b.png_path)}">PNG</a>)</figcaption></figure>'
+                f'({svg}<a href="{html.escape(b.png_path)}">PNG</a>)</figcaption></figure>'
             )
     text = "\n".join(body).replace(
         "<strong>NOT MET</strong>", '<span class="notmet">NOT MET</span>'
@@ -213,7 +211,14 @@ def _fill(report: StudyReport, root: Path, jobs: int | None, lock: OutputLock, c
         if fig.key in keys:
             raise InputError("figure", fig.key, "a figure key used once in a study")
         keys.add(fig.key)
-    pngs = render_figures(figures, root, jobs=jobs, close_in_children=(lock.fd,), cache=cache)
+    pngs = render_figures(
+        figures,
+        root,
+        jobs=jobs,
+        close_in_children=(lock.fd,),
+        cache=cache,
+        svg=report.study.inputs.settings.vector_figures,
+    )
     tables = [t for s in report.steps for t in s.presentation.tables]
     tables.append(report.timing_table())
     tkeys = [t.key for t in tables]
