@@ -136,6 +136,29 @@ def test_waiting_figures_are_shared_with_a_new_process_when_none_is_busy(
 
 
 @needs_fork
+def test_the_busy_process_figures_are_shared_from_the_last(tmp_path: Path) -> None:
+    """With none waiting at the end, the study's process draws the figures handed to the
+    busy process from the last, while that process draws from the first."""
+    inputs = _inputs(tmp_path)
+    drawn = tmp_path / "pids"
+    drawn.mkdir()
+
+    def item(n: int, pause_s: float = 0.0) -> FigureItem:
+        spec = FigureSpec(pid_figure, (n, str(drawn)), {"pause_s": pause_s})
+        return FigureItem(f"f{n}", spec, f"figure {n}")
+
+    with EarlyFigures(inputs) as early:
+        early.step_done([_record("all", item(1, pause_s=2.0), item(2), item(3), item(4))])
+        assert early.busy and early.sent == ["f1", "f2", "f3", "f4"]
+        early.wait()
+    pids = {int(p.name): int(p.read_text()) for p in drawn.iterdir()}
+    here = os.getpid()
+    assert sorted(pids) == [1, 2, 3, 4]
+    assert pids[1] != here and pids[2] == pids[3] == pids[4] == here
+    assert sum(e.kind == FIGURE_KIND for e in inputs.model_cache.entries()) == 4
+
+
+@needs_fork
 def test_a_figure_another_process_claimed_is_skipped(tmp_path: Path) -> None:
     from hexiso.io.cache import key_digest
 

@@ -12,8 +12,9 @@ or failed) is rendered by the report writer as before.
 
 One process at a time: the figures of steps that finish while it is busy wait for the
 next one. When the study ends, the study's process renders the waiting figures itself,
-one at a time, and hands the last one waiting to a new process whenever none is busy, so
-that both cores draw until none is left. The warm-up process draws the figures of the
+one at a time, and hands the last one waiting to a new process whenever none is busy;
+with none waiting, it takes the busy process's figures from the last, so that both cores
+draw until none is left. The warm-up process draws the figures of the
 first steps ahead of the study (:meth:`EarlyFigures.ahead`, :func:`figures_ahead`), so
 the same figure may be wanted by two processes: each figure is drawn by the first that
 claims it (:class:`hexiso.io.fork.Claims`) and skipped by the others, and the study waits
@@ -98,6 +99,8 @@ class EarlyFigures:
         self._queued: set[str] = set()
         self._waiting: list[tuple[FigureItem, dict[str, Any]]] = []
         self._pid: int | None = None
+        #: The figures handed to the last process forked, in its order.
+        self._inflight: list[tuple[FigureItem, dict[str, Any]]] = []
         #: The figures handed to a forked process, by key.
         self.sent: list[str] = []
 
@@ -160,9 +163,15 @@ class EarlyFigures:
 
     def wait(self) -> None:
         """Render the waiting figures, here one at a time from the first and in a new
-        process for the last whenever none is busy, then wait for the process."""
+        process for the last whenever none is busy; then, while the process is busy,
+        those handed to it from its last (each is drawn by the first process that claims
+        it); then wait for the process."""
         store = self.store
-        while self._waiting and store is not None:
+        while store is not None and (self._waiting or (self._inflight and self.busy)):
+            if not self._waiting:
+                fig, key = self._inflight.pop()
+                _render_one(fig, key, store, self._claims)
+                continue
             if len(self._waiting) > 1 and not self.busy:
                 self._start([self._waiting.pop()])
             fig, key = self._waiting.pop(0)
@@ -218,6 +227,7 @@ class EarlyFigures:
         if pid == 0:
             _render_into_cache(figures, self.store, self._claims, parent, self._close)
         self._pid = pid
+        self._inflight = list(figures)
         self.sent += [f.key for f, _ in figures]
 
 
