@@ -4,6 +4,7 @@ slow rendering process never breaks or holds up the study, and is killed with it
 
 from __future__ import annotations
 
+import functools
 import os
 import time
 from pathlib import Path
@@ -41,6 +42,17 @@ def pid_figure(n: int, folder: str, pause_s: float = 0.0) -> Figure:
     time.sleep(pause_s)
     (Path(folder) / str(n)).write_text(str(os.getpid()))
     return curve_figure(n)
+
+
+def _pid_item(n: int, pause_s: float = 0.0, *, folder: Path) -> FigureItem:
+    """Figure ``f<n>``, drawn by :func:`pid_figure` into ``folder``."""
+    spec = FigureSpec(pid_figure, (n, str(folder)), {"pause_s": pause_s})
+    return FigureItem(f"f{n}", spec, f"figure {n}")
+
+
+def _pids(folder: Path) -> dict[int, int]:
+    """The process that drew each :func:`_pid_item` figure, by its number."""
+    return {int(p.name): int(p.read_text()) for p in folder.iterdir()}
 
 
 def _record(name: str, *figures: FigureItem) -> StepRecord:
@@ -116,18 +128,14 @@ def test_waiting_figures_are_shared_with_a_new_process_when_none_is_busy(
     inputs = _inputs(tmp_path)
     drawn = tmp_path / "pids"
     drawn.mkdir()
-
-    def item(n: int, pause_s: float = 0.0) -> FigureItem:
-        spec = FigureSpec(pid_figure, (n, str(drawn)), {"pause_s": pause_s})
-        return FigureItem(f"f{n}", spec, f"figure {n}")
-
+    item = functools.partial(_pid_item, folder=drawn)
     with EarlyFigures(inputs) as early:
         early.step_done([_record("slow", item(1, pause_s=1.0))])
         assert early.busy
         # waits while the first is drawn; the second takes longer than the first
         early.step_done([_record("slow", item(1)), _record("next", item(2, 2.0), item(3), item(4))])
         early.wait()
-    pids = {int(p.name): int(p.read_text()) for p in drawn.iterdir()}
+    pids = _pids(drawn)
     assert sorted(pids) == [1, 2, 3, 4]
     here = os.getpid()
     # 2 is drawn here while 1's process is busy; when it is done, 4 goes to a new one
@@ -142,16 +150,12 @@ def test_the_busy_process_figures_are_shared_from_the_last(tmp_path: Path) -> No
     inputs = _inputs(tmp_path)
     drawn = tmp_path / "pids"
     drawn.mkdir()
-
-    def item(n: int, pause_s: float = 0.0) -> FigureItem:
-        spec = FigureSpec(pid_figure, (n, str(drawn)), {"pause_s": pause_s})
-        return FigureItem(f"f{n}", spec, f"figure {n}")
-
+    item = functools.partial(_pid_item, folder=drawn)
     with EarlyFigures(inputs) as early:
         early.step_done([_record("all", item(1, pause_s=2.0), item(2), item(3), item(4))])
         assert early.busy and early.sent == ["f1", "f2", "f3", "f4"]
         early.wait()
-    pids = {int(p.name): int(p.read_text()) for p in drawn.iterdir()}
+    pids = _pids(drawn)
     here = os.getpid()
     assert sorted(pids) == [1, 2, 3, 4]
     assert pids[1] != here and pids[2] == pids[3] == pids[4] == here
