@@ -29,3 +29,24 @@ def test_console_freezes_the_imports_and_returns_the_status() -> None:
     lines = done.stdout.split("\n")
     # main() itself freezes nothing (a caller may run many commands in one process)
     assert lines[-4:-1] == ["version 0 True", "bad 2 True", "main 2 0"], done.stdout
+
+
+def test_a_small_command_does_not_import_the_report_nor_scipy_integrate(
+    examples_dir,
+) -> None:
+    """`hexiso modes` and the parser of every command leave the report, the study and
+    scipy.integrate (about 0.5 s of imports together) unimported."""
+    script = textwrap.dedent(
+        f"""
+        import sys
+        from hexiso.cli import main
+        status = main(["modes", {str(examples_dir / "cubic_hexapod.toml")!r}, "--json"])
+        heavy = ("hexiso.report", "hexiso.study", "scipy.integrate", "matplotlib")
+        print(status, [m for m in heavy if m in sys.modules])
+        """
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().splitlines()[-1] == "0 []"

@@ -6,8 +6,8 @@ from collections.abc import Sequence
 from typing import Any
 
 from hexiso.core.modal import DOF_NAMES
+from hexiso.io.text import format_value, noise_to_zero
 from hexiso.io.writers import to_json
-from hexiso.report.document import format_value, noise_to_zero
 
 __all__ = ["format_dof_matrix", "format_matrix", "format_mode_matrix", "format_table", "to_json"]
 

@@ -15,7 +15,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import scipy.integrate
 from numpy.typing import ArrayLike, NDArray
 
 from hexiso.core.modal import DOF_NAMES
@@ -296,6 +295,8 @@ def random_response(response: FrequencyResponse, psd: BasePSD | ArrayLike) -> Ra
             raise InputError("psd", S.shape, f"an array of shape ({len(f)}, {H.shape[2]})")
         if not np.all(np.isfinite(S)) or np.any(S < 0):
             raise InputError("psd", "negative or non-finite", "finite PSD values >= 0")
+    import scipy.integrate  # here: about 0.2 s to import, and most commands never need it
+
     S_out = np.einsum("kij,kj->ki", np.abs(H) ** 2, S)
     cum = scipy.integrate.cumulative_trapezoid(S_out, f, axis=0, initial=0.0)
     w4 = (2 * np.pi * f) ** 4
