@@ -99,7 +99,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _print_figures(cache: Any) -> None:
-    """How many figures the model cache gave and how many were drawn (with a cache)."""
+    """How many figures the report took from the model cache (drawn there while the study
+    ran, or by an earlier run) and how many it drew itself (with a cache)."""
     from hexiso.report.figcache import FIGURE_KIND
 
     if not cache.enabled:
@@ -108,7 +109,10 @@ def _print_figures(cache: Any) -> None:
     hits = sum(1 for n in cache.hits if n.startswith(prefix))
     drawn = sum(1 for n in cache.misses + cache.rejected if n.startswith(prefix))
     if hits or drawn:
-        print(f"  figures: {hits} from the model cache, {drawn} drawn")
+        print(
+            f"  figures: {hits} taken from the model cache (drawn while the study ran, or "
+            f"by an earlier run), {drawn} drawn at the end"
+        )
 
 
 def _print_summary(report: Any, out: Path, seconds: float, seconds_write: float) -> None:
