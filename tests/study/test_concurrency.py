@@ -80,7 +80,9 @@ def test_two_studies_to_one_folder(tmp_path: Path) -> None:
     _intact(out)
     assert "hexiso study: report in" in out1
     # One clock: the terminal and the report's header state the same steps' time.
-    said = re.search(r"\(steps ([0-9.]+) s, report [0-9.]+ s, whole run [0-9.]+ s\)", out1)
+    said = re.search(
+        r"\(steps ([0-9.]+) s, (figures [0-9.]+ s, )?report [0-9.]+ s, whole run [0-9.]+ s\)", out1
+    )
     header = re.search(r"; steps ([0-9.]+) s\.\n", (out / "report.md").read_text())
     assert said and header and said.group(1) == header.group(1), (out1, header)
     assert _debris(tmp_path) == []

@@ -83,8 +83,10 @@ def run(args: argparse.Namespace) -> int:
             )
             if early.pending or warmup.pid is not None:
                 printer.step("report", "finishing the figures drawn during the study")
+            t0 = time.perf_counter()
             early.wait()
             warmup.finish()
+            t_figures = time.perf_counter() - t0 if early.active else None
         printer.step("report", f"writing {out}")
         t_write = time.perf_counter()
         report = present_study(study)
@@ -93,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(to_json({**report.as_dict(), "report": str(out)}))
         return 0
-    _print_summary(report, out, printer.elapsed(), t_write)
+    _print_summary(report, out, printer.elapsed(), t_write, t_figures)
     _print_figures(inputs.model_cache)
     return 0
 
@@ -115,20 +117,29 @@ def _print_figures(cache: Any) -> None:
         )
 
 
-def _print_summary(report: Any, out: Path, seconds: float, seconds_write: float) -> None:
-    """The terminal summary: where the report is, each step's time, the checks not met."""
+def _print_summary(
+    report: Any, out: Path, seconds: float, seconds_write: float, seconds_figures: float | None
+) -> None:
+    """The terminal summary: where the report is, each step's time, the checks not met.
+
+    ``seconds_figures`` is the wait for the figures drawn during the study after its last
+    step (None: none were drawn during it, the report draws them all).
+    """
     # The report's header states the steps' time (study.seconds): the same clock here,
-    # then the report writing and the whole run.
+    # then the figures finished after the steps, the report writing and the whole run.
     steps = report.study.seconds
+    figures = "" if seconds_figures is None else f"figures {seconds_figures:.1f} s, "
     print(
-        f"hexiso study: report in {out}/ (steps {steps:.1f} s, report {seconds_write:.1f} s, "
-        f"whole run {seconds:.1f} s)"
+        f"hexiso study: report in {out}/ (steps {steps:.1f} s, {figures}report "
+        f"{seconds_write:.1f} s, whole run {seconds:.1f} s)"
     )
     print(f"  open {out / 'report.html'} (self-contained) or read {out / 'report.md'}")
     for step in report.steps:
         rec = step.record
         status = "skipped" if step.presentation.status == "skipped" else f"{rec.seconds:6.1f} s"
         print(f"  {rec.step.name:18s} {status}")
+    if seconds_figures is not None:
+        print(f"  {'figures (the last)':18s} {seconds_figures:6.1f} s")
     print(f"  {'report':18s} {seconds_write:6.1f} s")
     failed = report.failed_checks()
     if failed:
