@@ -139,7 +139,7 @@ def _print_summary(
         status = "skipped" if step.presentation.status == "skipped" else f"{rec.seconds:6.1f} s"
         print(f"  {rec.step.name:18s} {status}")
     if seconds_figures is not None:
-        print(f"  {'figures (the last)':18s} {seconds_figures:6.1f} s")
+        print(f"  {'last figures':18s} {seconds_figures:6.1f} s")
     print(f"  {'report':18s} {seconds_write:6.1f} s")
     failed = report.failed_checks()
     if failed:
