@@ -19,7 +19,7 @@ import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
-__all__ = ["Claims", "kill_child", "start_child"]
+__all__ = ["Claims", "create_exclusively", "kill_child", "start_child"]
 
 #: ``prctl`` option: the signal a process gets when its parent dies (linux/prctl.h).
 _PR_SET_PDEATHSIG = 1
@@ -55,6 +55,23 @@ def kill_child(pid: int) -> None:
         os.waitpid(pid, 0)
 
 
+def create_exclusively(path: Path) -> bool:
+    """Create the empty file ``path`` unless it exists (``O_CREAT | O_EXCL``): among
+    processes that race for it, True for the one that created it.
+
+    Raises
+    ------
+    OSError
+        Any error but the file's existence (a missing folder, no permission).
+    """
+    try:
+        fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666)
+    except FileExistsError:
+        return False
+    os.close(fd)
+    return True
+
+
 class Claims:
     """Pieces of work claimed once among a process and the children it forks.
 
@@ -87,11 +104,9 @@ class Claims:
             gone: the parent has finished).
         """
         try:
-            fd = os.open(self.folder / name, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o600)
+            return create_exclusively(self.folder / name)
         except OSError:
             return False
-        os.close(fd)
-        return True
 
     def close(self) -> None:
         """Remove the folder (the parent, when the work is done)."""

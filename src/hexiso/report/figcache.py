@@ -113,19 +113,16 @@ class FigureCache:
         """The PNG and SVG bytes stored for ``key`` (the SVG None without :attr:`svg`), or
         None."""
         found = self.cache.get(FIGURE_KIND, key)
-        if found is None or set(found) != self._formats:
+        if found is None or set(found) != ({"png", "svg"} if self.svg else {"png"}):
             return None
         return found["png"].tobytes(), found["svg"].tobytes() if self.svg else None
 
     def put(self, key: dict[str, Any], png: bytes, svg: bytes | None) -> bool:
         """Store a figure's PNG and SVG bytes under ``key`` (the SVG only with
         :attr:`svg`)."""
-        files = {"png": png, "svg": svg} if self.svg else {"png": png}
-        if any(v is None for v in files.values()):
-            raise ValueError(f"figure cache entry {key.get('figure')!r}: its SVG is missing")
-        arrays = {k: np.frombuffer(v, dtype=np.uint8) for k, v in files.items() if v is not None}
+        arrays = {"png": np.frombuffer(png, dtype=np.uint8)}
+        if self.svg:
+            if svg is None:
+                raise ValueError(f"figure cache entry {key.get('figure')!r}: its SVG is missing")
+            arrays["svg"] = np.frombuffer(svg, dtype=np.uint8)
         return self.cache.put(FIGURE_KIND, key, arrays)
-
-    @property
-    def _formats(self) -> set[str]:
-        return {"png", "svg"} if self.svg else {"png"}

@@ -44,7 +44,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from hexiso.errors import InputError
-from hexiso.io.fork import kill_child, start_child
+from hexiso.io.fork import create_exclusively, kill_child, start_child
 from hexiso.report.document import FigureItem
 from hexiso.report.figcache import FigureCache
 
@@ -350,16 +350,6 @@ def _read_back(folder: Path, key: str, svg: bool) -> bytes | None:
     return None
 
 
-def _claim(path: Path) -> bool:
-    """Create ``path`` exclusively: True for the one process that created it."""
-    try:
-        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-    except FileExistsError:
-        return False
-    os.close(fd)
-    return True
-
-
 def _take(
     order: Sequence[FigureItem],
     folder: Path,
@@ -376,7 +366,7 @@ def _take(
     for fig in order:
         if parent is not None and os.getppid() != parent:
             return
-        if _claim(_paths(folder, fig.key)[0]):
+        if create_exclusively(_paths(folder, fig.key)[0]):
             pngs[fig.key] = render_figure(fig, folder, svg=svg)
 
 

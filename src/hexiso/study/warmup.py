@@ -99,11 +99,6 @@ class Warmup:
         self.warmed: list[str] = []
 
     @property
-    def active(self) -> bool:
-        """Whether a process is forked at the start (:meth:`start`)."""
-        return self._on
-
-    @property
     def pid(self) -> int | None:
         """The forked process's id while it runs (None before, after, or without it)."""
         return self._pid
