@@ -12,7 +12,12 @@ a reference of this machine's speed measured in the same run (a dense LAPACK Cho
 rate and a pure-Python loop's), so that figures of different days or machines can be
 compared.
 
-    python benchmarks/study.py [--repeat 2] [--scenarios cold,warm,quick]
+With ``--against SRC`` (the ``src`` folder of another checkout), every run of this
+version is followed by the same run of that one (``PYTHONPATH=SRC``, its own caches), so
+that both meet the same machine; it then prints each scenario's median for both and
+their ratio (this version / the other), and whether their results.json are equal.
+
+    python benchmarks/study.py [--repeat 2] [--scenarios cold,warm,quick] [--against SRC]
 """
 
 from __future__ import annotations
@@ -71,9 +76,14 @@ def _strip(d: Any) -> Any:
     return d
 
 
-def run_once(args: list[str], cache: Path, out: Path) -> tuple[float, dict[str, Any]]:
-    """One ``hexiso study`` in a new process: wall seconds and its results.json."""
+def run_once(
+    args: list[str], cache: Path, out: Path, src: Path | None = None
+) -> tuple[float, dict[str, Any]]:
+    """One ``hexiso study`` in a new process: wall seconds and its results.json (``src``:
+    the package of another source tree, put first on ``PYTHONPATH``)."""
     env = {**os.environ, "HEXISO_CACHE_DIR": str(cache), "MPLBACKEND": "Agg"}
+    if src is not None:
+        env["PYTHONPATH"] = str(src)
     cmd = [sys.executable, "-m", "hexiso", "study", *args, "--out", str(out), "--force"]
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True, check=False)
@@ -92,10 +102,39 @@ def _steps(results: dict[str, Any]) -> dict[str, float]:
     return {k: float(v.get("seconds", 0.0)) for k, v in results["steps"].items()}
 
 
+def _scenario(name: str, work: Path, src: Path | None) -> tuple[float, dict[str, Any]]:
+    """One run of a scenario in its own caches under ``work``."""
+    cache = work / ("cache-quick" if name == "quick" else "cache")
+    if name in ("cold", "quick"):
+        shutil.rmtree(cache, ignore_errors=True)
+    elif not cache.is_dir():  # warm needs a filled cache
+        run_once(ARGS["cold"], cache, work / "fill", src)
+    return run_once(ARGS[name], cache, work / name, src)
+
+
+def compare(scenarios: list[str], repeat: int, other: Path, work: Path) -> None:
+    """This version and the one of ``other`` alternating, run by run: medians, ratios."""
+    walls: dict[tuple[str, str], list[float]] = {}
+    same: dict[str, bool] = {}
+    for r in range(repeat):
+        for name in scenarios:
+            res = {}
+            for tag, src in (("this", None), ("other", other)):
+                wall, res[tag] = _scenario(name, work / tag, src)
+                walls.setdefault((name, tag), []).append(wall)
+                print(f"  run {r + 1} {name:5s} {tag:5s} {wall:6.1f} s")
+            same[name] = same.get(name, True) and _strip(res["this"]) == _strip(res["other"])
+    print(f"\n{'scenario':9s}{'this, s':>9s}{'other, s':>10s}{'ratio':>7s}  results equal")
+    for name in scenarios:
+        a, b = (float(np.median(walls[(name, t)])) for t in ("this", "other"))
+        print(f"{name:9s}{a:9.2f}{b:10.2f}{a / b:7.2f}  {same[name]}")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=2, help="runs of each scenario, best counts")
     ap.add_argument("--scenarios", default="cold,warm,quick", help="comma-separated")
+    ap.add_argument("--against", type=Path, default=None, help="src folder of another version")
     a = ap.parse_args(argv)
     from hexiso.core.eigen import auto_backend
 
@@ -107,16 +146,17 @@ def main(argv: list[str] | None = None) -> int:
         f"factorisation backend {auto_backend()}"
     )
     work = Path(tempfile.mkdtemp(prefix="hexiso-bench-study-"))
+    if a.against is not None:
+        try:
+            compare(scenarios, a.repeat, a.against.resolve(), work)
+        finally:
+            shutil.rmtree(work, ignore_errors=True)
+        return 0
     best: dict[str, tuple[float, dict[str, Any]]] = {}
     try:
         for r in range(a.repeat):
             for name in scenarios:
-                cache = work / ("cache-quick" if name == "quick" else "cache")
-                if name in ("cold", "quick"):
-                    shutil.rmtree(cache, ignore_errors=True)
-                elif not cache.is_dir():  # warm needs a filled cache
-                    run_once(ARGS["cold"], cache, work / "fill")
-                wall, res = run_once(ARGS[name], cache, work / name)
+                wall, res = _scenario(name, work, None)
                 print(f"  run {r + 1} {name:5s} {wall:6.1f} s")
                 if name not in best or wall < best[name][0]:
                     best[name] = (wall, res)
