@@ -25,7 +25,7 @@ EXAMPLES = ROOT / "examples"
 def _model_cache_of_the_session(tmp_path_factory: pytest.TempPathFactory):
     """The commands' model cache in a folder of the test session, never the user's: the
     tests that run the same telescope share it; tests of the cache use their own."""
-    from hexiso.io.cache import CACHE_ENV
+    from hexiso.infra.cache import CACHE_ENV
 
     old = os.environ.get(CACHE_ENV)
     os.environ[CACHE_ENV] = str(tmp_path_factory.mktemp("model-cache"))

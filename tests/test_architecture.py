@@ -23,6 +23,7 @@ ROOT_PACKAGE = "hexiso"
 
 #: The data-flow order: a package imports only packages earlier in this list.
 ORDER = (
+    "infra",
     "core",
     "isolator",
     "structure",

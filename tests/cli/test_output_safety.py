@@ -20,7 +20,7 @@ import hexiso.cli.optimize
 import hexiso.io.telescope
 import hexiso.study
 from hexiso.cli import main
-from hexiso.io import output
+from hexiso.infra import output
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 CUBIC = str(EXAMPLES / "cubic_hexapod.toml")

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from hexiso.io.cache import ModelCache
+from hexiso.infra.cache import ModelCache
 from hexiso.report import FigureItem, FigureSpec, Presentation
 from hexiso.report.early import EarlyFigures
 from hexiso.report.figcache import FIGURE_KIND, FigureCache
@@ -164,7 +164,7 @@ def test_the_busy_process_figures_are_shared_from_the_last(tmp_path: Path) -> No
 
 @needs_fork
 def test_a_figure_another_process_claimed_is_skipped(tmp_path: Path) -> None:
-    from hexiso.io.cache import key_digest
+    from hexiso.infra.cache import key_digest
 
     inputs = _inputs(tmp_path)
     fig = _item("a", 1)

@@ -12,7 +12,7 @@ import matplotlib
 import numpy as np
 from matplotlib.figure import Figure
 
-from hexiso.io.cache import ModelCache
+from hexiso.infra.cache import ModelCache
 from hexiso.report import FigureItem, FigureSpec
 from hexiso.report.figcache import FIGURE_KIND, FigureCache
 from hexiso.report.render import PNG_DPI, render_figures

@@ -18,7 +18,7 @@ import pytest
 from matplotlib.figure import Figure
 
 from hexiso.errors import InputError
-from hexiso.io.output import LOCK_SUFFIX
+from hexiso.infra.output import LOCK_SUFFIX
 from hexiso.report import FigureItem, Presentation, StudyReport, present_study, write_report
 from hexiso.report.render import AUTO_MAX_JOBS, render_processes
 from hexiso.study import Step, StepRecord, default_steps, load_inputs, run_study

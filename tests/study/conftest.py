@@ -18,7 +18,7 @@ def cli_report(tmp_path_factory: pytest.TempPathFactory) -> Path:
     this process (the session's cache may hold models built by other processes, equal
     only to round-off), so that a run without cache can be compared with it bit for bit.
     """
-    from hexiso.io.cache import CACHE_ENV
+    from hexiso.infra.cache import CACHE_ENV
 
     out = tmp_path_factory.mktemp("cli") / "hexiso-study"
     old = os.environ.get(CACHE_ENV)

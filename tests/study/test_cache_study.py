@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from hexiso.io.cache import ModelCache
+from hexiso.infra.cache import ModelCache
 from hexiso.io.study import load_inputs
 from hexiso.report import present_study
 from hexiso.study import run_study

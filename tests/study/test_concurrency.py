@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from hexiso.errors import InputError
-from hexiso.io.output import LOCK_SUFFIX, TMP_PREFIX, lock_output_dir
+from hexiso.infra.output import LOCK_SUFFIX, TMP_PREFIX, lock_output_dir
 from hexiso.report import REPORT_FILES, write_report
 from hexiso.study import default_steps, load_inputs, run_study
 

@@ -80,7 +80,7 @@ def test_every_report_figure_has_a_cache_key(
 ):
     # A freshly built telescope (its FE basis attached) and the optimisation's results:
     # every figure can be keyed by the content of its arguments, each key its own.
-    from hexiso.io.cache import ModelCache, key_digest
+    from hexiso.infra.cache import ModelCache, key_digest
     from hexiso.report.figcache import FigureCache
     from hexiso.report.render import PNG_DPI
 

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from hexiso.io.cache import ModelCache
+from hexiso.infra.cache import ModelCache
 from hexiso.io.study import load_inputs
 from hexiso.study import Step, run_study
 from hexiso.study.warmup import Warmup, _channel, _Inbox
@@ -157,7 +157,7 @@ def test_a_process_that_left_early_is_no_sigpipe(tmp_path: Path) -> None:
         import signal, time
         from pathlib import Path
         import numpy as np
-        from hexiso.io.cache import ModelCache
+        from hexiso.infra.cache import ModelCache
         from hexiso.io.study import load_inputs
         from hexiso.study import Step, run_study
         from hexiso.study.warmup import Warmup

@@ -132,7 +132,7 @@ def add_output(
 def add_force(p: argparse.ArgumentParser, *, help: str = "replace existing output files") -> None:
     """Add the ``--force`` flag (``args.force``): outputs may replace existing files.
 
-    The output options are checked with :mod:`hexiso.io.output` before any work.
+    The output options are checked with :mod:`hexiso.infra.output` before any work.
     """
     p.add_argument("--force", action="store_true", help=help)
 
@@ -154,8 +154,8 @@ def add_no_cache(p: argparse.ArgumentParser) -> None:
 
 def model_cache(args: argparse.Namespace) -> Any:
     """The model cache of a command: disabled with ``--no-cache``, else the user's
-    (:func:`hexiso.io.cache.default_cache_dir`); its notices go to stderr."""
-    from hexiso.io.cache import ModelCache
+    (:func:`hexiso.infra.cache.default_cache_dir`); its notices go to stderr."""
+    from hexiso.infra.cache import ModelCache
 
     if getattr(args, "no_cache", False):
         return ModelCache.disabled()

@@ -57,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hexiso budget``."""
     from hexiso.cli.progress import StageProgress
     from hexiso.cli.textout import to_json
-    from hexiso.io.output import check_output_files
+    from hexiso.infra.output import check_output_files
     from hexiso.optics.budget import jitter_budget
 
     if not args.file:
@@ -91,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
 def _write(out: Path, budget: Any, result: dict[str, Any]) -> None:
     """budget.json (with the curves) and the figures in ``out``."""
     from hexiso.cli.textout import to_json
-    from hexiso.io.output import write_figure_atomic, write_text_atomic
+    from hexiso.infra.output import write_figure_atomic, write_text_atomic
     from hexiso.optics.budget_plots import (
         plot_budget_psd,
         plot_rms_against_speed,

@@ -34,7 +34,7 @@ def register(sub: Any) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso cache``."""
     from hexiso.cli.textout import to_json
-    from hexiso.io.cache import ModelCache
+    from hexiso.infra.cache import ModelCache
 
     cache = ModelCache.default()
     assert cache.root is not None

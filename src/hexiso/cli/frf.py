@@ -13,8 +13,8 @@ from hexiso.cli import args as cmd
 from hexiso.cli.textout import format_table, to_json
 from hexiso.core.modal import DOF_NAMES
 from hexiso.errors import InputError
+from hexiso.infra.output import check_output_file, write_figure_atomic
 from hexiso.io.config import load_design
-from hexiso.io.output import check_output_file, write_figure_atomic
 from hexiso.io.reader import FREQUENCY_RANGE_HZ
 from hexiso.io.response import parse_point, read_psd, read_response_settings
 from hexiso.response import (

@@ -225,7 +225,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hexiso jitter``."""
     from hexiso.cli.progress import StageProgress
     from hexiso.cli.textout import to_json
-    from hexiso.io.output import check_output_files
+    from hexiso.infra.output import check_output_files
 
     # stage lines on stderr, and a bar per counted stage when stderr is a terminal
     progress = StageProgress(quiet=bool(args.json))
@@ -315,7 +315,7 @@ def _random_dict(random: Any) -> dict[str, Any]:
 def _write(out_dir: Path, los: Any, analysis: Any, se: Any, result: dict[str, Any]) -> None:
     """The six-panel figure (PNG) and the results (JSON) in ``out_dir``."""
     from hexiso.cli.textout import to_json
-    from hexiso.io.output import write_figure_atomic, write_text_atomic
+    from hexiso.infra.output import write_figure_atomic, write_text_atomic
     from hexiso.optics.plots import plot_los_panels
 
     fig = plot_los_panels(los, annotate=_annotations(analysis, se))

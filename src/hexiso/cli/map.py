@@ -24,9 +24,9 @@ from hexiso.design.maps import (
     plane_problem,
 )
 from hexiso.errors import InputError
+from hexiso.infra.output import check_output_file, write_figure_atomic
 from hexiso.io.config import DesignFile, load_design
 from hexiso.io.design import problem_from_file
-from hexiso.io.output import check_output_file, write_figure_atomic
 from hexiso.io.study import MAX_MAP_RESOLUTION
 
 __all__ = ["MapRun", "build_map", "register", "run"]

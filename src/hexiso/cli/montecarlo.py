@@ -72,12 +72,13 @@ def _store(args: argparse.Namespace, spec: Any, design: Any) -> Any:
     """The chunk files of --out (checked before any work), or None."""
     if not args.out:
         return None
-    from hexiso.uncertainty.store import ResultStore, fingerprint_of
+    from hexiso.infra.digest import content_digest
+    from hexiso.uncertainty.store import ResultStore
 
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise InputError("--out", args.out, "a folder (it is a file)")
-    fp = fingerprint_of(spec, dict(design.sections), out.name)
+    fp = content_digest((spec, dict(design.sections), out.name))[:16]
     return ResultStore(out, fp, spec.n_chunks, resume=args.resume)
 
 
@@ -165,7 +166,7 @@ def _report(args: argparse.Namespace, result: Any, sobol: Any, store: Any) -> in
 
 
 def _write(out: Path, result: Any, doc: dict[str, Any]) -> None:
-    from hexiso.io.output import write_figure_atomic, write_text_atomic
+    from hexiso.infra.output import write_figure_atomic, write_text_atomic
     from hexiso.uncertainty.plots import plot_histograms, plot_scatter
 
     write_text_atomic(out / "summary.json", to_json(doc))

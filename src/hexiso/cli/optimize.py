@@ -16,9 +16,9 @@ from hexiso.design import (
     DesignResult,
     optimize,
 )
+from hexiso.infra.output import check_output_files
 from hexiso.io.config import design_to_dict, dump_toml, load_design, write_design, write_text_atomic
 from hexiso.io.design import problem_from_file
-from hexiso.io.output import check_output_files
 
 #: The files ``--out DIR`` receives.
 _OUT_FILES = ("optimum.toml", "optimum.json")

@@ -50,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hexiso study``."""
     from hexiso.cli.progress import StageProgress
     from hexiso.cli.textout import to_json
-    from hexiso.io.output import lock_output_dir
+    from hexiso.infra.output import lock_output_dir
     from hexiso.io.study import load_inputs
     from hexiso.report import present_study, write_report
     from hexiso.report.early import EarlyFigures

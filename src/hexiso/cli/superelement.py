@@ -101,8 +101,8 @@ def _fail(report: Any) -> int:
 
 def run_convert(args: argparse.Namespace) -> int:
     """``hexiso superelement convert LAYOUT --out FILE.h5``."""
+    from hexiso.infra.output import check_output_file
     from hexiso.io.nastran import model_from_layout, read_layout
-    from hexiso.io.output import check_output_file
     from hexiso.io.superelement import write_superelement_file
     from hexiso.structure.model_checks import check_reduced_model
 

@@ -132,8 +132,8 @@ def _summary(
 
 def run(args: argparse.Namespace) -> int:
     """Run the command; returns the exit status (0: all checks pass, 1: a check fails)."""
+    from hexiso.infra.output import check_output_file
     from hexiso.io.models import telescope_model, telescope_superelement
-    from hexiso.io.output import check_output_file
     from hexiso.io.telescope import load_design
     from hexiso.isolator.note import reference_payload
     from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks

@@ -6,7 +6,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from hexiso.core.modal import DOF_NAMES
-from hexiso.io.text import format_value, noise_to_zero
+from hexiso.infra.text import format_value, noise_to_zero
 from hexiso.io.writers import to_json
 
 __all__ = ["format_dof_matrix", "format_matrix", "format_mode_matrix", "format_table", "to_json"]

@@ -48,7 +48,7 @@ def _base_design(args: argparse.Namespace, spec: Any) -> Any:
 
 def run_tune(args: argparse.Namespace) -> int:
     """Run ``hexiso telescope --tune``; returns the exit status (0: all targets met)."""
-    from hexiso.io.output import check_output_file, write_text_atomic
+    from hexiso.infra.output import check_output_file, write_text_atomic
     from hexiso.io.telescope import design_to_mapping
     from hexiso.io.tuning import load_tune_spec, tuned_design_toml
     from hexiso.telescope.resources import check_memory

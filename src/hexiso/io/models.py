@@ -2,7 +2,7 @@
 the design searches.
 
 :func:`telescope_model` meshes and assembles a telescope, or reads it from the cache
-(:mod:`hexiso.io.cache`) when one was built for the same inputs; :func:`telescope_modes`
+(:mod:`hexiso.infra.cache`) when one was built for the same inputs; :func:`telescope_modes`
 and :func:`telescope_superelement` do the same for its clamped or free-free modes and its
 Craig-Bampton reduction. A cached result is the stored arrays of the one built then, bit
 for bit, so a study gives the same numbers from an empty or a filled cache.
@@ -29,7 +29,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from hexiso._version import __version__
-from hexiso.io.cache import Arrays, ModelCache
+from hexiso.infra.cache import Arrays, ModelCache
 
 __all__ = [
     "CachedTelescope",

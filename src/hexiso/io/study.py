@@ -277,7 +277,7 @@ class StudyInputs:
         The ``[uncertainty]`` section (checked against the file's design), or None.
     cache : ModelCache or None
         Where the built telescope, its modes and its superelement are kept
-        (:mod:`hexiso.io.cache`); None: built every time.
+        (:mod:`hexiso.infra.cache`); None: built every time.
     """
 
     settings: StudySettings
@@ -294,9 +294,9 @@ class StudyInputs:
 
     @property
     def model_cache(self) -> Any:
-        """The model cache (:class:`~hexiso.io.cache.ModelCache`; a disabled one when
+        """The model cache (:class:`~hexiso.infra.cache.ModelCache`; a disabled one when
         ``cache`` is None)."""
-        from hexiso.io.cache import ModelCache
+        from hexiso.infra.cache import ModelCache
 
         return self.cache if self.cache is not None else ModelCache.disabled()
 

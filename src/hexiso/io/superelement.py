@@ -1,7 +1,7 @@
 """The superelement file: a reduced model with its optics, in HDF5 (docs/superelement.md).
 
 - :func:`write_superelement_file`: a :class:`~hexiso.structure.reduced.ReducedModel` to
-  a file, written atomically (:func:`hexiso.io.output.write_bytes_atomic`);
+  a file, written atomically (:func:`hexiso.infra.output.write_bytes_atomic`);
 - :func:`read_reduced_model`: a file's content, checked for its schema only (shapes,
   finite numbers, names), for ``hexiso superelement check``;
 - :func:`read_superelement_file`: the content checked
@@ -26,7 +26,7 @@ import numpy as np
 
 from hexiso._version import __version__
 from hexiso.errors import InputError
-from hexiso.io.output import write_bytes_atomic
+from hexiso.infra.output import write_bytes_atomic
 from hexiso.isolator.model import Isolator
 from hexiso.optics.imported import analysis_from_imported, telescope_reduced_model
 from hexiso.optics.jitter import JitterAnalysis, JitterSettings
@@ -95,7 +95,7 @@ def write_superelement_file(path: str | os.PathLike[str], model: ReducedModel) -
     ----------
     path : path-like
         The file (``.h5``); an existing file is replaced (check it with
-        :func:`hexiso.io.output.check_output_file` first).
+        :func:`hexiso.infra.output.check_output_file` first).
     model : ReducedModel
         In SI; the modal form is written as its modes.
 

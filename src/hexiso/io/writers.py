@@ -1,6 +1,6 @@
 """Writing design files: a design as a TOML document, the TOML text, JSON.
 
-The atomic :func:`write_text_atomic` is :mod:`hexiso.io.output`'s (re-exported here).
+The atomic :func:`write_text_atomic` is :mod:`hexiso.infra.output`'s (re-exported here).
 
 :func:`hexiso.io.config.write_design` checks a document with the parser before it
 writes it with these.
@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from hexiso.core.geometry import Hexapod
 from hexiso.core.payload import RigidPayload
 from hexiso.errors import HexisoError
-from hexiso.io.output import write_text_atomic
+from hexiso.infra.output import write_text_atomic
 
 __all__ = ["design_to_dict", "dump_toml", "to_json", "write_text_atomic"]
 

@@ -16,7 +16,7 @@ from functools import cached_property
 from pathlib import Path
 from typing import Any, Literal
 
-from hexiso.io.text import format_value, noise_to_zero, unsigned_zero
+from hexiso.infra.text import format_value, noise_to_zero, unsigned_zero
 
 __all__ = [
     "Block",

@@ -17,7 +17,7 @@ with none waiting, it takes the busy process's figures from the last, so that bo
 draw until none is left. The warm-up process draws the figures of the
 first steps ahead of the study (:meth:`EarlyFigures.ahead`, :func:`figures_ahead`), so
 the same figure may be wanted by two processes: each figure is drawn by the first that
-claims it (:class:`hexiso.io.fork.Claims`) and skipped by the others, and the study waits
+claims it (:class:`hexiso.infra.fork.Claims`) and skipped by the others, and the study waits
 for the warm-up to finish the one it draws (:meth:`hexiso.study.warmup.Warmup.finish`).
 Without :func:`os.fork`, without a writable model cache, or with ``enabled=False``
 nothing is rendered early. The processes never write anywhere but the cache, close the
@@ -34,8 +34,8 @@ from collections.abc import Callable, Mapping, Sequence
 from types import TracebackType
 from typing import Any
 
-from hexiso.io.cache import key_digest
-from hexiso.io.fork import Claims, kill_child, start_child
+from hexiso.infra.cache import key_digest
+from hexiso.infra.fork import Claims, kill_child, start_child
 from hexiso.report.document import FigureItem
 from hexiso.report.figcache import FIGURE_KIND, FigureCache
 from hexiso.report.presenters import (

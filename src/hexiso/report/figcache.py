@@ -3,7 +3,7 @@
 A figure that a presenter gives as a :class:`~hexiso.report.document.FigureSpec` (a
 module-level builder and its arguments) has a key: the figure's file stem (the SVG's
 element ids derive from it), the builder's qualified name, the content digest of its
-arguments (:func:`hexiso.io.digest.content_digest`: every number, string and field they
+arguments (:func:`hexiso.infra.digest.content_digest`: every number, string and field they
 hold), the digest of the hexiso package's source files (any change of the code makes
 every figure a miss), the matplotlib version, its settings (``rcParams``), the PNG
 resolution and whether the SVG is written. Its entry (kind ``figure``) holds the PNG file
@@ -23,8 +23,8 @@ from typing import Any
 
 import numpy as np
 
-from hexiso.io.cache import ModelCache, key_digest
-from hexiso.io.digest import UndigestableError, content_digest, package_digest
+from hexiso.infra.cache import ModelCache, key_digest
+from hexiso.infra.digest import UndigestableError, content_digest, package_digest
 from hexiso.report.document import FigureItem, FigureSpec
 
 __all__ = ["FIGURE_KIND", "FigureCache", "matplotlib_style"]
@@ -52,7 +52,7 @@ class FigureCache:
     ----------
     cache : ModelCache
     code : str
-        :func:`~hexiso.io.digest.package_digest` of the running hexiso.
+        :func:`~hexiso.infra.digest.package_digest` of the running hexiso.
     style : str
         :func:`matplotlib_style` now.
     dpi : int

@@ -44,7 +44,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from hexiso.errors import InputError
-from hexiso.io.fork import create_exclusively, kill_child, start_child
+from hexiso.infra.fork import create_exclusively, kill_child, start_child
 from hexiso.report.document import FigureItem
 from hexiso.report.figcache import FigureCache
 

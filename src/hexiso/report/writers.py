@@ -11,7 +11,7 @@ Layout of the report folder (``hexiso-study/`` by default)::
     designs/*.toml       the designs, loadable by every command
     modes/*.vtu          mode shapes (when the telescope step ran)
 
-Safety (:mod:`hexiso.io.output`): the report is written into a temporary folder next to
+Safety (:mod:`hexiso.infra.output`): the report is written into a temporary folder next to
 the target and moved into place at the end, under an exclusive lock on the target, so an
 interrupted or failed run leaves no half report and never damages an earlier one, and two
 runs to one folder never both succeed. An existing folder is replaced only with ``force``;
@@ -32,7 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from hexiso.errors import InputError
-from hexiso.io.output import OutputLock, build_dir_atomic, check_output_dir, lock_output_dir
+from hexiso.infra.output import OutputLock, build_dir_atomic, check_output_dir, lock_output_dir
 from hexiso.io.writers import to_json
 from hexiso.report.document import (
     Block,
@@ -266,7 +266,7 @@ def write_report(
     presenters : mapping of type to presenter, optional
         Presenters of user step results (see :func:`present_study`).
     lock : OutputLock, optional
-        The lock of ``out`` the caller holds (:func:`hexiso.io.output.lock_output_dir`,
+        The lock of ``out`` the caller holds (:func:`hexiso.infra.output.lock_output_dir`,
         taken before the study ran); without it the lock is taken here.
     jobs : int, optional
         Processes that render the figures: 1 renders them in this process; None (the
@@ -293,7 +293,7 @@ def write_report(
     Notes
     -----
     Everything is written into a temporary folder next to ``out`` and renamed into place
-    at the end (:func:`hexiso.io.output.build_dir_atomic`), under the exclusive lock of
+    at the end (:func:`hexiso.infra.output.build_dir_atomic`), under the exclusive lock of
     ``out``. On any failure or interruption the temporary folder is removed and an
     earlier report at ``out`` is left as it was.
     """

@@ -37,7 +37,7 @@ from collections.abc import Callable, Sequence
 from types import TracebackType
 from typing import Any
 
-from hexiso.io.fork import kill_child, start_child
+from hexiso.infra.fork import kill_child, start_child
 from hexiso.io.study import StudyInputs
 from hexiso.study.runner import Step
 

@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import math
 import os
-import shutil
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.errors import InputError, MeshError
+from hexiso.infra.output import atomic_path
 from hexiso.telescope.design import MOUNTING_FACES, PARTS, TelescopeDesign
 from hexiso.telescope.prescription import conic_sag
 from hexiso.telescope.solids import build_solids, set_periodic, strut_endpoints
@@ -340,14 +339,9 @@ def _count_edges(tets: NDArray[np.int64]) -> int:
 
 
 def _write_atomic(gmsh: Any, path: Path) -> None:
-    fd, tmp = tempfile.mkstemp(suffix=".msh", dir=path.parent if path.parent.exists() else None)
-    os.close(fd)
-    try:
-        gmsh.write(tmp)
-        shutil.move(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    """Write gmsh's model to ``path`` atomically (gmsh takes the format from the suffix)."""
+    with atomic_path(path, suffix=path.suffix, notify=None) as tmp:
+        gmsh.write(str(tmp))
 
 
 def _build(gmsh: Any, d: TelescopeDesign, h: float) -> dict[str, list[int]]:

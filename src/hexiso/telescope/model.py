@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -24,6 +23,7 @@ from hexiso.core import frames
 from hexiso.core.eigen import Factor, deflated_modes, eigenmodes, factorize
 from hexiso.core.frames import rigid_mass_matrix
 from hexiso.errors import InputError
+from hexiso.infra.output import atomic_path
 from hexiso.reference import REFERENCE_PAYLOAD as _REFERENCE
 from hexiso.telescope import fem
 from hexiso.telescope.design import TelescopeDesign, default_design
@@ -473,7 +473,7 @@ class TelescopeModel:
 
         The file is written atomically: a temporary ``.hexiso-tmp-<name>.<pid>.*`` in the
         same folder (created with its parents), fsync, then a rename. An existing file is
-        replaced (the command line checks ``--vtu`` with :mod:`hexiso.io.output` first).
+        replaced (the command line checks ``--vtu`` with :mod:`hexiso.infra.output` first).
 
         Parameters
         ----------
@@ -504,21 +504,8 @@ class TelescopeModel:
             point_data=point_data,
             cell_data={"part": [self.mesh.tet_part.astype(np.int32)]},
         )
-        out.parent.mkdir(parents=True, exist_ok=True)
-        # The prefix of hexiso.io.output.TMP_PREFIX (io comes after telescope).
-        fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".hexiso-tmp-{out.name}.{os.getpid()}.")
-        os.close(fd)
-        try:
+        with atomic_path(out, notify=None) as tmp:
             meshio.write(tmp, m, file_format="vtu")
-            fd = os.open(tmp, os.O_RDONLY)
-            try:
-                os.fsync(fd)
-            finally:
-                os.close(fd)
-            os.replace(tmp, out)
-        finally:
-            if os.path.exists(tmp):
-                os.remove(tmp)
         return out
 
 

@@ -3,9 +3,10 @@
 A run's folder holds ``manifest.json`` (what the run is: its fingerprint, the columns,
 the chunk count and the file format) and one file per finished chunk,
 ``chunks/chunk-000012.parquet`` (Parquet through pyarrow) or ``.csv`` (without pyarrow).
-A chunk file is written to a temporary name and renamed, so a file that exists is
-complete; ``resume`` skips the chunks whose files exist. A folder with chunks of another
-run (another fingerprint) is refused, as is one with chunks when not resuming.
+A chunk file is written atomically (:func:`hexiso.infra.output.atomic_path`), so a file
+that exists is complete; ``resume`` skips the chunks whose files exist. A folder with
+chunks of another run (another fingerprint) is refused, as is one with chunks when not
+resuming.
 """
 
 from __future__ import annotations
@@ -14,12 +15,12 @@ import json
 import os
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.errors import InputError
+from hexiso.infra.output import atomic_path, write_text_atomic
 
 __all__ = ["FORMATS", "ResultStore", "default_format"]
 
@@ -110,7 +111,7 @@ class ResultStore:
             "n_chunks": self.n_chunks,
             "columns": columns,
         }
-        _atomic_text(self.folder / "manifest.json", json.dumps(doc, indent=2))
+        write_text_atomic(self.folder / "manifest.json", json.dumps(doc, indent=2))
 
     def done(self) -> set[int]:
         """The chunks whose files exist."""
@@ -119,18 +120,18 @@ class ResultStore:
     def write(self, index: int, columns: Mapping[str, Array]) -> Path:
         """Write chunk ``index`` (all columns of one length), atomically."""
         path = self.path(index)
-        tmp = path.with_name(path.name + ".tmp")
-        if self.format == "parquet":
-            import pyarrow as pa
-            import pyarrow.parquet as pq
+        with atomic_path(path, notify=None) as tmp:
+            if self.format == "parquet":
+                import pyarrow as pa
+                import pyarrow.parquet as pq
 
-            table = pa.table({k: np.asarray(v, float) for k, v in columns.items()})
-            pq.write_table(table, tmp)
-        else:
-            names = list(columns)
-            data = np.column_stack([np.asarray(columns[k], float) for k in names])
-            np.savetxt(tmp, data, delimiter=",", header=",".join(names), comments="", fmt="%.17g")
-        os.replace(tmp, path)
+                table = pa.table({k: np.asarray(v, float) for k, v in columns.items()})
+                pq.write_table(table, tmp)
+            else:
+                names = list(columns)
+                data = np.column_stack([np.asarray(columns[k], float) for k in names])
+                header = ",".join(names)
+                np.savetxt(tmp, data, delimiter=",", header=header, comments="", fmt="%.17g")
         return path
 
     def read(self, index: int) -> dict[str, Array]:
@@ -150,19 +151,3 @@ class ResultStore:
         """Every chunk's columns, concatenated in chunk order."""
         parts = [self.read(i) for i in range(self.n_chunks)]
         return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
-
-
-def _atomic_text(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
-
-
-def fingerprint_of(*parts: Any) -> str:
-    """A short hash of the reprs of ``parts`` (the run's identity)."""
-    import hashlib
-
-    h = hashlib.sha256()
-    for p in parts:
-        h.update(repr(p).encode())
-    return h.hexdigest()[:16]

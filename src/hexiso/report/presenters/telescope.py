@@ -150,7 +150,7 @@ def _cache_text(r: TelescopeResult) -> str:
     c = r.cached
     if c is None or not c.from_cache:
         return "built"
-    from hexiso.io.cache import key_digest
+    from hexiso.infra.cache import key_digest
 
     return f"read from the model cache (entry telescope/{key_digest(c.key)[:16]})"
 

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from hexiso.io.digest import MAX_DEPTH, UndigestableError, content_digest, package_digest
+from hexiso.infra.digest import MAX_DEPTH, UndigestableError, content_digest, package_digest
 
 
 @dataclass
@@ -50,7 +50,7 @@ _BUILD = (
 
 _SCRIPT = f"""
 import numpy as np
-from hexiso.io.digest import content_digest
+from hexiso.infra.digest import content_digest
 from hexiso.telescope.design import TelescopeDesign
 print(content_digest({_BUILD}))
 """

@@ -6,7 +6,7 @@ import os
 
 import pytest
 
-from hexiso.io.fork import Claims
+from hexiso.infra.fork import Claims
 
 needs_fork = pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
 

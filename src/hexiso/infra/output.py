@@ -7,20 +7,21 @@ Every file or folder a command writes goes through this module:
   target must not be a folder where a file is meant (or a file where a folder is meant),
   and an existing target is replaced only with ``force``. The error is an
   :class:`~hexiso.errors.InputError` naming the option, the value and what is accepted.
-- :func:`write_bytes_atomic`, :func:`write_text_atomic`, :func:`write_figure_atomic`: a
-  temporary file in the target folder (named ``.hexiso-tmp-<name>.<pid>.*``), fsync, then
-  :func:`os.replace`; the temporary is removed on any error.
+- :func:`atomic_path`, :func:`write_bytes_atomic`, :func:`write_text_atomic`,
+  :func:`write_figure_atomic`: a temporary file in the target folder (named
+  ``.hexiso-tmp-<name>.<pid>.*``), fsync, then :func:`os.replace`; the temporary is
+  removed on any error. Every file hexiso writes goes through :func:`atomic_path`.
 - :func:`lock_output_dir` and :func:`build_dir_atomic`: a folder (the study's report) is
-  built in a temporary sibling folder and renamed into place, under an exclusive
-  :func:`fcntl.flock` on ``.<name>.hexiso-lock`` beside it, held from the check until the
-  folder is in place, so that two runs to one folder never both succeed. Temporaries that
+  built in a temporary sibling folder and renamed into place, under an exclusive lock
+  (:class:`~hexiso.infra.locks.FileLock`) on ``.<name>.hexiso-lock`` beside it, held
+  from the check until the folder is in place, so that two runs to one folder never both
+  succeed. Temporaries that
   killed runs left beside the target are removed (and named) by the next run.
 """
 
 from __future__ import annotations
 
 import contextlib
-import fcntl
 import io
 import os
 import re
@@ -33,11 +34,13 @@ from pathlib import Path
 from typing import Any
 
 from hexiso.errors import InputError
+from hexiso.infra.locks import FileLock
 
 __all__ = [
     "LOCK_SUFFIX",
     "TMP_PREFIX",
     "OutputLock",
+    "atomic_path",
     "build_dir_atomic",
     "check_output_dir",
     "check_output_file",
@@ -56,8 +59,8 @@ TMP_PREFIX = ".hexiso-tmp-"
 LOCK_SUFFIX = ".hexiso-lock"
 
 #: What follows ``.hexiso-tmp-<name>.`` in a temporary's name: the pid, then the random
-#: part of :func:`tempfile.mkstemp` (8 characters).
-_TMP_TAIL = re.compile(r"(\d+)\.[a-z0-9_]{8}")
+#: part of :func:`tempfile.mkstemp` (8 characters) and the suffix of :func:`atomic_path`.
+_TMP_TAIL = re.compile(r"(\d+)\.[a-z0-9_]{8}(\.\w+)?")
 
 #: A ``notify(message)`` that reports what was cleaned up (default: a line on stderr).
 Notify = Callable[[str], None]
@@ -222,10 +225,63 @@ def _tmp_prefix(name: str) -> str:
     return f"{TMP_PREFIX}{name}.{os.getpid()}."
 
 
+@contextlib.contextmanager
+def atomic_path(
+    path: str | os.PathLike[str], *, suffix: str = "", notify: Notify | None = _stderr
+) -> Iterator[Path]:
+    """A temporary file beside ``path`` to write, renamed to ``path`` when the block ends.
+
+    The temporary (``.hexiso-tmp-<name>.<pid>.*`` in the target folder, empty) is given to
+    the block, which writes it (directly or through a library that takes a file name);
+    then it is flushed to the disk (fsync), given the permissions of a new file, and
+    renamed over ``path`` (:func:`os.replace`). On any exception it is removed and
+    ``path`` is left as it was.
+
+    Parameters
+    ----------
+    path : path-like
+        The file; its missing parent folders are created. An existing file is replaced
+        (check with :func:`check_output_file` first).
+    suffix : str
+        The temporary's ending (``".msh"``: for a writer that takes the format from it).
+    notify : callable, optional
+        Told of the temporaries of killed writers of ``path`` that are removed first.
+
+    Yields
+    ------
+    Path
+        The temporary file.
+
+    Examples
+    --------
+    >>> with atomic_path("table.csv") as tmp:
+    ...     _ = tmp.write_text("f_hz,rms\n1.0,0.5\n")
+    >>> Path("table.csv").read_text()
+    'f_hz,rms\n1.0,0.5\n'
+    """
+    p = Path(path)
+    if p.is_dir():
+        raise IsADirectoryError(f"{p} is a folder")
+    p.parent.mkdir(parents=True, exist_ok=True)
+    remove_stale_temporaries(p, notify)
+    fd, name = tempfile.mkstemp(dir=p.parent, prefix=_tmp_prefix(p.name), suffix=suffix)
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        yield tmp
+        _fsync(tmp)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, p)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
 def write_bytes_atomic(
     path: str | os.PathLike[str], data: bytes, *, notify: Notify | None = _stderr
 ) -> Path:
-    """Write a file atomically: a temporary file in the same folder, fsync, then a rename.
+    """Write a file atomically (:func:`atomic_path`): a temporary file in the same
+    folder, fsync, then a rename.
 
     Parameters
     ----------
@@ -242,23 +298,9 @@ def write_bytes_atomic(
     Path
         ``path``.
     """
-    p = Path(path)
-    if p.is_dir():
-        raise IsADirectoryError(f"{p} is a folder")
-    p.parent.mkdir(parents=True, exist_ok=True)
-    remove_stale_temporaries(p, notify)
-    fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=_tmp_prefix(p.name))
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, p)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return p
+    with atomic_path(path, notify=notify) as tmp:
+        tmp.write_bytes(data)
+    return Path(path)
 
 
 def _umask() -> int:
@@ -304,53 +346,39 @@ class OutputLock:
     ----------
     target : Path
         The absolute folder.
-    path : Path
-        The lock file ``.<name>.hexiso-lock`` beside it (holds the pid of the holder).
-    fd : int
-        The open lock file descriptor.
+    lock : FileLock
+        The lock file ``.<name>.hexiso-lock`` beside it (it holds the holder's pid).
     """
 
     target: Path
-    path: Path
-    fd: int
+    lock: FileLock
 
+    @property
+    def path(self) -> Path:
+        """The lock file."""
+        return self.lock.path
 
-def _lock_path(target: Path) -> Path:
-    return target.parent / f".{target.name}{LOCK_SUFFIX}"
+    @property
+    def fd(self) -> int:
+        """The open lock file's descriptor (a forked child closes it)."""
+        fd = self.lock.fd
+        if fd is None:
+            raise RuntimeError(f"the lock of {self.target} is not held")
+        return fd
 
 
 def _acquire(target: Path, option: str) -> OutputLock:
     """Take the lock of ``target`` (non-blocking) or raise :class:`InputError` naming it."""
-    path = _lock_path(target)
-    while True:
-        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip()
-            os.close(fd)
-            who = f" by the run with pid {holder}" if holder.isdigit() else ""
-            raise InputError(
-                option,
-                str(target),
-                f"a folder no other hexiso run is writing (it is locked{who}: {path})",
-            ) from None
-        # The holder before us may have removed the file: lock the file that is there.
-        try:
-            same = os.stat(path).st_ino == os.fstat(fd).st_ino
-        except FileNotFoundError:
-            same = False
-        if same:
-            os.ftruncate(fd, 0)
-            os.pwrite(fd, f"{os.getpid()}\n".encode("ascii"), 0)
-            return OutputLock(target, path, fd)
-        os.close(fd)
-
-
-def _release(lock: OutputLock) -> None:
-    with contextlib.suppress(FileNotFoundError):
-        os.unlink(lock.path)
-    os.close(lock.fd)
+    lock = FileLock(target.parent / f".{target.name}{LOCK_SUFFIX}")
+    if not lock.acquire(blocking=False):
+        holder = lock.holder()
+        who = "" if holder is None else f" by the run with pid {holder}"
+        raise InputError(
+            option,
+            str(target),
+            f"a folder no other hexiso run is writing (it is locked{who}: {lock.path})",
+        )
+    return OutputLock(target, lock)
 
 
 def _pid_alive(pid: int) -> bool:
@@ -422,7 +450,7 @@ def lock_output_dir(
         remove_stale_temporaries(target, notify)
         yield lock
     finally:
-        _release(lock)
+        lock.lock.release()
 
 
 def _publish(tmp: Path, target: Path, option: str, force: bool) -> None:

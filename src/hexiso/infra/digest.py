@@ -47,7 +47,7 @@ def content_digest(value: Any) -> str:
     Parameters
     ----------
     value : any
-        Of the types listed in :mod:`hexiso.io.digest`, nested.
+        Of the types listed in :mod:`hexiso.infra.digest`, nested.
 
     Returns
     -------

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from hexiso.cli import main
-from hexiso.io.cache import CACHE_ENV, ModelCache, key_digest
+from hexiso.infra.cache import CACHE_ENV, ModelCache, key_digest
 from hexiso.io.models import (
     telescope_model,
     telescope_modes,

@@ -9,9 +9,12 @@ of hexiso and of the libraries that build it). An entry is used only when its
 truncated, edited or foreign entry is reported, removed and rebuilt, never trusted.
 
 Entries are written into a temporary folder and renamed into place, so a reader never
-sees half an entry; two processes building the same entry both succeed (the second
-rename loses and its copy is dropped). A cache that cannot be written (read-only, disk
-full) is reported once and the work goes on without it.
+sees half an entry; two processes writing the same entry both succeed (the second
+rename loses and its copy is dropped). :meth:`ModelCache.get_or_build` builds an entry
+under a lock (:meth:`ModelCache.build_lock`): a process that wants an entry another is
+building waits for it and reads it, instead of building it a second time. A cache that
+cannot be written (read-only, disk full) is reported once and the work goes on without
+it.
 
 The cache folder is ``$HEXISO_CACHE_DIR`` when set, else the user cache folder of the
 platform (:func:`platformdirs.user_cache_dir`, ``~/.cache/hexiso`` on Linux).
@@ -28,19 +31,23 @@ import json
 import os
 import shutil
 import tempfile
+import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Generic, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hexiso._version import __version__
+from hexiso.infra.arrays import Arrays, CodecError
+from hexiso.infra.locks import FileLock
 
 __all__ = [
     "CACHE_ENV",
     "CACHE_FORMAT",
+    "Built",
     "CacheEntry",
     "ModelCache",
     "default_cache_dir",
@@ -56,9 +63,10 @@ CACHE_FORMAT = 1
 _DATA = "data.npz"
 _ENTRY = "entry.json"
 _TMP = ".tmp-"
+_LOCK = ".lock-"
 
-Arrays = dict[str, NDArray[Any]]
 Notify = Callable[[str], None]
+T = TypeVar("T")
 
 
 def default_cache_dir() -> Path:
@@ -101,6 +109,25 @@ class CacheEntry:
     digest: str
     bytes: int
     version: str
+
+
+@dataclass(frozen=True)
+class Built(Generic[T]):
+    """A value from :meth:`ModelCache.get_or_build`.
+
+    Attributes
+    ----------
+    value : object
+        The value, built or read back.
+    from_cache : bool
+        Whether it was read from the cache.
+    seconds : float
+        Time to build or read it, s.
+    """
+
+    value: T
+    from_cache: bool
+    seconds: float
 
 
 @dataclass
@@ -150,7 +177,8 @@ class ModelCache:
             self.notify(message)
 
     def _folder(self, kind: str, digest: str) -> Path:
-        assert self.root is not None
+        if self.root is None:
+            raise RuntimeError("a disabled model cache has no folders")
         return self.root / kind / digest
 
     # reading -----------------------------------------------------------------------
@@ -191,6 +219,95 @@ class ModelCache:
             return None
         self.hits.append(name)
         return arrays
+
+    def get_or_build(
+        self,
+        kind: str,
+        key: Mapping[str, Any],
+        build: Callable[[], T],
+        encode: Callable[[T], Mapping[str, NDArray[np.generic]]],
+        decode: Callable[[Arrays], T],
+    ) -> Built[T]:
+        """The value stored for ``key``, or the value ``build()`` makes (then stored).
+
+        The value is built under the entry's lock (:meth:`build_lock`): a process that
+        asks for an entry another process is building waits for it and reads it.
+
+        Parameters
+        ----------
+        kind : str
+            The entry's kind (a folder name).
+        key : mapping
+            JSON-serialisable: every input the value depends on.
+        build : callable
+            ``build() -> value``, called when the cache does not hold it.
+        encode, decode : callable
+            The value to named arrays and back (the type's ``to_arrays`` and
+            ``from_arrays``); arrays that ``decode`` refuses (:class:`CodecError`: an
+            entry of an older layout) are removed and the value is built again.
+
+        Returns
+        -------
+        Built
+            The value, whether it came from the cache, and the seconds it took.
+        """
+        t0 = time.perf_counter()
+        found = self._decoded(kind, key, decode)
+        if found is not None:
+            return Built(found, True, time.perf_counter() - t0)
+        lock = self.build_lock(kind, key)
+        try:
+            taken = lock is not None and lock.acquire()
+        except OSError:  # a cache that cannot be written: build without the lock
+            taken = False
+        try:
+            if taken:  # another process may have built it while this one waited
+                found = self._decoded(kind, key, decode, count_miss=False)
+                if found is not None:
+                    return Built(found, True, time.perf_counter() - t0)
+            value = build()
+            self.put(kind, key, encode(value))
+        finally:
+            if taken and lock is not None:
+                lock.release()
+        return Built(value, False, time.perf_counter() - t0)
+
+    def build_lock(self, kind: str, key: Mapping[str, Any]) -> FileLock | None:
+        """The lock held while the entry of ``key`` is built (not taken; None when the
+        cache is disabled). Its file is in the kind's folder, made here."""
+        if self.root is None or self._unwritable:
+            return None
+        folder = self.root / kind
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            self._not_writable(exc)
+            return None
+        return FileLock(folder / f"{_LOCK}{key_digest(key)[:32]}")
+
+    def _decoded(
+        self,
+        kind: str,
+        key: Mapping[str, Any],
+        decode: Callable[[Arrays], T],
+        *,
+        count_miss: bool = True,
+    ) -> T | None:
+        """The decoded value of an entry, or None (absent, or removed as unreadable)."""
+        if not count_miss and (self.root is None or not self.has(kind, key)):
+            return None
+        arrays = self.get(kind, key)
+        if arrays is None:
+            return None
+        try:
+            return decode(arrays)
+        except CodecError as exc:
+            name = f"{kind}/{key_digest(key)[:16]}"
+            self.hits.remove(name)
+            self.rejected.append(name)
+            self._say(f"cache: entry {name} rejected ({exc}); rebuilding it")
+            shutil.rmtree(self._folder(kind, key_digest(key)), ignore_errors=True)
+            return None
 
     # writing -----------------------------------------------------------------------
     def put(self, kind: str, key: Mapping[str, Any], arrays: Mapping[str, NDArray[Any]]) -> bool:
