@@ -16,12 +16,12 @@ import pytest
 
 from hexiso.cli import main
 from hexiso.infra.cache import CACHE_ENV, ModelCache, key_digest
-from hexiso.io.models import (
+from hexiso.telescope import default_design
+from hexiso.telescope.cached import (
     telescope_model,
     telescope_modes,
     telescope_superelement,
 )
-from hexiso.telescope import default_design
 
 #: A very coarse telescope (element size, m): the cache's behaviour, not the model's
 #: accuracy, is under test.
@@ -206,10 +206,11 @@ def test_clamped_modes_of_the_reduction_equal_a_separate_solve(filled: tuple) ->
     """The study's clamped modes are the first of the Craig-Bampton fixed-interface set:
     the same eigenpairs as a separate solve for those modes (round-off), and the same
     superelement as the reduction alone (bit for bit)."""
-    from hexiso.io.models import telescope_clamped_and_superelement
+    from hexiso.telescope.cached import clamped_modes_and_superelement
 
     _, built, (modes, se) = filled
-    cm, se2 = telescope_clamped_and_superelement(built, 5, ModelCache.disabled(), 800.0)
+    pair = clamped_modes_and_superelement(built, 5, ModelCache.disabled(), 800.0)
+    cm, se2 = pair.modes, pair.superelement
     np.testing.assert_allclose(cm.frequencies_hz, modes.frequencies_hz, rtol=1e-10)
     assert np.array_equal(se2.stiffness, se.stiffness) and np.array_equal(se2.mass, se.mass)
     # effective mass: per direction over the five modes (a degenerate pair may be another
@@ -227,7 +228,7 @@ def test_a_cached_design_search_gives_the_same_result(tmp_path: Path) -> None:
     re-evaluates the optimum, equal field for field; another payload is another entry."""
     from hexiso.core.payload import RigidPayload
     from hexiso.design import optimize
-    from hexiso.io.models import cached_optimize
+    from hexiso.design.cached import cached_optimize
     from hexiso.reference import REFERENCE_PAYLOAD
     from hexiso.study.steps.optimisation import QUICK_SEARCH, note_problem
 

@@ -190,9 +190,9 @@ def jitter_analysis_of(args: argparse.Namespace, progress: Any) -> tuple[Any, An
 
     Returns the settings, the PSD of FILE (or None), the analysis and the superelement.
     """
-    from hexiso.io.models import telescope_model, telescope_superelement
     from hexiso.optics.imported import analysis_from_imported
     from hexiso.optics.jitter import analysis_from_telescope, check_interface_fit
+    from hexiso.telescope.cached import telescope_model, telescope_superelement
 
     settings, psd_file, telescope, isolators = _inputs(args, progress)
     imported = telescope if args.superelement else None

@@ -103,9 +103,9 @@ def _reduced_los(args: argparse.Namespace, design: Any, spec: Any, progress: Any
         path = raw if raw.is_absolute() else Path(args.file).resolve().parent / raw
         analysis = analysis_from_imported(read_superelement_file(path), iso, settings)
     elif "telescope" in doc:
-        from hexiso.io.models import telescope_model, telescope_superelement
         from hexiso.io.telescope import load_design as load_telescope
         from hexiso.optics.jitter import analysis_from_telescope
+        from hexiso.telescope.cached import telescope_model, telescope_superelement
 
         telescope = load_telescope(args.file)
         cache = cmd.model_cache(args)

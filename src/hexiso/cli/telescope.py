@@ -82,7 +82,7 @@ def _modes(
 ) -> tuple[Any, Any, Any, dict[str, float]]:
     """Mass properties, clamped-interface and free-free modes, and the seconds of each, s
     (the modes from the model cache when it holds them)."""
-    from hexiso.io.models import telescope_modes
+    from hexiso.telescope.cached import telescope_modes
 
     model = built.model
     seconds = dict(model.seconds)
@@ -133,10 +133,10 @@ def _summary(
 def run(args: argparse.Namespace) -> int:
     """Run the command; returns the exit status (0: all checks pass, 1: a check fails)."""
     from hexiso.infra.output import check_output_file
-    from hexiso.io.models import telescope_model, telescope_superelement
     from hexiso.io.telescope import load_design
     from hexiso.isolator.note import reference_payload
     from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks
+    from hexiso.telescope.cached import telescope_model, telescope_superelement
     from hexiso.telescope.resources import check_memory
 
     cmd.check_int_range("--modes", args.modes, 1, 200)

@@ -19,7 +19,9 @@ Everything is deterministic (fixed seeds). See docs/optimization.md.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import dataclasses
+import json
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -28,6 +30,7 @@ from numpy.typing import NDArray
 
 from hexiso.design.objective import evaluate, expand
 from hexiso.design.problem import PARAMETERS, DesignProblem
+from hexiso.infra.arrays import Arrays, CodecError
 
 __all__ = ["OptimalSet", "optimal_set"]
 
@@ -68,6 +71,37 @@ class OptimalSet:
     member_kappa: tuple[float, ...]
     points: int
     tolerance: float
+
+    def to_arrays(self) -> Arrays:
+        """The set as named arrays (its fields as JSON, exact: floats by their shortest
+        repr; the model cache)."""
+        return {"optimal_set": np.asarray(json.dumps(dataclasses.asdict(self)))}
+
+    @classmethod
+    def from_arrays(cls, arrays: Mapping[str, NDArray[np.generic]]) -> OptimalSet:
+        """The set of :meth:`to_arrays`.
+
+        Raises
+        ------
+        CodecError
+            When the arrays do not hold every field.
+        """
+        try:
+            d = json.loads(str(arrays["optimal_set"]))
+            value = cls(
+                dimension=int(d.pop("dimension")),
+                free=tuple(str(v) for v in d.pop("free")),
+                ranges={k: (float(v[0]), float(v[1])) for k, v in d.pop("ranges").items()},
+                members=tuple({str(k): float(x) for k, x in m.items()} for m in d.pop("members")),
+                member_kappa=tuple(float(k) for k in d.pop("member_kappa")),
+                points=int(d.pop("points")),
+                tolerance=float(d.pop("tolerance")),
+            )
+        except (KeyError, TypeError, ValueError, AttributeError) as exc:
+            raise CodecError(f"arrays of an OptimalSet: {exc!r}") from None
+        if d:
+            raise CodecError(f"arrays of an OptimalSet: unknown fields {sorted(d)}")
+        return value
 
     def sentence(self) -> str:
         """One sentence: the dimension, the free variables and the ranges."""

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,6 +41,7 @@ from hexiso.design.problem import (
 )
 from hexiso.design.result import DesignResult, constraint_report
 from hexiso.errors import OptimizationError
+from hexiso.infra.arrays import Arrays, pack, unpack
 from hexiso.isolator.system import IsolationSystem
 
 __all__ = ["SearchOutcome", "finish", "optimize", "search"]
@@ -94,6 +96,15 @@ class SearchOutcome:
     seconds: float
     certificate: float
     optimal_set: OptimalSet
+
+    def to_arrays(self) -> Arrays:
+        """Its fields as named arrays (:func:`hexiso.infra.arrays.pack`; the model cache)."""
+        return {**pack(self, skip=("optimal_set",)), **self.optimal_set.to_arrays()}
+
+    @classmethod
+    def from_arrays(cls, arrays: Mapping[str, NDArray[np.generic]]) -> SearchOutcome:
+        """The outcome of :meth:`to_arrays`."""
+        return unpack(cls, arrays, optimal_set=OptimalSet.from_arrays(arrays))
 
 
 def optimize(

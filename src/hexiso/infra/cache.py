@@ -25,6 +25,7 @@ See docs/performance.md, "The model cache".
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import hashlib
 import io
 import json
@@ -32,7 +33,7 @@ import os
 import shutil
 import tempfile
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Generic, TypeVar
@@ -51,7 +52,9 @@ __all__ = [
     "CacheEntry",
     "ModelCache",
     "default_cache_dir",
+    "jsonable",
     "key_digest",
+    "library_versions",
 ]
 
 #: Environment variable that moves the cache folder.
@@ -77,6 +80,42 @@ def default_cache_dir() -> Path:
     import platformdirs
 
     return Path(platformdirs.user_cache_dir("hexiso", appauthor=False))
+
+
+def library_versions(*distributions: str) -> dict[str, str]:
+    """The versions of hexiso and of the installed ``distributions`` (``"absent"`` for
+    one not installed): the part of a key that makes an entry of other code a miss."""
+    from importlib import metadata
+
+    out = {"hexiso": __version__}
+    for dist in distributions:
+        try:
+            out[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            out[dist] = "absent"
+    return out
+
+
+def jsonable(obj: object) -> object:
+    """A JSON-ready image of a value, for keys: dataclasses field by field (with their
+    type's name), arrays as dtype, shape and data (every float exactly, by its shortest
+    repr), mappings, lists and tuples item by item; anything else by its repr."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return {
+            "type": type(obj).__name__,
+            **{f.name: jsonable(getattr(obj, f.name)) for f in dataclasses.fields(obj)},
+        }
+    if isinstance(obj, np.ndarray):
+        return {"dtype": str(obj.dtype), "shape": list(obj.shape), "data": obj.ravel().tolist()}
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if obj is None or isinstance(obj, bool | int | float | str):
+        return obj
+    return repr(obj)
 
 
 def _canonical(key: Mapping[str, Any]) -> str:
@@ -220,6 +259,82 @@ class ModelCache:
         self.hits.append(name)
         return arrays
 
+    def read(
+        self,
+        kind: str,
+        key: Mapping[str, Any],
+        decode: Callable[[Arrays], T],
+        *,
+        count_miss: bool = True,
+    ) -> T | None:
+        """The value stored for ``key``, decoded; None when absent (or removed as
+        unreadable: rejected arrays, or arrays ``decode`` refuses).
+
+        Parameters
+        ----------
+        kind : str
+            The entry's kind (a folder name).
+        key : mapping
+            JSON-serialisable: every input the value depends on.
+        decode : callable
+            Named arrays to the value (the type's ``from_arrays``); arrays it refuses
+            (:class:`~hexiso.infra.arrays.CodecError`: an entry of an older layout) are
+            removed, reported and read as absent.
+        count_miss : bool
+            Record an absent entry in :attr:`misses` (False: a second look).
+        """
+        if not count_miss and not self.has(kind, key):
+            return None
+        arrays = self.get(kind, key)
+        if arrays is None:
+            return None
+        try:
+            return decode(arrays)
+        except CodecError as exc:
+            digest = key_digest(key)
+            name = f"{kind}/{digest[:16]}"
+            self.hits.remove(name)
+            self.rejected.append(name)
+            self._say(f"cache: entry {name} rejected ({exc}); rebuilding it")
+            shutil.rmtree(self._folder(kind, digest), ignore_errors=True)
+            return None
+
+    @contextlib.contextmanager
+    def building(self, kind: str, key: Mapping[str, Any], *, wait: bool = True) -> Iterator[bool]:
+        """Hold the lock of the entry of ``key`` while the block builds it.
+
+        Parameters
+        ----------
+        kind : str
+        key : mapping
+        wait : bool
+            Wait for a process that holds the lock (True), or give up at once (False).
+
+        Yields
+        ------
+        bool
+            True when this process may build the entry: it holds the lock, or the cache
+            is off or cannot be written (no lock to take); False when another process
+            holds it (``wait`` False only). The lock file is in the kind's folder and
+            exists while held.
+        """
+        lock = None
+        if self.root is not None and not self._unwritable:
+            try:
+                (self.root / kind).mkdir(parents=True, exist_ok=True)
+                candidate = FileLock(self.root / kind / f"{_LOCK}{key_digest(key)[:32]}")
+                if not candidate.acquire(blocking=wait):
+                    yield False
+                    return
+                lock = candidate
+            except OSError as exc:
+                self._not_writable(exc)
+        try:
+            yield True
+        finally:
+            if lock is not None:
+                lock.release()
+
     def get_or_build(
         self,
         kind: str,
@@ -230,8 +345,8 @@ class ModelCache:
     ) -> Built[T]:
         """The value stored for ``key``, or the value ``build()`` makes (then stored).
 
-        The value is built under the entry's lock (:meth:`build_lock`): a process that
-        asks for an entry another process is building waits for it and reads it.
+        The value is built while the entry's lock is held (:meth:`building`): a process
+        that asks for an entry another process is building waits for it and reads it.
 
         Parameters
         ----------
@@ -243,71 +358,41 @@ class ModelCache:
             ``build() -> value``, called when the cache does not hold it.
         encode, decode : callable
             The value to named arrays and back (the type's ``to_arrays`` and
-            ``from_arrays``); arrays that ``decode`` refuses (:class:`CodecError`: an
-            entry of an older layout) are removed and the value is built again.
+            ``from_arrays``; see :meth:`read`).
 
         Returns
         -------
         Built
             The value, whether it came from the cache, and the seconds it took.
+
+        Examples
+        --------
+        >>> from hexiso.infra.arrays import pack, unpack
+        >>> from dataclasses import dataclass
+        >>> @dataclass
+        ... class Result:
+        ...     rms: float
+        >>> cache = ModelCache(Path("cache"))
+        >>> key = {"what": "an example", "points": 100}
+        >>> def build():
+        ...     return Result(0.25)
+        >>> def decode(a):
+        ...     return unpack(Result, a)
+        >>> first = cache.get_or_build("example", key, build, pack, decode)
+        >>> again = cache.get_or_build("example", key, build, pack, decode)
+        >>> first.from_cache, again.from_cache, again.value
+        (False, True, Result(rms=0.25))
         """
         t0 = time.perf_counter()
-        found = self._decoded(kind, key, decode)
-        if found is not None:
-            return Built(found, True, time.perf_counter() - t0)
-        lock = self.build_lock(kind, key)
-        try:
-            taken = lock is not None and lock.acquire()
-        except OSError:  # a cache that cannot be written: build without the lock
-            taken = False
-        try:
-            if taken:  # another process may have built it while this one waited
-                found = self._decoded(kind, key, decode, count_miss=False)
-                if found is not None:
-                    return Built(found, True, time.perf_counter() - t0)
-            value = build()
-            self.put(kind, key, encode(value))
-        finally:
-            if taken and lock is not None:
-                lock.release()
-        return Built(value, False, time.perf_counter() - t0)
-
-    def build_lock(self, kind: str, key: Mapping[str, Any]) -> FileLock | None:
-        """The lock held while the entry of ``key`` is built (not taken; None when the
-        cache is disabled). Its file is in the kind's folder, made here."""
-        if self.root is None or self._unwritable:
-            return None
-        folder = self.root / kind
-        try:
-            folder.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            self._not_writable(exc)
-            return None
-        return FileLock(folder / f"{_LOCK}{key_digest(key)[:32]}")
-
-    def _decoded(
-        self,
-        kind: str,
-        key: Mapping[str, Any],
-        decode: Callable[[Arrays], T],
-        *,
-        count_miss: bool = True,
-    ) -> T | None:
-        """The decoded value of an entry, or None (absent, or removed as unreadable)."""
-        if not count_miss and (self.root is None or not self.has(kind, key)):
-            return None
-        arrays = self.get(kind, key)
-        if arrays is None:
-            return None
-        try:
-            return decode(arrays)
-        except CodecError as exc:
-            name = f"{kind}/{key_digest(key)[:16]}"
-            self.hits.remove(name)
-            self.rejected.append(name)
-            self._say(f"cache: entry {name} rejected ({exc}); rebuilding it")
-            shutil.rmtree(self._folder(kind, key_digest(key)), ignore_errors=True)
-            return None
+        found = self.read(kind, key, decode)
+        if found is None:
+            with self.building(kind, key):  # another process may have built it meanwhile
+                found = self.read(kind, key, decode, count_miss=False)
+                if found is None:
+                    value = build()
+                    self.put(kind, key, encode(value))
+                    return Built(value, False, time.perf_counter() - t0)
+        return Built(found, True, time.perf_counter() - t0)
 
     # writing -----------------------------------------------------------------------
     def put(self, kind: str, key: Mapping[str, Any], arrays: Mapping[str, NDArray[Any]]) -> bool:

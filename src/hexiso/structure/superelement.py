@@ -16,19 +16,34 @@ AIAA Journal 6(7), 1968, 1313-1319.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
 from hexiso.errors import InputError
+from hexiso.infra.arrays import Arrays, pack, unpack
 
-__all__ = ["Superelement", "craig_bampton", "fixed_interface_modes", "free_start"]
+if TYPE_CHECKING:
+    from hexiso.core.eigen import Factor
+
+__all__ = [
+    "FixedInterfaceModes",
+    "Superelement",
+    "craig_bampton",
+    "fixed_interface_modes",
+    "free_start",
+]
 
 Boundary = Literal["free", "clamped"]
+
+#: The fixed-interface modes of :func:`fixed_interface_modes`: frequencies (n,) Hz, the
+#: interior shapes (n_interior, n) and the factorisation of the clamped stiffness they
+#: were solved with.
+FixedInterfaceModes = tuple[NDArray[np.float64], NDArray[np.float64], "Factor"]
 
 
 @dataclass(frozen=True)
@@ -78,6 +93,15 @@ class Superelement:
         for name, R in self.recovery.items():
             if R.ndim != 2 or R.shape[1] != n:
                 raise InputError(f"recovery.{name}", R.shape, f"a (3k, {n}) matrix")
+
+    def to_arrays(self) -> Arrays:
+        """Its fields as named arrays (:func:`hexiso.infra.arrays.pack`; the model cache)."""
+        return pack(self)
+
+    @classmethod
+    def from_arrays(cls, arrays: Mapping[str, NDArray[np.generic]]) -> Superelement:
+        """The superelement of :meth:`to_arrays`."""
+        return unpack(cls, arrays)
 
     @property
     def n_modes(self) -> int:
@@ -175,7 +199,7 @@ def fixed_interface_modes(
     solver: str = "auto",
     max_modes: int = 400,
     progress: Callable[[str], None] | None = None,
-) -> tuple[NDArray[np.float64], NDArray[np.float64], Any]:
+) -> FixedInterfaceModes:
     """The clamped-interface modes of a telescope model below ``cutoff_hz``.
 
     Returns
@@ -204,7 +228,7 @@ def craig_bampton(
     solver: str = "auto",
     max_modes: int = 400,
     progress: Callable[[str], None] | None = None,
-    fixed: tuple[NDArray[np.float64], NDArray[np.float64], Any] | None = None,
+    fixed: FixedInterfaceModes | None = None,
 ) -> Superelement:
     """Craig-Bampton reduction of the telescope at its rigid interface.
 

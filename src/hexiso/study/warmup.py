@@ -1,7 +1,7 @@
 """The model cache filled ahead of the steps that read it, in one forked process.
 
 A step whose costly part is cached (the design searches of ``optimisation``,
-:func:`hexiso.io.models.cached_search`) can give a ``warm`` function
+:func:`hexiso.design.cached.cached_search`) can give a ``warm`` function
 (:class:`~hexiso.study.runner.Step`). :class:`Warmup` runs those functions in one
 forked process from the start of the study, on the other core, while the study's
 process runs the steps before them (the telescope's eigen-solution). When the study

@@ -9,7 +9,7 @@ face's nodal displacements, so a rigid motion of the face carries it exactly.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexiso.core.frames import rigid_body_basis
 from hexiso.errors import InputError
+from hexiso.infra.arrays import Arrays, pack, unpack
 from hexiso.telescope.materials import Material, lame_parameters
 
 __all__ = [
@@ -89,6 +90,15 @@ class Assembly:
     def ndof(self) -> int:
         """Number of degrees of freedom."""
         return int(self.K.shape[0])
+
+    def to_arrays(self) -> Arrays:
+        """Its fields but the basis as named arrays (:func:`hexiso.infra.arrays.pack`)."""
+        return pack(self, skip=("basis",))
+
+    @classmethod
+    def from_arrays(cls, arrays: Mapping[str, NDArray[np.generic]]) -> Assembly:
+        """The assembly of :meth:`to_arrays`, without a basis (``basis`` None)."""
+        return unpack(cls, arrays, basis=None)
 
 
 def assemble(

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.errors import InputError, MeshError
+from hexiso.infra.arrays import Arrays, pack, unpack
 from hexiso.infra.output import atomic_path
 from hexiso.telescope.design import MOUNTING_FACES, PARTS, TelescopeDesign
 from hexiso.telescope.prescription import conic_sag
@@ -71,6 +72,15 @@ class TelescopeMesh:
     tet_part: NDArray[np.int64]
     part_names: tuple[str, ...]
     surfaces: dict[str, NDArray[np.int64]]
+
+    def to_arrays(self) -> Arrays:
+        """Its fields as named arrays (:func:`hexiso.infra.arrays.pack`; the model cache)."""
+        return pack(self)
+
+    @classmethod
+    def from_arrays(cls, arrays: Mapping[str, NDArray[np.generic]]) -> TelescopeMesh:
+        """The mesh of :meth:`to_arrays`."""
+        return unpack(cls, arrays)
 
 
 def _part_feature_sizes(d: TelescopeDesign) -> dict[str, float]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import os
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -23,6 +23,7 @@ from hexiso.core import frames
 from hexiso.core.eigen import Factor, deflated_modes, eigenmodes, factorize
 from hexiso.core.frames import rigid_mass_matrix
 from hexiso.errors import InputError
+from hexiso.infra.arrays import Arrays, nest, pack, part, unpack
 from hexiso.infra.output import atomic_path
 from hexiso.reference import REFERENCE_PAYLOAD as _REFERENCE
 from hexiso.telescope import fem
@@ -114,6 +115,15 @@ class Modes:
         """For each mode the part with the largest strain energy."""
         return [self.part_names[int(i)] for i in np.argmax(self.energy_fraction, axis=1)]
 
+    def to_arrays(self) -> Arrays:
+        """Its fields as named arrays (:func:`hexiso.infra.arrays.pack`; the model cache)."""
+        return pack(self)
+
+    @classmethod
+    def from_arrays(cls, arrays: Mapping[str, NDArray[np.generic]]) -> Modes:
+        """The modes of :meth:`to_arrays`."""
+        return unpack(cls, arrays)
+
 
 @dataclass(frozen=True)
 class TelescopeModel:
@@ -150,6 +160,30 @@ class TelescopeModel:
     node_sets: dict[str, NDArray[np.int64]]
     node_weights: dict[str, NDArray[np.float64]]
     seconds: dict[str, float] = field(default_factory=dict, compare=False)
+
+    def to_arrays(self) -> Arrays:
+        """The model as named arrays, all but its design (the cache key holds it) and its
+        timings (the model cache; :func:`hexiso.infra.arrays.pack`)."""
+        return {
+            **nest("mesh", self.mesh.to_arrays()),
+            **nest("assembly", self.assembly.to_arrays()),
+            **pack(self, skip=("design", "mesh", "assembly", "seconds")),
+        }
+
+    @classmethod
+    def from_arrays(
+        cls, arrays: Mapping[str, NDArray[np.generic]], design: TelescopeDesign, seconds: float
+    ) -> TelescopeModel:
+        """The model of :meth:`to_arrays` for ``design``, read in ``seconds`` (its
+        assembly without a basis)."""
+        return unpack(
+            cls,
+            arrays,
+            design=design,
+            mesh=TelescopeMesh.from_arrays(part("mesh", arrays)),
+            assembly=fem.Assembly.from_arrays(part("assembly", arrays)),
+            seconds={"cache": seconds},
+        )
 
     @property
     def K(self) -> sp.csr_matrix:

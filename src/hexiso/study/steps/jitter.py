@@ -96,7 +96,7 @@ def _adopted(
     """
     if optimisation is not None:
         return optimisation.adopted_design, "optimisation"
-    from hexiso.io.models import cached_optimize
+    from hexiso.design.cached import cached_optimize
 
     ctx.say(f"optimising {ADOPTED_PROBLEM} (no optimisation step in this study)")
     with ctx.timer(f"{ADOPTED_PROBLEM} search"):
@@ -111,9 +111,9 @@ def _analysis(
 ) -> tuple[Any, Any]:
     """The jitter analysis and the superelement: the file's, or the built-in telescope's
     Craig-Bampton reduction."""
-    from hexiso.io.models import telescope_superelement
     from hexiso.optics.imported import analysis_from_imported
     from hexiso.optics.jitter import analysis_from_telescope
+    from hexiso.telescope.cached import telescope_superelement
 
     js = ctx.inputs.jitter_settings
     if isinstance(telescope, ImportedTelescopeResult):

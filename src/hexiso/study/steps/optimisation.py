@@ -194,7 +194,7 @@ def optimisation_warm(inputs: Any, announced: Any) -> None:
         ``announced(step, name)``: a value announced by an earlier step, or None.
     """
     from hexiso.design import PRESETS
-    from hexiso.io.models import cached_search
+    from hexiso.design.cached import cached_search
 
     payload = designable_payload(inputs.payload)
     effort = _effort(inputs.settings)
@@ -225,8 +225,8 @@ def optimisation_step(
         study's payload.
     """
     from hexiso.design import PRESETS
+    from hexiso.design.cached import cached_optimize
     from hexiso.design.maps import design_map
-    from hexiso.io.models import cached_optimize
 
     payload = designable_payload(ctx.inputs.payload)
     effort = _effort(ctx.settings)

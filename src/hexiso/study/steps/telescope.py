@@ -31,10 +31,10 @@ class TelescopeResult:
     payload : RigidPayload
         The payload of the study, the model is compared with.
     cached : CachedTelescope
-        The model with its cache key (:func:`hexiso.io.models.telescope_model`).
+        The model with its cache key (:func:`hexiso.telescope.cached.telescope_model`).
     superelement : Superelement or None
         The Craig-Bampton reduction (fixed-interface modes to 3 kHz), solved with the
-        clamped modes (:func:`hexiso.io.models.telescope_clamped_and_superelement`).
+        clamped modes (:func:`hexiso.telescope.cached.clamped_modes_and_superelement`).
     """
 
     model: Any
@@ -118,8 +118,8 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
     design = ctx.inputs.telescope_design
     if not s.telescope or design is None:
         return Skipped("The telescope step is off (`study.telescope = false`).")
-    from hexiso.io.models import (
-        telescope_clamped_and_superelement,
+    from hexiso.telescope.cached import (
+        clamped_modes_and_superelement,
         telescope_model,
         telescope_modes,
     )
@@ -139,17 +139,22 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
     cutoff = 3000.0  # the Craig-Bampton reduction's, Hz
     ctx.say(f"clamped-interface modes to 3 kHz ({model.ndof} DOF)")
     with ctx.timer("clamped modes and Craig-Bampton reduction"):
-        cm, se, fixed = telescope_clamped_and_superelement(
-            built, n, cache, cutoff, progress=ctx.say, return_fixed=True
-        )
+        reduction = clamped_modes_and_superelement(built, n, cache, cutoff, progress=ctx.say)
+    cm, se = reduction.modes, reduction.superelement
     ctx.share("clamped", cm)  # and its mode shapes
     ctx.say("free-free modes")
     with ctx.timer("free modes"):
         # through the reduction's factorisation, from its Craig-Bampton approximations
         fm = telescope_modes(
-            built, "free", n + 6, cache, progress=ctx.say, start_cutoff_hz=cutoff, fixed=fixed
+            built,
+            "free",
+            n + 6,
+            cache,
+            progress=ctx.say,
+            start_cutoff_hz=cutoff,
+            fixed=reduction.fixed,
         )
-        del fixed
+        del reduction  # its factorisation
     return TelescopeResult(
         model, used_mm, mp, dict(model.part_masses()), cm, fm, ctx.inputs.payload, built, se
     )
