@@ -116,8 +116,10 @@ def test_default_telescope_clamped_and_free_modes(coarse_model):
 def test_vtu_export(coarse_model, tmp_path):
     import meshio
 
+    from hexiso.io.vtu import write_vtu
+
     cm = coarse_model.clamped_modes(3)
-    out = coarse_model.write_vtu(tmp_path / "modes.vtu", cm)
+    out = write_vtu(coarse_model, tmp_path / "modes.vtu", cm)
     m = meshio.read(out)
     assert m.points.shape[0] == coarse_model.mesh.nodes.shape[0]
     assert len(m.point_data) == 3

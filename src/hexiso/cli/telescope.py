@@ -168,7 +168,9 @@ def run(args: argparse.Namespace) -> int:
         mp, cm, fm, seconds = _modes(built, args.modes, cache, progress)
     if args.vtu:
         t0 = time.perf_counter()
-        model.write_vtu(args.vtu, cm)
+        from hexiso.io.vtu import write_vtu
+
+        write_vtu(model, args.vtu, cm)
         seconds["vtu"] = time.perf_counter() - t0
     if export:
         from hexiso.io.superelement import export_telescope

@@ -8,11 +8,9 @@
 from __future__ import annotations
 
 import math
-import os
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -24,7 +22,6 @@ from hexiso.core.eigen import Factor, deflated_modes, eigenmodes, factorize
 from hexiso.core.frames import rigid_mass_matrix
 from hexiso.errors import InputError
 from hexiso.infra.arrays import Arrays, nest, pack, part, unpack
-from hexiso.infra.output import atomic_path
 from hexiso.reference import REFERENCE_PAYLOAD as _REFERENCE
 from hexiso.telescope import fem
 from hexiso.telescope.design import TelescopeDesign, default_design
@@ -498,49 +495,6 @@ class TelescopeModel:
         """Factorisation of the clamped stiffness (interior DOFs)."""
         Kc, _, _ = self.clamped_matrices()
         return factorize(Kc, solver)
-
-    # export ------------------------------------------------------------------------
-    def write_vtu(
-        self, path: str | os.PathLike[str], modes: Modes | None = None, n_max: int = 30
-    ) -> Path:
-        """Write the mesh, part ids and mode shapes to a VTU file (ParaView).
-
-        The file is written atomically: a temporary ``.hexiso-tmp-<name>.<pid>.*`` in the
-        same folder (created with its parents), fsync, then a rename. An existing file is
-        replaced (the command line checks ``--vtu`` with :mod:`hexiso.infra.output` first).
-
-        Parameters
-        ----------
-        path : path
-            Output ``.vtu`` file (not an existing folder).
-        modes : Modes, optional
-            Mode shapes to include (vertex displacements), at most ``n_max``.
-
-        Raises
-        ------
-        InputError
-            When ``path`` is an existing folder.
-        """
-        import meshio
-
-        out = Path(path)
-        if out.is_dir():
-            raise InputError("vtu", str(out), "a file name (a folder of that name exists)")
-        point_data: dict[str, NDArray[np.float64]] = {}
-        if modes is not None:
-            vd = self.assembly.vertex_dofs
-            for j in range(min(n_max, modes.frequencies_hz.size)):
-                key = f"{modes.boundary}_mode_{j + 1:02d}_{modes.frequencies_hz[j]:.1f}Hz"
-                point_data[key] = modes.shapes[vd, j]
-        m = meshio.Mesh(
-            self.mesh.nodes,
-            [("tetra", self.mesh.tets)],
-            point_data=point_data,
-            cell_data={"part": [self.mesh.tet_part.astype(np.int32)]},
-        )
-        with atomic_path(out, notify=None) as tmp:
-            meshio.write(tmp, m, file_format="vtu")
-        return out
 
 
 def _facet_dofs(basis: Any, triangles: NDArray[np.int64]) -> NDArray[np.int64]:

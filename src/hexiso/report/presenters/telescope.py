@@ -240,15 +240,17 @@ def present_telescope(r: TelescopeResult, ctx: PresentContext) -> Presentation:
     checks = _checks(r)
     clamped, free, parts = _mode_tables(r)
 
-    def write_vtu(path: Path) -> None:
-        model.write_vtu(path, cm)
+    def write_modes(path: Path) -> None:
+        from hexiso.io.vtu import write_vtu
+
+        write_vtu(model, path, cm)
 
     files = (
         ExtraFile(
             "modes/telescope_clamped_modes.vtu",
             f"mesh, part ids and the {cm.frequencies_hz.size} clamped-interface mode shapes "
             "(ParaView)",
-            writer=write_vtu,
+            writer=write_modes,
         ),
     )
     text = (
