@@ -1,9 +1,11 @@
 """Figures rendered while the study runs: a finished step's figures are in the model
-cache when the report is written, byte for byte a rendering at the end; a failing or
-slow rendering process never breaks or holds up the study, and is killed with it."""
+cache when the report is written, byte for byte a rendering at the end; a figure being
+drawn by another process is waited for, not drawn twice; a failing or slow rendering
+process never breaks or holds up the study, and is killed with it."""
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import os
 import time
@@ -15,10 +17,11 @@ import pytest
 from matplotlib.figure import Figure
 
 from hexiso.infra.cache import ModelCache
+from hexiso.infra.fork import Forked
 from hexiso.report import FigureItem, FigureSpec, Presentation
 from hexiso.report.early import EarlyFigures
 from hexiso.report.figcache import FIGURE_KIND, FigureCache
-from hexiso.report.render import PNG_DPI, render_figures, study_figure_cache
+from hexiso.report.render import PNG_DPI, figure_files, render_figures, study_figure_cache
 from hexiso.study import Step, StepRecord
 
 needs_fork = pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
@@ -38,10 +41,20 @@ def curve_figure(n: int, pause_s: float = 0.0, fail: bool = False) -> Figure:
 
 
 def pid_figure(n: int, folder: str, pause_s: float = 0.0) -> Figure:
-    """A small figure whose drawing writes its process id into ``folder/<n>``."""
+    """A small figure whose drawing writes its process id into ``folder/<n>`` (and, as it
+    starts, ``folder/started-<n>``)."""
+    (Path(folder) / f"started-{n}").touch()
     time.sleep(pause_s)
     (Path(folder) / str(n)).write_text(str(os.getpid()))
     return curve_figure(n)
+
+
+def _wait_started(folder: Path, n: int) -> None:
+    """Wait until figure ``n`` is being drawn (by a forked process)."""
+    deadline = time.monotonic() + 60.0
+    while not (folder / f"started-{n}").exists():
+        assert time.monotonic() < deadline
+        time.sleep(0.01)
 
 
 def _pid_item(n: int, pause_s: float = 0.0, *, folder: Path) -> FigureItem:
@@ -52,7 +65,7 @@ def _pid_item(n: int, pause_s: float = 0.0, *, folder: Path) -> FigureItem:
 
 def _pids(folder: Path) -> dict[int, int]:
     """The process that drew each :func:`_pid_item` figure, by its number."""
-    return {int(p.name): int(p.read_text()) for p in folder.iterdir()}
+    return {int(p.name): int(p.read_text()) for p in folder.iterdir() if p.name.isdigit()}
 
 
 def _record(name: str, *figures: FigureItem) -> StepRecord:
@@ -77,13 +90,16 @@ def _files(folder: Path) -> dict[str, bytes]:
 def test_figures_of_finished_steps_are_cached_and_equal(tmp_path: Path) -> None:
     inputs = _inputs(tmp_path)
     records = [_record("one", _item("a", 1), _item("b", 2)), _record("two", _item("c", 3))]
-    with EarlyFigures(inputs) as early:
+    with Forked() as forked:
+        early = EarlyFigures(inputs, forked)
         early.step_done(records[:1])
-        early.wait()  # the first process is done: the second step's figures go at once
+        forked.wait()  # the first process is done: the second step's figures go at once
         early.step_done(records)
+        forked.wait()
     assert early.sent == ["a", "b", "c"]
     # a second run of the same steps finds them all in the cache: nothing is sent
-    with EarlyFigures(inputs) as again:
+    with Forked() as forked:
+        again = EarlyFigures(inputs, forked)
         again.step_done(records[:1])
         again.step_done(records)
         assert not again.busy
@@ -98,93 +114,56 @@ def test_figures_of_finished_steps_are_cached_and_equal(tmp_path: Path) -> None:
 
 
 @needs_fork
-def test_a_busy_process_makes_later_figures_wait(tmp_path: Path) -> None:
-    inputs = _inputs(tmp_path)
-    slow = _record("slow", _item("s", 1, pause_s=5.0))
-    with EarlyFigures(inputs) as early:
-        early.step_done([slow])
-        assert early.busy
-        early.step_done([slow, _record("next", _item("n", 2))])  # waits: one at a time
-        assert early.sent == ["s"]
-    # leaving the block renders the waiting one here while the slow one is rendered
-    assert early.sent == ["s", "n"]
-    kinds = [e.kind for e in inputs.model_cache.entries()]
-    assert kinds == [FIGURE_KIND, FIGURE_KIND]
-    with EarlyFigures(inputs) as idle:
-        idle.step_done([_record("other", _item("m", 3, pause_s=1.0))])
-        idle.wait()  # the process is done first: nothing is waiting
-        idle.step_done([_record("last", _item("o", 4))])
-        idle._reap(block=True)
-        idle.step_done([_record("end", _item("p", 5))])
-    assert idle.sent == ["m", "o", "p"]
-
-
-@needs_fork
-def test_waiting_figures_are_shared_with_a_new_process_when_none_is_busy(
-    tmp_path: Path,
-) -> None:
-    """At the end, the study's process draws the first waiting figure and hands the last
-    to a new process whenever none is busy: both cores draw."""
+def test_a_busy_process_makes_later_figures_wait_for_the_report_writer(tmp_path: Path) -> None:
     inputs = _inputs(tmp_path)
     drawn = tmp_path / "pids"
     drawn.mkdir()
     item = functools.partial(_pid_item, folder=drawn)
-    with EarlyFigures(inputs) as early:
-        early.step_done([_record("slow", item(1, pause_s=1.0))])
+    slow, other = item(1, pause_s=2.0), item(2)
+    with Forked() as forked:
+        early = EarlyFigures(inputs, forked)
+        early.step_done([_record("slow", slow)])
         assert early.busy
-        # waits while the first is drawn; the second takes longer than the first
-        early.step_done([_record("slow", item(1)), _record("next", item(2, 2.0), item(3), item(4))])
-        early.wait()
+        early.step_done([_record("next", other)])  # waits: one process at a time
+        assert early.sent == ["f1"]
+        _wait_started(drawn, 1)
+        # the report writer draws the waiting one and waits for the one being drawn
+        render_figures([slow, other], tmp_path / "r", jobs=1, cache=early.store)
     pids = _pids(drawn)
-    assert sorted(pids) == [1, 2, 3, 4]
-    here = os.getpid()
-    # 2 is drawn here while 1's process is busy; when it is done, 4 goes to a new one
-    assert pids[2] == pids[3] == here and pids[1] != here and pids[4] not in (here, pids[1])
-    assert sum(e.kind == FIGURE_KIND for e in inputs.model_cache.entries()) == 4
+    assert pids[1] != os.getpid() and pids[2] == os.getpid()
+    assert sum(e.kind == FIGURE_KIND for e in inputs.model_cache.entries()) == 2
+    # the writer waited for f1 and read it from the cache; it drew f2 and stored it
+    assert len(inputs.model_cache.hits) == 1 and len(inputs.model_cache.misses) == 2
 
 
 @needs_fork
-def test_the_busy_process_figures_are_shared_from_the_last(tmp_path: Path) -> None:
-    """With none waiting at the end, the study's process draws the figures handed to the
-    busy process from the last, while that process draws from the first."""
-    inputs = _inputs(tmp_path)
-    drawn = tmp_path / "pids"
-    drawn.mkdir()
-    item = functools.partial(_pid_item, folder=drawn)
-    with EarlyFigures(inputs) as early:
-        early.step_done([_record("all", item(1, pause_s=2.0), item(2), item(3), item(4))])
-        assert early.busy and early.sent == ["f1", "f2", "f3", "f4"]
-        early.wait()
-    pids = _pids(drawn)
-    here = os.getpid()
-    assert sorted(pids) == [1, 2, 3, 4]
-    assert pids[1] != here and pids[2] == pids[3] == pids[4] == here
-    assert sum(e.kind == FIGURE_KIND for e in inputs.model_cache.entries()) == 4
-
-
-@needs_fork
-def test_a_figure_another_process_claimed_is_skipped(tmp_path: Path) -> None:
-    from hexiso.infra.cache import key_digest
-
+def test_a_figure_another_process_is_drawing_is_skipped_and_waited_for(tmp_path: Path) -> None:
     inputs = _inputs(tmp_path)
     fig = _item("a", 1)
-    with EarlyFigures(inputs) as early:
-        assert early.store is not None and early._claims is not None
+    drawn = tmp_path / "pids"
+    drawn.mkdir()
+    with Forked() as forked:
+        early = EarlyFigures(inputs, forked)
+        assert early.store is not None
         key = early.store.key(fig)
         assert key is not None
-        assert early._claims.take(key_digest(key))  # the warm-up's, say
-        early.step_done([_record("one", fig, _item("b", 2))])
-        early.wait()
-    # "a" is left to the process that claimed it; "b" is drawn
-    assert sum(e.kind == FIGURE_KIND for e in inputs.model_cache.entries()) == 1
-    assert not inputs.model_cache.has(FIGURE_KIND, key)
+        with inputs.model_cache.building(FIGURE_KIND, key) as mine:  # the warm-up's, say
+            assert mine
+            early.step_done([_record("one", fig, _pid_item(2, folder=drawn))])
+            forked.wait()
+            # "a" is left to the process that holds it; "f2" is drawn
+            assert not early.store.has(key) and 2 in _pids(drawn)
+            early.store.put(key, *figure_files(fig))
+    assert sum(e.kind == FIGURE_KIND for e in inputs.model_cache.entries()) == 2
 
 
 @needs_fork
 def test_a_failing_figure_leaves_the_study_and_the_others_alone(tmp_path: Path) -> None:
     inputs = _inputs(tmp_path)
-    with EarlyFigures(inputs) as early:
+    with Forked() as forked:
+        early = EarlyFigures(inputs, forked)
         early.step_done([_record("one", _item("bad", 2, fail=True), _item("good", 1))])
+        forked.wait()
     # the process skipped the failing figure and rendered the next; the report writer
     # draws the failing one again, raising its own error there
     assert sum(e.kind == FIGURE_KIND for e in inputs.model_cache.entries()) == 1
@@ -196,30 +175,29 @@ def test_a_failing_figure_leaves_the_study_and_the_others_alone(tmp_path: Path) 
 @needs_fork
 def test_an_exception_of_the_study_kills_the_rendering_process(tmp_path: Path) -> None:
     inputs = _inputs(tmp_path)
+    drawn = tmp_path / "pids"
+    drawn.mkdir()
     t0 = time.monotonic()
-    with pytest.raises(KeyboardInterrupt), EarlyFigures(inputs) as early:
-        early.step_done([_record("slow", _item("s", 1, pause_s=60.0))])
-        pid = early._pid
-        assert pid is not None
+    with pytest.raises(KeyboardInterrupt), Forked() as forked:
+        early = EarlyFigures(inputs, forked)
+        early.step_done([_record("slow", _pid_item(1, 60.0, folder=drawn))])
+        _wait_started(drawn, 1)
+        (process,) = forked._processes
         raise KeyboardInterrupt
     assert time.monotonic() - t0 < 30.0
-    with pytest.raises(ChildProcessError):
-        os.waitpid(pid, os.WNOHANG)  # reaped: no such child any more
+    assert process.exitcode is not None  # killed and reaped
     assert not inputs.model_cache.entries()
 
 
 def test_nothing_is_rendered_without_a_cache_or_when_disabled(tmp_path: Path) -> None:
-    for early in (
-        EarlyFigures(
-            SimpleNamespace(
-                model_cache=ModelCache.disabled(), settings=SimpleNamespace(vector_figures=True)
-            )
-        ),
-        EarlyFigures(_inputs(tmp_path), enabled=False),
-    ):
-        with early:
+    no_cache = SimpleNamespace(
+        model_cache=ModelCache.disabled(), settings=SimpleNamespace(vector_figures=True)
+    )
+    for inputs, forked in ((no_cache, Forked()), (_inputs(tmp_path), Forked(enabled=False))):
+        with forked:
+            early = EarlyFigures(inputs, forked)
             early.step_done([_record("one", _item("a", 1))])
-        assert not early.active and early.sent == [] and not early.busy
+            assert early.store is None and early.sent == [] and not early.busy
     assert not (tmp_path / "cache").exists()
 
 
@@ -233,7 +211,8 @@ def test_figures_ahead_are_the_figures_of_the_study(tmp_path: Path) -> None:
     from hexiso.study import default_steps, run_study
 
     inputs = load_inputs(None, quick=True, cache=ModelCache(tmp_path / "cache"))
-    figures_ahead(inputs, lambda step, name: None)  # no telescope: nothing announced
+    settings = dataclasses.replace(inputs.settings, telescope=False)
+    figures_ahead(dataclasses.replace(inputs, settings=settings))  # without the telescope
     cache = inputs.model_cache
     ahead = {e.digest for e in cache.entries() if e.kind == FIGURE_KIND}
     names = ("cubic", "optimisation", "transmissibility")
@@ -254,13 +233,15 @@ def test_a_shared_value_sends_its_figures_once(tmp_path: Path) -> None:
     """A step's figures drawable from a value it shares before it ends are sent then,
     and not again when the step ends."""
     inputs = _inputs(tmp_path)
-    with EarlyFigures(inputs) as early:
+    with Forked() as forked:
+        early = EarlyFigures(inputs, forked)
         early._from_shared = {"toy": lambda shared: [_item("a", shared["n"], pause_s=1.0)]}
         early.shared("toy", "n", 1)
         assert early.sent == ["a"] and early.busy
         early.shared("other", "n", 2)  # no figures for that step
+        forked.wait()
         early.step_done([_record("toy", _item("a", 1, pause_s=1.0), _item("b", 2))])
-        early.wait()
+        forked.wait()
     assert early.sent == ["a", "b"]
     assert sum(e.kind == FIGURE_KIND for e in inputs.model_cache.entries()) == 2
 

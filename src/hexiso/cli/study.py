@@ -50,12 +50,13 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hexiso study``."""
     from hexiso.cli.progress import StageProgress
     from hexiso.cli.textout import to_json
+    from hexiso.infra.fork import Forked
     from hexiso.infra.output import lock_output_dir
     from hexiso.io.study import load_inputs
     from hexiso.report import present_study, write_report
-    from hexiso.report.early import EarlyFigures
-    from hexiso.study import run_study
-    from hexiso.study.warmup import Warmup
+    from hexiso.report.early import EarlyFigures, figures_ahead
+    from hexiso.study import default_steps, run_study
+    from hexiso.study.warmup import warm_up
 
     # stage lines on stderr, and a bar per counted stage when stderr is a terminal
     printer = StageProgress(quiet=args.json)
@@ -67,70 +68,52 @@ def run(args: argparse.Namespace) -> int:
     with printer, lock_output_dir(args.out, option="--out", force=args.force) as lock:
         out = lock.target
         # the design searches, then the figures of the steps that need no telescope
-        # modes, run on the other core while the telescope is built, and each step's
-        # figures are rendered into the model cache while the next runs
-        with (
-            EarlyFigures(inputs, close_in_children=(lock.fd,)) as early,
-            Warmup(inputs, close_in_children=(lock.fd,), then=early.ahead) as warmup,
-        ):
+        # modes, run on the other core while the telescope is built (niced), and each
+        # step's figures are drawn into the model cache while the next runs
+        close = (lock.fd,)
+        with Forked(close=close, nice=19) as ahead, Forked(close=close) as drawing:
+            warm_up(ahead, inputs, default_steps(), then=figures_ahead)
+            early = EarlyFigures(inputs, drawing)
             progress = None if args.json else printer.step
             study = run_study(
-                inputs,
-                progress=progress,
-                on_record=early.step_done,
-                warmup=warmup,
-                on_share=early.shared,
+                inputs, progress=progress, on_record=early.step_done, on_share=early.shared
             )
-            if early.pending or warmup.pid is not None:
-                printer.step("report", "finishing the figures drawn during the study")
-            t0 = time.perf_counter()
-            early.wait()
-            warmup.finish()
-            t_figures = time.perf_counter() - t0 if early.active else None
-        printer.step("report", f"writing {out}")
-        t_write = time.perf_counter()
-        report = present_study(study)
-        write_report(report, out, force=args.force, lock=lock, cache=early.store)
-        t_write = time.perf_counter() - t_write
+            printer.step("report", f"writing {out}")
+            t_write = time.perf_counter()
+            report = present_study(study)
+            ready = _figures_ready(report, early.store)
+            # a process still drawing figures of the last steps shares the rest
+            jobs = 1 if drawing.busy else None
+            write_report(report, out, force=args.force, lock=lock, cache=early.store, jobs=jobs)
+            t_write = time.perf_counter() - t_write
     if args.json:
         print(to_json({**report.as_dict(), "report": str(out)}))
         return 0
-    _print_summary(report, out, printer.elapsed(), t_write, t_figures)
-    _print_figures(inputs.model_cache)
+    _print_summary(report, out, printer.elapsed(), t_write)
+    if ready is not None:
+        total = sum(len(s.presentation.figures) for s in report.steps)
+        print(
+            f"  figures: {ready} of {total} in the model cache when the steps ended (drawn "
+            "while the study ran, or by an earlier run)"
+        )
     return 0
 
 
-def _print_figures(cache: Any) -> None:
-    """How many figures the report took from the model cache (drawn there while the study
-    ran, or by an earlier run) and how many it drew itself (with a cache)."""
-    from hexiso.report.figcache import FIGURE_KIND
-
-    if not cache.enabled:
-        return
-    prefix = f"{FIGURE_KIND}/"
-    hits = sum(1 for n in cache.hits if n.startswith(prefix))
-    drawn = sum(1 for n in cache.misses + cache.rejected if n.startswith(prefix))
-    if hits or drawn:
-        print(
-            f"  figures: {hits} taken from the model cache (drawn while the study ran, or "
-            f"by an earlier run), {drawn} drawn at the end"
-        )
+def _figures_ready(report: Any, store: Any) -> int | None:
+    """How many of the report's figures the model cache holds now (None: no cache)."""
+    if store is None:
+        return None
+    figures = [f for s in report.steps for f in s.presentation.figures]
+    return sum(1 for f in figures if (key := store.key(f)) is not None and store.has(key))
 
 
-def _print_summary(
-    report: Any, out: Path, seconds: float, seconds_write: float, seconds_figures: float | None
-) -> None:
-    """The terminal summary: where the report is, each step's time, the checks not met.
-
-    ``seconds_figures`` is the wait for the figures drawn during the study after its last
-    step (None: none were drawn during it, the report draws them all).
-    """
+def _print_summary(report: Any, out: Path, seconds: float, seconds_write: float) -> None:
+    """The terminal summary: where the report is, each step's time, the checks not met."""
     # The report's header states the steps' time (study.seconds): the same clock here,
-    # then the figures finished after the steps, the report writing and the whole run.
+    # then the report writing (with the figures not drawn yet) and the whole run.
     steps = report.study.seconds
-    figures = "" if seconds_figures is None else f"figures {seconds_figures:.1f} s, "
     print(
-        f"hexiso study: report in {out}/ (steps {steps:.1f} s, {figures}report "
+        f"hexiso study: report in {out}/ (steps {steps:.1f} s, report "
         f"{seconds_write:.1f} s, whole run {seconds:.1f} s)"
     )
     print(f"  open {out / 'report.html'} (self-contained) or read {out / 'report.md'}")
@@ -138,8 +121,6 @@ def _print_summary(
         rec = step.record
         status = "skipped" if step.presentation.status == "skipped" else f"{rec.seconds:6.1f} s"
         print(f"  {rec.step.name:18s} {status}")
-    if seconds_figures is not None:
-        print(f"  {'last figures':18s} {seconds_figures:6.1f} s")
     print(f"  {'report':18s} {seconds_write:6.1f} s")
     failed = report.failed_checks()
     if failed:

@@ -255,9 +255,9 @@ def atomic_path(
     Examples
     --------
     >>> with atomic_path("table.csv") as tmp:
-    ...     _ = tmp.write_text("f_hz,rms\n1.0,0.5\n")
+    ...     _ = tmp.write_text("f_hz,rms")
     >>> Path("table.csv").read_text()
-    'f_hz,rms\n1.0,0.5\n'
+    'f_hz,rms'
     """
     p = Path(path)
     if p.is_dir():

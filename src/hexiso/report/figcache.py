@@ -18,19 +18,24 @@ be digested, is rendered every time. Entries are checked like every model-cache 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from hexiso.infra.arrays import Arrays, CodecError
 from hexiso.infra.cache import ModelCache, key_digest
 from hexiso.infra.digest import UndigestableError, content_digest, package_digest
 from hexiso.report.document import FigureItem, FigureSpec
 
-__all__ = ["FIGURE_KIND", "FigureCache", "matplotlib_style"]
+__all__ = ["FIGURE_KIND", "FigureCache", "Files", "matplotlib_style"]
 
 #: The model-cache kind (folder) of rendered figures.
 FIGURE_KIND = "figure"
+
+#: A figure's files: the PNG's bytes, the SVG's (None for a report of PNG figures only).
+Files = tuple[bytes, bytes | None]
 
 #: ``rcParams`` that do not change a saved file (and whose values may name objects).
 _NOT_STYLE = frozenset({"backend", "backend_fallback", "interactive", "toolbar"})
@@ -109,20 +114,52 @@ class FigureCache:
         self._seen[id(value)] = (value, digest)
         return digest
 
-    def get(self, key: dict[str, Any]) -> tuple[bytes, bytes | None] | None:
+    def has(self, key: dict[str, Any]) -> bool:
+        """Whether the files of ``key`` are stored (not checked: reading checks them)."""
+        return self.cache.has(FIGURE_KIND, key)
+
+    def get(self, key: dict[str, Any]) -> Files | None:
         """The PNG and SVG bytes stored for ``key`` (the SVG None without :attr:`svg`), or
         None."""
-        found = self.cache.get(FIGURE_KIND, key)
-        if found is None or set(found) != ({"png", "svg"} if self.svg else {"png"}):
-            return None
-        return found["png"].tobytes(), found["svg"].tobytes() if self.svg else None
+        return self.cache.read(FIGURE_KIND, key, self._decode)
 
     def put(self, key: dict[str, Any], png: bytes, svg: bytes | None) -> bool:
         """Store a figure's PNG and SVG bytes under ``key`` (the SVG only with
         :attr:`svg`)."""
-        arrays = {"png": np.frombuffer(png, dtype=np.uint8)}
+        return self.cache.put(FIGURE_KIND, key, self._encode((png, svg)))
+
+    def get_or_render(self, key: dict[str, Any], draw: Callable[[], Files]) -> Files:
+        """The files stored for ``key``, or those ``draw()`` makes (then stored); waits
+        for a process that is drawing the same figure
+        (:meth:`~hexiso.infra.cache.ModelCache.get_or_build`)."""
+        return self.cache.get_or_build(FIGURE_KIND, key, draw, self._encode, self._decode).value
+
+    def render_if_free(self, key: dict[str, Any], draw: Callable[[], Files]) -> bool:
+        """Draw and store the figure of ``key`` unless it is stored or another process is
+        drawing it; True when drawn here. A figure that fails to draw is left to
+        :meth:`get_or_render` (which raises its error)."""
+        if self.has(key):
+            return False
+        with self.cache.building(FIGURE_KIND, key, wait=False) as mine:
+            if not mine or self.has(key):
+                return False
+            try:
+                files = draw()
+            except Exception:
+                return False
+            self.put(key, *files)
+        return True
+
+    def _encode(self, files: Files) -> Arrays:
+        png, svg = files
+        arrays: Arrays = {"png": np.frombuffer(png, dtype=np.uint8)}
         if self.svg:
             if svg is None:
-                raise ValueError(f"figure cache entry {key.get('figure')!r}: its SVG is missing")
+                raise ValueError("a figure cache entry with vector figures needs the SVG")
             arrays["svg"] = np.frombuffer(svg, dtype=np.uint8)
-        return self.cache.put(FIGURE_KIND, key, arrays)
+        return arrays
+
+    def _decode(self, arrays: Arrays) -> Files:
+        if set(arrays) != ({"png", "svg"} if self.svg else {"png"}):
+            raise CodecError(f"figure files {sorted(arrays)}, not those of svg={self.svg}")
+        return arrays["png"].tobytes(), arrays["svg"].tobytes() if self.svg else None

@@ -1,60 +1,54 @@
-"""The report's figures saved as PNG and SVG, by one process or shared with forked ones.
+"""The report's figures saved as PNG and SVG, by one process or shared with a forked one.
 
 Each figure is saved as ``figures/<key>.png`` (at :data:`PNG_DPI`), then (unless the
 report's figures are PNG only, ``svg=False``) as ``figures/<key>.svg`` with the layout of
-the PNG save kept: the figure's layout engine is
-set to ``"none"`` for the SVG and restored after it (the engine would lay out every tick
-label again). The SVG's element ids are derived from the figure's key
-(``svg.hashsalt``, set for that save only), so that the same figure gives the same file
-on every run.
+the PNG save kept: the figure's layout engine is set to ``"none"`` for the SVG and
+restored after it (the engine would lay out every tick label again). The SVG's element
+ids are derived from the figure's key (``svg.hashsalt``, set for that save only), so
+that the same figure gives the same file on every run.
 
-With a model cache (:func:`render_figures`' ``cache``), a figure given as a
-:class:`~hexiso.report.document.FigureSpec` whose files are in the cache is copied from
-there without being drawn, and every figure drawn here with a key is stored after its
-rendering (:mod:`hexiso.report.figcache`); only the others are rendered as below.
-
-Parallel rendering (POSIX, :func:`os.fork`): the figures are rendered by the calling
-process and ``jobs - 1`` forked children, which inherit the figure objects (nothing is
-pickled). Every process takes the figures one at a time in the same order, the estimated
-heaviest first (:func:`figure_cost`, from the numbers of axes, artists and data points),
-and claims one by creating its PNG file exclusively (``O_CREAT | O_EXCL``), so that the
-work is shared dynamically. A child first closes the output folder's lock (a child never
-holds it), writes its figures straight into the folder and leaves with :func:`os._exit`
-(status 0, or 1 on any failure), never running the caller's clean-up. The caller renders
-its share, waits for the children and reads their PNG bytes back. When a child failed or
-was killed, the caller renders every figure that it did not render itself again, so the
-folder is always complete; a figure that cannot be rendered raises its own error in the
-caller, with a note that names the figure.
-
-On any exception or interruption of the caller its children are killed and reaped
-before the exception leaves. When the caller is killed (SIGKILL), the kernel kills its
-children on Linux (``PR_SET_PDEATHSIG``); elsewhere a child whose parent is gone stops
-before its next figure. A child never makes a folder (the next run removes a killed
-run's temporary folder).
+Every figure goes through a figure store (:class:`~hexiso.report.figcache.FigureCache`):
+the model cache's for a figure given as a
+:class:`~hexiso.report.document.FigureSpec` (a figure drawn earlier, by this run or
+another, is copied from it without being drawn), a temporary one for the others and
+when there is no model cache. :func:`render_figures` first draws the figures missing
+from their stores, the calling process and ``jobs - 1`` forked ones
+(:class:`hexiso.infra.fork.Forked`: they inherit the figures, nothing is pickled) taking
+them one at a time in the same order, the estimated heaviest first
+(:func:`figure_cost`), each figure by the first process that takes its lock
+(:meth:`~hexiso.report.figcache.FigureCache.render_if_free`); then it reads every
+figure from its store, waiting for one a forked process is still drawing and drawing
+again one whose process failed or was killed, and writes the files. So the folder is
+always complete, the files are the same whatever the number of processes, and a figure
+that cannot be rendered raises its own error in the caller, with a note that names it.
+On any exception of the caller the forked processes are killed.
 """
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
+import functools
 import io
 import os
+import tempfile
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any
 
 from hexiso.errors import InputError
-from hexiso.infra.fork import create_exclusively, kill_child, start_child
+from hexiso.infra.cache import ModelCache
+from hexiso.infra.fork import Forked
 from hexiso.report.document import FigureItem
-from hexiso.report.figcache import FigureCache
+from hexiso.report.figcache import FigureCache, Files
 
 __all__ = [
     "AUTO_MAX_JOBS",
     "PNG_DPI",
+    "Placed",
+    "draw_free",
     "figure_bytes",
     "figure_cost",
     "figure_files",
-    "render_figure",
     "render_figures",
     "render_processes",
     "study_figure_cache",
@@ -111,12 +105,7 @@ def figure_bytes(fig: FigureItem, fmt: str) -> bytes:
     return buf.getvalue()
 
 
-def _paths(folder: Path, key: str) -> tuple[Path, Path]:
-    """The PNG and SVG files of the figure ``key`` in ``folder``."""
-    return folder / f"{key}.png", folder / f"{key}.svg"
-
-
-def figure_files(fig: FigureItem, *, svg: bool = True) -> tuple[bytes, bytes | None]:
+def figure_files(fig: FigureItem, *, svg: bool = True) -> Files:
     """One figure's PNG and SVG contents, the SVG with the PNG's layout kept.
 
     Parameters
@@ -147,37 +136,6 @@ def figure_files(fig: FigureItem, *, svg: bool = True) -> tuple[bytes, bytes | N
         exc.add_note(f"while rendering the report figure {fig.key!r}")
         raise
     return png, vector
-
-
-def _write(folder: Path, key: str, png: bytes, svg: bytes | None) -> None:
-    """Write a figure's files into ``folder``: the SVG first (when there is one), so that
-    a PNG with content means the figure is complete."""
-    png_path, svg_path = _paths(folder, key)
-    if svg is not None:
-        svg_path.write_bytes(svg)
-    png_path.write_bytes(png)
-
-
-def render_figure(fig: FigureItem, folder: Path, *, svg: bool = True) -> bytes:
-    """Save one figure as ``folder/<key>.png`` and ``.svg`` (:func:`figure_files`).
-
-    Parameters
-    ----------
-    fig : FigureItem
-        The figure.
-    folder : Path
-        An existing folder (the report's ``figures/``).
-    svg : bool
-        Write the SVG too (False: the PNG only).
-
-    Returns
-    -------
-    bytes
-        The PNG file's content.
-    """
-    png, vector = figure_files(fig, svg=svg)
-    _write(folder, fig.key, png, vector)
-    return png
 
 
 def figure_cost(fig: FigureItem) -> float:
@@ -249,20 +207,30 @@ def render_processes(jobs: int | None, n_figures: int) -> int:
     return max(1, min(jobs, n_figures))
 
 
+#: A figure with the store and the key its files go under.
+Placed = tuple[FigureItem, FigureCache, dict[str, Any]]
+
+
+def draw_free(figures: Sequence[Placed]) -> int:
+    """Draw each figure into its store unless it is stored or another process is drawing
+    it (:meth:`~hexiso.report.figcache.FigureCache.render_if_free`); how many were drawn
+    here."""
+    drawn = 0
+    for fig, store, key in figures:
+        drawn += store.render_if_free(key, functools.partial(figure_files, fig, svg=store.svg))
+    return drawn
+
+
 def render_figures(
     figures: Sequence[FigureItem],
     root: Path,
     *,
     jobs: int | None = None,
     close_in_children: Sequence[int] = (),
-    cache: Any = None,
+    cache: ModelCache | FigureCache | None = None,
     svg: bool = True,
 ) -> dict[str, bytes]:
-    """Save every figure as PNG and SVG into ``root/figures``, by one or more processes.
-
-    With a model cache, a figure whose files are in it (:mod:`hexiso.report.figcache`)
-    is copied from there without being drawn, and every figure rendered here that has a
-    key is stored in it.
+    """Save every figure as PNG (and SVG) into ``root/figures``, by one or more processes.
 
     Parameters
     ----------
@@ -272,21 +240,20 @@ def render_figures(
         The report folder (``figures/`` in it is made if there are figures; it holds no
         file of their names).
     jobs : int or None
-        Processes (see :func:`render_processes`); 1 renders serially in this process.
+        Processes (see :func:`render_processes`); 1 renders in this process only.
     close_in_children : sequence of int
-        File descriptors that a forked child closes first: the output folder's lock, so
-        that no child holds it.
+        File descriptors that a forked process closes first: the output folder's lock.
     cache : ModelCache or FigureCache, optional
-        Where rendered figures are looked up and stored (None or disabled: nowhere); a
-        :class:`~hexiso.report.figcache.FigureCache` brings the digests it has made.
+        Where figures given as specs are looked up and stored (None or disabled: a
+        temporary store); a :class:`~hexiso.report.figcache.FigureCache` brings the
+        digests it has made.
     svg : bool
         Write each figure's SVG too (False: PNG files only).
 
     Returns
     -------
     dict of str to bytes
-        The PNG content of each figure by key, in the order of ``figures``; the files are
-        the same whatever the number of processes.
+        The PNG content of each figure by key, in the order of ``figures``.
     """
     folder = root / "figures"
     if figures:
@@ -295,130 +262,28 @@ def render_figures(
         store: FigureCache | None = dataclasses.replace(cache, svg=svg)
     else:
         store = FigureCache.of(cache, PNG_DPI, svg=svg)
-    keys = {f.key: store.key(f) for f in figures} if store is not None else {}
-    pngs: dict[str, bytes] = {}
+    with tempfile.TemporaryDirectory(prefix="hexiso-figures-") as scratch:
+        local = FigureCache(ModelCache(Path(scratch)), "", "", PNG_DPI, svg)
+        placed: list[Placed] = []
+        for f in figures:
+            key = None if store is None else store.key(f)
+            placed.append((f, store, key) if store and key else (f, local, {"figure": f.key}))
+        todo = [p for p in placed if not p[1].has(p[2])]
+        n = render_processes(jobs, len(todo))
+        with Forked(close=close_in_children, enabled=n > 1) as forked:
+            if n > 1:
+                costs = {p[0].key: figure_cost(p[0]) for p in todo}
+                order = sorted(todo, key=lambda p: -costs[p[0].key])
+                for _ in range(n - 1):
+                    forked.start(lambda: draw_free(order))
+                draw_free(order)
+            files = {
+                f.key: s.get_or_render(k, functools.partial(figure_files, f, svg=svg))
+                for f, s, k in placed
+            }
     for f in figures:
-        key = keys.get(f.key)
-        found = store.get(key) if store is not None and key is not None else None
-        if found is not None:
-            _write(folder, f.key, *found)
-            pngs[f.key] = found[0]
-    todo = [f for f in figures if f.key not in pngs]
-    pngs.update(_render_all(todo, folder, jobs, tuple(close_in_children), svg))
-    for f in todo:
-        key = keys.get(f.key)
-        if store is not None and key is not None:
-            vector = _paths(folder, f.key)[1].read_bytes() if svg else None
-            store.put(key, pngs[f.key], vector)
-    return {f.key: pngs[f.key] for f in figures}
-
-
-def _render_all(
-    figures: Sequence[FigureItem],
-    folder: Path,
-    jobs: int | None,
-    close: tuple[int, ...],
-    svg: bool,
-) -> dict[str, bytes]:
-    """Render ``figures`` into ``folder`` (see :func:`render_figures`): PNGs by key."""
-    n = render_processes(jobs, len(figures))
-    if n == 1:
-        return {f.key: render_figure(f, folder, svg=svg) for f in figures}
-    costs = [figure_cost(f) for f in figures]
-    order = [figures[i] for i in sorted(range(len(figures)), key=lambda i: -costs[i])]
-    mine: dict[str, bytes] = {}
-    children_ok = _render_shared(order, folder, n, mine, close, svg)
-    pngs: dict[str, bytes] = {}
-    for f in figures:
-        if f.key in mine:
-            pngs[f.key] = mine[f.key]
-        else:
-            done = _read_back(folder, f.key, svg) if children_ok else None
-            pngs[f.key] = done if done is not None else render_figure(f, folder, svg=svg)
-    return pngs
-
-
-def _read_back(folder: Path, key: str, svg: bool) -> bytes | None:
-    """The PNG that a child wrote for ``key`` (None if its PNG, or its SVG with ``svg``,
-    is missing)."""
-    png_path, svg_path = _paths(folder, key)
-    if svg and not svg_path.is_file():
-        return None
-    with contextlib.suppress(FileNotFoundError):
-        data = png_path.read_bytes()
-        return data or None
-    return None
-
-
-def _take(
-    order: Sequence[FigureItem],
-    folder: Path,
-    pngs: dict[str, bytes],
-    parent: int | None,
-    svg: bool,
-) -> None:
-    """Render every figure of ``order`` that no other process has claimed yet (with its
-    SVG when ``svg``).
-
-    ``parent`` is the pid of the process that forked this one (None in the caller): a
-    child stops when it is no longer its parent's.
-    """
-    for fig in order:
-        if parent is not None and os.getppid() != parent:
-            return
-        if create_exclusively(_paths(folder, fig.key)[0]):
-            pngs[fig.key] = render_figure(fig, folder, svg=svg)
-
-
-def _child(
-    order: Sequence[FigureItem], folder: Path, parent: int, close: tuple[int, ...], svg: bool
-) -> NoReturn:
-    """A forked child: close ``close``, render its share of ``order``, :func:`os._exit`."""
-    code = 1
-    try:
-        start_child(parent, close)
-        _take(order, folder, {}, parent, svg)
-        code = 0
-    finally:
-        os._exit(code)
-
-
-def _render_shared(
-    order: Sequence[FigureItem],
-    folder: Path,
-    n: int,
-    pngs: dict[str, bytes],
-    close: tuple[int, ...],
-    svg: bool,
-) -> bool:
-    """Render ``order`` with ``n - 1`` forked children; this process's PNGs into ``pngs``.
-
-    The children close the descriptors ``close`` first.
-
-    Returns
-    -------
-    bool
-        Whether every child exited with status 0 (a fork that failed counts as a child
-        that rendered nothing).
-    """
-    parent = os.getpid()
-    pids: list[int] = []
-    try:
-        for _ in range(n - 1):
-            try:
-                pid = os.fork()
-            except OSError:
-                break
-            if pid == 0:
-                _child(order, folder, parent, close, svg)  # never returns
-            pids.append(pid)
-        _take(order, folder, pngs, None, svg)
-        ok = True
-        while pids:
-            status = os.waitpid(pids[0], 0)[1]
-            pids.pop(0)
-            ok = ok and os.waitstatus_to_exitcode(status) == 0
-        return ok
-    finally:
-        for pid in (p for p in pids if p > 0):  # never 0: the whole process group
-            kill_child(pid)
+        png, vector = files[f.key]
+        if vector is not None:
+            (folder / f"{f.key}.svg").write_bytes(vector)
+        (folder / f"{f.key}.png").write_bytes(png)
+    return {f.key: files[f.key][0] for f in figures}

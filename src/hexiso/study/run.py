@@ -16,7 +16,6 @@ from hexiso.study.runner import (
     resolve_steps,
 )
 from hexiso.study.steps import default_steps
-from hexiso.study.warmup import Warmup
 
 __all__ = ["run_study"]
 
@@ -27,7 +26,6 @@ def run_study(
     *,
     progress: Progress | None = None,
     on_record: Callable[[tuple[StepRecord, ...]], Any] | None = None,
-    warmup: Warmup | None = None,
     on_share: Callable[[str, str, Any], Any] | None = None,
 ) -> StudyResult:
     """Run the steps of a study, every dependency first.
@@ -46,9 +44,6 @@ def run_study(
         ``on_record(records)`` after each step, with the records of the steps so far
         (the last one just finished), e.g.
         :meth:`hexiso.report.early.EarlyFigures.step_done`.
-    warmup : Warmup, optional
-        Runs the steps' ``warm`` functions in a forked process from the start
-        (:mod:`hexiso.study.warmup`); each such step waits until it is warmed.
     on_share : callable, optional
         ``on_share(step_name, name, value)`` when a step shares a part of its result
         before it ends (:meth:`~hexiso.study.runner.StepContext.share`), e.g.
@@ -69,24 +64,16 @@ def run_study(
     results: dict[str, Any] = {}
     records: list[StepRecord] = []
     t_study = time.perf_counter()
-    if warmup is not None:
-        warmup.start(order)
-    announcer = None if warmup is None else warmup.announce
     for step in order:
-        ctx = StepContext(inputs, step.name, progress, announcer=announcer, sharer=on_share)
+        ctx = StepContext(inputs, step.name, progress, sharer=on_share)
         ctx.say(step.title)
         kwargs = {n: results[n] for n in step.needs}
         kwargs.update({n: results.get(n) for n in step.uses})
         t0 = time.perf_counter()
-        if warmup is not None and step.warm is not None:
-            with ctx.timer("waiting for its warm-up"):
-                warmup.before(step.name)
         result = step.run(ctx, **kwargs)
         seconds = time.perf_counter() - t0
         results[step.name] = result
         records.append(StepRecord(step, result, seconds, dict(ctx.timings)))
-        if warmup is not None:
-            warmup.step_done(step.name)
         if on_record is not None:
             on_record(tuple(records))
     return StudyResult(inputs, tuple(records), time.perf_counter() - t_study, started)

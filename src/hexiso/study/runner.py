@@ -64,11 +64,9 @@ class Step:
     uses : tuple of str
         Steps whose results it takes when they run (``None`` otherwise).
     warm : callable, optional
-        ``warm(inputs, announced) -> None``: fills the model cache with what ``run`` will
-        read from it (its costly part), in a forked process while the steps before it
-        run (:class:`hexiso.study.warmup.Warmup`). ``announced(step, name)`` waits for a
-        value one of the steps in ``needs`` or ``uses`` hands over with
-        :meth:`StepContext.announce` (None when that step finishes without it).
+        ``warm(inputs) -> None``: fills the model cache with what ``run`` will read from
+        it (its costly part), in a forked process while the steps before it run
+        (:func:`hexiso.study.warmup.warm_up`).
     """
 
     name: str
@@ -76,7 +74,7 @@ class Step:
     run: Callable[..., Any]
     needs: tuple[str, ...] = ()
     uses: tuple[str, ...] = ()
-    warm: Callable[[StudyInputs, Callable[[str, str], Any]], None] | None = None
+    warm: Callable[[StudyInputs], None] | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -92,8 +90,6 @@ class StepContext:
         ``progress(step, message)``.
     timings : dict of str to float
         Sub-stage wall times of this step, s (filled by :meth:`timer`).
-    announcer : callable or None
-        ``announcer(step, name, value)``: where :meth:`announce` hands values.
     sharer : callable or None
         ``sharer(step, name, value)``: where :meth:`share` hands values.
     """
@@ -102,7 +98,6 @@ class StepContext:
     step: str
     progress: Progress | None = None
     timings: dict[str, float] = field(default_factory=dict)
-    announcer: Callable[[str, str, Any], None] | None = None
     sharer: Callable[[str, str, Any], None] | None = None
 
     @property
@@ -114,12 +109,6 @@ class StepContext:
         """Report progress of the running step (nothing when no callback)."""
         if self.progress is not None:
             self.progress(self.step, message)
-
-    def announce(self, name: str, value: Any) -> None:
-        """Hand ``value`` (picklable), known before the step ends, to the ``warm``
-        functions of the steps after it (:class:`Step`); nothing when no study waits."""
-        if self.announcer is not None:
-            self.announcer(self.step, name, value)
 
     def share(self, name: str, value: Any) -> None:
         """Hand ``value``, a part of the step's result known before the step ends, to the

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from typing import Any
 
 from hexiso.io.study import StudyInputs
@@ -21,6 +21,7 @@ from hexiso.study.steps.summary import SummaryResult, summary_step
 from hexiso.study.steps.telescope import (
     ImportedTelescopeResult,
     TelescopeResult,
+    mass_properties_of,
     telescope_step,
 )
 from hexiso.study.steps.transmissibility import TransmissibilityResult, transmissibility_step
@@ -103,23 +104,19 @@ def default_steps() -> tuple[Step, ...]:
     )
 
 
-def results_ahead(
-    inputs: StudyInputs, announced: Callable[[str, str], Any]
-) -> Iterator[tuple[str, Any]]:
+def results_ahead(inputs: StudyInputs) -> Iterator[tuple[str, Any]]:
     """The results of the default steps that need no telescope modes (``cubic``,
     ``optimisation``, ``transmissibility``), computed as the study computes them, the
-    telescope step's part from its announced mass properties (:class:`MountedMass`).
+    telescope step's part from its mass properties (:class:`MountedMass`,
+    :func:`~hexiso.study.steps.telescope.mass_properties_of`).
 
-    For work ahead of the study in :class:`~hexiso.study.warmup.Warmup`'s process (the
-    report's figures of those steps, :func:`hexiso.report.early.figures_ahead`): the
-    study's own results are equal to these when its steps are the default ones.
+    For work ahead of the study in the warm-up's process (the report's figures of those
+    steps, :func:`hexiso.report.early.figures_ahead`): the study's own results are equal
+    to these when its steps are the default ones.
 
     Parameters
     ----------
     inputs : StudyInputs
-    announced : callable
-        ``announced(step, name)``: the value a step announced, or None when it finished
-        without it (:meth:`~hexiso.study.runner.StepContext.announce`).
 
     Yields
     ------
@@ -128,7 +125,7 @@ def results_ahead(
     """
     cubic = cubic_step(StepContext(inputs, "cubic"))
     yield "cubic", cubic
-    mass = announced("telescope", "mass_properties")
+    mass = mass_properties_of(inputs)
     telescope = None if mass is None else MountedMass(mass)
     optimisation = optimisation_step(StepContext(inputs, "optimisation"), cubic, telescope)
     yield "optimisation", optimisation

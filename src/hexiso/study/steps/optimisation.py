@@ -100,7 +100,7 @@ class OptimisationResult:
 @dataclass(frozen=True, eq=False)
 class MountedMass:
     """All that the optimisation step reads of the telescope step's result: its mass
-    properties (to compute the step ahead from the announced value,
+    properties (to compute the step ahead of the study,
     :func:`hexiso.study.steps.results_ahead`).
 
     Attributes
@@ -133,7 +133,7 @@ def mounted_payload(
 
 
 def _mounted_from(mass_properties: Any) -> Any:
-    """:func:`mounted_payload` from the telescope step's announced mass properties."""
+    """:func:`mounted_payload` from the telescope step's mass properties."""
     return None if mass_properties is None else designable_payload(mass_properties.as_payload())
 
 
@@ -182,25 +182,25 @@ def _effort(settings: Any) -> dict[str, int]:
     return QUICK_SEARCH if settings.quick else {}
 
 
-def optimisation_warm(inputs: Any, announced: Any) -> None:
+def optimisation_warm(inputs: Any) -> None:
     """Fill the model cache with the step's design searches (the ``warm`` of
     :class:`~hexiso.study.runner.Step`): those of the study's payload at once, the
-    mounted payload's when the ``telescope`` step announces its mass properties.
+    mounted payload's as soon as the ``telescope`` step has stored its model
+    (:func:`~hexiso.study.steps.telescope.mass_properties_of`).
 
     Parameters
     ----------
     inputs : StudyInputs
-    announced : callable
-        ``announced(step, name)``: a value announced by an earlier step, or None.
     """
     from hexiso.design import PRESETS
     from hexiso.design.cached import cached_search
+    from hexiso.study.steps.telescope import mass_properties_of
 
     payload = designable_payload(inputs.payload)
     effort = _effort(inputs.settings)
     for name in PRESETS:
         cached_search(note_problem(name, payload), inputs.model_cache, **effort)
-    mounted_pl = _mounted_from(announced("telescope", "mass_properties"))
+    mounted_pl = _mounted_from(mass_properties_of(inputs))
     if mounted_pl is not None:
         problem = note_problem(ADOPTED_PROBLEM, mounted_pl)
         cached_search(problem, inputs.model_cache, **effort)

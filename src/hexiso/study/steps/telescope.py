@@ -81,22 +81,63 @@ class ImportedTelescopeResult:
         return self.imported.superelement.modal_frequencies_hz
 
 
+def _imported_mass(imported: Any) -> Any:
+    """The rigid body of an imported telescope's boundary: its MassProperties."""
+    import numpy as np
+
+    from hexiso.telescope.model import MassProperties
+
+    p = imported.superelement.to_payload()
+    return MassProperties(p.mass, np.asarray(p.center_of_mass), np.asarray(p.inertia))
+
+
+def _mesh_size_m(settings: Any) -> float | None:
+    """The study's telescope element size, m (None: the design's)."""
+    mesh_mm = settings.telescope_mesh_size_mm
+    return None if mesh_mm is None else mesh_mm * 1e-3
+
+
+def mass_properties_of(inputs: Any) -> Any:
+    """The telescope step's mass properties, as it computes them, for work ahead of the
+    study (:mod:`hexiso.study.warmup`): an imported telescope's from its file, the
+    built-in one's from its model, read from the model cache (waiting for the telescope
+    step, which stores it as soon as it is assembled); None when the step is off.
+
+    Parameters
+    ----------
+    inputs : StudyInputs
+
+    Returns
+    -------
+    MassProperties or None
+    """
+    if not inputs.settings.telescope:
+        return None
+    if inputs.imported_telescope is not None:
+        return _imported_mass(inputs.imported_telescope)
+    if inputs.telescope_design is None:
+        return None
+    from hexiso.telescope.cached import telescope_model
+
+    mesh_m = _mesh_size_m(inputs.settings)
+    return telescope_model(
+        inputs.telescope_design, mesh_m, inputs.model_cache
+    ).model.mass_properties()
+
+
 def _imported_step(ctx: StepContext) -> ImportedTelescopeResult:
     """The telescope step on a superelement file: checks, mass properties, modes."""
     import numpy as np
     import scipy.linalg as sla
 
     from hexiso.structure.model_checks import check_reduced_model
-    from hexiso.telescope.model import MassProperties
 
     imported = ctx.inputs.imported_telescope
     se = imported.superelement
     ctx.say(f"superelement {ctx.inputs.telescope_file}: {se.size} coordinates")
     with ctx.timer("superelement checks"):
         checks = check_reduced_model(imported.model)
-    p = se.to_payload()
-    mp = MassProperties(p.mass, np.asarray(p.center_of_mass), np.asarray(p.inertia))
-    ctx.announce("mass_properties", mp)
+    mp = _imported_mass(imported)
     with ctx.timer("free modes"):
         lam = sla.eigh(se.stiffness, se.mass, eigvals_only=True)
     free = np.sqrt(np.clip(lam, 0.0, None)) / (2 * np.pi)
@@ -124,8 +165,7 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
         telescope_modes,
     )
 
-    mesh_mm = s.telescope_mesh_size_mm
-    mesh_m = None if mesh_mm is None else mesh_mm * 1e-3
+    mesh_m = _mesh_size_m(s)
     cache = ctx.inputs.model_cache
     with ctx.timer("mesh and assembly"):
         built = telescope_model(design, mesh_m, cache, progress=ctx.say)
@@ -133,7 +173,6 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
     used_mm = (design.mesh_size if mesh_m is None else mesh_m) * 1e3
     with ctx.timer("mass properties"):
         mp = model.mass_properties()
-    ctx.announce("mass_properties", mp)  # for the optimisation's warm-up
     ctx.share("model", model)  # the report's mesh figure can be drawn now
     n = s.telescope_modes
     cutoff = 3000.0  # the Craig-Bampton reduction's, Hz
