@@ -22,6 +22,7 @@ __all__ = [
     "KINDS",
     "Kind",
     "Source",
+    "SweptSource",
     "TonalSource",
     "ToneLines",
     "ToneSweep",
@@ -134,6 +135,19 @@ class TonalSource(Source, Protocol):
 
     def lines(self, speed_rpm: float | None = None) -> ToneLines:
         """The lines at one operating speed (rpm; ``None`` for a fixed drive)."""
+        ...
+
+
+class SweptSource(TonalSource, Protocol):
+    """A tonal source whose lines move with its speed over a range (reaction wheels)."""
+
+    @property
+    def rpm_range(self) -> tuple[float, float]:
+        """(lowest, highest) operating speed, rpm."""
+        ...
+
+    def sweep(self, speeds_rpm: ArrayLike) -> ToneSweep:
+        """The lines at each of the speeds (rpm)."""
         ...
 
 

@@ -26,15 +26,17 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypeGuard
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import trapezoid
 
+from hexiso.disturbance.base import Source, SweptSource, TonalSource
 from hexiso.errors import InputError
 from hexiso.optics.budget_bus import (
     FlexibleBus,
+    Transfers,
     configuration_modes,
     input_map,
     source_key,
@@ -42,6 +44,7 @@ from hexiso.optics.budget_bus import (
     wrench_blocks,
 )
 from hexiso.optics.jitter import DEFAULT_REQUIREMENT_ARCSEC, JitterAnalysis
+from hexiso.response.bus import RigidBus
 from hexiso.units import ARCSEC
 
 __all__ = [
@@ -359,7 +362,7 @@ class JitterBudget:
         return out
 
 
-def _check_kinds(sources: Sequence[Any], bus: Any) -> None:
+def _check_kinds(sources: Sequence[Source], bus: RigidBus | FlexibleBus | None) -> None:
     names = [s.name for s in sources]
     if len(set(names)) != len(names):
         raise InputError("sources", names, "sources with distinct names")
@@ -374,12 +377,22 @@ def _check_kinds(sources: Sequence[Any], bus: Any) -> None:
 LINE_POINTS = 81
 
 
-def _fixed_lines(source: Any) -> bool:
+def _tonal(source: Source) -> TypeGuard[TonalSource]:
+    """Whether a source has lines (:class:`~hexiso.disturbance.base.TonalSource`)."""
+    return hasattr(source, "lines")
+
+
+def _swept(source: TonalSource) -> TypeGuard[SweptSource]:
+    """Whether a tonal source's lines move over a speed range (reaction wheels)."""
+    return getattr(source, "rpm_range", None) is not None
+
+
+def _fixed_lines(source: Source) -> TypeGuard[TonalSource]:
     """Whether a source is lines at fixed frequencies (a cryocooler: no speed range)."""
-    return hasattr(source, "lines") and getattr(source, "rpm_range", None) is None
+    return _tonal(source) and not _swept(source)
 
 
-def _grid(analysis: JitterAnalysis, sources: Sequence[Any]) -> Array:
+def _grid(analysis: JitterAnalysis, sources: Sequence[Source]) -> Array:
     """The analysis grid with every source's band edges inside it, and refined across
     each fixed line (``LINE_POINTS`` over +-20 zeta f), Hz."""
     s = analysis.settings
@@ -393,7 +406,7 @@ def _grid(analysis: JitterAnalysis, sources: Sequence[Any]) -> Array:
     return f[(f >= s.fmin_hz) & (f <= s.fmax_hz)]
 
 
-def _fixed_line_psd(sweep: ToneSweepResult, source: Any, f: Array) -> tuple[Array, float]:
+def _fixed_line_psd(sweep: ToneSweepResult, source: Source, f: Array) -> tuple[Array, float]:
     """The LOS PSD of fixed lines: each line's LOS variance (exact, at its frequency)
     spread over its unit-area line shape (arcsec^2/Hz), and its RMS over the grid."""
     from hexiso.disturbance import line_shape
@@ -407,7 +420,7 @@ def _fixed_line_psd(sweep: ToneSweepResult, source: Any, f: Array) -> tuple[Arra
 
 
 def _broadband(
-    H: dict[str, dict[str, CArray]], source: Any, f: Array, scale: float, key: str
+    H: dict[str, dict[str, CArray]], source: Source, f: Array, scale: float, key: str
 ) -> dict[str, tuple[Array, float]]:
     """Per configuration: the LOS PSD (arcsec^2/Hz) and RMS (arcsec) of one source
     (``key``: its transfer entry, :func:`hexiso.optics.budget_bus.source_key`)."""
@@ -424,23 +437,25 @@ def _broadband(
 
 
 def _sweep(
-    transfers: Any,
-    source: Any,
+    transfers: Transfers,
+    source: TonalSource,
     band: tuple[float, float],
-    speeds: Array | None,
+    speed_points: int,
     modes_hz: Mapping[str, Array],
     scale: float,
     key: str,
 ) -> dict[str, ToneSweepResult]:
-    """The tonal sweep of one source in every configuration (``key`` as for
+    """The tonal sweep of one source in every configuration: ``speed_points`` speeds
+    evenly over its range, or its one drive when it has none (``key`` as for
     :func:`_broadband`)."""
-    if speeds is None:
+    if _swept(source):
+        rng = source.rpm_range
+        sw = source.sweep(np.linspace(rng[0], rng[1], speed_points))
+        sp, freq, U, labels = sw.speeds_rpm, sw.frequencies_hz, sw.phasors, sw.labels
+    else:
         lines = source.lines(None)
         sp = np.array([np.nan])
         freq, U, labels = lines.frequencies_hz[None], lines.phasors[None], lines.labels
-    else:
-        sw = source.sweep(speeds)
-        sp, freq, U, labels = sw.speeds_rpm, sw.frequencies_hz, sw.phasors, sw.labels
     if key != source.name:
         U = U @ input_map(source).T
     inside = (freq >= band[0]) & (freq <= band[1]) & (freq > 0)
@@ -465,8 +480,8 @@ def _sweep(
 
 def jitter_budget(
     analysis: JitterAnalysis,
-    sources: Sequence[Any],
-    bus: Any = None,
+    sources: Sequence[Source],
+    bus: RigidBus | FlexibleBus | None = None,
     settings: BudgetSettings | None = None,
     *,
     progress: Callable[[str], None] | None = None,
@@ -513,10 +528,8 @@ def jitter_budget(
         left_out[src.name] = 0.0 if total <= 0 else max(0.0, 1.0 - inside / total)
         key = source_key(src, blocks)
         sweeps: dict[str, ToneSweepResult] = {}
-        if hasattr(src, "lines"):
-            rng = getattr(src, "rpm_range", None)
-            speeds = None if rng is None else np.linspace(rng[0], rng[1], cfg.speed_points)
-            sweeps = _sweep(transfers, src, band, speeds, modes, scale, key)
+        if _tonal(src):
+            sweeps = _sweep(transfers, src, band, cfg.speed_points, modes, scale, key)
         if _fixed_lines(src):
             # lines at fixed frequencies: each line's LOS from its transfer at the line,
             # spread over the line's shape (the line shape's tails through a transfer

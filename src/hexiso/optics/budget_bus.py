@@ -10,14 +10,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
 from hexiso.core.frames import point_transport
-from hexiso.disturbance.base import wrench_map
+from hexiso.disturbance.base import Source, wrench_map
 from hexiso.errors import InputError
 from hexiso.optics.jitter import JitterAnalysis
 from hexiso.response.bus import (
@@ -28,6 +27,8 @@ from hexiso.response.bus import (
     with_apparent_mass_outputs,
 )
 from hexiso.response.solve import transmissibility
+from hexiso.structure.bus import BusSuperelement
+from hexiso.structure.coupled import CoupledModel
 
 __all__ = [
     "FlexibleBus",
@@ -59,11 +60,11 @@ class FlexibleBus:
         ``{source name: bus point name}``: every wrench source's point.
     """
 
-    bus: Any
+    bus: BusSuperelement
     coordinates: Array
     source_points: dict[str, str]
 
-    def block(self, source: Any) -> tuple[int, Array]:
+    def block(self, source: Source) -> tuple[int, Array]:
         """The bus point's index and the (6, 6) map of the source's wrench (about its
         own point) to the wrench about the bus point."""
         name = self.source_points.get(source.name)
@@ -77,7 +78,9 @@ class FlexibleBus:
         return k, np.asarray(wrench_map(np.eye(3), source.point, self.coordinates[k]))
 
 
-def wrench_blocks(bus: Any, sources: Sequence[Any]) -> dict[str, tuple[int, Array]]:
+def wrench_blocks(
+    bus: RigidBus | FlexibleBus | None, sources: Sequence[Source]
+) -> dict[str, tuple[int, Array]]:
     """For a flexible bus, each wrench source's bus point and wrench map."""
     if not isinstance(bus, FlexibleBus):
         return {}
@@ -85,7 +88,9 @@ def wrench_blocks(bus: Any, sources: Sequence[Any]) -> dict[str, tuple[int, Arra
 
 
 def transfer_function(
-    analysis: JitterAnalysis, bus: Any, blocks: Mapping[str, tuple[int, Array]]
+    analysis: JitterAnalysis,
+    bus: RigidBus | FlexibleBus | None,
+    blocks: Mapping[str, tuple[int, Array]],
 ) -> Transfers:
     """``f -> {configuration: {"acceleration": H_a, "wrench": H_W, source: H_W}}``, image
     motion (m) per unit base acceleration and per unit wrench at O_B, (N, 2, 6) each; with
@@ -116,13 +121,13 @@ def transfer_function(
     return transfers
 
 
-def source_key(source: Any, blocks: Mapping[str, Any]) -> str:
+def source_key(source: Source, blocks: Mapping[str, tuple[int, Array]]) -> str:
     """The transfer entry of a source: its name on a flexible bus (``blocks``), else its
     kind (``"wrench"`` or ``"acceleration"``)."""
     return str(source.name) if source.name in blocks else str(source.kind)
 
 
-def input_map(source: Any) -> Array:
+def input_map(source: Source) -> Array:
     """(6, 6): the source's load at its point as the load at O_B: a wrench at r is moved
     to O_B (``M_O = M + r x F``); an acceleration at a point r of the rigid base is the
     base's twist carried there, ``a(r) = G(r) a(O_B)``, so ``a(O_B) = G(r)^-1 a(r)``."""
@@ -132,7 +137,7 @@ def input_map(source: Any) -> Array:
     return np.asarray(np.linalg.inv(point_transport(point)))
 
 
-def _bus_modes(model: Any, bus: RigidBus) -> Array:
+def _bus_modes(model: CoupledModel, bus: RigidBus) -> Array:
     """The elastic modes of a rigid bus carrying ``model``, Hz (free-free, the six
     rigid-body modes of the whole left out).
 
@@ -151,7 +156,7 @@ def _bus_modes(model: Any, bus: RigidBus) -> Array:
     return np.asarray(np.sort(np.abs(osc)) / (2 * np.pi))
 
 
-def _flexible_bus_modes(model: Any, bus: Any) -> Array:
+def _flexible_bus_modes(model: CoupledModel, bus: BusSuperelement) -> Array:
     """The bus's own elastic modes with the carried structure's rigid mass on its
     boundary, Hz (an estimate for the mode table: the carried structure's dynamics are
     left out)."""
@@ -163,7 +168,9 @@ def _flexible_bus_modes(model: Any, bus: Any) -> Array:
     return np.asarray(np.unique(np.r_[own, model.natural_frequencies_hz()]))
 
 
-def configuration_modes(analysis: JitterAnalysis, bus: Any) -> dict[str, Array]:
+def configuration_modes(
+    analysis: JitterAnalysis, bus: RigidBus | FlexibleBus | None
+) -> dict[str, Array]:
     """The coupled modes of each configuration (``fsm``: the optimal ones), Hz: with a
     rigid bus, those of the bus, the isolator and the structure together."""
     if isinstance(bus, RigidBus):

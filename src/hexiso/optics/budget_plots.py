@@ -8,13 +8,19 @@ calls ``plt.show()``.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from hexiso.optics.budget import JitterBudget
 from hexiso.optics.plots import CONFIGURATION_STYLES, MARK_STYLE, REQUIREMENT_STYLE
 from hexiso.response.plots import new_figure
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.collections import PathCollection
+    from matplotlib.figure import Figure
 
 __all__ = ["plot_budget_psd", "plot_rms_against_speed", "plot_waterfall"]
 
@@ -23,7 +29,7 @@ def _style(name: str) -> dict[str, Any]:
     return dict(CONFIGURATION_STYLES.get(name, {"label": name}))
 
 
-def plot_budget_psd(budget: JitterBudget, configurations: Sequence[str] | None = None) -> Any:
+def plot_budget_psd(budget: JitterBudget, configurations: Sequence[str] | None = None) -> Figure:
     """Two panels: the LOS PSD (arcsec^2/Hz, log-log) and the cumulative RMS from the top
     of the band down (arcsec), with the requirement.
 
@@ -70,7 +76,7 @@ def plot_budget_psd(budget: JitterBudget, configurations: Sequence[str] | None =
     return fig
 
 
-def plot_waterfall(budget: JitterBudget, source: str, configuration: str = "optimal") -> Any:
+def plot_waterfall(budget: JitterBudget, source: str, configuration: str = "optimal") -> Figure:
     """The waterfall of a tonal sweep: each line's RMS LOS at (frequency, wheel speed),
     the harmonic lines h Omega/60 drawn, the coupled modes as vertical lines.
 
@@ -128,7 +134,12 @@ def plot_waterfall(budget: JitterBudget, source: str, configuration: str = "opti
     return fig
 
 
-def _sweep_points(ax: Any, freqs: Any, speeds: Any, v: Any) -> Any:
+def _sweep_points(
+    ax: Axes,
+    freqs: NDArray[np.float64],
+    speeds: NDArray[np.float64],
+    v: NDArray[np.float64],
+) -> PathCollection:
     """The harmonic lines (grey) and each line's RMS LOS ``v`` > 0 as coloured dots at
     (frequency, speed), the largest on top; the dots' collection (for the colour bar)."""
     from matplotlib.colors import LogNorm
@@ -165,7 +176,7 @@ def _sweep_points(ax: Any, freqs: Any, speeds: Any, v: Any) -> Any:
 
 def plot_rms_against_speed(
     budget: JitterBudget, source: str, configurations: Sequence[str] | None = None
-) -> Any:
+) -> Figure:
     """The RMS LOS of a tonal source against wheel speed, the worst speed marked, with the
     requirement.
 

@@ -10,7 +10,7 @@ meant for verification and benchmarks.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
@@ -24,6 +24,11 @@ from hexiso.optics.surface_fit import fit_matrix
 from hexiso.response import transmissibility
 from hexiso.structure.coupled import base_jacobian
 
+if TYPE_CHECKING:
+    from hexiso.isolator.model import Isolator
+    from hexiso.structure.superelement import Superelement
+    from hexiso.telescope.model import TelescopeModel
+
 __all__ = ["full_isolated_transmissibility", "full_los_output_matrix", "reduced_and_full"]
 
 Array = NDArray[np.float64]
@@ -31,7 +36,10 @@ CArray = NDArray[np.complex128]
 
 
 def full_los_output_matrix(
-    model: Any, P: sp.csr_matrix, vertices: Mapping[str, ArrayLike], sensitivity: ArrayLike
+    model: TelescopeModel,
+    P: sp.csr_matrix,
+    vertices: Mapping[str, ArrayLike],
+    sensitivity: ArrayLike,
 ) -> Array:
     """Image motion per DOF of the rigid-interface model, (2, ni + 6).
 
@@ -107,9 +115,9 @@ def full_isolated_transmissibility(
 
 
 def reduced_and_full(
-    model: Any,
-    superelement: Any,
-    isolator: Any,
+    model: TelescopeModel,
+    superelement: Superelement,
+    isolator: Isolator,
     frequencies_hz: Sequence[float],
     damping_ratio: float = 0.005,
 ) -> tuple[CArray, CArray, dict[str, float]]:

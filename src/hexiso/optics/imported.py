@@ -12,7 +12,7 @@ surfaces (note Eqs. 16-18) applied to the Craig-Bampton recovery matrices, as
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -29,6 +29,9 @@ from hexiso.optics.jitter import (
 from hexiso.optics.optics import OPTICS, CassegrainOptics, first_order_sensitivity
 from hexiso.structure.reduced import ImportedSuperelement, Prescription, ReducedModel
 from hexiso.structure.superelement import Superelement
+
+if TYPE_CHECKING:
+    from hexiso.telescope.design import TelescopeDesign
 
 __all__ = [
     "analysis_from_imported",
@@ -47,7 +50,7 @@ def sensitivity_columns(optics: Sequence[str]) -> tuple[str, ...]:
     return tuple(f"{o}.{d}" for o in optics for d in _DOF)
 
 
-def telescope_output_rows(superelement: Superelement, telescope_design: Any) -> Array:
+def telescope_output_rows(superelement: Superelement, telescope_design: TelescopeDesign) -> Array:
     """The rigid-body motions of M1, M2 and the detector per superelement coordinate.
 
     Parameters
@@ -70,7 +73,7 @@ def telescope_output_rows(superelement: Superelement, telescope_design: Any) -> 
 
 def telescope_reduced_model(
     superelement: Superelement,
-    telescope_design: Any,
+    telescope_design: TelescopeDesign,
     *,
     modal_damping: float = 0.005,
     source: str = "hexiso built-in telescope",

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -52,6 +52,9 @@ from hexiso.response import (
 from hexiso.structure.coupled import CoupledModel
 from hexiso.structure.superelement import Superelement
 from hexiso.units import ARCSEC, MILLI_G
+
+if TYPE_CHECKING:
+    from hexiso.telescope.design import TelescopeDesign
 
 __all__ = [
     "DEFAULT_REQUIREMENT_ARCSEC",
@@ -471,7 +474,9 @@ def jitter_analysis(
     )
 
 
-def surfaces_from_superelement(se: Any, vertices: Mapping[str, ArrayLike]) -> list[OpticalSurface]:
+def surfaces_from_superelement(
+    se: Superelement, vertices: Mapping[str, ArrayLike]
+) -> list[OpticalSurface]:
     """The optical surfaces of a telescope superelement.
 
     Parameters
@@ -498,7 +503,7 @@ def surfaces_from_superelement(se: Any, vertices: Mapping[str, ArrayLike]) -> li
     return out
 
 
-def optic_vertices(telescope_design: Any) -> dict[str, tuple[float, float, float]]:
+def optic_vertices(telescope_design: TelescopeDesign) -> dict[str, tuple[float, float, float]]:
     """The vertices of M1, M2 and the focal plane on the axis, in {P}, m."""
     d = telescope_design
     return {
@@ -508,7 +513,9 @@ def optic_vertices(telescope_design: Any) -> dict[str, tuple[float, float, float
     }
 
 
-def check_interface_fit(isolators: Mapping[str, Isolator], telescope_design: Any) -> None:
+def check_interface_fit(
+    isolators: Mapping[str, Isolator], telescope_design: TelescopeDesign
+) -> None:
     """Refuse an isolator whose payload joints do not land on the telescope's interface.
 
     The payload joints must lie on the support ring's bottom face, between its inner and
@@ -530,8 +537,8 @@ def check_interface_fit(isolators: Mapping[str, Isolator], telescope_design: Any
 
 
 def analysis_from_telescope(
-    telescope_design: Any,
-    superelement: Any,
+    telescope_design: TelescopeDesign,
+    superelement: Superelement,
     isolators: Mapping[str, Isolator],
     settings: JitterSettings | None = None,
 ) -> JitterAnalysis:

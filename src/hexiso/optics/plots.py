@@ -13,6 +13,9 @@ import numpy as np
 from hexiso.response.plots import axes_or_new, new_figure
 
 if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure, SubFigure
+
     from hexiso.optics.coupled import LineOfSight
 
 __all__ = [
@@ -53,7 +56,7 @@ def plot_los_panels(
     annotate: Mapping[str, float] | None = None,
     unit: str = "arcsec",
     floor: float | None = None,
-) -> Any:
+) -> Figure:
     """Six log-log panels of the line-of-sight magnitude, one per load case (note Fig. 5).
 
     Parameters
@@ -104,8 +107,8 @@ def plot_cumulative_jitter(
     cumulative: Mapping[str, np.ndarray],
     *,
     requirement: float | None = None,
-    ax: Any = None,
-) -> tuple[Any, Any]:
+    ax: Axes | None = None,
+) -> tuple[Figure | SubFigure, Axes]:
     """Cumulative RMS line of sight against frequency, with the requirement.
 
     Parameters
@@ -120,6 +123,7 @@ def plot_cumulative_jitter(
     Returns
     -------
     (Figure, Axes)
+        A new Figure when ``ax`` is None, else ``ax.figure`` (a Figure or SubFigure).
     """
     from hexiso.core.plotstyle import engineering_grid, log_axis
 
@@ -149,7 +153,7 @@ REQUIREMENT_STYLE: Mapping[str, Any] = {"color": "tab:purple", "lw": 2.2, "ls": 
 
 
 def _requirement_line(
-    ax: Any, requirement: float, f: np.ndarray, curves: Mapping[str, np.ndarray]
+    ax: Axes, requirement: float, f: np.ndarray, curves: Mapping[str, np.ndarray]
 ) -> None:
     """The requirement as a heavy purple line labelled on the line, the region above
     it shaded; the label goes where the curves are farthest from the line."""
@@ -174,7 +178,7 @@ def _requirement_line(
 
 
 def _label_position(
-    ax: Any, level: float, f: np.ndarray, curves: Mapping[str, np.ndarray]
+    ax: Axes, level: float, f: np.ndarray, curves: Mapping[str, np.ndarray]
 ) -> float:
     """Where (axes fraction, left end) a label of 40 % of the width just above ``level``
     is farthest, in decades, from every curve."""
@@ -197,7 +201,7 @@ def _label_position(
     return where
 
 
-def _mark_frequencies(ax: Any, annotate: Mapping[str, float]) -> None:
+def _mark_frequencies(ax: Axes, annotate: Mapping[str, float]) -> None:
     """Thin vertical lines at the marked frequencies, labelled above the axes' top edge
     (outside the curves) with the frequency; the full labels go to the legend."""
     if not annotate:
@@ -214,7 +218,7 @@ def _mark_frequencies(ax: Any, annotate: Mapping[str, float]) -> None:
 
 
 def _los_panel(
-    ax: Any,
+    ax: Axes,
     los: LineOfSight,
     case: str,
     curves: Sequence[tuple[str, np.ndarray]],

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -40,12 +39,12 @@ def frequency_grid(fmin: float = 0.1, fmax: float = 1000.0, points: int = 1000) 
     return np.geomspace(lo, hi, int(points))
 
 
-def finite_number(name: str, value: Any, accepted: str) -> float:
+def finite_number(name: str, value: object, accepted: str) -> float:
     """``value`` as a finite float (not a bool), else an :class:`InputError` naming ``name``."""
     if isinstance(value, bool):
         raise InputError(name, value, accepted)
     try:
-        x = float(value)
+        x = float(value)  # type: ignore[arg-type]  # any object: float() decides
     except (TypeError, ValueError):
         raise InputError(name, value, accepted) from None
     if not math.isfinite(x):

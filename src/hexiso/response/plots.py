@@ -7,13 +7,18 @@ axes; none calls ``plt.show()``. Write them with
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Literal, overload
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from hexiso.errors import InputError
 
 if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure, SubFigure
+    from matplotlib.lines import Line2D
+
     from hexiso.response.frf import FrequencyResponse, ResponseSummary
     from hexiso.response.random import RandomResponse
 
@@ -33,7 +38,7 @@ __all__ = [
 COINCIDENCE_RTOL = 1e-6
 
 
-def coincident_curves(curves: Any, rtol: float = COINCIDENCE_RTOL) -> list[tuple[int, ...]]:
+def coincident_curves(curves: ArrayLike, rtol: float = COINCIDENCE_RTOL) -> list[tuple[int, ...]]:
     """Group the columns of ``curves`` that are equal over the whole grid.
 
     Columns j and k coincide when ``|c_j - c_k| <= rtol * max(|c_j|, |c_k|)`` at every
@@ -69,20 +74,30 @@ def coincident_curves(curves: Any, rtol: float = COINCIDENCE_RTOL) -> list[tuple
     return [tuple(g) for g in groups]
 
 
-def new_figure(**kwargs: Any) -> Any:
+def new_figure(
+    *,
+    figsize: tuple[float, float] | None = None,
+    layout: Literal["constrained", "compressed", "tight"] | None = None,
+) -> Figure:
     """A pyplot-free matplotlib Figure: no global state, any backend (PNG through Agg).
 
     Parameters
     ----------
-    **kwargs
-        Passed to ``matplotlib.figure.Figure`` (``figsize`` in inches, ``layout``, ...).
+    figsize : (2,) tuple of float, optional
+        Width and height, inches (matplotlib's default when not given).
+    layout : {"constrained", "compressed", "tight"}, optional
+        The layout engine (none when not given).
     """
     from matplotlib.figure import Figure
 
-    return Figure(**kwargs)
+    return Figure(figsize=figsize, layout=layout)
 
 
-def axes_or_new(ax: Any, figsize: tuple[float, float]) -> tuple[Any, Any]:
+@overload
+def axes_or_new(ax: None, figsize: tuple[float, float]) -> tuple[Figure, Axes]: ...
+@overload
+def axes_or_new(ax: Axes, figsize: tuple[float, float]) -> tuple[Figure | SubFigure, Axes]: ...
+def axes_or_new(ax: Axes | None, figsize: tuple[float, float]) -> tuple[Figure | SubFigure, Axes]:
     """``(ax.figure, ax)``, or a new constrained-layout figure of ``figsize`` (inches)
     with one axes when ``ax`` is None."""
     if ax is not None:
@@ -91,14 +106,32 @@ def axes_or_new(ax: Any, figsize: tuple[float, float]) -> tuple[Any, Any]:
     return fig, fig.add_subplot()
 
 
+@overload
 def plot_transmissibility(
     response: FrequencyResponse,
-    ax: Any = None,
+    ax: None = None,
     *,
     summary: ResponseSummary | None = None,
     frobenius: bool = True,
     title: str | None = None,
-) -> tuple[Any, Any]:
+) -> tuple[Figure, Axes]: ...
+@overload
+def plot_transmissibility(
+    response: FrequencyResponse,
+    ax: Axes,
+    *,
+    summary: ResponseSummary | None = None,
+    frobenius: bool = True,
+    title: str | None = None,
+) -> tuple[Figure | SubFigure, Axes]: ...
+def plot_transmissibility(
+    response: FrequencyResponse,
+    ax: Axes | None = None,
+    *,
+    summary: ResponseSummary | None = None,
+    frobenius: bool = True,
+    title: str | None = None,
+) -> tuple[Figure | SubFigure, Axes]:
     """The diagonal transmissibility |T_ii(f)| on log-log axes, resonances marked.
 
     Curves that coincide over the grid (:func:`coincident_curves`: x and y, rx and ry of
@@ -118,6 +151,7 @@ def plot_transmissibility(
     Returns
     -------
     (Figure, Axes)
+        A new Figure when ``ax`` is None, else ``ax.figure`` (a Figure or SubFigure).
     """
     from matplotlib.legend_handler import HandlerTuple
 
@@ -128,7 +162,7 @@ def plot_transmissibility(
     diag = np.abs(response.diagonal())
     s = summary if summary is not None else response.summary()
     names = response.input_labels[: diag.shape[1]]
-    handles: list[Any] = []
+    handles: list[Line2D | tuple[Line2D, ...]] = []
     labels: list[str] = []
     for group in coincident_curves(diag):
         # Coincident curves (x = y of a symmetric design): the later ones dashed over the
@@ -162,7 +196,7 @@ def plot_transmissibility(
 
 def plot_transmissibility_grid(
     response: FrequencyResponse, *, title: str | None = None
-) -> tuple[Any, Any]:
+) -> tuple[Figure, NDArray[np.object_]]:
     """The full p x m grid of |T_ij(f)|, one log-log panel per term.
 
     Returns
@@ -208,14 +242,23 @@ def plot_transmissibility_grid(
     return fig, axes
 
 
+@overload
 def plot_cumulative_rms(
-    random: RandomResponse, ax: Any = None, *, title: str | None = None
-) -> tuple[Any, Any]:
+    random: RandomResponse, ax: None = None, *, title: str | None = None
+) -> tuple[Figure, Axes]: ...
+@overload
+def plot_cumulative_rms(
+    random: RandomResponse, ax: Axes, *, title: str | None = None
+) -> tuple[Figure | SubFigure, Axes]: ...
+def plot_cumulative_rms(
+    random: RandomResponse, ax: Axes | None = None, *, title: str | None = None
+) -> tuple[Figure | SubFigure, Axes]:
     """The cumulative RMS of each output against frequency (log x).
 
     Returns
     -------
     (Figure, Axes)
+        A new Figure when ``ax`` is None, else ``ax.figure`` (a Figure or SubFigure).
     """
     from hexiso.core.plotstyle import engineering_grid, log_axis
 

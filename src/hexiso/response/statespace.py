@@ -11,7 +11,7 @@ of the base and ``w`` the strut internal states (docs/theory.md, sections 2-3). 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -21,6 +21,9 @@ from hexiso.core.struts import StrutForceLaw
 from hexiso.errors import HexisoError, InputError
 from hexiso.response.grid import as_frequencies
 from hexiso.structure.coupled import CoupledModel, axis_labels
+
+if TYPE_CHECKING:
+    from control import StateSpace
 
 __all__ = ["StateOutput", "StateSpaceModel", "state_space"]
 
@@ -71,7 +74,7 @@ class StateSpaceModel:
         X = np.linalg.solve(lhs, np.broadcast_to(self.B.astype(complex), (len(f), *self.B.shape)))
         return np.asarray(self.C @ X + self.D)
 
-    def to_control(self, name: str | None = None) -> Any:
+    def to_control(self, name: str | None = None) -> StateSpace:
         """The model as a ``control.StateSpace`` (needs the optional ``control`` package)."""
         try:
             import control

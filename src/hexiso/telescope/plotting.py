@@ -9,10 +9,17 @@ the axes it drew into).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    from mpl_toolkits.mplot3d.axes3d import Axes3D
+
+    from hexiso.telescope.model import Modes, TelescopeModel
 
 __all__ = [
     "DEFORMATION_FRACTION",
@@ -64,7 +71,7 @@ def boundary_faces(tets: NDArray[np.int64], tet_part: NDArray[np.int64]) -> tupl
     return f[once], part[once]
 
 
-def mode_displacements(model: Any, shape: Array) -> Array:
+def mode_displacements(model: TelescopeModel, shape: Array) -> Array:
     """The vertex displacements of a mode shape, (nverts, 3), in the shape's unit.
 
     Parameters
@@ -76,7 +83,7 @@ def mode_displacements(model: Any, shape: Array) -> Array:
     return np.asarray(np.asarray(shape, float)[model.assembly.vertex_dofs], float)
 
 
-def deformed_shape(model: Any, shape: Array) -> tuple[Array, Array]:
+def deformed_shape(model: TelescopeModel, shape: Array) -> tuple[Array, Array]:
     """The mesh displaced by a mode shape as drawn, and the displacement magnitude.
 
     Parameters
@@ -110,7 +117,7 @@ def _shade(points: Array, faces: NDArray[np.int64]) -> Array:
     return np.asarray(0.45 + 0.55 * np.abs(n @ _LIGHT) / norm)
 
 
-def _set_box(ax: Any, points_mm: Array) -> None:
+def _set_box(ax: Axes3D, points_mm: Array) -> None:
     """Equal scales on the three axes around the points (mm), axis labels; at most five
     round ticks per axis (the tick labels of a 3-D axes are its dearest part to draw,
     and seven a side overlap)."""
@@ -129,21 +136,43 @@ def _set_box(ax: Any, points_mm: Array) -> None:
         axis.set_major_locator(MaxNLocator(5, steps=[1, 2, 5, 10]))
 
 
-def _surface(ax: Any, points: Array, faces: NDArray[np.int64], rgba: Array, **kw: Any) -> Any:
-    """Add the shaded triangles (points in m, drawn in mm) to a 3-D axes."""
+def _surface(
+    ax: Axes3D,
+    points: Array,
+    faces: NDArray[np.int64],
+    rgba: Array,
+    *,
+    edgecolors: str | tuple[float, float, float, float],
+    linewidths: float | None = None,
+) -> Poly3DCollection:
+    """Add the shaded triangles (points in m, drawn in mm) to a 3-D axes.
+
+    ``edgecolors`` and ``linewidths`` (points; matplotlib's default when None) are the
+    triangles' edges.
+    """
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     col = np.array(rgba, float)
     col[:, :3] *= _shade(points, faces)[:, None]
     # Rasterised in vector output: an SVG of thousands of triangles is megabytes.
-    poly = Poly3DCollection(points[faces] * _MM, facecolors=col, rasterized=True, **kw)
+    poly = Poly3DCollection(
+        points[faces] * _MM,
+        facecolors=col,
+        rasterized=True,
+        edgecolors=edgecolors,
+        linewidths=linewidths,
+    )
     ax.add_collection3d(poly)
     return poly
 
 
 def plot_mesh(
-    model: Any, ax: Any = None, *, mode: NDArray | None = None, scale: float = 0.0
-) -> Any:
+    model: TelescopeModel,
+    ax: Axes3D | None = None,
+    *,
+    mode: NDArray[np.float64] | None = None,
+    scale: float = 0.0,
+) -> Axes3D:
     """Draw the outer surface of the mesh coloured by part, optionally deformed by a mode.
 
     Parameters
@@ -182,7 +211,7 @@ def plot_mesh(
     return ax
 
 
-def plot_mesh_views(model: Any, *, title: str = "") -> Any:
+def plot_mesh_views(model: TelescopeModel, *, title: str = "") -> Figure:
     """The mesh in two views: the whole telescope, and cut open at y = 0 (the far half).
 
     The boundary triangles of the tetrahedral mesh, coloured by part (one legend for
@@ -235,12 +264,12 @@ def plot_mesh_views(model: Any, *, title: str = "") -> Any:
 
 
 def plot_mode_shapes(
-    model: Any,
-    modes: Any,
+    model: TelescopeModel,
+    modes: Modes,
     *,
     indices: Sequence[int] = (0, 1, 2, 3),
     title: str = "",
-) -> Any:
+) -> Figure:
     """Mode shapes as deformed boundary surfaces coloured by displacement magnitude.
 
     Each panel draws the undeformed surface as a light ghost and the surface displaced

@@ -10,7 +10,8 @@ node to node (:func:`hexiso.telescope.geometry.replicate_sector`).
 from __future__ import annotations
 
 import math
-from typing import Any
+from types import ModuleType
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -18,13 +19,19 @@ from hexiso.errors import MeshError
 from hexiso.telescope.design import PARTS, TelescopeDesign
 from hexiso.telescope.prescription import conic_sag
 
+if TYPE_CHECKING:
+    import gmsh
+
+    #: The OpenCASCADE kernel of gmsh's API, ``gmsh.model.occ`` (a class of static methods).
+    OCC = type[gmsh.model.occ]
+
 __all__ = ["build_solids", "set_periodic", "strut_endpoints"]
 
 #: The angles of the three joint pairs (and of every part that comes in threes), rad.
 ANGLES = (0.0, 2 * math.pi / 3, 4 * math.pi / 3)
 
 
-def _revolve_profile(occ: Any, pts_rz: list[tuple[float, float]], spline: list[int]) -> int:
+def _revolve_profile(occ: OCC, pts_rz: list[tuple[float, float]], spline: list[int]) -> int:
     """Revolve a closed (r, z) polygon about z; edges listed in ``spline`` runs are splines.
 
     ``pts_rz`` is a list of profile points; ``spline`` lists (start, stop) index pairs of
@@ -50,7 +57,7 @@ def _revolve_profile(occ: Any, pts_rz: list[tuple[float, float]], spline: list[i
     return vols[0]
 
 
-def _annulus(occ: Any, r_in: float, r_out: float, z0: float, h: float) -> int:
+def _annulus(occ: OCC, r_in: float, r_out: float, z0: float, h: float) -> int:
     outer = occ.addCylinder(0, 0, z0, 0, 0, h, r_out)
     if r_in <= 0:
         return int(outer)
@@ -60,7 +67,7 @@ def _annulus(occ: Any, r_in: float, r_out: float, z0: float, h: float) -> int:
 
 
 def _blade(
-    occ: Any, radius: float, angle: float, width: float, thick: float, z0: float, h: float
+    occ: OCC, radius: float, angle: float, width: float, thick: float, z0: float, h: float
 ) -> int:
     """A rectangular block centred at (radius, angle), tangential width, radial thickness."""
     b = occ.addBox(radius - 0.5 * thick, -0.5 * width, z0, thick, width, h)
@@ -68,13 +75,13 @@ def _blade(
     return int(b)
 
 
-def _vane(occ: Any, r0: float, r1: float, angle: float, thick: float, z0: float, h: float) -> int:
+def _vane(occ: OCC, r0: float, r1: float, angle: float, thick: float, z0: float, h: float) -> int:
     b = occ.addBox(r0, -0.5 * thick, z0, r1 - r0, thick, h)
     occ.rotate([(3, b)], 0, 0, 0, 0, 0, 1, angle)
     return int(b)
 
 
-def _rod(occ: Any, a: np.ndarray, b: np.ndarray, width: float, extend: float) -> int:
+def _rod(occ: OCC, a: np.ndarray, b: np.ndarray, width: float, extend: float) -> int:
     """A square bar of side ``width`` from a to b (extended by ``extend`` at both ends).
 
     One pair of its faces is parallel to the z axis (normal in the plane of the bar axis
@@ -109,7 +116,7 @@ def strut_endpoints(design: TelescopeDesign) -> list[tuple[np.ndarray, np.ndarra
     return out
 
 
-def build_solids(occ: Any, d: TelescopeDesign) -> dict[str, list[int]]:
+def build_solids(occ: OCC, d: TelescopeDesign) -> dict[str, list[int]]:
     """Create the solids of every part, cut to the -60..+60 deg sector.
 
     Parameters
@@ -133,7 +140,7 @@ def build_solids(occ: Any, d: TelescopeDesign) -> dict[str, list[int]]:
     return solids
 
 
-def _mirrors(occ: Any, d: TelescopeDesign, solids: dict[str, list[int]]) -> None:
+def _mirrors(occ: OCC, d: TelescopeDesign, solids: dict[str, list[int]]) -> None:
     """The primary and the secondary mirror."""
     p = d.prescription
     # primary mirror: flat back, paraboloidal front, central hole
@@ -150,7 +157,7 @@ def _mirrors(occ: Any, d: TelescopeDesign, solids: dict[str, list[int]]) -> None
     solids["secondary_mirror"].append(_revolve_profile(occ, prof2, [0, len(rs2) - 1]))
 
 
-def _rings_and_plates(occ: Any, d: TelescopeDesign, solids: dict[str, list[int]]) -> None:
+def _rings_and_plates(occ: OCC, d: TelescopeDesign, solids: dict[str, list[int]]) -> None:
     """The support ring, the main plate and the minor ring."""
     solids["support_ring"].append(
         _annulus(occ, d.ring_inner_radius, d.ring_outer_radius, 0.0, d.ring_height)
@@ -176,14 +183,14 @@ def _rings_and_plates(occ: Any, d: TelescopeDesign, solids: dict[str, list[int]]
     )
 
 
-def _flexures_and_frame(occ: Any, d: TelescopeDesign, solids: dict[str, list[int]]) -> None:
+def _flexures_and_frame(occ: OCC, d: TelescopeDesign, solids: dict[str, list[int]]) -> None:
     """The flexures, the support frame (vanes, struts, top ring) and the detector."""
     frame, cut_minor = _blades_and_vanes(occ, d, solids)
     _support_frame(occ, d, solids, frame, cut_minor)
 
 
 def _blades_and_vanes(
-    occ: Any, d: TelescopeDesign, solids: dict[str, list[int]]
+    occ: OCC, d: TelescopeDesign, solids: dict[str, list[int]]
 ) -> tuple[list[tuple[int, int]], int]:
     """The flexure blades and detector legs (into ``solids``) and the spider vanes.
 
@@ -252,7 +259,7 @@ def _blades_and_vanes(
 
 
 def _support_frame(
-    occ: Any,
+    occ: OCC,
     d: TelescopeDesign,
     solids: dict[str, list[int]],
     frame: list[tuple[int, int]],
@@ -286,7 +293,7 @@ def _support_frame(
     )
 
 
-def _keep_sector(occ: Any, solids: dict[str, list[int]]) -> None:
+def _keep_sector(occ: OCC, solids: dict[str, list[int]]) -> None:
     """Cut every part to one 120-degree sector, -60 to +60 deg.
 
     The detector plate is listed first so that it keeps its overlap with the legs; the
@@ -304,7 +311,9 @@ def _keep_sector(occ: Any, solids: dict[str, list[int]]) -> None:
     occ.remove([(3, wedge)], recursive=True)
 
 
-def _cut_plane_faces(gmsh: Any, angle: float, tol: float = 1e-6) -> dict[int, tuple[float, ...]]:
+def _cut_plane_faces(
+    gmsh: ModuleType, angle: float, tol: float = 1e-6
+) -> dict[int, tuple[float, ...]]:
     """Faces lying in the half-plane through the z axis at ``angle``, with their key.
 
     The key (r_min, r_max, z_min, z_max, r_c, z_c) of each face (radial and axial extent
@@ -325,7 +334,7 @@ def _cut_plane_faces(gmsh: Any, angle: float, tol: float = 1e-6) -> dict[int, tu
     return out
 
 
-def set_periodic(gmsh: Any) -> None:
+def set_periodic(gmsh: ModuleType) -> None:
     """Make the mesh of the +60 deg cut plane the 120-degree rotated image of the -60 one."""
     src = _cut_plane_faces(gmsh, -math.pi / 3)
     dst = _cut_plane_faces(gmsh, math.pi / 3)

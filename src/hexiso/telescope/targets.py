@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -26,6 +26,9 @@ from numpy.typing import NDArray
 from hexiso.errors import InputError
 from hexiso.telescope.design import PARTS, TelescopeDesign, file_key, numeric_fields
 from hexiso.telescope.design import file_unit_factor as _factor
+
+if TYPE_CHECKING:
+    from hexiso.telescope.model import Modes, TelescopeModel
 
 __all__ = [
     "DIRECTIONS",
@@ -200,7 +203,7 @@ def _mode_count(targets: Sequence[TuningTarget]) -> int:
     return max([t.mode for t in targets if t.mode is not None], default=0)
 
 
-def mode_directions(modes: Any, rigid_mass_diagonal: NDArray[np.float64]) -> list[str]:
+def mode_directions(modes: Modes, rigid_mass_diagonal: NDArray[np.float64]) -> list[str]:
     """For each clamped mode the group of :data:`DIRECTIONS` with most effective mass.
 
     Parameters
@@ -228,8 +231,8 @@ def _pick(target: TuningTarget, parts: list[str], dirs: list[str]) -> int | None
 
 
 def _select_modes(
-    model: Any, targets: Sequence[TuningTarget], n_modes: int, m6: NDArray[np.float64]
-) -> tuple[Any, dict[int, int]]:
+    model: TelescopeModel, targets: Sequence[TuningTarget], n_modes: int, m6: NDArray[np.float64]
+) -> tuple[Modes, dict[int, int]]:
     """Clamped modes enough for every frequency target, and the mode index of each.
 
     Returns the Modes and {target index: 0-based mode index}; doubles the number of
@@ -262,7 +265,7 @@ def _select_modes(
 
 
 def evaluate_targets(
-    model: Any, targets: Sequence[TuningTarget], *, n_modes: int = FIRST_MODES
+    model: TelescopeModel, targets: Sequence[TuningTarget], *, n_modes: int = FIRST_MODES
 ) -> tuple[NDArray[np.float64], dict[int, int], int]:
     """The model's value of each target.
 

@@ -30,7 +30,7 @@ import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -49,6 +49,12 @@ from hexiso.telescope.targets import (
     mode_directions,
     tunable_keys,
 )
+
+if TYPE_CHECKING:
+    from scipy.optimize import OptimizeResult
+
+    from hexiso.telescope.geometry import TelescopeMesh
+    from hexiso.telescope.model import TelescopeModel
 
 __all__ = [
     "DIFF_STEP",
@@ -251,7 +257,7 @@ class _Problem:
         self.tol = np.array([t.absolute_tolerance for t in targets])
         self.n_modes = FIRST_MODES
         self.evaluations = 0
-        self._mesh: tuple[tuple[float, ...], Any] | None = None
+        self._mesh: tuple[tuple[float, ...], TelescopeMesh] | None = None
         self._cache: dict[tuple[float, ...], tuple[NDArray[np.float64], dict[int, int]]] = {}
 
     def values_in_units(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -297,7 +303,12 @@ class _Problem:
             )
         return self._cache[key][0]
 
-    def _build(self, build: Any, x: NDArray[np.float64], mesh: Any) -> Any:
+    def _build(
+        self,
+        build: Callable[..., TelescopeModel],
+        x: NDArray[np.float64],
+        mesh: TelescopeMesh | None,
+    ) -> TelescopeModel:
         """The model at x; a failed mesh is tried once more at a 1 % finer size."""
         design = self.design_at(x)
         try:
@@ -437,7 +448,13 @@ def _check_problem(
             )
 
 
-def _result(prob: _Problem, x0: Any, x: Any, sol: Any, seconds: float) -> TuningResult:
+def _result(
+    prob: _Problem,
+    x0: NDArray[np.float64],
+    x: NDArray[np.float64],
+    sol: OptimizeResult,
+    seconds: float,
+) -> TuningResult:
     """The result at the solution: values, Jacobian and sensitivities."""
     values = prob.evaluate(x, "solution")
     chosen = prob.chosen(x)

@@ -18,18 +18,39 @@ from __future__ import annotations
 import concurrent.futures as cf
 import os
 from collections.abc import Callable, Iterable, Iterator
-from typing import Any
+from typing import TYPE_CHECKING, Protocol, TypeVar, cast
 
 from hexiso.errors import InputError
 
+if TYPE_CHECKING:
+    from distributed import Client
+
 __all__ = [
     "ChunkExecutor",
+    "ChunkFuture",
     "DaskExecutor",
     "LocalExecutor",
     "SerialExecutor",
     "default_workers",
     "make_executor",
 ]
+
+
+R = TypeVar("R")
+R_co = TypeVar("R_co", covariant=True)
+
+
+class ChunkFuture(Protocol[R_co]):
+    """What :meth:`ChunkExecutor.submit` returns: a :class:`concurrent.futures.Future`
+    (serial and local executors) or a ``distributed.Future`` (Dask)."""
+
+    def result(self, timeout: float | None = None) -> R_co:
+        """The task's return value, once it has finished (its exception re-raised)."""
+        ...
+
+
+#: A future type an executor's :meth:`~ChunkExecutor.as_completed` hands back unchanged.
+FutureT = TypeVar("FutureT", bound=ChunkFuture[object])
 
 
 def default_workers() -> int:
@@ -49,7 +70,7 @@ def _one_blas_thread() -> None:
     threadpool_limits(limits=1)
 
 
-def _single_threaded(fn: Callable[..., Any], *args: Any) -> Any:
+def _single_threaded(fn: Callable[..., R], *args: object) -> R:
     """``fn(*args)`` with one BLAS thread (a Dask task: its worker may have more)."""
     try:
         from threadpoolctl import threadpool_limits
@@ -65,13 +86,26 @@ class ChunkExecutor(cf.Executor):
     #: What the progress messages call it.
     label = "executor"
 
-    def scatter(self, obj: Any) -> Any:
+    def submit(  # type: ignore[override]
+        self, fn: Callable[..., R], /, *args: object, **kwargs: object
+    ) -> ChunkFuture[R]:
+        """Schedule ``fn(*args, **kwargs)``; its future.
+
+        The arguments may be handles of :meth:`scatter` in place of the objects, and a
+        Dask future is not a :class:`concurrent.futures.Future` (hence the looser
+        signature than :meth:`concurrent.futures.Executor.submit`'s).
+        """
+        raise NotImplementedError
+
+    def scatter(self, obj: object) -> object:
         """A handle of ``obj`` to pass to :meth:`submit` (the object itself here)."""
         return obj
 
-    def as_completed(self, futures: Iterable[Any]) -> Iterator[Any]:
-        """The futures in the order they finish."""
-        return cf.as_completed(list(futures))
+    def as_completed(self, futures: Iterable[FutureT]) -> Iterator[FutureT]:
+        """The futures in the order they finish (here the
+        :class:`concurrent.futures.Future` objects this executor's :meth:`submit` made)."""
+        done = cf.as_completed(cast("list[cf.Future[object]]", list(futures)))
+        return cast("Iterator[FutureT]", done)
 
 
 class SerialExecutor(ChunkExecutor):
@@ -79,9 +113,9 @@ class SerialExecutor(ChunkExecutor):
 
     label = "serial"
 
-    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> cf.Future[Any]:
+    def submit(self, fn: Callable[..., R], /, *args: object, **kwargs: object) -> cf.Future[R]:
         """Run ``fn(*args, **kwargs)`` now; its future is already done."""
-        future: cf.Future[Any] = cf.Future()
+        future: cf.Future[R] = cf.Future()
         try:
             future.set_result(fn(*args, **kwargs))
         except BaseException as exc:
@@ -103,7 +137,7 @@ class LocalExecutor(ChunkExecutor):
         self.label = f"{self.workers} local processes"
         self._pool = cf.ProcessPoolExecutor(self.workers, initializer=_one_blas_thread)
 
-    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> cf.Future[Any]:
+    def submit(self, fn: Callable[..., R], /, *args: object, **kwargs: object) -> cf.Future[R]:
         """Submit to the pool."""
         return self._pool.submit(fn, *args, **kwargs)
 
@@ -122,7 +156,7 @@ class DaskExecutor(ChunkExecutor):
         client made here is closed by :meth:`shutdown`.
     """
 
-    def __init__(self, client: Any) -> None:
+    def __init__(self, client: Client | str) -> None:
         try:
             from distributed import Client
         except ImportError:
@@ -130,25 +164,30 @@ class DaskExecutor(ChunkExecutor):
                 "scheduler", client, "dask.distributed installed (pip install hexiso[montecarlo])"
             ) from None
         self._own = isinstance(client, str)
-        if self._own:
+        if isinstance(client, str):
             try:
                 client = Client(client, timeout="10s")
             except (OSError, TimeoutError) as exc:
                 raise InputError(
                     "scheduler", client, f"a reachable Dask scheduler ({exc})"
                 ) from None
+        if client.scheduler is None:
+            raise InputError("scheduler", client, "a Dask client connected to a scheduler")
         self.client = client
         self.label = f"Dask cluster at {client.scheduler.address}"
 
-    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Any:
+    def submit(  # type: ignore[override]
+        self, fn: Callable[..., R], /, *args: object, **kwargs: object
+    ) -> ChunkFuture[R]:
         """Submit to the cluster (a ``distributed.Future``, with ``result()``)."""
         return self.client.submit(_single_threaded, fn, *args, pure=False, **kwargs)
 
-    def scatter(self, obj: Any) -> Any:
-        """Send ``obj`` to every worker once; tasks receive it by reference."""
+    def scatter(self, obj: object) -> object:
+        """Send ``obj`` to every worker once; tasks receive it by reference (the handle
+        is a ``distributed.Future``)."""
         return self.client.scatter(obj, broadcast=True)
 
-    def as_completed(self, futures: Iterable[Any]) -> Iterator[Any]:
+    def as_completed(self, futures: Iterable[FutureT]) -> Iterator[FutureT]:
         """The futures in the order they finish."""
         from distributed import as_completed
 

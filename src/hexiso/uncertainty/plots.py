@@ -9,12 +9,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.response.plots import new_figure
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["plot_histograms", "plot_scatter"]
 
@@ -31,7 +34,7 @@ def _grid(n: int) -> tuple[int, int]:
 
 def plot_histograms(
     outputs: Mapping[str, Array], percentiles: Mapping[str, Mapping[str, float]] | None = None
-) -> Any:
+) -> Figure:
     """One histogram per quantity, with p5, p50 and p95 marked when given."""
     names = list(outputs)
     rows, cols = _grid(len(names))
@@ -54,7 +57,7 @@ def plot_scatter(
     inputs: Mapping[str, Array],
     outputs: Mapping[str, Array],
     correlations: Mapping[str, Mapping[str, float]],
-) -> Any:
+) -> Figure:
     """Each output against the input column with the largest |rank correlation|."""
     names = list(outputs)
     rows, cols = _grid(len(names))

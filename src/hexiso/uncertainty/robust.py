@@ -21,7 +21,8 @@ from hexiso.core.geometry import Hexapod
 from hexiso.core.struts import SpringDamper
 from hexiso.design import PARAMETERS, DesignResult, optimize
 from hexiso.design.objective import expand
-from hexiso.errors import InputError
+from hexiso.design.problem import Bound, DesignProblem
+from hexiso.errors import InputError, OptimizationError
 from hexiso.isolator.model import Design
 from hexiso.uncertainty.kernel import NominalDesign, batch_modes, perturbed
 from hexiso.uncertainty.sampling import chunk_deviations
@@ -102,7 +103,17 @@ def percentile_kappa(design: Design, spec: UncertaintySpec, D: Array, q: float) 
     return float(np.percentile(kappa, q))
 
 
-def _design(problem: Any, x: Array, stiffness: float) -> tuple[Design, dict[str, float]] | None:
+def _bound(problem: DesignProblem, name: str) -> Bound:
+    """The bound of a reduced variable (every one is free, hence bounded)."""
+    b = problem.bound(name)
+    if b is None:
+        raise OptimizationError(f"the reduced variable {name!r} has no bound")
+    return b
+
+
+def _design(
+    problem: DesignProblem, x: Array, stiffness: float
+) -> tuple[Design, dict[str, float]] | None:
     """The design of reduced variables ``x`` (None where a constraint is violated)."""
     vals, viol = expand(problem, x[None, :])
     if not viol[0] <= 0:
@@ -115,7 +126,7 @@ def _design(problem: Any, x: Array, stiffness: float) -> tuple[Design, dict[str,
 
 
 def robust_optimize(
-    problem: Any,
+    problem: DesignProblem,
     spec: UncertaintySpec,
     *,
     percentile: float = 99.0,
@@ -148,8 +159,8 @@ def robust_optimize(
     D = common_deviations(spec, min(samples, spec.samples))
     k = nominal.stiffness
     names = problem.plan().reduced
-    lo = np.array([problem.bound(n).lower for n in names])
-    hi = np.array([problem.bound(n).upper for n in names])
+    lo = np.array([_bound(problem, n).lower for n in names])
+    hi = np.array([_bound(problem, n).upper for n in names])
     x0 = np.array([nominal.design[n] for n in names])
     nominal_p = percentile_kappa(nominal.to_design_file(), spec, D, percentile)
     count = [0]
