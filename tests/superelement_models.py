@@ -18,7 +18,8 @@ import numpy as np
 
 from hexiso.core.frames import point_transport, rigid_mass_matrix
 from hexiso.optics.optics import prescription_sensitivity
-from hexiso.structure.reduced import Prescription, ReducedModel
+from hexiso.structure.prescription import CassegrainPrescription
+from hexiso.structure.reduced import ReducedModel
 
 #: 1 t mm^2 / s^2 = 1e3 kg x 1e-6 m^2 / s^2 = 1e-3 J: the energy unit of mm-t-s.
 MM_T_S_ENERGY = 1e-3
@@ -74,7 +75,7 @@ def bench_model() -> Bench:
 
 
 #: The bench's prescription (f1 = 360 mm, d = 250 mm, m = 4), m.
-BENCH_PRESCRIPTION = Prescription(0.36, 0.25, 4.0)
+BENCH_PRESCRIPTION = CassegrainPrescription.first_order(0.36, 0.25, 4.0)
 
 
 def bench_reduced_model(**kwargs: object) -> ReducedModel:
@@ -85,7 +86,7 @@ def bench_reduced_model(**kwargs: object) -> ReducedModel:
         "mass": b.M,
         "outputs": b.O,
         "optics": b.optics,
-        "sensitivity": prescription_sensitivity(*BENCH_PRESCRIPTION),
+        "sensitivity": prescription_sensitivity(BENCH_PRESCRIPTION),
         "modal_damping": np.linspace(0.01, 0.02, 12),
         "prescription": BENCH_PRESCRIPTION,
         "reference_points": np.array([b.vertices[o] for o in b.optics]),

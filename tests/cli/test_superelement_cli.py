@@ -9,7 +9,7 @@ import pytest
 
 from hexiso.cli import main
 from hexiso.core.frames import point_transport
-from superelement_models import bench_model, to_mm_t_s, write_layout
+from superelement_models import BENCH_PRESCRIPTION, bench_model, to_mm_t_s, write_layout
 
 op4 = pytest.importorskip("pyyeti.nastran.op4", reason="the nastran extra (pyyeti)")
 
@@ -121,7 +121,7 @@ def test_check_of_a_failing_file_exits_2_naming_the_check(tmp_path, capsys):
     b = bench_model()
     M = b.M.copy()
     M[5, 5] += 2.0  # I_zz beyond I_xx + I_yy
-    model = ReducedModel(b.K, M, b.O, b.optics, prescription_sensitivity(0.36, 0.25, 4.0), 0.01)
+    model = ReducedModel(b.K, M, b.O, b.optics, prescription_sensitivity(BENCH_PRESCRIPTION), 0.01)
     path = write_superelement_file(tmp_path / "bad.h5", model)
     assert main(["superelement", "check", str(path), "--json"]) == 2
     captured = capsys.readouterr()

@@ -16,7 +16,7 @@ from hexiso.optics.jitter import JitterSettings, analysis_from_telescope
 from hexiso.optics.optics import prescription_sensitivity
 from hexiso.structure.model_checks import check_reduced_model
 from hexiso.structure.reduced import import_reduced_model
-from superelement_models import bench_model, to_mm_t_s, write_layout
+from superelement_models import BENCH_PRESCRIPTION, bench_model, to_mm_t_s, write_layout
 
 op4 = pytest.importorskip("pyyeti.nastran.op4", reason="the nastran extra (pyyeti)")
 
@@ -109,13 +109,13 @@ def test_bench_through_op4_with_a_sensitivity_matrix_gives_the_hand_modes(tmp_pa
     b = bench_model()
     K, M, O = to_mm_t_s(b.K, b.M, b.O)
     # L_img in mm-t-s: mm of image per mm of decenter, mm per rad of tilt
-    L = prescription_sensitivity(0.36, 0.25, 4.0) * np.tile([1.0] * 3 + [1e3] * 3, 3)
+    L = prescription_sensitivity(BENCH_PRESCRIPTION) * np.tile([1.0] * 3 + [1e3] * 3, 3)
     op4.write(str(tmp_path / "model.op4"), {"KAA": K, "MAA": M, "OTM": O, "LIMG": L})
     layout = write_layout(tmp_path / "bench.toml", sensitivity='matrix = "LIMG"')
     model = model_from_layout(read_layout(layout))
     report = check_reduced_model(model)
     assert report.passed, [c.message() for c in report.failures]
-    np.testing.assert_allclose(model.sensitivity, prescription_sensitivity(0.36, 0.25, 4.0))
+    np.testing.assert_allclose(model.sensitivity, prescription_sensitivity(BENCH_PRESCRIPTION))
     imp = import_reduced_model(model)
     assert imp.efl == pytest.approx(1.44, rel=1e-12)  # m f1, from a rigid rotation
     iso = {"cubic": note_design("cubic").isolator(label="cubic")}

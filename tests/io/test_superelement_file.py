@@ -22,10 +22,12 @@ from hexiso.optics.imported import telescope_output_rows
 from hexiso.optics.jitter import JitterSettings, analysis_from_telescope
 from hexiso.optics.optics import prescription_sensitivity
 from hexiso.structure.modal_form import ModalData
-from hexiso.structure.reduced import Prescription, ReducedModel
+from hexiso.structure.prescription import CassegrainPrescription
+from hexiso.structure.reduced import ReducedModel
 from superelement_models import bench_model, bench_reduced_model
 
-PRESCRIPTION = Prescription(0.36, 0.25, 4.0)  # the bench's (tests/superelement_models.py)
+# the bench's (tests/superelement_models.py)
+PRESCRIPTION = CassegrainPrescription.first_order(0.36, 0.25, 4.0)
 
 
 @pytest.fixture(scope="module")
@@ -111,7 +113,7 @@ def test_modal_form_round_trip_gives_the_same_modes(tmp_path):
     R = np.vstack([np.eye(6), -np.linalg.solve(b.K[6:, 6:], b.K[6:, :6])])  # rigid modes
     modal = ModalData(f, np.full(18, 0.01), Phi[:6], b.O @ Phi, R.T @ b.M @ R)
     model = ReducedModel.from_modal(
-        modal, b.optics, prescription_sensitivity(*PRESCRIPTION), prescription=PRESCRIPTION
+        modal, b.optics, prescription_sensitivity(PRESCRIPTION), prescription=PRESCRIPTION
     )
     path = write_superelement_file(tmp_path / "modal.h5", model)
     with h5py.File(path) as h:
@@ -135,7 +137,7 @@ def test_prescription_alone_gives_the_sensitivity(tmp_path):
     with h5py.File(path, "a") as f:
         del f["sensitivity/matrix"]
     np.testing.assert_array_equal(
-        read_reduced_model(path).sensitivity, prescription_sensitivity(*PRESCRIPTION)
+        read_reduced_model(path).sensitivity, prescription_sensitivity(PRESCRIPTION)
     )
 
 

@@ -23,7 +23,7 @@ from hexiso.reference import NOTE_TABLE5_HZ
 from hexiso.response import BasePSD, FrequencyResponse, rigid_model, transmissibility
 from hexiso.structure.coupled import CoupledModel
 from hexiso.structure.superelement import Superelement
-from hexiso.telescope.prescription import CassegrainPrescription
+from hexiso.telescope.prescription import DEFAULT_PRESCRIPTION
 
 DAMPING = 0.05  # strut damping ratio of the lowest isolator mode (JitterSettings default)
 
@@ -66,7 +66,7 @@ def _rigid_analysis(isolators):
     payload = note_design("cubic").payload
     se = Superelement.from_rigid(payload)
     vertices = {"m1": (0, 0, 0.04), "m2": (0, 0, 0.29), "detector": (0, 0, -0.15)}
-    optics = CassegrainOptics.from_prescription(CassegrainPrescription())
+    optics = CassegrainOptics.from_prescription(DEFAULT_PRESCRIPTION)
     return build_jitter_analysis(se, _rigid_surfaces(vertices), optics, isolators)
 
 

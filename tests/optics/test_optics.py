@@ -16,14 +16,14 @@ from hexiso.optics.optics import (
     traced_sensitivity,
 )
 from hexiso.optics.surface_fit import fit_matrix, rigid_body_basis, tributary_areas
-from hexiso.telescope.prescription import CassegrainPrescription
+from hexiso.telescope.prescription import DEFAULT_PRESCRIPTION
 from hexiso.units import MILLI_G
 
 
 @pytest.fixture(scope="module")
 def optics():
     # Default prescription: f1 = 360 mm, m = 4, d = 250 mm, aperture 300 mm.
-    return CassegrainOptics.from_prescription(CassegrainPrescription())
+    return CassegrainOptics.from_prescription(DEFAULT_PRESCRIPTION)
 
 
 def _rigid_motions(optics, rotation, translation=(0.0, 0.0, 0.0)):

@@ -10,10 +10,12 @@ from hexiso.core.frames import point_transport
 from hexiso.errors import InputError
 from hexiso.optics.optics import prescription_sensitivity
 from hexiso.structure.model_checks import RIGID_BODY_TOLERANCE, check_reduced_model
-from hexiso.structure.reduced import Prescription, ReducedModel, import_reduced_model
+from hexiso.structure.prescription import CassegrainPrescription
+from hexiso.structure.reduced import ReducedModel, import_reduced_model
 from superelement_models import bench_model
 
-PRESCRIPTION = Prescription(0.36, 0.25, 4.0)  # the bench's (tests/superelement_models.py)
+# the bench's (tests/superelement_models.py)
+PRESCRIPTION = CassegrainPrescription.first_order(0.36, 0.25, 4.0)
 LABELS = {"stiffness": "KAA", "mass": "MAA", "outputs": "OTM", "sensitivity": "LIMG"}
 
 
@@ -24,7 +26,7 @@ def _model(K=None, M=None, O=None, **kwargs) -> ReducedModel:
         "mass": b.M if M is None else M,
         "outputs": b.O if O is None else O,
         "optics": b.optics,
-        "sensitivity": prescription_sensitivity(*PRESCRIPTION),
+        "sensitivity": prescription_sensitivity(PRESCRIPTION),
         "modal_damping": 0.01,
         "prescription": PRESCRIPTION,
         "labels": LABELS,
@@ -149,12 +151,12 @@ def _wrong_reference_point():
 
 def _wrong_prescription():
     # the separation the sensitivity is computed from is not the bench's 0.25 m
-    p = Prescription(0.36, 0.26, 4.0)
-    return {"prescription": p, "sensitivity": prescription_sensitivity(*p)}
+    p = CassegrainPrescription.first_order(0.36, 0.26, 4.0)
+    return {"prescription": p, "sensitivity": prescription_sensitivity(p)}
 
 
 def _decentering_matrix():
-    L = prescription_sensitivity(*PRESCRIPTION)
+    L = prescription_sensitivity(PRESCRIPTION)
     L[0, 0] += 0.1  # M1 decenter: a rigid translation now moves the image
     return {"sensitivity": L, "prescription": None}
 
@@ -212,7 +214,7 @@ def test_single_precision_values_pass_the_checks():
     f32 = {
         k: np.asarray(v, np.float32).astype(float) for k, v in (("K", b.K), ("M", b.M), ("O", b.O))
     }
-    L = np.asarray(prescription_sensitivity(*PRESCRIPTION), np.float32).astype(float)
+    L = np.asarray(prescription_sensitivity(PRESCRIPTION), np.float32).astype(float)
     model = _model(**f32, sensitivity=L)
     report = check_reduced_model(model)
     assert report.passed, [c.message() for c in report.failures]

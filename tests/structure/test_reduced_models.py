@@ -13,12 +13,13 @@ from hexiso.optics.optics import prescription_sensitivity
 from hexiso.structure.coupled import CoupledModel
 from hexiso.structure.modal_form import ModalData
 from hexiso.structure.model_checks import check_reduced_model
-from hexiso.structure.reduced import Prescription, ReducedModel, import_reduced_model
+from hexiso.structure.prescription import CassegrainPrescription
+from hexiso.structure.reduced import ReducedModel, import_reduced_model
 from hexiso.structure.unit_systems import matrix_to_si, motion_scales, rows_to_si, unit_system
 from superelement_models import bench_model, to_mm_t_s
 
 # The bench's prescription (tests/superelement_models.py): f1 = 360 mm, d = 250 mm, m = 4.
-PRESCRIPTION = Prescription(0.36, 0.25, 4.0)
+PRESCRIPTION = CassegrainPrescription.first_order(0.36, 0.25, 4.0)
 
 
 def _model(bench=None, **kwargs) -> ReducedModel:
@@ -28,7 +29,7 @@ def _model(bench=None, **kwargs) -> ReducedModel:
         "mass": b.M,
         "outputs": b.O,
         "optics": b.optics,
-        "sensitivity": prescription_sensitivity(*PRESCRIPTION),
+        "sensitivity": prescription_sensitivity(PRESCRIPTION),
         "modal_damping": 0.0,
         "prescription": PRESCRIPTION,
     }
@@ -184,7 +185,7 @@ def test_modal_form_gives_the_hand_coupled_modes(with_rigid_modes):
     model = ReducedModel.from_modal(
         modal,
         b.optics,
-        prescription_sensitivity(*PRESCRIPTION),
+        prescription_sensitivity(PRESCRIPTION),
         prescription=PRESCRIPTION,
         reference_points=ref,
     )
@@ -201,7 +202,7 @@ def test_modal_form_damping_is_the_modal_damping_of_the_free_modes():
     b = bench_model()
     zeta = 0.02
     modal = _modal(b, slice(0, 18), damping=zeta, rigid_mass=_rigid_mass(b))
-    L = prescription_sensitivity(*PRESCRIPTION)
+    L = prescription_sensitivity(PRESCRIPTION)
     model = ReducedModel.from_modal(modal, b.optics, L, prescription=PRESCRIPTION)
     imp = import_reduced_model(model)
     f, Phi = _free_modes(b)
@@ -234,14 +235,14 @@ def test_modal_form_with_some_rigid_modes_is_refused():
     b = bench_model()
     modal = _modal(b, slice(3, 18))
     with pytest.raises(InputError, match="3 rigid-body modes"):
-        ReducedModel.from_modal(modal, b.optics, prescription_sensitivity(*PRESCRIPTION))
+        ReducedModel.from_modal(modal, b.optics, prescription_sensitivity(PRESCRIPTION))
 
 
 def test_modal_form_without_rigid_modes_needs_reference_points():
     b = bench_model()
     modal = _modal(b, slice(6, 18), rigid_mass=_rigid_mass(b))
     with pytest.raises(InputError, match="reference points"):
-        ReducedModel.from_modal(modal, b.optics, prescription_sensitivity(*PRESCRIPTION))
+        ReducedModel.from_modal(modal, b.optics, prescription_sensitivity(PRESCRIPTION))
 
 
 def test_modal_rigid_body_mass_check_fails_for_another_mass():
@@ -251,7 +252,7 @@ def test_modal_rigid_body_mass_check_fails_for_another_mass():
     model = ReducedModel.from_modal(
         _modal(b, slice(0, 18), rigid_mass=wrong),
         b.optics,
-        prescription_sensitivity(*PRESCRIPTION),
+        prescription_sensitivity(PRESCRIPTION),
         prescription=PRESCRIPTION,
     )
     c = check_reduced_model(model)["modal_rigid_body_mass"]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 
@@ -11,7 +12,7 @@ import pytest
 
 from hexiso.core.eigen import eigenmodes
 from hexiso.errors import GeometryError, HexisoError, InputError
-from hexiso.telescope import CassegrainPrescription, default_design
+from hexiso.telescope import DEFAULT_PRESCRIPTION, default_design
 from hexiso.telescope.geometry import mesh_telescope
 
 # the note's payload (docs/theory.md, section 6) and the required tolerances
@@ -21,7 +22,7 @@ REF_MASS, REF_I, REF_H = 14.233, np.array([0.19728, 0.19728, 0.20323]), 0.03592
 def test_prescription_derived_values():
     # f1 = 360, m = 4, d = 250 mm: p = f1 - d = 110, q = m p = 440, R2 = 2 p q/(q - p)
     # = 293.33 mm, K2 = -((m+1)/(m-1))^2 = -25/9, BFD = q - d = 190 mm, EFL = 1440 mm
-    p = CassegrainPrescription()
+    p = DEFAULT_PRESCRIPTION
     assert p.efl == pytest.approx(1.440)
     assert p.secondary_radius == pytest.approx(2 * 0.110 * 0.440 / 0.330)
     assert p.secondary_conic == pytest.approx(-25 / 9)
@@ -42,7 +43,7 @@ def test_prescription_derived_values():
 )
 def test_prescription_bad_input(kwargs, field):
     with pytest.raises(GeometryError) as e:
-        CassegrainPrescription(**kwargs)
+        dataclasses.replace(DEFAULT_PRESCRIPTION, **kwargs)
     assert e.value.field == field
 
 
@@ -54,7 +55,7 @@ def test_design_bad_input():
         d.with_(materials={**d.materials, "main_plate": "unobtainium"})
     # the focus would sit inside the main plate
     with pytest.raises(GeometryError, match="separation_mm"):
-        d.with_(prescription=CassegrainPrescription(separation=0.285))
+        d.with_(prescription=dataclasses.replace(DEFAULT_PRESCRIPTION, separation=0.285))
 
 
 def test_mesh_size_memory_limit():

@@ -37,7 +37,8 @@ from numpy.typing import NDArray
 from hexiso.errors import ConfigError, InputError
 from hexiso.io.reader import SectionReader, check_number, load_toml
 from hexiso.optics.optics import prescription_sensitivity
-from hexiso.structure.reduced import Prescription, ReducedModel
+from hexiso.structure.prescription import FIRST_ORDER_FIELDS, CassegrainPrescription
+from hexiso.structure.reduced import ReducedModel
 from hexiso.structure.unit_systems import (
     UNIT_SYSTEMS,
     matrix_to_si,
@@ -70,7 +71,7 @@ LAYOUT_KEYS = (
     "sensitivity",
 )
 #: The keys of ``[superelement.sensitivity]``: a prescription, or a matrix name.
-SENSITIVITY_KEYS = (*Prescription._fields, "matrix")
+SENSITIVITY_KEYS = (*FIRST_ORDER_FIELDS, "matrix")
 
 
 @dataclass(frozen=True)
@@ -93,8 +94,8 @@ class Layout:
         A name of :data:`~hexiso.structure.unit_systems.UNIT_SYSTEMS`.
     modal_damping : float or tuple of float
         One damping ratio for every mode, or one per mode.
-    prescription : Prescription or None
-        The sensitivity's prescription, lengths in the file's unit.
+    prescription : CassegrainPrescription or None
+        The sensitivity's first-order prescription, lengths in the file's unit.
     sensitivity_matrix : str or None
         The sensitivity's matrix name in the OP4 file (when no prescription).
     """
@@ -108,7 +109,7 @@ class Layout:
     interface_point: Array
     units: str
     modal_damping: float | tuple[float, ...]
-    prescription: Prescription | None
+    prescription: CassegrainPrescription[None] | None
     sensitivity_matrix: str | None
 
 
@@ -136,9 +137,9 @@ def _ratio(name: str, value: Any) -> float:
     return x
 
 
-def _sensitivity(r: SectionReader) -> tuple[Prescription | None, str | None]:
+def _sensitivity(r: SectionReader) -> tuple[CassegrainPrescription[None] | None, str | None]:
     s = r.table_of("sensitivity", known=SENSITIVITY_KEYS)
-    given = [k for k in Prescription._fields if s.has(k)]
+    given = [k for k in FIRST_ORDER_FIELDS if s.has(k)]
     if s.has("matrix"):
         if given:
             raise ConfigError(
@@ -151,8 +152,8 @@ def _sensitivity(r: SectionReader) -> tuple[Prescription | None, str | None]:
             "missing",
             "a matrix name, or primary_focal_length, separation and magnification",
         )
-    values = [s.number(k, strict=True, minimum=0.0) for k in Prescription._fields]
-    return Prescription(*values).validate(s.name), None
+    values = [s.number(k, strict=True, minimum=0.0) for k in FIRST_ORDER_FIELDS]
+    return CassegrainPrescription.first_order(*values).validate(s.name), None
 
 
 def read_layout(path: str | os.PathLike[str]) -> Layout:
@@ -292,9 +293,11 @@ def model_from_layout(layout: Layout) -> ReducedModel:
     y = motion_scales(units, k)
     prescription = None
     if layout.prescription is not None:
-        f1, d, m = layout.prescription
-        prescription = Prescription(f1 * units.length, d * units.length, m)
-        L = prescription_sensitivity(*prescription)
+        p = layout.prescription
+        prescription = CassegrainPrescription.first_order(
+            p.primary_focal_length * units.length, p.separation * units.length, p.magnification
+        )
+        L = prescription_sensitivity(prescription)
     else:
         Lf = mats[str(layout.sensitivity_matrix)]
         L = Lf * units.length / y[None, :] if Lf.shape == (2, 6 * k) else Lf

@@ -33,9 +33,9 @@ from hexiso.optics.jitter import JitterAnalysis, JitterSettings
 from hexiso.optics.optics import prescription_sensitivity
 from hexiso.structure.modal_form import ModalData
 from hexiso.structure.model_checks import check_reduced_model
+from hexiso.structure.prescription import FIRST_ORDER_FIELDS, CassegrainPrescription
 from hexiso.structure.reduced import (
     ImportedSuperelement,
-    Prescription,
     ReducedModel,
     import_reduced_model,
 )
@@ -56,7 +56,7 @@ FORMAT = "hexiso-superelement"
 VERSION = 1
 
 _MODAL = ("frequencies_hz", "damping", "interface_shapes", "optic_shapes", "rigid_body_mass")
-_PRESCRIPTION = Prescription._fields
+_PRESCRIPTION = FIRST_ORDER_FIELDS
 
 #: Units and meaning of each dataset, written as its attributes.
 _DESCRIPTIONS = {
@@ -138,8 +138,8 @@ def write_superelement_file(path: str | os.PathLike[str], model: ReducedModel) -
         _dataset(f, "sensitivity/matrix", model.sensitivity)
         sens = f["sensitivity"]
         if model.prescription is not None:
-            for key, value in zip(_PRESCRIPTION, model.prescription, strict=True):
-                sens.attrs[key] = float(value)
+            for key in _PRESCRIPTION:
+                sens.attrs[key] = float(getattr(model.prescription, key))
         if model.efl is not None:
             sens.attrs["efl"] = float(model.efl)
     return write_bytes_atomic(path, buf.getvalue())
@@ -192,7 +192,7 @@ def _header(f: Any) -> str:
     return form
 
 
-def _sensitivity(f: Any, k: int) -> tuple[Any, Prescription | None, float | None]:
+def _sensitivity(f: Any, k: int) -> tuple[Any, CassegrainPrescription[None] | None, float | None]:
     if "sensitivity" not in f:
         raise InputError("/sensitivity", "missing", "a group with a matrix or a prescription")
     attrs = f["sensitivity"].attrs
@@ -202,9 +202,9 @@ def _sensitivity(f: Any, k: int) -> tuple[Any, Prescription | None, float | None
         if len(given) != len(_PRESCRIPTION):
             missing = sorted(set(_PRESCRIPTION) - set(given))
             raise InputError("/sensitivity", f"missing {missing}", "all three prescription values")
-        prescription = Prescription(*(float(attrs[key]) for key in _PRESCRIPTION)).validate(
-            "/sensitivity"
-        )
+        prescription = CassegrainPrescription.first_order(
+            *(float(attrs[key]) for key in _PRESCRIPTION)
+        ).validate("/sensitivity")
     L = _read(f, "sensitivity/matrix", required=prescription is None)
     if L is None and prescription is not None:
         if k != 3:
@@ -213,7 +213,7 @@ def _sensitivity(f: Any, k: int) -> tuple[Any, Prescription | None, float | None
                 "missing",
                 f"a 2 x {6 * k} matrix (a prescription needs 3 optics)",
             )
-        L = prescription_sensitivity(*prescription)
+        L = prescription_sensitivity(prescription)
     efl = float(attrs["efl"]) if "efl" in attrs else None
     return L, prescription, efl
 

@@ -27,7 +27,7 @@ from hexiso.optics.jitter import (
     surfaces_from_superelement,
 )
 from hexiso.optics.optics import OPTICS, CassegrainOptics, first_order_sensitivity
-from hexiso.structure.reduced import ImportedSuperelement, Prescription, ReducedModel
+from hexiso.structure.reduced import ImportedSuperelement, ReducedModel
 from hexiso.structure.superelement import Superelement
 
 if TYPE_CHECKING:
@@ -105,7 +105,7 @@ def telescope_reduced_model(
         optics=OPTICS,
         sensitivity=first_order_sensitivity(CassegrainOptics.from_prescription(p)),
         modal_damping=np.full(superelement.n_modes, float(modal_damping)),
-        prescription=Prescription(p.primary_focal_length, p.separation, p.magnification),
+        prescription=p.without_aperture(),
         reference_points=np.array([vertices[o] for o in OPTICS]),
         cutoff_hz=superelement.cutoff_hz,
         source=source,

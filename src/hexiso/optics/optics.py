@@ -22,16 +22,13 @@ image by -dx.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexiso.core.frames import skew
 from hexiso.errors import InputError
-
-if TYPE_CHECKING:
-    from hexiso.telescope.prescription import CassegrainPrescription
+from hexiso.structure.prescription import Aperture, CassegrainPrescription
 
 __all__ = [
     "OPTICS",
@@ -98,8 +95,9 @@ class CassegrainOptics:
     magnification: float
 
     @classmethod
-    def from_prescription(cls, p: CassegrainPrescription) -> CassegrainOptics:
-        """The layout of a :class:`~hexiso.telescope.prescription.CassegrainPrescription`."""
+    def from_prescription(cls, p: CassegrainPrescription[float]) -> CassegrainOptics:
+        """The layout of a :class:`~hexiso.structure.prescription.CassegrainPrescription`
+        with its aperture (a telescope's)."""
         obscuration = max(0.5 * p.primary_hole_diameter, 0.5 * p.secondary_diameter)
         return cls(
             primary_radius=p.primary_radius,
@@ -149,9 +147,7 @@ def first_order_sensitivity(optics: CassegrainOptics) -> Array:
     return _first_order(optics.magnification, optics.efl, optics.m2_image_distance)
 
 
-def prescription_sensitivity(
-    primary_focal_length: float, separation: float, magnification: float
-) -> Array:
+def prescription_sensitivity(prescription: CassegrainPrescription[Aperture]) -> Array:
     """L_img of a Cassegrain from its first-order prescription (f1, d, m).
 
     See docs/jitter.md, section "From structure to line of sight", and
@@ -159,19 +155,16 @@ def prescription_sensitivity(
 
     Parameters
     ----------
-    primary_focal_length : float
-        f1, m.
-    separation : float
-        d, M1 vertex to M2 vertex, m.
-    magnification : float
-        m.
+    prescription : CassegrainPrescription
+        With or without its aperture (only f1, d and m are used; m, m, 1).
 
     Returns
     -------
     (2, 18) ndarray
         Rows dx, dy (m); columns :data:`SENSITIVITY_COLUMNS` (per m or per rad).
     """
-    f1, d, m = float(primary_focal_length), float(separation), float(magnification)
+    p = prescription
+    f1, d, m = float(p.primary_focal_length), float(p.separation), float(p.magnification)
     return _first_order(m, m * f1, m * (f1 - d))
 
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Literal, NamedTuple
+from typing import Literal
 
 import numpy as np
 import scipy.linalg as sla
@@ -32,12 +32,12 @@ from numpy.typing import NDArray
 from hexiso.core.frames import point_transport
 from hexiso.errors import InputError
 from hexiso.structure.modal_form import ModalData, finite_matrix, modal_to_matrices
+from hexiso.structure.prescription import CassegrainPrescription
 from hexiso.structure.superelement import Superelement
 
 __all__ = [
     "CB_TOLERANCE",
     "ImportedSuperelement",
-    "Prescription",
     "ReducedModel",
     "craig_bampton_deviation",
     "import_reduced_model",
@@ -49,50 +49,6 @@ Form = Literal["matrices", "modal"]
 #: Couplings of the mass-scaled stiffness (and deviations of the modal mass from the
 #: identity) below this fraction: the model is in Craig-Bampton form as it is.
 CB_TOLERANCE = 1e-8
-
-
-class Prescription(NamedTuple):
-    """The first-order Cassegrain prescription the optical sensitivity is computed from.
-
-    Attributes
-    ----------
-    primary_focal_length : float
-        f1, m.
-    separation : float
-        d, M1 vertex to M2 vertex, m.
-    magnification : float
-        The secondary magnification m (> 1).
-    """
-
-    primary_focal_length: float
-    separation: float
-    magnification: float
-
-    @property
-    def efl(self) -> float:
-        """The effective focal length m f1, m."""
-        return self.magnification * self.primary_focal_length
-
-    def validate(self, field_prefix: str = "sensitivity") -> Prescription:
-        """This prescription, or :class:`InputError` for one no Cassegrain has."""
-        f1, d, m = self
-        for name, v in zip(self._fields, self, strict=True):
-            if not (isinstance(v, float | int) and math.isfinite(v) and v > 0):
-                raise InputError(f"{field_prefix}.{name}", v, "a finite number > 0")
-        if not m > 1:
-            raise InputError(f"{field_prefix}.magnification", m, "a secondary magnification > 1")
-        if not d < f1:
-            raise InputError(
-                f"{field_prefix}.separation", d, f"less than primary_focal_length = {f1:g}"
-            )
-        if not m * (f1 - d) > d:
-            raise InputError(
-                f"{field_prefix}.separation",
-                d,
-                f"at most m f1 / (m + 1) = {m * f1 / (m + 1):g} so that the focus lies "
-                "behind the primary's vertex",
-            )
-        return self
 
 
 def _labels(labels: Mapping[str, str]) -> dict[str, str]:
@@ -127,8 +83,9 @@ class ReducedModel:
         The structure's damping on ``[q_b, q]`` (the modal form's), N s/m etc.
     modal : ModalData or None
         The free-free modes the matrices were made from (the modal form).
-    prescription : Prescription or None
-        The prescription ``sensitivity`` was computed from.
+    prescription : CassegrainPrescription or None
+        The first-order prescription ``sensitivity`` was computed from
+        (:meth:`CassegrainPrescription.first_order`: no aperture).
     efl : float or None
         The effective focal length, m, when the file gives it.
     reference_points : (k, 3) ndarray or None
@@ -153,7 +110,7 @@ class ReducedModel:
     interface_point: Array = field(default_factory=lambda: np.zeros(3))
     damping: Array | None = None
     modal: ModalData | None = None
-    prescription: Prescription | None = None
+    prescription: CassegrainPrescription[None] | None = None
     efl: float | None = None
     reference_points: Array | None = None
     cutoff_hz: float = 0.0
@@ -191,7 +148,7 @@ class ReducedModel:
             )
         self._check_points()
         if self.prescription is not None:
-            object.__setattr__(self, "prescription", Prescription(*self.prescription).validate())
+            self.prescription.validate()
         if self.efl is not None and not (math.isfinite(self.efl) and self.efl > 0):
             raise InputError("sensitivity.efl", self.efl, "a focal length > 0, m")
         if not (math.isfinite(self.cutoff_hz) and self.cutoff_hz >= 0):

@@ -29,9 +29,10 @@ from hexiso.telescope.model import (
     TelescopeModel,
     build_telescope,
 )
-from hexiso.telescope.prescription import CassegrainPrescription, conic_sag
+from hexiso.telescope.prescription import DEFAULT_PRESCRIPTION, CassegrainPrescription, conic_sag
 
 __all__ = [
+    "DEFAULT_PRESCRIPTION",
     "DEFAULT_VARIANT",
     "MATERIALS",
     "REFERENCE_PAYLOAD",

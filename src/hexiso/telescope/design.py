@@ -18,7 +18,13 @@ import numpy as np
 
 from hexiso.errors import GeometryError, InputError
 from hexiso.telescope.materials import MATERIALS, Material, get_material
-from hexiso.telescope.prescription import CassegrainPrescription, Validated, conic_sag, to_mm
+from hexiso.telescope.prescription import (
+    DEFAULT_PRESCRIPTION,
+    CassegrainPrescription,
+    Validated,
+    conic_sag,
+    to_mm,
+)
 
 __all__ = [
     "DEFAULT_VARIANT",
@@ -124,7 +130,7 @@ class TelescopeDesign(Validated):
     default budget's lumped masses ``_kg``.
     """
 
-    prescription: CassegrainPrescription = field(default_factory=CassegrainPrescription)
+    prescription: CassegrainPrescription[float] = DEFAULT_PRESCRIPTION
     # primary mirror (M1)
     m1_vertex_z: float = 0.050
     m1_thickness: float = 0.022
