@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexiso.core.modal import DOF_NAMES
+from hexiso.core.struts import StrutModel
 from hexiso.errors import HexisoError, InputError
 from hexiso.response.frf import FrequencyResponse, ResponseKind
 from hexiso.response.grid import as_frequencies
@@ -263,11 +264,11 @@ def _check_resonance(model: CoupledModel, f: Array) -> None:
         )
 
 
-def _dynamic(model: CoupledModel, J: Array, f: Array) -> tuple[CArray, CArray]:
-    """D = -w^2 M + i w C + K + J^T Z J (N, n, n) and J^T Z (N, n, 6) of an isolated model."""
-    assert model.struts is not None
+def _dynamic(model: CoupledModel, J: Array, struts: StrutModel, f: Array) -> tuple[CArray, CArray]:
+    """D = -w^2 M + i w C + K + J^T Z J (N, n, n) and J^T Z (N, n, 6) of an isolated model
+    (``J`` and ``struts`` its own)."""
     w = 2 * np.pi * f
-    Z = model.struts.impedance(1j * w)  # (N, 6)
+    Z = struts.impedance(1j * w)  # (N, 6)
     JtZ = J.T[None, :, :] * Z[:, None, :]  # (N, n, 6)
     D = JtZ @ J
     D += -(w**2)[:, None, None] * model.mass
@@ -280,24 +281,23 @@ def _dynamic(model: CoupledModel, J: Array, f: Array) -> tuple[CArray, CArray]:
 
 def _base_motion(model: CoupledModel, f: Array, *, schur: bool = True) -> CArray:
     """Outputs per base motion, (N, p, 6): the Schur, direct or hard-mounted solve."""
-    J = model.strut_jacobian
-    if J is None:
+    J, struts = model.strut_jacobian, model.struts
+    if J is None or struts is None:  # a model has both or neither
         return _hard_mounted(model, f)
     M, K, C = model.mass, model.stiffness, model.damping
     if schur and model.n_dof > 6 and is_craig_bampton(M, K, C) and not np.any(J[:, 6:]):
-        return _schur(model, J, f)
+        return _schur(model, J, struts, f)
     _check_resonance(model, f)
-    D, JtZ = _dynamic(model, J, f)
+    D, JtZ = _dynamic(model, J, struts, f)
     X = _solve(D, JtZ @ model.base_jacobian, f)
     return np.asarray(model.output_matrix @ X)
 
 
-def _schur(model: CoupledModel, J: Array, f: Array) -> CArray:
+def _schur(model: CoupledModel, J: Array, struts: StrutModel, f: Array) -> CArray:
     """Base motion to outputs, modal coordinates eliminated exactly (Schur complement)."""
-    assert model.struts is not None
     M, K, C = model.mass, model.stiffness, model.damping
     w = 2 * np.pi * f
-    Z = model.struts.impedance(1j * w)  # (N, 6)
+    Z = struts.impedance(1j * w)  # (N, 6)
     Jb = J[:, :6]
     JtZ = Jb.T[None, :, :] * Z[:, None, :]  # (N, 6, 6)
     Dbb = JtZ @ Jb - (w**2)[:, None, None] * M[:6, :6] + K[:6, :6]
@@ -340,11 +340,11 @@ def _hard_mounted(model: CoupledModel, f: Array) -> CArray:
 
 def _force(model: CoupledModel, f: Array) -> CArray:
     """Base reaction per load, (N, 6, q), of an isolated model (direct solve)."""
-    J = model.strut_jacobian
-    if J is None:
+    J, struts = model.strut_jacobian, model.struts
+    if J is None or struts is None:
         raise InputError("model", model.mount, "an isolated model (on struts)")
     _check_resonance(model, f)
-    D, JtZ = _dynamic(model, J, f)
+    D, JtZ = _dynamic(model, J, struts, f)
     L = model.loads
     X = _solve(D, np.broadcast_to(L.astype(complex), (len(f), *L.shape)), f)
     # Reaction on the base: J_B^T Z J X = (J^T Z J_B)^T X.

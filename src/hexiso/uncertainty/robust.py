@@ -183,7 +183,8 @@ def robust_optimize(
         if res.fun < best:
             best_u, best = np.asarray(res.x, float), float(res.fun)
     built = _design(problem, lo + best_u * (hi - lo), k)
-    assert built is not None
+    if built is None:  # the nominal optimum, or a point where fun found no violation
+        raise OptimizationError("the robust optimum violates the problem's constraints")
     design, values = built
     at_nominal = np.zeros((1, D.shape[1]))  # the design itself: no deviation
     robust_nominal = float(

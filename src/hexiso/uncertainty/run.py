@@ -213,9 +213,9 @@ def run_montecarlo(
             store.write(i, parts[i])
         if progress is not None:
             progress(_event(n + len(done), spec.n_chunks, spec))
-    for i in sorted(done):
-        assert store is not None
-        parts[i] = store.read(i)
+    if store is not None:  # the chunks done before (none without a store)
+        for i in sorted(done):
+            parts[i] = store.read(i)
     order = sorted(parts)
     columns = {k: np.concatenate([parts[i][k] for i in order]) for k in parts[order[0]]}
     ins, outs = _split(columns)
