@@ -57,6 +57,21 @@ def rigid_model(
     -------
     CoupledModel
         A :class:`CoupledModel` of the rigid payload's superelement (no modes).
+
+    Examples
+    --------
+    The note's cubic hexapod on k = 710 N/m springs with the reference payload:
+
+    >>> import numpy as np
+    >>> from hexiso import Hexapod, RigidPayload
+    >>> from hexiso.core.struts import SpringDamper
+    >>> hexapod = Hexapod.symmetric(0.178, 0.178, 0.0, 120.0, 0.1259)
+    >>> payload = RigidPayload(14.233, [0, 0, 0.03592], [0.19728, 0.19728, 0.20323])
+    >>> model = rigid_model(hexapod, payload, SpringDamper(710.0))
+    >>> model.mount, model.n_dof, model.output_labels
+    ('isolated', 6, ('x', 'y', 'z', 'rx', 'ry', 'rz'))
+    >>> print(np.round(model.natural_frequencies_hz(), 2))  # Hz
+    [1.   1.   1.59 2.34 2.34 2.9 ]
     """
     desc = {
         "output_point_in_P_m": _coordinates(output_point),

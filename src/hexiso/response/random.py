@@ -50,6 +50,29 @@ class BasePSD:
     Between table points the PSD is interpolated linearly in log-log (straight lines
     on a log-log plot, as PSD specifications are drawn; linearly where a value is 0);
     outside the table it is 0 (see :meth:`covers`).
+
+    Examples
+    --------
+    A flat 1e-6 (m/s^2)^2/Hz on every axis from 1 to 100 Hz, and the RMS acceleration
+    it gives the reference payload on the note's cubic hexapod (k = 710 N/m,
+    c = 2 N s/m struts):
+
+    >>> import numpy as np
+    >>> from hexiso import Hexapod, RigidPayload
+    >>> from hexiso.core.struts import SpringDamper
+    >>> from hexiso.response import frequency_grid, random_response, rigid_model
+    >>> from hexiso.response import transmissibility
+    >>> psd = BasePSD(np.array([1.0, 100.0]), np.full((2, 6), 1e-6))
+    >>> print(psd.at([0.5, 10.0, 200.0])[:, 0])  # x; 0 outside the table
+    [0.e+00 1.e-06 0.e+00]
+    >>> psd.covers(1.0, 100.0), psd.covers(0.1, 100.0)
+    (True, False)
+    >>> hexapod = Hexapod.symmetric(0.178, 0.178, 0.0, 120.0, 0.1259)
+    >>> payload = RigidPayload(14.233, [0, 0, 0.03592], [0.19728, 0.19728, 0.20323])
+    >>> model = rigid_model(hexapod, payload, SpringDamper(710.0, 2.0))
+    >>> T = transmissibility(model, frequency_grid(1.0, 100.0, 400))
+    >>> print(np.round(random_response(T, psd).rms, 4))  # m/s^2, rad/s^2
+    [0.0056 0.0056 0.0094 0.0477 0.0477 0.0094]
     """
 
     frequencies_hz: Array

@@ -81,6 +81,26 @@ def transmissibility(
     ------
     InputError
         For an undamped system evaluated at one of its natural frequencies.
+
+    Examples
+    --------
+    The note's cubic hexapod on k = 710 N/m, c = 2 N s/m struts with the reference
+    payload (a rigid body, :func:`~hexiso.response.model.rigid_model`): |T_ii| is 1 well
+    below its modes (1 to 2.9 Hz) and small well above them.
+
+    >>> import numpy as np
+    >>> from hexiso import Hexapod, RigidPayload
+    >>> from hexiso.core.struts import SpringDamper
+    >>> from hexiso.response import rigid_model
+    >>> hexapod = Hexapod.symmetric(0.178, 0.178, 0.0, 120.0, 0.1259)
+    >>> payload = RigidPayload(14.233, [0, 0, 0.03592], [0.19728, 0.19728, 0.20323])
+    >>> model = rigid_model(hexapod, payload, SpringDamper(710.0, 2.0))
+    >>> T = transmissibility(model, [0.1, 10.0])
+    >>> T.values.shape, T.input_labels
+    ((2, 6, 6), ('x', 'y', 'z', 'rx', 'ry', 'rz'))
+    >>> print(np.round(np.abs(T.diagonal()), 3))  # rows: 0.1 Hz, 10 Hz
+    [[1.006 1.006 1.004 1.01  1.01  1.001]
+     [0.034 0.034 0.026 0.011 0.011 0.093]]
     """
     return frequency_response(model, frequencies_hz, "base-motion", method=method)
 

@@ -193,6 +193,26 @@ def state_space(model: CoupledModel, output: StateOutput = "acceleration") -> St
     ------
     HexisoError
         For a strut model without a state-space form (hysteretic).
+
+    Examples
+    --------
+    The note's cubic hexapod on k = 710 N/m, c = 2 N s/m struts with the reference
+    payload: 12 states, whose acceleration outputs are the transmissibility.
+
+    >>> import numpy as np
+    >>> from hexiso import Hexapod, RigidPayload
+    >>> from hexiso.core.struts import SpringDamper
+    >>> from hexiso.response import rigid_model, transmissibility
+    >>> hexapod = Hexapod.symmetric(0.178, 0.178, 0.0, 120.0, 0.1259)
+    >>> payload = RigidPayload(14.233, [0, 0, 0.03592], [0.19728, 0.19728, 0.20323])
+    >>> model = rigid_model(hexapod, payload, SpringDamper(710.0, 2.0))
+    >>> ss = state_space(model)
+    >>> ss.A.shape, ss.B.shape, ss.C.shape
+    ((12, 12), (12, 6), (6, 12))
+    >>> print(np.unique(np.round(np.abs(ss.poles().imag) / (2 * np.pi), 2)))  # damped, Hz
+    [1.   1.59 2.34 2.9 ]
+    >>> bool(np.allclose(ss.frequency_response([10.0]), transmissibility(model, [10.0]).values))
+    True
     """
     if output not in ("acceleration", "relative-displacement", "displacement"):
         raise InputError(
@@ -206,31 +226,36 @@ def state_space(model: CoupledModel, output: StateOutput = "acceleration") -> St
     T0 = model.rigid_transport()
     _check_rigid_transport(model, J, T0)
     A, B = _relative_system(model, J, law, T0)
-    R = model.output_matrix
-    p = R.shape[0]
     labels = (
         tuple(f"y_{c}" for c in axis_labels(n))
         + tuple(f"dy_{c}" for c in axis_labels(n))
         + tuple(law.state_labels or (f"w{i + 1}" for i in range(law.n_states)))
     )
-    D = np.zeros((p, 6))
-    if output == "acceleration":
-        C = R @ A[n : 2 * n]
-    elif output == "relative-displacement":
-        C = np.zeros((p, A.shape[0]))
-        C[:, :n] = R
-    else:
-        A, B, C = _with_base_states(A, B, R, T0)
-        labels = (
-            labels + tuple(f"base_{c}" for c in DOF_NAMES) + tuple(f"dbase_{c}" for c in DOF_NAMES)
-        )
+    A, B, C, labels = _outputs(output, A, B, model.output_matrix, T0, labels)
     return StateSpaceModel(
         A,
         B,
         C,
-        D,
+        np.zeros((C.shape[0], 6)),
         state_labels=labels,
         input_labels=tuple(f"a_base_{c}" for c in DOF_NAMES),
         output_labels=model.output_labels,
         output=output,
     )
+
+
+def _outputs(
+    output: StateOutput, A: Array, B: Array, R: Array, T0: Array, labels: tuple[str, ...]
+) -> tuple[Array, Array, Array, tuple[str, ...]]:
+    """A, B, the output matrix C of ``output`` (outputs ``R``) and the state labels; the
+    base displacement and velocity states added for ``displacement``."""
+    n = R.shape[1]
+    if output == "acceleration":
+        return A, B, R @ A[n : 2 * n], labels
+    if output == "relative-displacement":
+        C = np.zeros((R.shape[0], A.shape[0]))
+        C[:, :n] = R
+        return A, B, C, labels
+    A, B, C = _with_base_states(A, B, R, T0)
+    base = tuple(f"base_{c}" for c in DOF_NAMES) + tuple(f"dbase_{c}" for c in DOF_NAMES)
+    return A, B, C, labels + base

@@ -128,6 +128,21 @@ class TelescopeDesign(Validated):
     The numeric fields (:func:`numeric_fields`) are the ``[telescope]`` keys of a design
     file with a unit suffix (:func:`file_key`): lengths ``_mm``, angles ``_deg``, the
     default budget's lumped masses ``_kg``.
+
+    Examples
+    --------
+    The parametric telescope, a changed copy, and a change that cannot be built (no mesh
+    is made: :func:`~hexiso.telescope.model.build_telescope` makes it):
+
+    >>> d = TelescopeDesign()
+    >>> d.prescription.efl, d.m2_vertex_z, round(d.focal_plane_z, 6)  # m, in {P}
+    (1.44, 0.3, -0.14)
+    >>> d.with_(m1_thickness=0.025).m1_thickness
+    0.025
+    >>> d.with_(m1_thickness=-0.01)
+    Traceback (most recent call last):
+        ...
+    hexiso.errors.GeometryError: m1_thickness_mm = -10.0: a positive value
     """
 
     prescription: CassegrainPrescription[float] = DEFAULT_PRESCRIPTION
