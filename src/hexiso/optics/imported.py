@@ -12,7 +12,7 @@ surfaces (note Eqs. 16-18) applied to the Craig-Bampton recovery matrices, as
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -27,8 +27,11 @@ from hexiso.optics.jitter import (
     surfaces_from_superelement,
 )
 from hexiso.optics.optics import OPTICS, CassegrainOptics, first_order_sensitivity
-from hexiso.structure.reduced import ImportedSuperelement, Prescription, ReducedModel
+from hexiso.structure.reduced import ImportedSuperelement, ReducedModel
 from hexiso.structure.superelement import Superelement
+
+if TYPE_CHECKING:
+    from hexiso.telescope.design import TelescopeDesign
 
 __all__ = [
     "analysis_from_imported",
@@ -47,7 +50,7 @@ def sensitivity_columns(optics: Sequence[str]) -> tuple[str, ...]:
     return tuple(f"{o}.{d}" for o in optics for d in _DOF)
 
 
-def telescope_output_rows(superelement: Superelement, telescope_design: Any) -> Array:
+def telescope_output_rows(superelement: Superelement, telescope_design: TelescopeDesign) -> Array:
     """The rigid-body motions of M1, M2 and the detector per superelement coordinate.
 
     Parameters
@@ -70,7 +73,7 @@ def telescope_output_rows(superelement: Superelement, telescope_design: Any) -> 
 
 def telescope_reduced_model(
     superelement: Superelement,
-    telescope_design: Any,
+    telescope_design: TelescopeDesign,
     *,
     modal_damping: float = 0.005,
     source: str = "hexiso built-in telescope",
@@ -102,7 +105,7 @@ def telescope_reduced_model(
         optics=OPTICS,
         sensitivity=first_order_sensitivity(CassegrainOptics.from_prescription(p)),
         modal_damping=np.full(superelement.n_modes, float(modal_damping)),
-        prescription=Prescription(p.primary_focal_length, p.separation, p.magnification),
+        prescription=p.without_aperture(),
         reference_points=np.array([vertices[o] for o in OPTICS]),
         cutoff_hz=superelement.cutoff_hz,
         source=source,

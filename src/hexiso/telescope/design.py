@@ -18,7 +18,13 @@ import numpy as np
 
 from hexiso.errors import GeometryError, InputError
 from hexiso.telescope.materials import MATERIALS, Material, get_material
-from hexiso.telescope.prescription import CassegrainPrescription, Validated, conic_sag, to_mm
+from hexiso.telescope.prescription import (
+    DEFAULT_PRESCRIPTION,
+    CassegrainPrescription,
+    Validated,
+    conic_sag,
+    to_mm,
+)
 
 __all__ = [
     "DEFAULT_VARIANT",
@@ -122,9 +128,24 @@ class TelescopeDesign(Validated):
     The numeric fields (:func:`numeric_fields`) are the ``[telescope]`` keys of a design
     file with a unit suffix (:func:`file_key`): lengths ``_mm``, angles ``_deg``, the
     default budget's lumped masses ``_kg``.
+
+    Examples
+    --------
+    The parametric telescope, a changed copy, and a change that cannot be built (no mesh
+    is made: :func:`~hexiso.telescope.model.build_telescope` makes it):
+
+    >>> d = TelescopeDesign()
+    >>> d.prescription.efl, d.m2_vertex_z, round(d.focal_plane_z, 6)  # m, in {P}
+    (1.44, 0.3, -0.14)
+    >>> d.with_(m1_thickness=0.025).m1_thickness
+    0.025
+    >>> d.with_(m1_thickness=-0.01)
+    Traceback (most recent call last):
+        ...
+    hexiso.errors.GeometryError: m1_thickness_mm = -10.0: a positive value
     """
 
-    prescription: CassegrainPrescription = field(default_factory=CassegrainPrescription)
+    prescription: CassegrainPrescription[float] = DEFAULT_PRESCRIPTION
     # primary mirror (M1)
     m1_vertex_z: float = 0.050
     m1_thickness: float = 0.022
