@@ -40,7 +40,6 @@ import ctypes
 import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -320,8 +319,8 @@ def _cnr_threads(lib: ctypes.CDLL) -> int:
 
 
 def _pardiso_call(
-    fn: Any,
-    arrays: tuple[NDArray[Any], ...],
+    fn: Callable[..., object],
+    arrays: tuple[NDArray[np.generic], ...],
     n: int,
     phase: int,
     b: NDArray[np.float64] | None,
@@ -337,7 +336,7 @@ def _pardiso_call(
     err = ctypes.c_int32(0)
     i32 = ctypes.c_int32
 
-    def ptr(v: NDArray[Any]) -> ctypes.c_void_p:
+    def ptr(v: NDArray[np.generic]) -> ctypes.c_void_p:
         return ctypes.c_void_p(int(v.ctypes.data))
 
     one = i32(1)

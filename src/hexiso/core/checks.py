@@ -7,7 +7,6 @@ Each check returns the value as a float or a float array and raises an
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -19,7 +18,7 @@ __all__ = ["finite", "finite_array", "has_non_number", "positive"]
 _NON_NUMBERS = (str, bytes, bool, np.bool_, np.str_, np.bytes_)
 
 
-def has_non_number(value: Any) -> bool:
+def has_non_number(value: object) -> bool:
     """Whether a value (a number or nested sequences of numbers) holds a bool or a string.
 
     NumPy converts ``True`` to 1.0 and ``"14"`` to 14.0; neither is a number here.
@@ -35,15 +34,15 @@ def has_non_number(value: Any) -> bool:
     return False
 
 
-def finite(name: str, value: Any, *, qualifier: str = "", unit: str = "") -> float:
+def finite(name: str, value: object, *, qualifier: str = "", unit: str = "") -> float:
     """A finite number (not a string or a bool), else an InputError naming it.
 
     Parameters
     ----------
     name : str
         The field name, for the message.
-    value : Any
-        The value to check.
+    value : object
+        The value to check (anything: what is not a finite number is refused).
     qualifier : str, optional
         What else is accepted, for the message (e.g. ``" > 0"``).
     unit : str, optional
@@ -57,7 +56,7 @@ def finite(name: str, value: Any, *, qualifier: str = "", unit: str = "") -> flo
     if isinstance(value, _NON_NUMBERS):
         raise InputError(name, value, "a number" + tail)
     try:
-        x = float(value)
+        x = float(value)  # type: ignore[arg-type]  # float() is the check: its errors below
     except (TypeError, ValueError, OverflowError):
         raise InputError(name, value, "a number" + tail) from None
     if not math.isfinite(x):
@@ -65,7 +64,7 @@ def finite(name: str, value: Any, *, qualifier: str = "", unit: str = "") -> flo
     return x
 
 
-def positive(name: str, value: Any, *, allow_zero: bool = False, unit: str = "") -> float:
+def positive(name: str, value: object, *, allow_zero: bool = False, unit: str = "") -> float:
     """A finite number > 0 (>= 0 with ``allow_zero``), else an InputError naming it.
 
     Parameters
@@ -87,7 +86,7 @@ def positive(name: str, value: Any, *, allow_zero: bool = False, unit: str = "")
 
 
 def finite_array(
-    name: str, value: Any, shape: tuple[int, ...], *, accepted: str | None = None
+    name: str, value: object, shape: tuple[int, ...], *, accepted: str | None = None
 ) -> NDArray[np.float64]:
     """A float array of the given shape with finite entries, else an InputError naming it.
 

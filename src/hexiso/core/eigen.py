@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from typing import Any, Literal
+from typing import Literal, TypedDict, Unpack
 
 import numpy as np
 import scipy.sparse as sp
@@ -244,8 +244,8 @@ def deflated_modes(
     op = Factor(solve=solve, n=n, method=f"{factor.method}, deflated", fill=factor.fill)
     tm: dict[str, float] = {} if timings is None else timings
     cap, say = min(max_modes, n - Rn.shape[1] - 2), progress or (lambda s: None)
-    kw = {"n_modes": n_modes, "f_max": f_max, "cap": cap, "deflate": deflate, "start": start}
-    f, v = _block_shift_invert(M, M, op, 0.0, say=say, tm=tm, **kw)
+    kw: _LanczosOptions = {"n_modes": n_modes, "f_max": f_max, "cap": cap, "say": say, "tm": tm}
+    f, v = _block_shift_invert(M, M, op, 0.0, deflate=deflate, start=start, **kw)
     mm = np.einsum("ij,ij->j", v, M @ v)
     return f, v / np.sqrt(mm)
 
@@ -314,12 +314,25 @@ def _m_orthonormalize(
     return X @ T, MX @ T
 
 
+class _LanczosOptions(TypedDict):
+    """The keywords of :func:`_block_lanczos` every caller gives (see there)."""
+
+    n_modes: int | None
+    f_max: float | None
+    cap: int
+    say: Callable[[str], None]
+    tm: dict[str, float]
+
+
 def _block_shift_invert(
     K: sp.spmatrix,
     M: sp.spmatrix,
     factor: Factor,
     sigma: float,
-    **kwargs: Any,
+    *,
+    deflate: Callable[[NDArray[np.float64]], NDArray[np.float64]] | None = None,
+    start: NDArray[np.float64] | None = None,
+    **kwargs: Unpack[_LanczosOptions],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """:func:`_block_lanczos` with OpenBLAS on one thread.
 
@@ -335,7 +348,7 @@ def _block_shift_invert(
     keeps its threads.
     """
     with ThreadpoolController().select(internal_api="openblas").limit(limits=1):
-        return _block_lanczos(K, M, factor, sigma, **kwargs)
+        return _block_lanczos(K, M, factor, sigma, deflate=deflate, start=start, **kwargs)
 
 
 def _block_lanczos(

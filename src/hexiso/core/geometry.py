@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -200,7 +199,7 @@ class Hexapod:
             what = "a geometry whose nominal Jacobian has full rank 6"
             rank = int(np.sum(sv > sv[0] * 1e-12))
             field_name = "hexapod"
-            value: Any = {"height": h}
+            value: dict[str, float] = {"height": h}
             if self.parameters is not None:
                 value = self.parameters.as_dict()
             raise GeometryError(

@@ -21,13 +21,17 @@ mass, a mass out of scale with the inertia).
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
 from hexiso.errors import InputError
+
+if TYPE_CHECKING:
+    from hexiso.core.geometry import Hexapod
+    from hexiso.core.payload import RigidPayload
 
 __all__ = [
     "EIGENVALUE_CEILING",
@@ -132,7 +136,7 @@ def _log_factor(x: float) -> float:
     return abs(math.log10(x)) if math.isfinite(x) and x > 0 else math.inf
 
 
-def check_design_range(hexapod: Any, payload: Any, stiffness: Array) -> None:
+def check_design_range(hexapod: Hexapod, payload: RigidPayload, stiffness: Array) -> None:
     """Refuse a rigid-payload design whose modes double precision cannot resolve.
 
     Parameters
@@ -184,8 +188,8 @@ def check_design_range(hexapod: Any, payload: Any, stiffness: Array) -> None:
 
 
 def _contributors(
-    hexapod: Any, payload: Any, k: Array, J: Array
-) -> list[tuple[str, float, Any, str]]:
+    hexapod: Hexapod, payload: RigidPayload, k: Array, J: Array
+) -> list[tuple[str, float, object, str]]:
     """Dimensionless factors by which each design key spreads the eigenvalues of (K, M).
 
     Lengths are made dimensionless with L, the RMS moment arm of the struts about O_P

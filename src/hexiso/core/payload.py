@@ -17,7 +17,7 @@ __all__ = ["RigidPayload", "rigid_mass_matrix"]
 Array = NDArray[np.float64]
 
 
-def _inertia_matrix(value: Any) -> Array:
+def _inertia_matrix(value: object) -> Array:
     if has_non_number(value):
         raise InputError("inertia", value, "3 principal values or a 3x3 matrix of numbers, kg m^2")
     try:
@@ -177,7 +177,7 @@ class RigidPayload:
 
     def to_dict(self) -> dict[str, Any]:
         """The ``[payload]`` design-file section."""
-        inertia: Any
+        inertia: list[float] | list[list[float]]
         if np.allclose(self.inertia, np.diag(np.diag(self.inertia)), rtol=0, atol=0):
             inertia = np.diag(self.inertia).tolist()
         else:

@@ -21,14 +21,22 @@ inside their functions, as they import matplotlib. Nothing here changes rcParams
 from __future__ import annotations
 
 import math
-from typing import Any
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING, Literal, TypedDict, Unpack
 
 from matplotlib.ticker import Formatter, LogLocator, NullFormatter
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.axis import Axis
+    from matplotlib.figure import Figure
+    from matplotlib.text import Text
 
 __all__ = [
     "MINOR_DECADES",
     "DecadeFormatter",
     "DecadeMinorLocator",
+    "TitleStyle",
     "decade_label",
     "engineering_grid",
     "fixed_layout",
@@ -97,7 +105,7 @@ class DecadeMinorLocator(LogLocator):
         super().__init__(base=10.0, subs=tuple(range(2, 10)), numticks=100)
         self.max_decades = float(max_decades)
 
-    def tick_values(self, vmin: float, vmax: float) -> Any:
+    def tick_values(self, vmin: float, vmax: float) -> Sequence[float]:
         """The minor ticks between ``vmin`` and ``vmax``, none on a wide view."""
         lo, hi = sorted((float(vmin), float(vmax)))
         if lo <= 0.0 or not math.isfinite(hi) or math.log10(hi / lo) > self.max_decades:
@@ -106,7 +114,7 @@ class DecadeMinorLocator(LogLocator):
 
 
 def log_axis(
-    axis: Any, *, numticks: int = 8, minor: bool = True, max_decades: float = MINOR_DECADES
+    axis: Axis, *, numticks: int = 8, minor: bool = True, max_decades: float = MINOR_DECADES
 ) -> None:
     """Decade ticks labelled ``10ⁿ`` on a log ``axis``, minor ticks only on narrow views.
 
@@ -131,7 +139,7 @@ def log_axis(
     axis.set_minor_formatter(NullFormatter())
 
 
-def engineering_grid(ax: Any, *, axis: str = "both") -> None:
+def engineering_grid(ax: Axes, *, axis: Literal["both", "x", "y"] = "both") -> None:
     """The decade grid and, where minor ticks are drawn, a lighter minor grid.
 
     Parameters
@@ -145,7 +153,7 @@ def engineering_grid(ax: Any, *, axis: str = "both") -> None:
 
 
 def fixed_layout(
-    fig: Any,
+    fig: Figure,
     *,
     left: float,
     right: float,
@@ -188,7 +196,17 @@ def fixed_layout(
     fig.subplots_adjust(**kw)
 
 
-def fixed_title(ax: Any, label: str, *, pad: float | None = None, **kwargs: Any) -> Any:
+class TitleStyle(TypedDict, total=False):
+    """The text properties :func:`fixed_title` passes on to ``set_title``."""
+
+    fontsize: float | str
+    fontweight: float | str
+    color: str
+
+
+def fixed_title(
+    ax: Axes, label: str, *, pad: float | None = None, **kwargs: Unpack[TitleStyle]
+) -> Text:
     """The axes' title at a fixed place: ``pad`` points above the top of the axes.
 
     With no place given, matplotlib measures the tick labels of the axes (and of its
@@ -203,7 +221,8 @@ def fixed_title(ax: Any, label: str, *, pad: float | None = None, **kwargs: Any)
     pad : float, optional
         Points between the top of the axes and the title (:rc:`axes.titlepad`).
     **kwargs
-        Passed to ``ax.set_title`` (``fontsize``, ...).
+        Passed to ``ax.set_title``: ``fontsize``, ``fontweight``, ``color``
+        (:class:`TitleStyle`).
 
     Returns
     -------
@@ -212,7 +231,7 @@ def fixed_title(ax: Any, label: str, *, pad: float | None = None, **kwargs: Any)
     return ax.set_title(label, pad=pad, y=1.0, **kwargs)
 
 
-def _grid_shape(fig: Any) -> tuple[int, int]:
+def _grid_shape(fig: Figure) -> tuple[int, int]:
     """(rows, columns) of the grid of the figure's first subplot (1, 1 without one)."""
     for ax in fig.axes:
         spec = ax.get_subplotspec()
@@ -222,7 +241,7 @@ def _grid_shape(fig: Any) -> tuple[int, int]:
     return 1, 1
 
 
-def text_width(texts: Any, fontsize: float | str = "medium") -> float:
+def text_width(texts: Iterable[str], fontsize: float | str = "medium") -> float:
     """The width of the widest of ``texts`` (plain text, no mathtext), inches.
 
     Parameters

@@ -11,7 +11,7 @@ command line recognises it with ``isinstance(message, ProgressEvent)``.
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable
 
 __all__ = ["ProgressEvent"]
 
@@ -71,7 +71,9 @@ class ProgressEvent(str):
         """Whether the stage is complete (a known total reached)."""
         return self.total is not None and self.done >= self.total
 
-    def __reduce__(self) -> tuple[Any, ...]:
+    def __reduce__(
+        self,
+    ) -> tuple[Callable[..., ProgressEvent], tuple[str, str, int, int | None, str, str]]:
         # str's own pickling would drop the attributes
         return (_rebuild, (str(self), self.stage, self.done, self.total, self.unit, self.detail))
 

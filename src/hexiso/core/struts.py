@@ -73,7 +73,7 @@ def _frozen(a: Array) -> Array:
     return a
 
 
-def strut_values(name: str, value: Any, *, allow_zero: bool, unit: str) -> Array:
+def strut_values(name: str, value: object, *, allow_zero: bool, unit: str) -> Array:
     """Six per-strut values from a number or a list of six.
 
     Parameters

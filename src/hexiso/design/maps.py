@@ -261,7 +261,7 @@ def _violated(
     v: Mapping[str, Array],
     feas: NDArray[np.bool_],
     unsolved: NDArray[np.bool_],
-    shape: Any,
+    shape: tuple[int, ...],
 ) -> dict[MapConstraint, NDArray[np.bool_]]:
     """Each infeasible point's most violated constraint (see :attr:`DesignMap.violated`)."""
     terms = constraint_terms(problem, v)
@@ -417,7 +417,10 @@ def plane_problem(
 
 
 def _band_grid(
-    problem: DesignProblem, vals: Mapping[str, Array], feas: NDArray[np.bool_], shape: Any
+    problem: DesignProblem,
+    vals: Mapping[str, Array],
+    feas: NDArray[np.bool_],
+    shape: tuple[int, ...],
 ) -> tuple[Array, Array, Array]:
     """Band-fitted f_min, f_max and k on the grid (general model, batched)."""
     band = problem.band

@@ -10,11 +10,19 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any, overload
 
 import numpy as np
+from numpy.typing import NDArray
 
 from hexiso.design.maps import DesignMap, MapConstraint
+
+if TYPE_CHECKING:
+    from matplotlib.artist import Artist
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure, SubFigure
+
+Array = NDArray[np.float64]
 
 __all__ = [
     "FLAT_TOLERANCE",
@@ -198,15 +206,39 @@ def _active_derived(dmap: DesignMap) -> list[str]:
     return [max(count, key=lambda n: count[n])] if count else []
 
 
+@overload
 def plot_design_map(
     dmap: DesignMap,
-    ax: Any = None,
+    ax: None = None,
     *,
     optimum: Mapping[str, float] | None = None,
     marks: Mapping[str, Mapping[str, float]] | None = None,
     title: str = "",
     flat_tolerance: float = FLAT_TOLERANCE,
-) -> tuple[Any, Any]:
+) -> tuple[Figure, Axes]: ...
+
+
+@overload
+def plot_design_map(
+    dmap: DesignMap,
+    ax: Axes,
+    *,
+    optimum: Mapping[str, float] | None = None,
+    marks: Mapping[str, Mapping[str, float]] | None = None,
+    title: str = "",
+    flat_tolerance: float = FLAT_TOLERANCE,
+) -> tuple[Figure | SubFigure, Axes]: ...
+
+
+def plot_design_map(
+    dmap: DesignMap,
+    ax: Axes | None = None,
+    *,
+    optimum: Mapping[str, float] | None = None,
+    marks: Mapping[str, Mapping[str, float]] | None = None,
+    title: str = "",
+    flat_tolerance: float = FLAT_TOLERANCE,
+) -> tuple[Figure | SubFigure, Axes]:
     """kappa over two design variables, with the optimum and other designs marked.
 
     Parameters
@@ -227,7 +259,8 @@ def plot_design_map(
     Returns
     -------
     fig, ax
-        The figure and axes; the caller saves or shows them. The legend (below the
+        The figure (a new ``matplotlib.figure.Figure`` without ``ax``, else the figure or
+        subfigure of ``ax``) and axes; the caller saves or shows them. The legend (below the
         axes) names every line, area and mark (:func:`contour_notes`).
 
     Notes
@@ -236,19 +269,18 @@ def plot_design_map(
     hatched, one hatch per constraint (the one each point violates most), a dotted line
     marks h = h* where the plane crosses it.
     """
-    own = ax is None
     from hexiso.core.plotstyle import fixed_title
 
+    own: Figure | None = None
     if ax is None:
         from matplotlib.figure import Figure
 
-        fig = Figure(figsize=(7.4, 6.6))
-        ax = fig.add_subplot()
-    else:
-        fig = ax.figure
+        own = Figure(figsize=(7.4, 6.6))
+        ax = own.add_subplot()
+    fig = own if own is not None else ax.figure
     sx, sy = VARIABLE_AXES[dmap.x_name].scale, VARIABLE_AXES[dmap.y_name].scale
     X, Y = dmap.x * sx, dmap.y * sy
-    handles: list[Any] = []
+    handles: list[Artist] = []
     if not np.any(dmap.feasible):
         ax.text(0.5, 0.5, "no feasible design in this plane", ha="center", transform=ax.transAxes)
     elif is_flat(dmap, flat_tolerance):
@@ -267,7 +299,7 @@ def plot_design_map(
         or f"{_KAPPA} over {VARIABLE_AXES[dmap.x_name].symbol} and "
         f"{VARIABLE_AXES[dmap.y_name].symbol}; others at the plane's centre",
     )
-    _legend_below(fig, ax, handles, own)
+    _legend_below(ax, handles, own)
     return fig, ax
 
 
@@ -275,35 +307,38 @@ def plot_design_map(
 _LEGEND_ROW = 0.175
 
 
-def _legend_below(fig: Any, ax: Any, handles: list[Any], own: bool) -> None:
-    """The legend under the axes; in a figure of the map's own (``own``), a fixed layout
-    with the legend at the bottom of the figure, the axes and colour bar above it."""
+def _legend_below(ax: Axes, handles: list[Artist], own: Figure | None) -> None:
+    """The legend under the axes; in a figure of the map's own (``own``, else None), a
+    fixed layout with the legend at the bottom of the figure, the axes and colour bar
+    above it."""
     from matplotlib.transforms import blended_transform_factory
 
     from hexiso.core.plotstyle import fixed_layout
 
     kw: dict[str, Any] = {"loc": "upper center", "bbox_to_anchor": (0.5, -0.11)}
-    if own:
-        colorbar = len(fig.axes) > 1
+    if own is not None:
+        colorbar = len(own.axes) > 1
         legend = _LEGEND_ROW * len(handles) + 0.15 if handles else 0.0
-        fixed_layout(fig, left=0.75, right=0.25 if colorbar else 0.3, bottom=0.55 + legend, top=0.4)
+        fixed_layout(own, left=0.75, right=0.25 if colorbar else 0.3, bottom=0.55 + legend, top=0.4)
         kw = {
             "loc": "lower center",
             "bbox_to_anchor": (0.5, 0.0),
-            "bbox_transform": blended_transform_factory(ax.transAxes, fig.transFigure),
+            "bbox_transform": blended_transform_factory(ax.transAxes, own.transFigure),
         }
     if handles:
         ax.legend(handles=handles, fontsize=8, ncols=1, frameon=False, **kw)
 
 
-def _frame(ax: Any, X: Any, Y: Any) -> None:
+def _frame(ax: Axes, X: Array, Y: Array) -> None:
     """Limits with a margin of 3 % so that marks on the bounds are drawn whole."""
     for setter, v in ((ax.set_xlim, X), (ax.set_ylim, Y)):
         w = float(v[-1] - v[0]) or 1.0
         setter(float(v[0]) - 0.03 * w, float(v[-1]) + 0.03 * w)
 
 
-def _contours(fig: Any, ax: Any, dmap: DesignMap, X: Any, Y: Any) -> list[Any]:
+def _contours(
+    fig: Figure | SubFigure, ax: Axes, dmap: DesignMap, X: Array, Y: Array
+) -> list[Artist]:
     """Filled kappa (colours saturate at 3 kappa_min), labelled iso-lines, the band line."""
     from matplotlib.lines import Line2D
     from matplotlib.ticker import MaxNLocator
@@ -317,7 +352,7 @@ def _contours(fig: Any, ax: Any, dmap: DesignMap, X: Any, Y: Any) -> list[Any]:
     sat = " (colours saturate)" if float(K.max()) > kmax else ""
     fig.colorbar(cs, ax=ax, label=rf"{_KAPPA} = $f_{{max}} / f_{{min}}${sat}", ticks=MaxNLocator(8))
     rises = [r for r in ISO_KAPPA_RISES if kmin * (1 + r) < float(K.max())]
-    handles: list[Any] = []
+    handles: list[Artist] = []
     if rises:
         lines = ax.contour(
             X,
@@ -358,7 +393,7 @@ def _contours(fig: Any, ax: Any, dmap: DesignMap, X: Any, Y: Any) -> list[Any]:
     return handles
 
 
-def _feasible_region(ax: Any, dmap: DesignMap, X: Any, Y: Any, tol: float) -> list[Any]:
+def _feasible_region(ax: Axes, dmap: DesignMap, X: Array, Y: Array, tol: float) -> list[Artist]:
     """The feasible region of a flat map, its boundary, iso-lines of the active derived
     variable."""
     from matplotlib.lines import Line2D
@@ -368,7 +403,7 @@ def _feasible_region(ax: Any, dmap: DesignMap, X: Any, Y: Any, tol: float) -> li
     ax.contourf(X, Y, F, levels=[0.5, 1.5], colors=["#cfe8cf"])
     ax.contour(X, Y, F, levels=[0.5], colors="k", linewidths=1.2)
     K = dmap.kappa[dmap.feasible]
-    handles: list[Any] = [
+    handles: list[Artist] = [
         Patch(
             facecolor="#cfe8cf",
             edgecolor="k",
@@ -397,11 +432,11 @@ _HATCHES = ("////", "\\\\\\\\", "xx", "..", "++", "oo")
 _HATCH_COLORS = ("0.3", "C1", "C4", "C5", "C6", "C7")
 
 
-def _infeasible(ax: Any, dmap: DesignMap, X: Any, Y: Any) -> list[Any]:
+def _infeasible(ax: Axes, dmap: DesignMap, X: Array, Y: Array) -> list[Artist]:
     """Hatch each constraint's infeasible points, one style per constraint."""
     from matplotlib.patches import Patch
 
-    handles = []
+    handles: list[Artist] = []
     for i, (c, mask) in enumerate(dmap.violated.items()):
         h, col = _HATCHES[i % len(_HATCHES)], _HATCH_COLORS[i % len(_HATCH_COLORS)]
         cs = ax.contourf(X, Y, mask.astype(float), levels=[0.5, 1.5], colors="none", hatches=[h])
@@ -418,7 +453,7 @@ def _infeasible(ax: Any, dmap: DesignMap, X: Any, Y: Any) -> list[Any]:
     return handles
 
 
-def _decoupling_line(ax: Any, dmap: DesignMap, X: Any, Y: Any) -> list[Any]:
+def _decoupling_line(ax: Axes, dmap: DesignMap, X: Array, Y: Array) -> list[Artist]:
     """The dotted line h = h* where the plane crosses it."""
     from matplotlib.lines import Line2D
 
@@ -446,7 +481,7 @@ def _decoupling_line(ax: Any, dmap: DesignMap, X: Any, Y: Any) -> list[Any]:
     ]
 
 
-_MARK_STYLES = (
+_MARK_STYLES: tuple[dict[str, Any], ...] = (
     {"marker": "s", "mfc": "none", "mec": "k", "mew": 1.8, "ms": 9},
     {"marker": "o", "mfc": "none", "mec": "tab:blue", "mew": 1.8, "ms": 10},
     {"marker": "^", "mfc": "none", "mec": "tab:purple", "mew": 1.6, "ms": 9},
@@ -455,20 +490,20 @@ _MARK_STYLES = (
 
 
 def _marks(
-    ax: Any,
+    ax: Axes,
     dmap: DesignMap,
     optimum: Mapping[str, float] | None,
     marks: Mapping[str, Mapping[str, float]] | None,
-) -> list[Any]:
+) -> list[Artist]:
     """The optimum (star) and the marked designs, whole (clip_on=False), in the legend."""
     ax_x, ax_y = VARIABLE_AXES[dmap.x_name], VARIABLE_AXES[dmap.y_name]
-    out = []
+    out: list[Artist] = []
     items = [
         (label, d, _MARK_STYLES[i % len(_MARK_STYLES)])
         for i, (label, d) in enumerate((marks or {}).items())
     ]
     if optimum is not None:
-        star = {"marker": "*", "color": "tab:orange", "mec": "k", "ms": 15}
+        star: dict[str, Any] = {"marker": "*", "color": "tab:orange", "mec": "k", "ms": 15}
         items.append(("optimum", optimum, star))
     for label, d, style in items:
         if dmap.x_name not in d or dmap.y_name not in d:

@@ -185,7 +185,7 @@ def constraint_report(
     """
     out: list[dict[str, Any]] = []
 
-    def add(name: str, kind: str, residual: float, satisfied: bool, **extra: Any) -> None:
+    def add(name: str, kind: str, residual: float, satisfied: bool, **extra: float) -> None:
         out.append(
             {"name": name, "kind": kind, "residual": residual, "satisfied": satisfied, **extra}
         )

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from hexiso.core import closed_form as cf
 from hexiso.core.modal import Modes
@@ -146,7 +146,7 @@ def modes_report(system: IsolationSystem) -> ModesReport:
     )
 
 
-def coupling_ratios(shapes_eq15: Any) -> NDArray[np.float64]:
+def coupling_ratios(shapes_eq15: ArrayLike) -> NDArray[np.float64]:
     """Per mode: |largest translation| / |largest rotation|, m/rad (0 if no rotation).
 
     Parameters

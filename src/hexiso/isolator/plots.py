@@ -7,12 +7,17 @@ Matplotlib is imported inside the functions; they return a pyplot-free
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.isolator.model import Design
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from mpl_toolkits.mplot3d.axes3d import Axes3D
 
 __all__ = ["HexapodPicture", "compliance_centre_height", "hexapod_picture", "plot_hexapod"]
 
@@ -91,7 +96,7 @@ def hexapod_picture(design: Design) -> HexapodPicture:
     return HexapodPicture(b, p, rb, rp, H, com, cc)
 
 
-def plot_hexapod(design: Design, *, title: str = "", subtitle: str = "") -> Any:
+def plot_hexapod(design: Design, *, title: str = "", subtitle: str = "") -> Figure:
     """A 3-D view and a top view of a hexapod design, side by side, in mm.
 
     Struts are lines (gid ``strut-1`` ... ``strut-6``), base joints squares, payload
@@ -156,7 +161,7 @@ def _circle(radius: float, z: float, n: int = 121) -> Array:
     return np.stack([radius * np.cos(t), radius * np.sin(t), np.full(n, z)], axis=1)
 
 
-def _draw_3d(ax: Any, pic: HexapodPicture, labels: dict[str, str]) -> None:
+def _draw_3d(ax: Axes3D, pic: HexapodPicture, labels: dict[str, str]) -> None:
     """The 3-D view: struts, joints, platform discs, the z axis, CoM and compliance centre."""
     from matplotlib.ticker import MaxNLocator
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
@@ -208,7 +213,7 @@ def _draw_3d(ax: Any, pic: HexapodPicture, labels: dict[str, str]) -> None:
     fixed_title(ax, "3-D view, frame {B} (O_B at the base joint plane)", fontsize=9)
 
 
-def _draw_top(ax: Any, pic: HexapodPicture) -> None:
+def _draw_top(ax: Axes, pic: HexapodPicture) -> None:
     """The top view (x-y): platform circles, projected struts, joints, strut numbers."""
     from hexiso.core.plotstyle import fixed_title
 
@@ -218,8 +223,8 @@ def _draw_top(ax: Any, pic: HexapodPicture) -> None:
         ax.plot(c[:, 0], c[:, 1], color=color, lw=1.0, ls=ls)
     for i in range(6):
         ax.plot([b[i, 0], p[i, 0]], [b[i, 1], p[i, 1]], gid=f"strut-{i + 1}", **_STYLE["strut"])
-        mid = 0.5 * (b[i, :2] + p[i, :2])
-        ax.annotate(str(i + 1), mid, xytext=(3, 3), textcoords="offset points", fontsize=7)
+        mx, my = 0.5 * (b[i, :2] + p[i, :2])
+        ax.annotate(str(i + 1), (mx, my), xytext=(3, 3), textcoords="offset points", fontsize=7)
     ax.plot(b[:, 0], b[:, 1], gid="base-joints", **_STYLE["base"])
     ax.plot(p[:, 0], p[:, 1], gid="payload-joints", **_STYLE["payload"])
     com, cc = pic.center_of_mass * _MM, pic.compliance_centre * _MM
