@@ -22,6 +22,7 @@ import time
 import numpy as np
 import scipy.linalg
 
+from hexiso.core.closed_form import SymmetricDesign
 from hexiso.core.geometry import symmetric_joints
 from hexiso.core.payload import rigid_mass_matrix
 from hexiso.design import closed_form_kappa, numerical_kappa
@@ -65,8 +66,13 @@ def main(n: int = 1_000_000) -> None:
 
     base = best_rate(loop, n_loop, repeat=2)
 
+    def on_payload(rp, rb, phi, theta, H, h):
+        return SymmetricDesign(
+            rp, rb, phi, theta, height=H, mass=M, Ixx=IXX, Iyy=IXX, Izz=IZZ, com_height=h
+        )
+
     def closed():
-        return closed_form_kappa(rp, rb, phi, theta, H, M, IXX, IXX, IZZ, h)
+        return closed_form_kappa(on_payload(rp, rb, phi, theta, H, h))
 
     cf_rate = best_rate(closed, n)
 
@@ -91,16 +97,7 @@ def main(n: int = 1_000_000) -> None:
     # agreement of the three on the loop's designs
     k_loop = loop()
     k_cf = closed_form_kappa(
-        rp[:n_loop],
-        rb[:n_loop],
-        phi[:n_loop],
-        theta[:n_loop],
-        H[:n_loop],
-        M,
-        IXX,
-        IXX,
-        IZZ,
-        H0,
+        on_payload(rp[:n_loop], rb[:n_loop], phi[:n_loop], theta[:n_loop], H[:n_loop], H0)
     )
     k_num = numerical_kappa(p, b, H[:n_loop], M, np.array([0.0, 0.0, H0]), inertia)
 

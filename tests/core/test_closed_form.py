@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from hexiso import Hexapod, IsolationSystem, RigidPayload
 from hexiso.core import closed_form as cf
+from hexiso.errors import InputError
 from hexiso.isolator.analysis import closed_form_frequencies
 
 RTOL = 1e-9
@@ -41,16 +42,23 @@ def designs(draw, decoupled: bool | None = None):
     izz = draw(st.floats(abs(ixx - iyy) + 0.01, ixx + iyy - 0.01)) if ixx + iyy > 0.03 else ixx
     hexapod = Hexapod.symmetric(rp, rb, phi, theta, H)
     p = hexapod.parameters
-    hstar = float(cf.compliance_center_height(rp, rb, p.phi, p.theta, H))
+    hstar = float(cf.compliance_center_height(cf.SymmetricDesign.of(hexapod)))
     use_hstar = draw(st.booleans()) if decoupled is None else decoupled
     h = hstar if use_hstar else draw(st.floats(-0.3, 0.3))
-    assume(float(cf.kappa(rp, rb, p.phi, p.theta, H, m, ixx, iyy, izz, h)) <= MAX_KAPPA)
+    design = cf.SymmetricDesign(
+        rp, rb, p.phi, p.theta, height=H, mass=m, Ixx=ixx, Iyy=iyy, Izz=izz, com_height=h
+    )
+    assume(float(cf.kappa(design)) <= MAX_KAPPA)
     payload = RigidPayload(m, [0.0, 0.0, h], [ixx, iyy, izz])
     return IsolationSystem(hexapod, payload, k)
 
 
 def _closed(system: IsolationSystem) -> dict[str, np.ndarray]:
     return closed_form_frequencies(system)
+
+
+def _design(system: IsolationSystem) -> cf.SymmetricDesign:
+    return cf.SymmetricDesign.of(system.hexapod, system.payload, system.stiffness[0])
 
 
 def _numeric_hz(system: IsolationSystem) -> np.ndarray:
@@ -69,10 +77,7 @@ def test_frequencies_eqs_5_to_8_equal_numerical_model(system):
 @settings(max_examples=200, deadline=None, derandomize=True)
 @given(designs())
 def test_stiffness_matrix_closed_form(system):
-    p = system.hexapod.parameters
-    Kc = cf.stiffness_matrix(
-        p.payload_radius, p.base_radius, p.phi, p.theta, p.height, system.stiffness[0]
-    )
+    Kc = cf.stiffness_matrix(cf.SymmetricDesign.of(system.hexapod, stiffness=system.stiffness[0]))
     K = system.stiffness_matrix()
     np.testing.assert_allclose(Kc, K, rtol=0, atol=RTOL * np.max(np.abs(K)))
 
@@ -80,21 +85,8 @@ def test_stiffness_matrix_closed_form(system):
 @settings(max_examples=200, deadline=None, derandomize=True)
 @given(designs(decoupled=True))
 def test_decoupled_frequencies_at_compliance_centre(system):
-    p = system.hexapod.parameters
     pl = system.payload
-    ixx, iyy, izz = np.diag(pl.inertia)
-    d = cf.decoupled_frequencies(
-        p.payload_radius,
-        p.base_radius,
-        p.phi,
-        p.theta,
-        p.height,
-        system.stiffness[0],
-        pl.mass,
-        ixx,
-        iyy,
-        izz,
-    )
+    d = cf.decoupled_frequencies(_design(system))
     np.testing.assert_allclose(np.sort(np.array(list(d.values()))), _numeric_hz(system), rtol=RTOL)
     # Eq. 3: about the CoM at h = h*, K has no x/ry or y/rx coupling.
     K = system.stiffness_matrix(reference_point=pl.center_of_mass)
@@ -106,9 +98,12 @@ def test_decoupled_frequencies_at_compliance_centre(system):
 def test_eq3_compliance_centre_is_a_length_with_factor_H():
     # Scaling every length by s scales h* by s (the note's printed Eq. 3, without H,
     # would be scale-free: not a length).
-    args = (0.178, 0.2, 0.0, math.radians(120.0), 0.0951)
-    h1 = cf.compliance_center_height(*args)
-    h2 = cf.compliance_center_height(0.356, 0.4, 0.0, math.radians(120.0), 0.1902)
+    h1 = cf.compliance_center_height(
+        cf.SymmetricDesign(0.178, 0.2, 0.0, math.radians(120.0), height=0.0951)
+    )
+    h2 = cf.compliance_center_height(
+        cf.SymmetricDesign(0.356, 0.4, 0.0, math.radians(120.0), height=0.1902)
+    )
     assert h2 == pytest.approx(2 * h1, rel=1e-12)
 
 
@@ -121,17 +116,16 @@ def test_rotational_isotropy_eqs_10_to_13(system):
     # Use I_xx = I_yy (the Eqs. 11-13 assumption).
     payload = RigidPayload(pl.mass, [0, 0, 0], [iyy, iyy, min(izz, 2 * iyy - 1e-3)])
     izz = payload.inertia[2, 2]
-    Hs = float(
-        cf.rotational_isotropy_height(p.payload_radius, p.base_radius, p.phi, p.theta, iyy, izz)
-    )
+    geometry = (p.payload_radius, p.base_radius, p.phi, p.theta)
+    Hs = float(cf.rotational_isotropy_height(cf.SymmetricDesign(*geometry, Iyy=iyy, Izz=izz)))
     hx = Hexapod.symmetric(
         p.payload_radius, p.base_radius, p.payload_pair_angle_deg, p.base_pair_angle_deg, Hs
     )
-    hstar = float(cf.compliance_center_height(p.payload_radius, p.base_radius, p.phi, p.theta, Hs))
+    hstar = float(cf.compliance_center_height(cf.SymmetricDesign(*geometry, height=Hs)))
     sysb = IsolationSystem(hx, payload.shifted(hstar), system.stiffness[0])
     numeric = sysb.modes().frequencies_hz
     rot = cf.rotational_isotropy_frequencies(
-        p.payload_radius, p.base_radius, p.phi, p.theta, system.stiffness[0], pl.mass, iyy, izz
+        cf.SymmetricDesign(*geometry, stiffness=system.stiffness[0], mass=pl.mass, Iyy=iyy, Izz=izz)
     )
     # Eq. 11 (z), Eq. 12 (rx = ry = rz), Eq. 13 (x = y).
     expected = np.sort([rot["z"], *[rot["rotation"]] * 3, *[rot["lateral"]] * 2])
@@ -161,7 +155,9 @@ def test_kappa_bound_holds_for_decoupled_designs(system):
 def test_full_isotropy_eq9_matches_note_at_beta_60():
     # Note Eq. 9 (beta = 60 deg): I_zz = 4 I_yy = 3 m R_P^2 R_B^2 / (2 (R_P^2 - R_P R_B + R_B^2)).
     m, rp, rb = 14.233, 0.178, 0.2
-    req = cf.full_isotropy_requirements(rp, rb, 0.0, math.radians(120.0), m)
+    req = cf.full_isotropy_requirements(
+        cf.SymmetricDesign(rp, rb, 0.0, math.radians(120.0), mass=m)
+    )
     note = 3 * m * rp**2 * rb**2 / (2 * (rp**2 - rp * rb + rb**2))
     assert float(req.Izz) == pytest.approx(note, rel=1e-12)
     assert float(req.Ixx) == pytest.approx(note / 4, rel=1e-12)
@@ -171,7 +167,9 @@ def test_full_isotropy_eq9_matches_note_at_beta_60():
 def test_full_isotropy_conditions_give_six_equal_frequencies():
     # A (non-physical) body meeting Eq. 9: all six numerical frequencies equal.
     m, rp, rb, phi, theta = 10.0, 0.15, 0.25, 10.0, 110.0
-    req = cf.full_isotropy_requirements(rp, rb, math.radians(phi), math.radians(theta), m)
+    req = cf.full_isotropy_requirements(
+        cf.SymmetricDesign(rp, rb, math.radians(phi), math.radians(theta), mass=m)
+    )
     hx = Hexapod.symmetric(rp, rb, phi, theta, float(req.height))
     # I_zz = 4 I_xx violates the triangle inequality, so build M directly.
     from hexiso.core.modal import modes
@@ -189,21 +187,20 @@ def test_cubic_closed_forms_consistent_with_reference_payload():
     """Consistency check, not a reproduction of the note: the reference payload is derived
     from note Table 5 (docs/theory.md, section 6), so the closed forms with
     it on the cubic design must give back the Table 5 frequencies it was fitted to."""
-    f = cf.sorted_frequencies(
-        cf.natural_frequencies(
-            0.178,
-            0.178,
-            0.0,
-            math.radians(120.0),
-            0.1259,
-            710.0,
-            14.233,
-            0.19728,
-            0.19728,
-            0.20323,
-            0.03592,
-        )
+    cubic = cf.SymmetricDesign(
+        0.178,
+        0.178,
+        0.0,
+        math.radians(120.0),
+        height=0.1259,
+        stiffness=710.0,
+        mass=14.233,
+        Ixx=0.19728,
+        Iyy=0.19728,
+        Izz=0.20323,
+        com_height=0.03592,
     )
+    f = cf.sorted_frequencies(cf.natural_frequencies(cubic))
     # note Table 5 (cubic design), Hz, printed to two decimals
     np.testing.assert_allclose(f, [1.00, 1.00, 1.59, 2.34, 2.34, 2.90], atol=0.005)
 
@@ -211,7 +208,18 @@ def test_cubic_closed_forms_consistent_with_reference_payload():
 def test_closed_forms_vectorise():
     H = np.linspace(0.08, 0.3, 7)
     k = cf.kappa(
-        0.178, 0.2, 0.0, math.radians(120.0), H, 14.233, 0.19728, 0.19728, 0.20323, 0.03592
+        cf.SymmetricDesign(
+            0.178,
+            0.2,
+            0.0,
+            math.radians(120.0),
+            height=H,
+            mass=14.233,
+            Ixx=0.19728,
+            Iyy=0.19728,
+            Izz=0.20323,
+            com_height=0.03592,
+        )
     )
     assert k.shape == (7,)
     for Hi, ki in zip(H, k, strict=True):
@@ -234,19 +242,42 @@ def _random_batch(n, seed):
     return rp, rb, phi, theta, H, rng.uniform(1.0, 50.0, n), ixx, iyy, izz, h
 
 
+#: The optional variables of a SymmetricDesign in the order of :func:`_random_batch`.
+_BATCH = ("height", "mass", "Ixx", "Iyy", "Izz", "com_height")
+
+
+def _batch_design(values, stiffness=None):
+    rp, rb, phi, theta, *rest = values
+    variables = dict(zip(_BATCH, rest, strict=True))
+    return cf.SymmetricDesign(rp, rb, phi, theta, stiffness=stiffness, **variables)
+
+
 def test_batched_closed_forms_equal_scalar_calls():
     # One call over a (4, 5) batch of designs and payloads equals 20 scalar calls, exactly.
     args = [a.reshape(4, 5) for a in _random_batch(20, seed=7)]
-    w2 = cf.omega2_per_stiffness(*args)
-    kap = cf.kappa(*args)
-    f = cf.natural_frequencies(*args[:5], 700.0, *args[5:])
+    w2 = cf.omega2_per_stiffness(_batch_design(args))
+    kap = cf.kappa(_batch_design(args))
+    f = cf.natural_frequencies(_batch_design(args, 700.0))
     assert w2.shape == (4, 5, 6) and kap.shape == (4, 5)
     for i, j in np.ndindex(4, 5):
         one = [float(a[i, j]) for a in args]
-        np.testing.assert_array_equal(w2[i, j], cf.omega2_per_stiffness(*one))
-        assert kap[i, j] == float(cf.kappa(*one))
-        for key, value in cf.natural_frequencies(*one[:5], 700.0, *one[5:]).items():
+        np.testing.assert_array_equal(w2[i, j], cf.omega2_per_stiffness(_batch_design(one)))
+        assert kap[i, j] == float(cf.kappa(_batch_design(one)))
+        for key, value in cf.natural_frequencies(_batch_design(one, 700.0)).items():
             assert f[key][i, j] == float(value)
+
+
+def test_a_missing_design_variable_is_named():
+    # kappa needs the payload: the error names the variable and the function
+    geometry = cf.SymmetricDesign.of(Hexapod.cubic(0.178))
+    with pytest.raises(InputError, match=r"com_height = None: .* kappa needs it"):
+        cf.kappa(geometry)
+    with pytest.raises(InputError, match=r"stiffness = None: .* stiffness_matrix needs it"):
+        cf.stiffness_matrix(geometry)
+    cubic = Hexapod.cubic(0.178)
+    general = Hexapod.from_joints(cubic.payload_joints, cubic.base_joints, cubic.height)
+    with pytest.raises(InputError, match="symmetric hexapod"):
+        cf.SymmetricDesign.of(general)
 
 
 def test_kappa_from_omega2_ratio_and_degenerate_spectra():

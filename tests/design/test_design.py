@@ -36,6 +36,13 @@ from hexiso.isolator.system import IsolationSystem
 BOUND = (4 * IXX / IZZ) ** 0.25  # docs/theory.md, section 4: kappa >= (4 I/I_zz)^(1/4)
 
 
+def _on_payload(rp, rb, phi, theta, H, h):
+    """The designs with the note's reference payload (closed-form design variables)."""
+    return cf.SymmetricDesign(
+        rp, rb, phi, theta, height=H, mass=M, Ixx=IXX, Iyy=IXX, Izz=IZZ, com_height=h
+    )
+
+
 def _random_designs(n, seed=3):
     rng = np.random.default_rng(seed)
     return (
@@ -52,19 +59,19 @@ def _random_designs(n, seed=3):
 def test_closed_form_kappa_matches_general_model():
     # docs/theory.md, sections 2-3: kappa from the eigenvalues of (J^T J, M)
     rp, rb, phi, th, H, h = _random_designs(500)
-    k_cf = closed_form_kappa(rp, rb, phi, th, H, M, IXX, IXX, IZZ, h)
+    k_cf = closed_form_kappa(_on_payload(rp, rb, phi, th, H, h))
     p, b = symmetric_joints(rp, rb, phi, th)
     com = np.zeros((500, 3))
     com[:, 2] = h
     k_num = numerical_kappa(p, b, H, M, com, np.diag([IXX, IXX, IZZ]))
     np.testing.assert_allclose(k_cf, k_num, rtol=1e-10)
-    np.testing.assert_allclose(k_cf, cf.kappa(rp, rb, phi, th, H, M, IXX, IXX, IZZ, h), rtol=1e-12)
+    np.testing.assert_allclose(k_cf, cf.kappa(_on_payload(rp, rb, phi, th, H, h)), rtol=1e-12)
 
 
 @pytest.mark.parametrize("subset", [("rx", "ry", "rz"), ("x", "y", "z"), ("z", "rz")])
 def test_subset_kappa_closed_form_matches_general_model(subset):
     rp, rb, phi, th, H, h = _random_designs(300, seed=5)
-    k_cf = closed_form_kappa(rp, rb, phi, th, H, M, IXX, IXX, IZZ, h, subset)
+    k_cf = closed_form_kappa(_on_payload(rp, rb, phi, th, H, h), subset)
     p, b = symmetric_joints(rp, rb, phi, th)
     com = np.zeros((300, 3))
     com[:, 2] = h
@@ -83,7 +90,7 @@ def test_kappa_bound_holds_for_any_com_height():
     # docs/theory.md, section 4; the pair product does not depend on h, so the bound holds
     # for every symmetric design, decoupled or not
     rp, rb, phi, th, H, h = _random_designs(20000, seed=11)
-    k = closed_form_kappa(rp, rb, phi, th, H, M, IXX, IXX, IZZ, h)
+    k = closed_form_kappa(_on_payload(rp, rb, phi, th, H, h))
     assert np.min(k) >= BOUND * (1 - 1e-12)
 
 
@@ -118,7 +125,7 @@ def test_ldi_no_worse_than_dense_grid(ldi):
     rb = np.linspace(0.2, 0.5, 61)
     H = np.linspace(0.095, 0.6, 61)
     P, R, Hh = np.meshgrid(phi, rb, H, indexing="ij")
-    k = closed_form_kappa(0.178, R, np.radians(P), np.radians(120.0 - P), Hh, M, IXX, IXX, IZZ, H0)
+    k = closed_form_kappa(_on_payload(0.178, R, np.radians(P), np.radians(120.0 - P), Hh, H0))
     i = np.unravel_index(np.argmin(k), k.shape)
     hexa = Hexapod.symmetric(0.178, R[i], P[i], 120.0 - P[i], Hh[i])
     grid_best = IsolationSystem(hexa, PAYLOAD, 1000.0).modes().kappa

@@ -29,8 +29,7 @@ def test_zero_deviation_is_the_design(cubic_nominal):
     f = design.system().modes().frequencies_hz
     for i in range(6):
         np.testing.assert_allclose(out[f"f{i + 1}_hz"], f[i], rtol=1e-10)
-    p = design.hexapod.parameters
-    hstar = cf.compliance_center_height(p.payload_radius, p.base_radius, p.phi, p.theta, p.height)
+    hstar = cf.compliance_center_height(cf.SymmetricDesign.of(design.hexapod))
     np.testing.assert_allclose(out["h_minus_hstar_m"], design.payload.com_height - hstar)
     np.testing.assert_allclose(out["kappa"], f[5] / f[0], rtol=1e-10)
 

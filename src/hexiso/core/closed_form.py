@@ -1,11 +1,12 @@
 """The note's closed forms (Eqs. 3, 5-13), corrected, vectorised over designs.
 
-Every function broadcasts over its array arguments, so one call evaluates many designs.
-Assumptions (docs/theory.md, section 4): the
-symmetric geometry of docs/theory.md, section 1, with mirror pairing, the
-nominal pose, the centre of mass on the z axis at height ``h`` above the payload joint
-plane (positive away from the base), and a diagonal inertia about the centre of mass
-(I_xx, I_yy, I_zz). Angles are in rad.
+Each function takes the design variables as one :class:`SymmetricDesign`
+(:mod:`hexiso.core.design_variables`), whose arrays broadcast together over designs: one
+call evaluates many designs. Assumptions (docs/theory.md, section 4): the symmetric
+geometry of docs/theory.md, section 1, with mirror pairing, the nominal pose, the centre
+of mass on the z axis at height ``h`` above the payload joint plane (positive away from
+the base), and a diagonal inertia about the centre of mass (I_xx, I_yy, I_zz). Angles
+are in rad.
 
 Shorthands: beta = (theta - phi)/2, D^2 = R_P^2 + R_B^2 - 2 R_P R_B cos(beta),
 L^2 = D^2 + H^2, e = R_P - R_B cos(beta), s = sin(beta). The note prints
@@ -25,9 +26,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexiso.core.design_variables import SymmetricDesign
+
 __all__ = [
     "FullIsotropy",
     "GeometryTerms",
+    "SymmetricDesign",
     "compliance_center_height",
     "decoupled_frequencies",
     "full_isotropy_requirements",
@@ -87,17 +91,26 @@ def geometry_terms(
     return GeometryTerms(D2=D2, L2=D2 + H**2, e=rp - rb * c, s=np.sin(beta))
 
 
-def compliance_center_height(
-    payload_radius: ArrayLike,
-    base_radius: ArrayLike,
-    phi: ArrayLike,
-    theta: ArrayLike,
-    height: ArrayLike,
-) -> Array:
+def _terms(d: SymmetricDesign, height: ArrayLike) -> GeometryTerms:
+    """:func:`geometry_terms` of the design at the height ``height``."""
+    return geometry_terms(d.payload_radius, d.base_radius, d.phi, d.theta, height)
+
+
+def compliance_center_height(design: SymmetricDesign) -> Array:
     """h*, the height of the compliance centre above the payload joint plane (Eq. 3).
 
     ``h* = -R_P H e / D^2``, m. With the centre of mass at h = h* the x/ry and y/rx
     pairs decouple (K about the centre of mass is diagonal).
+
+    Parameters
+    ----------
+    design : SymmetricDesign
+        Its geometry and ``height``.
+
+    Returns
+    -------
+    (...) ndarray
+        h*, m.
 
     Notes
     -----
@@ -105,21 +118,24 @@ def compliance_center_height(
     prints cos(theta - phi/2) for cos(beta). Checked against the numerical stiffness
     matrix: about the point (0, 0, h*) of {P} the coupling term K_x,ry vanishes.
     """
-    g = geometry_terms(payload_radius, base_radius, phi, theta, height)
-    return np.asarray(-np.asarray(payload_radius, float) * np.asarray(height, float) * g.e / g.D2)
+    H = design.require("height", "compliance_center_height")
+    return _hstar(design, H, _terms(design, H))
 
 
-def stiffness_matrix(
-    payload_radius: ArrayLike,
-    base_radius: ArrayLike,
-    phi: ArrayLike,
-    theta: ArrayLike,
-    height: ArrayLike,
-    k: ArrayLike,
-) -> Array:
+def _hstar(d: SymmetricDesign, H: Array, g: GeometryTerms) -> Array:
+    """h* = -R_P H e / D^2 at the height H (e and D^2 do not depend on H)."""
+    return np.asarray(-d.payload_radius * H * g.e / g.D2)
+
+
+def stiffness_matrix(design: SymmetricDesign) -> Array:
     """The stiffness matrix about O_P in closed form.
 
     docs/theory.md, section 4.
+
+    Parameters
+    ----------
+    design : SymmetricDesign
+        Its geometry, ``height`` and ``stiffness``.
 
     Returns
     -------
@@ -127,11 +143,10 @@ def stiffness_matrix(
         K_xx = K_yy = 3k D^2/L^2, K_zz = 6k H^2/L^2, K_rxrx = K_ryry = 3k H^2 R_P^2/L^2,
         K_rzrz = 6k R_P^2 R_B^2 s^2/L^2, K_x,ry = -K_y,rx = -3k H R_P e/L^2 (SI).
     """
-    rp = np.asarray(payload_radius, float)
-    rb = np.asarray(base_radius, float)
-    H = np.asarray(height, float)
-    kk = np.asarray(k, float)
-    g = geometry_terms(rp, rb, phi, theta, H)
+    rp, rb = design.payload_radius, design.base_radius
+    H = design.require("height", "stiffness_matrix")
+    kk = design.require("stiffness", "stiffness_matrix")
+    g = _terms(design, H)
     shape = np.broadcast(rp, rb, H, kk, g.D2).shape
     K = np.zeros((*shape, 6, 6))
     a = kk / g.L2
@@ -145,37 +160,14 @@ def stiffness_matrix(
     return K
 
 
-def natural_frequencies(
-    payload_radius: ArrayLike,
-    base_radius: ArrayLike,
-    phi: ArrayLike,
-    theta: ArrayLike,
-    height: ArrayLike,
-    k: ArrayLike,
-    mass: ArrayLike,
-    Ixx: ArrayLike,
-    Iyy: ArrayLike,
-    Izz: ArrayLike,
-    com_height: ArrayLike,
-) -> dict[str, Array]:
+def natural_frequencies(design: SymmetricDesign) -> dict[str, Array]:
     """The six natural frequencies of note Eqs. 5-8, corrected, in Hz.
 
     Parameters
     ----------
-    payload_radius, base_radius : array_like
-        R_P, R_B, m.
-    phi, theta : array_like
-        Pair angles, rad.
-    height : array_like
-        H, m.
-    k : array_like
-        Strut stiffness, N/m.
-    mass : array_like
-        m, kg.
-    Ixx, Iyy, Izz : array_like
-        Principal inertia about the centre of mass, kg m^2.
-    com_height : array_like
-        h, centre-of-mass height above the payload joint plane, m.
+    design : SymmetricDesign
+        Every variable: geometry, ``height``, ``stiffness``, ``mass``, ``Ixx``, ``Iyy``,
+        ``Izz`` and ``com_height``.
 
     Returns
     -------
@@ -193,10 +185,8 @@ def natural_frequencies(
       Appendix form of Lambda is right).
     Each checked against the numerical eigenvalues of (K, M) (tests/core/test_closed_form.py).
     """
-    w2 = omega2_per_stiffness(
-        payload_radius, base_radius, phi, theta, height, mass, Ixx, Iyy, Izz, com_height
-    )
-    kk = np.asarray(k, float)
+    kk = design.require("stiffness", "natural_frequencies")
+    w2 = omega2_per_stiffness(design)
     f = np.sqrt(np.maximum(kk[..., None] * w2, 0.0)) / TWO_PI
     out = {"z": f[..., 2], "rz": f[..., 5]}
     for name, col_t, col_r in (("x_ry", 0, 4), ("y_rx", 1, 3)):
@@ -219,20 +209,12 @@ def _tilt_pair(
     return lam - root, lam + root
 
 
-def _pair_inputs(
-    payload_radius: ArrayLike,
-    base_radius: ArrayLike,
-    phi: ArrayLike,
-    theta: ArrayLike,
-    height: ArrayLike,
-    com_height: ArrayLike,
-) -> tuple[Array, Array, Array, Array, Array]:
+def _pair_inputs(d: SymmetricDesign, by: str) -> tuple[Array, Array, Array, Array, Array]:
     """D^2, L^2, H^2, P = R_P^2 R_B^2 s^2 and the tilt term of :func:`_tilt_pair`."""
-    rp = np.asarray(payload_radius, float)
-    rb = np.asarray(base_radius, float)
-    H = np.asarray(height, float)
-    h = np.asarray(com_height, float)
-    c = np.cos(0.5 * (np.asarray(theta, float) - np.asarray(phi, float)))
+    rp, rb = d.payload_radius, d.base_radius
+    H = d.require("height", by)
+    h = d.require("com_height", by)
+    c = np.cos(0.5 * (d.theta - d.phi))
     D2 = rp * rp + rb * rb - 2.0 * rp * rb * c
     H2 = H * H
     P = rp * rp * rb * rb * (1.0 - c * c)
@@ -261,25 +243,14 @@ def kappa_from_omega2(omega2_max: ArrayLike, omega2_min: ArrayLike) -> Array:
     return np.asarray(np.where(lo > 0, k, np.inf))
 
 
-def omega2_per_stiffness(
-    payload_radius: ArrayLike,
-    base_radius: ArrayLike,
-    phi: ArrayLike,
-    theta: ArrayLike,
-    height: ArrayLike,
-    mass: ArrayLike,
-    Ixx: ArrayLike,
-    Iyy: ArrayLike,
-    Izz: ArrayLike,
-    com_height: ArrayLike,
-) -> Array:
+def omega2_per_stiffness(design: SymmetricDesign) -> Array:
     """The six squared circular frequencies per unit strut stiffness, batched.
 
     Parameters
     ----------
-    payload_radius, base_radius, phi, theta, height, mass, Ixx, Iyy, Izz, com_height
-        As :func:`natural_frequencies` (m, rad, kg, kg m^2), broadcast together to the
-        batch shape ``...``.
+    design : SymmetricDesign
+        Its geometry, ``height``, ``mass``, ``Ixx``, ``Iyy``, ``Izz`` and ``com_height``
+        (m, rad, kg, kg m^2), broadcast together to the batch shape ``...``.
 
     Returns
     -------
@@ -295,17 +266,18 @@ def omega2_per_stiffness(
     a 2x2 symmetric eigenproblem the lower eigenvector leans on the smaller diagonal
     entry).
     """
-    D2, L2, H2, P, tilt = _pair_inputs(payload_radius, base_radius, phi, theta, height, com_height)
-    m = np.asarray(mass, float)
+    by = "omega2_per_stiffness"
+    D2, L2, H2, P, tilt = _pair_inputs(design, by)
+    m = design.require("mass", by)
+    ixx, iyy, izz = design.require("Ixx", by), design.require("Iyy", by), design.require("Izz", by)
     inv_l2 = 1.0 / L2
     scale = 1.5 * inv_l2 / m
-    izz = np.asarray(Izz, float)
-    shape = np.broadcast(D2, L2, tilt, izz, m, np.asarray(Ixx), np.asarray(Iyy)).shape
+    shape = np.broadcast(D2, L2, tilt, izz, m, ixx, iyy).shape
     out = np.empty((*shape, 6))
     out[..., 2] = 6.0 * H2 * inv_l2 / m
     out[..., 5] = 6.0 * P * inv_l2 / izz
-    for col_t, col_r, inertia in ((0, 4, Iyy), (1, 3, Ixx)):
-        mi = m / np.asarray(inertia, float)
+    for col_t, col_r, inertia in ((0, 4, iyy), (1, 3, ixx)):
+        mi = m / inertia
         lo, hi = _tilt_pair(mi, tilt, D2, H2, P)
         trans_low = mi * tilt > D2
         out[..., col_t] = np.where(trans_low, scale * lo, scale * hi)
@@ -318,24 +290,13 @@ def sorted_frequencies(freqs: dict[str, Array]) -> Array:
     return np.sort(np.stack(np.broadcast_arrays(*freqs.values()), axis=-1), axis=-1)
 
 
-def kappa(
-    payload_radius: ArrayLike,
-    base_radius: ArrayLike,
-    phi: ArrayLike,
-    theta: ArrayLike,
-    height: ArrayLike,
-    mass: ArrayLike,
-    Ixx: ArrayLike,
-    Iyy: ArrayLike,
-    Izz: ArrayLike,
-    com_height: ArrayLike,
-) -> Array:
+def kappa(design: SymmetricDesign) -> Array:
     """kappa = f_max / f_min of the six closed-form frequencies (note Eqs. 4, 14), batched.
 
     Parameters
     ----------
-    payload_radius, base_radius, phi, theta, height, mass, Ixx, Iyy, Izz, com_height
-        As :func:`omega2_per_stiffness` (m, rad, kg, kg m^2); broadcast together.
+    design : SymmetricDesign
+        As for :func:`omega2_per_stiffness` (m, rad, kg, kg m^2); broadcast together.
 
     Returns
     -------
@@ -348,54 +309,55 @@ def kappa(
     array (the fast path of the design solver): omega^2 L^2 m / k of each mode, the
     common factor cancelling in the ratio.
     """
-    D2, _, H2, P, tilt = _pair_inputs(payload_radius, base_radius, phi, theta, height, com_height)
-    m = np.asarray(mass, float)
+    by = "kappa"
+    D2, _, H2, P, tilt = _pair_inputs(design, by)
+    m = design.require("mass", by)
+    ixx, iyy, izz = design.require("Ixx", by), design.require("Iyy", by), design.require("Izz", by)
     wz = 6.0 * H2
-    wrz = (6.0 * m / np.asarray(Izz, float)) * P
+    wrz = (6.0 * m / izz) * P
     hi = np.maximum(wz, wrz)
     lo = np.minimum(wz, wrz)
-    same = np.ndim(Ixx) == 0 and np.ndim(Iyy) == 0 and float(Ixx) == float(Iyy)  # type: ignore[arg-type]
-    for inertia in (Iyy,) if same else (Iyy, Ixx):
-        low, high = _tilt_pair(m / np.asarray(inertia, float), tilt, D2, H2, P)
+    same = ixx.ndim == 0 and iyy.ndim == 0 and float(ixx) == float(iyy)
+    for inertia in (iyy,) if same else (iyy, ixx):
+        low, high = _tilt_pair(m / inertia, tilt, D2, H2, P)
         hi = np.maximum(hi, 1.5 * high)
         lo = np.minimum(lo, 1.5 * low)
     return kappa_from_omega2(hi, lo)
 
 
-def decoupled_frequencies(
-    payload_radius: ArrayLike,
-    base_radius: ArrayLike,
-    phi: ArrayLike,
-    theta: ArrayLike,
-    height: ArrayLike,
-    k: ArrayLike,
-    mass: ArrayLike,
-    Ixx: ArrayLike,
-    Iyy: ArrayLike,
-    Izz: ArrayLike,
-) -> dict[str, Array]:
+def decoupled_frequencies(design: SymmetricDesign) -> dict[str, Array]:
     """The six frequencies at h = h* (decoupled pairs), Hz.
 
     docs/theory.md, section 4.
 
-    Returns ``z``, ``rz``, ``x`` = ``y`` (omega_x^2 = 3k D^2/(m L^2)), ``rx`` (I = I_xx)
-    and ``ry`` (I = I_yy) with omega_tilt^2 = 3k H^2 R_P^2 R_B^2 s^2/(I D^2 L^2).
+    Parameters
+    ----------
+    design : SymmetricDesign
+        Its geometry, ``height``, ``stiffness``, ``mass``, ``Ixx``, ``Iyy`` and ``Izz``;
+        its ``com_height`` is not read (h = h* here).
+
+    Returns
+    -------
+    dict of (...) ndarray
+        ``z``, ``rz``, ``x`` = ``y`` (omega_x^2 = 3k D^2/(m L^2)), ``rx`` (I = I_xx) and
+        ``ry`` (I = I_yy) with omega_tilt^2 = 3k H^2 R_P^2 R_B^2 s^2/(I D^2 L^2), Hz.
     """
-    rp = np.asarray(payload_radius, float)
-    rb = np.asarray(base_radius, float)
-    H = np.asarray(height, float)
-    kk = np.asarray(k, float)
-    m = np.asarray(mass, float)
-    g = geometry_terms(rp, rb, phi, theta, H)
+    by = "decoupled_frequencies"
+    rp, rb = design.payload_radius, design.base_radius
+    H = design.require("height", by)
+    kk = design.require("stiffness", by)
+    m = design.require("mass", by)
+    ixx, iyy, izz = design.require("Ixx", by), design.require("Iyy", by), design.require("Izz", by)
+    g = _terms(design, H)
     fx = np.sqrt(3 * kk * g.D2 / (m * g.L2)) / TWO_PI
     tilt = 3 * kk * H**2 * rp**2 * rb**2 * g.s**2 / (g.D2 * g.L2)
     return {
         "x": fx,
         "y": fx,
         "z": np.sqrt(6 * kk * H**2 / (m * g.L2)) / TWO_PI,
-        "rx": np.sqrt(tilt / np.asarray(Ixx, float)) / TWO_PI,
-        "ry": np.sqrt(tilt / np.asarray(Iyy, float)) / TWO_PI,
-        "rz": np.sqrt(6 * kk * rp**2 * rb**2 * g.s**2 / (np.asarray(Izz, float) * g.L2)) / TWO_PI,
+        "rx": np.sqrt(tilt / ixx) / TWO_PI,
+        "ry": np.sqrt(tilt / iyy) / TWO_PI,
+        "rz": np.sqrt(6 * kk * rp**2 * rb**2 * g.s**2 / (izz * g.L2)) / TWO_PI,
     }
 
 
@@ -425,16 +387,16 @@ class FullIsotropy:
     physically_possible: NDArray[np.bool_]
 
 
-def full_isotropy_requirements(
-    payload_radius: ArrayLike,
-    base_radius: ArrayLike,
-    phi: ArrayLike,
-    theta: ArrayLike,
-    mass: ArrayLike,
-) -> FullIsotropy:
+def full_isotropy_requirements(design: SymmetricDesign) -> FullIsotropy:
     """The conditions of note Eq. 9, corrected.
 
     docs/theory.md, section 4.
+
+    Parameters
+    ----------
+    design : SymmetricDesign
+        Its geometry and ``mass``; the height, the inertia and the centre-of-mass height
+        are what the result gives (the design's are not read).
 
     Full isotropy needs D^2 = 2 H^2, h = h* and I_zz = 4 I_xx = 2 m R_P^2 R_B^2 s^2/D^2.
     At beta = 60 deg (s^2 = 3/4, cos beta = 1/2) this is the note's Eq. 9,
@@ -447,12 +409,11 @@ def full_isotropy_requirements(
     then needs I_xx = I_zz/4. An axisymmetric body has I_zz <= 2 I_xx, so these
     requirements cannot be met by such a payload.
     """
-    g = geometry_terms(payload_radius, base_radius, phi, theta, 0.0)
+    g = _terms(design, 0.0)
     H = np.sqrt(g.D2 / 2.0)
-    rp = np.asarray(payload_radius, float)
-    rb = np.asarray(base_radius, float)
-    Izz = 2 * np.asarray(mass, float) * rp**2 * rb**2 * g.s**2 / g.D2
-    hstar = compliance_center_height(payload_radius, base_radius, phi, theta, H)
+    rp, rb = design.payload_radius, design.base_radius
+    Izz = 2 * design.require("mass", "full_isotropy_requirements") * rp**2 * rb**2 * g.s**2 / g.D2
+    hstar = _hstar(design, H, g)
     return FullIsotropy(
         height=np.asarray(H),
         com_height=hstar,
@@ -462,17 +423,20 @@ def full_isotropy_requirements(
     )
 
 
-def rotational_isotropy_height(
-    payload_radius: ArrayLike,
-    base_radius: ArrayLike,
-    phi: ArrayLike,
-    theta: ArrayLike,
-    Iyy: ArrayLike,
-    Izz: ArrayLike,
-) -> Array:
+def rotational_isotropy_height(design: SymmetricDesign) -> Array:
     """H*, the height giving f_rx = f_ry = f_rz at h = h* (note Eq. 10, corrected).
 
     ``H* = sqrt(2 I_yy / I_zz) D``, m.
+
+    Parameters
+    ----------
+    design : SymmetricDesign
+        Its geometry, ``Iyy`` and ``Izz``.
+
+    Returns
+    -------
+    (...) ndarray
+        H*, m.
 
     Notes
     -----
@@ -480,21 +444,19 @@ def rotational_isotropy_height(
     cos(beta)). From omega_tilt = omega_rz in :func:`decoupled_frequencies`:
     H^2 / (I_yy D^2) = 2 / I_zz.
     """
-    g = geometry_terms(payload_radius, base_radius, phi, theta, 0.0)
-    return np.asarray(np.sqrt(2.0 * np.asarray(Iyy, float) / np.asarray(Izz, float) * g.D2))
+    by = "rotational_isotropy_height"
+    g = _terms(design, 0.0)
+    return np.asarray(np.sqrt(2.0 * design.require("Iyy", by) / design.require("Izz", by) * g.D2))
 
 
-def rotational_isotropy_frequencies(
-    payload_radius: ArrayLike,
-    base_radius: ArrayLike,
-    phi: ArrayLike,
-    theta: ArrayLike,
-    k: ArrayLike,
-    mass: ArrayLike,
-    Iyy: ArrayLike,
-    Izz: ArrayLike,
-) -> dict[str, Array]:
+def rotational_isotropy_frequencies(design: SymmetricDesign) -> dict[str, Array]:
     """The frequencies at h = h* and H = H* (note Eqs. 11-13), Hz.
+
+    Parameters
+    ----------
+    design : SymmetricDesign
+        Its geometry, ``stiffness``, ``mass``, ``Iyy`` and ``Izz`` (the height and the
+        centre-of-mass height are H* and h*, the design's are not read).
 
     Returns
     -------
@@ -510,13 +472,13 @@ def rotational_isotropy_frequencies(
     cos(theta - phi/2) and sin(theta - phi/2). The rotational frequencies assume
     I_xx = I_yy.
     """
-    kk = np.asarray(k, float)
-    m = np.asarray(mass, float)
-    iy = np.asarray(Iyy, float)
-    iz = np.asarray(Izz, float)
-    rp = np.asarray(payload_radius, float)
-    rb = np.asarray(base_radius, float)
-    g = geometry_terms(rp, rb, phi, theta, 0.0)
+    by = "rotational_isotropy_frequencies"
+    kk = design.require("stiffness", by)
+    m = design.require("mass", by)
+    iy = design.require("Iyy", by)
+    iz = design.require("Izz", by)
+    rp, rb = design.payload_radius, design.base_radius
+    g = _terms(design, 0.0)
     return {
         "z": np.sqrt(12 * kk * iy / (m * (iz + 2 * iy))) / TWO_PI,
         "rotation": np.sqrt(6 * kk * rp**2 * rb**2 * g.s**2 / (g.D2 * (iz + 2 * iy))) / TWO_PI,

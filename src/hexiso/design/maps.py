@@ -23,7 +23,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from hexiso.core.closed_form import compliance_center_height
+from hexiso.core.closed_form import SymmetricDesign, compliance_center_height
 from hexiso.core.geometry import symmetric_joints
 from hexiso.design.objective import constraint_terms, evaluate, expand, numerical_omega2
 from hexiso.design.presets import band_stiffnesses, fixed_values
@@ -247,11 +247,13 @@ def _h_minus_h_star(problem: DesignProblem, v: Mapping[str, Array]) -> Array:
     h = problem.payload.com_height + v["payload_offset"]
     with np.errstate(divide="ignore", invalid="ignore"):
         hstar = compliance_center_height(
-            v["payload_radius"],
-            v["base_radius"],
-            np.radians(v[_PHI]),
-            np.radians(v[_THETA]),
-            v["height"],
+            SymmetricDesign(
+                v["payload_radius"],
+                v["base_radius"],
+                np.radians(v[_PHI]),
+                np.radians(v[_THETA]),
+                height=v["height"],
+            )
         )
     return np.asarray(h - hstar, float)
 

@@ -49,27 +49,15 @@ def _subset_kappa(w2: Array, mask: NDArray[np.bool_]) -> Array:
     return np.asarray(np.where(n >= 2, cf.kappa_from_omega2(hi, lo), np.inf))
 
 
-def closed_form_kappa(
-    payload_radius: ArrayLike,
-    base_radius: ArrayLike,
-    phi: ArrayLike,
-    theta: ArrayLike,
-    height: ArrayLike,
-    mass: float,
-    Ixx: float,
-    Iyy: float,
-    Izz: float,
-    com_height: ArrayLike,
-    subset: Sequence[str] | None = None,
-) -> Array:
+def closed_form_kappa(design: cf.SymmetricDesign, subset: Sequence[str] | None = None) -> Array:
     """kappa = f_max / f_min of symmetric designs from the closed forms, batched.
 
     Parameters
     ----------
-    payload_radius, base_radius, phi, theta, height, com_height : (...) array_like
-        R_P, R_B (m), the pair angles (rad), H and h (m); broadcast together.
-    mass, Ixx, Iyy, Izz : float
-        The payload (kg, kg m^2 about the centre of mass).
+    design : SymmetricDesign
+        R_P, R_B (m), the pair angles (rad), H and h (m), the payload's mass and
+        principal inertia (kg, kg m^2 about the centre of mass), broadcast together to
+        the batch shape ``...``; the strut stiffness is not read.
     subset : sequence of str, optional
         DOF names; kappa over the modes dominated by them. All six by default.
 
@@ -84,11 +72,10 @@ def closed_form_kappa(
     else the modes of :func:`hexiso.core.closed_form.omega2_per_stiffness` dominated by
     the subset's DOFs. Independent of the equal strut stiffness (note Eq. 14).
     """
-    args = (payload_radius, base_radius, phi, theta, height, mass, Ixx, Iyy, Izz, com_height)
     mask = _subset_mask(subset)
     if mask is None:
-        return cf.kappa(*args)
-    w2 = cf.omega2_per_stiffness(*args)
+        return cf.kappa(design)
+    w2 = cf.omega2_per_stiffness(design)
     return _subset_kappa(w2, np.broadcast_to(mask, w2.shape))
 
 
@@ -369,9 +356,19 @@ def evaluate(problem: DesignProblem, values: Mapping[str, Array], *, model: str 
     use_cf = model == "closed_form" or (model == "auto" and problem.closed_form_applies)
     subset = None if tuple(problem.objective) == DOF_NAMES else problem.objective
     if use_cf:
-        return closed_form_kappa(
-            rp, rb, phi, theta, H, pl.mass, ixx, iyy, izz, pl.com_height + dz, subset
+        design = cf.SymmetricDesign(
+            rp,
+            rb,
+            phi,
+            theta,
+            height=H,
+            mass=pl.mass,
+            Ixx=ixx,
+            Iyy=iyy,
+            Izz=izz,
+            com_height=pl.com_height + dz,
         )
+        return closed_form_kappa(design, subset)
     p, b = symmetric_joints(rp, rb, phi, theta)
     com = pl.center_of_mass + np.outer(np.broadcast_to(dz, rp.shape), [0.0, 0.0, 1.0])
     if np.all(dz == dz.flat[0]):

@@ -233,11 +233,13 @@ def _rotational_isotropy_height(p: DesignProblem, design: dict[str, float]) -> f
     _, iyy, izz = p.inertia_diag
     return float(
         cf.rotational_isotropy_height(
-            design["payload_radius"],
-            design["base_radius"],
-            math.radians(design[_PHI]),
-            math.radians(design[_THETA]),
-            iyy,
-            izz,
+            cf.SymmetricDesign(
+                design["payload_radius"],
+                design["base_radius"],
+                math.radians(design[_PHI]),
+                math.radians(design[_THETA]),
+                Iyy=iyy,
+                Izz=izz,
+            )
         )
     )

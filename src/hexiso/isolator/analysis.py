@@ -10,7 +10,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexiso.core import closed_form as cf
 from hexiso.core.modal import Modes
-from hexiso.errors import InputError
 from hexiso.isolator.system import IsolationSystem
 
 __all__ = [
@@ -42,24 +41,8 @@ def closed_form_frequencies(system: IsolationSystem) -> dict[str, Array]:
     See :func:`hexiso.core.closed_form.natural_frequencies`; valid when
     :func:`closed_form_applicable` holds (the first strut's stiffness is used).
     """
-    p = system.hexapod.parameters
-    if p is None:
-        raise InputError("hexapod", "general geometry", "a symmetric hexapod for closed forms")
-    pl = system.payload
-    ixx, iyy, izz = np.diag(pl.inertia)
-    return cf.natural_frequencies(
-        p.payload_radius,
-        p.base_radius,
-        p.phi,
-        p.theta,
-        p.height,
-        system.stiffness[0],
-        pl.mass,
-        ixx,
-        iyy,
-        izz,
-        pl.com_height,
-    )
+    design = cf.SymmetricDesign.of(system.hexapod, system.payload, system.stiffness[0])
+    return cf.natural_frequencies(design)
 
 
 @dataclass(frozen=True, eq=False)

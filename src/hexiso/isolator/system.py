@@ -137,11 +137,8 @@ class IsolationSystem:
 
         None for a general geometry (no closed form).
         """
-        p = self.hexapod.parameters
-        if p is None:
+        if self.hexapod.parameters is None:
             return None
-        from hexiso.core.closed_form import compliance_center_height
+        from hexiso.core.closed_form import SymmetricDesign, compliance_center_height
 
-        return float(
-            compliance_center_height(p.payload_radius, p.base_radius, p.phi, p.theta, p.height)
-        )
+        return float(compliance_center_height(SymmetricDesign.of(self.hexapod)))
