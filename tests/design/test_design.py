@@ -245,6 +245,13 @@ def test_inverted_and_empty_bounds():
         DesignProblem("t", PAYLOAD, (Bound("height", 0.2, 0.2),), FIXED)
 
 
+def test_bound_of_a_fixed_variable_is_named():
+    problem = DesignProblem("t", PAYLOAD, (Bound("height", 0.1, 0.2),), FIXED)
+    assert problem.bound_of("height") == Bound("height", 0.1, 0.2)
+    with pytest.raises(InputError, match=r"design.variables = 'base_radius': .*with bounds"):
+        problem.bound_of("base_radius")
+
+
 def test_not_a_design_parameter():
     with pytest.raises(InputError, match="a design parameter"):
         DesignProblem("t", PAYLOAD, (Bound("mass", 1.0, 2.0),), FIXED)

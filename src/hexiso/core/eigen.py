@@ -266,7 +266,8 @@ def _arpack(
     n = K.shape[0]
     op = factor.operator()
     if n_modes is None:
-        assert f_max is not None
+        if f_max is None:
+            raise InputError("n_modes/f_max", (n_modes, f_max), "exactly one of the two")
         say(f"counting modes below {f_max:g} Hz")
         k0 = count_below(K, M, f_max) + 2
         k = min(max(k0, 1), cap)
@@ -527,6 +528,7 @@ def _converged(
     """
     if want is not None:
         return n_conv >= want, min(want, lam.shape[0])
-    assert lam_max is not None
+    if lam_max is None:
+        raise InputError("n_modes/f_max", (want, lam_max), "exactly one of the two")
     below = int(np.count_nonzero(lam[:n_conv] <= lam_max))
     return n_conv > below or below >= cap, min(below, cap)

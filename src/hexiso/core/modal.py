@@ -169,12 +169,14 @@ def _canonical_basis(V: Array, M: Array) -> Array:
     n, p = V.shape
     if p == 1:
         return V
-    best: tuple[float, tuple[int, ...]] | None = None
-    for rows in itertools.combinations(range(n), p):
+    candidates = itertools.combinations(range(n), p)
+    # p <= n (p M-orthonormal vectors of n DOFs): there is a first choice of p rows
+    first = next(candidates)
+    best = (abs(float(np.linalg.det(V[list(first), :]))), first)
+    for rows in candidates:
         det = abs(float(np.linalg.det(V[list(rows), :])))
-        if best is None or det > best[0] * (1 + 1e-9):
+        if det > best[0] * (1 + 1e-9):
             best = (det, rows)
-    assert best is not None
     if best[0] < 1e-12 * float(np.max(np.abs(V))) ** p:
         return V
     W = V @ np.linalg.inv(V[list(best[1]), :])

@@ -27,7 +27,7 @@ from hexiso.core.closed_form import SymmetricDesign, compliance_center_height
 from hexiso.core.geometry import symmetric_joints
 from hexiso.design.objective import constraint_terms, evaluate, expand, numerical_omega2
 from hexiso.design.presets import band_stiffnesses, fixed_values
-from hexiso.design.problem import _PHI, _THETA, PARAMETERS, UNITS, Bound, DesignProblem
+from hexiso.design.problem import _PHI, _THETA, PARAMETERS, UNITS, Band, Bound, DesignProblem
 from hexiso.errors import InputError
 from hexiso.isolator.model import Design
 
@@ -202,8 +202,7 @@ def design_map(
     if isinstance(resolution, bool) or not isinstance(resolution, int) or resolution < 3:
         raise InputError("--resolution", resolution, "an integer >= 3")
     plan = problem.plan()
-    bx, by = problem.bound(x_name), problem.bound(y_name)
-    assert bx is not None and by is not None
+    bx, by = problem.bound_of(x_name), problem.bound_of(y_name)
     xs = np.linspace(bx.lower, bx.upper, resolution)
     ys = np.linspace(by.lower, by.upper, resolution)
     GX, GY = np.meshgrid(xs, ys)
@@ -222,7 +221,7 @@ def design_map(
     nan = np.full(GX.shape, np.nan)
     f_min, f_max, kk = nan, nan.copy(), nan.copy()
     if problem.band is not None and feas.any():
-        f_min, f_max, kk = _band_grid(problem, vals, feas, GX.shape)
+        f_min, f_max, kk = _band_grid(problem, problem.band, vals, feas, GX.shape)
     unsolved = np.isinf(viol)
     derived = {k: np.where(unsolved, np.nan, vals[k]).reshape(GX.shape) for k in plan.derived}
     return DesignMap(
@@ -296,8 +295,7 @@ def _split(
     if key == "angle difference":
         return [(MapConstraint("angle difference", "", problem.min_angle_difference_deg), sel)]
     if kind == "bound":
-        b = problem.bound(name)
-        assert b is not None
+        b = problem.bound_of(name)
         below = np.asarray(v[name] < b.lower)
         return [
             (MapConstraint("lower", name, b.lower), sel & below),
@@ -420,13 +418,13 @@ def plane_problem(
 
 def _band_grid(
     problem: DesignProblem,
+    band: Band,
     vals: Mapping[str, Array],
     feas: NDArray[np.bool_],
     shape: tuple[int, ...],
 ) -> tuple[Array, Array, Array]:
-    """Band-fitted f_min, f_max and k on the grid (general model, batched)."""
-    band = problem.band
-    assert band is not None
+    """Band-fitted f_min, f_max and k on the grid (general model, batched; the problem's
+    band)."""
     idx = np.flatnonzero(feas)
     pl = problem.payload
     p, b = symmetric_joints(

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from typing import Literal, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -77,6 +78,45 @@ def closed_form_kappa(design: cf.SymmetricDesign, subset: Sequence[str] | None =
         return cf.kappa(design)
     w2 = cf.omega2_per_stiffness(design)
     return _subset_kappa(w2, np.broadcast_to(mask, w2.shape))
+
+
+@overload
+def numerical_omega2(
+    payload_joints: ArrayLike,
+    base_joints: ArrayLike,
+    height: ArrayLike,
+    mass: float,
+    center_of_mass: ArrayLike,
+    inertia: ArrayLike,
+    *,
+    vectors: Literal[False] = False,
+) -> tuple[Array, None]: ...
+
+
+@overload
+def numerical_omega2(
+    payload_joints: ArrayLike,
+    base_joints: ArrayLike,
+    height: ArrayLike,
+    mass: float,
+    center_of_mass: ArrayLike,
+    inertia: ArrayLike,
+    *,
+    vectors: Literal[True],
+) -> tuple[Array, Array]: ...
+
+
+@overload
+def numerical_omega2(
+    payload_joints: ArrayLike,
+    base_joints: ArrayLike,
+    height: ArrayLike,
+    mass: float,
+    center_of_mass: ArrayLike,
+    inertia: ArrayLike,
+    *,
+    vectors: bool,
+) -> tuple[Array, Array | None]: ...
 
 
 def numerical_omega2(
@@ -161,12 +201,11 @@ def numerical_kappa(
         ``subset``.
     """
     mask = _subset_mask(subset)
-    w2, shares = numerical_omega2(
-        payload_joints, base_joints, height, mass, center_of_mass, inertia, vectors=mask is not None
-    )
+    args = (payload_joints, base_joints, height, mass, center_of_mass, inertia)
     if mask is None:
+        w2, _ = numerical_omega2(*args)
         return cf.kappa_from_omega2(w2[:, -1], w2[:, 0])
-    assert shares is not None
+    w2, shares = numerical_omega2(*args, vectors=True)
     dom = np.argmax(shares, axis=1)  # (N, 6) dominant DOF of each mode
     return _subset_kappa(w2, mask[dom])
 
@@ -198,9 +237,7 @@ def expand(problem: DesignProblem, X: ArrayLike) -> tuple[dict[str, Array], Arra
             if name in problem.fixed:
                 v[name] = np.full(n, problem.fixed[name])
             else:
-                b = problem.bound(name)
-                assert b is not None
-                v[name] = np.full(n, b.lower)
+                v[name] = np.full(n, problem.bound_of(name).lower)
     bad = _eliminate_angles(problem, v)
     bad |= _eliminate_height_or_offset(problem, v)
     return v, np.where(bad, np.inf, _violation(problem, v))

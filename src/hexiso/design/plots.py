@@ -457,13 +457,13 @@ def _decoupling_line(ax: Axes, dmap: DesignMap, X: Array, Y: Array) -> list[Arti
     """The dotted line h = h* where the plane crosses it."""
     from matplotlib.lines import Line2D
 
-    if not _decoupling_drawn(dmap):
+    decoupling = dmap.decoupling
+    if decoupling is None or not _decoupling_drawn(dmap):
         return []
-    assert dmap.decoupling is not None
     ax.contour(
         X,
         Y,
-        np.ma.masked_invalid(dmap.decoupling),
+        np.ma.masked_invalid(decoupling),
         levels=[0.0],
         colors="k",
         linestyles=":",

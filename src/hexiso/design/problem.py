@@ -226,6 +226,13 @@ class DesignProblem:
                 return b
         return None
 
+    def bound_of(self, name: str) -> Bound:
+        """The bound of a variable that has one, else an InputError naming it."""
+        b = self.bound(name)
+        if b is None:
+            raise InputError("design.variables", name, "a variable with bounds")
+        return b
+
     @functools.cached_property
     def inertia_diag(self) -> tuple[float, float, float]:
         """(I_xx, I_yy, I_zz) about the centre of mass, kg m^2 (computed once)."""
@@ -323,7 +330,7 @@ def _validate(p: DesignProblem) -> None:
             "translational): kappa of fewer than two modes is not defined",
         )
     if p.band is not None:
-        _check_band(p)
+        _check_band(p, p.band)
     if p.rotational_isotropy or p.decouple:
         _check_axisymmetric_payload(p)
     if p.min_angle_difference_deg < 0 or not math.isfinite(p.min_angle_difference_deg):
@@ -370,9 +377,8 @@ def _check_bound(b: Bound) -> None:
     _check_physical(f + "[1]", b.name, b.upper)
 
 
-def _check_band(p: DesignProblem) -> None:
-    band = p.band
-    assert band is not None
+def _check_band(p: DesignProblem, band: Band) -> None:
+    """Refuse a band (``p.band``) that is empty or no design of the problem can fit."""
     for key, v in (("f_lo", band.f_lo), ("f_hi", band.f_hi)):
         if not math.isfinite(v) or v <= 0:
             raise InputError(f"design.band.{key}", v, "a finite number > 0, Hz")
