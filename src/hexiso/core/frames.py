@@ -57,6 +57,18 @@ def point_transport(r: ArrayLike) -> Array:
     (..., 6, 6) ndarray
         ``[[E3, -skew(r)], [0, E3]]``: ``v_r = v_O + omega x r`` (translations in m,
         rotations in rad).
+
+    Examples
+    --------
+    A rotation of 0.01 rad about x at O moves the point 0.1 m above O by -1 mm along y:
+
+    >>> import numpy as np
+    >>> from hexiso.core.frames import point_transport
+    >>> T = point_transport([0.0, 0.0, 0.1])
+    >>> np.round(T @ [0.0, 0.0, 0.0, 0.01, 0.0, 0.0], 6)
+    array([ 0.   , -0.001,  0.   ,  0.01 ,  0.   ,  0.   ])
+    >>> point_transport(np.zeros((4, 3))).shape  # batched over points
+    (4, 6, 6)
     """
     a = np.asarray(r, dtype=float)
     T = np.zeros((*a.shape[:-1], 6, 6))
@@ -103,6 +115,21 @@ def rigid_mass_matrix(mass: ArrayLike, offset: ArrayLike, inertia: ArrayLike) ->
     (..., 6, 6) ndarray
         ``[[m E3, -m skew(c)], [m skew(c), I_c + m skew(c)^T skew(c)]]``, DOF order
         [x, y, z, rx, ry, rz] (kg, kg m, kg m^2).
+
+    Examples
+    --------
+    The note's reference payload about O_P, its centre of mass h = 0.03592 m above it:
+    the coupling m h and the parallel-axis tilt inertia I_yy + m h^2.
+
+    >>> import numpy as np
+    >>> from hexiso.core.frames import rigid_mass_matrix
+    >>> M = rigid_mass_matrix(14.233, [0.0, 0.0, 0.03592], np.diag([0.19728, 0.19728, 0.20323]))
+    >>> round(M[0, 4], 5), round(M[4, 4], 5)  # kg m, kg m^2
+    (0.51125, 0.21564)
+    >>> bool(np.allclose(M, M.T))
+    True
+    >>> rigid_mass_matrix([1.0, 2.0], np.zeros((2, 3)), np.eye(3)).shape  # two bodies
+    (2, 6, 6)
     """
     m = np.asarray(mass, dtype=float)[..., None, None]
     S = skew(offset)

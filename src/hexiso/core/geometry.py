@@ -155,6 +155,32 @@ class Hexapod:
     each platform, no zero-length strut and a nominal Jacobian of full rank with a
     condition number below :data:`MAX_JACOBIAN_CONDITION`; otherwise a
     :class:`~hexiso.errors.GeometryError` names the problem.
+
+    Examples
+    --------
+    The note's cubic hexapod (Table 4): R_P = R_B = 0.178 m, phi = 0, theta = 120 deg,
+    H = R / sqrt(2); its struts are edges of a cube, 0.218 m long, the first three
+    mutually orthogonal:
+
+    >>> import numpy as np
+    >>> from hexiso import Hexapod
+    >>> cubic = Hexapod.cubic(0.178)
+    >>> round(cubic.height, 4)
+    0.1259
+    >>> np.round(cubic.strut_lengths(), 4)
+    array([0.218, 0.218, 0.218, 0.218, 0.218, 0.218])
+    >>> u = cubic.unit_vectors()
+    >>> bool(np.allclose(u[:3] @ u[:3].T, np.eye(3)))
+    True
+
+    Any symmetric design (the note's Table 1 LDI design: R_B = 0.2 m, H = 0.0951 m), and
+    its Jacobian about O_P at the nominal pose:
+
+    >>> ldi = Hexapod.symmetric(0.178, 0.2, 0.0, 120.0, 0.0951)
+    >>> ldi.jacobian().shape
+    (6, 6)
+    >>> ldi.parameters.base_radius, ldi.parameters.height
+    (0.2, 0.0951)
     """
 
     payload_joints: Array

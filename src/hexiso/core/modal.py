@@ -208,6 +208,24 @@ def modes(K: ArrayLike, M: ArrayLike, C: ArrayLike | None = None) -> Modes:
     matched to the undamped modes by the largest M-weighted projection of their
     eigenvectors; ``zeta = -Re(s)/|s|``. Degenerate clusters are given a canonical basis
     (module docstring).
+
+    Examples
+    --------
+    Two unit masses tied to the ground and to each other by 1000 N/m springs:
+
+    >>> import numpy as np
+    >>> from hexiso.core.modal import modes
+    >>> K, M = 1000.0 * np.array([[2.0, -1.0], [-1.0, 2.0]]), np.eye(2)  # N/m, kg
+    >>> np.round(modes(K, M).frequencies_hz, 3)  # sqrt(k/m), sqrt(3 k/m) over 2 pi
+    array([5.033, 8.717])
+
+    The note's cubic hexapod (710 N/m struts) with the reference payload (Table 5):
+
+    >>> from hexiso import Hexapod, IsolationSystem, RigidPayload
+    >>> payload = RigidPayload(14.233, [0.0, 0.0, 0.03592], [0.19728, 0.19728, 0.20323])
+    >>> system = IsolationSystem(Hexapod.cubic(0.178), payload, 710.0)
+    >>> np.round(modes(system.stiffness_matrix(), system.mass_matrix()).frequencies_hz, 2)
+    array([1.  , 1.  , 1.59, 2.34, 2.34, 2.9 ])
     """
     Kc = _check_matrix("K", K)
     n = Kc.shape[0]

@@ -69,6 +69,28 @@ class RigidPayload:
         The inertia about the centre of mass, in {P} axes, kg m^2; symmetric positive
         definite, principal moments obeying the triangle inequality. Three principal
         values are accepted and made diagonal.
+
+    Examples
+    --------
+    The note's reference payload (docs/theory.md, section 6), its centre of mass
+    35.92 mm above the payload joint plane:
+
+    >>> import numpy as np
+    >>> from hexiso import RigidPayload
+    >>> payload = RigidPayload(14.233, [0.0, 0.0, 0.03592], [0.19728, 0.19728, 0.20323])
+    >>> payload.com_height
+    0.03592
+    >>> np.round(np.diag(payload.inertia_about()), 5)  # about O_P, kg m^2
+    array([0.21564, 0.21564, 0.20323])
+    >>> payload.mass_matrix().shape
+    (6, 6)
+
+    Inertias no body has are refused:
+
+    >>> RigidPayload(1.0, [0.0, 0.0, 0.0], [1.0, 1.0, 3.0])
+    Traceback (most recent call last):
+        ...
+    hexiso.errors.InputError: inertia = ...: principal moments that satisfy the triangle ...
     """
 
     mass: float

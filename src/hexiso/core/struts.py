@@ -261,6 +261,18 @@ class SpringDamper(StrutModel):
         Axial stiffness, N/m (> 0).
     c : float or (6,) array_like, optional
         Axial viscous damping, N s/m (>= 0); 0 by default.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hexiso.core.struts import SpringDamper
+    >>> struts = SpringDamper(k=710.0, c=5.0)  # one value for the six struts
+    >>> struts.static_stiffness
+    array([710., 710., 710., 710., 710., 710.])
+    >>> np.round(struts.impedance_hz(1.0)[0, 0], 2)  # k + c i 2 pi f at 1 Hz, N/m
+    (710+31.42j)
+    >>> struts.as_dict()
+    {'model': 'spring-damper', 'stiffness': 710.0, 'damping': 5.0}
     """
 
     k: Array
@@ -320,6 +332,21 @@ class DStrut(StrutModel):
     ----------
     Davis, Cunningham, Harrell, "Advanced 1.5 Hz passive viscous isolation system",
     AIAA-94-1651 (the D-strut three-parameter model).
+
+    Examples
+    --------
+    N = K_B / K_A = 2 tuned to the fixed point of a 1 Hz mode: the loss factor peaks
+    at 1 Hz sqrt(2 (1 + N) / (2 + N)) with eta_max = N / (2 sqrt(1 + N)):
+
+    >>> import numpy as np
+    >>> from hexiso.core.struts import DStrut
+    >>> strut = DStrut.fixed_point(710.0, 2.0, 1.0)
+    >>> np.round(strut.peak_loss_frequency_hz[0], 4), np.round(strut.peak_loss_factor[0], 4)
+    (1.2247, 0.5774)
+    >>> np.round(strut.loss_factor(1.2247)[0, 0], 4)
+    0.5774
+    >>> strut.static_stiffness[0], strut.high_frequency_stiffness[0]  # K_A, K_A + K_B
+    (710.0, 2130.0)
     """
 
     k_a: Array

@@ -45,6 +45,29 @@ class IsolationSystem:
         k_i, axial strut stiffness, N/m (> 0). A number is broadcast to the six struts.
     damping : (6,) ndarray
         c_i, axial strut damping, N s/m (>= 0). A number is broadcast.
+
+    Examples
+    --------
+    The note's cubic hexapod with 710 N/m struts and the reference payload: the modes of
+    note Table 5 and the compliance centre h* = -H/2 (Eq. 3):
+
+    >>> import numpy as np
+    >>> from hexiso import Hexapod, IsolationSystem, RigidPayload
+    >>> payload = RigidPayload(14.233, [0.0, 0.0, 0.03592], [0.19728, 0.19728, 0.20323])
+    >>> system = IsolationSystem(Hexapod.cubic(0.178), payload, stiffness=710.0)
+    >>> m = system.modes()
+    >>> np.round(m.frequencies_hz, 2)
+    array([1.  , 1.  , 1.59, 2.34, 2.34, 2.9 ])
+    >>> round(m.kappa, 3), round(system.compliance_center_height, 4)
+    (2.9, -0.0629)
+    >>> np.round(np.diag(system.stiffness_matrix()), 1)  # about O_P: N/m, N m/rad
+    array([1420. , 1420. , 1420. ,   22.5,   22.5,   67.5])
+
+    With 5 N s/m of viscous damping in each strut:
+
+    >>> damped = IsolationSystem(Hexapod.cubic(0.178), payload, 710.0, damping=5.0)
+    >>> np.round(damped.modes().damping_ratios, 3)
+    array([0.022, 0.022, 0.035, 0.052, 0.052, 0.064])
     """
 
     hexapod: Hexapod
