@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import re
 
 import pytest
 
@@ -55,21 +54,42 @@ def test_add_problem_offers_the_presets_and_file():
         p.parse_args(["--problem", "nonsense"])
 
 
-def test_progress_prints_elapsed_seconds_on_stderr(capsys):
+class _Clock:
+    """A stand-in for ``time.perf_counter``: seconds that advance only when told."""
+
+    def __init__(self, start: float = 1000.0) -> None:
+        self.now = start
+
+    def perf_counter(self) -> float:
+        return self.now
+
+
+@pytest.fixture
+def clock(monkeypatch: pytest.MonkeyPatch) -> _Clock:
+    """The clock of :mod:`hexiso.cli.args` (its ``time`` module replaced)."""
+    c = _Clock()
+    monkeypatch.setattr(cmd, "time", c)
+    return c
+
+
+def test_progress_prints_elapsed_seconds_on_stderr(clock, capsys):
     progress = cmd.progress_printer(quiet=False)
+    clock.now += 12.34
     progress("meshing")
     captured = capsys.readouterr()
     assert captured.out == ""
-    assert re.fullmatch(r"  \[ +\d+\.\d s\] meshing\n", captured.err)
-    assert progress.elapsed() >= 0.0
+    assert captured.err == "  [  12.3 s] meshing\n"
+    clock.now += 0.5
+    assert progress.elapsed() == pytest.approx(12.84)
 
 
-def test_progress_quiet_prints_nothing_but_keeps_time(capsys):
+def test_progress_quiet_prints_nothing_but_keeps_time(clock, capsys):
     progress = cmd.progress_printer(quiet=True)
-    first = progress.elapsed()
+    assert progress.elapsed() == 0.0
+    clock.now += 7.25
     progress("meshing")
     assert capsys.readouterr().err == ""
-    assert progress.elapsed() >= first >= 0.0
+    assert progress.elapsed() == pytest.approx(7.25)
 
 
 @pytest.mark.parametrize("name", COMMANDS)
