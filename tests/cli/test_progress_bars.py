@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from hexiso.cli import main
+from hexiso.cli import progress as progress_module
 from hexiso.cli.progress import StageProgress, is_terminal
 from hexiso.core.progress import ProgressEvent
 
@@ -83,20 +84,35 @@ def test_terminal_draws_one_bar_per_counted_stage() -> None:
     assert not any(LINE.match(r) and r.endswith("modes converged") for r in rows)
 
 
-def test_bars_off_on_a_terminal_and_quiet() -> None:
+class _Clock:
+    """A stand-in for ``time.perf_counter``: seconds that advance only when told."""
+
+    def __init__(self, start: float = 1000.0) -> None:
+        self.now = start
+
+    def perf_counter(self) -> float:
+        return self.now
+
+
+def test_bars_off_on_a_terminal_and_quiet(monkeypatch: pytest.MonkeyPatch) -> None:
+    clock = _Clock()
+    monkeypatch.setattr(progress_module, "time", clock)  # the clock of StageProgress
     out = Terminal()
     with StageProgress(stream=out, bars=False) as p:
         for e in _events(3, [1, 3]):
             p(e)
+        clock.now += 3.04
         p("meshing")
-    assert out.getvalue().splitlines()[0].endswith("] meshing")
+    assert out.getvalue().splitlines()[0] == "  [   3.0 s] meshing"
     assert "\r" not in out.getvalue()
     quiet = Terminal()
     with StageProgress(stream=quiet, quiet=True) as q:
+        assert q.elapsed() == 0.0
         q("meshing")
         for e in _events(3, [1, 3]):
             q(e)
-        assert q.elapsed() >= 0.0
+        clock.now += 4.5
+        assert q.elapsed() == pytest.approx(4.5)
     assert quiet.getvalue() == ""
 
 
