@@ -4,6 +4,7 @@ content another digest, and what cannot be read completely is refused."""
 from __future__ import annotations
 
 import enum
+import hashlib
 import os
 import subprocess
 import sys
@@ -56,13 +57,64 @@ print(content_digest({_BUILD}))
 """
 
 
+def _sample_built_otherwise() -> dict[str, object]:
+    """The content of :func:`_sample` in distinct objects made another way (other
+    constructors, a non-contiguous array, other set insertion orders, a sparse matrix
+    from COO entries stored twice)."""
+    grid = np.arange(24.0).reshape(3, 8)[:, ::2] / 2.0  # 0 .. 11, not contiguous
+    raw = bytes([114, 97, 119])
+    return {
+        "a": grid,
+        "b": list((int("1"), 5 / 2, "".join(["s"]), None, 1 == 1, complex(1, 2), raw)),
+        "c": (
+            _Point(3.0 / 2, tuple("p"), cache={"ignored": 1.0}),
+            _Colour(1),
+            Path("x") / "y.toml",
+            range(0, 3, 1),
+        ),
+        "d": {3, frozenset([2, 1])},
+        "e": sp.coo_matrix(([1.0, 0.5, 0.5, 1.0], ([2, 1, 1, 0], [2, 1, 1, 0])), shape=(3, 3)),
+        "f": np.float64(1.0) / 10.0,
+        "g": content_digest,
+    }
+
+
+def _tagged(text: str) -> bytes:
+    """The digest's encoding of one token: its UTF-8 length, a colon, its UTF-8 bytes."""
+    b = text.encode()
+    return b"%d:%s" % (len(b), b)
+
+
+def test_the_digest_is_the_sha256_of_the_tagged_content() -> None:
+    # the encoding computed here independently: tags of type and value, then raw bytes
+    a = np.array([1.0, -2.5, 3.0])
+    expected = hashlib.sha256(
+        _tagged("mapping 3")
+        + _tagged("str='name'")
+        + _tagged("str='m1'")
+        + _tagged("str='a'")
+        + _tagged("array <f8 (3,)")
+        + a.tobytes()
+        + _tagged("str='t'")
+        + _tagged("tuple 3")
+        + _tagged("NoneType=None")
+        + _tagged("int=3")
+        + _tagged("float=0.5")
+    ).hexdigest()
+    assert content_digest({"name": "m1", "a": a, "t": (None, 3, 0.5)}) == expected
+
+
 def test_equal_content_equal_digest_in_another_process() -> None:
     # a new interpreter with another string-hash seed: sets and dict keys must not
     # depend on it
     from hexiso.telescope.design import TelescopeDesign
 
-    assert content_digest(_sample()) == content_digest(_sample())
-    here = content_digest(eval(_BUILD, {"np": np, "TelescopeDesign": TelescopeDesign}))
+    sample = content_digest(_sample())
+    assert content_digest(_sample_built_otherwise()) == sample
+    assert content_digest({**_sample_built_otherwise(), "f": np.float64(0.2)}) != sample
+    namespace = {"np": np, "TelescopeDesign": TelescopeDesign}
+    here = content_digest(eval(_BUILD, namespace))
+    assert here != content_digest(eval(_BUILD.replace("'text'", "'texts'"), namespace))
     for seed in ("0", "12345"):
         out = subprocess.run(
             [sys.executable, "-c", _SCRIPT],
