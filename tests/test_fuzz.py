@@ -59,7 +59,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hexiso.cli import main
+from hexiso.cli import COMMANDS, build_parser, main
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE_FILES = sorted((ROOT / "examples").glob("*.toml"))
@@ -607,9 +607,6 @@ def cases(draw: Callable[..., Any]) -> tuple[str, str, Mutation]:
     return command, name, mutation
 
 
-SEEN: list[tuple[str, str, Mutation]] = []
-
-
 @settings(
     derandomize=True,
     max_examples=N_EXAMPLES,
@@ -620,16 +617,28 @@ SEEN: list[tuple[str, str, Mutation]] = []
 @given(case=cases())
 def test_fuzz_mutated_examples(case: tuple[str, str, Mutation], tmp_path: Path) -> None:
     command, name, mutation = case
-    SEEN.append(case)
     assert run_mutation(command, name, mutation, tmp_path) == [], (command, name, str(mutation))
 
 
-def test_fuzz_ran_every_command() -> None:
-    # Runs after test_fuzz_mutated_examples (file order): the cases were not all alike.
-    if not SEEN:
-        pytest.skip("the fuzz test did not run in this session")
-    assert {c for c, _, _ in SEEN} == {"modes", "frf", "optimize"}
-    assert len({(c, n, str(m)) for c, n, m in SEEN}) > min(N_EXAMPLES, 100) // 2
+def test_fuzz_ran_every_command(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    # The fuzz test itself (its strategy, settings and body), with a recorder in place of
+    # the command line: its cases are not all alike, they reach every fuzzed command, and
+    # each is a command line that hexiso's parser accepts.
+    ran: list[tuple[str, str, Mutation]] = []
+
+    def record(command: str, name: str, mutation: Mutation, folder: Path) -> list[str]:
+        ran.append((command, name, mutation))
+        return []
+
+    monkeypatch.setattr(sys.modules[__name__], "run_mutation", record)
+    test_fuzz_mutated_examples(tmp_path=tmp_path)
+    assert {c for c, _, _ in ran} == {"modes", "frf", "optimize"}
+    assert len({(c, n, str(m)) for c, n, m in ran}) > min(N_EXAMPLES, 100) // 2
+    parser = build_parser()
+    for command, name in sorted({(c, n) for c, n, _ in ran}):
+        assert command in COMMANDS
+        argv = command_argv(command, name, tmp_path / f"{name}.toml")
+        assert parser.parse_args(argv).command == command, argv
 
 
 FILE_ABUSE: dict[str, Callable[[Path], Path]] = {}
