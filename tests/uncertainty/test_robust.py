@@ -10,7 +10,10 @@ import pytest
 
 from design_texts import CUBIC
 from hexiso.cli import main
-from hexiso.design import design_preset
+from hexiso.design import PARAMETERS, design_preset, optimize
+from hexiso.io.config import load_design
+from hexiso.io.design import problem_from_file
+from hexiso.io.uncertainty import read_uncertainty
 from hexiso.isolator.note import note_design
 from hexiso.uncertainty.kernel import NominalDesign, batch_modes, perturbed
 from hexiso.uncertainty.robust import common_deviations, percentile_kappa, robust_optimize
@@ -71,11 +74,46 @@ def test_optimize_robust_cli(tmp_path, capsys) -> None:
         + "\n[uncertainty]\nsamples = 1024\nseed = 2\n[uncertainty.vary]\n"
         + '"hexapod.payload_joints" = { sigma = 1e-3 }\n'
     )
+    out_dir = tmp_path / "out"
     args = ["optimize", str(design), "--problem", "note-di", "--robust", "--json"]
-    assert main([*args, "--robust-samples", "512"]) == 0
+    assert main([*args, "--robust-samples", "512", "--out", str(out_dir)]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["samples"] == 512 and out["percentile"] == 99.0
-    assert out["robust"]["kappa_percentile"] <= out["nominal"]["kappa_percentile"]
+    assert json.loads((out_dir / "optimum.json").read_text()) == out
+    assert out["samples"] == 512 and out["percentile"] == 99.0 and out["evaluations"] > 1
+
+    # the nominal design: the plain optimum of the file's problem
+    df = load_design(design)
+    problem = problem_from_file(df, "note-di")
+    nominal = optimize(problem)
+    assert out["nominal"]["design"] == pytest.approx(
+        {k: nominal.design[k] for k in PARAMETERS}, rel=1e-12
+    )
+    assert out["nominal"]["kappa"] == pytest.approx(nominal.kappa_all, rel=1e-12)
+
+    # the robust design: the one written to optimum.toml, with the nominal's stiffness
+    robust = load_design(out_dir / "optimum.toml")
+    assert robust.hexapod.parameters is not None
+    values = out["robust"]["design"]
+    assert set(values) == set(PARAMETERS)
+    assert {k: values[k] for k in PARAMETERS[:5]} == pytest.approx(
+        robust.hexapod.parameters.as_dict(), rel=1e-12
+    )
+    assert values["stiffness"] == pytest.approx(nominal.stiffness, rel=1e-12)
+    assert np.allclose(robust.stiffness, nominal.stiffness, rtol=1e-12)
+    shifted = problem.payload.shifted(values["payload_offset"])
+    assert np.allclose(robust.payload.mass_matrix(), shifted.mass_matrix(), rtol=1e-12)
+
+    # kappa and its 99th percentile, evaluated here on the run's first 512 samples
+    spec = read_uncertainty(df.section("uncertainty"), df)
+    D = common_deviations(spec, 512)
+    for name, d in (("nominal", nominal.to_design_file()), ("robust", robust)):
+        at_nominal = batch_modes(perturbed(NominalDesign.from_design(d), spec, 0 * D[:1]))
+        assert out[name]["kappa"] == pytest.approx(float(at_nominal["kappa"][0]), rel=1e-9)
+        assert out[name]["kappa_percentile"] == pytest.approx(
+            percentile_kappa(d, spec, D, 99.0), rel=1e-9
+        ), name
+    assert out["robust"]["kappa_percentile"] < out["nominal"]["kappa_percentile"]
+
     assert main([*args, "--percentile", "0"]) == 2
     design.write_text(CUBIC)
     assert main(args) == 2
