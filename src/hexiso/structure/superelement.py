@@ -18,20 +18,25 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Literal, Protocol
 
 import numpy as np
 import scipy.linalg as sla
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from hexiso.errors import InputError
 from hexiso.infra.arrays import Arrays, pack, unpack
 
 if TYPE_CHECKING:
+    import scipy.sparse as sp
+
     from hexiso.core.eigen import Factor
+    from hexiso.core.payload import RigidPayload
 
 __all__ = [
     "FixedInterfaceModes",
+    "InterfaceModel",
+    "RigidBody",
     "Superelement",
     "craig_bampton",
     "fixed_interface_modes",
@@ -44,6 +49,105 @@ Boundary = Literal["free", "clamped"]
 #: interior shapes (n_interior, n) and the factorisation of the clamped stiffness they
 #: were solved with.
 FixedInterfaceModes = tuple[NDArray[np.float64], NDArray[np.float64], "Factor"]
+
+
+class RigidBody(Protocol):
+    """A rigid body as :meth:`Superelement.from_rigid` reads it (a
+    :class:`hexiso.core.payload.RigidPayload`, or the mass properties of a telescope)."""
+
+    def mass_matrix(self) -> ArrayLike:
+        """(6, 6) rigid-body mass matrix about O_P, kg, kg m, kg m^2."""
+        ...
+
+
+class _Mesh(Protocol):
+    """The mesh of an :class:`InterfaceModel`: vertices and part names."""
+
+    @property
+    def nodes(self) -> NDArray[np.float64]:
+        """Vertex coordinates, (N, 3) m in {P}."""
+        ...
+
+    @property
+    def part_names(self) -> tuple[str, ...]:
+        """The name of each part, in the order of the strain-energy columns."""
+        ...
+
+
+class _Assembly(Protocol):
+    """The assembly of an :class:`InterfaceModel`: the DOFs of the mesh vertices."""
+
+    @property
+    def vertex_dofs(self) -> NDArray[np.int64]:
+        """The x, y, z DOF of each mesh vertex, (N, 3)."""
+        ...
+
+
+class InterfaceModel(Protocol):
+    """A finite-element model with its interface face tied rigidly to O_P, as the
+    Craig-Bampton reduction reads it (a :class:`hexiso.telescope.TelescopeModel`).
+
+    DOFs: ndof displacement components (m); the interface DOFs move with the 6-DOF
+    motion q_b of O_P, u[interface_dofs] = interface_map @ q_b.
+    """
+
+    @property
+    def K(self) -> sp.csr_matrix:
+        """Stiffness, (ndof, ndof) N/m."""
+        ...
+
+    @property
+    def M(self) -> sp.csr_matrix:
+        """Mass, (ndof, ndof) kg."""
+        ...
+
+    @property
+    def ndof(self) -> int:
+        """Number of DOFs of the unconstrained structure."""
+        ...
+
+    @property
+    def interior_dofs(self) -> NDArray[np.int64]:
+        """DOFs not on the interface face, (ni,)."""
+        ...
+
+    @property
+    def interface_dofs(self) -> NDArray[np.int64]:
+        """DOFs of the interface face, (ns,)."""
+        ...
+
+    @property
+    def interface_map(self) -> NDArray[np.float64]:
+        """Rigid connection of the interface DOFs to O_P, (ns, 6) (m per m, m per rad)."""
+        ...
+
+    @property
+    def node_sets(self) -> Mapping[str, NDArray[np.int64]]:
+        """Mesh vertices of each recovered node set, (k,) each."""
+        ...
+
+    @property
+    def node_weights(self) -> Mapping[str, NDArray[np.float64]]:
+        """Tributary areas of those vertices, (k,) m^2 each."""
+        ...
+
+    @property
+    def mesh(self) -> _Mesh:
+        """The mesh (vertex coordinates and part names)."""
+        ...
+
+    @property
+    def assembly(self) -> _Assembly:
+        """The assembly (the DOFs of the mesh vertices)."""
+        ...
+
+    def clamped_matrices(self) -> tuple[sp.csr_matrix, sp.csr_matrix, NDArray[np.int64]]:
+        """K and M of the interior DOFs (the interface clamped), and those DOFs."""
+        ...
+
+    def energy_fractions(self, shapes: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Share of each part in the strain energy of each shape (ndof, n): (n, nparts)."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -114,13 +218,14 @@ class Superelement:
         return 6 + self.n_modes
 
     @classmethod
-    def from_rigid(cls, payload: Any) -> Superelement:
+    def from_rigid(cls, payload: RigidBody) -> Superelement:
         """The superelement of a rigid payload (no modes).
 
         Parameters
         ----------
-        payload : hexiso.core.payload.RigidPayload
-            Anything with ``mass_matrix()`` returning its (6, 6) mass matrix about O_P.
+        payload : RigidBody
+            Anything with ``mass_matrix()`` returning its (6, 6) mass matrix about O_P
+            (a :class:`hexiso.core.payload.RigidPayload`).
         """
         M = np.asarray(payload.mass_matrix(), dtype=float)
         if M.shape != (6, 6):
@@ -130,7 +235,7 @@ class Superelement:
     @classmethod
     def from_telescope(
         cls,
-        model: Any,
+        model: InterfaceModel,
         cutoff_hz: float = 3000.0,
         *,
         solver: str = "auto",
@@ -183,7 +288,7 @@ class Superelement:
         """
         return np.asarray(self.mass[6:, :6] ** 2)
 
-    def to_payload(self) -> Any:
+    def to_payload(self) -> RigidPayload:
         """The rigid-body properties as a :class:`hexiso.core.payload.RigidPayload`."""
         from hexiso.core.frames import mass_properties_from_matrix
         from hexiso.core.payload import RigidPayload
@@ -193,7 +298,7 @@ class Superelement:
 
 
 def fixed_interface_modes(
-    model: Any,
+    model: InterfaceModel,
     cutoff_hz: float = 3000.0,
     *,
     solver: str = "auto",
@@ -222,7 +327,7 @@ def fixed_interface_modes(
 
 
 def craig_bampton(
-    model: Any,
+    model: InterfaceModel,
     cutoff_hz: float = 3000.0,
     *,
     solver: str = "auto",
@@ -239,7 +344,7 @@ def craig_bampton(
 
     Parameters
     ----------
-    model : hexiso.telescope.TelescopeModel
+    model : InterfaceModel
     cutoff_hz : float
         Keep the fixed-interface modes up to this frequency, Hz (> 0).
     solver : str
@@ -304,8 +409,10 @@ def craig_bampton(
 
 
 def _node_sets(
-    model: Any, B: NDArray[np.float64]
-) -> tuple[dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]], dict[str, Any]]:
+    model: InterfaceModel, B: NDArray[np.float64]
+) -> tuple[
+    dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]]
+]:
     """Recovery matrices (3k, 6 + n), coordinates (k, 3) and weights (k,) per node set."""
     recovery, coords, weights = {}, {}, {}
     vd = model.assembly.vertex_dofs
@@ -318,7 +425,7 @@ def _node_sets(
 
 
 def free_start(
-    Mr: Any,
+    Mr: sp.spmatrix,
     R: NDArray[np.float64],
     f: NDArray[np.float64],
     Phi_i: NDArray[np.float64],
