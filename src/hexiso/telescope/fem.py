@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
@@ -21,6 +21,11 @@ from hexiso.core.frames import rigid_body_basis
 from hexiso.errors import InputError
 from hexiso.infra.arrays import Arrays, pack, unpack
 from hexiso.telescope.materials import Material, lame_parameters
+
+if TYPE_CHECKING:
+    from skfem import Basis
+    from skfem.assembly.form.form import FormExtraParams
+    from skfem.element import DiscreteField
 
 __all__ = [
     "Assembly",
@@ -59,7 +64,7 @@ class Assembly:
 
     Attributes
     ----------
-    basis : skfem.Basis
+    basis : skfem.Basis or None
         The vector P2 basis on the mesh: its DOF maps, DOF locations and mesh (built
         with one quadrature point by :func:`assemble`, four by :func:`assemble_baseline`);
         None for a model read from the model cache. Not part of the model's content
@@ -78,7 +83,7 @@ class Assembly:
         The x, y, z DOF of each mesh vertex.
     """
 
-    basis: Any = field(compare=False)
+    basis: Basis | None = field(compare=False)
     K: sp.csr_matrix
     M: sp.csr_matrix
     K_parts: tuple[sp.csr_matrix, ...]
@@ -90,6 +95,23 @@ class Assembly:
     def ndof(self) -> int:
         """Number of degrees of freedom."""
         return int(self.K.shape[0])
+
+    def require_basis(self) -> Basis:
+        """The basis (:attr:`basis`), which an assembly read from the model cache lacks.
+
+        Raises
+        ------
+        InputError
+            For an assembly without a basis.
+        """
+        if self.basis is None:
+            raise InputError(
+                "assembly.basis",
+                None,
+                "the basis of an assembly built by assemble (one read from the model cache "
+                "has none)",
+            )
+        return self.basis
 
     def to_arrays(self) -> Arrays:
         """Its fields but the basis as named arrays (:func:`hexiso.infra.arrays.pack`)."""
@@ -174,12 +196,12 @@ def assemble_baseline(
     ndof = full.N
 
     @BilinearForm
-    def stiffness(u: Any, v: Any, w: Any) -> Any:
+    def stiffness(u: DiscreteField, v: DiscreteField, w: FormExtraParams) -> NDArray[np.float64]:
         eu, ev = sym_grad(u), sym_grad(v)
         return w.lam * trace(eu) * trace(ev) + 2.0 * w.mu * ddot(eu, ev)
 
     @BilinearForm
-    def mass(u: Any, v: Any, w: Any) -> Any:
+    def mass(u: DiscreteField, v: DiscreteField, w: FormExtraParams) -> NDArray[np.float64]:
         return w.rho * dot(u, v)
 
     K_parts = []
@@ -218,7 +240,7 @@ def _checked_mesh(
 
 
 def _assembly(
-    basis: Any, K: sp.spmatrix, M: sp.spmatrix, K_parts: Sequence[sp.csr_matrix]
+    basis: Basis, K: sp.spmatrix, M: sp.spmatrix, K_parts: Sequence[sp.csr_matrix]
 ) -> Assembly:
     """The :class:`Assembly` of summed matrices on a vector P2 basis (K, M symmetrised)."""
     ndof = basis.N
@@ -437,7 +459,7 @@ def lumped_mass_matrix(
     """
     v = np.asarray(face_vertices, dtype=np.int64)
     w = np.asarray(face_weights, dtype=float)
-    xyz = np.asarray(assembly.basis.mesh.p.T[v], dtype=float)
+    xyz = np.asarray(assembly.require_basis().mesh.p.T[v], dtype=float)
     A = rigid_body_matrix(xyz, center)  # (3n, 6)
     wr = np.repeat(w, 3)
     N = A.T @ (wr[:, None] * A)
