@@ -11,7 +11,7 @@ import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any, Literal, overload
 
 import numpy as np
 import scipy.sparse as sp
@@ -26,6 +26,11 @@ from hexiso.reference import REFERENCE_PAYLOAD as _REFERENCE
 from hexiso.telescope import fem
 from hexiso.telescope.design import TelescopeDesign, default_design
 from hexiso.telescope.geometry import TelescopeMesh, mesh_telescope
+
+if TYPE_CHECKING:
+    from skfem import Basis
+
+    from hexiso.core.payload import RigidPayload
 
 __all__ = [
     "REFERENCE_PAYLOAD",
@@ -65,7 +70,7 @@ class MassProperties:
     center_of_mass: NDArray[np.float64]
     inertia: NDArray[np.float64]
 
-    def as_payload(self) -> Any:
+    def as_payload(self) -> RigidPayload:
         """The same properties as a :class:`hexiso.core.payload.RigidPayload`."""
         from hexiso.core.payload import RigidPayload
 
@@ -303,6 +308,28 @@ class TelescopeModel:
         M = (P.T @ self.M @ P).tocsr()
         return sp.csr_matrix(0.5 * (K + K.T)), sp.csr_matrix(0.5 * (M + M.T)), P
 
+    @overload
+    def clamped_modes(
+        self,
+        n_modes: int | None = None,
+        *,
+        f_max: float | None = None,
+        solver: str = "auto",
+        progress: Progress | None = None,
+        return_factor: Literal[False] = False,
+    ) -> Modes: ...
+
+    @overload
+    def clamped_modes(
+        self,
+        n_modes: int | None = None,
+        *,
+        f_max: float | None = None,
+        solver: str = "auto",
+        progress: Progress | None = None,
+        return_factor: Literal[True],
+    ) -> tuple[Modes, Factor]: ...
+
     def clamped_modes(
         self,
         n_modes: int | None = None,
@@ -311,7 +338,7 @@ class TelescopeModel:
         solver: str = "auto",
         progress: Progress | None = None,
         return_factor: bool = False,
-    ) -> Any:
+    ) -> Modes | tuple[Modes, Factor]:
         """Modes with the interface face clamped (the "no isolator" case).
 
         Parameters
@@ -327,7 +354,7 @@ class TelescopeModel:
 
         Returns
         -------
-        Modes (and the Factor if asked)
+        Modes, or (Modes, Factor) with ``return_factor``
         """
         if n_modes is None and f_max is None:
             n_modes = 12
@@ -497,8 +524,8 @@ class TelescopeModel:
         return factorize(Kc, solver)
 
 
-def _facet_dofs(basis: Any, triangles: NDArray[np.int64]) -> NDArray[np.int64]:
-    """All DOFs (vertex and mid-edge) on the given boundary triangles."""
+def _facet_dofs(basis: Basis, triangles: NDArray[np.int64]) -> NDArray[np.int64]:
+    """All DOFs (vertex and mid-edge), (n,), on boundary triangles (K, 3) of the mesh."""
     facets = np.sort(np.asarray(basis.mesh.facets), axis=0)  # (3, nf)
     tri = np.sort(triangles, axis=1)
     n = int(basis.mesh.p.shape[1])
@@ -556,7 +583,7 @@ def build_telescope(
         v, w = fem.surface_weights(mesh.nodes, mesh.surfaces[nsm.face])
         M = M + fem.lumped_mass_matrix(asm, v, w, nsm.mass, nsm.center, nsm.inertia)
     M = sp.csr_matrix(0.5 * (M + M.T))
-    s = _facet_dofs(asm.basis, mesh.surfaces["interface"])
+    s = _facet_dofs(asm.require_basis(), mesh.surfaces["interface"])
     T = fem.rigid_body_matrix(asm.dof_coords[s], (0.0, 0.0, 0.0)).reshape(-1, 3, 6)
     T = T[np.arange(s.size), asm.dof_component[s], :]
     node_sets, weights = {}, {}
