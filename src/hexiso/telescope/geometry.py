@@ -13,7 +13,7 @@ import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from types import ModuleType
 
 import numpy as np
 from numpy.typing import NDArray
@@ -253,7 +253,7 @@ def _mesh_with_gmsh(
             gmsh.model.remove()
 
 
-def _generate(gmsh: Any, h: float, threads: int) -> None:
+def _generate(gmsh: ModuleType, h: float, threads: int) -> None:
     """Mesh the model with linear tetrahedra of size at most ``h`` (m).
 
     The surface algorithms are tried in turn: Frontal-Delaunay, Delaunay, MeshAdapt.
@@ -348,13 +348,13 @@ def _count_edges(tets: NDArray[np.int64]) -> int:
     return int(np.unique(e, axis=0).shape[0])
 
 
-def _write_atomic(gmsh: Any, path: Path) -> None:
+def _write_atomic(gmsh: ModuleType, path: Path) -> None:
     """Write gmsh's model to ``path`` atomically (gmsh takes the format from the suffix)."""
     with atomic_path(path, suffix=path.suffix, notify=None) as tmp:
         gmsh.write(str(tmp))
 
 
-def _build(gmsh: Any, d: TelescopeDesign, h: float) -> dict[str, list[int]]:
+def _build(gmsh: ModuleType, d: TelescopeDesign, h: float) -> dict[str, list[int]]:
     """Create and fragment the solids; define physical groups; set local mesh sizes."""
     occ = gmsh.model.occ
     solids = build_solids(occ, d)
@@ -400,7 +400,7 @@ def _build(gmsh: Any, d: TelescopeDesign, h: float) -> dict[str, list[int]]:
 
 
 def _classify_faces(
-    gmsh: Any, d: TelescopeDesign, part_vols: dict[str, list[int]]
+    gmsh: ModuleType, d: TelescopeDesign, part_vols: dict[str, list[int]]
 ) -> dict[str, list[int]]:
     p = d.prescription
     tol = 1e-6
@@ -463,7 +463,7 @@ def _classify_faces(
     return res
 
 
-def _extract(gmsh: Any, faces: dict[str, list[int]]) -> TelescopeMesh:
+def _extract(gmsh: ModuleType, faces: dict[str, list[int]]) -> TelescopeMesh:
     tags, coords, _ = gmsh.model.mesh.getNodes()
     if len(tags) == 0:
         raise MeshError("gmsh produced an empty mesh")
