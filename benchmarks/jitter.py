@@ -15,10 +15,10 @@ import time
 
 import numpy as np
 
-from hexiso.cli.jitter import default_optimal_design
-from hexiso.isolator.note import note_design
+from hexiso.isolator.note import note_design, reference_payload
 from hexiso.optics.direct import reduced_and_full
 from hexiso.optics.jitter import JitterSettings, analysis_from_telescope
+from hexiso.services.design import adopted_design
 from hexiso.structure.superelement import Superelement
 from hexiso.telescope import build_telescope
 
@@ -37,7 +37,7 @@ def main() -> None:
         f"in {time.perf_counter() - t:.1f} s"
     )
     isolators = {
-        "optimal": default_optimal_design().isolator(0.05),
+        "optimal": adopted_design(reference_payload())[0].isolator(0.05),
         "cubic": note_design("cubic").isolator(0.05),
     }
     analysis = analysis_from_telescope(

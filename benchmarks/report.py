@@ -21,10 +21,10 @@ from pathlib import Path
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-from hexiso.io.study import load_inputs
 from hexiso.report import present_study, write_report
 from hexiso.report.render import figure_cost, render_figures, render_processes
 from hexiso.study import run_study
+from hexiso.study.inputs import load_inputs
 
 
 def _files(folder: Path) -> dict[str, bytes]:

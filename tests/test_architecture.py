@@ -2,11 +2,12 @@
 
 Every import is read: top level, inside functions and ``if TYPE_CHECKING:`` blocks,
 absolute and relative (``from . import x``). Each package imports only itself, the
-packages before it in :data:`ORDER` and the leaf modules; a leaf module imports only
-leaf modules; no two modules import each other through any chain; no module is longer
-than :data:`MAX_MODULE_LINES` lines and no function longer than
-:data:`MAX_FUNCTION_LINES` lines. Each check runs once per package, so that a failure
-names the package, and prints every offender with its file and line.
+packages :data:`IMPORTS` lists for it (the real, branching graph of docs/architecture.md)
+and the leaf modules; every listed pair is used (the table stays the true graph); the
+table has no cycle; a leaf module imports only leaf modules; no two modules import each
+other through any chain; no module is longer than :data:`MAX_MODULE_LINES` lines and no
+function longer than :data:`MAX_FUNCTION_LINES` lines. Each check runs once per package,
+so that a failure names the package, and prints every offender with its file and line.
 """
 
 from __future__ import annotations
@@ -21,23 +22,97 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src"
 ROOT_PACKAGE = "hexiso"
 
-#: The data-flow order: a package imports only packages earlier in this list.
-ORDER = (
-    "infra",
-    "core",
-    "isolator",
-    "structure",
-    "response",
-    "disturbance",
-    "design",
-    "telescope",
-    "optics",
-    "uncertainty",
-    "io",
-    "study",
-    "report",
-    "cli",
-)
+#: The packages each package may import (besides itself and the leaf modules): the
+#: graph of docs/architecture.md. A new import between packages is a change of this
+#: table (and of that page), made on purpose.
+IMPORTS: dict[str, frozenset[str]] = {
+    "infra": frozenset(),
+    "core": frozenset(),
+    "isolator": frozenset({"core"}),
+    "structure": frozenset({"infra", "core", "isolator"}),
+    "response": frozenset({"core", "isolator", "structure"}),
+    "disturbance": frozenset({"core", "response"}),
+    "design": frozenset({"infra", "core", "isolator"}),
+    "telescope": frozenset({"infra", "core", "structure"}),
+    "optics": frozenset({"core", "isolator", "structure", "response", "disturbance", "telescope"}),
+    "uncertainty": frozenset({"infra", "core", "isolator", "response", "design", "optics"}),
+    "io": frozenset(
+        {
+            "infra",
+            "core",
+            "isolator",
+            "structure",
+            "response",
+            "disturbance",
+            "design",
+            "telescope",
+            "optics",
+            "uncertainty",
+        }
+    ),
+    "services": frozenset(
+        {
+            "infra",
+            "core",
+            "isolator",
+            "structure",
+            "response",
+            "design",
+            "telescope",
+            "optics",
+            "uncertainty",
+        }
+    ),
+    "study": frozenset(
+        {
+            "infra",
+            "core",
+            "isolator",
+            "structure",
+            "response",
+            "design",
+            "telescope",
+            "optics",
+            "uncertainty",
+            "io",
+            "services",
+        }
+    ),
+    "report": frozenset(
+        {
+            "infra",
+            "core",
+            "isolator",
+            "response",
+            "design",
+            "telescope",
+            "optics",
+            "uncertainty",
+            "io",
+            "services",
+            "study",
+        }
+    ),
+    "cli": frozenset(
+        {
+            "infra",
+            "core",
+            "isolator",
+            "structure",
+            "response",
+            "design",
+            "telescope",
+            "optics",
+            "uncertainty",
+            "io",
+            "services",
+            "study",
+            "report",
+        }
+    ),
+}
+#: The packages, each after every package it may import.
+ORDER = tuple(IMPORTS)
 #: Modules every package may import; they import only each other.
 LEAVES = ("errors", "units", "reference", "_version")
 #: The public facade (``hexiso/__init__.py``) and ``python -m hexiso`` may import anything.
@@ -128,9 +203,9 @@ def allowed(importer: str, target: str) -> bool:
     a, b = layer(importer), layer(target)
     if a in ENTRY_POINTS or a == b or b in LEAVES:
         return True
-    if a in LEAVES or b in ENTRY_POINTS or b not in ORDER or a not in ORDER:
+    if a in LEAVES or b in ENTRY_POINTS or a not in IMPORTS:
         return False
-    return ORDER.index(b) < ORDER.index(a)
+    return b in IMPORTS[a]
 
 
 def _where(module: str, line: int) -> str:
@@ -156,8 +231,23 @@ def test_imports_follow_the_data_flow(name):
         for i in imports()
         if layer(i.module) == name and not allowed(i.module, i.target)
     ]
-    print(_report(f"imports against the order {' -> '.join(ORDER)} in {name}", bad))
-    assert not bad, _report("imports against the data-flow order", bad)
+    print(_report(f"imports outside the table IMPORTS[{name!r}]", bad))
+    assert not bad, _report("imports against the layering", bad)
+
+
+@pytest.mark.parametrize("name", ORDER)
+def test_every_allowed_import_is_used(name):
+    """The table is the real graph: a pair no module uses any more is taken out."""
+    used = {layer(i.target) for i in imports() if layer(i.module) == name}
+    unused = sorted(IMPORTS[name] - used)
+    assert not unused, f"{name} may import {unused} but does not: remove them from IMPORTS"
+
+
+def test_the_table_is_ordered_and_acyclic():
+    """Each package comes after every package it may import: the graph has no cycle."""
+    for i, name in enumerate(ORDER):
+        later = IMPORTS[name] - set(ORDER[:i])
+        assert not later, f"{name} may import {sorted(later)}, listed after it"
 
 
 def _cycles() -> list[list[str]]:
@@ -268,3 +358,6 @@ def test_the_checker_sees_every_kind_of_import(tmp_path):
     assert not allowed("hexiso.reference", "hexiso.core.payload")
     assert allowed("hexiso.io.config", "hexiso.core.struts")
     assert allowed("hexiso.cli.modes", "hexiso.errors")
+    # the graph branches: design and telescope do not see each other
+    assert not allowed("hexiso.telescope.model", "hexiso.design.solver")
+    assert not allowed("hexiso.design.solver", "hexiso.telescope.model")

@@ -7,8 +7,6 @@ can print them as they are (without a traceback) and exit with status 2.
 
 from __future__ import annotations
 
-from typing import Any
-
 __all__ = [
     "ConfigError",
     "GeometryError",
@@ -30,13 +28,13 @@ class InputError(HexisoError, ValueError):
     ----------
     field : str
         The name of the offending field (a design-file key or an argument name).
-    value : Any
+    value : object
         The value that was received.
     accepted : str
         What would have been accepted, in words.
     """
 
-    def __init__(self, field: str, value: Any, accepted: str) -> None:
+    def __init__(self, field: str, value: object, accepted: str) -> None:
         self.field = field
         self.value = value
         self.accepted = accepted
@@ -59,7 +57,7 @@ class MeshError(HexisoError):
     """The finite-element mesh could not be generated."""
 
 
-def _show(value: Any) -> str:
+def _show(value: object) -> str:
     """Short printable form of a value for an error message."""
     text = repr(value)
     if len(text) > 120:

@@ -11,6 +11,7 @@ from hexiso.cli import main
 from hexiso.cli.map import build_map
 from hexiso.design import NOTE_TABLE1
 from hexiso.io.config import load_design
+from hexiso.io.document import DesignDocument
 
 NOTE_LDI = "examples/note_ldi.toml"
 CUBIC = "examples/cubic_hexapod.toml"
@@ -25,7 +26,7 @@ def _mark(run, label):
 
 def test_default_plane_is_through_the_files_design():
     df = load_design(CUBIC)
-    r = build_map(df, resolution=5)
+    r = build_map(DesignDocument.load(CUBIC), resolution=5)
     m = r.map
     assert (m.x_name, m.y_name) == (RB, PHI) and r.optimum is None
     # The design of note Table 4 (R_B = 178 mm, phi = 0) marked, in mm and deg.
@@ -42,8 +43,7 @@ def test_default_plane_is_through_the_files_design():
 
 
 def test_given_variables_and_problem_mode():
-    df = load_design(CUBIC)
-    r = build_map(df, "note-ldi", "height", RB, resolution=5)
+    r = build_map(DesignDocument.load(CUBIC), "note-ldi", "height", RB, resolution=5)
     assert (r.map.x_name, r.map.y_name) == ("height", RB)
     assert r.optimum is not None and r.optimum_kappa is not None
     # The cubic's R_B = 178 mm lies below the note-ldi bound 200 mm: drawn at the edge.

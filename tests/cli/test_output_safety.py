@@ -17,8 +17,8 @@ import hexiso.cli.frf
 import hexiso.cli.jitter
 import hexiso.cli.map
 import hexiso.cli.optimize
-import hexiso.io.telescope
 import hexiso.study
+import hexiso.telescope.cached
 from hexiso.cli import main
 from hexiso.infra import output
 
@@ -33,12 +33,13 @@ def _no_work(*args: object, **kwargs: object) -> None:
 
 @pytest.fixture
 def no_work(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Make the first step of every command's work fail the test."""
-    monkeypatch.setattr(hexiso.cli.frf, "load_design", _no_work)
-    monkeypatch.setattr(hexiso.cli.map, "load_design", _no_work)
-    monkeypatch.setattr(hexiso.cli.optimize, "load_design", _no_work)
-    monkeypatch.setattr(hexiso.cli.jitter, "_inputs", _no_work)
-    monkeypatch.setattr(hexiso.io.telescope, "load_design", _no_work)
+    """Make the first step of every command's work fail the test (reading and checking
+    the inputs comes before the output check, and is no work)."""
+    monkeypatch.setattr(hexiso.cli.frf, "model_from_design", _no_work)
+    monkeypatch.setattr(hexiso.cli.map, "build_map", _no_work)
+    monkeypatch.setattr(hexiso.cli.optimize, "optimize", _no_work)
+    monkeypatch.setattr(hexiso.cli.jitter, "jitter_analysis_of", _no_work)
+    monkeypatch.setattr(hexiso.telescope.cached, "telescope_model", _no_work)
     monkeypatch.setattr(hexiso.study, "run_study", _no_work)
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from hexiso.cli import main
-from hexiso.io.telescope import load_design
+from hexiso.io.document import DesignDocument
 
 #: One lumped mass fitted to a total mass at a coarse mesh: the mass is linear in it, so
 #: the fit is exact and each evaluation reuses the first mesh.
@@ -56,7 +56,7 @@ def test_tune_json_and_tuned_file(tmp_path, capsys):
     text = out.read_text()
     assert text.startswith("# The telescope tuned by hexiso telescope --tune")
     assert "every target met" in text
-    tuned = load_design(out)
+    tuned = DesignDocument.load(out).telescope_design()
     assert tuned.variant == "parametric"
     assert tuned.electronics_box_mass == pytest.approx(param["fitted"], abs=1e-9)
 

@@ -28,8 +28,9 @@ from hexiso.design import (
 )
 from hexiso.design.maps import design_map
 from hexiso.errors import InputError, OptimizationError
-from hexiso.io.config import design_to_dict, load_design, parse_design
-from hexiso.io.design import problem_from_file
+from hexiso.io.config import load_design, parse_design
+from hexiso.io.document import DesignDocument
+from hexiso.io.writers import design_to_dict
 from hexiso.isolator.model import Design
 from hexiso.isolator.system import IsolationSystem
 
@@ -184,8 +185,7 @@ def test_di_flat_angle_direction_stated(di):
 
 
 def test_adapter_reaches_rotational_isotropy_kappa():
-    df = load_design("examples/custom_problem.toml")
-    r = optimize(problem_from_file(df))
+    r = optimize(DesignDocument.load("examples/custom_problem.toml").problem())
     # docs/theory.md, section 4: with H = H*, kappa = sqrt(4 I_yy/I_zz) = 1.9706
     assert r.kappa == pytest.approx(math.sqrt(4 * IXX / IZZ), rel=1e-9)
     assert "payload_offset" in r.design_section()
@@ -316,14 +316,14 @@ def test_to_design_file_is_the_optimum(di):
 
 
 def test_problem_from_file_presets_and_design_section():
-    df = load_design("examples/note_di.toml")
-    p = problem_from_file(df, "note-di")
+    doc = DesignDocument.load("examples/note_di.toml")
+    p = doc.problem("note-di")
     assert p.name == "note-di" and p.rotational_isotropy
     assert p.fixed["stiffness"] == 596.9  # note Table 1, dynamic isotropy column
-    assert problem_from_file(df).name == "note-ldi"  # no [design] section
+    assert doc.problem().name == "note-ldi"  # no [design] section
     with pytest.raises(InputError, match=r"\[design\] section"):
-        problem_from_file(df, "file")
-    custom = problem_from_file(load_design("examples/custom_problem.toml"))
+        doc.problem("file")
+    custom = DesignDocument.load("examples/custom_problem.toml").problem()
     assert custom.name == "custom_problem.toml" and "payload_offset" in custom.free
     # the presets of hexiso.design, which reads no file (docs/architecture.md)
-    assert design_preset(df, "note-di").fixed == p.fixed
+    assert design_preset(doc.design(), "note-di").fixed == p.fixed

@@ -230,7 +230,7 @@ def test_a_cached_design_search_gives_the_same_result(tmp_path: Path) -> None:
     from hexiso.design import optimize
     from hexiso.design.cached import cached_optimize
     from hexiso.reference import REFERENCE_PAYLOAD
-    from hexiso.study.steps.optimisation import QUICK_SEARCH, note_problem
+    from hexiso.services.design import QUICK_SEARCH, note_problem
 
     payload = RigidPayload(
         REFERENCE_PAYLOAD["mass"], REFERENCE_PAYLOAD["center_of_mass"], REFERENCE_PAYLOAD["inertia"]

@@ -17,6 +17,14 @@ from hexiso.infra.fork import Forked
 needs_fork = pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
 
 
+def _write_pid(path: Path) -> None:
+    """Write this process's id into ``path`` at once (renamed into place: a reader that
+    sees the file sees the whole number)."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(str(os.getpid()))
+    os.replace(tmp, path)
+
+
 def _wait_for(path: Path, timeout: float = 60.0) -> None:
     deadline = time.monotonic() + timeout
     while not path.exists():
@@ -68,7 +76,7 @@ def test_a_failing_work_is_silent(tmp_path: Path, capfd: pytest.CaptureFixture[s
 @needs_fork
 def test_leaving_the_block_kills_and_reaps_the_processes(tmp_path: Path) -> None:
     def sleeps() -> None:
-        (tmp_path / "pid").write_text(str(os.getpid()))
+        _write_pid(tmp_path / "pid")
         time.sleep(60.0)
 
     t0 = time.monotonic()
@@ -105,7 +113,9 @@ def test_a_process_dies_with_its_parent(tmp_path: Path) -> None:
         from hexiso.infra.fork import Forked
 
         def sleeps():
-            Path({str(pidfile)!r}).write_text(str(os.getpid()))
+            tmp = Path({str(pidfile)!r} + ".tmp")
+            tmp.write_text(str(os.getpid()))
+            os.replace(tmp, {str(pidfile)!r})  # seen whole, or not at all
             time.sleep(60.0)
 
         forked = Forked()

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from hexiso import ConfigError
-from hexiso.io.config import design_to_dict, dump_toml, load_design, parse_design, write_design
+from hexiso.io.config import load_design, parse_design, write_design
+from hexiso.io.writers import design_to_dict, dump_toml
 
 GOOD = """
 [hexapod]

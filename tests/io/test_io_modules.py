@@ -1,4 +1,4 @@
-"""The io modules: one reader, the old names of hexiso.io.config, the note's designs."""
+"""The io modules: one reader, the strut section, the JSON writer, the note's designs."""
 
 from __future__ import annotations
 
@@ -7,26 +7,8 @@ import pytest
 
 from hexiso.core.struts import DStrut, SpringDamper
 from hexiso.errors import ConfigError
-from hexiso.io import config, reader, struts, writers
+from hexiso.io import struts, writers
 from hexiso.io.reader import SectionReader
-
-
-@pytest.mark.parametrize(
-    ("name", "module"),
-    [
-        ("SectionReader", reader),
-        ("check_number", reader),
-        ("check_array", reader),
-        ("load_toml", reader),
-        ("design_to_dict", writers),
-        ("dump_toml", writers),
-        ("write_text_atomic", writers),
-        ("parse_strut_model", struts),
-    ],
-)
-def test_config_keeps_the_old_names(name, module):
-    # other packages import these from hexiso.io.config
-    assert getattr(config, name) is getattr(module, name)
 
 
 def test_strut_section_reader():

@@ -11,8 +11,8 @@ from hexiso.errors import ConfigError, InputError
 from hexiso.io.jitter import read_jitter_settings
 from hexiso.io.reader import SectionReader
 from hexiso.io.response import read_psd
-from hexiso.io.study import load_inputs
 from hexiso.optics.jitter import JitterSettings
+from hexiso.study.inputs import load_inputs
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

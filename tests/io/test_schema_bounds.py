@@ -13,12 +13,13 @@ import pytest
 
 from hexiso import ConfigError
 from hexiso.errors import InputError
-from hexiso.io.config import SectionReader, load_design
+from hexiso.io.config import load_design
+from hexiso.io.document import DesignDocument
 from hexiso.io.jitter import read_jitter_settings
+from hexiso.io.reader import SectionReader
 from hexiso.io.response import read_psd, read_response_settings
-from hexiso.io.study import load_inputs
 from hexiso.io.telescope import design_from_mapping
-from hexiso.io.telescope import load_design as load_telescope
+from hexiso.study.inputs import load_inputs
 
 # The cubic hexapod of note Table 4 with the note's reference payload (Tables 4-5).
 GOOD = {
@@ -202,7 +203,7 @@ def test_lumped_mass_far_away_refused_by_the_study_at_reading(tmp_path):
 def test_telescope_file_with_a_misspelt_section_is_refused(tmp_path):
     p = tmp_path / "t.toml"
     p.write_text("[telescop]\nmesh_size_mm = 100\n")
-    msg = _refused(lambda: load_telescope(p), "telescop")
+    msg = _refused(lambda: DesignDocument.load(p).telescope_design(), "telescop")
     assert "telescope" in msg.split(":", 1)[1]
 
 
@@ -219,10 +220,9 @@ def test_design_variable_bounds_refused_at_reading(tmp_path, examples_dir):
     text = (examples_dir / "custom_problem.toml").read_text()
     p = tmp_path / "c.toml"
     p.write_text(text.replace("height = [0.05, 0.6]", "height = [0.05, 1e300]"))
-    from hexiso.io.design import problem_from_file
+    from hexiso.io.document import DesignDocument
 
-    d = load_design(p)
-    _refused(lambda: problem_from_file(d), "design.variables.height")
+    _refused(lambda: DesignDocument.load(p).problem(), "design.variables.height")
 
 
 def test_singular_geometry_names_the_section_once(tmp_path):

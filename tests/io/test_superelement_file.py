@@ -12,7 +12,6 @@ from hexiso.io.superelement import (
     FORMAT,
     VERSION,
     export_telescope,
-    jitter_analysis_from_file,
     read_reduced_model,
     read_superelement_file,
     write_superelement_file,
@@ -21,6 +20,7 @@ from hexiso.isolator.note import note_design
 from hexiso.optics.imported import telescope_output_rows
 from hexiso.optics.jitter import JitterSettings, analysis_from_telescope
 from hexiso.optics.optics import prescription_sensitivity
+from hexiso.services.telescope import Telescope, jitter_analysis
 from hexiso.structure.modal_form import ModalData
 from hexiso.structure.prescription import CassegrainPrescription
 from hexiso.structure.reduced import ReducedModel
@@ -73,7 +73,8 @@ def test_file_gives_the_built_in_line_of_sight(
     iso = {"cubic": note_design("cubic").isolator(0.05, "cubic")}
     settings = JitterSettings(points=200)
     builtin = analysis_from_telescope(telescope_model.design, telescope_superelement, iso, settings)
-    imported = jitter_analysis_from_file(telescope_file, iso, settings)
+    telescope = Telescope.from_file(read_superelement_file(telescope_file), telescope_file)
+    imported = jitter_analysis(telescope, iso, settings)
     f = builtin.frequencies()
     a, b = imported.run(f), builtin.run(f)
     for conf in b.configurations:

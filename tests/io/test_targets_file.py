@@ -8,7 +8,8 @@ from pathlib import Path
 import pytest
 
 from hexiso.errors import ConfigError, InputError
-from hexiso.io.telescope import design_from_mapping, design_keys, design_to_mapping, load_design
+from hexiso.io.document import DesignDocument
+from hexiso.io.telescope import design_from_mapping, design_keys, design_to_mapping
 from hexiso.io.tuning import load_tune_spec, parse_tune_spec, tuned_design_toml
 from hexiso.reference import REFERENCE_PAYLOAD
 from hexiso.telescope.design import DEFAULT_VARIANT, VARIANTS, TelescopeDesign
@@ -144,7 +145,7 @@ def test_targets_file_sections(tmp_path):
 
 def test_variant_key_and_default():
     assert DEFAULT_VARIANT == "note"
-    assert load_design(None).variant == "note"
+    assert DesignDocument.load(None).telescope_design().variant == "note"
     note = design_from_mapping({})
     assert note == TelescopeDesign(**VARIANTS["note"])
     par = design_from_mapping({"variant": "parametric", "strut_width_mm": 14})
@@ -198,13 +199,13 @@ def test_tuned_design_toml_is_a_design_file(tmp_path):
     f = tmp_path / "tuned.toml"
     f.write_text(tuned_design_toml(d, "a tuned telescope"))
     assert f.read_text().startswith("# a tuned telescope\n")
-    back = load_design(f)
+    back = DesignDocument.load(f).telescope_design()
     assert back.variant == "parametric" and back.vane_thickness == pytest.approx(0.0085)
     assert design_to_mapping(back) == design_to_mapping(d)
 
 
 def test_study_telescope_is_the_note_variant_by_default(tmp_path):
-    from hexiso.io.study import load_inputs
+    from hexiso.study.inputs import load_inputs
 
     inputs = load_inputs(None)
     assert inputs.telescope_variant == "note" and inputs.telescope_overrides == ()

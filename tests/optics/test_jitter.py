@@ -32,9 +32,10 @@ DAMPING = 0.05  # strut damping ratio of the lowest isolator mode (JitterSetting
 def isolators():
     cubic = note_design("cubic")
     # The adopted design: a decoupled, rotationally isotropic one (note-di problem).
-    from hexiso.cli.jitter import default_optimal_design
+    from hexiso.isolator.note import reference_payload
+    from hexiso.services.design import adopted_design
 
-    optimal = default_optimal_design()
+    optimal, _ = adopted_design(reference_payload())
     return {
         "optimal": optimal.isolator(DAMPING, "optimal"),
         "cubic": cubic.isolator(DAMPING, "cubic"),

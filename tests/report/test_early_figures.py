@@ -205,10 +205,10 @@ def test_nothing_is_rendered_without_a_cache_or_when_disabled(tmp_path: Path) ->
 def test_figures_ahead_are_the_figures_of_the_study(tmp_path: Path) -> None:
     """The figures rendered ahead (in the warm-up's process) are those the study's steps
     present: the same keys, so the study finds every one of them in the cache."""
-    from hexiso.io.study import load_inputs
     from hexiso.report.early import figures_ahead
     from hexiso.report.presenters import PresentContext, default_presenters, present_result
     from hexiso.study import default_steps, run_study
+    from hexiso.study.inputs import load_inputs
 
     inputs = load_inputs(None, quick=True, cache=ModelCache(tmp_path / "cache"))
     settings = dataclasses.replace(inputs.settings, telescope=False)
@@ -251,7 +251,6 @@ def test_the_telescope_figures_of_its_shared_values_are_those_of_its_presentatio
 ) -> None:
     """The figures drawn from the telescope step's shared model and clamped modes have
     the keys of the figures its presenter gives: the report finds them in the cache."""
-    from hexiso.io.study import load_inputs
     from hexiso.report.presenters import (
         PresentContext,
         default_presenters,
@@ -259,6 +258,7 @@ def test_the_telescope_figures_of_its_shared_values_are_those_of_its_presentatio
         present_result,
     )
     from hexiso.study import default_steps, run_study
+    from hexiso.study.inputs import load_inputs
 
     cache = ModelCache(tmp_path / "cache")
     inputs = load_inputs(None, quick=True, mesh_size_mm=300.0, cache=cache)

@@ -12,6 +12,7 @@ from hexiso.core.geometry import Hexapod
 from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import DStrut, Hysteretic, SpringDamper
 from hexiso.errors import ConfigError, HexisoError, InputError
+from hexiso.io.response import read_psd_csv
 from hexiso.isolator.model import Isolator
 from hexiso.isolator.system import IsolationSystem
 from hexiso.response import (
@@ -322,12 +323,12 @@ def test_white_noise_rms_single_dof():
 def test_psd_from_csv(tmp_path):
     p = tmp_path / "psd.csv"
     p.write_text("# base PSD\nfrequency_hz,x,rz\n1,1e-6,1e-9\n100,1e-6,1e-9\n")
-    psd = BasePSD.from_csv(p)
+    psd = read_psd_csv(p)
     np.testing.assert_allclose(psd.values[:, [0, 5]], [[1e-6, 1e-9], [1e-6, 1e-9]])
     bad = tmp_path / "bad.csv"
     bad.write_text("frequency_hz,x\n10,1e-6\n1,1e-6\n")
     with pytest.raises(InputError, match=r"psd\.frequencies_hz"):
-        BasePSD.from_csv(bad)
+        read_psd_csv(bad)
 
 
 def test_psd_require_covers_names_the_key():

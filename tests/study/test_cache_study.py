@@ -6,9 +6,9 @@ from pathlib import Path
 from typing import Any
 
 from hexiso.infra.cache import ModelCache
-from hexiso.io.study import load_inputs
 from hexiso.report import present_study
 from hexiso.study import run_study
+from hexiso.study.inputs import load_inputs
 from hexiso.study.steps import default_steps
 
 

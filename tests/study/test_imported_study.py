@@ -16,8 +16,8 @@ import pytest
 
 from hexiso.cli import main
 from hexiso.errors import ConfigError
-from hexiso.io.study import load_inputs
 from hexiso.io.superelement import export_telescope, write_superelement_file
+from hexiso.study.inputs import load_inputs
 from superelement_models import bench_reduced_model
 
 STEPS = ("telescope", "cubic", "optimisation", "transmissibility", "jitter", "summary", "verdict")

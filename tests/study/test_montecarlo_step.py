@@ -11,7 +11,7 @@ import pytest
 from design_texts import CUBIC
 from hexiso.cli import main
 from hexiso.errors import ConfigError
-from hexiso.io.study import load_inputs
+from hexiso.study.inputs import load_inputs
 
 STUDY = """
 [study]

@@ -15,7 +15,7 @@ from hexiso.design import optimize
 from hexiso.optics.requirement import requirement_verdict
 from hexiso.reference import REFERENCE_PAYLOAD
 from hexiso.response import rigid_model, transmissibility
-from hexiso.study.steps.optimisation import note_problem
+from hexiso.services.design import note_problem
 
 
 def _results(report: Path) -> dict:
@@ -105,7 +105,7 @@ def test_the_adopted_design_does_not_follow_round_off() -> None:
     # payload; on the 10-digit grid of designable_payload it does not
     from hexiso.core.payload import RigidPayload
     from hexiso.design import optimize
-    from hexiso.study.steps.optimisation import designable_payload, note_problem
+    from hexiso.services.design import designable_payload, note_problem
 
     body = RigidPayload(
         14.2273757803, [3e-17, -1e-17, 0.0359878973], [0.1970106766, 0.1970106766, 0.2031622504]

@@ -15,8 +15,8 @@ import pytest
 from hexiso.infra.arrays import pack, unpack
 from hexiso.infra.cache import ModelCache
 from hexiso.infra.fork import Forked
-from hexiso.io.study import load_inputs
 from hexiso.study import Step, run_study
+from hexiso.study.inputs import load_inputs
 from hexiso.study.warmup import warm_up
 
 needs_fork = pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")

@@ -73,7 +73,7 @@ def test_note_variant_at_the_quick_mesh():
     """At the --quick mesh (150 mm) the mass properties still hold, and the first mode is
     still the frame's lateral one (the quick study's line of sight peaks there); the
     coarse mesh puts it higher than 285 Hz (docs/validation.md)."""
-    from hexiso.io.study import QUICK_MESH_SIZE_MM
+    from hexiso.study.inputs import QUICK_MESH_SIZE_MM
 
     targets = [
         TuningTarget("mass", 1.0, 1.0),

@@ -11,7 +11,7 @@ All seven commands are written on this module, imported as ``cmd``::
     The paragraph of hexiso NAME --help (argparse folds its white space).
     '''
 
-    def register(sub: Any) -> argparse.ArgumentParser:
+    def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
         p = cmd.add_command(sub, "modes", run, help=_HELP, description=_DESCRIPTION)
         cmd.add_design_file(p)              # FILE (required; optional=True for [FILE])
         cmd.add_json(p)                     # --json
@@ -39,10 +39,11 @@ import argparse
 import sys
 import time
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING
 
 from hexiso.design import PRESETS
 from hexiso.errors import InputError
+from hexiso.infra.cache import ModelCache
 from hexiso.io.reader import MAX_POINTS
 from hexiso.io.telescope import MAX_MESH_SIZE_MM
 
@@ -70,9 +71,13 @@ __all__ = [
 #: A command's ``run(args) -> exit status``.
 Handler = Callable[[argparse.Namespace], int]
 
+if TYPE_CHECKING:
+    #: What ``ArgumentParser.add_subparsers`` returns: where the commands register.
+    Subparsers = argparse._SubParsersAction[argparse.ArgumentParser]
+
 
 def add_command(
-    sub: Any, name: str, handler: Handler, *, help: str, description: str
+    sub: Subparsers, name: str, handler: Handler, *, help: str, description: str
 ) -> argparse.ArgumentParser:
     """Add a subcommand whose parser dispatches to ``handler``.
 
@@ -152,11 +157,9 @@ def add_no_cache(p: argparse.ArgumentParser) -> None:
     )
 
 
-def model_cache(args: argparse.Namespace) -> Any:
+def model_cache(args: argparse.Namespace) -> ModelCache:
     """The model cache of a command: disabled with ``--no-cache``, else the user's
     (:func:`hexiso.infra.cache.default_cache_dir`); its notices go to stderr."""
-    from hexiso.infra.cache import ModelCache
-
     if getattr(args, "no_cache", False):
         return ModelCache.disabled()
     return ModelCache.default(notify=lambda m: print(f"hexiso: {m}", file=sys.stderr))

@@ -5,11 +5,14 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexiso.cli import args as cmd
-from hexiso.cli.jitter import add_analysis_options, jitter_analysis_of
+from hexiso.cli.jitter import add_analysis_options, analysis_inputs, jitter_analysis_of
 from hexiso.errors import InputError
+
+if TYPE_CHECKING:
+    from hexiso.optics.budget import BudgetInputs, JitterBudget
 
 __all__ = ["register", "run"]
 
@@ -29,7 +32,7 @@ Arcsec in object space, SI otherwise.
 """
 
 
-def register(sub: Any) -> argparse.ArgumentParser:
+def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     """Add the ``budget`` subcommand."""
     p = cmd.add_command(sub, "budget", run, help=_HELP, description=_DESCRIPTION)
     cmd.add_design_file(
@@ -42,43 +45,25 @@ def register(sub: Any) -> argparse.ArgumentParser:
     return p
 
 
-def _budget_inputs(args: argparse.Namespace) -> Any:
-    """The sources, bus and settings of FILE, checked before the work."""
-    from hexiso.cli.jitter import jitter_settings_of
-    from hexiso.io.budget import read_budget_inputs
-    from hexiso.io.config import load_toml
-
-    doc = load_toml(args.file)
-    settings = jitter_settings_of(args, doc)
-    return read_budget_inputs(doc, Path(args.file).resolve().parent, settings)
-
-
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso budget``."""
     from hexiso.cli.progress import StageProgress
     from hexiso.cli.textout import to_json
     from hexiso.infra.output import check_output_files
-    from hexiso.optics.budget import jitter_budget
+    from hexiso.services.budget import budget_summary, run_budget
 
     if not args.file:
         raise InputError("FILE", None, "a design file with the disturbance sources")
     progress = StageProgress(quiet=bool(args.json))
     if args.out:
         check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
-    inputs = _budget_inputs(args)
+    analysed = analysis_inputs(args)
+    inputs = analysed.doc.budget_inputs(analysed.settings, analysed.psd)
     with progress:
-        _, _, analysis, _ = jitter_analysis_of(args, progress)
+        analysis, _ = jitter_analysis_of(analysed, args, progress)
         progress("jitter budget")
-        budget = jitter_budget(
-            analysis, inputs.sources, inputs.bus, inputs.settings, progress=progress
-        )
-    result = {
-        "scenario": inputs.scenario,
-        "requirement_arcsec": inputs.settings.requirement_arcsec,
-        "configurations": {c: budget.summary(c) for c in budget.configurations},
-        "left_out_variance_share": dict(budget.left_out),
-        "seconds": progress.elapsed(),
-    }
+        budget = run_budget(analysis, inputs, progress=progress)
+    result = {**budget_summary(budget, inputs), "seconds": progress.elapsed()}
     if args.out:
         _write(Path(args.out), budget, result)
     if args.json:
@@ -113,7 +98,7 @@ def _write(out: Path, budget: Any, result: dict[str, Any]) -> None:
         print(f"wrote {out / name}", file=sys.stderr)
 
 
-def _text(budget: Any, inputs: Any) -> str:
+def _text(budget: JitterBudget, inputs: BudgetInputs) -> str:
     """The budget table, one line per configuration and source."""
     from hexiso.optics.requirement import requirement_verdict
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any
 
 from hexiso.cli import args as cmd
 
@@ -19,7 +18,7 @@ fails is rebuilt. The folder is $HEXISO_CACHE_DIR when set, else the user cache 
 """
 
 
-def register(sub: Any) -> argparse.ArgumentParser:
+def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     """Add the ``cache`` subcommand with ``info`` and ``clear``."""
     p = cmd.add_command(sub, "cache", run, help=_HELP, description=_DESCRIPTION)
     p.add_argument(

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -14,9 +13,9 @@ from hexiso.cli.textout import format_table, to_json
 from hexiso.core.modal import DOF_NAMES
 from hexiso.errors import InputError
 from hexiso.infra.output import check_output_file, write_figure_atomic
-from hexiso.io.config import load_design
+from hexiso.io.document import DesignDocument
 from hexiso.io.reader import FREQUENCY_RANGE_HZ
-from hexiso.io.response import parse_point, read_psd, read_response_settings
+from hexiso.io.response import parse_point, read_psd_csv
 from hexiso.response import (
     BasePSD,
     FrequencyResponse,
@@ -29,6 +28,12 @@ from hexiso.response import (
     transmissibility,
 )
 
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
+
+    from hexiso.isolator.model import Design
+    from hexiso.response.model import ResponseSettings
+
 _HELP = "transmissibility (frequency response) of a design file"
 _DESCRIPTION = """
 The 6x6 transmissibility of the rigid payload on the hexapod: base motion at a base point
@@ -39,7 +44,7 @@ override the [response] section of the design file. DOF order x y z rx ry rz; SI
 """
 
 
-def register(sub: Any) -> argparse.ArgumentParser:
+def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     """Add the ``frf`` subcommand."""
     p = cmd.add_command(sub, "frf", run, help=_HELP, description=_DESCRIPTION)
     cmd.add_design_file(p)
@@ -93,18 +98,16 @@ def _attenuation(text: str) -> tuple[float, ...]:
     return values
 
 
-def _psd(args: argparse.Namespace, design: Any) -> BasePSD | None:
+def _psd(args: argparse.Namespace, doc: DesignDocument) -> BasePSD | None:
     """The base PSD of ``--psd`` or of the design's [psd] section (None without one)."""
     if args.psd is not None:
-        return BasePSD.from_csv(args.psd)
-    reader = design.section("psd")
-    if reader is None:
-        return None
-    base = design.path.parent if design.path is not None else Path.cwd()
-    return read_psd(reader, base)
+        return read_psd_csv(args.psd)
+    return doc.psd()
 
 
-def _points(args: argparse.Namespace, design: Any, settings: Any) -> tuple[Any, Any]:
+def _points(
+    args: argparse.Namespace, design: Design, settings: ResponseSettings
+) -> tuple[NDArray[np.float64] | None, NDArray[np.float64] | None]:
     """The payload and base points of the options or of [response], in m (None: O_P, O_B)."""
     com = np.array(design.payload.center_of_mass, dtype=float)
     output_point = parse_point(
@@ -120,7 +123,7 @@ def _points(args: argparse.Namespace, design: Any, settings: Any) -> tuple[Any, 
     return output_point, base_point
 
 
-def _grid(args: argparse.Namespace, settings: Any) -> Any:
+def _grid(args: argparse.Namespace, settings: ResponseSettings) -> NDArray[np.float64]:
     """The frequency grid of the options or of [response], Hz (errors name the option)."""
     fmin = settings.fmin_hz if args.fmin is None else args.fmin
     fmax = settings.fmax_hz if args.fmax is None else args.fmax
@@ -179,11 +182,12 @@ def run(args: argparse.Namespace) -> int:
     for option, path in (("--plot", args.plot), ("--rms-plot", args.rms_plot)):
         if path:
             check_output_file(path, option=option, force=args.force)
-    design = load_design(args.file)
-    psd = _psd(args, design)
+    doc = DesignDocument.load(args.file)
+    design = doc.design()
+    psd = _psd(args, doc)
     if args.rms_plot and (psd is None or args.input != "base-motion"):
         raise InputError("--rms-plot", args.rms_plot, "a design with a [psd] section or --psd CSV")
-    settings = read_response_settings(design.section("response"))
+    settings = doc.response_settings()
     f = _grid(args, settings)
     att = settings.attenuation_hz if args.attenuation is None else _attenuation(args.attenuation)
     output_point, base_point = _points(args, design, settings)

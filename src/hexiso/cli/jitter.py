@@ -6,17 +6,29 @@ import argparse
 import sys
 import textwrap
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexiso.cli import args as cmd
 from hexiso.errors import InputError
-from hexiso.isolator.model import Design
+from hexiso.io.document import DesignDocument
+
+if TYPE_CHECKING:
+    from hexiso.isolator.model import Design, Isolator
+    from hexiso.optics.coupled import LineOfSight
+    from hexiso.optics.jitter import JitterAnalysis, JitterSettings, RandomJitter
+    from hexiso.response.random import BasePSD
+    from hexiso.services.telescope import Telescope
+    from hexiso.structure.reduced import ImportedSuperelement
+    from hexiso.structure.superelement import Superelement
+    from hexiso.telescope.design import TelescopeDesign
 
 __all__ = [
+    "AnalysisInputs",
     "add_analysis_options",
-    "file_psd_of",
+    "analysis_inputs",
     "jitter_analysis_of",
     "jitter_settings_of",
     "register",
@@ -36,7 +48,7 @@ space.
 """
 
 
-def register(sub: Any) -> argparse.ArgumentParser:
+def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     """Add the ``jitter`` subcommand."""
     p = cmd.add_command(sub, "jitter", run, help=_HELP, description=_DESCRIPTION)
     cmd.add_design_file(
@@ -89,34 +101,9 @@ def add_analysis_options(p: argparse.ArgumentParser) -> None:
     )
 
 
-def default_optimal_design(payload: Any = None) -> Design:
-    """The note-di optimum for ``payload`` (undamped struts, as the note).
-
-    Parameters
-    ----------
-    payload : RigidPayload, optional
-        The payload the isolator carries (the telescope model's mass properties in
-        ``hexiso jitter``; its axisymmetric part when it is not axisymmetric, as the
-        study designs); the reference payload by default.
-    """
-    from hexiso.design import design_preset, optimize
-    from hexiso.isolator.note import note_design
-    from hexiso.study.steps.optimisation import designable_payload
-
-    base = note_design("cubic")
-    if payload is not None:
-        payload = designable_payload(payload)
-        base = replace(base, payload=payload)
-    return optimize(design_preset(base, "note-di")).to_design_file()
-
-
-def jitter_settings_of(args: argparse.Namespace, doc: dict[str, Any]) -> Any:
+def jitter_settings_of(args: argparse.Namespace, doc: DesignDocument) -> JitterSettings:
     """The [jitter] settings of the file with the command-line overrides."""
-    from hexiso.io.config import SectionReader
-    from hexiso.io.jitter import read_jitter_settings
-
-    jr = SectionReader("jitter", doc["jitter"]) if "jitter" in doc else None
-    settings = read_jitter_settings(jr)
+    settings = doc.jitter_settings()
     if args.fsm_bandwidth is not None:
         if not args.fsm_bandwidth >= 0:
             raise InputError("--fsm-bandwidth", args.fsm_bandwidth, "a frequency >= 0 Hz")
@@ -129,96 +116,89 @@ def jitter_settings_of(args: argparse.Namespace, doc: dict[str, Any]) -> Any:
     return settings
 
 
-def file_psd_of(args: argparse.Namespace, doc: dict[str, Any], settings: Any) -> Any:
-    """The [psd] of the file (None without one), checked to cover the analysis band."""
-    from hexiso.io.config import SectionReader
-    from hexiso.io.response import read_psd
+@dataclass(frozen=True, eq=False)
+class AnalysisInputs:
+    """What ``hexiso jitter`` and ``hexiso budget`` analyse, checked before the work.
 
-    if "psd" not in doc:
-        return None
-    base_dir = Path(args.file).resolve().parent if args.file else None
-    psd = read_psd(SectionReader("psd", doc["psd"]), base_dir)
-    return psd.require_covers(settings.fmin_hz, settings.fmax_hz)
+    Attributes
+    ----------
+    doc : DesignDocument
+        The design file (empty without FILE).
+    settings : JitterSettings
+        Its ``[jitter]`` with the command-line overrides.
+    psd : BasePSD or None
+        Its ``[psd]``, covering the analysis band.
+    isolators : dict of str to Isolator
+        ``cubic`` (``--cubic`` or note Table 4) and, with ``--optimal``, ``optimal``.
+    telescope : TelescopeDesign or ImportedSuperelement
+        The built-in telescope (``[telescope]``), or ``--superelement``'s model.
+    mesh_size_m : float or None
+        ``--mesh-size``, m.
+    """
+
+    doc: DesignDocument
+    settings: JitterSettings
+    psd: BasePSD | None
+    isolators: dict[str, Isolator]
+    telescope: TelescopeDesign | ImportedSuperelement
+    mesh_size_m: float | None
 
 
-def _isolators(args: argparse.Namespace, settings: Any, progress: Any) -> dict[str, Any]:
-    """The optimal and the cubic isolator, their strut models as the design files give;
-    without ``--optimal`` only the cubic one (the optimal one is designed for the
-    telescope model once it is built)."""
+def analysis_inputs(args: argparse.Namespace) -> AnalysisInputs:
+    """Settings, PSD, isolators and the telescope, all checked before the work."""
     from hexiso.io.config import load_design
     from hexiso.isolator.note import note_design
 
-    cubic: Design = load_design(args.cubic) if args.cubic else note_design("cubic")
-    out = {"cubic": cubic.isolator(settings.strut_damping_ratio, "cubic")}
-    if args.optimal:
-        optimal = load_design(args.optimal)
-        out = {"optimal": optimal.isolator(settings.strut_damping_ratio, "optimal"), **out}
-    return out
-
-
-def _inputs(args: argparse.Namespace, progress: Any) -> tuple[Any, Any, Any, Any]:
-    """Settings, PSD (or None), telescope design and isolators, all checked before the work."""
-    from hexiso.io.config import KNOWN_SECTIONS, load_toml
-    from hexiso.io.telescope import load_design as load_telescope
-    from hexiso.optics.jitter import check_interface_fit
-    from hexiso.telescope.resources import check_memory
-
-    doc = load_toml(args.file) if args.file else {}
-    for key in doc:
-        if key not in KNOWN_SECTIONS:
-            raise InputError(key, doc[key], "a known section (telescope, jitter, psd, ...)")
+    doc = DesignDocument.load(args.file)
     settings = jitter_settings_of(args, doc)
     cmd.check_mesh_size("--mesh-size", args.mesh_size)
-    psd = file_psd_of(args, doc, settings)
-    isolators = _isolators(args, settings, progress)
+    psd = doc.psd(covering=settings)
+    zeta = settings.strut_damping_ratio
+    cubic: Design = load_design(args.cubic) if args.cubic else note_design("cubic")
+    isolators = {"cubic": cubic.isolator(zeta, "cubic")}
+    if args.optimal:
+        isolators = {"optimal": load_design(args.optimal).isolator(zeta, "optimal"), **isolators}
     if args.superelement:
         from hexiso.io.superelement import read_superelement_file
 
         if args.mesh_size is not None:
             raise InputError("--mesh-size", args.mesh_size, "no mesh size with --superelement")
-        # An imported model carries no interface-ring geometry to check the joints on.
-        return settings, psd, read_superelement_file(args.superelement), isolators
-    telescope = load_telescope(args.file)
+        imported = read_superelement_file(args.superelement)
+        return AnalysisInputs(doc, settings, psd, isolators, imported, None)
+    from hexiso.optics.jitter import check_interface_fit
+    from hexiso.telescope.resources import check_memory
+
+    telescope = doc.telescope_design()
     mesh_m = None if args.mesh_size is None else args.mesh_size * 1e-3
     check_memory(telescope, mesh_m, name="--mesh-size" if mesh_m else "telescope.mesh_size_mm")
     check_interface_fit(isolators, telescope)
-    return settings, psd, telescope, isolators
+    return AnalysisInputs(doc, settings, psd, isolators, telescope, mesh_m)
 
 
-def jitter_analysis_of(args: argparse.Namespace, progress: Any) -> tuple[Any, Any, Any, Any]:
-    """The jitter analysis of the built-in (or the imported) telescope on the isolators.
+def jitter_analysis_of(
+    inputs: AnalysisInputs, args: argparse.Namespace, progress: Callable[[str], None]
+) -> tuple[JitterAnalysis, Telescope]:
+    """The jitter analysis of the built-in (or the imported) telescope on the isolators;
+    without ``--optimal`` the optimal one is the isolator hexiso adopts for the
+    telescope's mass properties (:func:`hexiso.services.design.adopted_design`)."""
+    from hexiso.services.design import adopted_design
+    from hexiso.services.telescope import Telescope, jitter_analysis
+    from hexiso.telescope.design import TelescopeDesign
 
-    Returns the settings, the PSD of FILE (or None), the analysis and the superelement.
-    """
-    from hexiso.optics.imported import analysis_from_imported
-    from hexiso.optics.jitter import analysis_from_telescope, check_interface_fit
-    from hexiso.telescope.cached import telescope_model, telescope_superelement
-
-    settings, psd_file, telescope, isolators = _inputs(args, progress)
-    imported = telescope if args.superelement else None
     cache = cmd.model_cache(args)
-    if imported is not None:
-        payload = imported.superelement.to_payload()
+    source = inputs.telescope
+    if isinstance(source, TelescopeDesign):
+        telescope = Telescope.built_in(source, inputs.mesh_size_m, cache, progress=progress)
     else:
-        mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
-        built = telescope_model(telescope, mesh_size, cache, progress=progress)
-        payload = built.model.mass_properties().as_payload()
+        telescope = Telescope.from_file(source, Path(args.superelement))
+    isolators = dict(inputs.isolators)
     if "optimal" not in isolators:
         progress("optimising the note-di design for the telescope's mass properties")
-        iso = default_optimal_design(payload).isolator(settings.strut_damping_ratio, "optimal")
-        isolators = {"optimal": iso, **isolators}
-        if imported is None:
-            check_interface_fit(isolators, telescope)
-    if imported is not None:
-        return (
-            settings,
-            psd_file,
-            analysis_from_imported(imported, isolators, settings),
-            (imported.superelement),
-        )
-    progress("Craig-Bampton reduction")
-    se = telescope_superelement(built, cache, progress=progress)
-    return settings, psd_file, analysis_from_telescope(telescope, se, isolators, settings), se
+        design, _ = adopted_design(telescope.payload, cache)
+        optimal = design.isolator(inputs.settings.strut_damping_ratio, "optimal")
+        isolators = {"optimal": optimal, **isolators}
+        telescope.check_fit(isolators)
+    return jitter_analysis(telescope, isolators, inputs.settings), telescope
 
 
 def run(args: argparse.Namespace) -> int:
@@ -232,8 +212,10 @@ def run(args: argparse.Namespace) -> int:
     # Everything that can be wrong with the input is checked before the work starts.
     if args.out:
         check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
+    inputs = analysis_inputs(args)
     with progress:
-        settings, psd_file, analysis, se = jitter_analysis_of(args, progress)
+        analysis, telescope = jitter_analysis_of(inputs, args, progress)
+    settings, psd_file, se = inputs.settings, inputs.psd, telescope.superelement
     isolators = analysis.isolators
     t0 = time.perf_counter()
     f = analysis.frequencies()
@@ -266,12 +248,12 @@ def run(args: argparse.Namespace) -> int:
 class _PSDUsed:
     """The base-acceleration PSD of the RMS jitter and what it is, in words."""
 
-    psd: Any
+    psd: BasePSD
     source: str  # "file" (the [psd] section) or "default" (the illustrative spectrum)
     description: str
 
 
-def _psd_used(psd_file: Any, settings: Any, file: str | None) -> _PSDUsed:
+def _psd_used(psd_file: BasePSD | None, settings: JitterSettings, file: str | None) -> _PSDUsed:
     """The [psd] of FILE, or the illustrative default spectrum over the analysis band."""
     import numpy as np
     import scipy.integrate
@@ -301,7 +283,7 @@ def _psd_used(psd_file: Any, settings: Any, file: str | None) -> _PSDUsed:
     )
 
 
-def _random_dict(random: Any) -> dict[str, Any]:
+def _random_dict(random: RandomJitter) -> dict[str, Any]:
     """The RMS jitter, JSON-ready, with the verdict of each configuration in words."""
     from hexiso.optics.requirement import requirement_verdict
 
@@ -312,7 +294,13 @@ def _random_dict(random: Any) -> dict[str, Any]:
     return out
 
 
-def _write(out_dir: Path, los: Any, analysis: Any, se: Any, result: dict[str, Any]) -> None:
+def _write(
+    out_dir: Path,
+    los: LineOfSight,
+    analysis: JitterAnalysis,
+    se: Superelement,
+    result: dict[str, Any],
+) -> None:
     """The six-panel figure (PNG) and the results (JSON) in ``out_dir``."""
     from hexiso.cli.textout import to_json
     from hexiso.infra.output import write_figure_atomic, write_text_atomic
@@ -334,7 +322,7 @@ _CONFIGURATION_NAMES = {
 }
 
 
-def _rms_lines(random: Any, psd: _PSDUsed, settings: Any) -> list[str]:
+def _rms_lines(random: RandomJitter, psd: _PSDUsed, settings: JitterSettings) -> list[str]:
     """The RMS line of sight of each configuration against the requirement, and the PSD."""
     from hexiso.cli.textout import format_table
 
@@ -353,7 +341,13 @@ def _rms_lines(random: Any, psd: _PSDUsed, settings: Any) -> list[str]:
     ]
 
 
-def _text(analysis: Any, los: Any, random: Any, psd: _PSDUsed, result: dict[str, Any]) -> str:
+def _text(
+    analysis: JitterAnalysis,
+    los: LineOfSight,
+    random: RandomJitter,
+    psd: _PSDUsed,
+    result: dict[str, Any],
+) -> str:
     """The readable terminal form of ``hexiso jitter``."""
     from hexiso.cli.textout import format_matrix, format_table
     from hexiso.optics.coupled import los_table_rows
@@ -383,7 +377,7 @@ def _text(analysis: Any, los: Any, random: Any, psd: _PSDUsed, result: dict[str,
     return "\n".join(parts)
 
 
-def _annotations(analysis: Any, se: Any) -> dict[str, float]:
+def _annotations(analysis: JitterAnalysis, se: Superelement) -> dict[str, float]:
     out = {}
     if se.n_modes:
         part = f" ({se.part_of_mode[0]})" if se.part_of_mode else ""

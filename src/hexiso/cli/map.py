@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexiso.cli import args as cmd
 from hexiso.cli.textout import to_json
@@ -25,9 +25,13 @@ from hexiso.design.maps import (
 )
 from hexiso.errors import InputError
 from hexiso.infra.output import check_output_file, write_figure_atomic
-from hexiso.io.config import DesignFile, load_design
-from hexiso.io.design import problem_from_file
+from hexiso.io.document import DesignDocument
 from hexiso.io.study import MAX_MAP_RESOLUTION
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from hexiso.design.problem import DesignProblem
 
 __all__ = ["MapRun", "build_map", "register", "run"]
 
@@ -47,7 +51,7 @@ terminal and the figure's legend say what each line and area means.
 _CANDIDATES = (*DEFAULT_MAP_VARIABLES, "height", "base_pair_angle_deg", "payload_radius")
 
 
-def register(sub: Any) -> argparse.ArgumentParser:
+def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     """Add the ``map`` subcommand."""
     p = cmd.add_command(sub, "map", run, help=_HELP, description=_DESCRIPTION)
     cmd.add_design_file(p)
@@ -95,14 +99,14 @@ class MapRun:
     """
 
     map: DesignMap
-    problem: Any
+    problem: DesignProblem
     design_label: str
     marks: dict[str, dict[str, float]]
     optimum: dict[str, float] | None
     design_kappa: float
     optimum_kappa: float | None
     notes: list[str]
-    figure: Any
+    figure: Figure
 
     def as_dict(self) -> dict[str, Any]:
         """The JSON of ``--json``: the map, and what is marked and drawn."""
@@ -130,7 +134,7 @@ def _variables(x: str | None, y: str | None, defaults: tuple[str, str]) -> tuple
 
 
 def build_map(
-    df: DesignFile,
+    doc: DesignDocument,
     problem_name: str | None = None,
     x: str | None = None,
     y: str | None = None,
@@ -142,8 +146,8 @@ def build_map(
 
     Parameters
     ----------
-    df : DesignFile
-        The file's design: marked, and the plane's centre without a problem.
+    doc : DesignDocument
+        The file: its design is marked, and is the plane's centre without a problem.
     problem_name : {"note-ldi", "note-di", "file"} or None
         None: the plane through the file's design.
     x, y : str or None
@@ -155,6 +159,7 @@ def build_map(
     """
     from hexiso.design.plots import contour_notes, plot_design_map
 
+    df = doc.design()
     name = df.path.name if df.path is not None else "the design file"
     label = f"design of {name}"
     own = fixed_values(df)
@@ -166,7 +171,7 @@ def build_map(
         center, optimum, opt_kappa = own, None, None
         title = f"{name}: $\\kappa$ (all six modes) through its design"
     else:
-        problem = problem_from_file(df, problem_name, decouple=decouple)
+        problem = doc.problem(problem_name, decouple=decouple)
         if x is None or y is None:
             x, y = _variables(x, y, default_map_variables(problem))
         check_map_variables(problem, x, y)
@@ -232,8 +237,8 @@ def run(args: argparse.Namespace) -> int:
     if out.suffix.lower() not in (".png", ".pdf", ".svg"):
         raise InputError("--out", args.out, "an image file name ending in .png, .pdf or .svg")
     check_output_file(out, option="--out", force=args.force)
-    df = load_design(args.file)
-    r = build_map(df, args.problem, args.x, args.y, args.resolution, decouple=args.decouple)
+    doc = DesignDocument.load(args.file)
+    r = build_map(doc, args.problem, args.x, args.y, args.resolution, decouple=args.decouple)
     write_figure_atomic(r.figure, out, dpi=120)
     if args.json:
         print(to_json(r.as_dict()))

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any
 
 import numpy as np
 
@@ -19,7 +18,7 @@ the rigid payload on the hexapod, about O_P, at the nominal pose.
 """
 
 
-def register(sub: Any) -> argparse.ArgumentParser:
+def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     """Add the ``modes`` subcommand."""
     p = cmd.add_command(sub, "modes", run, help=_HELP, description=_DESCRIPTION)
     cmd.add_design_file(p)

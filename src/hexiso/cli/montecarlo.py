@@ -4,14 +4,24 @@ from __future__ import annotations
 
 import argparse
 import math
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexiso.cli import args as cmd
 from hexiso.cli.progress import StageProgress
 from hexiso.cli.textout import format_table, to_json
 from hexiso.errors import ConfigError, InputError
+from hexiso.io.document import DesignDocument
+
+if TYPE_CHECKING:
+    from hexiso.isolator.model import Design
+    from hexiso.services.montecarlo import MonteCarloRun
+    from hexiso.uncertainty.los import ReducedLOS
+    from hexiso.uncertainty.run import MonteCarloResult
+    from hexiso.uncertainty.spec import UncertaintySpec
+    from hexiso.uncertainty.store import ResultStore
 
 _HELP = "Monte Carlo of a design under the tolerances of its [uncertainty] section"
 _DESCRIPTION = """
@@ -26,7 +36,7 @@ and --resume continues an interrupted run. docs/montecarlo.md.
 """
 
 
-def register(sub: Any) -> argparse.ArgumentParser:
+def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     """Add the ``montecarlo`` subcommand."""
     p = cmd.add_command(sub, "montecarlo", run, help=_HELP, description=_DESCRIPTION)
     cmd.add_design_file(p, help="TOML design file with an [uncertainty] section")
@@ -45,14 +55,13 @@ def register(sub: Any) -> argparse.ArgumentParser:
     return p
 
 
-def _spec(args: argparse.Namespace, design: Any) -> Any:
+def _spec(args: argparse.Namespace, doc: DesignDocument, design: Design) -> UncertaintySpec:
     """The [uncertainty] spec with the command-line overrides, checked."""
-    from hexiso.io.uncertainty import MAX_SAMPLES, read_uncertainty
+    from hexiso.io.uncertainty import MAX_SAMPLES
 
-    r = design.section("uncertainty")
-    if r is None:
+    spec = doc.uncertainty(design)
+    if spec is None:
         raise ConfigError("uncertainty", "missing", "an [uncertainty] section (docs/montecarlo.md)")
-    spec = read_uncertainty(r, design)
     if args.samples is not None:
         spec = replace(spec, samples=cmd.check_int_range("--samples", args.samples, 2, MAX_SAMPLES))
     if args.seed is not None:
@@ -68,7 +77,9 @@ def _spec(args: argparse.Namespace, design: Any) -> Any:
     return spec
 
 
-def _store(args: argparse.Namespace, spec: Any, design: Any) -> Any:
+def _store(
+    args: argparse.Namespace, spec: UncertaintySpec, doc: DesignDocument
+) -> ResultStore | None:
     """The chunk files of --out (checked before any work), or None."""
     if not args.out:
         return None
@@ -78,86 +89,68 @@ def _store(args: argparse.Namespace, spec: Any, design: Any) -> Any:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise InputError("--out", args.out, "a folder (it is a file)")
-    fp = content_digest((spec, dict(design.sections), out.name))[:16]
+    fp = content_digest((spec, doc.digest(), out.name))[:16]
     return ResultStore(out, fp, spec.n_chunks, resume=args.resume)
 
 
-def _reduced_los(args: argparse.Namespace, design: Any, spec: Any, progress: Any) -> Any:
+def _reduced_los(
+    args: argparse.Namespace,
+    doc: DesignDocument,
+    design: Design,
+    spec: UncertaintySpec,
+    progress: Callable[[str], None],
+) -> ReducedLOS | None:
     """The reduced telescope of the line of sight (built once), or None."""
     if "los" not in spec.outputs:
         return None
-    from hexiso.cli.jitter import file_psd_of, jitter_settings_of
-    from hexiso.response.random import default_base_psd
-    from hexiso.uncertainty.los import ReducedLOS
+    from hexiso.services.montecarlo import reduced_los
+    from hexiso.services.telescope import Telescope
 
-    doc = dict(design.sections)
-    ns = argparse.Namespace(fsm_bandwidth=None, points=None, file=args.file)
-    settings = jitter_settings_of(ns, doc)
-    psd = file_psd_of(ns, doc, settings) or default_base_psd(settings.fmin_hz, settings.fmax_hz)
-    iso = {"optimal": design.isolator(settings.strut_damping_ratio, "optimal")}
-    if "superelement" in doc.get("payload", {}):
+    settings = doc.jitter_settings()
+    psd = doc.psd(covering=settings)
+    file = doc.payload_file()
+    if file is not None:
         from hexiso.io.superelement import read_superelement_file
-        from hexiso.optics.imported import analysis_from_imported
 
-        raw = Path(doc["payload"]["superelement"])
-        path = raw if raw.is_absolute() else Path(args.file).resolve().parent / raw
-        analysis = analysis_from_imported(read_superelement_file(path), iso, settings)
-    elif "telescope" in doc:
-        from hexiso.io.telescope import load_design as load_telescope
-        from hexiso.optics.jitter import analysis_from_telescope
-        from hexiso.telescope.cached import telescope_model, telescope_superelement
-
-        telescope = load_telescope(args.file)
+        telescope = Telescope.from_file(read_superelement_file(file), file)
+    elif doc.has("telescope"):
         cache = cmd.model_cache(args)
-        built = telescope_model(telescope, None, cache, progress=progress)
-        progress("Craig-Bampton reduction")
-        se = telescope_superelement(built, cache, progress=progress)
-        analysis = analysis_from_telescope(telescope, se, iso, settings)
+        telescope = Telescope.built_in(doc.telescope_design(), None, cache, progress=progress)
     else:
         raise ConfigError(
             "uncertainty.outputs",
             list(spec.outputs),
             '"los" with a [telescope] section or [payload] superelement = "FILE.h5"',
         )
-    return ReducedLOS.from_analysis(analysis, psd, points=spec.los_points)
+    return reduced_los(telescope, design, settings, psd, spec.los_points)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso montecarlo``."""
-    from hexiso.io.config import load_design
-    from hexiso.uncertainty.executor import make_executor
-    from hexiso.uncertainty.kernel import NominalDesign
-    from hexiso.uncertainty.run import MonteCarloTask, design_sobol_indices, run_montecarlo
+    from hexiso.services.montecarlo import run_monte_carlo
 
-    design = load_design(args.file)
-    spec = _spec(args, design)
-    store = _store(args, spec, design)
+    doc = DesignDocument.load(args.file)
+    design = doc.design()
+    spec = _spec(args, doc, design)
+    store = _store(args, spec, doc)
     with StageProgress(quiet=args.json) as progress:
-        los = _reduced_los(args, design, spec, progress)
-        task = MonteCarloTask(NominalDesign.from_design(design), spec, los)
-        executor = make_executor(args.workers, spec.scheduler)
-        progress(f"{spec.samples} samples in {spec.n_chunks} chunks on {executor.label}")
-        try:
-            result = run_montecarlo(task, executor, store, progress)
-        except BaseException:
-            executor.shutdown(wait=False, cancel_futures=True)
-            raise
-        executor.shutdown()
-        sobol = None
-        if "modes" in spec.outputs and not spec.correlations:
-            progress("first-order Sobol indices of the modes")
-            sobol = design_sobol_indices(
-                task, min(4096, 1 << max(1, spec.samples.bit_length() - 1))
-            )
-    return _report(args, result, sobol, store)
+        los = _reduced_los(args, doc, design, spec, progress)
+        mc = run_monte_carlo(
+            design,
+            spec,
+            los=los,
+            workers=args.workers,
+            store=store,
+            sobol=True,
+            progress=progress,
+        )
+    return _report(args, mc, store)
 
 
-def _report(args: argparse.Namespace, result: Any, sobol: Any, store: Any) -> int:
-    from hexiso.uncertainty.run import result_summary
-
-    doc = result_summary(result, sobol)
+def _report(args: argparse.Namespace, mc: MonteCarloRun, store: ResultStore | None) -> int:
+    doc = mc.summary
     if store is not None:
-        _write(Path(args.out), result, doc)
+        _write(Path(args.out), mc.result, doc)
     if args.json:
         print(to_json(doc))
     else:
@@ -165,7 +158,7 @@ def _report(args: argparse.Namespace, result: Any, sobol: Any, store: Any) -> in
     return 0
 
 
-def _write(out: Path, result: Any, doc: dict[str, Any]) -> None:
+def _write(out: Path, result: MonteCarloResult, doc: dict[str, Any]) -> None:
     from hexiso.infra.output import write_figure_atomic, write_text_atomic
     from hexiso.uncertainty.plots import plot_histograms, plot_scatter
 

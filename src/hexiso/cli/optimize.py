@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexiso.cli import args as cmd
 from hexiso.cli.textout import format_matrix, format_table, to_json
@@ -16,9 +16,14 @@ from hexiso.design import (
     DesignResult,
     optimize,
 )
-from hexiso.infra.output import check_output_files
-from hexiso.io.config import design_to_dict, dump_toml, load_design, write_design, write_text_atomic
-from hexiso.io.design import problem_from_file
+from hexiso.infra.output import check_output_files, write_text_atomic
+from hexiso.io.config import write_design
+from hexiso.io.document import DesignDocument
+from hexiso.io.writers import design_to_dict, dump_toml
+
+if TYPE_CHECKING:
+    from hexiso.design.problem import DesignProblem
+    from hexiso.uncertainty.spec import UncertaintySpec
 
 #: The files ``--out DIR`` receives.
 _OUT_FILES = ("optimum.toml", "optimum.json")
@@ -33,7 +38,7 @@ note's problems; 'file' (the default when the file has a [design] section) reads
 """
 
 
-def register(sub: Any) -> argparse.ArgumentParser:
+def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     """Add the ``optimize`` subcommand."""
     p = cmd.add_command(sub, "optimize", run, help=_HELP, description=_DESCRIPTION)
     cmd.add_design_file(p, help="TOML design file (payload, fixed values)")
@@ -66,9 +71,9 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hexiso optimize``."""
     if args.out:
         check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
-    df = load_design(args.file)
-    problem = problem_from_file(df, args.problem, decouple=args.decouple)
-    spec = _robust_spec(args, df) if args.robust else None
+    file = DesignDocument.load(args.file)
+    problem = file.problem(args.problem, decouple=args.decouple)
+    spec = _robust_spec(args, file) if args.robust else None
     result = optimize(problem)
     if spec is not None:
         return _robust(args, problem, spec, result)
@@ -91,22 +96,24 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _robust_spec(args: argparse.Namespace, df: Any) -> Any:
+def _robust_spec(args: argparse.Namespace, doc: DesignDocument) -> UncertaintySpec:
     """The [uncertainty] tolerances of ``--robust``, checked before the work."""
     from hexiso.errors import ConfigError, InputError
-    from hexiso.io.uncertainty import read_uncertainty
 
-    r = df.section("uncertainty")
-    if r is None:
+    if not doc.has("uncertainty"):
         raise ConfigError("uncertainty", "missing", "an [uncertainty] section with --robust")
     if not 0.0 < args.percentile <= 100.0:
         raise InputError("--percentile", args.percentile, "a percentage in (0, 100]")
-    spec = read_uncertainty(r, df)
+    spec = doc.uncertainty(doc.design())
+    if spec is None:
+        raise ConfigError("uncertainty", "missing", "an [uncertainty] section with --robust")
     cmd.check_int_range("--robust-samples", args.robust_samples, 2, spec.samples)
     return spec
 
 
-def _robust(args: argparse.Namespace, problem: Any, spec: Any, result: DesignResult) -> int:
+def _robust(
+    args: argparse.Namespace, problem: DesignProblem, spec: UncertaintySpec, result: DesignResult
+) -> int:
     """``--robust``: the nominal and the robust design side by side."""
     from hexiso.uncertainty.robust import robust_optimize
 

@@ -14,14 +14,17 @@ from __future__ import annotations
 import sys
 import time
 from types import TracebackType
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, TextIO
 
 from hexiso.core.progress import ProgressEvent
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
 
 __all__ = ["StageProgress", "is_terminal"]
 
 
-def is_terminal(stream: Any) -> bool:
+def is_terminal(stream: object) -> bool:
     """Whether ``stream`` is an interactive terminal (False when it cannot say)."""
     isatty = getattr(stream, "isatty", None)
     try:
@@ -55,7 +58,7 @@ class StageProgress:
         self._quiet = quiet
         self._stream = stream
         self._bars = bars
-        self._bar: Any = None
+        self._bar: tqdm[None] | None = None
         self._bar_key: tuple[str, str] | None = None
         self._t_start = time.perf_counter()
 

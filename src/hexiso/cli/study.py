@@ -5,9 +5,13 @@ from __future__ import annotations
 import argparse
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from hexiso.cli import args as cmd
+
+if TYPE_CHECKING:
+    from hexiso.report.figcache import FigureCache
+    from hexiso.report.results import StudyReport
 
 _HELP = "the end-to-end design study of the note, written as a report"
 _DESCRIPTION = """
@@ -21,7 +25,7 @@ baseline design and payload; [study] and [telescope] set the study and the teles
 """
 
 
-def register(sub: Any) -> argparse.ArgumentParser:
+def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     """Add the ``study`` subcommand."""
     p = cmd.add_command(sub, "study", run, help=_HELP, description=_DESCRIPTION)
     cmd.add_design_file(p, optional=True)
@@ -52,10 +56,10 @@ def run(args: argparse.Namespace) -> int:
     from hexiso.cli.textout import to_json
     from hexiso.infra.fork import Forked
     from hexiso.infra.output import lock_output_dir
-    from hexiso.io.study import load_inputs
     from hexiso.report import present_study, write_report
     from hexiso.report.early import EarlyFigures, figures_ahead
     from hexiso.study import default_steps, run_study
+    from hexiso.study.inputs import load_inputs
     from hexiso.study.warmup import warm_up
 
     # stage lines on stderr, and a bar per counted stage when stderr is a terminal
@@ -99,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _figures_ready(report: Any, store: Any) -> int | None:
+def _figures_ready(report: StudyReport, store: FigureCache | None) -> int | None:
     """How many of the report's figures the model cache holds now (None: no cache)."""
     if store is None:
         return None
@@ -107,7 +111,7 @@ def _figures_ready(report: Any, store: Any) -> int | None:
     return sum(1 for f in figures if (key := store.key(f)) is not None and store.has(key))
 
 
-def _print_summary(report: Any, out: Path, seconds: float, seconds_write: float) -> None:
+def _print_summary(report: StudyReport, out: Path, seconds: float, seconds_write: float) -> None:
     """The terminal summary: where the report is, each step's time, the checks not met."""
     # The report's header states the steps' time (study.seconds): the same clock here,
     # then the report writing (with the figures not drawn yet) and the whole run.

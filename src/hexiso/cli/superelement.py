@@ -5,12 +5,16 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from hexiso.cli import args as cmd
 from hexiso.cli.textout import to_json
+
+if TYPE_CHECKING:
+    from hexiso.structure.model_checks import CheckReport
+    from hexiso.structure.reduced import ReducedModel
 
 __all__ = ["register", "run_check", "run_convert"]
 
@@ -27,7 +31,7 @@ docs/superelement.md.
 _MARK = {"pass": "ok  ", "fail": "FAIL", "warn": "warn", "skip": "skip", "info": "info"}
 
 
-def register(sub: Any) -> argparse.ArgumentParser:
+def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     """Add the ``superelement`` subcommand and its ``convert`` and ``check`` actions."""
     p = cmd.add_command(sub, "superelement", _no_action, help=_HELP, description=_DESCRIPTION)
     actions = p.add_subparsers(dest="action", metavar="ACTION", required=True)
@@ -58,7 +62,7 @@ def _no_action(args: argparse.Namespace) -> int:  # pragma: no cover - argparse 
     return 2
 
 
-def _summary(model: Any) -> dict[str, Any]:
+def _summary(model: ReducedModel) -> dict[str, Any]:
     return {
         "source": model.source,
         "form": model.form,
@@ -70,7 +74,7 @@ def _summary(model: Any) -> dict[str, Any]:
     }
 
 
-def _print_report(model: Any, report: Any) -> None:
+def _print_report(model: ReducedModel, report: CheckReport) -> None:
     s = _summary(model)
     print(f"superelement: {s['source'] or '(no source given)'}")
     print(
@@ -93,7 +97,7 @@ def _print_report(model: Any, report: Any) -> None:
         )
 
 
-def _fail(report: Any) -> int:
+def _fail(report: CheckReport) -> int:
     for c in report.failures:
         print(f"hexiso superelement: error: {c.message()}", file=sys.stderr)
     return 2

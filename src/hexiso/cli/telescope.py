@@ -6,13 +6,22 @@ import argparse
 import json
 import sys
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from hexiso.cli import args as cmd
 from hexiso.errors import InputError
 from hexiso.telescope.design import DEFAULT_VARIANT, VARIANTS
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from hexiso.core.payload import RigidPayload
+    from hexiso.infra.cache import ModelCache
+    from hexiso.telescope.cached import CachedTelescope
+    from hexiso.telescope.design import TelescopeDesign
+    from hexiso.telescope.model import MassProperties, Modes, TelescopeModel
 
 __all__ = ["register", "run"]
 
@@ -27,7 +36,7 @@ the sensitivities; --out writes the tuned [telescope] section.
 """
 
 
-def register(subparsers: Any) -> argparse.ArgumentParser:
+def register(subparsers: cmd.Subparsers) -> argparse.ArgumentParser:
     """Add the ``telescope`` subcommand to an argparse subparsers object."""
     p = cmd.add_command(subparsers, "telescope", run, help=_HELP, description=_DESCRIPTION)
     cmd.add_design_file(p, optional=True)
@@ -78,8 +87,8 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
 
 
 def _modes(
-    built: Any, n_modes: int, cache: Any, progress: Any
-) -> tuple[Any, Any, Any, dict[str, float]]:
+    built: CachedTelescope, n_modes: int, cache: ModelCache, progress: Callable[[str], None]
+) -> tuple[MassProperties, Modes, Modes, dict[str, float]]:
     """Mass properties, clamped-interface and free-free modes, and the seconds of each, s
     (the modes from the model cache when it holds them)."""
     from hexiso.telescope.cached import telescope_modes
@@ -101,7 +110,11 @@ def _modes(
 
 
 def _summary(
-    model: Any, design: Any, mesh_size: float, ref: Any, modes: tuple[Any, Any, Any]
+    model: TelescopeModel,
+    design: TelescopeDesign,
+    mesh_size: float,
+    ref: RigidPayload,
+    modes: tuple[MassProperties, Modes, Modes],
 ) -> dict[str, Any]:
     """The printed and JSON summary of the model (``checks``, ``seconds``: the caller's)."""
     mp, cm, fm = modes
@@ -133,7 +146,7 @@ def _summary(
 def run(args: argparse.Namespace) -> int:
     """Run the command; returns the exit status (0: all checks pass, 1: a check fails)."""
     from hexiso.infra.output import check_output_file
-    from hexiso.io.telescope import load_design
+    from hexiso.io.document import DesignDocument
     from hexiso.isolator.note import reference_payload
     from hexiso.telescope.acceptance import TELESCOPE_LIMITS, acceptance_checks
     from hexiso.telescope.cached import telescope_model, telescope_superelement
@@ -158,7 +171,7 @@ def run(args: argparse.Namespace) -> int:
     # stage lines on stderr, and a bar per counted stage when stderr is a terminal
     progress = StageProgress(quiet=bool(args.json))
 
-    design = load_design(args.file, variant=getattr(args, "variant", None))
+    design = DesignDocument.load(args.file).telescope_design(getattr(args, "variant", None))
     mesh_size = None if args.mesh_size is None else args.mesh_size * 1e-3
     check_memory(design, mesh_size, name="--mesh-size" if mesh_size else "telescope.mesh_size_mm")
     cache = cmd.model_cache(args)

@@ -3,16 +3,23 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING
+
+import numpy as np
 
 from hexiso.core.modal import DOF_NAMES
 from hexiso.infra.text import format_value, noise_to_zero
 from hexiso.io.writers import to_json
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
 __all__ = ["format_dof_matrix", "format_matrix", "format_mode_matrix", "format_table", "to_json"]
 
 
-def format_table(headers: Sequence[str], rows: Sequence[Sequence[Any]], *, title: str = "") -> str:
+def format_table(
+    headers: Sequence[str], rows: Sequence[Sequence[object]], *, title: str = ""
+) -> str:
     """A fixed-width text table; numbers are right-aligned.
 
     Parameters
@@ -37,7 +44,7 @@ def format_table(headers: Sequence[str], rows: Sequence[Sequence[Any]], *, title
 
 
 def format_matrix(
-    A: Any,
+    A: ArrayLike,
     row_labels: Sequence[str],
     col_labels: Sequence[str],
     *,
@@ -50,7 +57,7 @@ def format_matrix(
     return format_table(["", *col_labels], rows, title=title)
 
 
-def format_dof_matrix(A: Any, *, fmt: str = "{:11.5g}", title: str = "") -> str:
+def format_dof_matrix(A: ArrayLike, *, fmt: str = "{:11.5g}", title: str = "") -> str:
     """A 6x6 matrix with the DOF names (x y z rx ry rz) on both sides.
 
     Parameters
@@ -61,7 +68,7 @@ def format_dof_matrix(A: Any, *, fmt: str = "{:11.5g}", title: str = "") -> str:
     return format_matrix(A, DOF_NAMES, DOF_NAMES, fmt=fmt, title=title)
 
 
-def format_mode_matrix(shapes: Any, *, title: str) -> str:
+def format_mode_matrix(shapes: ArrayLike, *, title: str) -> str:
     """The mode matrix: DOF rows, one column per mode (``mode 1`` ...).
 
     Parameters
@@ -69,7 +76,7 @@ def format_mode_matrix(shapes: Any, *, title: str) -> str:
     shapes : (6, n) array_like
         Mode shapes, m and rad (the note's Eq. 15 scaling in the commands).
     """
-    n = len(shapes[0])
+    n = np.asarray(shapes).shape[1]
     return format_matrix(
         shapes, DOF_NAMES, [f"mode {i + 1}" for i in range(n)], fmt="{:8.3f}", title=title
     )

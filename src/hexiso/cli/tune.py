@@ -11,13 +11,18 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hexiso.cli import args as cmd
 from hexiso.cli.textout import format_table, to_json
 from hexiso.errors import InputError
+
+if TYPE_CHECKING:
+    from hexiso.io.tuning import TuneSpec
+    from hexiso.telescope.design import TelescopeDesign
+    from hexiso.telescope.tuning import TuningResult
 
 __all__ = ["run_tune"]
 
@@ -30,9 +35,9 @@ _SHOW: dict[str, tuple[str, float]] = {
 }
 
 
-def _base_design(args: argparse.Namespace, spec: Any) -> Any:
+def _base_design(args: argparse.Namespace, spec: TuneSpec) -> TelescopeDesign:
     """The design the fit starts from: the targets file's [telescope], else FILE/--variant."""
-    from hexiso.io.telescope import load_design
+    from hexiso.io.document import DesignDocument
 
     variant = getattr(args, "variant", None)
     if spec.design is not None:
@@ -43,7 +48,7 @@ def _base_design(args: argparse.Namespace, spec: Any) -> Any:
                 "a targets file without [telescope] when FILE or --variant gives the design",
             )
         return spec.design
-    return load_design(args.file, variant=variant)
+    return DesignDocument.load(args.file).telescope_design(variant)
 
 
 def run_tune(args: argparse.Namespace) -> int:
@@ -99,7 +104,7 @@ def _num(x: float, digits: int = 5) -> str:
     return "-" if not math.isfinite(x) else f"{x:.{digits}g}"
 
 
-def format_report(result: Any) -> str:
+def format_report(result: TuningResult) -> str:
     """The three tables of a fit: residuals, parameters, sensitivities (plain text)."""
     lines = [
         f"model updating at a {result.mesh_size * 1e3:g} mm mesh: {result.evaluations} FE "

@@ -135,6 +135,25 @@ def optimize(
     -----
     ``optimize(p) == finish(p, search(p))``: :func:`search` is the costly part (its
     outcome is what a cache keeps), :func:`finish` the re-evaluation at the optimum.
+
+    Examples
+    --------
+    The note's local-dynamic-isotropy problem (section IV.C) for the reference payload,
+    with fewer refinements than by default (the same kappa here):
+
+    >>> import numpy as np
+    >>> from hexiso import RigidPayload
+    >>> from hexiso.design import optimize, preset
+    >>> payload = RigidPayload(14.233, [0.0, 0.0, 0.03592], [0.19728, 0.19728, 0.20323])
+    >>> note_table1 = {"payload_radius": 0.178, "base_radius": 0.2,
+    ...     "payload_pair_angle_deg": 0.0, "base_pair_angle_deg": 120.0, "height": 0.0951,
+    ...     "stiffness": 546.4, "payload_offset": 0.0}
+    >>> problem = preset("note-ldi", payload, note_table1)
+    >>> result = optimize(problem, refine_starts=2, set_starts=2)
+    >>> round(result.kappa, 4), result.feasible, result.band_fits
+    (2.0149, True, True)
+    >>> np.round(result.frequencies_hz[[0, -1]], 3)  # Hz: the lowest at the band's 1 Hz
+    array([1.   , 2.015])
     """
     return finish(problem, search(problem, refine_starts=refine_starts, set_starts=set_starts))
 

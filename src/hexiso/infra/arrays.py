@@ -21,7 +21,7 @@ from __future__ import annotations
 import dataclasses
 import json
 from collections.abc import Callable, Collection, Mapping
-from typing import Any, TypeVar
+from typing import TypeVar
 
 import numpy as np
 import scipy.sparse as sp
@@ -87,7 +87,7 @@ def pack(obj: object, *, skip: Collection[str] = ()) -> Arrays:
     return out
 
 
-def unpack(cls: Callable[..., T], arrays: Mapping[str, NDArray[np.generic]], **given: Any) -> T:
+def unpack(cls: Callable[..., T], arrays: Mapping[str, NDArray[np.generic]], **given: object) -> T:
     """The instance of ``cls`` whose fields :func:`pack` gave as ``arrays``.
 
     Parameters
@@ -196,7 +196,7 @@ def _decode(name: str, kind: str, a: Mapping[str, NDArray[np.generic]]) -> objec
     raise ValueError(f"field {name}: unknown kind {kind!r}")
 
 
-def _put_sparse(out: Arrays, name: str, A: Any) -> None:
+def _put_sparse(out: Arrays, name: str, A: sp.spmatrix | sp.sparray) -> None:
     C = sp.csr_matrix(A)
     out[f"{name}.data"] = C.data
     out[f"{name}.indices"] = C.indices

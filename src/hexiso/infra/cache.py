@@ -187,6 +187,21 @@ class ModelCache:
     hits, misses, rejected : list of str
         ``kind/digest`` of the entries found, not found, and found but rejected, in
         this session (for reports and tests).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> cache = ModelCache(Path("models"))
+    >>> key = {"design": "an example", "mesh_size_m": 0.045}
+    >>> cache.put("example", key, {"K": np.eye(2)})
+    True
+    >>> cache.get("example", key)["K"]
+    array([[1., 0.],
+           [0., 1.]])
+    >>> cache.get("example", {**key, "mesh_size_m": 0.03}) is None  # other inputs
+    True
+    >>> [e.kind for e in cache.entries()], cache.hits, len(cache.misses)
+    (['example'], ['example/...'], 1)
     """
 
     root: Path | None

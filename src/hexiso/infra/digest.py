@@ -27,9 +27,12 @@ import enum
 import hashlib
 from collections.abc import Mapping
 from pathlib import Path, PurePath
-from typing import Any
+from typing import TYPE_CHECKING, TypeGuard
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from scipy import sparse
 
 __all__ = ["MAX_DEPTH", "UndigestableError", "content_digest", "package_digest"]
 
@@ -41,7 +44,7 @@ class UndigestableError(TypeError):
     """A value whose content :func:`content_digest` cannot read completely."""
 
 
-def content_digest(value: Any) -> str:
+def content_digest(value: object) -> str:
     """The SHA-256 (hex) of ``value``'s content.
 
     Parameters
@@ -77,13 +80,13 @@ def package_digest() -> str:
     return h.hexdigest()
 
 
-def _tag(h: Any, tag: str) -> None:
+def _tag(h: hashlib._Hash, tag: str) -> None:
     b = tag.encode()
     h.update(b"%d:" % len(b))
     h.update(b)
 
 
-def _name(obj: Any) -> str:
+def _name(obj: object) -> str:
     """``module.qualname`` of a module-level function or class."""
     qual = getattr(obj, "__qualname__", None)
     module = getattr(obj, "__module__", None)
@@ -92,7 +95,7 @@ def _name(obj: Any) -> str:
     return f"{module}.{qual}"
 
 
-def _feed(h: Any, v: Any, depth: int) -> None:
+def _feed(h: hashlib._Hash, v: object, depth: int) -> None:
     if depth > MAX_DEPTH:
         raise UndigestableError(f"cannot digest a value nested deeper than {MAX_DEPTH}")
     if v is None or isinstance(v, bool | int | float | complex | str):
@@ -142,17 +145,17 @@ def _feed(h: Any, v: Any, depth: int) -> None:
         raise UndigestableError(f"cannot digest a {type(v).__module__}.{type(v).__qualname__}")
 
 
-def _feed_array(h: Any, a: np.ndarray, depth: int) -> None:
+def _feed_array(h: hashlib._Hash, a: np.ndarray, depth: int) -> None:
     if a.dtype.hasobject:
         _tag(h, f"object array {a.shape}")
         for x in a.ravel(order="C"):
             _feed(h, x, depth + 1)
         return
     _tag(h, f"array {a.dtype.str} {a.shape}")
-    h.update(np.ascontiguousarray(a).reshape(-1).view(np.uint8))
+    h.update(np.ascontiguousarray(a).reshape(-1).view(np.uint8).data)
 
 
-def _is_sparse(v: Any) -> bool:
+def _is_sparse(v: object) -> TypeGuard[sparse.spmatrix]:
     try:
         from scipy import sparse
     except ImportError:  # pragma: no cover - scipy is a dependency

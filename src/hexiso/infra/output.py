@@ -31,10 +31,13 @@ import tempfile
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexiso.errors import InputError
 from hexiso.infra.locks import FileLock
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = [
     "LOCK_SUFFIX",
@@ -315,7 +318,7 @@ def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
 
 
 def write_figure_atomic(
-    fig: Any, path: str | os.PathLike[str], *, dpi: float | None = None, fmt: str | None = None
+    fig: Figure, path: str | os.PathLike[str], *, dpi: float | None = None, fmt: str | None = None
 ) -> Path:
     """Render a matplotlib figure to bytes, then write them atomically.
 

@@ -5,14 +5,13 @@ Shared by the report's tables and the command line's output.
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["format_value", "noise_to_zero", "unsigned_zero"]
 
 
-def noise_to_zero(A: Any, rtol: float = 1e-10) -> np.ndarray:
+def noise_to_zero(A: ArrayLike, rtol: float = 1e-10) -> np.ndarray:
     """A matrix with the entries below ``rtol`` times its largest magnitude set to 0.
 
     Parameters

@@ -14,7 +14,6 @@ it, :data:`DEFAULT_DISTURBANCE` on :data:`DEFAULT_BUS`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -23,14 +22,14 @@ import numpy as np
 from hexiso.errors import ConfigError, InputError
 from hexiso.io.disturbance import parse_disturbances
 from hexiso.io.reader import SectionReader, check_array, superelement_path
-from hexiso.optics.budget import BudgetSettings
+from hexiso.optics.budget import BudgetInputs, BudgetSettings
+from hexiso.optics.budget_bus import FlexibleBus
 from hexiso.response.bus import RigidBus
 
 __all__ = [
     "DEFAULT_BUS",
     "DEFAULT_DISTURBANCE",
     "DEFAULT_SCENARIO_TEXT",
-    "BudgetInputs",
     "read_budget_inputs",
     "read_budget_settings",
     "read_bus",
@@ -67,46 +66,20 @@ _BUS_KEYS = ("mass", "center_of_mass", "inertia")
 _BUDGET_KEYS = ("integration_time_s", "speed_points")
 
 
-@dataclass(frozen=True, eq=False)
-class BudgetInputs:
-    """What a budget needs besides the coupled models.
-
-    Attributes
-    ----------
-    sources : tuple
-        The disturbance sources (:mod:`hexiso.disturbance`).
-    default : bool
-        Whether they are the default wheels (:data:`DEFAULT_DISTURBANCE`).
-    bus : RigidBus or FlexibleBus
-        The bus (``[bus]``, else :data:`DEFAULT_BUS`).
-    default_bus : bool
-        Whether the bus is the default one.
-    settings : BudgetSettings
-    """
-
-    sources: tuple[Any, ...]
-    default: bool
-    bus: Any
-    default_bus: bool
-    settings: BudgetSettings
-
-    @property
-    def scenario(self) -> str:
-        """The disturbance in words (the default one with its assumptions)."""
-        if self.default and self.default_bus:
-            return DEFAULT_SCENARIO_TEXT
-        names = ", ".join(s.name for s in self.sources)
-        bus = (
-            "the default rigid 300 kg bus (an assumption)"
-            if self.default_bus
-            else "the [bus] of the design file"
-            + (
-                f" ({self.bus.mass:g} kg, rigid)"
-                if isinstance(self.bus, RigidBus)
-                else " (flexible)"
-            )
-        )
-        return f"the sources {names} of the design file's [disturbance] and [psd], on {bus}"
+def _scenario(
+    sources: tuple[Any, ...], default: bool, bus: RigidBus | FlexibleBus, default_bus: bool
+) -> str:
+    """The disturbance in words (the default one with its assumptions)."""
+    if default and default_bus:
+        return DEFAULT_SCENARIO_TEXT
+    names = ", ".join(s.name for s in sources)
+    if default_bus:
+        where = "the default rigid 300 kg bus (an assumption)"
+    elif isinstance(bus, RigidBus):
+        where = f"the [bus] of the design file ({bus.mass:g} kg, rigid)"
+    else:
+        where = "the [bus] of the design file (flexible)"
+    return f"the sources {names} of the design file's [disturbance] and [psd], on {where}"
 
 
 def read_budget_inputs(
@@ -123,7 +96,9 @@ def read_budget_inputs(
     requirement_arcsec = jitter_settings.requirement_arcsec
     bus = read_bus(sections.get("bus"), folder)
     settings = read_budget_settings(sections.get("budget"), requirement_arcsec)
-    return BudgetInputs(sources, default, bus, "bus" not in sections, settings)
+    default_bus = "bus" not in sections
+    scenario = _scenario(sources, default, bus, default_bus)
+    return BudgetInputs(sources, default, bus, default_bus, settings, scenario)
 
 
 def _flexible_bus(r: SectionReader, folder: Path) -> Any:

@@ -3,18 +3,16 @@
 A design file has the sections ``[hexapod]``, ``[struts]`` and ``[payload]`` (see the
 user guide); the other sections (``[design]``, ``[telescope]``, ...) are read by the other
 modules of :mod:`hexiso.io` (``[telescope]``: :mod:`hexiso.io.telescope`), all with the same
-:class:`~hexiso.io.reader.SectionReader` so that their errors look alike. Every error
-names the key (as ``section.key``), the value and what is accepted.
-
-This module also re-exports the reader (:mod:`hexiso.io.reader`) and the writers
-(:mod:`hexiso.io.writers`) under their old names.
+:class:`~hexiso.io.reader.SectionReader` so that their errors look alike, and reached
+through :class:`hexiso.io.document.DesignDocument`. Every error names the key (as
+``section.key``), the value and what is accepted.
 """
 
 from __future__ import annotations
 
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -24,34 +22,27 @@ from hexiso.core.geometry import Hexapod
 from hexiso.core.payload import RigidPayload
 from hexiso.core.struts import StrutModel
 from hexiso.errors import ConfigError, GeometryError, InputError
+from hexiso.infra.output import write_text_atomic
 from hexiso.io.reader import (
     SectionReader,
     check_array,
-    check_number,
     load_toml,
     superelement_path,
 )
 from hexiso.io.struts import parse_strut_model
-from hexiso.io.writers import design_to_dict, dump_toml, write_text_atomic
+from hexiso.io.writers import dump_toml
 from hexiso.isolator.model import Design
 
 __all__ = [
     "KNOWN_SECTIONS",
     "DesignFile",
-    "SectionReader",
-    "check_array",
-    "check_number",
     "check_sections",
-    "design_to_dict",
-    "dump_toml",
     "load_design",
-    "load_toml",
     "parse_design",
     "parse_hexapod",
     "parse_payload",
     "parse_struts",
     "write_design",
-    "write_text_atomic",
 ]
 
 #: Top-level sections a design file may have. Each is validated by its own reader.
@@ -106,31 +97,23 @@ _SYMMETRIC_KEYS = (
 
 @dataclass(frozen=True, eq=False)
 class DesignFile(Design):
-    """A parsed and validated design file: a :class:`~hexiso.isolator.model.Design`
-    with the document it came from.
+    """A parsed and validated design: a :class:`~hexiso.isolator.model.Design` with the
+    file it came from (its other sections: :class:`hexiso.io.document.DesignDocument`).
 
     Attributes
     ----------
     hexapod, payload, struts
         See :class:`~hexiso.isolator.model.Design`.
-    sections : mapping
-        The whole parsed TOML document, for the sections other modules read.
     path : Path or None
         Where it was read from.
     """
 
-    sections: Mapping[str, Any] = field(default_factory=dict)
     path: Path | None = None
-
-    def section(self, name: str) -> SectionReader | None:
-        """A reader for an optional section, or None when absent."""
-        if name not in self.sections:
-            return None
-        return SectionReader(name, self.sections[name])
 
 
 def load_design(path: str | os.PathLike[str]) -> DesignFile:
-    """Read and validate a design file.
+    r"""Read and validate the design of a design file (``[hexapod]``, ``[struts]``,
+    ``[payload]``; every other section must be a known one).
 
     Parameters
     ----------
@@ -145,6 +128,21 @@ def load_design(path: str | os.PathLike[str]) -> DesignFile:
     ------
     ConfigError
         For a missing, malformed or invalid file; the message names the key.
+
+    Examples
+    --------
+    >>> _ = Path("cubic.toml").write_text(
+    ...     "[hexapod]\npayload_radius = 0.178\nbase_radius = 0.178\n"
+    ...     "payload_pair_angle_deg = 0.0\nbase_pair_angle_deg = 120.0\nheight = 0.1259\n"
+    ...     "[struts]\nstiffness = 710.0\n"
+    ...     "[payload]\nmass = 14.233\ncenter_of_mass = [0.0, 0.0, 0.03592]\n"
+    ...     "inertia = [0.19728, 0.19728, 0.20323]\n"
+    ... )
+    >>> design = load_design("cubic.toml")
+    >>> design.payload.mass, float(design.stiffness[0])
+    (14.233, 710.0)
+    >>> design.system().modes().frequencies_hz.round(2)
+    array([1.  , 1.  , 1.59, 2.34, 2.34, 2.9 ])
     """
     doc = load_toml(path)
     return parse_design(doc, Path(path))
@@ -183,7 +181,7 @@ def parse_design(doc: Mapping[str, Any], path: Path | None = None) -> DesignFile
     struts = parse_struts(section("struts"))
     folder = Path.cwd() if path is None else Path(path).parent
     payload = parse_payload(section("payload", (*PAYLOAD_KEYS, "superelement")), folder)
-    return DesignFile(hexapod, payload, struts, dict(doc), path)
+    return DesignFile(hexapod, payload, struts, path)
 
 
 def parse_hexapod(r: SectionReader) -> Hexapod:

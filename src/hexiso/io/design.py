@@ -24,8 +24,8 @@ from hexiso.design.problem import (
     DesignProblem,
 )
 from hexiso.errors import ConfigError, InputError
-from hexiso.io.config import DesignFile, SectionReader
-from hexiso.io.reader import FREQUENCY_RANGE_HZ
+from hexiso.io.config import DesignFile
+from hexiso.io.reader import FREQUENCY_RANGE_HZ, SectionReader
 
 __all__ = ["DESIGN_KEYS", "MAX_SAMPLES", "parse_problem", "problem_from_file"]
 
@@ -53,13 +53,20 @@ MAX_SAMPLES = 2**20
 
 
 def problem_from_file(
-    design_file: DesignFile, problem: str | None = None, *, decouple: bool = False
+    design_file: DesignFile,
+    section: SectionReader | None,
+    problem: str | None = None,
+    *,
+    decouple: bool = False,
 ) -> DesignProblem:
-    """The design problem of a design file: a preset or its ``[design]`` section.
+    """The design problem of a design file: a preset or its ``[design]`` section (the
+    commands ask :meth:`hexiso.io.document.DesignDocument.problem`).
 
     Parameters
     ----------
     design_file : DesignFile
+    section : SectionReader or None
+        The file's ``[design]`` section.
     problem : {"note-ldi", "note-di", "file"} or None
         None: the ``[design]`` section when the file has one, else ``note-ldi``.
     decouple : bool
@@ -69,7 +76,6 @@ def problem_from_file(
     -------
     DesignProblem
     """
-    section = design_file.section("design")
     if problem is None:
         problem = "file" if section is not None else "note-ldi"
     if problem != "file":
@@ -77,7 +83,7 @@ def problem_from_file(
     fixed = fixed_values(design_file)
     if section is None:
         raise InputError("--problem", "file", "a design file with a [design] section")
-    name = design_file.path.name if design_file.path is not None else "design"
+    name = "design" if design_file.path is None else design_file.path.name
     p = parse_problem(section, design_file.payload, fixed, name=name)
     if decouple and not p.decouple:
         p = replace(p, decouple=True)

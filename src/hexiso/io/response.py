@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import csv
 import math
+import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -21,7 +23,14 @@ from hexiso.io.reader import (
 from hexiso.response.model import ResponseSettings
 from hexiso.response.random import BasePSD
 
-__all__ = ["PSD_KEYS", "RESPONSE_KEYS", "parse_point", "read_psd", "read_response_settings"]
+__all__ = [
+    "PSD_KEYS",
+    "RESPONSE_KEYS",
+    "parse_point",
+    "read_psd",
+    "read_psd_csv",
+    "read_response_settings",
+]
 
 #: The keys of ``[response]``.
 RESPONSE_KEYS = ("fmin_hz", "fmax_hz", "points", "output_point", "base_point", "attenuation_hz")
@@ -127,6 +136,50 @@ def _positive_list(name: str, value: Any) -> list[float]:
     return [float(x) for x in value]
 
 
+def read_psd_csv(path: str | os.PathLike[str]) -> BasePSD:
+    """A base-acceleration PSD from a CSV file: a header ``frequency_hz,x,...`` (any
+    subset of the axes x y z rx ry rz), one row per frequency (Hz; (m/s^2)^2/Hz and
+    (rad/s^2)^2/Hz); lines starting with ``#`` are comments.
+
+    Raises
+    ------
+    ConfigError
+        Naming the file (``psd.file``) and what is wrong with it.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError("psd.file", str(p), "an existing CSV file (not found)") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError("psd.file", str(p), f"a readable UTF-8 CSV file ({exc})") from None
+    lines = (
+        line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")
+    )
+    rows = list(csv.reader(lines))
+    if len(rows) < 3:
+        raise ConfigError("psd.file", str(p), "a header and at least 2 rows")
+    header = [h.strip().lower() for h in rows[0]]
+    if header[0] not in ("frequency_hz", "frequencies_hz", "f_hz"):
+        raise ConfigError(
+            "psd.file", str(p), "a header whose first column is frequency_hz, then axes"
+        )
+    try:
+        data = np.array([[float(x) for x in r] for r in rows[1:]])
+    except ValueError:
+        raise ConfigError("psd.file", str(p), "numbers in every row after the header") from None
+    if data.ndim != 2 or data.shape[1] != len(header):
+        raise ConfigError("psd.file", str(p), f"{len(header)} columns in every row")
+    try:
+        return BasePSD.from_columns(
+            data[:, 0], {h: data[:, i + 1] for i, h in enumerate(header[1:])}
+        )
+    except ConfigError:
+        raise
+    except InputError as exc:
+        raise ConfigError(exc.field, exc.value, f"{exc.accepted} (in {p})") from None
+
+
 def read_psd(r: SectionReader, base_dir: Path | None = None) -> BasePSD:
     """Read a ``[psd]`` table: ``frequencies_hz`` and per-axis lists, or ``file`` (a CSV).
 
@@ -155,7 +208,7 @@ def read_psd(r: SectionReader, base_dir: Path | None = None) -> BasePSD:
             path = Path(name)
             if not path.is_absolute() and base_dir is not None:
                 path = base_dir / path
-            return BasePSD.from_csv(path)
+            return read_psd_csv(path)
         f = _number_list(r, "frequencies_hz")
         lo, hi = FREQUENCY_RANGE_HZ
         if not all(lo <= x <= hi for x in f):

@@ -9,7 +9,6 @@
   coordinates the coupled models take (an
   :class:`~hexiso.structure.reduced.ImportedSuperelement`);
 - :func:`export_telescope`: the built-in telescope's superelement to a file;
-- :func:`jitter_analysis_from_file`: the line-of-sight analysis of a file's model.
 
 The file is SI (m, kg, s, rad) whatever units the model came in.
 """
@@ -18,7 +17,6 @@ from __future__ import annotations
 
 import io
 import os
-from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -27,9 +25,7 @@ import numpy as np
 from hexiso._version import __version__
 from hexiso.errors import InputError
 from hexiso.infra.output import write_bytes_atomic
-from hexiso.isolator.model import Isolator
-from hexiso.optics.imported import analysis_from_imported, telescope_reduced_model
-from hexiso.optics.jitter import JitterAnalysis, JitterSettings
+from hexiso.optics.imported import telescope_reduced_model
 from hexiso.optics.optics import prescription_sensitivity
 from hexiso.structure.modal_form import ModalData
 from hexiso.structure.model_checks import check_reduced_model
@@ -44,7 +40,6 @@ __all__ = [
     "FORMAT",
     "VERSION",
     "export_telescope",
-    "jitter_analysis_from_file",
     "read_reduced_model",
     "read_superelement_file",
     "write_superelement_file",
@@ -338,16 +333,3 @@ def export_telescope(
     )
     check_reduced_model(reduced).raise_on_failure()
     return write_superelement_file(path, reduced)
-
-
-def jitter_analysis_from_file(
-    path: str | os.PathLike[str],
-    isolators: Mapping[str, Isolator],
-    settings: JitterSettings | None = None,
-) -> JitterAnalysis:
-    """The line-of-sight analysis of a superelement file's model on the isolators.
-
-    See :func:`read_superelement_file` and
-    :func:`hexiso.optics.imported.analysis_from_imported` (the file's damping is used).
-    """
-    return analysis_from_imported(read_superelement_file(path), isolators, settings)

@@ -23,12 +23,11 @@ telescope the other keys change (:data:`~hexiso.telescope.design.VARIANTS`; defa
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import replace
 from typing import Any
 
 from hexiso.errors import ConfigError
-from hexiso.io.reader import check_number, load_toml
+from hexiso.io.reader import check_number
 from hexiso.telescope.design import (
     DEFAULT_VARIANT,
     VARIANTS,
@@ -47,7 +46,6 @@ __all__ = [
     "design_from_mapping",
     "design_keys",
     "design_to_mapping",
-    "load_design",
     "parameter_value",
 ]
 
@@ -300,42 +298,3 @@ def _masses(value: Any) -> tuple[NonStructuralMass, ...]:
             )
         )
     return tuple(out)
-
-
-def load_design(
-    path: str | os.PathLike[str] | None, *, variant: str | None = None
-) -> TelescopeDesign:
-    """Read the ``[telescope]`` section of a TOML design file (default variant if None).
-
-    Parameters
-    ----------
-    path : path-like or None
-        The design file; None gives the default variant
-        (:data:`~hexiso.telescope.design.DEFAULT_VARIANT`).
-    variant : str, optional
-        A variant that replaces the file's ``variant`` (``--variant``); the file's other
-        keys still apply.
-
-    Returns
-    -------
-    TelescopeDesign
-
-    Raises
-    ------
-    ConfigError
-        If the file cannot be read or parsed, or a key is wrong.
-    """
-    section: dict[str, Any] = {}
-    if path is not None:
-        from hexiso.io.config import KNOWN_SECTIONS
-
-        doc = load_toml(path)
-        for key, value in doc.items():
-            if key not in KNOWN_SECTIONS:
-                raise ConfigError(key, value, "a known section: " + ", ".join(KNOWN_SECTIONS))
-        section = doc.get("telescope", {})
-        if not isinstance(section, dict):
-            raise ConfigError("telescope", section, "a table")
-    if variant is not None:
-        section = {**section, "variant": variant}
-    return design_from_mapping(section)

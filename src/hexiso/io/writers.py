@@ -172,6 +172,16 @@ def to_json(obj: Any, *, indent: int | None = 2) -> str:
     Returns
     -------
     str
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> print(to_json({"f_hz": np.array([1.0, 2.5]), "rms": np.float64(0.25), "peak": np.nan}))
+    {
+      "f_hz": [1.0, 2.5],
+      "rms": 0.25,
+      "peak": null
+    }
     """
     plain = _plain(obj)
     if indent is None:

@@ -48,6 +48,7 @@ from hexiso.response.bus import RigidBus
 from hexiso.units import ARCSEC
 
 __all__ = [
+    "BudgetInputs",
     "BudgetSettings",
     "FlexibleBus",
     "JitterBudget",
@@ -90,6 +91,34 @@ class BudgetSettings:
             raise InputError("budget.integration_time_s", self.integration_time_s, "> 0 s")
         if not (isinstance(self.speed_points, int) and 2 <= self.speed_points <= 10_000):
             raise InputError("budget.speed_points", self.speed_points, "an integer 2 to 10000")
+
+
+@dataclass(frozen=True, eq=False)
+class BudgetInputs:
+    """What a budget needs besides the coupled models (a design file's ``[disturbance]``,
+    ``[psd]``, ``[bus]`` and ``[budget]``: :func:`hexiso.io.budget.read_budget_inputs`).
+
+    Attributes
+    ----------
+    sources : tuple of Source
+        The disturbance sources (:mod:`hexiso.disturbance`).
+    default : bool
+        Whether they are the default wheels (the file gives none).
+    bus : RigidBus or FlexibleBus
+        The bus.
+    default_bus : bool
+        Whether the bus is the default one (the file gives none).
+    settings : BudgetSettings
+    scenario : str
+        The disturbance and the bus in words (the default ones with their assumptions).
+    """
+
+    sources: tuple[Source, ...]
+    default: bool
+    bus: RigidBus | FlexibleBus
+    default_bus: bool
+    settings: BudgetSettings
+    scenario: str
 
 
 def drift_weight(frequencies_hz: ArrayLike, integration_time_s: float) -> Array:

@@ -14,9 +14,12 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from hexiso.infra.text import format_value, noise_to_zero, unsigned_zero
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = [
     "Block",
@@ -66,7 +69,7 @@ class Table:
     key: str
     title: str
     headers: tuple[str, ...]
-    rows: tuple[tuple[Any, ...], ...]
+    rows: tuple[tuple[object, ...], ...]
     units: str
     source: str = ""
     note: str = ""
@@ -107,16 +110,16 @@ class FigureSpec:
     kwargs : mapping of str to any
     """
 
-    build: Callable[..., Any]
-    args: tuple[Any, ...] = ()
-    kwargs: Mapping[str, Any] = field(default_factory=dict)
+    build: Callable[..., Figure]
+    args: tuple[object, ...] = ()
+    kwargs: Mapping[str, object] = field(default_factory=dict)
 
-    def draw(self) -> Any:
+    def draw(self) -> Figure:
         """The figure (``matplotlib.figure.Figure``), drawn now."""
         return self.build(*self.args, **self.kwargs)
 
 
-def figure_spec(build: Callable[..., Any], *args: Any, **kwargs: Any) -> FigureSpec:
+def figure_spec(build: Callable[..., Figure], *args: object, **kwargs: object) -> FigureSpec:
     """``FigureSpec(build, args, kwargs)``: the figure ``build(*args, **kwargs)``, drawn
     when needed."""
     return FigureSpec(build, args, kwargs)
@@ -140,12 +143,12 @@ class FigureItem:
     """
 
     key: str
-    figure: Any
+    figure: FigureSpec | Figure
     caption: str
     source: str = ""
 
     @cached_property
-    def drawn(self) -> Any:
+    def drawn(self) -> Figure:
         """The ``matplotlib.figure.Figure`` (a :class:`FigureSpec` is drawn once, here)."""
         return self.figure.draw() if isinstance(self.figure, FigureSpec) else self.figure
 
@@ -168,7 +171,7 @@ class ExtraFile:
     path: str
     description: str
     text: str | None = None
-    writer: Callable[[Path], Any] | None = None
+    writer: Callable[[Path], object] | None = None
 
     def __post_init__(self) -> None:
         if (self.text is None) == (self.writer is None):

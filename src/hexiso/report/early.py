@@ -23,7 +23,7 @@ nothing is rendered early.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING
 
 from hexiso.infra.cache import key_digest
 from hexiso.infra.fork import Forked
@@ -38,6 +38,10 @@ from hexiso.report.presenters import (
 )
 from hexiso.report.render import Placed, draw_free, study_figure_cache
 from hexiso.study.runner import StepRecord
+
+if TYPE_CHECKING:
+    from hexiso.report.document import Presentation
+    from hexiso.study.inputs import StudyInputs
 
 __all__ = ["EarlyFigures", "figures_ahead"]
 
@@ -62,7 +66,7 @@ class EarlyFigures:
 
     def __init__(
         self,
-        inputs: Any,
+        inputs: StudyInputs,
         forked: Forked,
         *,
         presenters: Mapping[type, Presenter] | None = None,
@@ -74,9 +78,9 @@ class EarlyFigures:
         #: the arguments already.
         self.store = study_figure_cache(inputs) if forked.enabled else None
         self._known = {**default_presenters(), **(presenters or {})}
-        self._done: list[tuple[str, Any]] = []
+        self._done: list[tuple[str, Presentation]] = []
         self._from_shared: dict[str, SharedFigures] = default_shared_figures()
-        self._shared: dict[str, dict[str, Any]] = {}
+        self._shared: dict[str, dict[str, object]] = {}
         self._queued: set[str] = set()
         self._waiting: list[Placed] = []
         #: The keys of the figures handed to a forked process, in order.
@@ -98,7 +102,7 @@ class EarlyFigures:
         self._done.append((rec.step.name, presentation))
         self._queue(presentation.figures)
 
-    def shared(self, step: str, name: str, value: Any) -> None:
+    def shared(self, step: str, name: str, value: object) -> None:
         """A part of ``step``'s result shared before it ends (``on_share`` of
         :func:`hexiso.study.run_study`): send the step's figures that it makes drawable
         (:func:`~hexiso.report.presenters.default_shared_figures`)."""
@@ -127,7 +131,7 @@ class EarlyFigures:
                 self.sent += [fig.key for fig, _, _ in batch]
 
 
-def figures_ahead(inputs: Any) -> None:
+def figures_ahead(inputs: StudyInputs) -> None:
     """Render the figures of the steps that need no telescope modes into the model cache,
     ahead of the study: the last work of the warm-up (:func:`hexiso.study.warmup.warm_up`).
 
@@ -148,7 +152,7 @@ def figures_ahead(inputs: Any) -> None:
     if store is None:  # no cache: nowhere to put them
         return
     known = default_presenters()
-    done: list[tuple[str, Any]] = []
+    done: list[tuple[str, Presentation]] = []
     for name, result in results_ahead(inputs):
         presentation = present_result(name, result, PresentContext(inputs, tuple(done)), known)
         done.append((name, presentation))

@@ -73,7 +73,7 @@ class FigureCache:
     svg: bool = True
     #: Digests of the arguments seen, by ``id``: an argument shared by several figures
     #: (the telescope model) is read once. Valid while the figures hold their arguments.
-    _seen: dict[int, tuple[Any, str]] = field(default_factory=dict, repr=False, compare=False)
+    _seen: dict[int, tuple[object, str]] = field(default_factory=dict, repr=False, compare=False)
 
     @classmethod
     def of(cls, cache: ModelCache | None, dpi: int, *, svg: bool = True) -> FigureCache | None:
@@ -105,7 +105,7 @@ class FigureCache:
             "svg": self.svg,
         }
 
-    def _digest(self, value: Any) -> str:
+    def _digest(self, value: object) -> str:
         """:func:`content_digest` of ``value``, once per object."""
         seen = self._seen.get(id(value))
         if seen is not None and seen[0] is value:

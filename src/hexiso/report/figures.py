@@ -3,12 +3,21 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.study.steps.transmissibility import DOF
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from hexiso.design.maps import DesignMap
+    from hexiso.isolator.model import Design
+    from hexiso.optics.coupled import LineOfSight
+    from hexiso.optics.jitter import RandomJitter
+    from hexiso.response.frf import FrequencyResponse
 
 __all__ = [
     "design_map_figure",
@@ -21,7 +30,7 @@ __all__ = [
 Array = NDArray[np.float64]
 
 
-def plot_spectra(spectra: Mapping[str, Array]) -> Any:
+def plot_spectra(spectra: Mapping[str, Array]) -> Figure:
     """Natural frequencies of several designs as a strip chart (one row per design).
 
     Parameters
@@ -60,8 +69,8 @@ def plot_spectra(spectra: Mapping[str, Array]) -> Any:
 
 
 def plot_transmissibility_pair(
-    responses: Mapping[str, Any], names: Mapping[str, str], f: Array
-) -> Any:
+    responses: Mapping[str, FrequencyResponse], names: Mapping[str, str], f: Array
+) -> Figure:
     """The diagonal transmissibility of two designs, one panel per DOF.
 
     Parameters
@@ -107,8 +116,11 @@ def plot_transmissibility_pair(
 
 
 def design_map_figure(
-    name: str, dmap: Any, optimum: Mapping[str, float], mark: Mapping[str, Any]
-) -> Any:
+    name: str,
+    dmap: DesignMap,
+    optimum: Mapping[str, float],
+    mark: Mapping[str, Mapping[str, float]],
+) -> Figure:
     """A design map with its optimum (star) and one marked design (square).
 
     Parameters
@@ -131,7 +143,7 @@ def design_map_figure(
     return fig
 
 
-def hexapod_figure(design: Any, title: str) -> Any:
+def hexapod_figure(design: Design, title: str) -> Figure:
     """The picture of a hexapod design (3-D and top views), its parameters as a subtitle.
 
     Parameters
@@ -151,8 +163,8 @@ def hexapod_figure(design: Any, title: str) -> Any:
 
 
 def los_figures(
-    los: Any, random: Any, annotate: Mapping[str, float], requirement_arcsec: float
-) -> tuple[Any, Any]:
+    los: LineOfSight, random: RandomJitter, annotate: Mapping[str, float], requirement_arcsec: float
+) -> tuple[Figure, Figure]:
     """The line-of-sight panels (note Fig. 5) and the cumulative RMS jitter.
 
     Parameters
@@ -164,10 +176,14 @@ def los_figures(
     requirement_arcsec : float
         The RMS requirement drawn on the cumulative curve, arcsec.
     """
+    from matplotlib.figure import Figure
+
     from hexiso.optics.plots import plot_cumulative_jitter, plot_los_panels
 
     fig = plot_los_panels(los, annotate=annotate)
     fig_rms, _ = plot_cumulative_jitter(
         random.frequencies_hz, random.cumulative_rms_arcsec, requirement=requirement_arcsec
     )
+    if not isinstance(fig_rms, Figure):  # drawn without an axes: a figure of its own
+        raise TypeError("the cumulative RMS was drawn into another figure")
     return fig, fig_rms

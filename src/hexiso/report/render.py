@@ -33,13 +33,16 @@ import os
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexiso.errors import InputError
 from hexiso.infra.cache import ModelCache
 from hexiso.infra.fork import Forked
 from hexiso.report.document import FigureItem
 from hexiso.report.figcache import FigureCache, Files
+
+if TYPE_CHECKING:
+    from hexiso.study.inputs import StudyInputs
 
 __all__ = [
     "AUTO_MAX_JOBS",
@@ -61,7 +64,7 @@ PNG_DPI = 110
 AUTO_MAX_JOBS = 2
 
 
-def study_figure_cache(inputs: Any) -> FigureCache | None:
+def study_figure_cache(inputs: StudyInputs) -> FigureCache | None:
     """The figure cache of a study's inputs: their model cache, at :data:`PNG_DPI`, with
     the SVG files when their settings ask for them (``vector_figures``); None without a
     cache.

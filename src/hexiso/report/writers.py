@@ -29,7 +29,7 @@ import os
 import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from hexiso.errors import InputError
 from hexiso.infra.output import OutputLock, build_dir_atomic, check_output_dir, lock_output_dir
@@ -50,6 +50,10 @@ from hexiso.report.render import PNG_DPI, render_figures, render_processes
 from hexiso.report.results import StudyReport, present_study
 from hexiso.study.runner import StudyResult
 
+if TYPE_CHECKING:
+    from hexiso.infra.cache import ModelCache
+    from hexiso.report.figcache import FigureCache
+
 __all__ = [
     "PNG_DPI",
     "REPORT_FILES",
@@ -65,7 +69,7 @@ REPORT_FILES = ("report.md", "report.html", "results.json")
 
 
 # ----------------------------------------------------------------------------- rendering
-def _md_cell(v: Any) -> str:
+def _md_cell(v: object) -> str:
     return str(v).replace("|", "\\|").replace("\n", " ")
 
 
@@ -197,7 +201,13 @@ def _write(path: Path, data: str | bytes) -> None:
         path.write_text(data, encoding="utf-8")
 
 
-def _fill(report: StudyReport, root: Path, jobs: int | None, lock: OutputLock, cache: Any) -> None:
+def _fill(
+    report: StudyReport,
+    root: Path,
+    jobs: int | None,
+    lock: OutputLock,
+    cache: ModelCache | FigureCache | None,
+) -> None:
     """Write every file of the report into ``root`` (an empty folder).
 
     ``jobs`` is the number of processes that render the figures (None: automatic; see
@@ -251,7 +261,7 @@ def write_report(
     presenters: Mapping[type, Presenter] | None = None,
     lock: OutputLock | None = None,
     jobs: int | None = None,
-    cache: Any = None,
+    cache: ModelCache | FigureCache | None = None,
 ) -> Path:
     """Write the report of a study into the folder ``out``, atomically.
 

@@ -7,11 +7,8 @@ the grid) (docs/theory.md, sections 2-3).
 
 from __future__ import annotations
 
-import csv
-import os
 from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -128,49 +125,6 @@ class BasePSD:
                 raise InputError(f"{source}.{name}", col, f"{f.size} values, one per frequency")
             v[:, DOF_NAMES.index(name)] = arr
         return cls(f, v)
-
-    @classmethod
-    def from_csv(cls, path: str | os.PathLike[str]) -> BasePSD:
-        """From a CSV file: a header ``frequency_hz,x,...`` (any subset of the axes).
-
-        Lines starting with ``#`` are comments.
-        """
-        p = Path(path)
-        try:
-            text = p.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise ConfigError("psd.file", str(p), "an existing CSV file (not found)") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ConfigError("psd.file", str(p), f"a readable UTF-8 CSV file ({exc})") from None
-        rows = [
-            r
-            for r in csv.reader(
-                line
-                for line in text.splitlines()
-                if line.strip() and not line.lstrip().startswith("#")
-            )
-        ]
-        if len(rows) < 3:
-            raise ConfigError("psd.file", str(p), "a header and at least 2 rows")
-        header = [h.strip().lower() for h in rows[0]]
-        if header[0] not in ("frequency_hz", "frequencies_hz", "f_hz"):
-            raise ConfigError(
-                "psd.file", str(p), "a header whose first column is frequency_hz, then axes"
-            )
-        try:
-            data = np.array([[float(x) for x in r] for r in rows[1:]])
-        except ValueError:
-            raise ConfigError("psd.file", str(p), "numbers in every row after the header") from None
-        if data.ndim != 2 or data.shape[1] != len(header):
-            raise ConfigError("psd.file", str(p), f"{len(header)} columns in every row")
-        try:
-            return cls.from_columns(
-                data[:, 0], {h: data[:, i + 1] for i, h in enumerate(header[1:])}
-            )
-        except ConfigError:
-            raise
-        except InputError as exc:
-            raise ConfigError(exc.field, exc.value, f"{exc.accepted} (in {p})") from None
 
     def at(self, frequencies_hz: ArrayLike) -> Array:
         """The PSD at other frequencies (log-log interpolation, 0 outside): (N, 6)."""

@@ -175,6 +175,29 @@ class Superelement:
         Modal cut-off used, Hz (0 for a rigid payload).
     part_of_mode : tuple of str
         For each mode the part with the largest strain energy ("" if unknown).
+
+    Examples
+    --------
+    A rigid payload is a superelement without modes:
+
+    >>> import numpy as np
+    >>> from hexiso.core.payload import RigidPayload
+    >>> payload = RigidPayload(14.233, [0.0, 0.0, 0.03592], [0.19728, 0.19728, 0.20323])
+    >>> rigid = Superelement.from_rigid(payload)
+    >>> rigid.n_modes, rigid.size, round(rigid.to_payload().mass, 3)
+    (0, 6, 14.233)
+
+    One fixed-interface mode at 100 Hz, its unit modal mass coupled to the boundary's x
+    (1 kg effective mass along x):
+
+    >>> M = np.eye(7)
+    >>> M[:6, :6] = payload.mass_matrix()
+    >>> M[0, 6] = M[6, 0] = 1.0
+    >>> K = np.zeros((7, 7))
+    >>> K[6, 6] = (2 * np.pi * 100.0) ** 2
+    >>> se = Superelement(M, K, np.array([100.0]))
+    >>> se.n_modes, se.effective_masses().round(3)
+    (1, array([[1., 0., 0., 0., 0., 0.]]))
     """
 
     mass: NDArray[np.float64]

@@ -51,13 +51,6 @@ here (see :func:`hexiso.report.write_report`).
 
 from __future__ import annotations
 
-from hexiso.io.study import (
-    QUICK_MESH_SIZE_MM,
-    StudyInputs,
-    StudySettings,
-    load_inputs,
-    parse_settings,
-)
 from hexiso.reference import (
     NOTE_EQ15,
     NOTE_TABLE4,
@@ -65,6 +58,7 @@ from hexiso.reference import (
     NOTE_TABLE5_HZ,
     REFERENCE_PAYLOAD,
 )
+from hexiso.study.inputs import QUICK_MESH_SIZE_MM, StudyInputs, StudySettings, load_inputs
 from hexiso.study.run import run_study
 from hexiso.study.runner import (
     Progress,
@@ -117,7 +111,6 @@ __all__ = [
     "jitter_step",
     "load_inputs",
     "optimisation_step",
-    "parse_settings",
     "resolve_steps",
     "run_study",
     "summary_step",

@@ -6,7 +6,7 @@ import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from hexiso.io.study import StudyInputs
+from hexiso.study.inputs import StudyInputs
 from hexiso.study.runner import (
     Progress,
     Step,
@@ -25,8 +25,8 @@ def run_study(
     steps: Sequence[Step] | None = None,
     *,
     progress: Progress | None = None,
-    on_record: Callable[[tuple[StepRecord, ...]], Any] | None = None,
-    on_share: Callable[[str, str, Any], Any] | None = None,
+    on_record: Callable[[tuple[StepRecord, ...]], object] | None = None,
+    on_share: Callable[[str, str, object], object] | None = None,
 ) -> StudyResult:
     """Run the steps of a study, every dependency first.
 

@@ -13,10 +13,9 @@ import contextlib
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 from hexiso.errors import InputError
-from hexiso.io.study import StudyInputs, StudySettings
+from hexiso.study.inputs import StudyInputs, StudySettings
 
 __all__ = [
     "Progress",
@@ -71,7 +70,7 @@ class Step:
 
     name: str
     title: str
-    run: Callable[..., Any]
+    run: Callable[..., object]
     needs: tuple[str, ...] = ()
     uses: tuple[str, ...] = ()
     warm: Callable[[StudyInputs], None] | None = None
@@ -98,7 +97,7 @@ class StepContext:
     step: str
     progress: Progress | None = None
     timings: dict[str, float] = field(default_factory=dict)
-    sharer: Callable[[str, str, Any], None] | None = None
+    sharer: Callable[[str, str, object], object] | None = None
 
     @property
     def settings(self) -> StudySettings:
@@ -110,7 +109,7 @@ class StepContext:
         if self.progress is not None:
             self.progress(self.step, message)
 
-    def share(self, name: str, value: Any) -> None:
+    def share(self, name: str, value: object) -> None:
         """Hand ``value``, a part of the step's result known before the step ends, to the
         study's own process as it is (not copied: the telescope model), e.g. for the
         report's figures drawn early; nothing when no one listens."""
@@ -143,7 +142,7 @@ class StepRecord:
     """
 
     step: Step
-    result: Any
+    result: object
     seconds: float
     timings: Mapping[str, float] = field(default_factory=dict)
 
@@ -180,7 +179,7 @@ class StudyResult:
                 return r
         raise KeyError(name)
 
-    def result(self, name: str) -> Any:
+    def result(self, name: str) -> object:
         """The result of a step by name (KeyError if it did not run)."""
         return self.record(name).result
 

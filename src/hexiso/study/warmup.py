@@ -25,7 +25,7 @@ import dataclasses
 from collections.abc import Callable, Sequence
 
 from hexiso.infra.fork import Forked
-from hexiso.io.study import StudyInputs
+from hexiso.study.inputs import StudyInputs
 from hexiso.study.runner import Step
 
 __all__ = ["warm_up"]

@@ -53,7 +53,7 @@ Presenter = Callable[[Any, PresentContext], Presentation]
 
 #: ``figures(shared) -> list of FigureItem``: a step's figures that can be drawn from the
 #: values it has shared so far (by name), before it ends.
-SharedFigures = Callable[[Mapping[str, Any]], list[FigureItem]]
+SharedFigures = Callable[[Mapping[str, object]], list[FigureItem]]
 
 
 def default_shared_figures() -> dict[str, SharedFigures]:
@@ -79,7 +79,7 @@ def default_presenters() -> dict[type, Presenter]:
 
 
 def present_result(
-    name: str, result: Any, ctx: PresentContext, presenters: Mapping[type, Presenter]
+    name: str, result: object, ctx: PresentContext, presenters: Mapping[type, Presenter]
 ) -> Presentation:
     """The presentation of one step's result.
 

@@ -6,13 +6,20 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hexiso.io.study import StudyInputs, is_reference_payload
+from hexiso.isolator.note import is_reference_payload
 from hexiso.report.document import ExtraFile, Presentation, Table, format_value, noise_to_zero
+from hexiso.study.inputs import StudyInputs
 from hexiso.study.steps.transmissibility import DOF
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from hexiso.core.geometry import Hexapod
+    from hexiso.core.payload import RigidPayload
 
 __all__ = [
     "DOF",
@@ -70,7 +77,7 @@ def pct(a: float, b: float) -> str:
     return f"{100.0 * (a / b - 1.0):+.2f} %"
 
 
-def matrix_table(key: str, title: str, U: Any, source: str = "", note: str = "") -> Table:
+def matrix_table(key: str, title: str, U: ArrayLike, source: str = "", note: str = "") -> Table:
     """A (6, n) mode matrix (m and rad per unit modal coordinate) as a table."""
     A = noise_to_zero(U)
     rows = tuple((DOF[i], *(format_value("{:.3f}", v) for v in A[i])) for i in range(A.shape[0]))
@@ -86,9 +93,11 @@ def matrix_table(key: str, title: str, U: Any, source: str = "", note: str = "")
     )
 
 
-def design_doc(hexapod: Any, payload: Any, stiffness: Any, damping: Any = 0.0) -> dict[str, Any]:
+def design_doc(
+    hexapod: Hexapod, payload: RigidPayload, stiffness: ArrayLike, damping: ArrayLike = 0.0
+) -> dict[str, Any]:
     """A design as a TOML document (``[hexapod]``, ``[struts]``, ``[payload]``)."""
-    from hexiso.io.config import design_to_dict
+    from hexiso.io.writers import design_to_dict
 
     return design_to_dict(hexapod, payload, stiffness, damping)
 
@@ -101,7 +110,7 @@ def toml_file(path: str, description: str, doc: Mapping[str, Any], header: str) 
     return ExtraFile(path, description, text=dump_toml(doc, header))
 
 
-def payload_text(payload: Any) -> str:
+def payload_text(payload: RigidPayload) -> str:
     """Mass (kg), CoM (m, in {P}) and principal inertia (kg m^2) in one line."""
     I = np.diag(payload.inertia)
     c = payload.center_of_mass

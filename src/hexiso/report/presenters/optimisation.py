@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -20,7 +20,12 @@ from hexiso.report.presenters.common import (
     payload_text,
     toml_file,
 )
-from hexiso.study.steps.optimisation import ADOPTED_PROBLEM, OptimisationResult
+from hexiso.services.design import ADOPTED_PROBLEM
+from hexiso.study.steps.optimisation import OptimisationResult
+
+if TYPE_CHECKING:
+    from hexiso.core.payload import RigidPayload
+    from hexiso.isolator.analysis import ModesReport
 
 __all__ = ["present_optimisation"]
 
@@ -38,7 +43,7 @@ def _adopted_for(r: OptimisationResult, ctx: PresentContext) -> str:
     return ctx.payload_name
 
 
-def _h_minus_h_star(rep: Any) -> float | None:
+def _h_minus_h_star(rep: ModesReport) -> float | None:
     """h - h* of a ModesReport, m (None without a compliance centre)."""
     if rep.compliance_center_height is None:
         return None
@@ -90,10 +95,10 @@ def _design_table(r: OptimisationResult, ctx: PresentContext) -> Table:
     )
 
 
-def _frequency_rows(r: OptimisationResult) -> list[tuple[Any, ...]]:
+def _frequency_rows(r: OptimisationResult) -> list[tuple[object, ...]]:
     ldi, di = r.optima["note-ldi"], r.optima["note-di"]
     nl, nd = r.note_designs["note-ldi"].modes, r.note_designs["note-di"].modes
-    rows: list[tuple[Any, ...]] = [
+    rows: list[tuple[object, ...]] = [
         (
             j + 1,
             f"{NOTE_TABLE2_HZ['note-ldi'][j]:.2f}",
@@ -110,7 +115,7 @@ def _frequency_rows(r: OptimisationResult) -> list[tuple[Any, ...]]:
         v = NOTE_TABLE2_HZ[name]
         return max(v) / min(v)
 
-    def hh(rep: Any) -> str:
+    def hh(rep: ModesReport) -> str:
         h = _h_minus_h_star(rep)
         return "" if h is None else f"{h:+.5f}"
 
@@ -347,7 +352,7 @@ def _files(r: OptimisationResult) -> list[ExtraFile]:
     return files
 
 
-def _rotational_bound(payload: Any) -> float:
+def _rotational_bound(payload: RigidPayload) -> float:
     """kappa with rotational isotropy, sqrt(4 min(I_xx, I_yy) / I_zz) (dimensionless)."""
     I = np.diag(payload.inertia)
     return math.sqrt(4 * min(I[0], I[1]) / I[2])

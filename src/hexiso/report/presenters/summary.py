@@ -12,7 +12,7 @@ from hexiso.study.steps.transmissibility import BAND_MARGIN_DB, Transmissibility
 __all__ = ["present_summary"]
 
 
-def _design_rows(d: DesignComparison) -> list[tuple[Any, ...]]:
+def _design_rows(d: DesignComparison) -> list[tuple[object, ...]]:
     fc, fa = d.cubic_hz, d.adopted_hz
     spread_c, spread_a = fc[-1] - fc[0], fa[-1] - fa[0]
     return [

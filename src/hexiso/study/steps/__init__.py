@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Any
 
-from hexiso.io.study import StudyInputs
+from hexiso.study.inputs import StudyInputs
 from hexiso.study.runner import Step, StepContext
 from hexiso.study.steps.budget import BudgetResult, budget_step
 from hexiso.study.steps.cubic import CubicResult, cubic_step
@@ -104,7 +103,7 @@ def default_steps() -> tuple[Step, ...]:
     )
 
 
-def results_ahead(inputs: StudyInputs) -> Iterator[tuple[str, Any]]:
+def results_ahead(inputs: StudyInputs) -> Iterator[tuple[str, object]]:
     """The results of the default steps that need no telescope modes (``cubic``,
     ``optimisation``, ``transmissibility``), computed as the study computes them, the
     telescope step's part from its mass properties (:class:`MountedMass`,

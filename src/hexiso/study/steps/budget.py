@@ -9,10 +9,13 @@ configuration of the ``jitter`` step's coupled models.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 from hexiso.study.runner import Skipped, StepContext
 from hexiso.study.steps.jitter import JitterResult
+
+if TYPE_CHECKING:
+    from hexiso.optics.budget import BudgetInputs, JitterBudget
 
 __all__ = ["BudgetResult", "budget_step"]
 
@@ -26,11 +29,11 @@ class BudgetResult:
     budget : JitterBudget
         Per configuration and source (:class:`hexiso.optics.budget.JitterBudget`).
     inputs : BudgetInputs
-        The sources, the bus and the settings (:class:`hexiso.io.budget.BudgetInputs`).
+        The sources, the bus and the settings (:class:`hexiso.optics.budget.BudgetInputs`).
     """
 
-    budget: Any
-    inputs: Any
+    budget: JitterBudget
+    inputs: BudgetInputs
 
     @property
     def scenario(self) -> str:
@@ -40,12 +43,12 @@ class BudgetResult:
 
 def budget_step(ctx: StepContext, jitter: JitterResult | Skipped) -> BudgetResult | Skipped:
     """The budget of the study's sources on the jitter step's configurations."""
-    if isinstance(jitter, Skipped):
-        return Skipped("The budget needs the line-of-sight step (`study.jitter = true`).")
-    from hexiso.optics.budget import jitter_budget
-
     b = ctx.inputs.budget
+    if isinstance(jitter, Skipped) or b is None:
+        return Skipped("The budget needs the line-of-sight step (`study.jitter = true`).")
+    from hexiso.services.budget import run_budget
+
     with ctx.timer("jitter budget"):
         ctx.say(f"jitter budget: {len(b.sources)} source(s) on every configuration")
-        budget = jitter_budget(jitter.analysis, b.sources, b.bus, b.settings, progress=ctx.say)
+        budget = run_budget(jitter.analysis, b, progress=ctx.say)
     return BudgetResult(budget, b)

@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
-from hexiso.io.study import is_table4
 from hexiso.isolator.analysis import coupling_ratios
+from hexiso.isolator.note import is_table4
 from hexiso.study.runner import StepContext
+
+if TYPE_CHECKING:
+    from hexiso.isolator.analysis import ModesReport
+    from hexiso.isolator.model import Design
 
 __all__ = ["CubicResult", "cubic_step"]
 
@@ -34,8 +38,8 @@ class CubicResult:
         Translation/rotation ratio of each mode (:func:`hexiso.isolator.analysis.coupling_ratios`).
     """
 
-    design: Any
-    report: Any
+    design: Design
+    report: ModesReport
     note_setup: bool
     is_table4: bool
     coupling: NDArray[np.float64]

@@ -4,21 +4,20 @@ the ``budget`` step's)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.study.runner import Skipped, StepContext
-from hexiso.study.steps.optimisation import (
-    ADOPTED_PROBLEM,
-    QUICK_SEARCH,
-    OptimisationResult,
-    adopted_design,
-    mounted_payload,
-    note_problem,
-)
+from hexiso.study.steps.optimisation import OptimisationResult
 from hexiso.study.steps.telescope import ImportedTelescopeResult, TelescopeResult
+
+if TYPE_CHECKING:
+    from hexiso.isolator.model import Design, Isolator
+    from hexiso.optics.jitter import JitterAnalysis, JitterSettings, LineOfSight
+    from hexiso.services.telescope import Telescope
+    from hexiso.structure.superelement import Superelement
 
 __all__ = ["JitterResult", "jitter_step"]
 
@@ -55,11 +54,11 @@ class JitterResult:
         The superelement file of an imported telescope (None: the built-in one).
     """
 
-    settings: Any
-    superelement: Any
-    isolators: dict[str, Any]
-    los: Any
-    analysis: Any
+    settings: JitterSettings
+    superelement: Superelement
+    isolators: dict[str, Isolator]
+    los: LineOfSight
+    analysis: JitterAnalysis
     isolator_modes_hz: dict[str, NDArray[np.float64]]
     sensitivity: dict[str, Any]
     state_space_states: int
@@ -87,45 +86,39 @@ def _adopted(
     ctx: StepContext,
     telescope: TelescopeResult | ImportedTelescopeResult,
     optimisation: OptimisationResult | None,
-) -> tuple[Any, str]:
-    """The adopted design: the optimisation step's, else the note-di optimum computed here.
-
-    The fallback solves the same problem as the optimisation step for the telescope's
-    mass properties, so the line of sight does not depend on whether the optimisation
-    step ran.
-    """
+) -> tuple[Design, str]:
+    """The adopted design: the optimisation step's, else the isolator hexiso adopts for
+    the telescope's mass properties, computed here
+    (:func:`hexiso.services.design.adopted_design`: the problem of the optimisation step,
+    so the line of sight does not depend on whether that step ran)."""
     if optimisation is not None:
         return optimisation.adopted_design, "optimisation"
-    from hexiso.design.cached import cached_optimize
+    from hexiso.services.design import ADOPTED_PROBLEM, adopted_design
 
     ctx.say(f"optimising {ADOPTED_PROBLEM} (no optimisation step in this study)")
     with ctx.timer(f"{ADOPTED_PROBLEM} search"):
-        effort = QUICK_SEARCH if ctx.settings.quick else {}
-        problem = note_problem(ADOPTED_PROBLEM, mounted_payload(telescope))
-        result = cached_optimize(problem, ctx.inputs.model_cache, **effort)
-    return adopted_design(result), "own"
+        payload = telescope.mass_properties.as_payload()
+        design, _ = adopted_design(payload, ctx.inputs.model_cache, quick=ctx.settings.quick)
+    return design, "own"
 
 
-def _analysis(
-    ctx: StepContext, telescope: TelescopeResult | ImportedTelescopeResult, iso: dict[str, Any]
-) -> tuple[Any, Any]:
-    """The jitter analysis and the superelement: the file's, or the built-in telescope's
-    Craig-Bampton reduction."""
-    from hexiso.optics.imported import analysis_from_imported
-    from hexiso.optics.jitter import analysis_from_telescope
-    from hexiso.telescope.cached import telescope_superelement
+def _telescope(ctx: StepContext, telescope: TelescopeResult | ImportedTelescopeResult) -> Telescope:
+    """The telescope step's telescope for the jitter analysis: the file's, or the built-in
+    one's Craig-Bampton reduction (solved with its clamped modes)."""
+    from hexiso.services.telescope import Telescope
 
-    js = ctx.inputs.jitter_settings
     if isinstance(telescope, ImportedTelescopeResult):
-        se = telescope.imported.superelement
-        return analysis_from_imported(telescope.imported, iso, js), se
-    se = telescope.superelement  # the telescope step's, solved with its clamped modes
+        return Telescope.from_file(telescope.imported, telescope.path)
+    se = telescope.superelement
     if se is None:
+        from hexiso.telescope.cached import telescope_superelement
+
         with ctx.timer("Craig-Bampton reduction"):
             ctx.say("Craig-Bampton reduction of the telescope")
             built = telescope.model if telescope.cached is None else telescope.cached
             se = telescope_superelement(built, ctx.inputs.model_cache, progress=ctx.say)
-    return analysis_from_telescope(ctx.inputs.telescope_design, se, iso, js), se
+    payload = telescope.mass_properties.as_payload()
+    return Telescope(se, payload, design=telescope.model.design)
 
 
 def jitter_step(
@@ -145,19 +138,22 @@ def jitter_step(
         Gives the adopted (``optimal``) isolator. Fallback without it: the note-di
         optimum for the telescope's mass properties, computed by this step.
     """
-    if not ctx.settings.jitter:
+    js = ctx.inputs.jitter_settings
+    if js is None:
         return Skipped("The line-of-sight step is off (`study.jitter = false`).")
     if isinstance(telescope, Skipped):
         return Skipped(
             "The line-of-sight step needs the telescope step (`study.telescope = true`)."
         )
-    js = ctx.inputs.jitter_settings
+    from hexiso.services.telescope import jitter_analysis
+
     design, source = _adopted(ctx, telescope, optimisation)
     iso = {
         "optimal": design.isolator(js.strut_damping_ratio),
         "cubic": ctx.inputs.baseline.isolator(js.strut_damping_ratio),
     }
-    analysis, se = _analysis(ctx, telescope, iso)
+    tel = _telescope(ctx, telescope)
+    analysis, se = jitter_analysis(tel, iso, js), tel.superelement
     with ctx.timer("line of sight"):
         ctx.say("line of sight: 6 load cases, 4 configurations")
         f = analysis.frequencies()

@@ -9,10 +9,13 @@ stated tolerances, in batches, on local processes or the section's Dask schedule
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexiso.study.runner import Skipped, StepContext
 from hexiso.study.steps.optimisation import OptimisationResult
+
+if TYPE_CHECKING:
+    from hexiso.uncertainty.run import MonteCarloResult
 
 __all__ = ["MonteCarloStepResult", "montecarlo_step"]
 
@@ -32,7 +35,7 @@ class MonteCarloStepResult:
         Which design was varied, in words.
     """
 
-    result: Any
+    result: MonteCarloResult
     summary: dict[str, Any]
     design_name: str
 
@@ -44,9 +47,7 @@ def montecarlo_step(
     spec = ctx.inputs.uncertainty
     if spec is None:
         return Skipped("No [uncertainty] section in the design file.")
-    from hexiso.uncertainty.executor import make_executor
-    from hexiso.uncertainty.kernel import NominalDesign
-    from hexiso.uncertainty.run import MonteCarloTask, result_summary, run_montecarlo
+    from hexiso.services.montecarlo import run_monte_carlo
 
     if optimisation is not None:
         design, name = optimisation.adopted_design, "the adopted design"
@@ -54,12 +55,7 @@ def montecarlo_step(
         design, name = ctx.inputs.baseline, "the design file's design"
     # the line of sight per sample is hexiso montecarlo's (the study's RMS is the budget's)
     spec = replace(spec, outputs=tuple(o for o in spec.outputs if o != "los") or ("modes",))
-    task = MonteCarloTask(NominalDesign.from_design(design), spec, None)
-    executor = make_executor(None, spec.scheduler)
-    ctx.say(f"Monte Carlo: {spec.samples} samples of {name} on {executor.label}")
+    ctx.say(f"Monte Carlo: {spec.samples} samples of {name}")
     with ctx.timer("Monte Carlo"):
-        try:
-            result = run_montecarlo(task, executor, None, ctx.say)
-        finally:
-            executor.shutdown()
-    return MonteCarloStepResult(result, result_summary(result), name)
+        mc = run_monte_carlo(design, spec, progress=ctx.say)
+    return MonteCarloStepResult(mc.result, mc.summary, name)

@@ -10,30 +10,40 @@ is decoupled (h = h*, docs/theory.md, section 4) for that payload.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
+from hexiso.services.design import (
+    ADOPTED_PROBLEM,
+    QUICK_SEARCH,
+    design_of,
+    designable_payload,
+    note_problem,
+)
 from hexiso.study.runner import Skipped, StepContext
 from hexiso.study.steps.cubic import CubicResult
 from hexiso.study.steps.telescope import ImportedTelescopeResult, TelescopeResult
 
+if TYPE_CHECKING:
+    from hexiso.core.payload import RigidPayload
+    from hexiso.design.maps import DesignMap
+    from hexiso.design.problem import DesignProblem
+    from hexiso.design.result import DesignResult
+    from hexiso.isolator.analysis import ModesReport
+    from hexiso.isolator.model import Design
+    from hexiso.study.inputs import StudyInputs, StudySettings
+    from hexiso.telescope.model import MassProperties
+
 __all__ = [
-    "ADOPTED_PROBLEM",
     "DesignMapResult",
     "MountedMass",
     "OptimisationResult",
-    "adopted_design",
-    "designable_payload",
     "mounted_payload",
-    "note_problem",
     "optimisation_step",
     "optimisation_warm",
 ]
-
-#: The problem whose optimum the note adopts.
-ADOPTED_PROBLEM = "note-di"
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,8 +57,8 @@ class DesignMapResult:
         The problem it maps.
     """
 
-    map: Any
-    problem: Any
+    map: DesignMap
+    problem: DesignProblem
 
 
 @dataclass(frozen=True, eq=False)
@@ -76,23 +86,23 @@ class OptimisationResult:
         The ``note-di`` optimum for ``mounted_payload``.
     """
 
-    payload: Any
-    optima: dict[str, Any]
-    note_designs: dict[str, Any]
+    payload: RigidPayload
+    optima: dict[str, DesignResult]
+    note_designs: dict[str, ModesReport]
     maps: dict[str, DesignMapResult]
-    adopted_design: Any
+    adopted_design: Design
     baseline_hz: NDArray[np.float64] | None
-    mounted_payload: Any = None
-    mounted: Any = None
+    mounted_payload: RigidPayload | None = None
+    mounted: DesignResult | None = None
 
     @property
-    def adopted(self) -> Any:
+    def adopted(self) -> DesignResult:
         """The DesignResult of the adopted design: the ``note-di`` optimum for the
         mounted payload (for the study's payload without a telescope model)."""
         return self.optima[ADOPTED_PROBLEM] if self.mounted is None else self.mounted
 
     @property
-    def adopted_payload(self) -> Any:
+    def adopted_payload(self) -> RigidPayload:
         """The payload the adopted design is optimised for (RigidPayload)."""
         return self.payload if self.mounted_payload is None else self.mounted_payload
 
@@ -108,19 +118,12 @@ class MountedMass:
     mass_properties : MassProperties
     """
 
-    mass_properties: Any
-
-
-def note_problem(name: str, payload: Any) -> Any:
-    """The note's problem ``name`` (a preset) for ``payload``, started at note Table 1."""
-    from hexiso.design import NOTE_TABLE1, preset
-
-    return preset(name, payload, {**NOTE_TABLE1[name], "payload_offset": 0.0})
+    mass_properties: MassProperties
 
 
 def mounted_payload(
     telescope: TelescopeResult | ImportedTelescopeResult | MountedMass | Skipped | None,
-) -> Any:
+) -> RigidPayload | None:
     """The telescope model's rigid-body properties as a RigidPayload (None without it).
 
     A model that is not axisymmetric (an imported one, or round-off in its CoM) gives its
@@ -132,29 +135,12 @@ def mounted_payload(
     return _mounted_from(telescope.mass_properties)
 
 
-def _mounted_from(mass_properties: Any) -> Any:
+def _mounted_from(mass_properties: MassProperties | None) -> RigidPayload | None:
     """:func:`mounted_payload` from the telescope step's mass properties."""
     return None if mass_properties is None else designable_payload(mass_properties.as_payload())
 
 
-def designable_payload(payload: Any) -> Any:
-    """The payload the note's problems are solved for: its mass properties on a grid of
-    10 significant digits (so that the design does not follow round-off in the model:
-    the problems have flat directions, docs/optimization.md), made axisymmetric when they
-    are not (the only payload those problems can decouple; docs/theory.md, section 4)."""
-    q = payload.quantized(10)
-    return q if q.is_axisymmetric() else q.axisymmetric_part()
-
-
-def adopted_design(result: Any) -> Any:
-    """A DesignResult as a :class:`~hexiso.isolator.model.Design` (undamped struts)."""
-    from hexiso.core.struts import SpringDamper
-    from hexiso.isolator.model import Design
-
-    return Design(result.hexapod, result.payload, SpringDamper(result.stiffness))
-
-
-def _note_table1_report(name: str, payload: Any) -> Any:
+def _note_table1_report(name: str, payload: RigidPayload) -> ModesReport:
     """The modes of the note's Table 1 design of problem ``name`` with ``payload``."""
     from hexiso.core.geometry import Hexapod
     from hexiso.design import NOTE_TABLE1
@@ -172,17 +158,12 @@ def _note_table1_report(name: str, payload: Any) -> Any:
     return modes_report(IsolationSystem(hexapod, payload, np.full(6, t1["stiffness"])))
 
 
-#: The search effort of ``--quick`` (:func:`hexiso.design.optimize`): two local
-#: refinements instead of six, four polished members of the optimal set instead of 12.
-QUICK_SEARCH: dict[str, int] = {"refine_starts": 2, "set_starts": 4}
-
-
-def _effort(settings: Any) -> dict[str, int]:
+def _effort(settings: StudySettings) -> dict[str, int]:
     """The search effort of the study's settings (:data:`QUICK_SEARCH` at ``--quick``)."""
     return QUICK_SEARCH if settings.quick else {}
 
 
-def optimisation_warm(inputs: Any) -> None:
+def optimisation_warm(inputs: StudyInputs) -> None:
     """Fill the model cache with the step's design searches (the ``warm`` of
     :class:`~hexiso.study.runner.Step`): those of the study's payload at once, the
     mounted payload's as soon as the ``telescope`` step has stored its model
@@ -231,8 +212,8 @@ def optimisation_step(
     payload = designable_payload(ctx.inputs.payload)
     effort = _effort(ctx.settings)
     cache = ctx.inputs.model_cache
-    optima: dict[str, Any] = {}
-    note_reps: dict[str, Any] = {}
+    optima: dict[str, DesignResult] = {}
+    note_reps: dict[str, ModesReport] = {}
     maps: dict[str, DesignMapResult] = {}
     for name in PRESETS:
         ctx.say(f"optimising {name} (global search and certificate)")
@@ -258,7 +239,7 @@ def optimisation_step(
         optima,
         note_reps,
         maps,
-        adopted_design(optima[ADOPTED_PROBLEM] if mounted is None else mounted),
+        design_of(optima[ADOPTED_PROBLEM] if mounted is None else mounted),
         None if cubic is None else cubic.frequencies_hz,
         mounted_pl,
         mounted,

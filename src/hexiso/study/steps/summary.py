@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -19,6 +19,11 @@ from hexiso.study.runner import StepContext
 from hexiso.study.steps.cubic import CubicResult
 from hexiso.study.steps.optimisation import OptimisationResult
 from hexiso.study.steps.transmissibility import TransmissibilityResult
+
+if TYPE_CHECKING:
+    from hexiso.core.payload import RigidPayload
+    from hexiso.isolator.analysis import ModesReport
+    from hexiso.isolator.model import Design
 
 __all__ = ["DesignComparison", "SummaryResult", "design_modes", "h_minus_h_star", "summary_step"]
 
@@ -69,12 +74,12 @@ class SummaryResult:
     attenuation_hz: tuple[float, ...]
 
 
-def design_modes(design: Any, payload: Any) -> Any:
+def design_modes(design: Design, payload: RigidPayload) -> ModesReport:
     """The modes report of a design's geometry and stiffness with another payload."""
     return modes_report(IsolationSystem(design.hexapod, payload, design.stiffness))
 
 
-def h_minus_h_star(rep: Any) -> float:
+def h_minus_h_star(rep: ModesReport) -> float:
     """h - h* of a ModesReport, m (nan without a compliance centre)."""
     h_star = rep.compliance_center_height
     return float(rep.com_height - (math.nan if h_star is None else h_star))

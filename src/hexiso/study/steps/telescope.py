@@ -3,9 +3,22 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
 
 from hexiso.study.runner import Skipped, StepContext
+
+if TYPE_CHECKING:
+    from hexiso.core.payload import RigidPayload
+    from hexiso.structure.model_checks import CheckReport
+    from hexiso.structure.reduced import ImportedSuperelement
+    from hexiso.structure.superelement import Superelement
+    from hexiso.study.inputs import StudyInputs, StudySettings
+    from hexiso.telescope.cached import CachedTelescope
+    from hexiso.telescope.model import MassProperties, Modes, TelescopeModel
 
 __all__ = ["ImportedTelescopeResult", "TelescopeResult", "telescope_step"]
 
@@ -37,15 +50,15 @@ class TelescopeResult:
         clamped modes (:func:`hexiso.telescope.cached.clamped_modes_and_superelement`).
     """
 
-    model: Any
+    model: TelescopeModel
     mesh_size_mm: float
-    mass_properties: Any
+    mass_properties: MassProperties
     part_masses: dict[str, float]
-    clamped: Any
-    free: Any
-    payload: Any
-    cached: Any = None
-    superelement: Any = None
+    clamped: Modes
+    free: Modes
+    payload: RigidPayload
+    cached: CachedTelescope | None = None
+    superelement: Superelement | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -68,20 +81,20 @@ class ImportedTelescopeResult:
         The payload of the study, the model is compared with.
     """
 
-    path: Any
-    imported: Any
-    checks: Any
-    mass_properties: Any
-    free_modes_hz: Any
-    payload: Any
+    path: Path
+    imported: ImportedSuperelement
+    checks: CheckReport
+    mass_properties: MassProperties
+    free_modes_hz: NDArray[np.float64]
+    payload: RigidPayload
 
     @property
-    def clamped_modes_hz(self) -> Any:
+    def clamped_modes_hz(self) -> NDArray[np.float64]:
         """(n_modes,): the fixed-interface (clamped-interface) frequencies, Hz."""
         return self.imported.superelement.modal_frequencies_hz
 
 
-def _imported_mass(imported: Any) -> Any:
+def _imported_mass(imported: ImportedSuperelement) -> MassProperties:
     """The rigid body of an imported telescope's boundary: its MassProperties."""
     import numpy as np
 
@@ -91,13 +104,13 @@ def _imported_mass(imported: Any) -> Any:
     return MassProperties(p.mass, np.asarray(p.center_of_mass), np.asarray(p.inertia))
 
 
-def _mesh_size_m(settings: Any) -> float | None:
+def _mesh_size_m(settings: StudySettings) -> float | None:
     """The study's telescope element size, m (None: the design's)."""
     mesh_mm = settings.telescope_mesh_size_mm
     return None if mesh_mm is None else mesh_mm * 1e-3
 
 
-def mass_properties_of(inputs: Any) -> Any:
+def mass_properties_of(inputs: StudyInputs) -> MassProperties | None:
     """The telescope step's mass properties, as it computes them, for work ahead of the
     study (:mod:`hexiso.study.warmup`): an imported telescope's from its file, the
     built-in one's from its model, read from the model cache (waiting for the telescope
@@ -125,25 +138,24 @@ def mass_properties_of(inputs: Any) -> Any:
     ).model.mass_properties()
 
 
-def _imported_step(ctx: StepContext) -> ImportedTelescopeResult:
+def _imported_step(
+    ctx: StepContext, imported: ImportedSuperelement, path: Path
+) -> ImportedTelescopeResult:
     """The telescope step on a superelement file: checks, mass properties, modes."""
     import numpy as np
     import scipy.linalg as sla
 
     from hexiso.structure.model_checks import check_reduced_model
 
-    imported = ctx.inputs.imported_telescope
     se = imported.superelement
-    ctx.say(f"superelement {ctx.inputs.telescope_file}: {se.size} coordinates")
+    ctx.say(f"superelement {path}: {se.size} coordinates")
     with ctx.timer("superelement checks"):
         checks = check_reduced_model(imported.model)
     mp = _imported_mass(imported)
     with ctx.timer("free modes"):
         lam = sla.eigh(se.stiffness, se.mass, eigvals_only=True)
     free = np.sqrt(np.clip(lam, 0.0, None)) / (2 * np.pi)
-    return ImportedTelescopeResult(
-        ctx.inputs.telescope_file, imported, checks, mp, free, ctx.inputs.payload
-    )
+    return ImportedTelescopeResult(path, imported, checks, mp, free, ctx.inputs.payload)
 
 
 def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResult | Skipped:
@@ -154,8 +166,9 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
     (``study.telescope = false``).
     """
     s = ctx.settings
-    if s.telescope and ctx.inputs.imported_telescope is not None:
-        return _imported_step(ctx)
+    imported, file = ctx.inputs.imported_telescope, ctx.inputs.telescope_file
+    if s.telescope and imported is not None and file is not None:
+        return _imported_step(ctx, imported, file)
     design = ctx.inputs.telescope_design
     if not s.telescope or design is None:
         return Skipped("The telescope step is off (`study.telescope = false`).")

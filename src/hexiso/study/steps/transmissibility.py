@@ -87,7 +87,7 @@ def transmissibility_step(
     ``study.strut_damping_ratio``: undamped spring-damper struts get the modal damping
     rule at the lowest mode; a baseline with dissipative struts keeps its own.
     """
-    from hexiso.io.study import is_table4
+    from hexiso.isolator.note import is_table4
     from hexiso.response import frequency_grid, rigid_model, transmissibility
 
     s = ctx.settings

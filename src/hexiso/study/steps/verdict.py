@@ -8,16 +8,20 @@ it assumes.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from hexiso.services.design import ADOPTED_PROBLEM
 from hexiso.study.runner import Skipped, StepContext
 from hexiso.study.steps.budget import BudgetResult
 from hexiso.study.steps.jitter import JitterResult
-from hexiso.study.steps.optimisation import ADOPTED_PROBLEM, OptimisationResult
+from hexiso.study.steps.optimisation import OptimisationResult
 from hexiso.study.steps.summary import design_modes, h_minus_h_star
+
+if TYPE_CHECKING:
+    from hexiso.isolator.model import Design
 
 __all__ = ["LOW_BAND_HZ", "AdoptedDesign", "Verdict", "VerdictResult", "verdict_step"]
 
@@ -50,7 +54,7 @@ class AdoptedDesign:
         the ``jitter`` step).
     """
 
-    design: Any
+    design: Design
     problem: str
     mounted: bool
     h_minus_h_star_m: float
