@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from hexiso.core.frames import point_transport, rigid_mass_matrix
-from hexiso.optics.optics import prescription_sensitivity
+from hexiso.optics.sensitivity import prescription_sensitivity
 from hexiso.structure.prescription import CassegrainPrescription
 from hexiso.structure.reduced import ReducedModel
 

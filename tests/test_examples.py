@@ -11,9 +11,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.linalg as sla
 
 from hexiso.cli import main
 from hexiso.core import closed_form as cf
+from hexiso.core.frames import rigid_mass_matrix
+from hexiso.core.geometry import Hexapod
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
@@ -42,8 +45,16 @@ def test_custom_payload_example(capsys):
     lines = capsys.readouterr().out.splitlines()
     cubic = [float(line.split()[0]) for line in lines[1:7]]
     kappa = float(lines[7].split("=")[1])
-    # kappa = f_max / f_min of the printed modes (3 decimals printed)
-    assert kappa == pytest.approx(max(cubic) / min(cubic), abs=6e-3)
+    # The cubic case solved here on its own: K = J^T k J (docs/theory.md, section 3) and
+    # the rigid-body mass matrix of the example's instrument, a dense generalised
+    # eigenproblem (not hexiso's modal analysis).
+    J = Hexapod.cubic(0.25).jacobian()
+    K = 2000.0 * J.T @ J
+    inertia = [[1.10, 0.02, 0.0], [0.02, 1.25, 0.0], [0.0, 0.0, 0.90]]
+    M = rigid_mass_matrix(40.0, [0.0, 0.0, 0.12], inertia)
+    f = np.sqrt(sla.eigh(K, M, eigvals_only=True)) / (2 * math.pi)
+    assert cubic == pytest.approx(f, abs=5e-4)  # printed to 3 decimals
+    assert kappa == pytest.approx(f.max() / f.min(), abs=5e-4)
     assert cubic == pytest.approx([0.812, 0.827, 1.592, 2.699, 2.833, 3.249], abs=5e-4)
     H, hstar, h = _floats(lines[8])
     assert hstar == pytest.approx(h, abs=5e-5)  # the design's aim: h* at the CoM height

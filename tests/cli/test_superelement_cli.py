@@ -115,7 +115,7 @@ def test_a_missing_layout_key_exits_2(tmp_path, capsys):
 
 def test_check_of_a_failing_file_exits_2_naming_the_check(tmp_path, capsys):
     from hexiso.io.superelement import write_superelement_file
-    from hexiso.optics.optics import prescription_sensitivity
+    from hexiso.optics.sensitivity import prescription_sensitivity
     from hexiso.structure.reduced import ReducedModel
 
     b = bench_model()

@@ -13,7 +13,7 @@ from hexiso.io.nastran import model_from_layout, read_layout, read_op4
 from hexiso.isolator.note import note_design
 from hexiso.optics.imported import analysis_from_imported, telescope_reduced_model
 from hexiso.optics.jitter import JitterSettings, analysis_from_telescope
-from hexiso.optics.optics import prescription_sensitivity
+from hexiso.optics.sensitivity import prescription_sensitivity
 from hexiso.structure.model_checks import check_reduced_model
 from hexiso.structure.reduced import import_reduced_model
 from superelement_models import BENCH_PRESCRIPTION, bench_model, to_mm_t_s, write_layout

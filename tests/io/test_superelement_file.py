@@ -19,7 +19,7 @@ from hexiso.io.superelement import (
 from hexiso.isolator.note import note_design
 from hexiso.optics.imported import telescope_output_rows
 from hexiso.optics.jitter import JitterSettings, analysis_from_telescope
-from hexiso.optics.optics import prescription_sensitivity
+from hexiso.optics.sensitivity import prescription_sensitivity
 from hexiso.services.telescope import Telescope, jitter_analysis
 from hexiso.structure.modal_form import ModalData
 from hexiso.structure.prescription import CassegrainPrescription

@@ -17,7 +17,7 @@ from hexiso.optics.jitter import (
     analysis_from_telescope,
     build_jitter_analysis,
 )
-from hexiso.optics.optics import CassegrainOptics
+from hexiso.optics.sensitivity import CassegrainOptics
 from hexiso.optics.surface_fit import rigid_body_basis
 from hexiso.reference import NOTE_TABLE5_HZ
 from hexiso.response import BasePSD, FrequencyResponse, rigid_model, transmissibility

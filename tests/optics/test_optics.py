@@ -9,7 +9,7 @@ import pytest
 from hexiso import InputError
 from hexiso.core.geometry import rotation_matrix
 from hexiso.optics.loadcases import frequency_grid, note_load_cases
-from hexiso.optics.optics import (
+from hexiso.optics.sensitivity import (
     CassegrainOptics,
     first_order_sensitivity,
     trace_image,

@@ -8,7 +8,7 @@ import scipy.linalg as sla
 
 from hexiso.core.frames import point_transport
 from hexiso.errors import InputError
-from hexiso.optics.optics import prescription_sensitivity
+from hexiso.optics.sensitivity import prescription_sensitivity
 from hexiso.structure.model_checks import RIGID_BODY_TOLERANCE, check_reduced_model
 from hexiso.structure.prescription import CassegrainPrescription
 from hexiso.structure.reduced import ReducedModel, import_reduced_model

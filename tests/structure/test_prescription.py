@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from hexiso.errors import GeometryError, InputError
-from hexiso.optics.optics import prescription_sensitivity
+from hexiso.optics.sensitivity import prescription_sensitivity
 from hexiso.structure.prescription import FIRST_ORDER_FIELDS, CassegrainPrescription
 from hexiso.telescope import DEFAULT_PRESCRIPTION, default_design
 from hexiso.telescope import CassegrainPrescription as TelescopePrescription

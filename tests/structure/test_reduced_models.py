@@ -9,7 +9,7 @@ import scipy.linalg as sla
 from hexiso.core.frames import point_transport
 from hexiso.errors import InputError
 from hexiso.isolator.note import note_design
-from hexiso.optics.optics import prescription_sensitivity
+from hexiso.optics.sensitivity import prescription_sensitivity
 from hexiso.structure.coupled import CoupledModel
 from hexiso.structure.modal_form import ModalData
 from hexiso.structure.model_checks import check_reduced_model

@@ -12,8 +12,7 @@ from design_texts import CUBIC
 from hexiso.cli import main
 from hexiso.design import PARAMETERS, design_preset, optimize
 from hexiso.io.config import load_design
-from hexiso.io.design import problem_from_file
-from hexiso.io.uncertainty import read_uncertainty
+from hexiso.io.document import DesignDocument
 from hexiso.isolator.note import note_design
 from hexiso.uncertainty.kernel import NominalDesign, batch_modes, perturbed
 from hexiso.uncertainty.robust import common_deviations, percentile_kappa, robust_optimize
@@ -82,8 +81,8 @@ def test_optimize_robust_cli(tmp_path, capsys) -> None:
     assert out["samples"] == 512 and out["percentile"] == 99.0 and out["evaluations"] > 1
 
     # the nominal design: the plain optimum of the file's problem
-    df = load_design(design)
-    problem = problem_from_file(df, "note-di")
+    doc = DesignDocument.load(design)
+    problem = doc.problem("note-di")
     nominal = optimize(problem)
     assert out["nominal"]["design"] == pytest.approx(
         {k: nominal.design[k] for k in PARAMETERS}, rel=1e-12
@@ -104,7 +103,8 @@ def test_optimize_robust_cli(tmp_path, capsys) -> None:
     assert np.allclose(robust.payload.mass_matrix(), shifted.mass_matrix(), rtol=1e-12)
 
     # kappa and its 99th percentile, evaluated here on the run's first 512 samples
-    spec = read_uncertainty(df.section("uncertainty"), df)
+    spec = doc.uncertainty(doc.design())
+    assert spec is not None
     D = common_deviations(spec, 512)
     for name, d in (("nominal", nominal.to_design_file()), ("robust", robust)):
         at_nominal = batch_modes(perturbed(NominalDesign.from_design(d), spec, 0 * D[:1]))

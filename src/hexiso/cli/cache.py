@@ -33,10 +33,12 @@ def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso cache``."""
     from hexiso.cli.textout import to_json
+    from hexiso.errors import InputError
     from hexiso.infra.cache import ModelCache
 
     cache = ModelCache.default()
-    assert cache.root is not None
+    if cache.root is None:  # the default cache has a folder
+        raise InputError("HEXISO_CACHE_DIR", None, "a cache folder")
     if args.action == "clear":
         n, size = cache.clear()
         if args.json:

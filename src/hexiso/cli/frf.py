@@ -158,8 +158,7 @@ def _plots(
             note = _coincident_note(response)
         write_figure_atomic(fig, args.plot, dpi=120, fmt="png")
         print(f"wrote {args.plot}{note}", file=sys.stderr)
-    if args.rms_plot:
-        assert random is not None  # checked before the work
+    if args.rms_plot and random is not None:  # refused before the work without a PSD
         from hexiso.response.plots import plot_cumulative_rms
 
         fig, _ = plot_cumulative_rms(random)

@@ -57,8 +57,7 @@ def format_modes_report(r: ModesReport) -> str:
             ),
             "coupled" if m.is_coupled[i] else "pure",
         ]
-        if has_cf:
-            assert r.closed_form_hz is not None
+        if r.closed_form_hz is not None:
             row.append(f"{r.closed_form_hz[i]:.4f}")
         rows.append(row)
     headers = ["mode", "f (Hz)", "f_d (Hz)", "zeta", "dominant", "coupling", "energy", "kind"]

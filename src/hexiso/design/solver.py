@@ -317,7 +317,8 @@ def _finish(
     m = system.modes()
     f = m.frequencies_hz
     hstar = system.compliance_center_height
-    assert hstar is not None
+    if hstar is None:  # a symmetric hexapod always has one
+        raise OptimizationError(f"{problem.name}: the optimum's geometry has no compliance centre")
     h = payload.com_height
     band_fits = _band_fits(problem, f, notes)
     flat = [*problem.plan().flat, *_numeric_flat(problem, x, kappa_search)]
@@ -421,8 +422,7 @@ def _numeric_flat(problem: DesignProblem, x: Array, f0: float) -> list[str]:
     for j, name in enumerate(plan.reduced):
         if _FLAT_ANGLES in plan.flat and name in (_PHI, _THETA):
             continue
-        b = problem.bound(name)
-        assert b is not None
+        b = problem.bound_of(name)
         step = 1e-3 * (b.upper - b.lower)
         X = np.repeat(x[None, :], 2, axis=0)
         X[0, j] = min(x[j] + step, b.upper)

@@ -36,7 +36,7 @@ from numpy.typing import NDArray
 
 from hexiso.errors import ConfigError, InputError
 from hexiso.io.reader import SectionReader, check_number, load_toml
-from hexiso.optics.optics import prescription_sensitivity
+from hexiso.optics.sensitivity import prescription_sensitivity
 from hexiso.structure.prescription import FIRST_ORDER_FIELDS, CassegrainPrescription
 from hexiso.structure.reduced import ReducedModel
 from hexiso.structure.unit_systems import (

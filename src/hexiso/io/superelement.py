@@ -26,7 +26,7 @@ from hexiso._version import __version__
 from hexiso.errors import InputError
 from hexiso.infra.output import write_bytes_atomic
 from hexiso.optics.imported import telescope_reduced_model
-from hexiso.optics.optics import prescription_sensitivity
+from hexiso.optics.sensitivity import prescription_sensitivity
 from hexiso.structure.modal_form import ModalData
 from hexiso.structure.model_checks import check_reduced_model
 from hexiso.structure.prescription import FIRST_ORDER_FIELDS, CassegrainPrescription

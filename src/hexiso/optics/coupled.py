@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexiso.errors import InputError
 from hexiso.optics.loadcases import LoadCase
-from hexiso.optics.optics import OPTICS
+from hexiso.optics.sensitivity import OPTICS
 from hexiso.optics.surface_fit import fit_matrix
 from hexiso.response import FrequencyResponse, local_peaks
 from hexiso.units import ARCSEC
@@ -81,7 +81,7 @@ def los_output_matrix(surfaces: Sequence[OpticalSurface], sensitivity: ArrayLike
     Parameters
     ----------
     surfaces : sequence of OpticalSurface
-        In the order of :data:`hexiso.optics.optics.OPTICS` (m1, m2, detector).
+        In the order of :data:`hexiso.optics.sensitivity.OPTICS` (m1, m2, detector).
     sensitivity : (2, 18) array_like
         L_img, m of image motion per m or rad of optic motion.
 

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexiso.core.geometry import Hexapod
 from hexiso.core.struts import StrutModel
-from hexiso.optics.optics import OPTICS
+from hexiso.optics.sensitivity import OPTICS
 from hexiso.optics.surface_fit import fit_matrix
 from hexiso.response import transmissibility
 from hexiso.structure.coupled import base_jacobian

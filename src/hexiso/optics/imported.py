@@ -26,7 +26,7 @@ from hexiso.optics.jitter import (
     optic_vertices,
     surfaces_from_superelement,
 )
-from hexiso.optics.optics import OPTICS, CassegrainOptics, first_order_sensitivity
+from hexiso.optics.sensitivity import OPTICS, CassegrainOptics, first_order_sensitivity
 from hexiso.structure.reduced import ImportedSuperelement, ReducedModel
 from hexiso.structure.superelement import Superelement
 

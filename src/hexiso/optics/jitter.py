@@ -33,7 +33,7 @@ from hexiso.optics.loadcases import (
     frequency_grid,
     note_load_cases,
 )
-from hexiso.optics.optics import (
+from hexiso.optics.sensitivity import (
     OPTICS,
     SENSITIVITY_COLUMNS,
     SENSITIVITY_ROWS,

@@ -7,7 +7,7 @@ step (as :func:`~hexiso.report.present_study` will, with the presentations of th
 before it) and a forked process (:class:`hexiso.infra.fork.Forked`) draws the step's
 figures into the model cache (:mod:`hexiso.report.figcache`) while the study goes on with
 the next step; a step that shares a part of its result before it ends (the telescope
-model, :meth:`~hexiso.study.runner.StepContext.share`) has the figures drawn from it
+model, :meth:`~hexiso.study.step.StepContext.share`) has the figures drawn from it
 sent at once. The warm-up process draws the figures of the first steps ahead of the
 study (:func:`figures_ahead`). When the report is written its figures are found in the
 cache; the report writer draws those still missing, waiting for a figure another process
@@ -37,7 +37,7 @@ from hexiso.report.presenters import (
     present_result,
 )
 from hexiso.report.render import Placed, draw_free, study_figure_cache
-from hexiso.study.runner import StepRecord
+from hexiso.study.step import StepRecord
 
 if TYPE_CHECKING:
     from hexiso.report.document import Presentation

@@ -8,7 +8,7 @@ from typing import Any
 
 from hexiso.report.document import Check, Presentation, Table
 from hexiso.report.presenters import PresentContext, Presenter, default_presenters, present_result
-from hexiso.study.runner import StepRecord, StudyResult
+from hexiso.study.step import StepRecord, StudyResult
 
 __all__ = ["PresentedStep", "StudyReport", "present_study"]
 

@@ -48,7 +48,7 @@ from hexiso.report.layout import report_blocks
 from hexiso.report.presenters import Presenter
 from hexiso.report.render import PNG_DPI, render_figures, render_processes
 from hexiso.report.results import StudyReport, present_study
-from hexiso.study.runner import StudyResult
+from hexiso.study.step import StudyResult
 
 if TYPE_CHECKING:
     from hexiso.infra.cache import ModelCache
@@ -243,10 +243,11 @@ def _fill(
                 raise InputError("file", f.path, "a relative path inside the report folder")
             if f.text is not None:
                 _write(p, f.text)
-            else:
-                assert f.writer is not None
+            elif f.writer is not None:
                 p.parent.mkdir(parents=True, exist_ok=True)
                 f.writer(p)
+            else:
+                raise InputError("file", f.path, "a file with a text or a writer")
     _write(root / "results.json", to_json(report.as_dict()) + "\n")
     blocks = report_blocks(report, pngs)
     _write(root / "report.md", render_markdown(blocks))

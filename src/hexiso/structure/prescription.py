@@ -22,8 +22,8 @@ the secondary and the beam.
   file's field).
 
 Both give the optical sensitivity
-(:func:`hexiso.optics.optics.prescription_sensitivity`); the ray tracer's layout
-(:meth:`hexiso.optics.optics.CassegrainOptics.from_prescription`) needs the aperture.
+(:func:`hexiso.optics.sensitivity.prescription_sensitivity`); the ray tracer's layout
+(:meth:`hexiso.optics.sensitivity.CassegrainOptics.from_prescription`) needs the aperture.
 
 The type lives in :mod:`hexiso.structure`, the lowest package that holds a prescription:
 a reduced model keeps the one its sensitivity was computed from. :mod:`hexiso.core` (the

@@ -60,7 +60,7 @@ from hexiso.reference import (
 )
 from hexiso.study.inputs import QUICK_MESH_SIZE_MM, StudyInputs, StudySettings, load_inputs
 from hexiso.study.run import run_study
-from hexiso.study.runner import (
+from hexiso.study.step import (
     Progress,
     Skipped,
     Step,

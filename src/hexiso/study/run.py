@@ -7,7 +7,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from hexiso.study.inputs import StudyInputs
-from hexiso.study.runner import (
+from hexiso.study.step import (
     Progress,
     Step,
     StepContext,
@@ -46,7 +46,7 @@ def run_study(
         :meth:`hexiso.report.early.EarlyFigures.step_done`.
     on_share : callable, optional
         ``on_share(step_name, name, value)`` when a step shares a part of its result
-        before it ends (:meth:`~hexiso.study.runner.StepContext.share`), e.g.
+        before it ends (:meth:`~hexiso.study.step.StepContext.share`), e.g.
         :meth:`hexiso.report.early.EarlyFigures.shared`.
 
     Returns

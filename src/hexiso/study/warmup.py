@@ -2,7 +2,7 @@
 
 A step whose costly part is cached (the design searches of ``optimisation``,
 :func:`hexiso.design.cached.cached_search`) can give a ``warm`` function
-(:class:`~hexiso.study.runner.Step`). :func:`warm_up` runs those functions in one forked
+(:class:`~hexiso.study.step.Step`). :func:`warm_up` runs those functions in one forked
 process (:class:`hexiso.infra.fork.Forked`, niced) from the start of the study, on the
 other core, while the study's process runs the steps before them (the telescope's
 eigen-solution). Each entry is built under its cache lock: when the study reaches such a
@@ -26,7 +26,7 @@ from collections.abc import Callable, Sequence
 
 from hexiso.infra.fork import Forked
 from hexiso.study.inputs import StudyInputs
-from hexiso.study.runner import Step
+from hexiso.study.step import Step
 
 __all__ = ["warm_up"]
 

@@ -25,7 +25,7 @@ from hexiso.report.presenters.summary import present_summary
 from hexiso.report.presenters.telescope import present_telescope, telescope_shared_figures
 from hexiso.report.presenters.transmissibility import present_transmissibility
 from hexiso.report.presenters.verdict import present_verdict
-from hexiso.study.runner import Skipped
+from hexiso.study.step import Skipped
 from hexiso.study.steps import (
     BudgetResult,
     CubicResult,
@@ -58,7 +58,7 @@ SharedFigures = Callable[[Mapping[str, object]], list[FigureItem]]
 
 def default_shared_figures() -> dict[str, SharedFigures]:
     """A new mapping of each default step that shares values (by its name) to the figures
-    that can be drawn from them (:meth:`hexiso.study.runner.StepContext.share`)."""
+    that can be drawn from them (:meth:`hexiso.study.step.StepContext.share`)."""
     return {"telescope": telescope_shared_figures}
 
 
@@ -83,7 +83,7 @@ def present_result(
 ) -> Presentation:
     """The presentation of one step's result.
 
-    A :class:`~hexiso.study.runner.Skipped` result is shown as its reason, a
+    A :class:`~hexiso.study.step.Skipped` result is shown as its reason, a
     ``Presentation`` as it is; any other result needs a presenter for its type.
 
     Raises

@@ -161,7 +161,7 @@ FIGURE_MODES = 4
 
 def telescope_shared_figures(shared: Mapping[str, Any]) -> list[FigureItem]:
     """The telescope step's figures that can be drawn from what it has shared so far
-    (:meth:`~hexiso.study.runner.StepContext.share`: ``model``, then ``clamped``), without
+    (:meth:`~hexiso.study.step.StepContext.share`: ``model``, then ``clamped``), without
     their captions (:func:`telescope_section_figures` adds them).
 
     Parameters

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from hexiso.study.inputs import StudyInputs
-from hexiso.study.runner import Step, StepContext
+from hexiso.study.step import Step, StepContext
 from hexiso.study.steps.budget import BudgetResult, budget_step
 from hexiso.study.steps.cubic import CubicResult, cubic_step
 from hexiso.study.steps.jitter import JitterResult, jitter_step

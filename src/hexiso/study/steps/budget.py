@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from hexiso.study.runner import Skipped, StepContext
+from hexiso.study.step import Skipped, StepContext
 from hexiso.study.steps.jitter import JitterResult
 
 if TYPE_CHECKING:

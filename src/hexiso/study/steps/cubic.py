@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 
 from hexiso.isolator.analysis import coupling_ratios
 from hexiso.isolator.note import is_table4
-from hexiso.study.runner import StepContext
+from hexiso.study.step import StepContext
 
 if TYPE_CHECKING:
     from hexiso.isolator.analysis import ModesReport

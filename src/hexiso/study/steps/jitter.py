@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexiso.study.runner import Skipped, StepContext
+from hexiso.study.step import Skipped, StepContext
 from hexiso.study.steps.optimisation import OptimisationResult
 from hexiso.study.steps.telescope import ImportedTelescopeResult, TelescopeResult
 

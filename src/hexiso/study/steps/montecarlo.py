@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
-from hexiso.study.runner import Skipped, StepContext
+from hexiso.study.step import Skipped, StepContext
 from hexiso.study.steps.optimisation import OptimisationResult
 
 if TYPE_CHECKING:

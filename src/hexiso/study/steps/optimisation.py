@@ -22,7 +22,7 @@ from hexiso.services.design import (
     designable_payload,
     note_problem,
 )
-from hexiso.study.runner import Skipped, StepContext
+from hexiso.study.step import Skipped, StepContext
 from hexiso.study.steps.cubic import CubicResult
 from hexiso.study.steps.telescope import ImportedTelescopeResult, TelescopeResult
 
@@ -165,7 +165,7 @@ def _effort(settings: StudySettings) -> dict[str, int]:
 
 def optimisation_warm(inputs: StudyInputs) -> None:
     """Fill the model cache with the step's design searches (the ``warm`` of
-    :class:`~hexiso.study.runner.Step`): those of the study's payload at once, the
+    :class:`~hexiso.study.step.Step`): those of the study's payload at once, the
     mounted payload's as soon as the ``telescope`` step has stored its model
     (:func:`~hexiso.study.steps.telescope.mass_properties_of`).
 

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from hexiso.isolator.analysis import coupling_ratios, modes_report
 from hexiso.isolator.system import IsolationSystem
-from hexiso.study.runner import StepContext
+from hexiso.study.step import StepContext
 from hexiso.study.steps.cubic import CubicResult
 from hexiso.study.steps.optimisation import OptimisationResult
 from hexiso.study.steps.transmissibility import TransmissibilityResult

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from hexiso.study.runner import Skipped, StepContext
+from hexiso.study.step import Skipped, StepContext
 
 if TYPE_CHECKING:
     from hexiso.core.payload import RigidPayload

@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.response.grid import intervals
-from hexiso.study.runner import StepContext
+from hexiso.study.step import StepContext
 from hexiso.study.steps.optimisation import OptimisationResult
 
 __all__ = [

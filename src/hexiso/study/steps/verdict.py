@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.services.design import ADOPTED_PROBLEM
-from hexiso.study.runner import Skipped, StepContext
+from hexiso.study.step import Skipped, StepContext
 from hexiso.study.steps.budget import BudgetResult
 from hexiso.study.steps.jitter import JitterResult
 from hexiso.study.steps.optimisation import OptimisationResult

@@ -1,8 +1,11 @@
-"""The study runner: steps with declared dependencies, run in order, timed.
+"""The steps of a study: what a step is (:class:`Step`), what it sees while it runs
+(:class:`StepContext`), what it leaves (:class:`StepRecord`), the finished study
+(:class:`StudyResult`) and the order that runs every dependency first
+(:func:`resolve_steps`); :func:`hexiso.study.run.run_study` runs them.
 
-A :class:`Step` names the steps it ``needs`` (required: the runner adds them when
-they are not in the list) and the steps it ``uses`` (optional: passed when they run,
-``None`` otherwise; the step documents its fallback). The runner calls
+A :class:`Step` names the steps it ``needs`` (required: they are added when they are
+not in the list) and the steps it ``uses`` (optional: passed when they run, ``None``
+otherwise; the step documents its fallback). :func:`~hexiso.study.run.run_study` calls
 ``step.run(ctx, **inputs)`` with one keyword argument per dependency, named after the
 step, holding that step's typed result. Nothing is shared through strings or dicts.
 """
