@@ -22,7 +22,7 @@ from pathlib import Path
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 from hexiso.report import present_study, write_report
-from hexiso.report.render import figure_cost, render_figures, render_processes
+from hexiso.report.render import render_figures, render_processes
 from hexiso.study import run_study
 from hexiso.study.inputs import load_inputs
 
@@ -73,12 +73,6 @@ def main() -> None:
     print(
         f"{'default' if args.full else 'quick'} study in {time.perf_counter() - t:.1f} s: "
         f"{len(figures)} figures; CPUs usable {len(os.sched_getaffinity(0))}; jobs {jobs}"
-    )
-    print(
-        "  figures by estimated cost (figure_cost): "
-        + ", ".join(
-            f"{f.key} {figure_cost(f):.0f}" for f in sorted(figures, key=figure_cost, reverse=True)
-        )
     )
     print(f"  load average before: {os.getloadavg()[0]:.2f}")
     with tempfile.TemporaryDirectory() as d:

@@ -82,13 +82,17 @@ def run(args: argparse.Namespace) -> int:
             study = run_study(
                 inputs, progress=progress, on_record=early.step_done, on_share=early.shared
             )
+            # the work ahead of the steps is of no use now; niced, it would hold up a
+            # figure it has started (its lock is released with it: the figure is drawn
+            # again below)
+            ahead.kill()
             printer.step("report", f"writing {out}")
             t_write = time.perf_counter()
             report = present_study(study)
             ready = _figures_ready(report, early.store)
-            # a process still drawing figures of the last steps shares the rest
-            jobs = 1 if drawing.busy else None
-            write_report(report, out, force=args.force, lock=lock, cache=early.store, jobs=jobs)
+            # the figures not drawn yet: this process and a forked one (and the one still
+            # drawing the last steps' figures, if any), each figure by the first
+            write_report(report, out, force=args.force, lock=lock, cache=early.store)
             t_write = time.perf_counter() - t_write
     if args.json:
         print(to_json({**report.as_dict(), "report": str(out)}))

@@ -126,6 +126,10 @@ class EarlyFigures:
             self._queued.add(key_digest(key))
             self._waiting.append((fig, store, key))
         if self._waiting and not self._forked.busy:
+            # imported once here, before the first fork, rather than by every forked
+            # process (about 0.5 s each)
+            import matplotlib.figure  # noqa: F401
+
             batch, self._waiting = self._waiting, []
             if self._forked.start(lambda: draw_free(batch)):
                 self.sent += [fig.key for fig, _, _ in batch]

@@ -12,10 +12,9 @@ the model cache's for a figure given as a
 :class:`~hexiso.report.document.FigureSpec` (a figure drawn earlier, by this run or
 another, is copied from it without being drawn), a temporary one for the others and
 when there is no model cache. :func:`render_figures` first draws the figures missing
-from their stores, the calling process and ``jobs - 1`` forked ones
-(:class:`hexiso.infra.fork.Forked`: they inherit the figures, nothing is pickled) taking
-them one at a time in the same order, the estimated heaviest first
-(:func:`figure_cost`), each figure by the first process that takes its lock
+from their stores, the calling process from the first and ``jobs - 1`` forked ones
+(:class:`hexiso.infra.fork.Forked`: they inherit the figures, nothing is pickled) from the
+last, one at a time, each figure by the first process that takes its lock
 (:meth:`~hexiso.report.figcache.FigureCache.render_if_free`); then it reads every
 figure from its store, waiting for one a forked process is still drawing and drawing
 again one whose process failed or was killed, and writes the files. So the folder is
@@ -50,7 +49,6 @@ __all__ = [
     "Placed",
     "draw_free",
     "figure_bytes",
-    "figure_cost",
     "figure_files",
     "render_figures",
     "render_processes",
@@ -139,41 +137,6 @@ def figure_files(fig: FigureItem, *, svg: bool = True) -> Files:
         exc.add_note(f"while rendering the report figure {fig.key!r}")
         raise
     return png, vector
-
-
-def figure_cost(fig: FigureItem) -> float:
-    """A cheap estimate of a figure's rendering cost, to render the heaviest first.
-
-    Counts what the figure holds without rendering it (the axes' ticks are not made; a
-    figure given as a :class:`~hexiso.report.document.FigureSpec` is built here): 100 per
-    axes (ticks, labels, layout), 1 per artist in an axes (lines, collections,
-    patches, texts, images) and 1 per 100 data points (of the lines, and the paths or
-    offsets of the collections).
-
-    Parameters
-    ----------
-    fig : FigureItem
-        The figure (one without axes counts 0).
-
-    Returns
-    -------
-    float
-        The estimate, in the units above; only the order of the figures matters.
-    """
-    try:
-        drawn = fig.drawn
-    except Exception as exc:
-        exc.add_note(f"while drawing the report figure {fig.key!r}")
-        raise
-    cost = 0.0
-    for ax in getattr(drawn, "axes", ()):
-        lines, collections = ax.lines, ax.collections
-        cost += 100 + len(lines) + len(collections)
-        cost += len(ax.patches) + len(ax.texts) + len(ax.images)
-        points = sum(len(line.get_xdata()) for line in lines)
-        points += sum(max(len(c.get_paths()), len(c.get_offsets())) for c in collections)
-        cost += points / 100
-    return cost
 
 
 def render_processes(jobs: int | None, n_figures: int) -> int:
@@ -275,11 +238,10 @@ def render_figures(
         n = render_processes(jobs, len(todo))
         with Forked(close=close_in_children, enabled=n > 1) as forked:
             if n > 1:
-                costs = {p[0].key: figure_cost(p[0]) for p in todo}
-                order = sorted(todo, key=lambda p: -costs[p[0].key])
+                # the forked processes from the last figure, this one from the first
                 for _ in range(n - 1):
-                    forked.start(lambda: draw_free(order))
-                draw_free(order)
+                    forked.start(lambda: draw_free(todo[::-1]))
+                draw_free(todo)
             files = {
                 f.key: s.get_or_render(k, functools.partial(figure_files, f, svg=svg))
                 for f, s, k in placed
