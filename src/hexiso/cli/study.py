@@ -57,7 +57,8 @@ def run(args: argparse.Namespace) -> int:
     from hexiso.infra.fork import Forked
     from hexiso.infra.output import lock_output_dir
     from hexiso.report import present_study, write_report
-    from hexiso.report.early import EarlyFigures, figures_ahead
+    from hexiso.report.ahead import figures_ahead
+    from hexiso.report.render import study_figure_cache
     from hexiso.study import default_steps, run_study
     from hexiso.study.inputs import load_inputs
     from hexiso.study.warmup import warm_up
@@ -72,28 +73,21 @@ def run(args: argparse.Namespace) -> int:
     with printer, lock_output_dir(args.out, option="--out", force=args.force) as lock:
         out = lock.target
         # the design searches, then the figures of the steps that need no telescope
-        # modes, run on the other core while the telescope is built (niced), and each
-        # step's figures are drawn into the model cache while the next runs
-        close = (lock.fd,)
-        with Forked(close=close, nice=19) as ahead, Forked(close=close) as drawing:
+        # modes, run on the other core (niced) while the telescope is built
+        with Forked(close=(lock.fd,), nice=19) as ahead:
             warm_up(ahead, inputs, default_steps(), then=figures_ahead)
-            early = EarlyFigures(inputs, drawing)
             progress = None if args.json else printer.step
-            study = run_study(
-                inputs, progress=progress, on_record=early.step_done, on_share=early.shared
-            )
-            # the work ahead of the steps is of no use now; niced, it would hold up a
-            # figure it has started (its lock is released with it: the figure is drawn
-            # again below)
-            ahead.kill()
-            printer.step("report", f"writing {out}")
-            t_write = time.perf_counter()
-            report = present_study(study)
-            ready = _figures_ready(report, early.store)
-            # the figures not drawn yet: this process and a forked one (and the one still
-            # drawing the last steps' figures, if any), each figure by the first
-            write_report(report, out, force=args.force, lock=lock, cache=early.store)
-            t_write = time.perf_counter() - t_write
+            study = run_study(inputs, progress=progress)
+        # (leaving the block kills the work ahead: of no use now, and niced it would hold
+        # up a figure it has started; its lock goes with it and the figure is drawn below)
+        printer.step("report", f"writing {out}")
+        t_write = time.perf_counter()
+        report = present_study(study)
+        store = study_figure_cache(inputs)
+        ready = _figures_ready(report, store)
+        # the figures not drawn yet: this process and a forked one, each by the first
+        write_report(report, out, force=args.force, lock=lock, cache=store)
+        t_write = time.perf_counter() - t_write
     if args.json:
         print(to_json({**report.as_dict(), "report": str(out)}))
         return 0

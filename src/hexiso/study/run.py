@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 from hexiso.study.inputs import StudyInputs
@@ -25,29 +25,19 @@ def run_study(
     steps: Sequence[Step] | None = None,
     *,
     progress: Progress | None = None,
-    on_record: Callable[[tuple[StepRecord, ...]], object] | None = None,
-    on_share: Callable[[str, str, object], object] | None = None,
 ) -> StudyResult:
     """Run the steps of a study, every dependency first.
 
     Parameters
     ----------
     inputs : StudyInputs
-        From :func:`hexiso.io.study.load_inputs`.
+        From :func:`hexiso.study.inputs.load_inputs`.
     steps : sequence of Step, optional
         Default: :func:`hexiso.study.steps.default_steps`. A step they need that is not
         in the list is taken from the default steps (see :func:`resolve_steps`).
     progress : callable, optional
         ``progress(step_name, message)``; called when each step starts and with the
         step's own messages. Nothing is printed without it.
-    on_record : callable, optional
-        ``on_record(records)`` after each step, with the records of the steps so far
-        (the last one just finished), e.g.
-        :meth:`hexiso.report.early.EarlyFigures.step_done`.
-    on_share : callable, optional
-        ``on_share(step_name, name, value)`` when a step shares a part of its result
-        before it ends (:meth:`~hexiso.study.step.StepContext.share`), e.g.
-        :meth:`hexiso.report.early.EarlyFigures.shared`.
 
     Returns
     -------
@@ -65,7 +55,7 @@ def run_study(
     records: list[StepRecord] = []
     t_study = time.perf_counter()
     for step in order:
-        ctx = StepContext(inputs, step.name, progress, sharer=on_share)
+        ctx = StepContext(inputs, step.name, progress)
         ctx.say(step.title)
         kwargs = {n: results[n] for n in step.needs}
         kwargs.update({n: results.get(n) for n in step.uses})
@@ -74,6 +64,4 @@ def run_study(
         seconds = time.perf_counter() - t0
         results[step.name] = result
         records.append(StepRecord(step, result, seconds, dict(ctx.timings)))
-        if on_record is not None:
-            on_record(tuple(records))
     return StudyResult(inputs, tuple(records), time.perf_counter() - t_study, started)

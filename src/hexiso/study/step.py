@@ -92,15 +92,12 @@ class StepContext:
         ``progress(step, message)``.
     timings : dict of str to float
         Sub-stage wall times of this step, s (filled by :meth:`timer`).
-    sharer : callable or None
-        ``sharer(step, name, value)``: where :meth:`share` hands values.
     """
 
     inputs: StudyInputs
     step: str
     progress: Progress | None = None
     timings: dict[str, float] = field(default_factory=dict)
-    sharer: Callable[[str, str, object], object] | None = None
 
     @property
     def settings(self) -> StudySettings:
@@ -111,13 +108,6 @@ class StepContext:
         """Report progress of the running step (nothing when no callback)."""
         if self.progress is not None:
             self.progress(self.step, message)
-
-    def share(self, name: str, value: object) -> None:
-        """Hand ``value``, a part of the step's result known before the step ends, to the
-        study's own process as it is (not copied: the telescope model), e.g. for the
-        report's figures drawn early; nothing when no one listens."""
-        if self.sharer is not None:
-            self.sharer(self.step, name, value)
 
     @contextlib.contextmanager
     def timer(self, stage: str) -> Iterator[None]:

@@ -39,7 +39,7 @@ def warm_up(
 ) -> bool:
     """Start the process that runs the ``warm`` functions of ``steps``, in order, then
     ``then(inputs)`` (more work ahead of the study, e.g.
-    :func:`hexiso.report.early.figures_ahead`).
+    :func:`hexiso.report.ahead.figures_ahead`).
 
     Parameters
     ----------

@@ -13,7 +13,7 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from hexiso.errors import InputError
-from hexiso.report.document import FigureItem, Presentation
+from hexiso.report.document import Presentation
 from hexiso.report.presenters.budget import present_budget
 from hexiso.report.presenters.common import PresentContext
 from hexiso.report.presenters.cubic import present_cubic
@@ -22,7 +22,7 @@ from hexiso.report.presenters.jitter import present_jitter
 from hexiso.report.presenters.montecarlo import present_montecarlo
 from hexiso.report.presenters.optimisation import present_optimisation
 from hexiso.report.presenters.summary import present_summary
-from hexiso.report.presenters.telescope import present_telescope, telescope_shared_figures
+from hexiso.report.presenters.telescope import present_telescope
 from hexiso.report.presenters.transmissibility import present_transmissibility
 from hexiso.report.presenters.verdict import present_verdict
 from hexiso.study.step import Skipped
@@ -42,24 +42,12 @@ from hexiso.study.steps import (
 __all__ = [
     "PresentContext",
     "Presenter",
-    "SharedFigures",
     "default_presenters",
-    "default_shared_figures",
     "present_result",
 ]
 
 #: ``present(result, ctx) -> Presentation``.
 Presenter = Callable[[Any, PresentContext], Presentation]
-
-#: ``figures(shared) -> list of FigureItem``: a step's figures that can be drawn from the
-#: values it has shared so far (by name), before it ends.
-SharedFigures = Callable[[Mapping[str, object]], list[FigureItem]]
-
-
-def default_shared_figures() -> dict[str, SharedFigures]:
-    """A new mapping of each default step that shares values (by its name) to the figures
-    that can be drawn from them (:meth:`hexiso.study.step.StepContext.share`)."""
-    return {"telescope": telescope_shared_figures}
 
 
 def default_presenters() -> dict[type, Presenter]:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -27,7 +26,6 @@ __all__ = [
     "mass_table",
     "present_telescope",
     "telescope_section_figures",
-    "telescope_shared_figures",
 ]
 
 
@@ -159,41 +157,19 @@ def _cache_text(r: TelescopeResult) -> str:
 FIGURE_MODES = 4
 
 
-def telescope_shared_figures(shared: Mapping[str, Any]) -> list[FigureItem]:
-    """The telescope step's figures that can be drawn from what it has shared so far
-    (:meth:`~hexiso.study.step.StepContext.share`: ``model``, then ``clamped``), without
-    their captions (:func:`telescope_section_figures` adds them).
-
-    Parameters
-    ----------
-    shared : mapping of str to object
-        The values shared so far, by name.
-
-    Returns
-    -------
-    list of FigureItem
-    """
-    model, cm = shared.get("model"), shared.get("clamped")
-    if model is None:
-        return []
-    figures = [FigureItem("telescope-mesh", figure_spec(plot_mesh_views, model), "")]
-    if cm is not None:
-        shapes = figure_spec(
-            plot_mode_shapes,
-            model,
-            cm,
-            indices=tuple(range(min(FIGURE_MODES, cm.frequencies_hz.size))),
-            title="First telescope modes, interface clamped (no isolator); grey: undeformed",
-        )
-        figures.append(FigureItem("telescope-modes", shapes, ""))
-    return figures
-
-
 def telescope_section_figures(r: TelescopeResult) -> tuple[FigureItem, FigureItem]:
     """The mesh (two views) and the first clamped-interface mode shapes."""
     model, cm = r.model, r.clamped
     n = min(FIGURE_MODES, cm.frequencies_hz.size)
-    mesh, shapes = telescope_shared_figures({"model": model, "clamped": cm})
+    mesh = FigureItem("telescope-mesh", figure_spec(plot_mesh_views, model), "")
+    spec = figure_spec(
+        plot_mode_shapes,
+        model,
+        cm,
+        indices=tuple(range(n)),
+        title="First telescope modes, interface clamped (no isolator); grey: undeformed",
+    )
+    shapes = FigureItem("telescope-modes", spec, "")
     listed = "; ".join(
         f"mode {j + 1} {cm.frequencies_hz[j]:.1f} Hz ({cm.dominant_parts[j]})" for j in range(n)
     )

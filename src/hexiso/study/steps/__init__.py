@@ -110,7 +110,7 @@ def results_ahead(inputs: StudyInputs) -> Iterator[tuple[str, object]]:
     :func:`~hexiso.study.steps.telescope.mass_properties_of`).
 
     For work ahead of the study in the warm-up's process (the report's figures of those
-    steps, :func:`hexiso.report.early.figures_ahead`): the study's own results are equal
+    steps, :func:`hexiso.report.ahead.figures_ahead`): the study's own results are equal
     to these when its steps are the default ones.
 
     Parameters

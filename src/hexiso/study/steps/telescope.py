@@ -186,14 +186,12 @@ def telescope_step(ctx: StepContext) -> TelescopeResult | ImportedTelescopeResul
     used_mm = (design.mesh_size if mesh_m is None else mesh_m) * 1e3
     with ctx.timer("mass properties"):
         mp = model.mass_properties()
-    ctx.share("model", model)  # the report's mesh figure can be drawn now
     n = s.telescope_modes
     cutoff = 3000.0  # the Craig-Bampton reduction's, Hz
     ctx.say(f"clamped-interface modes to 3 kHz ({model.ndof} DOF)")
     with ctx.timer("clamped modes and Craig-Bampton reduction"):
         reduction = clamped_modes_and_superelement(built, n, cache, cutoff, progress=ctx.say)
     cm, se = reduction.modes, reduction.superelement
-    ctx.share("clamped", cm)  # and its mode shapes
     ctx.say("free-free modes")
     with ctx.timer("free modes"):
         # through the reduction's factorisation, from its Craig-Bampton approximations
