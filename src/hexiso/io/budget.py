@@ -14,8 +14,9 @@ it, :data:`DEFAULT_DISTURBANCE` on :data:`DEFAULT_BUS`.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,6 +26,11 @@ from hexiso.io.reader import SectionReader, check_array, superelement_path
 from hexiso.optics.budget import BudgetInputs, BudgetSettings
 from hexiso.optics.budget_bus import FlexibleBus
 from hexiso.response.bus import RigidBus
+
+if TYPE_CHECKING:
+    from hexiso.disturbance.base import Source
+    from hexiso.optics.jitter import JitterSettings
+    from hexiso.response.random import BasePSD
 
 __all__ = [
     "DEFAULT_BUS",
@@ -67,7 +73,7 @@ _BUDGET_KEYS = ("integration_time_s", "speed_points")
 
 
 def _scenario(
-    sources: tuple[Any, ...], default: bool, bus: RigidBus | FlexibleBus, default_bus: bool
+    sources: tuple[Source, ...], default: bool, bus: RigidBus | FlexibleBus, default_bus: bool
 ) -> str:
     """The disturbance in words (the default one with its assumptions)."""
     if default and default_bus:
@@ -83,7 +89,10 @@ def _scenario(
 
 
 def read_budget_inputs(
-    sections: Any, folder: Path, jitter_settings: Any, psd: Any = None
+    sections: Mapping[str, Any],
+    folder: Path,
+    jitter_settings: JitterSettings,
+    psd: BasePSD | None = None,
 ) -> BudgetInputs:
     """The ``[disturbance]``, ``[psd]``, ``[bus]`` and ``[budget]`` sections of a design
     file (the defaults where absent), checked before any work: a measured spectrum must
@@ -101,7 +110,7 @@ def read_budget_inputs(
     return BudgetInputs(sources, default, bus, default_bus, settings, scenario)
 
 
-def _flexible_bus(r: SectionReader, folder: Path) -> Any:
+def _flexible_bus(r: SectionReader, folder: Path) -> FlexibleBus:
     """``[bus] superelement = "bus.h5"`` with ``[bus.points]``: a flexible bus."""
     from hexiso.io.superelement import read_reduced_model
     from hexiso.optics.budget_bus import FlexibleBus
@@ -126,7 +135,7 @@ def _flexible_bus(r: SectionReader, folder: Path) -> Any:
     return FlexibleBus(bus, coords, dict(points))
 
 
-def read_bus(section: Any, folder: Path | None = None) -> Any:
+def read_bus(section: object, folder: Path | None = None) -> RigidBus | FlexibleBus:
     """The ``[bus]`` section (None: :data:`DEFAULT_BUS`): a rigid bus, or with
     ``superelement = "bus.h5"`` and ``[bus.points]`` (each wrench source's bus point) a
     flexible one (:class:`hexiso.optics.budget_bus.FlexibleBus`; docs/bus.md).
@@ -152,7 +161,7 @@ def read_bus(section: Any, folder: Path | None = None) -> Any:
         raise ConfigError(exc.field, exc.value, exc.accepted) from None
 
 
-def read_budget_settings(section: Any, requirement_arcsec: float) -> BudgetSettings:
+def read_budget_settings(section: object, requirement_arcsec: float) -> BudgetSettings:
     """The ``[budget]`` section (None: defaults); the requirement is ``[jitter]``'s."""
     r = SectionReader("budget", {} if section is None else section, _BUDGET_KEYS)
     d = BudgetSettings()
@@ -163,7 +172,9 @@ def read_budget_settings(section: Any, requirement_arcsec: float) -> BudgetSetti
     return BudgetSettings(req, tau, n)
 
 
-def read_sources(sections: Any, folder: Path, psd: Any = None) -> tuple[tuple[Any, ...], bool]:
+def read_sources(
+    sections: Mapping[str, Any], folder: Path, psd: BasePSD | None = None
+) -> tuple[tuple[Source, ...], bool]:
     """The sources of a design file: its ``[disturbance]`` (else the default wheels) and
     its ``[psd]`` as a base-acceleration source (``psd``: that section already read).
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 import io
 import os
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -35,6 +35,11 @@ from hexiso.structure.reduced import (
     ReducedModel,
     import_reduced_model,
 )
+
+if TYPE_CHECKING:
+    from hexiso.structure.superelement import Superelement
+    from hexiso.telescope.design import TelescopeDesign
+    from hexiso.telescope.model import TelescopeModel
 
 __all__ = [
     "FORMAT",
@@ -297,9 +302,9 @@ def read_superelement_file(path: str | os.PathLike[str]) -> ImportedSuperelement
 
 
 def export_telescope(
-    model: Any,
-    superelement: Any,
-    design: Any,
+    model: TelescopeModel,
+    superelement: Superelement,
+    design: TelescopeDesign,
     path: str | os.PathLike[str],
     *,
     modal_damping: float = 0.005,

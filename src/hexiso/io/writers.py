@@ -14,7 +14,7 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from hexiso.core.geometry import Hexapod
 from hexiso.core.payload import RigidPayload
@@ -27,8 +27,8 @@ __all__ = ["design_to_dict", "dump_toml", "to_json", "write_text_atomic"]
 def design_to_dict(
     hexapod: Hexapod,
     payload: RigidPayload,
-    stiffness: Any,
-    damping: Any = 0.0,
+    stiffness: ArrayLike,
+    damping: ArrayLike = 0.0,
     extra: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """A design as a TOML-ready dictionary that :func:`parse_design` accepts back."""
