@@ -2,7 +2,7 @@
 
 Every function takes ``ax=None`` (a new figure is made) and returns the figure and the
 axes; none calls ``plt.show()``. Write them with
-:func:`hexiso.io.output.write_figure_atomic`.
+:func:`hexiso.infra.output.write_figure_atomic`.
 """
 
 from __future__ import annotations
