@@ -10,6 +10,7 @@ import pytest
 from hexiso.cli import main
 from hexiso.io.superelement import write_superelement_file
 from hexiso.optics.requirement import requirement_verdict
+from json_nulls import unexplained_nulls
 from superelement_models import bench_reduced_model
 
 FILE = """[jitter]
@@ -44,6 +45,7 @@ def test_budget_json_gives_the_verdict_per_configuration(tmp_path, capsys) -> No
     out = json.loads(capsys.readouterr().out)
     confs = out["configurations"]
     assert set(confs) == {"none", "optimal", "cubic", "fsm"}
+    assert unexplained_nulls(out) == []  # a mode or a speed that does not apply: left out
     req = out["requirement_arcsec"]
     assert req == 0.007  # the default requirement
     for c in confs.values():

@@ -43,7 +43,7 @@ def test_modes_table_cubic(examples_dir, capsys):
     assert "Mode matrix U" in out and "dominant" in out and "zeta" in out
 
 
-def test_modes_general_geometry_has_null_hstar(tmp_path, cubic_hexapod, capsys):
+def test_modes_general_geometry_leaves_out_hstar(tmp_path, cubic_hexapod, capsys):
     p = cubic_hexapod.payload_joints.tolist()
     b = cubic_hexapod.base_joints.tolist()
     (tmp_path / "g.toml").write_text(
@@ -53,7 +53,11 @@ def test_modes_general_geometry_has_null_hstar(tmp_path, cubic_hexapod, capsys):
         "inertia = [0.19728, 0.19728, 0.20323]\n"
     )
     assert main(["modes", str(tmp_path / "g.toml"), "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)["compliance_center_height"] is None
+    out = json.loads(capsys.readouterr().out)
+    # h* (note Eq. 3), the closed forms (Eqs. 5-8) and their kappa bound are for the
+    # symmetric geometry only: left out, never null
+    assert not {"compliance_center_height", "closed_form_frequencies_hz", "kappa_bound"} & set(out)
+    assert "null" not in json.dumps(out)
 
 
 def test_bad_file_exits_2_without_traceback(tmp_path, capsys):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -156,16 +157,27 @@ def test_examples_run(capsys):
             "z = [1e-6, -1e-6, 1e-6]\n",
             "psd.z",
         ),
-        (["--output-point", "nowhere"], "stiffness = 710.0\n", "output_point"),
+        (["--output-point", "nowhere"], "stiffness = 710.0\n", "--output-point = 'nowhere'"),
+        # beyond 100 m (20 launcher fairings): refused by its name, no overflow warning
+        (["--output-point", "1e300,0,0"], "stiffness = 710.0\n", "--output-point = '1e300"),
+        (["--base-point", "0,0,-1e3"], "stiffness = 710.0\n", "--base-point = '0,0,-1e3'"),
+        (
+            [],
+            "stiffness = 710.0\n[response]\noutput_point = [0.0, 0.0, 1e300]\n",
+            "response.output_point",
+        ),
+        (["--attenuation", "1e300"], "stiffness = 710.0\n", "--attenuation = '1e300'"),
         (["--rms-plot", "x.png"], "stiffness = 710.0\n", "--rms-plot"),
         ([], "stiffness = 710.0\n[response]\nfmin_hz = 10.0\nfmax_hz = 1.0\n", "response.fmax_hz"),
     ],
 )
 def test_bad_input_exit_2(capsys, tmp_path, argv, struts, field):
     f = design(tmp_path, "[struts]\n" + struts)
-    assert main(["frf", f, "--points", "10", *argv]) == 2
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no RuntimeWarning on the way to the refusal
+        assert main(["frf", f, "--points", "10", *argv]) == 2
     err = capsys.readouterr().err
-    assert field in err and "Traceback" not in err
+    assert field in err and "Traceback" not in err and len(err.splitlines()) == 1
 
 
 def test_undamped_at_natural_frequency_exit_2(capsys, tmp_path):

@@ -9,6 +9,7 @@ import pytest
 
 from hexiso.cli import main
 from hexiso.core.frames import point_transport
+from json_nulls import unexplained_nulls
 from superelement_models import BENCH_PRESCRIPTION, bench_model, to_mm_t_s, write_layout
 
 op4 = pytest.importorskip("pyyeti.nastran.op4", reason="the nastran extra (pyyeti)")
@@ -50,6 +51,7 @@ def test_convert_writes_a_checked_file_and_check_reads_it(tmp_path, capsys):
     doc = json.loads(capsys.readouterr().out)
     assert doc["passed"] is True and doc["source_units"] == "mm-t-s"
     assert {c["key"] for c in doc["checks"]} >= {"symmetry", "rigid_body_modes", "units"}
+    assert unexplained_nulls(doc) == []  # the units information has no value: left out
 
 
 def test_convert_json_names_the_file_written(tmp_path, capsys):
@@ -58,6 +60,7 @@ def test_convert_json_names_the_file_written(tmp_path, capsys):
     captured = capsys.readouterr()
     doc = json.loads(captured.out)
     assert doc["written"] == str(out) and doc["coordinates"] == 18
+    assert unexplained_nulls(doc) == []
     assert captured.err == ""
 
 

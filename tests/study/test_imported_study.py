@@ -18,6 +18,7 @@ from hexiso.cli import main
 from hexiso.errors import ConfigError
 from hexiso.io.superelement import export_telescope, write_superelement_file
 from hexiso.study.inputs import load_inputs
+from json_nulls import unexplained_nulls
 from superelement_models import bench_reduced_model
 
 STEPS = ("telescope", "cubic", "optimisation", "transmissibility", "jitter", "summary", "verdict")
@@ -44,6 +45,7 @@ def test_the_study_of_a_file_writes_the_full_report(exported_study, telescope_mo
     out, res = exported_study
     assert [s for s in STEPS if res["steps"][s]["status"] != "ok"] == []
     assert res["checks_failed"] == []
+    assert unexplained_nulls(res) == []  # the note's Table 5 left out, not null
     tel = res["steps"]["telescope"]["numbers"]
     mp = telescope_model.mass_properties()
     assert tel["mass"] == pytest.approx(mp.mass, rel=1e-10)  # the file's boundary mass

@@ -12,6 +12,7 @@ from design_texts import CUBIC
 from hexiso.cli import main
 from hexiso.errors import ConfigError
 from hexiso.study.inputs import load_inputs
+from json_nulls import unexplained_nulls
 
 STUDY = """
 [study]
@@ -46,6 +47,7 @@ def test_the_study_adds_the_monte_carlo_of_the_adopted_design(mc_study) -> None:
     out, res = mc_study
     step = res["steps"]["montecarlo"]
     assert step["status"] == "ok"
+    assert unexplained_nulls(res) == []  # no telescope: no verdict, left out
     n = step["numbers"]
     assert n["samples"] == 4096
     kappa = n["percentiles"]["kappa"]

@@ -24,6 +24,7 @@ from hexiso.report import (
     write_report,
 )
 from hexiso.study import Step, StepRecord, default_steps, load_inputs, run_study
+from json_nulls import unexplained_nulls
 
 CHROMIUM = Path("/usr/bin/chromium")
 
@@ -219,6 +220,9 @@ def test_cli_quick_end_to_end(cli_report: Path) -> None:
     assert ">SVG</a>" not in (out / "report.html").read_text()
     jitter = results["steps"]["jitter"]
     assert jitter["status"] == "ok" and jitter["numbers"]["adopted_design_source"] == "optimisation"
+    # a null only where its object says what it means (the maps' infeasible points)
+    assert unexplained_nulls(results) == []
+    assert "null_means" in results["steps"]["optimisation"]["numbers"]["maps"]["note-di"]
 
 
 def test_cached_and_early_figures_equal_a_run_without_cache(

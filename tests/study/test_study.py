@@ -218,5 +218,6 @@ def test_custom_payload_is_not_compared_with_table5(tmp_path: Path) -> None:
     study = run_study(inputs, [s for s in default_steps() if s.name == "cubic"])
     assert not study.result("cubic").note_setup
     p = present_study(study).step("cubic").presentation
-    assert p.numbers["note_table5_hz"] is None
+    assert "note_table5_hz" not in p.numbers
+    assert "note_table5_coupling_m_per_rad" not in p.numbers
     assert not any("Table 5" in c.name for c in p.checks)

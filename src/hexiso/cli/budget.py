@@ -115,7 +115,7 @@ def _text(budget: JitterBudget, inputs: BudgetInputs) -> str:
         s = budget.summary(c)
         for name, src in budget.sources[c].items():
             sw = src.sweep
-            rpm = "" if sw is None or sw.speeds_rpm.size < 2 else f"{sw.worst_speed_rpm:.0f}"
+            rpm = "" if sw is None or not sw.swept else f"{sw.worst_speed_rpm:.0f}"
             lines.append(
                 f"{c:<14} {name:<16} {src.rms_arcsec:>11.3e} {src.worst_arcsec:>11.3e} {rpm:>9}"
             )

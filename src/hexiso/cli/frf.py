@@ -93,8 +93,10 @@ def _attenuation(text: str) -> tuple[float, ...]:
         values = tuple(float(x) for x in text.split(","))
     except ValueError:
         raise InputError("--attenuation", text, "comma-separated frequencies, Hz") from None
-    if not values or any(not v > 0 for v in values):
-        raise InputError("--attenuation", text, "comma-separated frequencies > 0, Hz")
+    lo, hi = FREQUENCY_RANGE_HZ
+    if not values or any(not lo <= v <= hi for v in values):
+        accepted = f"comma-separated frequencies from {lo:g} to {hi:g} Hz"
+        raise InputError("--attenuation", text, accepted)
     return values
 
 
@@ -112,12 +114,12 @@ def _points(
     com = np.array(design.payload.center_of_mass, dtype=float)
     output_point = parse_point(
         settings.output_point if args.output_point is None else args.output_point,
-        name="output_point",
+        name="response.output_point" if args.output_point is None else "--output-point",
         keywords={"op": None, "com": com},
     )
     base_point = parse_point(
         settings.base_point if args.base_point is None else args.base_point,
-        name="base_point",
+        name="response.base_point" if args.base_point is None else "--base-point",
         keywords={"ob": None},
     )
     return output_point, base_point

@@ -109,18 +109,21 @@ class MapRun:
     figure: Figure
 
     def as_dict(self) -> dict[str, Any]:
-        """The JSON of ``--json``: the map, and what is marked and drawn."""
+        """The JSON of ``--json``: the map, and what is marked and drawn (``optimum``
+        only with ``--problem``)."""
         x, y = self.map.x_name, self.map.y_name
-        return {
+        out = {
             **self.map.as_dict(),
             "plane": "problem" if self.optimum is not None else "design",
             "problem": self.problem.name,
             "marks": {k: {x: v[x], y: v[y]} for k, v in self.marks.items() if x in v and y in v},
             "design_kappa": self.design_kappa,
-            "optimum": self.optimum,
-            "optimum_kappa": self.optimum_kappa,
-            "notes": self.notes,
         }
+        if self.optimum is not None:  # the plane through a problem's optimum
+            out["optimum"] = self.optimum
+            out["optimum_kappa"] = self.optimum_kappa
+        out["notes"] = self.notes
+        return out
 
 
 def _variables(x: str | None, y: str | None, defaults: tuple[str, str]) -> tuple[str, str]:

@@ -27,7 +27,7 @@ from hexiso.core.closed_form import SymmetricDesign, compliance_center_height
 from hexiso.core.geometry import symmetric_joints
 from hexiso.design.objective import constraint_terms, evaluate, expand, numerical_omega2
 from hexiso.design.presets import band_stiffnesses, fixed_values
-from hexiso.design.problem import _PHI, _THETA, PARAMETERS, UNITS, Band, Bound, DesignProblem
+from hexiso.design.problem import _PHI, _THETA, PARAMETERS, UNITS, Bound, DesignProblem
 from hexiso.errors import InputError
 from hexiso.isolator.model import Design
 
@@ -87,9 +87,10 @@ class DesignMap:
         kappa over the problem's objective modes; nan where a constraint is violated.
     f_min, f_max : (ny, nx) ndarray
         Lowest and highest frequency with k fitted by the band rule (clipped to the
-        stiffness bounds), Hz; nan where infeasible or without a band.
+        stiffness bounds), or at the problem's fixed stiffness (the plane through a
+        design), Hz; nan where infeasible, or everywhere when the problem has neither.
     stiffness : (ny, nx) ndarray
-        The fitted k, N/m (nan without a band).
+        That k, N/m (nan as the frequencies).
     center : dict of str to float
         The point the plane passes through.
     band_ratio : float or None
@@ -127,17 +128,24 @@ class DesignMap:
         return np.asarray(np.isfinite(self.kappa))
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready form (nan as null)."""
-        return {
+        """JSON-ready form: null where a point is infeasible (``null_means`` says so);
+        the frequencies and the stiffness left out when the problem gives no stiffness
+        (neither a band nor a fixed value), ``band_ratio`` without a band."""
+        out: dict[str, Any] = {
             "x": {"name": self.x_name, "unit": UNITS[self.x_name], "values": self.x.tolist()},
             "y": {"name": self.y_name, "unit": UNITS[self.y_name], "values": self.y.tolist()},
             "kappa": self.kappa.tolist(),
-            "f_min_hz": self.f_min.tolist(),
-            "f_max_hz": self.f_max.tolist(),
-            "stiffness": self.stiffness.tolist(),
-            "center": self.center,
-            "band_ratio": self.band_ratio,
         }
+        if np.isfinite(self.stiffness).any():
+            out["f_min_hz"] = self.f_min.tolist()
+            out["f_max_hz"] = self.f_max.tolist()
+            out["stiffness"] = self.stiffness.tolist()
+        out["center"] = self.center
+        if self.band_ratio is not None:
+            out["band_ratio"] = self.band_ratio
+        if not self.feasible.all():
+            out["null_means"] = "an infeasible point: a constraint is violated there"
+        return out
 
 
 def _check_var(problem: DesignProblem, name: str, which: str) -> None:
@@ -220,8 +228,8 @@ def design_map(
     kap = np.where(feas, kap, np.nan).reshape(GX.shape)
     nan = np.full(GX.shape, np.nan)
     f_min, f_max, kk = nan, nan.copy(), nan.copy()
-    if problem.band is not None and feas.any():
-        f_min, f_max, kk = _band_grid(problem, problem.band, vals, feas, GX.shape)
+    if feas.any() and (problem.band is not None or "stiffness" in problem.fixed):
+        f_min, f_max, kk = _frequency_grid(problem, vals, feas, GX.shape)
     unsolved = np.isinf(viol)
     derived = {k: np.where(unsolved, np.nan, vals[k]).reshape(GX.shape) for k in plan.derived}
     return DesignMap(
@@ -416,15 +424,14 @@ def plane_problem(
     )
 
 
-def _band_grid(
+def _frequency_grid(
     problem: DesignProblem,
-    band: Band,
     vals: Mapping[str, Array],
     feas: NDArray[np.bool_],
     shape: tuple[int, ...],
 ) -> tuple[Array, Array, Array]:
-    """Band-fitted f_min, f_max and k on the grid (general model, batched; the problem's
-    band)."""
+    """f_min, f_max and k on the grid (general model, batched): k fitted to the
+    problem's band, or the problem's fixed stiffness (the plane through a design)."""
     idx = np.flatnonzero(feas)
     pl = problem.payload
     p, b = symmetric_joints(
@@ -439,10 +446,11 @@ def _band_grid(
     f1 = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)  # at k = 1 N/m
     lo, hi = f1[:, 0], f1[:, -1]
     kb = problem.bound("stiffness")
-    if kb is None and "stiffness" in problem.fixed:
+    if problem.band is None or (kb is None and "stiffness" in problem.fixed):
         k = np.full_like(lo, problem.fixed["stiffness"])
     else:
-        k = band_stiffnesses(lo, hi, 1.0, band, None if kb is None else (kb.lower, kb.upper))
+        limits = None if kb is None else (kb.lower, kb.upper)
+        k = band_stiffnesses(lo, hi, 1.0, problem.band, limits)
     out = [np.full(int(np.prod(shape)), np.nan) for _ in range(3)]
     out[0][idx] = lo * np.sqrt(k)
     out[1][idx] = hi * np.sqrt(k)

@@ -14,6 +14,7 @@ from numpy.typing import NDArray
 
 from hexiso.core.modal import DOF_NAMES
 from hexiso.errors import ConfigError, InputError
+from hexiso.io.config import MAX_LENGTH_M
 from hexiso.io.reader import (
     FREQUENCY_RANGE_HZ,
     MAX_POINTS,
@@ -56,7 +57,10 @@ def parse_point(text: Any, *, name: str, keywords: Mapping[str, Array | None]) -
     -------
     (3,) ndarray or None
     """
-    accepted = "one of " + ", ".join(keywords) + " or three coordinates x,y,z in m"
+    accepted = (
+        "one of " + ", ".join(keywords) + " or three coordinates x,y,z in m, each within "
+        f"+-{MAX_LENGTH_M:g} m (20 times the largest launcher fairing radius)"
+    )
     if isinstance(text, str):
         key = text.strip().lower()
         if key in keywords:
@@ -72,7 +76,7 @@ def parse_point(text: Any, *, name: str, keywords: Mapping[str, Array | None]) -
         xyz = np.array([float(p) for p in parts])
     except (TypeError, ValueError):
         raise InputError(name, text, accepted) from None
-    if not np.all(np.isfinite(xyz)):
+    if not np.all(np.isfinite(xyz)) or np.any(np.abs(xyz) > MAX_LENGTH_M):
         raise InputError(name, text, accepted)
     return xyz
 

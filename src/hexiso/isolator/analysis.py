@@ -79,7 +79,8 @@ class ModesReport:
     kappa_bound: float | None
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready results (SI, Hz)."""
+        """JSON-ready results (SI, Hz): the compliance centre, the closed forms and kappa's
+        bound left out where they do not apply (a general geometry)."""
         out: dict[str, Any] = self.modes.as_dict()
         out.update(
             {
@@ -87,12 +88,17 @@ class ModesReport:
                 "stiffness_matrix": self.stiffness_matrix.tolist(),
                 "mass_matrix": self.mass_matrix.tolist(),
                 "strut_lengths": self.strut_lengths.tolist(),
-                "compliance_center_height": self.compliance_center_height,
-                "center_of_mass_height": self.com_height,
-                "closed_form_frequencies_hz": (
-                    None if self.closed_form_hz is None else self.closed_form_hz.tolist()
-                ),
-                "kappa_bound": self.kappa_bound,
+            }
+        )
+        if self.compliance_center_height is not None:
+            out["compliance_center_height"] = self.compliance_center_height
+        out["center_of_mass_height"] = self.com_height
+        if self.closed_form_hz is not None:
+            out["closed_form_frequencies_hz"] = self.closed_form_hz.tolist()
+        if self.kappa_bound is not None:
+            out["kappa_bound"] = self.kappa_bound
+        out.update(
+            {
                 "units": {
                     "frequencies": "Hz",
                     "mode_shapes": "m and rad per unit, DOF order x y z rx ry rz, about O_P",

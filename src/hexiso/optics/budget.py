@@ -199,6 +199,11 @@ class ToneSweepResult:
     mode_hz: float
 
     @property
+    def swept(self) -> bool:
+        """Whether the source was swept over speeds (wheels; a cryocooler has one)."""
+        return bool(self.speeds_rpm.size >= 2)
+
+    @property
     def worst_speed_rpm(self) -> float:
         """The speed of the largest RMS LOS, rpm."""
         return float(self.speeds_rpm[self.worst])
@@ -215,15 +220,20 @@ class ToneSweepResult:
         return self.labels[j], float(self.frequencies_hz[self.worst, j])
 
     def as_dict(self, *, curves: bool = False) -> dict[str, Any]:
-        """JSON-ready (``curves``: the RMS against speed too)."""
+        """JSON-ready (``curves``: the RMS against speed too). ``worst_speed_rpm`` only
+        for a swept source (wheels), ``mode_hz`` only when a coupled mode is within
+        :data:`MODE_MATCH` of the worst line."""
         label, fl = self.worst_line
-        out: dict[str, Any] = {
-            "worst_speed_rpm": self.worst_speed_rpm,
+        out: dict[str, Any] = {}
+        if self.swept:
+            out["worst_speed_rpm"] = self.worst_speed_rpm
+        out |= {
             "worst_los_arcsec": self.worst_los_arcsec,
             "worst_line": label,
             "worst_line_hz": fl,
-            "mode_hz": None if np.isnan(self.mode_hz) else self.mode_hz,
         }
+        if np.isfinite(self.mode_hz):
+            out["mode_hz"] = self.mode_hz
         if curves:
             out["speeds_rpm"] = self.speeds_rpm.tolist()
             out["rms_arcsec"] = self.rms_arcsec.tolist()
@@ -357,12 +367,15 @@ class JitterBudget:
         drift, jitter = self.drift_jitter_arcsec(configuration)
         worst = self.worst_sweep(configuration)
         req = self.settings.requirement_arcsec
-        return {
+        out: dict[str, Any] = {
             "rms_arcsec": {
                 "total": self.rms_arcsec(configuration),
                 **{n: s.rms_arcsec for n, s in src.items()},
             },
-            "worst_speed_rpm": None if worst is None else worst[1].worst_speed_rpm,
+        }
+        if worst is not None and worst[1].swept:  # the wheels' worst speed
+            out["worst_speed_rpm"] = worst[1].worst_speed_rpm
+        return out | {
             "worst_los_arcsec": self.worst_arcsec(configuration),
             "margin": self.margin(configuration),
             "meets": self.meets(configuration),
@@ -372,7 +385,8 @@ class JitterBudget:
             "integration_time_s": self.settings.integration_time_s,
             "tonal": {n: s.sweep.as_dict() for n, s in src.items() if s.sweep is not None},
             "mode_shares": [
-                {"band": k, "mode_hz": m, "share": s} for k, m, s in self.mode_shares(configuration)
+                {"band": k, **({} if m is None else {"mode_hz": m}), "share": s}
+                for k, m, s in self.mode_shares(configuration)
             ],
         }
 

@@ -95,13 +95,18 @@ class StudyReport:
             }
         study = self.study
         verdict = steps.get("verdict", {}).get("numbers", {})
-        return {
+        out: dict[str, Any] = {
             "hexiso_version": __version__,
             "started": study.started,
             "settings": study.inputs.settings.as_dict(),
             "inputs": study.inputs.as_dict(),
-            "adopted_design": verdict.get("adopted_design"),
-            "verdict": {k: v for k, v in verdict.items() if k != "adopted_design"} or None,
+        }
+        # the adopted design and the verdict come from the verdict step (left out without)
+        if "adopted_design" in verdict:
+            out["adopted_design"] = verdict["adopted_design"]
+        if any(k != "adopted_design" for k in verdict):
+            out["verdict"] = {k: v for k, v in verdict.items() if k != "adopted_design"}
+        return out | {
             "steps": steps,
             "checks_failed": [{"step": s, **c.as_dict()} for s, c in self.failed_checks()],
             "timings": [{"step": s, "stage": st, "seconds": t} for s, st, t in study.timing_rows()],

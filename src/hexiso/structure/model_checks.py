@@ -120,13 +120,16 @@ class ModelCheck:
         return f"{self.matrix}: {self.title}: {self.summary}{tail}"
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready."""
-        return {
+        """JSON-ready (``value`` left out for an information without a number)."""
+        out: dict[str, Any] = {
             "key": self.key,
             "title": self.title,
             "matrix": self.matrix,
             "status": self.status,
-            "value": self.value,
+        }
+        if self.value is not None:
+            out["value"] = self.value
+        return out | {
             "summary": self.summary,
             "accepted": self.accepted,
             "details": dict(self.details),

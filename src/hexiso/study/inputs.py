@@ -167,10 +167,12 @@ class StudySettings:
         return QUICK_MESH_SIZE_MM if self.quick else None
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
-        return {
-            "quick": self.quick,
-            "mesh_size_mm": self.telescope_mesh_size_mm,
+        """JSON-ready form (``mesh_size_mm`` left out when the telescope design's own
+        is used: the telescope step's numbers give it)."""
+        out: dict[str, Any] = {"quick": self.quick}
+        if self.telescope_mesh_size_mm is not None:
+            out["mesh_size_mm"] = self.telescope_mesh_size_mm
+        return out | {
             "frequency_points": self.frequency_points,
             "fmin_hz": self.fmin_hz,
             "fmax_hz": self.fmax_hz,
@@ -264,19 +266,25 @@ class StudyInputs:
         return is_table4(self.baseline) and is_reference_payload(self.payload)
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
+        """JSON-ready form: ``file`` left out for the built-in inputs,
+        ``baseline_struts`` without a strut model, ``telescope_variant`` without a
+        telescope step, ``telescope_file`` without a telescope file."""
         from hexiso.io.writers import design_to_dict
 
         b = self.baseline
-        return {
-            "file": None if self.path is None else str(self.path),
-            "baseline_design": design_to_dict(b.hexapod, b.payload, b.stiffness, b.damping),
-            "baseline_struts": b.struts.as_dict() if b.struts is not None else None,
-            "note_setup": self.is_note_setup,
-            "telescope_variant": self.telescope_variant,
-            "telescope_overrides": list(self.telescope_overrides),
-            "telescope_file": None if self.telescope_file is None else str(self.telescope_file),
-        }
+        out: dict[str, Any] = {}
+        if self.path is not None:
+            out["file"] = str(self.path)
+        out["baseline_design"] = design_to_dict(b.hexapod, b.payload, b.stiffness, b.damping)
+        if b.struts is not None:
+            out["baseline_struts"] = b.struts.as_dict()
+        out["note_setup"] = self.is_note_setup
+        if self.telescope_variant is not None:
+            out["telescope_variant"] = self.telescope_variant
+        out["telescope_overrides"] = list(self.telescope_overrides)
+        if self.telescope_file is not None:
+            out["telescope_file"] = str(self.telescope_file)
+        return out
 
 
 #: The sections of a design file's isolator and payload: a study file without any of them

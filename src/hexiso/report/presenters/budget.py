@@ -36,7 +36,7 @@ def _budget_table(r: BudgetResult) -> Table:
                 f"{s['rms_arcsec']['total']:.3e}",
                 f"{worst:.3e}",
                 f"{worst * 1e3:.3g}",
-                "" if s["worst_speed_rpm"] is None else f"{s['worst_speed_rpm']:.0f}",
+                f"{s['worst_speed_rpm']:.0f}" if "worst_speed_rpm" in s else "",
                 f"{s['drift_arcsec']:.2e} / {s['jitter_arcsec']:.2e}",
                 requirement_verdict(worst, req),
             )
@@ -75,7 +75,7 @@ def _source_table(r: BudgetResult) -> Table:
                     name,
                     f"{s.rms_arcsec:.3e}",
                     "" if sw is None else f"{sw.worst_los_arcsec:.3e}",
-                    "" if sw is None or sw.speeds_rpm.size < 2 else f"{sw.worst_speed_rpm:.0f}",
+                    "" if sw is None or not sw.swept else f"{sw.worst_speed_rpm:.0f}",
                     line,
                     mode,
                 )

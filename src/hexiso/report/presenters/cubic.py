@@ -140,19 +140,29 @@ def _checks_and_text(r: CubicResult, ctx: PresentContext) -> tuple[list[Check], 
 
 
 def _numbers(r: CubicResult, doc: dict[str, Any]) -> dict[str, Any]:
+    """The step's numbers: the note's Table 5 only for the note's setup, the closed forms
+    and kappa's bound only for a symmetric design (left out otherwise)."""
     m, rep, note = r.report.modes, r.report, r.note_setup
-    return {
+    out: dict[str, Any] = {
         "design": doc,
         "note_setup": note,
         "frequencies_hz": m.frequencies_hz.tolist(),
-        "note_table5_hz": list(NOTE_TABLE5_HZ) if note else None,
-        "closed_form_hz": None if rep.closed_form_hz is None else rep.closed_form_hz.tolist(),
+    }
+    if note:
+        out["note_table5_hz"] = list(NOTE_TABLE5_HZ)
+    if rep.closed_form_hz is not None:
+        out["closed_form_hz"] = rep.closed_form_hz.tolist()
+    out |= {
         "dominant_dof": list(m.dominant_dof),
         "mode_matrix_eq15": m.shapes_eq15.tolist(),
         "coupling_m_per_rad": r.coupling.tolist(),
-        "note_table5_coupling_m_per_rad": list(NOTE_TABLE5_COUPLING) if note else None,
-        "kappa": m.kappa,
-        "kappa_bound": rep.kappa_bound,
+    }
+    if note:
+        out["note_table5_coupling_m_per_rad"] = list(NOTE_TABLE5_COUPLING)
+    out["kappa"] = m.kappa
+    if rep.kappa_bound is not None:
+        out["kappa_bound"] = rep.kappa_bound
+    return out | {
         "compliance_center_height": rep.compliance_center_height,
         "center_of_mass_height": rep.com_height,
     }
