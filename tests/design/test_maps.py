@@ -130,6 +130,17 @@ def test_plane_through_a_design(cubic_hexapod, reference_payload):
     assert dm.kappa[2, 2] == pytest.approx(f[-1] / f[0], rel=1e-9)
     k, ok = point_kappa(p, {RB: 0.178, "height": 0.1259})
     assert ok and k == pytest.approx(f[-1] / f[0], rel=1e-9)
+    # The frequencies at the design's stiffness (710 N/m), at the centre (note Table 5)
+    # and at a corner: the general modal analysis of the hexapod built there.
+    assert np.all(dm.stiffness == 710.0)
+    assert (dm.f_min[2, 2], dm.f_max[2, 2]) == pytest.approx((f[0], f[-1]), rel=1e-9)
+    corner = Hexapod.symmetric(0.178, float(dm.x[0]), 0.0, 120.0, float(dm.y[-1]))
+    fc = Design(corner, reference_payload, SpringDamper(np.full(6, 710.0)))
+    fc_hz = fc.system().modes().frequencies_hz
+    assert (dm.f_min[-1, 0], dm.f_max[-1, 0]) == pytest.approx((fc_hz[0], fc_hz[-1]), rel=1e-9)
+    doc = dm.as_dict()
+    assert doc["f_min_hz"][2][2] == dm.f_min[2, 2] and "null_means" not in doc
+    assert "band_ratio" not in doc  # a design's plane has no band
     for bad in ("stiffness", "mass"):
         with pytest.raises(InputError):
             plane_problem(design, bad, "height")
