@@ -100,6 +100,7 @@ def _write(out: Path, budget: Any, result: dict[str, Any]) -> None:
 
 def _text(budget: JitterBudget, inputs: BudgetInputs) -> str:
     """The budget table, one line per configuration and source."""
+    from hexiso.optics.budget import TOTAL_KEY, TOTAL_LABEL
     from hexiso.optics.requirement import requirement_verdict
 
     req = budget.settings.requirement_arcsec
@@ -121,7 +122,7 @@ def _text(budget: JitterBudget, inputs: BudgetInputs) -> str:
             )
         worst = s["worst_los_arcsec"]
         lines.append(
-            f"{c:<14} {'total (RSS)':<16} {s['rms_arcsec']['total']:>11.3e} {worst:>11.3e} "
+            f"{c:<14} {TOTAL_LABEL:<16} {s['rms_arcsec'][TOTAL_KEY]:>11.3e} {worst:>11.3e} "
             f"{'':>9}  {requirement_verdict(worst, req)}"
         )
     f = budget.frequencies_hz

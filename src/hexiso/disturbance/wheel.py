@@ -31,6 +31,7 @@ from hexiso.errors import InputError
 __all__ = [
     "ITHACO_E_WHEEL",
     "PYRAMID_AZIMUTHS_DEG",
+    "WHEELS_NAME",
     "WHEEL_KINDS",
     "WHEEL_MODELS",
     "HarmonicSeries",
@@ -53,6 +54,8 @@ _PATTERNS: dict[str, CArray] = {
     "radial_torque": np.array([0, 0, 0, -1j, -1.0, 0], dtype=complex),
 }
 _UNITS = {"radial_force": "N/rpm^2", "axial_force": "N/rpm^2", "radial_torque": "N m/rpm^2"}
+#: The name of a set of wheels as one source (:class:`ReactionWheels`), by default.
+WHEELS_NAME = "wheels"
 #: Azimuths of the four wheels of the classic pyramid, deg from the bus x axis.
 PYRAMID_AZIMUTHS_DEG: tuple[float, ...] = (45.0, 135.0, 225.0, 315.0)
 
@@ -345,7 +348,7 @@ class ReactionWheels(WrenchAtReference):
     wheels: tuple[Wheel, ...]
     rpm_range: tuple[float, float]
     reference_point: Array = field(default_factory=lambda: np.zeros(3))
-    name: str = "wheels"
+    name: str = WHEELS_NAME
 
     def __post_init__(self) -> None:
         if not self.wheels:

@@ -35,6 +35,7 @@ from scipy.integrate import trapezoid
 from hexiso.disturbance.base import Source, SweptSource, TonalSource
 from hexiso.errors import InputError
 from hexiso.optics.budget_bus import (
+    TRANSFER_KEYS,
     FlexibleBus,
     Transfers,
     configuration_modes,
@@ -48,6 +49,10 @@ from hexiso.response.bus import RigidBus
 from hexiso.units import ARCSEC
 
 __all__ = [
+    "PSD_SOURCE_NAME",
+    "RESERVED_SOURCE_NAMES",
+    "TOTAL_KEY",
+    "TOTAL_LABEL",
     "BudgetInputs",
     "BudgetSettings",
     "FlexibleBus",
@@ -64,6 +69,20 @@ CArray = NDArray[np.complex128]
 
 #: A line within this relative distance of a coupled mode is said to excite it.
 MODE_MATCH = 0.05
+
+#: The key of the total beside the source names in :meth:`JitterBudget.summary`'s
+#: ``rms_arcsec`` (``hexiso budget --json``, the study's results).
+TOTAL_KEY = "total"
+#: The label of the total row beside the source rows of the budget's text table.
+TOTAL_LABEL = "total (RSS)"
+#: The names no source may have: the keys and row labels that share a mapping or a table
+#: with the source names (:data:`TOTAL_KEY` in :meth:`JitterBudget.summary`,
+#: :data:`TOTAL_LABEL` in the text table, the transfer entries
+#: :data:`hexiso.optics.budget_bus.TRANSFER_KEYS`). A source named so would replace the
+#: total, or be taken for it, or be moved to O_B as another kind.
+RESERVED_SOURCE_NAMES: tuple[str, ...] = (TOTAL_KEY, TOTAL_LABEL, *TRANSFER_KEYS)
+#: The name of the ``[psd]`` section's base-acceleration source.
+PSD_SOURCE_NAME = "base [psd]"
 
 
 @dataclass(frozen=True)
@@ -359,7 +378,7 @@ class JitterBudget:
         req = self.settings.requirement_arcsec
         return {
             "rms_arcsec": {
-                "total": self.rms_arcsec(configuration),
+                TOTAL_KEY: self.rms_arcsec(configuration),
                 **{n: s.rms_arcsec for n, s in src.items()},
             },
             "worst_speed_rpm": None if worst is None else worst[1].worst_speed_rpm,
@@ -396,6 +415,9 @@ def _check_kinds(sources: Sequence[Source], bus: RigidBus | FlexibleBus | None) 
     if len(set(names)) != len(names):
         raise InputError("sources", names, "sources with distinct names")
     for s in sources:
+        if s.name in RESERVED_SOURCE_NAMES:
+            reserved = ", ".join(RESERVED_SOURCE_NAMES)
+            raise InputError("sources", s.name, f"a source name other than {reserved} (reserved)")
         if s.kind not in ("wrench", "acceleration"):
             raise InputError(f"{s.name}.kind", s.kind, "'wrench' or 'acceleration'")
         if s.kind == "wrench" and bus is None:

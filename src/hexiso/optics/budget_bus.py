@@ -31,6 +31,7 @@ from hexiso.structure.bus import BusSuperelement
 from hexiso.structure.coupled import CoupledModel
 
 __all__ = [
+    "TRANSFER_KEYS",
     "FlexibleBus",
     "Transfers",
     "configuration_modes",
@@ -44,6 +45,11 @@ Array = NDArray[np.float64]
 CArray = NDArray[np.complex128]
 
 Transfers = Callable[[Array], dict[str, dict[str, CArray]]]
+
+#: The entries of a configuration's transfers besides the source names of a flexible bus
+#: (:func:`transfer_function`): per unit base acceleration and per unit wrench at O_B. A
+#: source named so would take the place of one (:func:`source_key`).
+TRANSFER_KEYS: tuple[str, ...] = ("acceleration", "wrench")
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,13 +110,15 @@ def transfer_function(
             V = transmissibility(with_apparent_mass_outputs(model), f).values
             Ha = np.asarray(-V[:, :2] / w2[:, None, None])
             Z = np.asarray(V[:, 2:])
-            entry = {"acceleration": Ha}
+            entry = {TRANSFER_KEYS[0]: Ha}
             if isinstance(bus, FlexibleBus):
                 B = bus_acceleration(model, bus.bus, f, apparent=Z)
                 for src, (k, G) in blocks.items():
                     entry[src] = np.asarray(Ha @ B[:, :, 6 * k : 6 * k + 6] @ G)
             elif bus is not None:
-                entry["wrench"] = np.asarray(Ha @ bus_acceleration(model, bus, f, apparent=Z))
+                entry[TRANSFER_KEYS[1]] = np.asarray(
+                    Ha @ bus_acceleration(model, bus, f, apparent=Z)
+                )
             out[name] = entry
         if analysis.fsm is not None and "optimal" in out:
             # the FSM acts on the optimal configuration's line of sight

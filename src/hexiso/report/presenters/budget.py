@@ -23,6 +23,8 @@ def _name(conf: str) -> str:
 
 
 def _budget_table(r: BudgetResult) -> Table:
+    from hexiso.optics.budget import TOTAL_KEY
+
     b = r.budget
     req = b.settings.requirement_arcsec
     tau = b.settings.integration_time_s
@@ -33,7 +35,7 @@ def _budget_table(r: BudgetResult) -> Table:
         rows.append(
             (
                 _name(c),
-                f"{s['rms_arcsec']['total']:.3e}",
+                f"{s['rms_arcsec'][TOTAL_KEY]:.3e}",
                 f"{worst:.3e}",
                 f"{worst * 1e3:.3g}",
                 "" if s["worst_speed_rpm"] is None else f"{s['worst_speed_rpm']:.0f}",
@@ -195,6 +197,8 @@ def _checks(r: BudgetResult) -> tuple[Check, ...]:
 
 def present_budget(r: BudgetResult, ctx: PresentContext) -> Presentation:
     """The jitter budget section."""
+    from hexiso.optics.budget import TOTAL_KEY
+
     b = r.budget
     f = b.frequencies_hz
     text = (
@@ -212,7 +216,7 @@ def present_budget(r: BudgetResult, ctx: PresentContext) -> Presentation:
         hl.append(
             f"Jitter budget, adopted isolator: worst case {s['worst_los_arcsec']:.3g} arcsec "
             f"({requirement_verdict(s['worst_los_arcsec'], b.settings.requirement_arcsec)}), "
-            f"speeds spread {s['rms_arcsec']['total']:.3g} arcsec."
+            f"speeds spread {s['rms_arcsec'][TOTAL_KEY]:.3g} arcsec."
         )
     return Presentation(
         text=text,
