@@ -30,9 +30,9 @@ def test_wheels_pyramid_and_speed(tmp_path):
 def test_duplicate_wheel_names_are_refused(tmp_path):
     mapping = {"wheels": [WHEEL], "pyramid": {"model": "ithaco-e", "cant_deg": 30, "radius": 0.3}}
     mapping["wheel_speed"] = SPEED
-    with pytest.raises(ConfigError, match="distinct names") as err:
+    with pytest.raises(ConfigError, match=r"unique among the sources.*wheels\[0\]") as err:
         parse_disturbances(mapping, tmp_path)
-    assert err.value.field == "disturbance.wheels"
+    assert err.value.field == "disturbance.pyramid.names[0]"
 
 
 @pytest.mark.parametrize(

@@ -23,7 +23,7 @@ import numpy as np
 from hexiso.errors import ConfigError, InputError
 from hexiso.io.disturbance import parse_disturbances
 from hexiso.io.reader import SectionReader, check_array, superelement_path
-from hexiso.optics.budget import BudgetInputs, BudgetSettings
+from hexiso.optics.budget import PSD_SOURCE_NAME, BudgetInputs, BudgetSettings
 from hexiso.optics.budget_bus import FlexibleBus
 from hexiso.response.bus import RigidBus
 
@@ -104,10 +104,38 @@ def read_budget_inputs(
             s.require_covers(jitter_settings.fmin_hz, jitter_settings.fmax_hz)
     requirement_arcsec = jitter_settings.requirement_arcsec
     bus = read_bus(sections.get("bus"), folder)
+    if isinstance(bus, FlexibleBus):
+        _check_bus_points(bus, sources)
     settings = read_budget_settings(sections.get("budget"), requirement_arcsec)
     default_bus = "bus" not in sections
     scenario = _scenario(sources, default, bus, default_bus)
     return BudgetInputs(sources, default, bus, default_bus, settings, scenario)
+
+
+def _check_bus_points(bus: FlexibleBus, sources: tuple[Source, ...]) -> None:
+    """``[bus.points]``: a key per wrench source (and no other), each a point of the bus.
+
+    Raises
+    ------
+    ConfigError
+        Naming ``bus.points.<name>``.
+    """
+    wrench = [s.name for s in sources if s.kind == "wrench"]
+    for name, at in bus.source_points.items():
+        if name not in wrench:
+            raise ConfigError(
+                f"bus.points.{name}",
+                at,
+                "a key that names a wrench source: " + (", ".join(wrench) or "(none)"),
+            )
+    for name in wrench:
+        given = bus.source_points.get(name)
+        if given not in bus.bus.points:
+            raise ConfigError(
+                f"bus.points.{name}",
+                "missing" if given is None else given,
+                "the bus point the wrench source acts at: one of " + ", ".join(bus.bus.points),
+            )
 
 
 def _flexible_bus(r: SectionReader, folder: Path) -> FlexibleBus:
@@ -186,7 +214,9 @@ def read_sources(
     """
     section = sections.get("disturbance")
     default = section is None
-    sources = list(parse_disturbances(DEFAULT_DISTURBANCE if default else section, folder))
+    taken = {PSD_SOURCE_NAME: "the [psd] section's source"} if "psd" in sections else {}
+    mapping = DEFAULT_DISTURBANCE if default else section
+    sources = list(parse_disturbances(mapping, folder, taken=taken))
     if "psd" in sections:
         from hexiso.disturbance import MeasuredSpectrum
         from hexiso.io.response import read_psd
@@ -195,10 +225,7 @@ def read_sources(
             psd = read_psd(SectionReader("psd", sections["psd"]), folder)
         sources.append(
             MeasuredSpectrum.from_auto_spectra(
-                "base [psd]", psd.frequencies_hz, psd.values, (0.0, 0.0, 0.0)
+                PSD_SOURCE_NAME, psd.frequencies_hz, psd.values, (0.0, 0.0, 0.0)
             )
         )
-    names = [s.name for s in sources]
-    if len(set(names)) != len(names):
-        raise ConfigError("disturbance", names, "sources with distinct names")
     return tuple(sources), default

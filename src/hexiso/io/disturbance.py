@@ -48,6 +48,7 @@ from hexiso.disturbance import (
     LOCATIONS,
     WHEEL_KINDS,
     WHEEL_MODELS,
+    WHEELS_NAME,
     Cryocooler,
     HarmonicSeries,
     MeasuredSpectrum,
@@ -61,6 +62,7 @@ from hexiso.disturbance import (
 from hexiso.disturbance.base import as_rotation
 from hexiso.errors import ConfigError, InputError
 from hexiso.io.reader import SectionReader, check_array, load_toml
+from hexiso.io.sources import SourceNames
 
 __all__ = [
     "CROSS_COLUMNS",
@@ -224,25 +226,26 @@ def _orientation(r: SectionReader, axis_key: str) -> np.ndarray:
         raise ConfigError(exc.field, exc.value, exc.accepted) from None
 
 
-def _wheel(table: Any, key: str, folder: Path, index: int) -> Wheel:
+def _wheel(table: Any, key: str, folder: Path, index: int, names: SourceNames) -> Wheel:
     r = SectionReader(key, table, WHEEL_KEYS)
-    name = r.string("name", f"RWA{index + 1}")
+    name = names.claim(r.field("name"), r.raw("name", f"RWA{index + 1}"))
     wheel_table = _wheel_table(r, folder)
     position = r.array("position", (3,), unit="m")
     return Wheel(name, wheel_table, position, _orientation(r, "spin_axis"))
 
 
-def _pyramid(table: Any, key: str, folder: Path) -> tuple[Wheel, ...]:
+def _pyramid(table: Any, key: str, folder: Path, names: SourceNames) -> tuple[Wheel, ...]:
     r = SectionReader(key, table, PYRAMID_KEYS)
     wheel_table = _wheel_table(r, folder)
     cant = r.number("cant_deg", minimum=0.0, maximum=90.0, unit="deg")
     radius = r.number("radius", minimum=0.0, unit="m")
     height = r.number("height", 0.0, unit="m")
     center = r.array("center", (3,), [0.0, 0.0, 0.0], unit="m")
-    names = r.raw("names", ["RWA1", "RWA2", "RWA3", "RWA4"])
-    if not (isinstance(names, list) and len(names) == 4 and all(isinstance(n, str) for n in names)):
-        raise ConfigError(r.field("names"), names, "4 wheel names")
-    return pyramid_wheels(wheel_table, cant, radius, height, center=center, names=tuple(names))
+    given = r.raw("names", ["RWA1", "RWA2", "RWA3", "RWA4"])
+    if not (isinstance(given, list) and len(given) == 4):
+        raise ConfigError(r.field("names"), given, "4 wheel names")
+    claimed = tuple(names.claim(f"{r.field('names')}[{i}]", n) for i, n in enumerate(given))
+    return pyramid_wheels(wheel_table, cant, radius, height, center=center, names=claimed)
 
 
 def _speed_range(r: SectionReader) -> tuple[float, float]:
@@ -253,9 +256,11 @@ def _speed_range(r: SectionReader) -> tuple[float, float]:
     return float(lo), float(hi)
 
 
-def _cryocooler(table: Any, key: str, reference: np.ndarray, index: int) -> Cryocooler:
+def _cryocooler(
+    table: Any, key: str, reference: np.ndarray, index: int, names: SourceNames
+) -> Cryocooler:
     r = SectionReader(key, table, CRYO_KEYS)
-    name = r.string("name", f"cryocooler{index + 1}")
+    name = names.claim(r.field("name"), r.raw("name", f"cryocooler{index + 1}"))
     drive = r.number("drive_hz", minimum=0.0, strict=True, unit="Hz")
     harmonics = r.raw("harmonics")
     if not (isinstance(harmonics, list) and harmonics):
@@ -323,15 +328,17 @@ def read_measured_csv(path: Path, key: str) -> tuple[np.ndarray, np.ndarray]:
     return col["frequency_hz"], S
 
 
-def _measured(table: Any, key: str, folder: Path, index: int) -> MeasuredSpectrum:
+def _measured(
+    table: Any, key: str, folder: Path, index: int, names: SourceNames
+) -> MeasuredSpectrum:
     r = SectionReader(key, table, MEASURED_KEYS)
     file = r.string("file")
+    name = names.claim(r.field("name"), r.raw("name", Path(file).stem or f"measured{index + 1}"))
     path = folder / file
     f, S = read_measured_csv(path, r.field("file"))
     kind = r.string("kind", choices=KINDS)
     location = r.string("location", "base", choices=LOCATIONS)
     point = check_array(r.field("point"), r.raw("point"), (3,), unit="m")
-    name = r.string("name", Path(file).stem or f"measured{index + 1}")
     try:
         return MeasuredSpectrum(name, f, S, point, kind, location, source=str(path))
     except InputError as exc:
@@ -339,7 +346,11 @@ def _measured(table: Any, key: str, folder: Path, index: int) -> MeasuredSpectru
 
 
 def parse_disturbances(
-    mapping: Any, folder: Path, *, reference_point: Any = (0.0, 0.0, 0.0)
+    mapping: Any,
+    folder: Path,
+    *,
+    reference_point: Any = (0.0, 0.0, 0.0),
+    taken: Mapping[str, str] | None = None,
 ) -> tuple[Source, ...]:
     """The sources of a ``[disturbance]`` section.
 
@@ -351,6 +362,8 @@ def parse_disturbances(
         The design file's folder: file paths are relative to it.
     reference_point : (3,) array_like
         Where the wheels and cryocoolers give their wrench, m in the bus frame.
+    taken : mapping of str to str, optional
+        Source names already given, ``{name: what has it}`` (the ``[psd]`` source's).
 
     Returns
     -------
@@ -362,16 +375,21 @@ def parse_disturbances(
     ------
     ConfigError
         Naming the key (``disturbance.wheels[0].spin_axis``), the value and what is
-        accepted.
+        accepted. Every source name (of a wheel, a cryocooler, a measured spectrum) is
+        one of its own: not one of
+        :data:`hexiso.optics.budget.RESERVED_SOURCE_NAMES`, nor of ``taken``, nor
+        ``"wheels"`` (the set of wheels, with wheels), nor another source's.
     """
     r = SectionReader("disturbance", mapping, SECTION_KEYS)
     ref = check_array("reference_point", reference_point, (3,), unit="m")
     folder = Path(folder)
-    wheels = [
-        _wheel(t, f"disturbance.wheels[{i}]", folder, i) for i, t in enumerate(_tables(r, "wheels"))
-    ]
+    names = SourceNames(taken)
+    listed = _tables(r, "wheels")
+    if listed or r.has("pyramid"):
+        names.holders.setdefault(WHEELS_NAME, "the set of wheels")
+    wheels = [_wheel(t, f"disturbance.wheels[{i}]", folder, i, names) for i, t in enumerate(listed)]
     if r.has("pyramid"):
-        wheels.extend(_pyramid(r.raw("pyramid"), "disturbance.pyramid", folder))
+        wheels.extend(_pyramid(r.raw("pyramid"), "disturbance.pyramid", folder, names))
     sources: list[Source] = []
     if wheels:
         if not r.has("wheel_speed"):
@@ -385,7 +403,7 @@ def parse_disturbances(
     elif r.has("wheel_speed"):
         raise ConfigError("disturbance.wheel_speed", r.raw("wheel_speed"), "wheels to spin")
     for i, t in enumerate(_tables(r, "cryocooler")):
-        sources.append(_cryocooler(t, f"disturbance.cryocooler[{i}]", ref, i))
+        sources.append(_cryocooler(t, f"disturbance.cryocooler[{i}]", ref, i, names))
     for i, t in enumerate(_tables(r, "measured")):
-        sources.append(_measured(t, f"disturbance.measured[{i}]", folder, i))
+        sources.append(_measured(t, f"disturbance.measured[{i}]", folder, i, names))
     return tuple(sources)
