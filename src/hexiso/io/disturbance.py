@@ -30,7 +30,8 @@ Parses a mapping such as::
     kind = "acceleration"
 
 into source objects of :mod:`hexiso.disturbance` (file formats: docs/disturbances.md,
-section 5). Paths are relative to the design file's folder.
+section 5). Paths are relative to the design file's folder. Every name and number is
+checked at reading against :mod:`hexiso.io.sources` (a name of its own, physical bounds).
 """
 
 from __future__ import annotations
@@ -61,8 +62,27 @@ from hexiso.disturbance import (
 )
 from hexiso.disturbance.base import as_rotation
 from hexiso.errors import ConfigError, InputError
-from hexiso.io.reader import SectionReader, check_array, load_toml
-from hexiso.io.sources import SourceNames
+from hexiso.io.config import MAX_LENGTH_M
+from hexiso.io.reader import FREQUENCY_RANGE_HZ, SectionReader, check_array, load_toml
+from hexiso.io.sources import (
+    DAMPING_RATIO_RANGE,
+    MAX_FORCE_N,
+    MAX_HARMONIC,
+    MAX_TORQUE_NM,
+    MAX_WHEEL_RPM,
+    WHY_AMPLITUDE,
+    WHY_FREQUENCY,
+    WHY_HARMONIC,
+    WHY_LENGTH,
+    WHY_RPM,
+    WHY_ZETA,
+    SourceNames,
+    check_measured_values,
+    check_wheel_series,
+    read_bounded,
+    read_direction,
+    read_point,
+)
 
 __all__ = [
     "CROSS_COLUMNS",
@@ -159,7 +179,7 @@ def wheel_table_from_mapping(table: Any, key: str, name: str = "table") -> Wheel
         c = s.array("coefficients", (n,), unit="N/rpm^2 or N m/rpm^2")
         p = s.array("phases_rad", (n,), np.zeros(n), unit="rad")
         try:
-            series[kind] = HarmonicSeries(h, c, p, field=s.name)
+            series[kind] = check_wheel_series(HarmonicSeries(h, c, p, field=s.name), s.name)
         except InputError as exc:
             raise ConfigError(exc.field, exc.value, exc.accepted) from None
     if not any(s.harmonics.size for s in series.values()):
@@ -190,10 +210,14 @@ def read_wheel_table(path: Path, key: str) -> WheelTable:
             raise ConfigError(
                 key, str(path), f"numbers in the harmonic and coefficient columns (row {i + 2})"
             ) from None
+    field = f"{key}({path.name})"
     try:
-        return WheelTable.from_rows(path.stem, parsed, field=f"{key}({path.name})")
+        table = WheelTable.from_rows(path.stem, parsed, field=field)
+        for kind in WHEEL_KINDS:
+            check_wheel_series(table.series(kind), f"{field}.{kind}")
     except InputError as exc:
         raise ConfigError(exc.field, exc.value, exc.accepted) from None
+    return table
 
 
 def _wheel_table(r: SectionReader, folder: Path) -> WheelTable:
@@ -219,7 +243,7 @@ def _orientation(r: SectionReader, axis_key: str) -> np.ndarray:
     try:
         if r.has("rotation"):
             return as_rotation(r.array("rotation", (3, 3)), r.field("rotation"))
-        return rotation_from_axis(r.array(axis_key, (3,)), r.field(axis_key))
+        return rotation_from_axis(read_direction(r, axis_key), r.field(axis_key))
     except ConfigError:
         raise
     except InputError as exc:
@@ -230,17 +254,19 @@ def _wheel(table: Any, key: str, folder: Path, index: int, names: SourceNames) -
     r = SectionReader(key, table, WHEEL_KEYS)
     name = names.claim(r.field("name"), r.raw("name", f"RWA{index + 1}"))
     wheel_table = _wheel_table(r, folder)
-    position = r.array("position", (3,), unit="m")
+    position = read_point(r, "position")
     return Wheel(name, wheel_table, position, _orientation(r, "spin_axis"))
 
 
 def _pyramid(table: Any, key: str, folder: Path, names: SourceNames) -> tuple[Wheel, ...]:
     r = SectionReader(key, table, PYRAMID_KEYS)
     wheel_table = _wheel_table(r, folder)
-    cant = r.number("cant_deg", minimum=0.0, maximum=90.0, unit="deg")
-    radius = r.number("radius", minimum=0.0, unit="m")
-    height = r.number("height", 0.0, unit="m")
-    center = r.array("center", (3,), [0.0, 0.0, 0.0], unit="m")
+    why = "the elevation of the spin axes above the bus x-y plane"
+    cant = r.number("cant_deg", minimum=0.0, maximum=90.0, unit="deg", why=why)
+    lim = MAX_LENGTH_M
+    radius = r.number("radius", minimum=0.0, maximum=lim, unit="m", why=WHY_LENGTH)
+    height = r.number("height", 0.0, minimum=-lim, maximum=lim, unit="m", why=WHY_LENGTH)
+    center = read_point(r, "center", [0.0, 0.0, 0.0])
     given = r.raw("names", ["RWA1", "RWA2", "RWA3", "RWA4"])
     if not (isinstance(given, list) and len(given) == 4):
         raise ConfigError(r.field("names"), given, "4 wheel names")
@@ -251,9 +277,42 @@ def _pyramid(table: Any, key: str, folder: Path, names: SourceNames) -> tuple[Wh
 def _speed_range(r: SectionReader) -> tuple[float, float]:
     s = r.table_of("wheel_speed", known=("rpm",))
     lo, hi = s.array("rpm", (2,), unit="rpm")
-    if not 0.0 <= lo < hi:
-        raise ConfigError(s.field("rpm"), [lo, hi], "[rpm_min, rpm_max], 0 <= rpm_min < rpm_max")
+    if not 0.0 <= lo < hi <= MAX_WHEEL_RPM:
+        raise ConfigError(
+            s.field("rpm"),
+            s.raw("rpm"),
+            f"[rpm_min, rpm_max], 0 <= rpm_min < rpm_max <= {MAX_WHEEL_RPM:g} rpm ({WHY_RPM})",
+        )
     return float(lo), float(hi)
+
+
+def _harmonic_numbers(r: SectionReader, drive_hz: float) -> np.ndarray:
+    """``harmonics`` of a cryocooler: integers from 1 to :data:`MAX_HARMONIC`, ascending,
+    their lines ``h drive_hz`` at most the highest frequency analysed."""
+    harmonics = r.raw("harmonics")
+    top = FREQUENCY_RANGE_HZ[1]
+    accepted = (
+        f"a list of harmonic numbers 1, 2, ..., strictly ascending, at most {MAX_HARMONIC} "
+        f"({WHY_HARMONIC}) and at most {top:g} Hz / drive_hz (the highest frequency analysed)"
+    )
+    if not (isinstance(harmonics, list) and harmonics):
+        raise ConfigError(r.field("harmonics"), harmonics, accepted)
+    h = r.array("harmonics", (len(harmonics),))
+    bad = np.any(h < 1) or np.any(h > MAX_HARMONIC) or np.any(h != np.round(h))
+    if bad or np.any(np.diff(h) <= 0) or h[-1] * drive_hz > top:
+        raise ConfigError(r.field("harmonics"), harmonics, accepted)
+    return h
+
+
+#: The amplitude keys of a cryocooler: the component of the cooler frame each gives, and
+#: its largest value.
+_AMPLITUDES = {
+    "lateral_n": (0, MAX_FORCE_N, "N"),
+    "lateral_y_n": (1, MAX_FORCE_N, "N"),
+    "axial_n": (2, MAX_FORCE_N, "N"),
+    "lateral_torque_nm": (3, MAX_TORQUE_NM, "N m"),
+    "axial_torque_nm": (5, MAX_TORQUE_NM, "N m"),
+}
 
 
 def _cryocooler(
@@ -261,22 +320,20 @@ def _cryocooler(
 ) -> Cryocooler:
     r = SectionReader(key, table, CRYO_KEYS)
     name = names.claim(r.field("name"), r.raw("name", f"cryocooler{index + 1}"))
-    drive = r.number("drive_hz", minimum=0.0, strict=True, unit="Hz")
-    harmonics = r.raw("harmonics")
-    if not (isinstance(harmonics, list) and harmonics):
-        raise ConfigError(r.field("harmonics"), harmonics, "a list of harmonic numbers 1, 2, ...")
-    n = len(harmonics)
-    h = r.array("harmonics", (n,))
+    lo, hi = FREQUENCY_RANGE_HZ
+    kw: dict[str, Any] = {"minimum": lo, "maximum": hi, "strict": True, "why": WHY_FREQUENCY}
+    drive = r.number("drive_hz", unit="Hz", **kw)
+    h = _harmonic_numbers(r, drive)
+    n = h.size
     amplitudes = np.zeros((n, 6))
-    columns = {"lateral_n": [0], "lateral_y_n": [1], "axial_n": [2]}
-    columns |= {"lateral_torque_nm": [3], "axial_torque_nm": [5]}
-    if not any(r.has(k) for k in columns):
-        raise ConfigError(key, table, "at least one of " + ", ".join(columns))
-    for k, cols in columns.items():
+    if not any(r.has(k) for k in _AMPLITUDES):
+        raise ConfigError(key, table, "at least one of " + ", ".join(_AMPLITUDES))
+    for k, (col, top, unit) in _AMPLITUDES.items():
         if r.has(k):
-            amplitudes[:, cols[0]] = r.array(k, (n,), unit="N or N m")
-    zeta = r.number("damping_ratio", 0.01, minimum=0.0, maximum=1.0, strict=True)
-    position = r.array("position", (3,), unit="m")
+            amplitudes[:, col] = read_bounded(r, k, n, 0.0, top, unit, WHY_AMPLITUDE)
+    zlo, zhi = DAMPING_RATIO_RANGE
+    zeta = r.number("damping_ratio", 0.01, minimum=zlo, maximum=zhi, why=WHY_ZETA)
+    position = read_point(r, "position")
     rotation = _orientation(r, "axis")
     try:
         return Cryocooler(
@@ -293,12 +350,15 @@ def _cryocooler(
         raise _config(exc, key) from None
 
 
-def read_measured_csv(path: Path, key: str) -> tuple[np.ndarray, np.ndarray]:
+def read_measured_csv(path: Path, key: str, kind: str = "wrench") -> tuple[np.ndarray, np.ndarray]:
     """Frequencies (K,) Hz and the CSD (K, 6, 6) of a measured-spectrum CSV file.
 
     Header ``frequency_hz`` then the six auto-spectra ``x, y, z, rx, ry, rz`` (7 columns),
     optionally followed by the 30 columns of :data:`CROSS_COLUMNS` (37 columns): the
-    real and imaginary parts of S_jk for j before k; S_kj = conj(S_jk).
+    real and imaginary parts of S_jk for j before k; S_kj = conj(S_jk). The frequencies
+    must lie within :data:`hexiso.io.reader.FREQUENCY_RANGE_HZ`, every value within
+    +-:data:`MAX_MEASURED_VALUE` of ``kind`` (a :class:`ConfigError` naming ``key``, the
+    row and the column otherwise).
     """
     header, rows = _read_csv_rows(path, key)
     if len(header) not in (7, 37):
@@ -316,6 +376,7 @@ def read_measured_csv(path: Path, key: str) -> tuple[np.ndarray, np.ndarray]:
             f"(got {', '.join(header)})",
         )
     data = _numbers(rows, len(header), path, key)
+    check_measured_values(data, header, path, key, kind)
     col = {h: data[:, i] for i, h in enumerate(header)}
     S = np.zeros((data.shape[0], 6, 6), dtype=complex)
     for j, a in enumerate(DOF_NAMES):
@@ -334,11 +395,11 @@ def _measured(
     r = SectionReader(key, table, MEASURED_KEYS)
     file = r.string("file")
     name = names.claim(r.field("name"), r.raw("name", Path(file).stem or f"measured{index + 1}"))
-    path = folder / file
-    f, S = read_measured_csv(path, r.field("file"))
     kind = r.string("kind", choices=KINDS)
+    path = folder / file
+    f, S = read_measured_csv(path, r.field("file"), kind)
     location = r.string("location", "base", choices=LOCATIONS)
-    point = check_array(r.field("point"), r.raw("point"), (3,), unit="m")
+    point = read_point(r, "point")
     try:
         return MeasuredSpectrum(name, f, S, point, kind, location, source=str(path))
     except InputError as exc:
