@@ -9,7 +9,9 @@
 
 ``[budget]``: ``integration_time_s`` (0.1 s), ``speed_points`` (121); the requirement
 is ``[jitter] requirement_arcsec``. ``[disturbance]``: the sources (docs/disturbances.md); without
-it, :data:`DEFAULT_DISTURBANCE` on :data:`DEFAULT_BUS`.
+it, :data:`DEFAULT_DISTURBANCE` on :data:`DEFAULT_BUS`. Every number is checked against its
+physical bounds at reading (:data:`BUS_MASS_RANGE_KG`, :data:`BUS_INERTIA_RANGE_KGM2`,
+:data:`BUDGET_BOUNDS`; the sources': :mod:`hexiso.io.sources`).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from hexiso.errors import ConfigError, InputError
+from hexiso.io.config import MAX_INERTIA_KGM2, MAX_LENGTH_M
 from hexiso.io.disturbance import parse_disturbances
 from hexiso.io.reader import SectionReader, check_array, superelement_path
 from hexiso.optics.budget import PSD_SOURCE_NAME, BudgetInputs, BudgetSettings
@@ -33,6 +36,9 @@ if TYPE_CHECKING:
     from hexiso.response.random import BasePSD
 
 __all__ = [
+    "BUDGET_BOUNDS",
+    "BUS_INERTIA_RANGE_KGM2",
+    "BUS_MASS_RANGE_KG",
     "DEFAULT_BUS",
     "DEFAULT_DISTURBANCE",
     "DEFAULT_SCENARIO_TEXT",
@@ -70,6 +76,21 @@ DEFAULT_SCENARIO_TEXT = (
 
 _BUS_KEYS = ("mass", "center_of_mass", "inertia")
 _BUDGET_KEYS = ("integration_time_s", "speed_points")
+
+#: The mass of a rigid bus, kg: from 1 kg (a CubeSat unit) to a thousand tonnes (more
+#: than twice the International Space Station).
+BUS_MASS_RANGE_KG = (1.0, 1e6)
+#: The principal moments of a rigid bus about its CoM, kg m^2: from 1 kg at 1 cm radius
+#: of gyration to 1000 t at 30 m (every entry within +-the upper bound, as a payload's).
+BUS_INERTIA_RANGE_KGM2 = (1e-4, MAX_INERTIA_KGM2)
+_WHY_BUS_INERTIA = "1 kg at 1 cm to 1000 t at 30 m radius of gyration"
+#: The bounded numbers of ``[budget]``: (lowest, highest, unit, why). The integration
+#: time spans the periods of :data:`hexiso.io.reader.FREQUENCY_RANGE_HZ` (10 us to about
+#: 12 days); the tonal sweep solves every line at every speed.
+BUDGET_BOUNDS: dict[str, tuple[float, float, str, str]] = {
+    "integration_time_s": (1e-5, 1e6, "s", "the periods of 100 kHz to 1 uHz: 10 us to 12 days"),
+    "speed_points": (2, 10_000, "", "every line is solved at every speed"),
+}
 
 
 def _scenario(
@@ -166,7 +187,9 @@ def _flexible_bus(r: SectionReader, folder: Path) -> FlexibleBus:
 def read_bus(section: object, folder: Path | None = None) -> RigidBus | FlexibleBus:
     """The ``[bus]`` section (None: :data:`DEFAULT_BUS`): a rigid bus, or with
     ``superelement = "bus.h5"`` and ``[bus.points]`` (each wrench source's bus point) a
-    flexible one (:class:`hexiso.optics.budget_bus.FlexibleBus`; docs/bus.md).
+    flexible one (:class:`hexiso.optics.budget_bus.FlexibleBus`; docs/bus.md). The rigid
+    bus's mass within :data:`BUS_MASS_RANGE_KG`, its CoM within +-MAX_LENGTH_M of O_B,
+    its moments within :data:`BUS_INERTIA_RANGE_KGM2`.
 
     Raises
     ------
@@ -177,11 +200,18 @@ def read_bus(section: object, folder: Path | None = None) -> RigidBus | Flexible
         r = SectionReader("bus", section, ("superelement", "points"))
         return _flexible_bus(r, Path.cwd() if folder is None else folder)
     r = SectionReader("bus", DEFAULT_BUS if section is None else section, _BUS_KEYS)
-    mass = r.number("mass", minimum=0.0, strict=True, unit="kg")
+    lo, hi = BUS_MASS_RANGE_KG
+    why = "a CubeSat unit to twice the International Space Station"
+    mass = r.number("mass", minimum=lo, maximum=hi, unit="kg", why=why)
     com = check_array("bus.center_of_mass", r.raw("center_of_mass"), (3,), unit="m")
-    raw = r.raw("inertia")
-    shape = (3, 3) if isinstance(raw, list) and raw and isinstance(raw[0], list) else (3,)
-    inertia = check_array("bus.inertia", raw, shape, unit="kg m^2")
+    if np.any(np.abs(com) > MAX_LENGTH_M):
+        raise ConfigError(
+            "bus.center_of_mass",
+            r.raw("center_of_mass"),
+            f"coordinates within +-{MAX_LENGTH_M:g} m of O_B (20 times the largest launcher "
+            "fairing radius)",
+        )
+    inertia = _bus_inertia(r.raw("inertia"))
     r.finish()
     try:
         return RigidBus(mass, com, inertia)
@@ -189,13 +219,32 @@ def read_bus(section: object, folder: Path | None = None) -> RigidBus | Flexible
         raise ConfigError(exc.field, exc.value, exc.accepted) from None
 
 
+def _bus_inertia(raw: Any) -> np.ndarray:
+    """``bus.inertia``: 3 principal moments or a 3x3 list within BUS_INERTIA_RANGE_KGM2."""
+    shape = (3, 3) if isinstance(raw, list) and raw and isinstance(raw[0], list) else (3,)
+    inertia = check_array("bus.inertia", raw, shape, unit="kg m^2")
+    lo, hi = BUS_INERTIA_RANGE_KGM2
+    diag = inertia if inertia.shape == (3,) else np.diag(inertia)
+    if np.any(np.abs(inertia) > hi) or np.any(diag < lo):
+        raise ConfigError(
+            "bus.inertia",
+            raw,
+            f"moments from {lo:g} to {hi:g} kg m^2, entries within +-{hi:g} ({_WHY_BUS_INERTIA})",
+        )
+    return inertia
+
+
 def read_budget_settings(section: object, requirement_arcsec: float) -> BudgetSettings:
     """The ``[budget]`` section (None: defaults); the requirement is ``[jitter]``'s."""
     r = SectionReader("budget", {} if section is None else section, _BUDGET_KEYS)
     d = BudgetSettings()
     req = requirement_arcsec
-    tau = r.number("integration_time_s", d.integration_time_s, minimum=0.0, strict=True)
-    n = r.integer("speed_points", d.speed_points, minimum=2, maximum=10_000)
+    lo, hi, unit, why = BUDGET_BOUNDS["integration_time_s"]
+    tau = r.number(
+        "integration_time_s", d.integration_time_s, minimum=lo, maximum=hi, unit=unit, why=why
+    )
+    nlo, nhi, _, why = BUDGET_BOUNDS["speed_points"]
+    n = r.integer("speed_points", d.speed_points, minimum=int(nlo), maximum=int(nhi), why=why)
     r.finish()
     return BudgetSettings(req, tau, n)
 
