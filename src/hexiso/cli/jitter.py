@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 from hexiso.cli import args as cmd
 from hexiso.errors import InputError
 from hexiso.io.document import DesignDocument
+from hexiso.io.reader import FREQUENCY_RANGE_HZ
 
 if TYPE_CHECKING:
     from hexiso.isolator.model import Design, Isolator
@@ -105,8 +106,14 @@ def jitter_settings_of(args: argparse.Namespace, doc: DesignDocument) -> JitterS
     """The [jitter] settings of the file with the command-line overrides."""
     settings = doc.jitter_settings()
     if args.fsm_bandwidth is not None:
-        if not args.fsm_bandwidth >= 0:
-            raise InputError("--fsm-bandwidth", args.fsm_bandwidth, "a frequency >= 0 Hz")
+        top = FREQUENCY_RANGE_HZ[1]
+        if not 0 <= args.fsm_bandwidth <= top:
+            raise InputError(
+                "--fsm-bandwidth",
+                args.fsm_bandwidth,
+                f"a frequency from 0 (no FSM curve) to {top:g} Hz (as [jitter] "
+                "fsm_bandwidth_hz: at most the highest frequency analysed)",
+            )
         settings = replace(settings, fsm_bandwidth_hz=args.fsm_bandwidth or None)
     if args.points is not None:
         if args.points < 2:
