@@ -460,3 +460,29 @@ def test_the_budget_command_refuses_in_one_line_and_writes_nothing(
     assert "Traceback" not in captured.err and "Warning" not in captured.err
     assert captured.out == ""
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "key"),
+    [
+        ('name = "cooler"', 'name = "total"', "disturbance.cryocooler[0].name"),
+        ("mass = 300.0", "mass = 1e-300", "bus.mass"),
+        (
+            "center_of_mass = [0.0, 0.0, -0.5]",
+            "center_of_mass = [0, 0, 1e300]",
+            "bus.center_of_mass",
+        ),
+    ],
+)
+def test_the_study_refuses_the_budget_inputs_before_any_step(
+    folder: Path, capsys: pytest.CaptureFixture[str], old: str, new: str, key: str
+) -> None:
+    design = _design(folder, EXAMPLE_TEXT.replace(old, new, 1))
+    out = folder / "report"
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("error")
+        code = main(["study", str(design), "--quick", "--out", str(out)])
+    assert code == 2 and caught == []
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"hexiso study: error: {key} = "), lines
+    assert not out.exists()
