@@ -125,3 +125,25 @@ def test_budget_example_runs_with_its_three_sources(tmp_path, capsys):
         assert set(conf["rms_arcsec"]) == {"total", "wheels", "cooler", "base"}
         rss = math.sqrt(sum(v**2 for k, v in conf["rms_arcsec"].items() if k != "total"))
         assert conf["rms_arcsec"]["total"] == pytest.approx(rss, rel=1e-12)
+
+
+def test_montecarlo_example_spreads_around_its_nominal_design(capsys):
+    design = EXAMPLES / "montecarlo" / "tolerances.toml"
+    argv = ["montecarlo", str(design), "--samples", "4096", "--workers", "1", "--json"]
+    assert main(argv) == 0
+    out = json.loads(capsys.readouterr().out)
+    # the nominal design is note Table 4's: 1.00 Hz to 2.90 Hz (Table 5)
+    nominal = Hexapod.symmetric(0.178, 0.178, 0.0, 120.0, 0.1259)
+    M = rigid_mass_matrix(14.233, [0.0, 0.0, 0.03592], np.diag([0.19728, 0.19728, 0.20323]))
+    J = nominal.jacobian()
+    f = np.sqrt(sla.eigh(710.0 * J.T @ J, M, eigvals_only=True)) / (2 * math.pi)
+    p = out["percentiles"]
+    # tolerances of a few percent: the medians within 2 % of the nominal values, inside
+    # the 1-99 % range
+    for key, value in (("f1_hz", f[0]), ("f6_hz", f[-1]), ("kappa", f[-1] / f[0])):
+        assert p[key]["p1"] < value < p[key]["p99"], key
+        assert p[key]["p50"] == pytest.approx(value, rel=0.02), key
+    req = out["requirement"]
+    assert req["requirements"] == ["kappa <= 2.95", "f1_hz >= 0.9"]
+    lo, hi = req["confidence_interval_95"]
+    assert 0.0 < lo <= req["probability"] <= hi < 1.0

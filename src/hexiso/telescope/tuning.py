@@ -145,23 +145,25 @@ class TargetResult:
         return abs(self.error) <= self.target.absolute_tolerance * (1 + 1e-12)
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
+        """JSON-ready form: ``part``, ``direction``, ``mode`` and ``mode_number`` only
+        where the target has them (a frequency), ``relative_error`` only for a target
+        other than 0."""
         t = self.target
-        return {
-            "label": t.label,
-            "quantity": t.quantity,
-            "unit": t.unit,
-            "part": t.part,
-            "direction": t.direction,
-            "mode": t.mode,
-            "mode_number": self.mode_number,
+        out: dict[str, Any] = {"label": t.label, "quantity": t.quantity, "unit": t.unit}
+        given = {"part": t.part, "direction": t.direction, "mode": t.mode}
+        out |= {k: v for k, v in given.items() if v is not None}
+        if self.mode_number is not None:
+            out["mode_number"] = self.mode_number
+        out |= {
             "value": self.value,
             "target": t.value,
             "tolerance": t.absolute_tolerance,
             "error": self.error,
-            "relative_error": self.relative_error,
-            "within": self.within,
         }
+        if t.value != 0:
+            out["relative_error"] = self.relative_error
+        out["within"] = self.within
+        return out
 
 
 @dataclass(frozen=True, eq=False)
