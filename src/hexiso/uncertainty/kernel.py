@@ -22,7 +22,7 @@ from hexiso.core.frames import rigid_mass_matrix
 from hexiso.core.geometry import nominal_jacobian, symmetric_joints
 from hexiso.errors import InputError
 from hexiso.isolator.model import Design
-from hexiso.uncertainty.spec import UncertaintySpec
+from hexiso.uncertainty.spec import QUANTITIES, TRANSMISSIBILITY_HZ, UncertaintySpec
 
 __all__ = [
     "MODE_QUANTITIES",
@@ -40,11 +40,7 @@ __all__ = [
 Array = NDArray[np.float64]
 
 #: The quantities of :func:`batch_modes`, in order.
-MODE_QUANTITIES: tuple[str, ...] = (
-    *(f"f{i}_hz" for i in range(1, 7)),
-    "kappa",
-    "h_minus_hstar_m",
-)
+MODE_QUANTITIES: tuple[str, ...] = QUANTITIES["modes"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -245,10 +241,8 @@ def compliance_center_heights(K: Array) -> Array:
     return np.asarray(0.5 * (K[:, 0, 4] / K[:, 0, 0] - K[:, 1, 3] / K[:, 1, 1]))
 
 
-#: Frequencies of the transmissibility summary, Hz (the study's attenuation frequencies).
-TRANSMISSIBILITY_HZ: tuple[float, ...] = (10.0, 100.0)
-#: The quantities of the ``transmissibility`` output, dB.
-TRANSMISSIBILITY_QUANTITIES: tuple[str, ...] = tuple(f"t_{f:g}hz_db" for f in TRANSMISSIBILITY_HZ)
+#: The quantities of the ``transmissibility`` output, dB (at :data:`TRANSMISSIBILITY_HZ`).
+TRANSMISSIBILITY_QUANTITIES: tuple[str, ...] = QUANTITIES["transmissibility"]
 
 
 def _mass_matrices(batch: DesignBatch) -> Array:

@@ -20,8 +20,6 @@ from numpy.typing import NDArray
 from hexiso.core.progress import ProgressEvent
 from hexiso.uncertainty.executor import ChunkExecutor, SerialExecutor
 from hexiso.uncertainty.kernel import (
-    MODE_QUANTITIES,
-    TRANSMISSIBILITY_QUANTITIES,
     NominalDesign,
     batch_modes,
     batch_transmissibility,
@@ -29,7 +27,7 @@ from hexiso.uncertainty.kernel import (
 )
 from hexiso.uncertainty.los import ReducedLOS
 from hexiso.uncertainty.sampling import chunk_deviations, deviations_from_uniforms
-from hexiso.uncertainty.spec import UncertaintySpec
+from hexiso.uncertainty.spec import UncertaintySpec, quantities
 from hexiso.uncertainty.stats import (
     rank_correlations,
     requirement_probability,
@@ -73,11 +71,8 @@ class MonteCarloTask:
 
 
 def output_names(spec: UncertaintySpec) -> tuple[str, ...]:
-    """The quantities a run computes, in order."""
-    out: tuple[str, ...] = MODE_QUANTITIES if "modes" in spec.outputs else ()
-    if "transmissibility" in spec.outputs:
-        out = (*out, *TRANSMISSIBILITY_QUANTITIES)
-    return (*out, "rms_los_arcsec") if "los" in spec.outputs else out
+    """The quantities a run computes, in order (:func:`hexiso.uncertainty.spec.quantities`)."""
+    return quantities(spec.outputs)
 
 
 def evaluate_chunk(

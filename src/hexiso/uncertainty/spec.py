@@ -21,12 +21,15 @@ __all__ = [
     "DISTRIBUTIONS",
     "METHODS",
     "OUTPUTS",
+    "QUANTITIES",
+    "TRANSMISSIBILITY_HZ",
     "VARIABLE_KEYS",
     "Distribution",
     "KeyInfo",
     "Requirement",
     "UncertaintySpec",
     "Variation",
+    "quantities",
 ]
 
 DistributionKind = Literal["normal", "uniform", "truncated-normal"]
@@ -37,6 +40,22 @@ METHODS: tuple[str, ...] = ("random", "sobol")
 #: What can be computed per sample: the rigid-payload modes (f1..f6, kappa, h - h*) and
 #: the RMS line of sight through the reduced coupled model of the telescope.
 OUTPUTS: tuple[str, ...] = ("modes", "transmissibility", "los")
+#: Frequencies of the transmissibility summary, Hz (the study's attenuation frequencies).
+TRANSMISSIBILITY_HZ: tuple[float, ...] = (10.0, 100.0)
+#: The quantities of each output, per sample: the names of a run's output columns, of its
+#: summary and of ``[uncertainty.requirements]``. None is a column name of an input
+#: (:meth:`Variation.column_names`: dotted design keys) and none starts with the prefix of
+#: the input columns in the chunk files (``d:``).
+QUANTITIES: dict[str, tuple[str, ...]] = {
+    "modes": (*(f"f{i}_hz" for i in range(1, 7)), "kappa", "h_minus_hstar_m"),
+    "transmissibility": tuple(f"t_{f:g}hz_db" for f in TRANSMISSIBILITY_HZ),
+    "los": ("rms_los_arcsec",),
+}
+
+
+def quantities(outputs: tuple[str, ...] | list[str]) -> tuple[str, ...]:
+    """The quantities a run of ``outputs`` computes, in the order of :data:`OUTPUTS`."""
+    return tuple(q for o in OUTPUTS if o in outputs for q in QUANTITIES[o])
 
 
 @dataclass(frozen=True)
@@ -222,6 +241,7 @@ class UncertaintySpec:
     outputs : tuple of str
         From :data:`OUTPUTS`.
     requirements : tuple of Requirement
+        Each on a quantity of ``outputs`` (:func:`quantities`).
     scheduler : str or None
         A Dask scheduler address (``tcp://host:8786``); None for local processes.
     los_points : int
@@ -255,6 +275,14 @@ class UncertaintySpec:
         for o in self.outputs:
             if o not in OUTPUTS:
                 raise InputError("uncertainty.outputs", o, "from " + ", ".join(OUTPUTS))
+        known = quantities(self.outputs)
+        for r in self.requirements:
+            if r.quantity not in known:
+                raise InputError(
+                    f"uncertainty.requirements.{r.quantity}",
+                    r.describe() or r.quantity,
+                    f"a quantity of outputs = {list(self.outputs)}: " + ", ".join(known),
+                )
         names = tuple(n for v in self.variations for n in v.column_names())
         object.__setattr__(self, "names", names)
 

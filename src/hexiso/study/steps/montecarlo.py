@@ -48,13 +48,16 @@ def montecarlo_step(
     if spec is None:
         return Skipped("No [uncertainty] section in the design file.")
     from hexiso.services.montecarlo import run_monte_carlo
+    from hexiso.uncertainty.spec import quantities
 
     if optimisation is not None:
         design, name = optimisation.adopted_design, "the adopted design"
     else:
         design, name = ctx.inputs.baseline, "the design file's design"
     # the line of sight per sample is hexiso montecarlo's (the study's RMS is the budget's)
-    spec = replace(spec, outputs=tuple(o for o in spec.outputs if o != "los") or ("modes",))
+    outputs = tuple(o for o in spec.outputs if o != "los") or ("modes",)
+    kept = tuple(r for r in spec.requirements if r.quantity in quantities(outputs))
+    spec = replace(spec, outputs=outputs, requirements=kept)
     ctx.say(f"Monte Carlo: {spec.samples} samples of {name}")
     with ctx.timer("Monte Carlo"):
         mc = run_monte_carlo(design, spec, progress=ctx.say)
