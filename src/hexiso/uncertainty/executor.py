@@ -11,12 +11,25 @@ written to disk as soon as it is done).
   thread per worker (threadpoolctl), the default.
 - :class:`DaskExecutor`: a ``distributed.Client`` connected to a scheduler address (or
   given one), each task limited to one BLAS thread as well.
+
+A scheduler address is ``tcp://HOST:PORT`` or ``tls://HOST:PORT``
+(:func:`check_scheduler_address`); ``tls://`` takes its certificates from Dask's
+configuration (``distributed.comm.tls``). A Dask scheduler can make its clients run code,
+so connect only to one you trust. The connection (TCP, then Dask's handshake) must
+succeed within :data:`CONNECT_TIMEOUT_S`; anything else (nothing listening, a server that
+answers something other than Dask's protocol, or nothing) is an
+:class:`~hexiso.errors.InputError` naming the option or key that gave the address.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
+import ipaddress
 import os
+import re
+import socket
+import threading
+import time
 from collections.abc import Callable, Iterable, Iterator
 from typing import TYPE_CHECKING, Protocol, TypeVar, cast
 
@@ -26,14 +39,138 @@ if TYPE_CHECKING:
     from distributed import Client
 
 __all__ = [
+    "CONNECT_TIMEOUT_S",
+    "SCHEDULER_SCHEMES",
     "ChunkExecutor",
     "ChunkFuture",
     "DaskExecutor",
     "LocalExecutor",
     "SerialExecutor",
+    "check_scheduler_address",
     "default_workers",
     "make_executor",
 ]
+
+#: The schemes of a scheduler address: plain TCP and TCP with TLS (Dask's certificates).
+SCHEDULER_SCHEMES: tuple[str, ...] = ("tcp", "tls")
+#: Seconds a scheduler has to accept the connection and answer Dask's handshake.
+CONNECT_TIMEOUT_S = 10.0
+#: SCHEME://HOST:PORT, HOST a name, an IPv4 address or an IPv6 address in brackets.
+_ADDRESS = re.compile(r"([a-z][a-z0-9+.-]*)://(\[[^\]]*\]|[^:/\[\]]*):([0-9]{1,5})")
+_HOST_LABEL = re.compile(r"(?!-)[A-Za-z0-9-]{1,63}(?<!-)")
+
+
+def _accepted(detail: str = "") -> str:
+    """What a scheduler address must be, with what is wrong (``detail``) in parentheses."""
+    why = f" ({detail})" if detail else ""
+    return (
+        f"a Dask scheduler address tcp://HOST:PORT or tls://HOST:PORT, PORT from 1 to "
+        f"65535{why}; connect only to a scheduler you trust (docs/montecarlo.md)"
+    )
+
+
+def _valid_host(host: str) -> bool:
+    """A DNS name (RFC 1123 labels), an IPv4 address or a bracketed IPv6 address."""
+    if host.startswith("["):
+        try:
+            return ipaddress.ip_address(host[1:-1]).version == 6
+        except ValueError:
+            return False
+    name = host[:-1] if host.endswith(".") else host
+    return 0 < len(name) <= 253 and all(_HOST_LABEL.fullmatch(x) for x in name.split("."))
+
+
+def check_scheduler_address(field: str, address: object) -> str:
+    """A Dask scheduler address, checked: ``tcp://HOST:PORT`` or ``tls://HOST:PORT``.
+
+    Parameters
+    ----------
+    field : str
+        The option or key that gave it (``--scheduler``, ``uncertainty.scheduler``).
+    address : object
+        The value given.
+
+    Returns
+    -------
+    str
+        ``address``.
+
+    Raises
+    ------
+    InputError
+        Naming ``field``, for another scheme (``inproc://``, ``ws://``, ``ucx://``: not
+        what this command connects to), a missing or malformed host, or a port outside 1 to
+        65535.
+    """
+    if not isinstance(address, str):
+        raise InputError(field, address, _accepted("a string"))
+    m = _ADDRESS.fullmatch(address)
+    if m is None:
+        raise InputError(field, address, _accepted())
+    scheme, host, port = m.group(1), m.group(2), int(m.group(3))
+    if scheme not in SCHEDULER_SCHEMES:
+        raise InputError(field, address, _accepted(f"not {scheme}://"))
+    if not _valid_host(host):
+        raise InputError(field, address, _accepted(f"not the host {host!r}"))
+    if not 1 <= port <= 65535:
+        raise InputError(field, address, _accepted(f"not the port {port}"))
+    return address
+
+
+def _one_line(exc: BaseException) -> str:
+    """``Type: message`` of an exception on one line, at most 200 characters."""
+    text = " ".join(f"{type(exc).__name__}: {exc}".split())
+    return text if len(text) <= 200 else text[:197] + "..."
+
+
+def _connect(field: str, address: str, timeout: float) -> Client:
+    """A client of the scheduler at ``address``, connected within ``timeout`` seconds.
+
+    First a TCP connection (nothing listening is reported at once), then
+    ``distributed.Client`` in a thread of its own: the client's own timeout does not cover
+    every step of Dask's handshake (a server that accepts and stays silent holds it), so the
+    thread is waited for ``timeout`` at most and then left behind (a daemon; it ends when
+    the server closes the connection or the process exits).
+    """
+    from distributed import Client
+
+    check_scheduler_address(field, address)
+    accepted = f"a Dask scheduler that answers within {timeout:g} s"
+    host, port = address.split("://", 1)[1].rsplit(":", 1)
+    host = host.strip("[]")
+    t0 = time.monotonic()
+    try:
+        with socket.create_connection((host, int(port)), timeout=timeout):
+            pass
+    except OSError as exc:
+        raise InputError(
+            field, address, f"{accepted} (cannot connect to {host}:{port}: {_one_line(exc)})"
+        ) from None
+    left = max(0.1, timeout - (time.monotonic() - t0))
+    box: dict[str, object] = {}
+
+    def start() -> None:
+        try:
+            box["client"] = Client(address, timeout=f"{left}s")
+        except BaseException as exc:  # anything the server's answer made the client raise
+            box["error"] = exc
+
+    thread = threading.Thread(target=start, name="hexiso-dask-connect", daemon=True)
+    thread.start()
+    thread.join(left)
+    if thread.is_alive():
+        raise InputError(
+            field, address, f"{accepted} (no Dask answer from {host}:{port} within {timeout:g} s)"
+        )
+    error = box.get("error")
+    if error is not None:
+        assert isinstance(error, BaseException)
+        raise InputError(
+            field,
+            address,
+            f"{accepted} ({host}:{port} did not answer as a Dask scheduler: {_one_line(error)})",
+        )
+    return cast("Client", box["client"])
 
 
 R = TypeVar("R")
@@ -152,27 +289,25 @@ class DaskExecutor(ChunkExecutor):
     Parameters
     ----------
     client : distributed.Client or str
-        A client, or the address of a scheduler (``tcp://host:8786``) to connect to; a
+        A client, or the address of a scheduler (``tcp://host:8786``, checked by
+        :func:`check_scheduler_address`) to connect to within :data:`CONNECT_TIMEOUT_S`; a
         client made here is closed by :meth:`shutdown`.
+    field : str
+        The option or key that gave the address, for the messages.
     """
 
-    def __init__(self, client: Client | str) -> None:
+    def __init__(self, client: Client | str, *, field: str = "uncertainty.scheduler") -> None:
         try:
-            from distributed import Client
+            import distributed  # noqa: F401
         except ImportError:
             raise InputError(
-                "scheduler", client, "dask.distributed installed (pip install hexiso[montecarlo])"
+                field, client, "dask.distributed installed (pip install hexiso[montecarlo])"
             ) from None
         self._own = isinstance(client, str)
         if isinstance(client, str):
-            try:
-                client = Client(client, timeout="10s")
-            except (OSError, TimeoutError) as exc:
-                raise InputError(
-                    "scheduler", client, f"a reachable Dask scheduler ({exc})"
-                ) from None
+            client = _connect(field, client, CONNECT_TIMEOUT_S)
         if client.scheduler is None:
-            raise InputError("scheduler", client, "a Dask client connected to a scheduler")
+            raise InputError(field, client, "a Dask client connected to a scheduler")
         self.client = client
         self.label = f"Dask cluster at {client.scheduler.address}"
 
@@ -199,7 +334,12 @@ class DaskExecutor(ChunkExecutor):
             self.client.close()
 
 
-def make_executor(workers: int | None = None, scheduler: str | None = None) -> ChunkExecutor:
+def make_executor(
+    workers: int | None = None,
+    scheduler: str | None = None,
+    *,
+    field: str = "uncertainty.scheduler",
+) -> ChunkExecutor:
     """The executor of a run.
 
     Parameters
@@ -208,9 +348,11 @@ def make_executor(workers: int | None = None, scheduler: str | None = None) -> C
         Local processes (default: the CPUs available); 1 runs in this process.
     scheduler : str, optional
         A Dask scheduler address; when given, the cluster runs the chunks.
+    field : str
+        The option or key that gave ``scheduler``, for the messages.
     """
     if scheduler:
-        return DaskExecutor(scheduler)
+        return DaskExecutor(scheduler, field=field)
     n = default_workers() if workers is None else int(workers)
     if n < 1:
         raise InputError("--workers", workers, "an integer >= 1")
