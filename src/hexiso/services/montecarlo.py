@@ -5,7 +5,8 @@
 Carlo step: the samples in batches on local processes or a Dask cluster, their
 percentiles and correlations, and (for the modes) first-order Sobol indices;
 :func:`reduced_los` gives the reduced telescope model of the RMS line of sight per
-sample.
+sample; :func:`check_samples` refuses, before the run, tolerances that draw a mass, an
+inertia or a strut stiffness no built isolator has.
 """
 
 from __future__ import annotations
@@ -19,12 +20,13 @@ if TYPE_CHECKING:
     from hexiso.optics.jitter import JitterSettings
     from hexiso.response.random import BasePSD
     from hexiso.services.telescope import Telescope
+    from hexiso.uncertainty.executor import ChunkExecutor
     from hexiso.uncertainty.los import ReducedLOS
     from hexiso.uncertainty.run import MonteCarloResult
     from hexiso.uncertainty.spec import UncertaintySpec
     from hexiso.uncertainty.store import ResultStore
 
-__all__ = ["MonteCarloRun", "reduced_los", "run_monte_carlo"]
+__all__ = ["MonteCarloRun", "check_samples", "reduced_los", "run_monte_carlo"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -83,6 +85,21 @@ def reduced_los(
     return ReducedLOS.from_analysis(analysis, psd, points=points)
 
 
+def check_samples(design: Design, spec: UncertaintySpec) -> None:
+    """Refuse ``spec`` if a draw of its run gives ``design`` a non-physical mass, inertia or
+    strut stiffness (:func:`hexiso.uncertainty.physical.check_draws`).
+
+    Raises
+    ------
+    ConfigError
+        Naming the key's scale, its value and the share of the draws that are not physical.
+    """
+    from hexiso.uncertainty.kernel import NominalDesign
+    from hexiso.uncertainty.physical import check_draws
+
+    check_draws(NominalDesign.from_design(design), spec)
+
+
 def run_monte_carlo(
     design: Design,
     spec: UncertaintySpec,
@@ -92,6 +109,8 @@ def run_monte_carlo(
     store: ResultStore | None = None,
     sobol: bool = False,
     progress: Callable[[str], None] | None = None,
+    executor: ChunkExecutor | None = None,
+    checked: bool = False,
 ) -> MonteCarloRun:
     """The samples of ``design`` under ``spec``, and their summary.
 
@@ -112,10 +131,22 @@ def run_monte_carlo(
         Also the first-order Sobol indices of the modes (not with correlated inputs).
     progress : callable, optional
         Status lines.
+    executor : ChunkExecutor, optional
+        Where the chunks run (the caller shuts it down); default
+        :func:`hexiso.uncertainty.executor.make_executor` of ``workers`` and
+        ``spec.scheduler``, shut down here.
+    checked : bool
+        The draws were checked already (:func:`check_samples`); else they are checked
+        first.
 
     Returns
     -------
     MonteCarloRun
+
+    Raises
+    ------
+    ConfigError
+        Before anything runs or is written, for a tolerance with non-physical draws.
     """
     from hexiso.uncertainty.executor import make_executor
     from hexiso.uncertainty.kernel import NominalDesign
@@ -126,19 +157,24 @@ def run_monte_carlo(
         run_montecarlo,
     )
 
+    if not checked:
+        check_samples(design, spec)
     task = MonteCarloTask(NominalDesign.from_design(design), spec, los)
-    executor = make_executor(workers, spec.scheduler)
+    own = executor is None
+    ex = make_executor(workers, spec.scheduler) if executor is None else executor
     if progress is not None:
-        progress(f"{spec.samples} samples in {spec.n_chunks} chunks on {executor.label}")
+        progress(f"{spec.samples} samples in {spec.n_chunks} chunks on {ex.label}")
     try:
-        result = run_montecarlo(task, executor, store, progress)
+        result = run_montecarlo(task, ex, store, progress)
     except BaseException:
-        executor.shutdown(wait=False, cancel_futures=True)
+        if own:
+            ex.shutdown(wait=False, cancel_futures=True)
         raise
-    executor.shutdown()
+    if own:
+        ex.shutdown()
     indices = None
     if sobol and "modes" in spec.outputs and not spec.correlations:
         if progress is not None:
             progress("first-order Sobol indices of the modes")
         indices = design_sobol_indices(task, min(4096, 1 << max(1, spec.samples.bit_length() - 1)))
-    return MonteCarloRun(result, indices, result_summary(result, indices), executor.label)
+    return MonteCarloRun(result, indices, result_summary(result, indices), ex.label)

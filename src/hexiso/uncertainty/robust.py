@@ -25,6 +25,7 @@ from hexiso.design.problem import Bound, DesignProblem
 from hexiso.errors import InputError, OptimizationError
 from hexiso.isolator.model import Design
 from hexiso.uncertainty.kernel import NominalDesign, batch_modes, perturbed
+from hexiso.uncertainty.physical import check_draws
 from hexiso.uncertainty.sampling import chunk_deviations
 from hexiso.uncertainty.spec import UncertaintySpec
 
@@ -97,6 +98,14 @@ def common_deviations(spec: UncertaintySpec, samples: int) -> Array:
     return np.concatenate(parts)[:samples]
 
 
+def _checked_deviations(spec: UncertaintySpec, samples: int, design: Design) -> Array:
+    """:func:`common_deviations`, refused if one gives ``design`` a non-physical mass,
+    inertia or strut stiffness: every candidate has ``design``'s (the geometry varies)."""
+    D = common_deviations(spec, samples)
+    check_draws(NominalDesign.from_design(design), spec, [D])
+    return D
+
+
 def percentile_kappa(design: Design, spec: UncertaintySpec, D: Array, q: float) -> float:
     """The ``q``-th percentile of kappa over the deviations ``D`` of ``design``."""
     kappa = batch_modes(perturbed(NominalDesign.from_design(design), spec, D))["kappa"]
@@ -150,13 +159,18 @@ def robust_optimize(
     Returns
     -------
     RobustResult
+
+    Raises
+    ------
+    ConfigError
+        For non-physical draws (:func:`hexiso.uncertainty.physical.check_draws`).
     """
     from scipy.optimize import minimize
 
     if not 0.0 < percentile <= 100.0:
         raise InputError("percentile", percentile, "a percentage in (0, 100]")
     nominal = nominal or optimize(problem)
-    D = common_deviations(spec, min(samples, spec.samples))
+    D = _checked_deviations(spec, min(samples, spec.samples), nominal.to_design_file())
     k = nominal.stiffness
     names = problem.plan().reduced
     lo = np.array([_bound(problem, n).lower for n in names])

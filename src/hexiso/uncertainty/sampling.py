@@ -24,16 +24,31 @@ from hexiso.errors import InputError
 from hexiso.uncertainty.spec import UncertaintySpec
 
 __all__ = [
+    "EDGE",
     "chunk_deviations",
     "chunk_uniforms",
     "correlation_matrix",
     "deviations_from_uniforms",
+    "unit_bound",
 ]
 
 Array = NDArray[np.float64]
 
 #: Uniforms are kept this far inside (0, 1): Phi^-1 stays finite (about 8.2 sigmas).
-_EDGE = 1e-16
+EDGE = 1e-16
+
+
+def unit_bound(kind: str, truncate_sigmas: float = float("inf")) -> float:
+    """The largest magnitude of a deviation of unit scale that the sampler draws.
+
+    ``-Phi^-1(EDGE)`` (8.22) for a normal deviation, the smaller of ``truncate_sigmas``
+    and 8.22 for a truncated normal one, 1 for a uniform one; with correlations too, as
+    the copula's uniforms are kept within [EDGE, 1 - EDGE] as well.
+    """
+    if kind == "uniform":
+        return 1.0
+    z = float(-ndtri(EDGE))
+    return min(z, truncate_sigmas) if kind == "truncated-normal" else z
 
 
 def chunk_uniforms(spec: UncertaintySpec, index: int) -> Array:
@@ -60,7 +75,7 @@ def chunk_uniforms(spec: UncertaintySpec, index: int) -> Array:
     else:
         seq = np.random.SeedSequence(spec.seed).spawn(spec.n_chunks)[index]
         u = np.random.default_rng(seq).random((m, d))
-    return np.clip(u, _EDGE, 1.0 - _EDGE)
+    return np.clip(u, EDGE, 1.0 - EDGE)
 
 
 def correlation_matrix(spec: UncertaintySpec) -> Array | None:
@@ -124,7 +139,7 @@ def deviations_from_uniforms(spec: UncertaintySpec, u: Array) -> Array:
     C = correlation_matrix(spec)
     if C is not None:
         z = ndtri(u) @ np.linalg.cholesky(C).T
-        u = np.clip(ndtr(z), _EDGE, 1.0 - _EDGE)
+        u = np.clip(ndtr(z), EDGE, 1.0 - EDGE)
     out = np.empty_like(u)
     for v, s in zip(spec.variations, spec.slices().values(), strict=True):
         dist = v.distribution
