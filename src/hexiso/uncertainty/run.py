@@ -201,13 +201,17 @@ def run_montecarlo(
     light = MonteCarloTask(task.nominal, spec, None) if handle is not None else task
     futures = [ex.submit(evaluate_chunk, light, i, handle) for i in todo]
     index = {id(f): i for f, i in zip(futures, todo, strict=True)}
-    for n, fut in enumerate(ex.as_completed(futures), start=1):
-        i = index[id(fut)]
-        parts[i] = fut.result()
-        if store is not None:
-            store.write(i, parts[i])
-        if progress is not None:
-            progress(_event(n + len(done), spec.n_chunks, spec))
+    try:
+        for n, fut in enumerate(ex.as_completed(futures), start=1):
+            i = index[id(fut)]
+            parts[i] = fut.result()
+            if store is not None:
+                store.write(i, parts[i])
+            if progress is not None:
+                progress(_event(n + len(done), spec.n_chunks, spec))
+    finally:
+        if store is not None:  # the chunks written so far are recorded, also on Ctrl-C
+            store.flush()
     if store is not None:  # the chunks done before (none without a store)
         for i in sorted(done):
             parts[i] = store.read(i)
