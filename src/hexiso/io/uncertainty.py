@@ -19,15 +19,27 @@ Each entry of ``vary`` names a key of the design file (its dotted name, one of
 (``"normal"``, ``"uniform"``, ``"truncated-normal"``) with ``sigma`` or
 ``relative_sigma`` (normal, truncated normal: add ``truncate_sigmas``), or
 ``half_width`` or ``relative_half_width`` (uniform). Every error names the key.
+
+Every key has bounds, with their reasons (docs/user-guide.md, "Errors and limits"): the
+counts (:data:`MAX_SAMPLES`, :data:`MAX_CHUNK_SIZE`, :data:`MAX_LOS_POINTS`), the seed
+(:data:`MAX_SEED`), the scheduler address
+(:func:`hexiso.uncertainty.executor.check_scheduler_address`), the tolerances
+(:data:`MAX_RELATIVE`, :data:`MAX_ABSOLUTE`; the draws of a mass, an inertia or a strut
+stiffness are checked against the design before the run,
+:mod:`hexiso.uncertainty.physical`) and the requirements (:data:`REQUIREMENT_BOUNDS`, on
+the quantities of the outputs asked).
 """
 
 from __future__ import annotations
 
+import json
+import re
 from typing import Any
 
 from hexiso.errors import ConfigError, InputError
 from hexiso.io.reader import SectionReader, check_number
 from hexiso.isolator.model import Design
+from hexiso.uncertainty.executor import check_scheduler_address
 from hexiso.uncertainty.spec import (
     DISTRIBUTIONS,
     METHODS,
@@ -37,9 +49,21 @@ from hexiso.uncertainty.spec import (
     Requirement,
     UncertaintySpec,
     Variation,
+    quantities,
 )
 
-__all__ = ["MAX_SAMPLES", "UNCERTAINTY_KEYS", "VARY_KEYS", "read_uncertainty"]
+__all__ = [
+    "MAX_ABSOLUTE",
+    "MAX_CHUNK_SIZE",
+    "MAX_LOS_POINTS",
+    "MAX_RELATIVE",
+    "MAX_SAMPLES",
+    "MAX_SEED",
+    "REQUIREMENT_BOUNDS",
+    "UNCERTAINTY_KEYS",
+    "VARY_KEYS",
+    "read_uncertainty",
+]
 
 #: The keys of ``[uncertainty]``.
 UNCERTAINTY_KEYS = (
@@ -66,6 +90,38 @@ VARY_KEYS = (
 )
 #: Largest sample count: 1e9 samples of ~20 columns fill ~160 GB of chunk files.
 MAX_SAMPLES = 1_000_000_000
+#: Largest seed: a TOML integer is a signed 64-bit integer (TOML 1.0), the range of --seed.
+MAX_SEED = 2**63 - 1
+#: Largest chunk: 2^20 samples of ~20 columns and the kernels' 6x6 matrices, about 1 GB.
+MAX_CHUNK_SIZE = 1_048_576
+#: Most line-of-sight frequencies: a block of 32 samples holds four (32, F, 6, 6) complex
+#: arrays, 74 kB per frequency, 0.75 GB per worker at 10,000 (the grid is refined at the
+#: nominal resonances: more points do not change the RMS).
+MAX_LOS_POINTS = 10_000
+#: Largest relative tolerance (relative_sigma, relative_half_width), and why.
+MAX_RELATIVE = (1.0, "at most the nominal value itself")
+#: Largest absolute tolerance (sigma, half_width) per unit of a key, and why.
+MAX_ABSOLUTE: dict[str, tuple[float, str]] = {
+    "m": (1.0, "a metre, far beyond any machining or assembly error of a hexapod"),
+    "deg": (90.0, "half the 0-180 deg range of a pair angle"),
+    "kg": (1e6, "the largest payload mass a design file accepts"),
+    "kg m^2": (1e9, "the largest inertia entry a design file accepts"),
+    "N/m": (1e10, "the largest strut stiffness a design file accepts"),
+}
+#: The bounds a requirement may set per quantity: (unit, lowest, highest, why).
+REQUIREMENT_BOUNDS: dict[str, tuple[str, float, float, str]] = {
+    **{
+        f"f{i}_hz": ("Hz", 0.0, 1e5, "a frequency from 0 to 100 kHz, as every frequency")
+        for i in range(1, 7)
+    },
+    "kappa": ("", 1.0, 1e6, "f6 / f1 is at least 1; the note's designs are below 10"),
+    "h_minus_hstar_m": ("m", -100.0, 100.0, "a height within +-100 m, as the geometry"),
+    "t_10hz_db": ("dB", -400.0, 400.0, "a transmissibility from 1e-20 to 1e20"),
+    "t_100hz_db": ("dB", -400.0, 400.0, "a transmissibility from 1e-20 to 1e20"),
+    "rms_los_arcsec": ("arcsec", 0.0, 3600.0, "at most a degree, as jitter.requirement_arcsec"),
+}
+#: A TOML bare key (others are shown quoted, as written in the file).
+_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
 _SCALES = {
     "normal": ("sigma", "relative_sigma"),
     "truncated-normal": ("sigma", "relative_sigma"),
@@ -95,12 +151,24 @@ def _variation(key: str, value: Any, design: Design | None) -> Variation:
     if len(present) != 1:
         raise ConfigError(name, value, f"exactly one of {absolute} and {relative} (> 0)")
     info = VARIABLE_KEYS[key]
+    top, why = MAX_RELATIVE if present[0] == relative else MAX_ABSOLUTE[info.unit]
     scale = r.number(
-        present[0], minimum=0.0, strict=True, unit="" if present[0] == relative else info.unit
+        present[0],
+        minimum=0.0,
+        maximum=top,
+        strict=True,
+        unit="" if present[0] == relative else info.unit,
+        why=why,
     )
     truncate = float("inf")
     if kind == "truncated-normal":
-        truncate = r.number("truncate_sigmas", minimum=0.0, maximum=10.0, strict=True)
+        truncate = r.number(
+            "truncate_sigmas",
+            minimum=0.0,
+            maximum=10.0,
+            strict=True,
+            why="the sampler's draws stop at 8.2 sigmas: a wider bound changes nothing",
+        )
     elif r.has("truncate_sigmas"):
         raise ConfigError(
             r.field("truncate_sigmas"),
@@ -130,12 +198,22 @@ def _check_form(name: str, value: Any, v: Variation, design: Design) -> None:
         )
 
 
-def _requirements(r: SectionReader) -> tuple[Requirement, ...]:
+def _requirements(r: SectionReader, outputs: tuple[str, ...]) -> tuple[Requirement, ...]:
+    """The bounds of ``[uncertainty.requirements]``, each on a quantity of ``outputs``."""
+    known = quantities(outputs)
     out = []
     for q, value in r.table.items():
+        if q not in known:
+            raise ConfigError(
+                r.field(q if _BARE_KEY.fullmatch(q) else json.dumps(q)),
+                value,
+                f"a quantity of outputs = {list(outputs)}: " + ", ".join(known),
+            )
+        unit, least, most, why = REQUIREMENT_BOUNDS[q]
         sub = SectionReader(r.field(q), value, ("max", "min"))
-        hi = sub.number("max", None) if sub.has("max") else None
-        lo = sub.number("min", None) if sub.has("min") else None
+        kw: dict[str, Any] = {"minimum": least, "maximum": most, "unit": unit, "why": why}
+        hi = sub.number("max", **kw) if sub.has("max") else None
+        lo = sub.number("min", **kw) if sub.has("min") else None
         if hi is None and lo is None:
             raise ConfigError(r.field(q), value, "a table with max, min or both")
         if hi is not None and lo is not None and lo > hi:
@@ -183,21 +261,33 @@ def read_uncertainty(r: SectionReader, design: Design | None = None) -> Uncertai
         maximum=MAX_SAMPLES,
         why="1e9 samples fill about 160 GB of chunk files",
     )
-    seed = r.integer("seed", 0, minimum=0)
+    seed = r.integer(
+        "seed", 0, minimum=0, maximum=MAX_SEED, why="a signed 64-bit integer, as --seed"
+    )
     method = r.string("method", "random", choices=METHODS)
-    chunk = r.integer("chunk_size", 4096, minimum=2, maximum=1_048_576, why="a task of 1 GB")
+    chunk = r.integer(
+        "chunk_size", 4096, minimum=2, maximum=MAX_CHUNK_SIZE, why="a task of about 1 GB"
+    )
     raw_out = r.raw("outputs", ["modes"])
     if not (isinstance(raw_out, list) and raw_out and all(o in OUTPUTS for o in raw_out)):
         raise ConfigError(r.field("outputs"), raw_out, "a list from " + ", ".join(OUTPUTS))
+    outputs = tuple(dict.fromkeys(raw_out))
     scheduler = r.raw("scheduler", None, required=False)
-    if scheduler is not None and not (isinstance(scheduler, str) and scheduler.strip()):
-        raise ConfigError(
-            r.field("scheduler"), scheduler, 'a scheduler address ("tcp://host:8786")'
-        )
-    points = r.integer("los_points", 300, minimum=10, maximum=100_000)
+    if scheduler is not None:
+        try:
+            check_scheduler_address(r.field("scheduler"), scheduler)
+        except InputError as exc:
+            raise ConfigError(exc.field, exc.value, exc.accepted) from None
+    points = r.integer(
+        "los_points",
+        300,
+        minimum=10,
+        maximum=MAX_LOS_POINTS,
+        why="0.75 GB per worker for a block of 32 samples at 10,000",
+    )
     vary = r.table_of("vary")
     variations = tuple(_variation(k, v, design) for k, v in vary.table.items())
-    reqs = _requirements(r.table_of("requirements", {})) if r.has("requirements") else ()
+    reqs = _requirements(r.table_of("requirements"), outputs) if r.has("requirements") else ()
     try:
         spec = UncertaintySpec(
             variations,
@@ -206,7 +296,7 @@ def read_uncertainty(r: SectionReader, design: Design | None = None) -> Uncertai
             method,
             _correlations(r),
             chunk,
-            tuple(dict.fromkeys(raw_out)),
+            outputs,
             reqs,
             scheduler,
             points,

@@ -84,16 +84,20 @@ def correlation_matrix(spec: UncertaintySpec) -> Array | None:
     Raises
     ------
     InputError
-        Naming ``uncertainty.correlations`` when a key is not varied, the two keys have
-        different column counts, a coefficient is outside (-1, 1) or the matrix is not
-        positive definite.
+        Naming ``uncertainty.correlations`` when a key is not varied, a pair is given
+        twice, the two keys have different column counts, a coefficient is outside
+        (-1, 1) or the matrix is not positive definite.
     """
     if not spec.correlations:
         return None
     sl = spec.slices()
     C = np.eye(spec.dimension)
+    seen: set[frozenset[str]] = set()
     for a, b, rho in spec.correlations:
         pair = [a, b, rho]
+        if frozenset((a, b)) in seen:
+            raise InputError("uncertainty.correlations", pair, "each pair of keys once")
+        seen.add(frozenset((a, b)))
         for k in (a, b):
             if k not in sl:
                 raise InputError("uncertainty.correlations", pair, f"keys that vary ({k} does not)")
