@@ -43,7 +43,11 @@ def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     p.add_argument("--samples", type=int, default=None, metavar="N", help="sample count (>= 2)")
     p.add_argument("--seed", type=int, default=None, metavar="S", help="seed (>= 0)")
     p.add_argument(
-        "--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler (tcp://host:8786)"
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="a Dask scheduler you trust, tcp://HOST:PORT or tls://HOST:PORT (answering "
+        "within 10 s)",
     )
     p.add_argument(
         "--workers", type=int, default=None, metavar="N", help="local processes (default: CPUs)"
@@ -67,9 +71,9 @@ def _spec(args: argparse.Namespace, doc: DesignDocument, design: Design) -> Unce
     if args.seed is not None:
         spec = replace(spec, seed=cmd.check_int_range("--seed", args.seed, 0, 2**63 - 1))
     if args.scheduler is not None:
-        if not args.scheduler.strip():
-            raise InputError("--scheduler", args.scheduler, "a scheduler address")
-        spec = replace(spec, scheduler=args.scheduler)
+        from hexiso.uncertainty.executor import check_scheduler_address
+
+        spec = replace(spec, scheduler=check_scheduler_address("--scheduler", args.scheduler))
     if args.workers is not None:
         cmd.check_int_range("--workers", args.workers, 1, 1024)
     if args.resume and not args.out:
@@ -77,19 +81,43 @@ def _spec(args: argparse.Namespace, doc: DesignDocument, design: Design) -> Unce
     return spec
 
 
+#: The files of a run's folder besides ``chunks/``.
+_OUT_FILES = ("manifest.json", "summary.json", "histograms.png", "scatter.png")
+
+
+def _check_out(args: argparse.Namespace) -> None:
+    """--out, before any work: a folder that can be written (it may exist with the files
+    of the run only with --resume)."""
+    if not args.out:
+        return
+    from hexiso.infra.output import check_output_files
+
+    out = check_output_files(args.out, _OUT_FILES, option="--out", force=True)
+    chunks = out / "chunks"
+    if (chunks.exists() or chunks.is_symlink()) and not chunks.is_dir():
+        raise InputError("--out", args.out, f"a folder whose chunks is a folder ({chunks} is not)")
+    held = [n for n in (*_OUT_FILES, "chunks") if (out / n).exists()]
+    if held and not args.resume:
+        raise InputError(
+            "--out",
+            args.out,
+            f"a folder without the files of an earlier run (it holds {', '.join(held)}: "
+            "choose another folder, or --resume to continue that run)",
+        )
+
+
 def _store(
     args: argparse.Namespace, spec: UncertaintySpec, doc: DesignDocument
 ) -> ResultStore | None:
-    """The chunk files of --out (checked before any work), or None."""
+    """The chunk files of --out (its chunks verified before any work), or None."""
     if not args.out:
         return None
     from hexiso.infra.digest import content_digest
     from hexiso.uncertainty.store import ResultStore
 
     out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise InputError("--out", args.out, "a folder (it is a file)")
-    fp = content_digest((spec, doc.digest(), out.name))[:16]
+    # the run is the same on another cluster: the scheduler is not part of it
+    fp = content_digest((replace(spec, scheduler=None), doc.digest(), out.name))[:16]
     return ResultStore(out, fp, spec.n_chunks, resume=args.resume)
 
 
@@ -126,24 +154,40 @@ def _reduced_los(
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run ``hexiso montecarlo``."""
-    from hexiso.services.montecarlo import run_monte_carlo
+    """Run ``hexiso montecarlo``.
 
+    Before any work: --out, the file's sections, the chunks of --resume, the draws of the
+    tolerances (:func:`hexiso.services.montecarlo.check_samples`) and the connection to
+    the Dask scheduler.
+    """
+    from hexiso.services.montecarlo import check_samples, run_monte_carlo
+    from hexiso.uncertainty.executor import make_executor
+
+    _check_out(args)
     doc = DesignDocument.load(args.file)
     design = doc.design()
     spec = _spec(args, doc, design)
     store = _store(args, spec, doc)
-    with StageProgress(quiet=args.json) as progress:
-        los = _reduced_los(args, doc, design, spec, progress)
-        mc = run_monte_carlo(
-            design,
-            spec,
-            los=los,
-            workers=args.workers,
-            store=store,
-            sobol=True,
-            progress=progress,
-        )
+    check_samples(design, spec)
+    field = "--scheduler" if args.scheduler is not None else "uncertainty.scheduler"
+    executor = make_executor(args.workers, spec.scheduler, field=field)
+    try:
+        with StageProgress(quiet=args.json) as progress:
+            los = _reduced_los(args, doc, design, spec, progress)
+            mc = run_monte_carlo(
+                design,
+                spec,
+                los=los,
+                store=store,
+                sobol=True,
+                progress=progress,
+                executor=executor,
+                checked=True,
+            )
+    except BaseException:
+        executor.shutdown(wait=False, cancel_futures=True)
+        raise
+    executor.shutdown()
     return _report(args, mc, store)
 
 
