@@ -3,7 +3,8 @@
 - :func:`write_superelement_file`: a :class:`~hexiso.structure.reduced.ReducedModel` to
   a file, written atomically (:func:`hexiso.infra.output.write_bytes_atomic`);
 - :func:`read_reduced_model`: a file's content, checked for its schema only (shapes,
-  finite numbers, names), for ``hexiso superelement check``;
+  finite numbers, names; every object the file's own, reached through no soft or
+  external link), for ``hexiso superelement check``;
 - :func:`read_superelement_file`: the content checked
   (:func:`~hexiso.structure.model_checks.check_reduced_model`) and put on the
   coordinates the coupled models take (an
@@ -43,6 +44,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "FORMAT",
+    "MAX_DATASET_SIZE",
     "VERSION",
     "export_telescope",
     "read_reduced_model",
@@ -146,6 +148,17 @@ def write_superelement_file(path: str | os.PathLike[str], model: ReducedModel) -
 
 
 # ----------------------------------------------------------------------------- reading
+#: What a name of the schema must be: the file's own dataset or group, reached through
+#: hard links only (docs/superelement.md, "Links").
+_LINKS = (
+    "a dataset or group stored in the file itself (soft and external links are refused: "
+    "a superelement file holds its whole model, checked as one file)"
+)
+#: Most numbers of one dataset: 1e8 (800 MB as float64), a 10,000-coordinate matrix;
+#: the checks' dense eigen-solutions of a larger model would take hours.
+MAX_DATASET_SIZE = 100_000_000
+
+
 def _open(path: str | os.PathLike[str]) -> Any:
     h5py = _h5py()
     p = Path(path)
@@ -158,15 +171,78 @@ def _open(path: str | os.PathLike[str]) -> Any:
         raise InputError("FILE", str(p), f"an HDF5 superelement file ({exc})") from None
 
 
+def _link_text(link: Any) -> str:
+    """A soft or external link in words (its target, not followed)."""
+    h5py = _h5py()
+    if isinstance(link, h5py.ExternalLink):
+        return f"an external link to {link.filename}:{link.path}"
+    if isinstance(link, h5py.SoftLink):
+        return f"a soft link to {link.path}"
+    return "a link of another kind"
+
+
+def _node(f: Any, name: str) -> Any:
+    """The object at ``name`` (``"matrices/mass"``), or None when absent.
+
+    Every part of the path must be a hard link (the file's own object): a soft or an
+    external link is refused before it is followed, so that a dangling link, a loop of
+    links or another file never reaches the reader (:data:`_LINKS`).
+    """
+    h5py = _h5py()
+    node, path = f, ""
+    for part in name.split("/"):
+        if not isinstance(node, h5py.Group):
+            raise InputError(path, "a dataset", "a group of the schema (docs/superelement.md)")
+        path += "/" + part
+        try:
+            link = node.get(part, getlink=True)
+        except TypeError:  # a user-defined link: h5py knows no class for it
+            link = "a user-defined link"
+        if link is None:
+            return None
+        if not isinstance(link, h5py.HardLink):
+            shown = link if isinstance(link, str) else _link_text(link)
+            raise InputError(path, shown, _LINKS)
+        node = node[part]
+    return node
+
+
 def _read(f: Any, name: str, required: bool = True) -> Any:
-    if name not in f:
+    ds = _node(f, name)
+    if ds is None:
         if not required:
             return None
         raise InputError(f"/{name}", "missing", "a dataset of the schema (docs/superelement.md)")
-    ds = f[name]
     if not hasattr(ds, "dtype") or ds.dtype.kind not in "fiu":
         raise InputError(f"/{name}", getattr(ds, "dtype", "a group"), "a dataset of numbers")
-    return np.asarray(ds[()], float)
+    if ds.is_virtual or ds.external:
+        what = "a virtual dataset" if ds.is_virtual else "a dataset stored in another file"
+        raise InputError(f"/{name}", what, _LINKS)
+    if ds.size > MAX_DATASET_SIZE:
+        raise InputError(
+            f"/{name}",
+            f"{ds.size} numbers",
+            f"at most {MAX_DATASET_SIZE:.0e} numbers (800 MB: a 10,000-coordinate matrix)",
+        )
+    try:
+        return np.asarray(ds[()], float)
+    except OSError as exc:
+        raise InputError(f"/{name}", "unreadable", f"a readable dataset ({exc})") from None
+
+
+def _attrs(f: Any, name: str) -> Any:
+    """The attributes of the group at ``name`` (hard links only: :func:`_node`), or None."""
+    node = _node(f, name)
+    return None if node is None else node.attrs
+
+
+def _number(attrs: Any, name: str, where: str) -> float:
+    """A numeric attribute as float; :class:`InputError` naming it otherwise."""
+    value = attrs[name]
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise InputError(where, _text(value), "a number") from None
 
 
 def _text(value: Any) -> str:
@@ -193,9 +269,9 @@ def _header(f: Any) -> str:
 
 
 def _sensitivity(f: Any, k: int) -> tuple[Any, CassegrainPrescription[None] | None, float | None]:
-    if "sensitivity" not in f:
+    attrs = _attrs(f, "sensitivity")
+    if attrs is None:
         raise InputError("/sensitivity", "missing", "a group with a matrix or a prescription")
-    attrs = f["sensitivity"].attrs
     given = [key for key in _PRESCRIPTION if key in attrs]
     prescription = None
     if given:
@@ -203,7 +279,7 @@ def _sensitivity(f: Any, k: int) -> tuple[Any, CassegrainPrescription[None] | No
             missing = sorted(set(_PRESCRIPTION) - set(given))
             raise InputError("/sensitivity", f"missing {missing}", "all three prescription values")
         prescription = CassegrainPrescription.first_order(
-            *(float(attrs[key]) for key in _PRESCRIPTION)
+            *(_number(attrs, key, f"/sensitivity {key}") for key in _PRESCRIPTION)
         ).validate("/sensitivity")
     L = _read(f, "sensitivity/matrix", required=prescription is None)
     if L is None and prescription is not None:
@@ -214,7 +290,7 @@ def _sensitivity(f: Any, k: int) -> tuple[Any, CassegrainPrescription[None] | No
                 f"a 2 x {6 * k} matrix (a prescription needs 3 optics)",
             )
         L = prescription_sensitivity(prescription)
-    efl = float(attrs["efl"]) if "efl" in attrs else None
+    efl = _number(attrs, "efl", "/sensitivity efl") if "efl" in attrs else None
     return L, prescription, efl
 
 
@@ -245,20 +321,25 @@ def read_reduced_model(path: str | os.PathLike[str]) -> ReducedModel:
     ------
     InputError
         For a file that is missing, not HDF5, of another format or a later version, or
-        whose datasets are missing, of the wrong shape or not finite.
+        whose datasets are missing, of the wrong shape or not finite; for a name of the
+        schema that is a soft or external link (followed by no reader: every object must
+        be the file's own), a virtual dataset or one stored in another file, a dataset of
+        more than :data:`MAX_DATASET_SIZE` numbers.
     """
     with _open(path) as f:
         form = _header(f)
-        if "optics" not in f or "names" not in f["optics"].attrs:
+        names = _attrs(f, "optics")
+        if names is None or "names" not in names:
             raise InputError("/optics", "missing", "a group with the attribute names")
-        optics = tuple(_text(s) for s in np.atleast_1d(f["optics"].attrs["names"]))
+        optics = tuple(_text(s) for s in np.atleast_1d(names["names"]))
         L, prescription, efl = _sensitivity(f, len(optics))
+        has_cutoff = "cutoff_hz" in f.attrs
         common: dict[str, Any] = {
             "interface_point": _read(f, "interface_point"),
             "prescription": prescription,
             "efl": efl,
             "reference_points": _read(f, "optics/reference_points", required=False),
-            "cutoff_hz": float(f.attrs.get("cutoff_hz", 0.0)),
+            "cutoff_hz": _number(f.attrs, "cutoff_hz", "/cutoff_hz") if has_cutoff else 0.0,
             "source_units": _text(f.attrs.get("source_units", "SI")),
             "source": _text(f.attrs.get("source", "")),
             "labels": _labels(form),
