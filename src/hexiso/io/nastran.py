@@ -18,7 +18,8 @@ damping and the optical sensitivity::
     separation = 250.0
     magnification = 4.0
 
-:func:`read_layout` checks it; :func:`model_from_layout` reads the OP4 file (ASCII or
+:func:`read_layout` checks it (every key within physical bounds, each matrix key naming
+its own matrix); :func:`model_from_layout` reads the OP4 file (ASCII or
 binary, single or double precision, through ``pyyeti.nastran.op4``: the ``nastran``
 extra) and converts it to SI (:mod:`hexiso.structure.unit_systems`).
 """
@@ -35,12 +36,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.errors import ConfigError, InputError
+from hexiso.io.config import MAX_LENGTH_M
 from hexiso.io.reader import SectionReader, check_number, load_toml
 from hexiso.optics.sensitivity import prescription_sensitivity
 from hexiso.structure.prescription import FIRST_ORDER_FIELDS, CassegrainPrescription
 from hexiso.structure.reduced import ReducedModel
 from hexiso.structure.unit_systems import (
     UNIT_SYSTEMS,
+    UnitSystem,
     matrix_to_si,
     motion_scales,
     rows_to_si,
@@ -49,6 +52,11 @@ from hexiso.structure.unit_systems import (
 
 __all__ = [
     "LAYOUT_KEYS",
+    "MATRIX_KEYS",
+    "MAX_MAGNIFICATION",
+    "MAX_NAME_CHARACTERS",
+    "MAX_OPTICS",
+    "MAX_PRESCRIPTION_M",
     "SENSITIVITY_KEYS",
     "Layout",
     "model_from_layout",
@@ -72,6 +80,19 @@ LAYOUT_KEYS = (
 )
 #: The keys of ``[superelement.sensitivity]``: a prescription, or a matrix name.
 SENSITIVITY_KEYS = (*FIRST_ORDER_FIELDS, "matrix")
+#: The layout's keys that name a matrix of the OP4 file, each a different one.
+MATRIX_KEYS = ("stiffness", "mass", "output", "sensitivity.matrix")
+#: Longest matrix name: the OP4 format stores a name in 8 characters.
+MAX_NAME_CHARACTERS = 8
+#: Most optics: 1000, the ELT's 798 primary segments and its other mirrors; each adds six
+#: output rows and six sensitivity columns.
+MAX_OPTICS = 1000
+#: Longest prescription length (primary focal length, separation), m: as every length of
+#: the isolator (:data:`~hexiso.io.config.MAX_LENGTH_M`).
+MAX_PRESCRIPTION_M = MAX_LENGTH_M
+#: Largest secondary magnification: as the ``[telescope]`` key ``magnification``.
+MAX_MAGNIFICATION = 1000.0
+_WHY_LENGTH = "100 m: 20 times the largest launcher fairing radius"
 
 
 @dataclass(frozen=True)
@@ -115,9 +136,32 @@ class Layout:
 
 def _name(r: SectionReader, key: str) -> str:
     value = r.string(key)
-    if not value.strip():
-        raise ConfigError(r.field(key), value, "a matrix name of the OP4 file")
-    return value.strip()
+    name = value.strip()
+    if not 1 <= len(name) <= MAX_NAME_CHARACTERS:
+        raise ConfigError(
+            r.field(key),
+            value,
+            f"a matrix name of the OP4 file: 1 to {MAX_NAME_CHARACTERS} characters (the "
+            "format's name field)",
+        )
+    return name
+
+
+def _distinct(names: dict[str, str | None]) -> None:
+    """Each matrix key names its own matrix (OP4 names compared without case)."""
+    seen: dict[str, str] = {}
+    for key, name in names.items():
+        if name is None:
+            continue
+        if name.lower() in seen:
+            first = seen[name.lower()]
+            raise ConfigError(
+                f"superelement.{key}",
+                name,
+                f"a matrix other than superelement.{first} = {names[first]!r}: "
+                f"{', '.join(MATRIX_KEYS)} each name their own matrix (compared without case)",
+            )
+        seen[name.lower()] = key
 
 
 def _damping(r: SectionReader) -> float | tuple[float, ...]:
@@ -133,11 +177,18 @@ def _damping(r: SectionReader) -> float | tuple[float, ...]:
 def _ratio(name: str, value: Any) -> float:
     x = check_number(name, value)
     if not 0 <= x < 1:
-        raise ConfigError(name, value, "a damping ratio in [0, 1) (fraction of critical)")
+        raise ConfigError(
+            name,
+            value,
+            "a damping ratio in [0, 1) (fraction of critical: at 1 a mode is critically "
+            "damped and no longer vibrates)",
+        )
     return x
 
 
-def _sensitivity(r: SectionReader) -> tuple[CassegrainPrescription[None] | None, str | None]:
+def _sensitivity(
+    r: SectionReader, units: UnitSystem
+) -> tuple[CassegrainPrescription[None] | None, str | None]:
     s = r.table_of("sensitivity", known=SENSITIVITY_KEYS)
     given = [k for k in FIRST_ORDER_FIELDS if s.has(k)]
     if s.has("matrix"):
@@ -152,8 +203,68 @@ def _sensitivity(r: SectionReader) -> tuple[CassegrainPrescription[None] | None,
             "missing",
             "a matrix name, or primary_focal_length, separation and magnification",
         )
-    values = [s.number(k, strict=True, minimum=0.0) for k in FIRST_ORDER_FIELDS]
+    values = [_prescription_value(s, k, units) for k in FIRST_ORDER_FIELDS]
     return CassegrainPrescription.first_order(*values).validate(s.name), None
+
+
+def _length_unit(units: UnitSystem) -> str:
+    """The length unit's name (``"mm"``, ``"m"``)."""
+    return units.description.split(",", 1)[0]
+
+
+def _prescription_value(s: SectionReader, key: str, units: UnitSystem) -> float:
+    """A prescription number: a length up to 100 m (in the file's unit), or the
+    magnification, up to :data:`MAX_MAGNIFICATION`."""
+    if key == "magnification":
+        return s.number(
+            key,
+            minimum=0.0,
+            maximum=MAX_MAGNIFICATION,
+            strict=True,
+            why="the bound of the [telescope] key magnification",
+        )
+    return s.number(
+        key,
+        minimum=0.0,
+        maximum=MAX_PRESCRIPTION_M / units.length,
+        strict=True,
+        unit=_length_unit(units),
+        why=_WHY_LENGTH,
+    )
+
+
+def _interface_point(r: SectionReader, units: UnitSystem) -> Array:
+    """The interface point, in the file's length unit, each coordinate within 100 m."""
+    unit = _length_unit(units)
+    point = r.array("interface_point", (3,), unit=unit)
+    limit = MAX_LENGTH_M / units.length
+    if np.any(np.abs(point) > limit):
+        raise ConfigError(
+            r.field("interface_point"),
+            r.raw("interface_point"),
+            f"coordinates within +-{limit:g} {unit} ({_WHY_LENGTH})",
+        )
+    return point
+
+
+def _optics(r: SectionReader) -> tuple[str, ...]:
+    """The optics: 1 to :data:`MAX_OPTICS` distinct, non-empty names."""
+    optics = r.raw("optics")
+    if (
+        not isinstance(optics, list)
+        or not optics
+        or not all(isinstance(o, str) and o for o in optics)
+    ):
+        raise ConfigError(r.field("optics"), optics, "a list of optic names")
+    if len(optics) > MAX_OPTICS:
+        raise ConfigError(
+            r.field("optics"),
+            f"{len(optics)} names",
+            f"at most {MAX_OPTICS} optics (the ELT's 798 primary segments and its mirrors)",
+        )
+    if len(set(optics)) != len(optics):
+        raise ConfigError(r.field("optics"), optics, "distinct optic names")
+    return tuple(optics)
 
 
 def read_layout(path: str | os.PathLike[str]) -> Layout:
@@ -162,7 +273,10 @@ def read_layout(path: str | os.PathLike[str]) -> Layout:
     Raises
     ------
     ConfigError
-        For a missing file, an unknown or missing key, or a value of the wrong kind.
+        For a missing file, an unknown or missing key, a value of the wrong kind or
+        outside its bounds (lengths within 100 m, :data:`MAX_OPTICS` optics, damping
+        ratios in [0, 1), matrix names of 1 to 8 characters), or two matrix keys that
+        name the same matrix.
     """
     p = Path(path)
     doc = load_toml(p)
@@ -174,33 +288,31 @@ def read_layout(path: str | os.PathLike[str]) -> Layout:
     if "superelement" not in doc:
         raise ConfigError("superelement", "missing", "a [superelement] section")
     r = SectionReader("superelement", doc["superelement"], LAYOUT_KEYS)
-    op4 = Path(r.string("op4"))
-    optics = r.raw("optics")
-    if (
-        not isinstance(optics, list)
-        or not optics
-        or not all(isinstance(o, str) and o for o in optics)
-    ):
-        raise ConfigError(r.field("optics"), optics, "a list of optic names")
-    if len(set(optics)) != len(optics):
-        raise ConfigError(r.field("optics"), optics, "distinct optic names")
+    raw_op4 = r.string("op4")
+    if not raw_op4.strip():
+        raise ConfigError(r.field("op4"), raw_op4, "the path of an OP4 file")
+    op4 = Path(raw_op4)
+    optics = _optics(r)
     units = r.string("units", choices=tuple(UNIT_SYSTEMS))
-    prescription, matrix = _sensitivity(r)
+    system = UNIT_SYSTEMS[units]
+    prescription, matrix = _sensitivity(r, system)
     if prescription is not None and len(optics) != 3:
         raise ConfigError(
             r.field("optics"),
-            optics,
+            list(optics),
             "three optics (primary, secondary, focal plane, in that order) with a "
             "prescription; give sensitivity.matrix for other optics",
         )
+    names = {key: _name(r, key) for key in ("stiffness", "mass", "output")}
+    _distinct({**names, "sensitivity.matrix": matrix})
     return Layout(
         path=p,
         op4=op4 if op4.is_absolute() else p.resolve().parent / op4,
-        stiffness=_name(r, "stiffness"),
-        mass=_name(r, "mass"),
-        output=_name(r, "output"),
-        optics=tuple(optics),
-        interface_point=r.array("interface_point", (3,)),
+        stiffness=names["stiffness"],
+        mass=names["mass"],
+        output=names["output"],
+        optics=optics,
+        interface_point=_interface_point(r, system),
         units=units,
         modal_damping=_damping(r),
         prescription=prescription,
