@@ -24,8 +24,8 @@ _DESCRIPTION = """
 (stiffness, mass, the optics' rigid-body motions, the optical sensitivity), converts them to
 SI, checks them and writes the superelement file (HDF5). 'check FILE.h5' runs the same
 checks on a superelement file. Each check names the matrix and its worst value; a failed
-check exits with status 2 (and convert writes nothing). Both take --json. See
-docs/superelement.md.
+check exits with status 2 (and convert writes nothing) with one error line: the first
+failure, and the count of the others. Both take --json. See docs/superelement.md.
 """
 
 _MARK = {"pass": "ok  ", "fail": "FAIL", "warn": "warn", "skip": "skip", "info": "info"}
@@ -98,8 +98,14 @@ def _print_report(model: ReducedModel, report: CheckReport) -> None:
 
 
 def _fail(report: CheckReport) -> int:
-    for c in report.failures:
-        print(f"hexiso superelement: error: {c.message()}", file=sys.stderr)
+    """One error line: the first failed check in full, then the count and names of the
+    others (the report above, or the JSON, gives each of them in full)."""
+    first, *more = report.failures
+    tail = ""
+    if more:
+        names = ", ".join(f"{c.matrix} {c.key}" for c in more)
+        tail = f"; {len(more)} more failed check{'s' if len(more) > 1 else ''}: {names}"
+    print(f"hexiso superelement: error: {first.message()}{tail}", file=sys.stderr)
     return 2
 
 
