@@ -4,13 +4,15 @@ Reads the targets file (:mod:`hexiso.io.tuning`), fits the design
 (:func:`hexiso.telescope.tuning.tune`), prints the residual table, the parameter table and
 the sensitivity matrix (or one JSON object with ``--json``) and writes the tuned
 ``[telescope]`` section with ``--out``. Exit status 0 when every target is within its
-tolerance, 1 otherwise, 2 on bad input.
+tolerance, 1 otherwise (with one line on stderr naming the targets the fit did not meet),
+2 on bad input.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import sys
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -24,7 +26,7 @@ if TYPE_CHECKING:
     from hexiso.telescope.design import TelescopeDesign
     from hexiso.telescope.tuning import TuningResult
 
-__all__ = ["run_tune"]
+__all__ = ["format_report", "not_converged", "run_tune"]
 
 #: Display unit and SI value per display unit of each target quantity's unit.
 _SHOW: dict[str, tuple[str, float]] = {
@@ -97,11 +99,35 @@ def run_tune(args: argparse.Namespace) -> int:
         print(format_report(result))
         if out:
             print(f"\ntuned [telescope] section written to {out}")
-    return 0 if result.all_within else 1
+    if result.all_within:
+        return 0
+    print(f"hexiso telescope: {not_converged(result)}", file=sys.stderr)
+    return 1
 
 
 def _num(x: float, digits: int = 5) -> str:
     return "-" if not math.isfinite(x) else f"{x:.{digits}g}"
+
+
+def not_converged(result: TuningResult) -> str:
+    """One line: the targets a fit left outside their tolerance, with the model's value,
+    the target and the tolerance, the parameters at a bound and why the solver stopped."""
+    missed = [t for t in result.targets if not t.within]
+    shown = []
+    for t in missed:
+        unit, k = _SHOW[t.target.unit]
+        mode = "" if t.mode_number is None else f" (mode {t.mode_number})"
+        shown.append(
+            f"{t.target.label}{mode} {_num(t.value / k)} {unit} against "
+            f"{_num(t.target.value / k)} +- {_num(t.target.absolute_tolerance / k, 3)}"
+        )
+    bound = [p.parameter.key for p in result.parameters if p.at_bound]
+    at = f"; at a bound: {', '.join(bound)}" if bound else ""
+    return (
+        f"the fit did not converge: {len(missed)} of {len(result.targets)} targets outside "
+        f"their tolerance: {'; '.join(shown)}{at} (the solver stopped after "
+        f"{result.evaluations} FE evaluations: {result.message})"
+    )
 
 
 def format_report(result: TuningResult) -> str:

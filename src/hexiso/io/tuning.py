@@ -41,7 +41,7 @@ from pathlib import Path
 from typing import Any
 
 from hexiso.errors import ConfigError, InputError
-from hexiso.io.reader import SectionReader, check_number, load_toml
+from hexiso.io.reader import FREQUENCY_RANGE_HZ, SectionReader, check_number, load_toml
 from hexiso.io.telescope import (
     MAX_MESH_SIZE_MM,
     design_from_mapping,
@@ -53,12 +53,21 @@ from hexiso.telescope.design import TelescopeDesign
 from hexiso.telescope.tuning import (
     DIFF_STEP,
     DIRECTIONS,
+    MAX_TUNING_MODES,
     TuningParameter,
     TuningTarget,
     tunable_keys,
 )
 
-__all__ = ["TARGET_KEYS", "TuneSpec", "load_tune_spec", "parse_tune_spec", "tuned_design_toml"]
+__all__ = [
+    "RELATIVE_TOLERANCE_RANGE",
+    "TARGET_BOUNDS",
+    "TARGET_KEYS",
+    "TuneSpec",
+    "load_tune_spec",
+    "parse_tune_spec",
+    "tuned_design_toml",
+]
 
 #: The keys of ``[tune.targets]``: key -> (quantities, SI per file unit).
 TARGET_KEYS: dict[str, tuple[tuple[str, ...], float]] = {
@@ -70,6 +79,36 @@ TARGET_KEYS: dict[str, tuple[tuple[str, ...], float]] = {
     "inertia_yy_kgm2": (("inertia_yy",), 1.0),
     "inertia_zz_kgm2": (("inertia_zz",), 1.0),
 }
+#: Bounds of a target's value and of its absolute tolerance, per kind of target, in the
+#: file's unit: (lowest value, highest value, smallest tolerance, unit, why). The largest
+#: tolerance is the largest value's magnitude (a wider one accepts every model). The
+#: smallest is the finest value a design file states in that unit (1 mg, 1 nm, 1 g at
+#: 1 mm, 1 uHz), far below what the FE model resolves.
+TARGET_BOUNDS: dict[str, tuple[float, float, float, str, str]] = {
+    "mass": (1e-3, 1e3, 1e-6, "kg", "from 1 g to 1000 kg, the [telescope] mass keys' bound"),
+    "length": (
+        -1e4,
+        1e4,
+        1e-6,
+        "mm",
+        "within +-10000 mm: the CoM lies within the telescope, whose [telescope] lengths "
+        "are at most 10 m",
+    ),
+    "inertia": (
+        1e-9,
+        1e5,
+        1e-9,
+        "kg m^2",
+        "from 1e-9 to 1e5 kg m^2: 1 g at 1 mm to 1000 kg at 10 m radius of gyration",
+    ),
+    "frequency": (*FREQUENCY_RANGE_HZ, 1e-6, "Hz", "from 1 uHz to 100 kHz, as every band"),
+}
+#: A relative tolerance: from 1e-6 of the value (finer than the FE model resolves: a mesh
+#: change moves its mass properties by about 1e-4) to 1, the whole value.
+RELATIVE_TOLERANCE_RANGE = (1e-6, 1.0)
+_WHY_RELATIVE = "a fraction of the value, from 1e-6 (finer than the FE model resolves) to 1"
+#: The quantities two target keys may both fix (the CoM height is its z).
+_SAME_QUANTITY = {"com_height": "com_z"}
 _TUNE_KEYS = ("mesh_size_mm", "diff_step", "max_iterations", "parameters", "targets", "modes")
 _TARGET_SPEC = ("value", "tolerance", "relative")
 _MODE_SPEC = ("part", "direction", "mode", "frequency_hz", "tolerance", "relative")
@@ -134,6 +173,28 @@ def _parameters(r: SectionReader) -> tuple[TuningParameter, ...]:
     return tuple(out)
 
 
+def _kind(key: str) -> str:
+    """The kind of a target key (:data:`TARGET_BOUNDS`)."""
+    if key.endswith("_kgm2"):
+        return "inertia"
+    return "length" if key.endswith("_mm") else "mass"
+
+
+def _tolerance(r: SectionReader, kind: str, relative: bool) -> float:
+    """A target's tolerance within its bounds (relative: a fraction of the value)."""
+    if relative:
+        lo, hi = RELATIVE_TOLERANCE_RANGE
+        return r.number("tolerance", minimum=lo, maximum=hi, why=_WHY_RELATIVE)
+    vlo, vhi, floor, unit, _ = TARGET_BOUNDS[kind]
+    return r.number(
+        "tolerance",
+        minimum=floor,
+        maximum=max(abs(vlo), abs(vhi)),
+        unit=unit,
+        why="from the finest value a design file states to the largest value accepted",
+    )
+
+
 def _target(key: str, spec: Any) -> list[TuningTarget]:
     """One ``[tune.targets]`` entry: one target per component."""
     name = f"tune.targets.{key}"
@@ -144,18 +205,51 @@ def _target(key: str, spec: Any) -> list[TuningTarget]:
         raise ConfigError(name, spec, "a table {value, tolerance, relative}")
     r = SectionReader(name, spec, _TARGET_SPEC)
     relative = _bool(r.field("relative"), r.raw("relative", False))
-    tol = r.number("tolerance", minimum=0.0, strict=True)
+    kind = _kind(key)
+    tol = _tolerance(r, kind, relative)
+    lo, hi, _, unit, why = TARGET_BOUNDS[kind]
     raw = r.raw("value")
     values = raw if len(quantities) > 1 else [raw]
     if not isinstance(values, list) or len(values) != len(quantities):
         raise ConfigError(r.field("value"), raw, f"{len(quantities)} numbers")
     out = []
     for q, v in zip(quantities, values, strict=True):
-        x = check_number(r.field("value"), v)
+        x = check_number(r.field("value"), v, minimum=lo, maximum=hi, unit=unit, why=why)
         if relative and x == 0:
             raise ConfigError(r.field("relative"), True, "false for a target with a value of 0")
         out.append(TuningTarget(q, x * factor, tol if relative else tol * factor, relative))
     return out
+
+
+def _check_targets(targets: list[tuple[str, TuningTarget]]) -> None:
+    """Each quantity and each mode fixed once; three inertia targets of a body.
+
+    ``targets`` holds each target with the key that gave it.
+    """
+    fixed: dict[object, str] = {}
+    for key, t in targets:
+        q: object = _SAME_QUANTITY.get(t.quantity, t.quantity)
+        shown: object = t.quantity
+        if q == "frequency":
+            q = (t.part, t.direction, t.mode)
+            given = {"part": t.part, "direction": t.direction, "mode": t.mode}
+            shown = {n: v for n, v in given.items() if v is not None}
+        if q in fixed:
+            raise ConfigError(
+                key, shown, f"a target no other one fixes ({fixed[q]} fixes the same)"
+            )
+        fixed[q] = key
+    inertia = {t.quantity: (t.value, key) for key, t in targets if t.quantity.startswith("inertia")}
+    if len(inertia) == 3:
+        for axis, (value, key) in inertia.items():
+            others = sum(v for a, (v, _) in inertia.items() if a != axis)
+            if value > others * (1 + 1e-12):
+                raise ConfigError(
+                    key,
+                    value,
+                    f"at most the sum of the other two ({others:g} kg m^2): the moments of "
+                    "inertia of a body about three orthogonal axes",
+                )
 
 
 def _mode(i: int, spec: Any) -> TuningTarget:
@@ -168,10 +262,14 @@ def _mode(i: int, spec: Any) -> TuningTarget:
         )
     part = r.string("part") if r.has("part") else None
     direction = r.string("direction", choices=tuple(DIRECTIONS)) if r.has("direction") else None
-    mode = r.integer("mode", minimum=1) if r.has("mode") else None
-    f = r.number("frequency_hz", minimum=0.0, maximum=1e5, strict=True, unit="Hz")
-    tol = r.number("tolerance", minimum=0.0, strict=True)
+    mode = None
+    if r.has("mode"):
+        why = "the clamped modes a fit searches"
+        mode = r.integer("mode", minimum=1, maximum=MAX_TUNING_MODES, why=why)
+    lo, hi, _, unit, why = TARGET_BOUNDS["frequency"]
+    f = r.number("frequency_hz", minimum=lo, maximum=hi, unit=unit, why=why)
     relative = _bool(r.field("relative"), r.raw("relative", False))
+    tol = _tolerance(r, "frequency", relative)
     try:
         return TuningTarget(
             "frequency", f, tol, relative, part=part, mode=mode, direction=direction
@@ -197,26 +295,36 @@ def parse_tune_spec(doc: dict[str, Any]) -> TuneSpec:
     r = SectionReader("tune", doc["tune"], _TUNE_KEYS)
     kw: dict[str, Any] = {}
     if r.has("mesh_size_mm"):
-        mm = r.number("mesh_size_mm", minimum=0.0, maximum=MAX_MESH_SIZE_MM, strict=True)
+        mm = r.number(
+            "mesh_size_mm",
+            minimum=0.0,
+            maximum=MAX_MESH_SIZE_MM,
+            strict=True,
+            unit="mm",
+            why="at most 1000 mm: the telescope is 0.4 m across",
+        )
         kw["mesh_size"] = mm * 1e-3
     if r.has("diff_step"):
-        kw["diff_step"] = r.number("diff_step", minimum=0.0, maximum=0.5, strict=True)
+        why = "a share of each parameter's range: a step of at most half of it stays inside"
+        kw["diff_step"] = r.number("diff_step", minimum=0.0, maximum=0.5, strict=True, why=why)
     if r.has("max_iterations"):
-        kw["max_iterations"] = r.integer("max_iterations", minimum=1, maximum=1000)
-    targets: list[TuningTarget] = []
+        why = "each evaluation builds an FE model: 1000 is hours of work"
+        kw["max_iterations"] = r.integer("max_iterations", minimum=1, maximum=1000, why=why)
+    targets: list[tuple[str, TuningTarget]] = []
     table = r.raw("targets", {})
     if not isinstance(table, dict):
         raise ConfigError(r.field("targets"), table, "a table of targets")
     for key, spec in table.items():
-        targets += _target(key, spec)
+        targets += [(f"tune.targets.{key}", t) for t in _target(key, spec)]
     modes = r.raw("modes", [])
     if not isinstance(modes, list) or not all(isinstance(m, dict) for m in modes):
         raise ConfigError(r.field("modes"), modes, "an array of tables ([[tune.modes]])")
-    targets += [_mode(i + 1, m) for i, m in enumerate(modes)]
+    targets += [(f"tune.modes[{i + 1}]", _mode(i + 1, m)) for i, m in enumerate(modes)]
     if not targets:
         raise ConfigError("tune.targets", table, "at least one target or [[tune.modes]]")
+    _check_targets(targets)
     design = design_from_mapping(doc["telescope"]) if "telescope" in doc else None
-    return TuneSpec(_parameters(r), tuple(targets), design=design, **kw)
+    return TuneSpec(_parameters(r), tuple(t for _, t in targets), design=design, **kw)
 
 
 def load_tune_spec(path: str | os.PathLike[str]) -> TuneSpec:
