@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 
 from hexiso.cli import args as cmd
 
@@ -14,7 +15,9 @@ the model cache under a hash of every input that changes it (the telescope desig
 element size, the solver, the versions of hexiso and its libraries), and read back by the
 next run with the same inputs. Every entry is checked (its SHA-256) before use; one that
 fails is rebuilt. The folder is $HEXISO_CACHE_DIR when set, else the user cache folder
-(~/.cache/hexiso on Linux). `--no-cache` on those commands builds everything again.
+(~/.cache/hexiso on Linux), created private (mode 0700); a folder owned by another user or
+writable by group or others is not used. `--no-cache` on those commands builds everything
+again.
 """
 
 
@@ -34,11 +37,18 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hexiso cache``."""
     from hexiso.cli.textout import to_json
     from hexiso.errors import InputError
-    from hexiso.infra.cache import ModelCache
+    from hexiso.infra.cache import CACHE_ENV, ModelCache
 
     cache = ModelCache.default()
     if cache.root is None:  # the default cache has a folder
         raise InputError("HEXISO_CACHE_DIR", None, "a cache folder")
+    problem = cache.folder_problem()
+    if problem:
+        raise InputError(
+            CACHE_ENV if os.environ.get(CACHE_ENV) else "cache folder",
+            str(cache.root),
+            f"a folder of your own that only you may write to ({problem})",
+        )
     if args.action == "clear":
         n, size = cache.clear()
         if args.json:

@@ -17,7 +17,13 @@ cannot be written (read-only, disk full) is reported once and the work goes on w
 it.
 
 The cache folder is ``$HEXISO_CACHE_DIR`` when set, else the user cache folder of the
-platform (:func:`platformdirs.user_cache_dir`, ``~/.cache/hexiso`` on Linux).
+platform (:func:`platformdirs.user_cache_dir`, ``~/.cache/hexiso`` on Linux). It is
+created private (mode 0700, as its kinds' folders and entries). An entry passes its
+checks whoever wrote it (its checksum is in its own folder), so a folder another user
+could have written to is not used at all: one owned by another user, or writable by
+group or others (:func:`~hexiso.infra.private.folder_problem`), is reported once and
+the work goes on without the cache. An entry whose folder or files belong to another
+user is rejected.
 
 See docs/performance.md, "The model cache".
 """
@@ -44,6 +50,7 @@ from numpy.typing import NDArray
 from hexiso._version import __version__
 from hexiso.infra.arrays import Arrays, CodecError
 from hexiso.infra.locks import FileLock
+from hexiso.infra.private import FOLDER_MODE, folder_problem, other_owner
 
 __all__ = [
     "CACHE_ENV",
@@ -176,11 +183,15 @@ class ModelCache:
     Parameters
     ----------
     root : Path or None
-        The cache folder (created when first written); None: a disabled cache (every
-        :meth:`get` misses, :meth:`put` does nothing).
+        The cache folder (created private, mode 0700, when first written); None: a
+        disabled cache (every :meth:`get` misses, :meth:`put` does nothing). A folder
+        another user could have written to
+        (:func:`~hexiso.infra.private.folder_problem`) is not used: the
+        cache then behaves as a disabled one, after one line to ``notify``.
     notify : callable, optional
         Receives one line per event worth telling (an entry rejected and rebuilt, a
-        cache that cannot be written); nothing is said otherwise.
+        cache that cannot be written, a folder that is not used); nothing is said
+        otherwise.
 
     Attributes
     ----------
@@ -210,6 +221,7 @@ class ModelCache:
     misses: list[str] = field(default_factory=list)
     rejected: list[str] = field(default_factory=list)
     _unwritable: bool = False
+    _problem: str | None = None
 
     @classmethod
     def default(cls, notify: Notify | None = None) -> ModelCache:
@@ -223,8 +235,49 @@ class ModelCache:
 
     @property
     def enabled(self) -> bool:
-        """Whether entries are read and written."""
-        return self.root is not None
+        """Whether entries are read and written (a folder that is not used: no)."""
+        return self._trusted()
+
+    def folder_problem(self) -> str:
+        """Why the cache folder is not used (:func:`~hexiso.infra.private.folder_problem`),
+        ``""`` when it is used, does not exist yet or the cache is disabled."""
+        self._trusted()
+        return self._problem or ""
+
+    def _trusted(self, *, create: bool = False) -> bool:
+        """Whether the folder may be used; ``create``: make it (private) first.
+
+        The verdict on an existing folder is kept for the cache's life and a refusal is
+        told once.
+        """
+        if self.root is None:
+            return False
+        if create:
+            try:
+                self.root.mkdir(parents=True, exist_ok=True, mode=FOLDER_MODE)
+            except OSError as exc:
+                return self._not_writable(exc)
+        if self._problem is not None:
+            return not self._problem
+        problem = folder_problem(self.root)
+        if problem is None:  # absent: nothing to read, and created private when written
+            return True
+        self._problem = problem
+        if problem:
+            self._say(
+                f"cache: {self.root} is not used: {problem}, and an entry in it could be "
+                "another user's; going on without the cache (it needs a folder of your own "
+                "that only you may write to)"
+            )
+        return not problem
+
+    def _kind_folder(self, kind: str) -> Path:
+        """The kind's folder, created private."""
+        if self.root is None:
+            raise RuntimeError("a disabled model cache has no folders")
+        folder = self.root / kind
+        folder.mkdir(mode=FOLDER_MODE, exist_ok=True)
+        return folder
 
     def _say(self, message: str) -> None:
         if self.notify is not None:
@@ -238,7 +291,7 @@ class ModelCache:
     # reading -----------------------------------------------------------------------
     def has(self, kind: str, key: Mapping[str, Any]) -> bool:
         """Whether an entry for ``key`` is there (not checked: :meth:`get` checks it)."""
-        return self.root is not None and self._folder(kind, key_digest(key)).is_dir()
+        return self._trusted() and self._folder(kind, key_digest(key)).is_dir()
 
     def get(self, kind: str, key: Mapping[str, Any]) -> Arrays | None:
         """The arrays stored for ``key``, or None (absent, disabled, or rejected).
@@ -256,7 +309,7 @@ class ModelCache:
             None also when the entry fails a check; it is then removed (and reported),
             so that the caller rebuilds it.
         """
-        if self.root is None:
+        if not self._trusted():
             return None
         digest = key_digest(key)
         name = f"{kind}/{digest[:16]}"
@@ -334,10 +387,10 @@ class ModelCache:
             exists while held.
         """
         lock = None
-        if self.root is not None and not self._unwritable:
+        if self.root is not None and not self._unwritable and self._trusted(create=True):
             try:
-                (self.root / kind).mkdir(parents=True, exist_ok=True)
-                candidate = FileLock(self.root / kind / f"{_LOCK}{key_digest(key)[:32]}")
+                folder = self._kind_folder(kind)
+                candidate = FileLock(folder / f"{_LOCK}{key_digest(key)[:32]}")
                 if not candidate.acquire(blocking=wait):
                     yield False
                     return
@@ -416,12 +469,12 @@ class ModelCache:
         The entry is written into a temporary folder in the cache and renamed into
         place; an entry another process placed first is kept.
         """
-        if self.root is None or self._unwritable:
+        if self.root is None or self._unwritable or not self._trusted(create=True):
             return False
         digest = key_digest(key)
         target = self._folder(kind, digest)
         try:
-            target.parent.mkdir(parents=True, exist_ok=True)
+            self._kind_folder(kind)
             tmp = Path(tempfile.mkdtemp(prefix=f"{_TMP}{digest[:16]}.", dir=target.parent))
         except OSError as exc:
             return self._not_writable(exc)
@@ -459,8 +512,9 @@ class ModelCache:
 
     # housekeeping ------------------------------------------------------------------
     def entries(self) -> list[CacheEntry]:
-        """Every complete entry in the cache folder (none when disabled or absent)."""
-        if self.root is None or not self.root.is_dir():
+        """Every complete entry in the cache folder (none when disabled, absent or not
+        used)."""
+        if self.root is None or not self._trusted() or not self.root.is_dir():
             return []
         out = []
         for folder in sorted(self.root.glob(f"*/*/{_ENTRY}")):
@@ -479,10 +533,11 @@ class ModelCache:
         """Remove every entry (and temporaries); returns (entries, bytes) removed.
 
         Only the entries' folders and temporaries go: a cache folder shared with other
-        files (``$HEXISO_CACHE_DIR``) keeps them.
+        files (``$HEXISO_CACHE_DIR``) keeps them. A folder that is not used is left
+        alone.
         """
         found = self.entries()
-        if self.root is None:
+        if self.root is None or not self._trusted():
             return 0, 0
         for e in found:
             shutil.rmtree(self.root / e.kind / e.digest, ignore_errors=True)
@@ -500,6 +555,9 @@ class _RejectedError(Exception):
 
 def _read_entry(folder: Path, kind: str, key: str) -> Arrays:
     """The arrays of an entry after its checks; raises _RejectedError."""
+    owner = other_owner(folder, (_ENTRY, _DATA))
+    if owner is not None:
+        raise _RejectedError(f"written by another user (uid {owner})")
     try:
         entry = json.loads((folder / _ENTRY).read_text(encoding="utf-8"))
         data = (folder / _DATA).read_bytes()
