@@ -5,7 +5,8 @@
   package (``hexiso superelement check``, ``hexiso jitter --superelement``,
   ``[payload] superelement``), exit 2, one line;
 - layout files with keys beyond their physical bounds (a point 1e300 m away, ...), or two
-  matrix keys naming the same matrix: refused at reading, one line;
+  matrix keys naming the same matrix: refused at reading, one line; OP4 entries that
+  leave the float range when converted to SI, one line;
 - a model that fails several checks: one error line (the first failure and the count of
   the others);
 - targets files of model updating with targets beyond their bounds: refused at reading,
@@ -280,6 +281,16 @@ def test_layout_bounds_refused_at_reading(tmp_path: Path, capsys, layout, key, a
     assert status == 2 and out == ""
     _one_error_line(err, "superelement", f"{key}: {accepted}")
     assert _listing(tmp_path) == before and not out_file.exists()
+
+
+def test_op4_entries_that_overflow_in_si_are_refused(tmp_path: Path, capsys) -> None:
+    # 1e307 N/mm is 1e310 N/m: beyond the float range once converted
+    _bench_op4(tmp_path, lambda m: m["KAA"].__setitem__((0, 0), 1e307))
+    path = _layout(tmp_path)
+    out_file = tmp_path / "bench.h5"
+    status, out, err = _run(["superelement", "convert", str(path), "--out", str(out_file)], capsys)
+    assert status == 2 and out == "" and not out_file.exists()
+    _one_error_line(err, "superelement", "KAA = '1 entries beyond the float range in SI")
 
 
 def test_layout_bounds_name_both_keys_in_python(tmp_path: Path) -> None:

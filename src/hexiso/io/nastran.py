@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import os
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -382,6 +383,23 @@ def _square(name: str, A: Array, n: int | None = None) -> None:
         raise InputError(name, A.shape, f"a {n} x {n} matrix, the size of the stiffness")
 
 
+def _to_si(name: str, raw: Array, convert: Callable[[Array], Array]) -> Array:
+    """``convert(raw)``, refused for an entry the conversion takes beyond the float range
+    (a non-finite entry of the file is left to the model's checks, which name it)."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        si = np.asarray(convert(raw))
+    grown = np.isfinite(raw) & ~np.isfinite(si)
+    if grown.any():
+        first = tuple(int(i) for i in np.argwhere(grown)[0])
+        raise InputError(
+            name,
+            f"{int(grown.sum())} entries beyond the float range in SI (the first, at "
+            f"{first}, is {raw[first]:g})",
+            "entries that stay finite when converted to SI",
+        )
+    return si
+
+
 def model_from_layout(layout: Layout) -> ReducedModel:
     """The reduced model a layout describes, converted to SI (not checked: see
     :func:`hexiso.structure.model_checks.check_reduced_model`).
@@ -389,8 +407,9 @@ def model_from_layout(layout: Layout) -> ReducedModel:
     Raises
     ------
     InputError
-        For a missing matrix, a non-square or mismatched one, non-finite entries, an
-        output with the wrong row count, or a damping list of the wrong length.
+        For a missing matrix, a non-square or mismatched one, non-finite entries (or
+        entries the conversion to SI takes beyond the float range), an output with the
+        wrong row count, or a damping list of the wrong length.
     """
     names = [layout.stiffness, layout.mass, layout.output]
     if layout.sensitivity_matrix is not None:
@@ -412,7 +431,9 @@ def model_from_layout(layout: Layout) -> ReducedModel:
         L = prescription_sensitivity(prescription)
     else:
         Lf = mats[str(layout.sensitivity_matrix)]
-        L = Lf * units.length / y[None, :] if Lf.shape == (2, 6 * k) else Lf
+        name = str(layout.sensitivity_matrix)
+        scale = units.length / y[None, :]
+        L = _to_si(name, Lf, lambda A: A * scale) if Lf.shape == (2, 6 * k) else Lf
     damping = layout.modal_damping
     if isinstance(damping, tuple) and len(damping) != n - 6:
         raise InputError(
@@ -429,10 +450,15 @@ def model_from_layout(layout: Layout) -> ReducedModel:
         "optics": "superelement.optics",
     }
     finite = all(np.all(np.isfinite(A)) for A in (K, M))
+    if finite:
+        K = _to_si(layout.stiffness, K, lambda A: matrix_to_si(units, A))
+        M = _to_si(layout.mass, M, lambda A: matrix_to_si(units, A))
+    if O.ndim == 2 and O.shape == (6 * k, n):
+        O = _to_si(layout.output, O, lambda A: rows_to_si(units, A, y))
     return ReducedModel(
-        stiffness=matrix_to_si(units, K) if finite else K,
-        mass=matrix_to_si(units, M) if finite else M,
-        outputs=rows_to_si(units, O, y) if O.ndim == 2 and O.shape == (6 * k, n) else O,
+        stiffness=K,
+        mass=M,
+        outputs=O,
         optics=layout.optics,
         sensitivity=L,
         modal_damping=np.asarray(damping, float),
