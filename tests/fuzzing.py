@@ -250,6 +250,15 @@ def message_field(line: str) -> str:
     return text if " " in field else field
 
 
+def _relation(key: str, line: str) -> bool:
+    """Whether a refused relation between two keys names ``key`` in what is accepted:
+    with its value (``separation = 250.0: less than primary_focal_length = 1e-300``) or
+    as the table it needs (``wheel_speed = ...: wheels to spin: a [disturbance.pyramid]``).
+    """
+    accepted = line.split(": error: ", 1)[-1].split(": ", 1)[-1]
+    return re.search(rf"\b{re.escape(key)}( = |\]\]?)", accepted) is not None
+
+
 #: An optimisation refused as infeasible names its problem: ``problem NAME: infeasible``.
 INFEASIBLE = re.compile(r": error: problem \S+: infeasible constraints: ")
 
@@ -273,7 +282,7 @@ def problems(outcome: Outcome, keys: tuple[str, ...]) -> list[str]:
             found.append(f"stderr is not one 'hexiso ' line: {outcome.stderr[:300]!r}")
         elif INFEASIBLE.search(lines[0]):
             pass  # an answer about the design problem, which the message names
-        elif not any(k in message_field(lines[0]) for k in keys):
+        elif not any(k in message_field(lines[0]) or _relation(k, lines[0]) for k in keys):
             found.append(f"message does not name {' or '.join(keys)}: {lines[0][:300]}")
     else:
         found.append(f"exit status {outcome.status}: {outcome.stderr[-300:]!r}")

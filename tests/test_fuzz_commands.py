@@ -167,6 +167,14 @@ def must_refuse(mutation: Mutation) -> bool:
 
 
 MUTATIONS = {name: [*mutations(b.doc), *name_mutations(b.doc)] for name, b in BASES.items()}
+#: Per base, the mutations that must be refused: numbers beyond every bound, and names.
+REFUSALS = {
+    name: (
+        [m for m in ms if must_refuse(m) and m.path[-1] != "name"],
+        [m for m in ms if must_refuse(m) and m.path[-1] == "name"],
+    )
+    for name, ms in MUTATIONS.items()
+}
 
 
 def judge(outcomes: list[Outcome], mutation: Mutation, base: str) -> list[str]:
@@ -320,7 +328,10 @@ def cases(draw: Callable[..., Any]) -> tuple[str, Mutation]:
     base = draw(
         st.sampled_from(["budget"] * 10 + ["montecarlo"] * 8 + ["layout"] * 6 + ["targets"])
     )
-    return base, draw(st.sampled_from(MUTATIONS[base]))
+    # every mutation, and as often those that must be refused (a bound, a name: few
+    # among the mutations, and the cases the fuzz must not miss)
+    pools = [MUTATIONS[base], *(p for p in REFUSALS[base] if p)]
+    return base, draw(st.one_of(*(st.sampled_from(p) for p in pools)))
 
 
 @settings(

@@ -215,7 +215,12 @@ LAYOUTS = [
     (
         {"replace": {F1: "primary_focal_length = 1e300"}},
         "superelement.sensitivity.primary_focal_length = 1e+300",
-        "a number <= 100000 mm (100 m",
+        "a number <= 100000 mm (at least 1 mm, below any telescope's; at most 100 m",
+    ),
+    (
+        {"replace": {F1: "primary_focal_length = 1e-300"}},
+        "superelement.sensitivity.primary_focal_length = 1e-300",
+        "a number >= 1 mm and <= 100000 mm (at least 1 mm",
     ),
     (
         {"replace": {"separation = 250.0": "separation = 2e5"}},
@@ -314,13 +319,18 @@ def _rows_off_and_grounded(m: dict) -> None:
     m["KAA"][2, 2] += 11.0  # N/mm: a 5 Hz spring to the ground
 
 
+#: The sensitivity of a layout with a prescription, named by its keys (before: the table
+#: alone, ``superelement.sensitivity``).
+SENSITIVITY_LABEL = "superelement.sensitivity (primary_focal_length, separation, magnification)"
+
+
 @pytest.mark.parametrize(
     ("edit", "tail"),
     [
-        (_rows_off, "; 1 more failed check: superelement.sensitivity line_of_sight_rigid_body"),
+        (_rows_off, f"; 1 more failed check: {SENSITIVITY_LABEL} line_of_sight_rigid_body"),
         (
             _rows_off_and_grounded,
-            "; 2 more failed checks: OTM outputs_rigid_body, superelement.sensitivity "
+            f"; 2 more failed checks: OTM outputs_rigid_body, {SENSITIVITY_LABEL} "
             "line_of_sight_rigid_body",
         ),
     ],
@@ -368,7 +378,7 @@ BEFORE = {
         ("rigid_body_modes", "KAA", "pass"),
         ("rigid_body_mass", "MAA", "pass"),
         ("outputs_rigid_body", "OTM", "pass"),
-        ("line_of_sight_rigid_body", "superelement.sensitivity", "pass"),
+        ("line_of_sight_rigid_body", SENSITIVITY_LABEL, "pass"),
         ("craig_bampton", "KAA", "warn"),
         ("units", "file", "info"),
     ],
@@ -387,7 +397,7 @@ FILE_LABELS = {
     "KAA": "/matrices/stiffness",
     "MAA": "/matrices/mass",
     "OTM": "/optics/rows",
-    "superelement.sensitivity": "/sensitivity/matrix",
+    SENSITIVITY_LABEL: "/sensitivity/matrix",
     "file": "file",
 }
 

@@ -92,7 +92,9 @@ def run_tune(args: argparse.Namespace) -> int:
             f"mesh: every target {'met' if result.all_within else 'NOT met'}."
         )
         write_text_atomic(out, tuned_design_toml(result.design, header))
-    doc = {**result.as_dict(), "telescope": design_to_mapping(result.design), "out": out}
+    doc = {**result.as_dict(), "telescope": design_to_mapping(result.design)}
+    if out:
+        doc["out"] = out
     if args.json:
         print(to_json(doc))
     else:

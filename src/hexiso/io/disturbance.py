@@ -462,7 +462,11 @@ def parse_disturbances(
         except InputError as exc:
             raise ConfigError("disturbance.wheels", exc.value, exc.accepted) from None
     elif r.has("wheel_speed"):
-        raise ConfigError("disturbance.wheel_speed", r.raw("wheel_speed"), "wheels to spin")
+        raise ConfigError(
+            "disturbance.wheel_speed",
+            r.raw("wheel_speed"),
+            "wheels to spin: a [disturbance.pyramid] or [[disturbance.wheels]]",
+        )
     for i, t in enumerate(_tables(r, "cryocooler")):
         sources.append(_cryocooler(t, f"disturbance.cryocooler[{i}]", ref, i, names))
     for i, t in enumerate(_tables(r, "measured")):

@@ -58,6 +58,7 @@ __all__ = [
     "MAX_NAME_CHARACTERS",
     "MAX_OPTICS",
     "MAX_PRESCRIPTION_M",
+    "MIN_PRESCRIPTION_M",
     "SENSITIVITY_KEYS",
     "Layout",
     "model_from_layout",
@@ -91,6 +92,8 @@ MAX_OPTICS = 1000
 #: Longest prescription length (primary focal length, separation), m: as every length of
 #: the isolator (:data:`~hexiso.io.config.MAX_LENGTH_M`).
 MAX_PRESCRIPTION_M = MAX_LENGTH_M
+#: Smallest primary focal length or separation of a layout's prescription, m.
+MIN_PRESCRIPTION_M = 1e-3
 #: Largest secondary magnification: as the ``[telescope]`` key ``magnification``.
 MAX_MAGNIFICATION = 1000.0
 _WHY_LENGTH = "100 m: 20 times the largest launcher fairing radius"
@@ -226,11 +229,10 @@ def _prescription_value(s: SectionReader, key: str, units: UnitSystem) -> float:
         )
     return s.number(
         key,
-        minimum=0.0,
+        minimum=MIN_PRESCRIPTION_M / units.length,
         maximum=MAX_PRESCRIPTION_M / units.length,
-        strict=True,
         unit=_length_unit(units),
-        why=_WHY_LENGTH,
+        why=f"at least 1 mm, below any telescope's; at most {_WHY_LENGTH}",
     )
 
 
@@ -445,7 +447,8 @@ def model_from_layout(layout: Layout) -> ReducedModel:
         "stiffness": layout.stiffness,
         "mass": layout.mass,
         "outputs": layout.output,
-        "sensitivity": layout.sensitivity_matrix or "superelement.sensitivity",
+        "sensitivity": layout.sensitivity_matrix
+        or f"superelement.sensitivity ({', '.join(FIRST_ORDER_FIELDS)})",
         "modal_damping": "superelement.modal_damping",
         "optics": "superelement.optics",
     }

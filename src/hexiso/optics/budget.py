@@ -29,8 +29,7 @@ from dataclasses import dataclass, field
 from typing import Any, TypeGuard
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import trapezoid
+from numpy.typing import NDArray
 
 from hexiso.disturbance.base import Source, SweptSource, TonalSource
 from hexiso.errors import InputError
@@ -45,6 +44,7 @@ from hexiso.optics.budget_bus import (
     wrench_blocks,
 )
 from hexiso.optics.jitter import DEFAULT_REQUIREMENT_ARCSEC, JitterAnalysis
+from hexiso.optics.spectra import cumulative_from_top, drift_weight, integral, mode_bands
 from hexiso.response.bus import RigidBus
 from hexiso.units import ARCSEC
 
@@ -138,52 +138,6 @@ class BudgetInputs:
     default_bus: bool
     settings: BudgetSettings
     scenario: str
-
-
-def drift_weight(frequencies_hz: ArrayLike, integration_time_s: float) -> Array:
-    """``sinc^2(f tau)``: the share of a line's variance in the mean over one exposure.
-
-    The mean of ``cos(2 pi f t + phi)`` over a window tau has the amplitude
-    ``sin(pi f tau) / (pi f tau)``; the rest of the variance, ``1 - sinc^2``, is motion
-    within the exposure (jitter).
-    """
-    f = np.asarray(frequencies_hz, float)
-    return np.asarray(np.sinc(f * integration_time_s) ** 2)
-
-
-def mode_bands(modes_hz: ArrayLike, fmin: float, fmax: float) -> tuple[Array, Array, Array]:
-    """The band of each coupled mode: half an octave each side of it (``f / sqrt 2`` to
-    ``f sqrt 2``), cut at the geometric mean with a neighbour closer than that.
-
-    Returns
-    -------
-    modes : (k,) ndarray
-        The modes inside [fmin, fmax], Hz, sorted, duplicates (to 1e-9) merged.
-    lo, hi : (k,) ndarray
-        Each mode's band, Hz, within [fmin, fmax]; the bands do not overlap. What lies
-        below the first band is the rigid-body and quasi-static response, what lies
-        between the bands the forced response between modes.
-    """
-    m = np.sort(np.asarray(modes_hz, float))
-    m = m[(m >= fmin) & (m <= fmax)]
-    if m.size:
-        m = m[np.r_[True, np.diff(m) > 1e-9 * m[1:]]]
-    mid = np.sqrt(m[:-1] * m[1:])
-    lo = np.maximum(m / np.sqrt(2.0), np.r_[fmin, mid])
-    hi = np.minimum(m * np.sqrt(2.0), np.r_[mid, fmax])
-    return m, lo, hi
-
-
-def _integral(f: Array, y: Array) -> float:
-    """Trapezoidal integral of y over f."""
-    return float(trapezoid(y, f)) if f.size > 1 else 0.0
-
-
-def _cumulative_from_top(f: Array, S: Array) -> Array:
-    """``sqrt(int_f^fmax S df)`` at each frequency: the cumulative RMS from high to low."""
-    seg = 0.5 * (S[1:] + S[:-1]) * np.diff(f)
-    tail = np.r_[np.cumsum(seg[::-1])[::-1], 0.0]
-    return np.asarray(np.sqrt(np.clip(tail, 0.0, None)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -331,14 +285,14 @@ class JitterBudget:
     def cumulative_arcsec(self, configuration: str) -> Array:
         """The cumulative RMS from the top of the band down, (N,) arcsec; its value at
         the lowest frequency is :meth:`rms_arcsec`."""
-        return _cumulative_from_top(self.frequencies_hz, self.psd(configuration))
+        return cumulative_from_top(self.frequencies_hz, self.psd(configuration))
 
     def drift_jitter_arcsec(self, configuration: str) -> tuple[float, float]:
         """(drift, jitter) RMS at the integration time, arcsec; drift^2 + jitter^2 is
         the total variance."""
         f, S = self.frequencies_hz, self.psd(configuration)
         w = drift_weight(f, self.settings.integration_time_s)
-        return float(np.sqrt(_integral(f, S * w))), float(np.sqrt(_integral(f, S * (1 - w))))
+        return float(np.sqrt(integral(f, S * w))), float(np.sqrt(integral(f, S * (1 - w))))
 
     def mode_shares(self, configuration: str) -> list[tuple[str, float | None, float]]:
         """The share of the total variance per band: ``("mode", Hz, share)`` for each
@@ -347,14 +301,14 @@ class JitterBudget:
         rest (forced response between the modes); the shares add to 1."""
         f, S = self.frequencies_hz, self.psd(configuration)
         modes, lo, hi = mode_bands(self.modes_hz[configuration], float(f[0]), float(f[-1]))
-        total = _integral(f, S)
+        total = integral(f, S)
         if total <= 0:
             return []
 
         def share(a: float, b: float) -> float:
             sel = (f > a) & (f < b)
             fb = np.r_[a, f[sel], b]
-            return _integral(fb, np.asarray(np.interp(fb, f, S), float)) / total
+            return integral(fb, np.asarray(np.interp(fb, f, S), float)) / total
 
         out: list[tuple[str, float | None, float]] = [
             ("mode", float(m), share(a, b)) for m, a, b in zip(modes, lo, hi, strict=True)
@@ -481,7 +435,7 @@ def _fixed_line_psd(sweep: ToneSweepResult, source: Source, f: Array) -> tuple[A
     for fl, rms in zip(sweep.frequencies_hz[0], sweep.line_rms_arcsec[0], strict=True):
         if rms > 0:
             S += rms**2 * line_shape(f, float(fl), zeta)
-    return S, float(np.sqrt(_integral(f, S)))
+    return S, float(np.sqrt(integral(f, S)))
 
 
 def _broadband(
@@ -497,7 +451,7 @@ def _broadband(
         Hs = entry[key]
         S = np.real(np.einsum("kij,kjl,kil->k", Hs, Su, Hs.conj())) * scale**2
         S = np.clip(S, 0.0, None)
-        out[name] = (S, float(np.sqrt(_integral(f, S))))
+        out[name] = (S, float(np.sqrt(integral(f, S))))
     return out
 
 
