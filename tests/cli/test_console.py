@@ -50,3 +50,21 @@ def test_a_small_command_does_not_import_the_report_nor_scipy_integrate(
     )
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip().splitlines()[-1] == "0 []"
+
+
+def test_a_reader_that_closes_stdout_early_gets_no_traceback(examples_dir) -> None:
+    """``hexiso frf FILE --json | head -1``: the reader stops after one line; the command
+    ends with 128 + SIGPIPE and nothing on stderr (it printed a BrokenPipeError
+    traceback). The JSON (about 1 MB) is larger than a pipe's buffer (64 KiB), so the
+    command is still writing when the reader goes away."""
+    path = examples_dir / "cubic_hexapod.toml"
+    cmd = [sys.executable, "-m", "hexiso", "frf", str(path), "--json"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert proc.stdout is not None and proc.stderr is not None
+    first = proc.stdout.readline()
+    proc.stdout.close()
+    status = proc.wait(timeout=120)
+    err = proc.stderr.read().decode()
+    assert first == b"{\n", first
+    assert err == "", err
+    assert status == 141

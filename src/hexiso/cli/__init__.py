@@ -13,13 +13,17 @@ from __future__ import annotations
 import argparse
 import gc
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 
 from hexiso._version import __version__
 from hexiso.errors import HexisoError
 
-__all__ = ["COMMANDS", "build_parser", "console", "main"]
+__all__ = ["BROKEN_PIPE_STATUS", "COMMANDS", "build_parser", "console", "main"]
+
+#: The exit status when the reader of stdout closes it early: 128 + SIGPIPE (13).
+BROKEN_PIPE_STATUS = 141
 
 #: The subcommand modules, in the order ``hexiso --help`` lists them.
 COMMANDS = (
@@ -100,7 +104,17 @@ def console() -> int:
     int
         The exit status.
     """
-    status = main(freeze_imports=True)
+    try:
+        status = main(freeze_imports=True)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        # the reader of stdout closed it (``hexiso modes FILE | head``): no traceback, and
+        # nothing more written there (Python's recipe: stdout to devnull, so that the
+        # interpreter's last flush does not fail again); 141 = 128 + SIGPIPE, as a shell
+        # reports a command killed by the signal
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return BROKEN_PIPE_STATUS
     gc.freeze()
     return status
 
