@@ -5,7 +5,9 @@ subsection "Modes and their presentation"): an
 eigenvector inside such a pair is only defined up to a rotation within the pair. This
 module makes the basis of each degenerate cluster canonical by aligning it with the DOF
 axes that dominate the cluster, so that repeated runs and different platforms print the
-same shapes; comparisons of shapes should still use invariants (:func:`subspace_angle`).
+same shapes; comparisons of shapes should still use invariants (:func:`subspace_angle`)
+and reports of repeated modes the quantities of their group (:meth:`Modes.groups`), which
+do not depend on the basis chosen inside it.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from hexiso.core.checks import has_non_number
 from hexiso.core.numerical_range import range_defect
 from hexiso.errors import InputError
 
-__all__ = ["DOF_NAMES", "Modes", "modes", "subspace_angle"]
+__all__ = ["DOF_NAMES", "REPEATED_RTOL", "ModeGroup", "Modes", "modes", "subspace_angle"]
 
 Array = NDArray[np.float64]
 
@@ -32,6 +34,90 @@ DOF_NAMES: tuple[str, ...] = ("x", "y", "z", "rx", "ry", "rz")
 
 #: Relative eigenvalue gap under which two modes are treated as one degenerate cluster.
 DEGENERACY_TOLERANCE = 1e-6
+
+#: Relative frequency difference under which modes are reported as one group of repeated
+#: modes (:meth:`Modes.groups`). Two modes a relative frequency gap delta apart have shapes
+#: that a relative change eps of the stiffness or mass turns into each other by an angle
+#: of up to about eps / (2 delta) rad (Davis-Kahan). A design file states its values to
+#: five or six significant digits (eps ~ 1e-6: 14.233 kg, 0.19728 kg m^2), so below
+#: delta = 1e-4 such a change turns the shapes by more than 5e-3 rad and a per-mode
+#: energy share or coupling moves in its second decimal: it is no longer the design's.
+#: Repeated modes of a symmetric design come out of the solver some 1e-15 apart; modes
+#: 1e-4 apart also print as one frequency in the 4-decimal table at 1 Hz.
+REPEATED_RTOL = 1e-4
+
+
+@dataclass(frozen=True, eq=False)
+class ModeGroup:
+    """Modes whose frequencies agree to a relative tolerance, as one group.
+
+    Attributes
+    ----------
+    modes : tuple of int
+        The modes of the group, 0-based indices into :class:`Modes`, ascending.
+    frequency_hz : float
+        Mean undamped natural frequency of the group, Hz.
+    frequency_range_hz : (float, float)
+        Lowest and highest frequency of the group, Hz.
+    energy : (n,) ndarray
+        Share of the group's diagonal modal kinetic energy in each DOF (sums to 1),
+        dimensionless; independent of the basis chosen inside the group.
+    dominant : tuple of str
+        The p DOFs (p = number of modes of the group) holding most of :attr:`energy`,
+        in DOF order.
+    coupling : float
+        ``1 - (share of the p DOFs of dominant)``: 0 when the group's p modes lie in p
+        DOFs, dimensionless.
+    names : tuple of str
+        The DOF names of :attr:`energy`.
+
+    Notes
+    -----
+    With the group's mass-normalised shapes Phi (n x p, ``Phi^T M Phi = I``), the DOF k
+    holds ``E_k = M_kk sum_j Phi_kj^2 = M_kk (Phi Phi^T)_kk`` of the group's diagonal
+    kinetic energy, and ``energy = E / sum(E)``. Any other mass-normalised basis of the
+    same subspace is ``Phi Q`` with Q orthogonal (p x p), and ``Phi Q Q^T Phi^T =
+    Phi Phi^T``: the energy, its p dominant DOFs and the coupling are the same for every
+    basis, where the per-mode shares of :class:`Modes` are not. For a group of one mode,
+    ``energy`` is that mode's column of :attr:`Modes.energy_shares`; its ``dominant`` is
+    the DOF of most energy, which can differ from :attr:`Modes.dominant_dof` (the note's
+    Eq. 15 reading: the largest component, m and rad mixed).
+    """
+
+    modes: tuple[int, ...]
+    frequency_hz: float
+    frequency_range_hz: tuple[float, float]
+    energy: Array
+    dominant: tuple[str, ...]
+    coupling: float
+    names: tuple[str, ...]
+
+    @property
+    def size(self) -> int:
+        """The number of modes of the group."""
+        return len(self.modes)
+
+    @property
+    def is_coupled(self) -> bool:
+        """Whether the p dominant DOFs hold less than :attr:`Modes.PURE_SHARE` of the
+        group's energy (the group's form of :attr:`Modes.is_coupled`)."""
+        return self.coupling > 1.0 - Modes.PURE_SHARE
+
+    def energy_split(self, count: int) -> list[tuple[str, float]]:
+        """The ``count`` DOF holding most of the group's energy, with their shares (0-1)."""
+        order = _by_share(self.energy)[:count]
+        return [(self.names[k], float(self.energy[k])) for k in order]
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready: ``modes`` 1-based, Hz, energy shares in DOF order."""
+        return {
+            "modes": [i + 1 for i in self.modes],
+            "frequency_hz": self.frequency_hz,
+            "frequency_range_hz": list(self.frequency_range_hz),
+            "energy": self.energy.tolist(),
+            "dominant": list(self.dominant),
+            "coupling": self.coupling,
+        }
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,6 +150,15 @@ class Modes:
     energy_shares : (n, n) ndarray
         Column j: the shares ``M_kk phi_kj^2 / sum_i M_ii phi_ij^2`` of mode j's diagonal
         modal kinetic energy in each DOF k (each column sums to 1), dimensionless.
+    mass_diagonal : (n,) ndarray
+        The diagonal M_kk of the mass matrix the shapes are normalised with (kg, kg m^2).
+
+    Notes
+    -----
+    The shapes, dominant DOF, coupling and energy shares of repeated modes (equal
+    frequencies) belong to one basis of their subspace, the canonical one of the module
+    docstring: any rotation of it is as valid. :meth:`groups` gives the quantities of
+    such a group that do not depend on the basis.
     """
 
     frequencies_hz: Array
@@ -74,6 +169,7 @@ class Modes:
     dominant_dof: tuple[str, ...]
     coupling: Array
     energy_shares: Array
+    mass_diagonal: Array
 
     #: A mode is called pure when one DOF holds at least this share of its energy.
     PURE_SHARE: ClassVar[float] = 0.9
@@ -85,13 +181,57 @@ class Modes:
 
     def energy_split(self, j: int, count: int = 2) -> list[tuple[str, float]]:
         """The ``count`` DOF holding most of mode j's energy, with their shares (0-1)."""
-        names = (
-            DOF_NAMES
-            if self.energy_shares.shape[0] == 6
-            else tuple(f"q{i + 1}" for i in range(self.energy_shares.shape[0]))
-        )
+        names = self.names()
         order = np.argsort(self.energy_shares[:, j])[::-1][:count]
         return [(names[k], float(self.energy_shares[k, j])) for k in order]
+
+    def names(self) -> tuple[str, ...]:
+        """The DOF names: :data:`DOF_NAMES` for 6 DOF, else q1, q2, ..."""
+        n = self.shapes.shape[0]
+        return DOF_NAMES if n == 6 else tuple(f"q{i + 1}" for i in range(n))
+
+    def groups(self, rtol: float = REPEATED_RTOL) -> tuple[ModeGroup, ...]:
+        """The modes grouped by frequency, each group with its basis-free quantities.
+
+        Parameters
+        ----------
+        rtol : float
+            Modes join a group when their frequency differs from the group's first one
+            by at most ``rtol`` times the larger of the two (:data:`REPEATED_RTOL`).
+
+        Returns
+        -------
+        tuple of ModeGroup
+            Every mode in exactly one group, in ascending frequency; a mode that is not
+            repeated is a group of one.
+        """
+        if not 0.0 <= rtol < 1.0:
+            raise InputError("rtol", rtol, "a relative tolerance in [0, 1)")
+        names = self.names()
+        out = []
+        for members in _clusters(self.frequencies_hz, rtol):
+            phi = self.shapes[:, members]
+            e = self.mass_diagonal * np.sum(phi**2, axis=1)
+            e = e / np.sum(e)
+            p = len(members)
+            top = np.sort(_by_share(e)[:p])
+            f = self.frequencies_hz[members]
+            out.append(
+                ModeGroup(
+                    modes=tuple(members),
+                    frequency_hz=float(np.mean(f)),
+                    frequency_range_hz=(float(f[0]), float(f[-1])),
+                    energy=e,
+                    dominant=tuple(names[k] for k in top),
+                    coupling=float(max(1.0 - np.sum(e[top]), 0.0)),
+                    names=names,
+                )
+            )
+        return tuple(out)
+
+    def repeated(self, rtol: float = REPEATED_RTOL) -> tuple[ModeGroup, ...]:
+        """The groups of :meth:`groups` with more than one mode."""
+        return tuple(g for g in self.groups(rtol) if g.size > 1)
 
     @property
     def omega(self) -> Array:
@@ -120,7 +260,24 @@ class Modes:
             "overdamped": self.overdamped.tolist(),
             "energy_shares": self.energy_shares.T.tolist(),
             "coupled": self.is_coupled.tolist(),
+            "groups": [g.as_dict() for g in self.repeated()],
+            "repeated_rtol": REPEATED_RTOL,
+            "per_mode_of_groups": (
+                "groups lists the repeated modes (frequencies within repeated_rtol, relative), "
+                "the others are described by the per-mode keys; the modes of a group can be "
+                "any mix of each other, so their mode_shapes, dominant_dof, coupling, "
+                "energy_shares and coupled belong to the one basis hexiso chooses (aligned "
+                "with the DOF axes), not to the design: read the group's energy (shares in "
+                "DOF order x y z rx ry rz), dominant and coupling (1 - share of its "
+                "dominant DOFs)"
+            ),
         }
+
+
+def _by_share(e: Array) -> NDArray[np.intp]:
+    """DOF indices by decreasing share, shares equal to 1e-9 in DOF order (so that the
+    round-off of symmetric designs does not pick the order)."""
+    return np.lexsort((np.arange(e.size), -np.round(e, 9)))
 
 
 def _check_matrix(name: str, A: ArrayLike, n: int | None = None) -> Array:
@@ -264,7 +421,7 @@ def modes(K: ArrayLike, M: ArrayLike, C: ArrayLike | None = None) -> Modes:
         Cc = _check_damping(C, n)
         if np.any(Cc):
             zeta, fd = _damping(Kc, Mc, Cc, V, 2.0 * np.pi * freq)
-    return Modes(freq, V, eq15, zeta, fd, dominant, coupling, energy)
+    return Modes(freq, V, eq15, zeta, fd, dominant, coupling, energy, np.diag(Mc).copy())
 
 
 def _check_damping(C: ArrayLike, n: int) -> Array:
