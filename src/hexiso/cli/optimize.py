@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -10,14 +11,18 @@ from hexiso.cli import args as cmd
 from hexiso.cli.textout import format_matrix, format_table, to_json
 from hexiso.core.modal import DOF_NAMES
 from hexiso.design import (
+    FILE_FIXED,
+    NOTE_FIXED,
     NOTE_TABLE1,
     PARAMETERS,
+    PRESETS,
     UNITS,
     DesignResult,
     optimize,
 )
 from hexiso.infra.output import check_output_files, write_text_atomic
 from hexiso.io.config import write_design
+from hexiso.io.design import problem_from_file
 from hexiso.io.document import DesignDocument
 from hexiso.io.writers import design_to_dict, dump_toml
 
@@ -34,7 +39,8 @@ Minimise kappa = f_max/f_min over the problem's variables (a global Sobol sample
 Nelder-Mead refinement; equalities eliminated exactly), then choose the strut stiffness by
 the band rule. The payload is the design file's. --problem note-ldi or note-di are the
 note's problems; 'file' (the default when the file has a [design] section) reads the
-[design] section.
+[design] section. A preset keeps the file's payload_radius (said as "from": "file");
+--override puts the note's 0.178 m in its place and says so on stderr.
 """
 
 
@@ -44,6 +50,12 @@ def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     cmd.add_design_file(p, help="TOML design file (payload, fixed values)")
     cmd.add_problem(
         p, help="note-ldi, note-di, or file (the [design] section); default: file if present"
+    )
+    p.add_argument(
+        "--override",
+        action="store_true",
+        help="with a preset (note-ldi, note-di): use the preset's fixed values (the note's "
+        "R_P = 0.178 m) in place of the file's; said on stderr (docs/optimization.md)",
     )
     p.add_argument(
         "--robust",
@@ -72,7 +84,15 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
     file = DesignDocument.load(args.file)
-    problem = file.problem(args.problem, decouple=args.decouple)
+    problem = problem_from_file(
+        file.design(),
+        file.reader("design"),
+        args.problem,
+        decouple=args.decouple,
+        override=args.override,
+    )
+    for line in override_lines(problem):
+        print(f"hexiso optimize: {line}", file=sys.stderr)
     spec = _robust_spec(args, file) if args.robust else None
     result = optimize(problem)
     if spec is not None:
@@ -155,6 +175,26 @@ def _robust(
     return 0
 
 
+def override_lines(problem: DesignProblem) -> list[str]:
+    """One line for each file value a preset's replaced (``--override``)."""
+    return [
+        f"--override: {key} = {problem.fixed[key]:g} {UNITS[key]} (the {problem.name} "
+        f"preset's) used in place of the file's {file_value:g} {UNITS[key]}"
+        for key, file_value in problem.replaced.items()
+        if file_value != problem.fixed[key]
+    ]
+
+
+def _fixed_how(p: DesignProblem, key: str) -> str:
+    """The ``how`` of a fixed parameter: fixed, and by whom."""
+    source = p.fixed_from.get(key, "file")
+    if key in p.replaced:
+        return f"fixed, {source}'s (--override; file: {p.replaced[key]:g})"
+    return {"file": "fixed, file's", "preset": "fixed, preset's", "default": "fixed"}.get(
+        source, "fixed"
+    )
+
+
 def result_design_doc(result: DesignResult) -> dict[str, Any]:
     """The optimum as a design-file document (the adapter is folded into the payload)."""
     d = result.to_design_file()
@@ -171,10 +211,10 @@ def _design_table(r: DesignResult) -> str:
         if key == "payload_offset" and "payload_offset" not in p.free:
             continue
         how = "free" if key in plan.reduced else plan.derived.get(key, "")
-        if key == "stiffness":
-            how = f"band rule ({p.band.rule})" if p.band is not None and key in p.free else "fixed"
+        if key == "stiffness" and key in p.free:
+            how = f"band rule ({p.band.rule})" if p.band is not None else "fixed"
         elif key not in p.free:
-            how = "fixed"
+            how = _fixed_how(p, key)
         row = [key, f"{r.design[key]:.6g}", UNITS[key], how]
         if note is not None:
             row.insert(2, f"{note[key]:.6g}" if key in note else "")
@@ -233,6 +273,21 @@ def format_result(r: DesignResult) -> str:
             title="Mode matrix U (note Eq. 15 scaling; m and rad)",
         ),
     ]
-    if r.notes:
-        parts += ["", *("note: " + n for n in r.notes)]
+    notes = [*_file_value_notes(p), *r.notes]
+    if notes:
+        parts += ["", *("note: " + n for n in notes)]
     return "\n".join(parts)
+
+
+def _file_value_notes(p: DesignProblem) -> list[str]:
+    """A preset's fixed values that are the file's and not the note's, one line each."""
+    note = NOTE_FIXED if p.name.split()[0] in PRESETS else {}
+    return [
+        f"{key} = {p.fixed[key]:g} {UNITS[key]} is the file's; the note's problem has "
+        f"{note[key]:g} {UNITS[key]} (--override uses it)"
+        for key in FILE_FIXED
+        if key in note
+        and key not in p.free
+        and p.fixed_from.get(key) == "file"
+        and p.fixed[key] != note[key]
+    ]

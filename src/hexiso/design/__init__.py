@@ -39,6 +39,8 @@ from hexiso.design.objective import (
 )
 from hexiso.design.optset import OptimalSet, optimal_set
 from hexiso.design.presets import (
+    FILE_FIXED,
+    NOTE_FIXED,
     PRESETS,
     band_stiffness,
     band_stiffnesses,
@@ -62,6 +64,8 @@ from hexiso.reference import NOTE_TABLE1, NOTE_TABLE2_HZ
 
 __all__ = [
     "BAND_RULES",
+    "FILE_FIXED",
+    "NOTE_FIXED",
     "NOTE_TABLE1",
     "NOTE_TABLE2_HZ",
     "OBJECTIVE_GROUPS",

@@ -18,6 +18,8 @@ from hexiso.errors import InputError
 from hexiso.isolator.model import Design
 
 __all__ = [
+    "FILE_FIXED",
+    "NOTE_FIXED",
     "PRESETS",
     "band_stiffness",
     "band_stiffnesses",
@@ -27,11 +29,39 @@ __all__ = [
 ]
 
 
-def _note_base(payload: RigidPayload, fixed: Mapping[str, float]) -> dict[str, float]:
+#: The values the note's problems fix themselves (seed note, section IV.C): R_P = 0.178 m
+#: (its LDI constraint list and Table 1) and no adapter (its variables include none).
+NOTE_FIXED: Mapping[str, float] = {"payload_radius": 0.178, "payload_offset": 0.0}
+
+#: The fixed values of the presets that a design file gives: by default its value is used,
+#: the preset's only with ``override`` (docs/optimization.md, "What a preset fixes").
+#: R_P is where the payload's joints sit, a property of the payload the file describes
+#: as it describes its mass properties, which the presets take from the file as well.
+FILE_FIXED: tuple[str, ...] = ("payload_radius",)
+
+
+def _note_base(
+    fixed: Mapping[str, float], override: bool
+) -> tuple[dict[str, float], dict[str, str], dict[str, float]]:
+    """The fixed values of a preset, where each comes from, and the file's values the
+    preset's replaced (``override``)."""
     out = {k: float(v) for k, v in fixed.items() if k in PARAMETERS}
-    out["payload_radius"] = 0.178  # R_P = 0.178 m (note, LDI constraint list and Table 1)
-    out.setdefault("payload_offset", 0.0)
-    return out
+    source: dict[str, str] = {}
+    replaced: dict[str, float] = {}
+    for key, note_value in NOTE_FIXED.items():
+        if key in FILE_FIXED and key in out:
+            if override:
+                replaced[key] = out[key]
+                out[key] = note_value
+                source[key] = "preset"
+            else:
+                source[key] = "file"
+        elif key in out:  # a value the caller gives that files do not (payload_offset)
+            source[key] = "file"
+        else:
+            source[key] = "preset"
+            out[key] = note_value
+    return out, source, replaced
 
 
 def preset(
@@ -40,6 +70,7 @@ def preset(
     fixed: Mapping[str, float],
     *,
     decouple: bool = False,
+    override: bool = False,
 ) -> DesignProblem:
     """The note's problems (seed note, section IV.C).
 
@@ -48,8 +79,9 @@ def preset(
     name : {"note-ldi", "note-di"}
         ``note-ldi``: local dynamic isotropy with the note's constraints 0 <= phi <= 60 deg,
         theta + phi = 120 deg, theta != phi, 500 <= k <= 5000 N/m, 0.2 <= R_B <= 0.5 m,
-        0.095 <= H <= 0.6 m, R_P = 0.178 m; ``decouple`` adds h = h* (Eq. 3), met through
-        the height (the note's variables include no adapter).
+        0.095 <= H <= 0.6 m, R_P fixed (the note's 0.178 m; see ``fixed``); ``decouple``
+        adds h = h* (Eq. 3), met through the height (the note's variables include no
+        adapter).
         ``note-di``: dynamic isotropy, h = h* and H = H* (Eqs. 3 and 10, corrected) with
         0 <= phi <= 60 deg, theta != phi, 500 <= k <= 5000 N/m; the note bounds neither
         R_B nor H for it, so the LDI ranges 0.2 <= R_B <= 0.5 m and 0.095 <= H <= 0.6 m
@@ -58,15 +90,20 @@ def preset(
     payload : RigidPayload
         From the design file (for the note: the reference payload).
     fixed : mapping
-        Values of the parameters the problem does not vary (the design file's).
+        Values of the parameters the problem does not vary (the design file's). Its
+        ``payload_radius`` (:data:`FILE_FIXED`) is used when given, else the note's
+        0.178 m (:data:`NOTE_FIXED`); ``payload_offset`` is 0 unless given.
     decouple : bool
         ``note-ldi`` only: add h = h*.
+    override : bool
+        Use the note's values (:data:`NOTE_FIXED`) in place of the file's; the problem's
+        ``replaced`` keeps the file's values, ``fixed_from`` says ``preset``.
 
     Returns
     -------
     DesignProblem
     """
-    base = _note_base(payload, fixed)
+    base, source, replaced = _note_base(fixed, override)
     band = Band(1.0, 3.0, "lowest")
     common = [
         Bound(_PHI, 0.0, 60.0),
@@ -81,6 +118,8 @@ def preset(
             payload=payload,
             bounds=tuple(common),
             fixed=base,
+            fixed_from=source,
+            replaced=replaced,
             decouple=decouple,
             angle_sum_deg=120.0,
             band=band,
@@ -96,6 +135,8 @@ def preset(
             payload=payload,
             bounds=tuple(common),
             fixed=base,
+            fixed_from=source,
+            replaced=replaced,
             decouple=True,
             rotational_isotropy=True,
             band=band,
@@ -198,7 +239,9 @@ def fixed_values(design: Design) -> dict[str, float]:
     return out
 
 
-def design_preset(design: Design, name: str, *, decouple: bool = False) -> DesignProblem:
+def design_preset(
+    design: Design, name: str, *, decouple: bool = False, override: bool = False
+) -> DesignProblem:
     """A note problem (:func:`preset`) with a design's payload and parameter values.
 
     Parameters
@@ -208,9 +251,13 @@ def design_preset(design: Design, name: str, *, decouple: bool = False) -> Desig
     name : {"note-ldi", "note-di"}
     decouple : bool
         ``note-ldi`` only: add h = h* (Eq. 3).
+    override : bool
+        The note's fixed values in place of the design's (see :func:`preset`).
 
     Returns
     -------
     DesignProblem
     """
-    return preset(name, design.payload, fixed_values(design), decouple=decouple)
+    fixed = fixed_values(design)
+    del fixed["payload_offset"]  # not a value of the file: the preset's (no adapter)
+    return preset(name, design.payload, fixed, decouple=decouple, override=override)

@@ -31,6 +31,7 @@ from hexiso.errors import InputError, OptimizationError
 
 __all__ = [
     "BAND_RULES",
+    "FIXED_SOURCES",
     "OBJECTIVE_GROUPS",
     "PARAMETERS",
     "PHYSICAL",
@@ -57,6 +58,10 @@ PARAMETERS: tuple[str, ...] = (
     "stiffness",
     "payload_offset",
 )
+#: Where the value of a parameter a problem does not vary comes from: ``file`` the design
+#: file (the caller's values), ``preset`` the preset's own value (the note's), ``default``
+#: hexiso's value for a parameter no one gives (``payload_offset`` = 0: no adapter).
+FIXED_SOURCES: tuple[str, ...] = ("file", "preset", "default")
 UNITS: dict[str, str] = {
     "payload_radius": "m",
     "base_radius": "m",
@@ -191,6 +196,14 @@ class DesignProblem:
         Size of the independent certificate sample (a power of two).
     seed : int
         Seed of the scrambled Sobol sequences.
+    description : str
+        One line on what the problem is.
+    fixed_from : dict of str to str
+        For a fixed parameter, where its value comes from (one of :data:`FIXED_SOURCES`);
+        a parameter not listed is the file's.
+    replaced : dict of str to float
+        The design file's values that the preset's replaced (``--override``), units of
+        :data:`UNITS`.
     """
 
     name: str
@@ -207,6 +220,8 @@ class DesignProblem:
     certificate_samples: int = 131072
     seed: int = 0
     description: str = ""
+    fixed_from: dict[str, str] = field(default_factory=dict)
+    replaced: dict[str, float] = field(default_factory=dict)
     plan_: Plan = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -299,6 +314,23 @@ class DesignProblem:
         """A parameter's value in a design dictionary, or its fixed value."""
         return float(x[name]) if name in x else float(self.fixed[name])
 
+    def fixed_report(self) -> dict[str, dict[str, float | str]]:
+        """Every parameter the problem does not vary: its ``value`` (units of
+        :data:`UNITS`), where it is ``from`` (:data:`FIXED_SOURCES`) and, when the
+        preset's value replaced the file's, the ``file_value``."""
+        out: dict[str, dict[str, float | str]] = {}
+        for name in PARAMETERS:
+            if name in self.free:
+                continue
+            entry: dict[str, float | str] = {
+                "value": float(self.fixed[name]),
+                "from": self.fixed_from.get(name, "file"),
+            }
+            if name in self.replaced:
+                entry["file_value"] = float(self.replaced[name])
+            out[name] = entry
+        return out
+
 
 def _validate(p: DesignProblem) -> None:
     seen: set[str] = set()
@@ -319,6 +351,9 @@ def _validate(p: DesignProblem) -> None:
     for name, v in p.fixed.items():
         if name in PARAMETERS and name not in seen:
             _check_physical(f"fixed.{name}", name, v)
+    for name, source in p.fixed_from.items():
+        if source not in FIXED_SOURCES:
+            raise InputError(f"fixed_from.{name}", source, "one of " + ", ".join(FIXED_SOURCES))
     for d in p.objective:
         if d not in DOF_NAMES:
             raise InputError("design.objective", list(p.objective), "DOF names among " + _dofs())

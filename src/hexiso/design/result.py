@@ -136,6 +136,7 @@ class DesignResult:
         return {
             "problem": self.problem.name,
             "design": self.design_section(),
+            "fixed": self.problem.fixed_report(),
             "kappa": self.kappa,
             "kappa_all_modes": self.kappa_all,
             "objective_modes": list(self.problem.objective),

@@ -58,6 +58,7 @@ def problem_from_file(
     problem: str | None = None,
     *,
     decouple: bool = False,
+    override: bool = False,
 ) -> DesignProblem:
     """The design problem of a design file: a preset or its ``[design]`` section (the
     commands ask :meth:`hexiso.io.document.DesignDocument.problem`).
@@ -71,6 +72,10 @@ def problem_from_file(
         None: the ``[design]`` section when the file has one, else ``note-ldi``.
     decouple : bool
         Add h = h* (``note-ldi`` and file problems).
+    override : bool
+        A preset's own fixed values in place of the file's (``--override``; see
+        :func:`hexiso.design.presets.preset`); refused for a ``[design]`` problem, which
+        fixes only the file's values.
 
     Returns
     -------
@@ -79,7 +84,14 @@ def problem_from_file(
     if problem is None:
         problem = "file" if section is not None else "note-ldi"
     if problem != "file":
-        return design_preset(design_file, problem, decouple=decouple)
+        return design_preset(design_file, problem, decouple=decouple, override=override)
+    if override:
+        raise InputError(
+            "--override",
+            True,
+            "only with --problem note-ldi or note-di (a [design] section fixes the file's "
+            "own values)",
+        )
     fixed = fixed_values(design_file)
     if section is None:
         raise InputError("--problem", "file", "a design file with a [design] section")
@@ -137,6 +149,9 @@ def parse_problem(
     r.finish()
     fx = {k: float(v) for k, v in fixed.items() if k in PARAMETERS}
     fx.setdefault("payload_offset", 0.0)
+    # the files have no adapter key: payload_offset = 0 is hexiso's, the others the file's
+    source = {k: "file" for k in fx}
+    source["payload_offset"] = "default"
     return DesignProblem(
         name=name,
         payload=payload,
@@ -150,6 +165,7 @@ def parse_problem(
         band=band,
         samples=samples,
         seed=seed,
+        fixed_from=source,
     )
 
 
