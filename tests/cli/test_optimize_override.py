@@ -96,3 +96,16 @@ def test_override_refused_for_a_design_section(capsys):
     assert main(["optimize", str(EXAMPLES / "custom_problem.toml"), "--override"]) == 2
     err = capsys.readouterr().err
     assert "--override" in err and "note-ldi or note-di" in err and "Traceback" not in err
+
+
+def test_an_infeasible_file_value_is_named(tmp_path, capsys):
+    """R_P = 0.5 m: H = H* leaves the note's 0.095-0.6 m range for every sampled geometry
+    (H* = sqrt(2 I_yy/I_zz) D grows with D, note Eq. 10 corrected); the error names the
+    file's value, and --override solves the note's problem instead."""
+    path = _file(tmp_path, 0.5)
+    assert main(["optimize", path, "--problem", "note-di"]) == 2
+    err = capsys.readouterr().err
+    assert "infeasible constraints" in err
+    assert "Fixed by the design file: payload_radius = 0.5 m" in err
+    d, _ = _run(capsys, path, "--problem", "note-di", "--override")
+    assert d["design"]["payload_radius"] == NOTE_RP

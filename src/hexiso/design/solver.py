@@ -284,10 +284,16 @@ def _infeasible_message(
             + ") has no solution"
         )
     pt = ", ".join(f"{k} = {x:.6g}" for k, x in point.items())
+    given = [
+        f"{k} = {problem.fixed[k]:g} {UNITS[k]}"
+        for k in PARAMETERS
+        if k not in problem.free and problem.fixed_from.get(k) == "file"
+    ]
     return (
         f"problem {problem.name}: infeasible constraints: no point of the {len(U)}-point sample "
         f"over {', '.join(names) or 'no free variable'} satisfies them. Closest point found: {pt}"
         + (" (violates: " + "; ".join(broken) + ")" if broken else "")
+        + (". Fixed by the design file: " + ", ".join(given) if given else "")
     )
 
 
