@@ -118,6 +118,7 @@ class MapRun:
             "problem": self.problem.name,
             "marks": {k: {x: v[x], y: v[y]} for k, v in self.marks.items() if x in v and y in v},
             "design_kappa": self.design_kappa,
+            "fixed": self.problem.fixed_report(),
         }
         if self.optimum is not None:  # the plane through a problem's optimum
             out["optimum"] = self.optimum
