@@ -42,7 +42,8 @@ def test_convert_writes_a_checked_file_and_check_reads_it(tmp_path, capsys):
     assert "warn  KAA: Craig-Bampton form: a general reduced model" in text
     assert "info  file: units: stored in SI (m, kg, s, rad); converted from mm-t-s" in text
     assert "mass 10.9 kg" in text  # bench 8 kg + M1 2.5 kg + M2 0.4 kg
-    assert "free-free frequencies (interface free), Hz:" in text
+    # the rigid-body modes as one bound, not as signed round-off (-3.2e-06 Hz)
+    assert "free-free modes (interface free): 6 rigid-body modes (|f| < " in text
     assert f"wrote {out}" in text and out.is_file()
     assert main(["superelement", "check", str(out)]) == 0
     checked = capsys.readouterr().out

@@ -13,6 +13,7 @@ from hexiso.cli import args as cmd
 from hexiso.cli.textout import to_json
 
 if TYPE_CHECKING:
+    from hexiso.structure.effective_mass import FixedInterfaceModes
     from hexiso.structure.model_checks import CheckReport
     from hexiso.structure.reduced import ReducedModel
 
@@ -25,7 +26,9 @@ _DESCRIPTION = """
 SI, checks them and writes the superelement file (HDF5). 'check FILE.h5' runs the same
 checks on a superelement file. Each check names the matrix and its worst value; a failed
 check exits with status 2 (and convert writes nothing) with one error line: the first
-failure, and the count of the others. Both take --json. See docs/superelement.md.
+failure, and the count of the others. Both print the free-free modes and the
+fixed-interface modes (interface clamped) with their modal effective masses, and take
+--json. See docs/superelement.md.
 """
 
 _MARK = {"pass": "ok  ", "fail": "FAIL", "warn": "warn", "skip": "skip", "info": "info"}
@@ -74,7 +77,9 @@ def _summary(model: ReducedModel) -> dict[str, Any]:
     }
 
 
-def _print_report(model: ReducedModel, report: CheckReport) -> None:
+def _print_report(
+    model: ReducedModel, report: CheckReport, modes: FixedInterfaceModes | None
+) -> None:
     s = _summary(model)
     print(f"superelement: {s['source'] or '(no source given)'}")
     print(
@@ -85,16 +90,59 @@ def _print_report(model: ReducedModel, report: CheckReport) -> None:
     print("checks:")
     for c in report.checks:
         print(f"  {_MARK[c.status]}  {c.message()}")
+    _print_free_modes(report)
+    if modes is not None:
+        _print_modes(modes)
+
+
+def _print_free_modes(report: CheckReport) -> None:
+    """The free-free modes: the rigid-body ones as one bound, then the elastic ones."""
     try:
-        rigid = report["rigid_body_modes"].details
+        check = report["rigid_body_modes"]
     except KeyError:
-        rigid = {}
-    if rigid:
-        f = np.asarray(rigid["free_frequencies_hz"])
-        shown = " ".join(f"{x:.4g}" for x in f[:12])
-        print(
-            f"free-free frequencies (interface free), Hz: {shown}" + (" ..." if f.size > 12 else "")
+        return
+    if not check.details:
+        return
+    from hexiso.structure.model_checks import free_modes_text
+
+    f = np.asarray(check.details["free_frequencies_hz"])
+    count = int(check.value or 0)
+    print(f"free-free modes (interface free): {free_modes_text(f, count, shown=12)}")
+
+
+def _print_modes(modes: FixedInterfaceModes) -> None:
+    """The fixed-interface modes, each with its effective masses and their shares."""
+    from hexiso.structure.effective_mass import DIRECTIONS
+
+    n = modes.frequencies_hz.size
+    print(
+        f"fixed-interface modes (interface clamped): {n}; modal effective mass per "
+        "direction, kg (x, y, z) and kg m^2 about the interface point (rx, ry, rz), "
+        "then % of the rigid-body mass (cumulative %)"
+    )
+    if not n:
+        return
+    print("  mode     f (Hz)" + "".join(f"{d:>16}" for d in DIRECTIONS))
+    # round-off (below 1e-9 of the rigid-body mass) shown as 0
+    pct = np.where(modes.percent < 1e-7, 0.0, modes.percent)
+    cum = np.where(modes.cumulative_percent < 1e-7, 0.0, modes.cumulative_percent)
+    em = np.where(pct > 0, modes.effective_mass, 0.0)
+    for j in range(n):
+        masses = "".join(f"{x:>16.4g}" for x in em[j])
+        shares = "".join(
+            f"{f'{p:.3g} % ({c:.3g})':>16}" for p, c in zip(pct[j], cum[j], strict=True)
         )
+        print(f"  {j + 1:4d} {modes.frequencies_hz[j]:10.4g}{masses}")
+        print(f"  {'':15}{shares}")
+    rigid = "".join(f"{x:>16.4g}" for x in modes.rigid_body_mass)
+    print(f"  {'rigid body':15}{rigid}")
+
+
+def _modes_json(model: ReducedModel, modes: FixedInterfaceModes | None) -> dict[str, Any]:
+    if modes is None:
+        return {}
+    doc = modes.as_dict() | {"reference_point_m": model.interface_point.tolist()}
+    return {"fixed_interface_modes": doc}
 
 
 def _fail(report: CheckReport) -> int:
@@ -112,22 +160,22 @@ def _fail(report: CheckReport) -> int:
 def run_convert(args: argparse.Namespace) -> int:
     """``hexiso superelement convert LAYOUT --out FILE.h5``."""
     from hexiso.infra.output import check_output_file
-    from hexiso.io.nastran import model_from_layout, read_layout
+    from hexiso.io.nastran import convert_layout, read_layout
     from hexiso.io.superelement import write_superelement_file
-    from hexiso.structure.model_checks import check_reduced_model
 
     out = check_output_file(
         args.out, option="--out", force=getattr(args, "force", False), suffixes=(".h5", ".hdf5")
     )
-    model = model_from_layout(read_layout(args.layout))
-    report = check_reduced_model(model)
+    conversion = convert_layout(read_layout(args.layout))
+    model, report, modes = conversion.model, conversion.report, conversion.modes
     written = None
     if report.passed:
         written = str(write_superelement_file(out, model))
     if args.json:
-        print(to_json({**_summary(model), **report.as_dict(), "written": written}))
+        doc = {**_summary(model), **report.as_dict(), **_modes_json(model, modes)}
+        print(to_json({**doc, "written": written}))
     else:
-        _print_report(model, report)
+        _print_report(model, report, modes)
         if written:
             print(f"wrote {written}")
     return 0 if report.passed else _fail(report)
@@ -136,12 +184,16 @@ def run_convert(args: argparse.Namespace) -> int:
 def run_check(args: argparse.Namespace) -> int:
     """``hexiso superelement check FILE.h5``."""
     from hexiso.io.superelement import read_reduced_model
+    from hexiso.structure.effective_mass import fixed_interface_modes
     from hexiso.structure.model_checks import check_reduced_model
 
     model = read_reduced_model(Path(args.file))
     report = check_reduced_model(model)
+    modes = None
+    if report["mass_positive_definite"].status == "pass":
+        modes = fixed_interface_modes(model)
     if args.json:
-        print(to_json({**_summary(model), **report.as_dict()}))
+        print(to_json({**_summary(model), **report.as_dict(), **_modes_json(model, modes)}))
     else:
-        _print_report(model, report)
+        _print_report(model, report, modes)
     return 0 if report.passed else _fail(report)

@@ -13,6 +13,7 @@ damping and the optical sensitivity::
     interface_point = [0.0, 0.0, 0.0]
     units = "mm-t-s"
     modal_damping = 0.005
+    cutoff_hz = 500.0               # optional: the reduction's modal cut-off
     [superelement.sensitivity]
     primary_focal_length = 360.0
     separation = 250.0
@@ -21,7 +22,11 @@ damping and the optical sensitivity::
 :func:`read_layout` checks it (every key within physical bounds, each matrix key naming
 its own matrix); :func:`model_from_layout` reads the OP4 file (ASCII or
 binary, single or double precision, through ``pyyeti.nastran.op4``: the ``nastran``
-extra) and converts it to SI (:mod:`hexiso.structure.unit_systems`).
+extra) and converts it to SI (:mod:`hexiso.structure.unit_systems`);
+:func:`convert_layout` also checks the model
+(:func:`~hexiso.structure.model_checks.check_reduced_model`) and refuses a layout that
+contradicts it: units in which the model is impossible, optics listed in an order the
+output rows do not have, a cut-off below the model's modes.
 """
 
 from __future__ import annotations
@@ -40,6 +45,8 @@ from hexiso.errors import ConfigError, InputError
 from hexiso.io.config import MAX_LENGTH_M
 from hexiso.io.reader import SectionReader, check_number, load_toml
 from hexiso.optics.sensitivity import prescription_sensitivity
+from hexiso.structure.effective_mass import FixedInterfaceModes, fixed_interface_modes
+from hexiso.structure.model_checks import CheckReport, check_reduced_model, optics_order_text
 from hexiso.structure.prescription import FIRST_ORDER_FIELDS, CassegrainPrescription
 from hexiso.structure.reduced import ReducedModel
 from hexiso.structure.unit_systems import (
@@ -54,13 +61,16 @@ from hexiso.structure.unit_systems import (
 __all__ = [
     "LAYOUT_KEYS",
     "MATRIX_KEYS",
+    "MAX_CUTOFF_HZ",
     "MAX_MAGNIFICATION",
     "MAX_NAME_CHARACTERS",
     "MAX_OPTICS",
     "MAX_PRESCRIPTION_M",
     "MIN_PRESCRIPTION_M",
     "SENSITIVITY_KEYS",
+    "Conversion",
     "Layout",
+    "convert_layout",
     "model_from_layout",
     "read_layout",
     "read_op4",
@@ -68,7 +78,7 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-#: The keys of ``[superelement]``, every one required.
+#: The keys of ``[superelement]``, every one required but ``cutoff_hz``.
 LAYOUT_KEYS = (
     "op4",
     "stiffness",
@@ -78,8 +88,12 @@ LAYOUT_KEYS = (
     "interface_point",
     "units",
     "modal_damping",
+    "cutoff_hz",
     "sensitivity",
 )
+#: Highest modal cut-off of a layout, Hz: as every frequency of the analyses
+#: (``jitter.fmax_hz`` at most 1e5 Hz).
+MAX_CUTOFF_HZ = 1e5
 #: The keys of ``[superelement.sensitivity]``: a prescription, or a matrix name.
 SENSITIVITY_KEYS = (*FIRST_ORDER_FIELDS, "matrix")
 #: The layout's keys that name a matrix of the OP4 file, each a different one.
@@ -123,6 +137,8 @@ class Layout:
         The sensitivity's first-order prescription, lengths in the file's unit.
     sensitivity_matrix : str or None
         The sensitivity's matrix name in the OP4 file (when no prescription).
+    cutoff_hz : float
+        The reduction's modal cut-off, Hz (0: not given).
     """
 
     path: Path
@@ -136,6 +152,7 @@ class Layout:
     modal_damping: float | tuple[float, ...]
     prescription: CassegrainPrescription[None] | None
     sensitivity_matrix: str | None
+    cutoff_hz: float = 0.0
 
 
 def _name(r: SectionReader, key: str) -> str:
@@ -227,13 +244,35 @@ def _prescription_value(s: SectionReader, key: str, units: UnitSystem) -> float:
             strict=True,
             why="the bound of the [telescope] key magnification",
         )
-    return s.number(
-        key,
-        minimum=MIN_PRESCRIPTION_M / units.length,
-        maximum=MAX_PRESCRIPTION_M / units.length,
-        unit=_length_unit(units),
-        why=f"at least 1 mm, below any telescope's; at most {_WHY_LENGTH}",
-    )
+    try:
+        return s.number(
+            key,
+            minimum=MIN_PRESCRIPTION_M / units.length,
+            maximum=MAX_PRESCRIPTION_M / units.length,
+            unit=_length_unit(units),
+            why=f"at least 1 mm, below any telescope's; at most {_WHY_LENGTH}",
+        )
+    except ConfigError:
+        _prescription_units(s, key, units)
+        raise
+
+
+def _prescription_units(s: SectionReader, key: str, units: UnitSystem) -> None:
+    """Refuse ``superelement.units`` when a prescription length outside its bounds is
+    within them read in another unit system (360 mm given with ``units = "SI"``)."""
+    value = s.raw(key)
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return
+    for name, other in UNIT_SYSTEMS.items():
+        metres = float(value) * other.length
+        if other.length != units.length and MIN_PRESCRIPTION_M <= metres <= MAX_PRESCRIPTION_M:
+            raise ConfigError(
+                "superelement.units",
+                units.name,
+                f"the unit system of the file: {s.field(key)} = {value!r} is "
+                f"{float(value) * units.length:g} m read as {units.name}, outside 1 mm to "
+                f"100 m; the layout reads as {name} ({metres:g} m)",
+            )
 
 
 def _interface_point(r: SectionReader, units: UnitSystem) -> Array:
@@ -278,8 +317,8 @@ def read_layout(path: str | os.PathLike[str]) -> Layout:
     ConfigError
         For a missing file, an unknown or missing key, a value of the wrong kind or
         outside its bounds (lengths within 100 m, :data:`MAX_OPTICS` optics, damping
-        ratios in [0, 1), matrix names of 1 to 8 characters), or two matrix keys that
-        name the same matrix.
+        ratios in [0, 1), matrix names of 1 to 8 characters, a cut-off in (0, 1e5] Hz),
+        or two matrix keys that name the same matrix.
     """
     p = Path(path)
     doc = load_toml(p)
@@ -320,6 +359,21 @@ def read_layout(path: str | os.PathLike[str]) -> Layout:
         modal_damping=_damping(r),
         prescription=prescription,
         sensitivity_matrix=matrix,
+        cutoff_hz=_cutoff(r),
+    )
+
+
+def _cutoff(r: SectionReader) -> float:
+    """The optional modal cut-off, Hz: > 0, at most :data:`MAX_CUTOFF_HZ` (0: not given)."""
+    if not r.has("cutoff_hz"):
+        return 0.0
+    return r.number(
+        "cutoff_hz",
+        minimum=0.0,
+        maximum=MAX_CUTOFF_HZ,
+        strict=True,
+        unit="Hz",
+        why="a frequency above 0 and at most 1e5 Hz, as every frequency of the analyses",
     )
 
 
@@ -467,7 +521,79 @@ def model_from_layout(layout: Layout) -> ReducedModel:
         modal_damping=np.asarray(damping, float),
         interface_point=layout.interface_point * units.length,
         prescription=prescription,
+        cutoff_hz=layout.cutoff_hz,
         source_units=units.name,
         source=f"Nastran OP4 {layout.op4.name}: {', '.join(names)}",
         labels=labels,
     )
+
+
+@dataclass(frozen=True)
+class Conversion:
+    """A layout's model, checked (:func:`convert_layout`).
+
+    Attributes
+    ----------
+    model : ReducedModel
+        In SI.
+    report : CheckReport
+        Every check of docs/superelement.md (it may hold failures: the caller decides).
+    modes : FixedInterfaceModes or None
+        The fixed-interface modes and their effective masses (None when the model has
+        no rigid-body modes: a mechanism away from the interface).
+    """
+
+    model: ReducedModel
+    report: CheckReport
+    modes: FixedInterfaceModes | None
+
+
+def convert_layout(layout: Layout) -> Conversion:
+    """The model a layout describes, checked, and refused where the layout contradicts it.
+
+    Raises
+    ------
+    ConfigError
+        Naming ``superelement.units`` when the model read in those units is physically
+        impossible (the message says in which units it reads); ``superelement.optics``
+        when the output rows fit the prescription's vertices in another order of the
+        optics (the order given and the order the rows indicate);
+        ``superelement.cutoff_hz`` when a fixed-interface mode lies above the cut-off.
+    InputError
+        As :func:`model_from_layout`.
+    """
+    model = model_from_layout(layout)
+    report = check_reduced_model(model)
+    units = report["units"]
+    if units.status == "fail":
+        raise ConfigError(
+            "superelement.units",
+            layout.units,
+            "a unit system in which the model is physically possible: read as "
+            f"{layout.units} ({units.details['read_as']}), impossible: "
+            f"{'; '.join(units.details['impossible'])}; {units.details['suggestion']}",
+        )
+    los = report["line_of_sight_rigid_body"]
+    if "rows_indicate" in los.details:
+        indicated = tuple(los.details["rows_indicate"])
+        raise ConfigError(
+            "superelement.optics",
+            list(layout.optics),
+            "the optics in the order of the output rows: "
+            f"{optics_order_text(layout.optics, indicated)} "
+            "(a prescription takes the rows of the primary, the secondary and the focal "
+            "plane in that order: reorder the output rows, or give sensitivity.matrix)",
+        )
+    modes = (
+        fixed_interface_modes(model) if report["mass_positive_definite"].status == "pass" else None
+    )
+    if modes is not None and layout.cutoff_hz > 0 and modes.frequencies_hz.size:
+        top = float(modes.frequencies_hz[-1])
+        if top > layout.cutoff_hz:
+            raise ConfigError(
+                "superelement.cutoff_hz",
+                layout.cutoff_hz,
+                f"a cut-off at or above every fixed-interface mode of the model (the highest "
+                f"is {top:.6g} Hz): the reduction keeps the modes below its cut-off",
+            )
+    return Conversion(model, report, modes)

@@ -23,12 +23,14 @@ from numpy.typing import NDArray
 from hexiso.core.frames import mass_properties_from_matrix
 from hexiso.errors import InputError
 from hexiso.structure.modal_form import RIGID_TOLERANCE, rigid_mode_count
+from hexiso.structure.optic_order import ROLES, identify_order, lever_arm, lever_arms
 from hexiso.structure.reduced import (
     CB_TOLERANCE,
     ReducedModel,
     craig_bampton_deviation,
     model_efl,
 )
+from hexiso.structure.unit_plausibility import assess_units, model_scale
 from hexiso.structure.unit_systems import UNIT_SYSTEMS
 
 __all__ = [
@@ -254,19 +256,30 @@ def _free_modes(model: ReducedModel, lam: Array) -> list[ModelCheck]:
     )
     count = rigid_mode_count(lam)
     f_rigid = math.sqrt(RIGID_TOLERANCE * scale) / (2 * math.pi)
-    shown = ", ".join(f"{x:.3g}" for x in f[: max(count, 6) + 3])
     rigid = ModelCheck(
         "rigid_body_modes",
         _TITLES["rigid_body_modes"],
         label,
         "pass" if count == 6 else "fail",
         float(count),
-        f"{count} modes below {f_rigid:.3g} Hz; the lowest free-free frequencies: {shown} Hz",
+        f"{count} modes below {f_rigid:.3g} Hz; {free_modes_text(f, count)}",
         f"exactly 6 modes below {f_rigid:.3g} Hz (eigenvalue <= {RIGID_TOLERANCE:g} of "
         "the largest)",
         {"free_frequencies_hz": f.tolist(), "rigid_limit_hz": f_rigid},
     )
     return [psd, rigid]
+
+
+def free_modes_text(f: Array, count: int, shown: int = 3) -> str:
+    """``"6 rigid-body modes (|f| < 3.2e-06 Hz), then 71, 71.1, 79.7 Hz"``: the rigid-body
+    modes as one bound (their signs and sizes are round-off), then the elastic ones."""
+    rigid = f"{count} rigid-body modes (|f| < {float(np.max(np.abs(f[:count]))):.2g} Hz)"
+    rest = f[count : count + shown]
+    if not count:
+        rigid = "no rigid-body modes"
+    if not rest.size:
+        return rigid
+    return f"{rigid}, then {', '.join(f'{x:.3g}' for x in rest)} Hz"
 
 
 def _rigid_mass(model: ReducedModel, R: Array) -> ModelCheck:
@@ -348,21 +361,12 @@ def _cb_structure(model: ReducedModel) -> ModelCheck:
 
 
 # --------------------------------------------------------------------------- outputs
-def _arm(B: Array) -> Array:
-    """r from the translation-per-rotation block B = -skew(r) (its skew part)."""
-    A = 0.5 * (B - B.T)
-    return np.array([A[1, 2], A[2, 0], A[0, 1]])
-
-
 def _length(model: ReducedModel, R: Array) -> float:
     """A length of the model: the largest optic arm or the radius of gyration, m."""
     Mr = R.T @ model.mass @ R
     m = float(np.trace(Mr[:3, :3])) / 3
     gyr = math.sqrt(max(float(np.trace(Mr[3:, 3:])) / m, 1e-300)) if m > 0 else 1.0
-    arms = [
-        float(np.linalg.norm(_arm((model.outputs[6 * i : 6 * i + 6] @ R)[:3, 3:])))
-        for i in range(model.n_optics)
-    ]
+    arms = [float(np.linalg.norm(r)) for r in lever_arms(model.outputs, R, model.optics).values()]
     return max([gyr, *arms])
 
 
@@ -372,7 +376,7 @@ def _output_rigid(model: ReducedModel, R: Array) -> ModelCheck:
     arms = {}
     for i, name in enumerate(model.optics):
         P = model.outputs[6 * i : 6 * i + 6] @ R
-        r = _arm(P[:3, 3:])
+        r = lever_arm(P[:3, 3:])
         arms[name] = r.tolist()
         errors = {
             "translation per translation": float(np.max(np.abs(P[:3, :3] - np.eye(3)))),
@@ -433,16 +437,51 @@ def _los_rigid(model: ReducedModel, R: Array) -> ModelCheck:
         errors["EFL against the prescription"] = abs(efl - given) / given
     what, worst = max(errors.items(), key=lambda kv: kv[1])
     ok = worst <= RIGID_BODY_TOLERANCE
+    summary = f"EFL {efl:.6g} m from a rigid rotation; worst: {what} off by {_fmt(worst)}"
+    details: dict[str, Any] = {"efl_m": efl, "rigid_image_motion": P.tolist()}
+    order = _order(model, R)
+    if order is not None:
+        ok = False
+        summary = f"{order}; {summary}"
+        details["rows_indicate"] = list(_indicated(model, R) or ())
     return ModelCheck(
         "line_of_sight_rigid_body",
         _TITLES["line_of_sight_rigid_body"],
         label,
         "pass" if ok else "fail",
         worst,
-        f"EFL {efl:.6g} m from a rigid rotation; worst: {what} off by {_fmt(worst)}",
+        summary,
         f"no image motion for a rigid translation, EFL per radian of a rigid rotation, "
-        f"to {RIGID_BODY_TOLERANCE:g} (a length {ell:.3g} m of the model)",
-        {"efl_m": efl, "rigid_image_motion": P.tolist()},
+        f"to {RIGID_BODY_TOLERANCE:g} (a length {ell:.3g} m of the model); with a "
+        f"prescription, the output rows of the {', '.join(ROLES)} in that order",
+        details,
+    )
+
+
+def _indicated(model: ReducedModel, R: Array) -> tuple[str, ...] | None:
+    """The optics' names in the order the rows indicate, when it is not the given one
+    (a prescription and three optics; :func:`.optic_order.identify_order`)."""
+    if model.prescription is None or model.n_optics != 3:
+        return None
+    arms = lever_arms(model.outputs, R, model.optics)
+    found = identify_order(np.array([arms[o] for o in model.optics]), model.prescription)
+    return found.indicated(model.optics) if found.reordered else None
+
+
+def _order(model: ReducedModel, R: Array) -> str | None:
+    """The order error in words, or None."""
+    indicated = _indicated(model, R)
+    if indicated is None:
+        return None
+    return optics_order_text(model.optics, indicated)
+
+
+def optics_order_text(given: tuple[str, ...], indicated: tuple[str, ...]) -> str:
+    """What the rows say of the optics' order, in words."""
+    roles = ", ".join(f"{n} the {r}" for n, r in zip(given, ROLES, strict=True))
+    return (
+        f"the optics {list(given)} are read as {roles}, but the output rows' lever arms fit "
+        f"the prescription's vertices in the order {list(indicated)}"
     )
 
 
@@ -471,18 +510,47 @@ def _skipped(model: ReducedModel, key: str, why: str) -> ModelCheck:
     return ModelCheck(key, _TITLES[key], matrix, "skip", None, f"not checked: {why}", "")
 
 
-def _units(model: ReducedModel) -> ModelCheck:
+def _units(model: ReducedModel, R: Array | None = None, lam: Array | None = None) -> ModelCheck:
+    """The unit system converted from, and whether the model's numbers fit it
+    (:mod:`hexiso.structure.unit_plausibility`; not judged without rigid-body modes)."""
     u = UNIT_SYSTEMS.get(model.source_units)
     src = model.source_units + (f" ({u.description})" if u else "")
+    summary = f"stored in SI (m, kg, s, rad); converted from {src}"
+    details: dict[str, Any] = {"stored": "SI", "source_units": model.source_units}
+    status: Status = "info"
+    scale = None
+    if R is not None:
+        Mr = R.T @ model.mass @ R
+        scale = model_scale(0.5 * (Mr + Mr.T), lever_arms(model.outputs, R, model.optics), lam)
+    if scale is not None:
+        a = assess_units(scale, model.source_units)
+        details |= {
+            "read_as": scale.text(),
+            "impossible": [f.text for f in a.impossible],
+            "unlikely": [f.text for f in a.unlikely],
+        }
+        if a.findings:
+            status = "fail" if a.impossible else "warn"
+            worst = a.impossible or a.unlikely
+            what = "impossible" if a.impossible else "unlikely"
+            summary += (
+                f"; read so, the model is {what}: {'; '.join(f.text for f in worst)}; "
+                f"{a.suggestion()}"
+            )
+            details["suggestion"] = a.suggestion()
+        else:
+            summary += f"; read so: {scale.text()}"
     return ModelCheck(
         "units",
         "units",
         "file",
-        "info",
+        status,
         None,
-        f"stored in SI (m, kg, s, rad); converted from {src}",
-        "",
-        {"stored": "SI", "source_units": model.source_units},
+        summary,
+        "an envelope density at most osmium's, a first elastic mode times radius of "
+        "gyration below diamond's sound speed, lengths within 100 m (likely: a density "
+        'of air to steel, 0.1 kg to 100 t, below 3 km/s; docs/superelement.md, "Units")',
+        details,
     )
 
 
@@ -526,5 +594,6 @@ def check_reduced_model(model: ReducedModel) -> CheckReport:
             if c is not None:
                 checks.append(c)
     checks.append(_cb_structure(model))
-    checks.append(_units(model))
+    elastic = lam if rigid_mode_count(lam) == 6 else None
+    checks.append(_units(model, R, elastic))
     return CheckReport(tuple(checks))

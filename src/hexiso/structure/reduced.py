@@ -337,6 +337,13 @@ class ImportedSuperelement:
         """(2, 6 k): image motion (m) per optic motion (m, rad)."""
         return self.model.sensitivity
 
+    @property
+    def cutoff_hz(self) -> float:
+        """The reduction's modal cut-off, Hz (0: not given): the model is valid below it,
+        and the jitter analysis keeps its band to half of it
+        (:func:`hexiso.optics.jitter.jitter_analysis`)."""
+        return float(self.superelement.cutoff_hz)
+
     def optic_rows(self, name: str) -> Array:
         """(6, 6 + n_modes): the rigid-body motion of one optic per coordinate."""
         if name not in self.optics:
