@@ -160,10 +160,15 @@ class UnitsAssessment:
         return tuple(f for f in self.findings if f.severity == "unlikely")
 
     def suggestion(self) -> str:
-        """``"the model reads as mm-t-s (mass 10.9 kg, ...)"``, or what no system fits."""
-        if not self.possible:
-            return "no unit system of " + ", ".join(UNIT_SYSTEMS) + " makes it possible"
-        return "; ".join(f"the model reads as {k} ({s.text()})" for k, s in self.possible.items())
+        """``"the model reads as mm-t-s (mass 10.9 kg, ...)"``: the other systems in which
+        the model is possible (for an impossible one) or plausible (for an unlikely one)."""
+        wanted = self.possible
+        if not self.impossible:
+            wanted = {k: s for k, s in self.possible.items() if not _findings(s)}
+        if not wanted:
+            what = "possible" if self.impossible else "plausible"
+            return f"no other unit system ({', '.join(UNIT_SYSTEMS)}) makes it {what}"
+        return "; ".join(f"the model reads as {k} ({s.text()})" for k, s in wanted.items())
 
 
 def _findings(s: ModelScale) -> list[Finding]:
