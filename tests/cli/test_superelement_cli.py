@@ -176,3 +176,132 @@ def test_telescope_export_writes_a_checked_superelement_file(tmp_path) -> None:
     with contextlib.redirect_stdout(_io.StringIO()), contextlib.redirect_stderr(err):
         assert _main(argv) == 2
     assert "--export" in err.getvalue()
+
+
+# ---------------------------------------------------------------- layouts the model refutes
+def _with_limg(m):
+    # the sensitivity as a matrix in mm-t-s (mm per mm, mm per rad): no prescription bounds
+    from hexiso.optics.sensitivity import prescription_sensitivity
+
+    m["LIMG"] = prescription_sensitivity(BENCH_PRESCRIPTION) * np.tile([1.0] * 3 + [1e3] * 3, 3)
+
+
+def _si_file(m):
+    # the bench written in SI (tests/superelement_models.py, bench_model)
+    from hexiso.optics.sensitivity import prescription_sensitivity
+
+    b = bench_model()
+    m.update(KAA=b.K, MAA=b.M, OTM=b.O, LIMG=prescription_sensitivity(BENCH_PRESCRIPTION))
+
+
+def _rows_swapped(m):
+    m["OTM"] = np.vstack([m["OTM"][6:12], m["OTM"][0:6], m["OTM"][12:18]])  # M2's rows first
+
+
+LIMG = 'matrix = "LIMG"'
+
+
+@pytest.mark.parametrize(
+    ("edit", "layout", "message"),
+    [
+        # an mm-t-s file declared SI: 0.0109 kg, M2 450 m away, stiffer than diamond
+        (_with_limg, {"units": "SI", "sensitivity": LIMG},
+         "superelement.units = 'SI': a unit system in which the model is physically "
+         "possible: read as SI (mass 0.0109 kg, "),
+        # the same with the prescription: 360 m is beyond its bounds, 360 mm is not
+        (None, {"units": "SI"},
+         "superelement.units = 'SI': the unit system of the file: "
+         "superelement.sensitivity.primary_focal_length = 360.0 is 360 m read as SI"),
+        # an SI file declared mm-t-s: denser than osmium
+        (_si_file, {"sensitivity": LIMG},
+         "superelement.units = 'mm-t-s': a unit system in which the model is physically "
+         "possible: read as mm-t-s (mass 1.09e+04 kg, "),
+        (_rows_swapped, {},
+         "superelement.optics = ['M1', 'M2', 'detector']: the optics in the order of the "
+         "output rows: the optics ['M1', 'M2', 'detector'] are read as M1 the primary, M2 the "
+         "secondary, detector the focal plane, but the output rows' lever arms fit the "
+         "prescription's vertices in the order ['M2', 'M1', 'detector']"),
+        # the bench's highest fixed-interface mode is M2's 252 Hz (z)
+        (None, {"extra": "cutoff_hz = 200.0"},
+         "superelement.cutoff_hz = 200.0: a cut-off at or above every fixed-interface mode "
+         "of the model (the highest is 251.6"),
+    ],
+)  # fmt: skip
+def test_a_layout_the_model_refutes_exits_2_naming_the_key(
+    tmp_path, capsys, edit, layout, message
+):
+    layout_path, out = _files(tmp_path, edit, **layout)
+    assert main(["superelement", "convert", str(layout_path), "--out", str(out)]) == 2
+    captured = capsys.readouterr()
+    assert captured.err.startswith(f"hexiso superelement: error: {message}"), captured.err
+    assert captured.err.count("\n") == 1 and captured.out == ""
+    assert _leftovers(tmp_path) == []
+
+
+def test_the_mm_t_s_message_names_where_the_model_reads(tmp_path, capsys):
+    layout_path, out = _files(tmp_path, _with_limg, units="SI", sensitivity=LIMG)
+    assert main(["superelement", "convert", str(layout_path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "above the sound speed of diamond" in err and "optic M2 450 m" in err
+    assert "the model reads as mm-t-s (mass 10.9 kg, radius of gyration 0.319 m" in err
+
+
+def test_the_sensitivity_matrix_layout_in_its_units_passes(tmp_path, capsys):
+    layout_path, out = _files(tmp_path, _with_limg, sensitivity=LIMG)
+    assert main(["superelement", "convert", str(layout_path), "--out", str(out)]) == 0
+    layout_path, out = _files(tmp_path, _si_file, units="SI", sensitivity=LIMG)
+    assert main(["superelement", "convert", str(layout_path), "--out", str(out), "--force"]) == 0
+
+
+def test_convert_and_check_give_the_fixed_interface_modes(tmp_path, capsys):
+    from hexiso.core.frames import rigid_mass_matrix
+
+    layout, out = _files(tmp_path)
+    assert main(["superelement", "convert", str(layout), "--out", str(out), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    modes = doc["fixed_interface_modes"]
+    assert modes["directions"] == ["x", "y", "z", "rx", "ry", "rz"]
+    em = np.array(modes["effective_mass"])
+    assert em.shape == (12, 6)
+    # every mode kept: the effective masses add up to the mirrors' rigid-body mass about
+    # O_P (the bench body moves with the interface), from tests/superelement_models.py
+    mirrors = rigid_mass_matrix(2.5, [0, 0, 0.18], np.diag([0.02, 0.02, 0.035]))
+    mirrors += rigid_mass_matrix(0.4, [0, 0, 0.46], np.diag([1e-3, 1e-3, 1.5e-3]))
+    np.testing.assert_allclose(em.sum(0), np.diag(mirrors), rtol=1e-9)
+    cum = np.array(modes["cumulative_percent"])
+    assert cum[-1, 0] == pytest.approx(100 * 2.9 / 10.9, rel=1e-9)
+    assert unexplained_nulls(doc) == []
+    assert main(["superelement", "check", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "fixed-interface modes (interface clamped): 12; modal effective mass" in text
+    assert "free-free modes (interface free): 6 rigid-body modes (|f| < " in text
+    # the free-free line shows no signed round-off of the rigid-body modes
+    free = next(line for line in text.splitlines() if line.startswith("free-free"))
+    assert "-" not in free.split("then", 1)[1]
+    # M2 alone along z: the last mode, 0.4 kg of 10.9 (3.67 %)
+    last = [line for line in text.splitlines() if line.strip().startswith("12 ")][0]
+    assert "0.4" in last.split()[4]
+
+
+def test_the_cutoff_is_carried_to_the_file_and_to_the_jitter_band(tmp_path, capsys):
+    from hexiso.errors import InputError
+    from hexiso.io.superelement import read_superelement_file
+    from hexiso.isolator.note import note_design
+    from hexiso.optics.imported import analysis_from_imported
+    from hexiso.optics.jitter import JitterSettings
+
+    layout, out = _files(tmp_path, extra="cutoff_hz = 300.0")
+    assert main(["superelement", "convert", str(layout), "--out", str(out)]) == 0
+    imported = read_superelement_file(out)
+    assert imported.cutoff_hz == 300.0 and imported.superelement.cutoff_hz == 300.0
+    iso = {"cubic": note_design("cubic").isolator(label="cubic")}
+    # fmax at most half the cut-off (hexiso.optics.jitter.jitter_analysis)
+    with pytest.raises(InputError, match=r"jitter.fmax_hz = 1000.0: at most half .*150 Hz"):
+        analysis_from_imported(imported, iso, JitterSettings(fmax_hz=1000.0, points=50))
+    analysis_from_imported(imported, iso, JitterSettings(fmax_hz=150.0, points=50))
+    # a file without the attribute reads as before: no cut-off, no limit
+    import h5py
+
+    with h5py.File(out, "r+") as f:
+        del f.attrs["cutoff_hz"]
+    assert read_superelement_file(out).cutoff_hz == 0.0
