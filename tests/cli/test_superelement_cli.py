@@ -227,9 +227,7 @@ LIMG = 'matrix = "LIMG"'
          "of the model (the highest is 251.6"),
     ],
 )  # fmt: skip
-def test_a_layout_the_model_refutes_exits_2_naming_the_key(
-    tmp_path, capsys, edit, layout, message
-):
+def test_a_layout_the_model_refutes_exits_2_naming_the_key(tmp_path, capsys, edit, layout, message):
     layout_path, out = _files(tmp_path, edit, **layout)
     assert main(["superelement", "convert", str(layout_path), "--out", str(out)]) == 2
     captured = capsys.readouterr()
@@ -279,7 +277,7 @@ def test_convert_and_check_give_the_fixed_interface_modes(tmp_path, capsys):
     free = next(line for line in text.splitlines() if line.startswith("free-free"))
     assert "-" not in free.split("then", 1)[1]
     # M2 alone along z: the last mode, 0.4 kg of 10.9 (3.67 %)
-    last = [line for line in text.splitlines() if line.strip().startswith("12 ")][0]
+    last = next(line for line in text.splitlines() if line.strip().startswith("12 "))
     assert "0.4" in last.split()[4]
 
 

@@ -74,7 +74,7 @@ def _summary(model: ReducedModel) -> dict[str, Any]:
         "source_units": model.source_units,
         "stored_units": "SI (m, kg, s, rad)",
         "interface_point_m": model.interface_point.tolist(),
-    }
+    } | ({"cutoff_hz": model.cutoff_hz} if model.cutoff_hz > 0 else {})
 
 
 def _print_report(
@@ -87,6 +87,8 @@ def _print_report(
         f"({', '.join(f'{x:g}' for x in s['interface_point_m'])}) m in {{P}}, then "
         f"{s['coordinates'] - 6} more; optics: {', '.join(s['optics'])}"
     )
+    if "cutoff_hz" in s:
+        print(f"  modal cut-off {s['cutoff_hz']:g} Hz: valid below it (jitter to half of it)")
     print("checks:")
     for c in report.checks:
         print(f"  {_MARK[c.status]}  {c.message()}")
@@ -160,7 +162,8 @@ def _fail(report: CheckReport) -> int:
 def run_convert(args: argparse.Namespace) -> int:
     """``hexiso superelement convert LAYOUT --out FILE.h5``."""
     from hexiso.infra.output import check_output_file
-    from hexiso.io.nastran import convert_layout, read_layout
+    from hexiso.io.layout_checks import convert_layout
+    from hexiso.io.nastran import read_layout
     from hexiso.io.superelement import write_superelement_file
 
     out = check_output_file(

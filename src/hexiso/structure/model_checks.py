@@ -23,7 +23,13 @@ from numpy.typing import NDArray
 from hexiso.core.frames import mass_properties_from_matrix
 from hexiso.errors import InputError
 from hexiso.structure.modal_form import RIGID_TOLERANCE, rigid_mode_count
-from hexiso.structure.optic_order import ROLES, identify_order, lever_arm, lever_arms
+from hexiso.structure.optic_order import (
+    ROLES,
+    lever_arm,
+    lever_arms,
+    optics_order_text,
+    rows_order,
+)
 from hexiso.structure.reduced import (
     CB_TOLERANCE,
     ReducedModel,
@@ -439,11 +445,11 @@ def _los_rigid(model: ReducedModel, R: Array) -> ModelCheck:
     ok = worst <= RIGID_BODY_TOLERANCE
     summary = f"EFL {efl:.6g} m from a rigid rotation; worst: {what} off by {_fmt(worst)}"
     details: dict[str, Any] = {"efl_m": efl, "rigid_image_motion": P.tolist()}
-    order = _order(model, R)
-    if order is not None:
+    indicated = rows_order(model, R)
+    if indicated is not None:
         ok = False
-        summary = f"{order}; {summary}"
-        details["rows_indicate"] = list(_indicated(model, R) or ())
+        summary = f"{optics_order_text(model.optics, indicated)}; {summary}"
+        details["rows_indicate"] = list(indicated)
     return ModelCheck(
         "line_of_sight_rigid_body",
         _TITLES["line_of_sight_rigid_body"],
@@ -455,33 +461,6 @@ def _los_rigid(model: ReducedModel, R: Array) -> ModelCheck:
         f"to {RIGID_BODY_TOLERANCE:g} (a length {ell:.3g} m of the model); with a "
         f"prescription, the output rows of the {', '.join(ROLES)} in that order",
         details,
-    )
-
-
-def _indicated(model: ReducedModel, R: Array) -> tuple[str, ...] | None:
-    """The optics' names in the order the rows indicate, when it is not the given one
-    (a prescription and three optics; :func:`.optic_order.identify_order`)."""
-    if model.prescription is None or model.n_optics != 3:
-        return None
-    arms = lever_arms(model.outputs, R, model.optics)
-    found = identify_order(np.array([arms[o] for o in model.optics]), model.prescription)
-    return found.indicated(model.optics) if found.reordered else None
-
-
-def _order(model: ReducedModel, R: Array) -> str | None:
-    """The order error in words, or None."""
-    indicated = _indicated(model, R)
-    if indicated is None:
-        return None
-    return optics_order_text(model.optics, indicated)
-
-
-def optics_order_text(given: tuple[str, ...], indicated: tuple[str, ...]) -> str:
-    """What the rows say of the optics' order, in words."""
-    roles = ", ".join(f"{n} the {r}" for n, r in zip(given, ROLES, strict=True))
-    return (
-        f"the optics {list(given)} are read as {roles}, but the output rows' lever arms fit "
-        f"the prescription's vertices in the order {list(indicated)}"
     )
 
 

@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.structure.prescription import CassegrainPrescription
+from hexiso.structure.reduced import ReducedModel
 
 __all__ = [
     "ORDER_MATCH",
@@ -27,7 +28,9 @@ __all__ = [
     "identify_order",
     "lever_arm",
     "lever_arms",
+    "optics_order_text",
     "prescription_vertices",
+    "rows_order",
 ]
 
 Array = NDArray[np.float64]
@@ -134,3 +137,29 @@ def identify_order(arms: Array, prescription: CassegrainPrescription[None]) -> O
     }
     best = min(errors, key=lambda k: errors[k])
     return OrderIdentification(errors[(0, 1, 2)], tuple(best), errors[best])
+
+
+def rows_order(model: ReducedModel, R: Array) -> tuple[str, ...] | None:
+    """The optics' names in the order the rows indicate, when it is not the given one
+    (a model with a prescription and three optics; :func:`identify_order`), else None.
+
+    Parameters
+    ----------
+    model : ReducedModel
+    R : (n, 6) ndarray
+        Its rigid-body modes (:meth:`ReducedModel.rigid_body_modes`).
+    """
+    if model.prescription is None or model.n_optics != 3:
+        return None
+    arms = lever_arms(model.outputs, R, model.optics)
+    found = identify_order(np.array([arms[o] for o in model.optics]), model.prescription)
+    return found.indicated(model.optics) if found.reordered else None
+
+
+def optics_order_text(given: tuple[str, ...], indicated: tuple[str, ...]) -> str:
+    """What the rows say of the optics' order, in words."""
+    roles = ", ".join(f"{n} the {r}" for n, r in zip(given, ROLES, strict=True))
+    return (
+        f"the optics {list(given)} are read as {roles}, but the output rows' lever arms fit "
+        f"the prescription's vertices in the order {list(indicated)}"
+    )
