@@ -54,6 +54,8 @@ def test_telescope_round_trip_gives_the_same_superelement_and_rows(
     model = model_from_layout(read_layout(telescope_op4[kind]))
     report = check_reduced_model(model)
     assert report.passed
+    # the telescope's numbers fit mm-t-s: no finding, impossible or unlikely
+    assert report["units"].status == "info", report["units"].summary
     # unit modal mass survives the conversion: the file is used as it is (no transform)
     assert report["craig_bampton"].status == "pass"
     imp = import_reduced_model(model)

@@ -120,6 +120,8 @@ class ModelScale:
         ]
         if longest[0]:
             parts.append(f"{longest[0]} {longest[1]:.3g} m from the interface point")
+        if self.speed is not None:
+            parts.append(f"first elastic mode times radius of gyration {self.speed:.3g} m/s")
         return ", ".join(parts)
 
 
@@ -277,12 +279,15 @@ def model_scale(
     Returns
     -------
     ModelScale or None
-        None when the mass is not positive.
+        None when the mass or the inertia about the centre of mass is not positive (the
+        mass check fails then).
     """
     m, c, Ic = mass_properties_from_matrix(rigid_mass)
     if not m > 0:
         return None
     gyration = math.sqrt(max(float(np.trace(Ic)) / m, 0.0))
+    if not gyration > 0:
+        return None
     lengths = {"centre of mass": float(np.linalg.norm(c))}
     lengths |= {f"optic {k}": float(np.linalg.norm(v)) for k, v in arms.items()}
     f1 = None
