@@ -268,6 +268,9 @@ def test_convert_and_check_give_the_fixed_interface_modes(tmp_path, capsys):
     np.testing.assert_allclose(em.sum(0), np.diag(mirrors), rtol=1e-9)
     cum = np.array(modes["cumulative_percent"])
     assert cum[-1, 0] == pytest.approx(100 * 2.9 / 10.9, rel=1e-9)
+    free = doc["free_free_modes"]
+    assert free["rigid_body_modes"] == 6 and 0 <= free["rigid_body_bound_hz"] < 1e-3
+    assert len(free["elastic_hz"]) == 12 and min(free["elastic_hz"]) > 70  # 71.0 Hz first
     assert unexplained_nulls(doc) == []
     assert main(["superelement", "check", str(out)]) == 0
     text = capsys.readouterr().out

@@ -140,11 +140,24 @@ def _print_modes(modes: FixedInterfaceModes) -> None:
     print(f"  {'rigid body':15}{rigid}")
 
 
-def _modes_json(model: ReducedModel, modes: FixedInterfaceModes | None) -> dict[str, Any]:
-    if modes is None:
-        return {}
-    doc = modes.as_dict() | {"reference_point_m": model.interface_point.tolist()}
-    return {"fixed_interface_modes": doc}
+def _modes_json(
+    model: ReducedModel, report: CheckReport, modes: FixedInterfaceModes | None
+) -> dict[str, Any]:
+    """``free_free_modes`` (the rigid-body modes as a count and a bound, the elastic
+    frequencies) and ``fixed_interface_modes``, each left out when not computed."""
+    out: dict[str, Any] = {}
+    check = next((c for c in report.checks if c.key == "rigid_body_modes"), None)
+    if check is not None and check.details:
+        f = np.asarray(check.details["free_frequencies_hz"])
+        count = int(check.value or 0)
+        out["free_free_modes"] = {
+            "rigid_body_modes": count,
+            "elastic_hz": f[count:].tolist(),
+        } | ({"rigid_body_bound_hz": float(np.max(np.abs(f[:count])))} if count else {})
+    if modes is not None:
+        doc = modes.as_dict() | {"reference_point_m": model.interface_point.tolist()}
+        out["fixed_interface_modes"] = doc
+    return out
 
 
 def _fail(report: CheckReport) -> int:
@@ -175,7 +188,7 @@ def run_convert(args: argparse.Namespace) -> int:
     if report.passed:
         written = str(write_superelement_file(out, model))
     if args.json:
-        doc = {**_summary(model), **report.as_dict(), **_modes_json(model, modes)}
+        doc = {**_summary(model), **report.as_dict(), **_modes_json(model, report, modes)}
         print(to_json({**doc, "written": written}))
     else:
         _print_report(model, report, modes)
@@ -196,7 +209,7 @@ def run_check(args: argparse.Namespace) -> int:
     if report["mass_positive_definite"].status == "pass":
         modes = fixed_interface_modes(model)
     if args.json:
-        print(to_json({**_summary(model), **report.as_dict(), **_modes_json(model, modes)}))
+        print(to_json({**_summary(model), **report.as_dict(), **_modes_json(model, report, modes)}))
     else:
         _print_report(model, report, modes)
     return 0 if report.passed else _fail(report)
