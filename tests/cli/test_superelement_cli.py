@@ -306,3 +306,19 @@ def test_the_cutoff_is_carried_to_the_file_and_to_the_jitter_band(tmp_path, caps
     with h5py.File(out, "r+") as f:
         del f.attrs["cutoff_hz"]
     assert read_superelement_file(out).cutoff_hz == 0.0
+
+
+def test_an_unlikely_model_passes_with_a_units_warning(tmp_path, capsys):
+    import warnings
+
+    def light(m):
+        m["MAA"] = m["MAA"] / 200  # 0.0545 kg: unlikely, not impossible
+
+    layout, out = _files(tmp_path, light)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert main(["superelement", "convert", str(layout), "--out", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert "warn  file: units: stored in SI" in captured.out
+    assert "the model is unlikely: envelope density 0.529 kg/m^3" in captured.out
+    assert captured.err == "" and out.is_file()
