@@ -54,6 +54,8 @@ def test_telescope_round_trip_gives_the_same_superelement_and_rows(
     model = model_from_layout(read_layout(telescope_op4[kind]))
     report = check_reduced_model(model)
     assert report.passed
+    # the telescope's numbers fit mm-t-s: no finding, impossible or unlikely
+    assert report["units"].status == "info", report["units"].summary
     # unit modal mass survives the conversion: the file is used as it is (no transform)
     assert report["craig_bampton"].status == "pass"
     imp = import_reduced_model(model)
@@ -187,7 +189,9 @@ def test_bad_matrices_are_refused_naming_them(bench_files, edit, message):
         ({"units": "in-lbf-s"}, r"superelement.units = 'in-lbf-s': one of SI, m-kg-s, mm-t-s"),
         ({"damping": "-0.01"}, r"superelement.modal_damping = -0.01: a damping ratio in \[0, 1\)"),
         ({"damping": "[0.01, 0.02]"}, r"modal_damping = '2 values': one number, or 12"),
-        ({"extra": "cutoff_hz = 100.0"}, r"superelement.cutoff_hz = 100.0: a known key"),
+        ({"extra": "cutoff_hz = 0.0"}, r"superelement.cutoff_hz = 0.0: a number > 0 Hz"),
+        ({"extra": "cutoff_hz = 2e5"}, r"superelement.cutoff_hz = 200000.0: a number <= 100000 Hz"),
+        ({"extra": 'cutoff_hz = "high"'}, r"superelement.cutoff_hz = 'high': a number"),
         ({"sensitivity": "matrix = 'L'\nmagnification = 4.0"}, r"either a prescription or"),
         ({"sensitivity": "separation = 250.0"}, r"sensitivity.primary_focal_length = 'missing'"),
         ({"sensitivity": "primary_focal_length = 360.0\nseparation = 400.0\nmagnification = 4.0"},

@@ -13,6 +13,7 @@ damping and the optical sensitivity::
     interface_point = [0.0, 0.0, 0.0]
     units = "mm-t-s"
     modal_damping = 0.005
+    cutoff_hz = 500.0               # optional: the reduction's modal cut-off
     [superelement.sensitivity]
     primary_focal_length = 360.0
     separation = 250.0
@@ -21,7 +22,11 @@ damping and the optical sensitivity::
 :func:`read_layout` checks it (every key within physical bounds, each matrix key naming
 its own matrix); :func:`model_from_layout` reads the OP4 file (ASCII or
 binary, single or double precision, through ``pyyeti.nastran.op4``: the ``nastran``
-extra) and converts it to SI (:mod:`hexiso.structure.unit_systems`).
+extra) and converts it to SI (:mod:`hexiso.structure.unit_systems`);
+:func:`hexiso.io.layout_checks.convert_layout` also checks the model
+(:func:`~hexiso.structure.model_checks.check_reduced_model`) and refuses a layout that
+contradicts it: units in which the model is impossible, optics listed in an order the
+output rows do not have, a cut-off below the model's modes.
 """
 
 from __future__ import annotations
@@ -54,6 +59,7 @@ from hexiso.structure.unit_systems import (
 __all__ = [
     "LAYOUT_KEYS",
     "MATRIX_KEYS",
+    "MAX_CUTOFF_HZ",
     "MAX_MAGNIFICATION",
     "MAX_NAME_CHARACTERS",
     "MAX_OPTICS",
@@ -68,7 +74,7 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-#: The keys of ``[superelement]``, every one required.
+#: The keys of ``[superelement]``, every one required but ``cutoff_hz``.
 LAYOUT_KEYS = (
     "op4",
     "stiffness",
@@ -78,8 +84,12 @@ LAYOUT_KEYS = (
     "interface_point",
     "units",
     "modal_damping",
+    "cutoff_hz",
     "sensitivity",
 )
+#: Highest modal cut-off of a layout, Hz: as every frequency of the analyses
+#: (``jitter.fmax_hz`` at most 1e5 Hz).
+MAX_CUTOFF_HZ = 1e5
 #: The keys of ``[superelement.sensitivity]``: a prescription, or a matrix name.
 SENSITIVITY_KEYS = (*FIRST_ORDER_FIELDS, "matrix")
 #: The layout's keys that name a matrix of the OP4 file, each a different one.
@@ -123,6 +133,8 @@ class Layout:
         The sensitivity's first-order prescription, lengths in the file's unit.
     sensitivity_matrix : str or None
         The sensitivity's matrix name in the OP4 file (when no prescription).
+    cutoff_hz : float
+        The reduction's modal cut-off, Hz (0: not given).
     """
 
     path: Path
@@ -136,6 +148,7 @@ class Layout:
     modal_damping: float | tuple[float, ...]
     prescription: CassegrainPrescription[None] | None
     sensitivity_matrix: str | None
+    cutoff_hz: float = 0.0
 
 
 def _name(r: SectionReader, key: str) -> str:
@@ -227,13 +240,35 @@ def _prescription_value(s: SectionReader, key: str, units: UnitSystem) -> float:
             strict=True,
             why="the bound of the [telescope] key magnification",
         )
-    return s.number(
-        key,
-        minimum=MIN_PRESCRIPTION_M / units.length,
-        maximum=MAX_PRESCRIPTION_M / units.length,
-        unit=_length_unit(units),
-        why=f"at least 1 mm, below any telescope's; at most {_WHY_LENGTH}",
-    )
+    try:
+        return s.number(
+            key,
+            minimum=MIN_PRESCRIPTION_M / units.length,
+            maximum=MAX_PRESCRIPTION_M / units.length,
+            unit=_length_unit(units),
+            why=f"at least 1 mm, below any telescope's; at most {_WHY_LENGTH}",
+        )
+    except ConfigError:
+        _prescription_units(s, key, units)
+        raise
+
+
+def _prescription_units(s: SectionReader, key: str, units: UnitSystem) -> None:
+    """Refuse ``superelement.units`` when a prescription length outside its bounds is
+    within them read in another unit system (360 mm given with ``units = "SI"``)."""
+    value = s.raw(key)
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return
+    for name, other in UNIT_SYSTEMS.items():
+        metres = float(value) * other.length
+        if other.length != units.length and MIN_PRESCRIPTION_M <= metres <= MAX_PRESCRIPTION_M:
+            raise ConfigError(
+                "superelement.units",
+                units.name,
+                f"the unit system of the file: {s.field(key)} = {value!r} is "
+                f"{float(value) * units.length:g} m read as {units.name}, outside 1 mm to "
+                f"100 m; the layout reads as {name} ({metres:g} m)",
+            )
 
 
 def _interface_point(r: SectionReader, units: UnitSystem) -> Array:
@@ -278,8 +313,8 @@ def read_layout(path: str | os.PathLike[str]) -> Layout:
     ConfigError
         For a missing file, an unknown or missing key, a value of the wrong kind or
         outside its bounds (lengths within 100 m, :data:`MAX_OPTICS` optics, damping
-        ratios in [0, 1), matrix names of 1 to 8 characters), or two matrix keys that
-        name the same matrix.
+        ratios in [0, 1), matrix names of 1 to 8 characters, a cut-off in (0, 1e5] Hz),
+        or two matrix keys that name the same matrix.
     """
     p = Path(path)
     doc = load_toml(p)
@@ -320,6 +355,21 @@ def read_layout(path: str | os.PathLike[str]) -> Layout:
         modal_damping=_damping(r),
         prescription=prescription,
         sensitivity_matrix=matrix,
+        cutoff_hz=_cutoff(r),
+    )
+
+
+def _cutoff(r: SectionReader) -> float:
+    """The optional modal cut-off, Hz: > 0, at most :data:`MAX_CUTOFF_HZ` (0: not given)."""
+    if not r.has("cutoff_hz"):
+        return 0.0
+    return r.number(
+        "cutoff_hz",
+        minimum=0.0,
+        maximum=MAX_CUTOFF_HZ,
+        strict=True,
+        unit="Hz",
+        why="a frequency above 0 and at most 1e5 Hz, as every frequency of the analyses",
     )
 
 
@@ -467,6 +517,7 @@ def model_from_layout(layout: Layout) -> ReducedModel:
         modal_damping=np.asarray(damping, float),
         interface_point=layout.interface_point * units.length,
         prescription=prescription,
+        cutoff_hz=layout.cutoff_hz,
         source_units=units.name,
         source=f"Nastran OP4 {layout.op4.name}: {', '.join(names)}",
         labels=labels,
