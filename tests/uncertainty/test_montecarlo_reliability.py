@@ -135,7 +135,7 @@ def _close(a: object, b: object, where: str = "") -> None:
 
 
 def _timeless(doc: dict) -> dict:
-    return {k: v for k, v in doc.items() if k != "seconds"}
+    return {k: v for k, v in doc.items() if k not in ("seconds", "nominal")}
 
 
 # ----------------------------------------------------------------------------- valid runs

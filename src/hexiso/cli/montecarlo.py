@@ -18,6 +18,8 @@ from hexiso.io.document import DesignDocument
 if TYPE_CHECKING:
     from hexiso.isolator.model import Design
     from hexiso.services.montecarlo import MonteCarloRun
+    from hexiso.services.telescope import Telescope
+    from hexiso.uncertainty.budget_los import BudgetLOS
     from hexiso.uncertainty.los import ReducedLOS
     from hexiso.uncertainty.run import MonteCarloResult
     from hexiso.uncertainty.spec import UncertaintySpec
@@ -27,12 +29,15 @@ _HELP = "Monte Carlo of a design under the tolerances of its [uncertainty] secti
 _DESCRIPTION = """
 Samples the keys of the file's [uncertainty] section (plain Monte Carlo or scrambled
 Sobol, seeded per chunk so that any number of workers gives the same samples), computes
-the six frequencies, kappa and h - h* of every sample in batches (and the RMS line of
-sight through the reduced telescope with outputs = ["modes", "los"]) in local processes
-or on a Dask cluster (--scheduler), and reports percentiles, mean, std, rank
-correlations, first-order Sobol indices and the probability of meeting
-[uncertainty.requirements]. With --out every finished chunk is written to DIR/chunks
-and --resume continues an interrupted run. docs/montecarlo.md.
+the six frequencies, kappa and h - h* of every sample in batches (and, with outputs =
+["modes", "los"], the line of sight: with [disturbance] the jitter budget's worst case
+and broadband RMS per sample through the file's bus, else the RMS under the file's [psd]
+or the illustrative 1 mg white base acceleration, named in the output) in local
+processes or on a Dask cluster (--scheduler), and reports the nominal values,
+percentiles, mean, std, rank correlations, first-order Sobol indices and the probability
+of meeting [uncertainty.requirements] (with [disturbance], the budget's requirement
+bounds worst_los_arcsec unless the section bounds it). With --out every finished chunk is
+written to DIR/chunks and --resume continues an interrupted run. docs/montecarlo.md.
 """
 
 
@@ -62,10 +67,12 @@ def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
 def _spec(args: argparse.Namespace, doc: DesignDocument, design: Design) -> UncertaintySpec:
     """The [uncertainty] spec with the command-line overrides, checked."""
     from hexiso.io.uncertainty import MAX_SAMPLES
+    from hexiso.uncertainty.spec import line_of_sight_outputs
 
     spec = doc.uncertainty(design)
     if spec is None:
         raise ConfigError("uncertainty", "missing", "an [uncertainty] section (docs/montecarlo.md)")
+    spec = line_of_sight_outputs(spec, doc.has("disturbance"))
     if args.samples is not None:
         spec = replace(spec, samples=cmd.check_int_range("--samples", args.samples, 2, MAX_SAMPLES))
     if args.seed is not None:
@@ -121,21 +128,15 @@ def _store(
     return ResultStore(out, fp, spec.n_chunks, resume=args.resume)
 
 
-def _reduced_los(
+def _telescope(
     args: argparse.Namespace,
     doc: DesignDocument,
-    design: Design,
     spec: UncertaintySpec,
     progress: Callable[[str], None],
-) -> ReducedLOS | None:
-    """The reduced telescope of the line of sight (built once), or None."""
-    if "los" not in spec.outputs:
-        return None
-    from hexiso.services.montecarlo import reduced_los
+) -> Telescope:
+    """The telescope of the line of sight: the file's superelement or the built-in one."""
     from hexiso.services.telescope import Telescope
 
-    settings = doc.jitter_settings()
-    psd = doc.psd(covering=settings)
     file = doc.payload_file()
     if file is not None:
         from hexiso.io.superelement import read_superelement_file
@@ -150,7 +151,37 @@ def _reduced_los(
             list(spec.outputs),
             '"los" with a [telescope] section or [payload] superelement = "FILE.h5"',
         )
-    return reduced_los(telescope, design, settings, psd, spec.los_points)
+    return telescope
+
+
+def _line_of_sight(
+    args: argparse.Namespace,
+    doc: DesignDocument,
+    design: Design,
+    spec: UncertaintySpec,
+    progress: Callable[[str], None],
+) -> tuple[ReducedLOS | None, BudgetLOS | None]:
+    """The reduced telescope of the RMS line of sight and the budget per sample (each
+    built once when asked), or None."""
+    if "los" not in spec.outputs and "budget" not in spec.outputs:
+        return None, None
+    from hexiso.services.montecarlo import budget_los, reduced_los
+
+    settings = doc.jitter_settings()
+    psd = doc.psd(covering=settings)
+    telescope = _telescope(args, doc, spec, progress)
+    red = bud = None
+    if "los" in spec.outputs:
+        red = reduced_los(telescope, design, settings, psd, spec.los_points)
+    if "budget" in spec.outputs:
+        bud = budget_los(telescope, design, settings, doc.budget_inputs(settings, psd))
+    return red, bud
+
+
+def _requirement_given(doc: DesignDocument) -> bool:
+    """Whether the file states the line-of-sight requirement ([jitter] requirement_arcsec)."""
+    r = doc.reader("jitter")
+    return r is not None and r.has("requirement_arcsec")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -167,17 +198,22 @@ def run(args: argparse.Namespace) -> int:
     doc = DesignDocument.load(args.file)
     design = doc.design()
     spec = _spec(args, doc, design)
+    if "budget" in spec.outputs and _requirement_given(doc):
+        from hexiso.services.montecarlo import with_budget_requirement
+
+        spec = with_budget_requirement(spec, doc.jitter_settings().requirement_arcsec)
     store = _store(args, spec, doc)
     check_samples(design, spec)
     field = "--scheduler" if args.scheduler is not None else "uncertainty.scheduler"
     executor = make_executor(args.workers, spec.scheduler, field=field)
     try:
         with StageProgress(quiet=args.json) as progress:
-            los = _reduced_los(args, doc, design, spec, progress)
+            los, budget = _line_of_sight(args, doc, design, spec, progress)
             mc = run_monte_carlo(
                 design,
                 spec,
                 los=los,
+                budget=budget,
                 store=store,
                 sobol=True,
                 progress=progress,
@@ -215,9 +251,11 @@ def _write(out: Path, result: MonteCarloResult, doc: dict[str, Any]) -> None:
 
 def _text(doc: dict[str, Any]) -> str:
     pct, mean, std = doc["percentiles"], doc["mean"], doc["std"]
+    nominal = doc.get("nominal", {})
     rows = [
         [
             q,
+            f"{nominal[q]:.6g}" if q in nominal else "",
             *(f"{pct[q][k]:.6g}" for k in ("p1", "p5", "p50", "p95", "p99")),
             f"{mean[q]:.6g}",
             f"{std[q]:.3g}",
@@ -225,11 +263,11 @@ def _text(doc: dict[str, Any]) -> str:
         for q in pct
     ]
     title = f"Monte Carlo: {doc['samples']} samples ({doc['method']}), {doc['seconds']:.1f} s"
-    parts = [
-        format_table(
-            ["quantity", "p1", "p5", "p50", "p95", "p99", "mean", "std"], rows, title=title
-        )
-    ]
+    head = ["quantity", "nominal", "p1", "p5", "p50", "p95", "p99", "mean", "std"]
+    parts = [format_table(head, rows, title=title)]
+    for q, info in doc.get("line_of_sight", {}).items():
+        names = ", ".join(info.get("quantities", {q: ""}))
+        parts.append(f"line of sight ({names}): {info['disturbance']}")
     req = doc.get("requirement")
     if req:
         lo, hi = req["confidence_interval_95"]

@@ -6,7 +6,8 @@
     samples = 20000
     seed = 1
     method = "sobol"                      # or "random"
-    outputs = ["modes"]                   # and "los": the RMS line of sight
+    outputs = ["modes"]                   # and "los": the RMS line of sight (the
+                                          # budget's with [disturbance]), "budget"
     [uncertainty.vary]
     "struts.stiffness" = { relative_sigma = 0.05, per_strut = true }
     "payload.mass" = { relative_sigma = 0.02 }
@@ -49,7 +50,7 @@ from hexiso.uncertainty.spec import (
     Requirement,
     UncertaintySpec,
     Variation,
-    quantities,
+    requirement_quantities,
 )
 
 __all__ = [
@@ -119,6 +120,8 @@ REQUIREMENT_BOUNDS: dict[str, tuple[str, float, float, str]] = {
     "t_10hz_db": ("dB", -400.0, 400.0, "a transmissibility from 1e-20 to 1e20"),
     "t_100hz_db": ("dB", -400.0, 400.0, "a transmissibility from 1e-20 to 1e20"),
     "rms_los_arcsec": ("arcsec", 0.0, 3600.0, "at most a degree, as jitter.requirement_arcsec"),
+    "worst_los_arcsec": ("arcsec", 0.0, 3600.0, "at most a degree, as jitter.requirement_arcsec"),
+    "spread_los_arcsec": ("arcsec", 0.0, 3600.0, "at most a degree, as jitter.requirement_arcsec"),
 }
 #: A TOML bare key (others are shown quoted, as written in the file).
 _BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
@@ -199,8 +202,9 @@ def _check_form(name: str, value: Any, v: Variation, design: Design) -> None:
 
 
 def _requirements(r: SectionReader, outputs: tuple[str, ...]) -> tuple[Requirement, ...]:
-    """The bounds of ``[uncertainty.requirements]``, each on a quantity of ``outputs``."""
-    known = quantities(outputs)
+    """The bounds of ``[uncertainty.requirements]``, each on a quantity of ``outputs``
+    (:func:`hexiso.uncertainty.spec.requirement_quantities`)."""
+    known = requirement_quantities(outputs)
     out = []
     for q, value in r.table.items():
         if q not in known:

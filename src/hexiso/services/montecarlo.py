@@ -5,8 +5,9 @@
 Carlo step: the samples in batches on local processes or a Dask cluster, their
 percentiles and correlations, and (for the modes) first-order Sobol indices;
 :func:`reduced_los` gives the reduced telescope model of the RMS line of sight per
-sample; :func:`check_samples` refuses, before the run, tolerances that draw a mass, an
-inertia or a strut stiffness no built isolator has.
+sample under a base PSD, :func:`budget_los` the jitter budget per sample (the file's
+``[disturbance]`` sources through its bus); :func:`check_samples` refuses, before the
+run, tolerances that draw a mass, an inertia or a strut stiffness no built isolator has.
 """
 
 from __future__ import annotations
@@ -17,16 +18,32 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from hexiso.isolator.model import Design
+    from hexiso.optics.budget import BudgetInputs
     from hexiso.optics.jitter import JitterSettings
     from hexiso.response.random import BasePSD
     from hexiso.services.telescope import Telescope
+    from hexiso.uncertainty.budget_los import BudgetLOS
     from hexiso.uncertainty.executor import ChunkExecutor
     from hexiso.uncertainty.los import ReducedLOS
     from hexiso.uncertainty.run import MonteCarloResult
     from hexiso.uncertainty.spec import UncertaintySpec
     from hexiso.uncertainty.store import ResultStore
 
-__all__ = ["MonteCarloRun", "check_samples", "reduced_los", "run_monte_carlo"]
+__all__ = [
+    "ILLUSTRATIVE_DISTURBANCE",
+    "MonteCarloRun",
+    "budget_los",
+    "check_samples",
+    "line_of_sight_info",
+    "reduced_los",
+    "run_monte_carlo",
+    "with_budget_requirement",
+]
+
+#: What the line of sight is computed for without ``[psd]`` and ``[disturbance]``.
+ILLUSTRATIVE_DISTURBANCE = (
+    "the illustrative 1 mg white base acceleration (no [psd] or [disturbance] in the file)"
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,10 +76,13 @@ def reduced_los(
     settings: JitterSettings,
     psd: BasePSD | None,
     points: int,
+    *,
+    disturbance: str | None = None,
 ) -> ReducedLOS:
     """The reduced model of the RMS line of sight per sample: ``telescope`` on the
     design's isolator under the base PSD ``psd`` (None: the illustrative default over the
-    analysis band, :func:`hexiso.response.random.default_base_psd`).
+    analysis band, :func:`hexiso.response.random.default_base_psd`), on a grid converged
+    on the nominal system (:func:`hexiso.uncertainty.los_grid.los_grid`).
 
     Parameters
     ----------
@@ -72,7 +92,10 @@ def reduced_los(
     settings : JitterSettings
     psd : BasePSD or None
     points : int
-        Frequencies of the grid (``[uncertainty] los_points``).
+        Log-spaced frequencies of the first grid (``[uncertainty] los_points``).
+    disturbance : str, optional
+        ``psd`` in words (default: :data:`ILLUSTRATIVE_DISTURBANCE` without ``psd``, the
+        ``[psd]`` table's extent with it).
     """
     from hexiso.response.random import default_base_psd
     from hexiso.services.telescope import jitter_analysis
@@ -80,9 +103,79 @@ def reduced_los(
 
     iso = {"optimal": design.isolator(settings.strut_damping_ratio, "optimal")}
     analysis = jitter_analysis(telescope, iso, settings)
+    if disturbance is None:
+        disturbance = ILLUSTRATIVE_DISTURBANCE
+        if psd is not None:
+            f = psd.frequencies_hz
+            disturbance = (
+                f"the base acceleration of the file's [psd] ({f.size} points from {f[0]:g} "
+                f"to {f[-1]:g} Hz)"
+            )
     if psd is None:
         psd = default_base_psd(settings.fmin_hz, settings.fmax_hz)
-    return ReducedLOS.from_analysis(analysis, psd, points=points)
+    red = ReducedLOS.from_analysis(analysis, psd, points=points)
+    return red.with_disturbance(disturbance)
+
+
+def budget_los(
+    telescope: Telescope, design: Design, settings: JitterSettings, inputs: BudgetInputs
+) -> BudgetLOS:
+    """The jitter budget per sample: ``telescope`` on the design's isolator (struts damped
+    to ``settings.strut_damping_ratio``), the sources, bus and requirement of ``inputs``
+    (:class:`hexiso.uncertainty.budget_los.BudgetLOS`).
+
+    Raises
+    ------
+    InputError
+        For an isolator that does not fit the telescope (the nominal one is checked).
+    """
+    from hexiso.services.telescope import jitter_analysis
+    from hexiso.uncertainty.budget_los import CONFIGURATION, BudgetLOS
+
+    iso = design.isolator(settings.strut_damping_ratio, CONFIGURATION)
+    analysis = jitter_analysis(telescope, {CONFIGURATION: iso}, settings)
+    return BudgetLOS.from_analysis(analysis, inputs)
+
+
+def with_budget_requirement(spec: UncertaintySpec, requirement_arcsec: float) -> UncertaintySpec:
+    """``spec`` with ``worst_los_arcsec <= requirement_arcsec`` among its requirements,
+    unless it bounds ``worst_los_arcsec`` already (or has no ``"budget"`` output)."""
+    from dataclasses import replace
+
+    from hexiso.uncertainty.spec import Requirement
+
+    if "budget" not in spec.outputs or any(
+        r.quantity == "worst_los_arcsec" for r in spec.requirements
+    ):
+        return spec
+    req = Requirement("worst_los_arcsec", maximum=float(requirement_arcsec))
+    return replace(spec, requirements=(*spec.requirements, req))
+
+
+def line_of_sight_info(
+    spec: UncertaintySpec, los: ReducedLOS | None, budget: BudgetLOS | None
+) -> dict[str, Any] | None:
+    """What the line of sight of a run is computed for (the summary's ``line_of_sight``):
+    ``disturbance`` in words, ``frequencies`` of the reduced model's grid, the budget's
+    ``requirement_arcsec``; None without a line of sight."""
+    out: dict[str, Any] = {}
+    if "budget" in spec.outputs and budget is not None:
+        out["budget"] = {
+            "disturbance": f"the [disturbance] budget: {budget.inputs.scenario}",
+            "requirement_arcsec": budget.requirement_arcsec,
+            "quantities": {
+                "worst_los_arcsec": "each tonal source at its worst speed, the others' "
+                "broadband RMS, root-sum-square",
+                "spread_los_arcsec": "every source's broadband RMS (the wheels spread over "
+                "their speeds), root-sum-square",
+            },
+        }
+    if "los" in spec.outputs and los is not None:
+        out["rms_los_arcsec"] = {
+            "disturbance": los.disturbance or ILLUSTRATIVE_DISTURBANCE,
+            "frequencies": int(los.frequencies_hz.size),
+        }
+    return out or None
 
 
 def check_samples(design: Design, spec: UncertaintySpec) -> None:
@@ -105,6 +198,7 @@ def run_monte_carlo(
     spec: UncertaintySpec,
     *,
     los: ReducedLOS | None = None,
+    budget: BudgetLOS | None = None,
     workers: int | None = None,
     store: ResultStore | None = None,
     sobol: bool = False,
@@ -123,6 +217,9 @@ def run_monte_carlo(
         Dask scheduler (``spec.scheduler``; None: local processes).
     los : ReducedLOS, optional
         The telescope side of the line of sight (with ``"los"`` in ``spec.outputs``).
+    budget : BudgetLOS, optional
+        The jitter budget per sample (with ``"budget"`` in ``spec.outputs``:
+        :func:`budget_los`).
     workers : int, optional
         Local processes (default: the CPUs available).
     store : ResultStore, optional
@@ -153,13 +250,14 @@ def run_monte_carlo(
     from hexiso.uncertainty.run import (
         MonteCarloTask,
         design_sobol_indices,
+        nominal_outputs,
         result_summary,
         run_montecarlo,
     )
 
     if not checked:
         check_samples(design, spec)
-    task = MonteCarloTask(NominalDesign.from_design(design), spec, los)
+    task = MonteCarloTask(NominalDesign.from_design(design), spec, los, budget)
     own = executor is None
     ex = make_executor(workers, spec.scheduler) if executor is None else executor
     if progress is not None:
@@ -177,4 +275,12 @@ def run_monte_carlo(
         if progress is not None:
             progress("first-order Sobol indices of the modes")
         indices = design_sobol_indices(task, min(4096, 1 << max(1, spec.samples.bit_length() - 1)))
-    return MonteCarloRun(result, indices, result_summary(result, indices), ex.label)
+    if progress is not None:
+        progress("the nominal design")
+    summary = result_summary(
+        result,
+        indices,
+        nominal=nominal_outputs(task),
+        line_of_sight=line_of_sight_info(spec, los, budget),
+    )
+    return MonteCarloRun(result, indices, summary, ex.label)

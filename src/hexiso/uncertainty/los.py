@@ -14,26 +14,41 @@ Jacobian J_B and strut impedances Z (the nominal ones scaled by each strut's sti
 over its nominal one), F complex 6 x 6 solves per sample. The image motion per base
 acceleration is ``-P x_b / w^2``; the LOS PSD for uncorrelated base accelerations of PSD
 ``S_u`` is ``sum_ij |H_ij|^2 S_u,j`` over dx and dy, its RMS by the trapezoid rule (as
-:meth:`hexiso.optics.jitter.JitterAnalysis.random`).
+:meth:`hexiso.optics.jitter.JitterAnalysis.random`) on the grid of
+:func:`hexiso.uncertainty.los_grid.los_grid`, converged on the nominal system.
+
+A sampled payload (``payload.mass``, ``payload.center_of_mass``, ``payload.inertia``)
+changes the telescope's rigid-body mass properties: the sample's deviations applied to
+the telescope's own mass, centre of mass and inertia (those of ``M_bb``, the interface
+block of the Craig-Bampton mass matrix), the difference of the two rigid-body mass
+matrices about O_P, ``dM``, is added to ``M_bb``; the modal part (``M_qb``, the modes) is
+unchanged: the increment is rigid mass carried by the interface. Per sample ``A`` becomes
+``A - w^2 dM`` (:func:`mass_increments`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate import trapezoid
 
+from hexiso.core.frames import mass_properties_from_matrix, rigid_mass_matrix
 from hexiso.core.geometry import nominal_jacobian
 from hexiso.errors import InputError
 from hexiso.optics.jitter import JitterAnalysis
-from hexiso.optics.loadcases import frequency_grid
 from hexiso.response import BasePSD
 from hexiso.response.solve import is_craig_bampton
+from hexiso.uncertainty.kernel import NominalDesign, perturbed
+from hexiso.uncertainty.los_grid import los_grid
+from hexiso.uncertainty.spec import UncertaintySpec
 from hexiso.units import ARCSEC
 
-__all__ = ["ReducedLOS", "base_jacobians"]
+__all__ = ["PAYLOAD_KEYS", "ReducedLOS", "base_jacobians", "mass_increments"]
+
+#: The keys that change the telescope's rigid-body mass properties.
+PAYLOAD_KEYS: tuple[str, ...] = ("payload.mass", "payload.center_of_mass", "payload.inertia")
 
 Array = NDArray[np.float64]
 CArray = NDArray[np.complex128]
@@ -70,6 +85,11 @@ class ReducedLOS:
         Base-acceleration PSD per axis on the grid, (m/s^2)^2/Hz and (rad/s^2)^2/Hz.
     scale : float
         1 / (EFL x 1 arcsec): image motion (m) to line of sight (arcsec).
+    rigid_mass : (6, 6) ndarray or None
+        M_bb, the telescope's rigid-body mass matrix about O_P (kg, kg m, kg m^2): what
+        the payload keys perturb (None: they do not reach the line of sight).
+    disturbance : str
+        The base acceleration in words (the file's ``[psd]``, or the illustrative one).
     """
 
     frequencies_hz: Array
@@ -79,6 +99,8 @@ class ReducedLOS:
     stiffness: Array
     psd: Array
     scale: float
+    rigid_mass: Array | None = None
+    disturbance: str = ""
 
     @classmethod
     def from_analysis(
@@ -100,8 +122,9 @@ class ReducedLOS:
         configuration : str
             An isolated configuration of ``analysis.models``; its isolator is the nominal.
         points : int
-            Log-spaced frequencies of the grid, refined around the nominal resonances
-            (:func:`hexiso.optics.loadcases.frequency_grid`); ignored with
+            Log-spaced frequencies of the first grid, then refined around every coupled
+            mode and the PSD's corners until the nominal RMS is converged
+            (:func:`hexiso.uncertainty.los_grid.los_grid`); ignored with
             ``frequencies_hz``.
         frequencies_hz : (F,) ndarray, optional
             The grid itself, Hz.
@@ -115,32 +138,64 @@ class ReducedLOS:
             raise InputError("configuration", configuration, "a payload in Craig-Bampton form")
         s = analysis.settings
         psd.require_covers(s.fmin_hz, s.fmax_hz)
-        f = frequencies_hz
-        if f is None:
-            f = frequency_grid(
-                s.fmin_hz, s.fmax_hz, points, analysis.resonances_hz(), s.modal_damping
+        scale = 1.0 / (analysis.efl * ARCSEC)
+        struts = model.struts
+        k0 = np.asarray(struts.static_stiffness, float)
+
+        def build(f: Array) -> ReducedLOS:
+            w = 2.0 * np.pi * f
+            Mqb = M[6:, :6]
+            dq = np.diag(K)[None, 6:] + 1j * w[:, None] * np.diag(C)[None, 6:] - (w**2)[:, None]
+            inv = 1.0 / dq  # (F, q)
+            A = K[:6, :6] + (1j * w)[:, None, None] * C[:6, :6]
+            A = A - (w**2)[:, None, None] * M[:6, :6]
+            A = A - (w**4)[:, None, None] * np.einsum("ib,ki,ic->kbc", Mqb, inv, Mqb)
+            R = model.output_matrix
+            P = R[:, :6][None] + (w**2)[:, None, None] * np.einsum(
+                "pi,ki,ib->kpb", R[:, 6:], inv, Mqb
             )
-        f = np.asarray(f, float)
-        w = 2.0 * np.pi * f
-        Mqb = M[6:, :6]
-        dq = np.diag(K)[None, 6:] + 1j * w[:, None] * np.diag(C)[None, 6:] - (w**2)[:, None]
-        inv = 1.0 / dq  # (F, q)
-        A = K[:6, :6] + (1j * w)[:, None, None] * C[:6, :6] - (w**2)[:, None, None] * M[:6, :6]
-        A = A - (w**4)[:, None, None] * np.einsum("ib,ki,ic->kbc", Mqb, inv, Mqb)
-        R = model.output_matrix
-        P = R[:, :6][None] + (w**2)[:, None, None] * np.einsum("pi,ki,ib->kpb", R[:, 6:], inv, Mqb)
-        return cls(
-            f,
-            np.asarray(A, complex),
-            np.asarray(P, complex),
-            np.asarray(model.struts.impedance(1j * w), complex),
-            np.asarray(model.struts.static_stiffness, float),
-            psd.at(f),
-            1.0 / (analysis.efl * ARCSEC),
+            Z = np.asarray(struts.impedance(1j * w), complex)
+            return cls(
+                f,
+                np.asarray(A, complex),
+                np.asarray(P, complex),
+                Z,
+                k0,
+                psd.at(f),
+                scale,
+                np.array(M[:6, :6], float),
+            )
+
+        if frequencies_hz is not None:
+            return build(np.asarray(frequencies_hz, float))
+        J6, JB = J[:, :6], model.base_jacobian
+
+        def nominal(f: Array) -> Array:
+            return build(f).output_psd(J6[None], JB[None], k0[None])[0]
+
+        f = los_grid(
+            s.fmin_hz,
+            s.fmax_hz,
+            points,
+            model,
+            psd.frequencies_hz,
+            nominal,
+            resonances_hz=analysis.resonances_hz(),
+            modal_damping=s.modal_damping,
         )
+        return build(f)
+
+    def with_disturbance(self, text: str) -> ReducedLOS:
+        """The same model, its base acceleration described as ``text``."""
+        return replace(self, disturbance=text)
 
     def rms_arcsec(
-        self, payload_joints: Array, base_joints: Array, height: Array, stiffness: Array
+        self,
+        payload_joints: Array,
+        base_joints: Array,
+        height: Array,
+        stiffness: Array,
+        mass_increment: Array | None = None,
     ) -> Array:
         """The RMS line of sight of m isolators, (m,) arcsec.
 
@@ -152,22 +207,58 @@ class ReducedLOS:
             m.
         stiffness : (m, 6) ndarray
             Static strut stiffnesses, N/m (the impedances scale with them).
+        mass_increment : (m, 6, 6) ndarray, optional
+            dM of each sample, added to the telescope's interface mass block
+            (:func:`mass_increments`; kg, kg m, kg m^2 about O_P).
         """
         m = height.shape[0]
         out = np.empty(m)
         for a in range(0, m, _BLOCK):
             sl = slice(a, min(a + _BLOCK, m))
-            out[sl] = self._block(payload_joints[sl], base_joints[sl], height[sl], stiffness[sl])
+            J = nominal_jacobian(payload_joints[sl], base_joints[sl], height[sl])  # (m, 6, 6)
+            JB = base_jacobians(payload_joints[sl].copy(), base_joints[sl], height[sl])
+            dM = None if mass_increment is None else mass_increment[sl]
+            S = self.output_psd(J, JB, stiffness[sl], dM)
+            out[sl] = np.sqrt(trapezoid(S, self.frequencies_hz, axis=1)) * self.scale
         return out
 
-    def _block(self, p: Array, b: Array, H: Array, k: Array) -> Array:
-        J = nominal_jacobian(p, b, H)  # (m, 6, 6)
-        JB = base_jacobians(p.copy(), b, H)
+    def output_psd(
+        self, J: Array, JB: Array, k: Array, mass_increment: Array | None = None
+    ) -> Array:
+        """The image-motion PSD of m isolators, (m, F), m^2/Hz (dx and dy summed).
+
+        ``J``, ``JB``: (m, 6, 6) strut and base Jacobians; ``k``: (m, 6) N/m;
+        ``mass_increment`` as for :meth:`rms_arcsec`.
+        """
         Z = self.impedance[None, :, :] * (k / self.stiffness[None, :])[:, None, :]  # (m, F, 6)
         JtZ = np.swapaxes(J, -1, -2)[:, None, :, :] * Z[:, :, None, :]  # (m, F, 6, 6)
         S = JtZ @ J[:, None, :, :] + self.apparent[None]
+        w = 2.0 * np.pi * self.frequencies_hz
+        if mass_increment is not None:
+            S = S - (w**2)[None, :, None, None] * mass_increment[:, None, :, :]
         X = np.linalg.solve(S, JtZ @ JB[:, None, :, :])  # (m, F, 6, 6)
         T = self.recovery[None] @ X  # (m, F, p, 6) per base displacement
-        w4 = (2.0 * np.pi * self.frequencies_hz) ** 4
-        S_out = np.einsum("mfpj,fj->mf", np.abs(T) ** 2, self.psd) / w4[None, :]
-        return np.asarray(np.sqrt(trapezoid(S_out, self.frequencies_hz, axis=1)) * self.scale)
+        out = np.einsum("mfpj,fj->mf", np.abs(T) ** 2, self.psd) / (w**4)[None, :]
+        return np.asarray(out)
+
+
+def mass_increments(
+    rigid_mass: Array, nominal: NominalDesign, spec: UncertaintySpec, D: Array
+) -> Array | None:
+    """dM of each sample: the telescope's rigid-body mass matrix with the sample's payload
+    deviations applied, less the nominal one, (m, 6, 6) about O_P.
+
+    The deviations act on the telescope's own mass properties (those of ``rigid_mass``)
+    as :func:`hexiso.uncertainty.kernel.perturbed` applies them to the design's payload:
+    a relative one in proportion, an absolute one added (a moment of inertia's relative
+    to the telescope's moment). None when no payload key varies.
+    """
+    if not any(v.key in PAYLOAD_KEYS for v in spec.variations):
+        return None
+    m, c, inertia = mass_properties_from_matrix(rigid_mass)
+    tel = replace(nominal, mass=m, center_of_mass=c, inertia=inertia)
+    b = perturbed(tel, spec, D)
+    return np.asarray(
+        rigid_mass_matrix(b.mass, b.center_of_mass, b.inertia)
+        - rigid_mass_matrix(m, c, inertia)[None]
+    )

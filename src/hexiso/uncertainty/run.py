@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.core.progress import ProgressEvent
+from hexiso.uncertainty.budget_los import BudgetLOS
 from hexiso.uncertainty.executor import ChunkExecutor, SerialExecutor
 from hexiso.uncertainty.kernel import (
     NominalDesign,
@@ -25,7 +26,7 @@ from hexiso.uncertainty.kernel import (
     batch_transmissibility,
     perturbed,
 )
-from hexiso.uncertainty.los import ReducedLOS
+from hexiso.uncertainty.los import ReducedLOS, mass_increments
 from hexiso.uncertainty.sampling import chunk_deviations, deviations_from_uniforms
 from hexiso.uncertainty.spec import UncertaintySpec, quantities
 from hexiso.uncertainty.stats import (
@@ -42,6 +43,8 @@ __all__ = [
     "MonteCarloTask",
     "design_sobol_indices",
     "evaluate_chunk",
+    "evaluate_deviations",
+    "nominal_outputs",
     "output_names",
     "result_summary",
     "run_montecarlo",
@@ -63,11 +66,14 @@ class MonteCarloTask:
     spec : UncertaintySpec
     los : ReducedLOS or None
         The telescope side of the coupled model, when ``"los"`` is in ``spec.outputs``.
+    budget : BudgetLOS or None
+        The jitter budget per sample, when ``"budget"`` is in ``spec.outputs``.
     """
 
     nominal: NominalDesign
     spec: UncertaintySpec
     los: ReducedLOS | None = None
+    budget: BudgetLOS | None = None
 
 
 def output_names(spec: UncertaintySpec) -> tuple[str, ...]:
@@ -76,26 +82,60 @@ def output_names(spec: UncertaintySpec) -> tuple[str, ...]:
 
 
 def evaluate_chunk(
-    task: MonteCarloTask, index: int, los: ReducedLOS | None = None
+    task: MonteCarloTask,
+    index: int,
+    los: ReducedLOS | None = None,
+    budget: BudgetLOS | None = None,
 ) -> dict[str, Array]:
     """The inputs (deviations, prefixed ``d:``) and outputs of chunk ``index``.
 
-    ``los`` replaces ``task.los`` (a Dask worker receives the scattered one).
+    ``los`` and ``budget`` replace ``task.los`` and ``task.budget`` (a Dask worker
+    receives the scattered ones).
     """
     spec = task.spec
     D = chunk_deviations(spec, index)
-    batch = perturbed(task.nominal, spec, D)
     out: dict[str, Array] = {INPUT_PREFIX + n: D[:, j] for j, n in enumerate(spec.names)}
+    out.update(evaluate_deviations(task, D, los, budget))
+    return out
+
+
+def evaluate_deviations(
+    task: MonteCarloTask,
+    D: Array,
+    los: ReducedLOS | None = None,
+    budget: BudgetLOS | None = None,
+) -> dict[str, Array]:
+    """The outputs of the samples of deviations ``D`` (m, d), (m,) each.
+
+    The payload keys reach the line of sight through the telescope's rigid-body mass
+    (:func:`hexiso.uncertainty.los.mass_increments`).
+    """
+    spec = task.spec
+    batch = perturbed(task.nominal, spec, D)
+    out: dict[str, Array] = {}
     if "modes" in spec.outputs:
         out.update(batch_modes(batch))
     if "transmissibility" in spec.outputs:
         out.update(batch_transmissibility(batch))
     red = los if los is not None else task.los
     if "los" in spec.outputs and red is not None:
+        dM = None
+        if red.rigid_mass is not None:
+            dM = mass_increments(red.rigid_mass, task.nominal, spec, D)
         out["rms_los_arcsec"] = red.rms_arcsec(
-            batch.payload_joints, batch.base_joints, batch.height, batch.stiffness
+            batch.payload_joints, batch.base_joints, batch.height, batch.stiffness, dM
         )
+    bud = budget if budget is not None else task.budget
+    if "budget" in spec.outputs and bud is not None:
+        dM = mass_increments(bud.rigid_mass, task.nominal, spec, D)
+        out.update(bud.evaluate(batch, task.nominal.stiffness, dM))
     return out
+
+
+def nominal_outputs(task: MonteCarloTask) -> dict[str, float]:
+    """The outputs of the nominal design (every deviation zero), per quantity."""
+    D = np.zeros((1, task.spec.dimension))
+    return {k: float(v[0]) for k, v in evaluate_deviations(task, D).items()}
 
 
 @dataclass(frozen=True, eq=False)
@@ -198,8 +238,9 @@ def run_montecarlo(
         store.start([INPUT_PREFIX + n for n in spec.names] + list(output_names(spec)))
     parts: dict[int, dict[str, Array]] = {}
     handle = ex.scatter(task.los) if task.los is not None else None
-    light = MonteCarloTask(task.nominal, spec, None) if handle is not None else task
-    futures = [ex.submit(evaluate_chunk, light, i, handle) for i in todo]
+    bud = ex.scatter(task.budget) if task.budget is not None else None
+    light = MonteCarloTask(task.nominal, spec, None, None)
+    futures = [ex.submit(evaluate_chunk, light, i, handle, bud) for i in todo]
     index = {id(f): i for f, i in zip(futures, todo, strict=True)}
     try:
         for n, fut in enumerate(ex.as_completed(futures), start=1):
@@ -234,14 +275,20 @@ def _event(done: int, total: int, spec: UncertaintySpec) -> ProgressEvent:
 
 
 def result_summary(
-    result: MonteCarloResult, sobol: Mapping[str, Mapping[str, float]] | None = None
+    result: MonteCarloResult,
+    sobol: Mapping[str, Mapping[str, float]] | None = None,
+    *,
+    nominal: Mapping[str, float] | None = None,
+    line_of_sight: Mapping[str, object] | None = None,
 ) -> dict[str, object]:
     """The JSON-ready summary of a run.
 
     Keys ``samples``, ``seconds``, ``percentiles``, ``mean``, ``std`` (each quantity),
-    ``rank_correlations`` (``{quantity: {input column: rho}}``), ``sobol_first_order``
-    (when given) and ``requirement`` (the probability of meeting the requirements with
-    its 95 % Wilson interval, when there are requirements).
+    ``nominal`` (each quantity of the nominal design, when given), ``rank_correlations``
+    (``{quantity: {input column: rho}}``), ``sobol_first_order`` (when given),
+    ``line_of_sight`` (what the line of sight is computed for, when it is) and
+    ``requirement`` (the probability of meeting the requirements with its 95 % Wilson
+    interval, when there are requirements).
     """
     spec = result.spec
     out: dict[str, object] = {
@@ -250,8 +297,12 @@ def result_summary(
         "method": spec.method,
         "seed": spec.seed,
         **summary(result.outputs),
-        "rank_correlations": rank_correlations(result.inputs, result.outputs),
     }
+    if nominal is not None:
+        out["nominal"] = dict(nominal)
+    out["rank_correlations"] = rank_correlations(result.inputs, result.outputs)
+    if line_of_sight is not None:
+        out["line_of_sight"] = dict(line_of_sight)
     if sobol is not None:
         out["sobol_first_order"] = {q: dict(v) for q, v in sobol.items()}
     p = requirement_probability(result.outputs, spec.requirements)

@@ -29,7 +29,9 @@ __all__ = [
     "Requirement",
     "UncertaintySpec",
     "Variation",
+    "line_of_sight_outputs",
     "quantities",
+    "requirement_quantities",
 ]
 
 DistributionKind = Literal["normal", "uniform", "truncated-normal"]
@@ -37,9 +39,11 @@ DistributionKind = Literal["normal", "uniform", "truncated-normal"]
 DISTRIBUTIONS: tuple[str, ...] = ("normal", "uniform", "truncated-normal")
 #: Sampling methods: plain pseudo-random Monte Carlo, scrambled Sobol.
 METHODS: tuple[str, ...] = ("random", "sobol")
-#: What can be computed per sample: the rigid-payload modes (f1..f6, kappa, h - h*) and
-#: the RMS line of sight through the reduced coupled model of the telescope.
-OUTPUTS: tuple[str, ...] = ("modes", "transmissibility", "los")
+#: What can be computed per sample: the rigid-payload modes (f1..f6, kappa, h - h*), the
+#: transmissibility, the RMS line of sight through the reduced coupled model of the
+#: telescope under a base PSD, and the jitter budget's line of sight (the file's
+#: ``[disturbance]`` sources through its bus: the worst case and the broadband RMS).
+OUTPUTS: tuple[str, ...] = ("modes", "transmissibility", "los", "budget")
 #: Frequencies of the transmissibility summary, Hz (the study's attenuation frequencies).
 TRANSMISSIBILITY_HZ: tuple[float, ...] = (10.0, 100.0)
 #: The quantities of each output, per sample: the names of a run's output columns, of its
@@ -50,7 +54,51 @@ QUANTITIES: dict[str, tuple[str, ...]] = {
     "modes": (*(f"f{i}_hz" for i in range(1, 7)), "kappa", "h_minus_hstar_m"),
     "transmissibility": tuple(f"t_{f:g}hz_db" for f in TRANSMISSIBILITY_HZ),
     "los": ("rms_los_arcsec",),
+    "budget": ("worst_los_arcsec", "spread_los_arcsec"),
 }
+
+
+def requirement_quantities(outputs: tuple[str, ...] | list[str]) -> tuple[str, ...]:
+    """The quantities a requirement may bound with ``outputs``: those of
+    :func:`quantities`, and with ``"los"`` the budget's too (``"los"`` is the budget's
+    line of sight in a file with ``[disturbance]``: :func:`line_of_sight_outputs`)."""
+    known = quantities(outputs)
+    if "los" in outputs and "budget" not in outputs:
+        known = known + QUANTITIES["budget"]
+    return known
+
+
+def line_of_sight_outputs(spec: UncertaintySpec, disturbance: bool) -> UncertaintySpec:
+    """``spec`` with ``"los"`` resolved: the budget's line of sight (``"budget"``) when the
+    file has ``[disturbance]``, the base PSD's (``"los"``) otherwise.
+
+    Raises
+    ------
+    InputError
+        Naming the requirement, for one on a line of sight the file does not give
+        (``rms_los_arcsec`` with ``[disturbance]``, the budget's without it).
+    """
+    from dataclasses import replace
+
+    outputs = spec.outputs
+    if "los" in outputs and disturbance:
+        outputs = tuple(o for o in outputs if o != "los")
+        if "budget" not in outputs:
+            outputs = (*outputs, "budget")
+    known = quantities(outputs)
+    for r in spec.requirements:
+        if r.quantity not in known:
+            why = (
+                "with [disturbance] the line of sight is the budget's"
+                if disturbance
+                else "the budget's quantities need a [disturbance] section"
+            )
+            raise InputError(
+                f"uncertainty.requirements.{r.quantity}",
+                r.describe() or r.quantity,
+                f"a quantity of the line of sight computed ({why}): " + ", ".join(known),
+            )
+    return replace(spec, outputs=outputs)
 
 
 def quantities(outputs: tuple[str, ...] | list[str]) -> tuple[str, ...]:
@@ -275,7 +323,7 @@ class UncertaintySpec:
         for o in self.outputs:
             if o not in OUTPUTS:
                 raise InputError("uncertainty.outputs", o, "from " + ", ".join(OUTPUTS))
-        known = quantities(self.outputs)
+        known = requirement_quantities(self.outputs)
         for r in self.requirements:
             if r.quantity not in known:
                 raise InputError(
