@@ -180,8 +180,6 @@ class ReducedLOS:
             model,
             psd.frequencies_hz,
             nominal,
-            resonances_hz=analysis.resonances_hz(),
-            modal_damping=s.modal_damping,
         )
         return build(f)
 

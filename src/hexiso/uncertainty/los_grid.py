@@ -37,9 +37,9 @@ __all__ = ["MODE_POINTS", "MODE_SPAN", "RTOL", "coupled_modes", "los_grid"]
 Array = NDArray[np.float64]
 
 #: Points per coupled mode, evenly spaced in arctan((f / f_r - 1) / zeta) (odd: one on f_r).
-MODE_POINTS = 41
+MODE_POINTS = 21
 #: How far the points of a mode reach, in units of zeta f_r on either side.
-MODE_SPAN = 50.0
+MODE_SPAN = 20.0
 #: The smallest damping ratio a mode's points are spaced for.
 MIN_ZETA = 1e-4
 #: The relative error of the nominal RMS the grid is refined to.
