@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from hexiso.uncertainty.budget_los import BudgetLOS
     from hexiso.uncertainty.executor import ChunkExecutor
     from hexiso.uncertainty.los import ReducedLOS
-    from hexiso.uncertainty.run import MonteCarloResult
+    from hexiso.uncertainty.run import MonteCarloResult, MonteCarloTask
     from hexiso.uncertainty.spec import UncertaintySpec
     from hexiso.uncertainty.store import ResultStore
 
@@ -129,12 +129,13 @@ def budget_los(
     InputError
         For an isolator that does not fit the telescope (the nominal one is checked).
     """
+    from hexiso.services.budget import run_budget
     from hexiso.services.telescope import jitter_analysis
     from hexiso.uncertainty.budget_los import CONFIGURATION, BudgetLOS
 
     iso = design.isolator(settings.strut_damping_ratio, CONFIGURATION)
     analysis = jitter_analysis(telescope, {CONFIGURATION: iso}, settings)
-    return BudgetLOS.from_analysis(analysis, inputs)
+    return BudgetLOS.from_analysis(analysis, telescope.superelement, inputs, run_budget)
 
 
 def with_budget_requirement(spec: UncertaintySpec, requirement_arcsec: float) -> UncertaintySpec:
@@ -247,13 +248,7 @@ def run_monte_carlo(
     """
     from hexiso.uncertainty.executor import make_executor
     from hexiso.uncertainty.kernel import NominalDesign
-    from hexiso.uncertainty.run import (
-        MonteCarloTask,
-        design_sobol_indices,
-        nominal_outputs,
-        result_summary,
-        run_montecarlo,
-    )
+    from hexiso.uncertainty.run import MonteCarloTask, run_montecarlo
 
     if not checked:
         check_samples(design, spec)
@@ -270,6 +265,20 @@ def run_monte_carlo(
         raise
     if own:
         ex.shutdown()
+    return _finish(task, result, sobol, progress, ex.label)
+
+
+def _finish(
+    task: MonteCarloTask,
+    result: MonteCarloResult,
+    sobol: bool,
+    progress: Callable[[str], None] | None,
+    label: str,
+) -> MonteCarloRun:
+    """The run with its Sobol indices (when asked), nominal values and summary."""
+    from hexiso.uncertainty.run import design_sobol_indices, nominal_outputs, result_summary
+
+    spec = task.spec
     indices = None
     if sobol and "modes" in spec.outputs and not spec.correlations:
         if progress is not None:
@@ -281,6 +290,6 @@ def run_monte_carlo(
         result,
         indices,
         nominal=nominal_outputs(task),
-        line_of_sight=line_of_sight_info(spec, los, budget),
+        line_of_sight=line_of_sight_info(spec, task.los, task.budget),
     )
-    return MonteCarloRun(result, indices, summary, ex.label)
+    return MonteCarloRun(result, indices, summary, label)

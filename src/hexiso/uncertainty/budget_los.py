@@ -15,9 +15,9 @@ block before the coupled model is built.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields, replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -31,7 +31,9 @@ from hexiso.uncertainty.spec import QUANTITIES
 if TYPE_CHECKING:
     from hexiso.optics.budget import BudgetInputs, JitterBudget
     from hexiso.optics.jitter import JitterAnalysis, JitterSettings
-    from hexiso.structure.superelement import Superelement
+
+#: ``run(analysis, inputs) -> JitterBudget``: :func:`hexiso.services.budget.run_budget`.
+BudgetRunner = Callable[["JitterAnalysis", "BudgetInputs"], "JitterBudget"]
 
 __all__ = ["BUDGET_QUANTITIES", "CONFIGURATION", "BudgetLOS", "scaled_struts"]
 
@@ -64,7 +66,7 @@ class BudgetLOS:
 
     Attributes
     ----------
-    superelement : Superelement
+    superelement : hexiso.structure.superelement.Superelement
         The telescope's Craig-Bampton reduction (its node sets dropped: not needed here).
     output_matrix : (2, 6 + n) ndarray
         Image motion dx, dy (m) per superelement coordinate.
@@ -80,9 +82,11 @@ class BudgetLOS:
         The sources, the bus and the budget settings (the requirement).
     struts : StrutModel
         The nominal isolator's struts (damped as the analysis takes them).
+    run : callable
+        ``run(analysis, inputs)``: the budget (:func:`hexiso.services.budget.run_budget`).
     """
 
-    superelement: Superelement
+    superelement: Any
     output_matrix: Array
     damping: Array
     sensitivity: Array
@@ -91,25 +95,27 @@ class BudgetLOS:
     settings: JitterSettings
     inputs: BudgetInputs
     struts: StrutModel
+    run: BudgetRunner
 
     @classmethod
-    def from_analysis(cls, analysis: JitterAnalysis, inputs: BudgetInputs) -> BudgetLOS:
+    def from_analysis(
+        cls,
+        analysis: JitterAnalysis,
+        superelement: Any,
+        inputs: BudgetInputs,
+        run: BudgetRunner,
+    ) -> BudgetLOS:
         """The budget of the isolated configuration of ``analysis`` (the nominal design's,
-        named :data:`CONFIGURATION`) and ``inputs``."""
+        named :data:`CONFIGURATION`, built on ``superelement``: a
+        :class:`~hexiso.structure.superelement.Superelement`), ``inputs`` and ``run``."""
         from hexiso.errors import InputError
-        from hexiso.structure.superelement import Superelement
 
         model = analysis.models.get(CONFIGURATION)
         if model is None or model.struts is None:
             raise InputError("configuration", CONFIGURATION, "an isolated configuration")
-        n = model.n_dof
-        se = Superelement(
-            np.array(model.mass, float),
-            np.array(model.stiffness, float),
-            np.asarray(analysis.telescope_modes_hz, float),
-        )
-        if se.size != n:  # pragma: no cover - the analysis is built from a superelement
-            raise InputError("superelement", n, "a Craig-Bampton payload")
+        if not np.array_equal(superelement.mass, model.mass):
+            raise InputError("superelement", "another mass matrix", "the analysis' payload")
+        se = replace(superelement, recovery={}, coordinates={}, weights={})
         return cls(
             se,
             np.array(model.output_matrix, float),
@@ -120,6 +126,7 @@ class BudgetLOS:
             analysis.settings,
             inputs,
             model.struts,
+            run,
         )
 
     @property
@@ -163,10 +170,8 @@ class BudgetLOS:
         return Isolator(hexapod, struts, CONFIGURATION)
 
     def budget(self, isolator: Isolator, mass_increment: Array | None = None) -> JitterBudget:
-        """The jitter budget of one isolator (:func:`hexiso.services.budget.run_budget`)."""
-        from hexiso.services.budget import run_budget
-
-        return run_budget(self.analysis(isolator, mass_increment), self.inputs)
+        """The jitter budget of one isolator (``run``; the services' ``run_budget``)."""
+        return self.run(self.analysis(isolator, mass_increment), self.inputs)
 
     def evaluate(
         self,

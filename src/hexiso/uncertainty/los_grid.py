@@ -24,13 +24,14 @@ tolerance when it is halved, until the nominal RMS changes by less than ``rtol``
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Protocol
 
 import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
+from hexiso.core.struts import StrutModel
 from hexiso.optics.loadcases import frequency_grid
-from hexiso.structure.coupled import CoupledModel
 
 __all__ = ["MODE_POINTS", "MODE_SPAN", "RTOL", "coupled_modes", "los_grid"]
 
@@ -46,6 +47,35 @@ MIN_ZETA = 1e-4
 RTOL = 1e-4
 #: At most this many frequencies (the refinement stops there).
 MAX_POINTS = 40_000
+
+
+class CoupledModel(Protocol):
+    """What :func:`coupled_modes` reads of a
+    :class:`hexiso.structure.coupled.CoupledModel`."""
+
+    @property
+    def mass(self) -> Array:
+        """M, (n, n)."""
+        ...
+
+    @property
+    def damping(self) -> Array:
+        """C, (n, n), the structure's own."""
+        ...
+
+    @property
+    def strut_jacobian(self) -> Array | None:
+        """J, (6, n)."""
+        ...
+
+    @property
+    def struts(self) -> StrutModel | None:
+        """The strut force law."""
+        ...
+
+    def static_stiffness_matrix(self) -> Array:
+        """K + J^T diag(z(0)) J, (n, n)."""
+        ...
 
 
 def coupled_modes(model: CoupledModel) -> tuple[Array, Array]:
