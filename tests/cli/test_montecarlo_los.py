@@ -13,6 +13,7 @@ import pytest
 from hexiso.cli import main
 from hexiso.io.superelement import write_superelement_file
 from hexiso.services.montecarlo import ILLUSTRATIVE_DISTURBANCE
+from json_nulls import unexplained_nulls
 from superelement_models import bench_reduced_model
 
 EXAMPLE = Path(__file__).parents[2] / "examples" / "budget"
@@ -82,6 +83,7 @@ def test_the_illustrative_spectrum_is_named(tmp_path, capsys):
     assert "no [psd] or [disturbance] in the file" in ILLUSTRATIVE_DISTURBANCE
     assert los["frequencies"] > 100
     assert set(doc["nominal"]) == set(doc["percentiles"])
+    assert not unexplained_nulls(doc)
     code, out, _ = _run(capsys, path, "--out", str(tmp_path / "run"))
     assert code == 0 and ILLUSTRATIVE_DISTURBANCE in out
     summary = json.loads((tmp_path / "run" / "summary.json").read_text(encoding="utf-8"))
@@ -108,6 +110,7 @@ def test_with_disturbance_the_line_of_sight_is_the_budgets(tmp_path, capsys):
     # the budget's requirement bounds the worst case by default
     assert doc["requirement"]["requirements"] == ["worst_los_arcsec <= 0.007"]
     assert doc["nominal"]["worst_los_arcsec"] >= doc["nominal"]["spread_los_arcsec"] > 0
+    assert not unexplained_nulls(doc)
     code, out, _ = _run(capsys, path)
     assert code == 0 and "the [disturbance] budget" in out and "P(worst_los_arcsec" in out
 

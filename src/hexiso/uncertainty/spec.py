@@ -293,7 +293,8 @@ class UncertaintySpec:
     scheduler : str or None
         A Dask scheduler address (``tcp://host:8786``); None for local processes.
     los_points : int
-        Log-spaced frequencies of the line-of-sight grid (refined at the nominal modes).
+        Log-spaced frequencies of the line-of-sight grid, then refined until the nominal
+        RMS is converged (:func:`hexiso.uncertainty.los_grid.los_grid`).
     """
 
     variations: tuple[Variation, ...]
