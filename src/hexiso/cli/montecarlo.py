@@ -149,7 +149,7 @@ def _telescope(
         raise ConfigError(
             "uncertainty.outputs",
             list(spec.outputs),
-            '"los" with a [telescope] section or [payload] superelement = "FILE.h5"',
+            '"los" or "budget" with a [telescope] section or [payload] superelement = "FILE.h5"',
         )
     return telescope
 
