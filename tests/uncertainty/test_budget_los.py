@@ -157,3 +157,23 @@ def test_scaled_struts_scale_the_impedance():
         np.testing.assert_allclose(
             scaled_struts(struts, s).impedance(w), struts.impedance(w) * s[None, :], rtol=1e-14
         )
+
+
+def test_run_monte_carlo_takes_los_as_the_budgets_when_only_a_budget_is_given(setup):
+    from hexiso.errors import InputError
+    from hexiso.services.montecarlo import run_monte_carlo
+    from hexiso.uncertainty.spec import Requirement
+
+    design, settings, inputs, telescope = setup
+    req = (Requirement("worst_los_arcsec", maximum=0.5),)
+    spec = UncertaintySpec(
+        TOLERANCES, samples=2, chunk_size=2, outputs=("modes", "los"), requirements=req
+    )
+    bud = budget_los(telescope, design, settings, inputs)
+    mc = run_monte_carlo(design, spec, budget=bud, workers=1)
+    assert set(mc.result.outputs) >= {"worst_los_arcsec", "spread_los_arcsec"}
+    assert "rms_los_arcsec" not in mc.result.outputs
+    assert mc.summary["requirement"]["requirements"] == ["worst_los_arcsec <= 0.5"]
+    with pytest.raises(InputError) as exc:  # no budget: a requirement on it is refused
+        run_monte_carlo(design, spec, workers=1)
+    assert exc.value.field == "uncertainty.requirements.worst_los_arcsec"

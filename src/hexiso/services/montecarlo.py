@@ -219,8 +219,8 @@ def run_monte_carlo(
     los : ReducedLOS, optional
         The telescope side of the line of sight (with ``"los"`` in ``spec.outputs``).
     budget : BudgetLOS, optional
-        The jitter budget per sample (with ``"budget"`` in ``spec.outputs``:
-        :func:`budget_los`).
+        The jitter budget per sample (with ``"budget"`` in ``spec.outputs``, or ``"los"``
+        and no ``los``: :func:`budget_los`).
     workers : int, optional
         Local processes (default: the CPUs available).
     store : ResultStore, optional
@@ -245,11 +245,17 @@ def run_monte_carlo(
     ------
     ConfigError
         Before anything runs or is written, for a tolerance with non-physical draws.
+    InputError
+        For a requirement on a line of sight not computed
+        (:func:`hexiso.uncertainty.spec.line_of_sight_outputs`).
     """
     from hexiso.uncertainty.executor import make_executor
     from hexiso.uncertainty.kernel import NominalDesign
     from hexiso.uncertainty.run import MonteCarloTask, run_montecarlo
+    from hexiso.uncertainty.spec import line_of_sight_outputs
 
+    if "budget" not in spec.outputs:  # "los" is the budget's when only a budget is given
+        spec = line_of_sight_outputs(spec, budget is not None and los is None)
     if not checked:
         check_samples(design, spec)
     task = MonteCarloTask(NominalDesign.from_design(design), spec, los, budget)
