@@ -6,6 +6,12 @@
     mass = 300.0                       # kg
     center_of_mass = [0.0, 0.0, -0.5]  # m, from O_B
     inertia = [60.0, 60.0, 45.0]       # kg m^2 about the CoM (3 values or 3x3)
+    mounting_point = 0.15              # m, optional: the hard mount's height (below)
+
+``mounting_point`` (m, in {B}, :data:`MOUNTING_POINT_BOUNDS_M`) is the height of the
+telescope's interface point O_P above O_B when the telescope is fixed to the bus
+without isolator (the hard-mounted baseline); without it the baseline takes the base
+plane of the design file's own isolator, else that of note Table 4 (docs/jitter.md).
 
 ``[budget]``: ``integration_time_s`` (0.1 s), ``speed_points`` (121); the requirement
 is ``[jitter] requirement_arcsec``. ``[disturbance]``: the sources (docs/disturbances.md); without
@@ -42,9 +48,11 @@ __all__ = [
     "DEFAULT_BUS",
     "DEFAULT_DISTURBANCE",
     "DEFAULT_SCENARIO_TEXT",
+    "MOUNTING_POINT_BOUNDS_M",
     "read_budget_inputs",
     "read_budget_settings",
     "read_bus",
+    "read_mounting_point",
     "read_sources",
 ]
 
@@ -74,7 +82,14 @@ DEFAULT_SCENARIO_TEXT = (
     "published spacecraft"
 )
 
-_BUS_KEYS = ("mass", "center_of_mass", "inertia")
+_BUS_KEYS = ("mass", "center_of_mass", "inertia", "mounting_point")
+#: ``[bus] mounting_point``, m: the hard-mounted telescope's interface from O_B (0) up to
+#: MAX_LENGTH_M, with the reason.
+MOUNTING_POINT_BOUNDS_M = (
+    0.0,
+    MAX_LENGTH_M,
+    "from 0 (the interface at O_B) to 100 m, 20 times the largest launcher fairing radius",
+)
 _BUDGET_KEYS = ("integration_time_s", "speed_points")
 
 #: The mass of a rigid bus, kg: from 1 kg (a CubeSat unit) to a thousand tonnes (more
@@ -197,7 +212,8 @@ def read_bus(section: object, folder: Path | None = None) -> RigidBus | Flexible
         Naming the key, the value and what is accepted.
     """
     if isinstance(section, dict) and "superelement" in section:
-        r = SectionReader("bus", section, ("superelement", "points"))
+        r = SectionReader("bus", section, ("superelement", "points", "mounting_point"))
+        read_mounting_point(section)
         return _flexible_bus(r, Path.cwd() if folder is None else folder)
     r = SectionReader("bus", DEFAULT_BUS if section is None else section, _BUS_KEYS)
     lo, hi = BUS_MASS_RANGE_KG
@@ -212,11 +228,29 @@ def read_bus(section: object, folder: Path | None = None) -> RigidBus | Flexible
             "fairing radius)",
         )
     inertia = _bus_inertia(r.raw("inertia"))
+    read_mounting_point(section)
     r.finish()
     try:
         return RigidBus(mass, com, inertia)
     except InputError as exc:
         raise ConfigError(exc.field, exc.value, exc.accepted) from None
+
+
+def read_mounting_point(section: object) -> float | None:
+    """``[bus] mounting_point``: the height of the hard-mounted telescope's interface
+    point O_P above O_B, m, within :data:`MOUNTING_POINT_BOUNDS_M` (None when the key or
+    the section is absent).
+
+    Raises
+    ------
+    ConfigError
+        Naming ``bus.mounting_point``, the value and what is accepted.
+    """
+    if not isinstance(section, Mapping) or "mounting_point" not in section:
+        return None
+    r = SectionReader("bus", section)
+    lo, hi, why = MOUNTING_POINT_BOUNDS_M
+    return float(r.number("mounting_point", minimum=lo, maximum=hi, unit="m", why=why))
 
 
 def _bus_inertia(raw: Any) -> np.ndarray:

@@ -25,6 +25,8 @@ from hexiso.errors import ConfigError
 from hexiso.io.reader import SectionReader, load_toml, superelement_path
 
 if TYPE_CHECKING:
+    from hexiso.core.geometry import Hexapod
+    from hexiso.core.struts import StrutModel
     from hexiso.design.problem import DesignProblem
     from hexiso.io.config import DesignFile
     from hexiso.io.study import StudySection
@@ -117,6 +119,39 @@ class DesignDocument:
     def has_design(self) -> bool:
         """Whether the document gives a design (any of its three sections)."""
         return any(self.has(s) for s in ("hexapod", "struts", "payload"))
+
+    def isolator(self) -> tuple[Hexapod, StrutModel] | None:
+        """``[hexapod]`` with its ``[struts]``: the file's own isolator, the struts as the
+        file gives them (None without ``[hexapod]``; ``[payload]`` is not needed: the
+        isolator carries the telescope of the analysis).
+
+        Raises
+        ------
+        ConfigError
+            For ``[hexapod]`` without ``[struts]`` (or ``[struts]`` without
+            ``[hexapod]``), or an invalid key of either.
+        """
+        from hexiso.io.config import HEXAPOD_KEYS, parse_hexapod, parse_struts
+
+        if not self.has("hexapod"):
+            if self.has("struts"):
+                raise ConfigError(
+                    "hexapod", "missing", "a [hexapod] section with [struts] (the isolator)"
+                )
+            return None
+        if not self.has("struts"):
+            raise ConfigError(
+                "struts", "missing", "a [struts] section with [hexapod] (the isolator's struts)"
+            )
+        hexapod = parse_hexapod(SectionReader("hexapod", self._sections["hexapod"], HEXAPOD_KEYS))
+        return hexapod, parse_struts(SectionReader("struts", self._sections["struts"]))
+
+    def mounting_point(self) -> float | None:
+        """``[bus] mounting_point``: the height of the telescope's interface above O_B
+        when it is fixed to the bus without isolator, m (None when absent)."""
+        from hexiso.io.budget import read_mounting_point
+
+        return read_mounting_point(self._sections.get("bus"))
 
     def telescope_design(self, variant: str | None = None) -> TelescopeDesign:
         """``[telescope]``: its variant (the default one when absent, or ``variant``,
