@@ -66,7 +66,19 @@ def test_out_prints_the_rms_and_verdict_of_every_configuration(default_psd_run) 
     result = json.loads((out / "jitter.json").read_text())
     rms = result["random"]["rms_arcsec"]
     assert set(rms) == {"none", "optimal", "cubic", "fsm"}
-    names = {"none": "no isolator", "optimal": "optimal", "cubic": "cubic", "fsm": "optimal + FSM"}
+    # each row by the configuration's label (services.isolators: no design in the file, so
+    # --optimal's design is the adopted one, note Table 4 a reference)
+    names = {k: v["label"] for k, v in result["configurations"].items()}
+    assert names["none"] == "hard-mounted (no isolator)"
+    assert names["optimal"] == f"--optimal {ROOT / 'examples/note_di.toml'}"
+    assert names["cubic"] == "note Table 4 cubic (reference)"
+    assert names["fsm"] == names["optimal"] + " + FSM (5 Hz)"
+    assert [result["configurations"][k]["role"] for k in names] == [
+        "baseline",
+        "adopted",
+        "reference",
+        "adopted",
+    ]
     assert f"requirement ({DEFAULT_REQUIREMENT_ARCSEC:g} arcsec RMS)" in stdout
     for key, value in rms.items():
         verdict = requirement_verdict(value, DEFAULT_REQUIREMENT_ARCSEC)
@@ -140,7 +152,11 @@ def test_imported_telescope_gives_the_built_in_line_of_sight(
         "optimal": load_design(optimal).isolator(s.strut_damping_ratio, "optimal"),
         "cubic": note_design("cubic").isolator(s.strut_damping_ratio, "cubic"),
     }
-    ref = analysis_from_telescope(telescope_model.design, telescope_superelement, iso, s)
+    # no [hexapod] in the file, no [bus] mounting_point: the hard mount at note Table 4's H
+    h = note_design("cubic").hexapod.height
+    ref = analysis_from_telescope(
+        telescope_model.design, telescope_superelement, iso, s, hard_mount_height_m=h
+    )
     los = ref.run(np.asarray(got["frequencies_hz"]))
     for case, confs in got["los_arcsec"].items():
         for conf, values in confs.items():

@@ -84,7 +84,7 @@ def test_a_finite_bus_gives_less_where_what_it_carries_moves_with_it(analysis) -
         "r", wrench.frequencies_hz, Ninv @ wrench.values @ Ninv.T, np.zeros(3), location="base"
     )
     together = jitter_budget(analysis, [rigid])
-    f = on_bus.frequencies_hz
+    f = on_bus.frequencies("none")  # the hard mount's own grid
     low = (f >= BAND[0]) & (f <= 2.0)
     ratio = on_bus.psd("none")[low] / together.psd("none")[low]
     np.testing.assert_allclose(ratio, 1.0, atol=5e-3)  # (f / 69 Hz)^2 < 1e-3

@@ -12,7 +12,9 @@ from hexiso.cli.jitter import add_analysis_options, analysis_inputs, jitter_anal
 from hexiso.errors import InputError
 
 if TYPE_CHECKING:
+    from hexiso.cli.jitter import JitterRun
     from hexiso.optics.budget import BudgetInputs, JitterBudget
+    from hexiso.optics.stroke import StrutStroke
 
 __all__ = ["register", "run"]
 
@@ -24,11 +26,15 @@ _DESCRIPTION = """
 The sources of FILE's [disturbance] (reaction wheels, cryocoolers, measured spectra) and
 [psd] (or, without [disturbance], four Ithaco E-wheels in a pyramid) act on the rigid bus
 of [bus] (or a stated default), which reacts; the isolator carries the telescope (built-in,
-or --superelement). For each configuration (no isolator, the optimal and the cubic
-isolator, the optimal one with an FSM): RMS line of sight per source and in total
-(root-sum-square), the wheels' worst speed, drift and jitter at [budget]
-integration_time_s, the share of each coupled mode, against [jitter] requirement_arcsec.
-Arcsec in object space, SI otherwise.
+or --superelement). The isolators: FILE's own [hexapod] and [struts] first ("your
+design", its struts as given; the verdict is about it), then the references, the note-di
+optimum for the telescope (--optimal replaces it) and note Table 4's cubic design
+(--cubic replaces it); without [hexapod] the note-di optimum is the adopted design. For
+each configuration (hard-mounted at [bus] mounting_point, else at your design's base
+plane, else at note Table 4's; each isolator; the first with an FSM): RMS line of sight
+per source and in total (root-sum-square), the wheels' worst speed, drift and jitter at
+[budget] integration_time_s, the share of each coupled mode, against [jitter]
+requirement_arcsec. Arcsec in object space, SI otherwise.
 """
 
 
@@ -50,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
     from hexiso.cli.progress import StageProgress
     from hexiso.cli.textout import to_json
     from hexiso.infra.output import check_output_files
-    from hexiso.services.budget import budget_summary, run_budget
+    from hexiso.services.budget import budget_summary, run_budget, run_stroke
 
     if not args.file:
         raise InputError("FILE", None, "a design file with the disturbance sources")
@@ -60,21 +66,32 @@ def run(args: argparse.Namespace) -> int:
     analysed = analysis_inputs(args)
     inputs = analysed.doc.budget_inputs(analysed.settings, analysed.psd)
     with progress:
-        analysis, _ = jitter_analysis_of(analysed, args, progress)
+        run_ = jitter_analysis_of(analysed, args, progress)
         progress("jitter budget")
-        budget = run_budget(analysis, inputs, progress=progress)
-    result = {**budget_summary(budget, inputs), "seconds": progress.elapsed()}
+        budget = run_budget(run_.analysis, inputs, progress=progress)
+        progress("strut stroke")
+        stroke = run_stroke(run_.analysis, inputs, budget)
+    described = run_.configurations()
+    result = {
+        **budget_summary(budget, inputs, described, stroke),
+        "hard_mount": run_.hard_mount.as_dict(),
+        "telescope": run_.telescope_dict(),
+        "seconds": progress.elapsed(),
+    }
     if args.out:
-        _write(Path(args.out), budget, result)
+        _write(Path(args.out), budget, result, run_)
     if args.json:
         print(to_json(result))
         return 0
-    print(_text(budget, inputs))
+    print(_text(budget, inputs, run_))
+    print(_stroke_text(stroke, run_.labels()))
     return 0
 
 
-def _write(out: Path, budget: Any, result: dict[str, Any]) -> None:
-    """budget.json (with the curves) and the figures in ``out``."""
+def _write(out: Path, budget: JitterBudget, result: dict[str, Any], run_: JitterRun) -> None:
+    """budget.json (with the curves) and the figures in ``out``, captioned with what was
+    evaluated."""
+    from hexiso.cli.jitter import legend_labels
     from hexiso.cli.textout import to_json
     from hexiso.infra.output import write_figure_atomic, write_text_atomic
     from hexiso.optics.budget_plots import (
@@ -82,49 +99,94 @@ def _write(out: Path, budget: Any, result: dict[str, Any]) -> None:
         plot_rms_against_speed,
         plot_waterfall,
     )
+    from hexiso.optics.plots import add_caption
 
-    write_text_atomic(out / _OUT_FILES[0], to_json({**result, **budget.as_dict(curves=True)}))
+    curves = budget.as_dict(curves=True)
+    curves["configurations"] = result["configurations"]  # with the labels and parameters
+    write_text_atomic(out / _OUT_FILES[0], to_json({**result, **curves}))
     written = [_OUT_FILES[0]]
-    write_figure_atomic(plot_budget_psd(budget), out / _OUT_FILES[1], dpi=110, fmt="png")
+    labels = legend_labels(run_)
+    caption = run_.description_lines()
+    fig = add_caption(plot_budget_psd(budget, labels=labels), caption)
+    write_figure_atomic(fig, out / _OUT_FILES[1], dpi=110, fmt="png")
     written.append(_OUT_FILES[1])
-    worst = budget.worst_sweep("optimal") if "optimal" in budget.sources else None
-    if worst is not None and worst[1].speeds_rpm.size > 1:
-        fig = plot_waterfall(budget, worst[0], "optimal")
+    first = run_.analysis.fsm_configuration
+    worst = budget.worst_sweep(first) if first in budget.sources else None
+    if first is not None and worst is not None and worst[1].speeds_rpm.size > 1:
+        fig = add_caption(plot_waterfall(budget, worst[0], first, labels=labels), caption)
         write_figure_atomic(fig, out / _OUT_FILES[2], dpi=110, fmt="png")
-        fig = plot_rms_against_speed(budget, worst[0])
+        fig = add_caption(plot_rms_against_speed(budget, worst[0], labels=labels), caption)
         write_figure_atomic(fig, out / _OUT_FILES[3], dpi=110, fmt="png")
         written += list(_OUT_FILES[2:])
     for name in written:
         print(f"wrote {out / name}", file=sys.stderr)
 
 
-def _text(budget: JitterBudget, inputs: BudgetInputs) -> str:
-    """The budget table, one line per configuration and source."""
+def _stroke_text(stroke: dict[str, StrutStroke], names: dict[str, str]) -> str:
+    """The struts' stroke per isolated configuration: per strut the tonal sources at their
+    worst speed (amplitudes added) and the broadband RMS, with the note's load cases."""
+    from hexiso.cli.textout import format_table
+
+    rows = []
+    for c, s in stroke.items():
+        case, worst = max(s.load_cases_m.items(), key=lambda kv: kv[1], default=("", 0.0))
+        for i in range(6):
+            rows.append(
+                [
+                    names.get(c, c) if i == 0 else "",
+                    f"{i + 1}",
+                    f"{1e6 * s.worst_tonal_m[i]:.4g}",
+                    f"{1e6 * s.rms_m[i]:.4g}",
+                    f"{1e6 * worst:.4g} ({case})" if i == 0 and case else "",
+                ]
+            )
+    return "\n" + format_table(
+        ["configuration", "strut", "tonal worst (um)", "broadband RMS (um)", "note 1 mg (um)"],
+        rows,
+        title="Strut stroke under these sources: each tonal source at its worst speed "
+        "(amplitudes added), the broadband RMS; beside, the largest of the note's load cases",
+    )
+
+
+def _text(budget: JitterBudget, inputs: BudgetInputs, run_: JitterRun) -> str:
+    """What was evaluated, then the budget table, one line per configuration and source."""
     from hexiso.optics.budget import TOTAL_KEY, TOTAL_LABEL
     from hexiso.optics.requirement import requirement_verdict
 
     req = budget.settings.requirement_arcsec
+    names = run_.labels()
+    width = max(len("configuration"), *(len(names.get(c, c)) for c in budget.configurations))
     lines = [
         f"Disturbance: {inputs.scenario}.",
         f"Requirement {req:g} arcsec RMS ({req * 1e3:g} mas); drift/jitter at "
         f"{budget.settings.integration_time_s:g} s.",
+        *run_.description_lines(),
         "",
-        f"{'configuration':<14} {'source':<16} {'RMS spread':>11} {'RMS worst':>11} "
+        f"{'configuration':<{width}} {'source':<16} {'RMS spread':>11} {'RMS worst':>11} "
         f"{'worst rpm':>9}  verdict",
     ]
     for c in budget.configurations:
         s = budget.summary(c)
+        name_c = names.get(c, c)
         for name, src in budget.sources[c].items():
             sw = src.sweep
             rpm = "" if sw is None or not sw.swept else f"{sw.worst_speed_rpm:.0f}"
             lines.append(
-                f"{c:<14} {name:<16} {src.rms_arcsec:>11.3e} {src.worst_arcsec:>11.3e} {rpm:>9}"
+                f"{name_c:<{width}} {name:<16} {src.rms_arcsec:>11.3e} "
+                f"{src.worst_arcsec:>11.3e} {rpm:>9}"
             )
         worst = s["worst_los_arcsec"]
         lines.append(
-            f"{c:<14} {TOTAL_LABEL:<16} {s['rms_arcsec'][TOTAL_KEY]:>11.3e} {worst:>11.3e} "
-            f"{'':>9}  {requirement_verdict(worst, req)}"
+            f"{name_c:<{width}} {TOTAL_LABEL:<16} {s['rms_arcsec'][TOTAL_KEY]:>11.3e} "
+            f"{worst:>11.3e} {'':>9}  {requirement_verdict(worst, req)}"
         )
+    first = next(iter(run_.isolators.values()))
+    worst = budget.worst_arcsec(first.key)
+    lines += [
+        "",
+        f"Verdict ({first.label}): worst {worst:.3e} arcsec against {req:g} arcsec: "
+        f"{requirement_verdict(worst, req)}.",
+    ]
     f = budget.frequencies_hz
     for name, share in budget.left_out.items():
         if share > 0:

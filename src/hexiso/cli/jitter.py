@@ -21,6 +21,7 @@ if TYPE_CHECKING:
     from hexiso.optics.coupled import LineOfSight
     from hexiso.optics.jitter import JitterAnalysis, JitterSettings, RandomJitter
     from hexiso.response.random import BasePSD
+    from hexiso.services.isolators import EvaluatedIsolator, HardMount
     from hexiso.services.telescope import Telescope
     from hexiso.structure.reduced import ImportedSuperelement
     from hexiso.structure.superelement import Superelement
@@ -28,6 +29,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "AnalysisInputs",
+    "JitterRun",
     "add_analysis_options",
     "analysis_inputs",
     "jitter_analysis_of",
@@ -42,9 +44,14 @@ _OUT_FILES = ("los_panels.png", "jitter.json")
 _HELP = "line-of-sight jitter of the telescope on the isolators (note Fig. 5)"
 _DESCRIPTION = """
 Couple the built-in telescope (Craig-Bampton superelement; [telescope] of FILE overrides it)
-with the optimal and the cubic isolator and compute the line of sight for the note's six
-base-acceleration load cases (Table 3), without isolator, with each isolator and with a fast
-steering mirror. Image motion in um on the detector, line of sight in arcsec in object
+with the isolators and compute the line of sight for the note's six base-acceleration load
+cases (Table 3), hard-mounted, on each isolator and with a fast steering mirror. The
+isolators: FILE's own [hexapod] and [struts] first ("your design", its struts as given),
+then the references, the note-di optimum for the telescope's mass properties (--optimal
+replaces it) and the cubic design of note Table 4 (--cubic replaces it); without
+[hexapod] the note-di optimum is the adopted design. The hard mount fixes the telescope
+at [bus] mounting_point, else at your design's base plane, else at note Table 4's
+(docs/jitter.md). Image motion in um on the detector, line of sight in arcsec in object
 space.
 """
 
@@ -70,14 +77,14 @@ def add_analysis_options(p: argparse.ArgumentParser) -> None:
         "--optimal",
         metavar="D.toml",
         default=None,
-        help="the optimal isolator's design file (default: the note-di optimum "
-        "for the telescope model's mass properties, as the study adopts)",
+        help="a reference isolator's design file instead of the note-di optimum for the "
+        "telescope model's mass properties (what hexiso adopts)",
     )
     p.add_argument(
         "--cubic",
         metavar="D.toml",
         default=None,
-        help="the cubic isolator's design file (default: note Table 4)",
+        help="a reference isolator's design file instead of the cubic design of note Table 4",
     )
     p.add_argument(
         "--fsm-bandwidth",
@@ -135,60 +142,123 @@ class AnalysisInputs:
         Its ``[jitter]`` with the command-line overrides.
     psd : BasePSD or None
         Its ``[psd]``, covering the analysis band.
-    isolators : dict of str to Isolator
-        ``cubic`` (``--cubic`` or note Table 4) and, with ``--optimal``, ``optimal``.
     telescope : TelescopeDesign or ImportedSuperelement
         The built-in telescope (``[telescope]``), or ``--superelement``'s model.
     mesh_size_m : float or None
         ``--mesh-size``, m.
+    hard_mount : HardMount
+        Where the hard-mounted baseline fixes the telescope
+        (:func:`hexiso.services.isolators.hard_mount`).
+    optimal, cubic : Design or None
+        The designs of ``--optimal`` and ``--cubic`` (None: the note-di optimum for the
+        telescope, note Table 4).
     """
 
     doc: DesignDocument
     settings: JitterSettings
     psd: BasePSD | None
-    isolators: dict[str, Isolator]
     telescope: TelescopeDesign | ImportedSuperelement
     mesh_size_m: float | None
+    hard_mount: HardMount
+    optimal: Design | None = None
+    cubic: Design | None = None
 
 
 def analysis_inputs(args: argparse.Namespace) -> AnalysisInputs:
-    """Settings, PSD, isolators and the telescope, all checked before the work."""
+    """Settings, PSD, isolators, the hard mount and the telescope, all checked before the
+    work (the note-di optimum is searched for in :func:`jitter_analysis_of`)."""
     from hexiso.io.config import load_design
+    from hexiso.isolator.model import Isolator
     from hexiso.isolator.note import note_design
+    from hexiso.services.isolators import hard_mount
 
     doc = DesignDocument.load(args.file)
     settings = jitter_settings_of(args, doc)
     cmd.check_mesh_size("--mesh-size", args.mesh_size)
     psd = doc.psd(covering=settings)
-    zeta = settings.strut_damping_ratio
-    cubic: Design = load_design(args.cubic) if args.cubic else note_design("cubic")
-    isolators = {"cubic": cubic.isolator(zeta, "cubic")}
-    if args.optimal:
-        isolators = {"optimal": load_design(args.optimal).isolator(zeta, "optimal"), **isolators}
+    mount = hard_mount(doc)  # reads [hexapod], [struts] and [bus] mounting_point
+    own = doc.isolator()
+    optimal = load_design(args.optimal) if args.optimal else None
+    cubic = load_design(args.cubic) if args.cubic else None
+    known: dict[str, Isolator] = {} if own is None else {"design": Isolator(*own)}
+    if optimal is not None:
+        known["optimal"] = optimal.isolator()
+    known["cubic"] = (cubic or note_design("cubic")).isolator()
     if args.superelement:
         from hexiso.io.superelement import read_superelement_file
 
         if args.mesh_size is not None:
             raise InputError("--mesh-size", args.mesh_size, "no mesh size with --superelement")
         imported = read_superelement_file(args.superelement)
-        return AnalysisInputs(doc, settings, psd, isolators, imported, None)
+        return AnalysisInputs(doc, settings, psd, imported, None, mount, optimal, cubic)
     from hexiso.optics.jitter import check_interface_fit
     from hexiso.telescope.resources import check_memory
 
     telescope = doc.telescope_design()
     mesh_m = None if args.mesh_size is None else args.mesh_size * 1e-3
     check_memory(telescope, mesh_m, name="--mesh-size" if mesh_m else "telescope.mesh_size_mm")
-    check_interface_fit(isolators, telescope)
-    return AnalysisInputs(doc, settings, psd, isolators, telescope, mesh_m)
+    check_interface_fit(known, telescope)
+    return AnalysisInputs(doc, settings, psd, telescope, mesh_m, mount, optimal, cubic)
+
+
+@dataclass(frozen=True, eq=False)
+class JitterRun:
+    """The jitter analysis of ``hexiso jitter`` and ``hexiso budget`` with what it evaluates.
+
+    Attributes
+    ----------
+    analysis : JitterAnalysis
+        The coupled models: ``"none"`` (hard-mounted), then the isolators' keys.
+    telescope : Telescope
+    isolators : dict of str to EvaluatedIsolator
+        In order: your design first when the file has one, then the references.
+    hard_mount : HardMount
+        Where the hard-mounted baseline fixes the telescope.
+    """
+
+    analysis: JitterAnalysis
+    telescope: Telescope
+    isolators: dict[str, EvaluatedIsolator]
+    hard_mount: HardMount
+
+    def configurations(self) -> dict[str, dict[str, Any]]:
+        """Each configuration's ``label``, ``role`` and ``isolator`` (or ``mounting``),
+        JSON-ready (:func:`hexiso.services.isolators.configuration_descriptions`)."""
+        from hexiso.services.isolators import configuration_descriptions
+
+        a = self.analysis
+        bandwidth = a.settings.fsm_bandwidth_hz if a.fsm is not None else None
+        return configuration_descriptions(self.isolators, self.hard_mount, bandwidth)
+
+    def labels(self) -> dict[str, str]:
+        """``{configuration: label}``."""
+        return {k: v["label"] for k, v in self.configurations().items()}
+
+    def telescope_dict(self) -> dict[str, Any]:
+        """The telescope analysed and its modal damping, JSON-ready
+        (:meth:`hexiso.services.telescope.Telescope.damping_dict`)."""
+        return self.telescope.damping_dict(self.analysis.settings)
+
+    def description_lines(self) -> list[str]:
+        """What was evaluated, for the text outputs: each isolator's parameters, the hard
+        mount and the telescope with its modal damping."""
+        from hexiso.services.isolators import parameters_text
+
+        lines = ["Isolators evaluated (the first is the one the verdict is about):"]
+        lines += [f"  {parameters_text(iso)}" for iso in self.isolators.values()]
+        lines.append(f"  hard-mounted (no isolator): {self.hard_mount.description}")
+        lines.append(f"Telescope: {self.telescope.damping_text(self.analysis.settings)}.")
+        return [textwrap.fill(x, width=100, subsequent_indent="      ") for x in lines]
 
 
 def jitter_analysis_of(
     inputs: AnalysisInputs, args: argparse.Namespace, progress: Callable[[str], None]
-) -> tuple[JitterAnalysis, Telescope]:
-    """The jitter analysis of the built-in (or the imported) telescope on the isolators;
-    without ``--optimal`` the optimal one is the isolator hexiso adopts for the
-    telescope's mass properties (:func:`hexiso.services.design.adopted_design`)."""
-    from hexiso.services.design import adopted_design
+) -> JitterRun:
+    """The jitter analysis of the built-in (or the imported) telescope on the isolators of
+    the rule (:func:`hexiso.services.isolators.evaluated_isolators`: the file's own design
+    first, then the references) and hard-mounted by the rule of
+    :func:`hexiso.services.isolators.hard_mount`."""
+    from hexiso.services.isolators import evaluated_isolators
     from hexiso.services.telescope import Telescope, jitter_analysis
     from hexiso.telescope.design import TelescopeDesign
 
@@ -198,14 +268,22 @@ def jitter_analysis_of(
         telescope = Telescope.built_in(source, inputs.mesh_size_m, cache, progress=progress)
     else:
         telescope = Telescope.from_file(source, Path(args.superelement))
-    isolators = dict(inputs.isolators)
-    if "optimal" not in isolators:
-        progress("optimising the note-di design for the telescope's mass properties")
-        design, _ = adopted_design(telescope.payload, cache)
-        optimal = design.isolator(inputs.settings.strut_damping_ratio, "optimal")
-        isolators = {"optimal": optimal, **isolators}
-        telescope.check_fit(isolators)
-    return jitter_analysis(telescope, isolators, inputs.settings), telescope
+    evaluated = evaluated_isolators(
+        inputs.doc,
+        telescope.payload,
+        inputs.settings,
+        cache,
+        optimal=inputs.optimal,
+        cubic=inputs.cubic,
+        progress=progress,
+    )
+    isolators = {k: e.isolator for k, e in evaluated.items()}
+    telescope.check_fit(isolators)
+    mount = inputs.hard_mount
+    analysis = jitter_analysis(
+        telescope, isolators, inputs.settings, hard_mount_height_m=mount.height_m
+    )
+    return JitterRun(analysis, telescope, evaluated, mount)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -221,7 +299,8 @@ def run(args: argparse.Namespace) -> int:
         check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
     inputs = analysis_inputs(args)
     with progress:
-        analysis, telescope = jitter_analysis_of(inputs, args, progress)
+        evaluated = jitter_analysis_of(inputs, args, progress)
+    analysis, telescope = evaluated.analysis, evaluated.telescope
     settings, psd_file, se = inputs.settings, inputs.psd, telescope.superelement
     isolators = analysis.isolators
     t0 = time.perf_counter()
@@ -236,18 +315,21 @@ def run(args: argparse.Namespace) -> int:
     result["isolator_modes_hz"] = {k: analysis.isolator_modes_hz(k).tolist() for k in isolators}
     # the payload's coupled modes on each isolator (isolator and flexible modes)
     result["coupled_modes_hz"] = result["isolator_modes_hz"]
+    result["configurations"] = evaluated.configurations()
+    result["hard_mount"] = evaluated.hard_mount.as_dict()
     result["telescope_source"] = args.superelement or "built-in"
+    result["telescope"] = evaluated.telescope_dict()
     result["telescope_modes_hz"] = se.modal_frequencies_hz.tolist()
     result["settings"] = {k: getattr(settings, k) for k in settings.__dataclass_fields__}
     result["random"] = _random_dict(random)
     result["psd"] = {"source": psd.source, "description": psd.description}
     result["seconds"] = {"los": seconds_los, "total": progress.elapsed()}
     if args.out:
-        _write(Path(args.out), los, analysis, se, result)
+        _write(Path(args.out), los, evaluated, result)
     if args.json:
         print(to_json(result))
         return 0
-    print(_text(analysis, los, random, psd, result))
+    print(_text(evaluated, los, random, psd, result))
     return 0
 
 
@@ -301,42 +383,44 @@ def _random_dict(random: RandomJitter) -> dict[str, Any]:
     return out
 
 
-def _write(
-    out_dir: Path,
-    los: LineOfSight,
-    analysis: JitterAnalysis,
-    se: Superelement,
-    result: dict[str, Any],
-) -> None:
+def _write(out_dir: Path, los: LineOfSight, run: JitterRun, result: dict[str, Any]) -> None:
     """The six-panel figure (PNG) and the results (JSON) in ``out_dir``."""
     from hexiso.cli.textout import to_json
     from hexiso.infra.output import write_figure_atomic, write_text_atomic
-    from hexiso.optics.plots import plot_los_panels
+    from hexiso.optics.plots import add_caption, plot_los_panels
 
-    fig = plot_los_panels(los, annotate=_annotations(analysis, se))
+    se = run.telescope.superelement
+    fig = plot_los_panels(los, annotate=_annotations(run.analysis, se), labels=legend_labels(run))
+    add_caption(fig, run.description_lines())
     write_figure_atomic(fig, out_dir / _OUT_FILES[0], dpi=110, fmt="png")
     write_text_atomic(out_dir / _OUT_FILES[1], to_json(result))
     for name in _OUT_FILES:
         print(f"wrote {out_dir / name}", file=sys.stderr)
 
 
-#: How the terminal names each configuration of the line of sight.
-_CONFIGURATION_NAMES = {
-    "none": "no isolator",
-    "optimal": "optimal",
-    "cubic": "cubic",
-    "fsm": "optimal + FSM",
-}
+def legend_labels(run: JitterRun) -> dict[str, str]:
+    """The figures' legend entries: each configuration's label with its struts (model and
+    damping), the hard mount with its height."""
+    out = run.labels()
+    for key, iso in run.isolators.items():
+        d = iso.parameters()
+        damping = d.get("damping_n_s_per_m")
+        if isinstance(damping, float):
+            what = f"c = {damping:.3g} N s/m"
+        elif "loss_factor" in d:
+            what = "hysteretic"
+        else:
+            what = iso.isolator.struts.name
+        out[key] = f"{out[key]}: {what}"
+    out["none"] = f"{out['none']}, O_P {1e3 * run.hard_mount.height_m:.4g} mm above O_B"
+    return out
 
 
-def _rms_lines(random: RandomJitter, psd: _PSDUsed, settings: JitterSettings) -> list[str]:
+def _rms_lines(random: RandomJitter, psd: _PSDUsed, names: dict[str, str]) -> list[str]:
     """The RMS line of sight of each configuration against the requirement, and the PSD."""
     from hexiso.cli.textout import format_table
 
     req = random.requirement_arcsec
-    names = dict(_CONFIGURATION_NAMES)
-    if settings.fsm_bandwidth_hz is not None:
-        names["fsm"] = f"optimal + FSM ({settings.fsm_bandwidth_hz:g} Hz)"
     verdicts = _random_dict(random)["verdict"]
     return [
         format_table(
@@ -349,7 +433,7 @@ def _rms_lines(random: RandomJitter, psd: _PSDUsed, settings: JitterSettings) ->
 
 
 def _text(
-    analysis: JitterAnalysis,
+    run: JitterRun,
     los: LineOfSight,
     random: RandomJitter,
     psd: _PSDUsed,
@@ -359,7 +443,11 @@ def _text(
     from hexiso.cli.textout import format_matrix, format_table
     from hexiso.optics.coupled import los_table_rows
 
+    analysis = run.analysis
+    names = run.labels()
     parts = [
+        *run.description_lines(),
+        "",
         format_matrix(
             analysis.sensitivity,
             ["dx", "dy"],
@@ -371,13 +459,13 @@ def _text(
         format_table(
             ["case", "configuration", "max (arcsec)", "at (Hz)", "10 Hz", "30 Hz", "100 Hz"],
             [
-                [case, conf, f"{peak:.3e}", f"{fp:.3g}", *(f"{v:.3e}" for v in at)]
+                [case, names[conf], f"{peak:.3e}", f"{fp:.3g}", *(f"{v:.3e}" for v in at)]
                 for case, conf, peak, fp, at in los_table_rows(los, (10.0, 30.0, 100.0))
             ],
             title="Line of sight (object space, arcsec) per load case (note Table 3)",
         ),
         "",
-        *_rms_lines(random, psd, analysis.settings),
+        *_rms_lines(random, psd, names),
         f"\n{los.frequencies_hz.size} frequencies; LOS of all cases and configurations in "
         f"{result['seconds']['los']:.2f} s; total {result['seconds']['total']:.1f} s",
     ]

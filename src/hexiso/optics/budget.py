@@ -220,7 +220,8 @@ class SourceBudget:
     Attributes
     ----------
     psd : (N,) ndarray
-        LOS PSD, arcsec^2/Hz (object space), on the budget's frequencies.
+        LOS PSD, arcsec^2/Hz (object space), on its configuration's frequencies
+        (:meth:`JitterBudget.frequencies`).
     rms_arcsec : float
         Its broadband RMS, arcsec.
     sweep : ToneSweepResult or None
@@ -244,7 +245,7 @@ class JitterBudget:
     Attributes
     ----------
     frequencies_hz : (N,) ndarray
-        Hz.
+        Hz: the grid of the isolated configurations (refined around all their modes).
     sources : dict of str to dict of str to SourceBudget
         ``{configuration: {source: SourceBudget}}``.
     modes_hz : dict of str to ndarray
@@ -254,6 +255,10 @@ class JitterBudget:
     left_out : dict of str to float
         Per source, the share of its variance (summed over its six components) outside
         the analysis band.
+    grids : dict of str to ndarray
+        The configurations on a grid of their own, Hz: the hard-mounted one (``"none"``)
+        on the grid refined around the telescope's modes only, so that it depends on no
+        isolator compared (:meth:`hexiso.optics.jitter.JitterAnalysis.hard_mount_frequencies`).
     """
 
     frequencies_hz: Array
@@ -261,6 +266,11 @@ class JitterBudget:
     modes_hz: dict[str, Array]
     settings: BudgetSettings
     left_out: dict[str, float] = field(default_factory=dict)
+    grids: dict[str, Array] = field(default_factory=dict)
+
+    def frequencies(self, configuration: str) -> Array:
+        """The frequencies of a configuration's PSD, (N,) Hz."""
+        return self.grids.get(configuration, self.frequencies_hz)
 
     @property
     def configurations(self) -> tuple[str, ...]:
@@ -269,7 +279,7 @@ class JitterBudget:
 
     def psd(self, configuration: str) -> Array:
         """The total LOS PSD of a configuration (independent sources add), arcsec^2/Hz."""
-        total = np.zeros(self.frequencies_hz.shape)
+        total = np.zeros(self.frequencies(configuration).shape)
         for s in self.sources[configuration].values():
             total = total + s.psd
         return total
@@ -285,12 +295,12 @@ class JitterBudget:
     def cumulative_arcsec(self, configuration: str) -> Array:
         """The cumulative RMS from the top of the band down, (N,) arcsec; its value at
         the lowest frequency is :meth:`rms_arcsec`."""
-        return cumulative_from_top(self.frequencies_hz, self.psd(configuration))
+        return cumulative_from_top(self.frequencies(configuration), self.psd(configuration))
 
     def drift_jitter_arcsec(self, configuration: str) -> tuple[float, float]:
         """(drift, jitter) RMS at the integration time, arcsec; drift^2 + jitter^2 is
         the total variance."""
-        f, S = self.frequencies_hz, self.psd(configuration)
+        f, S = self.frequencies(configuration), self.psd(configuration)
         w = drift_weight(f, self.settings.integration_time_s)
         return float(np.sqrt(integral(f, S * w))), float(np.sqrt(integral(f, S * (1 - w))))
 
@@ -299,7 +309,7 @@ class JitterBudget:
         coupled mode's band (:func:`mode_bands`), then ``("below", None, share)`` below
         the first band (rigid body, quasi-static) and ``("between", None, share)`` for the
         rest (forced response between the modes); the shares add to 1."""
-        f, S = self.frequencies_hz, self.psd(configuration)
+        f, S = self.frequencies(configuration), self.psd(configuration)
         modes, lo, hi = mode_bands(self.modes_hz[configuration], float(f[0]), float(f[-1]))
         total = integral(f, S)
         if total <= 0:
@@ -371,6 +381,8 @@ class JitterBudget:
         }
         if curves:
             out["frequencies_hz"] = self.frequencies_hz.tolist()
+            # a configuration on a grid of its own (the hard mount's) gives it beside
+            out["frequencies_hz_of"] = {c: g.tolist() for c, g in self.grids.items()}
             out["psd_arcsec2_per_hz"] = {c: self.psd(c).tolist() for c in self.configurations}
             out["cumulative_arcsec"] = {
                 c: self.cumulative_arcsec(c).tolist() for c in self.configurations
@@ -411,9 +423,9 @@ def _fixed_lines(source: Source) -> TypeGuard[TonalSource]:
     return _tonal(source) and not _swept(source)
 
 
-def _grid(analysis: JitterAnalysis, sources: Sequence[Source]) -> Array:
-    """The analysis grid with every source's band edges inside it, and refined across
-    each fixed line (``LINE_POINTS`` over +-20 zeta f), Hz."""
+def _grid(analysis: JitterAnalysis, sources: Sequence[Source], base: Array | None = None) -> Array:
+    """The analysis grid (or ``base``) with every source's band edges inside it, and
+    refined across each fixed line (``LINE_POINTS`` over +-20 zeta f), Hz."""
     s = analysis.settings
     extra = [np.array([e for src in sources for e in src.band_hz if s.fmin_hz < e < s.fmax_hz])]
     for src in sources:
@@ -421,7 +433,8 @@ def _grid(analysis: JitterAnalysis, sources: Sequence[Source]) -> Array:
             zeta = float(getattr(src, "damping_ratio", 0.01))
             for fl in src.lines(None).frequencies_hz:
                 extra.append(fl * (1.0 + 20.0 * zeta * np.linspace(-1.0, 1.0, LINE_POINTS)))
-    f = np.unique(np.concatenate([analysis.frequencies(), *extra]))
+    grid = analysis.frequencies() if base is None else base
+    f = np.unique(np.concatenate([grid, *extra]))
     return f[(f >= s.fmin_hz) & (f <= s.fmax_hz)]
 
 
@@ -534,7 +547,13 @@ def jitter_budget(
     scale = 1.0 / (analysis.efl * ARCSEC)
     blocks = wrench_blocks(bus, sources)
     transfers = transfer_function(analysis, bus, blocks)
-    H = transfers(f)
+    isolated = [c for c in analysis.models if c != "none"]
+    H = transfer_function(analysis, bus, blocks, isolated)(f) if isolated else {}
+    # the hard mount on its own grid: its result depends on no isolator compared
+    grids = {"none": _grid(analysis, sources, analysis.hard_mount_frequencies())}
+    H0 = transfer_function(analysis, bus, blocks, ["none"])(grids["none"])
+    H = {"none": H0["none"], **H}
+    f_of = {name: grids.get(name, f) for name in H}
     all_modes = configuration_modes(analysis, bus)
     modes = {name: all_modes[name] for name in H}
     table: dict[str, dict[str, SourceBudget]] = {name: {} for name in H}
@@ -553,10 +572,12 @@ def jitter_budget(
             # lines at fixed frequencies: each line's LOS from its transfer at the line,
             # spread over the line's shape (the line shape's tails through a transfer
             # that grows at low frequency would count what the lines do not do)
-            bb = {name: _fixed_line_psd(sweeps[name], src, f) for name in H}
+            bb = {name: _fixed_line_psd(sweeps[name], src, f_of[name]) for name in H}
         else:
-            bb = _broadband(H, src, f, scale, key)
+            bb = {
+                name: _broadband({name: H[name]}, src, f_of[name], scale, key)[name] for name in H
+            }
         for name in H:
             S, rms = bb[name]
             table[name][src.name] = SourceBudget(S, rms, sweeps.get(name))
-    return JitterBudget(f, table, modes, cfg, left_out)
+    return JitterBudget(f, table, modes, cfg, left_out, grids)

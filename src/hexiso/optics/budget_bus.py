@@ -97,19 +97,37 @@ def transfer_function(
     analysis: JitterAnalysis,
     bus: RigidBus | FlexibleBus | None,
     blocks: Mapping[str, tuple[int, Array]],
+    configurations: Sequence[str] | None = None,
+    *,
+    output: str = "los",
 ) -> Transfers:
     """``f -> {configuration: {"acceleration": H_a, "wrench": H_W, source: H_W}}``, image
     motion (m) per unit base acceleration and per unit wrench at O_B, (N, 2, 6) each; with
-    a flexible bus, per unit wrench of each wrench source (about its own point)."""
+    a flexible bus, per unit wrench of each wrench source (about its own point).
+    ``configurations``: those of ``analysis`` to solve (all by default; ``fsm`` follows
+    the configuration it works on). ``output="elongation"``: the six struts' elongation
+    (m) instead of the image motion, (N, 6, 6) each, for the isolated configurations."""
+    wanted = set(analysis.models if configurations is None else configurations)
 
     def transfers(f: Array) -> dict[str, dict[str, CArray]]:
         w2 = (2 * np.pi * f) ** 2
         out: dict[str, dict[str, CArray]] = {}
         for name, model in analysis.models.items():
-            # one solve: the image motion and the apparent mass Z (its last six rows)
+            if name not in wanted and not (name == analysis.fsm_configuration and "fsm" in wanted):
+                continue
+            base: Array | float = 0.0
+            if output == "elongation":  # delta = J x - J_B x_B (docs/theory.md, section 3)
+                if model.strut_jacobian is None or model.base_jacobian is None:
+                    continue
+                base = model.base_jacobian
+                model = model.with_outputs(
+                    model.strut_jacobian, [f"strut {i + 1}" for i in range(6)]
+                )
+            n = model.output_matrix.shape[0]
+            # one solve: the outputs and the apparent mass Z (its last six rows)
             V = transmissibility(with_apparent_mass_outputs(model), f).values
-            Ha = np.asarray(-V[:, :2] / w2[:, None, None])
-            Z = np.asarray(V[:, 2:])
+            Ha = np.asarray(-(V[:, :n] - base) / w2[:, None, None])
+            Z = np.asarray(V[:, n:])
             entry = {TRANSFER_KEYS[0]: Ha}
             if isinstance(bus, FlexibleBus):
                 B = bus_acceleration(model, bus.bus, f, apparent=Z)
@@ -120,10 +138,13 @@ def transfer_function(
                     Ha @ bus_acceleration(model, bus, f, apparent=Z)
                 )
             out[name] = entry
-        if analysis.fsm is not None and "optimal" in out:
-            # the FSM acts on the optimal configuration's line of sight
+        on = analysis.fsm_configuration
+        if analysis.fsm is not None and on in out and output == "los":
+            # the FSM acts on the first isolated configuration's line of sight
             s = analysis.fsm.sensitivity(f)[:, None, None]
-            out["fsm"] = {k: np.asarray(v * s) for k, v in out["optimal"].items()}
+            out["fsm"] = {k: np.asarray(v * s) for k, v in out[on].items()}
+            if on not in wanted:
+                del out[on]
         return out
 
     return transfers
@@ -179,7 +200,7 @@ def _flexible_bus_modes(model: CoupledModel, bus: BusSuperelement) -> Array:
 def configuration_modes(
     analysis: JitterAnalysis, bus: RigidBus | FlexibleBus | None
 ) -> dict[str, Array]:
-    """The coupled modes of each configuration (``fsm``: the optimal ones), Hz: with a
+    """The coupled modes of each configuration (``fsm``: the first isolated one's), Hz: with a
     rigid bus, those of the bus, the isolator and the structure together."""
     if isinstance(bus, RigidBus):
         out = {n: _bus_modes(m, bus) for n, m in analysis.models.items()}
@@ -187,6 +208,7 @@ def configuration_modes(
         out = {n: _flexible_bus_modes(m, bus.bus) for n, m in analysis.models.items()}
     else:
         out = {n: np.asarray(m.natural_frequencies_hz()) for n, m in analysis.models.items()}
-    if analysis.fsm is not None and "optimal" in out:
-        out["fsm"] = out["optimal"]
+    on = analysis.fsm_configuration
+    if analysis.fsm is not None and on in out:
+        out["fsm"] = out[on]
     return out

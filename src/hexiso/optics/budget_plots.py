@@ -7,14 +7,14 @@ calls ``plt.show()``.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.optics.budget import JitterBudget
-from hexiso.optics.plots import CONFIGURATION_STYLES, MARK_STYLE, REQUIREMENT_STYLE
+from hexiso.optics.plots import MARK_STYLE, REQUIREMENT_STYLE, configuration_style
 from hexiso.response.plots import new_figure
 
 if TYPE_CHECKING:
@@ -25,11 +25,16 @@ if TYPE_CHECKING:
 __all__ = ["plot_budget_psd", "plot_rms_against_speed", "plot_waterfall"]
 
 
-def _style(name: str) -> dict[str, Any]:
-    return dict(CONFIGURATION_STYLES.get(name, {"label": name}))
+def _style(name: str, labels: Mapping[str, str] | None = None) -> dict[str, Any]:
+    return configuration_style(name, labels)
 
 
-def plot_budget_psd(budget: JitterBudget, configurations: Sequence[str] | None = None) -> Figure:
+def plot_budget_psd(
+    budget: JitterBudget,
+    configurations: Sequence[str] | None = None,
+    *,
+    labels: Mapping[str, str] | None = None,
+) -> Figure:
     """Two panels: the LOS PSD (arcsec^2/Hz, log-log) and the cumulative RMS from the top
     of the band down (arcsec), with the requirement.
 
@@ -38,6 +43,8 @@ def plot_budget_psd(budget: JitterBudget, configurations: Sequence[str] | None =
     budget : JitterBudget
     configurations : sequence of str, optional
         Default: all.
+    labels : mapping, optional
+        ``{configuration: legend label}``.
 
     Returns
     -------
@@ -46,19 +53,19 @@ def plot_budget_psd(budget: JitterBudget, configurations: Sequence[str] | None =
     from hexiso.core.plotstyle import engineering_grid, fixed_layout, fixed_title, log_axis
 
     confs = tuple(configurations or budget.configurations)
-    f = budget.frequencies_hz
     fig = new_figure(figsize=(7.5, 7.0))
     ax_psd, ax_cum = fig.subplots(2, 1, sharex=True)
     fixed_layout(fig, left=0.85, right=0.15, bottom=0.5, top=0.12, hspace=0.32)
     floor = np.inf
     for c in confs:
         S = budget.psd(c)
+        f = budget.frequencies(c)
         pos = S[S > 0]
         if pos.size:
             floor = min(floor, float(pos.max()) * 1e-14)
-        ax_psd.loglog(f, np.where(S > 0, S, np.nan), **_style(c))
+        ax_psd.loglog(f, np.where(S > 0, S, np.nan), **_style(c, labels))
         cum = budget.cumulative_arcsec(c)
-        ax_cum.loglog(f, np.where(cum > 0, cum, np.nan), **_style(c))
+        ax_cum.loglog(f, np.where(cum > 0, cum, np.nan), **_style(c, labels))
     if np.isfinite(floor):
         ax_psd.set_ylim(bottom=floor)
     req = budget.settings.requirement_arcsec
@@ -76,7 +83,13 @@ def plot_budget_psd(budget: JitterBudget, configurations: Sequence[str] | None =
     return fig
 
 
-def plot_waterfall(budget: JitterBudget, source: str, configuration: str = "optimal") -> Figure:
+def plot_waterfall(
+    budget: JitterBudget,
+    source: str,
+    configuration: str = "optimal",
+    *,
+    labels: Mapping[str, str] | None = None,
+) -> Figure:
     """The waterfall of a tonal sweep: each line's RMS LOS at (frequency, wheel speed),
     the harmonic lines h Omega/60 drawn, the coupled modes as vertical lines.
 
@@ -86,6 +99,8 @@ def plot_waterfall(budget: JitterBudget, source: str, configuration: str = "opti
     source : str
         A source with a speed sweep.
     configuration : str
+    labels : mapping, optional
+        ``{configuration: label}`` for the title.
 
     Returns
     -------
@@ -126,7 +141,8 @@ def plot_waterfall(budget: JitterBudget, source: str, configuration: str = "opti
     ax.set_ylabel("wheel speed (rpm)")
     fixed_title(
         ax,
-        f"{source}, {_style(configuration)['label']}: RMS LOS per line (dotted: coupled modes)",
+        f"{source}, {_style(configuration, labels)['label']}: RMS LOS per line "
+        "(dotted: coupled modes)",
         fontsize=9,
     )
     cbar = fig.colorbar(sc, ax=ax, label="line RMS LOS (arcsec)", fraction=0.1, pad=0.03)
@@ -175,10 +191,14 @@ def _sweep_points(
 
 
 def plot_rms_against_speed(
-    budget: JitterBudget, source: str, configurations: Sequence[str] | None = None
+    budget: JitterBudget,
+    source: str,
+    configurations: Sequence[str] | None = None,
+    *,
+    labels: Mapping[str, str] | None = None,
 ) -> Figure:
     """The RMS LOS of a tonal source against wheel speed, the worst speed marked, with the
-    requirement.
+    requirement (``labels``: ``{configuration: legend label}``).
 
     Returns
     -------
@@ -195,7 +215,7 @@ def plot_rms_against_speed(
         if sw is None:
             continue
         y = np.where(sw.rms_arcsec > 0, sw.rms_arcsec, np.nan)
-        ax.semilogy(sw.speeds_rpm, y, **_style(c))
+        ax.semilogy(sw.speeds_rpm, y, **_style(c, labels))
         ax.plot(sw.worst_speed_rpm, sw.worst_los_arcsec, marker="v", color="tab:red", ms=6)
         ax.annotate(
             f"{sw.worst_speed_rpm:.0f} rpm",

@@ -118,6 +118,7 @@ def analysis_from_imported(
     settings: JitterSettings | None = None,
     *,
     modal_damping: float | None = None,
+    hard_mount_height_m: float | None = None,
 ) -> JitterAnalysis:
     """The jitter analysis of an imported superelement on the isolators.
 
@@ -131,6 +132,8 @@ def analysis_from_imported(
         Its ``modal_damping`` is not used: the file's damping is.
     modal_damping : float, optional
         A damping ratio for every fixed-interface mode instead of the file's damping.
+    hard_mount_height_m : float, optional
+        The hard mount's height, m (:func:`hexiso.optics.jitter.jitter_analysis`).
 
     Returns
     -------
@@ -151,4 +154,5 @@ def analysis_from_imported(
         settings,
         damping=C,
         sensitivity_columns=sensitivity_columns(imported.optics),
+        hard_mount_height_m=hard_mount_height_m,
     )

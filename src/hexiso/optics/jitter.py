@@ -46,7 +46,6 @@ from hexiso.response import (
     StateSpaceModel,
     random_response,
     state_space,
-    strut_elongation,
     transmissibility,
 )
 from hexiso.structure.coupled import CoupledModel
@@ -209,6 +208,17 @@ class JitterAnalysis:
     fsm: FastSteeringMirror | None = None
     sensitivity_columns: tuple[str, ...] = SENSITIVITY_COLUMNS
 
+    @property
+    def fsm_configuration(self) -> str | None:
+        """The isolated configuration the fast steering mirror works on: the first one
+        (the design the verdict is about); None without isolator."""
+        return next(iter(self.isolators), None)
+
+    @property
+    def hard_mount_height_m(self) -> float:
+        """Height of the hard-mounted telescope's interface O_P above O_B, m."""
+        return float(self.models["none"].description.get("offset_m", 0.0))
+
     def isolator_modes_hz(self, configuration: str) -> Array:
         """Undamped modes of an isolated configuration (static strut stiffness), Hz."""
         model = self.models[configuration]
@@ -231,15 +241,25 @@ class JitterAnalysis:
         s = self.settings
         return frequency_grid(s.fmin_hz, s.fmax_hz, s.points, self.resonances_hz(), s.modal_damping)
 
+    def hard_mount_frequencies(self) -> Array:
+        """The log grid refined around the telescope's own modes only, Hz: the grid of the
+        hard-mounted configuration, which therefore depends on no isolator compared."""
+        s = self.settings
+        fm = self.telescope_modes_hz
+        res = np.unique(fm[(fm >= s.fmin_hz) & (fm <= s.fmax_hz)])
+        return frequency_grid(s.fmin_hz, s.fmax_hz, s.points, res, s.modal_damping)
+
     def transmissibilities(self, frequencies_hz: ArrayLike) -> dict[str, FrequencyResponse]:
         """Image motion (m) per unit base displacement or rotation at O_B, (N, 2, 6) each.
 
-        The ``fsm`` configuration is the optimal one times the mirror's sensitivity.
+        The ``fsm`` configuration is the first isolated one (:attr:`fsm_configuration`)
+        times the mirror's sensitivity.
         """
         f = np.asarray(frequencies_hz, float)
         out = {name: transmissibility(model, f) for name, model in self.models.items()}
-        if self.fsm is not None and "optimal" in out:
-            opt = out["optimal"]
+        on = self.fsm_configuration
+        if self.fsm is not None and on is not None:
+            opt = out[on]
             out["fsm"] = replace(
                 opt,
                 values=np.asarray(opt.values * self.fsm.sensitivity(f)[:, None, None]),
@@ -312,35 +332,12 @@ class JitterAnalysis:
     def strut_stroke_m(
         self, configuration: str, frequencies_hz: ArrayLike | None = None
     ) -> dict[str, float]:
-        """The stroke each load case asks of the struts: peak elongation amplitude, m.
+        """The stroke each of the note's load cases asks of the struts: ``{case: peak
+        elongation amplitude}``, m (:func:`hexiso.optics.stroke.load_case_stroke`; the
+        stroke under a budget's sources: :func:`hexiso.optics.stroke.budget_stroke`)."""
+        from hexiso.optics.stroke import load_case_stroke
 
-        For each harmonic base-acceleration load case (note Table 3 amplitudes, the
-        ``[jitter]`` settings), the largest strut elongation amplitude over the struts
-        and the frequencies (:func:`hexiso.response.strut_elongation` of the coupled
-        model, base displacement ``a / omega^2``).
-
-        Parameters
-        ----------
-        configuration : str
-            An isolated configuration.
-        frequencies_hz : (N,) array_like, optional
-            Hz (> 0); :meth:`frequencies` by default.
-
-        Returns
-        -------
-        dict of str to float
-            ``{case: stroke}``, m.
-        """
-        model = self.models[configuration]
-        if model.mount != "isolated":
-            raise InputError("configuration", configuration, "an isolated configuration")
-        f = self.frequencies() if frequencies_hz is None else np.asarray(frequencies_hz, float)
-        if not np.all(f > 0):
-            raise InputError("frequencies_hz", float(f.min()), "frequencies > 0 Hz")
-        E = np.abs(strut_elongation(model, f).values) / ((2 * np.pi * f) ** 2)[:, None, None]
-        s = self.settings
-        cases = note_load_cases(s.translational_acceleration, s.angular_acceleration, s.cases)
-        return {c.name: float(np.max(E[:, :, c.dof]) * c.amplitude) for c in cases}
+        return load_case_stroke(self, configuration, frequencies_hz)
 
     def state_space(self, configuration: str = "optimal") -> StateSpaceModel:
         """The coupled model as a state-space system: 6 base accelerations (m/s^2, rad/s^2)
@@ -372,6 +369,8 @@ def build_jitter_analysis(
     optics: CassegrainOptics,
     isolators: Mapping[str, Isolator],
     settings: JitterSettings | None = None,
+    *,
+    hard_mount_height_m: float | None = None,
 ) -> JitterAnalysis:
     """Couple a payload superelement with isolators and the optics.
 
@@ -391,6 +390,8 @@ def build_jitter_analysis(
         ``{configuration: Isolator}`` (the note: "optimal" and "cubic"); their strut
         models are used unchanged.
     settings : JitterSettings, optional
+    hard_mount_height_m : float, optional
+        The hard mount's height, m (:func:`jitter_analysis`).
 
     Returns
     -------
@@ -398,7 +399,9 @@ def build_jitter_analysis(
     """
     L = first_order_sensitivity(optics)
     R = los_output_matrix(surfaces, L)
-    return jitter_analysis(payload, R, L, optics.efl, isolators, settings)
+    return jitter_analysis(
+        payload, R, L, optics.efl, isolators, settings, hard_mount_height_m=hard_mount_height_m
+    )
 
 
 def jitter_analysis(
@@ -411,6 +414,7 @@ def jitter_analysis(
     *,
     damping: ArrayLike | None = None,
     sensitivity_columns: Sequence[str] = SENSITIVITY_COLUMNS,
+    hard_mount_height_m: float | None = None,
 ) -> JitterAnalysis:
     """Couple a payload superelement whose image motion is known with isolators.
 
@@ -437,6 +441,12 @@ def jitter_analysis(
         fixed-interface modes (:func:`~hexiso.optics.coupled.modal_damping_matrix`).
     sensitivity_columns : sequence of str
         The 6 k column labels of ``sensitivity`` (optic.DOF).
+    hard_mount_height_m : float, optional
+        Height of O_P above O_B of the hard-mounted configuration ``"none"``, m: the
+        telescope fixed to the bus there, whatever the isolators compared
+        (:func:`hexiso.services.isolators.hard_mount` gives the rule). None: the first
+        isolator's height (a single-design analysis whose baseline is its own base
+        plane).
 
     Returns
     -------
@@ -458,7 +468,7 @@ def jitter_analysis(
         raise InputError("sensitivity_columns", len(sensitivity_columns), f"{L.shape[1]} labels")
     R = np.asarray(output_matrix, float)
     labels = ("dx", "dy")
-    height = next(iter(isolators.values())).hexapod.height if isolators else 0.0
+    height = _hard_mount_height(isolators, hard_mount_height_m)
     models = {
         "none": CoupledModel.hard_mounted(
             payload, R, offset=height, damping=C, output_labels=labels
@@ -472,6 +482,15 @@ def jitter_analysis(
     return JitterAnalysis(
         models, dict(isolators), L, float(efl), s, fm, fsm, tuple(sensitivity_columns)
     )
+
+
+def _hard_mount_height(isolators: Mapping[str, Isolator], height: float | None) -> float:
+    """The hard mount's height of O_P above O_B, m: ``height``, or the first isolator's."""
+    if height is None:
+        return float(next(iter(isolators.values())).hexapod.height) if isolators else 0.0
+    if not (np.isfinite(height) and height >= 0):
+        raise InputError("hard_mount_height_m", height, "a height >= 0 m of O_P above O_B")
+    return float(height)
 
 
 def surfaces_from_superelement(
@@ -541,6 +560,8 @@ def analysis_from_telescope(
     superelement: Superelement,
     isolators: Mapping[str, Isolator],
     settings: JitterSettings | None = None,
+    *,
+    hard_mount_height_m: float | None = None,
 ) -> JitterAnalysis:
     """The jitter analysis of the built-in telescope (or a rigid payload with its optics).
 
@@ -555,9 +576,13 @@ def analysis_from_telescope(
     isolators : mapping
         ``{configuration: Isolator}``.
     settings : JitterSettings, optional
+    hard_mount_height_m : float, optional
+        The hard mount's height, m (:func:`jitter_analysis`).
     """
     check_interface_fit(isolators, telescope_design)
     d = telescope_design
     surfaces = surfaces_from_superelement(superelement, optic_vertices(d))
     optics = CassegrainOptics.from_prescription(d.prescription)
-    return build_jitter_analysis(superelement, surfaces, optics, isolators, settings)
+    return build_jitter_analysis(
+        superelement, surfaces, optics, isolators, settings, hard_mount_height_m=hard_mount_height_m
+    )

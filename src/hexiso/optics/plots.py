@@ -22,18 +22,79 @@ __all__ = [
     "CONFIGURATION_STYLES",
     "MARK_STYLE",
     "REQUIREMENT_STYLE",
+    "add_caption",
+    "configuration_style",
     "plot_cumulative_jitter",
     "plot_los_panels",
 ]
 
 #: Line styles as in note Fig. 5: dashed without isolator, solid with the optimal
-#: isolator, dotted with the cubic one; dash-dot for the optimal isolator with an FSM.
+#: isolator, dotted with the cubic one; dash-dot for the first isolator with an FSM; a
+#: design file's own isolator ("design") solid and heavier.
 CONFIGURATION_STYLES: Mapping[str, dict[str, Any]] = {
     "none": {"ls": "--", "color": "0.25", "label": "no isolator"},
+    "design": {"ls": "-", "color": "C1", "label": "your design", "lw": 2.0},
     "optimal": {"ls": "-", "color": "C0", "label": "optimal isolator"},
     "cubic": {"ls": ":", "color": "C3", "label": "cubic isolator", "lw": 1.8},
     "fsm": {"ls": "-.", "color": "C2", "label": "optimal isolator + FSM"},
 }
+
+
+def configuration_style(name: str, labels: Mapping[str, str] | None = None) -> dict[str, Any]:
+    """The line style of a configuration (:data:`CONFIGURATION_STYLES`), its legend label
+    from ``labels`` when given there."""
+    style = dict(CONFIGURATION_STYLES.get(name, {"label": name}))
+    if labels is not None and name in labels:
+        style["label"] = labels[name]
+    return style
+
+
+def add_caption(fig: Figure, lines: Sequence[str], *, fontsize: float = 7.0) -> Figure:
+    """Write a caption under the figure's title (at its top without one): each of
+    ``lines`` re-wrapped to the figure's width; the figure grows by the caption's height,
+    every axes keeping its size and its place from the bottom edge.
+
+    Parameters
+    ----------
+    fig : Figure
+    lines : sequence of str
+        The caption's paragraphs.
+    fontsize : float
+        Points.
+
+    Returns
+    -------
+    Figure
+        ``fig``.
+    """
+    import textwrap
+
+    w, h = fig.get_size_inches()
+    chars = max(40, int(w * 72.0 / (0.62 * fontsize)) - 4)
+    wrapped: list[str] = []
+    for line in lines:
+        wrapped.extend(textwrap.wrap(" ".join(line.split()), width=chars) or [""])
+    line_in = 1.3 * fontsize / 72.0
+    extra = line_in * len(wrapped) + 0.1  # inches: the lines and a gap below them
+    title = 0.45 if fig.get_suptitle() else 0.0  # the suptitle moves up into the band
+    boxes = [(ax, ax.get_position()) for ax in fig.axes]
+    fig.set_size_inches(w, h + extra)
+    r = h / (h + extra)
+    for ax, b in boxes:
+        ax.set_position((b.x0, b.y0 * r, b.width, b.height * r))
+    top = 1.0 - (0.05 + title) / (h + extra)
+    fig.text(
+        0.5,
+        top,
+        "\n".join(wrapped),
+        ha="center",
+        va="top",
+        fontsize=fontsize,
+        color="0.2",
+        gid="caption",
+    )
+    return fig
+
 
 #: The style of the vertical lines that mark resonances on the panels.
 MARK_STYLE: Mapping[str, Any] = {"color": "0.45", "lw": 0.8, "ls": (0, (2, 2))}
@@ -56,6 +117,7 @@ def plot_los_panels(
     annotate: Mapping[str, float] | None = None,
     unit: str = "arcsec",
     floor: float | None = None,
+    labels: Mapping[str, str] | None = None,
 ) -> Figure:
     """Six log-log panels of the line-of-sight magnitude, one per load case (note Fig. 5).
 
@@ -76,6 +138,8 @@ def plot_los_panels(
         The lowest value shown; the z and rz cases have (numerically) zero line of
         sight and are drawn at the floor with a note. Defaults to 1e-9 of the largest
         value.
+    labels : mapping, optional
+        ``{configuration: legend label}`` instead of :data:`CONFIGURATION_STYLES`'.
 
     Returns
     -------
@@ -92,7 +156,8 @@ def plot_los_panels(
     top = max(float(np.max(get(c, k))) for c in cases for k in confs)
     lo = floor if floor is not None else top * 1e-9
     for ax, case in zip(axes.ravel(), cases, strict=False):
-        _los_panel(ax, los, case, [(k, get(case, k)) for k in confs], lo, annotate or {})
+        curves = [(k, get(case, k)) for k in confs]
+        _los_panel(ax, los, case, curves, lo, annotate or {}, labels)
         ax.set_ylabel(ylabel)
     for ax in axes[-1]:
         ax.set_xlabel("frequency (Hz)")
@@ -224,6 +289,7 @@ def _los_panel(
     curves: Sequence[tuple[str, np.ndarray]],
     lo: float,
     annotate: Mapping[str, float],
+    labels: Mapping[str, str] | None = None,
 ) -> None:
     """One panel of :func:`plot_los_panels`: the curves of one load case above ``lo``."""
     from hexiso.core.plotstyle import fixed_title, log_axis
@@ -233,7 +299,7 @@ def _los_panel(
     for k, y in curves:
         if np.max(y) > 10 * lo:
             small = False
-        ax.loglog(f, np.maximum(y, lo), **CONFIGURATION_STYLES.get(k, {"label": k}))
+        ax.loglog(f, np.maximum(y, lo), **configuration_style(k, labels))
     if small:
         ax.text(
             0.5,

@@ -9,14 +9,15 @@ the sources (:mod:`hexiso.disturbance`), the bus and the settings of
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from hexiso.optics.budget import BudgetInputs, JitterBudget
     from hexiso.optics.jitter import JitterAnalysis
+    from hexiso.optics.stroke import StrutStroke
 
-__all__ = ["budget_summary", "run_budget"]
+__all__ = ["budget_summary", "run_budget", "run_stroke"]
 
 
 def run_budget(
@@ -47,13 +48,48 @@ def run_budget(
     return jitter_budget(analysis, inputs.sources, inputs.bus, inputs.settings, progress=progress)
 
 
-def budget_summary(budget: JitterBudget, inputs: BudgetInputs) -> dict[str, Any]:
+def run_stroke(
+    analysis: JitterAnalysis, inputs: BudgetInputs, budget: JitterBudget
+) -> dict[str, StrutStroke]:
+    """The struts' stroke under ``inputs``' sources, per isolated configuration of
+    ``analysis``, on the budget's grid (:func:`hexiso.optics.stroke.budget_stroke`)."""
+    from hexiso.optics.stroke import budget_stroke
+
+    return budget_stroke(
+        analysis,
+        inputs.sources,
+        inputs.bus,
+        budget.frequencies_hz,
+        speed_points=inputs.settings.speed_points,
+    )
+
+
+def budget_summary(
+    budget: JitterBudget,
+    inputs: BudgetInputs,
+    descriptions: Mapping[str, Mapping[str, Any]] | None = None,
+    stroke: Mapping[str, StrutStroke] | None = None,
+) -> dict[str, Any]:
     """The budget, JSON-ready: the scenario in words, the requirement (arcsec), each
     configuration's summary (RMS per source and in total, margin, verdict) and the share
-    of each source's variance outside the analysis band."""
+    of each source's variance outside the analysis band.
+
+    ``descriptions``: what each configuration is (``label``, ``role``, ``isolator`` or
+    ``mounting``: :func:`hexiso.services.isolators.configuration_descriptions`), put
+    first in its summary; ``stroke``: each isolated configuration's strut stroke
+    (:func:`run_stroke`) as its ``stroke_m``."""
+    described = descriptions or {}
+    strokes = {k: v.as_dict() for k, v in (stroke or {}).items()}
     return {
         "scenario": inputs.scenario,
         "requirement_arcsec": inputs.settings.requirement_arcsec,
-        "configurations": {c: budget.summary(c) for c in budget.configurations},
+        "configurations": {
+            c: {
+                **described.get(c, {}),
+                **budget.summary(c),
+                **({"stroke_m": strokes[c]} if c in strokes else {}),
+            }
+            for c in budget.configurations
+        },
         "left_out_variance_share": dict(budget.left_out),
     }

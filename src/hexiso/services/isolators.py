@@ -20,7 +20,7 @@ at the base plane of the file's own isolator (its height H), else at that of not
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal, Protocol
 
@@ -39,6 +39,7 @@ __all__ = [
     "HARD_MOUNT_LABEL",
     "EvaluatedIsolator",
     "HardMount",
+    "configuration_descriptions",
     "evaluated_isolators",
     "hard_mount",
     "parameters_text",
@@ -328,3 +329,44 @@ def hard_mount(doc: DesignDocument) -> HardMount:
         f"the telescope's interface fixed to the bus at the base plane of note Table 4 "
         f"(H = {1e3 * h:.4g} mm above O_B; [bus] mounting_point sets another)",
     )
+
+
+def configuration_descriptions(
+    isolators: Mapping[str, EvaluatedIsolator],
+    mount: HardMount,
+    fsm_bandwidth_hz: float | None = None,
+) -> dict[str, dict[str, Any]]:
+    """What each configuration is, JSON-ready, in the order of :data:`CONFIGURATION_ORDER`.
+
+    Parameters
+    ----------
+    isolators : mapping of str to EvaluatedIsolator
+        :func:`evaluated_isolators`.
+    mount : HardMount
+        The hard-mounted baseline (:func:`hard_mount`).
+    fsm_bandwidth_hz : float, optional
+        The FSM loop's bandwidth, Hz (None: no ``"fsm"`` configuration).
+
+    Returns
+    -------
+    dict of str to dict
+        ``"none"``: ``label`` (:data:`HARD_MOUNT_LABEL`), ``role`` (``"baseline"``) and
+        ``mounting`` (:meth:`HardMount.as_dict`); each isolator: ``label``, ``role`` and
+        ``isolator`` (:meth:`EvaluatedIsolator.parameters`); ``"fsm"``: the first
+        isolator's, labelled with the mirror and its ``fsm_bandwidth_hz``.
+    """
+    out: dict[str, dict[str, Any]] = {
+        "none": {"label": HARD_MOUNT_LABEL, "role": "baseline", "mounting": mount.as_dict()}
+    }
+    for key, iso in isolators.items():
+        out[key] = {"label": iso.label, "role": iso.role, "isolator": iso.parameters()}
+    first = next(iter(isolators.values()), None)
+    if fsm_bandwidth_hz is not None and first is not None:
+        out["fsm"] = {
+            "label": f"{first.label} + FSM ({fsm_bandwidth_hz:g} Hz)",
+            "role": first.role,
+            "isolator": first.parameters(),
+            "fsm_on": first.key,
+            "fsm_bandwidth_hz": float(fsm_bandwidth_hz),
+        }
+    return out

@@ -15,7 +15,9 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 if TYPE_CHECKING:
     from hexiso.core.payload import RigidPayload
@@ -98,6 +100,44 @@ class Telescope:
             return "built-in"
         return "superelement file" if self.path is None else str(self.path)
 
+    def damping_dict(self, settings: JitterSettings) -> dict[str, Any]:
+        """The telescope and the modal damping its analysis uses, JSON-ready: ``source``
+        (``"built-in"`` or the file), ``fixed_interface_modes``, and ``modal_damping`` (one
+        ratio, or ``[lowest, highest]`` of the file's per-mode ratios; left out for a file
+        that gives a damping matrix) with ``modal_damping_from``."""
+        out: dict[str, Any] = {
+            "source": self.source,
+            "fixed_interface_modes": int(self.superelement.n_modes),
+        }
+        if self.imported is None:
+            out["modal_damping"] = float(settings.modal_damping)
+            out["modal_damping_from"] = "[jitter] modal_damping"
+            return out
+        model = self.imported.model
+        if model.damping is not None:
+            out["modal_damping_from"] = "the file's damping matrix"
+            return out
+        zeta = np.asarray(model.modal_damping, float)
+        if zeta.size:
+            lo, hi = float(zeta.min()), float(zeta.max())
+            out["modal_damping"] = lo if lo == hi else [lo, hi]
+        out["modal_damping_from"] = "the superelement file"
+        return out
+
+    def damping_text(self, settings: JitterSettings) -> str:
+        """:meth:`damping_dict` in words, e.g. ``"built-in Cassegrain, 40 fixed-interface
+        modes, modal damping 0.005 ([jitter] modal_damping)"``."""
+        d = self.damping_dict(settings)
+        what = "built-in Cassegrain" if self.imported is None else f"imported from {d['source']}"
+        zeta = d.get("modal_damping")
+        if zeta is None:
+            damping = "damping: the file's damping matrix"
+        elif isinstance(zeta, list):
+            damping = f"modal damping {zeta[0]:g} to {zeta[1]:g} ({d['modal_damping_from']})"
+        else:
+            damping = f"modal damping {zeta:g} ({d['modal_damping_from']})"
+        return f"{what}, {d['fixed_interface_modes']} fixed-interface modes, {damping}"
+
     def check_fit(self, isolators: Mapping[str, Isolator]) -> None:
         """Refuse an isolator whose payload joints miss the built-in telescope's interface
         ring (:func:`hexiso.optics.jitter.check_interface_fit`); a superelement file
@@ -109,7 +149,11 @@ class Telescope:
 
 
 def jitter_analysis(
-    telescope: Telescope, isolators: Mapping[str, Isolator], settings: JitterSettings
+    telescope: Telescope,
+    isolators: Mapping[str, Isolator],
+    settings: JitterSettings,
+    *,
+    hard_mount_height_m: float | None = None,
 ) -> JitterAnalysis:
     """The line-of-sight analysis of ``telescope`` on ``isolators`` (and without them).
 
@@ -120,6 +164,10 @@ def jitter_analysis(
         The configurations (``optimal``, ``cubic``, ...), their strut models as given.
     settings : JitterSettings
         The ``[jitter]`` settings (frequencies, damping, load cases, FSM).
+    hard_mount_height_m : float, optional
+        Height of O_P above O_B of the hard-mounted baseline, m
+        (:func:`hexiso.services.isolators.hard_mount`: the bus's mounting point, else the
+        file's own design's H, else note Table 4's); None: the first isolator's H.
 
     Returns
     -------
@@ -131,10 +179,14 @@ def jitter_analysis(
     if telescope.imported is not None:
         from hexiso.optics.imported import analysis_from_imported
 
-        return analysis_from_imported(telescope.imported, isolators, settings)
+        return analysis_from_imported(
+            telescope.imported, isolators, settings, hard_mount_height_m=hard_mount_height_m
+        )
     from hexiso.optics.jitter import analysis_from_telescope
 
     design = telescope.design
     if design is None:  # excluded by Telescope's own check
         raise ValueError("a built-in telescope without its design")
-    return analysis_from_telescope(design, telescope.superelement, isolators, settings)
+    return analysis_from_telescope(
+        design, telescope.superelement, isolators, settings, hard_mount_height_m=hard_mount_height_m
+    )
