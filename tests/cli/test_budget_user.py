@@ -75,6 +75,14 @@ def test_your_design_is_reported_first_by_its_label_and_parameters(budget) -> No
     assert none["label"] == "hard-mounted (no isolator)"
     assert none["mounting"]["height_m"] == USER_HEXAPOD["height"]  # the rule: your H
     assert budget["telescope"]["modal_damping"] == USER_MODAL_DAMPING  # the file's 0.01
+    # the struts' stroke under these sources, per isolated configuration
+    assert [k for k in confs if "stroke_m" in confs[k]] == ["design", "optimal", "cubic"]
+    stroke = mine["stroke_m"]
+    assert len(stroke["rms_m"]) == 6 and len(stroke["worst_tonal_m"]) == 6
+    speeds = stroke["tonal"]["wheels"]["worst_speed_rpm"]
+    assert all(600.0 <= v <= 2400.0 for v in speeds)  # the file's wheel speed range
+    assert "worst_speed_rpm" not in stroke["tonal"]["cooler"]
+    assert set(stroke["load_cases_m"]) == {"tx", "ty", "tz", "rx", "ry", "rz"}
 
 
 def test_the_text_names_your_design_first_with_its_values(case, capsys) -> None:
@@ -93,6 +101,7 @@ def test_the_text_names_your_design_first_with_its_values(case, capsys) -> None:
         "your design + FSM (5 Hz)",
     ]
     assert "Verdict (your design):" in text
+    assert "Strut stroke under these sources" in text
 
 
 def test_your_struts_reach_the_budget_unchanged(case, budget) -> None:
