@@ -309,7 +309,7 @@ def run(args: argparse.Namespace) -> int:
     los = analysis.run(f, responses=responses)
     seconds_los = time.perf_counter() - t0
     psd = _psd_used(psd_file, settings, args.file)
-    random = analysis.random(psd.psd, f, responses=responses)
+    random = analysis.random(psd.psd, f, responses=responses, hard_mount_grid=True)
     result: dict[str, Any] = los.as_dict()
     result["sensitivity"] = analysis.sensitivity_dict()
     result["isolator_modes_hz"] = {k: analysis.isolator_modes_hz(k).tolist() for k in isolators}

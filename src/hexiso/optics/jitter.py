@@ -148,6 +148,9 @@ class RandomJitter:
     rms_arcsec : mapping
         ``{configuration: float}``.
     requirement_arcsec : float
+    grids : mapping
+        ``{configuration: (M,) Hz}`` of the configurations on a grid of their own (the
+        hard mount's, :meth:`JitterAnalysis.hard_mount_frequencies`).
     """
 
     frequencies_hz: Array
@@ -155,6 +158,7 @@ class RandomJitter:
     cumulative_rms_arcsec: Mapping[str, Array]
     rms_arcsec: Mapping[str, float]
     requirement_arcsec: float
+    grids: Mapping[str, Array] = field(default_factory=dict)
 
     def meets(self, configuration: str) -> bool:
         """Whether the configuration's RMS meets the requirement."""
@@ -172,6 +176,7 @@ class RandomJitter:
             out["cumulative_rms_arcsec"] = {
                 k: v.tolist() for k, v in self.cumulative_rms_arcsec.items()
             }
+            out["frequencies_hz_of"] = {k: v.tolist() for k, v in self.grids.items()}
         return out
 
 
@@ -302,10 +307,13 @@ class JitterAnalysis:
         frequencies_hz: ArrayLike | None = None,
         *,
         responses: Mapping[str, FrequencyResponse] | None = None,
+        hard_mount_grid: bool = False,
     ) -> RandomJitter:
         """RMS line of sight for uncorrelated base accelerations of PSD ``psd``.
 
-        ``responses`` as for :meth:`run`.
+        ``responses`` as for :meth:`run`. ``hard_mount_grid``: the hard-mounted
+        configuration on its own grid (:meth:`hard_mount_frequencies`), so that its RMS
+        depends on no isolator compared.
 
         Raises
         ------
@@ -315,19 +323,24 @@ class JitterAnalysis:
         s = self.settings
         psd.require_covers(s.fmin_hz, s.fmax_hz)
         f = self.frequencies() if frequencies_hz is None else np.asarray(frequencies_hz, float)
-        w2 = (2 * np.pi * f) ** 2
         psd_out: dict[str, Array] = {}
         cum: dict[str, Array] = {}
         rms: dict[str, float] = {}
-        for name, T in self._responses(f, responses).items():
+        solved = dict(self._responses(f, responses))
+        grids: dict[str, Array] = {}
+        if hard_mount_grid and "none" in self.models:
+            grids["none"] = self.hard_mount_frequencies()
+            solved["none"] = transmissibility(self.models["none"], grids["none"])
+        scale = 1.0 / (self.efl * ARCSEC)
+        for name, T in solved.items():
             # Image motion per unit base acceleration: displacement = -a / omega^2.
+            w2 = (2 * np.pi * T.frequencies_hz) ** 2
             H = replace(T, values=-T.values / w2[:, None, None], evaluator=None)
             rr = random_response(H, psd)
-            scale = 1.0 / (self.efl * ARCSEC)
             psd_out[name] = rr.output_psd.sum(axis=1) * scale**2
             cum[name] = np.sqrt(np.sum(rr.cumulative_rms**2, axis=1)) * scale
             rms[name] = float(cum[name][-1])
-        return RandomJitter(f, psd_out, cum, rms, s.requirement_arcsec)
+        return RandomJitter(f, psd_out, cum, rms, s.requirement_arcsec, grids)
 
     def strut_stroke_m(
         self, configuration: str, frequencies_hz: ArrayLike | None = None
@@ -442,11 +455,8 @@ def jitter_analysis(
     sensitivity_columns : sequence of str
         The 6 k column labels of ``sensitivity`` (optic.DOF).
     hard_mount_height_m : float, optional
-        Height of O_P above O_B of the hard-mounted configuration ``"none"``, m: the
-        telescope fixed to the bus there, whatever the isolators compared
-        (:func:`hexiso.services.isolators.hard_mount` gives the rule). None: the first
-        isolator's height (a single-design analysis whose baseline is its own base
-        plane).
+        Height of O_P above O_B of the hard-mounted configuration ``"none"``, m (the rule:
+        :func:`hexiso.services.isolators.hard_mount`); None: the first isolator's height.
 
     Returns
     -------
