@@ -16,8 +16,8 @@ from hexiso.disturbance import MeasuredSpectrum
 from hexiso.io.document import DesignDocument
 from hexiso.io.superelement import read_superelement_file
 from hexiso.isolator.model import Isolator
+from hexiso.optics.budget_stroke import budget_stroke
 from hexiso.optics.imported import analysis_from_imported
-from hexiso.optics.stroke import budget_stroke, load_case_stroke
 from hexiso.response.bus import bus_acceleration
 from user_case import USER_HEXAPOD, USER_STRUTS, write_telescope
 
@@ -102,7 +102,6 @@ def test_the_note_load_cases_are_beside(setup) -> None:
     analysis, inputs, _ = setup
     f = analysis.frequencies()
     got = budget_stroke(analysis, inputs.sources, inputs.bus, f)["design"]
-    assert got.load_cases_m == load_case_stroke(analysis, "design", f)
     assert got.load_cases_m == analysis.strut_stroke_m("design", f)
     d = got.as_dict()
     assert d["max_worst_tonal_m"] == pytest.approx(float(np.max(got.worst_tonal_m)))

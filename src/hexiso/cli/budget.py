@@ -14,7 +14,7 @@ from hexiso.errors import InputError
 if TYPE_CHECKING:
     from hexiso.cli.jitter import JitterRun
     from hexiso.optics.budget import BudgetInputs, JitterBudget
-    from hexiso.optics.stroke import StrutStroke
+    from hexiso.optics.budget_stroke import StrutStroke
 
 __all__ = ["register", "run"]
 

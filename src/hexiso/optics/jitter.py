@@ -219,11 +219,6 @@ class JitterAnalysis:
         (the design the verdict is about); None without isolator."""
         return next(iter(self.isolators), None)
 
-    @property
-    def hard_mount_height_m(self) -> float:
-        """Height of the hard-mounted telescope's interface O_P above O_B, m."""
-        return float(self.models["none"].description.get("offset_m", 0.0))
-
     def isolator_modes_hz(self, configuration: str) -> Array:
         """Undamped modes of an isolated configuration (static strut stiffness), Hz."""
         model = self.models[configuration]
@@ -347,10 +342,16 @@ class JitterAnalysis:
     ) -> dict[str, float]:
         """The stroke each of the note's load cases asks of the struts: ``{case: peak
         elongation amplitude}``, m (:func:`hexiso.optics.stroke.load_case_stroke`; the
-        stroke under a budget's sources: :func:`hexiso.optics.stroke.budget_stroke`)."""
+        stroke under a budget's sources: :func:`hexiso.optics.budget_stroke.budget_stroke`)."""
         from hexiso.optics.stroke import load_case_stroke
 
-        return load_case_stroke(self, configuration, frequencies_hz)
+        model = self.models[configuration]
+        if model.mount != "isolated":
+            raise InputError("configuration", configuration, "an isolated configuration")
+        f = self.frequencies() if frequencies_hz is None else np.asarray(frequencies_hz, float)
+        s = self.settings
+        cases = note_load_cases(s.translational_acceleration, s.angular_acceleration, s.cases)
+        return load_case_stroke(model, f, cases)
 
     def state_space(self, configuration: str = "optimal") -> StateSpaceModel:
         """The coupled model as a state-space system: 6 base accelerations (m/s^2, rad/s^2)

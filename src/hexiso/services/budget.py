@@ -14,8 +14,8 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from hexiso.optics.budget import BudgetInputs, JitterBudget
+    from hexiso.optics.budget_stroke import StrutStroke
     from hexiso.optics.jitter import JitterAnalysis
-    from hexiso.optics.stroke import StrutStroke
 
 __all__ = ["budget_summary", "run_budget", "run_stroke"]
 
@@ -52,8 +52,8 @@ def run_stroke(
     analysis: JitterAnalysis, inputs: BudgetInputs, budget: JitterBudget
 ) -> dict[str, StrutStroke]:
     """The struts' stroke under ``inputs``' sources, per isolated configuration of
-    ``analysis``, on the budget's grid (:func:`hexiso.optics.stroke.budget_stroke`)."""
-    from hexiso.optics.stroke import budget_stroke
+    ``analysis``, on the budget's grid (:func:`hexiso.optics.budget_stroke.budget_stroke`)."""
+    from hexiso.optics.budget_stroke import budget_stroke
 
     return budget_stroke(
         analysis,

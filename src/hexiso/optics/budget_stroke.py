@@ -1,0 +1,187 @@
+"""The stroke the struts need under the sources of a jitter budget.
+
+Per strut and per isolated configuration, through the bus as the line of sight is
+(:func:`hexiso.optics.budget_bus.transfer_function` with the struts' elongation
+``delta = J x_P - J_B x_B`` as output, docs/theory.md, section 3):
+
+- **tonal**: each source with lines (wheels, cryocoolers) at its worst speed, per strut:
+  the sum of its lines' elongation amplitudes (the peak they reach when in phase), the
+  largest over the wheel speeds, with that speed;
+- **broadband**: the RMS elongation of every source (the wheels spread over their speed
+  range as the budget's broadband model, the fixed lines by their RMS), root-sum-square;
+
+beside the note's load cases (:func:`hexiso.optics.stroke.load_case_stroke`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hexiso.errors import InputError
+from hexiso.optics.budget_bus import (
+    Transfers,
+    input_map,
+    source_key,
+    transfer_function,
+    wrench_blocks,
+)
+from hexiso.optics.spectra import integral
+
+if TYPE_CHECKING:
+    from hexiso.disturbance.base import Source
+    from hexiso.optics.budget_bus import FlexibleBus
+    from hexiso.optics.jitter import JitterAnalysis
+    from hexiso.response.bus import RigidBus
+
+__all__ = ["StrutStroke", "budget_stroke", "stroke_summary"]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True, eq=False)
+class StrutStroke:
+    """The stroke of the six struts of one configuration under a budget's sources.
+
+    Attributes
+    ----------
+    rms_m : (6,) ndarray
+        Broadband RMS elongation per strut, every source (root-sum-square), m.
+    tonal_m : dict of str to (6,) ndarray
+        Per source with lines: its lines' summed amplitude per strut at its worst speed, m.
+    tonal_speed_rpm : dict of str to (6,) ndarray
+        Per swept source (wheels): that worst speed per strut, rpm.
+    load_cases_m : dict of str to float
+        The note's load cases (:func:`hexiso.optics.stroke.load_case_stroke`), m, beside.
+    """
+
+    rms_m: Array
+    tonal_m: dict[str, Array] = field(default_factory=dict)
+    tonal_speed_rpm: dict[str, Array] = field(default_factory=dict)
+    load_cases_m: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def worst_tonal_m(self) -> Array:
+        """(6,) m: the tonal sources each at its worst speed, their amplitudes added."""
+        return np.sum(list(self.tonal_m.values()), axis=0) if self.tonal_m else np.zeros(6)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready, m and rpm: ``rms_m``, ``worst_tonal_m`` (per strut), ``tonal``
+        (per source: ``amplitude_m``, and ``worst_speed_rpm`` for wheels), the largest of
+        each over the struts, and ``load_cases_m``."""
+        tonal: dict[str, Any] = {}
+        for name, a in self.tonal_m.items():
+            tonal[name] = {"amplitude_m": a.tolist()}
+            if name in self.tonal_speed_rpm:
+                tonal[name]["worst_speed_rpm"] = self.tonal_speed_rpm[name].tolist()
+        return {
+            "rms_m": self.rms_m.tolist(),
+            "max_rms_m": float(np.max(self.rms_m)),
+            "worst_tonal_m": self.worst_tonal_m.tolist(),
+            "max_worst_tonal_m": float(np.max(self.worst_tonal_m)),
+            "tonal": tonal,
+            "load_cases_m": dict(self.load_cases_m),
+        }
+
+
+def _tonal_stroke(
+    source: Any, transfers: Transfers, key: str, band: tuple[float, float], speed_points: int
+) -> tuple[Array, Array, Array | None]:
+    """Per strut: the summed line amplitude at the worst speed (m), that speed (rpm, or
+    None for fixed lines) and the lines' RMS at each strut's worst speed (m)."""
+    if getattr(source, "rpm_range", None) is not None:
+        lo, hi = source.rpm_range
+        sw = source.sweep(np.linspace(lo, hi, speed_points))
+        speeds, freq, U = sw.speeds_rpm, sw.frequencies_hz, sw.phasors
+    else:
+        lines = source.lines(None)
+        speeds, freq, U = None, lines.frequencies_hz[None], lines.phasors[None]
+    if key != source.name:
+        U = U @ input_map(source).T
+    inside = (freq >= band[0]) & (freq <= band[1]) & (freq > 0)
+    amp = np.zeros((*freq.shape, 6))
+    fu, inverse = np.unique(freq[inside], return_inverse=True)
+    if fu.size:
+        Hs = next(iter(transfers(fu).values()))[key][inverse]  # (n_inside, 6 struts, 6)
+        amp[inside] = np.abs(np.einsum("kij,kj->ki", Hs, U[inside]))
+    peak = amp.sum(axis=1)  # (speeds, 6): the lines in phase
+    rms = np.sqrt(0.5 * np.sum(amp**2, axis=1))
+    worst = np.argmax(peak, axis=0)
+    cols = np.arange(6)
+    at = None if speeds is None else np.asarray(speeds, float)[worst]
+    return peak[worst, cols], rms[worst, cols], at
+
+
+def budget_stroke(
+    analysis: JitterAnalysis,
+    sources: Sequence[Source],
+    bus: RigidBus | FlexibleBus | None,
+    frequencies_hz: ArrayLike,
+    *,
+    speed_points: int = 121,
+) -> dict[str, StrutStroke]:
+    """The struts' stroke under a budget's sources, per isolated configuration.
+
+    Parameters
+    ----------
+    analysis : JitterAnalysis
+        The coupled models (the hard-mounted one has no struts and is left out, as the
+        ``fsm`` one: its struts are the first isolator's).
+    sources : sequence of Source
+        The budget's sources (as :func:`hexiso.optics.budget.jitter_budget`).
+    bus : RigidBus or FlexibleBus, optional
+        The bus the wrenches act on.
+    frequencies_hz : (N,) array_like
+        The budget's grid for the broadband RMS, Hz (> 0).
+    speed_points : int
+        Wheel speeds of the tonal sweep (``[budget] speed_points``).
+
+    Returns
+    -------
+    dict of str to StrutStroke
+    """
+    f = np.asarray(frequencies_hz, float)
+    if not np.all(f > 0):
+        raise InputError("frequencies_hz", float(f.min()), "frequencies > 0 Hz")
+    band = (float(f[0]), float(f[-1]))
+    blocks = wrench_blocks(bus, sources)
+    isolated = [c for c, m in analysis.models.items() if m.mount == "isolated"]
+    out: dict[str, StrutStroke] = {}
+    for name in isolated:
+        tf = transfer_function(analysis, bus, blocks, [name], output="elongation")
+        H = tf(f)[name]
+        var = np.zeros(6)
+        tonal: dict[str, Array] = {}
+        speeds: dict[str, Array] = {}
+        for src in sources:
+            key = source_key(src, blocks)
+            fixed = hasattr(src, "lines") and getattr(src, "rpm_range", None) is None
+            if hasattr(src, "lines"):
+                peak, rms, at = _tonal_stroke(src, tf, key, band, speed_points)
+                tonal[src.name] = peak
+                if at is not None:
+                    speeds[src.name] = at
+                if fixed:  # lines at fixed frequencies: their RMS is the lines'
+                    var += rms**2
+                    continue
+            var += _broadband_variance(H[key], src, f, key)
+        out[name] = StrutStroke(np.sqrt(var), tonal, speeds, analysis.strut_stroke_m(name, f))
+    return out
+
+
+def _broadband_variance(Hs: Any, source: Source, f: Array, key: str) -> Array:
+    """(6,) m^2: each strut's elongation variance under a source's CSD over ``f``."""
+    Su = np.asarray(source.csd(f))
+    G = np.eye(6) if key == source.name else input_map(source)
+    Su = G @ Su @ G.conj().T
+    S = np.real(np.einsum("kij,kjl,kil->ki", Hs, Su, Hs.conj()))
+    return np.array([integral(f, np.clip(S[:, i], 0.0, None)) for i in range(6)])
+
+
+def stroke_summary(strokes: Mapping[str, StrutStroke]) -> dict[str, dict[str, Any]]:
+    """``{configuration: StrutStroke.as_dict()}``."""
+    return {k: v.as_dict() for k, v in strokes.items()}
