@@ -5,7 +5,10 @@ the study's steps.
   through the model cache, or a superelement file) and its jitter analysis on isolators;
 - :mod:`hexiso.services.design`: the isolator hexiso adopts for a payload (the note-di
   optimum);
-- :mod:`hexiso.services.budget`: the jitter budget of disturbance sources through a bus;
+- :mod:`hexiso.services.isolators`: the isolators an analysis evaluates (the design
+  file's own first, the labelled references) and the hard mount beside them;
+- :mod:`hexiso.services.budget`: the jitter budget of disturbance sources through a bus,
+  and the struts' stroke under it;
 - :mod:`hexiso.services.montecarlo`: a design's spread under its tolerances.
 
 A command parses its arguments and the design file (:mod:`hexiso.io`), calls a service
