@@ -102,6 +102,13 @@ def test_out_states_the_default_psd_and_names_the_files(default_psd_run) -> None
     result = json.loads((out / "jitter.json").read_text())
     assert result["psd"]["source"] == "default"
     assert set(result) >= KEYS
+    # the built-in telescope and the modal damping used: [jitter]'s default 0.005
+    # (docs/jitter.md, "The model")
+    tel = result["telescope"]
+    assert tel["source"] == "built-in" and tel["modal_damping"] == 0.005
+    assert f"built-in Cassegrain (variant {tel['variant']!r})" in text
+    assert "modal damping 0.005 ([jitter] modal_damping)" in text
+    assert result["hard_mount"]["rule"] == "cubic"  # no design, no [bus] in the file
 
 
 def test_progress_is_stage_lines_without_iterations(default_psd_run) -> None:

@@ -114,3 +114,12 @@ def test_the_monte_carlo_is_the_uncertainty_run() -> None:
     assert mc.summary["samples"] == 600 and mc.summary["sobol_first_order"] == mc.sobol
     no_sobol = run_monte_carlo(design, spec, workers=1)
     assert no_sobol.sobol is None
+
+
+def test_the_telescope_states_the_modal_damping_it_brings(bench: Telescope) -> None:
+    # bench_reduced_model: modal damping 0.01 to 0.02 over its 12 modes (its own, not
+    # [jitter] modal_damping)
+    d = bench.damping_dict(SETTINGS)
+    assert d["modal_damping"] == [0.01, 0.02] and d["modal_damping_from"] == "the superelement file"
+    assert d["fixed_interface_modes"] == 12 and "variant" not in d
+    assert "modal damping 0.01 to 0.02 (the superelement file)" in bench.damping_text(SETTINGS)

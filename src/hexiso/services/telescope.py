@@ -102,13 +102,16 @@ class Telescope:
 
     def damping_dict(self, settings: JitterSettings) -> dict[str, Any]:
         """The telescope and the modal damping its analysis uses, JSON-ready: ``source``
-        (``"built-in"`` or the file), ``fixed_interface_modes``, and ``modal_damping`` (one
+        (``"built-in"``, with its ``variant``, or the file), ``fixed_interface_modes``, and
+        ``modal_damping`` (one
         ratio, or ``[lowest, highest]`` of the file's per-mode ratios; left out for a file
         that gives a damping matrix) with ``modal_damping_from``."""
         out: dict[str, Any] = {
             "source": self.source,
             "fixed_interface_modes": int(self.superelement.n_modes),
         }
+        if self.design is not None:
+            out["variant"] = self.design.variant
         if self.imported is None:
             out["modal_damping"] = float(settings.modal_damping)
             out["modal_damping_from"] = "[jitter] modal_damping"
@@ -128,7 +131,9 @@ class Telescope:
         """:meth:`damping_dict` in words, e.g. ``"built-in Cassegrain, 40 fixed-interface
         modes, modal damping 0.005 ([jitter] modal_damping)"``."""
         d = self.damping_dict(settings)
-        what = "built-in Cassegrain" if self.imported is None else f"imported from {d['source']}"
+        what = f"imported from {d['source']}"
+        if "variant" in d:
+            what = f"built-in Cassegrain (variant {d['variant']!r})"
         zeta = d.get("modal_damping")
         if zeta is None:
             damping = "damping: the file's damping matrix"
