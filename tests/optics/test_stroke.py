@@ -106,3 +106,44 @@ def test_the_note_load_cases_are_beside(setup) -> None:
     d = got.as_dict()
     assert d["max_worst_tonal_m"] == pytest.approx(float(np.max(got.worst_tonal_m)))
     assert set(d) >= {"rms_m", "worst_tonal_m", "tonal", "load_cases_m"}
+
+
+WHEEL = """[jitter]
+points = 200
+[budget]
+speed_points = 3
+[bus]
+mass = 500.0
+center_of_mass = [0.0, 0.0, -0.6]
+inertia = [120.0, 110.0, 90.0]
+[[disturbance.wheels]]
+name = "W1"
+model = "ithaco-e"
+position = [0.3, 0.1, -0.25]
+spin_axis = [0.6, 0.0, 0.8]
+[disturbance.wheel_speed]
+rpm = [600.0, 1800.0]
+"""
+
+
+def test_a_wheel_at_its_worst_speed_adds_its_lines(setup, tmp_path) -> None:
+    analysis, _, hexapod = setup
+    (tmp_path / "wheel.toml").write_text(WHEEL)
+    doc = DesignDocument.load(tmp_path / "wheel.toml")
+    inputs = doc.budget_inputs(doc.jitter_settings())
+    (src,) = inputs.sources
+    f = analysis.frequencies()
+    got = budget_stroke(analysis, inputs.sources, inputs.bus, f, speed_points=3)["design"]
+    speeds = np.linspace(600.0, 1800.0, 3)
+    sw = src.sweep(speeds)
+    r = np.asarray(src.point, float)
+    peak = np.zeros((3, 6))
+    for i in range(3):
+        for fl, U in zip(sw.frequencies_hz[i], sw.phasors[i], strict=True):
+            if not f[0] <= fl <= f[-1]:
+                continue
+            wrench = np.r_[U[:3], U[3:] + np.cross(r, U[:3])]
+            a_b = bus_acceleration(analysis.models["design"], inputs.bus, [fl])[0] @ wrench
+            peak[i] += np.abs(_by_hand(analysis, hexapod, float(fl), a_b))
+    np.testing.assert_allclose(got.tonal_m[src.name], peak.max(axis=0), rtol=1e-8)
+    np.testing.assert_array_equal(got.tonal_speed_rpm[src.name], speeds[peak.argmax(axis=0)])
