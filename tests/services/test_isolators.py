@@ -182,3 +182,12 @@ def test_a_mounting_point_out_of_bounds_is_refused(tmp_path, value) -> None:
     doc = _doc(tmp_path, bus={**bus, "mounting_point": value})
     with pytest.raises(ConfigError, match=r"bus\.mounting_point"):
         doc.mounting_point()
+
+
+def test_a_cubic_file_is_a_reference_labelled_by_its_file(tmp_path) -> None:
+    path = EXAMPLES / "cubic_hexapod.toml"
+    cubic = load_design(path)
+    ev = evaluated_isolators(_doc(tmp_path), PAYLOAD, SETTINGS, optimal=cubic, cubic=cubic)
+    assert ev["cubic"].label == f"--cubic {path} (reference)"
+    assert ev["cubic"].role == "reference"
+    assert ev["cubic"].isolator.hexapod is cubic.hexapod
