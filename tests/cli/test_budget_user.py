@@ -75,6 +75,11 @@ def test_your_design_is_reported_first_by_its_label_and_parameters(budget) -> No
     assert none["label"] == "hard-mounted (no isolator)"
     assert none["mounting"]["height_m"] == USER_HEXAPOD["height"]  # the rule: your H
     assert budget["telescope"]["modal_damping"] == USER_MODAL_DAMPING  # the file's 0.01
+    # the scenario names the sections that gave the sources: no [psd] in this file
+    assert budget["scenario"] == (
+        "the sources wheels, cooler of the design file's [disturbance], on the [bus] of the "
+        "design file (500 kg, rigid)"
+    )
     # the struts' stroke under these sources, per isolated configuration
     assert [k for k in confs if "stroke_m" in confs[k]] == ["design", "optimal", "cubic"]
     stroke = mine["stroke_m"]

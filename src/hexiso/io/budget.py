@@ -111,17 +111,26 @@ BUDGET_BOUNDS: dict[str, tuple[float, float, str, str]] = {
 def _scenario(
     sources: tuple[Source, ...], default: bool, bus: RigidBus | FlexibleBus, default_bus: bool
 ) -> str:
-    """The disturbance in words (the default one with its assumptions)."""
-    if default and default_bus:
+    """The disturbance in words (the default one with its assumptions), naming only the
+    sections that gave sources."""
+    psd = any(s.name == PSD_SOURCE_NAME for s in sources)
+    if default and default_bus and not psd:
         return DEFAULT_SCENARIO_TEXT
-    names = ", ".join(s.name for s in sources)
     if default_bus:
         where = "the default rigid 300 kg bus (an assumption)"
     elif isinstance(bus, RigidBus):
         where = f"the [bus] of the design file ({bus.mass:g} kg, rigid)"
     else:
         where = "the [bus] of the design file (flexible)"
-    return f"the sources {names} of the design file's [disturbance] and [psd], on {where}"
+    own = ", ".join(s.name for s in sources if s.name != PSD_SOURCE_NAME)
+    parts = [
+        "the default four Ithaco E-wheels in a pyramid, 300 to 3000 rpm (an assumption)"
+        if default
+        else f"the sources {own} of the design file's [disturbance]"
+    ]
+    if psd:
+        parts.append(f"the base-acceleration spectrum of its [psd] ({PSD_SOURCE_NAME!r})")
+    return f"{' and '.join(parts)}, on {where}"
 
 
 def read_budget_inputs(
