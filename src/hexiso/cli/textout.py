@@ -14,13 +14,7 @@ from hexiso.io.writers import to_json
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
-__all__ = [
-    "format_dof_matrix",
-    "format_matrix",
-    "format_mode_matrix",
-    "format_table",
-    "to_json",
-]
+__all__ = ["format_dof_matrix", "format_matrix", "format_mode_matrix", "format_table", "to_json"]
 
 
 def format_table(
