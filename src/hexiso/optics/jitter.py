@@ -46,7 +46,6 @@ from hexiso.response import (
     StateSpaceModel,
     random_response,
     state_space,
-    strut_elongation,
     transmissibility,
 )
 from hexiso.structure.coupled import CoupledModel
@@ -149,6 +148,9 @@ class RandomJitter:
     rms_arcsec : mapping
         ``{configuration: float}``.
     requirement_arcsec : float
+    grids : mapping
+        ``{configuration: (M,) Hz}`` of the configurations on a grid of their own (the
+        hard mount's, :meth:`JitterAnalysis.hard_mount_frequencies`).
     """
 
     frequencies_hz: Array
@@ -156,6 +158,7 @@ class RandomJitter:
     cumulative_rms_arcsec: Mapping[str, Array]
     rms_arcsec: Mapping[str, float]
     requirement_arcsec: float
+    grids: Mapping[str, Array] = field(default_factory=dict)
 
     def meets(self, configuration: str) -> bool:
         """Whether the configuration's RMS meets the requirement."""
@@ -173,6 +176,7 @@ class RandomJitter:
             out["cumulative_rms_arcsec"] = {
                 k: v.tolist() for k, v in self.cumulative_rms_arcsec.items()
             }
+            out["frequencies_hz_of"] = {k: v.tolist() for k, v in self.grids.items()}
         return out
 
 
@@ -209,6 +213,12 @@ class JitterAnalysis:
     fsm: FastSteeringMirror | None = None
     sensitivity_columns: tuple[str, ...] = SENSITIVITY_COLUMNS
 
+    @property
+    def fsm_configuration(self) -> str | None:
+        """The isolated configuration the fast steering mirror works on: the first one
+        (the design the verdict is about); None without isolator."""
+        return next(iter(self.isolators), None)
+
     def isolator_modes_hz(self, configuration: str) -> Array:
         """Undamped modes of an isolated configuration (static strut stiffness), Hz."""
         model = self.models[configuration]
@@ -231,15 +241,25 @@ class JitterAnalysis:
         s = self.settings
         return frequency_grid(s.fmin_hz, s.fmax_hz, s.points, self.resonances_hz(), s.modal_damping)
 
+    def hard_mount_frequencies(self) -> Array:
+        """The log grid refined around the telescope's own modes only, Hz: the grid of the
+        hard-mounted configuration, which therefore depends on no isolator compared."""
+        s = self.settings
+        fm = self.telescope_modes_hz
+        res = np.unique(fm[(fm >= s.fmin_hz) & (fm <= s.fmax_hz)])
+        return frequency_grid(s.fmin_hz, s.fmax_hz, s.points, res, s.modal_damping)
+
     def transmissibilities(self, frequencies_hz: ArrayLike) -> dict[str, FrequencyResponse]:
         """Image motion (m) per unit base displacement or rotation at O_B, (N, 2, 6) each.
 
-        The ``fsm`` configuration is the optimal one times the mirror's sensitivity.
+        The ``fsm`` configuration is the first isolated one (:attr:`fsm_configuration`)
+        times the mirror's sensitivity.
         """
         f = np.asarray(frequencies_hz, float)
         out = {name: transmissibility(model, f) for name, model in self.models.items()}
-        if self.fsm is not None and "optimal" in out:
-            opt = out["optimal"]
+        on = self.fsm_configuration
+        if self.fsm is not None and on is not None:
+            opt = out[on]
             out["fsm"] = replace(
                 opt,
                 values=np.asarray(opt.values * self.fsm.sensitivity(f)[:, None, None]),
@@ -282,10 +302,13 @@ class JitterAnalysis:
         frequencies_hz: ArrayLike | None = None,
         *,
         responses: Mapping[str, FrequencyResponse] | None = None,
+        hard_mount_grid: bool = False,
     ) -> RandomJitter:
         """RMS line of sight for uncorrelated base accelerations of PSD ``psd``.
 
-        ``responses`` as for :meth:`run`.
+        ``responses`` as for :meth:`run`. ``hard_mount_grid``: the hard-mounted
+        configuration on its own grid (:meth:`hard_mount_frequencies`), so that its RMS
+        depends on no isolator compared.
 
         Raises
         ------
@@ -295,52 +318,40 @@ class JitterAnalysis:
         s = self.settings
         psd.require_covers(s.fmin_hz, s.fmax_hz)
         f = self.frequencies() if frequencies_hz is None else np.asarray(frequencies_hz, float)
-        w2 = (2 * np.pi * f) ** 2
         psd_out: dict[str, Array] = {}
         cum: dict[str, Array] = {}
         rms: dict[str, float] = {}
-        for name, T in self._responses(f, responses).items():
+        solved = dict(self._responses(f, responses))
+        grids: dict[str, Array] = {}
+        if hard_mount_grid and "none" in self.models:
+            grids["none"] = self.hard_mount_frequencies()
+            solved["none"] = transmissibility(self.models["none"], grids["none"])
+        scale = 1.0 / (self.efl * ARCSEC)
+        for name, T in solved.items():
             # Image motion per unit base acceleration: displacement = -a / omega^2.
+            w2 = (2 * np.pi * T.frequencies_hz) ** 2
             H = replace(T, values=-T.values / w2[:, None, None], evaluator=None)
             rr = random_response(H, psd)
-            scale = 1.0 / (self.efl * ARCSEC)
             psd_out[name] = rr.output_psd.sum(axis=1) * scale**2
             cum[name] = np.sqrt(np.sum(rr.cumulative_rms**2, axis=1)) * scale
             rms[name] = float(cum[name][-1])
-        return RandomJitter(f, psd_out, cum, rms, s.requirement_arcsec)
+        return RandomJitter(f, psd_out, cum, rms, s.requirement_arcsec, grids)
 
     def strut_stroke_m(
         self, configuration: str, frequencies_hz: ArrayLike | None = None
     ) -> dict[str, float]:
-        """The stroke each load case asks of the struts: peak elongation amplitude, m.
+        """The stroke each of the note's load cases asks of the struts: ``{case: peak
+        elongation amplitude}``, m (:func:`hexiso.optics.stroke.load_case_stroke`; the
+        stroke under a budget's sources: :func:`hexiso.optics.budget_stroke.budget_stroke`)."""
+        from hexiso.optics.stroke import load_case_stroke
 
-        For each harmonic base-acceleration load case (note Table 3 amplitudes, the
-        ``[jitter]`` settings), the largest strut elongation amplitude over the struts
-        and the frequencies (:func:`hexiso.response.strut_elongation` of the coupled
-        model, base displacement ``a / omega^2``).
-
-        Parameters
-        ----------
-        configuration : str
-            An isolated configuration.
-        frequencies_hz : (N,) array_like, optional
-            Hz (> 0); :meth:`frequencies` by default.
-
-        Returns
-        -------
-        dict of str to float
-            ``{case: stroke}``, m.
-        """
         model = self.models[configuration]
         if model.mount != "isolated":
             raise InputError("configuration", configuration, "an isolated configuration")
         f = self.frequencies() if frequencies_hz is None else np.asarray(frequencies_hz, float)
-        if not np.all(f > 0):
-            raise InputError("frequencies_hz", float(f.min()), "frequencies > 0 Hz")
-        E = np.abs(strut_elongation(model, f).values) / ((2 * np.pi * f) ** 2)[:, None, None]
         s = self.settings
         cases = note_load_cases(s.translational_acceleration, s.angular_acceleration, s.cases)
-        return {c.name: float(np.max(E[:, :, c.dof]) * c.amplitude) for c in cases}
+        return load_case_stroke(model, f, cases)
 
     def state_space(self, configuration: str = "optimal") -> StateSpaceModel:
         """The coupled model as a state-space system: 6 base accelerations (m/s^2, rad/s^2)
@@ -372,6 +383,8 @@ def build_jitter_analysis(
     optics: CassegrainOptics,
     isolators: Mapping[str, Isolator],
     settings: JitterSettings | None = None,
+    *,
+    hard_mount_height_m: float | None = None,
 ) -> JitterAnalysis:
     """Couple a payload superelement with isolators and the optics.
 
@@ -391,6 +404,8 @@ def build_jitter_analysis(
         ``{configuration: Isolator}`` (the note: "optimal" and "cubic"); their strut
         models are used unchanged.
     settings : JitterSettings, optional
+    hard_mount_height_m : float, optional
+        The hard mount's height, m (:func:`jitter_analysis`).
 
     Returns
     -------
@@ -398,7 +413,9 @@ def build_jitter_analysis(
     """
     L = first_order_sensitivity(optics)
     R = los_output_matrix(surfaces, L)
-    return jitter_analysis(payload, R, L, optics.efl, isolators, settings)
+    return jitter_analysis(
+        payload, R, L, optics.efl, isolators, settings, hard_mount_height_m=hard_mount_height_m
+    )
 
 
 def jitter_analysis(
@@ -411,6 +428,7 @@ def jitter_analysis(
     *,
     damping: ArrayLike | None = None,
     sensitivity_columns: Sequence[str] = SENSITIVITY_COLUMNS,
+    hard_mount_height_m: float | None = None,
 ) -> JitterAnalysis:
     """Couple a payload superelement whose image motion is known with isolators.
 
@@ -437,6 +455,9 @@ def jitter_analysis(
         fixed-interface modes (:func:`~hexiso.optics.coupled.modal_damping_matrix`).
     sensitivity_columns : sequence of str
         The 6 k column labels of ``sensitivity`` (optic.DOF).
+    hard_mount_height_m : float, optional
+        Height of O_P above O_B of the hard-mounted configuration ``"none"``, m (the rule:
+        :func:`hexiso.services.isolators.hard_mount`); None: the first isolator's height.
 
     Returns
     -------
@@ -458,7 +479,7 @@ def jitter_analysis(
         raise InputError("sensitivity_columns", len(sensitivity_columns), f"{L.shape[1]} labels")
     R = np.asarray(output_matrix, float)
     labels = ("dx", "dy")
-    height = next(iter(isolators.values())).hexapod.height if isolators else 0.0
+    height = _hard_mount_height(isolators, hard_mount_height_m)
     models = {
         "none": CoupledModel.hard_mounted(
             payload, R, offset=height, damping=C, output_labels=labels
@@ -472,6 +493,15 @@ def jitter_analysis(
     return JitterAnalysis(
         models, dict(isolators), L, float(efl), s, fm, fsm, tuple(sensitivity_columns)
     )
+
+
+def _hard_mount_height(isolators: Mapping[str, Isolator], height: float | None) -> float:
+    """The hard mount's height of O_P above O_B, m: ``height``, or the first isolator's."""
+    if height is None:
+        return float(next(iter(isolators.values())).hexapod.height) if isolators else 0.0
+    if not (np.isfinite(height) and height >= 0):
+        raise InputError("hard_mount_height_m", height, "a height >= 0 m of O_P above O_B")
+    return float(height)
 
 
 def surfaces_from_superelement(
@@ -541,6 +571,8 @@ def analysis_from_telescope(
     superelement: Superelement,
     isolators: Mapping[str, Isolator],
     settings: JitterSettings | None = None,
+    *,
+    hard_mount_height_m: float | None = None,
 ) -> JitterAnalysis:
     """The jitter analysis of the built-in telescope (or a rigid payload with its optics).
 
@@ -555,9 +587,13 @@ def analysis_from_telescope(
     isolators : mapping
         ``{configuration: Isolator}``.
     settings : JitterSettings, optional
+    hard_mount_height_m : float, optional
+        The hard mount's height, m (:func:`jitter_analysis`).
     """
     check_interface_fit(isolators, telescope_design)
     d = telescope_design
     surfaces = surfaces_from_superelement(superelement, optic_vertices(d))
     optics = CassegrainOptics.from_prescription(d.prescription)
-    return build_jitter_analysis(superelement, surfaces, optics, isolators, settings)
+    return build_jitter_analysis(
+        superelement, surfaces, optics, isolators, settings, hard_mount_height_m=hard_mount_height_m
+    )
