@@ -67,7 +67,8 @@ def test_budget_text_and_out_files(tmp_path, capsys) -> None:
     assert requirement_verdict(worst, 0.007) in text
     for name in ("budget_psd.png", "budget_waterfall.png", "budget_speed.png"):
         assert (out / name).stat().st_size > 1000, name
-    assert len(data["frequencies_hz"]) == len(data["cumulative_arcsec"]["optimal"])
+    # each configuration's curves on its own grid
+    assert len(data["frequencies_hz_of"]["optimal"]) == len(data["cumulative_arcsec"]["optimal"])
 
 
 @pytest.mark.parametrize(

@@ -97,11 +97,8 @@ def test_map_bad_variables(tmp_path, capsys, argv, match):
 def test_a_problem_map_says_whose_fixed_values_it_holds(tmp_path, capsys):
     # a note-di map of a file with R_P = 0.25 m (not the note's 0.178 m): the plane is
     # the file's R_P, and the JSON says so, beside the preset's own payload offset
-    text = (
-        open(CUBIC, encoding="utf-8")
-        .read()
-        .replace("payload_radius = 0.178", "payload_radius = 0.25")
-    )
+    with open(CUBIC, encoding="utf-8") as f:
+        text = f.read().replace("payload_radius = 0.178", "payload_radius = 0.25")
     assert "payload_radius = 0.25" in text
     path = tmp_path / "own.toml"
     path.write_text(text, encoding="utf-8")

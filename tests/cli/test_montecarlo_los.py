@@ -138,3 +138,17 @@ def test_a_requirement_on_a_line_of_sight_not_computed_is_refused(
     assert err.startswith("hexiso montecarlo: error: ") and len(err.splitlines()) == 1
     assert f"uncertainty.requirements.{quantity}" in err
     assert not (tmp_path / "run").exists()
+
+
+def test_the_nominal_sample_is_hexiso_budgets_value(tmp_path, capsys):
+    # the same file through hexiso budget (its own design, beside the references) and
+    # through hexiso montecarlo: the nominal sample is the budget of that design
+    path = _file(tmp_path, _budget_sections(tmp_path), UNCERTAINTY)
+    se = str(tmp_path / "bench.h5")
+    assert main(["budget", str(path), "--superelement", se, "--json"]) == 0
+    design = json.loads(capsys.readouterr().out)["configurations"]["design"]
+    code, out, _ = _run(capsys, path, "--json")
+    assert code == 0
+    nominal = json.loads(out)["nominal"]
+    assert nominal["worst_los_arcsec"] == pytest.approx(design["worst_los_arcsec"], rel=1e-9)
+    assert nominal["spread_los_arcsec"] == pytest.approx(design["rms_arcsec"]["total"], rel=1e-9)

@@ -66,11 +66,23 @@ def test_your_struts_reach_the_isolator_unchanged(user) -> None:
     assert p is not None and p.as_dict() == USER_HEXAPOD
 
 
-def test_undamped_struts_of_your_design_are_not_damped_to_a_ratio(tmp_path) -> None:
+def test_undamped_struts_of_your_design_are_damped_by_the_rule_and_say_so(tmp_path) -> None:
+    # c = 0 would leave every isolator mode undamped (an unbounded RMS under a broadband
+    # source): the file's undamped spring-damper struts get the [jitter] ratio on the
+    # lowest mode of the carried payload, c = 2 zeta k / omega_1 (docs/theory.md,
+    # section 3), and the outputs say the file gave none
+    from hexiso.isolator.model import Design
+
     doc = _doc(tmp_path, struts={"stiffness": 1200.0})  # damping 0 (the default)
     cubic = note_design("cubic")
     ev = evaluated_isolators(doc, PAYLOAD, SETTINGS, optimal=cubic, cubic=cubic)
-    np.testing.assert_array_equal(ev["design"].isolator.struts.viscous_damping, np.zeros(6))
+    hexapod, struts = doc.isolator()
+    w1 = 2 * np.pi * Design(hexapod, PAYLOAD, struts).system().modes().frequencies_hz[0]
+    np.testing.assert_allclose(
+        ev["design"].isolator.struts.viscous_damping, 2 * 0.05 * 1200.0 / w1, rtol=1e-12
+    )
+    assert ev["design"].struts_given.startswith(f"{doc.name} gives no damping: damped to zeta")
+    assert "[jitter] strut_damping_ratio" in ev["design"].parameters()["struts_given"]
     # the references, given undamped as the note gives them, are damped by the rule:
     # c = 2 zeta k / omega_1 (docs/theory.md, section 3) on their own payload's mode
     w1 = 2 * np.pi * cubic.system().modes().frequencies_hz[0]

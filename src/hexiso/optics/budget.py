@@ -256,9 +256,11 @@ class JitterBudget:
         Per source, the share of its variance (summed over its six components) outside
         the analysis band.
     grids : dict of str to ndarray
-        The configurations on a grid of their own, Hz: the hard-mounted one (``"none"``)
-        on the grid refined around the telescope's modes only, so that it depends on no
-        isolator compared (:meth:`hexiso.optics.jitter.JitterAnalysis.hard_mount_frequencies`).
+        Each configuration's own grid, Hz: refined around the telescope's modes and its
+        own isolator's only (the hard mount: the telescope's), so that its results depend
+        on no other configuration compared
+        (:meth:`hexiso.optics.jitter.JitterAnalysis.frequencies_of`); ``frequencies_hz``
+        is the grid of them all.
     """
 
     frequencies_hz: Array
@@ -381,7 +383,7 @@ class JitterBudget:
         }
         if curves:
             out["frequencies_hz"] = self.frequencies_hz.tolist()
-            # a configuration on a grid of its own (the hard mount's) gives it beside
+            # each configuration on a grid of its own
             out["frequencies_hz_of"] = {c: g.tolist() for c, g in self.grids.items()}
             out["psd_arcsec2_per_hz"] = {c: self.psd(c).tolist() for c in self.configurations}
             out["cumulative_arcsec"] = {
@@ -547,13 +549,10 @@ def jitter_budget(
     scale = 1.0 / (analysis.efl * ARCSEC)
     blocks = wrench_blocks(bus, sources)
     transfers = transfer_function(analysis, bus, blocks)
-    isolated = [c for c in analysis.models if c != "none"]
-    H = transfer_function(analysis, bus, blocks, isolated)(f) if isolated else {}
-    # the hard mount on its own grid: its result depends on no isolator compared
-    grids = {"none": _grid(analysis, sources, analysis.hard_mount_frequencies())}
-    H0 = transfer_function(analysis, bus, blocks, ["none"])(grids["none"])
-    H = {"none": H0["none"], **H}
-    f_of = {name: grids.get(name, f) for name in H}
+    # each configuration on its own grid: its results depend on no other one compared
+    names = [*analysis.models, *(["fsm"] if analysis.fsm is not None else [])]
+    f_of = {c: _grid(analysis, sources, analysis.frequencies_of(c)) for c in names}
+    H = {c: transfer_function(analysis, bus, blocks, [c])(f_of[c])[c] for c in names}
     all_modes = configuration_modes(analysis, bus)
     modes = {name: all_modes[name] for name in H}
     table: dict[str, dict[str, SourceBudget]] = {name: {} for name in H}
@@ -580,4 +579,4 @@ def jitter_budget(
         for name in H:
             S, rms = bb[name]
             table[name][src.name] = SourceBudget(S, rms, sweeps.get(name))
-    return JitterBudget(f, table, modes, cfg, left_out, grids)
+    return JitterBudget(f, table, modes, cfg, left_out, f_of)

@@ -150,7 +150,7 @@ class RandomJitter:
     requirement_arcsec : float
     grids : mapping
         ``{configuration: (M,) Hz}`` of the configurations on a grid of their own (the
-        hard mount's, :meth:`JitterAnalysis.hard_mount_frequencies`).
+        hard mount's, :meth:`JitterAnalysis.frequencies_of`).
     """
 
     frequencies_hz: Array
@@ -241,11 +241,14 @@ class JitterAnalysis:
         s = self.settings
         return frequency_grid(s.fmin_hz, s.fmax_hz, s.points, self.resonances_hz(), s.modal_damping)
 
-    def hard_mount_frequencies(self) -> Array:
-        """The log grid refined around the telescope's own modes only, Hz: the grid of the
-        hard-mounted configuration, which therefore depends on no isolator compared."""
-        s = self.settings
-        fm = self.telescope_modes_hz
+    def frequencies_of(self, configuration: str) -> Array:
+        """The log grid refined around the telescope's own modes and, for an isolated
+        configuration (``fsm``: the one it works on), its isolator's, Hz: a configuration's
+        grid, so that its results depend on no other configuration compared."""
+        s, name = self.settings, configuration
+        name = self.fsm_configuration if name == "fsm" else name
+        own = self.isolator_modes_hz(name) if self.models[name].mount == "isolated" else []
+        fm = np.concatenate([self.telescope_modes_hz, own])
         res = np.unique(fm[(fm >= s.fmin_hz) & (fm <= s.fmax_hz)])
         return frequency_grid(s.fmin_hz, s.fmax_hz, s.points, res, s.modal_damping)
 
@@ -307,7 +310,7 @@ class JitterAnalysis:
         """RMS line of sight for uncorrelated base accelerations of PSD ``psd``.
 
         ``responses`` as for :meth:`run`. ``hard_mount_grid``: the hard-mounted
-        configuration on its own grid (:meth:`hard_mount_frequencies`), so that its RMS
+        configuration on its own grid (:meth:`frequencies_of`), so that its RMS
         depends on no isolator compared.
 
         Raises
@@ -324,7 +327,7 @@ class JitterAnalysis:
         solved = dict(self._responses(f, responses))
         grids: dict[str, Array] = {}
         if hard_mount_grid and "none" in self.models:
-            grids["none"] = self.hard_mount_frequencies()
+            grids["none"] = self.frequencies_of("none")
             solved["none"] = transmissibility(self.models["none"], grids["none"])
         scale = 1.0 / (self.efl * ARCSEC)
         for name, T in solved.items():

@@ -11,7 +11,9 @@ design is evaluated first, and said to be the adopted one. ``--optimal FILE`` an
 
 The note's designs have undamped struts: the references get the ``[jitter]
 strut_damping_ratio`` on their lowest mode (:meth:`hexiso.isolator.model.Design.isolator`),
-the one damping rule; your design never does.
+the one damping rule. Your design keeps the damping the file gives it; only spring-damper
+struts given without damping (c = 0, whose isolator modes would be undamped and the RMS
+under any broadband source unbounded) get the same rule, and the outputs say so.
 
 The hard-mounted baseline (:func:`hard_mount`) depends on the telescope and the bus only:
 the telescope's interface fixed to the bus at ``[bus] mounting_point`` when given, else
@@ -230,7 +232,6 @@ def evaluated_isolators(
     dict of str to EvaluatedIsolator
         ``"design"`` first when the file has one, then ``"optimal"`` and ``"cubic"``.
     """
-    from hexiso.isolator.model import Isolator
     from hexiso.isolator.note import note_design
 
     zeta = settings.strut_damping_ratio
@@ -238,11 +239,15 @@ def evaluated_isolators(
     out: dict[str, EvaluatedIsolator] = {}
     role: Role = "reference" if own is not None else "adopted"
     if own is not None:
+        from hexiso.isolator.model import Design
+
         hexapod, struts = own
-        iso = Isolator(hexapod, struts)
-        out["design"] = _evaluated(
-            "design", _YOURS, "yours", iso, f"as {doc.name} gives them", payload
-        )
+        iso, given = _damped(Design(hexapod, payload, struts), zeta, "the carried payload")
+        if iso.struts is struts:
+            given = f"as {doc.name} gives them"
+        else:  # undamped: every isolator mode would be undamped, its RMS unbounded
+            given = f"{doc.name} gives no damping: {given} ([jitter] strut_damping_ratio)"
+        out["design"] = _evaluated("design", _YOURS, "yours", iso, given, payload)
     if optimal is None:
         from hexiso.services.design import adopted_design
 
