@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -28,14 +28,21 @@ from hexiso.optics.surface_fit import fit_matrix
 from hexiso.response import FrequencyResponse, local_peaks
 from hexiso.units import ARCSEC
 
+if TYPE_CHECKING:
+    from hexiso.structure.superelement import Superelement
+    from hexiso.telescope.design import TelescopeDesign
+
 __all__ = [
     "CONFIGURATIONS",
+    "SURFACE_SETS",
     "LineOfSight",
     "OpticalSurface",
     "line_of_sight",
     "los_output_matrix",
     "los_table_rows",
     "modal_damping_matrix",
+    "optic_vertices",
+    "surfaces_from_superelement",
 ]
 
 Array = NDArray[np.float64]
@@ -239,3 +246,46 @@ def los_table_rows(
             at = tuple(float(np.interp(fq, f, y)) for fq in check_hz)
             rows.append((case, conf, float(y[k]), float(f[k]), at))
     return rows
+
+
+#: Node-set names of the telescope superelement for each optic.
+SURFACE_SETS = {"m1": "m1_surface", "m2": "m2_surface", "detector": "detector"}
+
+
+def surfaces_from_superelement(
+    se: Superelement, vertices: Mapping[str, ArrayLike]
+) -> list[OpticalSurface]:
+    """The optical surfaces of a telescope superelement.
+
+    Parameters
+    ----------
+    se : hexiso.structure.superelement.Superelement
+        With node sets ``m1_surface``, ``m2_surface`` and ``detector``.
+    vertices : mapping
+        ``{"m1": (3,), "m2": (3,), "detector": (3,)}`` vertex positions in {P}, m.
+    """
+    out = []
+    for optic in OPTICS:
+        key = SURFACE_SETS[optic]
+        if key not in se.recovery:
+            raise InputError("superelement.recovery", sorted(se.recovery), f"a node set {key!r}")
+        out.append(
+            OpticalSurface(
+                optic,
+                np.asarray(se.coordinates[key], float),
+                np.asarray(se.weights[key], float),
+                np.asarray(vertices[optic], float),
+                np.asarray(se.recovery[key], float),
+            )
+        )
+    return out
+
+
+def optic_vertices(telescope_design: TelescopeDesign) -> dict[str, tuple[float, float, float]]:
+    """The vertices of M1, M2 and the focal plane on the axis, in {P}, m."""
+    d = telescope_design
+    return {
+        "m1": (0.0, 0.0, float(d.m1_vertex_z)),
+        "m2": (0.0, 0.0, float(d.m2_vertex_z)),
+        "detector": (0.0, 0.0, float(d.focal_plane_z)),
+    }

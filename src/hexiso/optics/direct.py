@@ -53,7 +53,7 @@ def full_los_output_matrix(
     sensitivity : (2, 18) array_like
         L_img.
     """
-    from hexiso.optics.jitter import SURFACE_SETS
+    from hexiso.optics.coupled import SURFACE_SETS
 
     vd = model.assembly.vertex_dofs
     blocks = []

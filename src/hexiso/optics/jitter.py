@@ -25,6 +25,8 @@ from hexiso.optics.coupled import (
     line_of_sight,
     los_output_matrix,
     modal_damping_matrix,
+    optic_vertices,
+    surfaces_from_superelement,
 )
 from hexiso.optics.fsm import FastSteeringMirror
 from hexiso.optics.loadcases import (
@@ -34,7 +36,6 @@ from hexiso.optics.loadcases import (
     note_load_cases,
 )
 from hexiso.optics.sensitivity import (
-    OPTICS,
     SENSITIVITY_COLUMNS,
     SENSITIVITY_ROWS,
     CassegrainOptics,
@@ -74,9 +75,6 @@ CArray = NDArray[np.complex128]
 
 #: The pointing-stability requirement quoted by the note (Hubble: 0.007 arcsec), arcsec.
 DEFAULT_REQUIREMENT_ARCSEC = 0.007
-
-#: Node-set names of the telescope superelement for each optic.
-SURFACE_SETS = {"m1": "m1_surface", "m2": "m2_surface", "detector": "detector"}
 
 
 @dataclass(frozen=True)
@@ -245,10 +243,12 @@ class JitterAnalysis:
         """The log grid refined around the telescope's own modes and, for an isolated
         configuration (``fsm``: the one it works on), its isolator's, Hz: a configuration's
         grid, so that its results depend on no other configuration compared."""
-        s, name = self.settings, configuration
-        name = self.fsm_configuration if name == "fsm" else name
-        own = self.isolator_modes_hz(name) if self.models[name].mount == "isolated" else []
-        fm = np.concatenate([self.telescope_modes_hz, own])
+        s, on = self.settings, self.fsm_configuration
+        name = on if configuration == "fsm" and on is not None else configuration
+        own: list[Array] = []
+        if self.models[name].mount == "isolated":
+            own.append(self.isolator_modes_hz(name))
+        fm = np.concatenate([self.telescope_modes_hz, *own])
         res = np.unique(fm[(fm >= s.fmin_hz) & (fm <= s.fmax_hz)])
         return frequency_grid(s.fmin_hz, s.fmax_hz, s.points, res, s.modal_damping)
 
@@ -505,45 +505,6 @@ def _hard_mount_height(isolators: Mapping[str, Isolator], height: float | None) 
     if not (np.isfinite(height) and height >= 0):
         raise InputError("hard_mount_height_m", height, "a height >= 0 m of O_P above O_B")
     return float(height)
-
-
-def surfaces_from_superelement(
-    se: Superelement, vertices: Mapping[str, ArrayLike]
-) -> list[OpticalSurface]:
-    """The optical surfaces of a telescope superelement.
-
-    Parameters
-    ----------
-    se : hexiso.structure.superelement.Superelement
-        With node sets ``m1_surface``, ``m2_surface`` and ``detector``.
-    vertices : mapping
-        ``{"m1": (3,), "m2": (3,), "detector": (3,)}`` vertex positions in {P}, m.
-    """
-    out = []
-    for optic in OPTICS:
-        key = SURFACE_SETS[optic]
-        if key not in se.recovery:
-            raise InputError("superelement.recovery", sorted(se.recovery), f"a node set {key!r}")
-        out.append(
-            OpticalSurface(
-                optic,
-                np.asarray(se.coordinates[key], float),
-                np.asarray(se.weights[key], float),
-                np.asarray(vertices[optic], float),
-                np.asarray(se.recovery[key], float),
-            )
-        )
-    return out
-
-
-def optic_vertices(telescope_design: TelescopeDesign) -> dict[str, tuple[float, float, float]]:
-    """The vertices of M1, M2 and the focal plane on the axis, in {P}, m."""
-    d = telescope_design
-    return {
-        "m1": (0.0, 0.0, float(d.m1_vertex_z)),
-        "m2": (0.0, 0.0, float(d.m2_vertex_z)),
-        "detector": (0.0, 0.0, float(d.focal_plane_z)),
-    }
 
 
 def check_interface_fit(
