@@ -220,6 +220,8 @@ class Presentation:
     checks : tuple of Check
     highlights : tuple of str
         One-line findings collected by the summary.
+    title : str
+        The section's heading when it depends on the inputs ("": the step's title).
     """
 
     status: StepStatus = "ok"
@@ -230,6 +232,7 @@ class Presentation:
     files: tuple[ExtraFile, ...] = ()
     checks: tuple[Check, ...] = ()
     highlights: tuple[str, ...] = ()
+    title: str = ""
 
 
 @dataclass(frozen=True)

@@ -71,12 +71,12 @@ def plot_spectra(spectra: Mapping[str, Array]) -> Figure:
 def plot_transmissibility_pair(
     responses: Mapping[str, FrequencyResponse], names: Mapping[str, str], f: Array
 ) -> Figure:
-    """The diagonal transmissibility of two designs, one panel per DOF.
+    """The diagonal transmissibility of the designs, one panel per DOF.
 
     Parameters
     ----------
     responses : mapping of str to FrequencyResponse
-        By label (``adopted`` solid, ``cubic`` dotted).
+        By label (``design`` heavy dashed, ``adopted`` solid, ``cubic`` dotted).
     names : mapping of str to str
         The legend name of each label.
     f : (n,) ndarray, Hz
@@ -93,6 +93,7 @@ def plot_transmissibility_pair(
     axes = fig.subplots(2, 3, sharex=True)
     fig.subplots_adjust(left=0.07, right=0.985, bottom=0.09, top=0.9, wspace=0.25, hspace=0.25)
     styles: dict[str, dict[str, Any]] = {
+        "design": {"ls": "--", "color": "C1", "lw": 1.8},
         "adopted": {"ls": "-", "color": "C0"},
         "cubic": {"ls": ":", "color": "C3", "lw": 1.8},
     }

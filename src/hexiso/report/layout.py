@@ -102,7 +102,7 @@ def report_blocks(report: StudyReport, pngs: dict[str, bytes]) -> list[Block]:
     # The verdict opens the report; the other steps follow the summary.
     first = [s for s in report.steps if s.name == "verdict"]
     for step in first:
-        blocks.append(Heading(2, step.record.step.title, slug(step.record.step.title)))
+        blocks.append(Heading(2, step.title, slug(step.title)))
         blocks.extend(_step_blocks(step.presentation, pngs, lead_table=True, svg=svg))
     failed = report.failed_checks()
     if failed:
@@ -116,7 +116,7 @@ def report_blocks(report: StudyReport, pngs: dict[str, bytes]) -> list[Block]:
     rest = [s for s in report.steps if s.name != "verdict"]
     order = sorted(rest, key=lambda s: 0 if s.name == "summary" else 1)
     titles = [
-        s.record.step.title + (" (not run)" if s.presentation.status == "skipped" else "")
+        s.title + (" (not run)" if s.presentation.status == "skipped" else "")
         for s in order
     ]
     extra = ["Checks", "Where the time goes"]

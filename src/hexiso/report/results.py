@@ -32,6 +32,11 @@ class PresentedStep:
         """The step's name."""
         return self.record.step.name
 
+    @property
+    def title(self) -> str:
+        """The section's heading: the presentation's own, else the step's title."""
+        return self.presentation.title or self.record.step.title
+
 
 @dataclass(frozen=True, eq=False)
 class StudyReport:
@@ -83,7 +88,7 @@ class StudyReport:
         for s in self.steps:
             p = s.presentation
             steps[s.name] = {
-                "title": s.record.step.title,
+                "title": s.title,
                 "status": p.status,
                 "seconds": s.record.seconds,
                 "numbers": dict(p.numbers),
@@ -101,11 +106,17 @@ class StudyReport:
             "settings": study.inputs.settings.as_dict(),
             "inputs": study.inputs.as_dict(),
         }
-        # the adopted design and the verdict come from the verdict step (left out without)
-        if "adopted_design" in verdict:
-            out["adopted_design"] = verdict["adopted_design"]
-        if any(k != "adopted_design" for k in verdict):
-            out["verdict"] = {k: v for k, v in verdict.items() if k != "adopted_design"}
+        # the designs and the verdict come from the verdict step (left out without), the
+        # evaluated configurations from the line of sight
+        lifted = ("adopted_design", "your_design")
+        for key in lifted:
+            if key in verdict:
+                out[key] = verdict[key]
+        if any(k not in lifted for k in verdict):
+            out["verdict"] = {k: v for k, v in verdict.items() if k not in lifted}
+        configurations = steps.get("jitter", {}).get("numbers", {}).get("configurations")
+        if configurations:
+            out["configurations"] = configurations
         return out | {
             "steps": steps,
             "checks_failed": [{"step": s, **c.as_dict()} for s, c in self.failed_checks()],

@@ -222,6 +222,9 @@ class StudyInputs:
         (:mod:`hexiso.infra.cache`); None: built every time.
     telescope_overrides : tuple of str
         The ``[telescope]`` keys that change the variant (``variant`` excluded).
+    design_from_file : bool
+        Whether ``baseline`` is the design file's own ``[hexapod]`` and ``[struts]``
+        (see :attr:`own_design`).
     """
 
     settings: StudySettings
@@ -236,6 +239,28 @@ class StudyInputs:
     uncertainty: UncertaintySpec | None = None
     cache: ModelCache | None = None
     telescope_overrides: tuple[str, ...] = ()
+    design_from_file: bool = False
+
+    @property
+    def own_design(self) -> bool:
+        """Whether the study is about the user's own isolator: the file gives a
+        ``[hexapod]`` that is not note Table 4 (the note's own files keep the note's
+        study). The user's design is then evaluated first, its struts as the file gives
+        them, and the verdict is about it; the note-di optimum and note Table 4 are
+        references beside it."""
+        from hexiso.isolator.note import is_table4
+
+        return self.design_from_file and not is_table4(self.baseline)
+
+    @property
+    def cubic_design(self) -> Design:
+        """Note Table 4's isolator with the payload of the study (the reference cubic
+        design; the baseline itself unless the study is about the user's design)."""
+        if not self.own_design:
+            return self.baseline
+        from hexiso.isolator.note import note_design
+
+        return replace(note_design("cubic"), payload=self.payload)
 
     @property
     def model_cache(self) -> ModelCache:
@@ -279,6 +304,7 @@ class StudyInputs:
         if b.struts is not None:
             out["baseline_struts"] = b.struts.as_dict()
         out["note_setup"] = self.is_note_setup
+        out["own_design"] = self.own_design
         if self.telescope_variant is not None:
             out["telescope_variant"] = self.telescope_variant
         out["telescope_overrides"] = list(self.telescope_overrides)
@@ -354,6 +380,7 @@ def load_inputs(
         telescope_overrides=tuple(k for k in doc.keys("telescope") if k != "variant")
         if telescope_design is not None
         else (),
+        design_from_file=doc.has_design(),
     )
 
 

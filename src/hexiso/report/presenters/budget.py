@@ -7,7 +7,7 @@ from typing import Any
 from hexiso.optics.requirement import requirement_verdict
 from hexiso.report.document import Check, FigureItem, Presentation, Table, figure_spec
 from hexiso.report.presenters.common import PresentContext
-from hexiso.report.presenters.verdict import CONFIGURATION_NAMES
+from hexiso.report.presenters.jitter import configuration_names, configurations_numbers
 from hexiso.study.steps.budget import BudgetResult
 
 __all__ = ["present_budget"]
@@ -18,23 +18,20 @@ TOP_MODES = 5
 LEFT_OUT_LIMIT = 0.01
 
 
-def _name(conf: str) -> str:
-    return CONFIGURATION_NAMES.get(conf, conf)
-
-
 def _budget_table(r: BudgetResult) -> Table:
     from hexiso.optics.budget import TOTAL_KEY
 
     b = r.budget
     req = b.settings.requirement_arcsec
     tau = b.settings.integration_time_s
+    names = configuration_names(r.jitter)
     rows = []
     for c in b.configurations:
         s = b.summary(c)
         worst = s["worst_los_arcsec"]
         rows.append(
             (
-                _name(c),
+                names.get(c, c),
                 f"{s['rms_arcsec'][TOTAL_KEY]:.3e}",
                 f"{worst:.3e}",
                 f"{worst * 1e3:.3g}",
@@ -65,6 +62,7 @@ def _budget_table(r: BudgetResult) -> Table:
 
 def _source_table(r: BudgetResult) -> Table:
     b = r.budget
+    names = configuration_names(r.jitter)
     rows = []
     for c in b.configurations:
         for name, s in b.sources[c].items():
@@ -73,7 +71,7 @@ def _source_table(r: BudgetResult) -> Table:
             mode = "" if sw is None or sw.mode_hz != sw.mode_hz else f"{sw.mode_hz:.2f}"
             rows.append(
                 (
-                    _name(c),
+                    names.get(c, c),
                     name,
                     f"{s.rms_arcsec:.3e}",
                     "" if sw is None else f"{sw.worst_los_arcsec:.3e}",
@@ -117,10 +115,11 @@ def _band_name(kind: str, mode_hz: float | None) -> str:
 
 def _mode_table(r: BudgetResult) -> Table:
     b = r.budget
+    names = configuration_names(r.jitter)
     rows: list[tuple[str, ...]] = []
     for c in b.configurations:
         shares = sorted(b.mode_shares(c), key=lambda ms: -ms[2])[:TOP_MODES]
-        rows.extend((_name(c), _band_name(k, m), f"{100 * s:.1f}") for k, m, s in shares)
+        rows.extend((names.get(c, c), _band_name(k, m), f"{100 * s:.1f}") for k, m, s in shares)
     return Table(
         "budget-modes",
         f"The {TOP_MODES} bands that cost the most variance (broadband, all sources)",
@@ -147,14 +146,16 @@ def _figures(r: BudgetResult) -> tuple[FigureItem, ...]:
             "requirement",
         )
     ]
-    worst = b.worst_sweep("optimal") if "optimal" in b.sources else None
+    first = r.jitter.first
+    worst = b.worst_sweep(first) if first in b.sources else None
     if worst is not None and worst[1].speeds_rpm.size > 1:
         name = worst[0]
+        label = configuration_names(r.jitter)[first]
         figs.append(
             FigureItem(
                 "budget-waterfall",
-                figure_spec(plot_waterfall, b, name, "optimal"),
-                f"Waterfall of {name} on the adopted isolator: each line's RMS line of sight "
+                figure_spec(plot_waterfall, b, name, first),
+                f"Waterfall of {name} on {label}: each line's RMS line of sight "
                 "(arcsec, colour) at its frequency and wheel speed; grey: the harmonic "
                 "lines; dotted: the coupled modes; circled: the worst",
             )
@@ -174,12 +175,14 @@ def _checks(r: BudgetResult) -> tuple[Check, ...]:
     b = r.budget
     req = b.settings.requirement_arcsec
     out = []
-    if "optimal" in b.sources:
-        w = b.worst_arcsec("optimal")
+    first = r.jitter.first
+    if first in b.sources:
+        w = b.worst_arcsec(first)
+        label = configuration_names(r.jitter)[first]
         out.append(
             Check(
-                f"RMS line of sight with the adopted isolator, worst case, <= {req:g} arcsec",
-                b.meets("optimal"),
+                f"RMS line of sight, {label}, worst case, <= {req:g} arcsec",
+                b.meets(first),
                 f"{w:.3e} arcsec ({requirement_verdict(w, req)})",
             )
         )
@@ -193,6 +196,14 @@ def _checks(r: BudgetResult) -> tuple[Check, ...]:
             )
         )
     return tuple(out)
+
+
+def labelled_summaries(r: BudgetResult) -> dict[str, Any]:
+    """Each configuration's budget summary with its ``label``, ``role`` and
+    ``isolator`` (``mounting`` for the hard-mounted one)."""
+    about = configurations_numbers(r.jitter)
+    b = r.budget
+    return {c: {**about.get(c, {}), **b.summary(c)} for c in b.configurations}
 
 
 def present_budget(r: BudgetResult, ctx: PresentContext) -> Presentation:
@@ -210,11 +221,14 @@ def present_budget(r: BudgetResult, ctx: PresentContext) -> Presentation:
         "spreads each wheel's speed uniformly over it.",
     )
     numbers: dict[str, Any] = {"scenario": r.scenario, **b.as_dict(curves=True)}
+    numbers["configurations"] = labelled_summaries(r)
     hl = []
-    if "optimal" in b.sources:
-        s = b.summary("optimal")
+    first = r.jitter.first
+    if first in b.sources:
+        s = b.summary(first)
         hl.append(
-            f"Jitter budget, adopted isolator: worst case {s['worst_los_arcsec']:.3g} arcsec "
+            f"Jitter budget, {configuration_names(r.jitter)[first]}: worst case "
+            f"{s['worst_los_arcsec']:.3g} arcsec "
             f"({requirement_verdict(s['worst_los_arcsec'], b.settings.requirement_arcsec)}), "
             f"speeds spread {s['rms_arcsec'][TOTAL_KEY]:.3g} arcsec."
         )

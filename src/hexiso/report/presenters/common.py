@@ -18,11 +18,14 @@ from hexiso.study.steps.transmissibility import DOF
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
+    from hexiso.study.configurations import StudyIsolator
+
     from hexiso.core.geometry import Hexapod
     from hexiso.core.payload import RigidPayload
 
 __all__ = [
     "DOF",
+    "isolators_table",
     "PARAM_LABELS",
     "PresentContext",
     "design_doc",
@@ -126,4 +129,41 @@ def payload_name(inputs: StudyInputs) -> str:
         "the reference payload"
         if is_reference_payload(inputs.payload)
         else "the payload of the design file"
+    )
+
+
+def _geometry_text(p: Mapping[str, Any]) -> str:
+    """An isolator's geometry (its parameters, SI) in one cell, mm and deg."""
+    if "payload_radius_m" in p:
+        return (
+            f"R_P {p['payload_radius_m'] * 1e3:.1f} mm, R_B {p['base_radius_m'] * 1e3:.1f} mm, "
+            f"phi {p['payload_pair_angle_deg']:.2f} deg, theta "
+            f"{p['base_pair_angle_deg']:.2f} deg, H {p['height_m'] * 1e3:.1f} mm"
+        )
+    return f"general hexapod (joints in results.json), H {p['height_m'] * 1e3:.1f} mm"
+
+
+def isolators_table(configurations: Mapping[str, StudyIsolator], key: str = "isolators") -> Table:
+    """The evaluated isolators, in order: label, role, geometry, strut model as evaluated,
+    how the struts are damped."""
+    from hexiso.study.configurations import strut_text
+
+    rows = tuple(
+        (
+            c.label,
+            c.role,
+            _geometry_text(c.parameters()),
+            f"{c.parameters()['strut_length_m'] * 1e3:.1f}",
+            strut_text(c.isolator.struts),
+            c.damping,
+        )
+        for c in configurations.values()
+    )
+    return Table(
+        key,
+        "The evaluated isolators (first: the one the verdict is about) and their struts as "
+        "evaluated",
+        ("isolator", "role", "geometry", "strut length (mm)", "struts", "strut damping"),
+        rows,
+        "mm, deg, N/m, N s/m",
     )

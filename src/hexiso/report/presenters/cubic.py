@@ -1,4 +1,5 @@
-"""Presenter of the ``cubic`` step: the baseline's modes against note Table 5."""
+"""Presenter of the ``cubic`` step: the modes of the first design, note Table 4 against
+note Table 5, or the user's own design (its heading then names it)."""
 
 from __future__ import annotations
 
@@ -22,7 +23,11 @@ __all__ = ["present_cubic"]
 
 
 def _name(r: CubicResult) -> str:
-    return "cubic hexapod of note Table 4" if r.is_table4 else "baseline design"
+    return "cubic hexapod of note Table 4" if r.is_table4 else "your design"
+
+
+#: The section's heading for the user's own design (the step's own title names the note's).
+YOURS_TITLE = "Your design: its modes with a rigid payload"
 
 
 def _frequency_table(r: CubicResult, config: str) -> Table:
@@ -79,7 +84,12 @@ def _tables(r: CubicResult, config: str) -> tuple[Table, ...]:
             Table(
                 "cubic-design",
                 f"Design of the {_name(r)}",
-                ("parameter", "this study", "note Table 4", "unit"),
+                (
+                    "parameter",
+                    "this study" if r.is_table4 else "your design",
+                    "note Table 4" if r.is_table4 else "note Table 4 (reference)",
+                    "unit",
+                ),
                 rows,
                 "m, deg, N/m",
                 "note Table 4",
@@ -100,7 +110,12 @@ def _tables(r: CubicResult, config: str) -> tuple[Table, ...]:
 def _checks_and_text(r: CubicResult, ctx: PresentContext) -> tuple[list[Check], list[str]]:
     m, rep = r.report.modes, r.report
     checks: list[Check] = []
-    text = [f"Payload: {payload_text(ctx.inputs.payload)}."]
+    from hexiso.study.configurations import strut_text
+
+    text = [
+        f"Payload: {payload_text(ctx.inputs.payload)}. Struts: {strut_text(r.design.struts)} "
+        "(as the design gives them; the natural frequencies are those of K and M)."
+    ]
     if r.note_setup:
         diff = float(np.max(np.abs(m.frequencies_hz - np.array(NOTE_TABLE5_HZ))))
         cdiff = float(np.max(np.abs(r.coupling - np.array(NOTE_TABLE5_COUPLING))))
@@ -123,9 +138,15 @@ def _checks_and_text(r: CubicResult, ctx: PresentContext) -> tuple[list[Check], 
             f"difference {diff:.4f} Hz, largest mode-shape coupling difference {cdiff:.4f} m/rad."
         )
     else:
+        what = (
+            "Note Table 4 carries another payload here"
+            if r.is_table4
+            else "Your design (the design file's [hexapod] and [struts], struts as given) is "
+            "not note Table 4"
+        )
         text.append(
-            "The baseline is not note Table 4 with the reference payload, so note Table 5 "
-            "does not apply; its frequencies are listed only for the note's setup."
+            f"{what}, so note Table 5 does not apply; its frequencies are listed only for "
+            "the note's setup."
         )
     if rep.closed_form_hz is not None:
         cf_err = float(np.max(np.abs(rep.closed_form_hz - m.frequencies_hz)))
@@ -179,7 +200,7 @@ def present_cubic(r: CubicResult, ctx: PresentContext) -> Presentation:
     doc = design_doc(design.hexapod, design.payload, k, c)
     files = (
         toml_file(
-            "designs/cubic.toml" if r.is_table4 else "designs/baseline.toml",
+            "designs/cubic.toml" if r.is_table4 else "designs/your_design.toml",
             f"the {name} with {ctx.payload_name} (loadable by hexiso modes)",
             doc,
             f"{name}, written by hexiso study\nmodes (Hz): "
@@ -187,7 +208,8 @@ def present_cubic(r: CubicResult, ctx: PresentContext) -> Presentation:
         ),
     )
     hl = (
-        f"Baseline ({name}): modes {m.frequencies_hz[0]:.2f} to {m.frequencies_hz[-1]:.2f} Hz, "
+        f"{'Baseline' if r.is_table4 else 'Your design'} ({name}): modes "
+        f"{m.frequencies_hz[0]:.2f} to {m.frequencies_hz[-1]:.2f} Hz, "
         f"kappa = {m.kappa:.3f}"
         + (" (note Table 5 reproduced)." if r.note_setup and checks[0].passed else "."),
     )
@@ -198,4 +220,5 @@ def present_cubic(r: CubicResult, ctx: PresentContext) -> Presentation:
         files=files,
         checks=tuple(checks),
         highlights=hl,
+        title="" if r.is_table4 else YOURS_TITLE,
     )

@@ -9,7 +9,7 @@ import numpy as np
 from hexiso.optics.coupled import los_table_rows
 from hexiso.reference import NOTE_TABLE5_HZ
 from hexiso.report.document import Check, FigureItem, Presentation, Table, figure_spec
-from hexiso.report.presenters.common import PresentContext
+from hexiso.report.presenters.common import PresentContext, isolators_table
 from hexiso.report.presenters.fig5 import fig5_table, los_at, los_symmetry
 from hexiso.study.steps.jitter import JitterResult
 
@@ -26,17 +26,16 @@ def _los_table(r: JitterResult) -> Table:
 
     The rows of :func:`hexiso.optics.coupled.los_table_rows`, as ``hexiso jitter`` prints.
     """
-    js = r.settings
+    names = configuration_names(r)
     rows = [
-        (case, conf, f"{peak:.3e}", f"{fp:.3g}", *(f"{v:.3e}" for v in at))
+        (case, names.get(conf, conf), f"{peak:.3e}", f"{fp:.3g}", *(f"{v:.3e}" for v in at))
         for case, conf, peak, fp, at in los_table_rows(r.los, JITTER_CHECK_HZ)
     ]
     return Table(
         "los-summary",
-        "Line of sight per load case and configuration (telescope FE model, "
-        f"{r.superelement.n_modes} fixed-interface modes; struts damped to zeta = "
-        f"{js.strut_damping_ratio:g} at the first isolator mode; telescope modal damping "
-        f"{js.modal_damping:g})",
+        f"Line of sight per load case and configuration ({telescope_words(r)}, "
+        f"{r.superelement.n_modes} fixed-interface modes, {r.telescope_damping}; each "
+        "isolator's struts as in the table of the evaluated isolators)",
         (
             "load case",
             "configuration",
@@ -50,6 +49,39 @@ def _los_table(r: JitterResult) -> Table:
     )
 
 
+def telescope_words(r: JitterResult) -> str:
+    """The telescope in words: the built-in FE model, or the superelement file."""
+    if r.imported:
+        return f"imported telescope, superelement file `{r.telescope_file}`"
+    return "built-in telescope FE model"
+
+
+def configuration_names(r: JitterResult) -> dict[str, str]:
+    """The label of each configuration of the line of sight (``none``, the isolators,
+    ``fsm``)."""
+    return r.labels
+
+
+def hard_mount_text(r: JitterResult) -> str:
+    """How the hard-mounted telescope (``none``) is placed, in words."""
+    h = float(r.isolators[r.first].hexapod.height)
+    return (
+        "the telescope's interface fixed to the base, O_P at the height of the first "
+        f"evaluated isolator's payload plane above its base plane (H = {h * 1e3:.1f} mm)"
+    )
+
+
+def configurations_numbers(r: JitterResult) -> dict[str, Any]:
+    """Each configuration's ``label`` and ``role`` with its ``isolator`` (the
+    parameters, SI); ``none`` with its ``mounting``, ``fsm`` with the isolator it is on."""
+    names = configuration_names(r)
+    out: dict[str, Any] = {"none": {"label": names["none"], "mounting": hard_mount_text(r)}}
+    out |= {k: c.as_dict() for k, c in r.configurations.items()}
+    if "fsm" in r.los.configurations:
+        out["fsm"] = {"label": names["fsm"], "role": "fsm", "on": r.fsm_base}
+    return out
+
+
 def _none_peak_hz(r: JitterResult) -> float:
     return float(r.los.frequencies_hz[np.argmax(r.los.los_arcsec("tx", "none"))])
 
@@ -61,8 +93,9 @@ def _checks(r: JitterResult) -> tuple[Check, ...]:
     tx_peak = max(float(los.los_arcsec("tx", c).max()) for c in confs)
     axial = max(float(los.los_arcsec(c, k).max()) for c in ("tz", "rz") for k in confs)
     sym = los_symmetry(r)
+    first_key = r.first
     reduces = all(
-        los_at(r, c, "optimal", fq) < los_at(r, c, "none", fq)
+        los_at(r, c, first_key, fq) < los_at(r, c, "none", fq)
         for c in _LATERAL
         for fq in JITTER_CHECK_HZ
     )
@@ -72,7 +105,8 @@ def _checks(r: JitterResult) -> tuple[Check, ...]:
     dev = float(np.max(np.abs(cubic_modes / np.array(NOTE_TABLE5_HZ) - 1)))
     general = (
         Check(
-            "the optimal isolator reduces the LOS at 10, 30 and 100 Hz (tx, ty, rx, ry)",
+            f"{configuration_names(r)[first_key]}: the isolator reduces the LOS at 10, 30 "
+            "and 100 Hz (tx, ty, rx, ry)",
             reduces,
             "",
         ),
@@ -109,23 +143,26 @@ def _checks(r: JitterResult) -> tuple[Check, ...]:
 
 def _text(r: JitterResult) -> tuple[str, ...]:
     js = r.settings
+    names = configuration_names(r)
+    on = "; ".join(f"`{k}`: {names[k]}" for k in r.isolators)
     text: tuple[str, ...] = (
-        "The telescope superelement sits on the adopted isolator (`optimal`), on the "
-        "baseline isolator (`cubic`), and directly on the base (`none`); `fsm` is the "
-        f"optimal isolator with a fast steering mirror of {js.fsm_bandwidth_hz:g} Hz "
-        "bandwidth acting on the line of sight. Load cases of note Table 3: "
+        f"The telescope superelement sits on each evaluated isolator ({on}) and directly "
+        f"on the base (`none`: {names['none']}); `fsm` is {names[r.fsm_base]} with a fast "
+        f"steering mirror of {js.fsm_bandwidth_hz:g} Hz bandwidth acting on the line of "
+        "sight. Load cases of note Table 3: "
         f"{js.translational_acceleration:g} m/s^2 along x, y, z and "
         f"{js.angular_acceleration:g} rad/s^2 about x, y, z, from {js.fmin_hz:g} to "
         f"{js.fmax_hz:g} Hz ({r.los.frequencies_hz.size} frequencies, refined around every "
-        "resonance).",
+        f"resonance). Telescope damping: {r.telescope_damping}.",
         (
             f"The telescope is the superelement file `{r.telescope_file}`: the optics' "
             "rigid-body motions are its output rows and L_img (note Eq. 19) its sensitivity "
             "(docs/superelement.md)."
             if r.imported
-            else "The optical sensitivity L_img (note Eq. 19) comes from the prescription and "
-            "is checked by ray tracing; the rigid-body motions of M1, M2 and the detector are "
-            "area-weighted fits of their FE nodes (note Eqs. 16-18)."
+            else "The telescope is the built-in FE model. The optical sensitivity L_img "
+            "(note Eq. 19) comes from the prescription and is checked by ray tracing; the "
+            "rigid-body motions of M1, M2 and the detector are area-weighted fits of their "
+            "FE nodes (note Eqs. 16-18)."
         ),
         "The RMS line of sight is the jitter budget's (next section): the sources "
         "through the bus to these coupled models.",
@@ -145,7 +182,7 @@ def _text(r: JitterResult) -> tuple[str, ...]:
     if not_reduced:
         text = (
             *text,
-            "The cubic isolator does not reduce the LOS at: "
+            f"The {names['cubic']} isolator does not reduce the LOS at: "
             + ", ".join(not_reduced)
             + " (its lateral modes rock the telescope).",
         )
@@ -159,32 +196,43 @@ def _mode_text(r: JitterResult) -> str:
 
 
 def _highlights(r: JitterResult) -> tuple[str, ...]:
+    names = configuration_names(r)
+    others = ", ".join(
+        f"{names[k]} to {los_at(r, 'tx', k, 100):.2e}" for k in r.isolators if k != r.first
+    )
     return (
         f"Line of sight (note Fig. 5): without isolator the tx case peaks at "
         f"{float(np.max(r.los.los_arcsec('tx', 'none'))):.3g} arcsec at "
         f"{_none_peak_hz(r):.0f} Hz (first telescope mode {_mode_text(r)}); at "
-        f"100 Hz the optimal isolator cuts the tx LOS from {los_at(r, 'tx', 'none', 100):.2e} to "
-        f"{los_at(r, 'tx', 'optimal', 100):.2e} arcsec, the cubic one to "
-        f"{los_at(r, 'tx', 'cubic', 100):.2e}.",
+        f"100 Hz {names[r.first]} cuts the tx LOS from {los_at(r, 'tx', 'none', 100):.2e} to "
+        f"{los_at(r, 'tx', r.first, 100):.2e} arcsec" + (f", {others}." if others else "."),
     )
 
 
 def _figures(r: JitterResult) -> tuple[FigureItem]:
-    from hexiso.optics.plots import plot_los_panels
+    from hexiso.optics.plots import CONFIGURATION_STYLES, plot_los_panels
 
     first, first_part = r.first_mode
     label = f"{first:.0f} Hz: first telescope mode" + (f" ({first_part})" if first_part else "")
     annotate: dict[str, float] = {label: first} if r.superelement.n_modes else {}
+    names = configuration_names(r)
+    curves = "; ".join(
+        f"{_legend(CONFIGURATION_STYLES, k)}: {names[k]}" for k in r.los.configurations
+    )
     return (
         FigureItem(
             "los-panels",
             figure_spec(plot_los_panels, r.los, annotate=annotate),
-            "Line-of-sight magnitude (arcsec, object space) per load case: no "
-            "isolator (dashed), optimal isolator (solid), cubic isolator (dotted), "
-            "optimal + FSM (dash-dot)",
+            "Line-of-sight magnitude (arcsec, object space) per load case, "
+            f"{telescope_words(r)}; curves (legend: configuration): {curves}",
             "note Fig. 5",
         ),
     )
+
+
+def _legend(styles: Any, key: str) -> str:
+    """The legend entry of a configuration's curve (its key when it has no style)."""
+    return f"'{styles.get(key, {}).get('label', key)}'"
 
 
 def present_jitter(r: JitterResult, ctx: PresentContext) -> Presentation:
@@ -196,12 +244,15 @@ def present_jitter(r: JitterResult, ctx: PresentContext) -> Presentation:
         "telescope_modes_hz": r.superelement.modal_frequencies_hz.tolist(),
         "state_space_states": r.state_space_states,
         "adopted_design_source": r.adopted_source,
+        "telescope_damping": r.telescope_damping,
+        "configurations": configurations_numbers(r),
     }
     fig5 = None if r.imported else fig5_table(r)  # the note's statements: its telescope
     return Presentation(
         text=_text(r),
         numbers=numbers,
-        tables=(_los_table(r),) + (() if fig5 is None else (fig5,)),
+        tables=(isolators_table(r.configurations), _los_table(r))
+        + (() if fig5 is None else (fig5,)),
         figures=_figures(r),
         checks=_checks(r),
         highlights=_highlights(r),

@@ -14,6 +14,9 @@ from hexiso.study.steps.transmissibility import BAND_MARGIN_DB, Transmissibility
 
 __all__ = ["describe_struts", "design_names", "present_transmissibility"]
 
+#: The line style of each design label in the figure, in words.
+_STYLE_WORDS = {"design": "heavy dashed", "adopted": "solid", "cubic": "dotted"}
+
 
 def describe_struts(struts: Any) -> str:
     """A short description of a strut model with rounded values."""
@@ -28,6 +31,8 @@ def describe_struts(struts: Any) -> str:
 
 def design_names(r: TransmissibilityResult) -> dict[str, str]:
     """The report's name of each design label."""
+    if r.configurations:
+        return {lab: c.label for lab, c in r.configurations.items()}
     return {
         "adopted": "adopted (hexiso note-di optimum)",
         "cubic": "cubic (note Table 4)" if r.baseline_is_table4 else "baseline",
@@ -35,9 +40,15 @@ def design_names(r: TransmissibilityResult) -> dict[str, str]:
 
 
 def _config(r: TransmissibilityResult, ctx: PresentContext) -> str:
+    names = design_names(r)
+    struts = "; ".join(
+        f"{names[lab]}: {describe_struts(r.struts[lab])}"
+        + (f", damping {r.configurations[lab].damping}" if lab in r.configurations else "")
+        for lab in r.responses
+    )
     return (
-        f"base motion at O_B to payload motion at O_P, {ctx.payload_name}, viscous "
-        f"struts with damping ratio {r.damping_ratio:g} at the lowest mode"
+        f"base motion at O_B to payload motion at O_P, {ctx.payload_name} rigid; "
+        f"struts as evaluated ({struts})"
     )
 
 
@@ -78,8 +89,8 @@ def present_transmissibility(r: TransmissibilityResult, ctx: PresentContext) -> 
         "transmissibility",
         figure_spec(plot_transmissibility_pair, r.responses, names, f),
         f"Transmissibility |T_ii| per axis (dimensionless; log-log, Hz): {_config(r, ctx)}. "
-        "Solid: adopted design; dotted: cubic design (line styles of note Fig. 5); "
-        "grey: |T| = 1.",
+        + "; ".join(f"{_STYLE_WORDS[lab]}: {names[lab]}" for lab in labels if lab in _STYLE_WORDS)
+        + " (line styles of note Fig. 5); grey: |T| = 1.",
     )
     numbers = {
         "frequencies_hz": f.tolist(),
@@ -89,15 +100,17 @@ def present_transmissibility(r: TransmissibilityResult, ctx: PresentContext) -> 
         "diagonal_magnitude": {
             lab: np.abs(r.responses[lab].diagonal()).T.tolist() for lab in labels
         },
-        "adopted_lower_than_cubic_hz": r.lower_hz,
-        "adopted_higher_than_cubic_hz": r.higher_hz,
+        f"{r.first}_lower_than_cubic_hz": r.lower_hz,
+        f"{r.first}_higher_than_cubic_hz": r.higher_hz,
         "band_margin_db": BAND_MARGIN_DB,
         "natural_frequencies_hz": {
             lab: r.responses[lab].natural_frequencies_hz.tolist() for lab in labels
         },
     }
+    if r.configurations:
+        numbers["configurations"] = {lab: c.as_dict() for lab, c in r.configurations.items()}
     text = (
-        f"Both designs carry {ctx.payload_name}. Struts: "
+        f"Every design carries {ctx.payload_name}. Struts: "
         + "; ".join(f"{names[lab]}: {desc[lab]}" for lab in labels)
         + f". Frequencies {s.fmin_hz:g} to {s.fmax_hz:g} Hz, {f.size} points.",
     )

@@ -1,5 +1,6 @@
-"""The verdict that opens the report: the adopted design, the RMS line of sight against
-the requirement, the disturbance it rests on."""
+"""The verdict that opens the report: the design the study is about (the user's own, or
+the adopted one), the RMS line of sight against the requirement, the disturbance it
+rests on."""
 
 from __future__ import annotations
 
@@ -8,22 +9,14 @@ from typing import Any
 from hexiso.optics.requirement import requirement_verdict
 from hexiso.report.document import Check, Presentation, Table
 from hexiso.report.presenters.common import PresentContext, design_doc
+from hexiso.study.configurations import strut_text
 from hexiso.study.steps.verdict import LOW_BAND_HZ, AdoptedDesign, Verdict, VerdictResult
 
 __all__ = [
-    "CONFIGURATION_NAMES",
     "adopted_numbers",
     "verdict_table",
     "verdict_text",
 ]
-
-#: How the report names each line-of-sight configuration.
-CONFIGURATION_NAMES = {
-    "none": "no isolator (hard-mounted)",
-    "optimal": "adopted isolator",
-    "cubic": "cubic isolator (note Table 4)",
-    "fsm": "adopted isolator + FSM",
-}
 
 
 Row = tuple[str, ...]
@@ -51,6 +44,9 @@ def _design_rows(a: AdoptedDesign, width: int) -> list[Row]:
             ("H, platform separation", f"{p.height * 1e3:.1f}", "mm", ""),
         ]
     f = a.frequencies_hz
+    if a.isolator is not None:
+        rows.append(("struts, as evaluated", strut_text(a.isolator.isolator.struts), "", ""))
+        rows.append(("strut damping", a.isolator.damping, "", ""))
     rows += [
         ("k, strut stiffness", f"{k:.1f}", "N/m", ""),
         ("strut length", f"{a.strut_length_m * 1e3:.1f}", "mm", ""),
@@ -84,7 +80,7 @@ def _los_rows(v: Verdict) -> list[Row]:
         where = "" if speed is None else f", wheels at {speed:.0f} rpm"
         rows.append(
             (
-                f"RMS LOS, {CONFIGURATION_NAMES.get(conf, conf)} (worst case{where})",
+                f"RMS LOS, {v.labels.get(conf, conf)} (worst case{where})",
                 f"{rms:.2e}",
                 "arcsec",
                 requirement_verdict(rms, v.requirement_arcsec),
@@ -94,8 +90,9 @@ def _los_rows(v: Verdict) -> list[Row]:
 
 
 def verdict_table(adopted: AdoptedDesign | None, verdict: Verdict | None) -> Table | None:
-    """The verdict table: the adopted design, then the budget's RMS line of sight per
-    configuration. Returns None when neither part was computed."""
+    """The verdict table: the design it is about (``adopted``: the user's own or the
+    adopted one), then the budget's RMS line of sight per configuration, that design
+    first. Returns None when neither part was computed."""
     rows: list[Row] = []
     if adopted is not None:
         rows += _design_rows(adopted, 4)
@@ -104,9 +101,10 @@ def verdict_table(adopted: AdoptedDesign | None, verdict: Verdict | None) -> Tab
     if not rows:
         return None
     req = f"; requirement {verdict.requirement_arcsec:g} arcsec RMS" if verdict else ""
+    name = "the adopted design" if adopted is None or not adopted.label else adopted.label
     return Table(
         "verdict",
-        f"Verdict: the adopted design and the RMS line of sight of the jitter budget{req}",
+        f"Verdict: {name} and the RMS line of sight of the jitter budget{req}",
         ("quantity", "value", "unit", "verdict"),
         tuple(rows),
         "as stated per row",
@@ -124,33 +122,64 @@ def disturbance_text(v: Verdict) -> str:
 
 
 def verdict_text(adopted: AdoptedDesign | None, verdict: Verdict | None, payload: str) -> str:
-    """The verdict paragraph (Markdown); "" when there is nothing to say."""
+    """The verdict paragraph (Markdown) about ``adopted`` (the user's own design or the
+    adopted one); "" when there is nothing to say."""
     parts: list[str] = []
+    key = "optimal"
     if adopted is not None:
+        key = adopted.key
         carried = "the telescope model's mass properties" if adopted.mounted else payload
-        parts.append(f"The adopted isolator (the {adopted.problem} optimum for {carried})")
+        if adopted.problem:
+            parts.append(
+                f"The adopted isolator (the {adopted.problem} optimum for {carried}; no "
+                "isolator of your own in the design file)"
+            )
+        else:
+            parts.append(
+                f"The isolator of the design file ({adopted.label or 'your design'}: "
+                f"{_design_words(adopted)}), carrying {carried},"
+            )
     if verdict is not None:
         req = verdict.requirement_arcsec
         rms = verdict.rms_arcsec
-        if "optimal" in rms:
+        if key in rms:
             parts.append(
                 f"against the {req:g} arcsec RMS requirement: "
-                f"**{requirement_verdict(rms['optimal'], req)}** ({rms['optimal']:.2e} arcsec)"
-                + (
-                    f"; without an isolator the telescope {requirement_verdict(rms['none'], req)}."
-                    if "none" in rms
-                    else "."
+                f"**{requirement_verdict(rms[key], req)}** ({rms[key]:.2e} arcsec)"
+                + "".join(
+                    f"; {verdict.labels.get(k, k)}: {requirement_verdict(rms[k], req)} "
+                    f"({rms[k]:.2e})"
+                    for k in rms
+                    if k not in (key, "fsm")
                 )
+                + "."
             )
         parts.append(disturbance_text(verdict))
     return "**Verdict.** " + " ".join(parts) if parts else ""
 
 
+def _design_words(a: AdoptedDesign) -> str:
+    """The design's geometry and struts in a few words."""
+    p = a.design.hexapod.parameters
+    geo = (
+        f"R_P {p.payload_radius * 1e3:.1f} mm, R_B {p.base_radius * 1e3:.1f} mm, "
+        f"H {p.height * 1e3:.1f} mm"
+        if p is not None
+        else f"general hexapod, H {a.design.hexapod.height * 1e3:.1f} mm"
+    )
+    struts = strut_text(a.design.struts if a.isolator is None else a.isolator.isolator.struts)
+    return f"{geo}; {struts}"
+
+
 def adopted_numbers(adopted: AdoptedDesign, verdict: Verdict | None) -> dict[str, Any]:
-    """The adopted design's entry of ``results.json`` (SI)."""
+    """The entry of ``results.json`` of the adopted design, or of the user's own (SI);
+    ``problem`` only for the adopted one, ``label``, ``role`` and ``isolator`` when the
+    line of sight evaluated it."""
     d = adopted.design
-    return {
-        "problem": adopted.problem,
+    head: dict[str, Any] = {"problem": adopted.problem} if adopted.problem else {}
+    if adopted.isolator is not None:
+        head |= adopted.isolator.as_dict()
+    return head | {
         "payload": "telescope model" if adopted.mounted else "study payload",
         "design": design_doc(d.hexapod, d.payload, d.stiffness, d.damping),
         "h_minus_h_star_m": adopted.h_minus_h_star_m,
@@ -167,8 +196,11 @@ def present_verdict(r: VerdictResult, ctx: PresentContext) -> Presentation:
     numbers: dict[str, Any] = {}
     if r.adopted is not None:
         numbers["adopted_design"] = adopted_numbers(r.adopted, r.verdict)
+    if r.yours is not None:
+        numbers["your_design"] = adopted_numbers(r.yours, r.verdict)
     v = r.verdict
     if v is not None:
+        numbers["verdict_about"] = v.first
         numbers["rms_arcsec"] = dict(v.rms_arcsec)
         numbers["requirement_arcsec"] = v.requirement_arcsec
         numbers["verdict"] = {
@@ -177,8 +209,8 @@ def present_verdict(r: VerdictResult, ctx: PresentContext) -> Presentation:
         numbers["disturbance"] = v.scenario
         numbers["band_hz"] = list(v.band_hz)
         numbers["budget"] = v.budget
-    text = verdict_text(r.adopted, r.verdict, ctx.payload_name)
-    table = verdict_table(r.adopted, r.verdict)
+    text = verdict_text(r.about, r.verdict, ctx.payload_name)
+    table = verdict_table(r.about, r.verdict)
     return Presentation(
         text=(
             text or "No verdict: the optimisation and line-of-sight steps did not run.",
@@ -222,9 +254,18 @@ def _reading(r: VerdictResult) -> str:
     """How to read the verdict table (after it)."""
     text = (
         'Verdict words: "meets with margin Rx" when the RMS is R times below the '
-        'requirement, "fails by Rx" when it is R times above. The adopted design is the '
-        "isolator of every later section; the strut stroke is the largest strut elongation "
-        "amplitude over the harmonic load cases of note Table 3 on the flexible telescope."
+        'requirement, "fails by Rx" when it is R times above. '
+        + (
+            "Your design (the design file's [hexapod] and [struts], its struts as given) "
+            "comes first in every later section; the note-di optimum for this payload and "
+            "note Table 4's cubic hexapod are references beside it."
+            if r.yours is not None
+            else "The design file gives no isolator of its own: the adopted design (the "
+            "note-di optimum for the payload it carries) is the isolator of every later "
+            "section, note Table 4's cubic hexapod the reference."
+        )
+        + " The strut stroke is the largest strut elongation amplitude over the harmonic "
+        "load cases of note Table 3 on the flexible telescope."
     )
     if r.verdict is not None and r.verdict.scenario:
         text += (

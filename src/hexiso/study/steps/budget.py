@@ -30,10 +30,13 @@ class BudgetResult:
         Per configuration and source (:class:`hexiso.optics.budget.JitterBudget`).
     inputs : BudgetInputs
         The sources, the bus and the settings (:class:`hexiso.optics.budget.BudgetInputs`).
+    jitter : JitterResult
+        The coupled models it ran on (their isolators, labels and roles).
     """
 
     budget: JitterBudget
     inputs: BudgetInputs
+    jitter: JitterResult
 
     @property
     def scenario(self) -> str:
@@ -51,4 +54,4 @@ def budget_step(ctx: StepContext, jitter: JitterResult | Skipped) -> BudgetResul
     with ctx.timer("jitter budget"):
         ctx.say(f"jitter budget: {len(b.sources)} source(s) on every configuration")
         budget = run_budget(jitter.analysis, b, progress=ctx.say)
-    return BudgetResult(budget, b)
+    return BudgetResult(budget, b, jitter)

@@ -3,12 +3,13 @@ the ``budget`` step's)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from hexiso.study.configurations import StudyIsolator, study_isolators
 from hexiso.study.step import Skipped, StepContext
 from hexiso.study.steps.optimisation import OptimisationResult
 from hexiso.study.steps.telescope import ImportedTelescopeResult, TelescopeResult
@@ -24,7 +25,7 @@ __all__ = ["JitterResult", "jitter_step"]
 
 @dataclass(frozen=True, eq=False)
 class JitterResult:
-    """The line of sight of the telescope on the adopted and the baseline isolator.
+    """The line of sight of the telescope on every evaluated isolator and hard-mounted.
 
     Attributes
     ----------
@@ -33,7 +34,9 @@ class JitterResult:
     superelement : Superelement
         The telescope's Craig-Bampton reduction.
     isolators : dict of str to Isolator
-        ``optimal`` (the adopted design) and ``cubic`` (the baseline), damped.
+        The evaluated isolators as coupled, in order (:mod:`hexiso.study.configurations`):
+        ``design`` (the file's, when it is the user's), ``optimal`` (the note-di optimum),
+        ``cubic`` (note Table 4).
     los : LineOfSight
         The six load cases of note Table 3 in every configuration.
     analysis : JitterAnalysis
@@ -43,7 +46,7 @@ class JitterResult:
     sensitivity : dict
         The optical sensitivity (note Eq. 19), JSON-ready.
     state_space_states : int
-        States of the ``optimal`` state-space model.
+        States of the first isolator's state-space model.
     adopted_source : str
         ``"optimisation"`` (the optimisation step's result) or ``"own"`` (the note-di
         optimum for the telescope's mass properties, computed by this step).
@@ -52,6 +55,12 @@ class JitterResult:
         (:meth:`~hexiso.optics.jitter.JitterAnalysis.strut_stroke_m`).
     telescope_file : str or None
         The superelement file of an imported telescope (None: the built-in one).
+    configurations : dict of str to StudyIsolator
+        Each isolator's label, role, design and how its struts are damped (the keys of
+        ``isolators``).
+    telescope_damping : str
+        The telescope's structural damping used, in words (the ``[jitter]`` modal
+        damping of the built-in telescope, the file's own for an imported one).
     """
 
     settings: JitterSettings
@@ -65,6 +74,29 @@ class JitterResult:
     adopted_source: str
     stroke_m: dict[str, dict[str, float]]
     telescope_file: str | None = None
+    configurations: dict[str, StudyIsolator] = field(default_factory=dict)
+    telescope_damping: str = ""
+
+    @property
+    def first(self) -> str:
+        """The key of the isolator the study is about (the first evaluated)."""
+        return next(iter(self.isolators))
+
+    @property
+    def labels(self) -> dict[str, str]:
+        """The label of every configuration: ``none``, the isolators, ``fsm``."""
+        from hexiso.study.configurations import HARD_MOUNTED_LABEL
+
+        out = {"none": HARD_MOUNTED_LABEL}
+        out |= {k: c.label for k, c in self.configurations.items()}
+        if self.fsm_base in out:
+            out["fsm"] = f"{out[self.fsm_base]} + FSM"
+        return out
+
+    @property
+    def fsm_base(self) -> str:
+        """The isolator the ``fsm`` configuration puts the mirror on."""
+        return "optimal" if "optimal" in self.isolators else self.first
 
     @property
     def imported(self) -> bool:
@@ -148,14 +180,12 @@ def jitter_step(
     from hexiso.services.telescope import jitter_analysis
 
     design, source = _adopted(ctx, telescope, optimisation)
-    iso = {
-        "optimal": design.isolator(js.strut_damping_ratio),
-        "cubic": ctx.inputs.baseline.isolator(js.strut_damping_ratio),
-    }
+    configurations = study_isolators(ctx.inputs, design, js.strut_damping_ratio)
+    iso = {k: c.isolator for k, c in configurations.items()}
     tel = _telescope(ctx, telescope)
     analysis, se = jitter_analysis(tel, iso, js), tel.superelement
     with ctx.timer("line of sight"):
-        ctx.say("line of sight: 6 load cases, 4 configurations")
+        ctx.say(f"line of sight: 6 load cases, {len(iso) + 2} configurations")
         f = analysis.frequencies()
         los = analysis.run(f)
     with ctx.timer("strut stroke"):
@@ -169,8 +199,31 @@ def jitter_step(
         analysis,
         {k: np.asarray(analysis.isolator_modes_hz(k)) for k in iso},
         analysis.sensitivity_dict(),
-        analysis.state_space("optimal").n_states,
+        analysis.state_space(next(iter(iso))).n_states,
         source,
         stroke,
         file,
+        configurations,
+        telescope_damping(tel, js),
     )
+
+
+def telescope_damping(telescope: Telescope, settings: JitterSettings) -> str:
+    """The telescope's structural damping the analysis uses, in words: the built-in
+    telescope's ``[jitter] modal_damping``; a superelement file's own damping (its
+    modal damping ratios, or its damping matrix)."""
+    imported = telescope.imported
+    if imported is None:
+        return (
+            f"modal damping ratio {settings.modal_damping:g} on every fixed-interface mode "
+            "(`[jitter] modal_damping`)"
+        )
+    model = imported.model
+    if model.damping is not None:
+        return "the superelement file's own damping matrix"
+    zeta = np.atleast_1d(np.asarray(model.modal_damping, float))
+    if zeta.size == 0:
+        return "no fixed-interface modes to damp"
+    lo, hi = float(zeta.min()), float(zeta.max())
+    ratio = f"{lo:g}" if lo == hi else f"{lo:g} to {hi:g}"
+    return f"modal damping ratio {ratio} (the superelement file's own)"

@@ -1,14 +1,19 @@
-"""Step ``transmissibility``: base motion at O_B to payload motion at O_P, two designs."""
+"""Step ``transmissibility``: base motion at O_B to payload motion at O_P, each design.
+
+The designs are the study's isolators (:mod:`hexiso.study.configurations`) under the
+labels of this step: ``design`` (the user's own, its struts as given), ``adopted`` (the
+note-di optimum) and ``cubic`` (note Table 4)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hexiso.response.grid import intervals
+from hexiso.study.configurations import StudyIsolator, study_isolators
 from hexiso.study.step import StepContext
 from hexiso.study.steps.optimisation import OptimisationResult
 
@@ -27,23 +32,25 @@ DOF = ("x", "y", "z", "rx", "ry", "rz")
 
 @dataclass(frozen=True, eq=False)
 class TransmissibilityResult:
-    """The transmissibility of the adopted and the baseline (``cubic``) design.
+    """The transmissibility of each design, the first one the study is about.
 
     Attributes
     ----------
     frequencies_hz : (n,) ndarray, Hz
     damping_ratio : float
-        zeta of the lowest mode given to undamped struts.
+        zeta of the lowest mode given to the references' undamped struts.
     struts : dict of str to StrutModel
-        The damped strut models, by label (``adopted``, ``cubic``).
+        The strut models as evaluated, by label (``design``, ``adopted``, ``cubic``).
     responses : dict of str to FrequencyResponse
         The transmissibility (6, 6) per frequency, by label.
     summaries : dict of str to TransmissibilitySummary
         Peaks, isolation frequency, attenuation at ``attenuation_hz``, by label.
     lower_hz, higher_hz : dict of str to list of [float, float]
-        Per DOF: frequency bands (Hz) where the adopted design transmits at least
-        ``BAND_MARGIN_DB`` less (more) than the baseline; empty without the adopted one.
+        Per DOF: frequency bands (Hz) where the first design transmits at least
+        ``BAND_MARGIN_DB`` less (more) than note Table 4; empty with only that one.
     baseline_is_table4 : bool
+    configurations : dict of str to StudyIsolator
+        Each design's label, role and strut damping, by label.
     """
 
     frequencies_hz: NDArray[np.float64]
@@ -54,14 +61,21 @@ class TransmissibilityResult:
     lower_hz: dict[str, list[list[float]]]
     higher_hz: dict[str, list[list[float]]]
     baseline_is_table4: bool
+    configurations: dict[str, StudyIsolator] = field(default_factory=dict)
+
+    @property
+    def first(self) -> str:
+        """The label of the design the study is about."""
+        return next(iter(self.responses))
 
 
 def _bands(f: NDArray[np.float64], responses: dict[str, Any]) -> tuple[dict, dict]:
-    """Bands where the adopted design transmits at least 1 dB less (more) than the cubic."""
+    """Bands where the first design transmits at least 1 dB less (more) than the cubic."""
     lower: dict[str, list[list[float]]] = {}
     higher: dict[str, list[list[float]]] = {}
-    if "adopted" in responses:
-        da = np.abs(responses["adopted"].diagonal())
+    first = next(iter(responses))
+    if first != "cubic":
+        da = np.abs(responses[first].diagonal())
         dc = np.abs(responses["cubic"].diagonal())
         margin = 10 ** (BAND_MARGIN_DB / 20)
         for j, dof in enumerate(DOF):
@@ -73,35 +87,39 @@ def _bands(f: NDArray[np.float64], responses: dict[str, Any]) -> tuple[dict, dic
 def transmissibility_step(
     ctx: StepContext, optimisation: OptimisationResult | None = None
 ) -> TransmissibilityResult:
-    """Transmissibility of the adopted (note-di optimum) and the baseline design.
+    """Transmissibility of each design: the user's own (when the file gives one), the
+    adopted (note-di optimum) and note Table 4's cubic design.
 
     Parameters
     ----------
     ctx : StepContext
     optimisation : OptimisationResult, optional
-        Gives the adopted design; without it only the baseline is computed.
+        Gives the adopted design; without it that one is left out.
 
     Notes
     -----
-    Each design's isolator is :meth:`hexiso.isolator.model.Design.isolator` with
+    The user's design is evaluated with its struts as the file gives them. The
+    references' isolators are :meth:`hexiso.isolator.model.Design.isolator` with
     ``study.strut_damping_ratio``: undamped spring-damper struts get the modal damping
-    rule at the lowest mode; a baseline with dissipative struts keeps its own.
+    rule at the lowest mode; dissipative struts keep their own.
     """
     from hexiso.isolator.note import is_table4
     from hexiso.response import frequency_grid, rigid_model, transmissibility
 
     s = ctx.settings
     f = frequency_grid(s.fmin_hz, s.fmax_hz, s.frequency_points)
-    b = ctx.inputs.baseline
-    designs = {} if optimisation is None else {"adopted": optimisation.adopted_design}
-    designs["cubic"] = b
     zeta = s.strut_damping_ratio
+    adopted = None if optimisation is None else optimisation.adopted_design
+    evaluated = {
+        ("adopted" if k == "optimal" else k): c
+        for k, c in study_isolators(ctx.inputs, adopted, zeta).items()
+    }
     responses: dict[str, Any] = {}
     summaries: dict[str, Any] = {}
     struts_used: dict[str, Any] = {}
-    for label, design in designs.items():
+    for label, c in evaluated.items():
         ctx.say(f"transmissibility of the {label} design ({f.size} frequencies)")
-        struts = design.isolator(zeta).struts
+        design, struts = c.design, c.isolator.struts
         struts_used[label] = struts
         with ctx.timer(f"{label} response"):
             T = transmissibility(rigid_model(design.hexapod, design.payload, struts), f)
@@ -109,5 +127,13 @@ def transmissibility_step(
         responses[label] = T
     lower, higher = _bands(f, responses)
     return TransmissibilityResult(
-        f, zeta, struts_used, responses, summaries, lower, higher, is_table4(b)
+        f,
+        zeta,
+        struts_used,
+        responses,
+        summaries,
+        lower,
+        higher,
+        is_table4(ctx.inputs.cubic_design),
+        evaluated,
     )

@@ -1,13 +1,14 @@
 """Step ``verdict``: what a design review reads first.
 
-The adopted design with the strut stroke its load cases need, the RMS line of sight of
-each configuration from the jitter budget against the requirement, and the disturbance
-it assumes.
+The design the study is about (the user's own when the design file gives one, else the
+adopted note-di optimum) with the strut stroke its load cases need, the RMS line of
+sight of each configuration from the jitter budget against the requirement, and the
+disturbance it assumes.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -21,7 +22,9 @@ from hexiso.study.steps.optimisation import OptimisationResult
 from hexiso.study.steps.summary import design_modes, h_minus_h_star
 
 if TYPE_CHECKING:
+    from hexiso.core.payload import RigidPayload
     from hexiso.isolator.model import Design
+    from hexiso.study.configurations import StudyIsolator
 
 __all__ = ["LOW_BAND_HZ", "AdoptedDesign", "Verdict", "VerdictResult", "verdict_step"]
 
@@ -52,6 +55,12 @@ class AdoptedDesign:
     stroke_m : dict of str to float, m
         Peak strut elongation per load case on the flexible telescope (empty without
         the ``jitter`` step).
+    key : str
+        Its configuration key (``optimal``; ``design`` for the user's own).
+    label : str
+        How the outputs name it.
+    isolator : StudyIsolator or None
+        As the line of sight evaluated it (None without the ``jitter`` step).
     """
 
     design: Design
@@ -61,6 +70,9 @@ class AdoptedDesign:
     frequencies_hz: NDArray[np.float64]
     strut_length_m: float
     stroke_m: dict[str, float]
+    key: str = "optimal"
+    label: str = ""
+    isolator: StudyIsolator | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -82,6 +94,10 @@ class Verdict:
         The largest tx-case line of sight over :data:`LOW_BAND_HZ`, per configuration.
     budget : dict of str to dict
         Per configuration, :meth:`hexiso.optics.budget.JitterBudget.summary`.
+    first : str
+        The configuration the verdict is about (``design`` or ``optimal``).
+    labels : dict of str to str
+        Each configuration's label.
     """
 
     rms_arcsec: dict[str, float]
@@ -90,6 +106,8 @@ class Verdict:
     band_hz: tuple[float, float]
     los_tx_low_arcsec: dict[str, float]
     budget: dict[str, dict[str, Any]]
+    first: str = "optimal"
+    labels: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,27 +117,69 @@ class VerdictResult:
     Attributes
     ----------
     adopted : AdoptedDesign or None
-        None unless the ``optimisation`` step ran.
+        The note-di optimum for the carried payload; None unless the ``optimisation``
+        step ran.
     verdict : Verdict or None
         None unless the ``jitter`` step ran.
+    yours : AdoptedDesign or None
+        The user's own design (the file's ``[hexapod]``) when the study is about it.
     """
 
     adopted: AdoptedDesign | None
     verdict: Verdict | None
+    yours: AdoptedDesign | None = None
+
+    @property
+    def about(self) -> AdoptedDesign | None:
+        """The design the verdict is about: the user's own, else the adopted one."""
+        return self.yours if self.yours is not None else self.adopted
 
 
-def _adopted(optimisation: OptimisationResult, jitter: JitterResult | None) -> AdoptedDesign:
-    design = optimisation.adopted_design
-    rep = design_modes(design, optimisation.adopted_payload)
+def _evaluated(
+    key: str,
+    design: Design,
+    payload: RigidPayload,
+    mounted: bool,
+    jitter: JitterResult | None,
+    problem: str = "",
+) -> AdoptedDesign:
+    """A design with the payload it carries, and what the line of sight asked of it."""
+    rep = design_modes(design, payload)
+    iso = None if jitter is None else jitter.configurations.get(key)
+    label = iso.label if iso is not None else ""
     return AdoptedDesign(
         design,
-        ADOPTED_PROBLEM,
-        optimisation.mounted_payload is not None,
+        problem,
+        mounted,
         h_minus_h_star(rep),
         np.asarray(rep.modes.frequencies_hz, float),
         float(np.max(rep.strut_lengths)),
-        {} if jitter is None else dict(jitter.stroke_m.get("optimal", {})),
+        {} if jitter is None else dict(jitter.stroke_m.get(key, {})),
+        key,
+        label,
+        iso,
     )
+
+
+def _adopted(optimisation: OptimisationResult, jitter: JitterResult | None) -> AdoptedDesign:
+    return _evaluated(
+        "optimal",
+        optimisation.adopted_design,
+        optimisation.adopted_payload,
+        optimisation.mounted_payload is not None,
+        jitter,
+        ADOPTED_PROBLEM,
+    )
+
+
+def _yours(
+    ctx: StepContext, optimisation: OptimisationResult | None, jitter: JitterResult | None
+) -> AdoptedDesign:
+    """The user's design with the payload it carries: the telescope model's mass
+    properties when the optimisation step has them, else the study's payload."""
+    mounted = optimisation is not None and optimisation.mounted_payload is not None
+    payload = ctx.inputs.payload if optimisation is None else optimisation.adopted_payload
+    return _evaluated("design", ctx.inputs.baseline, payload, mounted, jitter)
 
 
 def _verdict(jitter: JitterResult, budget: BudgetResult | None) -> Verdict:
@@ -138,6 +198,8 @@ def _verdict(jitter: JitterResult, budget: BudgetResult | None) -> Verdict:
         (float(s.fmin_hz), float(s.fmax_hz)),
         tx_low,
         {} if b is None else {c: b.summary(c) for c in b.configurations},
+        jitter.first,
+        jitter.labels,
     )
 
 
@@ -147,7 +209,8 @@ def verdict_step(
     jitter: JitterResult | Skipped | None = None,
     budget: BudgetResult | Skipped | None = None,
 ) -> VerdictResult:
-    """The adopted design and the budget's RMS line of sight against the requirement.
+    """The design the study is about and the budget's RMS line of sight against the
+    requirement.
 
     Each part is None when its step did not run; the report's verdict then says less.
     """
@@ -156,4 +219,5 @@ def verdict_step(
     return VerdictResult(
         None if optimisation is None else _adopted(optimisation, jit),
         None if jit is None else _verdict(jit, bud),
+        _yours(ctx, optimisation, jit) if ctx.inputs.own_design else None,
     )
