@@ -115,10 +115,7 @@ def report_blocks(report: StudyReport, pngs: dict[str, bytes]) -> list[Block]:
     # Summary first, then the steps in the order they ran.
     rest = [s for s in report.steps if s.name != "verdict"]
     order = sorted(rest, key=lambda s: 0 if s.name == "summary" else 1)
-    titles = [
-        s.title + (" (not run)" if s.presentation.status == "skipped" else "")
-        for s in order
-    ]
+    titles = [s.title + (" (not run)" if s.presentation.status == "skipped" else "") for s in order]
     extra = ["Checks", "Where the time goes"]
     blocks.append(Bullets(tuple(f"[{t}](#{slug(t)})" for t in [*titles, *extra])))
     blocks.append(_conventions(svg))

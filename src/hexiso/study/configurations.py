@@ -10,102 +10,39 @@ telescope is ``none``; ``fsm`` is the first isolator with the fast steering mirr
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from hexiso.services.isolators import HARD_MOUNT_LABEL, EvaluatedIsolator, evaluated_isolators
+
 if TYPE_CHECKING:
+    from hexiso.core.geometry import Hexapod
     from hexiso.core.struts import StrutModel
-    from hexiso.isolator.model import Design, Isolator
+    from hexiso.isolator.model import Design
+    from hexiso.optics.jitter import JitterSettings
     from hexiso.study.inputs import StudyInputs
 
 __all__ = [
     "HARD_MOUNTED_LABEL",
-    "Role",
     "StudyIsolator",
+    "configuration_dict",
     "configuration_labels",
     "first_key",
     "isolator_keys",
-    "isolator_parameters",
     "strut_text",
     "study_isolators",
 ]
 
-Role = Literal["yours", "reference", "adopted"]
-
+#: An evaluated isolator of the study (:class:`hexiso.services.isolators.EvaluatedIsolator`).
+StudyIsolator = EvaluatedIsolator
 #: The label of the hard-mounted configuration (``none``).
-HARD_MOUNTED_LABEL = "hard-mounted (no isolator)"
+HARD_MOUNTED_LABEL = HARD_MOUNT_LABEL
 _YOURS = "your design"
 _OPTIMAL_REFERENCE = "note-di optimum for this payload (reference)"
 _ADOPTED = "adopted design (note-di optimum for this payload)"
 _CUBIC = "note Table 4 cubic (reference)"
-
-
-@dataclass(frozen=True, eq=False)
-class StudyIsolator:
-    """One evaluated isolator of the study.
-
-    Attributes
-    ----------
-    key : str
-        Its configuration key: ``design`` (the file's), ``optimal`` (the note-di optimum
-        for the carried payload), ``cubic`` (note Table 4).
-    label : str
-        How every output names it.
-    role : {"yours", "reference", "adopted"}
-    design : Design
-        The design as evaluated (its payload: the one the strut damping rule used).
-    isolator : Isolator
-        Geometry and strut models as evaluated.
-    damping : str
-        How its struts got their damping, in words.
-    """
-
-    key: str
-    label: str
-    role: Role
-    design: Design
-    isolator: Isolator
-    damping: str
-
-    def parameters(self) -> dict[str, Any]:
-        """JSON-ready parameters, SI (:func:`isolator_parameters`)."""
-        return isolator_parameters(self.isolator) | {"damping_rule": self.damping}
-
-    def as_dict(self) -> dict[str, Any]:
-        """``label``, ``role`` and ``isolator`` (the parameters)."""
-        return {"label": self.label, "role": self.role, "isolator": self.parameters()}
-
-
-def isolator_parameters(isolator: Isolator) -> dict[str, Any]:
-    """An isolator's geometry and strut model, JSON-ready (m, deg, N/m, N s/m).
-
-    The symmetric hexapod by its five parameters (``payload_radius_m``,
-    ``base_radius_m``, ``payload_pair_angle_deg``, ``base_pair_angle_deg``,
-    ``height_m``), a general one by its joints (``payload_joints_m``,
-    ``base_joints_m``, (6, 3) in {P} and {B}); then ``strut_length_m`` and the strut
-    model (``[struts]`` keys, their SI values).
-    """
-    h = isolator.hexapod
-    p = h.parameters
-    out: dict[str, Any] = {}
-    if p is not None:
-        out |= {
-            "payload_radius_m": p.payload_radius,
-            "base_radius_m": p.base_radius,
-            "payload_pair_angle_deg": p.payload_pair_angle_deg,
-            "base_pair_angle_deg": p.base_pair_angle_deg,
-            "height_m": p.height,
-        }
-    else:
-        out |= {
-            "payload_joints_m": np.asarray(h.payload_joints).tolist(),
-            "base_joints_m": np.asarray(h.base_joints).tolist(),
-            "height_m": float(h.height),
-        }
-    out["strut_length_m"] = float(np.max(h.strut_lengths()))
-    return out | {"struts": isolator.struts.as_dict()}
 
 
 def strut_text(struts: StrutModel) -> str:
@@ -121,23 +58,36 @@ def strut_text(struts: StrutModel) -> str:
     return str(struts.describe())
 
 
-def _evaluated(design: Design, zeta: float, given: bool) -> tuple[Isolator, str]:
-    """The isolator of ``design`` and how its struts are damped: as given (``given``,
-    never re-damped), else the modal rule c = 2 zeta k / omega_1 when they are undamped
-    spring-dampers (:func:`hexiso.isolator.model.modal_damping`)."""
+def _damping_words(design: Design, zeta: float, given: bool) -> str:
+    """How the isolator of ``design`` gets its strut damping, in words: as given (the
+    user's design, never re-damped), else the modal rule c = 2 zeta k / omega_1 when its
+    struts are undamped spring-dampers (:func:`hexiso.isolator.model.modal_damping`)."""
     from hexiso.core.struts import SpringDamper
 
     struts = design.struts
     undamped = isinstance(struts, SpringDamper) and not np.any(struts.viscous_damping)
     if given or zeta == 0 or not undamped:
-        iso = design.isolator(0.0)
-        return iso, "as given by the design" + (" (undamped)" if undamped else "")
-    iso = design.isolator(zeta)
+        return "as the design file gives them" if given else "as the design gives them"
     f1 = float(design.system().modes().frequencies_hz[0])
-    return iso, (
+    return (
         f"c = 2 zeta k / omega_1 with zeta = {zeta:g} at its lowest rigid-payload mode "
         f"({f1:.4g} Hz)"
     )
+
+
+@dataclass(frozen=True)
+class _Document:
+    """What :func:`hexiso.services.isolators.evaluated_isolators` reads of the design
+    file, as the study sees it (its own isolator only when the study is about it)."""
+
+    name: str
+    own: tuple[Hexapod, StrutModel] | None
+
+    def isolator(self) -> tuple[Hexapod, StrutModel] | None:
+        return self.own
+
+    def mounting_point(self) -> float | None:
+        return None
 
 
 def first_key(inputs: StudyInputs) -> str:
@@ -164,32 +114,57 @@ def configuration_labels(inputs: StudyInputs, fsm: bool = True) -> dict[str, str
 
 
 def study_isolators(
-    inputs: StudyInputs, adopted: Design | None, zeta: float
+    inputs: StudyInputs, adopted: Design | None, settings: JitterSettings | float
 ) -> dict[str, StudyIsolator]:
-    """The evaluated isolators in order (:func:`isolator_keys`).
+    """The evaluated isolators in order (:func:`isolator_keys`), by the rule of
+    :func:`hexiso.services.isolators.evaluated_isolators`.
 
     Parameters
     ----------
     inputs : StudyInputs
     adopted : Design or None
-        The note-di optimum for the carried payload (None: left out).
-    zeta : float
-        Damping ratio of the lowest mode given to the references' undamped struts.
+        The note-di optimum for the carried payload (the optimisation step's; None: left
+        out).
+    settings : JitterSettings or float
+        Its ``strut_damping_ratio`` (or that ratio): the lowest mode's damping given to
+        the references' undamped struts.
 
     Returns
     -------
     dict of str to StudyIsolator
+        Each one's ``design`` is the design as evaluated with the payload of the study's
+        own (the note-di optimum: the payload it is optimised for).
     """
-    labels = configuration_labels(inputs)
-    own = inputs.own_design
-    designs: dict[str, tuple[Design, Role, bool]] = {}
-    if own:
-        designs["design"] = (inputs.baseline, "yours", True)
-    if adopted is not None:
-        designs["optimal"] = (adopted, "reference" if own else "adopted", False)
-    designs["cubic"] = (inputs.cubic_design, "reference", False)
+    from hexiso.optics.jitter import JitterSettings
+
+    js = settings if isinstance(settings, JitterSettings) else None
+    zeta = float(js.strut_damping_ratio if js is not None else settings)  # type: ignore[arg-type]
+    if js is None:
+        js = JitterSettings(strut_damping_ratio=zeta)
+    base = inputs.baseline
+    own = (base.hexapod, base.struts) if inputs.own_design else None
+    name = "design" if inputs.path is None else inputs.path.name
+    cubic = inputs.cubic_design
+    evaluated = evaluated_isolators(
+        _Document(name, own), inputs.payload, js, optimal=adopted or cubic, cubic=cubic
+    )
+    labels = configuration_labels(inputs, fsm=False)
+    designs = {"design": base, "optimal": adopted, "cubic": cubic}
     out: dict[str, StudyIsolator] = {}
-    for key, (design, role, given) in designs.items():
-        iso, how = _evaluated(design, zeta, given)
-        out[key] = StudyIsolator(key, labels[key], role, design, iso, how)
+    for key, e in evaluated.items():
+        design = designs[key]
+        if design is None:
+            continue
+        out[key] = replace(
+            e,
+            label=labels[key],
+            design=replace(design, struts=e.isolator.struts),
+            struts_given=_damping_words(design, zeta, key == "design"),
+        )
     return out
+
+
+def configuration_dict(iso: StudyIsolator) -> dict[str, Any]:
+    """A configuration's entry of every JSON: ``label``, ``role`` and ``isolator`` (the
+    parameters, SI, :meth:`~hexiso.services.isolators.EvaluatedIsolator.parameters`)."""
+    return {"label": iso.label, "role": iso.role, "isolator": iso.parameters()}

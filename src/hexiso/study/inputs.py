@@ -380,21 +380,26 @@ def load_inputs(
         telescope_overrides=tuple(k for k in doc.keys("telescope") if k != "variant")
         if telescope_design is not None
         else (),
-        design_from_file=doc.has_design(),
+        design_from_file=doc.isolator() is not None,
     )
 
 
 def _baseline(doc: DesignDocument, imported: ImportedSuperelement | None) -> Design:
-    """The study's baseline: the file's design, else note Table 4's isolator carrying the
-    imported telescope's boundary mass (or the reference payload)."""
+    """The study's baseline: the file's design (``[hexapod]`` and ``[struts]`` as the file
+    gives them, with its ``[payload]``), else note Table 4's isolator; without a
+    ``[payload]`` either carries the imported telescope's boundary mass (or the
+    reference payload)."""
+    from hexiso.isolator.model import Design
     from hexiso.isolator.note import note_design
 
-    if doc.has_design():
+    if doc.has("payload"):
         return doc.design()
     table4 = note_design("cubic")
-    if imported is None:
-        return table4
-    return replace(table4, payload=imported.superelement.to_payload())
+    payload = table4.payload if imported is None else imported.superelement.to_payload()
+    own = doc.isolator()
+    if own is not None:
+        return Design(own[0], payload, own[1])
+    return replace(table4, payload=payload)
 
 
 def _telescope(

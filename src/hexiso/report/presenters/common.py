@@ -18,18 +18,17 @@ from hexiso.study.steps.transmissibility import DOF
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
-    from hexiso.study.configurations import StudyIsolator
-
     from hexiso.core.geometry import Hexapod
     from hexiso.core.payload import RigidPayload
+    from hexiso.study.configurations import StudyIsolator
 
 __all__ = [
     "DOF",
-    "isolators_table",
     "PARAM_LABELS",
     "PresentContext",
     "design_doc",
     "fmt",
+    "isolators_table",
     "matrix_table",
     "payload_name",
     "payload_text",
@@ -153,9 +152,9 @@ def isolators_table(configurations: Mapping[str, StudyIsolator], key: str = "iso
             c.label,
             c.role,
             _geometry_text(c.parameters()),
-            f"{c.parameters()['strut_length_m'] * 1e3:.1f}",
+            f"{float(np.max(c.isolator.hexapod.strut_lengths())) * 1e3:.1f}",
             strut_text(c.isolator.struts),
-            c.damping,
+            c.struts_given,
         )
         for c in configurations.values()
     )

@@ -11,6 +11,7 @@ from hexiso.reference import NOTE_TABLE5_HZ
 from hexiso.report.document import Check, FigureItem, Presentation, Table, figure_spec
 from hexiso.report.presenters.common import PresentContext, isolators_table
 from hexiso.report.presenters.fig5 import fig5_table, los_at, los_symmetry
+from hexiso.study.configurations import configuration_dict
 from hexiso.study.steps.jitter import JitterResult
 
 __all__ = ["JITTER_CHECK_HZ", "present_jitter"]
@@ -76,7 +77,7 @@ def configurations_numbers(r: JitterResult) -> dict[str, Any]:
     parameters, SI); ``none`` with its ``mounting``, ``fsm`` with the isolator it is on."""
     names = configuration_names(r)
     out: dict[str, Any] = {"none": {"label": names["none"], "mounting": hard_mount_text(r)}}
-    out |= {k: c.as_dict() for k, c in r.configurations.items()}
+    out |= {k: configuration_dict(c) for k, c in r.configurations.items()}
     if "fsm" in r.los.configurations:
         out["fsm"] = {"label": names["fsm"], "role": "fsm", "on": r.fsm_base}
     return out

@@ -10,6 +10,7 @@ import numpy as np
 from hexiso.report.document import FigureItem, Presentation, Table, figure_spec
 from hexiso.report.figures import plot_transmissibility_pair
 from hexiso.report.presenters.common import DOF, PresentContext, fmt
+from hexiso.study.configurations import configuration_dict
 from hexiso.study.steps.transmissibility import BAND_MARGIN_DB, TransmissibilityResult
 
 __all__ = ["describe_struts", "design_names", "present_transmissibility"]
@@ -43,7 +44,7 @@ def _config(r: TransmissibilityResult, ctx: PresentContext) -> str:
     names = design_names(r)
     struts = "; ".join(
         f"{names[lab]}: {describe_struts(r.struts[lab])}"
-        + (f", damping {r.configurations[lab].damping}" if lab in r.configurations else "")
+        + (f", damping {r.configurations[lab].struts_given}" if lab in r.configurations else "")
         for lab in r.responses
     )
     return (
@@ -108,10 +109,19 @@ def present_transmissibility(r: TransmissibilityResult, ctx: PresentContext) -> 
         },
     }
     if r.configurations:
-        numbers["configurations"] = {lab: c.as_dict() for lab, c in r.configurations.items()}
+        numbers["configurations"] = {
+            lab: configuration_dict(c) for lab, c in r.configurations.items()
+        }
     text = (
         f"Every design carries {ctx.payload_name}. Struts: "
         + "; ".join(f"{names[lab]}: {desc[lab]}" for lab in labels)
         + f". Frequencies {s.fmin_hz:g} to {s.fmax_hz:g} Hz, {f.size} points.",
     )
-    return Presentation(text=text, numbers=numbers, tables=(_table(r, ctx),), figures=(figure,))
+    title = (
+        "Isolator transmissibility: your design and the references"
+        if "design" in r.responses
+        else ""
+    )
+    return Presentation(
+        text=text, numbers=numbers, tables=(_table(r, ctx),), figures=(figure,), title=title
+    )

@@ -9,7 +9,7 @@ from typing import Any
 from hexiso.optics.requirement import requirement_verdict
 from hexiso.report.document import Check, Presentation, Table
 from hexiso.report.presenters.common import PresentContext, design_doc
-from hexiso.study.configurations import strut_text
+from hexiso.study.configurations import configuration_dict, strut_text
 from hexiso.study.steps.verdict import LOW_BAND_HZ, AdoptedDesign, Verdict, VerdictResult
 
 __all__ = [
@@ -46,7 +46,7 @@ def _design_rows(a: AdoptedDesign, width: int) -> list[Row]:
     f = a.frequencies_hz
     if a.isolator is not None:
         rows.append(("struts, as evaluated", strut_text(a.isolator.isolator.struts), "", ""))
-        rows.append(("strut damping", a.isolator.damping, "", ""))
+        rows.append(("strut damping", a.isolator.struts_given, "", ""))
     rows += [
         ("k, strut stiffness", f"{k:.1f}", "N/m", ""),
         ("strut length", f"{a.strut_length_m * 1e3:.1f}", "mm", ""),
@@ -178,7 +178,7 @@ def adopted_numbers(adopted: AdoptedDesign, verdict: Verdict | None) -> dict[str
     d = adopted.design
     head: dict[str, Any] = {"problem": adopted.problem} if adopted.problem else {}
     if adopted.isolator is not None:
-        head |= adopted.isolator.as_dict()
+        head |= configuration_dict(adopted.isolator)
     return head | {
         "payload": "telescope model" if adopted.mounted else "study payload",
         "design": design_doc(d.hexapod, d.payload, d.stiffness, d.damping),

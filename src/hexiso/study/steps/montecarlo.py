@@ -1,9 +1,11 @@
-"""Step ``montecarlo``: the adopted design under the tolerances of ``[uncertainty]``.
+"""Step ``montecarlo``: the design the study is about under the tolerances of
+``[uncertainty]``.
 
 Runs only when the design file has an ``[uncertainty]`` section (docs/montecarlo.md): the
 six frequencies, kappa and h - h* (and the transmissibility summary when asked) of the
-adopted design (the optimisation step's, else the file's design) for every sample of the
-stated tolerances, in batches, on local processes or the section's Dask scheduler.
+user's own design when the file gives one (:attr:`StudyInputs.own_design`), else of the
+adopted design (the optimisation step's, else the file's design), for every sample of
+the stated tolerances, in batches, on local processes or the section's Dask scheduler.
 """
 
 from __future__ import annotations
@@ -43,14 +45,17 @@ class MonteCarloStepResult:
 def montecarlo_step(
     ctx: StepContext, optimisation: OptimisationResult | None = None
 ) -> MonteCarloStepResult | Skipped:
-    """The spread of the adopted design's modes under ``[uncertainty]``."""
+    """The spread of the modes of the design the study is about under ``[uncertainty]``:
+    the user's own, else the adopted one."""
     spec = ctx.inputs.uncertainty
     if spec is None:
         return Skipped("No [uncertainty] section in the design file.")
     from hexiso.services.montecarlo import run_monte_carlo
     from hexiso.uncertainty.spec import quantities
 
-    if optimisation is not None:
+    if ctx.inputs.own_design:
+        design, name = ctx.inputs.baseline, "your design (the design file's isolator)"
+    elif optimisation is not None:
         design, name = optimisation.adopted_design, "the adopted design"
     else:
         design, name = ctx.inputs.baseline, "the design file's design"

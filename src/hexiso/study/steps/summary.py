@@ -44,6 +44,8 @@ class DesignComparison:
     mounted : bool
         Whether both are evaluated with the telescope model's mass properties (else
         with the study's payload).
+    yours : ModesReport or None
+        The user's own design with the same payload, when the study is about it.
     """
 
     cubic_hz: NDArray[np.float64]
@@ -53,6 +55,7 @@ class DesignComparison:
     cubic_h_minus_h_star: float
     adopted_h_minus_h_star: float
     mounted: bool = False
+    yours: ModesReport | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,10 +88,12 @@ def h_minus_h_star(rep: ModesReport) -> float:
     return float(rep.com_height - (math.nan if h_star is None else h_star))
 
 
-def _compare(cubic: CubicResult, optimisation: OptimisationResult) -> DesignComparison:
-    """Both designs with the payload the adopted design is optimised for."""
+def _compare(
+    ctx: StepContext, cubic: CubicResult, optimisation: OptimisationResult
+) -> DesignComparison:
+    """The designs with the payload the adopted design is optimised for."""
     payload = optimisation.adopted_payload
-    rc = design_modes(cubic.design, payload)
+    rc = design_modes(ctx.inputs.cubic_design, payload)
     ra = design_modes(optimisation.adopted_design, payload)
     return DesignComparison(
         np.asarray(rc.modes.frequencies_hz, float),
@@ -98,6 +103,7 @@ def _compare(cubic: CubicResult, optimisation: OptimisationResult) -> DesignComp
         h_minus_h_star(rc),
         h_minus_h_star(ra),
         optimisation.mounted_payload is not None,
+        design_modes(cubic.design, payload) if ctx.inputs.own_design else None,
     )
 
 
@@ -113,7 +119,7 @@ def summary_step(
     summary then says less. The highlights and failed checks of every step are
     collected by the summary's presenter.
     """
-    designs = None if cubic is None or optimisation is None else _compare(cubic, optimisation)
+    designs = None if cubic is None or optimisation is None else _compare(ctx, cubic, optimisation)
     tr = transmissibility
     if tr is not None and "adopted" not in tr.summaries:
         tr = None
