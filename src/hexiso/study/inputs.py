@@ -225,6 +225,9 @@ class StudyInputs:
     design_from_file : bool
         Whether ``baseline`` is the design file's own ``[hexapod]`` and ``[struts]``
         (see :attr:`own_design`).
+    payload_from_file : bool
+        Whether the payload is the design file's ``[payload]`` (else the imported
+        telescope's boundary mass, or the reference payload).
     """
 
     settings: StudySettings
@@ -240,6 +243,7 @@ class StudyInputs:
     cache: ModelCache | None = None
     telescope_overrides: tuple[str, ...] = ()
     design_from_file: bool = False
+    payload_from_file: bool = False
 
     @property
     def own_design(self) -> bool:
@@ -381,6 +385,7 @@ def load_inputs(
         if telescope_design is not None
         else (),
         design_from_file=doc.isolator() is not None,
+        payload_from_file=doc.has("payload"),
     )
 
 

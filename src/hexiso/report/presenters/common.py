@@ -124,11 +124,13 @@ def payload_text(payload: RigidPayload) -> str:
 
 def payload_name(inputs: StudyInputs) -> str:
     """How the report names the payload of the study."""
-    return (
-        "the reference payload"
-        if is_reference_payload(inputs.payload)
-        else "the payload of the design file"
-    )
+    if is_reference_payload(inputs.payload):
+        return "the reference payload"
+    if inputs.payload_from_file:
+        return "the payload of the design file"
+    if inputs.imported_telescope is not None:
+        return "the superelement file's boundary mass"
+    return "the payload of the study"
 
 
 def _geometry_text(p: Mapping[str, Any]) -> str:

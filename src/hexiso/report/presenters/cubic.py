@@ -83,7 +83,7 @@ def _tables(r: CubicResult, config: str) -> tuple[Table, ...]:
         tables.append(
             Table(
                 "cubic-design",
-                f"Design of the {_name(r)}",
+                f"Design of the {_name(r)}" if r.is_table4 else "Design: your design",
                 (
                     "parameter",
                     "this study" if r.is_table4 else "your design",

@@ -135,4 +135,5 @@ def present_imported_telescope(r: ImportedTelescopeResult, ctx: PresentContext) 
         tables=(mass_table(mp, payload, title, "file"), _check_table(r), clamped, free),
         checks=checks,
         highlights=tuple(hl),
+        title=f"The telescope: the superelement file {r.path.name} (imported)",
     )

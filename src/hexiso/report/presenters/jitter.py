@@ -95,11 +95,13 @@ def _checks(r: JitterResult) -> tuple[Check, ...]:
     axial = max(float(los.los_arcsec(c, k).max()) for c in ("tz", "rz") for k in confs)
     sym = los_symmetry(r)
     first_key = r.first
-    reduces = all(
-        los_at(r, c, first_key, fq) < los_at(r, c, "none", fq)
+    missed = [
+        f"{c} at {fq:g} Hz"
         for c in _LATERAL
         for fq in JITTER_CHECK_HZ
-    )
+        if not los_at(r, c, first_key, fq) < los_at(r, c, "none", fq)
+    ]
+    reduces = not missed
     first, first_part = r.first_mode
     none_peak_f = _none_peak_hz(r)
     cubic_modes = r.isolator_modes_hz["cubic"][:6]
@@ -109,7 +111,7 @@ def _checks(r: JitterResult) -> tuple[Check, ...]:
             f"{configuration_names(r)[first_key]}: the isolator reduces the LOS at 10, 30 "
             "and 100 Hz (tx, ty, rx, ry)",
             reduces,
-            "",
+            "" if reduces else "not at " + ", ".join(missed),
         ),
     )
     if r.imported:

@@ -78,7 +78,7 @@ def present_montecarlo(r: MonteCarloStepResult, ctx: PresentContext) -> Presenta
         tables=(_table(r),),
         figures=figures,
         checks=tuple(checks),
-        title=f"Monte Carlo: {r.design_name} under its tolerances" if ctx.inputs.own_design else "",
+        title=f"Monte Carlo: {r.design_name} under its tolerances",
         highlights=(
             f"Monte Carlo ({s['samples']} samples): kappa p99 "
             f"{s['percentiles']['kappa']['p99']:.4f} (nominal median "

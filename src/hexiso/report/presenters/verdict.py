@@ -44,11 +44,8 @@ def _design_rows(a: AdoptedDesign, width: int) -> list[Row]:
             ("H, platform separation", f"{p.height * 1e3:.1f}", "mm", ""),
         ]
     f = a.frequencies_hz
-    if a.isolator is not None:
-        rows.append(("struts, as evaluated", strut_text(a.isolator.isolator.struts), "", ""))
-        rows.append(("strut damping", a.isolator.struts_given, "", ""))
     rows += [
-        ("k, strut stiffness", f"{k:.1f}", "N/m", ""),
+        _strut_row(a, k),
         ("strut length", f"{a.strut_length_m * 1e3:.1f}", "mm", ""),
         (
             "h - h*, with the payload it carries",
@@ -71,18 +68,38 @@ def _design_rows(a: AdoptedDesign, width: int) -> list[Row]:
     return [(*r, *pad) for r in rows]
 
 
+def _strut_row(a: AdoptedDesign, k: float) -> Row:
+    """The struts as evaluated: k and c of spring-dampers (how they are damped in the last
+    column), any other model in words."""
+    from hexiso.core.struts import SpringDamper
+
+    struts = a.design.struts if a.isolator is None else a.isolator.isolator.struts
+    how = "" if a.isolator is None else _short_damping(a.isolator.struts_given)
+    if isinstance(struts, SpringDamper):
+        c = float(struts.viscous_damping[0])
+        return ("k / c, strut stiffness / damping", f"{k:.1f} / {c:.3g}", "N/m / N s/m", how)
+    return ("struts, as evaluated", strut_text(struts), "", how)
+
+
+def _short_damping(words: str) -> str:
+    """How the struts are damped, shortened for the verdict table."""
+    if words.startswith("c = 2 zeta k / omega_1 with "):
+        return words.removeprefix("c = 2 zeta k / omega_1 with ").split(" at ")[0] + " at f_1"
+    return words
+
+
 def _los_rows(v: Verdict) -> list[Row]:
     """One row per configuration: the budget's worst case against the requirement."""
     rows: list[Row] = []
     for conf, rms in v.rms_arcsec.items():
         s = v.budget.get(conf, {})
         speed = s.get("worst_speed_rpm")
-        where = "" if speed is None else f", wheels at {speed:.0f} rpm"
+        where = "" if speed is None else f", wheels {speed:.0f} rpm"
         rows.append(
             (
-                f"RMS LOS, {v.labels.get(conf, conf)} (worst case{where})",
+                f"RMS LOS, {v.labels.get(conf, conf)}",
                 f"{rms:.2e}",
-                "arcsec",
+                f"arcsec (worst{where})",
                 requirement_verdict(rms, v.requirement_arcsec),
             )
         )
@@ -146,11 +163,20 @@ def verdict_text(adopted: AdoptedDesign | None, verdict: Verdict | None, payload
             parts.append(
                 f"against the {req:g} arcsec RMS requirement: "
                 f"**{requirement_verdict(rms[key], req)}** ({rms[key]:.2e} arcsec)"
-                + "".join(
-                    f"; {verdict.labels.get(k, k)}: {requirement_verdict(rms[k], req)} "
-                    f"({rms[k]:.2e})"
-                    for k in rms
-                    if k not in (key, "fsm")
+                + (
+                    f"; without an isolator the telescope {requirement_verdict(rms['none'], req)}"
+                    if "none" in rms
+                    else ""
+                )
+                + (
+                    "; the references: "
+                    + ", ".join(
+                        f"{verdict.labels.get(k, k)} {requirement_verdict(rms[k], req)}"
+                        for k in rms
+                        if k not in (key, "none", "fsm")
+                    )
+                    if key == "design"
+                    else ""
                 )
                 + "."
             )

@@ -89,7 +89,7 @@ def default_steps() -> tuple[Step, ...]:
         ),
         Step(
             "montecarlo",
-            "Monte Carlo: the adopted design under its tolerances",
+            "Monte Carlo: the evaluated design under its tolerances",
             montecarlo_step,
             uses=("optimisation",),
         ),
