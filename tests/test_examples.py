@@ -147,3 +147,47 @@ def test_montecarlo_example_spreads_around_its_nominal_design(capsys):
     assert req["requirements"] == ["kappa <= 2.95", "f1_hz >= 0.9"]
     lo, hi = req["confidence_interval_95"]
     assert 0.0 < lo <= req["probability"] <= hi < 1.0
+
+
+def test_own_design_example_runs_end_to_end(tmp_path, monkeypatch, capsys):
+    """docs/user-guide.md, "Your own design": the OP4 file, its import, the budget and the
+    study of examples/own_design, in a copy of the folder, run from elsewhere."""
+    import shutil
+    import sys
+
+    folder = tmp_path / "own_design"
+    shutil.copytree(EXAMPLES / "own_design", folder)
+    monkeypatch.setattr(sys, "argv", ["make_op4.py", str(folder)])
+    runpy.run_path(str(folder / "make_op4.py"), run_name="__main__")
+    assert (folder / "telescope.op4").is_file()
+    assert "wrote" in capsys.readouterr().out
+    h5 = folder / "telescope.h5"
+    layout = folder / "telescope_layout.toml"
+    assert main(["superelement", "convert", str(layout), "--out", str(h5), "--json"]) == 0
+    checks = json.loads(capsys.readouterr().out)
+    assert checks["passed"] is True
+    design = folder / "design.toml"
+    argv = ["budget", str(design), "--superelement", str(h5), "--points", "300", "--json"]
+    assert main(argv) == 0
+    budget = json.loads(capsys.readouterr().out)
+    assert {"none", "optimal", "cubic"} <= set(budget["configurations"])
+    out = tmp_path / "report"
+    assert main(["study", str(design), "--quick", "--out", str(out)]) == 0
+    capsys.readouterr()
+    res = json.loads((out / "results.json").read_text())
+    assert list(res["configurations"])[:2] == ["none", "design"]
+    mine = res["configurations"]["design"]["isolator"]
+    # the values of examples/own_design/design.toml
+    assert (mine["payload_radius_m"], mine["height_m"]) == (0.25, 0.18)
+    assert (mine["stiffness_n_per_m"], mine["damping_n_s_per_m"]) == (1200.0, 9.5)
+    assert res["verdict"]["verdict_about"] == "design"
+    # the guide quotes the verdict of this run for your design (a --quick run)
+    guide = (ROOT / "docs" / "user-guide.md").read_text()
+    section = guide[guide.index("## Your own design") :]
+    quoted = re.search(
+        r"\*\*meets with\s+>?\s*margin ([\d.]+)x\*\* \(([\d.e+-]+) arcsec\)", section
+    )
+    assert quoted is not None
+    rms = res["verdict"]["rms_arcsec"]["design"]
+    assert f"{rms:.2e}" == quoted.group(2)
+    assert res["verdict"]["verdict"]["design"] == f"meets with margin {quoted.group(1)}x"
