@@ -164,3 +164,38 @@ def test_the_monte_carlo_samples_the_users_design(user_study) -> None:
     assert p50["f1_hz"]["p50"] == pytest.approx(f[0], rel=0.01)
     assert p50["f6_hz"]["p50"] == pytest.approx(f[-1], rel=0.01)
     assert "Monte Carlo of your design" in (out / "report.md").read_text()
+
+
+def test_without_an_isolator_in_the_file_the_adopted_design_is_evaluated(tmp_path) -> None:
+    case = write_user_case(tmp_path, "study.toml", hexapod={}, extra=EXTRA.split("[unc")[0])
+    out = tmp_path / "report"
+    assert main(["study", str(case.budget), "--quick", "--out", str(out)]) == 0
+    res = json.loads((out / "results.json").read_text())
+    conf = res["configurations"]
+    assert list(conf) == ["none", "optimal", "cubic", "fsm"]
+    assert conf["optimal"]["role"] == "adopted"
+    assert conf["optimal"]["label"] == "adopted design (note-di optimum for this payload)"
+    assert res["verdict"]["verdict_about"] == "optimal"
+    assert "your_design" not in res and res["inputs"]["own_design"] is False
+    text = (out / "report.md").read_text()
+    verdict = text[text.index("## Verdict") : text.index("## Summary")]
+    assert "no isolator of your own in the design file" in verdict
+    assert "The design file gives no isolator of its own: the adopted design" in verdict
+
+
+@pytest.mark.parametrize(
+    ("example", "own"),
+    [
+        ("cubic_hexapod.toml", False),  # note Table 4 as the note gives it: the note's study
+        ("dstrut_hexapod.toml", True),  # Table 4's geometry on the user's D-struts
+        ("note_di.toml", True),  # a design of the user's (the note's Table 1 DI design)
+    ],
+)
+def test_which_files_are_the_users_design(example: str, own: bool) -> None:
+    from hexiso.study.configurations import isolator_keys
+    from hexiso.study.inputs import load_inputs
+
+    examples = Path(__file__).resolve().parents[2] / "examples"
+    inputs = load_inputs(examples / example, quick=True)
+    assert inputs.own_design is own
+    assert isolator_keys(inputs)[0] == ("design" if own else "optimal")

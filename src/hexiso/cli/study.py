@@ -17,11 +17,14 @@ _HELP = "the end-to-end design study of the note, written as a report"
 _DESCRIPTION = """
 Run the whole study: the telescope FE model, the cubic hexapod of note Table 4 against Table
 5, the note's two optimisations against Tables 1 and 2 with their design maps, the
-transmissibility of the adopted and cubic designs, the line of sight, and a summary. Writes
-report.md, a self-contained report.html, figures (PNG, SVG), tables (CSV), results.json and
-the designs (TOML) into DIR. Without FILE: the note's settings (Table 4 with the reference
-payload, the built-in telescope). A FILE's [hexapod], [struts], [payload] replace the
-baseline design and payload; [study] and [telescope] set the study and the telescope.
+transmissibility, the line of sight, the jitter budget, and a summary. Writes report.md, a
+self-contained report.html, figures (PNG, SVG), tables (CSV), results.json and the designs
+(TOML) into DIR. Without FILE: the note's settings (Table 4 with the reference payload, the
+built-in telescope); the adopted design (the note-di optimum for the carried payload) is
+evaluated, note Table 4 beside it. A FILE's own [hexapod] and [struts] are your design: the
+study is about it (first in every table, its struts as given, the verdict's), the note-di
+optimum and note Table 4 beside it as references; [payload] sets the payload, [study] and
+[telescope] the study and the telescope.
 """
 
 

@@ -11,11 +11,13 @@ The default steps (:func:`default_steps`, one module each in :mod:`hexiso.study.
 
 1. ``telescope`` (:class:`TelescopeResult`): the built-in telescope FE model, its mass
    properties, modes with the interface clamped and free;
-2. ``cubic`` (:class:`CubicResult`): the cubic hexapod of note Table 4 (the baseline);
+2. ``cubic`` (:class:`CubicResult`): the cubic hexapod of note Table 4 (the baseline), or
+   the user's own design when the file gives one (:mod:`hexiso.study.configurations`:
+   it is then first in every step, the note's designs references beside it);
 3. ``optimisation`` (:class:`OptimisationResult`, uses ``cubic``): the note's two
    problems (``note-ldi``, ``note-di``) and their design maps;
 4. ``transmissibility`` (:class:`TransmissibilityResult`, uses ``optimisation``): the
-   adopted (``note-di`` optimum) and the baseline design;
+   user's design (when given), the adopted (``note-di`` optimum) and note Table 4;
 5. ``jitter`` (:class:`JitterResult`, needs ``telescope``, uses ``optimisation``): the
    line of sight of note Fig. 5; without the optimisation step it computes the
    ``note-di`` optimum itself;

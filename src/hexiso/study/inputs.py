@@ -16,6 +16,8 @@ from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from hexiso.errors import ConfigError, InputError
 from hexiso.infra.cache import ModelCache
 from hexiso.io.telescope import MAX_MESH_SIZE_MM
@@ -248,13 +250,17 @@ class StudyInputs:
     @property
     def own_design(self) -> bool:
         """Whether the study is about the user's own isolator: the file gives a
-        ``[hexapod]`` that is not note Table 4 (the note's own files keep the note's
-        study). The user's design is then evaluated first, its struts as the file gives
-        them, and the verdict is about it; the note-di optimum and note Table 4 are
+        ``[hexapod]`` that is not note Table 4 as the note gives it (its geometry and
+        stiffness with undamped spring-damper struts: the note's own files keep the
+        note's study). The user's design is then evaluated first, its struts as the file
+        gives them, and the verdict is about it; the note-di optimum and note Table 4 are
         references beside it."""
+        from hexiso.core.struts import SpringDamper
         from hexiso.isolator.note import is_table4
 
-        return self.design_from_file and not is_table4(self.baseline)
+        b = self.baseline
+        undamped = isinstance(b.struts, SpringDamper) and not np.any(b.struts.viscous_damping)
+        return self.design_from_file and not (is_table4(b) and undamped)
 
     @property
     def cubic_design(self) -> Design:

@@ -23,7 +23,9 @@ __all__ = ["present_cubic"]
 
 
 def _name(r: CubicResult) -> str:
-    return "cubic hexapod of note Table 4" if r.is_table4 else "your design"
+    if r.own:
+        return "your design"
+    return "cubic hexapod of note Table 4" if r.is_table4 else "baseline design"
 
 
 #: The section's heading for the user's own design (the step's own title names the note's).
@@ -83,11 +85,11 @@ def _tables(r: CubicResult, config: str) -> tuple[Table, ...]:
         tables.append(
             Table(
                 "cubic-design",
-                f"Design of the {_name(r)}" if r.is_table4 else "Design: your design",
+                "Design: your design" if r.own else f"Design of the {_name(r)}",
                 (
                     "parameter",
-                    "this study" if r.is_table4 else "your design",
-                    "note Table 4" if r.is_table4 else "note Table 4 (reference)",
+                    "your design" if r.own else "this study",
+                    "note Table 4 (reference)" if r.own else "note Table 4",
                     "unit",
                 ),
                 rows,
@@ -140,9 +142,9 @@ def _checks_and_text(r: CubicResult, ctx: PresentContext) -> tuple[list[Check], 
     else:
         what = (
             "Note Table 4 carries another payload here"
-            if r.is_table4
+            if not r.own
             else "Your design (the design file's [hexapod] and [struts], struts as given) is "
-            "not note Table 4"
+            "not note Table 4 with the reference payload"
         )
         text.append(
             f"{what}, so note Table 5 does not apply; its frequencies are listed only for "
@@ -200,7 +202,7 @@ def present_cubic(r: CubicResult, ctx: PresentContext) -> Presentation:
     doc = design_doc(design.hexapod, design.payload, k, c)
     files = (
         toml_file(
-            "designs/cubic.toml" if r.is_table4 else "designs/your_design.toml",
+            "designs/your_design.toml" if r.own else "designs/cubic.toml",
             f"the {name} with {ctx.payload_name} (loadable by hexiso modes)",
             doc,
             f"{name}, written by hexiso study\nmodes (Hz): "
@@ -208,7 +210,7 @@ def present_cubic(r: CubicResult, ctx: PresentContext) -> Presentation:
         ),
     )
     hl = (
-        f"{'Baseline' if r.is_table4 else 'Your design'} ({name}): modes "
+        f"{'Your design' if r.own else 'Baseline'} ({name}): modes "
         f"{m.frequencies_hz[0]:.2f} to {m.frequencies_hz[-1]:.2f} Hz, "
         f"kappa = {m.kappa:.3f}"
         + (" (note Table 5 reproduced)." if r.note_setup and checks[0].passed else "."),
@@ -220,5 +222,5 @@ def present_cubic(r: CubicResult, ctx: PresentContext) -> Presentation:
         files=files,
         checks=tuple(checks),
         highlights=hl,
-        title="" if r.is_table4 else YOURS_TITLE,
+        title=YOURS_TITLE if r.own else "",
     )

@@ -1,4 +1,5 @@
-"""Step ``cubic``: the baseline design (note Table 4 by default), its rigid-payload modes."""
+"""Step ``cubic``: the first design's rigid-payload modes: note Table 4 by default, the
+user's own design when the file gives one."""
 
 from __future__ import annotations
 
@@ -36,6 +37,8 @@ class CubicResult:
         Whether the design is note Table 4.
     coupling : (6,) ndarray, m/rad
         Translation/rotation ratio of each mode (:func:`hexiso.isolator.analysis.coupling_ratios`).
+    own : bool
+        Whether the design is the user's own (:attr:`StudyInputs.own_design`).
     """
 
     design: Design
@@ -43,6 +46,7 @@ class CubicResult:
     note_setup: bool
     is_table4: bool
     coupling: NDArray[np.float64]
+    own: bool = False
 
     @property
     def frequencies_hz(self) -> NDArray[np.float64]:
@@ -63,4 +67,5 @@ def cubic_step(ctx: StepContext) -> CubicResult:
         ctx.inputs.is_note_setup,
         is_table4(design),
         coupling_ratios(rep.modes.shapes_eq15),
+        ctx.inputs.own_design,
     )
