@@ -30,6 +30,7 @@ if TYPE_CHECKING:
     from hexiso.optics.budget import BudgetInputs
     from hexiso.optics.jitter import JitterSettings
     from hexiso.response.random import BasePSD
+    from hexiso.services.isolators import HardMount
     from hexiso.structure.reduced import ImportedSuperelement
     from hexiso.telescope.design import TelescopeDesign
     from hexiso.uncertainty.spec import UncertaintySpec
@@ -230,6 +231,10 @@ class StudyInputs:
     payload_from_file : bool
         Whether the payload is the design file's ``[payload]`` (else the imported
         telescope's boundary mass, or the reference payload).
+    hard_mount : HardMount or None
+        Where the hard-mounted telescope is fixed to the bus
+        (:func:`hexiso.services.isolators.hard_mount`: ``[bus] mounting_point``, else the
+        file's own design's base plane, else note Table 4's); None: the first isolator's.
     """
 
     settings: StudySettings
@@ -246,6 +251,7 @@ class StudyInputs:
     telescope_overrides: tuple[str, ...] = ()
     design_from_file: bool = False
     payload_from_file: bool = False
+    hard_mount: HardMount | None = None
 
     @property
     def own_design(self) -> bool:
@@ -359,6 +365,7 @@ def load_inputs(
         With the same messages as the other commands.
     """
     from hexiso.io.document import DesignDocument
+    from hexiso.services.isolators import hard_mount
 
     doc = DesignDocument.load(path)
     settings = StudySettings.from_section(
@@ -392,6 +399,7 @@ def load_inputs(
         else (),
         design_from_file=doc.isolator() is not None,
         payload_from_file=doc.has("payload"),
+        hard_mount=hard_mount(doc),
     )
 
 

@@ -203,7 +203,44 @@ def labelled_summaries(r: BudgetResult) -> dict[str, Any]:
     ``isolator`` (``mounting`` for the hard-mounted one)."""
     about = configurations_numbers(r.jitter)
     b = r.budget
-    return {c: {**about.get(c, {}), **b.summary(c)} for c in b.configurations}
+    out = {c: {**about.get(c, {}), **b.summary(c)} for c in b.configurations}
+    for c, s in r.stroke.items():
+        out[c]["stroke_m"] = s.as_dict()
+    return out
+
+
+def _stroke_table(r: BudgetResult) -> Table:
+    """Per isolated configuration and strut: the tonal sources at their worst speed
+    (amplitudes added) and the broadband RMS; beside, the largest of the note's cases."""
+    names = configuration_names(r.jitter)
+    rows: list[tuple[str, ...]] = []
+    for c, s in r.stroke.items():
+        case, worst = max(s.load_cases_m.items(), key=lambda kv: kv[1], default=("", 0.0))
+        for i in range(6):
+            rows.append(
+                (
+                    names.get(c, c) if i == 0 else "",
+                    f"{i + 1}",
+                    f"{1e6 * s.worst_tonal_m[i]:.4g}",
+                    f"{1e6 * s.rms_m[i]:.4g}",
+                    f"{1e6 * worst:.4g} ({case})" if i == 0 and case else "",
+                )
+            )
+    return Table(
+        "budget-stroke",
+        "Strut stroke under these sources, per isolator and strut: each tonal source at its "
+        "worst speed (amplitudes added), the broadband RMS; beside, the largest of the "
+        "note's load cases (note Table 3)",
+        (
+            "isolator",
+            "strut",
+            "tonal, worst speed (um)",
+            "broadband RMS (um)",
+            "note load case (um)",
+        ),
+        tuple(rows),
+        "um (strut elongation amplitude and RMS)",
+    )
 
 
 def present_budget(r: BudgetResult, ctx: PresentContext) -> Presentation:
@@ -232,10 +269,18 @@ def present_budget(r: BudgetResult, ctx: PresentContext) -> Presentation:
             f"({requirement_verdict(s['worst_los_arcsec'], b.settings.requirement_arcsec)}), "
             f"speeds spread {s['rms_arcsec'][TOTAL_KEY]:.3g} arcsec."
         )
+    st = r.stroke.get(first)
+    if st is not None:
+        hl.append(
+            f"Strut stroke, {configuration_names(r.jitter)[first]}, under these sources: "
+            f"{1e6 * float(st.worst_tonal_m.max()):.3g} um (tonal, worst speed), "
+            f"{1e6 * float(st.rms_m.max()):.3g} um RMS (broadband), the largest strut."
+        )
     return Presentation(
         text=text,
         numbers=numbers,
-        tables=(_budget_table(r), _source_table(r), _mode_table(r)),
+        tables=(_budget_table(r), _source_table(r), _mode_table(r))
+        + ((_stroke_table(r),) if r.stroke else ()),
         figures=_figures(r),
         checks=_checks(r),
         highlights=tuple(hl),

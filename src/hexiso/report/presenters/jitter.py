@@ -11,7 +11,6 @@ from hexiso.reference import NOTE_TABLE5_HZ
 from hexiso.report.document import Check, FigureItem, Presentation, Table, figure_spec
 from hexiso.report.presenters.common import PresentContext, isolators_table
 from hexiso.report.presenters.fig5 import fig5_table, los_at, los_symmetry
-from hexiso.study.configurations import configuration_dict
 from hexiso.study.steps.jitter import JitterResult
 
 __all__ = ["JITTER_CHECK_HZ", "present_jitter"]
@@ -63,24 +62,11 @@ def configuration_names(r: JitterResult) -> dict[str, str]:
     return r.labels
 
 
-def hard_mount_text(r: JitterResult) -> str:
-    """How the hard-mounted telescope (``none``) is placed, in words."""
-    h = float(r.isolators[r.first].hexapod.height)
-    return (
-        "the telescope's interface fixed to the base, O_P at the height of the first "
-        f"evaluated isolator's payload plane above its base plane (H = {h * 1e3:.1f} mm)"
-    )
-
-
 def configurations_numbers(r: JitterResult) -> dict[str, Any]:
     """Each configuration's ``label`` and ``role`` with its ``isolator`` (the
-    parameters, SI); ``none`` with its ``mounting``, ``fsm`` with the isolator it is on."""
-    names = configuration_names(r)
-    out: dict[str, Any] = {"none": {"label": names["none"], "mounting": hard_mount_text(r)}}
-    out |= {k: configuration_dict(c) for k, c in r.configurations.items()}
-    if "fsm" in r.los.configurations:
-        out["fsm"] = {"label": names["fsm"], "role": "fsm", "on": r.fsm_base}
-    return out
+    parameters, SI); ``none`` with its ``mounting``, ``fsm`` with the isolator it is on
+    (:func:`hexiso.services.isolators.configuration_descriptions`)."""
+    return r.descriptions
 
 
 def _none_peak_hz(r: JitterResult) -> float:
@@ -150,7 +136,8 @@ def _text(r: JitterResult) -> tuple[str, ...]:
     on = "; ".join(f"`{k}`: {names[k]}" for k in r.isolators)
     text: tuple[str, ...] = (
         f"The telescope superelement sits on each evaluated isolator ({on}) and directly "
-        f"on the base (`none`: {names['none']}); `fsm` is {names[r.fsm_base]} with a fast "
+        f"on the bus (`none`: {names['none']}, {r.mount.description}); `fsm` is "
+        f"{r.configurations[r.fsm_base].label} with a fast "
         f"steering mirror of {js.fsm_bandwidth_hz:g} Hz bandwidth acting on the line of "
         "sight. Load cases of note Table 3: "
         f"{js.translational_acceleration:g} m/s^2 along x, y, z and "

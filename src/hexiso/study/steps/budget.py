@@ -8,7 +8,7 @@ configuration of the ``jitter`` step's coupled models.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from hexiso.study.step import Skipped, StepContext
@@ -16,6 +16,7 @@ from hexiso.study.steps.jitter import JitterResult
 
 if TYPE_CHECKING:
     from hexiso.optics.budget import BudgetInputs, JitterBudget
+    from hexiso.optics.stroke import StrutStroke
 
 __all__ = ["BudgetResult", "budget_step"]
 
@@ -32,11 +33,15 @@ class BudgetResult:
         The sources, the bus and the settings (:class:`hexiso.optics.budget.BudgetInputs`).
     jitter : JitterResult
         The coupled models it ran on (their isolators, labels and roles).
+    stroke : dict of str to StrutStroke
+        Per isolated configuration, the struts' stroke under the same sources
+        (:func:`hexiso.services.budget.run_stroke`).
     """
 
     budget: JitterBudget
     inputs: BudgetInputs
     jitter: JitterResult
+    stroke: dict[str, StrutStroke] = field(default_factory=dict)
 
     @property
     def scenario(self) -> str:
@@ -49,9 +54,12 @@ def budget_step(ctx: StepContext, jitter: JitterResult | Skipped) -> BudgetResul
     b = ctx.inputs.budget
     if isinstance(jitter, Skipped) or b is None:
         return Skipped("The budget needs the line-of-sight step (`study.jitter = true`).")
-    from hexiso.services.budget import run_budget
+    from hexiso.services.budget import run_budget, run_stroke
 
     with ctx.timer("jitter budget"):
         ctx.say(f"jitter budget: {len(b.sources)} source(s) on every configuration")
         budget = run_budget(jitter.analysis, b, progress=ctx.say)
-    return BudgetResult(budget, b, jitter)
+    with ctx.timer("strut stroke"):
+        ctx.say("strut stroke under the sources")
+        stroke = run_stroke(jitter.analysis, b, budget)
+    return BudgetResult(budget, b, jitter, stroke)

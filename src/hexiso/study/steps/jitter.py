@@ -17,6 +17,7 @@ from hexiso.study.steps.telescope import ImportedTelescopeResult, TelescopeResul
 if TYPE_CHECKING:
     from hexiso.isolator.model import Design, Isolator
     from hexiso.optics.jitter import JitterAnalysis, JitterSettings, LineOfSight
+    from hexiso.services.isolators import HardMount
     from hexiso.services.telescope import Telescope
     from hexiso.structure.superelement import Superelement
 
@@ -61,6 +62,9 @@ class JitterResult:
     telescope_damping : str
         The telescope's structural damping used, in words (the ``[jitter]`` modal
         damping of the built-in telescope, the file's own for an imported one).
+    hard_mount : HardMount or None
+        Where the hard-mounted telescope (``none``) is fixed to the bus (None: at the
+        first isolator's base plane).
     """
 
     settings: JitterSettings
@@ -76,6 +80,7 @@ class JitterResult:
     telescope_file: str | None = None
     configurations: dict[str, StudyIsolator] = field(default_factory=dict)
     telescope_damping: str = ""
+    hard_mount: HardMount | None = None
 
     @property
     def first(self) -> str:
@@ -83,20 +88,40 @@ class JitterResult:
         return next(iter(self.isolators))
 
     @property
+    def descriptions(self) -> dict[str, dict[str, Any]]:
+        """What each configuration is, JSON-ready: ``label``, ``role`` and ``isolator``
+        (``mounting`` for ``none``; the mirror for ``fsm``), in order
+        (:func:`hexiso.services.isolators.configuration_descriptions`)."""
+        from hexiso.services.isolators import configuration_descriptions
+
+        fsm = self.settings.fsm_bandwidth_hz if "fsm" in self.los.configurations else None
+        return configuration_descriptions(self.configurations, self.mount, fsm)
+
+    @property
+    def mount(self) -> HardMount:
+        """Where the hard-mounted telescope is fixed to the bus."""
+        if self.hard_mount is not None:
+            return self.hard_mount
+        from hexiso.services.isolators import HardMount
+
+        h = self.analysis.hard_mount_height_m
+        return HardMount(
+            h,
+            "first isolator",
+            f"the telescope's interface fixed to the bus at the base plane of the first "
+            f"isolator (H = {1e3 * h:.4g} mm above O_B)",
+        )
+
+    @property
     def labels(self) -> dict[str, str]:
         """The label of every configuration: ``none``, the isolators, ``fsm``."""
-        from hexiso.study.configurations import HARD_MOUNTED_LABEL
-
-        out = {"none": HARD_MOUNTED_LABEL}
-        out |= {k: c.label for k, c in self.configurations.items()}
-        if self.fsm_base in out:
-            out["fsm"] = f"{out[self.fsm_base]} + FSM"
-        return out
+        return {k: str(d["label"]) for k, d in self.descriptions.items()}
 
     @property
     def fsm_base(self) -> str:
         """The isolator the ``fsm`` configuration puts the mirror on."""
-        return "optimal" if "optimal" in self.isolators else self.first
+        on = self.analysis.fsm_configuration
+        return self.first if on is None else on
 
     @property
     def imported(self) -> bool:
@@ -183,7 +208,10 @@ def jitter_step(
     configurations = study_isolators(ctx.inputs, design, js.strut_damping_ratio)
     iso = {k: c.isolator for k, c in configurations.items()}
     tel = _telescope(ctx, telescope)
-    analysis, se = jitter_analysis(tel, iso, js), tel.superelement
+    mount = ctx.inputs.hard_mount
+    height = None if mount is None else mount.height_m
+    analysis = jitter_analysis(tel, iso, js, hard_mount_height_m=height)
+    se = tel.superelement
     with ctx.timer("line of sight"):
         ctx.say(f"line of sight: 6 load cases, {len(iso) + 2} configurations")
         f = analysis.frequencies()
@@ -205,6 +233,7 @@ def jitter_step(
         file,
         configurations,
         telescope_damping(tel, js),
+        mount,
     )
 
 
