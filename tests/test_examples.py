@@ -170,7 +170,7 @@ def test_own_design_example_runs_end_to_end(tmp_path, monkeypatch, capsys):
     argv = ["budget", str(design), "--superelement", str(h5), "--points", "300", "--json"]
     assert main(argv) == 0
     budget = json.loads(capsys.readouterr().out)
-    assert {"none", "optimal", "cubic"} <= set(budget["configurations"])
+    assert list(budget["configurations"])[:2] == ["none", "design"]
     out = tmp_path / "report"
     assert main(["study", str(design), "--quick", "--out", str(out)]) == 0
     capsys.readouterr()
@@ -190,4 +190,8 @@ def test_own_design_example_runs_end_to_end(tmp_path, monkeypatch, capsys):
     assert quoted is not None
     rms = res["verdict"]["rms_arcsec"]["design"]
     assert f"{rms:.2e}" == quoted.group(2)
+    # the study and hexiso budget evaluate the same isolator, hard mount and reference
+    for key in ("design", "none", "cubic"):
+        worst = budget["configurations"][key]["worst_los_arcsec"]
+        assert res["verdict"]["rms_arcsec"][key] == pytest.approx(worst, rel=0.02), key
     assert res["verdict"]["verdict"]["design"] == f"meets with margin {quoted.group(1)}x"

@@ -135,6 +135,7 @@ def study_isolators(
         Each one's ``design`` is the design as evaluated with the payload of the study's
         own (the note-di optimum: the payload it is optimised for).
     """
+    from hexiso.isolator.note import note_design
     from hexiso.optics.jitter import JitterSettings
 
     js = settings if isinstance(settings, JitterSettings) else None
@@ -145,21 +146,26 @@ def study_isolators(
     own = (base.hexapod, base.struts) if inputs.own_design else None
     name = "design" if inputs.path is None else inputs.path.name
     cubic = inputs.cubic_design
+    # note Table 4 as every command evaluates it: damped on the note's reference payload
     evaluated = evaluated_isolators(
-        _Document(name, own), inputs.payload, js, optimal=adopted or cubic, cubic=cubic
+        _Document(name, own), inputs.payload, js, optimal=adopted or cubic
     )
     labels = configuration_labels(inputs, fsm=False)
+    # the design as evaluated carries the study's payload; its struts' damping was set on
+    # the payload of `damped_on` (the note's reference payload for note Table 4)
     designs = {"design": base, "optimal": adopted, "cubic": cubic}
+    damped_on = {"design": base, "optimal": adopted, "cubic": note_design("cubic")}
     out: dict[str, StudyIsolator] = {}
     for key, e in evaluated.items():
-        design = designs[key]
-        if design is None:
+        design, damped = designs[key], damped_on[key]
+        if design is None or damped is None:
             continue
         out[key] = replace(
             e,
             label=labels[key],
             design=replace(design, struts=e.isolator.struts),
-            struts_given=_damping_words(design, zeta, key == "design"),
+            struts_given=_damping_words(damped, zeta, key == "design")
+            + (" with the note's reference payload" if key == "cubic" and zeta else ""),
         )
     return out
 
