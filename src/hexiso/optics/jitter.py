@@ -148,6 +148,9 @@ class RandomJitter:
     rms_arcsec : mapping
         ``{configuration: float}``.
     requirement_arcsec : float
+    grids : mapping
+        ``{configuration: (M,) Hz}`` of the configurations on a grid of their own (the
+        hard mount's, :meth:`JitterAnalysis.hard_mount_frequencies`).
     """
 
     frequencies_hz: Array
@@ -155,6 +158,7 @@ class RandomJitter:
     cumulative_rms_arcsec: Mapping[str, Array]
     rms_arcsec: Mapping[str, float]
     requirement_arcsec: float
+    grids: Mapping[str, Array] = field(default_factory=dict)
 
     def meets(self, configuration: str) -> bool:
         """Whether the configuration's RMS meets the requirement."""
@@ -172,6 +176,7 @@ class RandomJitter:
             out["cumulative_rms_arcsec"] = {
                 k: v.tolist() for k, v in self.cumulative_rms_arcsec.items()
             }
+            out["frequencies_hz_of"] = {k: v.tolist() for k, v in self.grids.items()}
         return out
 
 
@@ -213,11 +218,6 @@ class JitterAnalysis:
         """The isolated configuration the fast steering mirror works on: the first one
         (the design the verdict is about); None without isolator."""
         return next(iter(self.isolators), None)
-
-    @property
-    def hard_mount_height_m(self) -> float:
-        """Height of the hard-mounted telescope's interface O_P above O_B, m."""
-        return float(self.models["none"].description.get("offset_m", 0.0))
 
     def isolator_modes_hz(self, configuration: str) -> Array:
         """Undamped modes of an isolated configuration (static strut stiffness), Hz."""
@@ -302,10 +302,13 @@ class JitterAnalysis:
         frequencies_hz: ArrayLike | None = None,
         *,
         responses: Mapping[str, FrequencyResponse] | None = None,
+        hard_mount_grid: bool = False,
     ) -> RandomJitter:
         """RMS line of sight for uncorrelated base accelerations of PSD ``psd``.
 
-        ``responses`` as for :meth:`run`.
+        ``responses`` as for :meth:`run`. ``hard_mount_grid``: the hard-mounted
+        configuration on its own grid (:meth:`hard_mount_frequencies`), so that its RMS
+        depends on no isolator compared.
 
         Raises
         ------
@@ -315,29 +318,40 @@ class JitterAnalysis:
         s = self.settings
         psd.require_covers(s.fmin_hz, s.fmax_hz)
         f = self.frequencies() if frequencies_hz is None else np.asarray(frequencies_hz, float)
-        w2 = (2 * np.pi * f) ** 2
         psd_out: dict[str, Array] = {}
         cum: dict[str, Array] = {}
         rms: dict[str, float] = {}
-        for name, T in self._responses(f, responses).items():
+        solved = dict(self._responses(f, responses))
+        grids: dict[str, Array] = {}
+        if hard_mount_grid and "none" in self.models:
+            grids["none"] = self.hard_mount_frequencies()
+            solved["none"] = transmissibility(self.models["none"], grids["none"])
+        scale = 1.0 / (self.efl * ARCSEC)
+        for name, T in solved.items():
             # Image motion per unit base acceleration: displacement = -a / omega^2.
+            w2 = (2 * np.pi * T.frequencies_hz) ** 2
             H = replace(T, values=-T.values / w2[:, None, None], evaluator=None)
             rr = random_response(H, psd)
-            scale = 1.0 / (self.efl * ARCSEC)
             psd_out[name] = rr.output_psd.sum(axis=1) * scale**2
             cum[name] = np.sqrt(np.sum(rr.cumulative_rms**2, axis=1)) * scale
             rms[name] = float(cum[name][-1])
-        return RandomJitter(f, psd_out, cum, rms, s.requirement_arcsec)
+        return RandomJitter(f, psd_out, cum, rms, s.requirement_arcsec, grids)
 
     def strut_stroke_m(
         self, configuration: str, frequencies_hz: ArrayLike | None = None
     ) -> dict[str, float]:
         """The stroke each of the note's load cases asks of the struts: ``{case: peak
         elongation amplitude}``, m (:func:`hexiso.optics.stroke.load_case_stroke`; the
-        stroke under a budget's sources: :func:`hexiso.optics.stroke.budget_stroke`)."""
+        stroke under a budget's sources: :func:`hexiso.optics.budget_stroke.budget_stroke`)."""
         from hexiso.optics.stroke import load_case_stroke
 
-        return load_case_stroke(self, configuration, frequencies_hz)
+        model = self.models[configuration]
+        if model.mount != "isolated":
+            raise InputError("configuration", configuration, "an isolated configuration")
+        f = self.frequencies() if frequencies_hz is None else np.asarray(frequencies_hz, float)
+        s = self.settings
+        cases = note_load_cases(s.translational_acceleration, s.angular_acceleration, s.cases)
+        return load_case_stroke(model, f, cases)
 
     def state_space(self, configuration: str = "optimal") -> StateSpaceModel:
         """The coupled model as a state-space system: 6 base accelerations (m/s^2, rad/s^2)
@@ -442,11 +456,8 @@ def jitter_analysis(
     sensitivity_columns : sequence of str
         The 6 k column labels of ``sensitivity`` (optic.DOF).
     hard_mount_height_m : float, optional
-        Height of O_P above O_B of the hard-mounted configuration ``"none"``, m: the
-        telescope fixed to the bus there, whatever the isolators compared
-        (:func:`hexiso.services.isolators.hard_mount` gives the rule). None: the first
-        isolator's height (a single-design analysis whose baseline is its own base
-        plane).
+        Height of O_P above O_B of the hard-mounted configuration ``"none"``, m (the rule:
+        :func:`hexiso.services.isolators.hard_mount`); None: the first isolator's height.
 
     Returns
     -------
