@@ -16,7 +16,7 @@ from hexiso.study.steps.jitter import JitterResult
 
 if TYPE_CHECKING:
     from hexiso.optics.budget import BudgetInputs, JitterBudget
-    from hexiso.optics.stroke import StrutStroke
+    from hexiso.optics.budget_stroke import StrutStroke
 
 __all__ = ["BudgetResult", "budget_step"]
 

@@ -104,7 +104,7 @@ class JitterResult:
             return self.hard_mount
         from hexiso.services.isolators import HardMount
 
-        h = self.analysis.hard_mount_height_m
+        h = float(self.isolators[self.first].hexapod.height)  # jitter_analysis's default
         return HardMount(
             h,
             "first isolator",
