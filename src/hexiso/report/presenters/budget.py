@@ -137,13 +137,14 @@ def _figures(r: BudgetResult) -> tuple[FigureItem, ...]:
     from hexiso.optics.budget_plots import plot_budget_psd, plot_rms_against_speed, plot_waterfall
 
     b = r.budget
+    names = dict(configuration_names(r.jitter))
     figs = [
         FigureItem(
             "budget-psd",
-            figure_spec(plot_budget_psd, b),
+            figure_spec(plot_budget_psd, b, labels=names),
             "Line-of-sight PSD of all sources (arcsec^2/Hz, object space) and the cumulative "
-            "RMS from the top of the band down (arcsec), per configuration, with the "
-            "requirement",
+            "RMS from the top of the band down (arcsec), per configuration by its label, "
+            "with the requirement",
         )
     ]
     first = r.jitter.first
@@ -154,7 +155,7 @@ def _figures(r: BudgetResult) -> tuple[FigureItem, ...]:
         figs.append(
             FigureItem(
                 "budget-waterfall",
-                figure_spec(plot_waterfall, b, name, first),
+                figure_spec(plot_waterfall, b, name, first, labels=names),
                 f"Waterfall of {name} on {label}: each line's RMS line of sight "
                 "(arcsec, colour) at its frequency and wheel speed; grey: the harmonic "
                 "lines; dotted: the coupled modes; circled: the worst",
@@ -163,7 +164,7 @@ def _figures(r: BudgetResult) -> tuple[FigureItem, ...]:
         figs.append(
             FigureItem(
                 "budget-speed",
-                figure_spec(plot_rms_against_speed, b, name),
+                figure_spec(plot_rms_against_speed, b, name, labels=names),
                 f"RMS line of sight of {name} against wheel speed (every wheel at that "
                 "speed), per configuration; triangles: the worst speed",
             )

@@ -207,22 +207,25 @@ def _figures(r: JitterResult) -> tuple[FigureItem]:
     annotate: dict[str, float] = {label: first} if r.superelement.n_modes else {}
     names = configuration_names(r)
     curves = "; ".join(
-        f"{_legend(CONFIGURATION_STYLES, k)}: {names[k]}" for k in r.los.configurations
+        f"{line_words(CONFIGURATION_STYLES.get(k, {}))}: {names[k]}" for k in r.los.configurations
     )
     return (
         FigureItem(
             "los-panels",
-            figure_spec(plot_los_panels, r.los, annotate=annotate),
+            figure_spec(plot_los_panels, r.los, annotate=annotate, labels=dict(names)),
             "Line-of-sight magnitude (arcsec, object space) per load case, "
-            f"{telescope_words(r)}; curves (legend: configuration): {curves}",
+            f"{telescope_words(r)}; {curves}",
             "note Fig. 5",
         ),
     )
 
 
-def _legend(styles: Any, key: str) -> str:
-    """The legend entry of a configuration's curve (its key when it has no style)."""
-    return f"'{styles.get(key, {}).get('label', key)}'"
+def line_words(style: Any) -> str:
+    """A curve's line style in words (``dashed``, ``solid``, ``heavy solid``, ...)."""
+    ls = {"--": "dashed", "-": "solid", ":": "dotted", "-.": "dash-dot"}.get(
+        str(style.get("ls", "-")), "solid"
+    )
+    return ("heavy " if float(style.get("lw", 1.5)) >= 2.0 else "") + ls
 
 
 def present_jitter(r: JitterResult, ctx: PresentContext) -> Presentation:
