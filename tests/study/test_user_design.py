@@ -119,6 +119,7 @@ def test_captions_state_the_values_used(user_study) -> None:
     assert f"modal damping ratio {USER_MODAL_DAMPING:g} (the superelement file's own)" in caption
     assert "0.005" not in caption and "zeta = 0.05" not in caption
     assert "superelement file `" in caption
+    assert jitter["numbers"]["telescope"]["modal_damping"] == USER_MODAL_DAMPING
     tr = res["steps"]["transmissibility"]["tables"]["transmissibility"]["title"]
     assert "your design: spring-damper, k = 1200.0 N/m, c = 9.5 N s/m" in tr
     assert "damping as the design file gives them" in tr

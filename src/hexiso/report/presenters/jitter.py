@@ -238,6 +238,7 @@ def present_jitter(r: JitterResult, ctx: PresentContext) -> Presentation:
         "state_space_states": r.state_space_states,
         "adopted_design_source": r.adopted_source,
         "telescope_damping": r.telescope_damping,
+        "telescope": r.telescope,
         "configurations": configurations_numbers(r),
     }
     fig5 = None if r.imported else fig5_table(r)  # the note's statements: its telescope

@@ -65,6 +65,9 @@ class JitterResult:
     hard_mount : HardMount or None
         Where the hard-mounted telescope (``none``) is fixed to the bus (None: at the
         first isolator's base plane).
+    telescope : dict
+        The telescope and the modal damping used, JSON-ready
+        (:meth:`hexiso.services.telescope.Telescope.damping_dict`).
     """
 
     settings: JitterSettings
@@ -81,6 +84,7 @@ class JitterResult:
     configurations: dict[str, StudyIsolator] = field(default_factory=dict)
     telescope_damping: str = ""
     hard_mount: HardMount | None = None
+    telescope: dict[str, Any] = field(default_factory=dict)
 
     @property
     def first(self) -> str:
@@ -234,6 +238,7 @@ def jitter_step(
         configurations,
         telescope_damping(tel, js),
         mount,
+        tel.damping_dict(js),
     )
 
 
