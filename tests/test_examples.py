@@ -173,7 +173,11 @@ def test_own_design_example_runs_end_to_end(tmp_path, monkeypatch, capsys):
     assert list(budget["configurations"])[:2] == ["none", "design"]
     out = tmp_path / "report"
     assert main(["study", str(design), "--quick", "--out", str(out)]) == 0
-    capsys.readouterr()
+    lines = capsys.readouterr().out.splitlines()
+    first = lines.index("  isolators evaluated (the first is the one the verdict is about):")
+    assert lines[first + 1].startswith("    your design: R_P = 250 mm")
+    assert "c = 9.5 N s/m (as the design file gives them)" in lines[first + 1]
+    assert "(reference)" in lines[first + 2] and "(reference)" in lines[first + 3]
     res = json.loads((out / "results.json").read_text())
     assert list(res["configurations"])[:2] == ["none", "design"]
     mine = res["configurations"]["design"]["isolator"]

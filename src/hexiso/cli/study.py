@@ -112,6 +112,22 @@ def _figures_ready(report: StudyReport, store: FigureCache | None) -> int | None
     return sum(1 for f in figures if (key := store.key(f)) is not None and store.has(key))
 
 
+def _print_isolators(report: StudyReport) -> None:
+    """The evaluated isolators, one line each, the one the verdict is about first."""
+    from hexiso.services.isolators import parameters_text
+    from hexiso.study.steps.jitter import JitterResult
+
+    try:
+        jitter = report.study.result("jitter")
+    except KeyError:
+        return
+    if not isinstance(jitter, JitterResult) or not jitter.configurations:
+        return
+    print("  isolators evaluated (the first is the one the verdict is about):")
+    for iso in jitter.configurations.values():
+        print(f"    {parameters_text(iso)}")
+
+
 def _print_summary(report: StudyReport, out: Path, seconds: float, seconds_write: float) -> None:
     """The terminal summary: where the report is, each step's time, the checks not met."""
     # The report's header states the steps' time (study.seconds): the same clock here,
@@ -122,6 +138,7 @@ def _print_summary(report: StudyReport, out: Path, seconds: float, seconds_write
         f"{seconds_write:.1f} s, whole run {seconds:.1f} s)"
     )
     print(f"  open {out / 'report.html'} (self-contained) or read {out / 'report.md'}")
+    _print_isolators(report)
     for step in report.steps:
         rec = step.record
         status = "skipped" if step.presentation.status == "skipped" else f"{rec.seconds:6.1f} s"
