@@ -200,3 +200,21 @@ def test_which_files_are_the_users_design(example: str, own: bool) -> None:
     inputs = load_inputs(examples / example, quick=True)
     assert inputs.own_design is own
     assert isolator_keys(inputs)[0] == ("design" if own else "optimal")
+
+
+def test_the_references_take_the_study_damping_ratio_as_stated(tmp_path) -> None:
+    """``study.strut_damping_ratio`` (bounded by [study], up to 2) damps the references'
+    undamped struts in the transmissibility, and the caption states it."""
+    design = tmp_path / "study.toml"
+    design.write_text(
+        "[study]\nquick = true\ntelescope = false\njitter = false\nstrut_damping_ratio = 1.5\n"
+    )
+    out = tmp_path / "report"
+    assert main(["study", str(design), "--out", str(out)]) == 0
+    tr = json.loads((out / "results.json").read_text())["steps"]["transmissibility"]
+    given = tr["numbers"]["configurations"]["cubic"]["isolator"]["struts_given"]
+    assert "zeta = 1.5" in given
+    # note Table 4 on the reference payload: omega_1 = 2 pi 1.00 Hz (note Table 5), so
+    # c = 2 zeta k / omega_1 = 2 x 1.5 x 710 / (2 pi 1.00) N s/m, to Table 5's rounding
+    c = tr["numbers"]["configurations"]["cubic"]["isolator"]["damping_n_s_per_m"]
+    assert c == pytest.approx(2 * 1.5 * 710 / (2 * np.pi * 1.0), rel=5e-3)

@@ -11,7 +11,7 @@ telescope is ``none``; ``fsm`` is the first isolator with the fast steering mirr
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -73,6 +73,13 @@ def _damping_words(design: Design, zeta: float, given: bool) -> str:
         f"c = 2 zeta k / omega_1 with zeta = {zeta:g} at its lowest rigid-payload mode "
         f"({f1:.4g} Hz)"
     )
+
+
+@dataclass(frozen=True)
+class _Damping:
+    """The strut damping ratio the references' undamped struts get."""
+
+    strut_damping_ratio: float
 
 
 @dataclass(frozen=True)
@@ -138,10 +145,13 @@ def study_isolators(
     from hexiso.isolator.note import note_design
     from hexiso.optics.jitter import JitterSettings
 
-    js = settings if isinstance(settings, JitterSettings) else None
-    zeta = float(js.strut_damping_ratio if js is not None else settings)  # type: ignore[arg-type]
-    if js is None:
-        js = JitterSettings(strut_damping_ratio=zeta)
+    if isinstance(settings, JitterSettings):
+        js, zeta = settings, float(settings.strut_damping_ratio)
+    else:
+        # all evaluated_isolators reads of the settings (study.strut_damping_ratio has
+        # its own bounds, checked when the file was read)
+        zeta = float(settings)
+        js = cast("JitterSettings", _Damping(zeta))
     base = inputs.baseline
     own = (base.hexapod, base.struts) if inputs.own_design else None
     name = "design" if inputs.path is None else inputs.path.name
