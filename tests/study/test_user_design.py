@@ -218,3 +218,22 @@ def test_the_references_take_the_study_damping_ratio_as_stated(tmp_path) -> None
     # c = 2 zeta k / omega_1 = 2 x 1.5 x 710 / (2 pi 1.00) N s/m, to Table 5's rounding
     c = tr["numbers"]["configurations"]["cubic"]["isolator"]["damping_n_s_per_m"]
     assert c == pytest.approx(2 * 1.5 * 710 / (2 * np.pi * 1.0), rel=5e-3)
+
+
+def test_an_isolator_that_misses_the_built_in_telescope_is_refused_before_any_work(
+    tmp_path, capsys
+) -> None:
+    from hexiso.errors import ConfigError
+    from hexiso.study.inputs import load_inputs
+
+    design = tmp_path / "study.toml"
+    hexapod = "\n".join(f"{k} = {v!r}" for k, v in USER_HEXAPOD.items())
+    design.write_text(f"[hexapod]\n{hexapod}\n\n[struts]\nstiffness = 1200.0\ndamping = 9.5\n")
+    with pytest.raises(ConfigError) as exc:
+        load_inputs(design, quick=True)
+    # the built-in telescope's interface ring spans 165-190 mm (its design); R_P = 250 mm
+    assert exc.value.field == "hexapod.payload_radius"
+    assert exc.value.value == pytest.approx(USER_HEXAPOD["payload_radius"])
+    assert main(["study", str(design), "--quick", "--out", str(tmp_path / "r")]) == 2
+    assert "Traceback" not in capsys.readouterr().err
+    assert not (tmp_path / "r").exists()

@@ -381,6 +381,8 @@ def load_inputs(
     size_key = "--mesh-size" if mesh_size_mm is not None else "study.mesh_size_mm"
     telescope_design = None if imported is not None else _telescope(doc, settings, size_key)
     jitter = _jitter_settings(doc, settings)
+    if jitter is not None and telescope_design is not None and doc.isolator() is not None:
+        _check_fit(baseline, telescope_design)
     psd = doc.psd(covering=jitter) if doc.path is not None else None
     return StudyInputs(
         settings,
@@ -419,6 +421,17 @@ def _baseline(doc: DesignDocument, imported: ImportedSuperelement | None) -> Des
     if own is not None:
         return Design(own[0], payload, own[1])
     return replace(table4, payload=payload)
+
+
+def _check_fit(design: Design, telescope: TelescopeDesign) -> None:
+    """Refuse, before any work, a file's isolator whose payload joints miss the built-in
+    telescope's interface ring (:func:`hexiso.optics.jitter.check_interface_fit`)."""
+    from hexiso.optics.jitter import check_interface_fit
+
+    try:
+        check_interface_fit({"design": design.isolator()}, telescope)
+    except InputError as exc:
+        raise ConfigError("hexapod.payload_radius", exc.value, exc.accepted) from None
 
 
 def _telescope(
