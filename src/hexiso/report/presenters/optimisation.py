@@ -238,10 +238,13 @@ def _spectra_figure(r: OptimisationResult, ctx: PresentContext) -> FigureItem:
         "note Table 2 DI": np.array(NOTE_TABLE2_HZ["note-di"]),
         "note Table 1 DI design": nd["note-di"].modes.frequencies_hz,
         "hexiso note-di" + _adopted_mark(r): r.optima["note-di"].frequencies_hz,
-        "cubic (note Table 4)": np.array(NOTE_TABLE5_HZ)
-        if r.baseline_hz is None
-        else r.baseline_hz,
     }
+    if ctx.inputs.own_design and r.baseline_hz is not None:
+        spectra["your design"] = r.baseline_hz  # the cubic step's design: the file's own
+    else:
+        spectra["cubic (note Table 4)"] = (
+            np.array(NOTE_TABLE5_HZ) if r.baseline_hz is None else r.baseline_hz
+        )
     return FigureItem(
         "spectra",
         figure_spec(plot_spectra, spectra),
