@@ -253,10 +253,12 @@ def _checks(r: VerdictResult) -> tuple[Check, ...]:
     base below its modes like the hard-mounted telescope."""
     out: list[Check] = []
     a, v = r.adopted, r.verdict
+    # with the user's design the adopted one is a reference: its checks say so
+    ref = "" if r.yours is None else "the reference note-di optimum: "
     if a is not None and a.mounted:
         out.append(
             Check(
-                "adopted design decoupled for the mounted telescope: |h - h*| < 1e-6 m",
+                f"{ref}adopted design decoupled for the mounted telescope: |h - h*| < 1e-6 m",
                 abs(a.h_minus_h_star_m) < 1e-6,
                 f"h - h* = {a.h_minus_h_star_m:+.2e} m",
             )
@@ -266,8 +268,8 @@ def _checks(r: VerdictResult) -> tuple[Check, ...]:
         ratio = v.los_tx_low_arcsec["optimal"] / v.los_tx_low_arcsec["none"]
         out.append(
             Check(
-                f"tx line of sight at {lo:g}-{hi:g} Hz within a factor 2 of the hard-mounted "
-                "telescope's (no static tilt from the isolator)",
+                f"{ref}tx line of sight at {lo:g}-{hi:g} Hz within a factor 2 of the "
+                "hard-mounted telescope's (no static tilt from the isolator)",
                 0.5 <= ratio <= 2.0,
                 f"adopted {v.los_tx_low_arcsec['optimal']:.2e}, hard-mounted "
                 f"{v.los_tx_low_arcsec['none']:.2e} arcsec (ratio {ratio:.3g})",
