@@ -17,11 +17,14 @@ _HELP = "the end-to-end design study of the note, written as a report"
 _DESCRIPTION = """
 Run the whole study: the telescope FE model, the cubic hexapod of note Table 4 against Table
 5, the note's two optimisations against Tables 1 and 2 with their design maps, the
-transmissibility of the adopted and cubic designs, the line of sight, and a summary. Writes
-report.md, a self-contained report.html, figures (PNG, SVG), tables (CSV), results.json and
-the designs (TOML) into DIR. Without FILE: the note's settings (Table 4 with the reference
-payload, the built-in telescope). A FILE's [hexapod], [struts], [payload] replace the
-baseline design and payload; [study] and [telescope] set the study and the telescope.
+transmissibility, the line of sight, the jitter budget, and a summary. Writes report.md, a
+self-contained report.html, figures (PNG, SVG), tables (CSV), results.json and the designs
+(TOML) into DIR. Without FILE: the note's settings (Table 4 with the reference payload, the
+built-in telescope); the adopted design (the note-di optimum for the carried payload) is
+evaluated, note Table 4 beside it. A FILE's own [hexapod] and [struts] are your design: the
+study is about it (first in every table, its struts as given, the verdict's), the note-di
+optimum and note Table 4 beside it as references; [payload] sets the payload, [study] and
+[telescope] the study and the telescope.
 """
 
 
@@ -109,6 +112,22 @@ def _figures_ready(report: StudyReport, store: FigureCache | None) -> int | None
     return sum(1 for f in figures if (key := store.key(f)) is not None and store.has(key))
 
 
+def _print_isolators(report: StudyReport) -> None:
+    """The evaluated isolators, one line each, the one the verdict is about first."""
+    from hexiso.services.isolators import parameters_text
+    from hexiso.study.steps.jitter import JitterResult
+
+    try:
+        jitter = report.study.result("jitter")
+    except KeyError:
+        return
+    if not isinstance(jitter, JitterResult) or not jitter.configurations:
+        return
+    print("  isolators evaluated (the first is the one the verdict is about):")
+    for iso in jitter.configurations.values():
+        print(f"    {parameters_text(iso)}")
+
+
 def _print_summary(report: StudyReport, out: Path, seconds: float, seconds_write: float) -> None:
     """The terminal summary: where the report is, each step's time, the checks not met."""
     # The report's header states the steps' time (study.seconds): the same clock here,
@@ -119,6 +138,7 @@ def _print_summary(report: StudyReport, out: Path, seconds: float, seconds_write
         f"{seconds_write:.1f} s, whole run {seconds:.1f} s)"
     )
     print(f"  open {out / 'report.html'} (self-contained) or read {out / 'report.md'}")
+    _print_isolators(report)
     for step in report.steps:
         rec = step.record
         status = "skipped" if step.presentation.status == "skipped" else f"{rec.seconds:6.1f} s"

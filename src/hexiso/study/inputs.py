@@ -16,6 +16,8 @@ from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from hexiso.errors import ConfigError, InputError
 from hexiso.infra.cache import ModelCache
 from hexiso.io.telescope import MAX_MESH_SIZE_MM
@@ -28,6 +30,7 @@ if TYPE_CHECKING:
     from hexiso.optics.budget import BudgetInputs
     from hexiso.optics.jitter import JitterSettings
     from hexiso.response.random import BasePSD
+    from hexiso.services.isolators import HardMount
     from hexiso.structure.reduced import ImportedSuperelement
     from hexiso.telescope.design import TelescopeDesign
     from hexiso.uncertainty.spec import UncertaintySpec
@@ -222,6 +225,16 @@ class StudyInputs:
         (:mod:`hexiso.infra.cache`); None: built every time.
     telescope_overrides : tuple of str
         The ``[telescope]`` keys that change the variant (``variant`` excluded).
+    design_from_file : bool
+        Whether ``baseline`` is the design file's own ``[hexapod]`` and ``[struts]``
+        (see :attr:`own_design`).
+    payload_from_file : bool
+        Whether the payload is the design file's ``[payload]`` (else the imported
+        telescope's boundary mass, or the reference payload).
+    hard_mount : HardMount or None
+        Where the hard-mounted telescope is fixed to the bus
+        (:func:`hexiso.services.isolators.hard_mount`: ``[bus] mounting_point``, else the
+        file's own design's base plane, else note Table 4's); None: the first isolator's.
     """
 
     settings: StudySettings
@@ -236,6 +249,34 @@ class StudyInputs:
     uncertainty: UncertaintySpec | None = None
     cache: ModelCache | None = None
     telescope_overrides: tuple[str, ...] = ()
+    design_from_file: bool = False
+    payload_from_file: bool = False
+    hard_mount: HardMount | None = None
+
+    @property
+    def own_design(self) -> bool:
+        """Whether the study is about the user's own isolator: the file gives a
+        ``[hexapod]`` that is not note Table 4 as the note gives it (its geometry and
+        stiffness with undamped spring-damper struts: the note's own files keep the
+        note's study). The user's design is then evaluated first, its struts as the file
+        gives them, and the verdict is about it; the note-di optimum and note Table 4 are
+        references beside it."""
+        from hexiso.core.struts import SpringDamper
+        from hexiso.isolator.note import is_table4
+
+        b = self.baseline
+        undamped = isinstance(b.struts, SpringDamper) and not np.any(b.struts.viscous_damping)
+        return self.design_from_file and not (is_table4(b) and undamped)
+
+    @property
+    def cubic_design(self) -> Design:
+        """Note Table 4's isolator with the payload of the study (the reference cubic
+        design; the baseline itself unless the study is about the user's design)."""
+        if not self.own_design:
+            return self.baseline
+        from hexiso.isolator.note import note_design
+
+        return replace(note_design("cubic"), payload=self.payload)
 
     @property
     def model_cache(self) -> ModelCache:
@@ -279,6 +320,7 @@ class StudyInputs:
         if b.struts is not None:
             out["baseline_struts"] = b.struts.as_dict()
         out["note_setup"] = self.is_note_setup
+        out["own_design"] = self.own_design
         if self.telescope_variant is not None:
             out["telescope_variant"] = self.telescope_variant
         out["telescope_overrides"] = list(self.telescope_overrides)
@@ -323,6 +365,7 @@ def load_inputs(
         With the same messages as the other commands.
     """
     from hexiso.io.document import DesignDocument
+    from hexiso.services.isolators import hard_mount
 
     doc = DesignDocument.load(path)
     settings = StudySettings.from_section(
@@ -338,6 +381,8 @@ def load_inputs(
     size_key = "--mesh-size" if mesh_size_mm is not None else "study.mesh_size_mm"
     telescope_design = None if imported is not None else _telescope(doc, settings, size_key)
     jitter = _jitter_settings(doc, settings)
+    if jitter is not None and telescope_design is not None and doc.isolator() is not None:
+        _check_fit(baseline, telescope_design)
     psd = doc.psd(covering=jitter) if doc.path is not None else None
     return StudyInputs(
         settings,
@@ -354,20 +399,39 @@ def load_inputs(
         telescope_overrides=tuple(k for k in doc.keys("telescope") if k != "variant")
         if telescope_design is not None
         else (),
+        design_from_file=doc.isolator() is not None,
+        payload_from_file=doc.has("payload"),
+        hard_mount=hard_mount(doc),
     )
 
 
 def _baseline(doc: DesignDocument, imported: ImportedSuperelement | None) -> Design:
-    """The study's baseline: the file's design, else note Table 4's isolator carrying the
-    imported telescope's boundary mass (or the reference payload)."""
+    """The study's baseline: the file's design (``[hexapod]`` and ``[struts]`` as the file
+    gives them, with its ``[payload]``), else note Table 4's isolator; without a
+    ``[payload]`` either carries the imported telescope's boundary mass (or the
+    reference payload)."""
+    from hexiso.isolator.model import Design
     from hexiso.isolator.note import note_design
 
-    if doc.has_design():
+    if doc.has("payload"):
         return doc.design()
     table4 = note_design("cubic")
-    if imported is None:
-        return table4
-    return replace(table4, payload=imported.superelement.to_payload())
+    payload = table4.payload if imported is None else imported.superelement.to_payload()
+    own = doc.isolator()
+    if own is not None:
+        return Design(own[0], payload, own[1])
+    return replace(table4, payload=payload)
+
+
+def _check_fit(design: Design, telescope: TelescopeDesign) -> None:
+    """Refuse, before any work, a file's isolator whose payload joints miss the built-in
+    telescope's interface ring (:func:`hexiso.optics.jitter.check_interface_fit`)."""
+    from hexiso.optics.jitter import check_interface_fit
+
+    try:
+        check_interface_fit({"design": design.isolator()}, telescope)
+    except InputError as exc:
+        raise ConfigError("hexapod.payload_radius", exc.value, exc.accepted) from None
 
 
 def _telescope(

@@ -20,6 +20,7 @@ if TYPE_CHECKING:
 
     from hexiso.core.geometry import Hexapod
     from hexiso.core.payload import RigidPayload
+    from hexiso.study.configurations import StudyIsolator
 
 __all__ = [
     "DOF",
@@ -27,6 +28,7 @@ __all__ = [
     "PresentContext",
     "design_doc",
     "fmt",
+    "isolators_table",
     "matrix_table",
     "payload_name",
     "payload_text",
@@ -122,8 +124,47 @@ def payload_text(payload: RigidPayload) -> str:
 
 def payload_name(inputs: StudyInputs) -> str:
     """How the report names the payload of the study."""
-    return (
-        "the reference payload"
-        if is_reference_payload(inputs.payload)
-        else "the payload of the design file"
+    if is_reference_payload(inputs.payload):
+        return "the reference payload"
+    if inputs.payload_from_file:
+        return "the payload of the design file"
+    if inputs.imported_telescope is not None:
+        return "the superelement file's boundary mass"
+    return "the payload of the study"
+
+
+def _geometry_text(p: Mapping[str, Any]) -> str:
+    """An isolator's geometry (its parameters, SI) in one cell, mm and deg."""
+    if "payload_radius_m" in p:
+        return (
+            f"R_P {p['payload_radius_m'] * 1e3:.1f} mm, R_B {p['base_radius_m'] * 1e3:.1f} mm, "
+            f"phi {p['payload_pair_angle_deg']:.2f} deg, theta "
+            f"{p['base_pair_angle_deg']:.2f} deg, H {p['height_m'] * 1e3:.1f} mm"
+        )
+    return f"general hexapod (joints in results.json), H {p['height_m'] * 1e3:.1f} mm"
+
+
+def isolators_table(configurations: Mapping[str, StudyIsolator], key: str = "isolators") -> Table:
+    """The evaluated isolators, in order: label, role, geometry, strut model as evaluated,
+    how the struts are damped."""
+    from hexiso.study.configurations import strut_text
+
+    rows = tuple(
+        (
+            c.label,
+            c.role,
+            _geometry_text(c.parameters()),
+            f"{float(np.max(c.isolator.hexapod.strut_lengths())) * 1e3:.1f}",
+            strut_text(c.isolator.struts),
+            c.struts_given,
+        )
+        for c in configurations.values()
+    )
+    return Table(
+        key,
+        "The evaluated isolators (first: the one the verdict is about) and their struts as "
+        "evaluated",
+        ("isolator", "role", "geometry", "strut length (mm)", "struts", "strut damping"),
+        rows,
+        "mm, deg, N/m, N s/m",
     )

@@ -1,5 +1,6 @@
-"""The verdict that opens the report: the adopted design, the RMS line of sight against
-the requirement, the disturbance it rests on."""
+"""The verdict that opens the report: the design the study is about (the user's own, or
+the adopted one), the RMS line of sight against the requirement, the disturbance it
+rests on."""
 
 from __future__ import annotations
 
@@ -8,22 +9,14 @@ from typing import Any
 from hexiso.optics.requirement import requirement_verdict
 from hexiso.report.document import Check, Presentation, Table
 from hexiso.report.presenters.common import PresentContext, design_doc
+from hexiso.study.configurations import configuration_dict, strut_text
 from hexiso.study.steps.verdict import LOW_BAND_HZ, AdoptedDesign, Verdict, VerdictResult
 
 __all__ = [
-    "CONFIGURATION_NAMES",
     "adopted_numbers",
     "verdict_table",
     "verdict_text",
 ]
-
-#: How the report names each line-of-sight configuration.
-CONFIGURATION_NAMES = {
-    "none": "no isolator (hard-mounted)",
-    "optimal": "adopted isolator",
-    "cubic": "cubic isolator (note Table 4)",
-    "fsm": "adopted isolator + FSM",
-}
 
 
 Row = tuple[str, ...]
@@ -52,7 +45,7 @@ def _design_rows(a: AdoptedDesign, width: int) -> list[Row]:
         ]
     f = a.frequencies_hz
     rows += [
-        ("k, strut stiffness", f"{k:.1f}", "N/m", ""),
+        _strut_row(a, k),
         ("strut length", f"{a.strut_length_m * 1e3:.1f}", "mm", ""),
         (
             "h - h*, with the payload it carries",
@@ -75,18 +68,38 @@ def _design_rows(a: AdoptedDesign, width: int) -> list[Row]:
     return [(*r, *pad) for r in rows]
 
 
+def _strut_row(a: AdoptedDesign, k: float) -> Row:
+    """The struts as evaluated: k and c of spring-dampers (how they are damped in the last
+    column), any other model in words."""
+    from hexiso.core.struts import SpringDamper
+
+    struts = a.design.struts if a.isolator is None else a.isolator.isolator.struts
+    how = "" if a.isolator is None else _short_damping(a.isolator.struts_given)
+    if isinstance(struts, SpringDamper):
+        c = float(struts.viscous_damping[0])
+        return ("k / c, strut stiffness / damping", f"{k:.1f} / {c:.3g}", "N/m / N s/m", how)
+    return ("struts, as evaluated", strut_text(struts), "", how)
+
+
+def _short_damping(words: str) -> str:
+    """How the struts are damped, shortened for the verdict table."""
+    if words.startswith("c = 2 zeta k / omega_1 with "):
+        return words.removeprefix("c = 2 zeta k / omega_1 with ").split(" at ")[0] + " at f_1"
+    return words
+
+
 def _los_rows(v: Verdict) -> list[Row]:
     """One row per configuration: the budget's worst case against the requirement."""
     rows: list[Row] = []
     for conf, rms in v.rms_arcsec.items():
         s = v.budget.get(conf, {})
         speed = s.get("worst_speed_rpm")
-        where = "" if speed is None else f", wheels at {speed:.0f} rpm"
+        where = "" if speed is None else f", wheels {speed:.0f} rpm"
         rows.append(
             (
-                f"RMS LOS, {CONFIGURATION_NAMES.get(conf, conf)} (worst case{where})",
+                f"RMS LOS, {v.labels.get(conf, conf)}",
                 f"{rms:.2e}",
-                "arcsec",
+                f"arcsec (worst{where})",
                 requirement_verdict(rms, v.requirement_arcsec),
             )
         )
@@ -94,8 +107,9 @@ def _los_rows(v: Verdict) -> list[Row]:
 
 
 def verdict_table(adopted: AdoptedDesign | None, verdict: Verdict | None) -> Table | None:
-    """The verdict table: the adopted design, then the budget's RMS line of sight per
-    configuration. Returns None when neither part was computed."""
+    """The verdict table: the design it is about (``adopted``: the user's own or the
+    adopted one), then the budget's RMS line of sight per configuration, that design
+    first. Returns None when neither part was computed."""
     rows: list[Row] = []
     if adopted is not None:
         rows += _design_rows(adopted, 4)
@@ -104,9 +118,10 @@ def verdict_table(adopted: AdoptedDesign | None, verdict: Verdict | None) -> Tab
     if not rows:
         return None
     req = f"; requirement {verdict.requirement_arcsec:g} arcsec RMS" if verdict else ""
+    name = "the adopted design" if adopted is None or not adopted.label else adopted.label
     return Table(
         "verdict",
-        f"Verdict: the adopted design and the RMS line of sight of the jitter budget{req}",
+        f"Verdict: {name} and the RMS line of sight of the jitter budget{req}",
         ("quantity", "value", "unit", "verdict"),
         tuple(rows),
         "as stated per row",
@@ -124,33 +139,73 @@ def disturbance_text(v: Verdict) -> str:
 
 
 def verdict_text(adopted: AdoptedDesign | None, verdict: Verdict | None, payload: str) -> str:
-    """The verdict paragraph (Markdown); "" when there is nothing to say."""
+    """The verdict paragraph (Markdown) about ``adopted`` (the user's own design or the
+    adopted one); "" when there is nothing to say."""
     parts: list[str] = []
+    key = "optimal"
     if adopted is not None:
+        key = adopted.key
         carried = "the telescope model's mass properties" if adopted.mounted else payload
-        parts.append(f"The adopted isolator (the {adopted.problem} optimum for {carried})")
+        if adopted.problem:
+            parts.append(
+                f"The adopted isolator (the {adopted.problem} optimum for {carried}; no "
+                "isolator of your own in the design file)"
+            )
+        else:
+            parts.append(
+                f"The isolator of the design file ({adopted.label or 'your design'}: "
+                f"{_design_words(adopted)}), carrying {carried},"
+            )
     if verdict is not None:
         req = verdict.requirement_arcsec
         rms = verdict.rms_arcsec
-        if "optimal" in rms:
+        if key in rms:
             parts.append(
                 f"against the {req:g} arcsec RMS requirement: "
-                f"**{requirement_verdict(rms['optimal'], req)}** ({rms['optimal']:.2e} arcsec)"
+                f"**{requirement_verdict(rms[key], req)}** ({rms[key]:.2e} arcsec)"
                 + (
-                    f"; without an isolator the telescope {requirement_verdict(rms['none'], req)}."
+                    f"; without an isolator the telescope {requirement_verdict(rms['none'], req)}"
                     if "none" in rms
-                    else "."
+                    else ""
                 )
+                + (
+                    "; the references: "
+                    + ", ".join(
+                        f"{verdict.labels.get(k, k)} {requirement_verdict(rms[k], req)}"
+                        for k in rms
+                        if k not in (key, "none", "fsm")
+                    )
+                    if key == "design"
+                    else ""
+                )
+                + "."
             )
         parts.append(disturbance_text(verdict))
     return "**Verdict.** " + " ".join(parts) if parts else ""
 
 
+def _design_words(a: AdoptedDesign) -> str:
+    """The design's geometry and struts in a few words."""
+    p = a.design.hexapod.parameters
+    geo = (
+        f"R_P {p.payload_radius * 1e3:.1f} mm, R_B {p.base_radius * 1e3:.1f} mm, "
+        f"H {p.height * 1e3:.1f} mm"
+        if p is not None
+        else f"general hexapod, H {a.design.hexapod.height * 1e3:.1f} mm"
+    )
+    struts = strut_text(a.design.struts if a.isolator is None else a.isolator.isolator.struts)
+    return f"{geo}; {struts}"
+
+
 def adopted_numbers(adopted: AdoptedDesign, verdict: Verdict | None) -> dict[str, Any]:
-    """The adopted design's entry of ``results.json`` (SI)."""
+    """The entry of ``results.json`` of the adopted design, or of the user's own (SI);
+    ``problem`` only for the adopted one, ``label``, ``role`` and ``isolator`` when the
+    line of sight evaluated it."""
     d = adopted.design
-    return {
-        "problem": adopted.problem,
+    head: dict[str, Any] = {"problem": adopted.problem} if adopted.problem else {}
+    if adopted.isolator is not None:
+        head |= configuration_dict(adopted.isolator)
+    return head | {
         "payload": "telescope model" if adopted.mounted else "study payload",
         "design": design_doc(d.hexapod, d.payload, d.stiffness, d.damping),
         "h_minus_h_star_m": adopted.h_minus_h_star_m,
@@ -167,8 +222,11 @@ def present_verdict(r: VerdictResult, ctx: PresentContext) -> Presentation:
     numbers: dict[str, Any] = {}
     if r.adopted is not None:
         numbers["adopted_design"] = adopted_numbers(r.adopted, r.verdict)
+    if r.yours is not None:
+        numbers["your_design"] = adopted_numbers(r.yours, r.verdict)
     v = r.verdict
     if v is not None:
+        numbers["verdict_about"] = v.first
         numbers["rms_arcsec"] = dict(v.rms_arcsec)
         numbers["requirement_arcsec"] = v.requirement_arcsec
         numbers["verdict"] = {
@@ -177,8 +235,8 @@ def present_verdict(r: VerdictResult, ctx: PresentContext) -> Presentation:
         numbers["disturbance"] = v.scenario
         numbers["band_hz"] = list(v.band_hz)
         numbers["budget"] = v.budget
-    text = verdict_text(r.adopted, r.verdict, ctx.payload_name)
-    table = verdict_table(r.adopted, r.verdict)
+    text = verdict_text(r.about, r.verdict, ctx.payload_name)
+    table = verdict_table(r.about, r.verdict)
     return Presentation(
         text=(
             text or "No verdict: the optimisation and line-of-sight steps did not run.",
@@ -195,10 +253,12 @@ def _checks(r: VerdictResult) -> tuple[Check, ...]:
     base below its modes like the hard-mounted telescope."""
     out: list[Check] = []
     a, v = r.adopted, r.verdict
+    # with the user's design the adopted one is a reference: its checks say so
+    ref = "" if r.yours is None else "the reference note-di optimum: "
     if a is not None and a.mounted:
         out.append(
             Check(
-                "adopted design decoupled for the mounted telescope: |h - h*| < 1e-6 m",
+                f"{ref}adopted design decoupled for the mounted telescope: |h - h*| < 1e-6 m",
                 abs(a.h_minus_h_star_m) < 1e-6,
                 f"h - h* = {a.h_minus_h_star_m:+.2e} m",
             )
@@ -208,8 +268,8 @@ def _checks(r: VerdictResult) -> tuple[Check, ...]:
         ratio = v.los_tx_low_arcsec["optimal"] / v.los_tx_low_arcsec["none"]
         out.append(
             Check(
-                f"tx line of sight at {lo:g}-{hi:g} Hz within a factor 2 of the hard-mounted "
-                "telescope's (no static tilt from the isolator)",
+                f"{ref}tx line of sight at {lo:g}-{hi:g} Hz within a factor 2 of the "
+                "hard-mounted telescope's (no static tilt from the isolator)",
                 0.5 <= ratio <= 2.0,
                 f"adopted {v.los_tx_low_arcsec['optimal']:.2e}, hard-mounted "
                 f"{v.los_tx_low_arcsec['none']:.2e} arcsec (ratio {ratio:.3g})",
@@ -222,9 +282,18 @@ def _reading(r: VerdictResult) -> str:
     """How to read the verdict table (after it)."""
     text = (
         'Verdict words: "meets with margin Rx" when the RMS is R times below the '
-        'requirement, "fails by Rx" when it is R times above. The adopted design is the '
-        "isolator of every later section; the strut stroke is the largest strut elongation "
-        "amplitude over the harmonic load cases of note Table 3 on the flexible telescope."
+        'requirement, "fails by Rx" when it is R times above. '
+        + (
+            "Your design (the design file's [hexapod] and [struts], its struts as given) "
+            "comes first in every later section; the note-di optimum for this payload and "
+            "note Table 4's cubic hexapod are references beside it."
+            if r.yours is not None
+            else "The design file gives no isolator of its own: the adopted design (the "
+            "note-di optimum for the payload it carries) is the isolator of every later "
+            "section, note Table 4's cubic hexapod the reference."
+        )
+        + " The strut stroke is the largest strut elongation amplitude over the harmonic "
+        "load cases of note Table 3 on the flexible telescope."
     )
     if r.verdict is not None and r.verdict.scenario:
         text += (
