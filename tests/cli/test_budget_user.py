@@ -195,3 +195,48 @@ def test_a_mounting_point_out_of_bounds_exits_2(case, capsys) -> None:
     assert main(bad.argv("budget")) == 2
     err = capsys.readouterr().err
     assert "bus.mounting_point" in err and "Traceback" not in err
+
+
+def test_the_share_of_each_source_above_the_models_cutoff_is_stated(tmp_path, capsys) -> None:
+    # the user's telescope valid below 260 Hz (above its highest mode, 251.6 Hz), the band
+    # to 120 Hz (at most half the cut-off), the cryocooler's 7th harmonic at 315 Hz above
+    # the cut-off: its share is that line's variance over the cooler's, from the lines'
+    # phasors (|U|^2 / 2 per component), not from the budget's band integrals
+    from dataclasses import replace
+
+    from hexiso.io.document import DesignDocument
+    from hexiso.io.superelement import write_superelement_file
+    from superelement_models import bench_reduced_model
+
+    model = bench_reduced_model(modal_damping=np.full(12, USER_MODAL_DAMPING))
+    se = write_superelement_file(tmp_path / "telescope.h5", replace(model, cutoff_hz=260.0))
+    case = write_user_case(tmp_path)
+    text = case.budget.read_text().replace("[jitter]\n", "[jitter]\nfmax_hz = 120.0\n", 1)
+    text = text.replace("harmonics = [1, 2]", "harmonics = [1, 2, 7]")
+    text = text.replace("axial_n = [0.08, 0.02]", "axial_n = [0.08, 0.02, 0.04]")
+    text = text.replace("lateral_n = [0.01, 0.005]", "lateral_n = [0.01, 0.005, 0.002]")
+    case.budget.write_text(text)
+    doc = _json(capsys, ["budget", str(case.budget), "--superelement", str(se)])
+    assert doc["cutoff_hz"] == 260.0
+    d = DesignDocument.load(case.budget)
+    cooler = d.budget_inputs(d.jitter_settings()).sources
+    (src,) = [s for s in cooler if s.name == "cooler"]
+    lines = src.lines(None)
+    from scipy.integrate import quad
+
+    from hexiso.disturbance import line_shape
+
+    var = (0.5 * np.abs(np.asarray(lines.phasors)) ** 2).sum(axis=1)  # per line
+    # each line's share above the cut-off: its unit-area shape integrated numerically
+    tail = [
+        quad(lambda x, fl=fl: float(line_shape([x], fl, 0.01)[0]), 260.0, np.inf, limit=200)[0]
+        for fl in lines.frequencies_hz
+    ]
+    expected = float(np.dot(var, tail) / var.sum())
+    assert 0.05 < expected < 0.5
+    share = doc["above_cutoff_variance_share"]
+    assert share["cooler"] == pytest.approx(expected, rel=1e-6)
+    assert set(share) == {s.name for s in cooler}
+    assert main(["budget", str(case.budget), "--superelement", str(se)]) == 0
+    out = capsys.readouterr().out
+    assert "of the variance of cooler lies above the telescope model's modal cut-off 260 Hz" in out

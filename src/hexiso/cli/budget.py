@@ -194,4 +194,15 @@ def _text(budget: JitterBudget, inputs: BudgetInputs, run_: JitterRun) -> str:
                 f"note: the band {f[0]:g}-{f[-1]:g} Hz leaves out {100 * share:.3g} % of the "
                 f"variance of {name}"
             )
+    lines += [cutoff_note(budget, name) for name in budget.above_cutoff]
     return "\n".join(lines)
+
+
+def cutoff_note(budget: JitterBudget, name: str) -> str:
+    """One line: the share of a source's variance above the telescope model's modal
+    cut-off (the model is not valid there)."""
+    share = budget.above_cutoff[name]
+    return (
+        f"note: {100 * share:.3g} % of the variance of {name} lies above the telescope "
+        f"model's modal cut-off {budget.cutoff_hz:g} Hz, where the model does not hold"
+    )

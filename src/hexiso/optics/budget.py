@@ -44,7 +44,13 @@ from hexiso.optics.budget_bus import (
     wrench_blocks,
 )
 from hexiso.optics.jitter import DEFAULT_REQUIREMENT_ARCSEC, JitterAnalysis
-from hexiso.optics.spectra import cumulative_from_top, drift_weight, integral, mode_bands
+from hexiso.optics.spectra import (
+    cumulative_from_top,
+    drift_weight,
+    integral,
+    mode_bands,
+    share_above,
+)
 from hexiso.response.bus import RigidBus
 from hexiso.units import ARCSEC
 
@@ -261,6 +267,12 @@ class JitterBudget:
         on no other configuration compared
         (:meth:`hexiso.optics.jitter.JitterAnalysis.frequencies_of`); ``frequencies_hz``
         is the grid of them all.
+    above_cutoff : dict of str to float
+        With a telescope model valid below a stated modal cut-off (``cutoff_hz`` > 0):
+        per source, the share of its variance above the cut-off, where the model does not
+        hold (left out with the rest above the band, which ends at most at half of it).
+    cutoff_hz : float
+        That cut-off, Hz (0: none stated).
     """
 
     frequencies_hz: Array
@@ -269,6 +281,8 @@ class JitterBudget:
     settings: BudgetSettings
     left_out: dict[str, float] = field(default_factory=dict)
     grids: dict[str, Array] = field(default_factory=dict)
+    above_cutoff: dict[str, float] = field(default_factory=dict)
+    cutoff_hz: float = 0.0
 
     def frequencies(self, configuration: str) -> Array:
         """The frequencies of a configuration's PSD, (N,) Hz."""
@@ -381,9 +395,10 @@ class JitterBudget:
             "configurations": {c: self.summary(c) for c in self.configurations},
             "left_out_variance_share": dict(self.left_out),
         }
+        if self.cutoff_hz > 0:
+            out |= {"cutoff_hz": self.cutoff_hz, "above_cutoff_variance_share": self.above_cutoff}
         if curves:
-            out["frequencies_hz"] = self.frequencies_hz.tolist()
-            # each configuration on a grid of its own
+            out["frequencies_hz"] = self.frequencies_hz.tolist()  # and each one's own grid
             out["frequencies_hz_of"] = {c: g.tolist() for c, g in self.grids.items()}
             out["psd_arcsec2_per_hz"] = {c: self.psd(c).tolist() for c in self.configurations}
             out["cumulative_arcsec"] = {
@@ -557,12 +572,15 @@ def jitter_budget(
     modes = {name: all_modes[name] for name in H}
     table: dict[str, dict[str, SourceBudget]] = {name: {} for name in H}
     left_out: dict[str, float] = {}
+    above: dict[str, float] = {}
     for src in sources:
         if progress is not None:
             progress(f"source {src.name}")
         total = float(np.sum(src.variance()))
         inside = float(np.sum(src.variance_in_band(*band)))
         left_out[src.name] = 0.0 if total <= 0 else max(0.0, 1.0 - inside / total)
+        if analysis.cutoff_hz > 0:
+            above[src.name] = share_above(src, analysis.cutoff_hz, total)
         key = source_key(src, blocks)
         sweeps: dict[str, ToneSweepResult] = {}
         if _tonal(src):
@@ -579,4 +597,4 @@ def jitter_budget(
         for name in H:
             S, rms = bb[name]
             table[name][src.name] = SourceBudget(S, rms, sweeps.get(name))
-    return JitterBudget(f, table, modes, cfg, left_out, f_of)
+    return JitterBudget(f, table, modes, cfg, left_out, f_of, above, analysis.cutoff_hz)

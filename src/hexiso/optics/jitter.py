@@ -200,6 +200,9 @@ class JitterAnalysis:
     fsm : FastSteeringMirror or None
     sensitivity_columns : tuple of str
         The column labels of ``sensitivity`` (optic.DOF).
+    cutoff_hz : float
+        The payload superelement's modal cut-off, Hz: the model is valid below it (0:
+        none stated).
     """
 
     models: Mapping[str, CoupledModel]
@@ -210,6 +213,7 @@ class JitterAnalysis:
     telescope_modes_hz: Array = field(default_factory=lambda: np.zeros(0))
     fsm: FastSteeringMirror | None = None
     sensitivity_columns: tuple[str, ...] = SENSITIVITY_COLUMNS
+    cutoff_hz: float = 0.0
 
     @property
     def fsm_configuration(self) -> str | None:
@@ -493,9 +497,8 @@ def jitter_analysis(
             raise InputError("configuration", name, "a name other than 'none' and 'fsm'")
         models[name] = CoupledModel.isolated(payload, iso, R, damping=C, output_labels=labels)
     fsm = FastSteeringMirror(s.fsm_bandwidth_hz) if s.fsm_bandwidth_hz else None
-    return JitterAnalysis(
-        models, dict(isolators), L, float(efl), s, fm, fsm, tuple(sensitivity_columns)
-    )
+    columns = tuple(sensitivity_columns)
+    return JitterAnalysis(models, dict(isolators), L, float(efl), s, fm, fsm, columns, cutoff_hz)
 
 
 def _hard_mount_height(isolators: Mapping[str, Isolator], height: float | None) -> float:

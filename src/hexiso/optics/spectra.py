@@ -1,14 +1,20 @@
 """Spectral arithmetic of the jitter budget: the drift weight of an exposure, the band of
-each coupled mode, the integral and the cumulative RMS of a PSD on its grid.
+each coupled mode, the integral and the cumulative RMS of a PSD on its grid, the share of a
+source's variance above a frequency.
 """
 
 from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import trapezoid
 
-__all__ = ["cumulative_from_top", "drift_weight", "integral", "mode_bands"]
+if TYPE_CHECKING:
+    from hexiso.disturbance.base import Source
+
+__all__ = ["cumulative_from_top", "drift_weight", "integral", "mode_bands", "share_above"]
 
 Array = NDArray[np.float64]
 
@@ -57,3 +63,12 @@ def cumulative_from_top(f: Array, S: Array) -> Array:
     seg = 0.5 * (S[1:] + S[:-1]) * np.diff(f)
     tail = np.r_[np.cumsum(seg[::-1])[::-1], 0.0]
     return np.asarray(np.sqrt(np.clip(tail, 0.0, None)))
+
+
+def share_above(source: Source, cutoff_hz: float, total: float) -> float:
+    """The share of a source's variance above ``cutoff_hz`` (summed over its six
+    components)."""
+    top = float(source.band_hz[1])
+    if total <= 0 or top <= cutoff_hz:
+        return 0.0
+    return min(1.0, float(np.sum(source.variance_in_band(cutoff_hz, top))) / total)

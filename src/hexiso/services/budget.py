@@ -71,8 +71,10 @@ def budget_summary(
     stroke: Mapping[str, StrutStroke] | None = None,
 ) -> dict[str, Any]:
     """The budget, JSON-ready: the scenario in words, the requirement (arcsec), each
-    configuration's summary (RMS per source and in total, margin, verdict) and the share
-    of each source's variance outside the analysis band.
+    configuration's summary (RMS per source and in total, margin, verdict), the share
+    of each source's variance outside the analysis band and, with a telescope model valid
+    below a stated modal cut-off, ``cutoff_hz`` and the share of each source's variance
+    above it (``above_cutoff_variance_share``).
 
     ``descriptions``: what each configuration is (``label``, ``role``, ``isolator`` or
     ``mounting``: :func:`hexiso.services.isolators.configuration_descriptions`), put
@@ -92,4 +94,9 @@ def budget_summary(
             for c in budget.configurations
         },
         "left_out_variance_share": dict(budget.left_out),
+        **(
+            {"cutoff_hz": budget.cutoff_hz, "above_cutoff_variance_share": budget.above_cutoff}
+            if budget.cutoff_hz > 0
+            else {}
+        ),
     }

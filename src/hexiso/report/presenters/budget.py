@@ -250,7 +250,7 @@ def present_budget(r: BudgetResult, ctx: PresentContext) -> Presentation:
 
     b = r.budget
     f = b.frequencies_hz
-    text = (
+    text: tuple[str, ...] = (
         f"Disturbance: {r.scenario}.",
         "Each source's loads act on the bus, which reacts: the bus acceleration is "
         "(M_b + Z)^-1 W with Z the apparent mass of what it carries (docs/theory.md, "
@@ -258,6 +258,12 @@ def present_budget(r: BudgetResult, ctx: PresentContext) -> Presentation:
         f"takes {b.settings.speed_points} wheel speeds over the range; the broadband model "
         "spreads each wheel's speed uniformly over it.",
     )
+    if b.above_cutoff:
+        shares = ", ".join(f"{100 * v:.3g} % of {n}'s" for n, v in b.above_cutoff.items())
+        text += (
+            f"The telescope model holds below its modal cut-off, {b.cutoff_hz:g} Hz: {shares} "
+            "variance lies above it and is left out.",
+        )
     numbers: dict[str, Any] = {"scenario": r.scenario, **b.as_dict(curves=True)}
     numbers["configurations"] = labelled_summaries(r)
     hl = []
