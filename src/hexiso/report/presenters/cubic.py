@@ -34,8 +34,29 @@ YOURS_TITLE = "Your design: its modes with a rigid payload"
 
 def _frequency_table(r: CubicResult, config: str) -> Table:
     m, rep, note, coup = r.report.modes, r.report, r.note_setup, r.coupling
-    rows = []
+    # a design of the user's: repeated modes as one row each group (their shapes are any
+    # basis of the group's subspace); the note's design keeps the note's rows per mode
+    groups = {} if note else {g.modes[0]: g for g in m.repeated()}
+    inside = {j for g in groups.values() for j in g.modes}
+    rows: list[tuple[object, ...]] = []
     for j in range(6):
+        if j in groups:
+            g = groups[j]
+            rows.append(
+                (
+                    f"{g.modes[0] + 1}-{g.modes[-1] + 1}",
+                    f"{g.frequency_hz:.4f}",
+                    "",
+                    "",
+                    "" if rep.closed_form_hz is None else f"{rep.closed_form_hz[j]:.4f}",
+                    ", ".join(g.dominant),
+                    f"group: {g.coupling:.3f} of its energy outside these DOFs",
+                    "",
+                )
+            )
+            continue
+        if j in inside:
+            continue
         rows.append(
             (
                 j + 1,
@@ -48,6 +69,7 @@ def _frequency_table(r: CubicResult, config: str) -> Table:
                 f"{NOTE_TABLE5_COUPLING[j]:.2f}" if note else "",
             )
         )
+    repeated = "; ".join(f"{g.size} modes at {g.frequency_hz:.4f} Hz" for g in groups.values())
     return Table(
         "cubic-modes",
         f"Natural frequencies and mode shapes: {config}",
@@ -67,6 +89,13 @@ def _frequency_table(r: CubicResult, config: str) -> Table:
         note=(
             "Mode shapes are compared through the translation/rotation ratio of each mode: "
             "inside a degenerate pair an eigenvector is defined only up to a rotation."
+            + (
+                f" Repeated modes ({repeated}) are one row each: their dominant DOFs and the "
+                "share of their kinetic energy outside them belong to the group, whatever "
+                "basis of it the solver returns."
+                if groups
+                else ""
+            )
         ),
     )
 
