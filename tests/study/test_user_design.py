@@ -237,3 +237,26 @@ def test_an_isolator_that_misses_the_built_in_telescope_is_refused_before_any_wo
     assert main(["study", str(design), "--quick", "--out", str(tmp_path / "r")]) == 2
     assert "Traceback" not in capsys.readouterr().err
     assert not (tmp_path / "r").exists()
+
+
+def test_your_undamped_struts_get_the_study_ratio_and_the_report_says_so() -> None:
+    # examples/note_di.toml: a design of the user's with undamped spring-damper struts
+    # (k = 596.9 N/m, damping = 0.0): c = 2 zeta k / omega_1 on the lowest mode of the
+    # carried payload (docs/jitter.md), and its words name the file giving no damping
+    from hexiso.isolator.model import Design
+    from hexiso.study.configurations import study_isolators
+    from hexiso.study.inputs import load_inputs
+
+    examples = Path(__file__).resolve().parents[2] / "examples"
+    inputs = load_inputs(examples / "note_di.toml", quick=True)
+    iso = study_isolators(inputs, None, 0.05)["design"]
+    base = inputs.baseline
+    w1 = (
+        2
+        * np.pi
+        * Design(base.hexapod, inputs.payload, base.struts).system().modes().frequencies_hz[0]
+    )
+    np.testing.assert_allclose(
+        iso.isolator.struts.viscous_damping, 2 * 0.05 * 596.9 / w1, rtol=1e-12
+    )
+    assert iso.struts_given.startswith("note_di.toml gives no damping: damped to zeta = 0.05")

@@ -170,11 +170,17 @@ def study_isolators(
         design, damped = designs[key], damped_on[key]
         if design is None or damped is None:
             continue
+        # your design as given, unless its file gave no damping (then the services' rule
+        # damped it, and their words say so)
+        given = key == "design" and e.isolator.struts is base.struts
+        words = (
+            e.struts_given if key == "design" and not given else _damping_words(damped, zeta, given)
+        )
         out[key] = replace(
             e,
             label=labels[key],
             design=replace(design, struts=e.isolator.struts),
-            struts_given=_damping_words(damped, zeta, key == "design")
+            struts_given=words
             + (" with the note's reference payload" if key == "cubic" and zeta else ""),
         )
     return out
