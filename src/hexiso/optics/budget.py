@@ -51,10 +51,19 @@ from hexiso.optics.spectra import (
     mode_bands,
     share_above,
 )
+from hexiso.optics.worst_speed import (
+    MODE_MATCH,
+    LineLOS,
+    ToneSweepResult,
+    WorstSpeed,
+    exact_worst,
+    nearest_mode,
+)
 from hexiso.response.bus import RigidBus
 from hexiso.units import ARCSEC
 
 __all__ = [
+    "MODE_MATCH",
     "PSD_SOURCE_NAME",
     "RESERVED_SOURCE_NAMES",
     "TOTAL_KEY",
@@ -65,6 +74,7 @@ __all__ = [
     "JitterBudget",
     "SourceBudget",
     "ToneSweepResult",
+    "WorstSpeed",
     "drift_weight",
     "jitter_budget",
     "mode_bands",
@@ -72,9 +82,6 @@ __all__ = [
 
 Array = NDArray[np.float64]
 CArray = NDArray[np.complex128]
-
-#: A line within this relative distance of a coupled mode is said to excite it.
-MODE_MATCH = 0.05
 
 #: The key of the total beside the source names in :meth:`JitterBudget.summary`'s
 #: ``rms_arcsec`` (``hexiso budget --json``, the study's results).
@@ -144,79 +151,6 @@ class BudgetInputs:
     default_bus: bool
     settings: BudgetSettings
     scenario: str
-
-
-@dataclass(frozen=True, eq=False)
-class ToneSweepResult:
-    """The lines of one tonal source over its speeds, in one configuration.
-
-    Attributes
-    ----------
-    speeds_rpm : (m,) ndarray
-        rpm (one entry, nan, for a fixed drive).
-    frequencies_hz : (m, n) ndarray
-        Each line at each speed, Hz.
-    line_rms_arcsec : (m, n) ndarray
-        The RMS LOS of each line, arcsec (0 outside the analysis band).
-    rms_arcsec : (m,) ndarray
-        RMS LOS of all lines at each speed, arcsec.
-    labels : tuple of str
-        The lines.
-    worst : int
-        Index of the worst speed.
-    mode_hz : float
-        The coupled mode nearest the worst speed's strongest line (nan when none is within
-        :data:`MODE_MATCH`).
-    """
-
-    speeds_rpm: Array
-    frequencies_hz: Array
-    line_rms_arcsec: Array
-    rms_arcsec: Array
-    labels: tuple[str, ...]
-    worst: int
-    mode_hz: float
-
-    @property
-    def swept(self) -> bool:
-        """Whether the source was swept over speeds (wheels; a cryocooler has one)."""
-        return bool(self.speeds_rpm.size >= 2)
-
-    @property
-    def worst_speed_rpm(self) -> float:
-        """The speed of the largest RMS LOS, rpm."""
-        return float(self.speeds_rpm[self.worst])
-
-    @property
-    def worst_los_arcsec(self) -> float:
-        """The RMS LOS at the worst speed, arcsec."""
-        return float(self.rms_arcsec[self.worst])
-
-    @property
-    def worst_line(self) -> tuple[str, float]:
-        """The strongest line at the worst speed: (label, frequency Hz)."""
-        j = int(np.argmax(self.line_rms_arcsec[self.worst]))
-        return self.labels[j], float(self.frequencies_hz[self.worst, j])
-
-    def as_dict(self, *, curves: bool = False) -> dict[str, Any]:
-        """JSON-ready (``curves``: the RMS against speed too). ``worst_speed_rpm`` only
-        for a swept source (wheels), ``mode_hz`` only when a coupled mode is within
-        :data:`MODE_MATCH` of the worst line."""
-        label, fl = self.worst_line
-        out: dict[str, Any] = {}
-        if self.swept:
-            out["worst_speed_rpm"] = self.worst_speed_rpm
-        out |= {
-            "worst_los_arcsec": self.worst_los_arcsec,
-            "worst_line": label,
-            "worst_line_hz": fl,
-        }
-        if np.isfinite(self.mode_hz):
-            out["mode_hz"] = self.mode_hz
-        if curves:
-            out["speeds_rpm"] = self.speeds_rpm.tolist()
-            out["rms_arcsec"] = self.rms_arcsec.tolist()
-        return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -485,8 +419,47 @@ def _broadband(
     return out
 
 
-def _sweep(
+def _line_los(
     transfers: Transfers,
+    name: str,
+    source: SweptSource,
+    band: tuple[float, float],
+    key: str,
+    scale: float,
+) -> LineLOS:
+    """The lines' RMS LOS ``sqrt(|H(f_k) U_k|^2 / 2) scale`` (arcsec, 0 outside ``band``;
+    ``scale``: arcsec per m of image motion) of a swept source at given speeds in
+    configuration ``name`` (:data:`hexiso.optics.worst_speed.LineLOS`)."""
+    G = None if key == source.name else input_map(source)
+
+    def evaluate(speeds: Array, columns: NDArray[np.intp] | None) -> tuple[Array, Array]:
+        sw = source.sweep(speeds)
+        freq, U = sw.frequencies_hz, sw.phasors
+        if columns is not None:
+            freq, U = freq[:, columns], U[:, columns]
+        U = U if G is None else U @ G.T
+        return freq, _lines(transfers, name, key, freq, U, band) * scale
+
+    return evaluate
+
+
+def _lines(
+    transfers: Transfers, name: str, key: str, freq: Array, U: CArray, band: tuple[float, float]
+) -> Array:
+    """``sqrt(|H(f) U|^2 / 2)`` of lines (m, n) with phasors U (m, n, 6) at O_B (image
+    motion, m; 0 outside ``band``)."""
+    line = np.zeros(freq.shape)
+    inside = (freq >= band[0]) & (freq <= band[1]) & (freq > 0)
+    fu, inverse = np.unique(freq[inside], return_inverse=True)
+    if fu.size:
+        Hs = transfers(fu)[name][key][inverse]  # (n_inside, 2, 6)
+        d = np.einsum("kij,kj->ki", Hs, U[inside])
+        line[inside] = np.sqrt(0.5 * np.sum(np.abs(d) ** 2, axis=1))
+    return line
+
+
+def _sweep(
+    transfers: Mapping[str, Transfers],
     source: TonalSource,
     band: tuple[float, float],
     speed_points: int,
@@ -494,36 +467,34 @@ def _sweep(
     scale: float,
     key: str,
 ) -> dict[str, ToneSweepResult]:
-    """The tonal sweep of one source in every configuration: ``speed_points`` speeds
-    evenly over its range, or its one drive when it has none (``key`` as for
-    :func:`_broadband`)."""
+    """The tonal sweep of one source in every configuration (``transfers``: each one's):
+    ``speed_points`` speeds evenly over its range and the worst speed over the whole range
+    (:func:`hexiso.optics.worst_speed.exact_worst`), or its one drive when it has none
+    (``key`` as for :func:`_broadband`)."""
     if _swept(source):
         rng = source.rpm_range
         sw = source.sweep(np.linspace(rng[0], rng[1], speed_points))
         sp, freq, U, labels = sw.speeds_rpm, sw.frequencies_hz, sw.phasors, sw.labels
+        harmonics = source.sweep([60.0]).frequencies_hz[0]  # h of each line
     else:
         lines = source.lines(None)
         sp = np.array([np.nan])
         freq, U, labels = lines.frequencies_hz[None], lines.phasors[None], lines.labels
     if key != source.name:
         U = U @ input_map(source).T
-    inside = (freq >= band[0]) & (freq <= band[1]) & (freq > 0)
-    fu, inverse = np.unique(freq[inside], return_inverse=True)
-    H = transfers(fu) if fu.size else {}
     out = {}
     for name in modes_hz:
-        line = np.zeros(freq.shape)
-        if fu.size:
-            Hs = H[name][key][inverse]  # (n_inside, 2, 6)
-            d = np.einsum("kij,kj->ki", Hs, U[inside])
-            line[inside] = np.sqrt(0.5 * np.sum(np.abs(d) ** 2, axis=1)) * scale
+        line = _lines(transfers[name], name, key, freq, U, band) * scale
         rms = np.sqrt(np.sum(line**2, axis=1))
         worst = int(np.argmax(rms))
+        exact: WorstSpeed | None = None
         fl = float(freq[worst, int(np.argmax(line[worst]))])
-        modes = np.asarray(modes_hz[name])
-        near = modes[np.abs(modes / fl - 1) <= MODE_MATCH] if modes.size and fl > 0 else modes[:0]
-        mode = float(near[np.argmin(np.abs(near - fl))]) if near.size else float("nan")
-        out[name] = ToneSweepResult(sp, freq, line, rms, tuple(labels), worst, mode)
+        if _swept(source):
+            los = _line_los(transfers[name], name, source, band, key, scale)
+            exact = exact_worst(los, harmonics, rng, modes_hz[name], band, sp, rms)
+            fl = float(exact.frequencies_hz[int(np.argmax(exact.line_rms_arcsec))])
+        mode = nearest_mode(modes_hz[name], fl)
+        out[name] = ToneSweepResult(sp, freq, line, rms, tuple(labels), worst, mode, exact)
     return out
 
 
@@ -563,11 +534,11 @@ def jitter_budget(
     band = (float(f[0]), float(f[-1]))
     scale = 1.0 / (analysis.efl * ARCSEC)
     blocks = wrench_blocks(bus, sources)
-    transfers = transfer_function(analysis, bus, blocks)
     # each configuration on its own grid: its results depend on no other one compared
     names = [*analysis.models, *(["fsm"] if analysis.fsm is not None else [])]
     f_of = {c: _grid(analysis, sources, analysis.frequencies_of(c)) for c in names}
-    H = {c: transfer_function(analysis, bus, blocks, [c])(f_of[c])[c] for c in names}
+    tf = {c: transfer_function(analysis, bus, blocks, [c]) for c in names}
+    H = {c: tf[c](f_of[c])[c] for c in names}
     all_modes = configuration_modes(analysis, bus)
     modes = {name: all_modes[name] for name in H}
     table: dict[str, dict[str, SourceBudget]] = {name: {} for name in H}
@@ -584,7 +555,7 @@ def jitter_budget(
         key = source_key(src, blocks)
         sweeps: dict[str, ToneSweepResult] = {}
         if _tonal(src):
-            sweeps = _sweep(transfers, src, band, cfg.speed_points, modes, scale, key)
+            sweeps = _sweep(tf, src, band, cfg.speed_points, modes, scale, key)
         if _fixed_lines(src):
             # lines at fixed frequencies: each line's LOS from its transfer at the line,
             # spread over the line's shape (the line shape's tails through a transfer

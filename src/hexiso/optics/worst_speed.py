@@ -1,0 +1,327 @@
+"""The worst wheel speed of a tonal sweep, found exactly (docs/jitter.md, "The worst speed").
+
+A swept source (reaction wheels) puts its harmonic lines at ``f = h Omega / 60`` (Omega in
+rpm). Sampling the speeds reports only the worst of the samples: a line that meets a
+lightly damped coupled mode between two samples is missed. The search here takes as
+candidates
+
+- every **crossing** of a harmonic line with a coupled mode of the configuration inside
+  the speed range, ``Omega = 60 f_mode / h`` for each harmonic h of the source and each
+  mode ``f_mode`` inside the analysis band;
+- the **range ends**, and each **local maximum of the sampled sweep** between its two
+  neighbours;
+
+brackets each one (a crossing: the two points either side of the largest response of
+its harmonic on a geometric ladder of relative offsets, :data:`LADDER`, 1e-6 to 5 % of
+the crossing speed: for a mode of damping ratio zeta the bracket lies within the peak's
+half-power band, ``+-zeta``, where the response is one-peaked) and maximises the source's
+RMS line of sight in the bracket with a bounded one-dimensional search
+(``scipy.optimize.minimize_scalar``, method ``"bounded"``, speed tolerance
+:data:`SPEED_RTOL` of the speed). Candidates whose RMS at the bracket's best point is below
+:data:`SCREEN` of the best refined value are not refined (a peak one-peaked within its
+bracket cannot double there).
+
+Every wheel of one source spins at one common speed (per-wheel speeds are a later step).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import minimize_scalar
+
+__all__ = [
+    "LADDER",
+    "MODE_MATCH",
+    "SCREEN",
+    "SPEED_RTOL",
+    "LineLOS",
+    "ToneSweepResult",
+    "WorstSpeed",
+    "crossing_speeds",
+    "exact_worst",
+]
+
+Array = NDArray[np.float64]
+
+#: A line within this relative distance of a coupled mode is said to excite it.
+MODE_MATCH = 0.05
+#: Relative offsets from a crossing speed of the scan that brackets its peak: 0 and
+#: +-1e-6 to +-5 %, geometric (24 a side: neighbours 1.6 times apart).
+LADDER: Array = np.r_[-np.geomspace(1e-6, 0.05, 24)[::-1], 0.0, np.geomspace(1e-6, 0.05, 24)]
+#: The bounded search's speed tolerance, relative to the bracket's upper speed (``xatol``
+#: = SPEED_RTOL Omega): at a peak of damping ratio zeta the RMS is then within
+#: ``(SPEED_RTOL / zeta)^2`` of its maximum (4e-10 at zeta = 0.005).
+SPEED_RTOL = 1e-7
+#: A candidate is refined when its RMS at the bracket's best point is at least this share
+#: of the best refined RMS so far.
+SCREEN = 0.5
+
+#: ``(speeds (m,) rpm, columns (k,) int or None) -> (frequencies (m, k) Hz, line RMS LOS
+#: (m, k) arcsec)``: the lines ``columns`` (all with None) of a source at each speed.
+LineLOS = Callable[[Array, "NDArray[np.intp] | None"], tuple[Array, Array]]
+
+
+@dataclass(frozen=True, eq=False)
+class WorstSpeed:
+    """The worst speed of a swept source found by :func:`exact_worst`.
+
+    Attributes
+    ----------
+    speed_rpm : float
+        The speed of the largest RMS line of sight, rpm.
+    rms_arcsec : float
+        The RMS LOS of all lines there, arcsec.
+    frequencies_hz : (n,) ndarray
+        Each line's frequency there, Hz.
+    line_rms_arcsec : (n,) ndarray
+        Each line's RMS LOS there, arcsec.
+    crossings : (k, 3) ndarray
+        The crossings inside the speed range and the band: ``[speed rpm, mode Hz, h]``.
+    refined : int
+        How many candidates were refined by the bounded search.
+    """
+
+    speed_rpm: float
+    rms_arcsec: float
+    frequencies_hz: Array
+    line_rms_arcsec: Array
+    crossings: Array
+    refined: int
+
+
+@dataclass(frozen=True, eq=False)
+class ToneSweepResult:
+    """The lines of one tonal source over its speeds, in one configuration.
+
+    Attributes
+    ----------
+    speeds_rpm : (m,) ndarray
+        The sampled speeds, rpm (one entry, nan, for a fixed drive).
+    frequencies_hz : (m, n) ndarray
+        Each line at each speed, Hz.
+    line_rms_arcsec : (m, n) ndarray
+        The RMS LOS of each line, arcsec (0 outside the analysis band).
+    rms_arcsec : (m,) ndarray
+        RMS LOS of all lines at each speed, arcsec.
+    labels : tuple of str
+        The lines.
+    worst : int
+        Index of the worst sampled speed.
+    mode_hz : float
+        The coupled mode nearest the worst speed's strongest line (nan when none is within
+        :data:`MODE_MATCH`).
+    exact : WorstSpeed or None
+        The worst speed over the whole range (:func:`exact_worst`) of a swept source;
+        the worst case is the sampled one without it.
+    """
+
+    speeds_rpm: Array
+    frequencies_hz: Array
+    line_rms_arcsec: Array
+    rms_arcsec: Array
+    labels: tuple[str, ...]
+    worst: int
+    mode_hz: float
+    exact: WorstSpeed | None = None
+
+    @property
+    def swept(self) -> bool:
+        """Whether the source was swept over speeds (wheels; a cryocooler has one)."""
+        return bool(self.speeds_rpm.size >= 2)
+
+    @property
+    def worst_speed_rpm(self) -> float:
+        """The speed of the largest RMS LOS, rpm."""
+        if self.exact is not None:
+            return self.exact.speed_rpm
+        return float(self.speeds_rpm[self.worst])
+
+    @property
+    def worst_los_arcsec(self) -> float:
+        """The RMS LOS at the worst speed, arcsec."""
+        if self.exact is not None:
+            return self.exact.rms_arcsec
+        return self.sampled_worst_los_arcsec
+
+    @property
+    def sampled_worst_los_arcsec(self) -> float:
+        """The largest RMS LOS of the sampled speeds, arcsec."""
+        return float(self.rms_arcsec[self.worst])
+
+    @property
+    def worst_line(self) -> tuple[str, float]:
+        """The strongest line at the worst speed: (label, frequency Hz)."""
+        if self.exact is not None:
+            f, v = self.exact.frequencies_hz, self.exact.line_rms_arcsec
+        else:
+            f, v = self.frequencies_hz[self.worst], self.line_rms_arcsec[self.worst]
+        j = int(np.argmax(v))
+        return self.labels[j], float(f[j])
+
+    def as_dict(self, *, curves: bool = False) -> dict[str, Any]:
+        """JSON-ready (``curves``: the RMS against speed too). ``worst_speed_rpm`` only
+        for a swept source (wheels), ``mode_hz`` only when a coupled mode is within
+        :data:`MODE_MATCH` of the worst line."""
+        label, fl = self.worst_line
+        out: dict[str, Any] = {}
+        if self.swept:
+            out["worst_speed_rpm"] = self.worst_speed_rpm
+        out |= {
+            "worst_los_arcsec": self.worst_los_arcsec,
+            "worst_line": label,
+            "worst_line_hz": fl,
+        }
+        if np.isfinite(self.mode_hz):
+            out["mode_hz"] = self.mode_hz
+        if curves:
+            out["speeds_rpm"] = self.speeds_rpm.tolist()
+            out["rms_arcsec"] = self.rms_arcsec.tolist()
+        return out
+
+
+def nearest_mode(modes_hz: Array, line_hz: float) -> float:
+    """The coupled mode nearest ``line_hz`` within :data:`MODE_MATCH` of it, Hz (nan
+    when none is)."""
+    modes = np.asarray(modes_hz, float)
+    if not modes.size or not line_hz > 0:
+        return float("nan")
+    near = modes[np.abs(modes / line_hz - 1) <= MODE_MATCH]
+    return float(near[np.argmin(np.abs(near - line_hz))]) if near.size else float("nan")
+
+
+def crossing_speeds(
+    harmonics: Array, rpm_range: tuple[float, float], modes_hz: Array, band: tuple[float, float]
+) -> Array:
+    """Where a harmonic line meets a coupled mode inside the speed range.
+
+    Parameters
+    ----------
+    harmonics : (n,) ndarray
+        h of each line (repeats allowed).
+    rpm_range : (float, float)
+        rpm.
+    modes_hz : (p,) ndarray
+        The coupled modes, Hz; those outside ``band`` (Hz) are left out.
+
+    Returns
+    -------
+    (k, 3) ndarray
+        ``[Omega = 60 f_mode / h (rpm), f_mode (Hz), h]``, sorted by speed.
+    """
+    h = np.unique(np.asarray(harmonics, float))
+    h = h[h > 0]
+    m = np.asarray(modes_hz, float)
+    m = m[(m >= band[0]) & (m <= band[1])]
+    speed = 60.0 * m[None, :] / h[:, None]
+    hh = np.broadcast_to(h[:, None], speed.shape)
+    mm = np.broadcast_to(m[None, :], speed.shape)
+    inside = (speed >= rpm_range[0]) & (speed <= rpm_range[1])
+    out = np.column_stack([speed[inside], mm[inside], hh[inside]])
+    return out[np.argsort(out[:, 0], kind="stable")] if out.size else np.zeros((0, 3))
+
+
+def _rms(line_los: LineLOS, speeds: Array, columns: NDArray[np.intp] | None = None) -> Array:
+    """The RMS LOS of the lines ``columns`` at each speed, (m,) arcsec."""
+    _, line = line_los(np.asarray(speeds, float), columns)
+    return np.asarray(np.sqrt(np.sum(line**2, axis=1)))
+
+
+def _crossing_brackets(
+    line_los: LineLOS, harmonics: Array, crossings: Array, rpm_range: tuple[float, float]
+) -> list[tuple[float, float, float]]:
+    """(low, high, best) speeds, rpm, around each crossing: the ladder's largest response
+    of the crossing harmonic's lines and its two neighbours."""
+    out: list[tuple[float, float, float]] = []
+    lo, hi = rpm_range
+    for h in np.unique(crossings[:, 2]):
+        rows = crossings[crossings[:, 2] == h]
+        cols = np.flatnonzero(np.abs(harmonics - h) <= 1e-12 * h)
+        ladder = np.clip(rows[:, :1] * (1.0 + LADDER[None, :]), lo, hi)  # (k, L)
+        v = _rms(line_los, ladder.ravel(), cols).reshape(ladder.shape)
+        for s, vals in zip(ladder, v, strict=True):
+            j = int(np.argmax(vals))
+            a, b = s[max(j - 1, 0)], s[min(j + 1, s.size - 1)]
+            out.append((float(a), float(b), float(s[j])))
+    return out
+
+
+def _sampled_brackets(speeds: Array, rms: Array) -> list[tuple[float, float, float]]:
+    """(low, high, best) speeds, rpm: each local maximum of the sampled sweep between its
+    neighbours, and each range end with its neighbour."""
+    m = speeds.size
+    out = [(float(speeds[0]), float(speeds[1]), float(speeds[0]))]
+    out.append((float(speeds[-2]), float(speeds[-1]), float(speeds[-1])))
+    for i in range(m):
+        left = rms[i - 1] if i > 0 else -np.inf
+        right = rms[i + 1] if i < m - 1 else -np.inf
+        if rms[i] >= left and rms[i] >= right:
+            a, b = speeds[max(i - 1, 0)], speeds[min(i + 1, m - 1)]
+            out.append((float(a), float(b), float(speeds[i])))
+    return out
+
+
+def exact_worst(
+    line_los: LineLOS,
+    harmonics: Array,
+    rpm_range: tuple[float, float],
+    modes_hz: Array,
+    band: tuple[float, float],
+    speeds_rpm: Array,
+    rms_arcsec: Array,
+) -> WorstSpeed:
+    """The worst speed of a swept source over its whole range (module docstring).
+
+    Parameters
+    ----------
+    line_los : LineLOS
+        The source's lines' RMS LOS at given speeds, in one configuration.
+    harmonics : (n,) ndarray
+        h of each line (its frequency is ``h Omega / 60``).
+    rpm_range : (float, float)
+        The speed range, rpm.
+    modes_hz : (p,) ndarray
+        The configuration's coupled modes, Hz.
+    band : (float, float)
+        The analysis band, Hz.
+    speeds_rpm, rms_arcsec : (m,) ndarray
+        The sampled sweep (m >= 2): its speeds (rpm, from one end of the range to the
+        other) and RMS LOS (arcsec).
+
+    Returns
+    -------
+    WorstSpeed
+    """
+    h = np.asarray(harmonics, float)
+    cross = crossing_speeds(h, rpm_range, modes_hz, band)
+    cands = _crossing_brackets(line_los, h, cross, rpm_range) if cross.size else []
+    cands += _sampled_brackets(np.asarray(speeds_rpm, float), np.asarray(rms_arcsec, float))
+    guess = _rms(line_los, np.array([c[2] for c in cands]))
+    order = np.argsort(-guess, kind="stable")
+    best_s, best_v = cands[int(order[0])][2], float(guess[order[0]])
+    refined = 0
+    for i in order:
+        if guess[i] < SCREEN * best_v or guess[i] <= 0:
+            break
+        a, b, s0 = cands[int(i)]
+        refined += 1
+        if b > a:
+            res = minimize_scalar(
+                lambda s: -float(_rms(line_los, np.array([s]))[0]),
+                bounds=(a, b),
+                method="bounded",
+                options={"xatol": SPEED_RTOL * b},
+            )
+            s, v = float(res.x), -float(res.fun)
+        else:
+            s, v = s0, float(guess[i])
+        if v < guess[i]:  # the bracket's best point beats where the search stopped
+            s, v = s0, float(guess[i])
+        if v > best_v:
+            best_s, best_v = s, v
+    f, line = line_los(np.array([best_s]), None)
+    return WorstSpeed(best_s, float(np.sqrt(np.sum(line[0] ** 2))), f[0], line[0], cross, refined)
