@@ -75,17 +75,20 @@ def _dense_max(analysis, source, bus, sources, band, configuration) -> tuple[flo
 
 
 def _check_against_dense(budget, analysis, inputs, source) -> dict[str, float]:
-    """Per configuration, the reported worst case over the dense maximum: within 0.1 %
-    and never 0.1 % below it."""
+    """For the hard mount and the isolator (the FSM's is the isolator's times a smooth
+    sensitivity), the reported worst case against the dense maximum: within 0.1 % and never
+    0.1 % below it; the reported over the sampled worst case per configuration."""
     band = (float(budget.frequencies_hz[0]), float(budget.frequencies_hz[-1]))
     ratios = {}
     for c in budget.configurations:
         sw = budget.sources[c][source.name].sweep
+        ratios[c] = sw.worst_los_arcsec / sw.sampled_worst_los_arcsec
+    for c in ("none", "optimal"):
+        sw = budget.sources[c][source.name].sweep
         dense, at = _dense_max(analysis, source, inputs.bus, inputs.sources, band, c)
         assert sw.worst_los_arcsec >= dense * (1 - 1e-3), c
-        assert sw.worst_los_arcsec == pytest.approx(dense, rel=1e-3), c
+        assert sw.worst_los_arcsec == pytest.approx(dense, rel=1e-3, abs=0.0), c
         assert sw.worst_speed_rpm == pytest.approx(at, abs=2 * np.ptp(source.rpm_range) / DENSE)
-        ratios[c] = sw.worst_los_arcsec / sw.sampled_worst_los_arcsec
     return ratios
 
 
@@ -126,10 +129,11 @@ def test_four_sampled_speeds_still_find_the_crossing(tmp_path) -> None:
 MODE_HZ = 43.07  # the fixed-interface mode, Hz (2584 rpm for h = 1)
 MU = 1.0  # kg^(1/2): the mode's coupling to the boundary's x translation (M_qb)
 BUS_MASS = 300.0e12  # kg: a_B = W / m_b to 1e-12 (what the bus carries is 10 kg)
-C1 = 1e-6  # N/rpm^2, the wheel's one radial-force line
+# N/rpm^2, the wheel's radial-force lines: against the 3e14 kg bus, a line of milliarcsec
+C1 = 1e2
 
 
-def _one_mode_analysis(zeta: float, points: int = 2000):
+def _one_mode_analysis(zeta: float, points: int = 2000, band: tuple[float, float] = (1.0, 500.0)):
     """A 10 kg rigid body at O_P plus one fixed-interface mode (MODE_HZ, damping zeta)
     coupled to x; the optic P reads the modal coordinate only (its Tx row is e_q), the
     image moves by it (sensitivity 1 on Tx, EFL 1 m): dx = q, the rigid motion moves no
@@ -155,7 +159,8 @@ def _one_mode_analysis(zeta: float, points: int = 2000):
         reference_points=np.zeros((1, 3)),
         efl=1.0,
     )
-    settings = JitterSettings(points=points, fmin_hz=1.0, fmax_hz=500.0, fsm_bandwidth_hz=None)
+    fmin, fmax = band
+    settings = JitterSettings(points=points, fmin_hz=fmin, fmax_hz=fmax, fsm_bandwidth_hz=None)
     # imported without the file's plausibility checks: the optic follows the mode alone
     se = import_reduced_model(model)
     return analysis_from_imported(se, {}, settings, hard_mount_height_m=0.1)
@@ -182,8 +187,70 @@ def test_a_lightly_damped_mode_between_samples_is_found(tmp_path) -> None:
         dense, at = _dense_max(analysis, wheels, BUS, [wheels], band, "none")
         assert sw.worst_speed_rpm == pytest.approx(at, abs=2 * 1500.0 / DENSE)
         assert sw.worst_los_arcsec >= dense * (1 - 1e-3)
-        assert sw.worst_los_arcsec == pytest.approx(dense, rel=1e-3)
+        assert sw.worst_los_arcsec == pytest.approx(dense, rel=1e-3, abs=0.0)
         assert sw.worst_speed_rpm == pytest.approx(60 * MODE_HZ, rel=1e-4)  # h = 1 meets it
         assert sw.worst_line[0].endswith("h=1")
         assert sw.mode_hz == pytest.approx(MODE_HZ, rel=1e-9)
         assert sw.worst_los_arcsec > missed_by * sw.sampled_worst_los_arcsec, points
+
+
+def _spread_closed_form(zeta: float, h: float, rpm: tuple[float, float]) -> float:
+    """The speed-spread RMS LOS of the one-mode model's one line, arcsec (closed form).
+
+    Hard-mounted, the mode obeys ``q'' + 2 zeta w1 q' + w1^2 q = -MU a_x`` (``M_qb`` =
+    MU on x), the bus acceleration is ``a_x = F_x / m_b`` (the wheel at O_B, the bus's
+    CoM, so no rotation; the carried 10 kg against m_b = 3e14 kg is left out, 3e-14), and
+    the radial force has ``|F_x| = C1 Omega^2``. The image moves by ``dx = q`` (EFL 1 m),
+    so a line at ``w = c Omega`` (``c = 2 pi h / 60``) has the variance
+
+        v(Omega) = K Omega^4 / |w1^2 - w^2 + 2 i zeta w1 w|^2,  K = (MU C1 / m_b)^2 / 2
+
+    (m^2), and the speed uniform over [W1, W2] gives the mean
+    ``sigma^2 = (1 / (W2 - W1)) int_W1^W2 v dOmega``. With ``r = c Omega / w1``:
+
+        sigma^2 = K w1 / (c^5 (W2 - W1)) int_r1^r2 r^4 / D(r) dr,
+        D(r) = (1 - r^2)^2 + (2 zeta r)^2 = (r^2 + p r + 1)(r^2 - p r + 1),
+        p = 2 sqrt(1 - zeta^2),
+
+    and ``r^4 / D = 1 + (a r^2 - 1) / D`` with ``a = 2 (1 - 2 zeta^2)``. In partial
+    fractions ``(a r^2 - 1) / D = (A r + B) / (r^2 + p r + 1) + (-A r + B) / (r^2 - p r
+    + 1)`` with ``B = -1/2`` and ``A = -(a + 1) / (2 p)``; both quadratics are
+    ``(r +- p/2)^2 + zeta^2``, so
+
+        int r^4 / D dr = r + (A / 2) ln((r^2 + p r + 1) / (r^2 - p r + 1))
+                         + ((B - A p / 2) / zeta) [atan((r + p/2) / zeta)
+                                                  + atan((r - p/2) / zeta)].
+    """
+    w1 = 2 * np.pi * MODE_HZ
+    c = 2 * np.pi * h / 60.0
+    p = 2 * np.sqrt(1 - zeta**2)
+    a = 2 * (1 - 2 * zeta**2)
+    A, B = -(a + 1) / (2 * p), -0.5
+
+    def F(r: float) -> float:
+        log = np.log((r * r + p * r + 1) / (r * r - p * r + 1))
+        atan = np.arctan((r + p / 2) / zeta) + np.arctan((r - p / 2) / zeta)
+        return float(r + A / 2 * log + (B - A * p / 2) / zeta * atan)
+
+    W1, W2 = rpm
+    K = 0.5 * (MU * C1 / BUS_MASS) ** 2
+    var = K * w1 / (c**5 * (W2 - W1)) * (F(c * W2 / w1) - F(c * W1 / w1))
+    return float(np.sqrt(var)) / ARCSEC
+
+
+@pytest.mark.parametrize(
+    ("zeta", "h", "rpm"),
+    [
+        (0.02, 1.0, (1200.0, 2700.0)),  # the mode (2584 rpm) inside the range
+        (0.02, 2.9, (300.0, 3000.0)),  # 14.5-145 Hz: the mode inside, ends off the grid
+        (0.05, 1.0, (2700.0, 3000.0)),  # the range above the mode
+    ],
+)
+def test_the_speed_spread_rms_of_one_line_is_the_closed_form(zeta, h, rpm) -> None:
+    # 20,000 log points from 10 to 200 Hz: the trapezoid on the smooth part within 3e-7
+    analysis = _one_mode_analysis(zeta, points=20_000, band=(10.0, 200.0))
+    wheels = _one_line_wheel(rpm, (h,))
+    b = jitter_budget(analysis, [wheels], BUS, BudgetSettings(speed_points=2))
+    got = b.sources["none"][wheels.name].rms_arcsec
+    expected = _spread_closed_form(zeta, h, rpm)
+    assert got == pytest.approx(expected, rel=1e-6, abs=0.0)  # relative only

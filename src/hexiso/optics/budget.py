@@ -357,6 +357,10 @@ def _check_kinds(sources: Sequence[Source], bus: RigidBus | FlexibleBus | None) 
 
 #: Points of the grid across each fixed line (a cryocooler harmonic), over +-20 line widths.
 LINE_POINTS = 81
+#: Relative offsets of the grid points at each end of a swept line's band (its
+#: speed-spread density jumps there from 0): the trapezoid across the jump then errs by
+#: at most the jump times 1e-9 of the frequency.
+EDGE_OFFSETS = np.array([-1e-3, -1e-6, -1e-9, 0.0, 1e-9, 1e-6, 1e-3])
 
 
 def _tonal(source: Source) -> TypeGuard[TonalSource]:
@@ -375,12 +379,18 @@ def _fixed_lines(source: Source) -> TypeGuard[TonalSource]:
 
 
 def _grid(analysis: JitterAnalysis, sources: Sequence[Source], base: Array | None = None) -> Array:
-    """The analysis grid (or ``base``) with every source's band edges inside it, and
-    refined across each fixed line (``LINE_POINTS`` over +-20 zeta f), Hz."""
+    """The analysis grid (or ``base``) with every source's band edges inside it, refined
+    across each fixed line (``LINE_POINTS`` over +-20 zeta f) and at both ends of each
+    swept line (:data:`EDGE_OFFSETS`), Hz."""
     s = analysis.settings
     extra = [np.array([e for src in sources for e in src.band_hz if s.fmin_hz < e < s.fmax_hz])]
     for src in sources:
-        if _fixed_lines(src):
+        if _tonal(src) and _swept(src):
+            # the speed-spread density of a line h Omega jumps at h Omega_min and h
+            # Omega_max: grid points on each side make the trapezoid exact across the jump
+            ends = np.unique(src.sweep(list(src.rpm_range)).frequencies_hz)
+            extra.append((ends[:, None] * (1.0 + EDGE_OFFSETS[None, :])).ravel())
+        elif _fixed_lines(src):
             zeta = float(getattr(src, "damping_ratio", 0.01))
             for fl in src.lines(None).frequencies_hz:
                 extra.append(fl * (1.0 + 20.0 * zeta * np.linspace(-1.0, 1.0, LINE_POINTS)))
