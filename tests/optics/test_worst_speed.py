@@ -256,3 +256,22 @@ def test_the_speed_spread_rms_of_one_line_is_the_closed_form(zeta, h, rpm) -> No
     got = b.sources["none"][wheels.name].rms_arcsec
     expected = _spread_closed_form(zeta, h, rpm)
     assert got == pytest.approx(expected, rel=1e-6, abs=0.0)  # relative only
+
+
+def test_the_waterfall_marks_the_crossings_and_the_worst_point() -> None:
+    from hexiso.optics.budget_plots import plot_waterfall
+
+    analysis = _one_mode_analysis(1e-3)
+    wheels = _one_line_wheel((1200.0, 2700.0), (1.0, 2.0, 2.9))
+    b = jitter_budget(analysis, [wheels], BUS, BudgetSettings(speed_points=4))
+    fig = plot_waterfall(b, wheels.name, "none")
+    lines = {ln.get_label(): ln for ln in fig.axes[0].get_lines()}
+    # the mode (43.07 Hz) meets h = 1 at 2584.2 rpm and h = 2 at 1292.1 rpm, inside the range
+    cross = lines["a line meets a coupled mode"]
+    np.testing.assert_allclose(np.sort(cross.get_xdata()), [MODE_HZ, MODE_HZ], rtol=1e-12)
+    speeds = np.sort(cross.get_ydata())
+    np.testing.assert_allclose(speeds, [60 * MODE_HZ / 2, 60 * MODE_HZ], rtol=1e-12)
+    sw = b.sources["none"][wheels.name].sweep
+    worst = lines["worst speed (exact)"]
+    assert worst.get_ydata()[0] == sw.worst_speed_rpm
+    assert worst.get_xdata()[0] == pytest.approx(MODE_HZ, rel=1e-4)

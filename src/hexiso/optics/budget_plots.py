@@ -91,7 +91,9 @@ def plot_waterfall(
     labels: Mapping[str, str] | None = None,
 ) -> Figure:
     """The waterfall of a tonal sweep: each line's RMS LOS at (frequency, wheel speed),
-    the harmonic lines h Omega/60 drawn, the coupled modes as vertical lines.
+    the harmonic lines h Omega/60 drawn, the coupled modes as vertical lines, the
+    crossings of a line with a mode (crosses) and the worst speed (a red circle: where the
+    search of :mod:`hexiso.optics.worst_speed` found it).
 
     Parameters
     ----------
@@ -125,8 +127,31 @@ def plot_waterfall(
     for m in budget.modes_hz[configuration]:
         if f[0] <= m <= f[-1]:
             ax.axvline(m, zorder=1, **MARK_STYLE)
+    if sw.exact is not None and sw.exact.crossings.size:
+        # where a harmonic line meets a coupled mode: the candidates of the worst speed
+        cx = sw.exact.crossings
+        ax.plot(
+            cx[:, 1],
+            cx[:, 0],
+            ls="none",
+            marker="x",
+            color="tab:orange",
+            ms=5,
+            mew=1.0,
+            zorder=3,
+            label="a line meets a coupled mode",
+        )
     label, fl = sw.worst_line
-    ax.plot(fl, sw.worst_speed_rpm, marker="o", mfc="none", mec="tab:red", ms=12, mew=1.5)
+    ax.plot(
+        fl,
+        sw.worst_speed_rpm,
+        marker="o",
+        mfc="none",
+        mec="tab:red",
+        ms=12,
+        mew=1.5,
+        label="worst speed (exact)",
+    )
     ax.annotate(
         f"worst: {sw.worst_speed_rpm:.0f} rpm, {label} at {fl:.1f} Hz",
         (fl, sw.worst_speed_rpm),
@@ -137,6 +162,7 @@ def plot_waterfall(
     )
     ax.set_xscale("log")
     log_axis(ax.xaxis)
+    ax.legend(fontsize=7, loc="lower right")
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("wheel speed (rpm)")
     fixed_title(
