@@ -152,11 +152,14 @@ def plot_waterfall(
         mew=1.5,
         label="worst speed (exact)",
     )
+    # the label on the side of the point with the room (the frequency axis is log)
+    right = fl > float(np.sqrt(np.nanmin(sw.frequencies_hz[pos]) * np.nanmax(sw.frequencies_hz)))
     ax.annotate(
         f"worst: {sw.worst_speed_rpm:.0f} rpm, {label} at {fl:.1f} Hz",
         (fl, sw.worst_speed_rpm),
-        xytext=(8, 8),
+        xytext=(-8 if right else 8, 8),
         textcoords="offset points",
+        ha="right" if right else "left",
         fontsize=8,
         color="tab:red",
     )
