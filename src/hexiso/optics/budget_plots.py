@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexiso.optics.budget import JitterBudget
+from hexiso.optics.budget import JitterBudget, ToneSweepResult
 from hexiso.optics.plots import MARK_STYLE, REQUIREMENT_STYLE, configuration_style
 from hexiso.response.plots import new_figure
 
@@ -127,6 +127,26 @@ def plot_waterfall(
     for m in budget.modes_hz[configuration]:
         if f[0] <= m <= f[-1]:
             ax.axvline(m, zorder=1, **MARK_STYLE)
+    _mark_worst(ax, sw)
+    ax.set_xscale("log")
+    log_axis(ax.xaxis)
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("wheel speed (rpm)")
+    fixed_title(
+        ax,
+        f"{source}, {_style(configuration, labels)['label']}: RMS LOS per line "
+        "(dotted: coupled modes)",
+        fontsize=9,
+    )
+    cbar = fig.colorbar(sc, ax=ax, label="line RMS LOS (arcsec)", fraction=0.1, pad=0.03)
+    log_axis(cbar.ax.yaxis)
+    return fig
+
+
+def _mark_worst(ax: Axes, sw: ToneSweepResult) -> None:
+    """The crossings of a harmonic line with a coupled mode (crosses: the candidates of
+    the worst speed) and the worst point (a red circle with its speed and line)."""
     if sw.exact is not None and sw.exact.crossings.size:
         # where a harmonic line meets a coupled mode: the candidates of the worst speed
         cx = sw.exact.crossings
@@ -153,7 +173,8 @@ def plot_waterfall(
         label="worst speed (exact)",
     )
     # the label on the side of the point with the room (the frequency axis is log)
-    right = fl > float(np.sqrt(np.nanmin(sw.frequencies_hz[pos]) * np.nanmax(sw.frequencies_hz)))
+    drawn = sw.frequencies_hz[sw.line_rms_arcsec > 0]
+    right = fl > float(np.sqrt(drawn.min() * drawn.max()))
     ax.annotate(
         f"worst: {sw.worst_speed_rpm:.0f} rpm, {label} at {fl:.1f} Hz",
         (fl, sw.worst_speed_rpm),
@@ -163,20 +184,6 @@ def plot_waterfall(
         fontsize=8,
         color="tab:red",
     )
-    ax.set_xscale("log")
-    log_axis(ax.xaxis)
-    ax.legend(fontsize=7, loc="lower right")
-    ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel("wheel speed (rpm)")
-    fixed_title(
-        ax,
-        f"{source}, {_style(configuration, labels)['label']}: RMS LOS per line "
-        "(dotted: coupled modes)",
-        fontsize=9,
-    )
-    cbar = fig.colorbar(sc, ax=ax, label="line RMS LOS (arcsec)", fraction=0.1, pad=0.03)
-    log_axis(cbar.ax.yaxis)
-    return fig
 
 
 def _sweep_points(
