@@ -37,6 +37,8 @@ from scipy.optimize import minimize_scalar
 __all__ = [
     "LADDER",
     "MODE_MATCH",
+    "PRESCAN",
+    "REFINE",
     "SCREEN",
     "SPEED_RTOL",
     "LineLOS",
@@ -57,9 +59,14 @@ LADDER: Array = np.r_[-np.geomspace(1e-6, 0.05, 24)[::-1], 0.0, np.geomspace(1e-
 #: = SPEED_RTOL Omega): at a peak of damping ratio zeta the RMS is then within
 #: ``(SPEED_RTOL / zeta)^2`` of its maximum (4e-10 at zeta = 0.005).
 SPEED_RTOL = 1e-7
-#: A candidate is refined when its RMS at the bracket's best point is at least this share
-#: of the best refined RMS so far.
+#: A candidate is scanned (:data:`PRESCAN` points across its bracket) when its RMS at
+#: the bracket's best point is at least this share of the best candidate's.
 SCREEN = 0.5
+#: Points of that scan; the bracket is then narrowed to its best point and neighbours.
+PRESCAN = 9
+#: A scanned candidate is refined by the bounded search when its scan's best RMS is at
+#: least this share of the best refined RMS so far.
+REFINE = 0.9
 
 #: ``(speeds (m,) rpm, columns (k,) int or None) -> (frequencies (m, k) Hz, line RMS LOS
 #: (m, k) arcsec)``: the lines ``columns`` (all with None) of a source at each speed.
@@ -265,6 +272,26 @@ def _sampled_brackets(speeds: Array, rms: Array) -> list[tuple[float, float, flo
     return out
 
 
+def _narrowed(
+    line_los: LineLOS, cands: list[tuple[float, float, float]]
+) -> list[tuple[float, float, float, float]]:
+    """Each bracket (low, high, best speed, rpm) scanned at PRESCAN points and narrowed to
+    its best point and that point's neighbours: (low, high, best speed, its RMS LOS)."""
+    t = np.linspace(0.0, 1.0, PRESCAN)
+    pts = np.array([a + (b - a) * t for a, b, _ in cands])  # (k, PRESCAN)
+    pts = np.column_stack([pts, [s for *_, s in cands]])  # and the candidate's best point
+    v = _rms(line_los, pts.ravel()).reshape(pts.shape)
+    out = []
+    for (a, b, _), row, vals in zip(cands, pts, v, strict=True):
+        j = int(np.argmax(vals))
+        if j == PRESCAN:  # the candidate's own point: keep its bracket
+            out.append((a, b, float(row[j]), float(vals[j])))
+            continue
+        lo, hi = row[max(j - 1, 0)], row[min(j + 1, PRESCAN - 1)]
+        out.append((float(lo), float(hi), float(row[j]), float(vals[j])))
+    return out
+
+
 def exact_worst(
     line_los: LineLOS,
     harmonics: Array,
@@ -301,26 +328,28 @@ def exact_worst(
     cands = _crossing_brackets(line_los, h, cross, rpm_range) if cross.size else []
     cands += _sampled_brackets(np.asarray(speeds_rpm, float), np.asarray(rms_arcsec, float))
     guess = _rms(line_los, np.array([c[2] for c in cands]))
-    order = np.argsort(-guess, kind="stable")
-    best_s, best_v = cands[int(order[0])][2], float(guess[order[0]])
+    # the candidates within SCREEN of the best: each bracket scanned (PRESCAN points, all
+    # of them in one evaluation) and narrowed to the scan's best point and its neighbours
+    keep = np.flatnonzero((guess >= SCREEN * guess.max()) & (guess > 0))
+    brackets = _narrowed(line_los, [cands[int(i)] for i in keep])
+    order = np.argsort([-v for *_, v in brackets], kind="stable")
+    best_s, best_v = brackets[int(order[0])][2], brackets[int(order[0])][3]
     refined = 0
     for i in order:
-        if guess[i] < SCREEN * best_v or guess[i] <= 0:
+        a, b, s0, v0 = brackets[int(i)]
+        if v0 < REFINE * best_v:
             break
-        a, b, s0 = cands[int(i)]
         refined += 1
+        s, v = s0, v0
         if b > a:
             res = minimize_scalar(
-                lambda s: -float(_rms(line_los, np.array([s]))[0]),
+                lambda x: -float(_rms(line_los, np.array([x]))[0]),
                 bounds=(a, b),
                 method="bounded",
                 options={"xatol": SPEED_RTOL * b},
             )
-            s, v = float(res.x), -float(res.fun)
-        else:
-            s, v = s0, float(guess[i])
-        if v < guess[i]:  # the bracket's best point beats where the search stopped
-            s, v = s0, float(guess[i])
+            if -float(res.fun) > v0:  # else the scan's best point beats where it stopped
+                s, v = float(res.x), -float(res.fun)
         if v > best_v:
             best_s, best_v = s, v
     f, line = line_los(np.array([best_s]), None)
