@@ -86,9 +86,9 @@ def _check_against_dense(budget, analysis, inputs, source) -> dict[str, float]:
     for c in ("none", "optimal"):
         sw = budget.sources[c][source.name].sweep
         dense, at = _dense_max(analysis, source, inputs.bus, inputs.sources, band, c)
-        # a maximum is never below a sample: 1e-6 for the bounded search's tolerance
-        # (without the search, at the bracket's best point, 5e-6 below on the 4 speeds)
-        assert sw.worst_los_arcsec >= dense * (1 - 1e-6), c
+        # a maximum is never below a sample: 1e-7 for the bounded search's tolerance
+        # (without the search, at the scan's best point, 5e-7 below on the 4 speeds)
+        assert sw.worst_los_arcsec >= dense * (1 - 1e-7), c
         assert sw.worst_los_arcsec == pytest.approx(dense, rel=1e-3, abs=0.0), c
         assert sw.worst_speed_rpm == pytest.approx(at, abs=2 * np.ptp(source.rpm_range) / DENSE)
     return ratios
@@ -188,7 +188,7 @@ def test_a_lightly_damped_mode_between_samples_is_found(tmp_path) -> None:
         sw = b.sources["none"][wheels.name].sweep
         dense, at = _dense_max(analysis, wheels, BUS, [wheels], band, "none")
         assert sw.worst_speed_rpm == pytest.approx(at, abs=2 * 1500.0 / DENSE)
-        assert sw.worst_los_arcsec >= dense * (1 - 1e-6)
+        assert sw.worst_los_arcsec >= dense * (1 - 1e-7)
         assert sw.worst_los_arcsec == pytest.approx(dense, rel=1e-3, abs=0.0)
         assert sw.worst_speed_rpm == pytest.approx(60 * MODE_HZ, rel=1e-4)  # h = 1 meets it
         assert sw.worst_line[0].endswith("h=1")
