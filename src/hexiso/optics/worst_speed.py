@@ -1,4 +1,4 @@
-"""The worst wheel speed of a tonal sweep, found exactly (docs/jitter.md, "The worst speed").
+"""The worst wheel speed of a tonal sweep, found exactly (docs/jitter.md, "The worst wheel speed").
 
 A swept source (reaction wheels) puts its harmonic lines at ``f = h Omega / 60`` (Omega in
 rpm). Sampling the speeds reports only the worst of the samples: a line that meets a
@@ -17,9 +17,12 @@ the crossing speed: for a mode of damping ratio zeta the bracket lies within the
 half-power band, ``+-zeta``, where the response is one-peaked) and maximises the source's
 RMS line of sight in the bracket with a bounded one-dimensional search
 (``scipy.optimize.minimize_scalar``, method ``"bounded"``, speed tolerance
-:data:`SPEED_RTOL` of the speed). Candidates whose RMS at the bracket's best point is below
-:data:`SCREEN` of the best refined value are not refined (a peak one-peaked within its
-bracket cannot double there).
+:data:`SPEED_RTOL` of the speed). Screening keeps the work small: the candidates whose RMS
+at the bracket's best point is at least :data:`SCREEN` of the best candidate's are
+scanned at :data:`PRESCAN` points across their bracket (all in one evaluation), each
+bracket narrowed to the scan's best point and its neighbours, and those whose scan reaches
+:data:`REFINE` of the best refined value so far are refined (a peak single within its
+bracket rises little above its scan's best point).
 
 Every wheel of one source spins at one common speed (per-wheel speeds are a later step).
 """
@@ -46,6 +49,7 @@ __all__ = [
     "WorstSpeed",
     "crossing_speeds",
     "exact_worst",
+    "nearest_mode",
 ]
 
 Array = NDArray[np.float64]
