@@ -275,3 +275,13 @@ def test_the_waterfall_marks_the_crossings_and_the_worst_point() -> None:
     worst = lines["worst speed (exact)"]
     assert worst.get_ydata()[0] == sw.worst_speed_rpm
     assert worst.get_xdata()[0] == pytest.approx(MODE_HZ, rel=1e-4)
+
+
+def test_a_wheel_with_no_line_in_the_band_has_a_zero_worst_case() -> None:
+    # the one-mode model's band starts at 1 Hz: an h = 1 line below 60 rpm never enters it
+    analysis = _one_mode_analysis(1e-2)
+    wheels = _one_line_wheel((10.0, 50.0))
+    b = jitter_budget(analysis, [wheels], BUS, BudgetSettings(speed_points=5))
+    sw = b.sources["none"][wheels.name].sweep
+    assert sw.worst_los_arcsec == 0.0 and np.isnan(sw.mode_hz)
+    assert 10.0 <= sw.worst_speed_rpm <= 50.0

@@ -335,6 +335,8 @@ def exact_worst(
     # the candidates within SCREEN of the best: each bracket scanned (PRESCAN points, all
     # of them in one evaluation) and narrowed to the scan's best point and its neighbours
     keep = np.flatnonzero((guess >= SCREEN * guess.max()) & (guess > 0))
+    if not keep.size:  # no line inside the band at any candidate
+        keep = np.array([int(np.argmax(guess))])
     brackets = _narrowed(line_los, [cands[int(i)] for i in keep])
     order = np.argsort([-v for *_, v in brackets], kind="stable")
     best_s, best_v = brackets[int(order[0])][2], brackets[int(order[0])][3]
