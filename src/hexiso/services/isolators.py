@@ -37,8 +37,12 @@ if TYPE_CHECKING:
     from hexiso.optics.jitter import JitterSettings
 
 __all__ = [
+    "ADOPTED_LABEL",
     "CONFIGURATION_ORDER",
+    "CUBIC_REFERENCE_LABEL",
     "HARD_MOUNT_LABEL",
+    "OPTIMAL_REFERENCE_LABEL",
+    "YOURS_LABEL",
     "EvaluatedIsolator",
     "HardMount",
     "configuration_descriptions",
@@ -73,10 +77,12 @@ CONFIGURATION_ORDER = ("none", "design", "optimal", "cubic", "fsm")
 #: The label of the hard-mounted configuration ``"none"``.
 HARD_MOUNT_LABEL = "hard-mounted (no isolator)"
 
-_YOURS = "your design"
-_OPTIMAL_REFERENCE = "note-di optimum for this payload (reference)"
-_OPTIMAL_ADOPTED = "adopted design (note-di optimum for this payload)"
-_CUBIC_REFERENCE = "note Table 4 cubic (reference)"
+#: The labels of the evaluated isolators: yours, the note-di optimum as a reference or as
+#: the adopted design, note Table 4.
+YOURS_LABEL = "your design"
+OPTIMAL_REFERENCE_LABEL = "note-di optimum for this payload (reference)"
+ADOPTED_LABEL = "adopted design (note-di optimum for this payload)"
+CUBIC_REFERENCE_LABEL = "note Table 4 cubic (reference)"
 
 #: The SI suffix of a strut parameter's key by its unit.
 _SI_SUFFIX = {"N/m": "_n_per_m", "N s/m": "_n_s_per_m", "-": ""}
@@ -247,7 +253,7 @@ def evaluated_isolators(
             given = f"as {doc.name} gives them"
         else:  # undamped: every isolator mode would be undamped, its RMS unbounded
             given = f"{doc.name} gives no damping: {given} ([jitter] strut_damping_ratio)"
-        out["design"] = _evaluated("design", _YOURS, "yours", iso, given, payload)
+        out["design"] = _evaluated("design", YOURS_LABEL, "yours", iso, given, payload)
     if optimal is None:
         from hexiso.services.design import adopted_design
 
@@ -255,14 +261,14 @@ def evaluated_isolators(
             progress("optimising the note-di design for the telescope's mass properties")
         adopted, _ = adopted_design(payload, cache)
         iso, given = _damped(adopted, zeta, "the carried payload")
-        label = _OPTIMAL_REFERENCE if role == "reference" else _OPTIMAL_ADOPTED
+        label = OPTIMAL_REFERENCE_LABEL if role == "reference" else ADOPTED_LABEL
     else:
         iso, given = _damped(optimal, zeta, "its file's payload")
         label = _file_label("--optimal", optimal, role)
     out["optimal"] = _evaluated("optimal", label, role, iso, given, payload)
     if cubic is None:
         iso, given = _damped(note_design("cubic"), zeta, "the note's reference payload")
-        label = _CUBIC_REFERENCE
+        label = CUBIC_REFERENCE_LABEL
     else:
         iso, given = _damped(cubic, zeta, "its file's payload")
         label = _file_label("--cubic", cubic, "reference")

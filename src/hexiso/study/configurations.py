@@ -15,7 +15,15 @@ from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
-from hexiso.services.isolators import HARD_MOUNT_LABEL, EvaluatedIsolator, evaluated_isolators
+from hexiso.services.isolators import (
+    ADOPTED_LABEL,
+    CUBIC_REFERENCE_LABEL,
+    HARD_MOUNT_LABEL,
+    OPTIMAL_REFERENCE_LABEL,
+    YOURS_LABEL,
+    EvaluatedIsolator,
+    evaluated_isolators,
+)
 
 if TYPE_CHECKING:
     from hexiso.core.geometry import Hexapod
@@ -39,10 +47,6 @@ __all__ = [
 StudyIsolator = EvaluatedIsolator
 #: The label of the hard-mounted configuration (``none``).
 HARD_MOUNTED_LABEL = HARD_MOUNT_LABEL
-_YOURS = "your design"
-_OPTIMAL_REFERENCE = "note-di optimum for this payload (reference)"
-_ADOPTED = "adopted design (note-di optimum for this payload)"
-_CUBIC = "note Table 4 cubic (reference)"
 
 
 def strut_text(struts: StrutModel) -> str:
@@ -112,9 +116,9 @@ def configuration_labels(inputs: StudyInputs, fsm: bool = True) -> dict[str, str
     own = inputs.own_design
     out = {"none": HARD_MOUNTED_LABEL}
     if own:
-        out["design"] = _YOURS
-    out["optimal"] = _OPTIMAL_REFERENCE if own else _ADOPTED
-    out["cubic"] = _CUBIC
+        out["design"] = YOURS_LABEL
+    out["optimal"] = OPTIMAL_REFERENCE_LABEL if own else ADOPTED_LABEL
+    out["cubic"] = CUBIC_REFERENCE_LABEL
     if fsm:
         out["fsm"] = f"{out[first_key(inputs)]} + FSM"
     return out
