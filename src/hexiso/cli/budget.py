@@ -126,20 +126,9 @@ def _stroke_text(stroke: dict[str, StrutStroke], names: dict[str, str]) -> str:
     """The struts' stroke per isolated configuration: per strut the tonal sources at their
     worst speed (amplitudes added) and the broadband RMS, with the note's load cases."""
     from hexiso.cli.textout import format_table
+    from hexiso.optics.budget_stroke import stroke_rows
 
-    rows = []
-    for c, s in stroke.items():
-        case, worst = max(s.load_cases_m.items(), key=lambda kv: kv[1], default=("", 0.0))
-        for i in range(6):
-            rows.append(
-                [
-                    names.get(c, c) if i == 0 else "",
-                    f"{i + 1}",
-                    f"{1e6 * s.worst_tonal_m[i]:.4g}",
-                    f"{1e6 * s.rms_m[i]:.4g}",
-                    f"{1e6 * worst:.4g} ({case})" if i == 0 and case else "",
-                ]
-            )
+    rows = [list(r) for r in stroke_rows(stroke, names)]
     return "\n" + format_table(
         ["configuration", "strut", "tonal worst (um)", "broadband RMS (um)", "note 1 mg (um)"],
         rows,

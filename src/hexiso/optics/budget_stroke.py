@@ -38,7 +38,7 @@ if TYPE_CHECKING:
     from hexiso.optics.jitter import JitterAnalysis
     from hexiso.response.bus import RigidBus
 
-__all__ = ["StrutStroke", "budget_stroke", "stroke_summary"]
+__all__ = ["StrutStroke", "budget_stroke", "stroke_rows", "stroke_summary"]
 
 Array = NDArray[np.float64]
 
@@ -185,3 +185,25 @@ def _broadband_variance(Hs: Any, source: Source, f: Array, key: str) -> Array:
 def stroke_summary(strokes: Mapping[str, StrutStroke]) -> dict[str, dict[str, Any]]:
     """``{configuration: StrutStroke.as_dict()}``."""
     return {k: v.as_dict() for k, v in strokes.items()}
+
+
+def stroke_rows(
+    strokes: Mapping[str, StrutStroke], names: Mapping[str, str]
+) -> list[tuple[str, ...]]:
+    """The rows of a stroke table, um: per configuration (``names``: its label) and strut,
+    the tonal worst and the broadband RMS; on its first row the largest of the note's
+    load cases (with its name)."""
+    rows: list[tuple[str, ...]] = []
+    for c, s in strokes.items():
+        case, worst = max(s.load_cases_m.items(), key=lambda kv: kv[1], default=("", 0.0))
+        for i in range(6):
+            rows.append(
+                (
+                    names.get(c, c) if i == 0 else "",
+                    f"{i + 1}",
+                    f"{1e6 * s.worst_tonal_m[i]:.4g}",
+                    f"{1e6 * s.rms_m[i]:.4g}",
+                    f"{1e6 * worst:.4g} ({case})" if i == 0 and case else "",
+                )
+            )
+    return rows

@@ -213,20 +213,9 @@ def labelled_summaries(r: BudgetResult) -> dict[str, Any]:
 def _stroke_table(r: BudgetResult) -> Table:
     """Per isolated configuration and strut: the tonal sources at their worst speed
     (amplitudes added) and the broadband RMS; beside, the largest of the note's cases."""
-    names = configuration_names(r.jitter)
-    rows: list[tuple[str, ...]] = []
-    for c, s in r.stroke.items():
-        case, worst = max(s.load_cases_m.items(), key=lambda kv: kv[1], default=("", 0.0))
-        for i in range(6):
-            rows.append(
-                (
-                    names.get(c, c) if i == 0 else "",
-                    f"{i + 1}",
-                    f"{1e6 * s.worst_tonal_m[i]:.4g}",
-                    f"{1e6 * s.rms_m[i]:.4g}",
-                    f"{1e6 * worst:.4g} ({case})" if i == 0 and case else "",
-                )
-            )
+    from hexiso.optics.budget_stroke import stroke_rows
+
+    rows = stroke_rows(r.stroke, configuration_names(r.jitter))
     return Table(
         "budget-stroke",
         "Strut stroke under these sources, per isolator and strut: each tonal source at its "
