@@ -437,8 +437,9 @@ class ReactionWheels(WrenchAtReference):
         omega = 60.0 * f[:, None] / h[None, :]
         inside = (omega >= lo) & (omega <= hi)
         weight = np.where(inside, 0.5 * c**2 * omega**4 * 60.0 / (h * (hi - lo)), 0.0)
-        outer = P[:, :, None] * P.conj()[:, None, :]
-        out: CArray = np.einsum("kn,nij->kij", weight, outer)
+        outer = (P[:, :, None] * P.conj()[:, None, :]).reshape(P.shape[0], 36)
+        # the weights are real: two real products instead of a complex einsum
+        out: CArray = (weight @ outer.real + 1j * (weight @ outer.imag)).reshape(f.size, 6, 6)
         return 0.5 * (out + np.conj(np.swapaxes(out, 1, 2)))
 
     def _line_variances(self, fmin: float, fmax: float) -> Array:

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, TypeGuard
+from typing import Any, Literal, TypeGuard
 
 import numpy as np
 from numpy.typing import NDArray
@@ -43,6 +43,7 @@ from hexiso.optics.budget_bus import (
     transfer_function,
     wrench_blocks,
 )
+from hexiso.optics.budget_kernel import BudgetKernel
 from hexiso.optics.jitter import DEFAULT_REQUIREMENT_ARCSEC, JitterAnalysis
 from hexiso.optics.spectra import (
     cumulative_from_top,
@@ -399,6 +400,25 @@ def _grid(analysis: JitterAnalysis, sources: Sequence[Source], base: Array | Non
     return f[(f >= s.fmin_hz) & (f <= s.fmax_hz)]
 
 
+def _line_frequencies(
+    sources: Sequence[Source], settings: BudgetSettings, band: tuple[float, float]
+) -> list[Array]:
+    """The frequencies of every tonal source's lines in the band at its sampled speeds
+    (or its drive), Hz: the same for every isolator."""
+    out = []
+    for src in sources:
+        if not _tonal(src):
+            continue
+        if _swept(src):
+            rng = src.rpm_range
+            freq = src.sweep(np.linspace(rng[0], rng[1], settings.speed_points)).frequencies_hz
+        else:
+            freq = src.lines(None).frequencies_hz
+        freq = np.ravel(freq)
+        out.append(freq[(freq >= band[0]) & (freq <= band[1]) & (freq > 0)])
+    return out
+
+
 def _fixed_line_psd(sweep: ToneSweepResult, source: Source, f: Array) -> tuple[Array, float]:
     """The LOS PSD of fixed lines: each line's LOS variance (exact, at its frequency)
     spread over its unit-area line shape (arcsec^2/Hz), and its RMS over the grid."""
@@ -413,17 +433,23 @@ def _fixed_line_psd(sweep: ToneSweepResult, source: Source, f: Array) -> tuple[A
 
 
 def _broadband(
-    H: dict[str, dict[str, CArray]], source: Source, f: Array, scale: float, key: str
+    H: dict[str, dict[str, CArray]],
+    source: Source,
+    f: Array,
+    scale: float,
+    key: str,
+    csd: Callable[[Source, Array], CArray] | None = None,
 ) -> dict[str, tuple[Array, float]]:
     """Per configuration: the LOS PSD (arcsec^2/Hz) and RMS (arcsec) of one source
-    (``key``: its transfer entry, :func:`hexiso.optics.budget_bus.source_key`)."""
-    Su = np.asarray(source.csd(f))
+    (``key``: its transfer entry, :func:`hexiso.optics.budget_bus.source_key`; ``csd``:
+    the source's CSD at ``f``, ``source.csd`` by default)."""
+    Su = np.asarray(source.csd(f) if csd is None else csd(source, f))
     G = np.eye(6) if key == source.name else input_map(source)
     Su = G @ Su @ G.conj().T
     out = {}
     for name, entry in H.items():
         Hs = entry[key]
-        S = np.real(np.einsum("kij,kjl,kil->k", Hs, Su, Hs.conj())) * scale**2
+        S = np.real(np.sum((Hs @ Su) * Hs.conj(), axis=(1, 2))) * scale**2
         S = np.clip(S, 0.0, None)
         out[name] = (S, float(np.sqrt(integral(f, S))))
     return out
@@ -515,6 +541,8 @@ def jitter_budget(
     settings: BudgetSettings | None = None,
     *,
     progress: Callable[[str], None] | None = None,
+    kernel: BudgetKernel | None = None,
+    method: Literal["condensed", "reference"] = "condensed",
 ) -> JitterBudget:
     """The jitter budget of ``sources`` on every configuration of ``analysis``.
 
@@ -531,6 +559,16 @@ def jitter_budget(
     settings : BudgetSettings, optional
     progress : callable, optional
         Told each source's name as it starts.
+    kernel : BudgetKernel, optional
+        What the budgets of many isolators share (:class:`hexiso.optics.budget_kernel.
+        BudgetKernel`: the condensed telescope, the sources' spectra), kept by a caller
+        that computes many (a Monte Carlo, a design search). A new one when not given.
+    method : {"condensed", "reference"}
+        ``condensed``: the isolated configurations on a Craig-Bampton telescope through
+        the kernel's condensed telescope; ``reference``: every configuration through the
+        general solve of :func:`hexiso.response.solve.transmissibility` and every
+        spectrum computed afresh (the same numbers to round-off, slower: for
+        verification).
 
     Returns
     -------
@@ -547,7 +585,13 @@ def jitter_budget(
     # each configuration on its own grid: its results depend on no other one compared
     names = [*analysis.models, *(["fsm"] if analysis.fsm is not None else [])]
     f_of = {c: _grid(analysis, sources, analysis.frequencies_of(c)) for c in names}
-    tf = {c: transfer_function(analysis, bus, blocks, [c]) for c in names}
+    if method not in ("condensed", "reference"):
+        raise InputError("method", method, "'condensed' or 'reference'")
+    kernel = None if method == "reference" else (kernel or BudgetKernel())
+    payload = None if kernel is None else kernel.payload_for(analysis)
+    if kernel is not None:  # what every design is solved at
+        kernel.remember(sources, f, np.concatenate([f[:0], *_line_frequencies(sources, cfg, band)]))
+    tf = {c: transfer_function(analysis, bus, blocks, [c], payload=payload) for c in names}
     H = {c: tf[c](f_of[c])[c] for c in names}
     all_modes = configuration_modes(analysis, bus)
     modes = {name: all_modes[name] for name in H}
@@ -566,6 +610,7 @@ def jitter_budget(
         sweeps: dict[str, ToneSweepResult] = {}
         if _tonal(src):
             sweeps = _sweep(tf, src, band, cfg.speed_points, modes, scale, key)
+        csd = None if kernel is None or (_tonal(src) and not _swept(src)) else kernel.csd
         if _fixed_lines(src):
             # lines at fixed frequencies: each line's LOS from its transfer at the line,
             # spread over the line's shape (the line shape's tails through a transfer
@@ -573,7 +618,8 @@ def jitter_budget(
             bb = {name: _fixed_line_psd(sweeps[name], src, f_of[name]) for name in H}
         else:
             bb = {
-                name: _broadband({name: H[name]}, src, f_of[name], scale, key)[name] for name in H
+                name: _broadband({name: H[name]}, src, f_of[name], scale, key, csd)[name]
+                for name in H
             }
         for name in H:
             S, rms = bb[name]

@@ -26,6 +26,7 @@ from hexiso.response.bus import (
     carried_rigid_mass,
     with_apparent_mass_outputs,
 )
+from hexiso.response.condensed import CondensedPayload
 from hexiso.response.solve import transmissibility
 from hexiso.structure.bus import BusSuperelement
 from hexiso.structure.coupled import CoupledModel
@@ -100,13 +101,17 @@ def transfer_function(
     configurations: Sequence[str] | None = None,
     *,
     output: str = "los",
+    payload: CondensedPayload | None = None,
 ) -> Transfers:
     """``f -> {configuration: {"acceleration": H_a, "wrench": H_W, source: H_W}}``, image
     motion (m) per unit base acceleration and per unit wrench at O_B, (N, 2, 6) each; with
     a flexible bus, per unit wrench of each wrench source (about its own point).
     ``configurations``: those of ``analysis`` to solve (all by default; ``fsm`` follows
     the configuration it works on). ``output="elongation"``: the six struts' elongation
-    (m) instead of the image motion, (N, 6, 6) each, for the isolated configurations."""
+    (m) instead of the image motion, (N, 6, 6) each, for the isolated configurations.
+    ``payload``: the condensed payload (:class:`hexiso.response.condensed.CondensedPayload`)
+    that solves the configurations it carries (the image motion); the others, and every
+    configuration without it, go through :func:`hexiso.response.solve.transmissibility`."""
     wanted = set(analysis.models if configurations is None else configurations)
 
     def transfers(f: Array) -> dict[str, dict[str, CArray]]:
@@ -125,7 +130,10 @@ def transfer_function(
                 )
             n = model.output_matrix.shape[0]
             # one solve: the outputs and the apparent mass Z (its last six rows)
-            V = transmissibility(with_apparent_mass_outputs(model), f).values
+            if output == "los" and payload is not None and payload.matches(model):
+                V = payload.base_motion(model, f)
+            else:
+                V = transmissibility(with_apparent_mass_outputs(model), f).values
             Ha = np.asarray(-(V[:, :n] - base) / w2[:, None, None])
             Z = np.asarray(V[:, n:])
             entry = {TRANSFER_KEYS[0]: Ha}

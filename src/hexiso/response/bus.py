@@ -26,6 +26,7 @@ frequency in accelerations ``a = -omega^2 x``:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -38,7 +39,7 @@ from hexiso.core.payload import RigidPayload
 from hexiso.errors import InputError
 from hexiso.response.frf import FrequencyResponse
 from hexiso.response.grid import as_frequencies
-from hexiso.response.solve import _solve, transmissibility
+from hexiso.response.solve import solve_batched, transmissibility
 from hexiso.response.statespace import StateSpaceModel, _check_rigid_transport, state_space
 from hexiso.structure.bus import BusSuperelement
 from hexiso.structure.coupled import CoupledModel
@@ -97,9 +98,15 @@ class RigidBus:
         """M_b, the (6, 6) rigid-body mass matrix about O_B, {B} axes (kg, kg m, kg m^2).
 
         ``[[m E3, -m skew(c)], [m skew(c), I_c + m skew(c)^T skew(c)]]`` (docs/theory.md,
-        section 3), DOF order [x, y, z, rx, ry, rz].
+        section 3), DOF order [x, y, z, rx, ry, rz]. A read-only array, computed once.
         """
-        return RigidPayload(self.mass, self.center_of_mass, self.inertia).mass_matrix()
+        return self._mass_matrix
+
+    @cached_property
+    def _mass_matrix(self) -> Array:
+        M = RigidPayload(self.mass, self.center_of_mass, self.inertia).mass_matrix()
+        M.setflags(write=False)
+        return M
 
 
 Bus = RigidBus | BusSuperelement
@@ -226,7 +233,7 @@ def bus_acceleration(
     Z = apparent_mass(model, f) if apparent is None else np.asarray(apparent)
     if isinstance(bus, RigidBus):
         eye = np.broadcast_to(np.eye(6, dtype=complex), Z.shape)
-        return _solve(bus.mass_matrix()[None] + Z, eye, f)
+        return solve_batched(bus.mass_matrix()[None] + Z, eye, f)
     return _flexible_bus(Z, bus, f)
     raise InputError("bus", type(bus).__name__, "a RigidBus or a BusSuperelement")
 
@@ -246,7 +253,7 @@ def _flexible_bus(Z: CArray, bus: BusSuperelement, f: Array) -> CArray:
     )
     D[:, :6, :6] += Z
     rhs = np.broadcast_to(bus.point_rows.T.astype(complex), (f.size, *bus.point_rows.T.shape))
-    return np.asarray(_solve(D, rhs, f)[:, :6, :])
+    return np.asarray(solve_batched(D, rhs, f)[:, :6, :])
 
 
 def _transfer_values(transfer: ArrayLike | FrequencyResponse, f: Array) -> CArray:

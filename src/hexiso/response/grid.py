@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexiso.errors import InputError
 
-__all__ = ["as_frequencies", "frequency_grid", "intervals"]
+__all__ = ["FrequencyMemo", "as_frequencies", "frequency_grid", "intervals"]
 
 Array = NDArray[np.float64]
 
@@ -90,3 +92,57 @@ def intervals(f: ArrayLike, mask: ArrayLike) -> list[list[float]]:
     if start is not None:
         out.append([float(freq[start]), float(freq[-1])])
     return out
+
+
+class FrequencyMemo:
+    """A function of frequency kept at the frequencies it is told to remember.
+
+    ``fn(f)`` returns a tuple of arrays whose first axis runs over ``f`` (Hz). Calling
+    the memo gives ``fn(f)``: the remembered frequencies from the table, the others
+    computed (and not kept). For values that no design changes (a payload's modal terms,
+    a source's spectrum), asked for at the same frequencies by many designs.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> calls = []
+    >>> def square(f):
+    ...     calls.append(f.size)
+    ...     return (f**2,)
+    >>> memo = FrequencyMemo(square)
+    >>> memo.remember([1.0, 2.0, 3.0])
+    >>> memo(np.array([2.0, 5.0]))[0].tolist(), calls  # 5 Hz is computed on its own
+    ([4.0, 25.0], [3, 1])
+    """
+
+    def __init__(self, fn: Callable[[Array], tuple[NDArray[Any], ...]]) -> None:
+        self._fn = fn
+        self._f = np.empty(0)
+        self._values: tuple[NDArray[Any], ...] | None = None
+
+    def remember(self, frequencies_hz: ArrayLike) -> None:
+        """Keep the values at these frequencies (Hz) too."""
+        f = np.setdiff1d(as_frequencies(frequencies_hz), self._f)
+        if f.size == 0:
+            return
+        new = self._fn(f)
+        allf = np.r_[self._f, f]
+        order = np.argsort(allf, kind="stable")
+        old = self._values if self._values is not None else tuple(v[:0] for v in new)
+        self._f = allf[order]
+        self._values = tuple(np.concatenate([a, b])[order] for a, b in zip(old, new, strict=True))
+
+    def __call__(self, f: Array) -> tuple[NDArray[Any], ...]:
+        if self._values is None:
+            return self._fn(f)
+        idx = np.minimum(np.searchsorted(self._f, f), self._f.size - 1)
+        known = self._f[idx] == f
+        if np.all(known):
+            return tuple(v[idx] for v in self._values)
+        out = []
+        rest = self._fn(f[~known])
+        for v, r in zip(self._values, rest, strict=True):
+            a = np.empty((f.size, *v.shape[1:]), dtype=np.result_type(v, r))
+            a[known], a[~known] = v[idx[known]], r
+            out.append(a)
+        return tuple(out)

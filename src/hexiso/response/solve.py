@@ -40,6 +40,8 @@ __all__ = [
     "force_transmissibility",
     "frequency_response",
     "is_craig_bampton",
+    "modal_dynamic_stiffness",
+    "solve_batched",
     "strut_elongation",
     "transmissibility",
 ]
@@ -233,8 +235,9 @@ def is_craig_bampton(M: Array, K: Array, C: Array) -> bool:
     )
 
 
-def _solve(D: CArray, rhs: CArray, f: Array) -> CArray:
-    """``D^-1 rhs`` per frequency, (N, n, m); refuses a singular or non-finite result."""
+def solve_batched(D: CArray, rhs: CArray, f: Array) -> CArray:
+    """``D^-1 rhs`` per frequency, (N, n, m), for ``D`` (N, n, n) at the frequencies ``f``
+    (Hz, named in the messages); refuses a singular or non-finite result."""
     try:
         X = np.linalg.solve(D, rhs)
     except np.linalg.LinAlgError:
@@ -252,16 +255,22 @@ def _solve(D: CArray, rhs: CArray, f: Array) -> CArray:
     return np.asarray(X)
 
 
-def _modal_dynamic(model: CoupledModel, w: Array) -> CArray:
-    """Diagonal modal dynamic stiffness of a Craig-Bampton payload, (N, n_modes)."""
-    C, K = model.damping, model.stiffness
-    dq = -(w**2)[:, None] + 1j * w[:, None] * np.diag(C)[None, 6:] + np.diag(K)[None, 6:]
+def modal_dynamic_stiffness(kq: Array, cq: Array, w: Array) -> CArray:
+    """``k_q - omega^2 + i omega c_q`` of unit modal masses, (N, n_modes), for the modal
+    stiffnesses ``kq`` (n_modes,) (rad/s)^2, dampings ``cq`` (n_modes,) rad/s and
+    ``w`` (N,) rad/s; refused where it is zero (an undamped mode on a frequency)."""
+    dq = -(w**2)[:, None] + 1j * w[:, None] * cq[None, :] + kq[None, :]
     if np.any(dq == 0):
         raise HexisoError(
             "an undamped telescope mode falls on one of the frequencies; give the "
             "telescope modal damping"
         )
     return np.asarray(dq)
+
+
+def _modal_dynamic(model: CoupledModel, w: Array) -> CArray:
+    """Diagonal modal dynamic stiffness of a Craig-Bampton payload, (N, n_modes)."""
+    return modal_dynamic_stiffness(np.diag(model.stiffness)[6:], np.diag(model.damping)[6:], w)
 
 
 def _check_resonance(model: CoupledModel, f: Array) -> None:
@@ -309,7 +318,7 @@ def _base_motion(model: CoupledModel, f: Array, *, schur: bool = True) -> CArray
         return _schur(model, J, struts, f)
     _check_resonance(model, f)
     D, JtZ = _dynamic(model, J, struts, f)
-    X = _solve(D, JtZ @ model.base_jacobian, f)
+    X = solve_batched(D, JtZ @ model.base_jacobian, f)
     return np.asarray(model.output_matrix @ X)
 
 
@@ -329,7 +338,7 @@ def _schur(model: CoupledModel, J: Array, struts: StrutModel, f: Array) -> CArra
     inv = 1.0 / _modal_dynamic(model, w)  # (N, n_modes)
     # S = Dbb - w^4 Mbq diag(inv) Mqb, one (6 x n)(n x 6) product per frequency
     S = Dbb - (w**4)[:, None, None] * np.matmul(Mqb.T, inv[:, :, None] * Mqb)
-    xb = _solve(S, rhs, f)
+    xb = solve_batched(S, rhs, f)
     q = (w**2)[:, None, None] * inv[:, :, None] * (Mqb[None] @ xb)
     return np.asarray(R[:, :6] @ xb + R[:, 6:] @ q)
 
@@ -354,7 +363,7 @@ def _hard_mounted(model: CoupledModel, f: Array) -> CArray:
             + K[6:, 6:][None, :, :],
             dtype=complex,
         )
-        q = _solve(D, rhs.astype(complex), f)
+        q = solve_batched(D, rhs.astype(complex), f)
     return np.asarray(out + R[:, 6:] @ q)
 
 
@@ -366,6 +375,6 @@ def _force(model: CoupledModel, f: Array) -> CArray:
     _check_resonance(model, f)
     D, JtZ = _dynamic(model, J, struts, f)
     L = model.loads
-    X = _solve(D, np.broadcast_to(L.astype(complex), (len(f), *L.shape)), f)
+    X = solve_batched(D, np.broadcast_to(L.astype(complex), (len(f), *L.shape)), f)
     # Reaction on the base: J_B^T Z J X = (J^T Z J_B)^T X.
     return np.asarray(np.swapaxes(JtZ @ model.base_jacobian, 1, 2) @ X)

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from hexiso.optics.budget import BudgetInputs, JitterBudget
+    from hexiso.optics.budget_kernel import BudgetKernel
     from hexiso.optics.budget_stroke import StrutStroke
     from hexiso.optics.jitter import JitterAnalysis
 
@@ -25,6 +26,7 @@ def run_budget(
     inputs: BudgetInputs,
     *,
     progress: Callable[[str], None] | None = None,
+    kernel: BudgetKernel | None = None,
 ) -> JitterBudget:
     """The jitter budget of ``inputs``' sources on every configuration of ``analysis``.
 
@@ -36,6 +38,9 @@ def run_budget(
         The sources, the bus and the settings (the file's, or the defaults).
     progress : callable, optional
         Status lines.
+    kernel : BudgetKernel, optional
+        Kept by a caller that computes the budgets of many isolators on one telescope
+        (:class:`hexiso.optics.budget_kernel.BudgetKernel`); a new one by default.
 
     Returns
     -------
@@ -45,7 +50,9 @@ def run_budget(
     """
     from hexiso.optics.budget import jitter_budget
 
-    return jitter_budget(analysis, inputs.sources, inputs.bus, inputs.settings, progress=progress)
+    return jitter_budget(
+        analysis, inputs.sources, inputs.bus, inputs.settings, progress=progress, kernel=kernel
+    )
 
 
 def run_stroke(

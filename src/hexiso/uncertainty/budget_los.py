@@ -15,9 +15,9 @@ block before the coupled model is built.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, fields, replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -30,10 +30,19 @@ from hexiso.uncertainty.spec import QUANTITIES
 
 if TYPE_CHECKING:
     from hexiso.optics.budget import BudgetInputs, JitterBudget
+    from hexiso.optics.budget_kernel import BudgetKernel
     from hexiso.optics.jitter import JitterAnalysis, JitterSettings
 
-#: ``run(analysis, inputs) -> JitterBudget``: :func:`hexiso.services.budget.run_budget`.
-BudgetRunner = Callable[["JitterAnalysis", "BudgetInputs"], "JitterBudget"]
+
+
+class BudgetRunner(Protocol):
+    """``run(analysis, inputs, kernel=kernel) -> JitterBudget``:
+    :func:`hexiso.services.budget.run_budget`."""
+
+    def __call__(
+        self, analysis: JitterAnalysis, inputs: BudgetInputs, *, kernel: BudgetKernel | None
+    ) -> JitterBudget: ...
+
 
 __all__ = ["BUDGET_QUANTITIES", "CONFIGURATION", "BudgetLOS", "scaled_struts"]
 
@@ -83,7 +92,11 @@ class BudgetLOS:
     struts : StrutModel
         The nominal isolator's struts (damped as the analysis takes them).
     run : callable
-        ``run(analysis, inputs)``: the budget (:func:`hexiso.services.budget.run_budget`).
+        ``run(analysis, inputs, kernel=...)``: the budget
+        (:func:`hexiso.services.budget.run_budget`).
+    kernel : BudgetKernel
+        What every sample's budget shares (the condensed telescope, the sources'
+        spectra), kept across the samples of a process.
     """
 
     superelement: Any
@@ -96,6 +109,7 @@ class BudgetLOS:
     inputs: BudgetInputs
     struts: StrutModel
     run: BudgetRunner
+    kernel: BudgetKernel
 
     @classmethod
     def from_analysis(
@@ -115,6 +129,8 @@ class BudgetLOS:
             raise InputError("configuration", CONFIGURATION, "an isolated configuration")
         if not np.array_equal(superelement.mass, model.mass):
             raise InputError("superelement", "another mass matrix", "the analysis' payload")
+        from hexiso.optics.budget_kernel import BudgetKernel
+
         se = replace(superelement, recovery={}, coordinates={}, weights={})
         return cls(
             se,
@@ -127,6 +143,7 @@ class BudgetLOS:
             inputs,
             model.struts,
             run,
+            BudgetKernel(),
         )
 
     @property
@@ -171,7 +188,7 @@ class BudgetLOS:
 
     def budget(self, isolator: Isolator, mass_increment: Array | None = None) -> JitterBudget:
         """The jitter budget of one isolator (``run``; the services' ``run_budget``)."""
-        return self.run(self.analysis(isolator, mass_increment), self.inputs)
+        return self.run(self.analysis(isolator, mass_increment), self.inputs, kernel=self.kernel)
 
     def evaluate(
         self,
