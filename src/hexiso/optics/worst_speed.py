@@ -35,15 +35,16 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import minimize_scalar
 
 __all__ = [
+    "CROSS_SCREEN",
     "LADDER",
     "MODE_MATCH",
     "PRESCAN",
     "REFINE",
     "SCREEN",
     "SPEED_RTOL",
+    "ZOOM",
     "LineLOS",
     "ToneSweepResult",
     "WorstSpeed",
@@ -71,6 +72,13 @@ PRESCAN = 9
 #: A scanned candidate is refined by the bounded search when its scan's best RMS is at
 #: least this share of the best refined RMS so far.
 REFINE = 0.9
+
+#: A crossing is bracketed (:data:`LADDER`) when the RMS at its speed is at least this
+#: share of the largest RMS at any crossing speed or sampled speed.
+CROSS_SCREEN = 0.25
+#: Points across each bracket of the refinement; each pass narrows every bracket to its
+#: best point and that point's neighbours, (ZOOM - 1) / 2 times narrower.
+ZOOM = 17
 
 #: ``(speeds (m,) rpm, columns (k,) int or None) -> (frequencies (m, k) Hz, line RMS LOS
 #: (m, k) arcsec)``: the lines ``columns`` (all with None) of a source at each speed.
@@ -296,6 +304,35 @@ def _narrowed(
     return out
 
 
+def _zoomed(
+    line_los: LineLOS, brackets: list[tuple[float, float, float, float]]
+) -> tuple[float, float]:
+    """The best speed (rpm) and RMS (arcsec) of the brackets (low, high, best, its RMS),
+    each narrowed by passes of :data:`ZOOM` points (all brackets in one evaluation) to
+    :data:`SPEED_RTOL` of its speed: a peak single within its bracket stays inside."""
+    lo = np.array([b[0] for b in brackets])
+    hi = np.array([b[1] for b in brackets])
+    best = np.array([b[2] for b in brackets])
+    value = np.array([b[3] for b in brackets])
+    t = np.linspace(0.0, 1.0, max(ZOOM, 5))  # >= 5 points: each pass narrows
+    while True:
+        open_ = (hi - lo) > SPEED_RTOL * hi
+        if not np.any(open_):
+            break
+        pts = lo[open_, None] + (hi - lo)[open_, None] * t[None, :]
+        v = _rms(line_los, pts.ravel()).reshape(pts.shape)
+        j = np.argmax(v, axis=1)
+        rows = np.arange(pts.shape[0])
+        better = v[rows, j] > value[open_]
+        idx = np.flatnonzero(open_)
+        best[idx[better]] = pts[rows, j][better]
+        value[idx[better]] = v[rows, j][better]
+        lo[idx] = pts[rows, np.maximum(j - 1, 0)]
+        hi[idx] = pts[rows, np.minimum(j + 1, ZOOM - 1)]
+    k = int(np.argmax(value))
+    return float(best[k]), float(value[k])
+
+
 def exact_worst(
     line_los: LineLOS,
     harmonics: Array,
@@ -329,8 +366,14 @@ def exact_worst(
     """
     h = np.asarray(harmonics, float)
     cross = crossing_speeds(h, rpm_range, modes_hz, band)
-    cands = _crossing_brackets(line_los, h, cross, rpm_range) if cross.size else []
-    cands += _sampled_brackets(np.asarray(speeds_rpm, float), np.asarray(rms_arcsec, float))
+    sampled = np.asarray(rms_arcsec, float)
+    ladders = cross
+    if cross.size:  # the crossings whose RMS at the crossing speed is within reach
+        at = _rms(line_los, cross[:, 0])
+        top = max(float(at.max()), float(sampled.max(initial=0.0)))
+        ladders = cross[(at >= CROSS_SCREEN * top) & (at > 0)]
+    cands = _crossing_brackets(line_los, h, ladders, rpm_range) if ladders.size else []
+    cands += _sampled_brackets(np.asarray(speeds_rpm, float), sampled)
     guess = _rms(line_los, np.array([c[2] for c in cands]))
     # the candidates within SCREEN of the best: each bracket scanned (PRESCAN points, all
     # of them in one evaluation) and narrowed to the scan's best point and its neighbours
@@ -338,25 +381,9 @@ def exact_worst(
     if not keep.size:  # no line inside the band at any candidate
         keep = np.array([int(np.argmax(guess))])
     brackets = _narrowed(line_los, [cands[int(i)] for i in keep])
-    order = np.argsort([-v for *_, v in brackets], kind="stable")
-    best_s, best_v = brackets[int(order[0])][2], brackets[int(order[0])][3]
-    refined = 0
-    for i in order:
-        a, b, s0, v0 = brackets[int(i)]
-        if v0 < REFINE * best_v:
-            break
-        refined += 1
-        s, v = s0, v0
-        if b > a:
-            res = minimize_scalar(
-                lambda x: -float(_rms(line_los, np.array([x]))[0]),
-                bounds=(a, b),
-                method="bounded",
-                options={"xatol": SPEED_RTOL * b},
-            )
-            if -float(res.fun) > v0:  # else the scan's best point beats where it stopped
-                s, v = float(res.x), -float(res.fun)
-        if v > best_v:
-            best_s, best_v = s, v
+    top_scan = max(v for *_, v in brackets)
+    chosen = [b for b in brackets if b[3] >= REFINE * top_scan]
+    best_s, _ = _zoomed(line_los, chosen)
+    refined = len(chosen)
     f, line = line_los(np.array([best_s]), None)
     return WorstSpeed(best_s, float(np.sqrt(np.sum(line[0] ** 2))), f[0], line[0], cross, refined)
