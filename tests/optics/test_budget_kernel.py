@@ -227,3 +227,17 @@ def test_a_one_configuration_analysis_gives_the_reference_budget(imported, examp
         mine = jitter_budget(one, sources, BUS, cfg, kernel=kernel)
         assert mine.configurations == ("d",)
         _same_budget(mine, jitter_budget(one, sources, BUS, cfg, method="reference"))
+
+
+def test_a_pickled_kernel_travels_empty(imported, example_sources) -> None:
+    import pickle
+
+    rng = np.random.default_rng(4)
+    analysis = analysis_from_imported(imported, {"d": _design(rng)}, SETTINGS)
+    sources, cfg = example_sources.sources, example_sources.settings
+    kernel = BudgetKernel()
+    first = jitter_budget(analysis, sources, BUS, cfg, kernel=kernel)
+    assert kernel.payload is not None
+    copy = pickle.loads(pickle.dumps(kernel))
+    assert copy.payload is None  # its tables are filled again where it runs
+    _same_budget(jitter_budget(analysis, sources, BUS, cfg, kernel=copy), first)

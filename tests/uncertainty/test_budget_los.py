@@ -20,9 +20,9 @@ from hexiso.isolator.model import Isolator
 from hexiso.services.budget import run_budget
 from hexiso.services.montecarlo import budget_los
 from hexiso.services.telescope import Telescope, jitter_analysis
-from hexiso.uncertainty.budget_los import scaled_struts
 from hexiso.uncertainty.executor import LocalExecutor, SerialExecutor
 from hexiso.uncertainty.kernel import NominalDesign
+from hexiso.uncertainty.los import scaled_struts
 from hexiso.uncertainty.run import (
     MonteCarloTask,
     evaluate_deviations,
@@ -177,3 +177,50 @@ def test_run_monte_carlo_takes_los_as_the_budgets_when_only_a_budget_is_given(se
     with pytest.raises(InputError) as exc:  # no budget: a requirement on it is refused
         run_monte_carlo(design, spec, workers=1)
     assert exc.value.field == "uncertainty.requirements.worst_los_arcsec"
+
+
+def test_a_sampled_damping_is_the_budget_rebuilt_on_its_struts(setup):
+    # struts.damping scales each strut's damping apart from its stiffness: the sample
+    # against the budget of the isolator built with those struts
+    design, settings, inputs, telescope = setup
+    spec = UncertaintySpec(
+        (
+            Variation("struts.stiffness", Distribution("normal", 0.05, True), per_strut=True),
+            Variation("struts.damping", Distribution("normal", 0.05, True), per_strut=True),
+        ),
+        samples=2,
+        chunk_size=2,
+        outputs=("budget",),
+    )
+    task = MonteCarloTask(
+        NominalDesign.from_design(design),
+        spec,
+        None,
+        budget_los(telescope, design, settings, inputs),
+    )
+    D = np.array([[0.04, -0.03, 0.02, 0.05, -0.01, 0.03, -0.2, 0.3, 0.1, -0.1, 0.25, 0.05]])
+    got = evaluate_deviations(task, D)
+    nom = task.nominal
+    k = nom.stiffness * (1 + D[0, :6])
+    c0 = design.isolator(settings.strut_damping_ratio).struts.viscous_damping / nom.stiffness
+    iso = Isolator(
+        Hexapod.from_joints(nom.payload_joints, nom.base_joints, nom.height),
+        SpringDamper(k, c0 * k * (1 + D[0, 6:])),
+    )
+    budget = run_budget(jitter_analysis(telescope, {"design": iso}, settings), inputs)
+    assert got["worst_los_arcsec"][0] == pytest.approx(budget.worst_arcsec("design"), rel=1e-9)
+    assert got["spread_los_arcsec"][0] == pytest.approx(budget.rms_arcsec("design"), rel=1e-9)
+    # the damping alone moves the worst case (the stiffness draws kept, the damping not)
+    D0 = D.copy()
+    D0[0, 6:] = 0.0
+    assert (
+        abs(evaluate_deviations(task, D0)["worst_los_arcsec"][0] / got["worst_los_arcsec"][0] - 1)
+        > 1e-3
+    )
+
+
+def test_a_damping_is_varied_relative_only():
+    from hexiso.errors import InputError
+
+    with pytest.raises(InputError, match="relative_sigma"):
+        Variation("struts.damping", Distribution("normal", 0.5, False))

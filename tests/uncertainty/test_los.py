@@ -54,6 +54,14 @@ def test_perturbed_isolators_match_rebuilt_analyses(bench):
         expected = _rms(bench, iso_i, f)[2]
         assert got[i] == pytest.approx(expected, rel=1e-9)
     assert not np.allclose(got, got[0])  # the perturbations matter
+    # each strut's damping scaled apart from its stiffness (struts.damping)
+    d = 1 + rng.normal(0, 0.3, (m, 6))
+    got_d = red.rms_arcsec(P, B, H, k, damping_scale=d)
+    for i in range(m):
+        struts = SpringDamper(k[i], c0 * k[i] * d[i])
+        expected = _rms(bench, Isolator(Hexapod.from_joints(P[i], B[i], H[i]), struts), f)[2]
+        assert got_d[i] == pytest.approx(expected, rel=1e-9)
+    assert np.all(np.abs(got_d / got - 1) > 1e-4)  # the damping matters
 
 
 def test_monte_carlo_of_the_line_of_sight_is_worker_independent(bench, cubic_nominal):

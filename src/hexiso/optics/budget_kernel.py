@@ -38,7 +38,8 @@ class BudgetKernel:
 
     Pass one to :func:`hexiso.optics.budget.jitter_budget` (``kernel=``) for every
     isolator of a loop; a kernel built on one telescope is not used for another (the
-    configurations it does not carry go through the general solve).
+    configurations it does not carry go through the general solve). Pickled, it travels
+    empty: each worker process fills its own.
 
     Examples
     --------
@@ -51,6 +52,14 @@ class BudgetKernel:
     def __init__(self) -> None:
         self.payload: CondensedPayload | None = None
         self._spectra: dict[int, tuple[Source, FrequencyMemo]] = {}
+
+    def __getstate__(self) -> dict[str, object]:
+        # a kernel travels empty (to a worker process, a Dask worker): each process
+        # fills its own tables
+        return {}
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__init__()  # type: ignore[misc]
 
     def payload_for(self, analysis: JitterAnalysis) -> CondensedPayload | None:
         """The condensed telescope of ``analysis``' isolated configurations (built from

@@ -16,7 +16,7 @@ block before the coupled model is built.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
@@ -26,13 +26,13 @@ from hexiso.core.geometry import Hexapod
 from hexiso.core.struts import StrutModel
 from hexiso.isolator.model import Isolator
 from hexiso.uncertainty.kernel import DesignBatch
+from hexiso.uncertainty.los import scaled_struts
 from hexiso.uncertainty.spec import QUANTITIES
 
 if TYPE_CHECKING:
     from hexiso.optics.budget import BudgetInputs, JitterBudget
     from hexiso.optics.budget_kernel import BudgetKernel
     from hexiso.optics.jitter import JitterAnalysis, JitterSettings
-
 
 
 class BudgetRunner(Protocol):
@@ -44,7 +44,7 @@ class BudgetRunner(Protocol):
     ) -> JitterBudget: ...
 
 
-__all__ = ["BUDGET_QUANTITIES", "CONFIGURATION", "BudgetLOS", "scaled_struts"]
+__all__ = ["BUDGET_QUANTITIES", "CONFIGURATION", "BudgetLOS"]
 
 Array = NDArray[np.float64]
 
@@ -52,21 +52,6 @@ Array = NDArray[np.float64]
 BUDGET_QUANTITIES: tuple[str, ...] = QUANTITIES["budget"]
 #: The configuration name of the sampled isolator in its jitter analysis.
 CONFIGURATION = "design"
-#: The units of the strut parameters an impedance scales with.
-_SCALED_UNITS = ("N/m", "N s/m")
-
-
-def scaled_struts(struts: StrutModel, scale: Array) -> StrutModel:
-    """``struts`` with every strut's impedance multiplied by ``scale`` (6,): each
-    stiffness and damping parameter scaled (a loss factor kept)."""
-    s = np.asarray(scale, float)
-    names = {f.name for f in fields(struts)}  # type: ignore[arg-type]
-    changes = {
-        attr: np.asarray(getattr(struts, attr), float) * s
-        for attr, _, _, unit in struts.parameters
-        if unit in _SCALED_UNITS and attr in names
-    }
-    return replace(struts, **changes)  # type: ignore[type-var]
 
 
 @dataclass(frozen=True, eq=False)
@@ -183,7 +168,8 @@ class BudgetLOS:
         hexapod = Hexapod.from_joints(
             batch.payload_joints[i], batch.base_joints[i], float(batch.height[i])
         )
-        struts = scaled_struts(self.struts, batch.stiffness[i] / nominal_stiffness)
+        damping = None if batch.damping_scale is None else batch.damping_scale[i]
+        struts = scaled_struts(self.struts, batch.stiffness[i] / nominal_stiffness, damping)
         return Isolator(hexapod, struts, CONFIGURATION)
 
     def budget(self, isolator: Isolator, mass_increment: Array | None = None) -> JitterBudget:

@@ -120,6 +120,8 @@ class DesignBatch:
         m.
     inertia : (m, 3, 3) ndarray
         kg m^2.
+    damping_scale : (m, 6) ndarray or None
+        Each strut's damping over its nominal one (``struts.damping``; None: 1).
     """
 
     payload_joints: Array
@@ -129,6 +131,7 @@ class DesignBatch:
     mass: Array
     center_of_mass: Array
     inertia: Array
+    damping_scale: Array | None = None
 
     @property
     def size(self) -> int:
@@ -216,7 +219,9 @@ def perturbed(nominal: NominalDesign, spec: UncertaintySpec, D: Array) -> Design
         scale = 1.0 + (c[0] if c[1] else c[0] / _diag(nominal)[None, :])
         s = np.sqrt(np.clip(scale, 0.0, None))
         inertia = s[:, :, None] * inertia * s[:, None, :]
-    return DesignBatch(p, b, H, np.asarray(k, float), mass, com, inertia)
+    c = _column(spec, D, "struts.damping")
+    damping = None if c is None else np.asarray(np.broadcast_to(1.0 + c[0], (m, 6)), float)
+    return DesignBatch(p, b, H, np.asarray(k, float), mass, com, inertia, damping)
 
 
 def _diag(nominal: NominalDesign) -> Array:

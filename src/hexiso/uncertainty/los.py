@@ -28,7 +28,7 @@ unchanged: the increment is rigid mass carried by the interface. Per sample ``A`
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -36,6 +36,7 @@ from scipy.integrate import trapezoid
 
 from hexiso.core.frames import mass_properties_from_matrix, rigid_mass_matrix
 from hexiso.core.geometry import nominal_jacobian
+from hexiso.core.struts import StrutModel
 from hexiso.errors import InputError
 from hexiso.optics.jitter import JitterAnalysis
 from hexiso.response import BasePSD
@@ -45,7 +46,7 @@ from hexiso.uncertainty.los_grid import los_grid
 from hexiso.uncertainty.spec import UncertaintySpec
 from hexiso.units import ARCSEC
 
-__all__ = ["PAYLOAD_KEYS", "ReducedLOS", "base_jacobians", "mass_increments"]
+__all__ = ["PAYLOAD_KEYS", "ReducedLOS", "base_jacobians", "mass_increments", "scaled_struts"]
 
 #: The keys that change the telescope's rigid-body mass properties.
 PAYLOAD_KEYS: tuple[str, ...] = ("payload.mass", "payload.center_of_mass", "payload.inertia")
@@ -55,6 +56,25 @@ CArray = NDArray[np.complex128]
 
 #: Samples solved together (bounds the (m, F, 6, 6) complex arrays to tens of MB).
 _BLOCK = 32
+#: The units of the strut parameters an impedance scales with.
+_SCALED_UNITS = ("N/m", "N s/m")
+
+
+def scaled_struts(
+    struts: StrutModel, scale: Array, damping_scale: Array | None = None
+) -> StrutModel:
+    """``struts`` with every strut's impedance multiplied by ``scale`` (6,): each
+    stiffness and damping parameter scaled (a loss factor kept); ``damping_scale`` (6,)
+    multiplies the damping parameters (N s/m) once more."""
+    s = np.asarray(scale, float)
+    c = s if damping_scale is None else s * np.asarray(damping_scale, float)
+    names = {f.name for f in fields(struts)}  # type: ignore[arg-type]
+    changes = {
+        attr: np.asarray(getattr(struts, attr), float) * (c if unit == "N s/m" else s)
+        for attr, _, _, unit in struts.parameters
+        if unit in _SCALED_UNITS and attr in names
+    }
+    return replace(struts, **changes)  # type: ignore[type-var]
 
 
 def base_jacobians(payload_joints: Array, base_joints: Array, height: Array) -> Array:
@@ -90,6 +110,9 @@ class ReducedLOS:
         the payload keys perturb (None: they do not reach the line of sight).
     disturbance : str
         The base acceleration in words (the file's ``[psd]``, or the illustrative one).
+    struts : StrutModel or None
+        The nominal struts, whose impedance a sampled damping changes
+        (``struts.damping``).
     """
 
     frequencies_hz: Array
@@ -101,6 +124,7 @@ class ReducedLOS:
     scale: float
     rigid_mass: Array | None = None
     disturbance: str = ""
+    struts: StrutModel | None = None
 
     @classmethod
     def from_analysis(
@@ -164,6 +188,7 @@ class ReducedLOS:
                 psd.at(f),
                 scale,
                 np.array(M[:6, :6], float),
+                struts=struts,
             )
 
         if frequencies_hz is not None:
@@ -194,6 +219,7 @@ class ReducedLOS:
         height: Array,
         stiffness: Array,
         mass_increment: Array | None = None,
+        damping_scale: Array | None = None,
     ) -> Array:
         """The RMS line of sight of m isolators, (m,) arcsec.
 
@@ -208,6 +234,8 @@ class ReducedLOS:
         mass_increment : (m, 6, 6) ndarray, optional
             dM of each sample, added to the telescope's interface mass block
             (:func:`mass_increments`; kg, kg m, kg m^2 about O_P).
+        damping_scale : (m, 6) ndarray, optional
+            Each strut's damping over its nominal one (``struts.damping``).
         """
         m = height.shape[0]
         out = np.empty(m)
@@ -216,19 +244,37 @@ class ReducedLOS:
             J = nominal_jacobian(payload_joints[sl], base_joints[sl], height[sl])  # (m, 6, 6)
             JB = base_jacobians(payload_joints[sl].copy(), base_joints[sl], height[sl])
             dM = None if mass_increment is None else mass_increment[sl]
-            S = self.output_psd(J, JB, stiffness[sl], dM)
+            ds = None if damping_scale is None else damping_scale[sl]
+            S = self.output_psd(J, JB, stiffness[sl], dM, ds)
             out[sl] = np.sqrt(trapezoid(S, self.frequencies_hz, axis=1)) * self.scale
         return out
 
     def output_psd(
-        self, J: Array, JB: Array, k: Array, mass_increment: Array | None = None
+        self,
+        J: Array,
+        JB: Array,
+        k: Array,
+        mass_increment: Array | None = None,
+        damping_scale: Array | None = None,
     ) -> Array:
         """The image-motion PSD of m isolators, (m, F), m^2/Hz (dx and dy summed).
 
         ``J``, ``JB``: (m, 6, 6) strut and base Jacobians; ``k``: (m, 6) N/m;
-        ``mass_increment`` as for :meth:`rms_arcsec`.
+        ``mass_increment`` and ``damping_scale`` as for :meth:`rms_arcsec`.
         """
-        Z = self.impedance[None, :, :] * (k / self.stiffness[None, :])[:, None, :]  # (m, F, 6)
+        ratio = k / self.stiffness[None, :]
+        if damping_scale is None:
+            Z = self.impedance[None, :, :] * ratio[:, None, :]  # (m, F, 6)
+        else:  # each sample's own struts (their damping scaled apart from the stiffness)
+            if self.struts is None:
+                raise InputError("struts", None, "the nominal struts of a sampled damping")
+            s = 2j * np.pi * self.frequencies_hz
+            Z = np.stack(
+                [
+                    scaled_struts(self.struts, r, d).impedance(s)
+                    for r, d in zip(ratio, damping_scale, strict=True)
+                ]
+            )
         JtZ = np.swapaxes(J, -1, -2)[:, None, :, :] * Z[:, :, None, :]  # (m, F, 6, 6)
         S = JtZ @ J[:, None, :, :] + self.apparent[None]
         w = 2.0 * np.pi * self.frequencies_hz

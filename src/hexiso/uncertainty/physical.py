@@ -67,6 +67,7 @@ PHYSICAL_KEYS: dict[str, str] = {
         f"strut stiffnesses from {STIFFNESS_RANGE_N_PER_M[0]:g} to "
         f"{STIFFNESS_RANGE_N_PER_M[1]:g} N/m"
     ),
+    "struts.damping": "strut dampings >= 0",
 }
 
 
@@ -114,6 +115,8 @@ def _extremes_physical(nominal: NominalDesign, v: Variation) -> bool:
             else np.concatenate([k - b, k + b])
         )
         return bool(np.all(_in(ends, lo, hi)))
+    if v.key == "struts.damping":  # relative only: the scale 1 + dev stays >= 0
+        return bool(1.0 - b >= 0)
     diag = np.diag(nominal.inertia)
     half = np.full(3, b) if d.relative else b / diag
     if np.any(1.0 - half <= 0):
@@ -135,6 +138,9 @@ def _bad_draws(
             bad = ~_in(batch.mass, *MASS_RANGE_KG)
         elif key == "struts.stiffness":
             bad = ~np.all(_in(batch.stiffness, *STIFFNESS_RANGE_N_PER_M), axis=1)
+        elif key == "struts.damping":
+            scale = batch.damping_scale
+            bad = np.zeros(batch.size, bool) if scale is None else np.any(scale < 0, axis=1)
         else:
             bad = _bad_inertia(batch.inertia)
         out[key] = int(np.count_nonzero(bad))

@@ -123,7 +123,12 @@ def evaluate_deviations(
         if red.rigid_mass is not None:
             dM = mass_increments(red.rigid_mass, task.nominal, spec, D)
         out["rms_los_arcsec"] = red.rms_arcsec(
-            batch.payload_joints, batch.base_joints, batch.height, batch.stiffness, dM
+            batch.payload_joints,
+            batch.base_joints,
+            batch.height,
+            batch.stiffness,
+            dM,
+            batch.damping_scale,
         )
     bud = budget if budget is not None else task.budget
     if "budget" in spec.outputs and bud is not None:

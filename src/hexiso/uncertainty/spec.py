@@ -124,6 +124,8 @@ class KeyInfo:
         Only for a ``[hexapod]`` of the symmetric form (radii and pair angles).
     general_only : bool
         Only for joint coordinates (a 3-D normal per joint, either form of ``[hexapod]``).
+    absolute : bool
+        Whether an absolute deviation (in the key's unit) is accepted.
     """
 
     unit: str
@@ -132,11 +134,13 @@ class KeyInfo:
     relative: bool = True
     symmetric_only: bool = False
     general_only: bool = False
+    absolute: bool = True
 
 
 #: Every key that may vary, with its columns and units.
 VARIABLE_KEYS: dict[str, KeyInfo] = {
     "struts.stiffness": KeyInfo("N/m", 1, per_strut=True),
+    "struts.damping": KeyInfo("N s/m", 1, per_strut=True, absolute=False),
     "payload.mass": KeyInfo("kg"),
     "payload.center_of_mass": KeyInfo("m", 3, relative=False),
     "payload.inertia": KeyInfo("kg m^2", 3),
@@ -204,7 +208,8 @@ class Variation:
         A key of :data:`VARIABLE_KEYS`.
     distribution : Distribution
     per_strut : bool
-        ``struts.stiffness`` only: six independent deviations (else one for all six).
+        ``struts.stiffness`` and ``struts.damping`` only: six independent deviations
+        (else one for all six).
     """
 
     key: str
@@ -218,7 +223,15 @@ class Variation:
                 "key", self.key, "a key that can vary: " + ", ".join(sorted(VARIABLE_KEYS))
             )
         if self.per_strut and not info.per_strut:
-            raise InputError(f"{self.key}.per_strut", True, "per_strut only for struts.stiffness")
+            raise InputError(
+                f"{self.key}.per_strut", True, "per_strut only for struts.stiffness and damping"
+            )
+        if not self.distribution.relative and not info.absolute:
+            raise InputError(
+                f"{self.key}.sigma",
+                self.distribution.scale,
+                "a relative_sigma or relative_half_width (each strut's damping scaled)",
+            )
         if self.distribution.relative and not info.relative:
             raise InputError(
                 f"{self.key}.relative_sigma", self.distribution.scale, "an absolute sigma, m"
