@@ -152,3 +152,36 @@ def test_the_nominal_sample_is_hexiso_budgets_value(tmp_path, capsys):
     nominal = json.loads(out)["nominal"]
     assert nominal["worst_los_arcsec"] == pytest.approx(design["worst_los_arcsec"], rel=1e-9)
     assert nominal["spread_los_arcsec"] == pytest.approx(design["rms_arcsec"]["total"], rel=1e-9)
+
+
+def test_a_budget_file_without_an_isolator_varies_the_adopted_design(tmp_path, capsys):
+    # no [payload] and no [hexapod]: the built-in telescope is the payload and the
+    # isolator is the adopted design, as hexiso budget evaluates them
+    sections = _budget_sections(tmp_path)
+    path = tmp_path / "budget.toml"
+    path.write_text(
+        "[telescope]\nmesh_size_mm = 150.0\n"
+        + sections
+        + """
+[uncertainty]
+samples = 2
+chunk_size = 2
+outputs = ["budget"]
+[uncertainty.vary]
+"struts.damping" = { relative_sigma = 0.05, per_strut = true }
+""",
+        encoding="utf-8",
+    )
+    assert main(["budget", str(path), "--json"]) == 0
+    adopted = json.loads(capsys.readouterr().out)["configurations"]["optimal"]
+    code, out, _ = _run(capsys, path, "--json")
+    assert code == 0
+    doc = json.loads(out)
+    assert (
+        doc["isolator"] == adopted["label"] == "adopted design (note-di optimum for this payload)"
+    )
+    nominal = doc["nominal"]
+    assert nominal["worst_los_arcsec"] == pytest.approx(adopted["worst_los_arcsec"], rel=1e-9)
+    assert nominal["spread_los_arcsec"] == pytest.approx(adopted["rms_arcsec"]["total"], rel=1e-9)
+    code, out, _ = _run(capsys, path)  # the text names the isolator too
+    assert code == 0 and "isolator: adopted design" in out

@@ -67,10 +67,48 @@ def test_the_study_adds_the_monte_carlo_of_the_adopted_design(mc_study) -> None:
     assert "Monte Carlo of the adopted design" in (out / "report.md").read_text()
 
 
-def test_without_an_uncertainty_section_the_step_is_skipped(tmp_path) -> None:
+def test_without_an_uncertainty_section_or_a_budget_the_step_is_skipped(tmp_path) -> None:
     design = tmp_path / "design.toml"
     design.write_text(CUBIC + STUDY.split("[uncertainty]")[0])
     assert load_inputs(design).uncertainty is None
+    out = tmp_path / "report"
+    assert main(["study", str(design), "--out", str(out)]) == 0
+    step = json.loads((out / "results.json").read_text())["steps"]["montecarlo"]
+    assert step["status"] == "skipped"
+
+
+def test_the_default_study_varies_the_adopted_design_under_default_tolerances(
+    cli_report,
+) -> None:
+    # no [uncertainty]: the study's default tolerances (5 % per strut on stiffness and
+    # on damping, 0.5 mm per joint coordinate) on the adopted design, through the budget
+    from hexiso.study.steps.montecarlo import DEFAULT_QUICK_SAMPLES, DEFAULT_TOLERANCES
+
+    res = json.loads((cli_report / "results.json").read_text())
+    step = res["steps"]["montecarlo"]
+    assert step["status"] == "ok"
+    n = step["numbers"]
+    assert n["samples"] == DEFAULT_QUICK_SAMPLES
+    keys = {v[0] for v in DEFAULT_TOLERANCES}
+    assert keys == {
+        "struts.stiffness",
+        "struts.damping",
+        "hexapod.payload_joints",
+        "hexapod.base_joints",
+    }
+    worst = n["percentiles"]["worst_los_arcsec"]
+    assert worst["p1"] <= worst["p50"] <= worst["p99"]
+    # the nominal sample is the budget step's worst case of the adopted design
+    budget = res["steps"]["budget"]["numbers"]["configurations"]["optimal"]
+    assert n["nominal"]["worst_los_arcsec"] == pytest.approx(budget["worst_los_arcsec"], rel=1e-9)
+    # the verdict carries that p99, and says which tolerances
+    tol = res["steps"]["verdict"]["numbers"]["tolerances"]
+    assert tol["p99_worst_los_arcsec"] == worst["p99"]
+    assert tol["samples"] == DEFAULT_QUICK_SAMPLES and tol["default"] is True
+    report = (cli_report / "report.md").read_text()
+    assert "p99 under tolerances" in report
+    assert "The study's default tolerances (struts.stiffness 5 % per strut" in report
+    assert "give one to state yours" in report
 
 
 def test_a_bad_uncertainty_key_stops_the_study_before_any_work(tmp_path, capsys) -> None:

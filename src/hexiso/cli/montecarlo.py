@@ -154,22 +154,49 @@ def _telescope(
     return telescope
 
 
+def _budget_design(args: argparse.Namespace, doc: DesignDocument) -> tuple[Telescope, Design, str]:
+    """The telescope, the design and the isolator in words of a budget file without
+    ``[payload]``: the file's telescope (``[telescope]``, the built-in one by default)
+    carried by the file's ``[hexapod]``/``[struts]``, or by the adopted design (the
+    note-di optimum for the telescope's mass properties) without them."""
+    from hexiso.isolator.model import Design
+    from hexiso.services.isolators import ADOPTED_LABEL, YOURS_LABEL
+    from hexiso.services.telescope import Telescope
+
+    if not doc.has("disturbance"):
+        raise ConfigError(
+            "payload", "missing", "a [payload] section, or [disturbance] for the budget's telescope"
+        )
+    cache = cmd.model_cache(args)
+    with StageProgress(quiet=args.json) as progress:
+        telescope = Telescope.built_in(doc.telescope_design(), None, cache, progress=progress)
+        own = doc.isolator()
+        if own is not None:
+            return telescope, Design(own[0], telescope.payload, own[1]), YOURS_LABEL
+        from hexiso.services.design import adopted_design
+
+        progress("optimising the note-di design for the telescope's mass properties")
+        adopted, _ = adopted_design(telescope.payload, cache)
+    return telescope, replace(adopted, payload=telescope.payload), ADOPTED_LABEL
+
+
 def _line_of_sight(
     args: argparse.Namespace,
     doc: DesignDocument,
     design: Design,
     spec: UncertaintySpec,
     progress: Callable[[str], None],
+    telescope: Telescope | None = None,
 ) -> tuple[ReducedLOS | None, BudgetLOS | None]:
     """The reduced telescope of the RMS line of sight and the budget per sample (each
-    built once when asked), or None."""
+    built once when asked), or None (``telescope``: the one already built)."""
     if "los" not in spec.outputs and "budget" not in spec.outputs:
         return None, None
     from hexiso.services.montecarlo import budget_los, reduced_los
 
     settings = doc.jitter_settings()
     psd = doc.psd(covering=settings)
-    telescope = _telescope(args, doc, spec, progress)
+    telescope = telescope or _telescope(args, doc, spec, progress)
     red = bud = None
     if "los" in spec.outputs:
         red = reduced_los(telescope, design, settings, psd, spec.los_points)
@@ -196,7 +223,13 @@ def run(args: argparse.Namespace) -> int:
 
     _check_out(args)
     doc = DesignDocument.load(args.file)
-    design = doc.design()
+    telescope: Telescope | None = None
+    isolator = None
+    design: Design
+    if doc.has("payload"):
+        design = doc.design()
+    else:  # a budget file: the telescope is the payload
+        telescope, design, isolator = _budget_design(args, doc)
     spec = _spec(args, doc, design)
     if "budget" in spec.outputs and _requirement_given(doc):
         from hexiso.services.montecarlo import with_budget_requirement
@@ -208,7 +241,7 @@ def run(args: argparse.Namespace) -> int:
     executor = make_executor(args.workers, spec.scheduler, field=field)
     try:
         with StageProgress(quiet=args.json) as progress:
-            los, budget = _line_of_sight(args, doc, design, spec, progress)
+            los, budget = _line_of_sight(args, doc, design, spec, progress, telescope)
             mc = run_monte_carlo(
                 design,
                 spec,
@@ -224,6 +257,8 @@ def run(args: argparse.Namespace) -> int:
         executor.shutdown(wait=False, cancel_futures=True)
         raise
     executor.shutdown()
+    if isolator is not None:
+        mc = replace(mc, summary={"isolator": isolator, **mc.summary})
     return _report(args, mc, store)
 
 
@@ -265,6 +300,8 @@ def _text(doc: dict[str, Any]) -> str:
     title = f"Monte Carlo: {doc['samples']} samples ({doc['method']}), {doc['seconds']:.1f} s"
     head = ["quantity", "nominal", "p1", "p5", "p50", "p95", "p99", "mean", "std"]
     parts = [format_table(head, rows, title=title)]
+    if "isolator" in doc:
+        parts.append(f"isolator: {doc['isolator']}")
     for q, info in doc.get("line_of_sight", {}).items():
         names = ", ".join(info.get("quantities", {q: ""}))
         parts.append(f"line of sight ({names}): {info['disturbance']}")

@@ -28,7 +28,8 @@ def _table(r: MonteCarloStepResult) -> Table:
         f"Monte Carlo of {r.design_name}: {s['samples']} samples ({s['method']}, seed {s['seed']})",
         ("quantity", *_PERCENTILES, "mean", "std"),
         rows,
-        "Hz (f1_hz .. f6_hz), m (h_minus_hstar_m), dB (t_10hz_db, t_100hz_db), kappa unitless",
+        "Hz (f1_hz .. f6_hz), m (h_minus_hstar_m), dB (t_10hz_db, t_100hz_db), arcsec "
+        "(worst_los_arcsec, spread_los_arcsec), kappa unitless",
     )
 
 
@@ -38,12 +39,28 @@ def present_montecarlo(r: MonteCarloStepResult, ctx: PresentContext) -> Presenta
 
     s = r.summary
     res = r.result
-    keys = ", ".join(v.key for v in res.spec.variations)
+    from hexiso.study.steps.montecarlo import tolerances_text
+
+    tol = tolerances_text(res.spec)
+    if r.defaulted:
+        where = (
+            f"The study's default tolerances ({tol}; the design file has no [uncertainty] "
+            "section: give one to state yours, docs/montecarlo.md)"
+        )
+    else:
+        where = f"The tolerances of the design file's [uncertainty] section ({tol})"
     text = [
-        f"The tolerances of the design file's [uncertainty] section ({keys}) applied to "
-        f"{r.design_name}: {s['samples']} samples in {s['seconds']:.1f} s "
-        "(docs/montecarlo.md). Rank correlations name the inputs that drive each output."
+        f"{where} applied to {r.design_name}: {s['samples']} samples in "
+        f"{s['seconds']:.1f} s. Rank correlations name the inputs that drive each output."
     ]
+    pct = s["percentiles"].get("worst_los_arcsec")
+    if pct is not None:
+        text.append(
+            "The jitter budget of every sample (the budget section's sources through its "
+            f"bus): worst case p50 {pct['p50']:.3g}, p99 {pct['p99']:.3g} arcsec "
+            f"(nominal {s.get('nominal', {}).get('worst_los_arcsec', float('nan')):.3g}); "
+            f"with {s['samples']} samples the p99 is close to their largest value."
+        )
     checks: list[Check] = []
     req = s.get("requirement")
     if req:
@@ -52,13 +69,19 @@ def present_montecarlo(r: MonteCarloStepResult, ctx: PresentContext) -> Presenta
         text.append(
             f"P({what}) = {req['probability']:.4f} (95 % Wilson interval {lo:.4f} to {hi:.4f})."
         )
-        checks.append(
-            Check(
-                f"the requirements ({what}) met with probability >= 0.99 (lower 95 % bound)",
-                lo >= 0.99,
-                f"P = {req['probability']:.4f}, 95 % interval {lo:.4f} to {hi:.4f}",
+        if r.defaulted:  # a handful of samples cannot show 0.99: the verdict shows p99
+            text.append(
+                f"With {s['samples']} samples the 95 % interval cannot show a probability "
+                "of 0.99; an [uncertainty] section with more samples can."
             )
-        )
+        else:
+            checks.append(
+                Check(
+                    f"the requirements ({what}) met with probability >= 0.99 (lower 95 % bound)",
+                    lo >= 0.99,
+                    f"P = {req['probability']:.4f}, 95 % interval {lo:.4f} to {hi:.4f}",
+                )
+            )
     figures = (
         FigureItem(
             "montecarlo-histograms",

@@ -46,7 +46,6 @@ def _design_rows(a: AdoptedDesign, width: int) -> list[Row]:
     f = a.frequencies_hz
     rows += [
         _strut_row(a, k),
-        ("strut length", f"{a.strut_length_m * 1e3:.1f}", "mm", ""),
         (
             "h - h*, with the payload it carries",
             f"{a.h_minus_h_star_m:+.1e}",
@@ -55,16 +54,19 @@ def _design_rows(a: AdoptedDesign, width: int) -> list[Row]:
         ),
         ("natural frequencies", f"{f[0]:.3f}-{f[-1]:.3f}", "Hz", f"kappa {f[-1] / f[0]:.4f}"),
     ]
-    if a.stroke_m:
+    length = f"{a.strut_length_m * 1e3:.1f}"
+    if a.stroke_m:  # one row: the length and the stroke the load cases ask of it
         case = max(a.stroke_m, key=lambda c: a.stroke_m[c])
         rows.append(
             (
-                "strut stroke, load cases of note Table 3",
-                f"{a.stroke_m[case] * 1e3:.3g}",
+                "strut length / stroke (load cases of note Table 3)",
+                f"{length} / {a.stroke_m[case] * 1e3:.3g}",
                 "mm",
-                f"largest in case {case}",
+                f"stroke largest in case {case}",
             )
         )
+    else:
+        rows.append(("strut length", length, "mm", ""))
     return [(*r, *pad) for r in rows]
 
 
@@ -103,6 +105,16 @@ def _los_rows(v: Verdict) -> list[Row]:
                 requirement_verdict(rms, v.requirement_arcsec),
             )
         )
+        if conf == v.first and v.tolerance_p99_arcsec is not None:
+            which = "default" if v.tolerance_default else "[uncertainty]"
+            rows.append(
+                (
+                    "  p99 under tolerances",
+                    f"{v.tolerance_p99_arcsec:.2e}",
+                    f"arcsec ({which}, {v.tolerance_samples} samples)",
+                    requirement_verdict(v.tolerance_p99_arcsec, v.requirement_arcsec),
+                )
+            )
     return rows
 
 
@@ -235,6 +247,13 @@ def present_verdict(r: VerdictResult, ctx: PresentContext) -> Presentation:
         numbers["disturbance"] = v.scenario
         numbers["band_hz"] = list(v.band_hz)
         numbers["budget"] = v.budget
+        if v.tolerance_p99_arcsec is not None:
+            numbers["tolerances"] = {
+                "p99_worst_los_arcsec": v.tolerance_p99_arcsec,
+                "samples": v.tolerance_samples,
+                "default": v.tolerance_default,
+                "verdict": requirement_verdict(v.tolerance_p99_arcsec, v.requirement_arcsec),
+            }
     text = verdict_text(r.about, r.verdict, ctx.payload_name)
     table = verdict_table(r.about, r.verdict)
     return Presentation(

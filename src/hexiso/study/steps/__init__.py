@@ -91,7 +91,7 @@ def default_steps() -> tuple[Step, ...]:
             "montecarlo",
             "Monte Carlo: the evaluated design under its tolerances",
             montecarlo_step,
-            uses=("optimisation",),
+            uses=("optimisation", "budget"),
         ),
         Step(
             "summary",
@@ -99,7 +99,12 @@ def default_steps() -> tuple[Step, ...]:
             summary_step,
             uses=("cubic", "optimisation", "transmissibility"),
         ),
-        Step("verdict", "Verdict", verdict_step, uses=("optimisation", "jitter", "budget")),
+        Step(
+            "verdict",
+            "Verdict",
+            verdict_step,
+            uses=("optimisation", "jitter", "budget", "montecarlo"),
+        ),
     )
 
 

@@ -1,11 +1,14 @@
-"""Step ``montecarlo``: the design the study is about under the tolerances of
-``[uncertainty]``.
+"""Step ``montecarlo``: the design the study is about under its tolerances.
 
-Runs only when the design file has an ``[uncertainty]`` section (docs/montecarlo.md): the
-six frequencies, kappa and h - h* (and the transmissibility summary when asked) of the
-user's own design when the file gives one (:attr:`StudyInputs.own_design`), else of the
-adopted design (the optimisation step's, else the file's design), for every sample of
-the stated tolerances, in batches, on local processes or the section's Dask scheduler.
+The tolerances are the design file's ``[uncertainty]`` section, else the study's default
+ones (:data:`DEFAULT_TOLERANCES`: 5 % per strut on stiffness and on damping, 0.5 mm on
+each joint coordinate, :data:`DEFAULT_SAMPLES` samples; docs/montecarlo.md). They apply to
+the user's own design when the file gives one (:attr:`StudyInputs.own_design`), else to
+the adopted design (the optimisation step's, else the file's design): the six
+frequencies, kappa and h - h* of every sample and, when the budget step ran, the jitter
+budget of every sample (its worst case and broadband RMS through the same sources and
+bus, :mod:`hexiso.uncertainty.budget_los`), in batches on local processes or the
+section's Dask scheduler.
 """
 
 from __future__ import annotations
@@ -14,12 +17,34 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 from hexiso.study.step import Skipped, StepContext
+from hexiso.study.steps.budget import BudgetResult
 from hexiso.study.steps.optimisation import OptimisationResult
 
 if TYPE_CHECKING:
+    from hexiso.uncertainty.budget_los import BudgetLOS
     from hexiso.uncertainty.run import MonteCarloResult
+    from hexiso.uncertainty.spec import UncertaintySpec
 
-__all__ = ["MonteCarloStepResult", "montecarlo_step"]
+__all__ = [
+    "DEFAULT_SAMPLES",
+    "DEFAULT_TOLERANCES",
+    "MonteCarloStepResult",
+    "default_spec",
+    "montecarlo_step",
+]
+
+#: The study's tolerances without an ``[uncertainty]`` section: ``(key, relative, sigma,
+#: per strut)``, normal deviations: 5 % of each strut's stiffness and, apart, of its
+#: damping; 0.5 mm on each coordinate of each payload and base joint.
+DEFAULT_TOLERANCES: tuple[tuple[str, bool, float, bool], ...] = (
+    ("struts.stiffness", True, 0.05, True),
+    ("struts.damping", True, 0.05, True),
+    ("hexapod.payload_joints", False, 5e-4, False),
+    ("hexapod.base_joints", False, 5e-4, False),
+)
+#: Samples of the default tolerances (the quick study: :data:`DEFAULT_QUICK_SAMPLES`).
+DEFAULT_SAMPLES = 32
+DEFAULT_QUICK_SAMPLES = 8
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,35 +60,101 @@ class MonteCarloStepResult:
         correlations, the probability of meeting the requirements).
     design_name : str
         Which design was varied, in words.
+    defaulted : bool
+        Whether the tolerances are the study's default ones (no ``[uncertainty]``).
+    configuration : str
+        The budget's configuration of the varied design (``design`` or ``optimal``), ""
+        without the budget.
     """
 
     result: MonteCarloResult
     summary: dict[str, Any]
     design_name: str
+    defaulted: bool = False
+    configuration: str = ""
+
+    @property
+    def worst_p99_arcsec(self) -> float | None:
+        """The 99th percentile of the budget's worst case over the samples, arcsec (None
+        without the budget)."""
+        pct = self.summary.get("percentiles", {}).get("worst_los_arcsec")
+        return None if pct is None else float(pct["p99"])
+
+
+def default_spec(samples: int = DEFAULT_SAMPLES) -> UncertaintySpec:
+    """The study's default tolerances (:data:`DEFAULT_TOLERANCES`), Sobol samples, seed 0,
+    the modes only (the step adds the budget when it ran)."""
+    from hexiso.uncertainty.spec import Distribution, UncertaintySpec, Variation
+
+    variations = tuple(
+        Variation(key, Distribution("normal", sigma, relative), per_strut=per_strut)
+        for key, relative, sigma, per_strut in DEFAULT_TOLERANCES
+    )
+    return UncertaintySpec(variations, samples=samples, method="sobol", chunk_size=8)
+
+
+def tolerances_text(spec: UncertaintySpec) -> str:
+    """The tolerances in words: ``struts.stiffness 5 % per strut, ...``."""
+    words = []
+    for v in spec.variations:
+        d = v.distribution
+        size = f"{100 * d.scale:g} %" if d.relative else f"{d.scale:g} (SI)"
+        if v.key.endswith("_joints") and not d.relative:
+            size = f"{d.scale * 1e3:g} mm"
+        words.append(f"{v.key} {size}{' per strut' if v.per_strut else ''} ({d.kind})")
+    return ", ".join(words)
+
+
+def _budget_los(budget: BudgetResult, key: str) -> BudgetLOS:
+    """The budget per sample of the budget step's configuration ``key``."""
+    from hexiso.services.budget import run_budget
+    from hexiso.uncertainty.budget_los import CONFIGURATION, BudgetLOS
+
+    analysis = budget.jitter.analysis
+    one = replace(analysis, models={CONFIGURATION: analysis.models[key]}, fsm=None)
+    return BudgetLOS.from_analysis(one, budget.jitter.superelement, budget.inputs, run_budget)
 
 
 def montecarlo_step(
-    ctx: StepContext, optimisation: OptimisationResult | None = None
+    ctx: StepContext,
+    optimisation: OptimisationResult | None = None,
+    budget: BudgetResult | Skipped | None = None,
 ) -> MonteCarloStepResult | Skipped:
-    """The spread of the modes of the design the study is about under ``[uncertainty]``:
-    the user's own, else the adopted one."""
-    spec = ctx.inputs.uncertainty
-    if spec is None:
-        return Skipped("No [uncertainty] section in the design file.")
-    from hexiso.services.montecarlo import run_monte_carlo
+    """The spread of the modes and of the jitter budget of the design the study is about
+    (the user's own, else the adopted one) under the file's tolerances or the default
+    ones."""
+    from hexiso.services.montecarlo import run_monte_carlo, with_budget_requirement
     from hexiso.uncertainty.spec import quantities
 
+    spec = ctx.inputs.uncertainty
+    defaulted = spec is None
+    if spec is None:
+        spec = default_spec(DEFAULT_QUICK_SAMPLES if ctx.settings.quick else DEFAULT_SAMPLES)
     if ctx.inputs.own_design:
-        design, name = ctx.inputs.baseline, "your design (the design file's isolator)"
+        design, name, key = (
+            ctx.inputs.baseline,
+            "your design (the design file's isolator)",
+            "design",
+        )
     elif optimisation is not None:
-        design, name = optimisation.adopted_design, "the adopted design"
+        design, name, key = optimisation.adopted_design, "the adopted design", "optimal"
     else:
-        design, name = ctx.inputs.baseline, "the design file's design"
-    # the line of sight per sample is hexiso montecarlo's (the study's RMS is the budget's)
-    outputs = tuple(o for o in spec.outputs if o != "los") or ("modes",)
+        design, name, key = ctx.inputs.baseline, "the design file's design", ""
+    bud = None
+    if isinstance(budget, BudgetResult) and key in budget.jitter.analysis.models:
+        bud = _budget_los(budget, key)
+        design = budget.jitter.configurations[key].design
+    elif defaulted:
+        return Skipped("No [uncertainty] section and no jitter budget to vary.")
+    # the line of sight per sample is the budget's (the study's RMS is the budget's)
+    outputs = tuple(o for o in spec.outputs if o not in ("los", "budget"))
+    outputs = (*(outputs or ("modes",)), *(("budget",) if bud is not None else ()))
     kept = tuple(r for r in spec.requirements if r.quantity in quantities(outputs))
     spec = replace(spec, outputs=outputs, requirements=kept)
-    ctx.say(f"Monte Carlo: {spec.samples} samples of {name}")
+    if bud is not None:
+        spec = with_budget_requirement(spec, bud.requirement_arcsec)
+    which = "the default tolerances" if defaulted else "the [uncertainty] tolerances"
+    ctx.say(f"Monte Carlo: {spec.samples} samples of {name} under {which}")
     with ctx.timer("Monte Carlo"):
-        mc = run_monte_carlo(design, spec, progress=ctx.say)
-    return MonteCarloStepResult(mc.result, mc.summary, name)
+        mc = run_monte_carlo(design, spec, budget=bud, progress=ctx.say)
+    return MonteCarloStepResult(mc.result, mc.summary, name, defaulted, key if bud else "")

@@ -18,6 +18,7 @@ from hexiso.services.design import ADOPTED_PROBLEM
 from hexiso.study.step import Skipped, StepContext
 from hexiso.study.steps.budget import BudgetResult
 from hexiso.study.steps.jitter import JitterResult
+from hexiso.study.steps.montecarlo import MonteCarloStepResult
 from hexiso.study.steps.optimisation import OptimisationResult
 from hexiso.study.steps.summary import design_modes, h_minus_h_star
 
@@ -98,6 +99,13 @@ class Verdict:
         The configuration the verdict is about (``design`` or ``optimal``).
     labels : dict of str to str
         Each configuration's label.
+    tolerance_p99_arcsec : float or None
+        The 99th percentile of the budget's worst case of ``first`` under the Monte
+        Carlo step's tolerances, arcsec (None without it).
+    tolerance_samples : int
+        The samples of that percentile.
+    tolerance_default : bool
+        Whether the tolerances are the study's default ones.
     """
 
     rms_arcsec: dict[str, float]
@@ -108,6 +116,9 @@ class Verdict:
     budget: dict[str, dict[str, Any]]
     first: str = "optimal"
     labels: dict[str, str] = field(default_factory=dict)
+    tolerance_p99_arcsec: float | None = None
+    tolerance_samples: int = 0
+    tolerance_default: bool = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -182,7 +193,9 @@ def _yours(
     return _evaluated("design", ctx.inputs.baseline, payload, mounted, jitter)
 
 
-def _verdict(jitter: JitterResult, budget: BudgetResult | None) -> Verdict:
+def _verdict(
+    jitter: JitterResult, budget: BudgetResult | None, mc: MonteCarloStepResult | None = None
+) -> Verdict:
     los = jitter.los
     f = los.frequencies_hz
     low = (f >= LOW_BAND_HZ[0]) & (f <= LOW_BAND_HZ[1])
@@ -200,7 +213,16 @@ def _verdict(jitter: JitterResult, budget: BudgetResult | None) -> Verdict:
         {} if b is None else {c: b.summary(c) for c in b.configurations},
         jitter.first,
         jitter.labels,
+        *_tolerance(jitter.first, mc),
     )
+
+
+def _tolerance(first: str, mc: MonteCarloStepResult | None) -> tuple[float | None, int, bool]:
+    """The Monte Carlo's p99 of the budget's worst case of ``first``, its samples and
+    whether the tolerances are the default ones."""
+    if mc is None or mc.configuration != first or mc.worst_p99_arcsec is None:
+        return None, 0, False
+    return mc.worst_p99_arcsec, int(mc.summary["samples"]), mc.defaulted
 
 
 def verdict_step(
@@ -208,6 +230,7 @@ def verdict_step(
     optimisation: OptimisationResult | None = None,
     jitter: JitterResult | Skipped | None = None,
     budget: BudgetResult | Skipped | None = None,
+    montecarlo: MonteCarloStepResult | Skipped | None = None,
 ) -> VerdictResult:
     """The design the study is about and the budget's RMS line of sight against the
     requirement.
@@ -216,8 +239,9 @@ def verdict_step(
     """
     jit = None if isinstance(jitter, Skipped) else jitter
     bud = None if isinstance(budget, Skipped) else budget
+    mc = None if isinstance(montecarlo, Skipped) else montecarlo
     return VerdictResult(
         None if optimisation is None else _adopted(optimisation, jit),
-        None if jit is None else _verdict(jit, bud),
+        None if jit is None else _verdict(jit, bud, mc),
         _yours(ctx, optimisation, jit) if ctx.inputs.own_design else None,
     )
