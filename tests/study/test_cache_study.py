@@ -37,16 +37,19 @@ def _without_timings(d: Any) -> Any:
 def test_results_identical_cold_and_warm(tmp_path: Path) -> None:
     cache = ModelCache(tmp_path)
     inputs = load_inputs(None, quick=True, mesh_size_mm=150.0, cache=cache)
-    steps = [s for s in default_steps() if s.name in ("telescope", "jitter", "budget")]
+    names = ("telescope", "jitter", "budget", "montecarlo")
+    steps = [s for s in default_steps() if s.name in names]
     cold = run_study(inputs, steps)
-    # the model, 2 x modes, the superelement, the adopted design's search
-    assert cache.hits == [] and len(cache.misses) == 5
+    # the model, 2 x modes, the superelement, the adopted design's search, the Monte
+    # Carlo of the budget under the default tolerances
+    assert cache.hits == [] and len(cache.misses) == 6
     warm = run_study(inputs, steps)
-    assert len(cache.hits) == 5 and len(cache.misses) == 5
+    assert len(cache.hits) == 6 and len(cache.misses) == 6
     a = _without_timings(present_study(cold).as_dict())
     b = _without_timings(present_study(warm).as_dict())
     assert _diff(a, b) == []  # every number, to the last bit
     assert a["steps"]["jitter"]["status"] == "ok"
+    assert a["steps"]["montecarlo"]["status"] == "ok"
 
 
 def _diff(a: Any, b: Any, path: str = "") -> list[str]:

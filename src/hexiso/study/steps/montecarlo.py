@@ -13,14 +13,19 @@ section's Dask scheduler.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, fields, replace
 from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
 
 from hexiso.study.step import Skipped, StepContext
 from hexiso.study.steps.budget import BudgetResult
 from hexiso.study.steps.optimisation import OptimisationResult
 
 if TYPE_CHECKING:
+    from hexiso.isolator.model import Design
     from hexiso.uncertainty.budget_los import BudgetLOS
     from hexiso.uncertainty.run import MonteCarloResult
     from hexiso.uncertainty.spec import UncertaintySpec
@@ -31,6 +36,7 @@ __all__ = [
     "MonteCarloStepResult",
     "default_spec",
     "montecarlo_step",
+    "run_key",
 ]
 
 #: The study's tolerances without an ``[uncertainty]`` section: ``(key, relative, sigma,
@@ -131,19 +137,19 @@ def montecarlo_step(
     if spec is None:
         spec = default_spec(DEFAULT_QUICK_SAMPLES if ctx.settings.quick else DEFAULT_SAMPLES)
     if ctx.inputs.own_design:
-        design, name, key = (
-            ctx.inputs.baseline,
-            "your design (the design file's isolator)",
-            "design",
-        )
+        design, name = ctx.inputs.baseline, "your design (the design file's isolator)"
     elif optimisation is not None:
-        design, name, key = optimisation.adopted_design, "the adopted design", "optimal"
+        design, name = optimisation.adopted_design, "the adopted design"
     else:
-        design, name, key = ctx.inputs.baseline, "the design file's design", ""
-    bud = None
-    if isinstance(budget, BudgetResult) and key in budget.jitter.analysis.models:
+        design, name = ctx.inputs.baseline, "the design file's design"
+    bud, key = None, ""
+    if isinstance(budget, BudgetResult):  # the design the verdict is about, as evaluated
+        key = budget.jitter.first
         bud = _budget_los(budget, key)
         design = budget.jitter.configurations[key].design
+        name = (
+            "your design (the design file's isolator)" if key == "design" else "the adopted design"
+        )
     elif defaulted:
         return Skipped("No [uncertainty] section and no jitter budget to vary.")
     # the line of sight per sample is the budget's (the study's RMS is the budget's)
@@ -155,6 +161,66 @@ def montecarlo_step(
         spec = with_budget_requirement(spec, bud.requirement_arcsec)
     which = "the default tolerances" if defaulted else "the [uncertainty] tolerances"
     ctx.say(f"Monte Carlo: {spec.samples} samples of {name} under {which}")
-    with ctx.timer("Monte Carlo"):
+
+    def build() -> tuple[MonteCarloResult, dict[str, Any]]:
         mc = run_monte_carlo(design, spec, budget=bud, progress=ctx.say)
-    return MonteCarloStepResult(mc.result, mc.summary, name, defaulted, key if bud else "")
+        return mc.result, mc.summary
+
+    with ctx.timer("Monte Carlo"):
+        result, summary = ctx.inputs.model_cache.get_or_build(
+            "montecarlo", run_key(design, spec, bud), build, _encode, _decode(spec)
+        ).value
+    return MonteCarloStepResult(result, summary, name, defaulted, key)
+
+
+def run_key(design: Design, spec: UncertaintySpec, budget: BudgetLOS | None) -> dict[str, Any]:
+    """The model-cache key of a run: the design, the tolerances and the sample plan, the
+    budget per sample (the telescope, the sources, the bus, the settings: every field but
+    the callable and the kernel's tables), the library versions."""
+    from hexiso.infra.cache import jsonable, library_versions
+
+    bud = None
+    if budget is not None:
+        skip = ("run", "kernel")
+        bud = {
+            f.name: jsonable(getattr(budget, f.name)) for f in fields(budget) if f.name not in skip
+        }
+    return {
+        "design": jsonable(design),
+        "spec": jsonable(spec),
+        "budget": bud,
+        "versions": library_versions("numpy", "scipy"),
+    }
+
+
+def _encode(value: tuple[MonteCarloResult, dict[str, Any]]) -> dict[str, NDArray[Any]]:
+    import json
+
+    result, summary = value
+    text = json.dumps(summary, allow_nan=True).encode("utf-8")
+    return {
+        **{f"input:{k}": np.asarray(v) for k, v in result.inputs.items()},
+        **{f"output:{k}": np.asarray(v) for k, v in result.outputs.items()},
+        "seconds": np.array(result.seconds),
+        "summary": np.frombuffer(text, np.uint8),
+    }
+
+
+def _decode(
+    spec: UncertaintySpec,
+) -> Callable[[Mapping[str, NDArray[Any]]], tuple[MonteCarloResult, dict[str, Any]]]:
+    def decode(arrays: Mapping[str, NDArray[Any]]) -> tuple[MonteCarloResult, dict[str, Any]]:
+        import json
+
+        from hexiso.uncertainty.run import MonteCarloResult
+
+        def part(prefix: str) -> dict[str, NDArray[Any]]:
+            return {
+                k[len(prefix) :]: np.asarray(v) for k, v in arrays.items() if k.startswith(prefix)
+            }
+
+        summary = json.loads(bytes(np.asarray(arrays["summary"], np.uint8)).decode("utf-8"))
+        result = MonteCarloResult(spec, part("input:"), part("output:"), float(arrays["seconds"]))
+        return result, summary
+
+    return decode
