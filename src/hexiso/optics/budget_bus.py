@@ -27,7 +27,7 @@ from hexiso.response.bus import (
     with_apparent_mass_outputs,
 )
 from hexiso.response.condensed import CondensedPayload
-from hexiso.response.solve import transmissibility
+from hexiso.response.solve import solve_batched, transmissibility
 from hexiso.structure.bus import BusSuperelement
 from hexiso.structure.coupled import CoupledModel
 
@@ -130,8 +130,9 @@ def transfer_function(
                 )
             n = model.output_matrix.shape[0]
             # one solve: the outputs and the apparent mass Z (its last six rows)
-            if output == "los" and payload is not None and payload.matches(model):
-                V = payload.base_motion(model, f)
+            condensed = output == "los" and payload is not None and payload.matches(model)
+            if condensed:
+                V = payload.base_motion(model, f)  # type: ignore[union-attr]
             else:
                 V = transmissibility(with_apparent_mass_outputs(model), f).values
             Ha = np.asarray(-(V[:, :n] - base) / w2[:, None, None])
@@ -141,6 +142,11 @@ def transfer_function(
                 B = bus_acceleration(model, bus.bus, f, apparent=Z)
                 for src, (k, G) in blocks.items():
                     entry[src] = np.asarray(Ha @ B[:, :, 6 * k : 6 * k + 6] @ G)
+            elif bus is not None and condensed:
+                # H_W = H_a (M_b + Z)^-1: the transposed solve, two right-hand sides
+                MZ = np.swapaxes(bus.mass_matrix()[None] + Z, 1, 2).astype(complex)
+                HWt = solve_batched(MZ, np.swapaxes(Ha, 1, 2).astype(complex), f)
+                entry[TRANSFER_KEYS[1]] = np.asarray(np.swapaxes(HWt, 1, 2))
             elif bus is not None:
                 entry[TRANSFER_KEYS[1]] = np.asarray(
                     Ha @ bus_acceleration(model, bus, f, apparent=Z)

@@ -59,7 +59,8 @@ def present_montecarlo(r: MonteCarloStepResult, ctx: PresentContext) -> Presenta
             "The jitter budget of every sample (the budget section's sources through its "
             f"bus): worst case p50 {pct['p50']:.3g}, p99 {pct['p99']:.3g} arcsec "
             f"(nominal {s.get('nominal', {}).get('worst_los_arcsec', float('nan')):.3g}); "
-            f"with {s['samples']} samples the p99 is close to their largest value."
+            f"with {s['samples']} samples the p99 is close to their largest value (state "
+            "more samples in [uncertainty] for a tail estimate)."
         )
     checks: list[Check] = []
     req = s.get("requirement")

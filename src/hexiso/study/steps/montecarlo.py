@@ -49,7 +49,7 @@ DEFAULT_TOLERANCES: tuple[tuple[str, bool, float, bool], ...] = (
     ("hexapod.base_joints", False, 5e-4, False),
 )
 #: Samples of the default tolerances (the quick study: :data:`DEFAULT_QUICK_SAMPLES`).
-DEFAULT_SAMPLES = 32
+DEFAULT_SAMPLES = 16
 DEFAULT_QUICK_SAMPLES = 8
 
 
