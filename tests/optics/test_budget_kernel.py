@@ -164,6 +164,21 @@ def test_the_kernel_equals_the_reference_budget_on_random_designs(
     assert kernel.payload is not None  # the designs went through the condensed telescope
 
 
+def test_the_kernel_keeps_only_what_no_design_changes(imported, example_sources) -> None:
+    # the tables hold the frequencies every design is solved at: they do not grow with
+    # the designs (a Monte Carlo of thousands of samples keeps one kernel)
+    rng = np.random.default_rng(8)
+    sources, cfg = example_sources.sources, example_sources.settings
+    kernel = BudgetKernel()
+    sizes = []
+    for _ in range(3):
+        analysis = analysis_from_imported(imported, {"d": _design(rng)}, SETTINGS)
+        jitter_budget(analysis, sources, BUS, cfg, kernel=kernel)
+        assert kernel.payload is not None
+        sizes.append(kernel.payload.remembered)
+    assert sizes[0] > 1000 and sizes == [sizes[0]] * 3
+
+
 @pytest.mark.parametrize("strut", ["d-strut", "hysteretic"])
 def test_frequency_dependent_struts_are_condensed_too(
     imported, example_sources, flexible_bus, strut

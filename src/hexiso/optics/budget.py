@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal, TypeGuard
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -42,6 +42,14 @@ from hexiso.optics.budget_bus import (
     source_key,
     transfer_function,
     wrench_blocks,
+)
+from hexiso.optics.budget_grid import (
+    budget_grid,
+    common_grid,
+    fixed_lines,
+    line_frequencies,
+    swept,
+    tonal,
 )
 from hexiso.optics.budget_kernel import BudgetKernel
 from hexiso.optics.jitter import DEFAULT_REQUIREMENT_ARCSEC, JitterAnalysis
@@ -356,69 +364,6 @@ def _check_kinds(sources: Sequence[Source], bus: RigidBus | FlexibleBus | None) 
             raise InputError("bus", None, f"a bus for the wrench source {s.name!r} ([bus])")
 
 
-#: Points of the grid across each fixed line (a cryocooler harmonic), over +-20 line widths.
-LINE_POINTS = 81
-#: Relative offsets of the grid points at each end of a swept line's band (its
-#: speed-spread density jumps there from 0): the trapezoid across the jump then errs by
-#: at most the jump times 1e-9 of the frequency.
-EDGE_OFFSETS = np.array([-1e-3, -1e-6, -1e-9, 0.0, 1e-9, 1e-6, 1e-3])
-
-
-def _tonal(source: Source) -> TypeGuard[TonalSource]:
-    """Whether a source has lines (:class:`~hexiso.disturbance.base.TonalSource`)."""
-    return hasattr(source, "lines")
-
-
-def _swept(source: TonalSource) -> TypeGuard[SweptSource]:
-    """Whether a tonal source's lines move over a speed range (reaction wheels)."""
-    return getattr(source, "rpm_range", None) is not None
-
-
-def _fixed_lines(source: Source) -> TypeGuard[TonalSource]:
-    """Whether a source is lines at fixed frequencies (a cryocooler: no speed range)."""
-    return _tonal(source) and not _swept(source)
-
-
-def _grid(analysis: JitterAnalysis, sources: Sequence[Source], base: Array | None = None) -> Array:
-    """The analysis grid (or ``base``) with every source's band edges inside it, refined
-    across each fixed line (``LINE_POINTS`` over +-20 zeta f) and at both ends of each
-    swept line (:data:`EDGE_OFFSETS`), Hz."""
-    s = analysis.settings
-    extra = [np.array([e for src in sources for e in src.band_hz if s.fmin_hz < e < s.fmax_hz])]
-    for src in sources:
-        if _tonal(src) and _swept(src):
-            # the speed-spread density of a line h Omega jumps at h Omega_min and h
-            # Omega_max: grid points on each side make the trapezoid exact across the jump
-            ends = np.unique(src.sweep(list(src.rpm_range)).frequencies_hz)
-            extra.append((ends[:, None] * (1.0 + EDGE_OFFSETS[None, :])).ravel())
-        elif _fixed_lines(src):
-            zeta = float(getattr(src, "damping_ratio", 0.01))
-            for fl in src.lines(None).frequencies_hz:
-                extra.append(fl * (1.0 + 20.0 * zeta * np.linspace(-1.0, 1.0, LINE_POINTS)))
-    grid = analysis.frequencies() if base is None else base
-    f = np.unique(np.concatenate([grid, *extra]))
-    return f[(f >= s.fmin_hz) & (f <= s.fmax_hz)]
-
-
-def _line_frequencies(
-    sources: Sequence[Source], settings: BudgetSettings, band: tuple[float, float]
-) -> list[Array]:
-    """The frequencies of every tonal source's lines in the band at its sampled speeds
-    (or its drive), Hz: the same for every isolator."""
-    out = []
-    for src in sources:
-        if not _tonal(src):
-            continue
-        if _swept(src):
-            rng = src.rpm_range
-            freq = src.sweep(np.linspace(rng[0], rng[1], settings.speed_points)).frequencies_hz
-        else:
-            freq = src.lines(None).frequencies_hz
-        freq = np.ravel(freq)
-        out.append(freq[(freq >= band[0]) & (freq <= band[1]) & (freq > 0)])
-    return out
-
-
 def _fixed_line_psd(sweep: ToneSweepResult, source: Source, f: Array) -> tuple[Array, float]:
     """The LOS PSD of fixed lines: each line's LOS variance (exact, at its frequency)
     spread over its unit-area line shape (arcsec^2/Hz), and its RMS over the grid."""
@@ -507,7 +452,7 @@ def _sweep(
     ``speed_points`` speeds evenly over its range and the worst speed over the whole range
     (:func:`hexiso.optics.worst_speed.exact_worst`), or its one drive when it has none
     (``key`` as for :func:`_broadband`)."""
-    if _swept(source):
+    if swept(source):
         rng = source.rpm_range
         sw = source.sweep(np.linspace(rng[0], rng[1], speed_points))
         sp, freq, U, labels = sw.speeds_rpm, sw.frequencies_hz, sw.phasors, sw.labels
@@ -525,7 +470,7 @@ def _sweep(
         worst = int(np.argmax(rms))
         exact: WorstSpeed | None = None
         fl = float(freq[worst, int(np.argmax(line[worst]))])
-        if _swept(source):
+        if swept(source):
             los = _line_los(transfers[name], name, source, band, key, scale)
             exact = exact_worst(los, harmonics, rng, modes_hz[name], band, sp, rms)
             fl = float(exact.frequencies_hz[int(np.argmax(exact.line_rms_arcsec))])
@@ -578,19 +523,20 @@ def jitter_budget(
     if not sources:
         raise InputError("sources", [], "at least one disturbance source")
     _check_kinds(sources, bus)
-    f = _grid(analysis, sources)
+    f = budget_grid(analysis, sources)
     band = (float(f[0]), float(f[-1]))
     scale = 1.0 / (analysis.efl * ARCSEC)
     blocks = wrench_blocks(bus, sources)
     # each configuration on its own grid: its results depend on no other one compared
     names = [*analysis.models, *(["fsm"] if analysis.fsm is not None else [])]
-    f_of = {c: _grid(analysis, sources, analysis.frequencies_of(c)) for c in names}
+    f_of = {c: budget_grid(analysis, sources, analysis.frequencies_of(c)) for c in names}
     if method not in ("condensed", "reference"):
         raise InputError("method", method, "'condensed' or 'reference'")
     kernel = None if method == "reference" else (kernel or BudgetKernel())
     payload = None if kernel is None else kernel.payload_for(analysis)
     if kernel is not None:  # what every design is solved at
-        kernel.remember(sources, f, np.concatenate([f[:0], *_line_frequencies(sources, cfg, band)]))
+        lines = np.concatenate([f[:0], *line_frequencies(sources, cfg.speed_points, band)])
+        kernel.remember(sources, common_grid(analysis, sources), lines)
     tf = {c: transfer_function(analysis, bus, blocks, [c], payload=payload) for c in names}
     H = {c: tf[c](f_of[c])[c] for c in names}
     all_modes = configuration_modes(analysis, bus)
@@ -608,10 +554,10 @@ def jitter_budget(
             above[src.name] = share_above(src, analysis.cutoff_hz, total)
         key = source_key(src, blocks)
         sweeps: dict[str, ToneSweepResult] = {}
-        if _tonal(src):
+        if tonal(src):
             sweeps = _sweep(tf, src, band, cfg.speed_points, modes, scale, key)
-        csd = None if kernel is None or (_tonal(src) and not _swept(src)) else kernel.csd
-        if _fixed_lines(src):
+        csd = None if kernel is None or (tonal(src) and not swept(src)) else kernel.csd
+        if fixed_lines(src):
             # lines at fixed frequencies: each line's LOS from its transfer at the line,
             # spread over the line's shape (the line shape's tails through a transfer
             # that grows at low frequency would count what the lines do not do)

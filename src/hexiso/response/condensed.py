@@ -145,6 +145,11 @@ class CondensedPayload:
         Gq = (inv.real @ self._rows + 1j * (inv.imag @ self._rows)) * (w**2)[:, None]
         return np.asarray(Sq.reshape(f.size, 6, 6)), np.asarray(Gq.reshape(f.size, p, 6))
 
+    @property
+    def remembered(self) -> int:
+        """How many frequencies' modal terms are kept."""
+        return self._terms.size
+
     def remember(self, frequencies_hz: ArrayLike) -> None:
         """Keep the modal terms at these frequencies (Hz) for later solves."""
         self._terms.remember(frequencies_hz)

@@ -120,6 +120,11 @@ class FrequencyMemo:
         self._f = np.empty(0)
         self._values: tuple[NDArray[Any], ...] | None = None
 
+    @property
+    def size(self) -> int:
+        """How many frequencies are kept."""
+        return int(self._f.size)
+
     def remember(self, frequencies_hz: ArrayLike) -> None:
         """Keep the values at these frequencies (Hz) too."""
         f = np.setdiff1d(as_frequencies(frequencies_hz), self._f)
