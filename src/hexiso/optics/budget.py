@@ -479,6 +479,58 @@ def _sweep(
     return out
 
 
+def _source_psd(
+    source: Source,
+    sweep: ToneSweepResult | None,
+    H: dict[str, CArray],
+    f: Array,
+    scale: float,
+    key: str,
+    csd: Callable[[Source, Array], CArray] | None,
+) -> tuple[Array, float]:
+    """One source's LOS PSD (arcsec^2/Hz) and RMS (arcsec) in one configuration (``H``
+    its transfers on ``f``, ``sweep`` its tonal sweep there)."""
+    if fixed_lines(source) and sweep is not None:
+        # lines at fixed frequencies: each line's LOS from its transfer at the line,
+        # spread over the line's shape (the line shape's tails through a transfer that
+        # grows at low frequency would count what the lines do not do)
+        return _fixed_line_psd(sweep, source, f)
+    return _broadband({"c": H}, source, f, scale, key, csd)["c"]
+
+
+def _outside(
+    source: Source, band: tuple[float, float], cutoff_hz: float
+) -> tuple[float, float | None]:
+    """The share of a source's variance outside the band and (with a cut-off > 0) above
+    the cut-off."""
+    total = float(np.sum(source.variance()))
+    inside = float(np.sum(source.variance_in_band(*band)))
+    left_out = 0.0 if total <= 0 else max(0.0, 1.0 - inside / total)
+    return left_out, (share_above(source, cutoff_hz, total) if cutoff_hz > 0 else None)
+
+
+def _kernel(
+    analysis: JitterAnalysis,
+    sources: Sequence[Source],
+    cfg: BudgetSettings,
+    band: tuple[float, float],
+    kernel: BudgetKernel | None,
+    method: str,
+) -> BudgetKernel | None:
+    """The budget kernel of ``method`` (None: the reference path), told the frequencies
+    every design is solved at."""
+    if method not in ("condensed", "reference"):
+        raise InputError("method", method, "'condensed' or 'reference'")
+    if method == "reference":
+        return None
+    kernel = kernel or BudgetKernel()
+    kernel.payload_for(analysis)
+    grid = common_grid(analysis, sources)
+    lines = np.concatenate([grid[:0], *line_frequencies(sources, cfg.speed_points, band)])
+    kernel.remember(sources, grid, lines)
+    return kernel
+
+
 def jitter_budget(
     analysis: JitterAnalysis,
     sources: Sequence[Source],
@@ -530,13 +582,8 @@ def jitter_budget(
     # each configuration on its own grid: its results depend on no other one compared
     names = [*analysis.models, *(["fsm"] if analysis.fsm is not None else [])]
     f_of = {c: budget_grid(analysis, sources, analysis.frequencies_of(c)) for c in names}
-    if method not in ("condensed", "reference"):
-        raise InputError("method", method, "'condensed' or 'reference'")
-    kernel = None if method == "reference" else (kernel or BudgetKernel())
+    kernel = _kernel(analysis, sources, cfg, band, kernel, method)
     payload = None if kernel is None else kernel.payload_for(analysis)
-    if kernel is not None:  # what every design is solved at
-        lines = np.concatenate([f[:0], *line_frequencies(sources, cfg.speed_points, band)])
-        kernel.remember(sources, common_grid(analysis, sources), lines)
     tf = {c: transfer_function(analysis, bus, blocks, [c], payload=payload) for c in names}
     H = {c: tf[c](f_of[c])[c] for c in names}
     all_modes = configuration_modes(analysis, bus)
@@ -547,27 +594,15 @@ def jitter_budget(
     for src in sources:
         if progress is not None:
             progress(f"source {src.name}")
-        total = float(np.sum(src.variance()))
-        inside = float(np.sum(src.variance_in_band(*band)))
-        left_out[src.name] = 0.0 if total <= 0 else max(0.0, 1.0 - inside / total)
-        if analysis.cutoff_hz > 0:
-            above[src.name] = share_above(src, analysis.cutoff_hz, total)
+        left_out[src.name], share = _outside(src, band, analysis.cutoff_hz)
+        if share is not None:
+            above[src.name] = share
         key = source_key(src, blocks)
         sweeps: dict[str, ToneSweepResult] = {}
         if tonal(src):
             sweeps = _sweep(tf, src, band, cfg.speed_points, modes, scale, key)
         csd = None if kernel is None or (tonal(src) and not swept(src)) else kernel.csd
-        if fixed_lines(src):
-            # lines at fixed frequencies: each line's LOS from its transfer at the line,
-            # spread over the line's shape (the line shape's tails through a transfer
-            # that grows at low frequency would count what the lines do not do)
-            bb = {name: _fixed_line_psd(sweeps[name], src, f_of[name]) for name in H}
-        else:
-            bb = {
-                name: _broadband({name: H[name]}, src, f_of[name], scale, key, csd)[name]
-                for name in H
-            }
         for name in H:
-            S, rms = bb[name]
+            S, rms = _source_psd(src, sweeps.get(name), H[name], f_of[name], scale, key, csd)
             table[name][src.name] = SourceBudget(S, rms, sweeps.get(name))
     return JitterBudget(f, table, modes, cfg, left_out, f_of, above, analysis.cutoff_hz)
