@@ -160,6 +160,8 @@ def _text(budget: JitterBudget, inputs: BudgetInputs, run_: JitterRun) -> str:
         for name, src in budget.sources[c].items():
             sw = src.sweep
             rpm = "" if sw is None or not sw.swept else f"{sw.worst_speed_rpm:.0f}"
+            if sw is not None and sw.exact is not None and sw.exact.wheel_speeds_rpm:
+                rpm = "each own"  # the wheels at independent speeds: in the JSON
             lines.append(
                 f"{name_c:<{width}} {name:<16} {src.rms_arcsec:>11.3e} "
                 f"{src.worst_arcsec:>11.3e} {rpm:>9}"

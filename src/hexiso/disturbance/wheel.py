@@ -334,6 +334,11 @@ class ReactionWheels(WrenchAtReference):
     reference_point : (3,) ndarray
         Where the wrench is given, m in the bus frame.
     name : str
+    independent_speeds : bool
+        Each wheel at its own speed in the range (``[disturbance.wheel_speed]
+        independent = true``): the tonal worst case then takes every wheel at its own
+        worst speed (:func:`hexiso.optics.worst_speed.independent_worst`); else all the
+        wheels at one common speed.
 
     Notes
     -----
@@ -349,6 +354,7 @@ class ReactionWheels(WrenchAtReference):
     rpm_range: tuple[float, float]
     reference_point: Array = field(default_factory=lambda: np.zeros(3))
     name: str = WHEELS_NAME
+    independent_speeds: bool = False
 
     def __post_init__(self) -> None:
         if not self.wheels:
@@ -376,6 +382,16 @@ class ReactionWheels(WrenchAtReference):
                     labels.append(f"{w.name}:{kind}:h={h:g}")
         P = np.array(ps, dtype=complex).reshape(len(ps), 6)
         return np.array(hs), np.array(cs), P, tuple(labels)
+
+    @property
+    def wheel_columns(self) -> tuple[tuple[str, NDArray[np.intp]], ...]:
+        """Each wheel's name and the indices of its lines (the order of :meth:`sweep`)."""
+        # the lines of :attr:`_table` come wheel by wheel, in order
+        counts = [sum(len(w.table.series(k).harmonics) for k in WHEEL_KINDS) for w in self.wheels]
+        starts = np.cumsum([0, *counts])
+        return tuple(
+            (w.name, np.arange(starts[i], starts[i + 1])) for i, w in enumerate(self.wheels)
+        )
 
     @property
     def band_hz(self) -> tuple[float, float]:

@@ -130,6 +130,11 @@ def _scenario(
     ]
     if psd:
         parts.append(f"the base-acceleration spectrum of its [psd] ({PSD_SOURCE_NAME!r})")
+    if any(getattr(s, "independent_speeds", False) for s in sources):
+        parts.append(
+            "the wheels at independent speeds (the worst case: each wheel at its own worst "
+            "speed, their line variances added)"
+        )
     return f"{' and '.join(parts)}, on {where}"
 
 

@@ -274,8 +274,13 @@ def _pyramid(table: Any, key: str, folder: Path, names: SourceNames) -> tuple[Wh
     return pyramid_wheels(wheel_table, cant, radius, height, center=center, names=claimed)
 
 
+def _independent(r: SectionReader) -> bool:
+    """``[disturbance.wheel_speed] independent``: each wheel at its own speed."""
+    return r.table_of("wheel_speed", known=("rpm", "independent")).boolean("independent", False)
+
+
 def _speed_range(r: SectionReader) -> tuple[float, float]:
-    s = r.table_of("wheel_speed", known=("rpm",))
+    s = r.table_of("wheel_speed", known=("rpm", "independent"))
     lo, hi = s.array("rpm", (2,), unit="rpm")
     if not 0.0 <= lo < hi <= MAX_WHEEL_RPM:
         raise ConfigError(
@@ -456,7 +461,11 @@ def parse_disturbances(
         if not r.has("wheel_speed"):
             raise ConfigError("disturbance.wheel_speed", "missing", "rpm = [rpm_min, rpm_max]")
         try:
-            sources.append(ReactionWheels(tuple(wheels), _speed_range(r), ref))
+            sources.append(
+                ReactionWheels(
+                    tuple(wheels), _speed_range(r), ref, independent_speeds=_independent(r)
+                )
+            )
         except ConfigError:
             raise
         except InputError as exc:

@@ -66,6 +66,7 @@ from hexiso.optics.worst_speed import (
     ToneSweepResult,
     WorstSpeed,
     exact_worst,
+    independent_worst,
     nearest_mode,
 )
 from hexiso.response.bus import RigidBus
@@ -472,7 +473,13 @@ def _sweep(
         fl = float(freq[worst, int(np.argmax(line[worst]))])
         if swept(source):
             los = _line_los(transfers[name], name, source, band, key, scale)
-            exact = exact_worst(los, harmonics, rng, modes_hz[name], band, sp, rms)
+            if getattr(source, "independent_speeds", False):
+                columns = source.wheel_columns  # type: ignore[attr-defined]
+                exact = independent_worst(
+                    los, harmonics, columns, rng, modes_hz[name], band, sp, line
+                )
+            else:
+                exact = exact_worst(los, harmonics, rng, modes_hz[name], band, sp, rms)
             fl = float(exact.frequencies_hz[int(np.argmax(exact.line_rms_arcsec))])
         mode = nearest_mode(modes_hz[name], fl)
         out[name] = ToneSweepResult(sp, freq, line, rms, tuple(labels), worst, mode, exact)

@@ -24,7 +24,9 @@ bracket narrowed to the scan's best point and its neighbours, and those whose sc
 :data:`REFINE` of the best refined value so far are refined (a peak single within its
 bracket rises little above its scan's best point).
 
-Every wheel of one source spins at one common speed (per-wheel speeds are a later step).
+Every wheel of one source spins at one common speed, unless the source says its wheels
+spin at independent speeds (:func:`independent_worst`: each at its own worst speed, their
+variances added).
 """
 
 from __future__ import annotations
@@ -50,6 +52,7 @@ __all__ = [
     "WorstSpeed",
     "crossing_speeds",
     "exact_worst",
+    "independent_worst",
     "nearest_mode",
 ]
 
@@ -102,7 +105,11 @@ class WorstSpeed:
     crossings : (k, 3) ndarray
         The crossings inside the speed range and the band: ``[speed rpm, mode Hz, h]``.
     refined : int
-        How many candidates were refined by the bounded search.
+        How many candidates were refined.
+    wheel_speeds_rpm : dict of str to float or None
+        With the wheels at independent speeds (:func:`independent_worst`): each wheel's
+        own worst speed, rpm (``speed_rpm`` is then the strongest wheel's, and each
+        line's frequency is at its wheel's speed); None with one common speed.
     """
 
     speed_rpm: float
@@ -111,6 +118,7 @@ class WorstSpeed:
     line_rms_arcsec: Array
     crossings: Array
     refined: int
+    wheel_speeds_rpm: dict[str, float] | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -190,6 +198,8 @@ class ToneSweepResult:
         out: dict[str, Any] = {}
         if self.swept:
             out["worst_speed_rpm"] = self.worst_speed_rpm
+        if self.exact is not None and self.exact.wheel_speeds_rpm is not None:
+            out["worst_speeds_rpm"] = dict(self.exact.wheel_speeds_rpm)
         out |= {
             "worst_los_arcsec": self.worst_los_arcsec,
             "worst_line": label,
@@ -387,3 +397,59 @@ def exact_worst(
     refined = len(chosen)
     f, line = line_los(np.array([best_s]), None)
     return WorstSpeed(best_s, float(np.sqrt(np.sum(line[0] ** 2))), f[0], line[0], cross, refined)
+
+
+def independent_worst(
+    line_los: LineLOS,
+    harmonics: Array,
+    wheel_columns: tuple[tuple[str, NDArray[np.intp]], ...],
+    rpm_range: tuple[float, float],
+    modes_hz: Array,
+    band: tuple[float, float],
+    speeds_rpm: Array,
+    line_rms_arcsec: Array,
+) -> WorstSpeed:
+    """The worst case of wheels at independent speeds: each wheel at its own worst speed.
+
+    Wheels at different speeds put their lines at different frequencies, whose
+    variances add over time (no two lines of different wheels hold a phase), so the
+    total RMS of any set of speeds is ``sqrt(sum_w RMS_w(Omega_w)^2)`` and its largest
+    value is each wheel's own worst case (:func:`exact_worst` on its lines alone),
+    root-sum-square.
+
+    Parameters
+    ----------
+    line_los, harmonics, rpm_range, modes_hz, band, speeds_rpm
+        As for :func:`exact_worst`.
+    wheel_columns : tuple of (str, (k,) int ndarray)
+        Each wheel's name and its lines' indices.
+    line_rms_arcsec : (m, n) ndarray
+        The sampled sweep's RMS of each line at each speed, arcsec.
+
+    Returns
+    -------
+    WorstSpeed
+        ``speed_rpm`` the strongest wheel's, ``wheel_speeds_rpm`` each wheel's,
+        ``frequencies_hz`` and ``line_rms_arcsec`` each line at its wheel's speed.
+    """
+    h = np.asarray(harmonics, float)
+    n = h.size
+    freq, line = np.zeros(n), np.zeros(n)
+    speeds: dict[str, float] = {}
+    rms: dict[str, float] = {}
+    crossings, refined = [], 0
+    for name, cols in wheel_columns:
+
+        def own(s: Array, c: NDArray[np.intp] | None, cols: NDArray[np.intp] = cols) -> Any:
+            return line_los(s, cols if c is None else cols[c])
+
+        sampled = np.sqrt(np.sum(np.asarray(line_rms_arcsec)[:, cols] ** 2, axis=1))
+        w = exact_worst(own, h[cols], rpm_range, modes_hz, band, speeds_rpm, sampled)
+        freq[cols], line[cols] = w.frequencies_hz, w.line_rms_arcsec
+        speeds[name], rms[name] = w.speed_rpm, w.rms_arcsec
+        crossings.append(w.crossings)
+        refined += w.refined
+    top = max(rms, key=lambda k: rms[k])
+    cross = np.unique(np.concatenate(crossings), axis=0) if crossings else np.zeros((0, 3))
+    total = float(np.sqrt(sum(v**2 for v in rms.values())))
+    return WorstSpeed(speeds[top], total, freq, line, cross, refined, speeds)
