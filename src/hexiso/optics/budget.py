@@ -24,19 +24,18 @@ broadband RMS; ``meets`` compares it with the requirement.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-from hexiso.disturbance.base import Source, SweptSource, TonalSource
+from hexiso.disturbance.base import Source
 from hexiso.errors import InputError
 from hexiso.optics.budget_bus import (
     TRANSFER_KEYS,
     FlexibleBus,
-    Transfers,
     configuration_modes,
     input_map,
     source_key,
@@ -52,6 +51,7 @@ from hexiso.optics.budget_grid import (
     tonal,
 )
 from hexiso.optics.budget_kernel import BudgetKernel
+from hexiso.optics.budget_tonal import tonal_sweep
 from hexiso.optics.jitter import DEFAULT_REQUIREMENT_ARCSEC, JitterAnalysis
 from hexiso.optics.spectra import (
     cumulative_from_top,
@@ -62,12 +62,8 @@ from hexiso.optics.spectra import (
 )
 from hexiso.optics.worst_speed import (
     MODE_MATCH,
-    LineLOS,
     ToneSweepResult,
     WorstSpeed,
-    exact_worst,
-    independent_worst,
-    nearest_mode,
 )
 from hexiso.response.bus import RigidBus
 from hexiso.units import ARCSEC
@@ -401,91 +397,6 @@ def _broadband(
     return out
 
 
-def _line_los(
-    transfers: Transfers,
-    name: str,
-    source: SweptSource,
-    band: tuple[float, float],
-    key: str,
-    scale: float,
-) -> LineLOS:
-    """The lines' RMS LOS ``sqrt(|H(f_k) U_k|^2 / 2) scale`` (arcsec, 0 outside ``band``;
-    ``scale``: arcsec per m of image motion) of a swept source at given speeds in
-    configuration ``name`` (:data:`hexiso.optics.worst_speed.LineLOS`)."""
-    G = None if key == source.name else input_map(source)
-
-    def evaluate(speeds: Array, columns: NDArray[np.intp] | None) -> tuple[Array, Array]:
-        sw = source.sweep(speeds)
-        freq, U = sw.frequencies_hz, sw.phasors
-        if columns is not None:
-            freq, U = freq[:, columns], U[:, columns]
-        U = U if G is None else U @ G.T
-        return freq, _lines(transfers, name, key, freq, U, band) * scale
-
-    return evaluate
-
-
-def _lines(
-    transfers: Transfers, name: str, key: str, freq: Array, U: CArray, band: tuple[float, float]
-) -> Array:
-    """``sqrt(|H(f) U|^2 / 2)`` of lines (m, n) with phasors U (m, n, 6) at O_B (image
-    motion, m; 0 outside ``band``)."""
-    line = np.zeros(freq.shape)
-    inside = (freq >= band[0]) & (freq <= band[1]) & (freq > 0)
-    fu, inverse = np.unique(freq[inside], return_inverse=True)
-    if fu.size:
-        Hs = transfers(fu)[name][key][inverse]  # (n_inside, 2, 6)
-        d = np.einsum("kij,kj->ki", Hs, U[inside])
-        line[inside] = np.sqrt(0.5 * np.sum(np.abs(d) ** 2, axis=1))
-    return line
-
-
-def _sweep(
-    transfers: Mapping[str, Transfers],
-    source: TonalSource,
-    band: tuple[float, float],
-    speed_points: int,
-    modes_hz: Mapping[str, Array],
-    scale: float,
-    key: str,
-) -> dict[str, ToneSweepResult]:
-    """The tonal sweep of one source in every configuration (``transfers``: each one's):
-    ``speed_points`` speeds evenly over its range and the worst speed over the whole range
-    (:func:`hexiso.optics.worst_speed.exact_worst`), or its one drive when it has none
-    (``key`` as for :func:`_broadband`)."""
-    if swept(source):
-        rng = source.rpm_range
-        sw = source.sweep(np.linspace(rng[0], rng[1], speed_points))
-        sp, freq, U, labels = sw.speeds_rpm, sw.frequencies_hz, sw.phasors, sw.labels
-        harmonics = source.sweep([60.0]).frequencies_hz[0]  # h of each line
-    else:
-        lines = source.lines(None)
-        sp = np.array([np.nan])
-        freq, U, labels = lines.frequencies_hz[None], lines.phasors[None], lines.labels
-    if key != source.name:
-        U = U @ input_map(source).T
-    out = {}
-    for name in modes_hz:
-        line = _lines(transfers[name], name, key, freq, U, band) * scale
-        rms = np.sqrt(np.sum(line**2, axis=1))
-        worst = int(np.argmax(rms))
-        exact: WorstSpeed | None = None
-        fl = float(freq[worst, int(np.argmax(line[worst]))])
-        if swept(source):
-            los = _line_los(transfers[name], name, source, band, key, scale)
-            if getattr(source, "independent_speeds", False):
-                columns = source.wheel_columns  # type: ignore[attr-defined]
-                exact = independent_worst(
-                    los, harmonics, columns, rng, modes_hz[name], band, sp, line
-                )
-            else:
-                exact = exact_worst(los, harmonics, rng, modes_hz[name], band, sp, rms)
-            fl = float(exact.frequencies_hz[int(np.argmax(exact.line_rms_arcsec))])
-        mode = nearest_mode(modes_hz[name], fl)
-        out[name] = ToneSweepResult(sp, freq, line, rms, tuple(labels), worst, mode, exact)
-    return out
-
-
 def _source_psd(
     source: Source,
     sweep: ToneSweepResult | None,
@@ -607,7 +518,7 @@ def jitter_budget(
         key = source_key(src, blocks)
         sweeps: dict[str, ToneSweepResult] = {}
         if tonal(src):
-            sweeps = _sweep(tf, src, band, cfg.speed_points, modes, scale, key)
+            sweeps = tonal_sweep(tf, src, band, cfg.speed_points, modes, scale, key)
         csd = None if kernel is None or (tonal(src) and not swept(src)) else kernel.csd
         for name in H:
             S, rms = _source_psd(src, sweeps.get(name), H[name], f_of[name], scale, key, csd)
