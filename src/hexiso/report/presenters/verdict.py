@@ -44,8 +44,10 @@ def _design_rows(a: AdoptedDesign, width: int) -> list[Row]:
             ("H, platform separation", f"{p.height * 1e3:.1f}", "mm", ""),
         ]
     f = a.frequencies_hz
+    length = f"{a.strut_length_m * 1e3:.1f}"
     rows += [
         _strut_row(a, k),
+        *([] if a.stroke_m else [("strut length", length, "mm", "")]),
         (
             "h - h*, with the payload it carries",
             f"{a.h_minus_h_star_m:+.1e}",
@@ -54,7 +56,6 @@ def _design_rows(a: AdoptedDesign, width: int) -> list[Row]:
         ),
         ("natural frequencies", f"{f[0]:.3f}-{f[-1]:.3f}", "Hz", f"kappa {f[-1] / f[0]:.4f}"),
     ]
-    length = f"{a.strut_length_m * 1e3:.1f}"
     if a.stroke_m:  # one row: the length and the stroke the load cases ask of it
         case = max(a.stroke_m, key=lambda c: a.stroke_m[c])
         rows.append(
@@ -65,8 +66,6 @@ def _design_rows(a: AdoptedDesign, width: int) -> list[Row]:
                 f"stroke largest in case {case}",
             )
         )
-    else:
-        rows.append(("strut length", length, "mm", ""))
     return [(*r, *pad) for r in rows]
 
 
