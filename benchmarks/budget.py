@@ -98,9 +98,7 @@ def _budgets(designs: list[int]) -> float:
     total = 0.0
     for i in designs:
         a = w["analyses"][i]
-        total += jitter_budget(a, w["sources"], w["bus"], w["cfg"], kernel=kernel).worst_arcsec(
-            "d"
-        )
+        total += jitter_budget(a, w["sources"], w["bus"], w["cfg"], kernel=kernel).worst_arcsec("d")
     return total
 
 
@@ -154,8 +152,14 @@ def _run(args: argparse.Namespace) -> None:
         )
         iso = Isolator(hexapod, scaled_struts(cubic.struts, 1 + rng.normal(0, 0.05, 6)), "d")
         a = jitter_analysis(
-            se, m.output_matrix, nominal.sensitivity, nominal.efl, {"d": iso}, settings,
-            damping=m.damping, sensitivity_columns=nominal.sensitivity_columns,
+            se,
+            m.output_matrix,
+            nominal.sensitivity,
+            nominal.efl,
+            {"d": iso},
+            settings,
+            damping=m.damping,
+            sensitivity_columns=nominal.sensitivity_columns,
         )
         analyses.append(replace(a, models={"d": a.models["d"]}, fsm=None))
 
