@@ -10,6 +10,8 @@ from hexiso.study.steps.montecarlo import MonteCarloStepResult
 __all__ = ["present_montecarlo"]
 
 _PERCENTILES = ("p1", "p5", "p50", "p95", "p99")
+#: The quantities drawn for the study's default tolerances.
+_DEFAULT_SHOWN = ("worst_los_arcsec", "spread_los_arcsec", "f1_hz", "kappa")
 
 
 def _table(r: MonteCarloStepResult) -> Table:
@@ -83,16 +85,22 @@ def present_montecarlo(r: MonteCarloStepResult, ctx: PresentContext) -> Presenta
                     f"P = {req['probability']:.4f}, 95 % interval {lo:.4f} to {hi:.4f}",
                 )
             )
+    shown = dict(res.outputs)
+    what = "the six frequencies (Hz), kappa and h - h* (m)"
+    if r.defaulted:  # the default run: the budget's quantities, kappa and f1 (a few draws)
+        shown = {q: v for q, v in res.outputs.items() if q in _DEFAULT_SHOWN}
+        what = "the budget's worst case and spread RMS (arcsec), f1 (Hz) and kappa"
+    elif "worst_los_arcsec" in shown:
+        what += ", the budget's worst case and spread RMS (arcsec)"
     figures = (
         FigureItem(
             "montecarlo-histograms",
-            figure_spec(plot_histograms, res.outputs, s["percentiles"]),
-            "Histograms of the six frequencies (Hz), kappa and h - h* (m) over the samples, "
-            "with the 1st, 50th and 99th percentiles",
+            figure_spec(plot_histograms, shown, s["percentiles"]),
+            f"Histograms of {what} over the samples, with the 1st, 50th and 99th percentiles",
         ),
         FigureItem(
             "montecarlo-scatter",
-            figure_spec(plot_scatter, res.inputs, res.outputs, s["rank_correlations"]),
+            figure_spec(plot_scatter, res.inputs, shown, s["rank_correlations"]),
             "Each output against the input that drives it most (largest rank correlation)",
         ),
     )
