@@ -165,6 +165,10 @@ def test_the_monte_carlo_samples_the_users_design(user_study) -> None:
     assert p50["f1_hz"]["p50"] == pytest.approx(f[0], rel=0.01)
     assert p50["f6_hz"]["p50"] == pytest.approx(f[-1], rel=0.01)
     assert "Monte Carlo of your design" in (out / "report.md").read_text()
+    # the file's own [uncertainty] asks for the modes only: no budget per sample, and
+    # the verdict has no p99 under tolerances
+    assert "worst_los_arcsec" not in p50
+    assert "tolerances" not in res["steps"]["verdict"]["numbers"]
 
 
 def test_without_an_isolator_in_the_file_the_adopted_design_is_evaluated(tmp_path) -> None:

@@ -7,7 +7,8 @@ the user's own design when the file gives one (:attr:`StudyInputs.own_design`), 
 the adopted design (the optimisation step's, else the file's design): the six
 frequencies, kappa and h - h* of every sample and, when the budget step ran, the jitter
 budget of every sample (its worst case and broadband RMS through the same sources and
-bus, :mod:`hexiso.uncertainty.budget_los`), in batches on local processes or the
+bus, :mod:`hexiso.uncertainty.budget_los`; with the file's own tolerances when its
+``outputs`` name ``"los"`` or ``"budget"``), in batches on local processes or the
 section's Dask scheduler.
 """
 
@@ -143,7 +144,10 @@ def montecarlo_step(
     else:
         design, name = ctx.inputs.baseline, "the design file's design"
     bud, key = None, ""
-    if isinstance(budget, BudgetResult):  # the design the verdict is about, as evaluated
+    # the budget per sample: always with the default tolerances; with the file's, when
+    # its outputs ask for the line of sight ("los" or "budget": the study's is the budget)
+    wanted = defaulted or any(o in ("los", "budget") for o in spec.outputs)
+    if isinstance(budget, BudgetResult) and wanted:  # the verdict's design, as evaluated
         key = budget.jitter.first
         bud = _budget_los(budget, key)
         design = budget.jitter.configurations[key].design
