@@ -35,9 +35,35 @@ def _table(r: MonteCarloStepResult) -> Table:
     )
 
 
+def _figures(r: MonteCarloStepResult) -> tuple[FigureItem, ...]:
+    """The histograms and the scatter (the default run: the budget's quantities, f1 and
+    kappa only)."""
+    from hexiso.uncertainty.plots import plot_histograms, plot_scatter
+
+    s, res = r.summary, r.result
+    shown = dict(res.outputs)
+    what = "the six frequencies (Hz), kappa and h - h* (m)"
+    if r.defaulted:  # the default run: the budget's quantities, kappa and f1 (a few draws)
+        shown = {q: v for q, v in res.outputs.items() if q in _DEFAULT_SHOWN}
+        what = "the budget's worst case and spread RMS (arcsec), f1 (Hz) and kappa"
+    elif "worst_los_arcsec" in shown:
+        what += ", the budget's worst case and spread RMS (arcsec)"
+    return (
+        FigureItem(
+            "montecarlo-histograms",
+            figure_spec(plot_histograms, shown, s["percentiles"]),
+            f"Histograms of {what} over the samples, with the 1st, 50th and 99th percentiles",
+        ),
+        FigureItem(
+            "montecarlo-scatter",
+            figure_spec(plot_scatter, res.inputs, shown, s["rank_correlations"]),
+            "Each output against the input that drives it most (largest rank correlation)",
+        ),
+    )
+
+
 def present_montecarlo(r: MonteCarloStepResult, ctx: PresentContext) -> Presentation:
     """The Monte Carlo section."""
-    from hexiso.uncertainty.plots import plot_histograms, plot_scatter
 
     s = r.summary
     res = r.result
@@ -85,25 +111,7 @@ def present_montecarlo(r: MonteCarloStepResult, ctx: PresentContext) -> Presenta
                     f"P = {req['probability']:.4f}, 95 % interval {lo:.4f} to {hi:.4f}",
                 )
             )
-    shown = dict(res.outputs)
-    what = "the six frequencies (Hz), kappa and h - h* (m)"
-    if r.defaulted:  # the default run: the budget's quantities, kappa and f1 (a few draws)
-        shown = {q: v for q, v in res.outputs.items() if q in _DEFAULT_SHOWN}
-        what = "the budget's worst case and spread RMS (arcsec), f1 (Hz) and kappa"
-    elif "worst_los_arcsec" in shown:
-        what += ", the budget's worst case and spread RMS (arcsec)"
-    figures = (
-        FigureItem(
-            "montecarlo-histograms",
-            figure_spec(plot_histograms, shown, s["percentiles"]),
-            f"Histograms of {what} over the samples, with the 1st, 50th and 99th percentiles",
-        ),
-        FigureItem(
-            "montecarlo-scatter",
-            figure_spec(plot_scatter, res.inputs, shown, s["rank_correlations"]),
-            "Each output against the input that drives it most (largest rank correlation)",
-        ),
-    )
+    figures = _figures(r)
     return Presentation(
         text=tuple(text),
         numbers=dict(s),
