@@ -40,6 +40,7 @@ from hexiso.core.struts import StrutModel
 from hexiso.errors import InputError
 from hexiso.optics.jitter import JitterAnalysis
 from hexiso.response import BasePSD
+from hexiso.response.condensed import CondensedPayload
 from hexiso.response.solve import is_craig_bampton
 from hexiso.uncertainty.kernel import NominalDesign, perturbed
 from hexiso.uncertainty.los_grid import los_grid
@@ -166,18 +167,20 @@ class ReducedLOS:
         struts = model.struts
         k0 = np.asarray(struts.static_stiffness, float)
 
+        # the modal terms of the condensed telescope (hexiso.response.condensed)
+        payload = CondensedPayload(model) if CondensedPayload.applies(model) else None
+
         def build(f: Array) -> ReducedLOS:
             w = 2.0 * np.pi * f
-            Mqb = M[6:, :6]
-            dq = np.diag(K)[None, 6:] + 1j * w[:, None] * np.diag(C)[None, 6:] - (w**2)[:, None]
-            inv = 1.0 / dq  # (F, q)
-            A = K[:6, :6] + (1j * w)[:, None, None] * C[:6, :6]
-            A = A - (w**2)[:, None, None] * M[:6, :6]
-            A = A - (w**4)[:, None, None] * np.einsum("ib,ki,ic->kbc", Mqb, inv, Mqb)
-            R = model.output_matrix
-            P = R[:, :6][None] + (w**2)[:, None, None] * np.einsum(
-                "pi,ki,ib->kpb", R[:, 6:], inv, Mqb
+            A = np.asarray(
+                K[:6, :6] + (1j * w)[:, None, None] * C[:6, :6] - (w**2)[:, None, None] * M[:6, :6],
+                complex,
             )
+            R = model.output_matrix
+            P = np.broadcast_to(R[:, :6], (f.size, *R[:, :6].shape)).astype(complex)
+            if payload is not None:
+                Sq, Gq = payload.terms(f)
+                A, P = A - Sq, P + Gq
             Z = np.asarray(struts.impedance(1j * w), complex)
             return cls(
                 f,
