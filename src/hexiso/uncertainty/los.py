@@ -87,6 +87,23 @@ def base_jacobians(payload_joints: Array, base_joints: Array, height: Array) -> 
     return np.concatenate([u, np.cross(base_joints, u)], axis=-1)
 
 
+def _interface_terms(
+    matrices: tuple[Array, Array, Array, Array], payload: CondensedPayload | None, f: Array
+) -> tuple[CArray, CArray]:
+    """A(f) (F, 6, 6), the telescope's dynamic stiffness at its interface, and P(f)
+    (F, p, 6), its outputs per interface twist, from its ``(M, K, C, R)``: the modes
+    condensed (``payload``)."""
+    w = 2.0 * np.pi * f
+    M, K, C, R = matrices
+    w2 = (w**2)[:, None, None]
+    A = np.asarray(K[:6, :6] + (1j * w)[:, None, None] * C[:6, :6] - w2 * M[:6, :6], complex)
+    P = np.broadcast_to(R[:, :6], (f.size, *R[:, :6].shape)).astype(complex)
+    if payload is not None:
+        Sq, Gq = payload.terms(f)
+        A, P = A - Sq, P + Gq
+    return A, P
+
+
 @dataclass(frozen=True, eq=False)
 class ReducedLOS:
     """The telescope side of the coupled model on one grid, built once per run.
@@ -172,15 +189,7 @@ class ReducedLOS:
 
         def build(f: Array) -> ReducedLOS:
             w = 2.0 * np.pi * f
-            A = np.asarray(
-                K[:6, :6] + (1j * w)[:, None, None] * C[:6, :6] - (w**2)[:, None, None] * M[:6, :6],
-                complex,
-            )
-            R = model.output_matrix
-            P = np.broadcast_to(R[:, :6], (f.size, *R[:, :6].shape)).astype(complex)
-            if payload is not None:
-                Sq, Gq = payload.terms(f)
-                A, P = A - Sq, P + Gq
+            A, P = _interface_terms((M, K, C, model.output_matrix), payload, f)
             Z = np.asarray(struts.impedance(1j * w), complex)
             return cls(
                 f,
