@@ -54,10 +54,12 @@ def setup(tmp_path_factory: pytest.TempPathFactory):
     return analysis, inputs, hexapod
 
 
-def _by_hand(analysis, hexapod, f_hz: float, a_base: np.ndarray) -> np.ndarray:
+def _by_hand(
+    analysis, hexapod, f_hz: float, a_base: np.ndarray, configuration: str = "design"
+) -> np.ndarray:
     """(6,) complex: strut elongation for a base acceleration a_B (twist at O_B) at f."""
     w2 = (2 * np.pi * f_hz) ** 2
-    platform = analysis.state_space("design").frequency_response([f_hz])[0, 2:8]  # per a_B
+    platform = analysis.state_space(configuration).frequency_response([f_hz])[0, 2:8]
     x_p = platform @ a_base  # the platform twist at O_P, m and rad
     x_b = -a_base / w2  # the base twist at O_B
     h = hexapod.height

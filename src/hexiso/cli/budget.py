@@ -56,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
     from hexiso.cli.progress import StageProgress
     from hexiso.cli.textout import to_json
     from hexiso.infra.output import check_output_files
-    from hexiso.services.budget import budget_summary, run_budget, run_stroke
+    from hexiso.services.budget import budget_summary, run_budget, run_demand, run_stroke
 
     if not args.file:
         raise InputError("FILE", None, "a design file with the disturbance sources")
@@ -71,9 +71,10 @@ def run(args: argparse.Namespace) -> int:
         budget = run_budget(run_.analysis, inputs, progress=progress)
         progress("strut stroke")
         stroke = run_stroke(run_.analysis, inputs, budget)
+        demand = run_demand(run_.analysis, inputs, budget)
     described = run_.configurations()
     result = {
-        **budget_summary(budget, inputs, described, stroke),
+        **budget_summary(budget, inputs, described, stroke, demand),
         "hard_mount": run_.hard_mount.as_dict(),
         "telescope": run_.telescope_dict(),
         "seconds": progress.elapsed(),
@@ -85,6 +86,8 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(_text(budget, inputs, run_))
     print(_stroke_text(stroke, run_.labels()))
+    if demand:
+        print(_demand_text(demand, run_.labels()))
     return 0
 
 
@@ -134,6 +137,19 @@ def _stroke_text(stroke: dict[str, StrutStroke], names: dict[str, str]) -> str:
         rows,
         title="Strut stroke under these sources: each tonal source at its worst speed "
         "(amplitudes added), the broadband RMS; beside, the largest of the note's load cases",
+    )
+
+
+def _demand_text(demand: dict[str, dict[str, StrutStroke]], names: dict[str, str]) -> str:
+    """What the active struts' actuators and force sensors must do (the largest strut)."""
+    from hexiso.cli.textout import format_table
+    from hexiso.optics.budget_stroke import demand_rows
+
+    return "\n" + format_table(
+        ["configuration", "quantity", "tonal worst", "broadband RMS", "note 1 mg"],
+        [list(r) for r in demand_rows(demand, names)],
+        title="Active struts under these sources (the largest strut): the actuator's free "
+        "stroke, the force it blocks, the force sensor's range",
     )
 
 

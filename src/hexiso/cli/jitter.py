@@ -17,6 +17,7 @@ from hexiso.io.document import DesignDocument
 from hexiso.io.reader import FREQUENCY_RANGE_HZ
 
 if TYPE_CHECKING:
+    from hexiso.core.active import ActiveStrut
     from hexiso.isolator.model import Design, Isolator
     from hexiso.optics.coupled import LineOfSight
     from hexiso.optics.jitter import JitterAnalysis, JitterSettings, RandomJitter
@@ -152,6 +153,9 @@ class AnalysisInputs:
     optimal, cubic : Design or None
         The designs of ``--optimal`` and ``--cubic`` (None: the note-di optimum for the
         telescope, note Table 4).
+    hybrid : (ActiveStrut, bool) or None
+        ``[control]``'s loop for the hybrid design
+        (:meth:`hexiso.io.document.DesignDocument.hybrid_loop`).
     """
 
     doc: DesignDocument
@@ -162,6 +166,7 @@ class AnalysisInputs:
     hard_mount: HardMount
     optimal: Design | None = None
     cubic: Design | None = None
+    hybrid: tuple[ActiveStrut, bool] | None = None
 
 
 def analysis_inputs(args: argparse.Namespace) -> AnalysisInputs:
@@ -190,7 +195,9 @@ def analysis_inputs(args: argparse.Namespace) -> AnalysisInputs:
         if args.mesh_size is not None:
             raise InputError("--mesh-size", args.mesh_size, "no mesh size with --superelement")
         imported = read_superelement_file(args.superelement)
-        return AnalysisInputs(doc, settings, psd, imported, None, mount, optimal, cubic)
+        return AnalysisInputs(
+            doc, settings, psd, imported, None, mount, optimal, cubic, doc.hybrid_loop()
+        )
     from hexiso.optics.jitter import check_interface_fit
     from hexiso.telescope.resources import check_memory
 
@@ -198,7 +205,9 @@ def analysis_inputs(args: argparse.Namespace) -> AnalysisInputs:
     mesh_m = None if args.mesh_size is None else args.mesh_size * 1e-3
     check_memory(telescope, mesh_m, name="--mesh-size" if mesh_m else "telescope.mesh_size_mm")
     check_interface_fit(known, telescope)
-    return AnalysisInputs(doc, settings, psd, telescope, mesh_m, mount, optimal, cubic)
+    return AnalysisInputs(
+        doc, settings, psd, telescope, mesh_m, mount, optimal, cubic, doc.hybrid_loop()
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -276,6 +285,7 @@ def jitter_analysis_of(
         optimal=inputs.optimal,
         cubic=inputs.cubic,
         progress=progress,
+        hybrid=inputs.hybrid,
     )
     isolators = {k: e.isolator for k, e in evaluated.items()}
     telescope.check_fit(isolators)

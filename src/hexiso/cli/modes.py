@@ -69,29 +69,19 @@ def _write_figures(out: str, design: Design) -> None:
     import sys
     from pathlib import Path
 
-    from hexiso.core.active import ActiveStrut
     from hexiso.errors import InputError
     from hexiso.infra.output import write_figure_atomic
     from hexiso.response import rigid_model
-    from hexiso.response.active import isolation_trade, root_locus
+    from hexiso.response.active import loop_design
     from hexiso.response.active_plots import plot_isolation_trade, plot_root_locus
 
-    struts = design.struts
-    if not isinstance(struts, ActiveStrut) or struts.law == "transfer" or struts.gain <= 0:
+    try:
+        d = loop_design(rigid_model(design.hexapod, design.payload, design.struts))
+    except InputError:
         raise InputError("--out", out, "a design with an IFF or DVF gain > 0 for the figures")
-    model = rigid_model(design.hexapod, design.payload, struts)
-    passive = replace(model, struts=SpringDamper(struts.stiffness, struts.c_p))
-    f1 = float(passive.natural_frequencies_hz()[0])
-    gains = np.geomspace(struts.gain / 100, struts.gain * 100, 200)
-    loci = root_locus(model, struts, gains)
-    radius = 3.0 * 2 * np.pi * float(passive.natural_frequencies_hz()[-1])
-    fig = plot_root_locus(loci, gains, radius=radius, optimal=struts.gain)
+    fig = plot_root_locus(d.loci, d.gains, radius=d.radius_rad_s, optimal=d.gain)
     write_figure_atomic(fig, Path(out) / _OUT_FILES[0], dpi=110, fmt="png")
-    k = float(np.min(struts.stiffness))
-    c = np.geomspace(1e-3, 2.0, 30) * 2 * k / (2 * np.pi * f1)  # zeta 0.05 % to 100 %
-    viscous = isolation_trade(passive, [SpringDamper(struts.stiffness, x) for x in c], c, f1)
-    active = isolation_trade(model, [struts.with_gain(x) for x in gains[::10]], gains[::10], f1)
-    write_figure_atomic(plot_isolation_trade(viscous, active), Path(out) / _OUT_FILES[1],
+    write_figure_atomic(plot_isolation_trade(d.viscous, d.active), Path(out) / _OUT_FILES[1],
                         dpi=110, fmt="png")  # fmt: skip
     for name in _OUT_FILES:
         print(f"wrote {Path(out) / name}", file=sys.stderr)

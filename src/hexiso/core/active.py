@@ -35,7 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 from hexiso.core.struts import StrutForceLaw, StrutModel, StrutModelName, _laplace
 from hexiso.errors import InputError
 
-__all__ = ["CONTROL_LAWS", "ActiveStrut", "ControlLaw"]
+__all__ = ["CONTROL_LAWS", "DEMANDS", "ActiveStrut", "ControlLaw"]
 
 Array = NDArray[np.float64]
 CArray = NDArray[np.complex128]
@@ -43,6 +43,14 @@ CArray = NDArray[np.complex128]
 ControlLaw = Literal["iff", "dvf", "transfer"]
 #: The ``[control] law`` values.
 CONTROL_LAWS: tuple[str, ...] = ("iff", "dvf", "transfer")
+#: What an active strut asks of its parts, each with its unit: the actuator's free
+#: extension ``u`` (its stroke), the force it must block ``k_a u`` and the force sensor's
+#: range ``F_a = k_a (delta - u)`` (:meth:`ActiveStrut.demand`).
+DEMANDS: dict[str, str] = {
+    "actuator_stroke": "m",
+    "actuator_force": "N",
+    "sensor_force": "N",
+}
 
 
 def _polynomial(name: str, value: object) -> Array:
@@ -134,6 +142,42 @@ class ActiveStrut(StrutModel):
 
         return replace(self, gain=float(gain))
 
+    def scaled_to(self, stiffness: float, damping: float = 0.0) -> ActiveStrut:
+        """The same loop (law, gain, corner, ``alpha``) on struts of another passive
+        stiffness ``k_a + k_p`` (N/m) and parallel damper (N s/m)."""
+        from dataclasses import replace
+
+        k = float(stiffness)
+        c = np.full(6, float(damping))
+        return replace(self, k_a=(1 - self.alpha) * k, k_p=self.alpha * k, c_p=c)
+
+    def demand(self, s: ArrayLike) -> dict[str, CArray]:
+        """What the strut's parts do per unit elongation ``delta`` at ``s``: (N, 6)
+        complex each, keyed by :data:`DEMANDS`: ``actuator_stroke`` ``u / delta`` (m/m),
+        ``actuator_force`` ``k_a u / delta`` (N/m), ``sensor_force`` ``F_a / delta``
+        (N/m); ``F_a = k_a (delta - u)``, so ``u + F_a / k_a = delta``.
+
+        Examples
+        --------
+        Pure IFF: ``u / delta = g / (s + g)``, the actuator follows the elongation above
+        the gain.
+
+        >>> s = ActiveStrut(900.0, 100.0, law="iff", gain=10.0)
+        >>> d = s.demand([10j])
+        >>> complex(d["actuator_stroke"][0, 0]) == 10 / (10j + 10)
+        True
+        """
+        sv = _laplace(s)
+        ratio = self._active(sv)[:, None] * np.ones((1, 6))  # F_a / (k_a delta)
+        if self.law == "dvf":
+            ratio = ratio + self.gain * sv[:, None] / self.k_a[None, :]
+        u = 1.0 - ratio
+        return {
+            "actuator_stroke": np.asarray(u, complex),
+            "actuator_force": np.asarray(self.k_a[None, :] * u, complex),
+            "sensor_force": np.asarray(self.k_a[None, :] * ratio, complex),
+        }
+
     def _active(self, s: CArray) -> CArray:
         """``F_a / (k_a delta)`` at s: (N,) complex."""
         if self.law == "dvf":  # the velocity term is the actuator's: see impedance
@@ -197,7 +241,23 @@ class ActiveStrut(StrutModel):
                  "transfer": "force feedback K(s)"}[self.law]  # fmt: skip
         unit = {"iff": "rad/s", "dvf": "N s/m", "transfer": ""}[self.law]
         gain = f", gain {self.gain:.4g} {unit}" if self.law != "transfer" else ""
-        return f"active struts ({words}{gain}): " + super().describe().split(": ", 1)[1]
+        values = ", ".join(
+            f"{sym} = {_text(getattr(self, attr))} {u}"
+            for sym, attr, u in (
+                ("k_a", "k_a", "N/m"),
+                ("k_p", "k_p", "N/m"),
+                ("c_p", "c_p", "N s/m"),
+            )
+        )
+        return f"active struts ({words}{gain}): {values}"
+
+
+def _text(a: Array) -> str:
+    """One value when the six struts share it, else the six, 4 digits."""
+    a = np.asarray(a, float)
+    if np.all(a == a[0]):
+        return f"{a[0]:.4g}"
+    return "[" + ", ".join(f"{x:.4g}" for x in a) + "]"
 
 
 def _canonical(num: Array, den: Array) -> tuple[Array, Array, Array, float]:

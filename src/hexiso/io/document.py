@@ -25,6 +25,7 @@ from hexiso.errors import ConfigError
 from hexiso.io.reader import SectionReader, load_toml, superelement_path
 
 if TYPE_CHECKING:
+    from hexiso.core.active import ActiveStrut
     from hexiso.core.geometry import Hexapod
     from hexiso.core.struts import StrutModel
     from hexiso.design.problem import DesignProblem
@@ -152,6 +153,23 @@ class DesignDocument:
             payload = self.design().payload if self.has("payload") else None
             struts = controlled_struts(self.reader("control"), struts, hexapod, payload)  # type: ignore[arg-type]
         return hexapod, struts
+
+    def hybrid_loop(self) -> tuple[ActiveStrut, bool] | None:
+        """``[control]``'s loop for the hybrid design beside the passive one (None
+        without ``[control]``): the loop on the file's ``[struts]`` when it has them,
+        else alone (``parallel_fraction``), and whether its gain is to be optimised
+        (:func:`hexiso.io.control.read_hybrid`)."""
+        if not self.has("control"):
+            return None
+        from hexiso.io.config import parse_struts
+        from hexiso.io.control import read_hybrid
+
+        struts = (
+            parse_struts(SectionReader("struts", self._sections["struts"]))
+            if self.has("struts")
+            else None
+        )
+        return read_hybrid(self.reader("control"), struts)  # type: ignore[arg-type]
 
     def mounting_point(self) -> float | None:
         """``[bus] mounting_point``: the height of the telescope's interface above O_B

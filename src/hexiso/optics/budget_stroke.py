@@ -15,7 +15,7 @@ beside the note's load cases (:func:`hexiso.optics.stroke.load_case_stroke`).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -38,9 +38,19 @@ if TYPE_CHECKING:
     from hexiso.optics.jitter import JitterAnalysis
     from hexiso.response.bus import RigidBus
 
-__all__ = ["StrutStroke", "budget_stroke", "stroke_rows", "stroke_summary"]
+__all__ = [
+    "StrutStroke",
+    "actuator_demand",
+    "budget_stroke",
+    "demand_rows",
+    "demand_summary",
+    "stroke_rows",
+    "stroke_summary",
+]
 
 Array = NDArray[np.float64]
+#: A factor per frequency (Hz, (n,)) and strut on the elongation: (n, 6) complex.
+Weight = Callable[[Array], NDArray[np.complex128]]
 
 
 @dataclass(frozen=True, eq=False)
@@ -89,10 +99,16 @@ class StrutStroke:
 
 
 def _tonal_stroke(
-    source: Any, transfers: Transfers, key: str, band: tuple[float, float], speed_points: int
+    source: Any,
+    transfers: Transfers,
+    key: str,
+    band: tuple[float, float],
+    speed_points: int,
+    weight: Weight | None = None,
 ) -> tuple[Array, Array, Array | None]:
-    """Per strut: the summed line amplitude at the worst speed (m), that speed (rpm, or
-    None for fixed lines) and the lines' RMS at each strut's worst speed (m)."""
+    """Per strut: the summed line amplitude at the worst speed (m, or the unit of
+    ``weight``: a factor (n, 6) per strut on the elongation), that speed (rpm, or None for
+    fixed lines) and the lines' RMS at each strut's worst speed."""
     if getattr(source, "rpm_range", None) is not None:
         lo, hi = source.rpm_range
         sw = source.sweep(np.linspace(lo, hi, speed_points))
@@ -106,7 +122,10 @@ def _tonal_stroke(
     amp = np.zeros((*freq.shape, 6))
     fu, inverse = np.unique(freq[inside], return_inverse=True)
     if fu.size:
-        Hs = next(iter(transfers(fu).values()))[key][inverse]  # (n_inside, 6 struts, 6)
+        Hs = next(iter(transfers(fu).values()))[key]  # (n_unique, 6 struts, 6)
+        if weight is not None:
+            Hs = Hs * weight(fu)[:, :, None]
+        Hs = Hs[inverse]
         amp[inside] = np.abs(np.einsum("kij,kj->ki", Hs, U[inside]))
     peak = amp.sum(axis=1)  # (speeds, 6): the lines in phase
     rms = np.sqrt(0.5 * np.sum(amp**2, axis=1))
@@ -123,8 +142,10 @@ def budget_stroke(
     frequencies_hz: ArrayLike,
     *,
     speed_points: int = 121,
+    demand: str | None = None,
 ) -> dict[str, StrutStroke]:
-    """The struts' stroke under a budget's sources, per isolated configuration.
+    """The struts' stroke under a budget's sources, per isolated configuration (or, with
+    ``demand``, what the parts of its active struts do).
 
     Parameters
     ----------
@@ -139,6 +160,11 @@ def budget_stroke(
         The budget's grid for the broadband RMS, Hz (> 0).
     speed_points : int
         Wheel speeds of the tonal sweep (``[budget] speed_points``).
+    demand : str, optional
+        A key of :data:`hexiso.core.active.DEMANDS` (``actuator_stroke``, m;
+        ``actuator_force``, ``sensor_force``, N): the elongation through
+        :meth:`hexiso.core.active.ActiveStrut.demand`, for the configurations with
+        active struts only (the others left out); the values are then in that unit.
 
     Returns
     -------
@@ -152,8 +178,13 @@ def budget_stroke(
     isolated = [c for c, m in analysis.models.items() if m.mount == "isolated"]
     out: dict[str, StrutStroke] = {}
     for name in isolated:
+        weight = _weight(analysis.models[name].struts, demand)
+        if demand is not None and weight is None:
+            continue
         tf = transfer_function(analysis, bus, blocks, [name], output="elongation")
         H = tf(f)[name]
+        if weight is not None:
+            H = {k: v * weight(f)[:, :, None] for k, v in H.items()}
         var = np.zeros(6)
         tonal: dict[str, Array] = {}
         speeds: dict[str, Array] = {}
@@ -161,7 +192,7 @@ def budget_stroke(
             key = source_key(src, blocks)
             fixed = hasattr(src, "lines") and getattr(src, "rpm_range", None) is None
             if hasattr(src, "lines"):
-                peak, rms, at = _tonal_stroke(src, tf, key, band, speed_points)
+                peak, rms, at = _tonal_stroke(src, tf, key, band, speed_points, weight)
                 tonal[src.name] = peak
                 if at is not None:
                     speeds[src.name] = at
@@ -169,8 +200,19 @@ def budget_stroke(
                     var += rms**2
                     continue
             var += _broadband_variance(H[key], src, f, key)
-        out[name] = StrutStroke(np.sqrt(var), tonal, speeds, analysis.strut_stroke_m(name, f))
+        cases = analysis.strut_stroke_m(name, f, demand=demand)
+        out[name] = StrutStroke(np.sqrt(var), tonal, speeds, cases)
     return out
+
+
+def _weight(struts: Any, demand: str | None) -> Weight | None:
+    """The factor on the elongation of ``demand`` for active ``struts`` (None without a
+    demand, or for passive struts)."""
+    from hexiso.core.active import ActiveStrut
+
+    if demand is None or not isinstance(struts, ActiveStrut):
+        return None
+    return lambda f: struts.demand(2j * np.pi * np.asarray(f, float))[demand]
 
 
 def _broadband_variance(Hs: Any, source: Source, f: Array, key: str) -> Array:
@@ -204,6 +246,79 @@ def stroke_rows(
                     f"{1e6 * s.worst_tonal_m[i]:.4g}",
                     f"{1e6 * s.rms_m[i]:.4g}",
                     f"{1e6 * worst:.4g} ({case})" if i == 0 and case else "",
+                )
+            )
+    return rows
+
+
+def actuator_demand(
+    analysis: JitterAnalysis,
+    sources: Sequence[Source],
+    bus: RigidBus | FlexibleBus | None,
+    frequencies_hz: ArrayLike,
+    *,
+    speed_points: int = 121,
+) -> dict[str, dict[str, StrutStroke]]:
+    """What the parts of the active struts must do under a budget's sources and the
+    note's load cases, per configuration with active struts.
+
+    Parameters
+    ----------
+    analysis, sources, bus, frequencies_hz, speed_points
+        As :func:`budget_stroke`.
+
+    Returns
+    -------
+    dict of str to dict of str to StrutStroke
+        ``{configuration: {quantity: StrutStroke}}``, the quantities of
+        :data:`hexiso.core.active.DEMANDS` (``actuator_stroke`` in m, ``actuator_force``
+        and ``sensor_force`` in N; the :class:`StrutStroke` fields then in that unit);
+        empty without active struts.
+    """
+    from hexiso.core.active import DEMANDS
+
+    out: dict[str, dict[str, StrutStroke]] = {}
+    for q in DEMANDS:
+        each = budget_stroke(
+            analysis, sources, bus, frequencies_hz, speed_points=speed_points, demand=q
+        )
+        for c, v in each.items():
+            out.setdefault(c, {})[q] = v
+    return out
+
+
+def demand_summary(demand: Mapping[str, Mapping[str, StrutStroke]]) -> dict[str, Any]:
+    """JSON-ready: per configuration and quantity, its ``unit`` with
+    :meth:`StrutStroke.as_dict` (whose ``_m`` keys are then in that unit: read ``unit``)."""
+    from hexiso.core.active import DEMANDS
+
+    return {
+        c: {q: {"unit": DEMANDS[q], **v.as_dict()} for q, v in d.items()} for c, d in demand.items()
+    }
+
+
+def demand_rows(
+    demand: Mapping[str, Mapping[str, StrutStroke]], names: Mapping[str, str]
+) -> list[tuple[str, ...]]:
+    """The rows of the active struts' table: per configuration (``names``: its label) and
+    quantity, the largest over the struts of the tonal worst, of the broadband RMS and
+    of the note's load cases (with its name), in um or N."""
+    from hexiso.core.active import DEMANDS
+
+    words = {"actuator_stroke": "actuator stroke u", "actuator_force": "actuator force k_a u",
+             "sensor_force": "sensed force F_a"}  # fmt: skip
+    rows: list[tuple[str, ...]] = []
+    for c, d in demand.items():
+        for i, (q, s) in enumerate(d.items()):
+            scale, unit = (1e6, "um") if DEMANDS[q] == "m" else (1.0, "N")
+            case, worst = max(s.load_cases_m.items(), key=lambda kv: kv[1], default=("", 0.0))
+            rows.append(
+                (
+                    names.get(c, c) if i == 0 else "",
+                    f"{words[q]} ({unit})",
+                    f"{scale * float(np.max(s.worst_tonal_m)):.4g}",
+                    f"{scale * float(np.max(s.rms_m)):.4g}",
+                    f"{scale * worst:.4g} ({case})" if case else "",
                 )
             )
     return rows

@@ -345,11 +345,16 @@ class JitterAnalysis:
         return RandomJitter(f, psd_out, cum, rms, s.requirement_arcsec, grids)
 
     def strut_stroke_m(
-        self, configuration: str, frequencies_hz: ArrayLike | None = None
+        self,
+        configuration: str,
+        frequencies_hz: ArrayLike | None = None,
+        *,
+        demand: str | None = None,
     ) -> dict[str, float]:
         """The stroke each of the note's load cases asks of the struts: ``{case: peak
-        elongation amplitude}``, m (:func:`hexiso.optics.stroke.load_case_stroke`; the
-        stroke under a budget's sources: :func:`hexiso.optics.budget_stroke.budget_stroke`)."""
+        elongation amplitude}``, m (:func:`hexiso.optics.stroke.load_case_stroke`, with
+        its ``demand``; the stroke under a budget's sources:
+        :func:`hexiso.optics.budget_stroke.budget_stroke`)."""
         from hexiso.optics.stroke import load_case_stroke
 
         model = self.models[configuration]
@@ -358,7 +363,7 @@ class JitterAnalysis:
         f = self.frequencies() if frequencies_hz is None else np.asarray(frequencies_hz, float)
         s = self.settings
         cases = note_load_cases(s.translational_acceleration, s.angular_acceleration, s.cases)
-        return load_case_stroke(model, f, cases)
+        return load_case_stroke(model, f, cases, demand=demand)
 
     def state_space(self, configuration: str = "optimal") -> StateSpaceModel:
         """The coupled model as a state-space system: 6 base accelerations (m/s^2, rad/s^2)

@@ -26,13 +26,19 @@ __all__ = ["load_case_stroke"]
 
 
 def load_case_stroke(
-    model: CoupledModel, frequencies_hz: ArrayLike, cases: Sequence[LoadCase]
+    model: CoupledModel,
+    frequencies_hz: ArrayLike,
+    cases: Sequence[LoadCase],
+    *,
+    demand: str | None = None,
 ) -> dict[str, float]:
     """The stroke each load case asks of the struts: peak elongation amplitude, m.
 
     For each harmonic base-acceleration load case, the largest strut elongation
     amplitude over the struts and the frequencies (:func:`hexiso.response.strut_elongation`
-    of the coupled model, base displacement ``a / omega^2``).
+    of the coupled model, base displacement ``a / omega^2``). With ``demand`` (a key of
+    :data:`hexiso.core.active.DEMANDS`) and active struts: the largest amplitude of that
+    quantity (:meth:`hexiso.core.active.ActiveStrut.demand`), in its unit.
 
     Parameters
     ----------
@@ -42,6 +48,9 @@ def load_case_stroke(
         Hz (> 0).
     cases : sequence of LoadCase
         The load cases (:func:`hexiso.optics.loadcases.note_load_cases`).
+    demand : str, optional
+        ``actuator_stroke`` (m), ``actuator_force`` or ``sensor_force`` (N); refused for
+        passive struts.
 
     Returns
     -------
@@ -54,4 +63,10 @@ def load_case_stroke(
     if not np.all(f > 0):
         raise InputError("frequencies_hz", float(f.min()), "frequencies > 0 Hz")
     E = np.abs(strut_elongation(model, f).values) / ((2 * np.pi * f) ** 2)[:, None, None]
+    if demand is not None:
+        from hexiso.core.active import DEMANDS, ActiveStrut
+
+        if not isinstance(model.struts, ActiveStrut) or demand not in DEMANDS:
+            raise InputError("demand", demand, "one of " + ", ".join(DEMANDS) + " of active struts")
+        E = E * np.abs(model.struts.demand(2j * np.pi * f)[demand])[:, :, None]
     return {c.name: float(np.max(E[:, :, c.dof]) * c.amplitude) for c in cases}

@@ -26,9 +26,11 @@ __all__ = [
     "ISOLATOR_MODES",
     "GainChoice",
     "IsolationTrade",
+    "LoopDesign",
     "damping_ratios",
     "isolation_trade",
     "isolator_poles",
+    "loop_design",
     "max_min_damping",
     "optimal_gain",
     "peak_and_high",
@@ -219,3 +221,66 @@ def isolation_trade(
         np.asarray(values, float), np.array([p for p, _ in pairs]), np.array([h for _, h in pairs]),
         factor,
     )  # fmt: skip
+
+
+@dataclass(frozen=True, eq=False)
+class LoopDesign:
+    """The design picture of one active isolator (rigid payload): its root locus and
+    the isolation trade against the viscous strut of the same stiffness.
+
+    Attributes
+    ----------
+    gains : (200,) ndarray
+        1/100 to 100 times the gain used (log), rad/s (IFF) or N s/m (DVF).
+    loci : list of (n,) complex ndarray
+        Every closed-loop pole at each gain, rad/s.
+    radius_rad_s : float
+        Three times the passive isolator's highest mode, rad/s (the plot's window).
+    first_mode_hz : float
+        The passive isolator's first mode (``k_a + k_p``, parallel damper), Hz.
+    viscous, active : IsolationTrade
+        The viscous strut's damping swept (zeta 0.05 % to 100 % of the first mode, 30
+        values) and the loop's gain swept (every tenth of ``gains``).
+    gain : float
+        The gain used.
+    """
+
+    gains: Array
+    loci: list[CArray]
+    radius_rad_s: float
+    first_mode_hz: float
+    viscous: IsolationTrade
+    active: IsolationTrade
+    gain: float
+
+
+def loop_design(model: CoupledModel) -> LoopDesign:
+    """:class:`LoopDesign` of a rigid-payload ``model`` on IFF or DVF struts (gain > 0).
+
+    Examples
+    --------
+    >>> from hexiso.core.geometry import Hexapod
+    >>> from hexiso.core.payload import RigidPayload
+    >>> from hexiso.response import rigid_model
+    >>> hexapod = Hexapod.symmetric(0.178, 0.178, 0.0, 120.0, 0.1259)
+    >>> payload = RigidPayload(14.233, (0.0, 0.0, 0.03592), (0.19728, 0.19728, 0.20323))
+    >>> d = loop_design(rigid_model(hexapod, payload, ActiveStrut(639.0, 71.0, gain=19.0)))
+    >>> round(d.first_mode_hz, 2), len(d.loci), d.viscous.values.size
+    (1.0, 200, 30)
+    """
+    from hexiso.core.struts import SpringDamper
+
+    struts = model.struts
+    if not isinstance(struts, ActiveStrut) or struts.law == "transfer" or struts.gain <= 0:
+        raise InputError("struts", model.struts, "IFF or DVF struts with a gain > 0")
+    passive = with_struts(model, SpringDamper(struts.stiffness, struts.c_p))
+    modes = passive.natural_frequencies_hz()
+    f1 = float(modes[0])
+    gains = np.geomspace(struts.gain / 100, struts.gain * 100, 200)
+    loci = root_locus(model, struts, gains)
+    k = float(np.min(struts.stiffness))
+    c = np.geomspace(1e-3, 2.0, 30) * 2 * k / (2 * np.pi * f1)  # zeta 0.05 % to 100 %
+    viscous = isolation_trade(passive, [SpringDamper(struts.stiffness, x) for x in c], c, f1)
+    active = isolation_trade(model, [struts.with_gain(x) for x in gains[::10]], gains[::10], f1)
+    radius = 3.0 * 2 * np.pi * float(modes[-1])
+    return LoopDesign(gains, loci, radius, f1, viscous, active, struts.gain)

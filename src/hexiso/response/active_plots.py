@@ -4,7 +4,7 @@ none calls ``plt.show()``."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -63,10 +63,14 @@ def plot_root_locus(
     return fig
 
 
-def plot_isolation_trade(passive: IsolationTrade, active: IsolationTrade) -> Figure:
+def plot_isolation_trade(
+    passive: IsolationTrade,
+    active: IsolationTrade,
+    marks: Mapping[str, tuple[float, float]] | None = None,
+) -> Figure:
     """Peak transmissibility about the isolator modes (x) against the transmissibility
     at ``factor`` times the first mode (y), log-log: the viscous strut's damping swept
-    and the active loop's gain swept."""
+    and the active loop's gain swept; ``marks``: named designs (peak, high) marked."""
     from hexiso.core.plotstyle import engineering_grid, fixed_layout, fixed_title, log_axis
 
     fig = new_figure(figsize=(7.0, 5.0))
@@ -74,6 +78,8 @@ def plot_isolation_trade(passive: IsolationTrade, active: IsolationTrade) -> Fig
     fixed_layout(fig, left=0.85, right=0.25, bottom=0.6, top=0.45)
     ax.loglog(passive.peak, passive.high, "o-", ms=3, label="passive: viscous damping swept")
     ax.loglog(active.peak, active.high, "s-", ms=3, label="active: loop gain swept")
+    for (name, (x, y)), m in zip((marks or {}).items(), "*DPX", strict=False):
+        ax.loglog([x], [y], m, ms=11, mec="k", label=name)
     ax.set_xlabel("peak transmissibility about the isolator modes (largest singular value)")
     ax.set_ylabel(f"transmissibility at {active.factor:g} x the first mode")
     log_axis(ax.xaxis)

@@ -18,7 +18,7 @@ if TYPE_CHECKING:
     from hexiso.optics.budget_stroke import StrutStroke
     from hexiso.optics.jitter import JitterAnalysis
 
-__all__ = ["budget_summary", "run_budget", "run_stroke"]
+__all__ = ["budget_summary", "run_budget", "run_demand", "run_stroke"]
 
 
 def run_budget(
@@ -71,11 +71,29 @@ def run_stroke(
     )
 
 
+def run_demand(
+    analysis: JitterAnalysis, inputs: BudgetInputs, budget: JitterBudget
+) -> dict[str, dict[str, StrutStroke]]:
+    """What the active struts' actuators and force sensors must do under ``inputs``'
+    sources and the note's load cases, per configuration with active struts
+    (:func:`hexiso.optics.budget_stroke.actuator_demand`; empty without)."""
+    from hexiso.optics.budget_stroke import actuator_demand
+
+    return actuator_demand(
+        analysis,
+        inputs.sources,
+        inputs.bus,
+        budget.frequencies_hz,
+        speed_points=inputs.settings.speed_points,
+    )
+
+
 def budget_summary(
     budget: JitterBudget,
     inputs: BudgetInputs,
     descriptions: Mapping[str, Mapping[str, Any]] | None = None,
     stroke: Mapping[str, StrutStroke] | None = None,
+    demand: Mapping[str, Mapping[str, StrutStroke]] | None = None,
 ) -> dict[str, Any]:
     """The budget, JSON-ready: the scenario in words, the requirement (arcsec), each
     configuration's summary (RMS per source and in total, margin, verdict), the share
@@ -86,9 +104,13 @@ def budget_summary(
     ``descriptions``: what each configuration is (``label``, ``role``, ``isolator`` or
     ``mounting``: :func:`hexiso.services.isolators.configuration_descriptions`), put
     first in its summary; ``stroke``: each isolated configuration's strut stroke
-    (:func:`run_stroke`) as its ``stroke_m``."""
+    (:func:`run_stroke`) as its ``stroke_m``; ``demand``: each configuration with active
+    struts, what their parts must do (:func:`run_demand`) as its ``actuator_demand``."""
+    from hexiso.optics.budget_stroke import demand_summary
+
     described = descriptions or {}
     strokes = {k: v.as_dict() for k, v in (stroke or {}).items()}
+    demands = demand_summary(demand or {})
     return {
         "scenario": inputs.scenario,
         "requirement_arcsec": inputs.settings.requirement_arcsec,
@@ -97,6 +119,7 @@ def budget_summary(
                 **described.get(c, {}),
                 **budget.summary(c),
                 **({"stroke_m": strokes[c]} if c in strokes else {}),
+                **({"actuator_demand": demands[c]} if c in demands else {}),
             }
             for c in budget.configurations
         },

@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any, Literal, Protocol
 import numpy as np
 
 if TYPE_CHECKING:
+    from hexiso.core.active import ActiveStrut
     from hexiso.core.geometry import Hexapod
     from hexiso.core.payload import RigidPayload
     from hexiso.core.struts import StrutModel
@@ -48,6 +49,8 @@ __all__ = [
     "configuration_descriptions",
     "evaluated_isolators",
     "hard_mount",
+    "hybrid_isolator",
+    "hybrid_label",
     "parameters_text",
 ]
 
@@ -73,7 +76,7 @@ class DesignDocument(Protocol):
 
 
 #: The configuration keys of every JSON, in their order (those present).
-CONFIGURATION_ORDER = ("none", "design", "optimal", "cubic", "fsm")
+CONFIGURATION_ORDER = ("none", "design", "optimal", "hybrid", "cubic", "fsm")
 #: The label of the hard-mounted configuration ``"none"``.
 HARD_MOUNT_LABEL = "hard-mounted (no isolator)"
 
@@ -83,6 +86,13 @@ YOURS_LABEL = "your design"
 OPTIMAL_REFERENCE_LABEL = "note-di optimum for this payload (reference)"
 ADOPTED_LABEL = "adopted design (note-di optimum for this payload)"
 CUBIC_REFERENCE_LABEL = "note Table 4 cubic (reference)"
+
+
+def hybrid_label(passive: str) -> str:
+    """The label of the hybrid of the design labelled ``passive``: ``"hybrid: the
+    adopted design with active struts"``."""
+    return f"hybrid: the {passive.split(' (')[0]} with active struts"
+
 
 #: The SI suffix of a strut parameter's key by its unit.
 _SI_SUFFIX = {"N/m": "_n_per_m", "N s/m": "_n_s_per_m", "-": ""}
@@ -204,6 +214,45 @@ def _evaluated(
     return EvaluatedIsolator(key, label, role, Design(iso.hexapod, payload, iso.struts), iso, given)
 
 
+def hybrid_isolator(
+    design: Design, loop: ActiveStrut, optimal: bool, payload: RigidPayload
+) -> tuple[Isolator, str]:
+    """The hybrid of a passive ``design``: its geometry and strut stiffness with the loop
+    (:meth:`hexiso.core.active.ActiveStrut.scaled_to`: ``alpha`` and the parallel damper
+    of ``loop``), the gain that maximises the smallest damping ratio of its isolator modes
+    carrying ``payload`` when ``optimal`` (:func:`hexiso.response.active.optimal_gain`),
+    else ``loop``'s; with the words that say so.
+
+    Returns
+    -------
+    isolator : Isolator
+    words : str
+    """
+    from hexiso.isolator.model import Isolator
+    from hexiso.response import rigid_model
+
+    k = np.asarray(design.struts.static_stiffness, float)
+    if np.ptp(k) > 0:
+        raise ValueError("a hybrid needs six identical struts")
+    struts = loop.scaled_to(float(k[0]), float(np.asarray(loop.c_p)[0]))
+    unit = {"iff": "rad/s", "dvf": "N s/m"}.get(struts.law, "")
+    how = "as [control] gives it"
+    if optimal and struts.law != "transfer":
+        from hexiso.response.active import optimal_gain
+
+        struts = struts.with_gain(
+            optimal_gain(rigid_model(design.hexapod, payload, struts), struts).gain
+        )
+        how = "the optimal one for the carried payload"
+    gain = f", gain {struts.gain:.4g} {unit} ({how})" if struts.law != "transfer" else ""
+    words = (
+        f"its struts' {k[0]:.4g} N/m split {1 - float(struts.alpha[0]):.3g} / "
+        f"{float(struts.alpha[0]):.3g} between the actuator and the parallel spring, "
+        f"{struts.law.upper()}{gain} ([control])"
+    )
+    return Isolator(design.hexapod, struts, "hybrid"), words
+
+
 def evaluated_isolators(
     doc: DesignDocument,
     payload: RigidPayload,
@@ -213,6 +262,7 @@ def evaluated_isolators(
     optimal: Design | None = None,
     cubic: Design | None = None,
     progress: Callable[[str], None] | None = None,
+    hybrid: tuple[ActiveStrut, bool] | None = None,
 ) -> dict[str, EvaluatedIsolator]:
     """The isolators of an analysis by the rule of the module docstring, in order.
 
@@ -232,11 +282,16 @@ def evaluated_isolators(
         instead of the note-di optimum and note Table 4.
     progress : callable, optional
         Status lines.
+    hybrid : (ActiveStrut, bool), optional
+        ``[control]``'s loop and whether its gain is optimised
+        (:meth:`hexiso.io.document.DesignDocument.hybrid_loop`): the ``"hybrid"``
+        configuration, the ``"optimal"`` one with that loop (:func:`hybrid_isolator`).
 
     Returns
     -------
     dict of str to EvaluatedIsolator
-        ``"design"`` first when the file has one, then ``"optimal"`` and ``"cubic"``.
+        ``"design"`` first when the file has one, then ``"optimal"``, ``"hybrid"`` (with
+        ``hybrid``) and ``"cubic"``.
     """
     from hexiso.isolator.note import note_design
 
@@ -259,13 +314,18 @@ def evaluated_isolators(
 
         if progress is not None:
             progress("optimising the note-di design for the telescope's mass properties")
-        adopted, _ = adopted_design(payload, cache)
-        iso, given = _damped(adopted, zeta, "the carried payload")
+        passive, _ = adopted_design(payload, cache)
+        iso, given = _damped(passive, zeta, "the carried payload")
         label = OPTIMAL_REFERENCE_LABEL if role == "reference" else ADOPTED_LABEL
     else:
+        passive = optimal
         iso, given = _damped(optimal, zeta, "its file's payload")
         label = _file_label("--optimal", optimal, role)
     out["optimal"] = _evaluated("optimal", label, role, iso, given, payload)
+    if hybrid is not None:
+        iso, given = hybrid_isolator(passive, *hybrid, payload)
+        label = hybrid_label(label)
+        out["hybrid"] = _evaluated("hybrid", label, "reference", iso, given, payload)
     if cubic is None:
         iso, given = _damped(note_design("cubic"), zeta, "the note's reference payload")
         label = CUBIC_REFERENCE_LABEL

@@ -23,6 +23,7 @@ from hexiso.services.isolators import (
     YOURS_LABEL,
     EvaluatedIsolator,
     evaluated_isolators,
+    hybrid_label,
 )
 
 if TYPE_CHECKING:
@@ -108,7 +109,8 @@ def first_key(inputs: StudyInputs) -> str:
 
 def isolator_keys(inputs: StudyInputs) -> tuple[str, ...]:
     """The isolators' keys in the order of every table."""
-    return ("design", "optimal", "cubic") if inputs.own_design else ("optimal", "cubic")
+    hybrid = ("hybrid",) if inputs.hybrid is not None else ()
+    return ("design",) * inputs.own_design + ("optimal", *hybrid, "cubic")
 
 
 def configuration_labels(inputs: StudyInputs, fsm: bool = True) -> dict[str, str]:
@@ -118,6 +120,8 @@ def configuration_labels(inputs: StudyInputs, fsm: bool = True) -> dict[str, str
     if own:
         out["design"] = YOURS_LABEL
     out["optimal"] = OPTIMAL_REFERENCE_LABEL if own else ADOPTED_LABEL
+    if inputs.hybrid is not None:
+        out["hybrid"] = hybrid_label(out["optimal"])
     out["cubic"] = CUBIC_REFERENCE_LABEL
     if fsm:
         out["fsm"] = f"{out[first_key(inputs)]} + FSM"
@@ -162,13 +166,13 @@ def study_isolators(
     cubic = inputs.cubic_design
     # note Table 4 as every command evaluates it: damped on the note's reference payload
     evaluated = evaluated_isolators(
-        _Document(name, own), inputs.payload, js, optimal=adopted or cubic
+        _Document(name, own), inputs.payload, js, optimal=adopted or cubic, hybrid=inputs.hybrid
     )
     labels = configuration_labels(inputs, fsm=False)
     # the design as evaluated carries the study's payload; its struts' damping was set on
     # the payload of `damped_on` (the note's reference payload for note Table 4)
-    designs = {"design": base, "optimal": adopted, "cubic": cubic}
-    damped_on = {"design": base, "optimal": adopted, "cubic": note_design("cubic")}
+    designs = {"design": base, "optimal": adopted, "hybrid": adopted, "cubic": cubic}
+    damped_on = {**designs, "cubic": note_design("cubic")}
     out: dict[str, StudyIsolator] = {}
     for key, e in evaluated.items():
         design, damped = designs[key], damped_on[key]
@@ -177,9 +181,8 @@ def study_isolators(
         # your design as given, unless its file gave no damping (then the services' rule
         # damped it, and their words say so)
         given = key == "design" and e.isolator.struts is base.struts
-        words = (
-            e.struts_given if key == "design" and not given else _damping_words(damped, zeta, given)
-        )
+        own_words = key == "hybrid" or (key == "design" and not given)
+        words = e.struts_given if own_words else _damping_words(damped, zeta, given)
         out[key] = replace(
             e,
             label=labels[key],

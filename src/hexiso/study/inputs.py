@@ -24,6 +24,7 @@ from hexiso.io.telescope import MAX_MESH_SIZE_MM
 
 if TYPE_CHECKING:
     from hexiso.attitude.trade import AttitudeInputs
+    from hexiso.core.active import ActiveStrut
     from hexiso.core.payload import RigidPayload
     from hexiso.io.document import DesignDocument
     from hexiso.io.study import StudySection
@@ -234,6 +235,10 @@ class StudyInputs:
     payload_from_file : bool
         Whether the payload is the design file's ``[payload]`` (else the imported
         telescope's boundary mass, or the reference payload).
+    hybrid : (ActiveStrut, bool) or None
+        ``[control]``'s loop for the hybrid design beside the adopted passive one, and
+        whether its gain is optimised (:meth:`hexiso.io.document.DesignDocument.hybrid_loop`);
+        None without ``[control]``.
     hard_mount : HardMount or None
         Where the hard-mounted telescope is fixed to the bus
         (:func:`hexiso.services.isolators.hard_mount`: ``[bus] mounting_point``, else the
@@ -256,6 +261,7 @@ class StudyInputs:
     design_from_file: bool = False
     payload_from_file: bool = False
     hard_mount: HardMount | None = None
+    hybrid: tuple[ActiveStrut, bool] | None = None
 
     @property
     def own_design(self) -> bool:
@@ -407,6 +413,7 @@ def load_inputs(
         design_from_file=doc.isolator() is not None,
         payload_from_file=doc.has("payload"),
         hard_mount=hard_mount(doc),
+        hybrid=doc.hybrid_loop(),
     )
 
 

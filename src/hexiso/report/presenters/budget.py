@@ -207,7 +207,28 @@ def labelled_summaries(r: BudgetResult) -> dict[str, Any]:
     out = {c: {**about.get(c, {}), **b.summary(c)} for c in b.configurations}
     for c, s in r.stroke.items():
         out[c]["stroke_m"] = s.as_dict()
+    from hexiso.optics.budget_stroke import demand_summary
+
+    for c, d in demand_summary(r.demand).items():
+        out[c]["actuator_demand"] = d
     return out
+
+
+def _demand_table(r: BudgetResult) -> Table:
+    """Per configuration with active struts: the actuator's free stroke, the force it
+    blocks and the force sensor's range (the largest strut)."""
+    from hexiso.optics.budget_stroke import demand_rows
+
+    return Table(
+        "budget-actuator",
+        "Active struts under these sources (the largest strut): the actuator's free stroke "
+        "u, the force it blocks k_a u and the force sensor's range F_a; each tonal source "
+        "at its worst speed (amplitudes added), the broadband RMS, the largest of the note's "
+        "load cases",
+        ("isolator", "quantity", "tonal, worst speed", "broadband RMS", "note load case"),
+        tuple(demand_rows(r.demand, configuration_names(r.jitter))),
+        "um (stroke) and N (forces)",
+    )
 
 
 def _stroke_table(r: BudgetResult) -> Table:
@@ -276,7 +297,8 @@ def present_budget(r: BudgetResult, ctx: PresentContext) -> Presentation:
         text=text,
         numbers=numbers,
         tables=(_budget_table(r), _source_table(r), _mode_table(r))
-        + ((_stroke_table(r),) if r.stroke else ()),
+        + ((_stroke_table(r),) if r.stroke else ())
+        + ((_demand_table(r),) if r.demand else ()),
         figures=_figures(r),
         checks=_checks(r),
         highlights=tuple(hl),

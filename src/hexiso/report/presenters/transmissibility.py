@@ -11,12 +11,22 @@ from hexiso.report.document import FigureItem, Presentation, Table, figure_spec
 from hexiso.report.figures import plot_transmissibility_pair
 from hexiso.report.presenters.common import DOF, PresentContext, fmt
 from hexiso.study.configurations import configuration_dict
-from hexiso.study.steps.transmissibility import BAND_MARGIN_DB, TransmissibilityResult
+from hexiso.study.steps.transmissibility import (
+    BAND_MARGIN_DB,
+    HIGH_FACTOR,
+    HybridComparison,
+    TransmissibilityResult,
+)
 
 __all__ = ["describe_struts", "design_names", "present_transmissibility"]
 
 #: The line style of each design label in the figure, in words.
-_STYLE_WORDS = {"design": "heavy dashed", "adopted": "solid", "cubic": "dotted"}
+_STYLE_WORDS = {
+    "design": "heavy dashed",
+    "adopted": "solid",
+    "hybrid": "dash-dot-dot",
+    "cubic": "dotted",
+}
 
 
 def describe_struts(struts: Any) -> str:
@@ -79,6 +89,60 @@ def _table(r: TransmissibilityResult, ctx: PresentContext) -> Table:
     )
 
 
+def _hybrid_table(h: HybridComparison, names: dict[str, str]) -> Table:
+    """The hybrid beside the passive design: peak, high-frequency transmissibility and
+    smallest damping ratio, with the falls in dB."""
+    rows = tuple(
+        (
+            names[k],
+            f"{h.peak[k]:.3g}",
+            f"{20 * math.log10(h.peak[k]):.1f}",
+            f"{h.high[k]:.3g}",
+            f"{20 * math.log10(h.high[k]):.1f}",
+            f"{h.smallest_damping[k]:.3f}",
+        )
+        for k in (h.passive, "hybrid")
+    ) + (("fall (dB)", "", f"{h.peak_fall_db:.1f}", "", f"{h.high_fall_db:.1f}", ""),)
+    return Table(
+        "transmissibility-hybrid",
+        f"The hybrid beside the passive design it is made of ({names[h.passive]}): the "
+        f"largest singular value of the transmissibility about the isolator modes (a tenth "
+        f"of the first mode, {h.first_mode_hz:.3g} Hz, to {HIGH_FACTOR / 3:.3g} times it) and "
+        f"at {HIGH_FACTOR:g} times the first mode ({HIGH_FACTOR * h.first_mode_hz:.4g} Hz), "
+        "the smallest damping ratio of the isolator pole pairs",
+        ("design", "peak", "peak (dB)", f"at {HIGH_FACTOR:g} x f1", "(dB)", "smallest zeta"),
+        rows,
+        "dimensionless; dB = 20 log10",
+    )
+
+
+def _hybrid_figures(h: HybridComparison, names: dict[str, str]) -> tuple[FigureItem, ...]:
+    """The isolation trade with both designs marked, and the hybrid's root locus."""
+    from hexiso.response.active_plots import plot_isolation_trade, plot_root_locus
+
+    d = h.loop
+    marks = {names[k]: (h.peak[k], h.high[k]) for k in (h.passive, "hybrid")}
+    return (
+        FigureItem(
+            "isolation-trade",
+            figure_spec(plot_isolation_trade, d.viscous, d.active, marks),
+            f"The trade a passive strut cannot escape (rigid payload, log-log, "
+            f"dimensionless): peak transmissibility about the isolator modes against the "
+            f"transmissibility at {HIGH_FACTOR:g} times the first mode ({d.first_mode_hz:.3g} "
+            "Hz), the viscous damping of the hybrid's struts swept (30 values, zeta 0.05 % to "
+            "100 %) and its loop gain swept (1/100 to 100 times the gain used); the two "
+            "designs marked.",
+        ),
+        FigureItem(
+            "root-locus",
+            figure_spec(plot_root_locus, d.loci, d.gains, radius=d.radius_rad_s, optimal=d.gain),
+            f"Root locus of the hybrid's isolator (rigid payload; rad/s): the closed-loop "
+            f"poles over the gain, 1/100 to 100 times the gain used ({d.gain:.4g}, marked), "
+            "colour the gain (log); grey lines of damping ratio 0.1 to 0.9.",
+        ),
+    )
+
+
 def present_transmissibility(r: TransmissibilityResult, ctx: PresentContext) -> Presentation:
     """The transmissibility section: per-axis summary, the figure and every curve."""
     s = ctx.inputs.settings
@@ -122,6 +186,26 @@ def present_transmissibility(r: TransmissibilityResult, ctx: PresentContext) -> 
         if "design" in r.responses
         else ""
     )
+    tables: tuple[Table, ...] = (_table(r, ctx),)
+    figures: tuple[FigureItem, ...] = (figure,)
+    highlights: tuple[str, ...] = ()
+    h = r.hybrid
+    if h is not None:
+        numbers["hybrid"] = h.as_dict()
+        tables += (_hybrid_table(h, names),)
+        figures += _hybrid_figures(h, names)
+        highlights = (
+            f"Hybrid ({r.struts['hybrid'].law.upper()}, gain {h.loop.gain:.4g}): the peak about "
+            "the isolator modes "
+            f"{h.peak_fall_db:.1f} dB lower than the passive design's "
+            f"({h.peak[h.passive]:.3g} to {h.peak['hybrid']:.3g}), "
+            f"{h.high_fall_db:.1f} dB less transmitted at {HIGH_FACTOR:g} x the first mode.",
+        )
     return Presentation(
-        text=text, numbers=numbers, tables=(_table(r, ctx),), figures=(figure,), title=title
+        text=text,
+        numbers=numbers,
+        tables=tables,
+        figures=figures,
+        title=title,
+        highlights=highlights,
     )

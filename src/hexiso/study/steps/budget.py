@@ -36,12 +36,16 @@ class BudgetResult:
     stroke : dict of str to StrutStroke
         Per isolated configuration, the struts' stroke under the same sources
         (:func:`hexiso.services.budget.run_stroke`).
+    demand : dict of str to dict of str to StrutStroke
+        Per configuration with active struts, what their actuators and force sensors
+        must do (:func:`hexiso.services.budget.run_demand`; empty without).
     """
 
     budget: JitterBudget
     inputs: BudgetInputs
     jitter: JitterResult
     stroke: dict[str, StrutStroke] = field(default_factory=dict)
+    demand: dict[str, dict[str, StrutStroke]] = field(default_factory=dict)
 
     @property
     def scenario(self) -> str:
@@ -54,7 +58,7 @@ def budget_step(ctx: StepContext, jitter: JitterResult | Skipped) -> BudgetResul
     b = ctx.inputs.budget
     if isinstance(jitter, Skipped) or b is None:
         return Skipped("The budget needs the line-of-sight step (`study.jitter = true`).")
-    from hexiso.services.budget import run_budget, run_stroke
+    from hexiso.services.budget import run_budget, run_demand, run_stroke
 
     with ctx.timer("jitter budget"):
         ctx.say(f"jitter budget: {len(b.sources)} source(s) on every configuration")
@@ -62,4 +66,5 @@ def budget_step(ctx: StepContext, jitter: JitterResult | Skipped) -> BudgetResul
     with ctx.timer("strut stroke"):
         ctx.say("strut stroke under the sources")
         stroke = run_stroke(jitter.analysis, b, budget)
-    return BudgetResult(budget, b, jitter, stroke)
+        demand = run_demand(jitter.analysis, b, budget)
+    return BudgetResult(budget, b, jitter, stroke, demand)

@@ -20,6 +20,7 @@ from hexiso.study.steps.optimisation import OptimisationResult
 __all__ = [
     "BAND_MARGIN_DB",
     "DOF",
+    "HybridComparison",
     "TransmissibilityResult",
     "transmissibility_step",
 ]
@@ -28,6 +29,93 @@ __all__ = [
 BAND_MARGIN_DB = 1.0
 #: The DOF order of the responses.
 DOF = ("x", "y", "z", "rx", "ry", "rz")
+#: The hybrid's high-frequency isolation is compared at this many times the first mode.
+HIGH_FACTOR = 100.0
+
+
+@dataclass(frozen=True, eq=False)
+class HybridComparison:
+    """The hybrid design beside the passive one it is made of (rigid payload).
+
+    Attributes
+    ----------
+    passive : str
+        The passive design's label (``adopted``).
+    first_mode_hz : float
+        The passive design's first isolator mode, Hz: both are compared about it.
+    peak, high : dict of str to float
+        Per design (``passive``, ``hybrid``): the largest singular value of the
+        transmissibility from a tenth of the first mode to ``HIGH_FACTOR / 3`` times it,
+        and at ``HIGH_FACTOR`` times it (:func:`hexiso.response.active.peak_and_high`).
+    smallest_damping : dict of str to float
+        Per design: the smallest damping ratio of its isolator pole pairs.
+    poles : (6,) complex ndarray
+        The hybrid's isolator pole pairs (upper half plane), rad/s.
+    loop : LoopDesign
+        The hybrid's root locus and isolation trade
+        (:func:`hexiso.response.active.loop_design`).
+    """
+
+    passive: str
+    first_mode_hz: float
+    peak: dict[str, float]
+    high: dict[str, float]
+    smallest_damping: dict[str, float]
+    poles: NDArray[np.complex128]
+    loop: Any
+
+    @property
+    def peak_fall_db(self) -> float:
+        """How much lower the hybrid's peak is, dB (> 0: lower)."""
+        return float(20 * np.log10(self.peak[self.passive] / self.peak["hybrid"]))
+
+    @property
+    def high_fall_db(self) -> float:
+        """How much less the hybrid transmits at ``HIGH_FACTOR`` x the first mode, dB."""
+        return float(20 * np.log10(self.high[self.passive] / self.high["hybrid"]))
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready: every attribute but the loop and the poles, the hybrid's isolator
+        modes (``frequencies_hz``, ``|s| / 2 pi``; ``damping_ratios``, ``-Re s / |s|``),
+        the falls in dB, the gain."""
+        return {
+            "passive": self.passive,
+            "first_mode_hz": self.first_mode_hz,
+            "high_at_hz": HIGH_FACTOR * self.first_mode_hz,
+            "peak": dict(self.peak),
+            "high": dict(self.high),
+            "smallest_damping_ratio": dict(self.smallest_damping),
+            "frequencies_hz": (np.abs(self.poles) / (2 * np.pi)).tolist(),
+            "damping_ratios": (-self.poles.real / np.abs(self.poles)).tolist(),
+            "peak_fall_db": self.peak_fall_db,
+            "high_fall_db": self.high_fall_db,
+            "gain": self.loop.gain,
+        }
+
+
+def _hybrid(evaluated: dict[str, StudyIsolator], passive: str) -> HybridComparison:
+    """The hybrid (``evaluated["hybrid"]``) against ``evaluated[passive]``."""
+    from hexiso.response import rigid_model
+    from hexiso.response.active import damping_ratios, isolator_poles, loop_design, peak_and_high
+
+    models = {
+        k: rigid_model(c.design.hexapod, c.design.payload, c.isolator.struts)
+        for k, c in evaluated.items()
+        if k in (passive, "hybrid")
+    }
+    f1 = float(models[passive].natural_frequencies_hz()[0])
+    pairs = {k: peak_and_high(m, f1, HIGH_FACTOR) for k, m in models.items()}
+    poles = {k: isolator_poles(m, strict=False) for k, m in models.items()}
+    zeta = {k: float(np.min(damping_ratios(p))) for k, p in poles.items()}
+    return HybridComparison(
+        passive,
+        f1,
+        {k: p for k, (p, _) in pairs.items()},
+        {k: h for k, (_, h) in pairs.items()},
+        zeta,
+        poles["hybrid"],
+        loop_design(models["hybrid"]),
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -51,6 +139,8 @@ class TransmissibilityResult:
     baseline_is_table4 : bool
     configurations : dict of str to StudyIsolator
         Each design's label, role and strut damping, by label.
+    hybrid : HybridComparison or None
+        With ``[control]``: the hybrid beside the adopted passive design.
     """
 
     frequencies_hz: NDArray[np.float64]
@@ -62,6 +152,7 @@ class TransmissibilityResult:
     higher_hz: dict[str, list[list[float]]]
     baseline_is_table4: bool
     configurations: dict[str, StudyIsolator] = field(default_factory=dict)
+    hybrid: HybridComparison | None = None
 
     @property
     def first(self) -> str:
@@ -126,6 +217,10 @@ def transmissibility_step(
             summaries[label] = T.summary(s.attenuation_hz)
         responses[label] = T
     lower, higher = _bands(f, responses)
+    hybrid = None
+    if "hybrid" in evaluated and "adopted" in evaluated:
+        with ctx.timer("hybrid against passive"):
+            hybrid = _hybrid(evaluated, "adopted")
     return TransmissibilityResult(
         f,
         zeta,
@@ -136,4 +231,5 @@ def transmissibility_step(
         higher,
         is_table4(ctx.inputs.cubic_design),
         evaluated,
+        hybrid,
     )
