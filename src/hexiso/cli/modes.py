@@ -78,7 +78,9 @@ def _write_figures(out: str, design: Design) -> None:
     try:
         d = loop_design(rigid_model(design.hexapod, design.payload, design.struts))
     except InputError:
-        raise InputError("--out", out, "a design with an IFF or DVF gain > 0 for the figures")
+        raise InputError(
+            "--out", out, "a design with an IFF or DVF gain > 0 for the figures"
+        ) from None
     fig = plot_root_locus(d.loci, d.gains, radius=d.radius_rad_s, optimal=d.gain)
     write_figure_atomic(fig, Path(out) / _OUT_FILES[0], dpi=110, fmt="png")
     write_figure_atomic(plot_isolation_trade(d.viscous, d.active), Path(out) / _OUT_FILES[1],

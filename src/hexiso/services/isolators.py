@@ -319,13 +319,12 @@ def evaluated_isolators(
         label = OPTIMAL_REFERENCE_LABEL if role == "reference" else ADOPTED_LABEL
     else:
         passive = optimal
-        iso, given = _damped(optimal, zeta, "its file's payload")
-        label = _file_label("--optimal", optimal, role)
+        iso, given = _damped(passive, zeta, "its file's payload")
+        label = _file_label("--optimal", passive, role)
     out["optimal"] = _evaluated("optimal", label, role, iso, given, payload)
     if hybrid is not None:
         iso, given = hybrid_isolator(passive, *hybrid, payload)
-        label = hybrid_label(label)
-        out["hybrid"] = _evaluated("hybrid", label, "reference", iso, given, payload)
+        out["hybrid"] = _evaluated("hybrid", hybrid_label(label), "reference", iso, given, payload)
     if cubic is None:
         iso, given = _damped(note_design("cubic"), zeta, "the note's reference payload")
         label = CUBIC_REFERENCE_LABEL

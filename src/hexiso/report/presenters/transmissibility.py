@@ -92,7 +92,7 @@ def _table(r: TransmissibilityResult, ctx: PresentContext) -> Table:
 def _hybrid_table(h: HybridComparison, names: dict[str, str]) -> Table:
     """The hybrid beside the passive design: peak, high-frequency transmissibility and
     smallest damping ratio, with the falls in dB."""
-    rows = tuple(
+    rows = [
         (
             names[k],
             f"{h.peak[k]:.3g}",
@@ -102,7 +102,8 @@ def _hybrid_table(h: HybridComparison, names: dict[str, str]) -> Table:
             f"{h.smallest_damping[k]:.3f}",
         )
         for k in (h.passive, "hybrid")
-    ) + (("fall (dB)", "", f"{h.peak_fall_db:.1f}", "", f"{h.high_fall_db:.1f}", ""),)
+    ]
+    rows.append(("fall (dB)", "", f"{h.peak_fall_db:.1f}", "", f"{h.high_fall_db:.1f}", ""))
     return Table(
         "transmissibility-hybrid",
         f"The hybrid beside the passive design it is made of ({names[h.passive]}): the "
@@ -111,7 +112,7 @@ def _hybrid_table(h: HybridComparison, names: dict[str, str]) -> Table:
         f"at {HIGH_FACTOR:g} times the first mode ({HIGH_FACTOR * h.first_mode_hz:.4g} Hz), "
         "the smallest damping ratio of the isolator pole pairs",
         ("design", "peak", "peak (dB)", f"at {HIGH_FACTOR:g} x f1", "(dB)", "smallest zeta"),
-        rows,
+        tuple(rows),
         "dimensionless; dB = 20 log10",
     )
 
