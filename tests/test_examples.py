@@ -127,6 +127,18 @@ def test_budget_example_runs_with_its_three_sources(tmp_path, capsys):
         assert conf["rms_arcsec"]["total"] == pytest.approx(rss, rel=1e-12)
 
 
+def test_hybrid_example_puts_the_hybrid_beside_the_adopted_design(capsys):
+    # the built-in telescope at the CI mesh; the study of the same file: tests/study
+    design = EXAMPLES / "hybrid.toml"
+    assert main(["budget", str(design), "--mesh-size", "60", "--points", "150", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)["configurations"]
+    assert list(out) == ["none", "optimal", "hybrid", "cubic", "fsm"]
+    hybrid = out["hybrid"]
+    assert hybrid["isolator"]["strut_model"] == "active"
+    assert set(hybrid["actuator_demand"]) == {"actuator_stroke", "actuator_force", "sensor_force"}
+    assert hybrid["worst_los_arcsec"] < out["optimal"]["worst_los_arcsec"]
+
+
 def test_attitude_example_runs_with_its_fine_guidance_sensor(capsys):
     # the built-in telescope at the CI mesh, the trade left out (its own test: tests/attitude)
     design = EXAMPLES / "attitude" / "attitude.toml"

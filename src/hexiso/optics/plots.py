@@ -35,7 +35,7 @@ CONFIGURATION_STYLES: Mapping[str, dict[str, Any]] = {
     "none": {"ls": "--", "color": "0.25", "label": "no isolator"},
     "design": {"ls": "-", "color": "C1", "label": "your design", "lw": 2.0},
     "optimal": {"ls": "-", "color": "C0", "label": "optimal isolator"},
-    "hybrid": {"ls": (0, (3, 1, 1, 1, 1, 1)), "color": "C4", "label": "hybrid", "lw": 1.6},
+    "hybrid": {"ls": (0, (3, 1, 1, 1, 1, 1)), "color": "C5", "label": "hybrid", "lw": 1.6},
     "cubic": {"ls": ":", "color": "C3", "label": "cubic isolator", "lw": 1.8},
     "fsm": {"ls": "-.", "color": "C2", "label": "optimal isolator + FSM"},
 }

@@ -95,7 +95,7 @@ def plot_transmissibility_pair(
     styles: dict[str, dict[str, Any]] = {
         "design": {"ls": "--", "color": "C1", "lw": 1.8},
         "adopted": {"ls": "-", "color": "C0"},
-        "hybrid": {"ls": (0, (3, 1, 1, 1, 1, 1)), "color": "C4", "lw": 1.6},
+        "hybrid": {"ls": (0, (3, 1, 1, 1, 1, 1)), "color": "C5", "lw": 1.6},
         "cubic": {"ls": ":", "color": "C3", "lw": 1.8},
     }
     for j, dof in enumerate(DOF):
