@@ -129,7 +129,7 @@ def test_budget_example_runs_with_its_three_sources(tmp_path, capsys):
 
 def test_hybrid_example_puts_the_hybrid_beside_the_adopted_design(capsys):
     # the built-in telescope at the CI mesh; the study of the same file: tests/study
-    design = EXAMPLES / "hybrid.toml"
+    design = EXAMPLES / "hybrid" / "hybrid.toml"
     assert main(["budget", str(design), "--mesh-size", "60", "--points", "150", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)["configurations"]
     assert list(out) == ["none", "optimal", "hybrid", "cubic", "fsm"]
