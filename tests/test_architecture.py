@@ -37,6 +37,7 @@ IMPORTS: dict[str, frozenset[str]] = {
     "optics": frozenset({"core", "isolator", "structure", "response", "disturbance", "telescope"}),
     "uncertainty": frozenset({"infra", "core", "isolator", "response", "design", "optics"}),
     "attitude": frozenset({"infra", "core", "structure", "response", "optics"}),
+    "requirement": frozenset({"core", "isolator", "design", "optics", "uncertainty"}),
     "io": frozenset(
         {
             "infra",
@@ -50,6 +51,7 @@ IMPORTS: dict[str, frozenset[str]] = {
             "optics",
             "uncertainty",
             "attitude",
+            "requirement",
         }
     ),
     "services": frozenset(
@@ -64,6 +66,7 @@ IMPORTS: dict[str, frozenset[str]] = {
             "optics",
             "uncertainty",
             "attitude",
+            "requirement",
         }
     ),
     "study": frozenset(
@@ -114,6 +117,7 @@ IMPORTS: dict[str, frozenset[str]] = {
             "study",
             "report",
             "attitude",
+            "requirement",
         }
     ),
 }

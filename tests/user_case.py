@@ -32,6 +32,24 @@ USER_MODAL_DAMPING = 0.01
 #: The user's bus: 500 kg, CoM 0.6 m below O_B (kg, m, kg m^2).
 USER_BUS = {"mass": 500.0, "center_of_mass": [0.0, 0.0, -0.6], "inertia": [120.0, 110.0, 90.0]}
 
+#: One cryocooler line (30 Hz, N) and the user's bus (tests/user_case.py), in TOML.
+COOLER = """[jitter]
+points = 200
+[bus]
+mass = 500.0
+center_of_mass = [0.0, 0.0, -0.6]
+inertia = [120.0, 110.0, 90.0]
+[[disturbance.cryocooler]]
+name = "cooler"
+drive_hz = 30.0
+harmonics = [1]
+axial_n = [0.08]
+lateral_n = [0.03]
+damping_ratio = 0.01
+position = [0.2, 0.1, -0.3]
+axis = [0.0, 0.0, 1.0]
+"""
+
 _HEAD = """# A new user's budget: their telescope (--superelement), wheels, cryocooler, bus and
 # their own isolator.
 [jitter]

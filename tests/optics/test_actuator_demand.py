@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_budget_stroke import COOLER, _by_hand
+from test_budget_stroke import _by_hand
 
 from hexiso.core.active import DEMANDS, ActiveStrut
 from hexiso.core.geometry import Hexapod
@@ -21,7 +21,7 @@ from hexiso.isolator.model import Isolator
 from hexiso.optics.budget_stroke import actuator_demand, budget_stroke, demand_rows
 from hexiso.optics.imported import analysis_from_imported
 from hexiso.response.bus import bus_acceleration
-from user_case import USER_HEXAPOD, USER_STRUTS, write_telescope
+from user_case import COOLER, USER_HEXAPOD, USER_STRUTS, write_telescope
 
 K_A, K_P, GAIN = 0.9 * USER_STRUTS["stiffness"], 0.1 * USER_STRUTS["stiffness"], 25.0
 

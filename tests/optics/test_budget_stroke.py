@@ -19,25 +19,7 @@ from hexiso.isolator.model import Isolator
 from hexiso.optics.budget_stroke import budget_stroke
 from hexiso.optics.imported import analysis_from_imported
 from hexiso.response.bus import bus_acceleration
-from user_case import USER_HEXAPOD, USER_STRUTS, write_telescope
-
-#: One cryocooler line (30 Hz, N) and the user's bus (tests/user_case.py), in TOML.
-COOLER = """[jitter]
-points = 200
-[bus]
-mass = 500.0
-center_of_mass = [0.0, 0.0, -0.6]
-inertia = [120.0, 110.0, 90.0]
-[[disturbance.cryocooler]]
-name = "cooler"
-drive_hz = 30.0
-harmonics = [1]
-axial_n = [0.08]
-lateral_n = [0.03]
-damping_ratio = 0.01
-position = [0.2, 0.1, -0.3]
-axis = [0.0, 0.0, 1.0]
-"""
+from user_case import COOLER, USER_HEXAPOD, USER_STRUTS, write_telescope
 
 
 @pytest.fixture(scope="module")

@@ -260,6 +260,21 @@ class JitterRun:
         return [textwrap.fill(x, width=100, subsequent_indent="      ") for x in lines]
 
 
+def telescope_of(
+    inputs: AnalysisInputs, args: argparse.Namespace, progress: Callable[[str], None]
+) -> Telescope:
+    """The built-in telescope of ``inputs`` (through the model cache of ``args``), or
+    ``--superelement``'s."""
+    from hexiso.services.telescope import Telescope
+    from hexiso.telescope.design import TelescopeDesign
+
+    source = inputs.telescope
+    if isinstance(source, TelescopeDesign):
+        cache = cmd.model_cache(args)
+        return Telescope.built_in(source, inputs.mesh_size_m, cache, progress=progress)
+    return Telescope.from_file(source, Path(args.superelement))
+
+
 def jitter_analysis_of(
     inputs: AnalysisInputs, args: argparse.Namespace, progress: Callable[[str], None]
 ) -> JitterRun:
@@ -268,15 +283,10 @@ def jitter_analysis_of(
     first, then the references) and hard-mounted by the rule of
     :func:`hexiso.services.isolators.hard_mount`."""
     from hexiso.services.isolators import evaluated_isolators
-    from hexiso.services.telescope import Telescope, jitter_analysis
-    from hexiso.telescope.design import TelescopeDesign
+    from hexiso.services.telescope import jitter_analysis
 
     cache = cmd.model_cache(args)
-    source = inputs.telescope
-    if isinstance(source, TelescopeDesign):
-        telescope = Telescope.built_in(source, inputs.mesh_size_m, cache, progress=progress)
-    else:
-        telescope = Telescope.from_file(source, Path(args.superelement))
+    telescope = telescope_of(inputs, args, progress)
     evaluated = evaluated_isolators(
         inputs.doc,
         telescope.payload,

@@ -73,6 +73,9 @@ def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
         metavar="N",
         help="with --robust: samples of the approximation (2048)",
     )
+    from hexiso.cli.optimize_budget import add_budget_options
+
+    add_budget_options(p)
     cmd.add_json(p, help="print one JSON object")
     cmd.add_output(p, metavar="DIR", help="write optimum.toml and optimum.json there")
     cmd.add_force(p, help="replace optimum.toml and optimum.json in --out")
@@ -81,9 +84,13 @@ def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``hexiso optimize``."""
+    file = DesignDocument.load(args.file)
+    from hexiso.cli.optimize_budget import run_budget_objective, wants_budget
+
+    if wants_budget(args, file):
+        return run_budget_objective(args, file)
     if args.out:
         check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
-    file = DesignDocument.load(args.file)
     problem = problem_from_file(
         file.design(),
         file.reader("design"),

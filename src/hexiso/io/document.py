@@ -31,6 +31,7 @@ if TYPE_CHECKING:
     from hexiso.design.problem import DesignProblem
     from hexiso.io.attitude import AttitudeInputs
     from hexiso.io.config import DesignFile
+    from hexiso.io.requirement import RequirementSection
     from hexiso.io.study import StudySection
     from hexiso.isolator.model import Design
     from hexiso.optics.budget import BudgetInputs
@@ -153,6 +154,16 @@ class DesignDocument:
             payload = self.design().payload if self.has("payload") else None
             struts = controlled_struts(self.reader("control"), struts, hexapod, payload)  # type: ignore[arg-type]
         return hexapod, struts
+
+    def requirement(self) -> RequirementSection:
+        """``[design]`` with ``objective = "budget"``: a design to the requirement
+        (:func:`hexiso.io.requirement.read_requirement`)."""
+        from hexiso.io.requirement import read_requirement
+
+        r = self.reader("design")
+        if r is None:
+            raise ConfigError("design", "missing", 'a [design] section (objective = "budget")')
+        return read_requirement(r)
 
     def hybrid_loop(self) -> tuple[ActiveStrut, bool] | None:
         """``[control]``'s loop for the hybrid design beside the passive one (None

@@ -1,0 +1,195 @@
+"""``hexiso optimize FILE --objective budget``: the isolator designed to the requirement
+(docs/requirement.md)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from hexiso.cli import args as cmd
+
+if TYPE_CHECKING:
+    from hexiso.io.document import DesignDocument
+    from hexiso.requirement import Evaluation
+    from hexiso.services.requirement import RequirementRun
+
+__all__ = ["OUT_FILES", "add_budget_options", "run_budget_objective"]
+
+#: The files ``--out DIR`` receives (front.png with ``--pareto``).
+OUT_FILES = ("budget-optimal.toml", "budget-optimal.json", "front.png")
+
+
+def add_budget_options(p: argparse.ArgumentParser) -> None:
+    """``--objective``, ``--pareto``, ``--workers``, ``--scheduler`` and the analysis'
+    options (telescope, points)."""
+    from hexiso.cli.jitter import add_analysis_options
+
+    p.add_argument(
+        "--objective",
+        choices=("isotropy", "budget"),
+        default=None,
+        help="isotropy (kappa, the note's) or budget (the worst-case RMS line of sight of the "
+        "file's budget); default: [design] objective",
+    )
+    p.add_argument(
+        "--pareto", type=int, default=0, metavar="N",
+        help="with the budget objective: the front of N points, worst case against the "
+        "lowest isolator mode",
+    )  # fmt: skip
+    p.add_argument(
+        "--workers", type=int, default=None, metavar="N",
+        help="local processes of the global stage (default: CPUs)",
+    )  # fmt: skip
+    p.add_argument(
+        "--scheduler", default=None, metavar="ADDRESS",
+        help="a Dask scheduler you trust (tcp://HOST:PORT or tls://HOST:PORT) for the global stage",
+    )  # fmt: skip
+    add_analysis_options(p)
+
+
+def wants_budget(args: argparse.Namespace, doc: DesignDocument) -> bool:
+    """Whether the run is the budget objective's (``--objective``, else ``[design]``)."""
+    if args.objective is not None:
+        return bool(args.objective == "budget")
+    design = doc.reader("design")
+    return design is not None and design.table.get("objective") == "budget"
+
+
+def run_budget_objective(args: argparse.Namespace, doc: DesignDocument) -> int:
+    """Run the design to the requirement: read and check everything, search, print."""
+    from hexiso.cli.jitter import analysis_inputs, telescope_of
+    from hexiso.cli.progress import StageProgress
+    from hexiso.cli.textout import to_json
+    from hexiso.errors import InputError
+    from hexiso.infra.output import check_output_files
+    from hexiso.services.requirement import requirement_setup, run_requirement
+    from hexiso.uncertainty.executor import check_scheduler_address, make_executor
+
+    if args.robust:
+        raise InputError("--robust", True, "the isotropy objective (the budget's is nominal)")
+    if args.pareto:
+        cmd.check_int_range("--pareto", args.pareto, 2, 64)
+    if args.workers is not None:
+        cmd.check_int_range("--workers", args.workers, 1, 1024)
+    scheduler = None
+    if args.scheduler is not None:
+        scheduler = check_scheduler_address("--scheduler", args.scheduler)
+    if args.out:
+        check_output_files(args.out, OUT_FILES, option="--out", force=args.force)
+    doc.requirement()  # [design] checked before any work
+    inputs = analysis_inputs(args)
+    budget_inputs = doc.budget_inputs(inputs.settings, inputs.psd)
+    progress = StageProgress(quiet=bool(args.json))
+    with progress:
+        telescope = telescope_of(inputs, args, progress)
+        setup = requirement_setup(
+            doc, telescope, inputs.settings, budget_inputs, cmd.model_cache(args),
+            progress=progress,
+        )  # fmt: skip
+        executor = make_executor(args.workers, scheduler, field="--scheduler")
+        try:
+            run = run_requirement(setup, executor, pareto=args.pareto, progress=progress)
+        finally:
+            executor.shutdown()
+    if args.out:
+        _write(Path(args.out), run, telescope.payload)
+    if args.json:
+        print(to_json(run.as_dict()))
+    else:
+        print(format_run(run))
+    return 0
+
+
+def _row(name: str, e: Evaluation, requirement: float) -> list[str]:
+    from hexiso.optics.requirement import requirement_verdict
+
+    v = e.values
+    met = "yes" if e.feasible else "no: " + ", ".join(e.missed or (e.error,))
+    return [
+        name,
+        f"{1e3 * v['payload_radius']:.4g}", f"{1e3 * v['base_radius']:.4g}",
+        f"{v['payload_pair_angle_deg']:.4g}", f"{v['base_pair_angle_deg']:.4g}",
+        f"{1e3 * v['height']:.4g}", f"{v['stiffness']:.4g}", f"{v['damping']:.4g}",
+        f"{e.lowest_isolator_hz:.4g}", f"{e.worst_los_arcsec:.4e}",
+        requirement_verdict(e.worst_los_arcsec, requirement), met,
+    ]  # fmt: skip
+
+
+def format_run(run: RequirementRun) -> str:
+    """The text of the command: the designs side by side, the optimum's constraints, what
+    the search did and can claim."""
+    from hexiso.cli.textout import format_table
+    from hexiso.requirement.evaluate import unit
+
+    r, req = run.result, run.setup.evaluator.budget.requirement_arcsec
+    labels = {k: e.label for k, e in run.setup.references.items()}
+    rows = [_row(f"budget-optimal ({r.status})", r.best, req)]
+    rows += [_row(labels[k], e, req) for k, e in run.references.items()]
+    head = [
+        "design", "R_P (mm)", "R_B (mm)", "phi (deg)", "theta (deg)", "H (mm)", "k (N/m)",
+        "c (N s/m)", "lowest mode (Hz)", "worst (arcsec)", "requirement", "constraints met",
+    ]  # fmt: skip
+    out = [
+        format_table(
+            head,
+            rows,
+            title=f"Design to the requirement ({req:g} arcsec): the budget's "
+            f"worst case; the variables not varied from {run.setup.fixed_from}",
+        ),
+    ]
+    if r.best.constraints:
+        crow = [
+            [k, f"{v:.4g} {unit(k)}", f"{lim:.4g} {unit(k)}", f"{g:+.3g}",
+             "met" if k not in r.best.missed else "VIOLATED"]
+            for k, (v, lim, g) in r.best.constraints.items()
+        ]  # fmt: skip
+        title = "Constraints of the budget-optimal design"
+        out.append(format_table(["constraint", "value", "limit", "margin", ""], crow, title=title))
+    out.append(
+        f"{r.statement}.\n{r.evaluations} designs in {r.seconds:.1f} s ({r.rate_per_s:.3g} per s, "
+        f"global stage on {r.executor}); the optimum re-evaluated by the general budget: "
+        f"{run.full_check_arcsec:.6e} arcsec (relative difference {run.full_check_error:.1e})."
+    )
+    if run.front:
+        frow = [
+            [f"{fp.level_hz:.4g}", f"{fp.best.lowest_isolator_hz:.4g}",
+             f"{fp.best.worst_los_arcsec:.4e}"]
+            for fp in run.front
+        ]  # fmt: skip
+        fhead = ["lowest mode >= (Hz)", "lowest mode (Hz)", "worst (arcsec)"]
+        title = "The front: the optimum per lowest-mode bound"
+        out.append(format_table(fhead, frow, title=title))
+    return "\n\n".join(out)
+
+
+def _write(out: Path, run: RequirementRun, payload: object) -> None:
+    """budget-optimal.toml (a design file every command loads), .json, front.png."""
+    from hexiso.cli.textout import to_json
+    from hexiso.infra.output import write_figure_atomic, write_text_atomic
+    from hexiso.io.config import write_design
+    from hexiso.io.writers import design_to_dict
+
+    best = run.result.best
+    iso = run.setup.evaluator.isolator(best.values)
+    doc = design_to_dict(iso.hexapod, payload, best.values["stiffness"], best.values["damping"])  # type: ignore[arg-type]
+    header = (
+        f"hexiso optimize --objective budget: worst case {best.worst_los_arcsec:.6e} arcsec "
+        f"({run.result.status}), lowest isolator mode {best.lowest_isolator_hz:.6g} Hz.\n"
+        "The [payload] is the telescope's rigid mass properties; the sources, bus and "
+        "telescope are those of the file optimised."
+    )
+    write_design(out / OUT_FILES[0], doc, header)
+    write_text_atomic(out / OUT_FILES[1], to_json(run.as_dict()) + "\n")
+    written = list(OUT_FILES[:2])
+    if run.front:
+        from hexiso.requirement.plots import plot_front
+
+        labels = {k: e.label for k, e in run.setup.references.items()}
+        marks = {"budget-optimal": best, **{labels[k]: e for k, e in run.references.items()}}
+        fig = plot_front(run.front, marks, run.setup.evaluator.budget.requirement_arcsec)
+        write_figure_atomic(fig, out / OUT_FILES[2], dpi=110, fmt="png")
+        written.append(OUT_FILES[2])
+    for name in written:
+        print(f"wrote {out / name}", file=sys.stderr)

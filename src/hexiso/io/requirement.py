@@ -1,0 +1,174 @@
+"""``[design] objective = "budget"``: a design to the requirement (docs/requirement.md).
+
+    [design]
+    objective = "budget"         # minimise the budget's worst-case RMS line of sight
+    samples = 64                 # the global stage's Sobol sample
+    seed = 0
+    max_evaluations = 150        # the local stage (COBYLA)
+
+    [design.variables]           # [lower, upper]; m, deg, N/m, N s/m
+    base_radius = [0.15, 0.35]
+    height = [0.06, 0.25]
+    stiffness = [100.0, 3000.0]
+    damping = [0.5, 30.0]
+
+    [design.constraints]         # each optional
+    min_isolator_hz = 1.0        # the lowest isolator mode, Hz (or min_isolator_factor)
+    min_isolator_factor = 10.0   # times [attitude] bandwidth_hz
+    max_stroke_m = 1e-6          # under the budget's sources (tonal worst, largest strut)
+    max_load_case_stroke_m = 2e-3  # under the note's load cases
+    strut_length_m = [0.08, 0.4]
+
+The variables not listed keep the file's design (``[hexapod]``, ``[struts]``), else the
+adopted one (the note-di optimum for the telescope).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from hexiso.design.problem import Bound
+from hexiso.errors import ConfigError, InputError
+from hexiso.io.reader import SectionReader
+from hexiso.requirement.problem import REQUIREMENT_UNITS, REQUIREMENT_VARIABLES, RequirementProblem
+
+__all__ = ["REQUIREMENT_KEYS", "RequirementSection", "read_requirement"]
+
+#: The keys of ``[design]`` with the budget objective.
+REQUIREMENT_KEYS = ("objective", "variables", "constraints", "samples", "seed", "max_evaluations")
+_CONSTRAINTS = (
+    "min_isolator_hz",
+    "min_isolator_factor",
+    "max_stroke_m",
+    "max_load_case_stroke_m",
+    "strut_length_m",
+)
+
+
+@dataclass(frozen=True)
+class RequirementSection:
+    """What ``[design]`` gives for the budget objective, before the fixed values are
+    known (the file's design or the adopted one).
+
+    Attributes
+    ----------
+    bounds : tuple of Bound
+    constraints : dict of str to Any
+        ``min_isolator_hz``, ``max_stroke_m``, ``max_load_case_stroke_m``,
+        ``strut_length_m`` as given.
+    min_isolator_factor : float or None
+        The lowest isolator mode's bound as a multiple of ``[attitude] bandwidth_hz``.
+    samples, seed, max_evaluations : int
+    """
+
+    bounds: tuple[Bound, ...]
+    constraints: dict[str, Any] = field(default_factory=dict)
+    min_isolator_factor: float | None = None
+    samples: int = 64
+    seed: int = 0
+    max_evaluations: int = 150
+
+    def problem(
+        self,
+        fixed: Mapping[str, float],
+        attitude_bandwidth_hz: float | None = None,
+        name: str = "design",
+    ) -> RequirementProblem:
+        """The problem with the values of the variables not varied (``fixed``) and the
+        attitude bandwidth (Hz; needed by ``min_isolator_factor``)."""
+        c = dict(self.constraints)
+        if self.min_isolator_factor is not None:
+            if attitude_bandwidth_hz is None:
+                raise ConfigError(
+                    "design.constraints.min_isolator_factor", self.min_isolator_factor,
+                    "an [attitude] section (its bandwidth_hz), or min_isolator_hz",
+                )  # fmt: skip
+            c["min_isolator_hz"] = self.min_isolator_factor * attitude_bandwidth_hz
+        try:
+            return RequirementProblem(
+                self.bounds, fixed, samples=self.samples, seed=self.seed,
+                max_evaluations=self.max_evaluations, name=name, **c,
+            )  # fmt: skip
+        except InputError as exc:
+            raise ConfigError(exc.field, exc.value, exc.accepted) from None
+
+
+def read_requirement(section: SectionReader) -> RequirementSection:
+    """``[design]`` with ``objective = "budget"`` (module docstring).
+
+    Raises
+    ------
+    ConfigError
+        Naming the key (``design.variables.height``, ``design.constraints.max_stroke_m``),
+        the value and what is accepted.
+    """
+    r = SectionReader(section.name, section.table, REQUIREMENT_KEYS)
+    r.string("objective", choices=("budget",))
+    bounds = _variables(r.table_of("variables"))
+    c: dict[str, Any] = {}
+    factor = None
+    if r.has("constraints"):
+        cr = r.table_of("constraints", known=_CONSTRAINTS)
+        if cr.has("min_isolator_hz") and cr.has("min_isolator_factor"):
+            raise ConfigError(
+                cr.field("min_isolator_factor"), cr.table["min_isolator_factor"],
+                "either min_isolator_hz or min_isolator_factor, not both",
+            )  # fmt: skip
+        if cr.has("min_isolator_hz"):
+            c["min_isolator_hz"] = cr.number("min_isolator_hz", minimum=0.0, maximum=1e4, unit="Hz")
+        if cr.has("min_isolator_factor"):
+            factor = cr.number("min_isolator_factor", minimum=0.0, maximum=1e4)
+        for key in ("max_stroke_m", "max_load_case_stroke_m"):
+            if cr.has(key):
+                c[key] = cr.number(key, minimum=0.0, maximum=10.0, unit="m")
+        if cr.has("strut_length_m"):
+            c["strut_length_m"] = _pair(cr, "strut_length_m")
+        cr.finish()
+    samples = r.integer("samples", 64, minimum=4, maximum=2**14,
+                        why="at most 16384: one budget per design")  # fmt: skip
+    seed = r.integer("seed", 0, minimum=0, maximum=2**63 - 1)
+    evals = r.integer("max_evaluations", 150, minimum=1, maximum=100_000)
+    r.finish()
+    try:
+        # validated now, with placeholder values for the fixed ones
+        RequirementProblem(bounds, _placeholders(bounds), **c)
+    except InputError as exc:
+        raise ConfigError(exc.field, exc.value, exc.accepted) from None
+    return RequirementSection(bounds, c, factor, samples, seed, evals)
+
+
+def _variables(r: SectionReader) -> tuple[Bound, ...]:
+    bounds = []
+    for key in list(r.table):
+        if key not in REQUIREMENT_UNITS:
+            raise ConfigError(
+                r.field(key), r.raw(key),
+                "a variable of the budget objective: " + ", ".join(REQUIREMENT_VARIABLES),
+            )  # fmt: skip
+        lo, hi = _pair(r, key)
+        bounds.append(Bound(key, lo, hi))
+    r.finish()
+    if not bounds:
+        raise ConfigError("design.variables", {}, "at least one variable with its bounds")
+    return tuple(bounds)
+
+
+def _pair(r: SectionReader, key: str) -> tuple[float, float]:
+    raw = r.raw(key)
+    unit = REQUIREMENT_UNITS.get(key, "m")
+    ok = isinstance(raw, list) and len(raw) == 2
+    if not ok or any(isinstance(x, bool) or not isinstance(x, int | float) for x in raw):
+        raise ConfigError(r.field(key), raw, f"[lower, upper], two numbers in {unit}")
+    return float(raw[0]), float(raw[1])
+
+
+def _placeholders(bounds: tuple[Bound, ...]) -> dict[str, float]:
+    """Valid values of the variables not varied (the validation of the bounds alone)."""
+    values = {
+        "payload_radius": 0.2, "base_radius": 0.2, "payload_pair_angle_deg": 30.0,
+        "base_pair_angle_deg": 90.0, "height": 0.1, "stiffness": 1000.0, "damping": 1.0,
+    }  # fmt: skip
+    varied = {b.name for b in bounds}
+    return {k: v for k, v in values.items() if k not in varied}

@@ -1,0 +1,241 @@
+"""One design's jitter budget and constraints (docs/requirement.md).
+
+:class:`Evaluator` turns a point of a :class:`~hexiso.requirement.problem.RequirementProblem`
+into an isolator (the symmetric hexapod of its five parameters, six equal spring-damper
+struts) and evaluates it on the telescope, sources and bus of a
+:class:`hexiso.uncertainty.budget_los.BudgetLOS` (the telescope's condensed modes and the
+sources' spectra kept across designs): the worst-case RMS line of sight (each tonal source
+at its exact worst speed, the others' broadband RMS, root-sum-square) and each constraint
+asked, as a margin ``g`` (>= 0 met, relative to its limit).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexiso.errors import InputError
+from hexiso.requirement.problem import REQUIREMENT_UNITS, RequirementProblem
+
+if TYPE_CHECKING:
+    from hexiso.isolator.model import Isolator
+    from hexiso.optics.budget import JitterBudget
+    from hexiso.uncertainty.budget_los import BudgetLOS
+
+__all__ = ["CONSTRAINT_UNITS", "MET_TOLERANCE", "Evaluation", "Evaluator"]
+
+Array = NDArray[np.float64]
+
+#: Each constraint's unit (its value and limit).
+CONSTRAINT_UNITS: dict[str, str] = {
+    "min_isolator_hz": "Hz",
+    "max_stroke_m": "m",
+    "max_load_case_stroke_m": "m",
+    "strut_length_m": "m",
+}
+#: A constraint counts as met when its margin is at least minus this (relative to its
+#: limit: a lowest mode 1e-6 below its bound is on it).
+MET_TOLERANCE = 1e-6
+#: The worst case given to a design that cannot be built (degenerate geometry), arcsec.
+_UNBUILT = 1e3
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """One design evaluated.
+
+    Attributes
+    ----------
+    x : (d,) ndarray
+        The problem's variables.
+    values : dict of str to float
+        Every variable (:data:`~hexiso.requirement.problem.REQUIREMENT_UNITS`).
+    worst_los_arcsec : float
+        The budget's worst case, arcsec (``_UNBUILT`` for a design that cannot be built).
+    constraints : dict of str to (float, float, float)
+        Per constraint asked: (value, limit, margin ``g``); ``g >= 0`` met. The strut
+        length's value is the length farthest outside (or nearest) its bounds.
+    lowest_isolator_hz : float
+        The lowest isolator mode (coupled, fixed base), Hz (nan when not built).
+    error : str
+        Why the design could not be built ("" when it was).
+    """
+
+    x: Array
+    values: dict[str, float]
+    worst_los_arcsec: float
+    constraints: dict[str, tuple[float, float, float]] = field(default_factory=dict)
+    lowest_isolator_hz: float = float("nan")
+    error: str = ""
+
+    @property
+    def violation(self) -> float:
+        """The sum of the constraints' shortfalls ``max(0, -g)`` (0: feasible)."""
+        if self.error:
+            return 1e6
+        return float(sum(max(0.0, -g) for _, _, g in self.constraints.values()))
+
+    @property
+    def feasible(self) -> bool:
+        """Whether every constraint is met (to :data:`MET_TOLERANCE` of its limit)."""
+        return not self.error and not self.missed
+
+    @property
+    def missed(self) -> tuple[str, ...]:
+        """The constraints not met (:data:`MET_TOLERANCE`)."""
+        return tuple(k for k, (_, _, g) in self.constraints.items() if g < -MET_TOLERANCE)
+
+    @property
+    def binding(self) -> tuple[str, ...]:
+        """The constraints violated, or active (``|g| <= 1e-3``)."""
+        return tuple(k for k, (_, _, g) in self.constraints.items() if g <= 1e-3)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready, SI: ``values``, ``worst_los_arcsec``, ``lowest_isolator_hz``,
+        ``constraints`` (``value``, ``limit``, ``margin``, ``unit``, ``met``), ``feasible``."""
+        return {
+            "values": dict(self.values),
+            "worst_los_arcsec": self.worst_los_arcsec,
+            "lowest_isolator_hz": self.lowest_isolator_hz,
+            "constraints": {
+                k: {
+                    "value": v,
+                    "limit": lim,
+                    "margin": g,
+                    "unit": CONSTRAINT_UNITS[k],
+                    "met": bool(g >= -MET_TOLERANCE),
+                }
+                for k, (v, lim, g) in self.constraints.items()
+            },
+            "feasible": self.feasible,
+            **({"error": self.error} if self.error else {}),
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class Evaluator:
+    """Evaluates designs of ``problem`` on the budget of ``budget`` (module docstring).
+
+    Picklable: sent to worker processes (the budget's kernel travels empty and each
+    process fills its own).
+
+    Parameters
+    ----------
+    problem : RequirementProblem
+    budget : BudgetLOS
+        The telescope, the sources, the bus and the budget settings
+        (:func:`hexiso.services.montecarlo.budget_los`).
+    """
+
+    problem: RequirementProblem
+    budget: BudgetLOS
+
+    def isolator(self, values: dict[str, float]) -> Isolator:
+        """The isolator of a full set of ``values``."""
+        from hexiso.core.geometry import Hexapod
+        from hexiso.core.struts import SpringDamper
+        from hexiso.isolator.model import Isolator
+        from hexiso.uncertainty.budget_los import CONFIGURATION
+
+        hexapod = Hexapod.symmetric(
+            values["payload_radius"],
+            values["base_radius"],
+            values["payload_pair_angle_deg"],
+            values["base_pair_angle_deg"],
+            values["height"],
+        )
+        struts = SpringDamper(np.full(6, values["stiffness"]), np.full(6, values["damping"]))
+        return Isolator(hexapod, struts, CONFIGURATION)
+
+    def budget_of(self, values: dict[str, float], *, kernel: bool = True) -> JitterBudget:
+        """The full budget of a design (``kernel=False``: without the kept kernel, the
+        general path every command takes)."""
+        b = self.budget
+        analysis = b.analysis(self.isolator(values))
+        return b.run(analysis, b.inputs, kernel=b.kernel if kernel else None)
+
+    def evaluate(self, x: Array) -> Evaluation:
+        """The design at ``x`` (d,): its worst case and its constraints."""
+        return self.evaluate_values(self.problem.values(np.asarray(x, float)))
+
+    def evaluate_values(self, values: dict[str, float]) -> Evaluation:
+        """The design of a full set of ``values`` (a reference design may lie outside
+        the problem's bounds and fixed values): its worst case and its constraints."""
+        from hexiso.uncertainty.budget_los import CONFIGURATION
+
+        p = self.problem
+        x = p.point(values)
+        try:
+            isolator = self.isolator(values)
+        except InputError as exc:
+            return Evaluation(x, values, _UNBUILT, error=str(exc))
+        b = self.budget
+        analysis = b.analysis(isolator)
+        budget = b.run(analysis, b.inputs, kernel=b.kernel)
+        lowest = float(analysis.isolator_modes_hz(CONFIGURATION)[0])
+        out: dict[str, tuple[float, float, float]] = {}
+        if p.min_isolator_hz is not None:
+            out["min_isolator_hz"] = (lowest, p.min_isolator_hz, lowest / p.min_isolator_hz - 1)
+        if p.max_stroke_m is not None or p.max_load_case_stroke_m is not None:
+            out.update(self._stroke(analysis, budget))
+        if p.strut_length_m is not None:
+            out["strut_length_m"] = _length(isolator, p.strut_length_m)
+        return Evaluation(x, values, budget.worst_arcsec(CONFIGURATION), out, lowest)
+
+    def _stroke(self, analysis: Any, budget: JitterBudget) -> dict[str, tuple[float, float, float]]:
+        from hexiso.optics.budget_stroke import budget_stroke
+        from hexiso.uncertainty.budget_los import CONFIGURATION
+
+        p, inputs = self.problem, self.budget.inputs
+        s = budget_stroke(
+            analysis, inputs.sources, inputs.bus, budget.frequencies_hz,
+            speed_points=inputs.settings.speed_points,
+        )[CONFIGURATION]  # fmt: skip
+        out = {}
+        if p.max_stroke_m is not None:
+            v = float(np.max(s.worst_tonal_m))
+            out["max_stroke_m"] = (v, p.max_stroke_m, 1 - v / p.max_stroke_m)
+        if p.max_load_case_stroke_m is not None:
+            v = max(s.load_cases_m.values())
+            out["max_load_case_stroke_m"] = (
+                v,
+                p.max_load_case_stroke_m,
+                1 - v / p.max_load_case_stroke_m,
+            )
+        return out
+
+    def rescore(self, e: Evaluation) -> Evaluation:
+        """``e`` (evaluated for another lowest-mode bound) with this problem's
+        ``min_isolator_hz`` margin; the budget and the other constraints as they were."""
+        from dataclasses import replace
+
+        limit = self.problem.min_isolator_hz
+        out = {k: v for k, v in e.constraints.items() if k != "min_isolator_hz"}
+        if limit is not None and not e.error:
+            f = e.lowest_isolator_hz
+            out = {"min_isolator_hz": (f, limit, f / limit - 1), **out}
+        return replace(e, constraints=out)
+
+    def evaluate_many(self, X: Sequence[Array]) -> list[Evaluation]:
+        """:meth:`evaluate` of each point (a chunk of the global stage)."""
+        return [self.evaluate(x) for x in X]
+
+
+def _length(isolator: Isolator, bounds: tuple[float, float]) -> tuple[float, float, float]:
+    """(length, limit, margin) of the strut length farthest from its bounds' inside."""
+    lengths = np.asarray(isolator.hexapod.strut_lengths(), float)
+    lo, hi = bounds
+    g_lo = float(np.min(lengths)) / lo - 1 if lo > 0 else np.inf
+    g_hi = 1 - float(np.max(lengths)) / hi
+    if g_lo < g_hi:
+        return float(np.min(lengths)), lo, g_lo
+    return float(np.max(lengths)), hi, g_hi
+
+
+def unit(name: str) -> str:
+    """A variable's or a constraint's unit."""
+    return REQUIREMENT_UNITS.get(name) or CONSTRAINT_UNITS[name]

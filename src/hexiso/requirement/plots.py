@@ -1,0 +1,46 @@
+"""The trade-off front of a design to the requirement; returns the figure, never shows it."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
+
+from hexiso.requirement.evaluate import Evaluation
+from hexiso.requirement.search import FrontPoint
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+__all__ = ["plot_front"]
+
+
+def plot_front(
+    front: Sequence[FrontPoint],
+    marks: Mapping[str, Evaluation],
+    requirement_arcsec: float,
+) -> Figure:
+    """The worst-case RMS line of sight (arcsec, log) against the lowest isolator mode
+    (Hz, log): the front (the optimum for each lower bound of the lowest mode), the
+    designs of ``marks`` (name: evaluation) marked, the requirement drawn."""
+    from matplotlib.figure import Figure
+
+    from hexiso.core.plotstyle import engineering_grid, fixed_layout, fixed_title, log_axis
+
+    fig = Figure(figsize=(7.0, 5.0))
+    ax = fig.subplots()
+    fixed_layout(fig, left=0.85, right=0.25, bottom=0.6, top=0.45)
+    f = [fp.best.lowest_isolator_hz for fp in front]
+    w = [fp.best.worst_los_arcsec for fp in front]
+    ax.loglog(f, w, "o-", color="C0", ms=4, label="front: the optimum per lowest-mode bound")
+    for (name, e), m in zip(marks.items(), "*DPXsv", strict=False):
+        ax.loglog([e.lowest_isolator_hz], [e.worst_los_arcsec], m, ms=10, mec="k", label=name)
+    ax.axhline(requirement_arcsec, color="tab:purple", lw=2.0,
+               label=f"requirement {requirement_arcsec:g} arcsec")  # fmt: skip
+    ax.set_xlabel("lowest isolator mode (Hz)")
+    ax.set_ylabel("worst-case RMS line of sight (arcsec)")
+    log_axis(ax.xaxis)
+    log_axis(ax.yaxis)
+    engineering_grid(ax)
+    ax.legend(fontsize="small")
+    fixed_title(ax, "Worst case against the lowest isolator mode (the isolation / attitude trade)")
+    return fig

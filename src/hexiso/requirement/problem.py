@@ -1,0 +1,188 @@
+"""The problem of designing to the requirement: variables, fixed values, constraints.
+
+The variables are the symmetric hexapod's five parameters and the struts' stiffness and
+damping (the six struts equal), each with bounds; the others keep the values the problem
+fixes (the file's design). Each constraint is optional:
+
+- ``min_isolator_hz``: the lowest isolator mode of the coupled model (telescope on the
+  isolator, fixed base) at least this, Hz (the note's isolation / attitude rule: an
+  order of magnitude above the attitude bandwidth);
+- ``max_stroke_m``: the struts' stroke under the budget's sources (each tonal source at
+  its worst speed, the lines' amplitudes added; the largest strut) at most this, m;
+- ``max_load_case_stroke_m``: the largest of the note's load cases (note Table 3) at most
+  this, m;
+- ``strut_length_m``: (lower, upper) of the six strut lengths, m.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexiso.design.problem import Bound
+from hexiso.errors import InputError
+
+__all__ = ["REQUIREMENT_UNITS", "REQUIREMENT_VARIABLES", "RequirementProblem"]
+
+Array = NDArray[np.float64]
+
+#: The variables of a design to the requirement and their units.
+REQUIREMENT_UNITS: dict[str, str] = {
+    "payload_radius": "m",
+    "base_radius": "m",
+    "payload_pair_angle_deg": "deg",
+    "base_pair_angle_deg": "deg",
+    "height": "m",
+    "stiffness": "N/m",
+    "damping": "N s/m",
+}
+REQUIREMENT_VARIABLES: tuple[str, ...] = tuple(REQUIREMENT_UNITS)
+#: Physical range of each (lower excluded for lengths and the stiffness).
+_PHYSICAL: dict[str, tuple[float, float]] = {
+    "payload_radius": (0.0, 100.0),
+    "base_radius": (0.0, 100.0),
+    "payload_pair_angle_deg": (0.0, 180.0),
+    "base_pair_angle_deg": (0.0, 180.0),
+    "height": (0.0, 100.0),
+    "stiffness": (0.0, 1e10),
+    "damping": (0.0, 1e8),
+}
+_OPEN_BELOW = ("payload_radius", "base_radius", "height", "stiffness")
+
+
+@dataclass(frozen=True)
+class RequirementProblem:
+    """A design to the requirement (module docstring).
+
+    Parameters
+    ----------
+    bounds : tuple of Bound
+        The variables (names of :data:`REQUIREMENT_VARIABLES`) with their bounds, in
+        :data:`REQUIREMENT_UNITS`.
+    fixed : mapping of str to float
+        The value of every variable not in ``bounds``.
+    min_isolator_hz, max_stroke_m, max_load_case_stroke_m : float, optional
+        The constraints (module docstring); None: not asked.
+    strut_length_m : (float, float), optional
+        Bounds of every strut's length, m.
+    samples : int
+        The global stage's Sobol sample (a power of 2 is used, at least this).
+    seed : int
+        The sample's scrambling seed.
+    max_evaluations : int
+        The local stage's evaluations (COBYLA).
+    name : str
+        A label.
+
+    Examples
+    --------
+    >>> from hexiso.design.problem import Bound
+    >>> fixed = {"payload_radius": 0.178, "base_radius": 0.2, "payload_pair_angle_deg": 30.0,
+    ...          "base_pair_angle_deg": 80.0, "height": 0.12, "damping": 5.0}
+    >>> p = RequirementProblem((Bound("stiffness", 100.0, 2000.0),), fixed, min_isolator_hz=1.0)
+    >>> p.names, p.constraint_names
+    (('stiffness',), ('min_isolator_hz',))
+    """
+
+    bounds: tuple[Bound, ...]
+    fixed: Mapping[str, float] = field(default_factory=dict)
+    min_isolator_hz: float | None = None
+    max_stroke_m: float | None = None
+    max_load_case_stroke_m: float | None = None
+    strut_length_m: tuple[float, float] | None = None
+    samples: int = 64
+    seed: int = 0
+    max_evaluations: int = 150
+    name: str = "design"
+
+    def __post_init__(self) -> None:
+        names = [b.name for b in self.bounds]
+        if not names:
+            raise InputError("design.variables", {}, "at least one variable with its bounds")
+        for b in self.bounds:
+            _check_bound(b)
+        if len(set(names)) != len(names):
+            raise InputError("design.variables", names, "each variable once")
+        fixed = {k: float(v) for k, v in self.fixed.items() if k not in names}
+        missing = [k for k in REQUIREMENT_VARIABLES if k not in names and k not in fixed]
+        if missing:
+            raise InputError(
+                "design.variables", missing[0], "a value in the design file, or bounds"
+            )
+        for k, v in fixed.items():
+            if k in REQUIREMENT_UNITS:
+                _check_value(f"design.fixed.{k}", k, v)
+        object.__setattr__(
+            self, "fixed", {k: fixed[k] for k in REQUIREMENT_VARIABLES if k in fixed}
+        )
+        for key in ("min_isolator_hz", "max_stroke_m", "max_load_case_stroke_m"):
+            v = getattr(self, key)
+            if v is not None and not (math.isfinite(v) and v > 0):
+                raise InputError(f"design.constraints.{key}", v, "a number > 0")
+        if self.strut_length_m is not None:
+            lo, hi = self.strut_length_m
+            if not (0 <= lo < hi and math.isfinite(hi)):
+                raise InputError(
+                    "design.constraints.strut_length_m", list(self.strut_length_m),
+                    "[lower, upper] with 0 <= lower < upper, m",
+                )  # fmt: skip
+        if self.samples < 4:
+            raise InputError("design.samples", self.samples, "at least 4")
+        if self.max_evaluations < 1:
+            raise InputError("design.max_evaluations", self.max_evaluations, "at least 1")
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The variables, in the order of ``bounds``."""
+        return tuple(b.name for b in self.bounds)
+
+    @property
+    def lower(self) -> Array:
+        """(d,) the variables' lower bounds."""
+        return np.array([b.lower for b in self.bounds])
+
+    @property
+    def upper(self) -> Array:
+        """(d,) the variables' upper bounds."""
+        return np.array([b.upper for b in self.bounds])
+
+    @property
+    def constraint_names(self) -> tuple[str, ...]:
+        """The constraints asked, in a fixed order."""
+        keys = ("min_isolator_hz", "max_stroke_m", "max_load_case_stroke_m", "strut_length_m")
+        return tuple(k for k in keys if getattr(self, k) is not None)
+
+    def values(self, x: Array) -> dict[str, float]:
+        """Every variable's value at the point ``x`` (d,) of the variables."""
+        out = dict(self.fixed)
+        out.update({n: float(v) for n, v in zip(self.names, np.asarray(x, float), strict=True)})
+        return {k: out[k] for k in REQUIREMENT_VARIABLES}
+
+    def point(self, values: Mapping[str, float]) -> Array:
+        """(d,) the variables of a full set of ``values``."""
+        return np.array([float(values[n]) for n in self.names])
+
+
+def _check_value(field_name: str, name: str, v: float) -> None:
+    lo, hi = _PHYSICAL[name]
+    low_ok = v > lo if name in _OPEN_BELOW else v >= lo
+    if not (math.isfinite(v) and low_ok and v <= hi):
+        op = ">" if name in _OPEN_BELOW else ">="
+        raise InputError(field_name, v, f"{op} {lo:g} and <= {hi:g} {REQUIREMENT_UNITS[name]}")
+
+
+def _check_bound(b: Bound) -> None:
+    if b.name not in REQUIREMENT_UNITS:
+        raise InputError(
+            f"design.variables.{b.name}", [b.lower, b.upper],
+            "a variable of the budget objective: " + ", ".join(REQUIREMENT_VARIABLES),
+        )  # fmt: skip
+    field_name = f"design.variables.{b.name}"
+    _check_value(field_name, b.name, b.lower)
+    _check_value(field_name, b.name, b.upper)
+    if not b.lower < b.upper:
+        raise InputError(field_name, [b.lower, b.upper], "lower < upper")

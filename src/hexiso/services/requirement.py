@@ -1,0 +1,256 @@
+"""Design to the requirement on a design file's budget (docs/requirement.md).
+
+:func:`requirement_setup` reads the file's ``[design]`` (``objective = "budget"``) with the
+values of the variables it does not vary (the file's own design, else the adopted one) and
+the references beside it (your design, the note-di optimum, note Table 4); :func:`run_requirement`
+searches, re-evaluates the optimum by the general (non-kernel) budget and, when asked, the
+trade-off front.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Protocol
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from hexiso.attitude.trade import AttitudeInputs
+    from hexiso.core.geometry import Hexapod
+    from hexiso.core.struts import StrutModel
+    from hexiso.infra.cache import ModelCache
+    from hexiso.optics.budget import BudgetInputs
+    from hexiso.optics.jitter import JitterSettings
+    from hexiso.requirement import (
+        Evaluation,
+        Evaluator,
+        FrontPoint,
+        RequirementProblem,
+        RequirementResult,
+    )
+    from hexiso.services.isolators import EvaluatedIsolator
+    from hexiso.services.telescope import Telescope
+    from hexiso.uncertainty.executor import ChunkExecutor
+
+__all__ = [
+    "RequirementRun",
+    "RequirementSetup",
+    "design_values",
+    "requirement_setup",
+    "run_requirement",
+]
+
+Progress = Callable[[str], None]
+
+
+class RequirementSpec(Protocol):
+    """``[design]`` with the budget objective (``hexiso.io.requirement.RequirementSection``)."""
+
+    def problem(
+        self,
+        fixed: Mapping[str, float],
+        attitude_bandwidth_hz: float | None = None,
+        name: str = "design",
+    ) -> RequirementProblem:
+        """The problem with the values of the variables not varied."""
+        ...
+
+
+class RequirementDocument(Protocol):
+    """What this module reads of a design file (:class:`hexiso.io.document.DesignDocument`)."""
+
+    @property
+    def name(self) -> str:
+        """The file's name."""
+        ...
+
+    def isolator(self) -> tuple[Hexapod, StrutModel] | None:
+        """``[hexapod]`` with its ``[struts]`` (None without)."""
+        ...
+
+    def mounting_point(self) -> float | None:
+        """``[bus] mounting_point``, m (None without)."""
+        ...
+
+    def requirement(self) -> RequirementSpec:
+        """``[design]`` with ``objective = "budget"``."""
+        ...
+
+    def attitude(self) -> AttitudeInputs | None:
+        """``[attitude]`` (None without)."""
+        ...
+
+
+def design_values(hexapod: Hexapod, struts: StrutModel) -> dict[str, float] | None:
+    """The variables of a symmetric hexapod on six equal spring-damper struts (None for
+    any other design: the budget objective's variables do not describe it)."""
+    from hexiso.core.struts import SpringDamper
+
+    p = hexapod.parameters
+    if p is None or not isinstance(struts, SpringDamper):
+        return None
+    k, c = np.asarray(struts.k, float), np.asarray(struts.c, float)
+    if np.ptp(k) > 0 or np.ptp(c) > 0:
+        return None
+    return {
+        "payload_radius": float(p.payload_radius),
+        "base_radius": float(p.base_radius),
+        "payload_pair_angle_deg": float(p.payload_pair_angle_deg),
+        "base_pair_angle_deg": float(p.base_pair_angle_deg),
+        "height": float(hexapod.height),
+        "stiffness": float(k[0]),
+        "damping": float(c[0]),
+    }
+
+
+@dataclass(frozen=True, eq=False)
+class RequirementSetup:
+    """The problem, its evaluator and the references (:func:`requirement_setup`).
+
+    Attributes
+    ----------
+    evaluator : Evaluator
+    references : dict of str to EvaluatedIsolator
+        Your design (``design``, when the file has one), the note-di optimum
+        (``optimal``) and note Table 4 (``cubic``), as every command evaluates them.
+    fixed_from : str
+        Where the values of the variables not varied come from, in words.
+    """
+
+    evaluator: Evaluator
+    references: dict[str, EvaluatedIsolator]
+    fixed_from: str
+
+
+def requirement_setup(
+    doc: RequirementDocument,
+    telescope: Telescope,
+    settings: JitterSettings,
+    inputs: BudgetInputs,
+    cache: ModelCache | None = None,
+    *,
+    progress: Progress | None = None,
+) -> RequirementSetup:
+    """The design to the requirement of ``doc`` on ``telescope`` under ``inputs``.
+
+    Raises
+    ------
+    ConfigError
+        For a ``[design]`` that is not the budget objective's, bad bounds or constraints,
+        or a file design the variables cannot describe.
+    """
+    from hexiso.errors import ConfigError
+    from hexiso.requirement import Evaluator
+    from hexiso.services.isolators import evaluated_isolators
+    from hexiso.services.montecarlo import budget_los
+
+    spec = doc.requirement()
+    refs = evaluated_isolators(doc, telescope.payload, settings, cache, progress=progress)
+    first = next(iter(refs.values()))
+    fixed = design_values(first.isolator.hexapod, first.isolator.struts)
+    if fixed is None:
+        raise ConfigError(
+            "hexapod", first.isolator.hexapod.parameters or "payload_joints",
+            "a symmetric hexapod on six equal spring-damper struts (the budget objective's "
+            "variables)",
+        )  # fmt: skip
+    attitude = doc.attitude()
+    bandwidth = None if attitude is None else float(attitude.control.bandwidth_hz)
+    problem = spec.problem(fixed, bandwidth, name=doc.name)
+    nominal = first.design
+    evaluator = Evaluator(problem, budget_los(telescope, nominal, settings, inputs))
+    words = {"design": f"your design ({doc.name})", "optimal": "the adopted design"}
+    return RequirementSetup(evaluator, refs, words.get(first.key, first.label))
+
+
+@dataclass(frozen=True, eq=False)
+class RequirementRun:
+    """The search and what it is compared with.
+
+    Attributes
+    ----------
+    setup : RequirementSetup
+    result : RequirementResult
+    references : dict of str to Evaluation
+        Each reference design evaluated by the same budget and constraints (those the
+        variables describe).
+    full_check_arcsec : float
+        The optimum's worst case by the general budget (no kernel), arcsec.
+    front : list of FrontPoint
+        The trade-off front (empty unless asked).
+    """
+
+    setup: RequirementSetup
+    result: RequirementResult
+    references: dict[str, Evaluation]
+    full_check_arcsec: float
+    front: list[FrontPoint] = field(default_factory=list)
+
+    @property
+    def full_check_error(self) -> float:
+        """|full / kernel - 1| of the optimum's worst case."""
+        return abs(self.full_check_arcsec / self.result.best.worst_los_arcsec - 1)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready: the result, the references (label and evaluation), the check,
+        the front."""
+        labels = {k: e.label for k, e in self.setup.references.items()}
+        return {
+            **self.result.as_dict(),
+            "fixed_from": self.setup.fixed_from,
+            "requirement_arcsec": self.setup.evaluator.budget.requirement_arcsec,
+            "references": {
+                k: {"label": labels[k], **e.as_dict()} for k, e in self.references.items()
+            },
+            "full_budget_check": {
+                "worst_los_arcsec": self.full_check_arcsec,
+                "relative_difference": self.full_check_error,
+            },
+            "front": [{"min_isolator_hz": fp.level_hz, **fp.best.as_dict()} for fp in self.front],
+        }
+
+
+def run_requirement(
+    setup: RequirementSetup,
+    executor: ChunkExecutor | None = None,
+    *,
+    pareto: int = 0,
+    progress: Progress | None = None,
+) -> RequirementRun:
+    """Search (:func:`hexiso.requirement.optimize_budget`), check the optimum by the
+    general budget, evaluate the references and, with ``pareto`` > 1, the front."""
+    from hexiso.requirement import optimize_budget, pareto_front
+    from hexiso.uncertainty.budget_los import CONFIGURATION
+
+    ev = setup.evaluator
+    result = optimize_budget(ev, executor, progress=progress)
+    refs = {}
+    for key, iso in setup.references.items():
+        values = design_values(iso.isolator.hexapod, iso.isolator.struts)
+        if values is not None:
+            refs[key] = ev.evaluate_values(values)
+    front = (
+        pareto_front(ev, pareto, executor, sample=result.sample, progress=progress)
+        if pareto > 1
+        else []
+    )
+    result = _with_front_end(result, front, ev.problem.min_isolator_hz)
+    full = ev.budget_of(result.best.values, kernel=False).worst_arcsec(CONFIGURATION)
+    return RequirementRun(setup, result, refs, full, front)
+
+
+def _with_front_end(
+    result: RequirementResult, front: list[FrontPoint], bound_hz: float | None
+) -> RequirementResult:
+    """``result`` with the front's end at the problem's own bound when that is better
+    (the front continues from designs the single search did not start from)."""
+    from dataclasses import replace
+
+    if not front or bound_hz is None or front[0].level_hz != bound_hz:
+        return result
+    end = front[0].best
+    if result.status == "optimal" and end.worst_los_arcsec >= result.best.worst_los_arcsec:
+        return result
+    statement = result.statement + "; the front's end at the same bound was better and is taken"
+    return replace(result, best=end, status="optimal", statement=statement)

@@ -1,0 +1,137 @@
+"""hexiso.requirement: the isolator designed to the jitter budget.
+
+The case with a known answer: the user's telescope file (tests/user_case.py) on their
+isolator, one cryocooler line at 30 Hz (tests/optics/test_budget_stroke.py), the strut
+damping fixed and the stiffness the only variable. Far above the isolator modes the line
+of sight falls with the stiffness (|T| ~ |k + i omega c| / (m omega^2)), so the optimum
+under "lowest isolator mode >= f_min" is the stiffness whose lowest mode is f_min: found
+here by bisection on the coupled model's modes, independently of the search.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from hexiso.core.geometry import Hexapod
+from hexiso.core.struts import SpringDamper
+from hexiso.design.problem import Bound
+from hexiso.errors import InputError
+from hexiso.io.document import DesignDocument
+from hexiso.io.superelement import read_superelement_file
+from hexiso.isolator.model import Isolator
+from hexiso.optics.imported import analysis_from_imported
+from hexiso.requirement import Evaluator, RequirementProblem, optimize_budget, pareto_front
+from hexiso.services.budget import run_budget
+from hexiso.uncertainty.budget_los import BudgetLOS
+from hexiso.uncertainty.executor import LocalExecutor, SerialExecutor
+from user_case import COOLER, USER_HEXAPOD, USER_STRUTS, write_telescope
+
+F_MIN = 2.0  # Hz, the lowest isolator mode's bound
+
+
+@pytest.fixture(scope="module")
+def budget(tmp_path_factory: pytest.TempPathFactory) -> BudgetLOS:
+    d: Path = tmp_path_factory.mktemp("requirement")
+    imported = read_superelement_file(write_telescope(d))
+    (d / "cooler.toml").write_text(COOLER)
+    doc = DesignDocument.load(d / "cooler.toml")
+    settings = doc.jitter_settings()
+    inputs = doc.budget_inputs(settings)
+    hexapod = Hexapod.symmetric(**USER_HEXAPOD)
+    iso = Isolator.spring_damper(hexapod, USER_STRUTS["stiffness"], USER_STRUTS["damping"])
+    analysis = analysis_from_imported(imported, {"design": iso}, settings)
+    return BudgetLOS.from_analysis(analysis, imported.superelement, inputs, run_budget)
+
+
+def _problem(**kwargs: object) -> RequirementProblem:
+    fixed = {**USER_HEXAPOD, "damping": USER_STRUTS["damping"]}
+    options = {"min_isolator_hz": F_MIN, "samples": 16, "max_evaluations": 200, **kwargs}
+    return RequirementProblem((Bound("stiffness", 50.0, 5000.0),), fixed, **options)  # type: ignore[arg-type]
+
+
+def _lowest_hz(budget: BudgetLOS, k: float) -> float:
+    iso = Isolator(
+        Hexapod.symmetric(**USER_HEXAPOD), SpringDamper(np.full(6, k), np.full(6, 9.5)), "design"
+    )
+    return float(budget.analysis(iso).models["design"].natural_frequencies_hz()[0])
+
+
+def test_the_optimum_stiffness_is_at_the_lowest_mode_bound(budget) -> None:
+    ev = Evaluator(_problem(), budget)
+    r = optimize_budget(ev)
+    assert r.status == "optimal"
+    k_star = brentq(lambda k: _lowest_hz(budget, k) - F_MIN, 50.0, 5000.0, xtol=1e-12, rtol=1e-14)
+    assert r.best.values["stiffness"] == pytest.approx(k_star, rel=1e-6)
+    assert r.best.lowest_isolator_hz == pytest.approx(F_MIN, rel=1e-6)
+    assert r.best.binding == ("min_isolator_hz",)
+    # the bound is active: a little stiffer is worse, and the sample's best is not better
+    stiffer = ev.evaluate(np.array([1.01 * k_star]))
+    assert stiffer.worst_los_arcsec > r.best.worst_los_arcsec
+    assert r.best.worst_los_arcsec <= min(e.worst_los_arcsec for e in r.sample if e.feasible)
+    # the kept kernel and the general budget agree
+    full = ev.budget_of(r.best.values, kernel=False).worst_arcsec("design")
+    assert full == pytest.approx(r.best.worst_los_arcsec, rel=1e-9)
+
+
+def test_the_outcome_does_not_depend_on_the_executor(budget) -> None:
+    ev = Evaluator(_problem(samples=8, max_evaluations=20), budget)
+    serial = optimize_budget(ev, SerialExecutor())
+    pool = LocalExecutor(2)
+    try:
+        local = optimize_budget(ev, pool)
+    finally:
+        pool.shutdown()
+    a = [e.worst_los_arcsec for e in serial.sample]
+    b = [e.worst_los_arcsec for e in local.sample]
+    np.testing.assert_allclose(b, a, rtol=1e-12)
+    assert local.best.values["stiffness"] == pytest.approx(
+        serial.best.values["stiffness"], rel=1e-9
+    )
+
+
+def test_a_bound_no_design_meets_is_infeasible_with_the_least_violating(budget) -> None:
+    ev = Evaluator(_problem(min_isolator_hz=500.0, max_evaluations=40), budget)
+    r = optimize_budget(ev)
+    assert r.status == "infeasible"
+    assert r.violated == ("min_isolator_hz",)
+    assert "min_isolator_hz" in r.statement and "least-violating" in r.statement
+    # the least-violating design is the stiffest the bounds allow
+    assert r.best.values["stiffness"] == pytest.approx(5000.0, rel=1e-3)
+    assert r.as_dict()["status"] == "infeasible"
+
+
+def test_the_front_is_monotone_and_starts_at_the_single_optimum(budget) -> None:
+    ev = Evaluator(_problem(samples=16, max_evaluations=60), budget)
+    single = optimize_budget(ev)
+    front = pareto_front(ev, 4, sample=single.sample)
+    assert len(front) >= 2
+    f = [fp.best.lowest_isolator_hz for fp in front]
+    w = [fp.best.worst_los_arcsec for fp in front]
+    assert np.all(np.diff(f) > 0) and np.all(np.diff(w) > 0)  # no point dominated
+    assert front[0].level_hz == pytest.approx(F_MIN)
+    # its end at the problem's bound: the single optimum (here the bound is active)
+    assert w[0] == pytest.approx(single.best.worst_los_arcsec, rel=1e-6)
+    for fp in front:  # each point meets its own bound, which is active
+        assert fp.best.lowest_isolator_hz == pytest.approx(fp.level_hz, rel=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"bounds": (Bound("stiffness", -1.0, 10.0),)}, "design.variables.stiffness"),
+        ({"bounds": (Bound("stiffness", 10.0, 1.0),)}, "design.variables.stiffness"),
+        ({"bounds": (Bound("gain", 1.0, 10.0),)}, "design.variables.gain"),
+        ({"min_isolator_hz": -1.0}, "design.constraints.min_isolator_hz"),
+        ({"strut_length_m": (0.3, 0.1)}, "design.constraints.strut_length_m"),
+    ],
+)
+def test_bad_problems_are_refused_naming_the_key(kwargs, field) -> None:
+    fixed = {**USER_HEXAPOD, "damping": 9.5}
+    args = {"bounds": (Bound("stiffness", 50.0, 5000.0),), "fixed": fixed, **kwargs}
+    with pytest.raises(InputError) as err:
+        RequirementProblem(**args)  # type: ignore[arg-type]
+    assert err.value.field == field
