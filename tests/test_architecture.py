@@ -83,6 +83,7 @@ IMPORTS: dict[str, frozenset[str]] = {
             "io",
             "services",
             "attitude",
+            "requirement",
         }
     ),
     "report": frozenset(
@@ -99,6 +100,7 @@ IMPORTS: dict[str, frozenset[str]] = {
             "services",
             "study",
             "attitude",
+            "requirement",
         }
     ),
     "cli": frozenset(

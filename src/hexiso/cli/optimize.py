@@ -47,7 +47,12 @@ note's problems; 'file' (the default when the file has a [design] section) reads
 def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     """Add the ``optimize`` subcommand."""
     p = cmd.add_command(sub, "optimize", run, help=_HELP, description=_DESCRIPTION)
-    cmd.add_design_file(p, help="TOML design file (payload, fixed values)")
+    cmd.add_design_file(
+        p,
+        optional=True,
+        help="TOML design file (payload, fixed values; optional with --objective budget: "
+        "the default problem on the note's telescope and sources)",
+    )
     cmd.add_problem(
         p, help="note-ldi, note-di, or file (the [design] section); default: file if present"
     )
@@ -89,6 +94,13 @@ def run(args: argparse.Namespace) -> int:
 
     if wants_budget(args, file):
         return run_budget_objective(args, file)
+    if args.file is None:
+        from hexiso.errors import InputError
+
+        raise InputError(
+            "FILE", None, "a design file (the isotropy objective needs its payload), or "
+            "--objective budget",
+        )  # fmt: skip
     if args.out:
         check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
     problem = problem_from_file(

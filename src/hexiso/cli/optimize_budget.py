@@ -12,7 +12,6 @@ from hexiso.cli import args as cmd
 
 if TYPE_CHECKING:
     from hexiso.io.document import DesignDocument
-    from hexiso.requirement import Evaluation
     from hexiso.services.requirement import RequirementRun
 
 __all__ = ["OUT_FILES", "add_budget_options", "run_budget_objective"]
@@ -102,51 +101,26 @@ def run_budget_objective(args: argparse.Namespace, doc: DesignDocument) -> int:
     return 0
 
 
-def _row(name: str, e: Evaluation, requirement: float) -> list[str]:
-    from hexiso.optics.requirement import requirement_verdict
-
-    v = e.values
-    met = "yes" if e.feasible else "no: " + ", ".join(e.missed or (e.error,))
-    return [
-        name,
-        f"{1e3 * v['payload_radius']:.4g}", f"{1e3 * v['base_radius']:.4g}",
-        f"{v['payload_pair_angle_deg']:.4g}", f"{v['base_pair_angle_deg']:.4g}",
-        f"{1e3 * v['height']:.4g}", f"{v['stiffness']:.4g}", f"{v['damping']:.4g}",
-        f"{e.lowest_isolator_hz:.4g}", f"{e.worst_los_arcsec:.4e}",
-        requirement_verdict(e.worst_los_arcsec, requirement), met,
-    ]  # fmt: skip
-
-
 def format_run(run: RequirementRun) -> str:
     """The text of the command: the designs side by side, the optimum's constraints, what
     the search did and can claim."""
     from hexiso.cli.textout import format_table
-    from hexiso.requirement.evaluate import unit
+    from hexiso.services.requirement import (
+        CONSTRAINT_HEADER,
+        DESIGN_HEADER,
+        constraint_rows,
+        design_rows,
+    )
 
     r, req = run.result, run.setup.evaluator.budget.requirement_arcsec
-    labels = {k: e.label for k, e in run.setup.references.items()}
-    rows = [_row(f"budget-optimal ({r.status})", r.best, req)]
-    rows += [_row(labels[k], e, req) for k, e in run.references.items()]
-    head = [
-        "design", "R_P (mm)", "R_B (mm)", "phi (deg)", "theta (deg)", "H (mm)", "k (N/m)",
-        "c (N s/m)", "lowest mode (Hz)", "worst (arcsec)", "requirement", "constraints met",
-    ]  # fmt: skip
-    out = [
-        format_table(
-            head,
-            rows,
-            title=f"Design to the requirement ({req:g} arcsec): the budget's "
-            f"worst case; the variables not varied from {run.setup.fixed_from}",
-        ),
-    ]
+    title = (
+        f"Design to the requirement ({req:g} arcsec): the budget's worst case; the variables "
+        f"not varied from {run.setup.fixed_from}"
+    )
+    out = [format_table(list(DESIGN_HEADER), design_rows(run), title=title)]
     if r.best.constraints:
-        crow = [
-            [k, f"{v:.4g} {unit(k)}", f"{lim:.4g} {unit(k)}", f"{g:+.3g}",
-             "met" if k not in r.best.missed else "VIOLATED"]
-            for k, (v, lim, g) in r.best.constraints.items()
-        ]  # fmt: skip
         title = "Constraints of the budget-optimal design"
-        out.append(format_table(["constraint", "value", "limit", "margin", ""], crow, title=title))
+        out.append(format_table(list(CONSTRAINT_HEADER), constraint_rows(r.best), title=title))
     out.append(
         f"{r.statement}.\n{r.evaluations} designs in {r.seconds:.1f} s ({r.rate_per_s:.3g} per s, "
         f"global stage on {r.executor}); the optimum re-evaluated by the general budget: "
@@ -188,7 +162,8 @@ def _write(out: Path, run: RequirementRun, payload: object) -> None:
 
         labels = {k: e.label for k, e in run.setup.references.items()}
         marks = {"budget-optimal": best, **{labels[k]: e for k, e in run.references.items()}}
-        fig = plot_front(run.front, marks, run.setup.evaluator.budget.requirement_arcsec)
+        points = [fp.best for fp in run.front]
+        fig = plot_front(points, marks, run.setup.evaluator.budget.requirement_arcsec)
         write_figure_atomic(fig, out / OUT_FILES[2], dpi=110, fmt="png")
         written.append(OUT_FILES[2])
     for name in written:

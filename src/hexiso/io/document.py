@@ -157,13 +157,12 @@ class DesignDocument:
 
     def requirement(self) -> RequirementSection:
         """``[design]`` with ``objective = "budget"``: a design to the requirement
-        (:func:`hexiso.io.requirement.read_requirement`)."""
-        from hexiso.io.requirement import read_requirement
+        (:func:`hexiso.io.requirement.read_requirement`; without ``[design]``, the default
+        problem :data:`hexiso.io.requirement.DEFAULT_REQUIREMENT`)."""
+        from hexiso.io.requirement import default_requirement, read_requirement
 
         r = self.reader("design")
-        if r is None:
-            raise ConfigError("design", "missing", 'a [design] section (objective = "budget")')
-        return read_requirement(r)
+        return default_requirement() if r is None else read_requirement(r)
 
     def hybrid_loop(self) -> tuple[ActiveStrut, bool] | None:
         """``[control]``'s loop for the hybrid design beside the passive one (None

@@ -20,7 +20,11 @@
     strut_length_m = [0.08, 0.4]
 
 The variables not listed keep the file's design (``[hexapod]``, ``[struts]``), else the
-adopted one (the note-di optimum for the telescope).
+adopted one (the note-di optimum for the telescope). Without a ``[design]`` section
+(``hexiso optimize --objective budget``) the problem is :data:`DEFAULT_REQUIREMENT`: every
+variable but the interface radius R_P (the telescope's), over bounds about the note's
+designs, with the lowest isolator mode at least 10 times the attitude bandwidth (the
+note's rule; 1 Hz with the default 0.1 Hz).
 """
 
 from __future__ import annotations
@@ -34,10 +38,31 @@ from hexiso.errors import ConfigError, InputError
 from hexiso.io.reader import SectionReader
 from hexiso.requirement.problem import REQUIREMENT_UNITS, REQUIREMENT_VARIABLES, RequirementProblem
 
-__all__ = ["REQUIREMENT_KEYS", "RequirementSection", "read_requirement"]
+__all__ = [
+    "DEFAULT_REQUIREMENT",
+    "REQUIREMENT_KEYS",
+    "RequirementSection",
+    "default_requirement",
+    "read_requirement",
+]
 
 #: The keys of ``[design]`` with the budget objective.
 REQUIREMENT_KEYS = ("objective", "variables", "constraints", "samples", "seed", "max_evaluations")
+#: The ``[design]`` of a file without one (module docstring): m, deg, N/m, N s/m.
+DEFAULT_REQUIREMENT: dict[str, Any] = {
+    "objective": "budget",
+    "samples": 32,
+    "max_evaluations": 120,
+    "variables": {
+        "base_radius": [0.13, 0.36],
+        "payload_pair_angle_deg": [5.0, 60.0],
+        "base_pair_angle_deg": [60.0, 150.0],
+        "height": [0.05, 0.25],
+        "stiffness": [100.0, 5000.0],
+        "damping": [0.5, 60.0],
+    },
+    "constraints": {"min_isolator_factor": 10.0},
+}
 _CONSTRAINTS = (
     "min_isolator_hz",
     "min_isolator_factor",
@@ -61,6 +86,8 @@ class RequirementSection:
     min_isolator_factor : float or None
         The lowest isolator mode's bound as a multiple of ``[attitude] bandwidth_hz``.
     samples, seed, max_evaluations : int
+    defaulted : bool
+        Whether it is :data:`DEFAULT_REQUIREMENT` (no ``[design]`` in the file).
     """
 
     bounds: tuple[Bound, ...]
@@ -69,6 +96,7 @@ class RequirementSection:
     samples: int = 64
     seed: int = 0
     max_evaluations: int = 150
+    defaulted: bool = False
 
     def problem(
         self,
@@ -93,6 +121,15 @@ class RequirementSection:
             )  # fmt: skip
         except InputError as exc:
             raise ConfigError(exc.field, exc.value, exc.accepted) from None
+
+
+def default_requirement() -> RequirementSection:
+    """:data:`DEFAULT_REQUIREMENT` read."""
+    import copy
+    from dataclasses import replace
+
+    spec = read_requirement(SectionReader("design", copy.deepcopy(DEFAULT_REQUIREMENT)))
+    return replace(spec, defaulted=True)
 
 
 def read_requirement(section: SectionReader) -> RequirementSection:

@@ -30,13 +30,15 @@ __all__ = [
 
 #: Line styles as in note Fig. 5: dashed without isolator, solid with the optimal
 #: isolator, dotted with the cubic one; dash-dot for the first isolator with an FSM; a
-#: design file's own isolator ("design") solid and heavier; the hybrid dash-dot-dot.
+#: design file's own isolator ("design") solid and heavier; the hybrid dash-dot-dot; the
+#: design to the requirement ("budget_optimal") solid, pink and heaviest.
 CONFIGURATION_STYLES: Mapping[str, dict[str, Any]] = {
     "none": {"ls": "--", "color": "0.25", "label": "no isolator"},
     "design": {"ls": "-", "color": "C1", "label": "your design", "lw": 2.0},
     "optimal": {"ls": "-", "color": "C0", "label": "optimal isolator"},
     "hybrid": {"ls": (0, (3, 1, 1, 1, 1, 1)), "color": "C5", "label": "hybrid", "lw": 1.6},
     "cubic": {"ls": ":", "color": "C3", "label": "cubic isolator", "lw": 1.8},
+    "budget_optimal": {"ls": "-", "color": "C6", "label": "budget-optimal", "lw": 2.2},
     "fsm": {"ls": "-.", "color": "C2", "label": "optimal isolator + FSM"},
 }
 

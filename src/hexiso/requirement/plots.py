@@ -6,7 +6,6 @@ from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 from hexiso.requirement.evaluate import Evaluation
-from hexiso.requirement.search import FrontPoint
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -15,13 +14,15 @@ __all__ = ["plot_front"]
 
 
 def plot_front(
-    front: Sequence[FrontPoint],
+    front: Sequence[Evaluation],
     marks: Mapping[str, Evaluation],
     requirement_arcsec: float,
+    label: str = "front: the optimum per lowest-mode bound",
 ) -> Figure:
     """The worst-case RMS line of sight (arcsec, log) against the lowest isolator mode
-    (Hz, log): the front (the optimum for each lower bound of the lowest mode), the
-    designs of ``marks`` (name: evaluation) marked, the requirement drawn."""
+    (Hz, log): the designs of ``front`` joined (``label``: the optimum for each lower bound
+    of the lowest mode, or the sampled designs none beats on both), the designs of
+    ``marks`` (name: evaluation) marked, the requirement drawn."""
     from matplotlib.figure import Figure
 
     from hexiso.core.plotstyle import engineering_grid, fixed_layout, fixed_title, log_axis
@@ -29,9 +30,9 @@ def plot_front(
     fig = Figure(figsize=(7.0, 5.0))
     ax = fig.subplots()
     fixed_layout(fig, left=0.85, right=0.25, bottom=0.6, top=0.45)
-    f = [fp.best.lowest_isolator_hz for fp in front]
-    w = [fp.best.worst_los_arcsec for fp in front]
-    ax.loglog(f, w, "o-", color="C0", ms=4, label="front: the optimum per lowest-mode bound")
+    f = [e.lowest_isolator_hz for e in front]
+    w = [e.worst_los_arcsec for e in front]
+    ax.loglog(f, w, "o-", color="C0", ms=4, label=label)
     for (name, e), m in zip(marks.items(), "*DPXsv", strict=False):
         ax.loglog([e.lowest_isolator_hz], [e.worst_los_arcsec], m, ms=10, mec="k", label=name)
     ax.axhline(requirement_arcsec, color="tab:purple", lw=2.0,

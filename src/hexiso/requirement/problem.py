@@ -64,7 +64,8 @@ class RequirementProblem:
         The variables (names of :data:`REQUIREMENT_VARIABLES`) with their bounds, in
         :data:`REQUIREMENT_UNITS`.
     fixed : mapping of str to float
-        The value of every variable not in ``bounds``.
+        The value of every variable not in ``bounds``; the values it gives the variables
+        too are the design the search starts from (:attr:`start`).
     min_isolator_hz, max_stroke_m, max_load_case_stroke_m : float, optional
         The constraints (module docstring); None: not asked.
     strut_length_m : (float, float), optional
@@ -77,6 +78,12 @@ class RequirementProblem:
         The local stage's evaluations (COBYLA).
     name : str
         A label.
+
+    Attributes
+    ----------
+    start : tuple of float or None
+        The variables of the design ``fixed`` gives when it lies inside the bounds (the
+        search evaluates it beside its sample), else None.
 
     Examples
     --------
@@ -98,9 +105,16 @@ class RequirementProblem:
     seed: int = 0
     max_evaluations: int = 150
     name: str = "design"
+    start: tuple[float, ...] | None = field(default=None, init=False)
 
     def __post_init__(self) -> None:
         names = [b.name for b in self.bounds]
+        given = [self.fixed.get(n) for n in names]
+        inside = all(
+            v is not None and b.lower <= float(v) <= b.upper
+            for v, b in zip(given, self.bounds, strict=True)
+        )
+        object.__setattr__(self, "start", tuple(float(v) for v in given) if inside else None)  # type: ignore[arg-type]
         if not names:
             raise InputError("design.variables", {}, "at least one variable with its bounds")
         for b in self.bounds:

@@ -1,7 +1,8 @@
 """The search of a design to the requirement: a global sample, then COBYLA.
 
-:func:`optimize_budget` evaluates a scrambled Sobol sample of the variables' box (the
-evaluations spread over an executor: this process, local processes or a Dask cluster;
+:func:`optimize_budget` evaluates a scrambled Sobol sample of the variables' box and the
+design the problem starts from (the file's, when inside the bounds; the evaluations spread
+over an executor: this process, local processes or a Dask cluster;
 the results are put back in the sample's order, so the outcome does not depend on the
 executor), then refines the best design by COBYLA (scipy; constrained, derivative-free:
 the worst case over wheel speeds is a maximum, not smooth where the worst line changes)
@@ -33,7 +34,7 @@ from hexiso.requirement.evaluate import Evaluation, Evaluator
 if TYPE_CHECKING:
     from hexiso.uncertainty.executor import ChunkExecutor
 
-__all__ = ["FrontPoint", "RequirementResult", "optimize_budget", "pareto_front"]
+__all__ = ["FrontPoint", "RequirementResult", "optimize_budget", "pareto_front", "sampled_front"]
 
 Array = NDArray[np.float64]
 Progress = Callable[[str], None]
@@ -123,6 +124,8 @@ def _sample(
     m = max(2, math.ceil(math.log2(p.samples)))
     U = qmc.Sobol(len(p.names), scramble=True, seed=p.seed).random_base2(m)
     X = p.lower + U * (p.upper - p.lower)
+    if p.start is not None:  # the design the problem starts from, beside the sample
+        X = np.vstack([X, np.asarray(p.start)])
     if progress is not None:
         progress(f"global stage: {len(X)} designs")
     if executor is None:
@@ -327,3 +330,19 @@ def pareto_front(
             kept.pop()
         kept.append(fp)
     return kept
+
+
+def sampled_front(evaluations: Sequence[Evaluation]) -> list[Evaluation]:
+    """The non-dominated designs of ``evaluations``: those meeting every constraint but the
+    lowest mode's, none of which another beats on both the lowest isolator mode (higher)
+    and the worst case (lower); by increasing lowest mode."""
+    ok = [
+        e for e in evaluations
+        if not e.error and all(k == "min_isolator_hz" or k not in e.missed for k in e.constraints)
+    ]  # fmt: skip
+    ok.sort(key=lambda e: (-e.lowest_isolator_hz, e.worst_los_arcsec))
+    out: list[Evaluation] = []
+    for e in ok:  # from the highest mode down: keep each that beats all above it
+        if not out or e.worst_los_arcsec < out[-1].worst_los_arcsec:
+            out.append(e)
+    return out[::-1]

@@ -20,7 +20,7 @@ if TYPE_CHECKING:
     from hexiso.core.geometry import Hexapod
     from hexiso.core.struts import StrutModel
     from hexiso.infra.cache import ModelCache
-    from hexiso.optics.budget import BudgetInputs
+    from hexiso.optics.budget import BudgetInputs, JitterBudget
     from hexiso.optics.jitter import JitterSettings
     from hexiso.requirement import (
         Evaluation,
@@ -31,14 +31,21 @@ if TYPE_CHECKING:
     )
     from hexiso.services.isolators import EvaluatedIsolator
     from hexiso.services.telescope import Telescope
+    from hexiso.uncertainty.budget_los import BudgetLOS
     from hexiso.uncertainty.executor import ChunkExecutor
 
 __all__ = [
+    "CONSTRAINT_HEADER",
+    "DESIGN_HEADER",
     "RequirementRun",
     "RequirementSetup",
+    "attitude_bandwidth_hz",
+    "constraint_rows",
+    "design_rows",
     "design_values",
     "requirement_setup",
     "run_requirement",
+    "setup_of",
 ]
 
 Progress = Callable[[str], None]
@@ -132,7 +139,9 @@ def requirement_setup(
     *,
     progress: Progress | None = None,
 ) -> RequirementSetup:
-    """The design to the requirement of ``doc`` on ``telescope`` under ``inputs``.
+    """The design to the requirement of ``doc`` on ``telescope`` under ``inputs``: the
+    references are the isolators every command evaluates
+    (:func:`hexiso.services.isolators.evaluated_isolators`), the fixed values the first's.
 
     Raises
     ------
@@ -140,13 +149,45 @@ def requirement_setup(
         For a ``[design]`` that is not the budget objective's, bad bounds or constraints,
         or a file design the variables cannot describe.
     """
-    from hexiso.errors import ConfigError
-    from hexiso.requirement import Evaluator
     from hexiso.services.isolators import evaluated_isolators
     from hexiso.services.montecarlo import budget_los
 
     spec = doc.requirement()
     refs = evaluated_isolators(doc, telescope.payload, settings, cache, progress=progress)
+    first = next(iter(refs.values()))
+    budget = budget_los(telescope, first.design, settings, inputs)
+    return setup_of(spec, refs, budget, attitude_bandwidth_hz(doc.attitude()), doc.name)
+
+
+def attitude_bandwidth_hz(attitude: AttitudeInputs | None) -> float:
+    """The attitude bandwidth, Hz: ``[attitude]``'s, else the default loop's (the note's
+    0.1 Hz)."""
+    from hexiso.response.attitude import AttitudeControl
+
+    control = AttitudeControl() if attitude is None else attitude.control
+    return float(control.bandwidth_hz)
+
+
+def setup_of(
+    spec: RequirementSpec,
+    references: Mapping[str, EvaluatedIsolator],
+    budget: BudgetLOS,
+    attitude_bandwidth_hz: float,
+    name: str = "design",
+) -> RequirementSetup:
+    """The setup of ``spec`` with the values the first of ``references`` gives the
+    variables not varied, evaluated on ``budget``.
+
+    Raises
+    ------
+    ConfigError
+        When the first reference is not a symmetric hexapod on six equal spring-damper
+        struts, or for a constraint ``spec`` cannot state.
+    """
+    from hexiso.errors import ConfigError
+    from hexiso.requirement import Evaluator
+
+    refs = dict(references)
     first = next(iter(refs.values()))
     fixed = design_values(first.isolator.hexapod, first.isolator.struts)
     if fixed is None:
@@ -155,13 +196,9 @@ def requirement_setup(
             "a symmetric hexapod on six equal spring-damper struts (the budget objective's "
             "variables)",
         )  # fmt: skip
-    attitude = doc.attitude()
-    bandwidth = None if attitude is None else float(attitude.control.bandwidth_hz)
-    problem = spec.problem(fixed, bandwidth, name=doc.name)
-    nominal = first.design
-    evaluator = Evaluator(problem, budget_los(telescope, nominal, settings, inputs))
-    words = {"design": f"your design ({doc.name})", "optimal": "the adopted design"}
-    return RequirementSetup(evaluator, refs, words.get(first.key, first.label))
+    problem = spec.problem(fixed, attitude_bandwidth_hz, name=name)
+    words = {"design": f"your design ({name})", "optimal": "the adopted design"}
+    return RequirementSetup(Evaluator(problem, budget), refs, words.get(first.key, first.label))
 
 
 @dataclass(frozen=True, eq=False)
@@ -175,8 +212,8 @@ class RequirementRun:
     references : dict of str to Evaluation
         Each reference design evaluated by the same budget and constraints (those the
         variables describe).
-    full_check_arcsec : float
-        The optimum's worst case by the general budget (no kernel), arcsec.
+    full_budget : JitterBudget
+        The optimum's budget by the general path (no kernel), configuration ``design``.
     front : list of FrontPoint
         The trade-off front (empty unless asked).
     """
@@ -184,8 +221,15 @@ class RequirementRun:
     setup: RequirementSetup
     result: RequirementResult
     references: dict[str, Evaluation]
-    full_check_arcsec: float
+    full_budget: JitterBudget
     front: list[FrontPoint] = field(default_factory=list)
+
+    @property
+    def full_check_arcsec(self) -> float:
+        """The optimum's worst case by the general budget, arcsec."""
+        from hexiso.uncertainty.budget_los import CONFIGURATION
+
+        return self.full_budget.worst_arcsec(CONFIGURATION)
 
     @property
     def full_check_error(self) -> float:
@@ -221,7 +265,6 @@ def run_requirement(
     """Search (:func:`hexiso.requirement.optimize_budget`), check the optimum by the
     general budget, evaluate the references and, with ``pareto`` > 1, the front."""
     from hexiso.requirement import optimize_budget, pareto_front
-    from hexiso.uncertainty.budget_los import CONFIGURATION
 
     ev = setup.evaluator
     result = optimize_budget(ev, executor, progress=progress)
@@ -236,7 +279,7 @@ def run_requirement(
         else []
     )
     result = _with_front_end(result, front, ev.problem.min_isolator_hz)
-    full = ev.budget_of(result.best.values, kernel=False).worst_arcsec(CONFIGURATION)
+    full = ev.budget_of(result.best.values, kernel=False)
     return RequirementRun(setup, result, refs, full, front)
 
 
@@ -254,3 +297,48 @@ def _with_front_end(
         return result
     statement = result.statement + "; the front's end at the same bound was better and is taken"
     return replace(result, best=end, status="optimal", statement=statement)
+
+
+#: The columns of :func:`design_rows`.
+DESIGN_HEADER = (
+    "design", "R_P (mm)", "R_B (mm)", "phi (deg)", "theta (deg)", "H (mm)", "k (N/m)",
+    "c (N s/m)", "lowest mode (Hz)", "worst (arcsec)", "requirement", "constraints met",
+)  # fmt: skip
+#: The columns of :func:`constraint_rows`.
+CONSTRAINT_HEADER = ("constraint", "value", "limit", "margin", "")
+
+
+def _row(name: str, e: Evaluation, requirement: float) -> list[str]:
+    from hexiso.optics.requirement import requirement_verdict
+
+    v = e.values
+    met = "yes" if e.feasible else "no: " + ", ".join(e.missed or (e.error,))
+    return [
+        name,
+        f"{1e3 * v['payload_radius']:.4g}", f"{1e3 * v['base_radius']:.4g}",
+        f"{v['payload_pair_angle_deg']:.4g}", f"{v['base_pair_angle_deg']:.4g}",
+        f"{1e3 * v['height']:.4g}", f"{v['stiffness']:.4g}", f"{v['damping']:.4g}",
+        f"{e.lowest_isolator_hz:.4g}", f"{e.worst_los_arcsec:.4e}",
+        requirement_verdict(e.worst_los_arcsec, requirement), met,
+    ]  # fmt: skip
+
+
+def design_rows(run: RequirementRun, optimum: str = "") -> list[list[str]]:
+    """The rows of :data:`DESIGN_HEADER`: the optimum (``optimum``: its name; default
+    ``budget-optimal (status)``), then each reference the variables describe."""
+    r, req = run.result, run.setup.evaluator.budget.requirement_arcsec
+    labels = {k: e.label for k, e in run.setup.references.items()}
+    rows = [_row(optimum or f"budget-optimal ({r.status})", r.best, req)]
+    return rows + [_row(labels[k], e, req) for k, e in run.references.items()]
+
+
+def constraint_rows(e: Evaluation) -> list[list[str]]:
+    """The rows of :data:`CONSTRAINT_HEADER`: each constraint's value, limit, margin and
+    whether it is met."""
+    from hexiso.requirement.evaluate import unit
+
+    return [
+        [k, f"{v:.4g} {unit(k)}", f"{lim:.4g} {unit(k)}", f"{g:+.3g}",
+         "VIOLATED" if k in e.missed else "met"]
+        for k, (v, lim, g) in e.constraints.items()
+    ]  # fmt: skip

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -27,6 +28,7 @@ if TYPE_CHECKING:
     from hexiso.core.active import ActiveStrut
     from hexiso.core.payload import RigidPayload
     from hexiso.io.document import DesignDocument
+    from hexiso.io.requirement import RequirementSection
     from hexiso.io.study import StudySection
     from hexiso.isolator.model import Design
     from hexiso.optics.budget import BudgetInputs
@@ -235,6 +237,11 @@ class StudyInputs:
     payload_from_file : bool
         Whether the payload is the design file's ``[payload]`` (else the imported
         telescope's boundary mass, or the reference payload).
+    requirement : RequirementSection or None
+        The design to the requirement: ``[design]`` with ``objective = "budget"``, else
+        the default problem (:data:`hexiso.io.requirement.DEFAULT_REQUIREMENT`; the quick
+        study's sample and evaluations fewer); None when the file's ``[design]`` is an
+        isotropy problem.
     hybrid : (ActiveStrut, bool) or None
         ``[control]``'s loop for the hybrid design beside the adopted passive one, and
         whether its gain is optimised (:meth:`hexiso.io.document.DesignDocument.hybrid_loop`);
@@ -262,6 +269,7 @@ class StudyInputs:
     payload_from_file: bool = False
     hard_mount: HardMount | None = None
     hybrid: tuple[ActiveStrut, bool] | None = None
+    requirement: RequirementSection | None = None
 
     @property
     def own_design(self) -> bool:
@@ -414,7 +422,31 @@ def load_inputs(
         payload_from_file=doc.has("payload"),
         hard_mount=hard_mount(doc),
         hybrid=doc.hybrid_loop(),
+        requirement=_requirement(doc, settings),
     )
+
+
+#: The quick study's design to the requirement: its sample and local evaluations.
+QUICK_REQUIREMENT = {"samples": 8, "max_evaluations": 24}
+
+
+def _requirement(doc: DesignDocument, settings: StudySettings) -> RequirementSection | None:
+    """The design to the requirement of the study (see :attr:`StudyInputs.requirement`)."""
+    r = doc.reader("design")
+    budget = r is None or (isinstance(r.table, Mapping) and r.table.get("objective") == "budget")
+    if not budget:
+        return None  # an isotropy problem (the optimisation step's)
+    spec = doc.requirement()
+    if settings.quick:
+        given = set(doc.keys("design"))
+        samples = spec.samples if "samples" in given else QUICK_REQUIREMENT["samples"]
+        evals = (
+            spec.max_evaluations
+            if "max_evaluations" in given
+            else QUICK_REQUIREMENT["max_evaluations"]
+        )
+        spec = replace(spec, samples=samples, max_evaluations=evals)
+    return spec
 
 
 def _baseline(doc: DesignDocument, imported: ImportedSuperelement | None) -> Design:

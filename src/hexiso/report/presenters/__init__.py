@@ -22,6 +22,7 @@ from hexiso.report.presenters.imported_telescope import present_imported_telesco
 from hexiso.report.presenters.jitter import present_jitter
 from hexiso.report.presenters.montecarlo import present_montecarlo
 from hexiso.report.presenters.optimisation import present_optimisation
+from hexiso.report.presenters.requirement import present_requirement
 from hexiso.report.presenters.summary import present_summary
 from hexiso.report.presenters.telescope import present_telescope
 from hexiso.report.presenters.transmissibility import present_transmissibility
@@ -35,6 +36,7 @@ from hexiso.study.steps import (
     JitterResult,
     MonteCarloStepResult,
     OptimisationResult,
+    RequirementStepResult,
     SummaryResult,
     TelescopeResult,
     TransmissibilityResult,
@@ -64,6 +66,7 @@ def default_presenters() -> dict[type, Presenter]:
         BudgetResult: present_budget,
         MonteCarloStepResult: present_montecarlo,
         AttitudeStepResult: present_attitude,
+        RequirementStepResult: present_requirement,
         SummaryResult: present_summary,
         VerdictResult: present_verdict,
     }

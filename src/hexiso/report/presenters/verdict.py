@@ -7,7 +7,7 @@ from __future__ import annotations
 from typing import Any
 
 from hexiso.optics.requirement import requirement_verdict
-from hexiso.report.document import Check, Presentation, Table
+from hexiso.report.document import Check, FigureItem, Presentation, Table
 from hexiso.report.presenters.common import PresentContext, design_doc
 from hexiso.study.configurations import configuration_dict, strut_text
 from hexiso.study.steps.verdict import LOW_BAND_HZ, AdoptedDesign, Verdict, VerdictResult
@@ -114,6 +114,19 @@ def _los_rows(v: Verdict) -> list[Row]:
                     requirement_verdict(v.tolerance_p99_arcsec, v.requirement_arcsec),
                 )
             )
+    if v.rms_arcsec:  # the design that meets the requirement with the largest margin
+        best = v.largest_margin
+        rows.append(
+            (
+                "largest margin",
+                "none" if best is None else f"{v.rms_arcsec[best]:.2e}",
+                "arcsec (worst)",
+                "no design meets the requirement"
+                if best is None
+                else f"{v.labels.get(best, best)}: "
+                f"{requirement_verdict(v.rms_arcsec[best], v.requirement_arcsec)}",
+            )
+        )
     a = v.attitude
     if a is not None:  # the attitude loop: stable or not, its smallest margins
         pm, gm = a["phase_margin_deg"], a["gain_margin_db"]
@@ -272,8 +285,19 @@ def present_verdict(r: VerdictResult, ctx: PresentContext) -> Presentation:
                 "default": v.tolerance_default,
                 "verdict": requirement_verdict(v.tolerance_p99_arcsec, v.requirement_arcsec),
             }
+        best = v.largest_margin
+        numbers["largest_margin"] = {
+            "null_means": "no design meets the requirement",
+            "configuration": best,
+            "label": None if best is None else v.labels.get(best, best),
+        }
     text = verdict_text(r.about, r.verdict, ctx.payload_name)
     table = verdict_table(r.about, r.verdict)
+    figures: tuple[FigureItem, ...] = ()
+    if r.requirement is not None:
+        from hexiso.report.presenters.requirement import requirement_figures
+
+        figures = requirement_figures(r.requirement)
     return Presentation(
         text=(
             text or "No verdict: the optimisation and line-of-sight steps did not run.",
@@ -281,6 +305,7 @@ def present_verdict(r: VerdictResult, ctx: PresentContext) -> Presentation:
         ),
         numbers=numbers,
         tables=() if table is None else (table,),
+        figures=figures,
         checks=_checks(r),
     )
 

@@ -17,6 +17,7 @@ from hexiso.study.steps.optimisation import (
     optimisation_step,
     optimisation_warm,
 )
+from hexiso.study.steps.requirement import RequirementStepResult, requirement_step
 from hexiso.study.steps.summary import SummaryResult, summary_step
 from hexiso.study.steps.telescope import (
     ImportedTelescopeResult,
@@ -35,6 +36,7 @@ __all__ = [
     "JitterResult",
     "MonteCarloStepResult",
     "OptimisationResult",
+    "RequirementStepResult",
     "SummaryResult",
     "TelescopeResult",
     "TransmissibilityResult",
@@ -47,6 +49,7 @@ __all__ = [
     "montecarlo_step",
     "optimisation_step",
     "optimisation_warm",
+    "requirement_step",
     "results_ahead",
     "summary_step",
     "telescope_step",
@@ -103,6 +106,12 @@ def default_steps() -> tuple[Step, ...]:
             uses=("budget",),
         ),
         Step(
+            "requirement",
+            "Design to the requirement",
+            requirement_step,
+            uses=("budget",),
+        ),
+        Step(
             "summary",
             "Summary: what improved, by how much, over which band",
             summary_step,
@@ -112,7 +121,7 @@ def default_steps() -> tuple[Step, ...]:
             "verdict",
             "Verdict",
             verdict_step,
-            uses=("optimisation", "jitter", "budget", "montecarlo", "attitude"),
+            uses=("optimisation", "jitter", "budget", "montecarlo", "attitude", "requirement"),
         ),
     )
 

@@ -112,7 +112,7 @@ def tolerances_text(spec: UncertaintySpec) -> str:
     return ", ".join(words)
 
 
-def _budget_los(budget: BudgetResult, key: str) -> BudgetLOS:
+def budget_los_of(budget: BudgetResult, key: str) -> BudgetLOS:
     """The budget per sample of the budget step's configuration ``key``."""
     from hexiso.services.budget import run_budget
     from hexiso.uncertainty.budget_los import CONFIGURATION, BudgetLOS
@@ -149,7 +149,7 @@ def montecarlo_step(
     wanted = defaulted or any(o in ("los", "budget") for o in spec.outputs)
     if isinstance(budget, BudgetResult) and wanted:  # the verdict's design, as evaluated
         key = budget.jitter.first
-        bud = _budget_los(budget, key)
+        bud = budget_los_of(budget, key)
         design = budget.jitter.configurations[key].design
         name = (
             "your design (the design file's isolator)" if key == "design" else "the adopted design"

@@ -21,6 +21,7 @@ from hexiso.study.steps.budget import BudgetResult
 from hexiso.study.steps.jitter import JitterResult
 from hexiso.study.steps.montecarlo import MonteCarloStepResult
 from hexiso.study.steps.optimisation import OptimisationResult
+from hexiso.study.steps.requirement import OPTIMUM_KEY, RequirementStepResult
 from hexiso.study.steps.summary import design_modes, h_minus_h_star
 
 if TYPE_CHECKING:
@@ -112,6 +113,9 @@ class Verdict:
         ``bandwidth_hz``, ``phase_margin_deg`` and ``gain_margin_db`` (the axes'
         smallest; None: infinite), ``lowest_isolator_hz`` (the trade's, for its sensor);
         None without the ``attitude`` step.
+
+    With the ``requirement`` step, ``rms_arcsec``, ``budget`` and ``labels`` hold the
+    budget-optimal design too (key :data:`~hexiso.study.steps.requirement.OPTIMUM_KEY`).
     """
 
     rms_arcsec: dict[str, float]
@@ -127,6 +131,15 @@ class Verdict:
     tolerance_default: bool = False
     attitude: dict[str, Any] | None = None
 
+    @property
+    def largest_margin(self) -> str | None:
+        """The design (configuration key) that meets the requirement with the largest
+        margin: the lowest worst case among the isolators (the hard mount and the FSM
+        configuration left out); None when none meets it."""
+        designs = {k: v for k, v in self.rms_arcsec.items() if k not in ("none", "fsm")}
+        met = {k: v for k, v in designs.items() if v <= self.requirement_arcsec}
+        return min(met, key=lambda k: met[k]) if met else None
+
 
 @dataclass(frozen=True, eq=False)
 class VerdictResult:
@@ -141,11 +154,14 @@ class VerdictResult:
         None unless the ``jitter`` step ran.
     yours : AdoptedDesign or None
         The user's own design (the file's ``[hexapod]``) when the study is about it.
+    requirement : RequirementStepResult or None
+        The design to the requirement (its figures are the verdict's).
     """
 
     adopted: AdoptedDesign | None
     verdict: Verdict | None
     yours: AdoptedDesign | None = None
+    requirement: RequirementStepResult | None = None
 
     @property
     def about(self) -> AdoptedDesign | None:
@@ -247,6 +263,21 @@ def _verdict(
     )
 
 
+def _with_requirement(v: Verdict, req: RequirementStepResult | None) -> Verdict:
+    """``v`` with the budget-optimal design beside the others."""
+    if req is None or not v.rms_arcsec:
+        return v
+    from dataclasses import replace
+
+    full = req.run.full_budget
+    return replace(
+        v,
+        rms_arcsec={**v.rms_arcsec, OPTIMUM_KEY: req.run.result.best.worst_los_arcsec},
+        budget={**v.budget, OPTIMUM_KEY: full.summary("design")},
+        labels={**v.labels, OPTIMUM_KEY: req.labels[OPTIMUM_KEY]},
+    )
+
+
 def _tolerance(first: str, mc: MonteCarloStepResult | None) -> tuple[float | None, int, bool]:
     """The Monte Carlo's p99 of the budget's worst case of ``first``, its samples and
     whether the tolerances are the default ones."""
@@ -262,6 +293,7 @@ def verdict_step(
     budget: BudgetResult | Skipped | None = None,
     montecarlo: MonteCarloStepResult | Skipped | None = None,
     attitude: AttitudeStepResult | Skipped | None = None,
+    requirement: RequirementStepResult | Skipped | None = None,
 ) -> VerdictResult:
     """The design the study is about and the budget's RMS line of sight against the
     requirement.
@@ -272,8 +304,10 @@ def verdict_step(
     bud = None if isinstance(budget, Skipped) else budget
     mc = None if isinstance(montecarlo, Skipped) else montecarlo
     att = None if isinstance(attitude, Skipped) else attitude
+    req = None if isinstance(requirement, Skipped) else requirement
     return VerdictResult(
         None if optimisation is None else _adopted(optimisation, jit),
-        None if jit is None else _verdict(jit, bud, mc, att),
+        None if jit is None else _with_requirement(_verdict(jit, bud, mc, att), req),
         _yours(ctx, optimisation, jit) if ctx.inputs.own_design else None,
+        req,
     )
