@@ -135,3 +135,16 @@ def test_bad_problems_are_refused_naming_the_key(kwargs, field) -> None:
     with pytest.raises(InputError) as err:
         RequirementProblem(**args)  # type: ignore[arg-type]
     assert err.value.field == field
+
+
+def test_a_search_read_back_from_its_arrays_is_the_same(budget) -> None:
+    from hexiso.requirement.search import result_from_arrays, result_to_arrays
+
+    ev = Evaluator(_problem(samples=8, max_evaluations=10, min_damping_ratio=0.01), budget)
+    r = optimize_budget(ev)
+    back = result_from_arrays(result_to_arrays(r), ev)
+    assert (back.status, back.statement, back.seconds) == (r.status, r.statement, r.seconds)
+    assert len(back.sample) == len(r.sample) and len(back.local) == len(r.local)
+    for a, b in zip([*back.sample, *back.local], [*r.sample, *r.local], strict=True):
+        assert a.as_dict() == b.as_dict()
+    assert back.best.as_dict() == r.best.as_dict()

@@ -18,13 +18,15 @@
     max_stroke_m = 1e-6          # under the budget's sources (tonal worst, largest strut)
     max_load_case_stroke_m = 2e-3  # under the note's load cases
     strut_length_m = [0.08, 0.4]
+    min_damping_ratio = 0.05     # c omega_1 / (2 k) at the lowest isolator mode
 
 The variables not listed keep the file's design (``[hexapod]``, ``[struts]``), else the
 adopted one (the note-di optimum for the telescope). Without a ``[design]`` section
 (``hexiso optimize --objective budget``) the problem is :data:`DEFAULT_REQUIREMENT`: every
 variable but the interface radius R_P (the telescope's), over bounds about the note's
 designs, with the lowest isolator mode at least 10 times the attitude bandwidth (the
-note's rule; 1 Hz with the default 0.1 Hz).
+note's rule; 1 Hz with the default 0.1 Hz) and its damping ratio at least 0.05 (the
+references' own).
 """
 
 from __future__ import annotations
@@ -61,7 +63,7 @@ DEFAULT_REQUIREMENT: dict[str, Any] = {
         "stiffness": [100.0, 5000.0],
         "damping": [0.5, 60.0],
     },
-    "constraints": {"min_isolator_factor": 10.0},
+    "constraints": {"min_isolator_factor": 10.0, "min_damping_ratio": 0.05},
 }
 _CONSTRAINTS = (
     "min_isolator_hz",
@@ -69,6 +71,7 @@ _CONSTRAINTS = (
     "max_stroke_m",
     "max_load_case_stroke_m",
     "strut_length_m",
+    "min_damping_ratio",
 )
 
 
@@ -160,6 +163,8 @@ def read_requirement(section: SectionReader) -> RequirementSection:
         for key in ("max_stroke_m", "max_load_case_stroke_m"):
             if cr.has(key):
                 c[key] = cr.number(key, minimum=0.0, maximum=10.0, unit="m")
+        if cr.has("min_damping_ratio"):
+            c["min_damping_ratio"] = cr.number("min_damping_ratio", minimum=0.0, maximum=10.0)
         if cr.has("strut_length_m"):
             c["strut_length_m"] = _pair(cr, "strut_length_m")
         cr.finish()

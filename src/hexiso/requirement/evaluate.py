@@ -36,6 +36,7 @@ CONSTRAINT_UNITS: dict[str, str] = {
     "max_stroke_m": "m",
     "max_load_case_stroke_m": "m",
     "strut_length_m": "m",
+    "min_damping_ratio": "-",
 }
 #: A constraint counts as met when its margin is at least minus this (relative to its
 #: limit: a lowest mode 1e-6 below its bound is on it).
@@ -184,6 +185,9 @@ class Evaluator:
             out.update(self._stroke(analysis, budget))
         if p.strut_length_m is not None:
             out["strut_length_m"] = _length(isolator, p.strut_length_m)
+        if p.min_damping_ratio is not None:
+            zeta = values["damping"] * 2 * np.pi * lowest / (2 * values["stiffness"])
+            out["min_damping_ratio"] = (zeta, p.min_damping_ratio, zeta / p.min_damping_ratio - 1)
         return Evaluation(x, values, budget.worst_arcsec(CONFIGURATION), out, lowest)
 
     def _stroke(self, analysis: Any, budget: JitterBudget) -> dict[str, tuple[float, float, float]]:

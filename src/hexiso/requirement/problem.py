@@ -11,7 +11,11 @@ fixes (the file's design). Each constraint is optional:
   its worst speed, the lines' amplitudes added; the largest strut) at most this, m;
 - ``max_load_case_stroke_m``: the largest of the note's load cases (note Table 3) at most
   this, m;
-- ``strut_length_m``: (lower, upper) of the six strut lengths, m.
+- ``strut_length_m``: (lower, upper) of the six strut lengths, m;
+- ``min_damping_ratio``: the struts' damping ratio at the lowest isolator mode,
+  ``zeta_1 = c omega_1 / (2 k)`` (the modal rule hexiso damps the references by), at
+  least this: without it a budget whose sources never reach the isolator modes is best
+  served by the least damping the bounds allow.
 """
 
 from __future__ import annotations
@@ -66,7 +70,7 @@ class RequirementProblem:
     fixed : mapping of str to float
         The value of every variable not in ``bounds``; the values it gives the variables
         too are the design the search starts from (:attr:`start`).
-    min_isolator_hz, max_stroke_m, max_load_case_stroke_m : float, optional
+    min_isolator_hz, max_stroke_m, max_load_case_stroke_m, min_damping_ratio : float, optional
         The constraints (module docstring); None: not asked.
     strut_length_m : (float, float), optional
         Bounds of every strut's length, m.
@@ -101,6 +105,7 @@ class RequirementProblem:
     max_stroke_m: float | None = None
     max_load_case_stroke_m: float | None = None
     strut_length_m: tuple[float, float] | None = None
+    min_damping_ratio: float | None = None
     samples: int = 64
     seed: int = 0
     max_evaluations: int = 150
@@ -133,7 +138,12 @@ class RequirementProblem:
         object.__setattr__(
             self, "fixed", {k: fixed[k] for k in REQUIREMENT_VARIABLES if k in fixed}
         )
-        for key in ("min_isolator_hz", "max_stroke_m", "max_load_case_stroke_m"):
+        for key in (
+            "min_isolator_hz",
+            "max_stroke_m",
+            "max_load_case_stroke_m",
+            "min_damping_ratio",
+        ):
             v = getattr(self, key)
             if v is not None and not (math.isfinite(v) and v > 0):
                 raise InputError(f"design.constraints.{key}", v, "a number > 0")
@@ -167,7 +177,10 @@ class RequirementProblem:
     @property
     def constraint_names(self) -> tuple[str, ...]:
         """The constraints asked, in a fixed order."""
-        keys = ("min_isolator_hz", "max_stroke_m", "max_load_case_stroke_m", "strut_length_m")
+        keys = (
+            "min_isolator_hz", "max_stroke_m", "max_load_case_stroke_m", "strut_length_m",
+            "min_damping_ratio",
+        )  # fmt: skip
         return tuple(k for k in keys if getattr(self, k) is not None)
 
     def values(self, x: Array) -> dict[str, float]:

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
@@ -34,7 +34,15 @@ from hexiso.requirement.evaluate import Evaluation, Evaluator
 if TYPE_CHECKING:
     from hexiso.uncertainty.executor import ChunkExecutor
 
-__all__ = ["FrontPoint", "RequirementResult", "optimize_budget", "pareto_front", "sampled_front"]
+__all__ = [
+    "FrontPoint",
+    "RequirementResult",
+    "optimize_budget",
+    "pareto_front",
+    "result_from_arrays",
+    "result_to_arrays",
+    "sampled_front",
+]
 
 Array = NDArray[np.float64]
 Progress = Callable[[str], None]
@@ -346,3 +354,64 @@ def sampled_front(evaluations: Sequence[Evaluation]) -> list[Evaluation]:
         if not out or e.worst_los_arcsec < out[-1].worst_los_arcsec:
             out.append(e)
     return out[::-1]
+
+
+def result_to_arrays(result: RequirementResult) -> dict[str, NDArray[np.generic]]:
+    """``result`` as named arrays (the model cache's codec; :func:`result_from_arrays`)."""
+    every = [*result.sample, *result.local]
+    names = sorted({k for e in every for k in e.constraints})
+    table = np.full((len(every), len(names), 3), np.nan)
+    for i, e in enumerate(every):
+        for j, k in enumerate(names):
+            if k in e.constraints:
+                table[i, j] = e.constraints[k]
+    return {
+        "x": np.array([e.x for e in every], float),
+        "worst": np.array([e.worst_los_arcsec for e in every]),
+        "lowest": np.array([e.lowest_isolator_hz for e in every]),
+        "constraints": table,
+        "names": np.array(names, dtype=str),
+        "errors": np.array([e.error for e in every], dtype=str),
+        "sample_size": np.array(len(result.sample)),
+        "best": np.array(_index(every, result.best)),
+        "text": np.array([result.status, result.executor, result.statement], dtype=str),
+        "seconds": np.array(result.seconds),
+    }
+
+
+def _index(every: list[Evaluation], e: Evaluation) -> int:
+    """Where ``e`` is in ``every`` (-1: not there)."""
+    return next((i for i, x in enumerate(every) if x is e), -1)
+
+
+def result_from_arrays(
+    arrays: Mapping[str, NDArray[np.generic]], evaluator: Evaluator
+) -> RequirementResult:
+    """The result :func:`result_to_arrays` stored, its designs' values from
+    ``evaluator``'s problem."""
+    p = evaluator.problem
+    names = [str(n) for n in arrays["names"]]
+    every = []
+    for i, x in enumerate(np.asarray(arrays["x"], float)):
+        c = {
+            k: tuple(float(v) for v in arrays["constraints"][i, j])
+            for j, k in enumerate(names)
+            if not np.isnan(arrays["constraints"][i, j, 0])
+        }
+        every.append(
+            Evaluation(
+                x,
+                p.values(x),
+                float(arrays["worst"][i]),
+                c,  # type: ignore[arg-type]
+                float(arrays["lowest"][i]),
+                str(arrays["errors"][i]),
+            )
+        )
+    n = int(arrays["sample_size"])
+    status, executor, statement = (str(t) for t in arrays["text"])
+    best_i = int(arrays["best"])
+    best = every[best_i] if best_i >= 0 else _best(every)
+    return RequirementResult(
+        best, status, every[:n], every[n:], float(arrays["seconds"]), executor, statement
+    )

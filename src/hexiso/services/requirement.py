@@ -261,13 +261,16 @@ def run_requirement(
     *,
     pareto: int = 0,
     progress: Progress | None = None,
+    result: RequirementResult | None = None,
 ) -> RequirementRun:
-    """Search (:func:`hexiso.requirement.optimize_budget`), check the optimum by the
-    general budget, evaluate the references and, with ``pareto`` > 1, the front."""
+    """Search (:func:`hexiso.requirement.optimize_budget`; ``result``: a search already
+    made, e.g. kept in the model cache), check the optimum by the general budget,
+    evaluate the references and, with ``pareto`` > 1, the front."""
     from hexiso.requirement import optimize_budget, pareto_front
 
     ev = setup.evaluator
-    result = optimize_budget(ev, executor, progress=progress)
+    if result is None:
+        result = optimize_budget(ev, executor, progress=progress)
     refs = {}
     for key, iso in setup.references.items():
         values = design_values(iso.isolator.hexapod, iso.isolator.struts)
@@ -337,8 +340,11 @@ def constraint_rows(e: Evaluation) -> list[list[str]]:
     whether it is met."""
     from hexiso.requirement.evaluate import unit
 
+    def text(x: float, k: str) -> str:
+        u = unit(k)
+        return f"{x:.4g}" if u == "-" else f"{x:.4g} {u}"
+
     return [
-        [k, f"{v:.4g} {unit(k)}", f"{lim:.4g} {unit(k)}", f"{g:+.3g}",
-         "VIOLATED" if k in e.missed else "met"]
+        [k, text(v, k), text(lim, k), f"{g:+.3g}", "VIOLATED" if k in e.missed else "met"]
         for k, (v, lim, g) in e.constraints.items()
-    ]  # fmt: skip
+    ]

@@ -114,6 +114,15 @@ def _los_rows(v: Verdict) -> list[Row]:
                     requirement_verdict(v.tolerance_p99_arcsec, v.requirement_arcsec),
                 )
             )
+    if v.requirement_missed:
+        rows.append(
+            (
+                "design to the requirement",
+                "infeasible",
+                "",
+                "no design meets " + ", ".join(v.requirement_missed),
+            )
+        )
     if v.rms_arcsec:  # the design that meets the requirement with the largest margin
         best = v.largest_margin
         rows.append(

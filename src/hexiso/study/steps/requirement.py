@@ -10,16 +10,16 @@ the global sample (worst case against the lowest isolator mode).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from hexiso.study.step import Skipped, StepContext
 from hexiso.study.steps.budget import BudgetResult
 
 if TYPE_CHECKING:
-    from hexiso.requirement import Evaluation
+    from hexiso.requirement import Evaluation, RequirementProblem, RequirementResult
     from hexiso.services.requirement import RequirementRun
 
-__all__ = ["OPTIMUM_KEY", "RequirementStepResult", "requirement_step"]
+__all__ = ["OPTIMUM_KEY", "RequirementStepResult", "requirement_step", "search_key"]
 
 #: The configuration key of the budget-optimal design in the study's tables.
 OPTIMUM_KEY = "budget_optimal"
@@ -52,6 +52,19 @@ class RequirementStepResult:
     defaulted: bool = True
 
 
+def search_key(budget: BudgetResult, problem: RequirementProblem) -> dict[str, Any]:
+    """The model-cache key of a search: the coupled models and optics, the sources, the
+    bus, the budget's settings, the problem, the library versions."""
+    from hexiso.infra.cache import jsonable, library_versions
+
+    return {
+        "analysis": jsonable(budget.jitter.analysis),
+        "inputs": jsonable(budget.inputs),
+        "problem": jsonable(problem),
+        "versions": library_versions("numpy", "scipy"),
+    }
+
+
 def requirement_step(
     ctx: StepContext, budget: BudgetResult | Skipped
 ) -> RequirementStepResult | Skipped:
@@ -64,7 +77,12 @@ def requirement_step(
             "The design file's [design] is an isotropy problem (the optimisation step's); "
             'objective = "budget" designs to the requirement.'
         )
-    from hexiso.requirement.search import sampled_front
+    from hexiso.requirement.search import (
+        optimize_budget,
+        result_from_arrays,
+        result_to_arrays,
+        sampled_front,
+    )
     from hexiso.services.requirement import attitude_bandwidth_hz, run_requirement, setup_of
     from hexiso.study.steps.montecarlo import budget_los_of
     from hexiso.uncertainty.executor import make_executor
@@ -77,12 +95,21 @@ def requirement_step(
     setup = setup_of(spec, refs, budget_los_of(budget, first), bandwidth, name)
     p = setup.evaluator.problem
     ctx.say(f"design to the requirement: {p.samples} sampled designs, then COBYLA")
-    executor = make_executor(1 if ctx.settings.quick else None)
-    try:
-        with ctx.timer("design to the requirement"):
-            run = run_requirement(setup, executor, progress=ctx.say)
-    finally:
-        executor.shutdown()
+    ev = setup.evaluator
+
+    def build() -> RequirementResult:
+        executor = make_executor(1 if ctx.settings.quick else None)
+        try:
+            return optimize_budget(ev, executor, progress=ctx.say)
+        finally:
+            executor.shutdown()
+
+    with ctx.timer("design to the requirement"):
+        result = ctx.inputs.model_cache.get_or_build(
+            "requirement", search_key(budget, p), build, result_to_arrays,
+            lambda arrays: result_from_arrays(arrays, ev),
+        ).value  # fmt: skip
+        run = run_requirement(setup, result=result, progress=ctx.say)
     labels = {OPTIMUM_KEY: "budget-optimal design (designed to the requirement)"}
     labels.update({k: c.label for k, c in refs.items()})
     front = sampled_front([*run.result.sample, *run.result.local])

@@ -114,8 +114,13 @@ class Verdict:
         smallest; None: infinite), ``lowest_isolator_hz`` (the trade's, for its sensor);
         None without the ``attitude`` step.
 
+    requirement_missed : tuple of str
+        The constraints no design could meet, when the ``requirement`` step found none
+        that meets them all (empty otherwise).
+
     With the ``requirement`` step, ``rms_arcsec``, ``budget`` and ``labels`` hold the
-    budget-optimal design too (key :data:`~hexiso.study.steps.requirement.OPTIMUM_KEY`).
+    budget-optimal design too (key :data:`~hexiso.study.steps.requirement.OPTIMUM_KEY`),
+    unless it is infeasible.
     """
 
     rms_arcsec: dict[str, float]
@@ -130,6 +135,7 @@ class Verdict:
     tolerance_samples: int = 0
     tolerance_default: bool = False
     attitude: dict[str, Any] | None = None
+    requirement_missed: tuple[str, ...] = ()
 
     @property
     def largest_margin(self) -> str | None:
@@ -269,10 +275,13 @@ def _with_requirement(v: Verdict, req: RequirementStepResult | None) -> Verdict:
         return v
     from dataclasses import replace
 
+    result = req.run.result
+    if result.status != "optimal":  # no design meets the constraints: said, not ranked
+        return replace(v, requirement_missed=result.violated or ("a buildable design",))
     full = req.run.full_budget
     return replace(
         v,
-        rms_arcsec={**v.rms_arcsec, OPTIMUM_KEY: req.run.result.best.worst_los_arcsec},
+        rms_arcsec={**v.rms_arcsec, OPTIMUM_KEY: result.best.worst_los_arcsec},
         budget={**v.budget, OPTIMUM_KEY: full.summary("design")},
         labels={**v.labels, OPTIMUM_KEY: req.labels[OPTIMUM_KEY]},
     )
