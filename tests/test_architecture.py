@@ -37,7 +37,9 @@ IMPORTS: dict[str, frozenset[str]] = {
     "optics": frozenset({"core", "isolator", "structure", "response", "disturbance", "telescope"}),
     "uncertainty": frozenset({"infra", "core", "isolator", "response", "design", "optics"}),
     "attitude": frozenset({"infra", "core", "structure", "response", "optics"}),
-    "requirement": frozenset({"core", "isolator", "design", "optics", "uncertainty"}),
+    "requirement": frozenset(
+        {"core", "isolator", "response", "design", "optics", "uncertainty", "attitude"}
+    ),
     "io": frozenset(
         {
             "infra",

@@ -94,13 +94,16 @@ def run(args: argparse.Namespace) -> int:
 
     if wants_budget(args, file):
         return run_budget_objective(args, file)
-    if args.file is None:
-        from hexiso.errors import InputError
+    from hexiso.errors import InputError
 
+    if args.file is None:
         raise InputError(
             "FILE", None, "a design file (the isotropy objective needs its payload), or "
             "--objective budget",
         )  # fmt: skip
+    for option, value in (("--pareto", args.pareto), ("--scheduler", args.scheduler)):
+        if value:
+            raise InputError(option, value, "the budget objective (--objective budget)")
     if args.out:
         check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
     problem = problem_from_file(

@@ -19,6 +19,7 @@
     max_load_case_stroke_m = 2e-3  # under the note's load cases
     strut_length_m = [0.08, 0.4]
     min_damping_ratio = 0.05     # c omega_1 / (2 k) at the lowest isolator mode
+    attitude_margins = true      # the [attitude] loop keeps its stated margins
 
 The variables not listed keep the file's design (``[hexapod]``, ``[struts]``), else the
 adopted one (the note-di optimum for the telescope). Without a ``[design]`` section
@@ -72,6 +73,7 @@ _CONSTRAINTS = (
     "max_load_case_stroke_m",
     "strut_length_m",
     "min_damping_ratio",
+    "attitude_margins",
 )
 
 
@@ -163,6 +165,8 @@ def read_requirement(section: SectionReader) -> RequirementSection:
         for key in ("max_stroke_m", "max_load_case_stroke_m"):
             if cr.has(key):
                 c[key] = cr.number(key, minimum=0.0, maximum=10.0, unit="m")
+        if cr.has("attitude_margins"):
+            c["attitude_margins"] = cr.boolean("attitude_margins")
         if cr.has("min_damping_ratio"):
             c["min_damping_ratio"] = cr.number("min_damping_ratio", minimum=0.0, maximum=10.0)
         if cr.has("strut_length_m"):

@@ -24,6 +24,7 @@ from hexiso.requirement.problem import REQUIREMENT_UNITS, RequirementProblem
 if TYPE_CHECKING:
     from hexiso.isolator.model import Isolator
     from hexiso.optics.budget import JitterBudget
+    from hexiso.response.attitude import AttitudeControl
     from hexiso.uncertainty.budget_los import BudgetLOS
 
 __all__ = ["CONSTRAINT_UNITS", "MET_TOLERANCE", "Evaluation", "Evaluator"]
@@ -37,6 +38,7 @@ CONSTRAINT_UNITS: dict[str, str] = {
     "max_load_case_stroke_m": "m",
     "strut_length_m": "m",
     "min_damping_ratio": "-",
+    "attitude_margins": "-",
 }
 #: A constraint counts as met when its margin is at least minus this (relative to its
 #: limit: a lowest mode 1e-6 below its bound is on it).
@@ -130,10 +132,14 @@ class Evaluator:
     budget : BudgetLOS
         The telescope, the sources, the bus and the budget settings
         (:func:`hexiso.services.montecarlo.budget_los`).
+    attitude : AttitudeControl, optional
+        The attitude loop of the ``attitude_margins`` constraint (None: the default
+        loop, :class:`hexiso.response.attitude.AttitudeControl`).
     """
 
     problem: RequirementProblem
     budget: BudgetLOS
+    attitude: AttitudeControl | None = None
 
     def isolator(self, values: dict[str, float]) -> Isolator:
         """The isolator of a full set of ``values``."""
@@ -185,6 +191,8 @@ class Evaluator:
             out.update(self._stroke(analysis, budget))
         if p.strut_length_m is not None:
             out["strut_length_m"] = _length(isolator, p.strut_length_m)
+        if p.attitude_margins:
+            out["attitude_margins"] = self._margins(analysis.models[CONFIGURATION])
         if p.min_damping_ratio is not None:
             zeta = values["damping"] * 2 * np.pi * lowest / (2 * values["stiffness"])
             out["min_damping_ratio"] = (zeta, p.min_damping_ratio, zeta / p.min_damping_ratio - 1)
@@ -211,6 +219,29 @@ class Evaluator:
                 1 - v / p.max_load_case_stroke_m,
             )
         return out
+
+    def _margins(self, model: Any) -> tuple[float, float, float]:
+        """(value, 1, value - 1): the smallest ratio of the loop's phase and gain margins
+        to the stated ones over the axes (0 when unstable; at most 1e3)."""
+        from hexiso.attitude.loop import analyse_loop
+        from hexiso.response.attitude import AttitudeControl
+        from hexiso.response.bus import RigidBus
+
+        bus = self.budget.inputs.bus
+        if not isinstance(bus, RigidBus):
+            raise InputError("design.constraints.attitude_margins", True, "a rigid [bus]")
+        control = self.attitude or AttitudeControl()
+        loop = analyse_loop(model, bus, control)
+        if not loop.stable:
+            return 0.0, 1.0, -1.0
+        pm, gm = loop.smallest_margins()
+        ratios = [1e3]
+        if pm is not None:
+            ratios.append(abs(pm) / control.phase_margin_deg)
+        if gm is not None:
+            ratios.append(gm / control.gain_margin_db)
+        r = min(ratios)
+        return r, 1.0, r - 1.0
 
     def rescore(self, e: Evaluation) -> Evaluation:
         """``e`` (evaluated for another lowest-mode bound) with this problem's

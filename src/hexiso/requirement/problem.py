@@ -12,6 +12,9 @@ fixes (the file's design). Each constraint is optional:
 - ``max_load_case_stroke_m``: the largest of the note's load cases (note Table 3) at most
   this, m;
 - ``strut_length_m``: (lower, upper) of the six strut lengths, m;
+- ``attitude_margins``: the attitude loop (its controller and sensor,
+  :class:`hexiso.response.attitude.AttitudeControl`) around the budget's rigid bus keeps
+  its stated phase and gain margins on every axis (docs/attitude.md);
 - ``min_damping_ratio``: the struts' damping ratio at the lowest isolator mode,
   ``zeta_1 = c omega_1 / (2 k)`` (the modal rule hexiso damps the references by), at
   least this: without it a budget whose sources never reach the isolator modes is best
@@ -74,6 +77,8 @@ class RequirementProblem:
         The constraints (module docstring); None: not asked.
     strut_length_m : (float, float), optional
         Bounds of every strut's length, m.
+    attitude_margins : bool
+        Whether the attitude loop must keep its stated margins.
     samples : int
         The global stage's Sobol sample (a power of 2 is used, at least this).
     seed : int
@@ -106,6 +111,7 @@ class RequirementProblem:
     max_load_case_stroke_m: float | None = None
     strut_length_m: tuple[float, float] | None = None
     min_damping_ratio: float | None = None
+    attitude_margins: bool = False
     samples: int = 64
     seed: int = 0
     max_evaluations: int = 150
@@ -179,9 +185,9 @@ class RequirementProblem:
         """The constraints asked, in a fixed order."""
         keys = (
             "min_isolator_hz", "max_stroke_m", "max_load_case_stroke_m", "strut_length_m",
-            "min_damping_ratio",
+            "min_damping_ratio", "attitude_margins",
         )  # fmt: skip
-        return tuple(k for k in keys if getattr(self, k) is not None)
+        return tuple(k for k in keys if getattr(self, k) not in (None, False))
 
     def values(self, x: Array) -> dict[str, float]:
         """Every variable's value at the point ``x`` (d,) of the variables."""

@@ -156,7 +156,7 @@ def requirement_setup(
     refs = evaluated_isolators(doc, telescope.payload, settings, cache, progress=progress)
     first = next(iter(refs.values()))
     budget = budget_los(telescope, first.design, settings, inputs)
-    return setup_of(spec, refs, budget, attitude_bandwidth_hz(doc.attitude()), doc.name)
+    return setup_of(spec, refs, budget, doc.attitude(), doc.name)
 
 
 def attitude_bandwidth_hz(attitude: AttitudeInputs | None) -> float:
@@ -172,11 +172,12 @@ def setup_of(
     spec: RequirementSpec,
     references: Mapping[str, EvaluatedIsolator],
     budget: BudgetLOS,
-    attitude_bandwidth_hz: float,
+    attitude: AttitudeInputs | None,
     name: str = "design",
 ) -> RequirementSetup:
     """The setup of ``spec`` with the values the first of ``references`` gives the
-    variables not varied, evaluated on ``budget``.
+    variables not varied, evaluated on ``budget``; ``attitude``: the ``[attitude]`` loop
+    (None: the default one) of the lowest-mode factor and the margins.
 
     Raises
     ------
@@ -196,9 +197,11 @@ def setup_of(
             "a symmetric hexapod on six equal spring-damper struts (the budget objective's "
             "variables)",
         )  # fmt: skip
-    problem = spec.problem(fixed, attitude_bandwidth_hz, name=name)
+    problem = spec.problem(fixed, attitude_bandwidth_hz(attitude), name=name)
     words = {"design": f"your design ({name})", "optimal": "the adopted design"}
-    return RequirementSetup(Evaluator(problem, budget), refs, words.get(first.key, first.label))
+    control = None if attitude is None else attitude.control
+    evaluator = Evaluator(problem, budget, control)
+    return RequirementSetup(evaluator, refs, words.get(first.key, first.label))
 
 
 @dataclass(frozen=True, eq=False)

@@ -83,7 +83,7 @@ def requirement_step(
         result_to_arrays,
         sampled_front,
     )
-    from hexiso.services.requirement import attitude_bandwidth_hz, run_requirement, setup_of
+    from hexiso.services.requirement import run_requirement, setup_of
     from hexiso.study.steps.montecarlo import budget_los_of
     from hexiso.uncertainty.executor import make_executor
 
@@ -91,8 +91,7 @@ def requirement_step(
     refs = dict(jitter.configurations)
     first = jitter.first
     name = "design" if ctx.inputs.path is None else ctx.inputs.path.name
-    bandwidth = attitude_bandwidth_hz(ctx.inputs.attitude)
-    setup = setup_of(spec, refs, budget_los_of(budget, first), bandwidth, name)
+    setup = setup_of(spec, refs, budget_los_of(budget, first), ctx.inputs.attitude, name)
     p = setup.evaluator.problem
     ctx.say(f"design to the requirement: {p.samples} sampled designs, then COBYLA")
     ev = setup.evaluator

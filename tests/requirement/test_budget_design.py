@@ -148,3 +148,33 @@ def test_a_search_read_back_from_its_arrays_is_the_same(budget) -> None:
     for a, b in zip([*back.sample, *back.local], [*r.sample, *r.local], strict=True):
         assert a.as_dict() == b.as_dict()
     assert back.best.as_dict() == r.best.as_dict()
+
+
+def test_the_attitude_margins_bind_where_the_loop_loses_them(budget) -> None:
+    """A fine guidance sensor at 0.05 Hz: softer struts lose the loop's stated margins
+    (30 deg, 6 dB; docs/attitude.md), so the optimum stiffness is where the smallest
+    margin ratio reaches 1: found here by bisection on the loop itself."""
+    from hexiso.attitude.loop import analyse_loop
+    from hexiso.response.attitude import AttitudeControl
+
+    control = AttitudeControl(sensor="telescope", bandwidth_hz=0.05)
+    fixed = {**USER_HEXAPOD, "damping": USER_STRUTS["damping"]}
+    p = RequirementProblem(
+        (Bound("stiffness", 50.0, 1200.0),), fixed, attitude_margins=True, samples=4,
+        max_evaluations=40,
+    )  # fmt: skip
+    r = optimize_budget(Evaluator(p, budget, control))
+    assert r.status == "optimal" and r.best.binding == ("attitude_margins",)
+
+    def ratio(k: float) -> float:
+        iso = Isolator(
+            Hexapod.symmetric(**USER_HEXAPOD),
+            SpringDamper(np.full(6, k), np.full(6, 9.5)),
+            "design",
+        )
+        loop = analyse_loop(budget.analysis(iso).models["design"], budget.inputs.bus, control)
+        pm, gm = loop.smallest_margins()
+        return min(abs(pm) / 30.0, gm / 6.0) - 1.0 if loop.stable else -1.0
+
+    k_star = brentq(ratio, 60.0, 1200.0, xtol=1e-10)
+    assert r.best.values["stiffness"] == pytest.approx(k_star, rel=1e-5)
