@@ -91,8 +91,8 @@ def test_the_written_design_gives_the_same_budget(optimised, capsys) -> None:
         ),
         (("stiffness = [300.0, 3000.0]", "gain = [1.0, 3.0]"), "design.variables.gain"),
         (
-            ("min_isolator_hz = 1.5", "min_isolator_factor = 10.0"),
-            "design.constraints.min_isolator_factor",
+            ("min_isolator_hz = 1.5", "min_isolator_hz = 1.5\nmin_isolator_factor = 10.0"),
+            "design.constraints.min_isolator_factor",  # both: refused
         ),
         (("min_isolator_hz = 1.5", "decouple = true"), "design.constraints.decouple"),
         (("samples = 8", "samples = 2"), "design.samples"),

@@ -138,11 +138,17 @@ def test_bad_problems_are_refused_naming_the_key(kwargs, field) -> None:
 
 
 def test_a_search_read_back_from_its_arrays_is_the_same(budget) -> None:
-    from hexiso.requirement.search import result_from_arrays, result_to_arrays
+    from hexiso.requirement.search import front_from_arrays, result_from_arrays, result_to_arrays
 
     ev = Evaluator(_problem(samples=8, max_evaluations=10, min_damping_ratio=0.01), budget)
     r = optimize_budget(ev)
-    back = result_from_arrays(result_to_arrays(r), ev)
+    front = pareto_front(ev, 2, sample=r.sample, evaluations=4)
+    arrays = result_to_arrays(r, front)
+    back = result_from_arrays(arrays, ev)
+    again = front_from_arrays(arrays, ev)
+    assert [(f.level_hz, f.evaluations, f.best.as_dict()) for f in again] == [
+        (f.level_hz, f.evaluations, f.best.as_dict()) for f in front
+    ]
     assert (back.status, back.statement, back.seconds) == (r.status, r.statement, r.seconds)
     assert len(back.sample) == len(r.sample) and len(back.local) == len(r.local)
     for a, b in zip([*back.sample, *back.local], [*r.sample, *r.local], strict=True):

@@ -60,7 +60,9 @@ def test_the_largest_margin_leaves_out_the_hard_mount_and_the_fsm() -> None:
     assert v.largest_margin == "cubic"
     assert _verdict({"optimal": 8e-3, "cubic": 9e-3}).largest_margin is None
     rows = _los_rows(_verdict({"optimal": 8e-3}))
-    assert rows[-1][0] == "largest margin" and rows[-1][3] == "no design meets the requirement"
+    assert not any("largest margin" in r[0] for r in rows)  # none meets it
+    rows = _los_rows(_verdict({"optimal": 5e-3, "cubic": 2e-3}))
+    assert [r[0] for r in rows] == ["RMS LOS, optimal", "RMS LOS, cubic (largest margin)"]
 
 
 def test_an_infeasible_design_to_the_requirement_is_said_not_ranked() -> None:

@@ -127,6 +127,7 @@ def test_study_without_the_optimisation_step(jitter_alone) -> None:
         "budget",
         "montecarlo",
         "attitude",
+        "requirement",
         "summary",
         "verdict",
     ]
@@ -139,5 +140,6 @@ def test_study_without_the_optimisation_step(jitter_alone) -> None:
         "optimal",
         "cubic",
         "fsm",
+        "budget_optimal",
     }
     assert report.step("summary").presentation.numbers["checks_failed"] == []

@@ -52,7 +52,7 @@ def test_verdict_opens_the_report(cli_report: Path) -> None:
     assert "jitter budget's worst case" in head  # where the RMS comes from
     res = _results(cli_report)
     v = res["verdict"]
-    assert set(v["rms_arcsec"]) == {"none", "optimal", "cubic", "fsm"}
+    assert set(v["rms_arcsec"]) == {"none", "optimal", "cubic", "fsm", "budget_optimal"}
     for conf, rms in v["rms_arcsec"].items():
         assert v["verdict"][conf] == requirement_verdict(rms, v["requirement_arcsec"])
         assert v["verdict"][conf] in head

@@ -126,7 +126,7 @@ _CSS = """
 body { font-family: system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; margin: 1.2em auto;
        max-width: 1100px; padding: 0 1em; color: #222; line-height: 1.45; }
 h1 { border-bottom: 2px solid #444; } h2 { border-bottom: 1px solid #bbb; margin-top: 2em; }
-table { border-collapse: collapse; margin: 0.5em 0 0.3em; font-size: 0.88em; }
+table { border-collapse: collapse; margin: 0.5em 0 0.3em; font-size: 0.88em; line-height: 1.3; }
 th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: right; }
 th { background: #f0f0f0; } td:first-child, th:first-child { text-align: left; }
 .caption { margin-top: 1.2em; } .tail { font-size: 0.85em; color: #555; }

@@ -18,11 +18,14 @@ def plot_front(
     marks: Mapping[str, Evaluation],
     requirement_arcsec: float,
     label: str = "front: the optimum per lowest-mode bound",
+    others: Sequence[Evaluation] = (),
+    others_label: str = "",
 ) -> Figure:
     """The worst-case RMS line of sight (arcsec, log) against the lowest isolator mode
     (Hz, log): the designs of ``front`` joined (``label``: the optimum for each lower bound
-    of the lowest mode, or the sampled designs none beats on both), the designs of
-    ``marks`` (name: evaluation) marked, the requirement drawn."""
+    of the lowest mode, or the sampled designs none beats on both), ``others`` as grey
+    dots (``others_label``), the designs of ``marks`` (name: evaluation) marked, the
+    requirement drawn."""
     from matplotlib.figure import Figure
 
     from hexiso.core.plotstyle import engineering_grid, fixed_layout, fixed_title, log_axis
@@ -32,7 +35,11 @@ def plot_front(
     fixed_layout(fig, left=0.85, right=0.25, bottom=0.6, top=0.45)
     f = [e.lowest_isolator_hz for e in front]
     w = [e.worst_los_arcsec for e in front]
-    ax.loglog(f, w, "o-", color="C0", ms=4, label=label)
+    if others:
+        ax.loglog([e.lowest_isolator_hz for e in others], [e.worst_los_arcsec for e in others],
+                  ".", color="0.6", ms=5, label=others_label)  # fmt: skip
+    if front:
+        ax.loglog(f, w, "o-", color="C0", ms=4, label=label)
     for (name, e), m in zip(marks.items(), "*DPXsv", strict=False):
         ax.loglog([e.lowest_isolator_hz], [e.worst_los_arcsec], m, ms=10, mec="k", label=name)
     ax.axhline(requirement_arcsec, color="tab:purple", lw=2.0,

@@ -37,6 +37,7 @@ if TYPE_CHECKING:
 __all__ = [
     "FrontPoint",
     "RequirementResult",
+    "front_from_arrays",
     "optimize_budget",
     "pareto_front",
     "result_from_arrays",
@@ -281,6 +282,7 @@ def pareto_front(
     executor: ChunkExecutor | None = None,
     *,
     sample: list[Evaluation] | None = None,
+    evaluations: int | None = None,
     progress: Progress | None = None,
 ) -> list[FrontPoint]:
     """The worst case against the lowest isolator mode by the epsilon-constraint method.
@@ -289,7 +291,8 @@ def pareto_front(
     problem's ``min_isolator_hz`` (or the sample's lowest mode) to the sample's highest.
     They are taken from the highest down: each optimum starts from the better of the
     sample's best and the optimum of the bound above (which meets the lower bound too),
-    COBYLA with half the problem's ``max_evaluations``; so along the front the worst case
+    COBYLA with ``evaluations`` (half the problem's ``max_evaluations`` by default); so
+    along the front the worst case
     never rises as the bound falls. Dominated points (an equal worst case at a lower
     mode) are left out.
 
@@ -302,6 +305,8 @@ def pareto_front(
         Where the global stage runs when ``sample`` is not given.
     sample : list of Evaluation, optional
         A global stage already evaluated (:attr:`RequirementResult.sample`).
+    evaluations : int, optional
+        The local stage's evaluations per point.
     progress : callable, optional
 
     Returns
@@ -327,7 +332,7 @@ def pareto_front(
             progress(f"front: lowest isolator mode >= {level:.4g} Hz")
         starts = [sub.rescore(e) for e in sample] + ([sub.rescore(above)] if above else [])
         start = _best(starts)
-        local = _local(sub, start, max(1, p.max_evaluations // 2))
+        local = _local(sub, start, max(1, evaluations or p.max_evaluations // 2))
         above = _best([start, *local])
         if above.feasible:
             front.append(FrontPoint(float(level), above, len(local)))
@@ -356,9 +361,12 @@ def sampled_front(evaluations: Sequence[Evaluation]) -> list[Evaluation]:
     return out[::-1]
 
 
-def result_to_arrays(result: RequirementResult) -> dict[str, NDArray[np.generic]]:
-    """``result`` as named arrays (the model cache's codec; :func:`result_from_arrays`)."""
-    every = [*result.sample, *result.local]
+def result_to_arrays(
+    result: RequirementResult, front: Sequence[FrontPoint] = ()
+) -> dict[str, NDArray[np.generic]]:
+    """``result`` (and a ``front``) as named arrays (the model cache's codec;
+    :func:`result_from_arrays`)."""
+    every = [*result.sample, *result.local, *(fp.best for fp in front)]
     names = sorted({k for e in every for k in e.constraints})
     table = np.full((len(every), len(names), 3), np.nan)
     for i, e in enumerate(every):
@@ -376,6 +384,8 @@ def result_to_arrays(result: RequirementResult) -> dict[str, NDArray[np.generic]
         "best": np.array(_index(every, result.best)),
         "text": np.array([result.status, result.executor, result.statement], dtype=str),
         "seconds": np.array(result.seconds),
+        "front_levels": np.array([fp.level_hz for fp in front], float),
+        "front_evaluations": np.array([fp.evaluations for fp in front], int),
     }
 
 
@@ -408,10 +418,30 @@ def result_from_arrays(
                 str(arrays["errors"][i]),
             )
         )
-    n = int(arrays["sample_size"])
+    n, m = int(arrays["sample_size"]), len(arrays["front_levels"])
     status, executor, statement = (str(t) for t in arrays["text"])
     best_i = int(arrays["best"])
     best = every[best_i] if best_i >= 0 else _best(every)
+    searched = every[: len(every) - m]
     return RequirementResult(
-        best, status, every[:n], every[n:], float(arrays["seconds"]), executor, statement
+        best, status, searched[:n], searched[n:], float(arrays["seconds"]), executor, statement
     )
+
+
+def front_from_arrays(
+    arrays: Mapping[str, NDArray[np.generic]], evaluator: Evaluator
+) -> list[FrontPoint]:
+    """The front :func:`result_to_arrays` stored with the result."""
+    m = len(arrays["front_levels"])
+    if not m:
+        return []
+    r = result_from_arrays(
+        {**arrays, "front_levels": np.zeros(0), "sample_size": np.array(0)}, evaluator
+    )
+    points = r.local[-m:]
+    return [
+        FrontPoint(float(level), e, int(k))
+        for level, e, k in zip(
+            arrays["front_levels"], points, arrays["front_evaluations"], strict=True
+        )
+    ]

@@ -265,10 +265,12 @@ def run_requirement(
     pareto: int = 0,
     progress: Progress | None = None,
     result: RequirementResult | None = None,
+    front: list[FrontPoint] | None = None,
 ) -> RequirementRun:
     """Search (:func:`hexiso.requirement.optimize_budget`; ``result``: a search already
     made, e.g. kept in the model cache), check the optimum by the general budget,
-    evaluate the references and, with ``pareto`` > 1, the front."""
+    evaluate the references and, with ``pareto`` > 1, the front (``front``: one already
+    made)."""
     from hexiso.requirement import optimize_budget, pareto_front
 
     ev = setup.evaluator
@@ -279,11 +281,12 @@ def run_requirement(
         values = design_values(iso.isolator.hexapod, iso.isolator.struts)
         if values is not None:
             refs[key] = ev.evaluate_values(values)
-    front = (
-        pareto_front(ev, pareto, executor, sample=result.sample, progress=progress)
-        if pareto > 1
-        else []
-    )
+    if front is None:
+        front = (
+            pareto_front(ev, pareto, executor, sample=result.sample, progress=progress)
+            if pareto > 1
+            else []
+        )
     result = _with_front_end(result, front, ev.problem.min_isolator_hz)
     full = ev.budget_of(result.best.values, kernel=False)
     return RequirementRun(setup, result, refs, full, front)

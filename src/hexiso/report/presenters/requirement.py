@@ -110,15 +110,22 @@ def requirement_figures(r: RequirementStepResult) -> tuple[FigureItem, ...]:
             "requirement-front",
             figure_spec(
                 plot_front,
-                r.sampled_front,
+                [fp.best for fp in run.front],
                 marks,
                 run.setup.evaluator.budget.requirement_arcsec,
-                "the evaluated designs none beats on both",
+                others=r.sampled_front,
+                others_label="the evaluated designs none beats on both",
             ),
             "Worst-case RMS line of sight against the lowest isolator mode (arcsec, Hz; log-log): "
-            "the designs the search evaluated that none beats on both (those meeting the other "
-            "constraints), the "
-            "budget-optimal and the study's designs marked, the requirement drawn.",
+            + (
+                f"the front (the optimum for {len(run.front)} lower bounds of the lowest mode, "
+                "from the problem's up), "
+                if run.front
+                else "(the front is left out of the quick study) "
+            )
+            + "grey the designs the search evaluated that none beats on both (those meeting "
+            "the other constraints), the budget-optimal and the study's designs marked, the "
+            "requirement drawn.",
         )
     )
     return tuple(out)

@@ -90,15 +90,18 @@ def _short_damping(words: str) -> str:
 
 
 def _los_rows(v: Verdict) -> list[Row]:
-    """One row per configuration: the budget's worst case against the requirement."""
+    """One row per configuration: the budget's worst case against the requirement, the
+    design that meets it with the largest margin marked."""
     rows: list[Row] = []
+    best = v.largest_margin  # the design that meets the requirement with the largest margin
     for conf, rms in v.rms_arcsec.items():
         s = v.budget.get(conf, {})
         speed = s.get("worst_speed_rpm")
         where = "" if speed is None else f", wheels {speed:.0f} rpm"
+        mark = " (largest margin)" if conf == best else ""
         rows.append(
             (
-                f"RMS LOS, {v.labels.get(conf, conf)}",
+                f"RMS LOS, {v.labels.get(conf, conf)}{mark}",
                 f"{rms:.2e}",
                 f"arcsec (worst{where})",
                 requirement_verdict(rms, v.requirement_arcsec),
@@ -121,19 +124,6 @@ def _los_rows(v: Verdict) -> list[Row]:
                 "infeasible",
                 "",
                 "no design meets " + ", ".join(v.requirement_missed),
-            )
-        )
-    if v.rms_arcsec:  # the design that meets the requirement with the largest margin
-        best = v.largest_margin
-        rows.append(
-            (
-                "largest margin",
-                "none" if best is None else f"{v.rms_arcsec[best]:.2e}",
-                "arcsec (worst)",
-                "no design meets the requirement"
-                if best is None
-                else f"{v.labels.get(best, best)}: "
-                f"{requirement_verdict(v.rms_arcsec[best], v.requirement_arcsec)}",
             )
         )
     a = v.attitude

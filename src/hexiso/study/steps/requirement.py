@@ -16,13 +16,16 @@ from hexiso.study.step import Skipped, StepContext
 from hexiso.study.steps.budget import BudgetResult
 
 if TYPE_CHECKING:
-    from hexiso.requirement import Evaluation, RequirementProblem, RequirementResult
+    from hexiso.requirement import Evaluation, FrontPoint, RequirementProblem, RequirementResult
     from hexiso.services.requirement import RequirementRun
 
 __all__ = ["OPTIMUM_KEY", "RequirementStepResult", "requirement_step", "search_key"]
 
 #: The configuration key of the budget-optimal design in the study's tables.
 OPTIMUM_KEY = "budget_optimal"
+#: The study's front: its points and each point's local evaluations (none in the quick
+#: study).
+FRONT = (4, 30)
 
 
 @dataclass(frozen=True, eq=False)
@@ -40,7 +43,8 @@ class RequirementStepResult:
         Each design's label, the optimum's under :data:`OPTIMUM_KEY`.
     sampled_front : list of Evaluation
         The non-dominated designs of all the search evaluated (lowest mode up, worst case
-        down), those meeting the constraints other than the lowest mode's.
+        down), those meeting the constraints other than the lowest mode's; the front of
+        the lowest-mode bound is ``run.front`` (:data:`FRONT`).
     defaulted : bool
         Whether the problem is the default one (no ``[design]`` in the file).
     """
@@ -66,11 +70,11 @@ def search_key(budget: BudgetResult, problem: RequirementProblem) -> dict[str, A
 
 
 def requirement_step(
-    ctx: StepContext, budget: BudgetResult | Skipped
+    ctx: StepContext, budget: BudgetResult | Skipped | None = None
 ) -> RequirementStepResult | Skipped:
     """The budget-optimal passive isolator beside the study's designs."""
     spec = ctx.inputs.requirement
-    if isinstance(budget, Skipped):
+    if budget is None or isinstance(budget, Skipped):
         return Skipped("Designing to the requirement needs the budget step.")
     if spec is None:
         return Skipped(
@@ -78,7 +82,9 @@ def requirement_step(
             'objective = "budget" designs to the requirement.'
         )
     from hexiso.requirement.search import (
+        front_from_arrays,
         optimize_budget,
+        pareto_front,
         result_from_arrays,
         result_to_arrays,
         sampled_front,
@@ -95,21 +101,27 @@ def requirement_step(
     p = setup.evaluator.problem
     ctx.say(f"design to the requirement: {p.samples} sampled designs, then COBYLA")
     ev = setup.evaluator
+    points, per_point = FRONT
 
-    def build() -> RequirementResult:
+    def build() -> tuple[RequirementResult, list[FrontPoint]]:
         executor = make_executor(1 if ctx.settings.quick else None)
         try:
-            return optimize_budget(ev, executor, progress=ctx.say)
+            result = optimize_budget(ev, executor, progress=ctx.say)
         finally:
             executor.shutdown()
+        if ctx.settings.quick:  # the quick study shows the evaluated designs only
+            return result, []
+        front = pareto_front(ev, points, sample=result.sample, evaluations=per_point,
+                             progress=ctx.say)  # fmt: skip
+        return result, front
 
     with ctx.timer("design to the requirement"):
-        result = ctx.inputs.model_cache.get_or_build(
-            "requirement", search_key(budget, p), build, result_to_arrays,
-            lambda arrays: result_from_arrays(arrays, ev),
+        result, front = ctx.inputs.model_cache.get_or_build(
+            "requirement", search_key(budget, p), build, lambda v: result_to_arrays(*v),
+            lambda a: (result_from_arrays(a, ev), front_from_arrays(a, ev)),
         ).value  # fmt: skip
-        run = run_requirement(setup, result=result, progress=ctx.say)
-    labels = {OPTIMUM_KEY: "budget-optimal design (designed to the requirement)"}
+        run = run_requirement(setup, result=result, front=front, progress=ctx.say)
+    labels = {OPTIMUM_KEY: "budget-optimal design"}
     labels.update({k: c.label for k, c in refs.items()})
-    front = sampled_front([*run.result.sample, *run.result.local])
-    return RequirementStepResult(run, budget, labels, front, spec.defaulted)
+    evaluated = sampled_front([*run.result.sample, *run.result.local])
+    return RequirementStepResult(run, budget, labels, evaluated, spec.defaulted)
