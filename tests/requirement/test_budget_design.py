@@ -107,14 +107,15 @@ def test_a_bound_no_design_meets_is_infeasible_with_the_least_violating(budget) 
 def test_the_front_is_monotone_and_starts_at_the_single_optimum(budget) -> None:
     ev = Evaluator(_problem(samples=16, max_evaluations=60), budget)
     single = optimize_budget(ev)
-    front = pareto_front(ev, 4, sample=single.sample)
+    front = pareto_front(ev, 4, sample=single.evaluated)
     assert len(front) >= 2
     f = [fp.best.lowest_isolator_hz for fp in front]
     w = [fp.best.worst_los_arcsec for fp in front]
     assert np.all(np.diff(f) > 0) and np.all(np.diff(w) > 0)  # no point dominated
     assert front[0].level_hz == pytest.approx(F_MIN)
-    # its end at the problem's bound: the single optimum (here the bound is active)
-    assert w[0] == pytest.approx(single.best.worst_los_arcsec, rel=1e-6)
+    # its end at the problem's bound starts from the single optimum: no worse
+    assert w[0] <= single.best.worst_los_arcsec
+    assert w[0] == pytest.approx(single.best.worst_los_arcsec, rel=1e-6)  # the bound is active
     for fp in front:  # each point meets its own bound, which is active
         assert fp.best.lowest_isolator_hz == pytest.approx(fp.level_hz, rel=1e-6)
 

@@ -46,8 +46,11 @@ def plot_front(
                label=f"requirement {requirement_arcsec:g} arcsec")  # fmt: skip
     ax.set_xlabel("lowest isolator mode (Hz)")
     ax.set_ylabel("worst-case RMS line of sight (arcsec)")
-    log_axis(ax.xaxis)
     log_axis(ax.yaxis)
+    lo, hi = ax.get_xlim()  # a view of a decade or less: plain numbers on the usual ticks
+    ticks = [v for v in (0.1, 0.2, 0.3, 0.5, 1, 2, 3, 5, 10, 20, 30, 50, 100) if lo <= v <= hi]
+    ax.set_xticks(ticks, labels=[f"{v:g}" for v in ticks])
+    ax.set_xlim(lo, hi)
     engineering_grid(ax)
     ax.legend(fontsize="small")
     fixed_title(ax, "Worst case against the lowest isolator mode (the isolation / attitude trade)")

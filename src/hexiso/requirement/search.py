@@ -87,6 +87,11 @@ class RequirementResult:
         return len(self.sample) + len(self.local)
 
     @property
+    def evaluated(self) -> list[Evaluation]:
+        """Every design evaluated: the sample, then the local stage."""
+        return [*self.sample, *self.local]
+
+    @property
     def rate_per_s(self) -> float:
         """Evaluations per second of wall time."""
         return self.evaluations / self.seconds if self.seconds > 0 else math.inf
@@ -289,8 +294,11 @@ def pareto_front(
 
     The lower bounds of the lowest isolator mode are ``points`` log-spaced values from the
     problem's ``min_isolator_hz`` (or the sample's lowest mode) to the sample's highest.
-    They are taken from the highest down: each optimum starts from the better of the
-    sample's best and the optimum of the bound above (which meets the lower bound too),
+    They are taken from the highest down: each optimum starts from the best of the
+    designs already evaluated (``sample``: the global stage, or every design of a search,
+    :attr:`RequirementResult.evaluated`), the optimum of the bound above (which meets the
+    lower bound too) and the best design of those evaluated with its struts stiffened onto
+    the bound (k by ``(f / f_1)^2``, c by its square root: the damping ratio kept),
     COBYLA with ``evaluations`` (half the problem's ``max_evaluations`` by default); so
     along the front the worst case
     never rises as the bound falls. Dominated points (an equal worst case at a lower
@@ -304,7 +312,9 @@ def pareto_front(
     executor : ChunkExecutor, optional
         Where the global stage runs when ``sample`` is not given.
     sample : list of Evaluation, optional
-        A global stage already evaluated (:attr:`RequirementResult.sample`).
+        Designs already evaluated (:attr:`RequirementResult.evaluated`): with the single
+        search's optimum among them, the front's end at the problem's bound is at least as
+        good.
     evaluations : int, optional
         The local stage's evaluations per point.
     progress : callable, optional
@@ -331,7 +341,8 @@ def pareto_front(
         if progress is not None:
             progress(f"front: lowest isolator mode >= {level:.4g} Hz")
         starts = [sub.rescore(e) for e in sample] + ([sub.rescore(above)] if above else [])
-        start = _best(starts)
+        scaled = _scaled_to(sub, _best([sub.rescore(e) for e in sample if not e.error]), level)
+        start = _best(starts + ([scaled] if scaled is not None else []))
         local = _local(sub, start, max(1, evaluations or p.max_evaluations // 2))
         above = _best([start, *local])
         if above.feasible:
@@ -343,6 +354,26 @@ def pareto_front(
             kept.pop()
         kept.append(fp)
     return kept
+
+
+def _scaled_to(evaluator: Evaluator, e: Evaluation, level: float) -> Evaluation | None:
+    """``e`` with its struts stiffened to put its lowest mode on ``level`` (k by
+    ``s = (level / f_1)^2``, c by ``sqrt s``: the modes scale by ``sqrt s``, the damping
+    ratio stays), evaluated; None when the stiffness is not a variable, ``e`` already
+    meets the level, or the bounds do not allow it."""
+    p = evaluator.problem
+    f1 = e.lowest_isolator_hz
+    if "stiffness" not in p.names or not f1 < level:
+        return None
+    s = (level / f1) ** 2 * (1 + 1e-6)
+    values = dict(e.values)
+    values["stiffness"] *= s
+    if "damping" in p.names:
+        values["damping"] *= math.sqrt(s)
+    x = p.point(values)
+    if not (np.all(x >= p.lower) and np.all(x <= p.upper)):
+        return None
+    return evaluator.evaluate(x)
 
 
 def sampled_front(evaluations: Sequence[Evaluation]) -> list[Evaluation]:

@@ -283,7 +283,7 @@ def run_requirement(
             refs[key] = ev.evaluate_values(values)
     if front is None:
         front = (
-            pareto_front(ev, pareto, executor, sample=result.sample, progress=progress)
+            pareto_front(ev, pareto, executor, sample=result.evaluated, progress=progress)
             if pareto > 1
             else []
         )

@@ -25,7 +25,7 @@ __all__ = ["OPTIMUM_KEY", "RequirementStepResult", "requirement_step", "search_k
 OPTIMUM_KEY = "budget_optimal"
 #: The study's front: its points and each point's local evaluations (none in the quick
 #: study).
-FRONT = (4, 30)
+FRONT = (4, 20)
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,8 +56,11 @@ class RequirementStepResult:
     defaulted: bool = True
 
 
-def search_key(budget: BudgetResult, problem: RequirementProblem) -> dict[str, Any]:
-    """The model-cache key of a search: the coupled models and optics, the sources, the
+def search_key(
+    budget: BudgetResult, problem: RequirementProblem, front: tuple[int, int] | None
+) -> dict[str, Any]:
+    """The model-cache key of a search and its front (``front``: its points and each
+    point's evaluations; None: none): the coupled models and optics, the sources, the
     bus, the budget's settings, the problem, the library versions."""
     from hexiso.infra.cache import jsonable, library_versions
 
@@ -65,6 +68,7 @@ def search_key(budget: BudgetResult, problem: RequirementProblem) -> dict[str, A
         "analysis": jsonable(budget.jitter.analysis),
         "inputs": jsonable(budget.inputs),
         "problem": jsonable(problem),
+        "front": None if front is None else list(front),
         "versions": library_versions("numpy", "scipy"),
     }
 
@@ -111,17 +115,18 @@ def requirement_step(
             executor.shutdown()
         if ctx.settings.quick:  # the quick study shows the evaluated designs only
             return result, []
-        front = pareto_front(ev, points, sample=result.sample, evaluations=per_point,
+        front = pareto_front(ev, points, sample=result.evaluated, evaluations=per_point,
                              progress=ctx.say)  # fmt: skip
         return result, front
 
     with ctx.timer("design to the requirement"):
         result, front = ctx.inputs.model_cache.get_or_build(
-            "requirement", search_key(budget, p), build, lambda v: result_to_arrays(*v),
+            "requirement", search_key(budget, p, None if ctx.settings.quick else FRONT), build,
+            lambda v: result_to_arrays(*v),
             lambda a: (result_from_arrays(a, ev), front_from_arrays(a, ev)),
         ).value  # fmt: skip
         run = run_requirement(setup, result=result, front=front, progress=ctx.say)
     labels = {OPTIMUM_KEY: "budget-optimal design"}
     labels.update({k: c.label for k, c in refs.items()})
-    evaluated = sampled_front([*run.result.sample, *run.result.local])
+    evaluated = sampled_front(run.result.evaluated)
     return RequirementStepResult(run, budget, labels, evaluated, spec.defaulted)
