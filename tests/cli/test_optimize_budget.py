@@ -37,7 +37,7 @@ def optimised(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict, Pat
     case = write_user_case(folder, "opt.toml", extra=DESIGN)
     out = folder / "out"
     argv = ["optimize", str(case.budget), "--superelement", str(case.superelement), "--json",
-            "--out", str(out), "--workers", "1"]  # fmt: skip
+            "--out", str(out), "--workers", "1", "--pareto", "2"]  # fmt: skip
     assert main(argv) == 0
     return (
         case.budget,
@@ -59,6 +59,12 @@ def test_the_optimum_meets_its_constraints_and_beats_the_file_design(optimised) 
     # the variables not varied are the file's own
     assert best["values"]["payload_radius"] == 0.25 and best["values"]["height"] == 0.18
     assert r["full_budget_check"]["relative_difference"] <= 1e-9
+    # --pareto 2: the front, each point on or above its bound, drawn
+    front = r["front"]
+    assert 1 <= len(front) <= 2
+    assert all(f["lowest_isolator_hz"] >= f["min_isolator_hz"] * (1 - 1e-6) for f in front)
+    worst = [f["worst_los_arcsec"] for f in front]
+    assert worst == sorted(worst) and front[0]["min_isolator_hz"] == pytest.approx(1.5)
 
 
 def test_the_written_design_gives_the_same_budget(optimised, capsys) -> None:
@@ -67,6 +73,7 @@ def test_the_written_design_gives_the_same_budget(optimised, capsys) -> None:
     path, r, out, se = optimised
     written = tomllib.loads((out / "budget-optimal.toml").read_text())
     load_design(out / "budget-optimal.toml")  # a design file every command loads
+    assert (out / "front.png").stat().st_size > 10_000
     text = path.read_text()
     text = text[: text.index("[design]")]  # the file's sources, bus and telescope
     for name in ("hexapod", "struts"):

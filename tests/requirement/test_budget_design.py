@@ -118,6 +118,9 @@ def test_the_front_is_monotone_and_starts_at_the_single_optimum(budget) -> None:
     assert w[0] == pytest.approx(single.best.worst_los_arcsec, rel=1e-6)  # the bound is active
     for fp in front:  # each point meets its own bound, which is active
         assert fp.best.lowest_isolator_hz == pytest.approx(fp.level_hz, rel=1e-6)
+    # its other end: the single optimum at the highest bound
+    top = optimize_budget(Evaluator(_problem(min_isolator_hz=front[-1].level_hz), budget))
+    assert w[-1] == pytest.approx(top.best.worst_los_arcsec, rel=1e-6)
 
 
 @pytest.mark.parametrize(

@@ -101,6 +101,14 @@ def requirement_step(
     refs = dict(jitter.configurations)
     first = jitter.first
     name = "design" if ctx.inputs.path is None else ctx.inputs.path.name
+    from hexiso.services.requirement import design_values
+
+    iso = refs[first].isolator
+    if design_values(iso.hexapod, iso.struts) is None:
+        return Skipped(
+            f"Designing to the requirement varies a symmetric hexapod on six equal "
+            f"spring-damper struts; {refs[first].label} is not one ({iso.struts.describe()})."
+        )
     setup = setup_of(spec, refs, budget_los_of(budget, first), ctx.inputs.attitude, name)
     p = setup.evaluator.problem
     ctx.say(f"design to the requirement: {p.samples} sampled designs, then COBYLA")
