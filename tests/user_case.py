@@ -10,8 +10,10 @@ paths; nothing here computes an expected value.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -150,3 +152,36 @@ def write_user_case(folder: Path, name: str = "budget.toml", **kwargs: object) -
     path = folder / name
     path.write_text(budget_text(**kwargs))  # type: ignore[arg-type]
     return UserCase(path, se)
+
+
+@dataclass(frozen=True)
+class CoolerCase:
+    """The user's telescope on some isolators under :data:`COOLER` (one cryocooler line
+    and the user's bus): the superelement file's model, the jitter analysis and the
+    budget's inputs."""
+
+    imported: Any
+    analysis: Any
+    inputs: Any
+    hexapod: Any
+
+
+def cooler_case(folder: Path, isolators: Mapping[str, Any] | None = None) -> CoolerCase:
+    """:class:`CoolerCase` of ``isolators`` (default: the user's own isolator as
+    ``"design"``), written into ``folder``."""
+    from hexiso.core.geometry import Hexapod
+    from hexiso.io.document import DesignDocument
+    from hexiso.io.superelement import read_superelement_file
+    from hexiso.isolator.model import Isolator
+    from hexiso.optics.imported import analysis_from_imported
+
+    imported = read_superelement_file(write_telescope(folder))
+    (folder / "cooler.toml").write_text(COOLER)
+    doc = DesignDocument.load(folder / "cooler.toml")
+    settings = doc.jitter_settings()
+    hexapod = Hexapod.symmetric(**USER_HEXAPOD)
+    if isolators is None:
+        own = Isolator.spring_damper(hexapod, USER_STRUTS["stiffness"], USER_STRUTS["damping"])
+        isolators = {"design": own}
+    analysis = analysis_from_imported(imported, dict(isolators), settings)
+    return CoolerCase(imported, analysis, doc.budget_inputs(settings), hexapod)

@@ -6,8 +6,6 @@ force ``F_a = k_a (delta - u)``, the blocked force ``k_a u`` (docs/control.md)."
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 from test_budget_stroke import _by_hand
@@ -15,30 +13,21 @@ from test_budget_stroke import _by_hand
 from hexiso.core.active import DEMANDS, ActiveStrut
 from hexiso.core.geometry import Hexapod
 from hexiso.errors import InputError
-from hexiso.io.document import DesignDocument
-from hexiso.io.superelement import read_superelement_file
 from hexiso.isolator.model import Isolator
 from hexiso.optics.budget_stroke import actuator_demand, budget_stroke, demand_rows
-from hexiso.optics.imported import analysis_from_imported
 from hexiso.response.bus import bus_acceleration
-from user_case import COOLER, USER_HEXAPOD, USER_STRUTS, write_telescope
+from user_case import USER_HEXAPOD, USER_STRUTS, cooler_case
 
 K_A, K_P, GAIN = 0.9 * USER_STRUTS["stiffness"], 0.1 * USER_STRUTS["stiffness"], 25.0
 
 
 @pytest.fixture(scope="module")
 def setup(tmp_path_factory: pytest.TempPathFactory):
-    d: Path = tmp_path_factory.mktemp("demand")
-    imported = read_superelement_file(write_telescope(d))
-    (d / "cooler.toml").write_text(COOLER)
-    doc = DesignDocument.load(d / "cooler.toml")
-    settings = doc.jitter_settings()
-    inputs = doc.budget_inputs(settings)
     hexapod = Hexapod.symmetric(**USER_HEXAPOD)
     active = Isolator(hexapod, ActiveStrut(K_A, K_P, law="iff", gain=GAIN), "active")
     passive = Isolator.spring_damper(hexapod, USER_STRUTS["stiffness"], USER_STRUTS["damping"])
-    analysis = analysis_from_imported(imported, {"active": active, "design": passive}, settings)
-    return analysis, inputs, hexapod
+    case = cooler_case(tmp_path_factory.mktemp("demand"), {"active": active, "design": passive})
+    return case.analysis, case.inputs, hexapod
 
 
 def test_the_actuator_and_sensor_follow_the_iff_closed_form(setup) -> None:

@@ -6,34 +6,20 @@ struts is the rigid base motion carried to O_P, since p_i + H e_z - b_i lies alo
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-from hexiso.core.geometry import Hexapod
 from hexiso.disturbance import MeasuredSpectrum
 from hexiso.io.document import DesignDocument
-from hexiso.io.superelement import read_superelement_file
-from hexiso.isolator.model import Isolator
 from hexiso.optics.budget_stroke import budget_stroke
-from hexiso.optics.imported import analysis_from_imported
 from hexiso.response.bus import bus_acceleration
-from user_case import COOLER, USER_HEXAPOD, USER_STRUTS, write_telescope
+from user_case import cooler_case
 
 
 @pytest.fixture(scope="module")
 def setup(tmp_path_factory: pytest.TempPathFactory):
-    d: Path = tmp_path_factory.mktemp("stroke")
-    imported = read_superelement_file(write_telescope(d))
-    (d / "cooler.toml").write_text(COOLER)
-    doc = DesignDocument.load(d / "cooler.toml")
-    settings = doc.jitter_settings()
-    inputs = doc.budget_inputs(settings)
-    hexapod = Hexapod.symmetric(**USER_HEXAPOD)
-    iso = Isolator.spring_damper(hexapod, USER_STRUTS["stiffness"], USER_STRUTS["damping"])
-    analysis = analysis_from_imported(imported, {"design": iso}, settings)
-    return analysis, inputs, hexapod
+    case = cooler_case(tmp_path_factory.mktemp("stroke"))
+    return case.analysis, case.inputs, case.hexapod
 
 
 def _by_hand(

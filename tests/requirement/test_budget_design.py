@@ -10,8 +10,6 @@ here by bisection on the coupled model's modes, independently of the search.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 from scipy.optimize import brentq
@@ -20,31 +18,22 @@ from hexiso.core.geometry import Hexapod
 from hexiso.core.struts import SpringDamper
 from hexiso.design.problem import Bound
 from hexiso.errors import InputError
-from hexiso.io.document import DesignDocument
-from hexiso.io.superelement import read_superelement_file
 from hexiso.isolator.model import Isolator
-from hexiso.optics.imported import analysis_from_imported
 from hexiso.requirement import Evaluator, RequirementProblem, optimize_budget, pareto_front
 from hexiso.services.budget import run_budget
 from hexiso.uncertainty.budget_los import BudgetLOS
 from hexiso.uncertainty.executor import LocalExecutor, SerialExecutor
-from user_case import COOLER, USER_HEXAPOD, USER_STRUTS, write_telescope
+from user_case import USER_HEXAPOD, USER_STRUTS, cooler_case
 
 F_MIN = 2.0  # Hz, the lowest isolator mode's bound
 
 
 @pytest.fixture(scope="module")
 def budget(tmp_path_factory: pytest.TempPathFactory) -> BudgetLOS:
-    d: Path = tmp_path_factory.mktemp("requirement")
-    imported = read_superelement_file(write_telescope(d))
-    (d / "cooler.toml").write_text(COOLER)
-    doc = DesignDocument.load(d / "cooler.toml")
-    settings = doc.jitter_settings()
-    inputs = doc.budget_inputs(settings)
-    hexapod = Hexapod.symmetric(**USER_HEXAPOD)
-    iso = Isolator.spring_damper(hexapod, USER_STRUTS["stiffness"], USER_STRUTS["damping"])
-    analysis = analysis_from_imported(imported, {"design": iso}, settings)
-    return BudgetLOS.from_analysis(analysis, imported.superelement, inputs, run_budget)
+    case = cooler_case(tmp_path_factory.mktemp("requirement"))
+    return BudgetLOS.from_analysis(
+        case.analysis, case.imported.superelement, case.inputs, run_budget
+    )
 
 
 def _problem(**kwargs: object) -> RequirementProblem:

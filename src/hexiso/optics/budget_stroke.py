@@ -104,11 +104,12 @@ def _tonal_stroke(
     key: str,
     band: tuple[float, float],
     speed_points: int,
-    weight: Weight | None = None,
-) -> tuple[Array, Array, Array | None]:
-    """Per strut: the summed line amplitude at the worst speed (m, or the unit of
-    ``weight``: a factor (n, 6) per strut on the elongation), that speed (rpm, or None for
-    fixed lines) and the lines' RMS at each strut's worst speed."""
+    weights: Mapping[str, Weight | None],
+) -> dict[str, tuple[Array, Array, Array | None]]:
+    """Per weight (None: the elongation, m; else a factor (n, 6) per strut on it, in its
+    unit) and strut: the summed line amplitude at the worst speed, that speed (rpm, or
+    None for fixed lines) and the lines' RMS at each strut's worst speed. The transfers
+    are computed once for every weight."""
     if getattr(source, "rpm_range", None) is not None:
         lo, hi = source.rpm_range
         sw = source.sweep(np.linspace(lo, hi, speed_points))
@@ -119,20 +120,21 @@ def _tonal_stroke(
     if key != source.name:
         U = U @ input_map(source).T
     inside = (freq >= band[0]) & (freq <= band[1]) & (freq > 0)
-    amp = np.zeros((*freq.shape, 6))
     fu, inverse = np.unique(freq[inside], return_inverse=True)
-    if fu.size:
-        Hs = next(iter(transfers(fu).values()))[key]  # (n_unique, 6 struts, 6)
-        if weight is not None:
-            Hs = Hs * weight(fu)[:, :, None]
-        Hs = Hs[inverse]
-        amp[inside] = np.abs(np.einsum("kij,kj->ki", Hs, U[inside]))
-    peak = amp.sum(axis=1)  # (speeds, 6): the lines in phase
-    rms = np.sqrt(0.5 * np.sum(amp**2, axis=1))
-    worst = np.argmax(peak, axis=0)
-    cols = np.arange(6)
-    at = None if speeds is None else np.asarray(speeds, float)[worst]
-    return peak[worst, cols], rms[worst, cols], at
+    Hs = next(iter(transfers(fu).values()))[key] if fu.size else None  # (n_unique, 6, 6)
+    out = {}
+    for name, weight in weights.items():
+        amp = np.zeros((*freq.shape, 6))
+        if Hs is not None:
+            Hw = Hs if weight is None else Hs * weight(fu)[:, :, None]
+            amp[inside] = np.abs(np.einsum("kij,kj->ki", Hw[inverse], U[inside]))
+        peak = amp.sum(axis=1)  # (speeds, 6): the lines in phase
+        rms = np.sqrt(0.5 * np.sum(amp**2, axis=1))
+        worst = np.argmax(peak, axis=0)
+        cols = np.arange(6)
+        at = None if speeds is None else np.asarray(speeds, float)[worst]
+        out[name] = (peak[worst, cols], rms[worst, cols], at)
+    return out
 
 
 def budget_stroke(
@@ -170,38 +172,68 @@ def budget_stroke(
     -------
     dict of str to StrutStroke
     """
+    key = "elongation" if demand is None else demand
+    every = _strokes(analysis, sources, bus, frequencies_hz, speed_points, (demand,))
+    return {c: d[key] for c, d in every.items()}
+
+
+def _strokes(
+    analysis: JitterAnalysis,
+    sources: Sequence[Source],
+    bus: RigidBus | FlexibleBus | None,
+    frequencies_hz: ArrayLike,
+    speed_points: int,
+    demands: Sequence[str | None],
+) -> dict[str, dict[str, StrutStroke]]:
+    """``{configuration: {demand (or "elongation"): StrutStroke}}`` of
+    :func:`budget_stroke` for each of ``demands``, the transfers of each configuration
+    computed once; a configuration without the struts a demand needs is left out of it."""
     f = np.asarray(frequencies_hz, float)
     if not np.all(f > 0):
         raise InputError("frequencies_hz", float(f.min()), "frequencies > 0 Hz")
     band = (float(f[0]), float(f[-1]))
     blocks = wrench_blocks(bus, sources)
     isolated = [c for c, m in analysis.models.items() if m.mount == "isolated"]
-    out: dict[str, StrutStroke] = {}
+    out: dict[str, dict[str, StrutStroke]] = {}
     for name in isolated:
-        weight = _weight(analysis.models[name].struts, demand)
-        if demand is not None and weight is None:
+        weights = {
+            "elongation" if d is None else d: _weight(analysis.models[name].struts, d)
+            for d in demands
+        }
+        weights = {k: w for k, w in weights.items() if k == "elongation" or w is not None}
+        if not weights:
             continue
         tf = transfer_function(analysis, bus, blocks, [name], output="elongation")
         H = tf(f)[name]
-        if weight is not None:
-            H = {k: v * weight(f)[:, :, None] for k, v in H.items()}
-        var = np.zeros(6)
-        tonal: dict[str, Array] = {}
-        speeds: dict[str, Array] = {}
+        factors = {k: None if w is None else w(f)[:, :, None] for k, w in weights.items()}
+        var = {k: np.zeros(6) for k in weights}
+        tonal: dict[str, dict[str, Array]] = {k: {} for k in weights}
+        speeds: dict[str, dict[str, Array]] = {k: {} for k in weights}
         for src in sources:
             key = source_key(src, blocks)
             fixed = hasattr(src, "lines") and getattr(src, "rpm_range", None) is None
             if hasattr(src, "lines"):
-                peak, rms, at = _tonal_stroke(src, tf, key, band, speed_points, weight)
-                tonal[src.name] = peak
-                if at is not None:
-                    speeds[src.name] = at
-                if fixed:  # lines at fixed frequencies: their RMS is the lines'
-                    var += rms**2
+                each = _tonal_stroke(src, tf, key, band, speed_points, weights)
+                for k, (peak, rms, at) in each.items():
+                    tonal[k][src.name] = peak
+                    if at is not None:
+                        speeds[k][src.name] = at
+                    if fixed:  # lines at fixed frequencies: their RMS is the lines'
+                        var[k] += rms**2
+                if fixed:
                     continue
-            var += _broadband_variance(H[key], src, f, key)
-        cases = analysis.strut_stroke_m(name, f, demand=demand)
-        out[name] = StrutStroke(np.sqrt(var), tonal, speeds, cases)
+            for k, w in factors.items():
+                Hk = H[key] if w is None else H[key] * w
+                var[k] += _broadband_variance(Hk, src, f, key)
+        out[name] = {
+            k: StrutStroke(
+                np.sqrt(var[k]),
+                tonal[k],
+                speeds[k],
+                analysis.strut_stroke_m(name, f, demand=None if k == "elongation" else k),
+            )
+            for k in weights
+        }
     return out
 
 
@@ -277,14 +309,7 @@ def actuator_demand(
     """
     from hexiso.core.active import DEMANDS
 
-    out: dict[str, dict[str, StrutStroke]] = {}
-    for q in DEMANDS:
-        each = budget_stroke(
-            analysis, sources, bus, frequencies_hz, speed_points=speed_points, demand=q
-        )
-        for c, v in each.items():
-            out.setdefault(c, {})[q] = v
-    return out
+    return _strokes(analysis, sources, bus, frequencies_hz, speed_points, tuple(DEMANDS))
 
 
 def demand_summary(demand: Mapping[str, Mapping[str, StrutStroke]]) -> dict[str, Any]:
