@@ -65,8 +65,9 @@ def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     p.add_argument(
         "--robust",
         action="store_true",
-        help="also minimise a percentile of kappa under the file's [uncertainty] tolerances "
-        "(sample-average approximation, common random numbers; docs/montecarlo.md)",
+        help="also minimise a percentile of kappa (the budget objective: of the worst case) "
+        "under the file's [uncertainty] tolerances (sample-average approximation, common "
+        "random numbers; docs/montecarlo.md, docs/requirement.md)",
     )
     p.add_argument(
         "--percentile", type=float, default=99.0, metavar="P", help="with --robust: %% (99)"
@@ -74,9 +75,9 @@ def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
     p.add_argument(
         "--robust-samples",
         type=int,
-        default=2048,
+        default=None,
         metavar="N",
-        help="with --robust: samples of the approximation (2048)",
+        help="with --robust: samples of the approximation (2048; the budget objective: 16)",
     )
     from hexiso.cli.optimize_budget import add_budget_options
 
@@ -149,6 +150,8 @@ def _robust_spec(args: argparse.Namespace, doc: DesignDocument) -> UncertaintySp
     spec = doc.uncertainty(doc.design())
     if spec is None:
         raise ConfigError("uncertainty", "missing", "an [uncertainty] section with --robust")
+    if args.robust_samples is None:
+        args.robust_samples = 2048
     cmd.check_int_range("--robust-samples", args.robust_samples, 2, spec.samples)
     return spec
 

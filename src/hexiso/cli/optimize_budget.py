@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -12,12 +13,18 @@ from hexiso.cli import args as cmd
 
 if TYPE_CHECKING:
     from hexiso.io.document import DesignDocument
+    from hexiso.requirement import Evaluation
+    from hexiso.requirement.robust import RobustBudgetResult, Tolerances
     from hexiso.services.requirement import RequirementRun
 
 __all__ = ["OUT_FILES", "add_budget_options", "run_budget_objective"]
 
-#: The files ``--out DIR`` receives (front.png with ``--pareto``).
-OUT_FILES = ("budget-optimal.toml", "budget-optimal.json", "front.png")
+#: The files ``--out DIR`` receives (front.png with ``--pareto``, budget-robust.toml with
+#: ``--robust``).
+OUT_FILES = ("budget-optimal.toml", "budget-optimal.json", "front.png", "budget-robust.toml")
+#: ``--robust-samples`` of the budget objective when not given (one budget per sample and
+#: design: the isotropy objective's 2048 would take hours).
+ROBUST_SAMPLES = 16
 
 
 def add_budget_options(p: argparse.ArgumentParser) -> None:
@@ -61,13 +68,11 @@ def run_budget_objective(args: argparse.Namespace, doc: DesignDocument) -> int:
     from hexiso.cli.jitter import analysis_inputs, telescope_of
     from hexiso.cli.progress import StageProgress
     from hexiso.cli.textout import to_json
-    from hexiso.errors import InputError
     from hexiso.infra.output import check_output_files
     from hexiso.services.requirement import requirement_setup, run_requirement
     from hexiso.uncertainty.executor import check_scheduler_address, make_executor
 
-    if args.robust:
-        raise InputError("--robust", True, "the isotropy objective (the budget's is nominal)")
+    tolerances = _tolerances(args, doc) if args.robust else None
     if args.pareto:
         cmd.check_int_range("--pareto", args.pareto, 2, 64)
     if args.workers is not None:
@@ -90,6 +95,13 @@ def run_budget_objective(args: argparse.Namespace, doc: DesignDocument) -> int:
         executor = make_executor(args.workers, scheduler, field="--scheduler")
         try:
             run = run_requirement(setup, executor, pareto=args.pareto, progress=progress)
+            if tolerances is not None:
+                from hexiso.requirement.robust import robust_budget
+
+                robust = robust_budget(
+                    setup.evaluator, tolerances, run.result.best, executor, progress=progress
+                )
+                run = replace(run, robust=robust)
         finally:
             executor.shutdown()
     if args.out:
@@ -99,6 +111,59 @@ def run_budget_objective(args: argparse.Namespace, doc: DesignDocument) -> int:
     else:
         print(format_run(run))
     return 0
+
+
+def _tolerances(args: argparse.Namespace, doc: DesignDocument) -> Tolerances:
+    """``--robust``: the file's ``[uncertainty]`` with ``--percentile`` and
+    ``--robust-samples``, checked before any work."""
+    from hexiso.errors import ConfigError, InputError
+    from hexiso.requirement.robust import CHECK_SAMPLES, Tolerances
+
+    spec = doc.uncertainty(None)
+    if spec is None:
+        raise ConfigError("uncertainty", "missing", "an [uncertainty] section with --robust")
+    samples = ROBUST_SAMPLES if args.robust_samples is None else args.robust_samples
+    cmd.check_int_range("--robust-samples", samples, 2, 4096)
+    try:
+        return Tolerances(spec, args.percentile, samples, CHECK_SAMPLES)
+    except InputError as exc:
+        raise ConfigError(exc.field, exc.value, exc.accepted) from None
+
+
+def robust_rows(r: RobustBudgetResult) -> list[list[str]]:
+    """The rows of the robust design's table: the worst case at the nominal values, the
+    percentile on the search's samples and on the check's (with standard errors)."""
+    c, q = r.check, f"p{r.percentile:g}"
+    return [
+        ["worst case, nominal values", f"{r.nominal.worst_los_arcsec:.4e}",
+         f"{r.robust.worst_los_arcsec:.4e}"],
+        [f"{q}, the search's {r.samples} samples", f"{r.nominal_percentile:.4e}",
+         f"{r.robust_percentile:.4e}"],
+        [f"{q}, {c.samples} other samples", f"{c.nominal[0]:.4e} +- {c.nominal[1]:.2e}",
+         f"{c.robust[0]:.4e} +- {c.robust[1]:.2e}"],
+    ]  # fmt: skip
+
+
+def format_robust(r: RobustBudgetResult) -> str:
+    """The robust design's table and what the check says."""
+    from hexiso.cli.textout import format_table
+
+    c = r.check
+    title = (
+        f"Robust design: p{r.percentile:g} of the worst case (arcsec) under [uncertainty], "
+        f"{r.evaluations} designs in {r.seconds:.1f} s"
+    )
+    table = format_table(["", "nominal optimum", "robust optimum"], robust_rows(r), title=title)
+    verdict = (
+        "lower by more than its standard error"
+        if c.significant
+        else "not lower by more than its standard error: the nominal optimum is as robust"
+    )
+    return (
+        f"{table}\nOn the {c.samples} samples the search did not use the robust optimum is "
+        f"{c.difference[0]:.3e} +- {c.difference[1]:.2e} arcsec (paired) below the nominal "
+        f"one: {verdict}."
+    )
 
 
 def format_run(run: RequirementRun) -> str:
@@ -135,26 +200,37 @@ def format_run(run: RequirementRun) -> str:
         fhead = ["lowest mode >= (Hz)", "lowest mode (Hz)", "worst (arcsec)"]
         title = "The front: the optimum per lowest-mode bound"
         out.append(format_table(fhead, frow, title=title))
+    if run.robust is not None:
+        out.append(format_robust(run.robust))
     return "\n\n".join(out)
 
 
+def _design_doc(run: RequirementRun, e: Evaluation, payload: object) -> dict[str, object]:
+    """The design file of an evaluated design (its [payload]: the telescope's rigid mass
+    properties)."""
+    from hexiso.io.writers import design_to_dict
+
+    iso = run.setup.evaluator.isolator(e.values)
+    return design_to_dict(iso.hexapod, payload, e.values["stiffness"], e.values["damping"])  # type: ignore[arg-type]
+
+
 def _write(out: Path, run: RequirementRun, payload: object) -> None:
-    """budget-optimal.toml (a design file every command loads), .json, front.png."""
+    """budget-optimal.toml (a design file every command loads), .json, front.png,
+    budget-robust.toml."""
     from hexiso.cli.textout import to_json
     from hexiso.infra.output import write_figure_atomic, write_text_atomic
     from hexiso.io.config import write_design
-    from hexiso.io.writers import design_to_dict
 
     best = run.result.best
-    iso = run.setup.evaluator.isolator(best.values)
-    doc = design_to_dict(iso.hexapod, payload, best.values["stiffness"], best.values["damping"])  # type: ignore[arg-type]
-    header = (
-        f"hexiso optimize --objective budget: worst case {best.worst_los_arcsec:.6e} arcsec "
-        f"({run.result.status}), lowest isolator mode {best.lowest_isolator_hz:.6g} Hz.\n"
+    tail = (
         "The [payload] is the telescope's rigid mass properties; the sources, bus and "
         "telescope are those of the file optimised."
     )
-    write_design(out / OUT_FILES[0], doc, header)
+    header = (
+        f"hexiso optimize --objective budget: worst case {best.worst_los_arcsec:.6e} arcsec "
+        f"({run.result.status}), lowest isolator mode {best.lowest_isolator_hz:.6g} Hz.\n{tail}"
+    )
+    write_design(out / OUT_FILES[0], _design_doc(run, best, payload), header)
     write_text_atomic(out / OUT_FILES[1], to_json(run.as_dict()) + "\n")
     written = list(OUT_FILES[:2])
     if run.front:
@@ -166,5 +242,14 @@ def _write(out: Path, run: RequirementRun, payload: object) -> None:
         fig = plot_front(points, marks, run.setup.evaluator.budget.requirement_arcsec)
         write_figure_atomic(fig, out / OUT_FILES[2], dpi=110, fmt="png")
         written.append(OUT_FILES[2])
+    if run.robust is not None:
+        r = run.robust
+        header = (
+            f"hexiso optimize --objective budget --robust: p{r.percentile:g} of the worst case "
+            f"{r.check.robust[0]:.6e} arcsec on {r.check.samples} samples the search did not "
+            f"use (nominal optimum {r.check.nominal[0]:.6e}).\n{tail}"
+        )
+        write_design(out / OUT_FILES[3], _design_doc(run, r.robust, payload), header)
+        written.append(OUT_FILES[3])
     for name in written:
         print(f"wrote {out / name}", file=sys.stderr)

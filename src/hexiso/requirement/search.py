@@ -38,6 +38,7 @@ __all__ = [
     "FrontPoint",
     "RequirementResult",
     "front_from_arrays",
+    "local_search",
     "optimize_budget",
     "pareto_front",
     "result_from_arrays",
@@ -161,8 +162,16 @@ def _workers(executor: ChunkExecutor) -> int:
     return int(getattr(executor, "workers", 2))
 
 
-def _local(evaluator: Evaluator, start: Evaluation, budget_evaluations: int) -> list[Evaluation]:
-    """COBYLA from ``start`` in the unit cube (module docstring); every evaluation."""
+def local_search(
+    evaluator: Evaluator,
+    start: Evaluation,
+    budget_evaluations: int,
+    *,
+    score: Callable[[Evaluation], float] | None = None,
+) -> list[Evaluation]:
+    """COBYLA from ``start`` in the unit cube on ``log10`` of ``score`` (default: the
+    worst case; the robust design's: a percentile of it), the constraints' margins as
+    its inequality constraints (module docstring); every design evaluated, in order."""
     from scipy.optimize import Bounds, minimize
 
     p = evaluator.problem
@@ -179,7 +188,8 @@ def _local(evaluator: Evaluator, start: Evaluation, budget_evaluations: int) -> 
         return memo[key]
 
     def objective(u: Array) -> float:
-        return math.log10(max(at(u).worst_los_arcsec, 1e-300))
+        e = at(u)
+        return math.log10(max(e.worst_los_arcsec if score is None else score(e), 1e-300))
 
     names = p.constraint_names
     constraints = [
@@ -195,7 +205,11 @@ def _local(evaluator: Evaluator, start: Evaluation, budget_evaluations: int) -> 
         method="COBYLA",
         bounds=Bounds(np.zeros(lo.size), np.ones(lo.size)),
         constraints=constraints,
-        options={"rhobeg": _RHO_BEGIN, "tol": _RHO_END, "maxiter": budget_evaluations},
+        options={
+            "rhobeg": _RHO_BEGIN,
+            "tol": _RHO_END,
+            "maxiter": max(budget_evaluations, lo.size + 2),
+        },
     )
     return seen
 
@@ -237,7 +251,7 @@ def _finish(
     start = _best(sample)
     if progress is not None:
         progress(f"local stage: COBYLA from {start.worst_los_arcsec:.4g} arcsec")
-    local = _local(evaluator, start, evaluator.problem.max_evaluations)
+    local = local_search(evaluator, start, evaluator.problem.max_evaluations)
     best = _best([start, *local])
     status = "optimal" if best.feasible else "infeasible"
     gap = 1 - best.worst_los_arcsec / start.worst_los_arcsec if start.feasible else float("nan")
@@ -343,7 +357,7 @@ def pareto_front(
         starts = [sub.rescore(e) for e in sample] + ([sub.rescore(above)] if above else [])
         scaled = _scaled_to(sub, _best([sub.rescore(e) for e in sample if not e.error]), level)
         start = _best(starts + ([scaled] if scaled is not None else []))
-        local = _local(sub, start, max(1, evaluations or p.max_evaluations // 2))
+        local = local_search(sub, start, max(1, evaluations or p.max_evaluations // 2))
         above = _best([start, *local])
         if above.feasible:
             front.append(FrontPoint(float(level), above, len(local)))

@@ -29,6 +29,7 @@ if TYPE_CHECKING:
         RequirementProblem,
         RequirementResult,
     )
+    from hexiso.requirement.robust import RobustBudgetResult
     from hexiso.services.isolators import EvaluatedIsolator
     from hexiso.services.telescope import Telescope
     from hexiso.uncertainty.budget_los import BudgetLOS
@@ -219,6 +220,8 @@ class RequirementRun:
         The optimum's budget by the general path (no kernel), configuration ``design``.
     front : list of FrontPoint
         The trade-off front (empty unless asked).
+    robust : RobustBudgetResult, optional
+        The robust design under the file's tolerances (``--robust``).
     """
 
     setup: RequirementSetup
@@ -226,6 +229,7 @@ class RequirementRun:
     references: dict[str, Evaluation]
     full_budget: JitterBudget
     front: list[FrontPoint] = field(default_factory=list)
+    robust: RobustBudgetResult | None = None
 
     @property
     def full_check_arcsec(self) -> float:
@@ -255,6 +259,7 @@ class RequirementRun:
                 "relative_difference": self.full_check_error,
             },
             "front": [{"min_isolator_hz": fp.level_hz, **fp.best.as_dict()} for fp in self.front],
+            **({"robust": self.robust.as_dict()} if self.robust is not None else {}),
         }
 
 
