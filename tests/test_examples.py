@@ -223,3 +223,22 @@ def test_own_design_example_runs_end_to_end(tmp_path, monkeypatch, capsys):
         worst = budget["configurations"][key]["worst_los_arcsec"]
         assert res["verdict"]["rms_arcsec"][key] == pytest.approx(worst, rel=0.02), key
     assert res["verdict"]["verdict"]["design"] == f"meets with margin {quoted.group(1)}x"
+
+
+def test_robust_requirement_example_reads_its_tolerances() -> None:
+    """examples/requirement/robust.toml: the default problem and its tolerances (the run
+    itself, about a minute, is docs/requirement.md's measurement)."""
+    from hexiso.io.document import DesignDocument
+    from hexiso.requirement.robust import Tolerances
+
+    doc = DesignDocument.load(EXAMPLES / "requirement" / "robust.toml")
+    assert doc.requirement().defaulted
+    spec = doc.uncertainty(None)
+    assert spec is not None
+    tol = Tolerances(spec)
+    D, check = tol.deviations()
+    assert D.shape[0] == 16 and check.shape[0] == 64
+    assert {v.key for v in spec.variations} == {
+        "struts.stiffness", "payload.mass", "hexapod.payload_joints", "hexapod.height",
+        "payload.inertia",
+    }  # fmt: skip

@@ -102,6 +102,10 @@ def test_the_written_design_gives_the_same_budget(optimised, capsys) -> None:
             "design.constraints.min_isolator_factor",  # both: refused
         ),
         (("min_isolator_hz = 1.5", "decouple = true"), "design.constraints.decouple"),
+        (
+            ("min_isolator_hz = 1.5", "min_isolator_hz = 1.5\nmax_decoupling_m = -1.0"),
+            "design.constraints.max_decoupling_m",
+        ),
         (("samples = 8", "samples = 2"), "design.samples"),
     ],
 )

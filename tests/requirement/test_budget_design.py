@@ -10,6 +10,8 @@ here by bisection on the coupled model's modes, independently of the search.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from scipy.optimize import brentq
@@ -177,3 +179,40 @@ def test_the_attitude_margins_bind_where_the_loop_loses_them(budget) -> None:
 
     k_star = brentq(ratio, 60.0, 1200.0, xtol=1e-10)
     assert r.best.values["stiffness"] == pytest.approx(k_star, rel=1e-5)
+
+
+def test_the_decoupling_constraint_holds_h_at_the_compliance_centre(budget) -> None:
+    """``max_decoupling_m``: |h - h*| from the compliance centre of the numerical
+    stiffness matrix (K = J^T k J transported along z until K_x,ry vanishes), here, and
+    the height where h = h* found by bisection on it."""
+    from hexiso.core.frames import mass_properties_from_matrix
+    from hexiso.core.geometry import nominal_jacobian
+    from hexiso.uncertainty.kernel import compliance_center_heights
+
+    com_z = float(mass_properties_from_matrix(budget.rigid_mass)[1][2])
+    geometry = {**USER_HEXAPOD, "base_pair_angle_deg": 60.0}  # h* > 0: reaches the CoM
+
+    def h_minus_hstar(H: float) -> float:
+        h = Hexapod.symmetric(**{**geometry, "height": H})
+        J = nominal_jacobian(np.asarray(h.payload_joints), np.asarray(h.base_joints), H)
+        K = 1000.0 * np.swapaxes(J, -1, -2) @ J
+        return com_z - float(compliance_center_heights(K[None])[0])
+
+    fixed = {**geometry, **USER_STRUTS}
+    del fixed["height"]
+    p = RequirementProblem(
+        (Bound("height", 0.05, 0.4),), fixed, max_decoupling_m=1e-4, samples=8,
+        max_evaluations=60,
+    )  # fmt: skip
+    ev = Evaluator(p, budget)
+    r = optimize_budget(ev)
+    H0 = brentq(h_minus_hstar, 0.05, 0.4, xtol=1e-14)
+    H = r.best.values["height"]
+    assert r.status == "optimal"
+    value, limit, _ = r.best.constraints["max_decoupling_m"]
+    assert value == pytest.approx(abs(h_minus_hstar(H)), abs=1e-12)
+    assert value <= limit * (1 + 1e-6)
+    assert abs(H - H0) < 0.05 * abs(H0)  # near the decoupled height
+    # without the constraint the optimum is elsewhere: the constraint is what holds it
+    free = optimize_budget(Evaluator(replace(p, max_decoupling_m=None), budget))
+    assert abs(h_minus_hstar(free.best.values["height"])) > 10 * limit

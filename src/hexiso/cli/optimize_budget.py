@@ -159,6 +159,11 @@ def format_robust(r: RobustBudgetResult) -> str:
         if c.significant
         else "not lower by more than its standard error: the nominal optimum is as robust"
     )
+    if r.robust is r.nominal:
+        verdict = (
+            f"no design the search evaluated meets the constraints with a lower "
+            f"p{r.percentile:g}: the nominal optimum is the robust one"
+        )
     return (
         f"{table}\nOn the {c.samples} samples the search did not use the robust optimum is "
         f"{c.difference[0]:.3e} +- {c.difference[1]:.2e} arcsec (paired) below the nominal "

@@ -19,6 +19,7 @@
     max_load_case_stroke_m = 2e-3  # under the note's load cases
     strut_length_m = [0.08, 0.4]
     min_damping_ratio = 0.05     # c omega_1 / (2 k) at the lowest isolator mode
+    max_decoupling_m = 1e-3      # |h - h*|: the note's h = h* within 1 mm
     attitude_margins = true      # the [attitude] loop keeps its stated margins
 
 The variables not listed keep the file's design (``[hexapod]``, ``[struts]``), else the
@@ -73,6 +74,7 @@ _CONSTRAINTS = (
     "max_load_case_stroke_m",
     "strut_length_m",
     "min_damping_ratio",
+    "max_decoupling_m",
     "attitude_margins",
 )
 
@@ -169,6 +171,10 @@ def read_requirement(section: SectionReader) -> RequirementSection:
             c["attitude_margins"] = cr.boolean("attitude_margins")
         if cr.has("min_damping_ratio"):
             c["min_damping_ratio"] = cr.number("min_damping_ratio", minimum=0.0, maximum=10.0)
+        if cr.has("max_decoupling_m"):
+            c["max_decoupling_m"] = cr.number(
+                "max_decoupling_m", minimum=0.0, maximum=10.0, unit="m"
+            )
         if cr.has("strut_length_m"):
             c["strut_length_m"] = _pair(cr, "strut_length_m")
         cr.finish()

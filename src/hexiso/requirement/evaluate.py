@@ -38,6 +38,7 @@ CONSTRAINT_UNITS: dict[str, str] = {
     "max_load_case_stroke_m": "m",
     "strut_length_m": "m",
     "min_damping_ratio": "-",
+    "max_decoupling_m": "m",
     "attitude_margins": "-",
 }
 #: A constraint counts as met when its margin is at least minus this (relative to its
@@ -196,7 +197,25 @@ class Evaluator:
         if p.min_damping_ratio is not None:
             zeta = values["damping"] * 2 * np.pi * lowest / (2 * values["stiffness"])
             out["min_damping_ratio"] = (zeta, p.min_damping_ratio, zeta / p.min_damping_ratio - 1)
+        if p.max_decoupling_m is not None:
+            v = self.decoupling_m(values)
+            out["max_decoupling_m"] = (v, p.max_decoupling_m, 1 - v / p.max_decoupling_m)
         return Evaluation(x, values, budget.worst_arcsec(CONFIGURATION), out, lowest)
+
+    def decoupling_m(self, values: dict[str, float]) -> float:
+        """``|h - h*|``, m: the telescope's centre-of-mass height above the payload joint
+        plane from the compliance centre's (closed form, note Eq. 3 corrected)."""
+        from hexiso.core.closed_form import compliance_center_height
+        from hexiso.core.design_variables import SymmetricDesign
+        from hexiso.core.frames import mass_properties_from_matrix
+
+        _, com, _ = mass_properties_from_matrix(self.budget.rigid_mass)
+        d = SymmetricDesign(
+            values["payload_radius"], values["base_radius"],
+            np.radians(values["payload_pair_angle_deg"]),
+            np.radians(values["base_pair_angle_deg"]), height=values["height"],
+        )  # fmt: skip
+        return abs(float(com[2]) - float(compliance_center_height(d)))
 
     def _stroke(self, analysis: Any, budget: JitterBudget) -> dict[str, tuple[float, float, float]]:
         from hexiso.optics.budget_stroke import budget_stroke

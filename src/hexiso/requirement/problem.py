@@ -18,7 +18,10 @@ fixes (the file's design). Each constraint is optional:
 - ``min_damping_ratio``: the struts' damping ratio at the lowest isolator mode,
   ``zeta_1 = c omega_1 / (2 k)`` (the modal rule hexiso damps the references by), at
   least this: without it a budget whose sources never reach the isolator modes is best
-  served by the least damping the bounds allow.
+  served by the least damping the bounds allow;
+- ``max_decoupling_m``: ``|h - h*|``, the telescope's centre of mass from the hexapod's
+  compliance centre (note Eq. 3 in its corrected form), at most this, m: the note's
+  decoupling condition h = h* within a tolerance.
 """
 
 from __future__ import annotations
@@ -73,8 +76,10 @@ class RequirementProblem:
     fixed : mapping of str to float
         The value of every variable not in ``bounds``; the values it gives the variables
         too are the design the search starts from (:attr:`start`).
-    min_isolator_hz, max_stroke_m, max_load_case_stroke_m, min_damping_ratio : float, optional
+    min_isolator_hz, max_stroke_m, max_load_case_stroke_m : float, optional
         The constraints (module docstring); None: not asked.
+    min_damping_ratio, max_decoupling_m : float, optional
+        The same.
     strut_length_m : (float, float), optional
         Bounds of every strut's length, m.
     attitude_margins : bool
@@ -111,6 +116,7 @@ class RequirementProblem:
     max_load_case_stroke_m: float | None = None
     strut_length_m: tuple[float, float] | None = None
     min_damping_ratio: float | None = None
+    max_decoupling_m: float | None = None
     attitude_margins: bool = False
     samples: int = 64
     seed: int = 0
@@ -149,6 +155,7 @@ class RequirementProblem:
             "max_stroke_m",
             "max_load_case_stroke_m",
             "min_damping_ratio",
+            "max_decoupling_m",
         ):
             v = getattr(self, key)
             if v is not None and not (math.isfinite(v) and v > 0):
@@ -185,7 +192,7 @@ class RequirementProblem:
         """The constraints asked, in a fixed order."""
         keys = (
             "min_isolator_hz", "max_stroke_m", "max_load_case_stroke_m", "strut_length_m",
-            "min_damping_ratio", "attitude_margins",
+            "min_damping_ratio", "max_decoupling_m", "attitude_margins",
         )  # fmt: skip
         return tuple(k for k in keys if getattr(self, k) not in (None, False))
 
