@@ -203,3 +203,22 @@ def test_a_cubic_file_is_a_reference_labelled_by_its_file(tmp_path) -> None:
     assert ev["cubic"].label == f"--cubic {path} (reference)"
     assert ev["cubic"].role == "reference"
     assert ev["cubic"].isolator.hexapod is cubic.hexapod
+
+
+def test_the_hybrid_of_an_active_design_splits_its_passive_stiffness() -> None:
+    """An --optimal design that already has active struts (a written hybrid optimum):
+    the hybrid takes its passive k_a + k_p, not its static stiffness (IFF's k_p alone)."""
+    from hexiso.core.active import ActiveStrut
+    from hexiso.core.geometry import Hexapod
+    from hexiso.core.payload import RigidPayload
+    from hexiso.isolator.model import Design
+    from hexiso.services.isolators import hybrid_isolator
+
+    hexapod = Hexapod.symmetric(0.178, 0.178, 0.0, 120.0, 0.1259)
+    payload = RigidPayload(14.233, [0.0, 0.0, 0.03592], [0.19728, 0.19728, 0.20323])
+    own = ActiveStrut(1080.0, 120.0, 9.5, law="iff", gain=10.0)
+    loop = ActiveStrut(0.8, 0.2, 3.0, law="iff", gain=7.0)  # alpha 0.2 on 1 N/m
+    iso, words = hybrid_isolator(Design(hexapod, payload, own), loop, False, payload)
+    np.testing.assert_allclose(iso.struts.stiffness, 1200.0, rtol=1e-12)
+    np.testing.assert_allclose(iso.struts.k_p, 240.0, rtol=1e-12)
+    assert iso.struts.gain == 7.0 and "1200 N/m" in words

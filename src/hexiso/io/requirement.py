@@ -5,6 +5,7 @@
     samples = 64                 # the global stage's Sobol sample
     seed = 0
     max_evaluations = 150        # the local stage (COBYLA)
+    isolator = "passive"         # or "hybrid": the [control] loop on the struts
 
     [design.variables]           # [lower, upper]; m, deg, N/m, N s/m
     base_radius = [0.15, 0.35]
@@ -21,6 +22,7 @@
     min_damping_ratio = 0.05     # c omega_1 / (2 k) at the lowest isolator mode
     max_decoupling_m = 1e-3      # |h - h*|: the note's h = h* within 1 mm
     attitude_margins = true      # the [attitude] loop keeps its stated margins
+    max_actuator_force_n = 0.01  # a hybrid's actuator force under the sources, N
 
 The variables not listed keep the file's design (``[hexapod]``, ``[struts]``), else the
 adopted one (the note-di optimum for the telescope). Without a ``[design]`` section
@@ -29,6 +31,12 @@ variable but the interface radius R_P (the telescope's), over bounds about the n
 designs, with the lowest isolator mode at least 10 times the attitude bandwidth (the
 note's rule; 1 Hz with the default 0.1 Hz) and its damping ratio at least 0.05 (the
 references' own).
+
+``isolator = "hybrid"`` designs the struts with the file's ``[control]`` loop (its law
+and actuator / parallel stiffness ratio) on the varied stiffness and damping; the loop's
+``gain`` (rad/s for IFF, N s/m for DVF) and ``corner_hz`` (IFF) may then be variables,
+else they keep ``[control]``'s (``gain = "optimal"``: the max-min damping gain of the
+starting design).
 """
 
 from __future__ import annotations
@@ -40,7 +48,13 @@ from typing import Any
 from hexiso.design.problem import Bound
 from hexiso.errors import ConfigError, InputError
 from hexiso.io.reader import SectionReader
-from hexiso.requirement.problem import REQUIREMENT_UNITS, REQUIREMENT_VARIABLES, RequirementProblem
+from hexiso.requirement.problem import (
+    ACTIVE_UNITS,
+    ACTIVE_VARIABLES,
+    REQUIREMENT_UNITS,
+    REQUIREMENT_VARIABLES,
+    RequirementProblem,
+)
 
 __all__ = [
     "DEFAULT_REQUIREMENT",
@@ -51,7 +65,15 @@ __all__ = [
 ]
 
 #: The keys of ``[design]`` with the budget objective.
-REQUIREMENT_KEYS = ("objective", "variables", "constraints", "samples", "seed", "max_evaluations")
+REQUIREMENT_KEYS = (
+    "objective",
+    "variables",
+    "constraints",
+    "samples",
+    "seed",
+    "max_evaluations",
+    "isolator",
+)
 #: The ``[design]`` of a file without one (module docstring): m, deg, N/m, N s/m.
 DEFAULT_REQUIREMENT: dict[str, Any] = {
     "objective": "budget",
@@ -76,6 +98,7 @@ _CONSTRAINTS = (
     "min_damping_ratio",
     "max_decoupling_m",
     "attitude_margins",
+    "max_actuator_force_n",
 )
 
 
@@ -95,6 +118,8 @@ class RequirementSection:
     samples, seed, max_evaluations : int
     defaulted : bool
         Whether it is :data:`DEFAULT_REQUIREMENT` (no ``[design]`` in the file).
+    hybrid : bool
+        ``isolator = "hybrid"``: the struts carry the ``[control]`` loop.
     """
 
     bounds: tuple[Bound, ...]
@@ -104,6 +129,7 @@ class RequirementSection:
     seed: int = 0
     max_evaluations: int = 150
     defaulted: bool = False
+    hybrid: bool = False
 
     def problem(
         self,
@@ -124,7 +150,7 @@ class RequirementSection:
         try:
             return RequirementProblem(
                 self.bounds, fixed, samples=self.samples, seed=self.seed,
-                max_evaluations=self.max_evaluations, name=name, **c,
+                max_evaluations=self.max_evaluations, name=name, active=self.hybrid, **c,
             )  # fmt: skip
         except InputError as exc:
             raise ConfigError(exc.field, exc.value, exc.accepted) from None
@@ -150,6 +176,7 @@ def read_requirement(section: SectionReader) -> RequirementSection:
     """
     r = SectionReader(section.name, section.table, REQUIREMENT_KEYS)
     r.string("objective", choices=("budget",))
+    hybrid = r.string("isolator", "passive", choices=("passive", "hybrid")) == "hybrid"
     bounds = _variables(r.table_of("variables"))
     c: dict[str, Any] = {}
     factor = None
@@ -171,6 +198,10 @@ def read_requirement(section: SectionReader) -> RequirementSection:
             c["attitude_margins"] = cr.boolean("attitude_margins")
         if cr.has("min_damping_ratio"):
             c["min_damping_ratio"] = cr.number("min_damping_ratio", minimum=0.0, maximum=10.0)
+        if cr.has("max_actuator_force_n"):
+            c["max_actuator_force_n"] = cr.number(
+                "max_actuator_force_n", minimum=0.0, maximum=1e6, unit="N"
+            )
         if cr.has("max_decoupling_m"):
             c["max_decoupling_m"] = cr.number(
                 "max_decoupling_m", minimum=0.0, maximum=10.0, unit="m"
@@ -185,19 +216,20 @@ def read_requirement(section: SectionReader) -> RequirementSection:
     r.finish()
     try:
         # validated now, with placeholder values for the fixed ones
-        RequirementProblem(bounds, _placeholders(bounds), **c)
+        RequirementProblem(bounds, _placeholders(bounds), active=hybrid, **c)
     except InputError as exc:
         raise ConfigError(exc.field, exc.value, exc.accepted) from None
-    return RequirementSection(bounds, c, factor, samples, seed, evals)
+    return RequirementSection(bounds, c, factor, samples, seed, evals, hybrid=hybrid)
 
 
 def _variables(r: SectionReader) -> tuple[Bound, ...]:
     bounds = []
     for key in list(r.table):
-        if key not in REQUIREMENT_UNITS:
+        if key not in REQUIREMENT_UNITS and key not in ACTIVE_UNITS:
             raise ConfigError(
                 r.field(key), r.raw(key),
-                "a variable of the budget objective: " + ", ".join(REQUIREMENT_VARIABLES),
+                "a variable of the budget objective: "
+                + ", ".join(REQUIREMENT_VARIABLES + ACTIVE_VARIABLES),
             )  # fmt: skip
         lo, hi = _pair(r, key)
         bounds.append(Bound(key, lo, hi))
@@ -209,7 +241,7 @@ def _variables(r: SectionReader) -> tuple[Bound, ...]:
 
 def _pair(r: SectionReader, key: str) -> tuple[float, float]:
     raw = r.raw(key)
-    unit = REQUIREMENT_UNITS.get(key, "m")
+    unit = REQUIREMENT_UNITS.get(key) or ACTIVE_UNITS.get(key, "m")
     ok = isinstance(raw, list) and len(raw) == 2
     if not ok or any(isinstance(x, bool) or not isinstance(x, int | float) for x in raw):
         raise ConfigError(r.field(key), raw, f"[lower, upper], two numbers in {unit}")
@@ -221,6 +253,7 @@ def _placeholders(bounds: tuple[Bound, ...]) -> dict[str, float]:
     values = {
         "payload_radius": 0.2, "base_radius": 0.2, "payload_pair_angle_deg": 30.0,
         "base_pair_angle_deg": 90.0, "height": 0.1, "stiffness": 1000.0, "damping": 1.0,
+        "gain": 10.0, "corner_hz": 0.0,
     }  # fmt: skip
     varied = {b.name for b in bounds}
     return {k: v for k, v in values.items() if k not in varied}

@@ -22,6 +22,7 @@ from hexiso.errors import InputError
 from hexiso.requirement.problem import REQUIREMENT_UNITS, RequirementProblem
 
 if TYPE_CHECKING:
+    from hexiso.core.active import ActiveStrut
     from hexiso.isolator.model import Isolator
     from hexiso.optics.budget import JitterBudget
     from hexiso.response.attitude import AttitudeControl
@@ -40,6 +41,7 @@ CONSTRAINT_UNITS: dict[str, str] = {
     "min_damping_ratio": "-",
     "max_decoupling_m": "m",
     "attitude_margins": "-",
+    "max_actuator_force_n": "N",
 }
 #: A constraint counts as met when its margin is at least minus this (relative to its
 #: limit: a lowest mode 1e-6 below its bound is on it).
@@ -136,11 +138,23 @@ class Evaluator:
     attitude : AttitudeControl, optional
         The attitude loop of the ``attitude_margins`` constraint (None: the default
         loop, :class:`hexiso.response.attitude.AttitudeControl`).
+    loop : ActiveStrut, optional
+        The struts' loop of a hybrid problem (its law and the actuator / parallel
+        stiffness ratio; the gain and corner frequency are the design's). A design whose
+        values have a ``gain`` is the hybrid, one without it the passive design: the
+        lowest isolator mode and the damping ratio of a hybrid are its closed-loop
+        isolator poles' (the smallest ``|s| / 2 pi`` and ``-Re s / |s|``,
+        :func:`hexiso.response.active.isolator_poles`).
     """
 
     problem: RequirementProblem
     budget: BudgetLOS
     attitude: AttitudeControl | None = None
+    loop: ActiveStrut | None = None
+
+    def __post_init__(self) -> None:
+        if self.problem.active and self.loop is None:
+            raise InputError("control", None, "a [control] loop for a hybrid design")
 
     def isolator(self, values: dict[str, float]) -> Isolator:
         """The isolator of a full set of ``values``."""
@@ -156,8 +170,14 @@ class Evaluator:
             values["base_pair_angle_deg"],
             values["height"],
         )
-        struts = SpringDamper(np.full(6, values["stiffness"]), np.full(6, values["damping"]))
-        return Isolator(hexapod, struts, CONFIGURATION)
+        k, c = values["stiffness"], values["damping"]
+        if self.loop is not None and "gain" in values:
+            from dataclasses import replace
+
+            active = self.loop.scaled_to(k, c)
+            active = replace(active, gain=values["gain"], corner_hz=values["corner_hz"])
+            return Isolator(hexapod, active, CONFIGURATION)
+        return Isolator(hexapod, SpringDamper(np.full(6, k), np.full(6, c)), CONFIGURATION)
 
     def budget_of(self, values: dict[str, float], *, kernel: bool = True) -> JitterBudget:
         """The full budget of a design (``kernel=False``: without the kept kernel, the
@@ -184,18 +204,24 @@ class Evaluator:
         b = self.budget
         analysis = b.analysis(isolator)
         budget = b.run(analysis, b.inputs, kernel=b.kernel)
-        lowest = float(analysis.isolator_modes_hz(CONFIGURATION)[0])
+        lowest, zeta = _lowest_mode(analysis, values)
         out: dict[str, tuple[float, float, float]] = {}
         if p.min_isolator_hz is not None:
             out["min_isolator_hz"] = (lowest, p.min_isolator_hz, lowest / p.min_isolator_hz - 1)
         if p.max_stroke_m is not None or p.max_load_case_stroke_m is not None:
             out.update(self._stroke(analysis, budget))
+        if p.max_actuator_force_n is not None and "gain" in values:
+            v = self._actuator_force(analysis, budget)
+            out["max_actuator_force_n"] = (
+                v,
+                p.max_actuator_force_n,
+                1 - v / p.max_actuator_force_n,
+            )
         if p.strut_length_m is not None:
             out["strut_length_m"] = _length(isolator, p.strut_length_m)
         if p.attitude_margins:
             out["attitude_margins"] = self._margins(analysis.models[CONFIGURATION])
         if p.min_damping_ratio is not None:
-            zeta = values["damping"] * 2 * np.pi * lowest / (2 * values["stiffness"])
             out["min_damping_ratio"] = (zeta, p.min_damping_ratio, zeta / p.min_damping_ratio - 1)
         if p.max_decoupling_m is not None:
             v = self.decoupling_m(values)
@@ -239,6 +265,18 @@ class Evaluator:
             )
         return out
 
+    def _actuator_force(self, analysis: Any, budget: JitterBudget) -> float:
+        """The largest strut's actuator force under the sources (tonal worst case), N."""
+        from hexiso.optics.budget_stroke import actuator_demand
+        from hexiso.uncertainty.budget_los import CONFIGURATION
+
+        inputs = self.budget.inputs
+        d = actuator_demand(
+            analysis, inputs.sources, inputs.bus, budget.frequencies_hz,
+            speed_points=inputs.settings.speed_points,
+        )[CONFIGURATION]  # fmt: skip
+        return float(np.max(d["actuator_force"].worst_tonal_m))
+
     def _margins(self, model: Any) -> tuple[float, float, float]:
         """(value, 1, value - 1): the smallest ratio of the loop's phase and gain margins
         to the stated ones over the axes (0 when unstable; at most 1e3)."""
@@ -279,6 +317,24 @@ class Evaluator:
         return [self.evaluate(x) for x in X]
 
 
+def _lowest_mode(analysis: Any, values: dict[str, float]) -> tuple[float, float]:
+    """(lowest isolator mode in Hz, its damping ratio): the passive design's undamped
+    mode and ``c omega_1 / (2 k)``; a hybrid's (``gain`` in ``values``) closed-loop
+    isolator poles, the smallest ``|s| / 2 pi`` and the smallest ``-Re s / |s|`` (a mode
+    damped past critical counts 1)."""
+    from hexiso.uncertainty.budget_los import CONFIGURATION
+
+    if "gain" not in values:
+        f = float(analysis.isolator_modes_hz(CONFIGURATION)[0])
+        return f, values["damping"] * 2 * np.pi * f / (2 * values["stiffness"])
+    from hexiso.response.active import damping_ratios, isolator_poles
+
+    poles = isolator_poles(analysis.models[CONFIGURATION], strict=False)
+    if poles.size == 0:
+        return float("nan"), 1.0
+    return float(np.min(np.abs(poles)) / (2 * np.pi)), float(np.min(damping_ratios(poles)))
+
+
 def _length(isolator: Isolator, bounds: tuple[float, float]) -> tuple[float, float, float]:
     """(length, limit, margin) of the strut length farthest from its bounds' inside."""
     lengths = np.asarray(isolator.hexapod.strut_lengths(), float)
@@ -292,4 +348,6 @@ def _length(isolator: Isolator, bounds: tuple[float, float]) -> tuple[float, flo
 
 def unit(name: str) -> str:
     """A variable's or a constraint's unit."""
-    return REQUIREMENT_UNITS.get(name) or CONSTRAINT_UNITS[name]
+    from hexiso.requirement.problem import ACTIVE_UNITS
+
+    return REQUIREMENT_UNITS.get(name) or ACTIVE_UNITS.get(name) or CONSTRAINT_UNITS[name]

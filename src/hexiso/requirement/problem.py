@@ -21,7 +21,13 @@ fixes (the file's design). Each constraint is optional:
   served by the least damping the bounds allow;
 - ``max_decoupling_m``: ``|h - h*|``, the telescope's centre of mass from the hexapod's
   compliance centre (note Eq. 3 in its corrected form), at most this, m: the note's
-  decoupling condition h = h* within a tolerance.
+  decoupling condition h = h* within a tolerance;
+- ``max_actuator_force_n`` (a hybrid design): the actuators' force under the sources
+  (each tonal source at its worst speed, the largest strut) at most this, N.
+
+A hybrid design (``active``) adds the loop's gain and corner frequency to the variables:
+its struts are the ``[control]`` loop on the passive stiffness and damping (the actuator
+and the parallel spring in the loop's ratio).
 """
 
 from __future__ import annotations
@@ -36,7 +42,13 @@ from numpy.typing import NDArray
 from hexiso.design.problem import Bound
 from hexiso.errors import InputError
 
-__all__ = ["REQUIREMENT_UNITS", "REQUIREMENT_VARIABLES", "RequirementProblem"]
+__all__ = [
+    "ACTIVE_UNITS",
+    "ACTIVE_VARIABLES",
+    "REQUIREMENT_UNITS",
+    "REQUIREMENT_VARIABLES",
+    "RequirementProblem",
+]
 
 Array = NDArray[np.float64]
 
@@ -51,6 +63,10 @@ REQUIREMENT_UNITS: dict[str, str] = {
     "damping": "N s/m",
 }
 REQUIREMENT_VARIABLES: tuple[str, ...] = tuple(REQUIREMENT_UNITS)
+#: The variables of a hybrid design's loop (the struts' active loop, ``[control]``):
+#: the gain (rad/s for IFF, N s/m for DVF) and the IFF corner frequency.
+ACTIVE_UNITS: dict[str, str] = {"gain": "rad/s or N s/m", "corner_hz": "Hz"}
+ACTIVE_VARIABLES: tuple[str, ...] = tuple(ACTIVE_UNITS)
 #: Physical range of each (lower excluded for lengths and the stiffness).
 _PHYSICAL: dict[str, tuple[float, float]] = {
     "payload_radius": (0.0, 100.0),
@@ -60,8 +76,10 @@ _PHYSICAL: dict[str, tuple[float, float]] = {
     "height": (0.0, 100.0),
     "stiffness": (0.0, 1e10),
     "damping": (0.0, 1e8),
+    "gain": (0.0, 1e8),
+    "corner_hz": (0.0, 1e4),
 }
-_OPEN_BELOW = ("payload_radius", "base_radius", "height", "stiffness")
+_OPEN_BELOW = ("payload_radius", "base_radius", "height", "stiffness", "gain")
 
 
 @dataclass(frozen=True)
@@ -84,6 +102,12 @@ class RequirementProblem:
         Bounds of every strut's length, m.
     attitude_margins : bool
         Whether the attitude loop must keep its stated margins.
+    max_actuator_force_n : float, optional
+        A hybrid design's actuator force under the sources (the tonal worst case, the
+        largest strut) at most this, N.
+    active : bool
+        Whether the design is a hybrid (the struts' loop of ``[control]``): the variables
+        then include :data:`ACTIVE_VARIABLES`.
     samples : int
         The global stage's Sobol sample (a power of 2 is used, at least this).
     seed : int
@@ -118,6 +142,8 @@ class RequirementProblem:
     min_damping_ratio: float | None = None
     max_decoupling_m: float | None = None
     attitude_margins: bool = False
+    max_actuator_force_n: float | None = None
+    active: bool = False
     samples: int = 64
     seed: int = 0
     max_evaluations: int = 150
@@ -138,24 +164,34 @@ class RequirementProblem:
             _check_bound(b)
         if len(set(names)) != len(names):
             raise InputError("design.variables", names, "each variable once")
+        for n in names:
+            if n in ACTIVE_UNITS and not self.active:
+                raise InputError(
+                    f"design.variables.{n}", [b.lower for b in self.bounds if b.name == n],
+                    'a hybrid design ([design] isolator = "hybrid" with a [control] loop)',
+                )  # fmt: skip
+        if self.max_actuator_force_n is not None and not self.active:
+            raise InputError(
+                "design.constraints.max_actuator_force_n", self.max_actuator_force_n,
+                'a hybrid design ([design] isolator = "hybrid" with a [control] loop)',
+            )  # fmt: skip
         fixed = {k: float(v) for k, v in self.fixed.items() if k not in names}
-        missing = [k for k in REQUIREMENT_VARIABLES if k not in names and k not in fixed]
+        missing = [k for k in self.variables if k not in names and k not in fixed]
         if missing:
             raise InputError(
                 "design.variables", missing[0], "a value in the design file, or bounds"
             )
         for k, v in fixed.items():
-            if k in REQUIREMENT_UNITS:
+            if k in _PHYSICAL:
                 _check_value(f"design.fixed.{k}", k, v)
-        object.__setattr__(
-            self, "fixed", {k: fixed[k] for k in REQUIREMENT_VARIABLES if k in fixed}
-        )
+        object.__setattr__(self, "fixed", {k: fixed[k] for k in self.variables if k in fixed})
         for key in (
             "min_isolator_hz",
             "max_stroke_m",
             "max_load_case_stroke_m",
             "min_damping_ratio",
             "max_decoupling_m",
+            "max_actuator_force_n",
         ):
             v = getattr(self, key)
             if v is not None and not (math.isfinite(v) and v > 0):
@@ -171,6 +207,12 @@ class RequirementProblem:
             raise InputError("design.samples", self.samples, "at least 4")
         if self.max_evaluations < 1:
             raise InputError("design.max_evaluations", self.max_evaluations, "at least 1")
+
+    @property
+    def variables(self) -> tuple[str, ...]:
+        """Every variable of the design: :data:`REQUIREMENT_VARIABLES`, and
+        :data:`ACTIVE_VARIABLES` for a hybrid."""
+        return REQUIREMENT_VARIABLES + (ACTIVE_VARIABLES if self.active else ())
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -192,7 +234,7 @@ class RequirementProblem:
         """The constraints asked, in a fixed order."""
         keys = (
             "min_isolator_hz", "max_stroke_m", "max_load_case_stroke_m", "strut_length_m",
-            "min_damping_ratio", "max_decoupling_m", "attitude_margins",
+            "min_damping_ratio", "max_decoupling_m", "attitude_margins", "max_actuator_force_n",
         )  # fmt: skip
         return tuple(k for k in keys if getattr(self, k) not in (None, False))
 
@@ -200,11 +242,12 @@ class RequirementProblem:
         """Every variable's value at the point ``x`` (d,) of the variables."""
         out = dict(self.fixed)
         out.update({n: float(v) for n, v in zip(self.names, np.asarray(x, float), strict=True)})
-        return {k: out[k] for k in REQUIREMENT_VARIABLES}
+        return {k: out[k] for k in self.variables}
 
     def point(self, values: Mapping[str, float]) -> Array:
-        """(d,) the variables of a full set of ``values``."""
-        return np.array([float(values[n]) for n in self.names])
+        """(d,) the variables of a full set of ``values`` (nan for a variable they do
+        not have: a passive design beside a hybrid problem has no gain)."""
+        return np.array([float(values.get(n, np.nan)) for n in self.names])
 
 
 def _check_value(field_name: str, name: str, v: float) -> None:
@@ -212,14 +255,16 @@ def _check_value(field_name: str, name: str, v: float) -> None:
     low_ok = v > lo if name in _OPEN_BELOW else v >= lo
     if not (math.isfinite(v) and low_ok and v <= hi):
         op = ">" if name in _OPEN_BELOW else ">="
-        raise InputError(field_name, v, f"{op} {lo:g} and <= {hi:g} {REQUIREMENT_UNITS[name]}")
+        unit = {**REQUIREMENT_UNITS, **ACTIVE_UNITS}[name]
+        raise InputError(field_name, v, f"{op} {lo:g} and <= {hi:g} {unit}")
 
 
 def _check_bound(b: Bound) -> None:
-    if b.name not in REQUIREMENT_UNITS:
+    if b.name not in _PHYSICAL:
         raise InputError(
             f"design.variables.{b.name}", [b.lower, b.upper],
-            "a variable of the budget objective: " + ", ".join(REQUIREMENT_VARIABLES),
+            "a variable of the budget objective: "
+            + ", ".join(REQUIREMENT_VARIABLES + ACTIVE_VARIABLES),
         )  # fmt: skip
     field_name = f"design.variables.{b.name}"
     _check_value(field_name, b.name, b.lower)

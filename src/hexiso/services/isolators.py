@@ -228,10 +228,13 @@ def hybrid_isolator(
     isolator : Isolator
     words : str
     """
+    from hexiso.core.active import ActiveStrut
     from hexiso.isolator.model import Isolator
     from hexiso.response import rigid_model
 
-    k = np.asarray(design.struts.static_stiffness, float)
+    own = design.struts
+    # an active design's passive stiffness is k_a + k_p (its static one, IFF's k_p, is not)
+    k = np.asarray(own.stiffness if isinstance(own, ActiveStrut) else own.static_stiffness, float)
     if np.ptp(k) > 0:
         raise ValueError("a hybrid needs six identical struts")
     struts = loop.scaled_to(float(k[0]), float(np.asarray(loop.c_p)[0]))

@@ -17,6 +17,7 @@ import numpy as np
 
 if TYPE_CHECKING:
     from hexiso.attitude.trade import AttitudeInputs
+    from hexiso.core.active import ActiveStrut
     from hexiso.core.geometry import Hexapod
     from hexiso.core.struts import StrutModel
     from hexiso.infra.cache import ModelCache
@@ -55,6 +56,11 @@ Progress = Callable[[str], None]
 class RequirementSpec(Protocol):
     """``[design]`` with the budget objective (``hexiso.io.requirement.RequirementSection``)."""
 
+    @property
+    def hybrid(self) -> bool:
+        """Whether the struts carry the ``[control]`` loop."""
+        ...
+
     def problem(
         self,
         fixed: Mapping[str, float],
@@ -89,17 +95,31 @@ class RequirementDocument(Protocol):
         """``[attitude]`` (None without)."""
         ...
 
+    def hybrid_loop(self) -> tuple[ActiveStrut, bool] | None:
+        """``[control]``'s loop and whether its gain is to be optimised (None without)."""
+        ...
 
-def design_values(hexapod: Hexapod, struts: StrutModel) -> dict[str, float] | None:
-    """The variables of a symmetric hexapod on six equal spring-damper struts (None for
-    any other design: the budget objective's variables do not describe it)."""
+
+def design_values(
+    hexapod: Hexapod, struts: StrutModel, *, active: bool = False
+) -> dict[str, float] | None:
+    """The variables of a symmetric hexapod on six equal spring-damper struts, or with
+    ``active`` on six equal IFF or DVF struts (their passive stiffness ``k_a + k_p``,
+    parallel damper, gain and corner); None for any other design: the budget
+    objective's variables do not describe it."""
+    from hexiso.core.active import ActiveStrut
     from hexiso.core.struts import SpringDamper
 
     p = hexapod.parameters
-    if p is None or not isinstance(struts, SpringDamper):
+    loop = {}
+    if active and isinstance(struts, ActiveStrut) and struts.law != "transfer":
+        k, c = np.asarray(struts.stiffness, float), np.asarray(struts.c_p, float)
+        loop = {"gain": float(struts.gain), "corner_hz": float(struts.corner_hz)}
+    elif isinstance(struts, SpringDamper):
+        k, c = np.asarray(struts.k, float), np.asarray(struts.c, float)
+    else:
         return None
-    k, c = np.asarray(struts.k, float), np.asarray(struts.c, float)
-    if np.ptp(k) > 0 or np.ptp(c) > 0:
+    if p is None or np.ptp(k) > 0 or np.ptp(c) > 0:
         return None
     return {
         "payload_radius": float(p.payload_radius),
@@ -109,6 +129,7 @@ def design_values(hexapod: Hexapod, struts: StrutModel) -> dict[str, float] | No
         "height": float(hexapod.height),
         "stiffness": float(k[0]),
         "damping": float(c[0]),
+        **loop,
     }
 
 
@@ -150,14 +171,18 @@ def requirement_setup(
         For a ``[design]`` that is not the budget objective's, bad bounds or constraints,
         or a file design the variables cannot describe.
     """
+    from hexiso.errors import ConfigError
     from hexiso.services.isolators import evaluated_isolators
     from hexiso.services.montecarlo import budget_los
 
     spec = doc.requirement()
+    loop = doc.hybrid_loop() if spec.hybrid else None
+    if spec.hybrid and loop is None:
+        raise ConfigError("design.isolator", "hybrid", "a [control] section (the struts' loop)")
     refs = evaluated_isolators(doc, telescope.payload, settings, cache, progress=progress)
     first = next(iter(refs.values()))
     budget = budget_los(telescope, first.design, settings, inputs)
-    return setup_of(spec, refs, budget, doc.attitude(), doc.name)
+    return setup_of(spec, refs, budget, doc.attitude(), doc.name, loop=loop)
 
 
 def attitude_bandwidth_hz(attitude: AttitudeInputs | None) -> float:
@@ -175,10 +200,14 @@ def setup_of(
     budget: BudgetLOS,
     attitude: AttitudeInputs | None,
     name: str = "design",
+    *,
+    loop: tuple[ActiveStrut, bool] | None = None,
 ) -> RequirementSetup:
     """The setup of ``spec`` with the values the first of ``references`` gives the
     variables not varied, evaluated on ``budget``; ``attitude``: the ``[attitude]`` loop
-    (None: the default one) of the lowest-mode factor and the margins.
+    (None: the default one) of the lowest-mode factor and the margins; ``loop``: a
+    hybrid's (``[control]``: the struts and whether the gain is the optimal one, then
+    that of the first reference's hybrid carrying the telescope's rigid mass).
 
     Raises
     ------
@@ -191,18 +220,42 @@ def setup_of(
 
     refs = dict(references)
     first = next(iter(refs.values()))
-    fixed = design_values(first.isolator.hexapod, first.isolator.struts)
+    fixed = design_values(first.isolator.hexapod, first.isolator.struts, active=loop is not None)
     if fixed is None:
         raise ConfigError(
             "hexapod", first.isolator.hexapod.parameters or "payload_joints",
             "a symmetric hexapod on six equal spring-damper struts (the budget objective's "
             "variables)",
         )  # fmt: skip
+    active = None
+    if loop is not None:
+        active, fixed = _hybrid_fixed(loop, fixed, first.isolator.hexapod, budget)
     problem = spec.problem(fixed, attitude_bandwidth_hz(attitude), name=name)
     words = {"design": f"your design ({name})", "optimal": "the adopted design"}
     control = None if attitude is None else attitude.control
-    evaluator = Evaluator(problem, budget, control)
+    evaluator = Evaluator(problem, budget, control, active)
     return RequirementSetup(evaluator, refs, words.get(first.key, first.label))
+
+
+def _hybrid_fixed(
+    loop: tuple[ActiveStrut, bool], fixed: dict[str, float], hexapod: Hexapod, budget: BudgetLOS
+) -> tuple[ActiveStrut, dict[str, float]]:
+    """The loop of a hybrid problem and the fixed values with its gain and corner."""
+    from hexiso.core.frames import mass_properties_from_matrix
+    from hexiso.core.payload import RigidPayload
+    from hexiso.errors import ConfigError
+    from hexiso.response import rigid_model
+    from hexiso.response.active import optimal_gain
+
+    struts, optimal = loop
+    if struts.law == "transfer":
+        raise ConfigError("control.law", "transfer", "iff or dvf (a gain to design)")
+    out = {"gain": struts.gain, "corner_hz": struts.corner_hz, **fixed}
+    if optimal and not fixed.get("gain"):  # the file's own active struts keep their gain
+        on = struts.scaled_to(fixed["stiffness"], fixed["damping"])
+        payload = RigidPayload(*mass_properties_from_matrix(budget.rigid_mass))
+        out["gain"] = optimal_gain(rigid_model(hexapod, payload, on), on).gain
+    return struts, out
 
 
 @dataclass(frozen=True, eq=False)
@@ -283,7 +336,7 @@ def run_requirement(
         result = optimize_budget(ev, executor, progress=progress)
     refs = {}
     for key, iso in setup.references.items():
-        values = design_values(iso.isolator.hexapod, iso.isolator.struts)
+        values = design_values(iso.isolator.hexapod, iso.isolator.struts, active=ev.problem.active)
         if values is not None:
             refs[key] = ev.evaluate_values(values)
     if front is None:
@@ -327,6 +380,8 @@ def _row(name: str, e: Evaluation, requirement: float) -> list[str]:
 
     v = e.values
     met = "yes" if e.feasible else "no: " + ", ".join(e.missed or (e.error,))
+    if "gain" in v:
+        name += f", hybrid: gain {v['gain']:.4g}, corner {v['corner_hz']:.3g} Hz"
     return [
         name,
         f"{1e3 * v['payload_radius']:.4g}", f"{1e3 * v['base_radius']:.4g}",
