@@ -112,3 +112,28 @@ def test_a_loop_alone_needs_its_fraction(tmp_path, capsys, control, field) -> No
         )
         err = capsys.readouterr().err
         assert field in err and "Traceback" not in err
+
+
+def test_the_budget_optimal_hybrid_beside_the_passive_one(hybrid_study) -> None:
+    """With [control] the design to the requirement also designs the hybrid: the
+    budget-optimal passive design's geometry, its struts' stiffness, damping and the
+    loop's gain varied under the same constraints (the lowest mode and damping ratio of
+    a hybrid are its closed-loop isolator poles')."""
+    _, r = hybrid_study
+    n = r["steps"]["requirement"]["numbers"]
+    h = n["hybrid"]
+    assert h["status"] == "optimal" and h["full_budget_check"]["relative_difference"] <= 1e-9
+    best = h["best"]
+    assert all(c["met"] for c in best["constraints"].values())
+    assert set(best["constraints"]) == set(n["best"]["constraints"])
+    for key in ("base_radius", "height", "payload_pair_angle_deg"):  # the passive's geometry
+        assert best["values"][key] == n["best"]["values"][key]
+    assert best["values"]["gain"] > 0
+    # the study's own hybrid (the adopted design with the loop at its max-min gain),
+    # evaluated by the same constraints: the loop pulls its lowest pole below the bound
+    own = h["references"]["hybrid"]
+    gain = r["steps"]["transmissibility"]["numbers"]["hybrid"]["gain"]
+    assert own["values"]["gain"] == pytest.approx(gain, rel=1e-12)
+    assert not own["constraints"]["min_isolator_hz"]["met"]
+    v = r["steps"]["verdict"]["numbers"]["rms_arcsec"]
+    assert v["budget_optimal_hybrid"] == pytest.approx(best["worst_los_arcsec"], rel=1e-12)

@@ -44,6 +44,7 @@ __all__ = [
     "result_from_arrays",
     "result_to_arrays",
     "sampled_front",
+    "stiffened",
 ]
 
 Array = NDArray[np.float64]
@@ -130,9 +131,12 @@ def _best(evaluations: Sequence[Evaluation]) -> Evaluation:
 
 
 def _sample(
-    evaluator: Evaluator, executor: ChunkExecutor | None, progress: Progress | None
+    evaluator: Evaluator,
+    executor: ChunkExecutor | None,
+    progress: Progress | None,
+    seeds: Sequence[Array] = (),
 ) -> list[Evaluation]:
-    """The global stage: the Sobol sample evaluated, in its order."""
+    """The global stage: the Sobol sample evaluated, in its order (then ``seeds``)."""
     from scipy.stats import qmc
 
     p = evaluator.problem
@@ -141,6 +145,8 @@ def _sample(
     X = p.lower + U * (p.upper - p.lower)
     if p.start is not None:  # the design the problem starts from, beside the sample
         X = np.vstack([X, np.asarray(p.start)])
+    if len(seeds):
+        X = np.vstack([X, *(np.asarray(x, float)[None, :] for x in seeds)])
     if progress is not None:
         progress(f"global stage: {len(X)} designs")
     if executor is None:
@@ -219,6 +225,7 @@ def optimize_budget(
     executor: ChunkExecutor | None = None,
     *,
     progress: Progress | None = None,
+    seeds: Sequence[Array] = (),
 ) -> RequirementResult:
     """The design of ``evaluator.problem`` that minimises the budget's worst case.
 
@@ -231,13 +238,15 @@ def optimize_budget(
         None: this process). The local stage runs here.
     progress : callable, optional
         Status lines.
+    seeds : sequence of (d,) ndarray
+        More designs evaluated beside the sample (e.g. :func:`stiffened_start`).
 
     Returns
     -------
     RequirementResult
     """
     t0 = time.perf_counter()
-    sample = _sample(evaluator, executor, progress)
+    sample = _sample(evaluator, executor, progress, seeds)
     return _finish(evaluator, sample, t0, executor, progress)
 
 
@@ -355,7 +364,7 @@ def pareto_front(
         if progress is not None:
             progress(f"front: lowest isolator mode >= {level:.4g} Hz")
         starts = [sub.rescore(e) for e in sample] + ([sub.rescore(above)] if above else [])
-        scaled = _scaled_to(sub, _best([sub.rescore(e) for e in sample if not e.error]), level)
+        scaled = stiffened(sub, _best([sub.rescore(e) for e in sample if not e.error]), level)
         start = _best(starts + ([scaled] if scaled is not None else []))
         local = local_search(sub, start, max(1, evaluations or p.max_evaluations // 2))
         above = _best([start, *local])
@@ -370,11 +379,11 @@ def pareto_front(
     return kept
 
 
-def _scaled_to(evaluator: Evaluator, e: Evaluation, level: float) -> Evaluation | None:
+def stiffened(evaluator: Evaluator, e: Evaluation, level: float) -> Evaluation | None:
     """``e`` with its struts stiffened to put its lowest mode on ``level`` (k by
-    ``s = (level / f_1)^2``, c by ``sqrt s``: the modes scale by ``sqrt s``, the damping
-    ratio stays), evaluated; None when the stiffness is not a variable, ``e`` already
-    meets the level, or the bounds do not allow it."""
+    ``s = (level / f_1)^2``, c and a hybrid's gain by ``sqrt s``: the modes scale by
+    ``sqrt s``, the damping ratio stays), evaluated; None when the stiffness is not a
+    variable, ``e`` already meets the level, or the bounds do not allow it."""
     p = evaluator.problem
     f1 = e.lowest_isolator_hz
     if "stiffness" not in p.names or not f1 < level:
@@ -382,8 +391,9 @@ def _scaled_to(evaluator: Evaluator, e: Evaluation, level: float) -> Evaluation 
     s = (level / f1) ** 2 * (1 + 1e-6)
     values = dict(e.values)
     values["stiffness"] *= s
-    if "damping" in p.names:
-        values["damping"] *= math.sqrt(s)
+    for key in ("damping", "gain"):
+        if key in p.names:
+            values[key] *= math.sqrt(s)
     x = p.point(values)
     if not (np.all(x >= p.lower) and np.all(x <= p.upper)):
         return None

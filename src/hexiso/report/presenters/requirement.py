@@ -8,7 +8,7 @@ from typing import Any
 
 from hexiso.report.document import Check, ExtraFile, FigureItem, Presentation, Table, figure_spec
 from hexiso.report.presenters.common import PresentContext, toml_file
-from hexiso.study.steps.requirement import OPTIMUM_KEY, RequirementStepResult
+from hexiso.study.steps.requirement import HYBRID_OPTIMUM_KEY, OPTIMUM_KEY, RequirementStepResult
 
 __all__ = ["present_requirement", "requirement_figures"]
 
@@ -38,6 +38,15 @@ def _tables(r: RequirementStepResult) -> tuple[Table, ...]:
 
     run = r.run
     rows = design_rows(run, r.labels[OPTIMUM_KEY] + f" ({run.result.status})")
+    if r.hybrid is not None:
+        h = r.hybrid
+        mine = design_rows(h, r.labels[HYBRID_OPTIMUM_KEY] + f" ({h.result.status})")
+        # its row after the passive optimum's, and the study's own hybrid (on the adopted
+        # design) evaluated by the same constraints
+        rows = [rows[0], mine[0], *rows[1:]]
+        keys = list(h.references)
+        if "hybrid" in keys:
+            rows.append(mine[1 + keys.index("hybrid")])
     out = [
         Table(
             "requirement-designs",
@@ -62,17 +71,18 @@ def _tables(r: RequirementStepResult) -> tuple[Table, ...]:
 
 
 def merged_budget(r: RequirementStepResult) -> Any:
-    """The budget step's budget with the optimum's as configuration :data:`OPTIMUM_KEY`."""
-    study, full = r.budget.budget, r.run.full_budget
-    return replace(
-        study,
-        sources={**study.sources, OPTIMUM_KEY: full.sources["design"]},
-        modes_hz={**study.modes_hz, OPTIMUM_KEY: full.modes_hz["design"]},
-        grids={
-            **study.grids,
-            **({OPTIMUM_KEY: full.grids["design"]} if "design" in full.grids else {}),
-        },
-    )
+    """The budget step's budget with the optimum's as configuration :data:`OPTIMUM_KEY`
+    (and the hybrid optimum's as :data:`HYBRID_OPTIMUM_KEY`)."""
+    study = r.budget.budget
+    runs = {OPTIMUM_KEY: r.run} | ({HYBRID_OPTIMUM_KEY: r.hybrid} if r.hybrid else {})
+    sources, modes, grids = dict(study.sources), dict(study.modes_hz), dict(study.grids)
+    for key, run in runs.items():
+        full = run.full_budget
+        sources[key] = full.sources["design"]
+        modes[key] = full.modes_hz["design"]
+        if "design" in full.grids:
+            grids[key] = full.grids["design"]
+    return replace(study, sources=sources, modes_hz=modes, grids=grids)
 
 
 def requirement_figures(r: RequirementStepResult) -> tuple[FigureItem, ...]:
@@ -86,6 +96,7 @@ def requirement_figures(r: RequirementStepResult) -> tuple[FigureItem, ...]:
     worst = run.full_budget.worst_sweep("design")
     keys = [
         OPTIMUM_KEY,
+        *([HYBRID_OPTIMUM_KEY] if r.hybrid is not None else []),
         *(k for k in r.labels if k in r.budget.budget.sources and k not in ("none", "fsm")),
     ]
     if worst is not None and worst[1].speeds_rpm.size > 1:
@@ -103,6 +114,7 @@ def requirement_figures(r: RequirementStepResult) -> tuple[FigureItem, ...]:
     labels = {k: e.label for k, e in run.setup.references.items()}
     marks = {
         r.labels[OPTIMUM_KEY]: run.result.best,
+        **({r.labels[HYBRID_OPTIMUM_KEY]: r.hybrid.result.best} if r.hybrid else {}),
         **{labels[k]: e for k, e in run.references.items()},
     }
     out.append(
@@ -159,7 +171,7 @@ def present_requirement(r: RequirementStepResult, ctx: PresentContext) -> Presen
         f"{res.statement[0].upper() + res.statement[1:]}. {res.evaluations} designs in "
         f"{res.seconds:.1f} s ({res.rate_per_s:.3g} per s, on {res.executor}).",
     )
-    checks = (
+    checks: tuple[Check, ...] = (
         Check(
             "the optimum's worst case by the general budget within 1e-9 of the search's",
             run.full_check_error <= 1e-9,
@@ -184,6 +196,20 @@ def present_requirement(r: RequirementStepResult, ctx: PresentContext) -> Presen
         + "."
     )
     numbers = {**run.as_dict(), "sampled_front": [e.as_dict() for e in r.sampled_front]}
+    if r.hybrid is not None:
+        h = r.hybrid
+        numbers["hybrid"] = {k: v for k, v in h.as_dict().items() if k != "front"}
+        checks += (
+            Check(
+                "the hybrid optimum's worst case by the general budget within 1e-9",
+                h.full_check_error <= 1e-9,
+                f"{h.full_check_arcsec:.9e} vs {h.result.best.worst_los_arcsec:.9e} arcsec",
+            ),
+        )
+        highlight += (
+            f" The budget-optimal hybrid: {h.result.best.worst_los_arcsec:.3g} arcsec "
+            f"({h.result.status}, gain {h.result.best.values['gain']:.4g})."
+        )
     return Presentation(
         text=text,
         numbers=numbers,

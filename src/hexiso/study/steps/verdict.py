@@ -21,7 +21,11 @@ from hexiso.study.steps.budget import BudgetResult
 from hexiso.study.steps.jitter import JitterResult
 from hexiso.study.steps.montecarlo import MonteCarloStepResult
 from hexiso.study.steps.optimisation import OptimisationResult
-from hexiso.study.steps.requirement import OPTIMUM_KEY, RequirementStepResult
+from hexiso.study.steps.requirement import (
+    HYBRID_OPTIMUM_KEY,
+    OPTIMUM_KEY,
+    RequirementStepResult,
+)
 from hexiso.study.steps.summary import design_modes, h_minus_h_star
 
 if TYPE_CHECKING:
@@ -278,12 +282,14 @@ def _with_requirement(v: Verdict, req: RequirementStepResult | None) -> Verdict:
     result = req.run.result
     if result.status != "optimal":  # no design meets the constraints: said, not ranked
         return replace(v, requirement_missed=result.violated or ("a buildable design",))
-    full = req.run.full_budget
+    runs = {OPTIMUM_KEY: req.run}
+    if req.hybrid is not None and req.hybrid.result.status == "optimal":
+        runs[HYBRID_OPTIMUM_KEY] = req.hybrid
     return replace(
         v,
-        rms_arcsec={**v.rms_arcsec, OPTIMUM_KEY: result.best.worst_los_arcsec},
-        budget={**v.budget, OPTIMUM_KEY: full.summary("design")},
-        labels={**v.labels, OPTIMUM_KEY: req.labels[OPTIMUM_KEY]},
+        rms_arcsec={**v.rms_arcsec, **{k: r.result.best.worst_los_arcsec for k, r in runs.items()}},
+        budget={**v.budget, **{k: r.full_budget.summary("design") for k, r in runs.items()}},
+        labels={**v.labels, **{k: req.labels[k] for k in runs}},
     )
 
 
