@@ -137,6 +137,7 @@ def test_a_search_read_back_from_its_arrays_is_the_same(budget) -> None:
 
     ev = Evaluator(_problem(samples=8, max_evaluations=10, min_damping_ratio=0.01), budget)
     r = optimize_budget(ev)
+    assert list(r.best.constraints) == ["min_isolator_hz", "min_damping_ratio"]
     front = pareto_front(ev, 2, sample=r.sample, evaluations=4)
     arrays = result_to_arrays(r, front)
     back = result_from_arrays(arrays, ev)
@@ -148,6 +149,7 @@ def test_a_search_read_back_from_its_arrays_is_the_same(budget) -> None:
     assert len(back.sample) == len(r.sample) and len(back.local) == len(r.local)
     for a, b in zip([*back.sample, *back.local], [*r.sample, *r.local], strict=True):
         assert a.as_dict() == b.as_dict()
+        assert list(a.constraints) == list(b.constraints)  # in the problem's order
     assert back.best.as_dict() == r.best.as_dict()
 
 

@@ -212,21 +212,10 @@ def format_run(run: RequirementRun) -> str:
 
 def _design_doc(run: RequirementRun, e: Evaluation, payload: object) -> dict[str, object]:
     """The design file of an evaluated design (its [payload]: the telescope's rigid mass
-    properties)."""
-    from hexiso.core.active import ActiveStrut
-    from hexiso.io.writers import design_to_dict
+    properties; a hybrid's loop as [control])."""
+    from hexiso.io.writers import isolator_to_dict
 
-    v = e.values
-    iso = run.setup.evaluator.isolator(v)
-    doc = design_to_dict(iso.hexapod, payload, v["stiffness"], v["damping"])  # type: ignore[arg-type]
-    struts = iso.struts
-    if isinstance(struts, ActiveStrut):  # a hybrid: its loop as [control] gives it
-        doc["control"] = {
-            "law": struts.law, "gain": v["gain"], "corner_hz": v["corner_hz"],
-            "actuator_stiffness": float(struts.k_a[0]),
-            "parallel_stiffness": float(struts.k_p[0]),
-        }  # fmt: skip
-    return doc
+    return isolator_to_dict(run.setup.evaluator.isolator(e.values), payload)  # type: ignore[arg-type]
 
 
 def _write(out: Path, run: RequirementRun, payload: object) -> None:

@@ -5,7 +5,7 @@
     samples = 64                 # the global stage's Sobol sample
     seed = 0
     max_evaluations = 150        # the local stage (COBYLA)
-    isolator = "passive"         # or "hybrid": the [control] loop on the struts
+    isolator = "passive"         # "hybrid": the [control] loop on the struts; "d-strut"
 
     [design.variables]           # [lower, upper]; m, deg, N/m, N s/m
     base_radius = [0.15, 0.35]
@@ -36,7 +36,9 @@ references' own).
 and actuator / parallel stiffness ratio) on the varied stiffness and damping; the loop's
 ``gain`` (rad/s for IFF, N s/m for DVF) and ``corner_hz`` (IFF) may then be variables,
 else they keep ``[control]``'s (``gain = "optimal"``: the max-min damping gain of the
-starting design).
+starting design). ``isolator = "d-strut"`` designs three-parameter struts: ``stiffness`` is
+then K_A (static), ``damping`` C_A (series damper) and ``k_b`` (N/m) the series
+stiffness K_B.
 """
 
 from __future__ import annotations
@@ -51,6 +53,8 @@ from hexiso.io.reader import SectionReader
 from hexiso.requirement.problem import (
     ACTIVE_UNITS,
     ACTIVE_VARIABLES,
+    DSTRUT_UNITS,
+    DSTRUT_VARIABLES,
     REQUIREMENT_UNITS,
     REQUIREMENT_VARIABLES,
     RequirementProblem,
@@ -120,6 +124,8 @@ class RequirementSection:
         Whether it is :data:`DEFAULT_REQUIREMENT` (no ``[design]`` in the file).
     hybrid : bool
         ``isolator = "hybrid"``: the struts carry the ``[control]`` loop.
+    dstrut : bool
+        ``isolator = "d-strut"``: three-parameter struts.
     """
 
     bounds: tuple[Bound, ...]
@@ -130,6 +136,7 @@ class RequirementSection:
     max_evaluations: int = 150
     defaulted: bool = False
     hybrid: bool = False
+    dstrut: bool = False
 
     def problem(
         self,
@@ -150,7 +157,8 @@ class RequirementSection:
         try:
             return RequirementProblem(
                 self.bounds, fixed, samples=self.samples, seed=self.seed,
-                max_evaluations=self.max_evaluations, name=name, active=self.hybrid, **c,
+                max_evaluations=self.max_evaluations, name=name, active=self.hybrid,
+                dstrut=self.dstrut, **c,
             )  # fmt: skip
         except InputError as exc:
             raise ConfigError(exc.field, exc.value, exc.accepted) from None
@@ -176,7 +184,8 @@ def read_requirement(section: SectionReader) -> RequirementSection:
     """
     r = SectionReader(section.name, section.table, REQUIREMENT_KEYS)
     r.string("objective", choices=("budget",))
-    hybrid = r.string("isolator", "passive", choices=("passive", "hybrid")) == "hybrid"
+    kind = r.string("isolator", "passive", choices=("passive", "hybrid", "d-strut"))
+    hybrid, dstrut = kind == "hybrid", kind == "d-strut"
     bounds = _variables(r.table_of("variables"))
     c: dict[str, Any] = {}
     factor = None
@@ -216,20 +225,20 @@ def read_requirement(section: SectionReader) -> RequirementSection:
     r.finish()
     try:
         # validated now, with placeholder values for the fixed ones
-        RequirementProblem(bounds, _placeholders(bounds), active=hybrid, **c)
+        RequirementProblem(bounds, _placeholders(bounds), active=hybrid, dstrut=dstrut, **c)
     except InputError as exc:
         raise ConfigError(exc.field, exc.value, exc.accepted) from None
-    return RequirementSection(bounds, c, factor, samples, seed, evals, hybrid=hybrid)
+    return RequirementSection(bounds, c, factor, samples, seed, evals, hybrid=hybrid, dstrut=dstrut)
 
 
 def _variables(r: SectionReader) -> tuple[Bound, ...]:
     bounds = []
     for key in list(r.table):
-        if key not in REQUIREMENT_UNITS and key not in ACTIVE_UNITS:
+        if key not in {**REQUIREMENT_UNITS, **ACTIVE_UNITS, **DSTRUT_UNITS}:
             raise ConfigError(
                 r.field(key), r.raw(key),
                 "a variable of the budget objective: "
-                + ", ".join(REQUIREMENT_VARIABLES + ACTIVE_VARIABLES),
+                + ", ".join(REQUIREMENT_VARIABLES + ACTIVE_VARIABLES + DSTRUT_VARIABLES),
             )  # fmt: skip
         lo, hi = _pair(r, key)
         bounds.append(Bound(key, lo, hi))
@@ -241,7 +250,7 @@ def _variables(r: SectionReader) -> tuple[Bound, ...]:
 
 def _pair(r: SectionReader, key: str) -> tuple[float, float]:
     raw = r.raw(key)
-    unit = REQUIREMENT_UNITS.get(key) or ACTIVE_UNITS.get(key, "m")
+    unit = {**REQUIREMENT_UNITS, **ACTIVE_UNITS, **DSTRUT_UNITS}.get(key, "m")
     ok = isinstance(raw, list) and len(raw) == 2
     if not ok or any(isinstance(x, bool) or not isinstance(x, int | float) for x in raw):
         raise ConfigError(r.field(key), raw, f"[lower, upper], two numbers in {unit}")
@@ -253,7 +262,7 @@ def _placeholders(bounds: tuple[Bound, ...]) -> dict[str, float]:
     values = {
         "payload_radius": 0.2, "base_radius": 0.2, "payload_pair_angle_deg": 30.0,
         "base_pair_angle_deg": 90.0, "height": 0.1, "stiffness": 1000.0, "damping": 1.0,
-        "gain": 10.0, "corner_hz": 0.0,
+        "gain": 10.0, "corner_hz": 0.0, "k_b": 1000.0,
     }  # fmt: skip
     varied = {b.name for b in bounds}
     return {k: v for k, v in values.items() if k not in varied}

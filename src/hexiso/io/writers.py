@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -21,7 +21,10 @@ from hexiso.core.payload import RigidPayload
 from hexiso.errors import HexisoError
 from hexiso.infra.output import write_text_atomic
 
-__all__ = ["design_to_dict", "dump_toml", "to_json", "write_text_atomic"]
+if TYPE_CHECKING:
+    from hexiso.isolator.model import Isolator
+
+__all__ = ["design_to_dict", "dump_toml", "isolator_to_dict", "to_json", "write_text_atomic"]
 
 
 def design_to_dict(
@@ -50,6 +53,33 @@ def design_to_dict(
     if extra:
         doc.update(extra)
     return doc
+
+
+def isolator_to_dict(isolator: Isolator, payload: RigidPayload) -> dict[str, Any]:
+    """An isolator of six equal struts carrying ``payload`` as a TOML-ready design file:
+    spring-damper ``[struts]``, D-struts (``model = "d-strut"``, ``k_a``, ``k_b``, ``c_a``),
+    or active struts as their passive stiffness and parallel damper with the loop in
+    ``[control]`` (``law``, ``gain``, ``corner_hz``, ``actuator_stiffness``,
+    ``parallel_stiffness``)."""
+    from hexiso.core.active import ActiveStrut
+    from hexiso.core.struts import DStrut
+
+    s = isolator.struts
+    if isinstance(s, ActiveStrut):
+        doc = design_to_dict(isolator.hexapod, payload, s.stiffness, s.c_p)
+        doc["control"] = {
+            "law": s.law, "gain": s.gain, "corner_hz": s.corner_hz,
+            "actuator_stiffness": float(s.k_a[0]), "parallel_stiffness": float(s.k_p[0]),
+        }  # fmt: skip
+        return doc
+    if isinstance(s, DStrut):
+        doc = design_to_dict(isolator.hexapod, payload, s.k_a)
+        doc["struts"] = {
+            "model": "d-strut", "k_a": float(s.k_a[0]), "k_b": float(s.k_b[0]),
+            "c_a": float(s.c_a[0]),
+        }  # fmt: skip
+        return doc
+    return design_to_dict(isolator.hexapod, payload, s.static_stiffness, s.viscous_damping)
 
 
 def _toml_value(value: Any) -> str:

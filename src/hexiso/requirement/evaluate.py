@@ -171,6 +171,11 @@ class Evaluator:
             values["height"],
         )
         k, c = values["stiffness"], values["damping"]
+        if "k_b" in values:  # D-struts: K_A, K_B, C_A
+            from hexiso.core.struts import DStrut
+
+            struts = DStrut(np.full(6, k), np.full(6, values["k_b"]), np.full(6, c))
+            return Isolator(hexapod, struts, CONFIGURATION)
         if self.loop is not None and "gain" in values:
             from dataclasses import replace
 
@@ -226,6 +231,7 @@ class Evaluator:
         if p.max_decoupling_m is not None:
             v = self.decoupling_m(values)
             out["max_decoupling_m"] = (v, p.max_decoupling_m, 1 - v / p.max_decoupling_m)
+        out = {k: out[k] for k in p.constraint_names if k in out}  # the problem's order
         return Evaluation(x, values, budget.worst_arcsec(CONFIGURATION), out, lowest)
 
     def decoupling_m(self, values: dict[str, float]) -> float:
@@ -318,13 +324,14 @@ class Evaluator:
 
 
 def _lowest_mode(analysis: Any, values: dict[str, float]) -> tuple[float, float]:
-    """(lowest isolator mode in Hz, its damping ratio): the passive design's undamped
-    mode and ``c omega_1 / (2 k)``; a hybrid's (``gain`` in ``values``) closed-loop
-    isolator poles, the smallest ``|s| / 2 pi`` and the smallest ``-Re s / |s|`` (a mode
-    damped past critical counts 1)."""
+    """(lowest isolator mode in Hz, its damping ratio): the spring-damper design's
+    undamped mode and ``c omega_1 / (2 k)``; a hybrid's (``gain`` in ``values``) or a
+    D-strut design's (``k_b``) isolator poles (closed loop; with the dampers' states),
+    the smallest ``|s| / 2 pi`` and the smallest ``-Re s / |s|`` (a mode damped past
+    critical counts 1)."""
     from hexiso.uncertainty.budget_los import CONFIGURATION
 
-    if "gain" not in values:
+    if "gain" not in values and "k_b" not in values:
         f = float(analysis.isolator_modes_hz(CONFIGURATION)[0])
         return f, values["damping"] * 2 * np.pi * f / (2 * values["stiffness"])
     from hexiso.response.active import damping_ratios, isolator_poles
@@ -348,6 +355,7 @@ def _length(isolator: Isolator, bounds: tuple[float, float]) -> tuple[float, flo
 
 def unit(name: str) -> str:
     """A variable's or a constraint's unit."""
-    from hexiso.requirement.problem import ACTIVE_UNITS
+    from hexiso.requirement.problem import ACTIVE_UNITS, DSTRUT_UNITS
 
-    return REQUIREMENT_UNITS.get(name) or ACTIVE_UNITS.get(name) or CONSTRAINT_UNITS[name]
+    units = {**REQUIREMENT_UNITS, **ACTIVE_UNITS, **DSTRUT_UNITS}
+    return units.get(name) or CONSTRAINT_UNITS[name]

@@ -25,7 +25,9 @@ fixes (the file's design). Each constraint is optional:
 - ``max_actuator_force_n`` (a hybrid design): the actuators' force under the sources
   (each tonal source at its worst speed, the largest strut) at most this, N.
 
-A hybrid design (``active``) adds the loop's gain and corner frequency to the variables:
+D-struts (``dstrut``: K_A in parallel with K_B in series with C_A) take ``stiffness`` as
+K_A, ``damping`` as C_A and add K_B (``k_b``). A hybrid design (``active``) adds the loop's
+gain and corner frequency to the variables:
 its struts are the ``[control]`` loop on the passive stiffness and damping (the actuator
 and the parallel spring in the loop's ratio).
 """
@@ -45,6 +47,8 @@ from hexiso.errors import InputError
 __all__ = [
     "ACTIVE_UNITS",
     "ACTIVE_VARIABLES",
+    "DSTRUT_UNITS",
+    "DSTRUT_VARIABLES",
     "REQUIREMENT_UNITS",
     "REQUIREMENT_VARIABLES",
     "RequirementProblem",
@@ -67,6 +71,10 @@ REQUIREMENT_VARIABLES: tuple[str, ...] = tuple(REQUIREMENT_UNITS)
 #: the gain (rad/s for IFF, N s/m for DVF) and the IFF corner frequency.
 ACTIVE_UNITS: dict[str, str] = {"gain": "rad/s or N s/m", "corner_hz": "Hz"}
 ACTIVE_VARIABLES: tuple[str, ...] = tuple(ACTIVE_UNITS)
+#: The variable a D-strut adds (its ``stiffness`` is K_A, its ``damping`` C_A): the series
+#: stiffness K_B.
+DSTRUT_UNITS: dict[str, str] = {"k_b": "N/m"}
+DSTRUT_VARIABLES: tuple[str, ...] = tuple(DSTRUT_UNITS)
 #: Physical range of each (lower excluded for lengths and the stiffness).
 _PHYSICAL: dict[str, tuple[float, float]] = {
     "payload_radius": (0.0, 100.0),
@@ -78,8 +86,9 @@ _PHYSICAL: dict[str, tuple[float, float]] = {
     "damping": (0.0, 1e8),
     "gain": (0.0, 1e8),
     "corner_hz": (0.0, 1e4),
+    "k_b": (0.0, 1e10),
 }
-_OPEN_BELOW = ("payload_radius", "base_radius", "height", "stiffness", "gain")
+_OPEN_BELOW = ("payload_radius", "base_radius", "height", "stiffness", "gain", "k_b")
 
 
 @dataclass(frozen=True)
@@ -108,6 +117,9 @@ class RequirementProblem:
     active : bool
         Whether the design is a hybrid (the struts' loop of ``[control]``): the variables
         then include :data:`ACTIVE_VARIABLES`.
+    dstrut : bool
+        Whether the struts are D-struts (three-parameter: ``stiffness`` is K_A,
+        ``damping`` C_A, and :data:`DSTRUT_VARIABLES` adds K_B).
     samples : int
         The global stage's Sobol sample (a power of 2 is used, at least this).
     seed : int
@@ -144,6 +156,7 @@ class RequirementProblem:
     attitude_margins: bool = False
     max_actuator_force_n: float | None = None
     active: bool = False
+    dstrut: bool = False
     samples: int = 64
     seed: int = 0
     max_evaluations: int = 150
@@ -164,7 +177,14 @@ class RequirementProblem:
             _check_bound(b)
         if len(set(names)) != len(names):
             raise InputError("design.variables", names, "each variable once")
+        if self.active and self.dstrut:
+            raise InputError("design.isolator", "hybrid and d-strut", "one kind of strut")
         for n in names:
+            if n in DSTRUT_UNITS and not self.dstrut:
+                raise InputError(
+                    f"design.variables.{n}", [b.lower for b in self.bounds if b.name == n],
+                    'D-struts ([design] isolator = "d-strut")',
+                )  # fmt: skip
             if n in ACTIVE_UNITS and not self.active:
                 raise InputError(
                     f"design.variables.{n}", [b.lower for b in self.bounds if b.name == n],
@@ -212,7 +232,8 @@ class RequirementProblem:
     def variables(self) -> tuple[str, ...]:
         """Every variable of the design: :data:`REQUIREMENT_VARIABLES`, and
         :data:`ACTIVE_VARIABLES` for a hybrid."""
-        return REQUIREMENT_VARIABLES + (ACTIVE_VARIABLES if self.active else ())
+        extra = ACTIVE_VARIABLES if self.active else DSTRUT_VARIABLES if self.dstrut else ()
+        return REQUIREMENT_VARIABLES + extra
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -255,7 +276,7 @@ def _check_value(field_name: str, name: str, v: float) -> None:
     low_ok = v > lo if name in _OPEN_BELOW else v >= lo
     if not (math.isfinite(v) and low_ok and v <= hi):
         op = ">" if name in _OPEN_BELOW else ">="
-        unit = {**REQUIREMENT_UNITS, **ACTIVE_UNITS}[name]
+        unit = {**REQUIREMENT_UNITS, **ACTIVE_UNITS, **DSTRUT_UNITS}[name]
         raise InputError(field_name, v, f"{op} {lo:g} and <= {hi:g} {unit}")
 
 
@@ -264,7 +285,7 @@ def _check_bound(b: Bound) -> None:
         raise InputError(
             f"design.variables.{b.name}", [b.lower, b.upper],
             "a variable of the budget objective: "
-            + ", ".join(REQUIREMENT_VARIABLES + ACTIVE_VARIABLES),
+            + ", ".join(REQUIREMENT_VARIABLES + ACTIVE_VARIABLES + DSTRUT_VARIABLES),
         )  # fmt: skip
     field_name = f"design.variables.{b.name}"
     _check_value(field_name, b.name, b.lower)

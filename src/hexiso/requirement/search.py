@@ -455,13 +455,16 @@ def result_from_arrays(
     """The result :func:`result_to_arrays` stored, its designs' values from
     ``evaluator``'s problem."""
     p = evaluator.problem
-    names = [str(n) for n in arrays["names"]]
+    stored = [str(n) for n in arrays["names"]]
+    order = {k: i for i, k in enumerate(p.constraint_names)}
+    names = sorted(stored, key=lambda k: order.get(k, len(order)))  # the problem's order
+    column = {k: stored.index(k) for k in names}
     every = []
     for i, x in enumerate(np.asarray(arrays["x"], float)):
         c = {
-            k: tuple(float(v) for v in arrays["constraints"][i, j])
-            for j, k in enumerate(names)
-            if not np.isnan(arrays["constraints"][i, j, 0])
+            k: tuple(float(v) for v in arrays["constraints"][i, column[k]])
+            for k in names
+            if not np.isnan(arrays["constraints"][i, column[k], 0])
         }
         every.append(
             Evaluation(

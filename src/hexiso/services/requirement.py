@@ -61,6 +61,11 @@ class RequirementSpec(Protocol):
         """Whether the struts carry the ``[control]`` loop."""
         ...
 
+    @property
+    def dstrut(self) -> bool:
+        """Whether the struts are D-struts."""
+        ...
+
     def problem(
         self,
         fixed: Mapping[str, float],
@@ -101,20 +106,26 @@ class RequirementDocument(Protocol):
 
 
 def design_values(
-    hexapod: Hexapod, struts: StrutModel, *, active: bool = False
+    hexapod: Hexapod, struts: StrutModel, *, kind: str = "passive"
 ) -> dict[str, float] | None:
     """The variables of a symmetric hexapod on six equal spring-damper struts, or with
-    ``active`` on six equal IFF or DVF struts (their passive stiffness ``k_a + k_p``,
-    parallel damper, gain and corner); None for any other design: the budget
-    objective's variables do not describe it."""
+    ``kind`` ``"hybrid"`` on six equal IFF or DVF struts (their passive stiffness
+    ``k_a + k_p``, parallel damper, gain and corner), ``"d-strut"`` on six equal D-struts
+    (K_A as ``stiffness``, C_A as ``damping``, ``k_b``); None for any other design: the
+    budget objective's variables do not describe it."""
     from hexiso.core.active import ActiveStrut
-    from hexiso.core.struts import SpringDamper
+    from hexiso.core.struts import DStrut, SpringDamper
 
     p = hexapod.parameters
-    loop = {}
-    if active and isinstance(struts, ActiveStrut) and struts.law != "transfer":
+    loop: dict[str, float] = {}
+    if kind == "hybrid" and isinstance(struts, ActiveStrut) and struts.law != "transfer":
         k, c = np.asarray(struts.stiffness, float), np.asarray(struts.c_p, float)
         loop = {"gain": float(struts.gain), "corner_hz": float(struts.corner_hz)}
+    elif kind == "d-strut" and isinstance(struts, DStrut):
+        k, c = np.asarray(struts.k_a, float), np.asarray(struts.c_a, float)
+        if np.ptp(struts.k_b) > 0:
+            return None
+        loop = {"k_b": float(np.asarray(struts.k_b)[0])}
     elif isinstance(struts, SpringDamper):
         k, c = np.asarray(struts.k, float), np.asarray(struts.c, float)
     else:
@@ -220,12 +231,13 @@ def setup_of(
 
     refs = dict(references)
     first = next(iter(refs.values()))
-    fixed = design_values(first.isolator.hexapod, first.isolator.struts, active=loop is not None)
+    kind = "hybrid" if loop is not None else "d-strut" if spec.dstrut else "passive"
+    fixed = design_values(first.isolator.hexapod, first.isolator.struts, kind=kind)
     if fixed is None:
         raise ConfigError(
             "hexapod", first.isolator.hexapod.parameters or "payload_joints",
             "a symmetric hexapod on six equal spring-damper struts (the budget objective's "
-            "variables)",
+            "variables; six equal D-struts with isolator = \"d-strut\")",
         )  # fmt: skip
     active = None
     if loop is not None:
@@ -235,6 +247,11 @@ def setup_of(
     control = None if attitude is None else attitude.control
     evaluator = Evaluator(problem, budget, control, active)
     return RequirementSetup(evaluator, refs, words.get(first.key, first.label))
+
+
+def _kind(problem: RequirementProblem) -> str:
+    """The kind of strut a problem designs: passive, hybrid or d-strut."""
+    return "hybrid" if problem.active else "d-strut" if problem.dstrut else "passive"
 
 
 def _hybrid_fixed(
@@ -336,7 +353,7 @@ def run_requirement(
         result = optimize_budget(ev, executor, progress=progress)
     refs = {}
     for key, iso in setup.references.items():
-        values = design_values(iso.isolator.hexapod, iso.isolator.struts, active=ev.problem.active)
+        values = design_values(iso.isolator.hexapod, iso.isolator.struts, kind=_kind(ev.problem))
         if values is not None:
             refs[key] = ev.evaluate_values(values)
     if front is None:

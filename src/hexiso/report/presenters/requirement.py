@@ -144,12 +144,12 @@ def requirement_figures(r: RequirementStepResult) -> tuple[FigureItem, ...]:
 
 
 def _file(r: RequirementStepResult) -> ExtraFile:
-    from hexiso.io.writers import design_to_dict
+    from hexiso.io.writers import isolator_to_dict
 
     best = r.run.result.best
     iso = r.run.setup.evaluator.isolator(best.values)
     payload = next(iter(r.run.setup.references.values())).design.payload
-    doc = design_to_dict(iso.hexapod, payload, best.values["stiffness"], best.values["damping"])
+    doc = isolator_to_dict(iso, payload)
     return toml_file(
         "designs/budget-optimal.toml",
         f"the budget-optimal design ({best.worst_los_arcsec:.3g} arcsec worst case)",

@@ -124,12 +124,17 @@ def requirement_step(
     from hexiso.services.requirement import design_values
 
     iso = refs[first].isolator
-    if design_values(iso.hexapod, iso.struts) is None:
+    kind = "hybrid" if spec.hybrid else "d-strut" if spec.dstrut else "passive"
+    if spec.hybrid and ctx.inputs.hybrid is None:
+        return Skipped('[design] isolator = "hybrid" needs a [control] section.')
+    if design_values(iso.hexapod, iso.struts, kind=kind) is None:
+        struts = {"passive": "spring-damper struts", "d-strut": "D-struts"}.get(kind, "struts")
         return Skipped(
             f"Designing to the requirement varies a symmetric hexapod on six equal "
-            f"spring-damper struts; {refs[first].label} is not one ({iso.struts.describe()})."
+            f"{struts}; {refs[first].label} is not one ({iso.struts.describe()})."
         )
-    setup = setup_of(spec, refs, budget_los_of(budget, first), ctx.inputs.attitude, name)
+    loop = ctx.inputs.hybrid if spec.hybrid else None
+    setup = setup_of(spec, refs, budget_los_of(budget, first), ctx.inputs.attitude, name, loop=loop)
     p = setup.evaluator.problem
     ctx.say(f"design to the requirement: {p.samples} sampled designs, then COBYLA")
     ev = setup.evaluator
