@@ -104,6 +104,7 @@ def transfer_function(
     output: str = "los",
     payload: CondensedPayload | None = None,
     attitude: AttitudeControl | None = None,
+    rows: Array | None = None,
 ) -> Transfers:
     """``f -> {configuration: {"acceleration": H_a, "wrench": H_W, source: H_W}}``, image
     motion (m) per unit base acceleration and per unit wrench at O_B, (N, 2, 6) each; with
@@ -114,6 +115,9 @@ def transfer_function(
     ``payload``: the condensed payload (:class:`hexiso.response.condensed.CondensedPayload`)
     that solves the configurations it carries (the image motion); the others, and every
     configuration without it, go through :func:`hexiso.response.solve.transmissibility`.
+    ``output="rows"``: the outputs ``rows @ x`` (p, 6 + n) of the telescope's coordinates
+    ``x`` (e.g. its mirrors' Zernike terms), (N, p, 6) each, for every configuration but
+    ``fsm`` (which corrects the line of sight only).
     ``attitude``: the attitude loop closed around a rigid bus
     (:func:`hexiso.response.attitude.closed_loop_transfer`) on the image motion per
     wrench; the transfer per base acceleration (a prescribed bus motion) is unchanged."""
@@ -133,6 +137,10 @@ def transfer_function(
                 model = model.with_outputs(
                     model.strut_jacobian, [f"strut {i + 1}" for i in range(6)]
                 )
+            elif output == "rows":
+                if rows is None or name == "fsm":
+                    continue
+                model = model.with_outputs(rows, [f"row {i + 1}" for i in range(rows.shape[0])])
             n = model.output_matrix.shape[0]
             # one solve: the outputs and the apparent mass Z (its last six rows)
             condensed = output == "los" and payload is not None and payload.matches(model)

@@ -98,6 +98,27 @@ class StrutStroke:
         }
 
 
+def source_lines(
+    source: Any, key: str, band: tuple[float, float], speed_points: int
+) -> tuple[Array | None, Array, NDArray[Any], NDArray[np.bool_], Array, NDArray[np.intp]]:
+    """A tonal source's lines over its speeds: the speeds (rpm; None for fixed lines),
+    the lines' frequencies (speeds, lines) in Hz, their phasors (speeds, lines, 6) as
+    loads at O_B (or at its bus point, ``key`` its name), which lie in ``band``, and the
+    distinct frequencies among those with the index of each."""
+    if getattr(source, "rpm_range", None) is not None:
+        lo, hi = source.rpm_range
+        sw = source.sweep(np.linspace(lo, hi, speed_points))
+        speeds, freq, U = sw.speeds_rpm, sw.frequencies_hz, sw.phasors
+    else:
+        lines = source.lines(None)
+        speeds, freq, U = None, lines.frequencies_hz[None], lines.phasors[None]
+    if key != source.name:
+        U = U @ input_map(source).T
+    inside = (freq >= band[0]) & (freq <= band[1]) & (freq > 0)
+    fu, inverse = np.unique(freq[inside], return_inverse=True)
+    return speeds, freq, U, inside, fu, inverse
+
+
 def _tonal_stroke(
     source: Any,
     transfers: Transfers,
@@ -110,17 +131,7 @@ def _tonal_stroke(
     unit) and strut: the summed line amplitude at the worst speed, that speed (rpm, or
     None for fixed lines) and the lines' RMS at each strut's worst speed. The transfers
     are computed once for every weight."""
-    if getattr(source, "rpm_range", None) is not None:
-        lo, hi = source.rpm_range
-        sw = source.sweep(np.linspace(lo, hi, speed_points))
-        speeds, freq, U = sw.speeds_rpm, sw.frequencies_hz, sw.phasors
-    else:
-        lines = source.lines(None)
-        speeds, freq, U = None, lines.frequencies_hz[None], lines.phasors[None]
-    if key != source.name:
-        U = U @ input_map(source).T
-    inside = (freq >= band[0]) & (freq <= band[1]) & (freq > 0)
-    fu, inverse = np.unique(freq[inside], return_inverse=True)
+    speeds, freq, U, inside, fu, inverse = source_lines(source, key, band, speed_points)
     Hs = next(iter(transfers(fu).values()))[key] if fu.size else None  # (n_unique, 6, 6)
     out = {}
     for name, weight in weights.items():
@@ -224,7 +235,7 @@ def _strokes(
                     continue
             for k, w in factors.items():
                 Hk = H[key] if w is None else H[key] * w
-                var[k] += _broadband_variance(Hk, src, f, key)
+                var[k] += broadband_variance(Hk, src, f, key)
         out[name] = {
             k: StrutStroke(
                 np.sqrt(var[k]),
@@ -247,13 +258,14 @@ def _weight(struts: Any, demand: str | None) -> Weight | None:
     return lambda f: struts.demand(2j * np.pi * np.asarray(f, float))[demand]
 
 
-def _broadband_variance(Hs: Any, source: Source, f: Array, key: str) -> Array:
-    """(6,) m^2: each strut's elongation variance under a source's CSD over ``f``."""
+def broadband_variance(Hs: Any, source: Source, f: Array, key: str) -> Array:
+    """(p,): each output's variance under a source's CSD over ``f`` (``Hs`` (N, p, 6)
+    per load at O_B or at the source's bus point; the struts' elongation: m^2)."""
     Su = np.asarray(source.csd(f))
     G = np.eye(6) if key == source.name else input_map(source)
     Su = G @ Su @ G.conj().T
     S = np.real(np.einsum("kij,kjl,kil->ki", Hs, Su, Hs.conj()))
-    return np.array([integral(f, np.clip(S[:, i], 0.0, None)) for i in range(6)])
+    return np.array([integral(f, np.clip(S[:, i], 0.0, None)) for i in range(S.shape[1])])
 
 
 def stroke_summary(strokes: Mapping[str, StrutStroke]) -> dict[str, dict[str, Any]]:

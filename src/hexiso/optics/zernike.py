@@ -30,7 +30,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexiso.errors import InputError
 
-__all__ = ["ZernikeFit", "noll_to_nm", "radial", "zernike", "zernike_basis", "zernike_name"]
+__all__ = [
+    "ZernikeFit",
+    "noll_to_nm",
+    "radial",
+    "supported_terms",
+    "zernike",
+    "zernike_basis",
+    "zernike_name",
+]
 
 Array = NDArray[np.float64]
 
@@ -149,6 +157,19 @@ def zernike_basis(terms: int, x: ArrayLike, y: ArrayLike, radius: float) -> Arra
     rho = np.hypot(X, Y) / radius
     theta = np.arctan2(Y, X)
     return np.stack([zernike(j, rho, theta) for j in range(1, int(terms) + 1)], axis=-1)
+
+
+def supported_terms(terms: int, x: ArrayLike, y: ArrayLike, weights: ArrayLike,
+                    radius: float) -> int:  # fmt: skip
+    """The most terms, up to ``terms``, that the weighted nodes determine: Z_1 .. Z_k with
+    k the first column of the weighted basis that the ones before it span (a pivoting-free
+    QR: ``|R_kk|`` below ``1e-9`` of the largest), else ``terms``."""
+    B = zernike_basis(terms, x, y, radius) * np.sqrt(np.asarray(weights, float))[:, None]
+    r = np.abs(np.diag(np.linalg.qr(B, mode="r")))
+    if r.size < terms:  # fewer nodes than terms
+        r = np.concatenate([r, np.zeros(terms - r.size)])
+    small = np.flatnonzero(r < 1e-9 * r.max())
+    return int(small[0]) if small.size else int(terms)
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,0 +1,94 @@
+"""The mirrors' deformation in the pupil and its dynamic budget, on the built-in telescope
+at the CI mesh under the example budget's sources (examples/budget: the wheels, a
+cryocooler, a measured base acceleration) on the cubic isolator of note Table 4.
+
+The machinery that takes the sources onto the Zernike terms is checked against the line
+of sight's own budget: given the image-motion rows in place of the terms, it must give
+each source's line of sight (the general solve against the budget's condensed one; the
+fixed lines and the broadband source exactly, the wheels at their sampled speeds no
+higher than at the exact worst speed)."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hexiso.infra.cache import ModelCache
+from hexiso.io.document import DesignDocument
+from hexiso.isolator.note import note_design
+from hexiso.optics.surface_fit import rigid_body_basis
+from hexiso.optics.wfe import builtin_mirrors, mirror_wavefront, wavefront_budget
+from hexiso.services.budget import run_budget
+from hexiso.services.telescope import Telescope, jitter_analysis
+from hexiso.units import ARCSEC
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "budget"
+
+
+@pytest.fixture(scope="module")
+def case(tmp_path_factory: pytest.TempPathFactory):
+    from conftest import CI_TELESCOPE_MESH
+
+    folder = tmp_path_factory.mktemp("wfe")
+    shutil.copy(EXAMPLE / "base_acceleration.csv", folder)
+    text = (EXAMPLE / "budget.toml").read_text(encoding="utf-8")
+    text = text.replace("speed_points = 121", "speed_points = 41")
+    (folder / "budget.toml").write_text(text, encoding="utf-8")
+    doc = DesignDocument.load(folder / "budget.toml")
+    settings = doc.jitter_settings()
+    inputs = doc.budget_inputs(settings, doc.psd(covering=settings))
+    telescope = Telescope.built_in(doc.telescope_design(), CI_TELESCOPE_MESH, ModelCache.default())
+    iso = {"cubic": note_design("cubic").isolator(0.05)}
+    analysis = jitter_analysis(telescope, iso, settings)
+    return telescope, analysis, inputs
+
+
+def test_a_rigid_motion_of_the_telescope_deforms_no_mirror(case) -> None:
+    telescope, _, _ = case
+    se = telescope.superelement
+    w = mirror_wavefront(se, builtin_mirrors(telescope.design), terms=36)
+    T = np.array([1e-5, -2e-5, 3e-5, 2e-5, -1e-5, 4e-5])  # the interface's motion, m, rad
+    for name, m in builtin_mirrors(telescope.design).items():
+        d = np.asarray(se.recovery[m.node_set])[:, :6] @ T
+        # the recovery of a rigid interface motion is the rigid motion of the nodes
+        X = np.asarray(se.coordinates[m.node_set])
+        np.testing.assert_allclose(d, rigid_body_basis(X) @ T, rtol=1e-10, atol=0)
+        assert np.abs(w.surface_rows[name][:, :6] @ T).max() < 1e-12 * np.abs(d).max()
+
+
+def test_the_source_machinery_gives_the_line_of_sight_budget(case) -> None:
+    _, analysis, inputs = case
+    budget = run_budget(analysis, inputs)
+    model = analysis.models["cubic"]
+    rows = np.asarray(model.output_matrix, float)  # image motion dx, dy (m)
+    got = wavefront_budget(
+        analysis, rows, inputs.sources, inputs.bus, budget.frequencies_hz,
+        speed_points=inputs.settings.speed_points, first_kept=1,
+    ).configurations["cubic"]  # fmt: skip
+    for name, s in budget.sources["cubic"].items():
+        los = got.source_rms_m[name] / (analysis.efl * ARCSEC)
+        if s.sweep is not None and s.sweep.speeds_rpm.size > 1:  # wheels: sampled speeds
+            assert los <= s.worst_arcsec * (1 + 1e-9)
+            assert los >= 0.98 * s.worst_arcsec
+        else:
+            assert los == pytest.approx(s.worst_arcsec, rel=1e-9), name
+
+
+def test_the_dynamic_wfe_and_its_terms(case) -> None:
+    telescope, analysis, inputs = case
+    w = mirror_wavefront(telescope.superelement, builtin_mirrors(telescope.design))
+    budget = run_budget(analysis, inputs)
+    wfe = wavefront_budget(
+        analysis, w.pupil_rows, inputs.sources, inputs.bus, budget.frequencies_hz,
+        speed_points=inputs.settings.speed_points,
+    )  # fmt: skip
+    assert set(wfe.configurations) == set(analysis.models) - {"fsm"}
+    iso, hard = wfe.configurations["cubic"], wfe.configurations["none"]
+    assert 0 < iso.rms_m < hard.rms_m  # the isolator cuts the deformation too
+    top = iso.top_terms(3)
+    assert all(j >= 5 for j, _ in top) and top[0][1] >= top[1][1] >= top[2][1]
+    d = iso.as_dict()
+    assert d["rms_wfe_m"] == pytest.approx(np.sqrt(np.sum(np.square(d["term_rms_m"][4:]))))
