@@ -45,6 +45,11 @@ def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
         p, help="TOML file with [disturbance], [bus], [budget] (and [telescope], [jitter])"
     )
     add_analysis_options(p)
+    p.add_argument(
+        "--wfe", action="store_true",
+        help="also the mirrors' dynamic wavefront error (Zernike terms) and the image quality "
+        "at [optics]' wavelength and detector (the built-in telescope; docs/wavefront.md)",
+    )  # fmt: skip
     cmd.add_json(p, help="print one JSON object: per configuration rms_arcsec, margin, meets")
     cmd.add_output(p, metavar="DIR", help="write budget.json and the budget's figures to DIR")
     cmd.add_force(p, help="replace the files of --out")
@@ -63,8 +68,14 @@ def run(args: argparse.Namespace) -> int:
     progress = StageProgress(quiet=bool(args.json))
     if args.out:
         check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
+    if args.wfe and args.superelement:
+        raise InputError(
+            "--wfe", "--superelement", "the built-in telescope (the mirrors' surface nodes of a "
+            "superelement file are not read)",
+        )  # fmt: skip
     analysed = analysis_inputs(args)
     inputs = analysed.doc.budget_inputs(analysed.settings, analysed.psd)
+    optics = analysed.doc.optics()  # [optics] checked before any work
     with progress:
         run_ = jitter_analysis_of(analysed, args, progress)
         progress("jitter budget")
@@ -72,11 +83,18 @@ def run(args: argparse.Namespace) -> int:
         progress("strut stroke")
         stroke = run_stroke(run_.analysis, inputs, budget)
         demand = run_demand(run_.analysis, inputs, budget)
+        wfe = None
+        if args.wfe:
+            from hexiso.services.wavefront import run_wavefront
+
+            progress("wavefront error")
+            wfe = run_wavefront(run_.telescope, run_.analysis, inputs, budget, optics)
     described = run_.configurations()
     result = {
         **budget_summary(budget, inputs, described, stroke, demand),
         "hard_mount": run_.hard_mount.as_dict(),
         "telescope": run_.telescope_dict(),
+        **({"wavefront": wfe.as_dict()} if wfe is not None else {}),
         "seconds": progress.elapsed(),
     }
     if args.out:
@@ -88,7 +106,25 @@ def run(args: argparse.Namespace) -> int:
     print(_stroke_text(stroke, run_.labels()))
     if demand:
         print(_demand_text(demand, run_.labels()))
+    if wfe is not None:
+        print(wavefront_text(wfe, run_.labels()))
     return 0
+
+
+def wavefront_text(wfe: Any, names: dict[str, str]) -> str:
+    """The wavefront error and image quality table, and the first modes' content."""
+    from hexiso.cli.textout import format_table
+    from hexiso.services.wavefront import IMAGE_HEADER, MODE_HEADER, image_rows, mode_rows
+
+    o = wfe.optics
+    title = (
+        f"Wavefront error in the pupil (reflection doubled; Z1-Z3 are the line of sight's) "
+        f"and image quality at {1e9 * o.wavelength_m:g} nm, D = {wfe.diameter_m:.3g} m, "
+        f"{1e6 * o.pixel_pitch_m:g} um pixels"
+    )
+    a = format_table(list(IMAGE_HEADER), image_rows(wfe, names), title=title)
+    title = "The telescope's first modes: the pupil's Zernike content per unit modal coordinate"
+    return a + "\n\n" + format_table(list(MODE_HEADER), mode_rows(wfe), title=title)
 
 
 def _write(out: Path, budget: JitterBudget, result: dict[str, Any], run_: JitterRun) -> None:

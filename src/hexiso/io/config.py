@@ -62,6 +62,7 @@ KNOWN_SECTIONS = (
     "uncertainty",
     "attitude",
     "control",
+    "optics",
 )
 
 #: Largest length of the isolator geometry (radii, height, joint coordinates, CoM), m:

@@ -35,6 +35,7 @@ if TYPE_CHECKING:
     from hexiso.io.study import StudySection
     from hexiso.isolator.model import Design
     from hexiso.optics.budget import BudgetInputs
+    from hexiso.optics.image_quality import OpticsSettings
     from hexiso.optics.jitter import JitterSettings
     from hexiso.response.model import ResponseSettings
     from hexiso.response.random import BasePSD
@@ -251,6 +252,13 @@ class DesignDocument:
         from hexiso.io.budget import read_budget_inputs
 
         return read_budget_inputs(self._sections, self.folder, jitter_settings, psd)
+
+    def optics(self) -> OpticsSettings:
+        """``[optics]``: the image quality's wavelength, detector and wavefront
+        requirement (the defaults when absent; :func:`hexiso.io.optics.read_optics`)."""
+        from hexiso.io.optics import read_optics
+
+        return read_optics(self.reader("optics"))
 
     def attitude(self) -> AttitudeInputs | None:
         """``[attitude]``: the attitude loop and the trade's grids (None when absent)."""

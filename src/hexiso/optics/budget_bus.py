@@ -129,18 +129,10 @@ def transfer_function(
         for name, model in analysis.models.items():
             if name not in wanted and not (name == analysis.fsm_configuration and "fsm" in wanted):
                 continue
-            base: Array | float = 0.0
-            if output == "elongation":  # delta = J x - J_B x_B (docs/theory.md, section 3)
-                if model.strut_jacobian is None or model.base_jacobian is None:
-                    continue
-                base = model.base_jacobian
-                model = model.with_outputs(
-                    model.strut_jacobian, [f"strut {i + 1}" for i in range(6)]
-                )
-            elif output == "rows":
-                if rows is None or name == "fsm":
-                    continue
-                model = model.with_outputs(rows, [f"row {i + 1}" for i in range(rows.shape[0])])
+            chosen = _outputs(model, output, rows)
+            if chosen is None:
+                continue
+            model, base = chosen
             n = model.output_matrix.shape[0]
             # one solve: the outputs and the apparent mass Z (its last six rows)
             condensed = output == "los" and payload is not None and payload.matches(model)
@@ -178,6 +170,23 @@ def transfer_function(
         return out
 
     return transfers
+
+
+def _outputs(
+    model: CoupledModel, output: str, rows: Array | None
+) -> tuple[CoupledModel, Array | float] | None:
+    """The model with the outputs of :func:`transfer_function` and the base term of its
+    relative output (None: the model has none of that kind)."""
+    if output == "elongation":  # delta = J x - J_B x_B (docs/theory.md, section 3)
+        if model.strut_jacobian is None or model.base_jacobian is None:
+            return None
+        labels = [f"strut {i + 1}" for i in range(6)]
+        return model.with_outputs(model.strut_jacobian, labels), model.base_jacobian
+    if output == "rows":
+        if rows is None:
+            return None
+        return model.with_outputs(rows, [f"row {i + 1}" for i in range(rows.shape[0])]), 0.0
+    return model, 0.0
 
 
 def source_key(source: Source, blocks: Mapping[str, tuple[int, Array]]) -> str:

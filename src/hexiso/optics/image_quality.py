@@ -17,12 +17,20 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexiso.errors import InputError
 
-__all__ = ["jitter_mtf", "jitter_strehl", "marechal_strehl", "nyquist_cycles_per_rad"]
+__all__ = [
+    "OpticsSettings",
+    "jitter_mtf",
+    "jitter_strehl",
+    "marechal_strehl",
+    "nyquist_cycles_per_rad",
+]
 
 Array = NDArray[np.float64]
 
@@ -91,3 +99,33 @@ def jitter_mtf(sigma_rad: ArrayLike, cycles_per_rad: ArrayLike) -> Array:
 def nyquist_cycles_per_rad(pixel_pitch_m: float, efl_m: float) -> float:
     """The detector's Nyquist frequency in object space, ``EFL / (2 p)``, cycles/rad."""
     return _positive("efl_m", efl_m) / (2.0 * _positive("pixel_pitch_m", pixel_pitch_m))
+
+
+@dataclass(frozen=True)
+class OpticsSettings:
+    """What the image-quality figures are computed at (``[optics]``).
+
+    Attributes
+    ----------
+    wavelength_m : float
+        The wavelength of the Strehl ratios, m (550 nm).
+    pixel_pitch_m : float
+        The detector's pixel pitch, m (10 um): its Nyquist frequency is the jitter MTF's.
+    zernike_terms : int
+        Noll's Z_1 .. Z_terms fitted to each mirror (36).
+    wfe_requirement_m : float or None
+        The RMS wavefront error required (Z5 and up), m; None: no verdict.
+    """
+
+    wavelength_m: float = 550e-9
+    pixel_pitch_m: float = 10e-6
+    zernike_terms: int = 36
+    wfe_requirement_m: float | None = None
+
+    def __post_init__(self) -> None:
+        _positive("optics.wavelength_nm", self.wavelength_m)
+        _positive("optics.pixel_pitch_um", self.pixel_pitch_m)
+        if not 4 <= self.zernike_terms <= 231:
+            raise InputError("optics.zernike_terms", self.zernike_terms, "4 to 231 (n <= 20)")
+        if self.wfe_requirement_m is not None:
+            _positive("optics.wfe_requirement_nm", self.wfe_requirement_m)

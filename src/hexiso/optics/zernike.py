@@ -31,6 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 from hexiso.errors import InputError
 
 __all__ = [
+    "MAX_CONDITION",
     "ZernikeFit",
     "noll_to_nm",
     "radial",
@@ -159,17 +160,25 @@ def zernike_basis(terms: int, x: ArrayLike, y: ArrayLike, radius: float) -> Arra
     return np.stack([zernike(j, rho, theta) for j in range(1, int(terms) + 1)], axis=-1)
 
 
+#: The largest condition number of the weighted basis a fit is allowed (its coefficients
+#: then amplify the values' errors at most this much).
+MAX_CONDITION = 100.0
+
+
 def supported_terms(terms: int, x: ArrayLike, y: ArrayLike, weights: ArrayLike,
                     radius: float) -> int:  # fmt: skip
-    """The most terms, up to ``terms``, that the weighted nodes determine: Z_1 .. Z_k with
-    k the first column of the weighted basis that the ones before it span (a pivoting-free
-    QR: ``|R_kk|`` below ``1e-9`` of the largest), else ``terms``."""
-    B = zernike_basis(terms, x, y, radius) * np.sqrt(np.asarray(weights, float))[:, None]
-    r = np.abs(np.diag(np.linalg.qr(B, mode="r")))
-    if r.size < terms:  # fewer nodes than terms
-        r = np.concatenate([r, np.zeros(terms - r.size)])
-    small = np.flatnonzero(r < 1e-9 * r.max())
-    return int(small[0]) if small.size else int(terms)
+    """The most terms, up to ``terms``, that the weighted nodes determine well: the largest
+    ``k`` whose weighted basis Z_1 .. Z_k has a condition number at most
+    :data:`MAX_CONDITION` (a coarse mesh's few nodes cannot tell the high orders apart)."""
+    w = np.asarray(weights, float)
+    B = zernike_basis(terms, x, y, radius) * np.sqrt(w / w.sum())[:, None]
+    best = 0
+    for k in range(1, min(int(terms), B.shape[0]) + 1):
+        sv = np.linalg.svd(B[:, :k], compute_uv=False)
+        if sv[-1] <= 0 or sv[0] / sv[-1] > MAX_CONDITION:
+            break
+        best = k
+    return best
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,0 +1,209 @@
+"""The wavefront error and the image quality of a budget (docs/wavefront.md).
+
+:func:`run_wavefront` fits the built-in telescope's mirrors (their Zernike terms per
+telescope coordinate, combined in the pupil: :func:`hexiso.optics.wfe.mirror_wavefront`),
+takes the budget's sources onto them through every configuration
+(:func:`hexiso.optics.wfe.wavefront_budget`) and gives per configuration the image
+quality at ``[optics]``'s wavelength and detector: the Strehl ratio of the wavefront error
+(Marechal, Z5 and up with focus), the Strehl loss of the budget's jitter and the jitter's
+MTF at the detector's Nyquist frequency. The first telescope modes' Zernike content says
+which mirror deformation each mode carries.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from hexiso.errors import InputError
+
+if TYPE_CHECKING:
+    from hexiso.optics.budget import BudgetInputs, JitterBudget
+    from hexiso.optics.image_quality import OpticsSettings
+    from hexiso.optics.jitter import JitterAnalysis
+    from hexiso.optics.wfe import MirrorWavefront, WavefrontBudget
+    from hexiso.services.telescope import Telescope
+
+__all__ = [
+    "IMAGE_HEADER",
+    "MODE_HEADER",
+    "WavefrontRun",
+    "image_rows",
+    "mode_rows",
+    "run_wavefront",
+]
+
+#: The columns of :func:`image_rows`.
+IMAGE_HEADER = (
+    "configuration", "RMS WFE Z5+ (nm)", "focus (nm)", "terms carrying it", "Strehl (WFE)",
+    "jitter per axis (mas)", "Strehl (jitter)", "jitter MTF at Nyquist", "requirement",
+)  # fmt: skip
+#: The columns of :func:`mode_rows`.
+MODE_HEADER = ("mode", "frequency (Hz)", "primary share", "terms carrying it")
+
+
+@dataclass(frozen=True, eq=False)
+class WavefrontRun:
+    """The wavefront error and the image quality of every configuration.
+
+    Attributes
+    ----------
+    mirrors : MirrorWavefront
+    budget : WavefrontBudget
+    optics : OpticsSettings
+    image : dict of str to dict of str to float
+        Per configuration: ``strehl_wfe``, ``jitter_rad`` (per axis), ``strehl_jitter``,
+        ``mtf_nyquist``.
+    diameter_m : float
+        The aperture's diameter of the jitter's Strehl loss, m.
+    nyquist_cycles_per_rad : float
+    frequencies_hz : (n,) ndarray
+        The telescope's fixed-interface modes, Hz.
+    """
+
+    mirrors: MirrorWavefront
+    budget: WavefrontBudget
+    optics: OpticsSettings
+    image: dict[str, dict[str, float]]
+    diameter_m: float
+    nyquist_cycles_per_rad: float
+    frequencies_hz: Any = field(repr=False, default=None)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready, SI: the budget per configuration with its image quality, the
+        settings, the first modes' content."""
+        b = self.budget.as_dict()
+        req = self.optics.wfe_requirement_m
+        for c, d in b["configurations"].items():
+            d.update(self.image[c])
+            if req is not None:
+                d["meets_wfe_requirement"] = bool(d["rms_wfe_m"] <= req)
+        return {
+            **b,
+            "wavelength_m": self.optics.wavelength_m,
+            "pixel_pitch_m": self.optics.pixel_pitch_m,
+            "wfe_requirement_m": req,
+            "diameter_m": self.diameter_m,
+            "nyquist_cycles_per_rad": self.nyquist_cycles_per_rad,
+            "terms_fitted": {k: s.zernike.terms for k, s in self.mirrors.surfaces.items()},
+            "modes": mode_content(self, 6),
+        }
+
+
+def run_wavefront(
+    telescope: Telescope,
+    analysis: JitterAnalysis,
+    inputs: BudgetInputs,
+    budget: JitterBudget,
+    optics: OpticsSettings,
+) -> WavefrontRun:
+    """The wavefront error and the image quality of ``budget``'s configurations.
+
+    Raises
+    ------
+    InputError
+        For a telescope of a superelement file (its surfaces are not read).
+    """
+    from hexiso.optics.image_quality import (
+        jitter_mtf,
+        jitter_strehl,
+        marechal_strehl,
+        nyquist_cycles_per_rad,
+    )
+    from hexiso.optics.wfe import builtin_mirrors, mirror_wavefront, wavefront_budget
+    from hexiso.units import ARCSEC
+
+    if telescope.design is None:
+        raise InputError(
+            "--wfe", str(telescope.path), "the built-in telescope (the mirrors' surface nodes "
+            "of a superelement file are not read)",
+        )  # fmt: skip
+    mirrors = mirror_wavefront(
+        telescope.superelement, builtin_mirrors(telescope.design), optics.zernike_terms
+    )
+    wfe = wavefront_budget(
+        analysis, mirrors.pupil_rows, inputs.sources, inputs.bus, budget.frequencies_hz,
+        speed_points=inputs.settings.speed_points,
+    )  # fmt: skip
+    D = 2.0 * float(telescope.design.m1_outer_radius)
+    nyq = nyquist_cycles_per_rad(optics.pixel_pitch_m, float(analysis.efl))
+    image = {}
+    for c, w in wfe.configurations.items():
+        total = float(np.hypot(w.rms_m, w.focus_rms_m))
+        # the budget's worst case combines both axes: sigma per axis, the jitter isotropic
+        sigma = budget.worst_arcsec(c) * ARCSEC / np.sqrt(2.0)
+        image[c] = {
+            "strehl_wfe": float(marechal_strehl(total, optics.wavelength_m)),
+            "jitter_rad": float(sigma),
+            "strehl_jitter": float(jitter_strehl(sigma, D, optics.wavelength_m)),
+            "mtf_nyquist": float(jitter_mtf(sigma, nyq)),
+        }
+    freqs = np.asarray(telescope.superelement.modal_frequencies_hz, float)
+    return WavefrontRun(mirrors, wfe, optics, image, D, nyq, freqs)
+
+
+def mode_content(run: WavefrontRun, count: int) -> list[dict[str, Any]]:
+    """The first ``count`` telescope modes: frequency, the primary's share of the two
+    mirrors' own WFE (Z5 and up, squared) per unit modal coordinate, and the three pupil
+    terms carrying most of it."""
+    from hexiso.optics.wfe import FIRST_KEPT
+    from hexiso.optics.zernike import zernike_name
+
+    pupil = run.mirrors.mode_content(count)[:, FIRST_KEPT - 1 :]
+    # each mirror's own wavefront error (twice its sag error) per unit modal coordinate
+    own = {k: np.sum(np.square(r[FIRST_KEPT - 1 :, 6 : 6 + count]), axis=0)
+           for k, r in run.mirrors.surface_rows.items()}  # fmt: skip
+    every = np.sum(list(own.values()), axis=0)
+    out = []
+    for i, a in enumerate(pupil):
+        total = float(np.sum(a**2))
+        m1 = own.get("primary")
+        share = float(m1[i] / every[i]) if m1 is not None and every[i] > 0 else 0.0
+        top = np.argsort(a**2)[::-1][:3]
+        terms = [
+            {
+                "j": int(j) + FIRST_KEPT,
+                "name": zernike_name(int(j) + FIRST_KEPT),
+                "share": float(a[j] ** 2 / total) if total > 0 else 0.0,
+            }
+            for j in top
+        ]
+        f = float(run.frequencies_hz[i])
+        out.append({"mode": i + 1, "frequency_hz": f, "primary_share": share, "top_terms": terms})
+    return out
+
+
+def _terms(top: list[dict[str, Any]]) -> str:
+    return ", ".join(f"{t['name']} {100 * t['share']:.0f} %" for t in top)
+
+
+def image_rows(run: WavefrontRun, names: Mapping[str, str]) -> list[list[str]]:
+    """The rows of :data:`IMAGE_HEADER`, one per configuration (``names``: its label)."""
+    from hexiso.units import ARCSEC
+
+    d = run.as_dict()
+    req = run.optics.wfe_requirement_m
+    rows = []
+    for c, v in d["configurations"].items():
+        verdict = "" if req is None else ("meets" if v["meets_wfe_requirement"] else "fails")
+        rows.append(
+            [
+                names.get(c, c), f"{1e9 * v['rms_wfe_m']:.3g}", f"{1e9 * v['focus_rms_m']:.3g}",
+                _terms(v["top_terms"]), f"{v['strehl_wfe']:.6f}",
+                f"{1e3 * v['jitter_rad'] / ARCSEC:.3g}",
+                f"{v['strehl_jitter']:.6f}", f"{v['mtf_nyquist']:.6f}", verdict,
+            ]
+        )  # fmt: skip
+    return rows
+
+
+def mode_rows(run: WavefrontRun, count: int = 6) -> list[list[str]]:
+    """The rows of :data:`MODE_HEADER`: the first ``count`` telescope modes."""
+    return [
+        [str(m["mode"]), f"{m['frequency_hz']:.4g}", f"{100 * m['primary_share']:.0f} %",
+         _terms(m["top_terms"])]
+        for m in mode_content(run, count)
+    ]  # fmt: skip
