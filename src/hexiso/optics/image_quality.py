@@ -8,7 +8,7 @@
   ``D``; with the Airy core taken as a Gaussian,
   ``S = 1 / (1 + (pi^2 / 2) (sigma D / lambda)^2)``. Against the numerical convolution of
   the Airy pattern with the Gaussian (tests/optics/test_image_quality.py) it is within
-  1e-3 for ``sigma <= 0.1 lambda / D`` (4e-4 there) and 0.5 % low at ``0.2 lambda / D``.
+  1e-3 for ``sigma <= 0.1 lambda / D`` (4e-4 there) and 0.5 % high at ``0.2 lambda / D``.
 - The **jitter MTF**: the same jitter multiplies the optical transfer function by the
   Gaussian's Fourier transform, ``exp(-2 pi^2 sigma^2 nu^2)`` at the angular frequency
   ``nu`` (cycles/rad; exact for Gaussian jitter); at the detector's Nyquist frequency
