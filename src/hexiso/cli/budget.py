@@ -88,7 +88,8 @@ def run(args: argparse.Namespace) -> int:
             from hexiso.services.wavefront import run_wavefront
 
             progress("wavefront error")
-            wfe = run_wavefront(run_.telescope, run_.analysis, inputs, budget, optics)
+            t = run_.telescope
+            wfe = run_wavefront(t.superelement, t.design, run_.analysis, inputs, budget, optics)
     described = run_.configurations()
     result = {
         **budget_summary(budget, inputs, described, stroke, demand),

@@ -25,7 +25,8 @@ if TYPE_CHECKING:
     from hexiso.optics.image_quality import OpticsSettings
     from hexiso.optics.jitter import JitterAnalysis
     from hexiso.optics.wfe import MirrorWavefront, WavefrontBudget
-    from hexiso.services.telescope import Telescope
+    from hexiso.structure.superelement import Superelement
+    from hexiso.telescope.design import TelescopeDesign
 
 __all__ = [
     "IMAGE_HEADER",
@@ -62,6 +63,9 @@ class WavefrontRun:
     nyquist_cycles_per_rad : float
     frequencies_hz : (n,) ndarray
         The telescope's fixed-interface modes, Hz.
+    mode_shapes : dict of str to ((k, 2) ndarray, (k, m) ndarray)
+        Per mirror its nodes' (x, y) about the axis (m) and the first modes' sag error at
+        each (m per unit modal coordinate).
     """
 
     mirrors: MirrorWavefront
@@ -71,6 +75,7 @@ class WavefrontRun:
     diameter_m: float
     nyquist_cycles_per_rad: float
     frequencies_hz: Any = field(repr=False, default=None)
+    mode_shapes: dict[str, tuple[Any, Any]] = field(repr=False, default_factory=dict)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready, SI: the budget per configuration with its image quality, the
@@ -94,18 +99,24 @@ class WavefrontRun:
 
 
 def run_wavefront(
-    telescope: Telescope,
+    superelement: Superelement,
+    design: TelescopeDesign | None,
     analysis: JitterAnalysis,
     inputs: BudgetInputs,
     budget: JitterBudget,
     optics: OpticsSettings,
+    *,
+    shapes: int = 4,
 ) -> WavefrontRun:
-    """The wavefront error and the image quality of ``budget``'s configurations.
+    """The wavefront error and the image quality of ``budget``'s configurations, the
+    built-in telescope's ``design`` reduced to ``superelement``; the first ``shapes``
+    modes' deformation of each mirror kept for the pictures.
 
     Raises
     ------
     InputError
-        For a telescope of a superelement file (its surfaces are not read).
+        For a telescope of a superelement file (``design`` None: its surfaces are not
+        read).
     """
     from hexiso.optics.image_quality import (
         jitter_mtf,
@@ -116,19 +127,18 @@ def run_wavefront(
     from hexiso.optics.wfe import builtin_mirrors, mirror_wavefront, wavefront_budget
     from hexiso.units import ARCSEC
 
-    if telescope.design is None:
+    if design is None:
         raise InputError(
-            "--wfe", str(telescope.path), "the built-in telescope (the mirrors' surface nodes "
-            "of a superelement file are not read)",
+            "--wfe", "a superelement file", "the built-in telescope (the mirrors' surface "
+            "nodes of a superelement file are not read)",
         )  # fmt: skip
-    mirrors = mirror_wavefront(
-        telescope.superelement, builtin_mirrors(telescope.design), optics.zernike_terms
-    )
+    surfaces = builtin_mirrors(design)
+    mirrors = mirror_wavefront(superelement, surfaces, optics.zernike_terms)
     wfe = wavefront_budget(
         analysis, mirrors.pupil_rows, inputs.sources, inputs.bus, budget.frequencies_hz,
         speed_points=inputs.settings.speed_points,
     )  # fmt: skip
-    D = 2.0 * float(telescope.design.m1_outer_radius)
+    D = 2.0 * float(design.m1_outer_radius)
     nyq = nyquist_cycles_per_rad(optics.pixel_pitch_m, float(analysis.efl))
     image = {}
     for c, w in wfe.configurations.items():
@@ -141,8 +151,14 @@ def run_wavefront(
             "strehl_jitter": float(jitter_strehl(sigma, D, optics.wavelength_m)),
             "mtf_nyquist": float(jitter_mtf(sigma, nyq)),
         }
-    freqs = np.asarray(telescope.superelement.modal_frequencies_hz, float)
-    return WavefrontRun(mirrors, wfe, optics, image, D, nyq, freqs)
+    freqs = np.asarray(superelement.modal_frequencies_hz, float)
+    k = min(shapes, freqs.size)
+    deformed = {}
+    for name, m in surfaces.items():  # each mode's sag error at each node, m per unit
+        R = np.asarray(superelement.recovery[m.node_set])[:, 6 : 6 + k]
+        X = np.asarray(superelement.coordinates[m.node_set]) - np.asarray(m.vertex)
+        deformed[name] = (X[:, :2], mirrors.surfaces[name].error_of(R))
+    return WavefrontRun(mirrors, wfe, optics, image, D, nyq, freqs, deformed)
 
 
 def mode_content(run: WavefrontRun, count: int) -> list[dict[str, Any]]:

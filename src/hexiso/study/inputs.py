@@ -32,6 +32,7 @@ if TYPE_CHECKING:
     from hexiso.io.study import StudySection
     from hexiso.isolator.model import Design
     from hexiso.optics.budget import BudgetInputs
+    from hexiso.optics.image_quality import OpticsSettings
     from hexiso.optics.jitter import JitterSettings
     from hexiso.response.random import BasePSD
     from hexiso.services.isolators import HardMount
@@ -246,6 +247,9 @@ class StudyInputs:
         ``[control]``'s loop for the hybrid design beside the adopted passive one, and
         whether its gain is optimised (:meth:`hexiso.io.document.DesignDocument.hybrid_loop`);
         None without ``[control]``.
+    optics : OpticsSettings or None
+        ``[optics]``: the image quality's wavelength, detector and wavefront requirement
+        (None: the defaults).
     hard_mount : HardMount or None
         Where the hard-mounted telescope is fixed to the bus
         (:func:`hexiso.services.isolators.hard_mount`: ``[bus] mounting_point``, else the
@@ -269,6 +273,7 @@ class StudyInputs:
     payload_from_file: bool = False
     hard_mount: HardMount | None = None
     hybrid: tuple[ActiveStrut, bool] | None = None
+    optics: OpticsSettings | None = None
     requirement: RequirementSection | None = None
 
     @property
@@ -422,6 +427,7 @@ def load_inputs(
         payload_from_file=doc.has("payload"),
         hard_mount=hard_mount(doc),
         hybrid=doc.hybrid_loop(),
+        optics=doc.optics(),
         requirement=_requirement(doc, settings),
     )
 

@@ -27,6 +27,7 @@ from hexiso.report.presenters.summary import present_summary
 from hexiso.report.presenters.telescope import present_telescope
 from hexiso.report.presenters.transmissibility import present_transmissibility
 from hexiso.report.presenters.verdict import present_verdict
+from hexiso.report.presenters.wavefront import present_wavefront
 from hexiso.study.step import Skipped
 from hexiso.study.steps import (
     AttitudeStepResult,
@@ -41,6 +42,7 @@ from hexiso.study.steps import (
     TelescopeResult,
     TransmissibilityResult,
     VerdictResult,
+    WavefrontStepResult,
 )
 
 __all__ = [
@@ -64,6 +66,7 @@ def default_presenters() -> dict[type, Presenter]:
         TransmissibilityResult: present_transmissibility,
         JitterResult: present_jitter,
         BudgetResult: present_budget,
+        WavefrontStepResult: present_wavefront,
         MonteCarloStepResult: present_montecarlo,
         AttitudeStepResult: present_attitude,
         RequirementStepResult: present_requirement,

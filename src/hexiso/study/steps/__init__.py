@@ -27,6 +27,7 @@ from hexiso.study.steps.telescope import (
 )
 from hexiso.study.steps.transmissibility import TransmissibilityResult, transmissibility_step
 from hexiso.study.steps.verdict import VerdictResult, verdict_step
+from hexiso.study.steps.wavefront import WavefrontStepResult, wavefront_step
 
 __all__ = [
     "AttitudeStepResult",
@@ -41,6 +42,7 @@ __all__ = [
     "TelescopeResult",
     "TransmissibilityResult",
     "VerdictResult",
+    "WavefrontStepResult",
     "attitude_step",
     "budget_step",
     "cubic_step",
@@ -55,6 +57,7 @@ __all__ = [
     "telescope_step",
     "transmissibility_step",
     "verdict_step",
+    "wavefront_step",
 ]
 
 
@@ -92,6 +95,12 @@ def default_steps() -> tuple[Step, ...]:
             "Jitter budget: disturbance sources through the bus to the line of sight",
             budget_step,
             needs=("jitter",),
+        ),
+        Step(
+            "wavefront",
+            "Wavefront error and image quality",
+            wavefront_step,
+            uses=("budget",),
         ),
         Step(
             "montecarlo",
