@@ -60,7 +60,6 @@ def test_the_wavefront_error_beside_the_budget(tmp_path, capsys) -> None:
         ("\n[optics]\nwavelength_nm = -1.0\n", [], "optics.wavelength_nm"),
         ("\n[optics]\nzernike_terms = 2\n", [], "optics.zernike_terms"),
         ("\n[optics]\ncolour = 1\n", [], "optics.colour"),
-        ("", ["--superelement", "x.h5"], "--wfe"),
     ],
 )
 def test_bad_optics_exit_2_naming_the_key(tmp_path, capsys, extra, argv, field) -> None:
@@ -68,3 +67,16 @@ def test_bad_optics_exit_2_naming_the_key(tmp_path, capsys, extra, argv, field) 
     assert main(["budget", str(path), "--wfe", *argv]) == 2
     err = capsys.readouterr().err
     assert field in err and "Traceback" not in err
+
+
+def test_a_superelement_file_without_surfaces_has_no_wavefront(tmp_path, capsys) -> None:
+    from user_case import write_telescope
+
+    path = _case(tmp_path, "")
+    se = write_telescope(tmp_path)  # the user's bench: optics' rows, no surface points
+    out = tmp_path / "out"
+    argv = ["budget", str(path), "--wfe", "--superelement", str(se), "--out", str(out)]
+    assert main(argv) == 2
+    assert not out.exists()  # nothing half-written
+    err = capsys.readouterr().err
+    assert "superelement" in err and "/surfaces" in err and "Traceback" not in err

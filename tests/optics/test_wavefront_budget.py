@@ -92,3 +92,51 @@ def test_the_dynamic_wfe_and_its_terms(case) -> None:
     assert all(j >= 5 for j, _ in top) and top[0][1] >= top[1][1] >= top[2][1]
     d = iso.as_dict()
     assert d["rms_wfe_m"] == pytest.approx(np.sqrt(np.sum(np.square(d["term_rms_m"][4:]))))
+
+
+def test_an_exported_telescope_with_its_surfaces_gives_the_same_wfe(case, tmp_path) -> None:
+    """The built-in telescope written to a superelement file with its mirrors' surface
+    points (/surfaces) and read back: the imported path's WFE is the built-in path's."""
+    from hexiso.io.superelement import read_superelement_file, write_superelement_file
+    from hexiso.optics.image_quality import OpticsSettings
+    from hexiso.optics.imported import telescope_reduced_model
+    from hexiso.services.wavefront import mirrors_of, run_wavefront
+
+    telescope, analysis, inputs = case
+    model = telescope_reduced_model(telescope.superelement, telescope.design)
+    path = write_superelement_file(tmp_path / "telescope.h5", model)
+    imported = read_superelement_file(path)
+    assert [s.name for s in imported.model.surfaces] == ["primary", "secondary"]
+    other = Telescope.from_file(imported)
+    iso = {"cubic": note_design("cubic").isolator(0.05)}
+    analysis2 = jitter_analysis(other, iso, analysis.settings)
+    optics = OpticsSettings()
+
+    def wfe(t, a):
+        b = run_budget(a, inputs)
+        return run_wavefront(t.superelement, mirrors_of(t.design, t.imported), a, inputs, b,
+                             optics).as_dict()  # fmt: skip
+
+    built, back = wfe(telescope, analysis), wfe(other, analysis2)
+    for c, v in built["configurations"].items():
+        assert back["configurations"][c]["rms_wfe_m"] == pytest.approx(v["rms_wfe_m"], rel=1e-9)
+        np.testing.assert_allclose(back["configurations"][c]["term_rms_m"], v["term_rms_m"],
+                                   rtol=1e-9, atol=1e-9 * v["rms_wfe_m"])  # fmt: skip
+    assert back["terms_fitted"] == built["terms_fitted"]
+
+
+def test_surface_rows_that_do_not_move_rigidly_are_refused(case, tmp_path) -> None:
+    from dataclasses import replace
+
+    from hexiso.errors import InputError
+    from hexiso.io.superelement import read_superelement_file, write_superelement_file
+    from hexiso.optics.imported import telescope_reduced_model
+
+    telescope, _, _ = case
+    model = telescope_reduced_model(telescope.superelement, telescope.design)
+    s = model.surfaces[0]
+    shifted = replace(s, coordinates=s.coordinates + np.array([0.0, 0.0, 0.01]))  # 10 mm off
+    path = write_superelement_file(tmp_path / "bad.h5", replace(model, surfaces=(shifted,)))
+    with pytest.raises(InputError) as err:
+        read_superelement_file(path)
+    assert err.value.field == "surfaces/primary/rows"

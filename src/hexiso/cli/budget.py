@@ -68,11 +68,6 @@ def run(args: argparse.Namespace) -> int:
     progress = StageProgress(quiet=bool(args.json))
     if args.out:
         check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
-    if args.wfe and args.superelement:
-        raise InputError(
-            "--wfe", "--superelement", "the built-in telescope (the mirrors' surface nodes of a "
-            "superelement file are not read)",
-        )  # fmt: skip
     analysed = analysis_inputs(args)
     inputs = analysed.doc.budget_inputs(analysed.settings, analysed.psd)
     optics = analysed.doc.optics()  # [optics] checked before any work
@@ -85,11 +80,12 @@ def run(args: argparse.Namespace) -> int:
         demand = run_demand(run_.analysis, inputs, budget)
         wfe = None
         if args.wfe:
-            from hexiso.services.wavefront import run_wavefront
+            from hexiso.services.wavefront import mirrors_of, run_wavefront
 
             progress("wavefront error")
             t = run_.telescope
-            wfe = run_wavefront(t.superelement, t.design, run_.analysis, inputs, budget, optics)
+            mirrors = mirrors_of(t.design, t.imported)
+            wfe = run_wavefront(t.superelement, mirrors, run_.analysis, inputs, budget, optics)
     described = run_.configurations()
     result = {
         **budget_summary(budget, inputs, described, stroke, demand),

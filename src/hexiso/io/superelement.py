@@ -34,6 +34,7 @@ from hexiso.structure.prescription import FIRST_ORDER_FIELDS, CassegrainPrescrip
 from hexiso.structure.reduced import (
     ImportedSuperelement,
     ReducedModel,
+    SurfaceRows,
     import_reduced_model,
 )
 
@@ -74,6 +75,10 @@ _DESCRIPTIONS = {
     "optics/rows": ("m, rad per coordinate", "x y z rx ry rz of each optic (6 k x n)"),
     "optics/reference_points": ("m", "the point each optic's motion is about, in {P}"),
     "sensitivity/matrix": ("m per m, m per rad", "image motion dx dy per optic motion"),
+    "surfaces/rows": ("m per coordinate", "x y z of each surface point (3 k x n)"),
+    "surfaces/coordinates": ("m", "the surface points in {P} (k x 3)"),
+    "surfaces/weights": ("m^2", "each point's tributary area"),
+    "surfaces/vertex": ("m", "the surface's vertex in {P}, its axis along z"),
 }
 
 
@@ -85,7 +90,9 @@ def _h5py() -> Any:
 
 def _dataset(f: Any, name: str, data: Any) -> None:
     ds = f.create_dataset(name, data=np.asarray(data, float))
-    unit, text = _DESCRIPTIONS[name]
+    parts = name.split("/")
+    key = f"surfaces/{parts[-1]}" if parts[0] == "surfaces" else name  # one per surface
+    unit, text = _DESCRIPTIONS[key]
     ds.attrs["unit"] = unit
     ds.attrs["description"] = text
 
@@ -144,7 +151,50 @@ def write_superelement_file(path: str | os.PathLike[str], model: ReducedModel) -
                 sens.attrs[key] = float(getattr(model.prescription, key))
         if model.efl is not None:
             sens.attrs["efl"] = float(model.efl)
+        _write_surfaces(f, model)
     return write_bytes_atomic(path, buf.getvalue())
+
+
+#: The attributes of each ``/surfaces/<name>`` group (docs/superelement.md).
+_SURFACE_ATTRS = ("radius_of_curvature", "conic", "outer_radius", "pupil_sign")
+_SURFACE_DATA = ("rows", "coordinates", "weights", "vertex")
+
+
+def _write_surfaces(f: Any, model: ReducedModel) -> None:
+    """``/surfaces``: each optical surface's grid points (the matrices form only)."""
+    if not model.surfaces:
+        return
+    if model.modal is not None:
+        raise InputError("surfaces", model.form, "the matrices form (rows on its coordinates)")
+    g = f.require_group("surfaces")
+    g.attrs["names"] = np.array([x.name for x in model.surfaces], dtype=_h5py().string_dtype())
+    for x in model.surfaces:
+        for key in _SURFACE_DATA:
+            _dataset(f, f"surfaces/{x.name}/{key}", getattr(x, key))
+        for key in _SURFACE_ATTRS:
+            f[f"surfaces/{x.name}"].attrs[key] = float(getattr(x, key))
+
+
+def _read_surfaces(f: Any) -> tuple[SurfaceRows, ...]:
+    """``/surfaces`` (none without the group)."""
+    attrs = _attrs(f, "surfaces")
+    if attrs is None:
+        return ()
+    if "names" not in attrs:
+        raise InputError("/surfaces", "no names", "a group with the attribute names")
+    out = []
+    for name in (_text(x) for x in np.atleast_1d(attrs["names"])):
+        data = {key: _read(f, f"surfaces/{name}/{key}") for key in _SURFACE_DATA}
+        a = _attrs(f, f"surfaces/{name}")
+        nums = {key: _number(a, key, f"/surfaces/{name}.{key}") for key in _SURFACE_ATTRS}
+        out.append(
+            SurfaceRows(
+                name, data["rows"], data["coordinates"], data["weights"], data["vertex"],
+                nums["radius_of_curvature"], nums["conic"], nums["outer_radius"],
+                nums["pupil_sign"],
+            )
+        )  # fmt: skip
+    return tuple(out)
 
 
 # ----------------------------------------------------------------------------- reading
@@ -347,6 +397,7 @@ def read_reduced_model(path: str | os.PathLike[str]) -> ReducedModel:
         if form == "modal":
             modal = ModalData(*(_read(f, f"modal/{name}") for name in _MODAL))
             return ReducedModel.from_modal(modal, optics, L, **common)
+        common["surfaces"] = _read_surfaces(f)
         return ReducedModel(
             stiffness=_read(f, "matrices/stiffness"),
             mass=_read(f, "matrices/mass"),

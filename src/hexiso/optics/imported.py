@@ -31,6 +31,7 @@ from hexiso.structure.reduced import ImportedSuperelement, ReducedModel
 from hexiso.structure.superelement import Superelement
 
 if TYPE_CHECKING:
+    from hexiso.structure.reduced import SurfaceRows
     from hexiso.telescope.design import TelescopeDesign
 
 __all__ = [
@@ -109,7 +110,26 @@ def telescope_reduced_model(
         reference_points=np.array([vertices[o] for o in OPTICS]),
         cutoff_hz=superelement.cutoff_hz,
         source=source,
+        surfaces=_mirror_rows(superelement, telescope_design),
     )
+
+
+def _mirror_rows(superelement: Superelement, design: TelescopeDesign) -> tuple[SurfaceRows, ...]:
+    """The built-in mirrors' surface nodes as a superelement file holds them."""
+    from hexiso.optics.wfe import builtin_mirrors
+    from hexiso.structure.reduced import SurfaceRows
+
+    out = []
+    for name, m in builtin_mirrors(design).items():
+        s = m.node_set
+        out.append(
+            SurfaceRows(
+                name, np.asarray(superelement.recovery[s]), np.asarray(superelement.coordinates[s]),
+                np.asarray(superelement.weights[s]), np.asarray(m.vertex, float),
+                m.radius_of_curvature, m.conic, m.outer_radius, m.pupil_sign,
+            )
+        )  # fmt: skip
+    return tuple(out)
 
 
 def analysis_from_imported(

@@ -47,6 +47,8 @@ __all__ = [
     "MirrorSurface",
     "MirrorWavefront",
     "WavefrontBudget",
+    "builtin_mirrors",
+    "imported_mirrors",
     "mirror_wavefront",
     "wavefront_budget",
 ]
@@ -166,6 +168,18 @@ def builtin_mirrors(design: Any) -> dict[str, MirrorSurface]:
             "m2_surface", (0.0, 0.0, float(design.m2_vertex_z)), float(p.secondary_radius),
             float(p.secondary_conic), float(design.m2_outer_radius), REFLECTION_FACTOR,
         ),
+    }  # fmt: skip
+
+
+def imported_mirrors(surfaces: Sequence[Any]) -> dict[str, MirrorSurface]:
+    """The mirrors of a superelement file's surfaces
+    (:class:`hexiso.structure.reduced.SurfaceRows`; the node set of each is its name)."""
+    return {
+        s.name: MirrorSurface(
+            s.name, tuple(float(v) for v in s.vertex), float(s.radius_of_curvature),  # type: ignore[arg-type]
+            float(s.conic), float(s.outer_radius), float(s.pupil_sign),
+        )
+        for s in surfaces
     }  # fmt: skip
 
 

@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from hexiso.optics.budget import BudgetInputs, JitterBudget
     from hexiso.optics.image_quality import OpticsSettings
     from hexiso.optics.jitter import JitterAnalysis
-    from hexiso.optics.wfe import MirrorWavefront, WavefrontBudget
+    from hexiso.optics.wfe import MirrorSurface, MirrorWavefront, WavefrontBudget
     from hexiso.structure.superelement import Superelement
     from hexiso.telescope.design import TelescopeDesign
 
@@ -33,6 +33,7 @@ __all__ = [
     "MODE_HEADER",
     "WavefrontRun",
     "image_rows",
+    "mirrors_of",
     "mode_rows",
     "run_wavefront",
 ]
@@ -98,9 +99,31 @@ class WavefrontRun:
         }
 
 
+def mirrors_of(design: TelescopeDesign | None, imported: Any = None) -> dict[str, MirrorSurface]:
+    """The mirrors of a telescope: the built-in ``design``'s, or those of a superelement
+    file's surfaces (``imported``: an ImportedSuperelement).
+
+    Raises
+    ------
+    InputError
+        For a superelement file without surfaces.
+    """
+    from hexiso.optics.wfe import builtin_mirrors, imported_mirrors
+
+    if design is not None:
+        return builtin_mirrors(design)
+    surfaces = () if imported is None else imported.model.surfaces
+    if not surfaces:
+        raise InputError(
+            "superelement", "no /surfaces", "a superelement file with its mirrors' surface "
+            "points (/surfaces: docs/superelement.md), or the built-in telescope",
+        )  # fmt: skip
+    return imported_mirrors(surfaces)
+
+
 def run_wavefront(
     superelement: Superelement,
-    design: TelescopeDesign | None,
+    mirrors: Mapping[str, MirrorSurface],
     analysis: JitterAnalysis,
     inputs: BudgetInputs,
     budget: JitterBudget,
@@ -109,36 +132,25 @@ def run_wavefront(
     shapes: int = 4,
 ) -> WavefrontRun:
     """The wavefront error and the image quality of ``budget``'s configurations, the
-    built-in telescope's ``design`` reduced to ``superelement``; the first ``shapes``
-    modes' deformation of each mirror kept for the pictures.
-
-    Raises
-    ------
-    InputError
-        For a telescope of a superelement file (``design`` None: its surfaces are not
-        read).
-    """
+    telescope reduced to ``superelement`` with its ``mirrors`` (:func:`mirrors_of`; the
+    first is the aperture of the jitter's Strehl loss); the first ``shapes`` modes'
+    deformation of each mirror kept for the pictures."""
     from hexiso.optics.image_quality import (
         jitter_mtf,
         jitter_strehl,
         marechal_strehl,
         nyquist_cycles_per_rad,
     )
-    from hexiso.optics.wfe import builtin_mirrors, mirror_wavefront, wavefront_budget
+    from hexiso.optics.wfe import mirror_wavefront, wavefront_budget
     from hexiso.units import ARCSEC
 
-    if design is None:
-        raise InputError(
-            "--wfe", "a superelement file", "the built-in telescope (the mirrors' surface "
-            "nodes of a superelement file are not read)",
-        )  # fmt: skip
-    surfaces = builtin_mirrors(design)
-    mirrors = mirror_wavefront(superelement, surfaces, optics.zernike_terms)
+    surfaces = dict(mirrors)
+    mw = mirror_wavefront(superelement, surfaces, optics.zernike_terms)
     wfe = wavefront_budget(
-        analysis, mirrors.pupil_rows, inputs.sources, inputs.bus, budget.frequencies_hz,
+        analysis, mw.pupil_rows, inputs.sources, inputs.bus, budget.frequencies_hz,
         speed_points=inputs.settings.speed_points,
     )  # fmt: skip
-    D = 2.0 * float(design.m1_outer_radius)
+    D = 2.0 * float(next(iter(surfaces.values())).outer_radius)
     nyq = nyquist_cycles_per_rad(optics.pixel_pitch_m, float(analysis.efl))
     image = {}
     for c, w in wfe.configurations.items():
@@ -157,8 +169,8 @@ def run_wavefront(
     for name, m in surfaces.items():  # each mode's sag error at each node, m per unit
         R = np.asarray(superelement.recovery[m.node_set])[:, 6 : 6 + k]
         X = np.asarray(superelement.coordinates[m.node_set]) - np.asarray(m.vertex)
-        deformed[name] = (X[:, :2], mirrors.surfaces[name].error_of(R))
-    return WavefrontRun(mirrors, wfe, optics, image, D, nyq, freqs, deformed)
+        deformed[name] = (X[:, :2], mw.surfaces[name].error_of(R))
+    return WavefrontRun(mw, wfe, optics, image, D, nyq, freqs, deformed)
 
 
 def mode_content(run: WavefrontRun, count: int) -> list[dict[str, Any]]:

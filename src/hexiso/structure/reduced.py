@@ -39,6 +39,7 @@ __all__ = [
     "CB_TOLERANCE",
     "ImportedSuperelement",
     "ReducedModel",
+    "SurfaceRows",
     "craig_bampton_deviation",
     "import_reduced_model",
 ]
@@ -54,6 +55,58 @@ CB_TOLERANCE = 1e-8
 def _labels(labels: Mapping[str, str]) -> dict[str, str]:
     roles = ("stiffness", "mass", "outputs", "sensitivity", "modal_damping", "damping")
     return {r: labels.get(r, r) for r in roles} | {"optics": labels.get("optics", "optics")}
+
+
+@dataclass(frozen=True)
+class SurfaceRows:
+    """An optical surface's grid points in a reduced model: their translations per
+    coordinate, where they are, their areas and the surface's prescription (the mirrors'
+    wavefront error, docs/wavefront.md).
+
+    Attributes
+    ----------
+    name : str
+        The surface (``primary``, ``secondary``).
+    rows : (3 k, n) ndarray
+        x, y, z (m) of each grid point per model coordinate, point by point.
+    coordinates : (k, 3) ndarray
+        The points in {P}, m.
+    weights : (k,) ndarray
+        Their tributary areas, m^2.
+    vertex : (3,) ndarray
+        The surface's vertex in {P}, m (its optical axis along z).
+    radius_of_curvature, conic : float
+        R (m) and K of the sag ``z - z_v = s(r)``.
+    outer_radius : float
+        The aperture's outer radius, m.
+    pupil_sign : float
+        The wavefront error per unit sag error (-2 met travelling down, +2 up).
+    """
+
+    name: str
+    rows: Array
+    coordinates: Array
+    weights: Array
+    vertex: Array
+    radius_of_curvature: float
+    conic: float
+    outer_radius: float
+    pupil_sign: float
+
+    def check(self, n: int) -> None:
+        """Refuse shapes, values and radii that are not those of a surface of ``n``
+        coordinates, naming the dataset."""
+        where = f"surfaces/{self.name}"
+        X = finite_matrix(f"{where}/coordinates", self.coordinates, (None, 3), "(k, 3) points, m")
+        k = X.shape[0]
+        finite_matrix(f"{where}/rows", self.rows, (3 * k, n), f"a ({3 * k}, {n}) matrix")
+        w = np.asarray(self.weights, float)
+        if w.shape != (k,) or not np.all(np.isfinite(w)) or np.any(w < 0) or not w.sum() > 0:
+            raise InputError(f"{where}/weights", w.shape, f"{k} areas >= 0 (m^2), not all 0")
+        for key in ("radius_of_curvature", "outer_radius", "pupil_sign"):
+            v = float(getattr(self, key))
+            if not (math.isfinite(v) and v != 0) or (key == "outer_radius" and v < 0):
+                raise InputError(f"{where}.{key}", v, "a finite number != 0 (a radius > 0)")
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,6 +152,8 @@ class ReducedModel:
     labels : mapping
         The names of the matrices in the file or layout (``{"stiffness": "KAA"}``) for
         the messages.
+    surfaces : tuple of SurfaceRows
+        The optical surfaces' grid points, when the file gives them.
     """
 
     stiffness: Array
@@ -117,6 +172,7 @@ class ReducedModel:
     source_units: str = "SI"
     source: str = ""
     labels: Mapping[str, str] = field(default_factory=dict)
+    surfaces: tuple[SurfaceRows, ...] = ()
 
     def __post_init__(self) -> None:
         lab = _labels(self.labels)
@@ -153,6 +209,8 @@ class ReducedModel:
             raise InputError("sensitivity.efl", self.efl, "a focal length > 0, m")
         if not (math.isfinite(self.cutoff_hz) and self.cutoff_hz >= 0):
             raise InputError("cutoff_hz", self.cutoff_hz, "a frequency >= 0 Hz")
+        for surface in self.surfaces:
+            surface.check(n)
 
     def _check_optics(self, n: int) -> None:
         lab = self.labels
@@ -376,6 +434,20 @@ def model_efl(model: ReducedModel) -> float | None:
     return float(0.5 * (P[0, 4] - P[1, 3]))
 
 
+def _check_rigid_surface(surface: SurfaceRows, rows: Array) -> None:
+    """A rigid-body motion of the interface must move the surface's points rigidly: the
+    rows' interface columns (on ``[q_b at O_P, eta]``) are the points' rigid-body basis
+    about O_P, to 1e-6 of their largest term."""
+    A = point_transport(np.asarray(surface.coordinates, float))[:, :3, :].reshape(-1, 6)
+    err = float(np.max(np.abs(rows[:, :6] - A)))
+    if err > 1e-6 * max(float(np.max(np.abs(A))), 1.0):
+        raise InputError(
+            f"surfaces/{surface.name}/rows", f"a rigid motion of the interface off by {err:.3g}",
+            "rows that move the points rigidly with the interface (the points' coordinates "
+            "and the rows in the same frame and units)",
+        )  # fmt: skip
+
+
 def import_reduced_model(model: ReducedModel) -> ImportedSuperelement:
     """The superelement of a reduced model (module docstring), boundary at O_P.
 
@@ -418,7 +490,12 @@ def import_reduced_model(model: ReducedModel) -> ImportedSuperelement:
         stiffness=K,
         modal_frequencies_hz=omega / (2 * math.pi),
         cutoff_hz=model.cutoff_hz,
+        recovery={s.name: np.asarray(s.rows @ T) for s in model.surfaces},
+        coordinates={s.name: np.asarray(s.coordinates, float) for s in model.surfaces},
+        weights={s.name: np.asarray(s.weights, float) for s in model.surfaces},
     )
+    for s in model.surfaces:
+        _check_rigid_surface(s, se.recovery[s.name])
     efl = model_efl(model)
     if efl is None or not efl > 0:
         raise InputError(

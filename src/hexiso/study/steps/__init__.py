@@ -100,7 +100,7 @@ def default_steps() -> tuple[Step, ...]:
             "wavefront",
             "Wavefront error and image quality",
             wavefront_step,
-            uses=("budget",),
+            uses=("budget", "telescope"),
         ),
         Step(
             "montecarlo",

@@ -36,24 +36,29 @@ class WavefrontStepResult:
 
 
 def wavefront_step(
-    ctx: StepContext, budget: BudgetResult | Skipped | None = None
+    ctx: StepContext,
+    budget: BudgetResult | Skipped | None = None,
+    telescope: object = None,
 ) -> WavefrontStepResult | Skipped:
     """The dynamic wavefront error of every configuration and its image quality."""
     if budget is None or isinstance(budget, Skipped):
         return Skipped("The wavefront error takes the budget step's sources.")
-    design = ctx.inputs.telescope_design
-    if design is None:
-        return Skipped(
-            "The wavefront error needs the built-in telescope: the mirrors' surface nodes "
-            "of a superelement file are not read."
-        )
+    from hexiso.errors import InputError
     from hexiso.optics.image_quality import OpticsSettings
-    from hexiso.services.wavefront import run_wavefront
+    from hexiso.services.wavefront import mirrors_of, run_wavefront
 
+    imported = getattr(telescope, "imported", None)
+    try:
+        mirrors = mirrors_of(ctx.inputs.telescope_design, imported)
+    except InputError:
+        return Skipped(
+            "The wavefront error needs the mirrors' surface points: the built-in telescope, "
+            "or a superelement file with /surfaces (docs/superelement.md)."
+        )
     jitter = budget.jitter
     optics = ctx.inputs.optics or OpticsSettings()
     with ctx.timer("wavefront error"):
         run = run_wavefront(
-            jitter.superelement, design, jitter.analysis, budget.inputs, budget.budget, optics
+            jitter.superelement, mirrors, jitter.analysis, budget.inputs, budget.budget, optics
         )
     return WavefrontStepResult(run, budget)
