@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from hexiso.cli import main
+from json_nulls import unexplained_nulls
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "budget"
 OPTICS = """
@@ -49,6 +50,12 @@ def test_the_wavefront_error_beside_the_budget(tmp_path, capsys) -> None:
     rms = {c: v["rms_wfe_m"] for c, v in w["configurations"].items()}
     assert max(rms, key=rms.get) == "none"
     assert len(w["modes"]) == 6 and w["terms_fitted"]["primary"] == 36
+    assert unexplained_nulls(r) == []
+    plain = tmp_path / "plain"
+    plain.mkdir()
+    assert main(["budget", str(_case(plain, "")), "--wfe", "--mesh-size", "60", "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert "wfe_requirement_m" not in r["wavefront"] and unexplained_nulls(r) == []
     assert main(["budget", str(path), "--wfe", "--mesh-size", "60"]) == 0
     text = capsys.readouterr().out
     assert "Wavefront error in the pupil" in text and "first modes" in text

@@ -125,6 +125,7 @@ def test_study_without_the_optimisation_step(jitter_alone) -> None:
         "telescope",
         "jitter",
         "budget",
+        "wavefront",
         "montecarlo",
         "attitude",
         "requirement",

@@ -91,7 +91,7 @@ class WavefrontRun:
             **b,
             "wavelength_m": self.optics.wavelength_m,
             "pixel_pitch_m": self.optics.pixel_pitch_m,
-            "wfe_requirement_m": req,
+            **({"wfe_requirement_m": req} if req is not None else {}),
             "diameter_m": self.diameter_m,
             "nyquist_cycles_per_rad": self.nyquist_cycles_per_rad,
             "terms_fitted": {k: s.zernike.terms for k, s in self.mirrors.surfaces.items()},
