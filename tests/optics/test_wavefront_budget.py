@@ -26,12 +26,12 @@ from hexiso.services.telescope import Telescope, jitter_analysis
 from hexiso.units import ARCSEC
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "budget"
+#: The CI mesh of the built-in telescope, m (tests/conftest.py's CI_TELESCOPE_MESH).
+MESH = 0.06
 
 
 @pytest.fixture(scope="module")
 def case(tmp_path_factory: pytest.TempPathFactory):
-    from conftest import CI_TELESCOPE_MESH
-
     folder = tmp_path_factory.mktemp("wfe")
     shutil.copy(EXAMPLE / "base_acceleration.csv", folder)
     text = (EXAMPLE / "budget.toml").read_text(encoding="utf-8")
@@ -40,7 +40,7 @@ def case(tmp_path_factory: pytest.TempPathFactory):
     doc = DesignDocument.load(folder / "budget.toml")
     settings = doc.jitter_settings()
     inputs = doc.budget_inputs(settings, doc.psd(covering=settings))
-    telescope = Telescope.built_in(doc.telescope_design(), CI_TELESCOPE_MESH, ModelCache.default())
+    telescope = Telescope.built_in(doc.telescope_design(), MESH, ModelCache.default())
     iso = {"cubic": note_design("cubic").isolator(0.05)}
     analysis = jitter_analysis(telescope, iso, settings)
     return telescope, analysis, inputs
