@@ -92,6 +92,14 @@ def test_the_dynamic_wfe_and_its_terms(case) -> None:
     assert all(j >= 5 for j, _ in top) and top[0][1] >= top[1][1] >= top[2][1]
     d = iso.as_dict()
     assert d["rms_wfe_m"] == pytest.approx(np.sqrt(np.sum(np.square(d["term_rms_m"][4:]))))
+    # where each top term peaks, and the coupled mode nearest (one of the model's)
+    modes = analysis.models["cubic"].natural_frequencies_hz()
+    f = budget.frequencies_hz
+    for t in d["top_terms"]:
+        assert f[0] <= t["peak_hz"] <= f[-1]
+        assert np.min(np.abs(modes - t["coupled_mode_hz"])) == 0.0
+        near = modes[np.argmin(np.abs(np.log(modes[modes > 0] / t["peak_hz"])))]
+        assert t["coupled_mode_hz"] == near
 
 
 def test_an_exported_telescope_with_its_surfaces_gives_the_same_wfe(case, tmp_path) -> None:

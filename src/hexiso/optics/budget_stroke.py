@@ -258,14 +258,20 @@ def _weight(struts: Any, demand: str | None) -> Weight | None:
     return lambda f: struts.demand(2j * np.pi * np.asarray(f, float))[demand]
 
 
-def broadband_variance(Hs: Any, source: Source, f: Array, key: str) -> Array:
-    """(p,): each output's variance under a source's CSD over ``f`` (``Hs`` (N, p, 6)
-    per load at O_B or at the source's bus point; the struts' elongation: m^2)."""
+def output_psd(Hs: Any, source: Source, f: Array, key: str) -> Array:
+    """(N, p): each output's PSD under a source's CSD at ``f`` (``Hs`` (N, p, 6) per load
+    at O_B or at the source's bus point), clipped at 0."""
     Su = np.asarray(source.csd(f))
     G = np.eye(6) if key == source.name else input_map(source)
     Su = G @ Su @ G.conj().T
-    S = np.real(np.einsum("kij,kjl,kil->ki", Hs, Su, Hs.conj()))
-    return np.array([integral(f, np.clip(S[:, i], 0.0, None)) for i in range(S.shape[1])])
+    return np.clip(np.real(np.einsum("kij,kjl,kil->ki", Hs, Su, Hs.conj())), 0.0, None)
+
+
+def broadband_variance(Hs: Any, source: Source, f: Array, key: str) -> Array:
+    """(p,): each output's variance under a source's CSD over ``f`` (:func:`output_psd`
+    integrated; the struts' elongation: m^2)."""
+    S = output_psd(Hs, source, f, key)
+    return np.array([integral(f, S[:, i]) for i in range(S.shape[1])])
 
 
 def stroke_summary(strokes: Mapping[str, StrutStroke]) -> dict[str, dict[str, Any]]:

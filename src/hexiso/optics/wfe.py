@@ -30,7 +30,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexiso.errors import InputError
 from hexiso.optics.budget_bus import source_key, transfer_function, wrench_blocks
-from hexiso.optics.budget_stroke import broadband_variance, source_lines
+from hexiso.optics.budget_stroke import output_psd, source_lines
+from hexiso.optics.spectra import integral
 from hexiso.optics.wavefront import REFLECTION_FACTOR, SurfaceZernike
 from hexiso.optics.zernike import supported_terms, zernike_name
 
@@ -196,11 +197,29 @@ class ConfigurationWFE:
         Each source's RMS WFE over Z5 and up, m.
     worst_speed_rpm : dict of str to float
         Each wheel source's speed of largest WFE, rpm.
+    term_peak_hz : (terms,) ndarray
+        Where each term's largest single contribution lies (a tonal line, or a broadband
+        source's band of the grid), Hz.
+    modes_hz : (m,) ndarray
+        The configuration's coupled modes (undamped), Hz: the one nearest a term's peak
+        is the coupled mode carrying it.
     """
 
     term_variance: Array
     source_rms_m: dict[str, float] = field(default_factory=dict)
     worst_speed_rpm: dict[str, float] = field(default_factory=dict)
+    term_peak_hz: Array = field(default_factory=lambda: np.zeros(0))
+    modes_hz: Array = field(default_factory=lambda: np.zeros(0))
+
+    def carrying_mode(self, j: int) -> tuple[float, float] | None:
+        """(peak frequency, the nearest coupled mode), Hz, of Noll's term ``j`` (None
+        when unknown)."""
+        if self.term_peak_hz.size < j or not np.isfinite(self.term_peak_hz[j - 1]):
+            return None
+        f = float(self.term_peak_hz[j - 1])
+        if not self.modes_hz.size:
+            return f, float("nan")
+        return f, float(self.modes_hz[np.argmin(np.abs(np.log(self.modes_hz / f)))])
 
     @property
     def rms_m(self) -> float:
@@ -219,13 +238,21 @@ class ConfigurationWFE:
         order = np.argsort(v)[::-1][:count]
         return [(int(i) + FIRST_KEPT, float(v[i]) / total if total > 0 else 0.0) for i in order]
 
+    def _where(self, j: int) -> dict[str, float]:
+        c = self.carrying_mode(j)
+        if c is None:
+            return {}
+        return {"peak_hz": c[0], **({"coupled_mode_hz": c[1]} if np.isfinite(c[1]) else {})}
+
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready, m: the RMS, focus, the top terms, per source."""
+        """JSON-ready, m: the RMS, focus, the top terms (with where each peaks and the
+        coupled mode nearest), per source."""
         return {
             "rms_wfe_m": self.rms_m,
             "focus_rms_m": self.focus_rms_m,
             "top_terms": [
-                {"j": j, "name": zernike_name(j), "share": s} for j, s in self.top_terms()
+                {"j": j, "name": zernike_name(j), "share": s, **self._where(j)}
+                for j, s in self.top_terms()
             ],
             "source_rms_m": dict(self.source_rms_m),
             "worst_speed_rpm": dict(self.worst_speed_rpm),
@@ -287,33 +314,47 @@ def wavefront_budget(
         H = tf(f)[name]
         var = np.zeros(R.shape[0])
         per, speeds = {}, {}
+        peak = np.zeros(R.shape[0])  # each term's largest single contribution, and where
+        where = np.full(R.shape[0], np.nan)
         for src in sources:
             key = source_key(src, blocks)
             if hasattr(src, "lines"):  # tonal: at its worst speed (fixed lines: as they are)
-                v, at = _tonal(src, tf, key, band, speed_points, first_kept, R.shape[0])
+                v, at, (pk, fk) = _tonal(src, tf, key, band, speed_points, first_kept, R.shape[0])
                 if at is not None:
                     speeds[src.name] = at
             else:
-                v = broadband_variance(H[key], src, f, key)
+                S = output_psd(H[key], src, f, key)
+                v = np.array([integral(f, S[:, i]) for i in range(S.shape[1])])
+                bins = S * np.gradient(f)[:, None]  # the variance of each grid point's band
+                k = np.argmax(bins, axis=0)
+                pk, fk = bins[k, np.arange(bins.shape[1])], f[k]
+            better = pk > peak
+            peak, where = np.where(better, pk, peak), np.where(better, fk, where)
             per[src.name] = float(np.sqrt(np.sum(v[first_kept - 1 :])))
             var += v
-        out[name] = ConfigurationWFE(var, per, speeds)
+        modes = np.asarray(analysis.models[name].natural_frequencies_hz(), float)
+        modes = modes[modes > 0]
+        out[name] = ConfigurationWFE(var, per, speeds, where, modes)
     return WavefrontBudget(out, int(R.shape[0]))
 
 
 def _tonal(
     source: Any, transfers: Any, key: str, band: tuple[float, float], speed_points: int,
     first_kept: int, p: int,
-) -> tuple[Array, float | None]:  # fmt: skip
+) -> tuple[Array, float | None, tuple[Array, Array]]:  # fmt: skip
     """Each of the ``p`` outputs' variance at the speed where the kept terms' variance is
-    largest (its lines' variances ``|A|^2 / 2`` added), and that speed (None for fixed
-    lines)."""
+    largest (its lines' variances ``|A|^2 / 2`` added), that speed (None for fixed lines)
+    and, per output, its strongest line's variance and frequency (Hz) there."""
     speeds, freq, U, inside, fu, inverse = source_lines(source, key, band, speed_points)
     if not fu.size:
-        return np.zeros(p), None
+        return np.zeros(p), None, (np.zeros(p), np.full(p, np.nan))
     Hs = next(iter(transfers(fu).values()))[key]  # (n_unique, p, 6)
     amp2 = np.zeros((*freq.shape, p))
     amp2[inside] = np.abs(np.einsum("kij,kj->ki", Hs[inverse], U[inside])) ** 2
     per_speed = 0.5 * amp2.sum(axis=1)  # (speeds, p): the lines' variances added
     worst = int(np.argmax(per_speed[:, first_kept - 1 :].sum(axis=1)))
-    return per_speed[worst], None if speeds is None else float(np.asarray(speeds)[worst])
+    lines = 0.5 * amp2[worst]  # (lines, p): each line's variance at that speed
+    k = np.argmax(lines, axis=0)
+    strongest = (lines[k, np.arange(p)], np.asarray(freq[worst], float)[k])
+    at = None if speeds is None else float(np.asarray(speeds)[worst])
+    return per_speed[worst], at, strongest

@@ -40,7 +40,8 @@ __all__ = [
 
 #: The columns of :func:`image_rows`.
 IMAGE_HEADER = (
-    "configuration", "RMS WFE Z5+ (nm)", "focus (nm)", "terms carrying it", "Strehl (WFE)",
+    "configuration", "RMS WFE Z5+ (nm)", "focus (nm)", "terms carrying it (coupled mode)",
+    "Strehl (WFE)",
     "jitter per axis (mas)", "Strehl (jitter)", "jitter MTF at Nyquist", "requirement",
 )  # fmt: skip
 #: The columns of :func:`mode_rows`.
@@ -205,7 +206,12 @@ def mode_content(run: WavefrontRun, count: int) -> list[dict[str, Any]]:
 
 
 def _terms(top: list[dict[str, Any]]) -> str:
-    return ", ".join(f"{t['name']} {100 * t['share']:.0f} %" for t in top)
+    return ", ".join(f"{t['name']} {100 * t['share']:.0f} %" + _mode(t) for t in top)
+
+
+def _mode(t: Mapping[str, Any]) -> str:
+    """`` (mode 344 Hz)``: the coupled mode nearest the term's peak, when known."""
+    return f" (mode {t['coupled_mode_hz']:.4g} Hz)" if "coupled_mode_hz" in t else ""
 
 
 def image_rows(run: WavefrontRun, names: Mapping[str, str]) -> list[list[str]]:
