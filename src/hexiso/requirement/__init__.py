@@ -16,6 +16,9 @@ Modules:
 - :mod:`hexiso.requirement.search`: :func:`optimize_budget` (a Sobol sample spread over
   an executor, then COBYLA from the best), :class:`RequirementResult`, and
   :func:`pareto_front` (the worst case against the lowest isolator mode).
+- :mod:`hexiso.requirement.robust`: :func:`~hexiso.requirement.robust.robust_budget`, a
+  percentile of the worst case under the ``[uncertainty]`` tolerances, checked on samples
+  the search did not use.
 """
 
 from hexiso.requirement.evaluate import Evaluation, Evaluator

@@ -1,8 +1,9 @@
 """One design's jitter budget and constraints (docs/requirement.md).
 
 :class:`Evaluator` turns a point of a :class:`~hexiso.requirement.problem.RequirementProblem`
-into an isolator (the symmetric hexapod of its five parameters, six equal spring-damper
-struts) and evaluates it on the telescope, sources and bus of a
+into an isolator (the symmetric hexapod of its five parameters on six equal struts:
+spring-dampers, D-struts, or the ``[control]`` loop's active struts for a hybrid) and
+evaluates it on the telescope, sources and bus of a
 :class:`hexiso.uncertainty.budget_los.BudgetLOS` (the telescope's condensed modes and the
 sources' spectra kept across designs): the worst-case RMS line of sight (each tonal source
 at its exact worst speed, the others' broadband RMS, root-sum-square) and each constraint
