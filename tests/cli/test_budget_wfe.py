@@ -87,3 +87,15 @@ def test_a_superelement_file_without_surfaces_has_no_wavefront(tmp_path, capsys)
     assert not out.exists()  # nothing half-written
     err = capsys.readouterr().err
     assert "superelement" in err and "/surfaces" in err and "Traceback" not in err
+
+
+def test_the_jitter_command_gives_the_load_cases_wavefront(capsys) -> None:
+    assert main(["jitter", "--wfe", "--mesh-size", "60", "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    cases = r["wavefront"]["load_cases"]
+    assert set(cases) == set(r["configurations"]) - {"fsm"}
+    for v in cases.values():
+        assert set(v) == {"tx", "ty", "tz", "rx", "ry", "rz"}
+        assert all(c["peak_rms_wfe_m"] > 0 for c in v.values())
+    # an isolator cuts the deformation of the translational cases
+    assert cases["optimal"]["tx"]["peak_rms_wfe_m"] < cases["none"]["tx"]["peak_rms_wfe_m"]

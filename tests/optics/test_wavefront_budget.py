@@ -148,3 +148,21 @@ def test_surface_rows_that_do_not_move_rigidly_are_refused(case, tmp_path) -> No
     with pytest.raises(InputError) as err:
         read_superelement_file(path)
     assert err.value.field == "surfaces/primary/rows"
+
+
+def test_the_load_cases_through_the_rows_are_the_line_of_sight(case) -> None:
+    """The note's load cases onto the image-motion rows give the jitter analysis' own line
+    of sight (its transmissibility path), each case's largest value over the sweep."""
+    from hexiso.optics.wfe import load_case_wavefront
+
+    _, analysis, _ = case
+    f = analysis.frequencies()
+    los = analysis.run(f)
+    rows = np.asarray(analysis.models["cubic"].output_matrix, float)
+    got = load_case_wavefront(analysis, rows, f, first_kept=1)
+    for config in ("none", "cubic"):
+        for name, v in got[config].items():
+            curve = los.los_arcsec(name, config)
+            amplitude = v["peak_rms_wfe_m"] * np.sqrt(2.0) / (analysis.efl * ARCSEC)
+            assert amplitude == pytest.approx(float(curve.max()), rel=1e-9), (config, name)
+            assert v["at_hz"] == f[int(np.argmax(curve))]

@@ -64,6 +64,11 @@ def register(sub: cmd.Subparsers) -> argparse.ArgumentParser:
         p, optional=True, help="TOML file with [telescope], [jitter] and [psd] sections (optional)"
     )
     add_analysis_options(p)
+    p.add_argument(
+        "--wfe", action="store_true",
+        help="also the mirrors' wavefront error under the load cases (Zernike terms Z5 and "
+        "up, the largest over the sweep; docs/wavefront.md)",
+    )  # fmt: skip
     cmd.add_json(p, help="print one JSON object")
     cmd.add_output(
         p, metavar="DIR", help="write the six-panel figure (PNG) and the results (JSON) to DIR"
@@ -318,6 +323,7 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         check_output_files(args.out, _OUT_FILES, option="--out", force=args.force)
     inputs = analysis_inputs(args)
+    terms = inputs.doc.optics().zernike_terms if args.wfe else 0  # [optics] checked first
     with progress:
         evaluated = jitter_analysis_of(inputs, args, progress)
     analysis, telescope = evaluated.analysis, evaluated.telescope
@@ -343,6 +349,8 @@ def run(args: argparse.Namespace) -> int:
     result["settings"] = {k: getattr(settings, k) for k in settings.__dataclass_fields__}
     result["random"] = _random_dict(random)
     result["psd"] = {"source": psd.source, "description": psd.description}
+    if args.wfe:
+        result["wavefront"] = _load_case_wfe(evaluated, f, terms)
     result["seconds"] = {"los": seconds_los, "total": progress.elapsed()}
     if args.out:
         _write(Path(args.out), los, evaluated, result)
@@ -350,7 +358,35 @@ def run(args: argparse.Namespace) -> int:
         print(to_json(result))
         return 0
     print(_text(evaluated, los, random, psd, result))
+    if args.wfe:
+        print(_wfe_text(result["wavefront"], evaluated.labels()))
     return 0
+
+
+def _load_case_wfe(run: JitterRun, f: Any, terms: int) -> dict[str, Any]:
+    """The wavefront error under the load cases (:func:`hexiso.optics.wfe.load_case_wavefront`)
+    on the telescope's mirrors (:func:`hexiso.services.wavefront.mirrors_of`)."""
+    from hexiso.optics.wfe import load_case_wavefront, mirror_wavefront
+    from hexiso.services.wavefront import mirrors_of
+
+    t = run.telescope
+    mirrors = mirror_wavefront(t.superelement, mirrors_of(t.design, t.imported), terms)
+    cases = load_case_wavefront(run.analysis, mirrors.pupil_rows, f)
+    return {"first_kept": 5, "load_cases": cases}
+
+
+def _wfe_text(wfe: dict[str, Any], names: dict[str, str]) -> str:
+    from hexiso.cli.textout import format_table
+
+    cases = wfe["load_cases"]
+    keys = list(next(iter(cases.values())))
+    rows = [
+        [names.get(c, c), *(f"{1e9 * v[k]['peak_rms_wfe_m']:.3g} @ {v[k]['at_hz']:.4g}"
+                             for k in keys)]
+        for c, v in cases.items()
+    ]  # fmt: skip
+    title = "Wavefront error under the load cases: the largest RMS (Z5 and up, nm) and where (Hz)"
+    return "\n" + format_table(["configuration", *keys], rows, title=title)
 
 
 @dataclass(frozen=True)

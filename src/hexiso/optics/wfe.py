@@ -50,6 +50,7 @@ __all__ = [
     "WavefrontBudget",
     "builtin_mirrors",
     "imported_mirrors",
+    "load_case_wavefront",
     "mirror_wavefront",
     "wavefront_budget",
 ]
@@ -358,3 +359,49 @@ def _tonal(
     strongest = (lines[k, np.arange(p)], np.asarray(freq[worst], float)[k])
     at = None if speeds is None else float(np.asarray(speeds)[worst])
     return per_speed[worst], at, strongest
+
+
+def load_case_wavefront(
+    analysis: JitterAnalysis,
+    rows: ArrayLike,
+    frequencies_hz: ArrayLike,
+    *,
+    first_kept: int = FIRST_KEPT,
+) -> dict[str, dict[str, dict[str, float]]]:
+    """The wavefront error under the note's load cases (note Table 3: a sinusoidal base
+    acceleration along or about one axis, the analysis' amplitudes), swept over
+    ``frequencies_hz``: per configuration (``fsm`` left out) and case, the largest RMS WFE
+    (Z5 and up; a sinusoid of amplitude ``A`` has the RMS ``|A| / sqrt 2``), m, and its
+    frequency, Hz.
+
+    Parameters
+    ----------
+    analysis : JitterAnalysis
+        Its settings give the load cases and their amplitudes.
+    rows : (terms, 6 + n) array_like
+        The outputs per telescope coordinate (:attr:`MirrorWavefront.pupil_rows`), m.
+    frequencies_hz : (N,) array_like
+        Hz (> 0).
+
+    Returns
+    -------
+    dict
+        ``{configuration: {case: {"peak_rms_wfe_m", "at_hz"}}}``.
+    """
+    from hexiso.optics.loadcases import note_load_cases
+
+    R = np.asarray(rows, float)
+    f = np.asarray(frequencies_hz, float)
+    s = analysis.settings
+    cases = note_load_cases(s.translational_acceleration, s.angular_acceleration, s.cases)
+    out: dict[str, dict[str, dict[str, float]]] = {}
+    for name in (c for c in analysis.models if c != "fsm"):
+        tf = transfer_function(analysis, None, {}, [name], output="rows", rows=R)
+        Ha = tf(f)[name]["acceleration"]  # (N, terms, 6) per unit base acceleration
+        out[name] = {}
+        for case in cases:
+            A = Ha[:, first_kept - 1 :, case.dof] * case.amplitude
+            w = np.sqrt(0.5 * np.sum(np.abs(A) ** 2, axis=1))
+            k = int(np.argmax(w))
+            out[name][case.name] = {"peak_rms_wfe_m": float(w[k]), "at_hz": float(f[k])}
+    return out
