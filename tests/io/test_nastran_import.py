@@ -216,3 +216,65 @@ def test_a_missing_op4_file_is_refused(tmp_path):
     layout = read_layout(write_layout(tmp_path / "layout.toml", op4="nowhere.op4"))
     with pytest.raises(InputError, match=r"superelement.op4 = .*nowhere.op4.: an existing OP4"):
         model_from_layout(layout)
+
+
+def test_surfaces_through_op4_give_the_built_in_wavefront(
+    tmp_path, telescope_model, telescope_superelement, isolators
+):
+    """The built-in telescope's mirror surfaces written as a Nastran run in mm-t-s writes
+    them (rows per coordinate, points and areas in mm, the prescription in mm) and read
+    through ``[superelement.surfaces]``: the mirrors' WFE under the load cases is the
+    built-in path's."""
+    from hexiso.optics.wfe import (
+        builtin_mirrors,
+        imported_mirrors,
+        load_case_wavefront,
+        mirror_wavefront,
+    )
+
+    se, design = telescope_superelement, telescope_model.design
+    reduced = telescope_reduced_model(se, design)
+    K, M, O = to_mm_t_s(se.stiffness, se.mass, reduced.outputs)
+    n = K.shape[0]
+    d = np.r_[[1e3] * 3, [1.0] * 3, np.full(n - 6, 1 / np.sqrt(1e-3))]  # as to_mm_t_s
+    mats = {"KAA": K, "MAA": M, "OTM": O}
+    tables = []
+    for i, s in enumerate(reduced.surfaces):
+        mats[f"SURF{i}"] = 1e3 * s.rows / d[None, :]  # mm per file coordinate
+        np.savetxt(tmp_path / f"{s.name}.csv", np.column_stack([1e3 * s.coordinates,
+                   1e6 * s.weights]), delimiter=",")  # fmt: skip
+        v = ", ".join(f"{1e3 * x!r}" for x in s.vertex)
+        tables.append(
+            f'[superelement.surfaces.{s.name}]\nrows = "SURF{i}"\npoints = "{s.name}.csv"\n'
+            f"vertex = [{v}]\nradius_of_curvature = {1e3 * s.radius_of_curvature!r}\n"
+            f"conic = {s.conic!r}\nouter_radius = {1e3 * s.outer_radius!r}\n"
+            f"pupil_sign = {s.pupil_sign!r}\n"
+        )
+    op4.write(str(tmp_path / "model.op4"), mats)
+    layout = write_layout(tmp_path / "layout.toml", optics=("m1", "m2", "detector"))
+    layout.write_text(layout.read_text() + "\n" + "\n".join(tables))
+    model = model_from_layout(read_layout(layout))
+    assert [s.name for s in model.surfaces] == ["primary", "secondary"]
+    imp = import_reduced_model(model)
+    builtin = analysis_from_telescope(design, se, isolators, SETTINGS)
+    imported = analysis_from_imported(imp, isolators, SETTINGS)
+    f = builtin.frequencies()
+    want = load_case_wavefront(builtin, mirror_wavefront(se, builtin_mirrors(design)).pupil_rows, f)
+    rows = mirror_wavefront(imp.superelement, imported_mirrors(model.surfaces)).pupil_rows
+    got = load_case_wavefront(imported, rows, f)
+    for conf, cases in want.items():
+        for case, v in cases.items():
+            assert got[conf][case]["peak_rms_wfe_m"] == pytest.approx(v["peak_rms_wfe_m"], rel=1e-8)
+
+
+def test_a_surface_layout_is_checked_naming_the_key(tmp_path) -> None:
+    from hexiso.errors import ConfigError
+
+    (tmp_path / "p.csv").write_text("0,0,0,1\n1,0,0,1\n")  # two points: too few
+    bad = '[superelement.surfaces.primary]\nrows = "S"\npoints = "p.csv"\nvertex = [0, 0, 0]\n'
+    bad += "radius_of_curvature = 1.0\nconic = 0.0\nouter_radius = 1.0\npupil_sign = -2.0\n"
+    layout = write_layout(tmp_path / "layout.toml")
+    layout.write_text(layout.read_text() + "\n" + bad)
+    with pytest.raises(ConfigError) as err:
+        read_layout(layout)
+    assert err.value.field == "superelement.surfaces.primary.points"

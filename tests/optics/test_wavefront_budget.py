@@ -166,3 +166,24 @@ def test_the_load_cases_through_the_rows_are_the_line_of_sight(case) -> None:
             amplitude = v["peak_rms_wfe_m"] * np.sqrt(2.0) / (analysis.efl * ARCSEC)
             assert amplitude == pytest.approx(float(curve.max()), rel=1e-9), (config, name)
             assert v["at_hz"] == f[int(np.argmax(curve))]
+
+
+def test_each_mirrors_own_wfe_is_the_pupils_when_alone(case) -> None:
+    """A mirror's own WFE (its sag error doubled) is the pupil's when it is the only
+    mirror; the two mirrors' own add to no more than the pupil's with both in phase."""
+    from hexiso.optics.image_quality import OpticsSettings
+    from hexiso.services.wavefront import run_wavefront
+
+    telescope, analysis, inputs = case
+    budget = run_budget(analysis, inputs)
+    mirrors = builtin_mirrors(telescope.design)
+    both = run_wavefront(telescope.superelement, mirrors, analysis, inputs, budget,
+                         OpticsSettings())  # fmt: skip
+    for name in mirrors:
+        alone = run_wavefront(telescope.superelement, {name: mirrors[name]}, analysis, inputs,
+                              budget, OpticsSettings())  # fmt: skip
+        for c, v in alone.as_dict()["configurations"].items():
+            assert v[f"{name}_rms_wfe_m"] == pytest.approx(v["rms_wfe_m"], rel=1e-12)
+            assert both.image[c][f"{name}_rms_wfe_m"] == pytest.approx(v["rms_wfe_m"], rel=1e-12)
+    for v in both.as_dict()["configurations"].values():
+        assert v["rms_wfe_m"] <= (v["primary_rms_wfe_m"] + v["secondary_rms_wfe_m"]) * (1 + 1e-9)

@@ -43,6 +43,7 @@ from numpy.typing import NDArray
 
 from hexiso.errors import ConfigError, InputError
 from hexiso.io.config import MAX_LENGTH_M
+from hexiso.io.nastran_surfaces import SurfaceLayout, read_surfaces, surfaces_to_si
 from hexiso.io.reader import SectionReader, check_number, load_toml
 from hexiso.optics.sensitivity import prescription_sensitivity
 from hexiso.structure.prescription import FIRST_ORDER_FIELDS, CassegrainPrescription
@@ -74,7 +75,8 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-#: The keys of ``[superelement]``, every one required but ``cutoff_hz``.
+#: The keys of ``[superelement]``, every one required but ``cutoff_hz`` and ``surfaces``
+#: (:mod:`hexiso.io.nastran_surfaces`).
 LAYOUT_KEYS = (
     "op4",
     "stiffness",
@@ -86,6 +88,7 @@ LAYOUT_KEYS = (
     "modal_damping",
     "cutoff_hz",
     "sensitivity",
+    "surfaces",
 )
 #: Highest modal cut-off of a layout, Hz: as every frequency of the analyses
 #: (``jitter.fmax_hz`` at most 1e5 Hz).
@@ -135,6 +138,8 @@ class Layout:
         The sensitivity's matrix name in the OP4 file (when no prescription).
     cutoff_hz : float
         The reduction's modal cut-off, Hz (0: not given).
+    surfaces : tuple of SurfaceLayout
+        The optical surfaces' grid points (``[superelement.surfaces]``; none by default).
     """
 
     path: Path
@@ -149,6 +154,7 @@ class Layout:
     prescription: CassegrainPrescription[None] | None
     sensitivity_matrix: str | None
     cutoff_hz: float = 0.0
+    surfaces: tuple[SurfaceLayout, ...] = ()
 
 
 def _name(r: SectionReader, key: str) -> str:
@@ -342,7 +348,10 @@ def read_layout(path: str | os.PathLike[str]) -> Layout:
             "prescription; give sensitivity.matrix for other optics",
         )
     names = {key: _name(r, key) for key in ("stiffness", "mass", "output")}
-    _distinct({**names, "sensitivity.matrix": matrix})
+    surfaces = read_surfaces(r.table_of("surfaces") if r.has("surfaces") else None,
+                             p.resolve().parent)  # fmt: skip
+    rows = {f"surfaces.{x.name}.rows": x.rows for x in surfaces}
+    _distinct({**names, "sensitivity.matrix": matrix, **rows})
     return Layout(
         path=p,
         op4=op4 if op4.is_absolute() else p.resolve().parent / op4,
@@ -356,6 +365,7 @@ def read_layout(path: str | os.PathLike[str]) -> Layout:
         prescription=prescription,
         sensitivity_matrix=matrix,
         cutoff_hz=_cutoff(r),
+        surfaces=surfaces,
     )
 
 
@@ -466,6 +476,7 @@ def model_from_layout(layout: Layout) -> ReducedModel:
     names = [layout.stiffness, layout.mass, layout.output]
     if layout.sensitivity_matrix is not None:
         names.append(layout.sensitivity_matrix)
+    names += [x.rows for x in layout.surfaces]
     mats = read_op4(layout.op4, tuple(names))
     K, M, O = mats[layout.stiffness], mats[layout.mass], mats[layout.output]
     _square(layout.stiffness, K)
@@ -521,4 +532,5 @@ def model_from_layout(layout: Layout) -> ReducedModel:
         source_units=units.name,
         source=f"Nastran OP4 {layout.op4.name}: {', '.join(names)}",
         labels=labels,
+        surfaces=surfaces_to_si(layout.surfaces, mats, units, n),
     )

@@ -40,8 +40,8 @@ __all__ = [
 
 #: The columns of :func:`image_rows`.
 IMAGE_HEADER = (
-    "configuration", "RMS WFE Z5+ (nm)", "focus (nm)", "terms carrying it (coupled mode)",
-    "Strehl (WFE)",
+    "configuration", "RMS WFE Z5+ (nm)", "per mirror (nm)", "focus (nm)",
+    "terms carrying it (coupled mode)", "Strehl (WFE)",
     "jitter per axis (mas)", "Strehl (jitter)", "jitter MTF at Nyquist", "requirement",
 )  # fmt: skip
 #: The columns of :func:`mode_rows`.
@@ -59,7 +59,8 @@ class WavefrontRun:
     optics : OpticsSettings
     image : dict of str to dict of str to float
         Per configuration: ``strehl_wfe``, ``jitter_rad`` (per axis), ``strehl_jitter``,
-        ``mtf_nyquist``.
+        ``mtf_nyquist``, and each mirror's own RMS WFE (Z5 and up, its sag error doubled,
+        each tonal source at that mirror's worst speed) as ``<mirror>_rms_wfe_m``.
     diameter_m : float
         The aperture's diameter of the jitter's Strehl loss, m.
     nyquist_cycles_per_rad : float
@@ -147,10 +148,20 @@ def run_wavefront(
 
     surfaces = dict(mirrors)
     mw = mirror_wavefront(superelement, surfaces, optics.zernike_terms)
-    wfe = wavefront_budget(
-        analysis, mw.pupil_rows, inputs.sources, inputs.bus, budget.frequencies_hz,
-        speed_points=inputs.settings.speed_points,
-    )  # fmt: skip
+
+    def budget_of(rows: Any) -> Any:
+        return wavefront_budget(
+            analysis, rows, inputs.sources, inputs.bus, budget.frequencies_hz,
+            speed_points=inputs.settings.speed_points,
+        )  # fmt: skip
+
+    wfe = budget_of(mw.pupil_rows)
+    # each mirror's own WFE (its sag error doubled by the reflection), its own worst speeds
+    own = {
+        k: {c: w.rms_m for c, w in budget_of(abs(m.pupil_sign) * mw.surface_rows[k])
+            .configurations.items()}
+        for k, m in surfaces.items()
+    }  # fmt: skip
     D = 2.0 * float(next(iter(surfaces.values())).outer_radius)
     nyq = nyquist_cycles_per_rad(optics.pixel_pitch_m, float(analysis.efl))
     image = {}
@@ -171,6 +182,8 @@ def run_wavefront(
         R = np.asarray(superelement.recovery[m.node_set])[:, 6 : 6 + k]
         X = np.asarray(superelement.coordinates[m.node_set]) - np.asarray(m.vertex)
         deformed[name] = (X[:, :2], mw.surfaces[name].error_of(R))
+    for c in image:
+        image[c].update({f"{k}_rms_wfe_m": own[k][c] for k in own})
     return WavefrontRun(mw, wfe, optics, image, D, nyq, freqs, deformed)
 
 
@@ -225,13 +238,19 @@ def image_rows(run: WavefrontRun, names: Mapping[str, str]) -> list[list[str]]:
         verdict = "" if req is None else ("meets" if v["meets_wfe_requirement"] else "fails")
         rows.append(
             [
-                names.get(c, c), f"{1e9 * v['rms_wfe_m']:.3g}", f"{1e9 * v['focus_rms_m']:.3g}",
+                names.get(c, c), f"{1e9 * v['rms_wfe_m']:.3g}", _mirrors(run, v),
+                f"{1e9 * v['focus_rms_m']:.3g}",
                 _terms(v["top_terms"]), f"{v['strehl_wfe']:.6f}",
                 f"{1e3 * v['jitter_rad'] / ARCSEC:.3g}",
                 f"{v['strehl_jitter']:.6f}", f"{v['mtf_nyquist']:.6f}", verdict,
             ]
         )  # fmt: skip
     return rows
+
+
+def _mirrors(run: WavefrontRun, v: Mapping[str, Any]) -> str:
+    """``primary 0.1, secondary 0.05``: each mirror's own RMS WFE, nm."""
+    return ", ".join(f"{k} {1e9 * v[f'{k}_rms_wfe_m']:.3g}" for k in run.mirrors.surfaces)
 
 
 def mode_rows(run: WavefrontRun, count: int = 6) -> list[list[str]]:
