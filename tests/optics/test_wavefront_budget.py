@@ -187,3 +187,26 @@ def test_each_mirrors_own_wfe_is_the_pupils_when_alone(case) -> None:
             assert both.image[c][f"{name}_rms_wfe_m"] == pytest.approx(v["rms_wfe_m"], rel=1e-12)
     for v in both.as_dict()["configurations"].values():
         assert v["rms_wfe_m"] <= (v["primary_rms_wfe_m"] + v["secondary_rms_wfe_m"]) * (1 + 1e-9)
+
+
+def test_the_fit_residual_falls_with_more_terms(case) -> None:
+    """What the Zernike fit leaves of each mode's deformation (a share of its RMS, in
+    [0, 1]): no more with 36 terms than with 10, and for some modes of the primary less
+    than half."""
+    from hexiso.optics.image_quality import OpticsSettings
+    from hexiso.services.wavefront import run_wavefront
+
+    telescope, analysis, inputs = case
+    budget = run_budget(analysis, inputs)
+    mirrors = builtin_mirrors(telescope.design)
+
+    def residual(terms: int) -> dict:
+        run = run_wavefront(telescope.superelement, mirrors, analysis, inputs, budget,
+                            OpticsSettings(zernike_terms=terms))  # fmt: skip
+        return run.fit_residual
+
+    few, many = residual(10), residual(36)
+    for name in mirrors:
+        assert np.all((many[name] >= 0) & (many[name] <= few[name] + 1e-12))
+        assert np.all(few[name] <= 1.0 + 1e-12)
+    assert np.any(many["primary"] < 0.5 * few["primary"])

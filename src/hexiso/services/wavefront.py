@@ -38,6 +38,8 @@ __all__ = [
     "run_wavefront",
 ]
 
+#: The telescope modes whose content is given.
+MODES = 6
 #: The columns of :func:`image_rows`.
 IMAGE_HEADER = (
     "configuration", "RMS WFE Z5+ (nm)", "per mirror (nm)", "focus (nm)",
@@ -45,7 +47,7 @@ IMAGE_HEADER = (
     "jitter per axis (mas)", "Strehl (jitter)", "jitter MTF at Nyquist", "requirement",
 )  # fmt: skip
 #: The columns of :func:`mode_rows`.
-MODE_HEADER = ("mode", "frequency (Hz)", "primary share", "terms carrying it")
+MODE_HEADER = ("mode", "frequency (Hz)", "primary share", "terms carrying it", "fit residual")
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,6 +71,9 @@ class WavefrontRun:
     mode_shapes : dict of str to ((k, 2) ndarray, (k, m) ndarray)
         Per mirror its nodes' (x, y) about the axis (m) and the first modes' sag error at
         each (m per unit modal coordinate).
+    fit_residual : dict of str to (modes,) ndarray
+        Per mirror, the RMS the Zernike fit leaves of each of the first :data:`MODES`
+        modes' deformation over the deformation's RMS.
     """
 
     mirrors: MirrorWavefront
@@ -79,6 +84,7 @@ class WavefrontRun:
     nyquist_cycles_per_rad: float
     frequencies_hz: Any = field(repr=False, default=None)
     mode_shapes: dict[str, tuple[Any, Any]] = field(repr=False, default_factory=dict)
+    fit_residual: dict[str, Any] = field(repr=False, default_factory=dict)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready, SI: the budget per configuration with its image quality, the
@@ -97,7 +103,7 @@ class WavefrontRun:
             "diameter_m": self.diameter_m,
             "nyquist_cycles_per_rad": self.nyquist_cycles_per_rad,
             "terms_fitted": {k: s.zernike.terms for k, s in self.mirrors.surfaces.items()},
-            "modes": mode_content(self, 6),
+            "modes": mode_content(self, MODES),
         }
 
 
@@ -176,15 +182,20 @@ def run_wavefront(
             "mtf_nyquist": float(jitter_mtf(sigma, nyq)),
         }
     freqs = np.asarray(superelement.modal_frequencies_hz, float)
-    k = min(shapes, freqs.size)
-    deformed = {}
+    k = min(max(shapes, MODES), freqs.size)
+    deformed, residual = {}, {}
     for name, m in surfaces.items():  # each mode's sag error at each node, m per unit
         R = np.asarray(superelement.recovery[m.node_set])[:, 6 : 6 + k]
         X = np.asarray(superelement.coordinates[m.node_set]) - np.asarray(m.vertex)
-        deformed[name] = (X[:, :2], mw.surfaces[name].error_of(R))
+        e = mw.surfaces[name].error_of(R)
+        deformed[name] = (X[:, :2], e[:, :shapes])
+        # what the fit leaves of each mode's deformation (the fit's residual), a share
+        whole = np.asarray(mw.surfaces[name].rms(R), float)
+        left = np.asarray(mw.surfaces[name].zernike.residual_rms(e), float)
+        residual[name] = np.where(whole > 0, left / np.where(whole > 0, whole, 1.0), 0.0)
     for c in image:
         image[c].update({f"{k}_rms_wfe_m": own[k][c] for k in own})
-    return WavefrontRun(mw, wfe, optics, image, D, nyq, freqs, deformed)
+    return WavefrontRun(mw, wfe, optics, image, D, nyq, freqs, deformed, residual)
 
 
 def mode_content(run: WavefrontRun, count: int) -> list[dict[str, Any]]:
@@ -214,7 +225,9 @@ def mode_content(run: WavefrontRun, count: int) -> list[dict[str, Any]]:
             for j in top
         ]
         f = float(run.frequencies_hz[i])
-        out.append({"mode": i + 1, "frequency_hz": f, "primary_share": share, "top_terms": terms})
+        left = {k: float(r[i]) for k, r in run.fit_residual.items() if i < r.size}
+        out.append({"mode": i + 1, "frequency_hz": f, "primary_share": share, "top_terms": terms,
+                    "fit_residual": left})  # fmt: skip
     return out
 
 
@@ -253,10 +266,11 @@ def _mirrors(run: WavefrontRun, v: Mapping[str, Any]) -> str:
     return ", ".join(f"{k} {1e9 * v[f'{k}_rms_wfe_m']:.3g}" for k in run.mirrors.surfaces)
 
 
-def mode_rows(run: WavefrontRun, count: int = 6) -> list[list[str]]:
+def mode_rows(run: WavefrontRun, count: int = MODES) -> list[list[str]]:
     """The rows of :data:`MODE_HEADER`: the first ``count`` telescope modes."""
     return [
         [str(m["mode"]), f"{m['frequency_hz']:.4g}", f"{100 * m['primary_share']:.0f} %",
-         _terms(m["top_terms"])]
+         _terms(m["top_terms"]),
+         ", ".join(f"{k} {100 * v:.2g} %" for k, v in m["fit_residual"].items())]
         for m in mode_content(run, count)
     ]  # fmt: skip
