@@ -138,6 +138,11 @@ class RequirementSection:
     hybrid: bool = False
     dstrut: bool = False
 
+    @property
+    def kind(self) -> str:
+        """The struts designed: ``"passive"``, ``"hybrid"`` or ``"d-strut"``."""
+        return "hybrid" if self.hybrid else "d-strut" if self.dstrut else "passive"
+
     def problem(
         self,
         fixed: Mapping[str, float],

@@ -229,6 +229,12 @@ class RequirementProblem:
             raise InputError("design.max_evaluations", self.max_evaluations, "at least 1")
 
     @property
+    def kind(self) -> str:
+        """The struts designed: ``"passive"`` (spring-dampers), ``"hybrid"`` or
+        ``"d-strut"``."""
+        return "hybrid" if self.active else "d-strut" if self.dstrut else "passive"
+
+    @property
     def variables(self) -> tuple[str, ...]:
         """Every variable of the design: :data:`REQUIREMENT_VARIABLES`, and
         :data:`ACTIVE_VARIABLES` for a hybrid."""

@@ -35,6 +35,7 @@ from hexiso.errors import InputError
 from hexiso.requirement.evaluate import Evaluation, Evaluator
 
 if TYPE_CHECKING:
+    from hexiso.core.geometry import Hexapod
     from hexiso.uncertainty.executor import ChunkExecutor
     from hexiso.uncertainty.kernel import NominalDesign
     from hexiso.uncertainty.spec import UncertaintySpec
@@ -130,16 +131,11 @@ def sample_worst(evaluator: Evaluator, spec: UncertaintySpec, values: dict[str, 
 
     b = evaluator.budget
     iso = evaluator.isolator(values)
-    nominal = nominal_design(evaluator, values)
+    nominal = nominal_design(evaluator, values, iso.hexapod)
     batch = perturbed(nominal, spec, D)
     dM = mass_increments(b.rigid_mass, nominal, spec, D)
     out = replace(b, struts=iso.struts).evaluate(batch, nominal.stiffness, dM)
     return np.asarray(out[BUDGET_QUANTITIES[0]], float)
-
-
-def _chunk_worst(evaluator: Evaluator, spec: UncertaintySpec, values: dict[str, float],
-                 D: Array) -> Array:  # fmt: skip
-    return sample_worst(evaluator, spec, values, D)
 
 
 def _spread_worst(
@@ -154,7 +150,7 @@ def _spread_worst(
         return sample_worst(evaluator, spec, values, D)
     workers = int(getattr(executor, "workers", 2))
     chunks = [c for c in np.array_split(D, max(1, min(len(D), workers))) if len(c)]
-    futures = [executor.submit(_chunk_worst, evaluator, spec, values, c) for c in chunks]
+    futures = [executor.submit(sample_worst, evaluator, spec, values, c) for c in chunks]
     return np.concatenate([f.result() for f in futures])
 
 
@@ -318,13 +314,15 @@ def robust_budget(
     )  # fmt: skip
 
 
-def nominal_design(evaluator: Evaluator, values: dict[str, float]) -> NominalDesign:
-    """The design of ``values`` as the arrays the deviations apply to, with the
-    telescope's rigid mass properties as its payload."""
+def nominal_design(
+    evaluator: Evaluator, values: dict[str, float], hexapod: Hexapod | None = None
+) -> NominalDesign:
+    """The design of ``values`` (its ``hexapod`` when already built) as the arrays the
+    deviations apply to, with the telescope's rigid mass properties as its payload."""
     from hexiso.core.frames import mass_properties_from_matrix
     from hexiso.uncertainty.kernel import NominalDesign
 
-    h = evaluator.isolator(values).hexapod
+    h = evaluator.isolator(values).hexapod if hexapod is None else hexapod
     mass, com, inertia = mass_properties_from_matrix(evaluator.budget.rigid_mass)
     sym = np.array([values[k] for k in _SYMMETRIC])
     return NominalDesign(

@@ -66,6 +66,11 @@ class RequirementSpec(Protocol):
         """Whether the struts are D-struts."""
         ...
 
+    @property
+    def kind(self) -> str:
+        """The struts designed: passive, hybrid or d-strut."""
+        ...
+
     def problem(
         self,
         fixed: Mapping[str, float],
@@ -231,8 +236,7 @@ def setup_of(
 
     refs = dict(references)
     first = next(iter(refs.values()))
-    kind = "hybrid" if loop is not None else "d-strut" if spec.dstrut else "passive"
-    fixed = design_values(first.isolator.hexapod, first.isolator.struts, kind=kind)
+    fixed = design_values(first.isolator.hexapod, first.isolator.struts, kind=spec.kind)
     if fixed is None:
         raise ConfigError(
             "hexapod", first.isolator.hexapod.parameters or "payload_joints",
@@ -247,11 +251,6 @@ def setup_of(
     control = None if attitude is None else attitude.control
     evaluator = Evaluator(problem, budget, control, active)
     return RequirementSetup(evaluator, refs, words.get(first.key, first.label))
-
-
-def _kind(problem: RequirementProblem) -> str:
-    """The kind of strut a problem designs: passive, hybrid or d-strut."""
-    return "hybrid" if problem.active else "d-strut" if problem.dstrut else "passive"
 
 
 def _hybrid_fixed(
@@ -353,7 +352,7 @@ def run_requirement(
         result = optimize_budget(ev, executor, progress=progress)
     refs = {}
     for key, iso in setup.references.items():
-        values = design_values(iso.isolator.hexapod, iso.isolator.struts, kind=_kind(ev.problem))
+        values = design_values(iso.isolator.hexapod, iso.isolator.struts, kind=ev.problem.kind)
         if values is not None:
             refs[key] = ev.evaluate_values(values)
     if front is None:

@@ -124,7 +124,7 @@ def requirement_step(
     from hexiso.services.requirement import design_values
 
     iso = refs[first].isolator
-    kind = "hybrid" if spec.hybrid else "d-strut" if spec.dstrut else "passive"
+    kind = spec.kind
     if spec.hybrid and ctx.inputs.hybrid is None:
         return Skipped('[design] isolator = "hybrid" needs a [control] section.')
     if design_values(iso.hexapod, iso.struts, kind=kind) is None:
